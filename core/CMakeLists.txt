@@ -30,6 +30,7 @@ shellforge_core_part(shellforge_mesh
   mesh/shell_mesh.cpp
   mesh/structured_mesh.cpp
   mesh/face_index.cpp
+  mesh/mesh_checkpoint.cpp
   mesh/quality.cpp
   mesh/constrained_triangulation.cpp)
 target_link_libraries(shellforge_mesh PUBLIC shellforge_geometry OpenMeshCore PRIVATE Boost::boost)

@@ -43,6 +43,13 @@ struct FaceIndex::Tree {
     EditTree edits;
     std::vector<std::uint8_t> state;  // by face id
     std::size_t packedLive = 0;
+    struct LoggedEdit {
+        int face;
+        Box3 box;
+        bool inserted;
+    };
+    bool recording = false;
+    std::vector<LoggedEdit> log;
 
     bool live(const Entry& e) const {
         const std::size_t f = std::size_t(e.second);
@@ -70,9 +77,12 @@ struct FaceIndex::Tree {
 
 FaceIndex::FaceIndex() : m_tree(std::make_unique<Tree>()) {}
 FaceIndex::~FaceIndex() = default;
-FaceIndex::FaceIndex(const FaceIndex& other) : m_tree(std::make_unique<Tree>(*other.m_tree)) {}
+FaceIndex::FaceIndex(const FaceIndex& other) : m_tree(std::make_unique<Tree>(*other.m_tree)) {
+    m_tree->recording = false;
+    m_tree->log.clear();
+}
 FaceIndex& FaceIndex::operator=(const FaceIndex& other) {
-    if (this != &other) m_tree = std::make_unique<Tree>(*other.m_tree);
+    if (this != &other) *this = FaceIndex(other);
     return *this;
 }
 FaceIndex::FaceIndex(FaceIndex&&) noexcept = default;
@@ -100,6 +110,7 @@ void FaceIndex::build(const std::vector<Box3>& boxes) {
 
 void FaceIndex::insert(int face, const Box3& box) {
     Tree& t = *m_tree;
+    if (t.recording) t.log.push_back({face, box, true});
     t.edits.insert(Entry(toBg(box), face));
     t.setState(face, InEdits);
     t.repackIfWorthIt();
@@ -112,14 +123,39 @@ bool FaceIndex::remove(int face, const Box3& box) {
     if (s == InPacked) {
         s = Absent;
         --t.packedLive;
+        if (t.recording) t.log.push_back({face, box, false});
         t.repackIfWorthIt();
         return true;
     }
     if (s == InEdits && t.edits.remove(Entry(toBg(box), face)) > 0) {
         s = Absent;
+        if (t.recording) t.log.push_back({face, box, false});
         return true;
     }
     return false;
+}
+
+void FaceIndex::startRecording() {
+    m_tree->log.clear();
+    m_tree->recording = true;
+}
+
+void FaceIndex::undoRecorded() {
+    Tree& t = *m_tree;
+    t.recording = false;
+    std::vector<Tree::LoggedEdit> log = std::move(t.log);
+    t.log.clear();
+    for (auto it = log.rbegin(); it != log.rend(); ++it) {
+        if (it->inserted)
+            remove(it->face, it->box);
+        else
+            insert(it->face, it->box);
+    }
+}
+
+void FaceIndex::stopRecording() {
+    m_tree->recording = false;
+    m_tree->log.clear();
 }
 
 std::vector<int> FaceIndex::query(const Box3& box) const {

@@ -29,6 +29,14 @@ public:
     void insert(int face, const Box3& box);
     bool remove(int face, const Box3& box);
 
+    // An undo log of local edits (for MeshCheckpoint): while recording, insert() and remove()
+    // are remembered; undoRecorded() reverts them, newest first, and stops recording;
+    // stopRecording() forgets them. The contents after an undo are the same as before the
+    // recording (the trees' shapes may differ). Not copied with the index.
+    void startRecording();
+    void undoRecorded();
+    void stopRecording();
+
     // Faces whose boxes intersect `box`.
     std::vector<int> query(const Box3& box) const;
     // Faces whose boxes the segment a-b meets (ray casting: a is the eye, b far beyond).

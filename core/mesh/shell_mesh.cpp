@@ -15,17 +15,40 @@ ShellMesh::ShellMesh() : m_mesh(std::make_unique<TriMesh>()) {
     m_mesh->add_property(m_edgeFlags, "shellforge:edge_flags");
     m_mesh->add_property(m_region, "shellforge:region");
 }
-// OpenMesh copies custom properties with the mesh and property handles are plain indices, so
-// the member-wise copy is a deep, consistent copy.
-ShellMesh::ShellMesh(const ShellMesh& other)
-    : m_mesh(std::make_unique<TriMesh>(*other.m_mesh)),
-      m_uv(other.m_uv),
-      m_edgeFlags(other.m_edgeFlags),
-      m_region(other.m_region),
-      m_regions(other.m_regions),
-      m_faceIndex(other.m_faceIndex),
-      m_periodU(other.m_periodU),
-      m_periodV(other.m_periodV) {}
+namespace {
+// Spare capacity a mesh keeps in its element arrays: local edits (an intersection's band, an
+// extrusion) then add elements without reallocating and copying every array of a million-face
+// mesh, which cost more than the edit itself.
+std::size_t withRoom(std::size_t n) { return n + n / 16 + 1024; }
+}  // namespace
+
+// The copy keeps room for local edits: an empty kernel is reserved first and then filled by
+// assignments that reuse its storage (a copy-constructed OpenMesh kernel has capacity == size,
+// so an operation's first added face would reallocate every array). The mesh's properties are
+// the ones the constructor adds plus the kernel's points and status; a mesh that has others
+// (none does today) takes the kernel's own copy, which copies them all.
+ShellMesh::ShellMesh(const ShellMesh& other) : ShellMesh() {
+    const TriMesh& from = *other.m_mesh;
+    TriMesh& to = *m_mesh;
+    if (from.n_vprops() == to.n_vprops() && from.n_eprops() == to.n_eprops() &&
+        from.n_fprops() == to.n_fprops() && from.n_hprops() == to.n_hprops()) {
+        to.reserve(withRoom(from.n_vertices()), withRoom(from.n_edges()), withRoom(from.n_faces()));
+        to.assign_connectivity(from);  // the items and their status
+        to.property(to.points_pph()).data_vector() = from.property(from.points_pph()).data_vector();
+        to.property(m_uv).data_vector() = from.property(other.m_uv).data_vector();
+        to.property(m_edgeFlags).data_vector() = from.property(other.m_edgeFlags).data_vector();
+        to.property(m_region).data_vector() = from.property(other.m_region).data_vector();
+    } else {
+        m_mesh = std::make_unique<TriMesh>(from);
+        m_uv = other.m_uv;
+        m_edgeFlags = other.m_edgeFlags;
+        m_region = other.m_region;
+    }
+    m_regions = other.m_regions;
+    m_faceIndex = other.m_faceIndex;
+    m_periodU = other.m_periodU;
+    m_periodV = other.m_periodV;
+}
 ShellMesh& ShellMesh::operator=(const ShellMesh& other) {
     if (this != &other) *this = ShellMesh(other);
     return *this;
@@ -42,6 +65,18 @@ std::size_t ShellMesh::edgeCount() const {
 }
 std::size_t ShellMesh::faceCount() const {
     return std::size_t(std::distance(m_mesh->faces().begin(), m_mesh->faces().end()));
+}
+
+void ShellMesh::reserveRoom(std::size_t vertices, std::size_t edges, std::size_t faces) {
+    TriMesh& mesh = *m_mesh;
+    // The custom properties grow with the kernel's arrays: their capacities are the mesh's.
+    const std::size_t nv = mesh.n_vertices() + vertices, ne = mesh.n_edges() + edges,
+                      nf = mesh.n_faces() + faces;
+    if (mesh.property(m_uv).data_vector().capacity() >= nv &&
+        mesh.property(m_edgeFlags).data_vector().capacity() >= ne &&
+        mesh.property(m_region).data_vector().capacity() >= nf)
+        return;
+    mesh.reserve(withRoom(nv), withRoom(ne), withRoom(nf));
 }
 
 void ShellMesh::setPeriods(double periodU, double periodV) {

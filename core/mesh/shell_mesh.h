@@ -61,6 +61,10 @@ public:
     std::size_t edgeCount() const;
     std::size_t faceCount() const;
 
+    // Makes room for this many more elements so that adding them reallocates nothing; when it
+    // has to grow, it keeps spare room beyond (as copies and new meshes do) for later edits.
+    void reserveRoom(std::size_t vertices, std::size_t edges, std::size_t faces);
+
     // Periods of the surface's parameters (0 = not periodic). A vertex on a welded seam stores
     // one (u,v); uvNear() gives its copy nearest to a reference, so a face or a walk across
     // the seam sees continuous parameters.

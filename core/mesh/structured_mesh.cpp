@@ -168,7 +168,7 @@ ShellMesh meshStructured(const Surface& surface, const SideParameters& sides, do
     ShellMesh result;
     result.setPeriods(closedU ? 1.0 : 0.0, closedV ? 1.0 : 0.0);
     TriMesh& mesh = result.mesh();
-    mesh.reserve(gridOfVertex.size(), 3 * quads + std::size_t(nu + nv), 2 * quads);
+    result.reserveRoom(gridOfVertex.size(), 3 * quads + std::size_t(nu + nv), 2 * quads);
     for (std::size_t k = 0; k < gridOfVertex.size(); ++k) {
         const std::size_t g = gridOfVertex[k];
         const auto vh = mesh.add_vertex(toOm(points[g]));  // vertex handle k

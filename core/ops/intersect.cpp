@@ -52,24 +52,33 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
         return out;
     }
 
-    // Both new meshes are built on the side and swapped in only when both succeed.
-    ShellMesh trimmedA = meshA, trimmedB = meshB;
+    // Both meshes are edited in place, each behind a checkpoint: if either edit fails, both
+    // are restored exactly (no copy of either mesh is made, which on a million faces cost more
+    // than the edit).
+    MeshCheckpoint undoA(meshA), undoB(meshB);
     TrimOptions trim;
     trim.tolerance = parameters.tolerance;
     trim.smooth = parameters.smooth;
+    trim.findRegions = false;  // after both succeed: a restore keeps only the stars' regions
     TrimResult resultA, resultB;
     try {
-        resultA = trimAndRemesh(trimmedA, a, trimCurvesFor(found, 0), trim);
+        resultA = trimAndRemesh(meshA, a, trimCurvesFor(found, 0), trim, &undoA);
     } catch (const TrimError& e) {
         throw TrimError("surface \"" + nameA + "\" (intersected with \"" + nameB +
                         "\"): " + e.what());
     }
     try {
-        resultB = trimAndRemesh(trimmedB, b, trimCurvesFor(found, 1), trim);
+        resultB = trimAndRemesh(meshB, b, trimCurvesFor(found, 1), trim, &undoB);
     } catch (const TrimError& e) {
         throw TrimError("surface \"" + nameB + "\" (intersected with \"" + nameA +
                         "\"): " + e.what());
     }
+    const auto regionsStart = Clock::now();
+    meshA.findRegions();
+    meshB.findRegions();
+    out.regionsSeconds = since(regionsStart);
+    undoA.commit();
+    undoB.commit();
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;
     out.smoothSeconds = resultA.smoothSeconds + resultB.smoothSeconds;
     out.facesChangedA = resultA.facesChanged;
@@ -87,8 +96,8 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
         const auto& va = resultA.curveVertices[c];
         const auto& vb = resultB.curveVertices[c];
         for (std::size_t i = 0; i < va.size(); ++i) {
-            const Vec2 uvA = trimmedA.uv(va[i]), uvB = trimmedB.uv(vb[i]);
-            curve.points.push_back(trimmedA.position(va[i]));
+            const Vec2 uvA = meshA.uv(va[i]), uvB = meshB.uv(vb[i]);
+            curve.points.push_back(meshA.position(va[i]));
             curve.uvA.push_back(uvA);
             curve.uvB.push_back(uvB);
             curve.maxGap = std::max(curve.maxGap,
@@ -96,8 +105,6 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
         }
         out.curves.push_back(std::move(curve));
     }
-    meshA = std::move(trimmedA);
-    meshB = std::move(trimmedB);
     out.regionsA = int(meshA.regions().size());
     out.regionsB = int(meshB.regions().size());
     out.totalSeconds = since(start);

@@ -25,7 +25,7 @@ struct IntersectOutcome {
     };
     std::vector<Curve> curves;
     double pointsSeconds = 0, curvesSeconds = 0, remeshSeconds = 0, smoothSeconds = 0,
-           totalSeconds = 0;
+           regionsSeconds = 0, totalSeconds = 0;
     int facesChangedA = 0, facesChangedB = 0;
     QualityStats bandBefore, bandAfter;
     int regionsA = 0, regionsB = 0;

@@ -900,8 +900,7 @@ void Optimizer::run(const std::vector<FH>& zone, OptimizeResult& result) {
     const std::size_t extra =
         std::size_t(std::clamp(2.0 * (unitFaces - double(m_zoneFaces.size())), 0.0, 1e8)) +
         m_zoneFaces.size() + 64;
-    m_mesh.reserve(m_mesh.n_vertices() + extra / 2, m_mesh.n_edges() + 3 * extra / 2,
-                   m_mesh.n_faces() + extra);
+    m_shell.reserveRoom(extra / 2, 3 * extra / 2, extra);
 
     // The zone's faces leave the R-tree while they change and come back at the end: nothing
     // queries the tree meanwhile, and faces outside the zone never change (their vertices are

@@ -303,8 +303,13 @@ void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
 
 class CurveInserter {
 public:
-    CurveInserter(ShellMesh& mesh, const Surface& surface, const TrimOptions& options)
-        : m_shell(mesh), m_mesh(mesh.mesh()), m_surface(surface), m_options(options) {}
+    CurveInserter(ShellMesh& mesh, const Surface& surface, const TrimOptions& options,
+                  MeshCheckpoint* checkpoint)
+        : m_shell(mesh),
+          m_mesh(mesh.mesh()),
+          m_surface(surface),
+          m_options(options),
+          m_checkpoint(checkpoint) {}
 
     std::vector<VH> insert(const TrimCurve& curve, TrimResult& result);
 
@@ -313,6 +318,7 @@ private:
     TriMesh& m_mesh;
     const Surface& m_surface;
     TrimOptions m_options;
+    MeshCheckpoint* m_checkpoint;
 
     FH locate(const Vec3& p, const Vec2& uv, double eps) const;
     [[noreturn]] void fail(const std::string& what, const Vec3& where) const {
@@ -640,6 +646,14 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
             if (m_mesh.is_boundary(e)) flags |= EdgeOnBoundary;
             flagsOf[key] = flags;
         }
+    {
+        const std::size_t added = n + domain.points.size() - firstSteiner;
+        m_shell.reserveRoom(added, 2 * triangles.size() + added, triangles.size());
+    }
+    // Every existing vertex the edit deletes, connects to or moves (smoothing moves only
+    // vertices of the new faces) is a band vertex.
+    if (m_checkpoint)
+        for (int vi : bandVertices) m_checkpoint->keepStar(m_mesh.vertex_handle(vi));
     for (int fi : band) {
         const FH f = m_mesh.face_handle(fi);
         m_shell.faceIndex().remove(fi, m_shell.faceBox(f));
@@ -861,11 +875,12 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
 }  // namespace
 
 TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
-                         const std::vector<TrimCurve>& curves, const TrimOptions& options) {
+                         const std::vector<TrimCurve>& curves, const TrimOptions& options,
+                         MeshCheckpoint* checkpoint) {
     TrimResult result;
-    CurveInserter inserter(mesh, surface, options);
+    CurveInserter inserter(mesh, surface, options, checkpoint);
     for (const auto& c : curves) result.curveVertices.push_back(inserter.insert(c, result));
-    mesh.findRegions();
+    if (options.findRegions) mesh.findRegions();
     return result;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/surface.h"
+#include "mesh/mesh_checkpoint.h"
 #include "mesh/shell_mesh.h"
 
 namespace shellforge {
@@ -27,6 +28,7 @@ struct TrimCurve {
 struct TrimOptions {
     double tolerance = 1e-9;
     bool smooth = true;
+    bool findRegions = true;  // recompute the regions at the end
 };
 
 struct TrimResult {
@@ -45,8 +47,11 @@ public:
 };
 
 // Inserts the curves one after the other. On failure throws TrimError (what and where) and the
-// mesh may be half-edited: callers work on a copy. Regions are recomputed at the end.
+// mesh may be half-edited: with a checkpoint (opened on this mesh before the call) every
+// existing vertex whose star an insertion changes is handed to it first, so restoring it
+// undoes the whole call. Regions are recomputed at the end unless options say not to.
 TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
-                         const std::vector<TrimCurve>& curves, const TrimOptions& options);
+                         const std::vector<TrimCurve>& curves, const TrimOptions& options,
+                         MeshCheckpoint* checkpoint = nullptr);
 
 }  // namespace shellforge

@@ -3,6 +3,7 @@
 // with the surface normal, no duplicate vertices, no degenerate face, expected topology.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <tuple>
 
@@ -60,6 +61,60 @@ inline void expectValidMesh(const ShellMesh& shell, const Surface* surface, int 
     }
     EXPECT_EQ(misoriented, 0);
     EXPECT_EQ(degenerate, 0);
+}
+
+// The two meshes are the same to the last bit and handle: element arrays (deleted entries
+// included), connectivity, status, positions, (u,v), flags, regions and what the R-tree finds.
+inline void expectIdenticalMesh(const ShellMesh& a, const ShellMesh& b) {
+    const TriMesh& x = a.mesh();
+    const TriMesh& y = b.mesh();
+    ASSERT_EQ(x.n_vertices(), y.n_vertices());
+    ASSERT_EQ(x.n_edges(), y.n_edges());
+    ASSERT_EQ(x.n_faces(), y.n_faces());
+    int differences = 0;
+    auto differ = [&](bool different, const char* what, int idx) {
+        if (different && ++differences <= 10) ADD_FAILURE() << what << " " << idx << " differs";
+    };
+    for (std::size_t i = 0; i < x.n_vertices(); ++i) {
+        const auto v = x.vertex_handle(unsigned(i));
+        differ(x.halfedge_handle(v) != y.halfedge_handle(v), "outgoing half-edge of vertex", v.idx());
+        differ(x.status(v).bits() != y.status(v).bits(), "status of vertex", v.idx());
+        differ(x.point(v) != y.point(v), "position of vertex", v.idx());
+        differ(a.uv(v) != b.uv(v), "(u,v) of vertex", v.idx());
+    }
+    for (std::size_t i = 0; i < x.n_halfedges(); ++i) {
+        const auto h = x.halfedge_handle(int(i));
+        differ(x.face_handle(h) != y.face_handle(h) || x.to_vertex_handle(h) != y.to_vertex_handle(h) ||
+                   x.next_halfedge_handle(h) != y.next_halfedge_handle(h) ||
+                   x.prev_halfedge_handle(h) != y.prev_halfedge_handle(h),
+               "half-edge", h.idx());
+    }
+    for (std::size_t i = 0; i < x.n_edges(); ++i) {
+        const auto e = x.edge_handle(unsigned(i));
+        differ(x.status(e).bits() != y.status(e).bits(), "status of edge", e.idx());
+        differ(a.edgeFlags(e) != b.edgeFlags(e), "flags of edge", e.idx());
+    }
+    for (std::size_t i = 0; i < x.n_faces(); ++i) {
+        const auto f = x.face_handle(unsigned(i));
+        differ(x.halfedge_handle(f) != y.halfedge_handle(f), "half-edge of face", f.idx());
+        differ(x.status(f).bits() != y.status(f).bits(), "status of face", f.idx());
+        differ(a.faceRegion(f) != b.faceRegion(f), "region of face", f.idx());
+    }
+    // Broken connectivity could send the face circulators below round forever.
+    ASSERT_EQ(differences, 0);
+    ASSERT_EQ(a.regions().size(), b.regions().size());
+    for (std::size_t r = 0; r < a.regions().size(); ++r) {
+        EXPECT_EQ(a.regions()[r].removed, b.regions()[r].removed);
+        EXPECT_EQ(a.regions()[r].attributes, b.regions()[r].attributes);
+    }
+    EXPECT_EQ(a.faceIndex().size(), b.faceIndex().size());
+    for (auto f : x.faces()) {
+        // Each face's own box finds the same faces in both indexes.
+        auto qa = a.faceIndex().query(a.faceBox(f)), qb = b.faceIndex().query(b.faceBox(f));
+        std::sort(qa.begin(), qa.end());
+        std::sort(qb.begin(), qb.end());
+        if (qa != qb && ++differences <= 10) ADD_FAILURE() << "R-tree query around face " << f.idx() << " differs";
+    }
 }
 
 }  // namespace shellforge::testing

@@ -2,6 +2,7 @@
 
 #include "geometry/surface.h"
 #include "mesh/structured_mesh.h"
+#include "mesh_invariants.h"
 
 using namespace shellforge;
 
@@ -86,4 +87,26 @@ TEST(ShellMesh, RayCastFindsTheFirstFaceLikeBruteForce) {
     }
     EXPECT_FALSE(m.rayCast(Vec3(5, 0, 1), Vec3(0, 1, 0), 100.0));  // passes beside
     EXPECT_FALSE(m.rayCast(Vec3(5, 0, 1), Vec3(-1, 0, 0), 3.0));   // stops short
+}
+
+TEST(ShellMesh, ACopyIsIdenticalAndKeepsRoomForLocalEdits) {
+    auto cylinder = makeCylinder(Vec3(0, 0, 0), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, 1e-9);
+    ShellMesh original = meshStructured(*cylinder, SideParameters::uniform(64, 32), 1e-9);
+    original.regions()[0].attributes.material = "S355";
+    ShellMesh copy = original;
+    shellforge::testing::expectIdenticalMesh(copy, original);
+    // Adding a few hundred elements moves no array: the copy has spare capacity.
+    const auto* points = copy.mesh().points();
+    OpenMesh::EPropHandleT<std::uint8_t> flagsHandle;
+    ASSERT_TRUE(copy.mesh().get_property_handle(flagsHandle, "shellforge:edge_flags"));
+    const auto* flags = &copy.mesh().property(flagsHandle, copy.mesh().edge_handle(0u));
+    TriMesh& m = copy.mesh();
+    for (int i = 0; i < 200; ++i) {
+        const auto a = m.add_vertex(TriMesh::Point(5, i, 0)), b = m.add_vertex(TriMesh::Point(6, i, 0)),
+                   c = m.add_vertex(TriMesh::Point(5, i, 1));
+        m.add_face(a, b, c);
+    }
+    EXPECT_EQ(copy.mesh().points(), points);
+    EXPECT_EQ(&copy.mesh().property(flagsHandle, copy.mesh().edge_handle(0u)), flags);
+    EXPECT_EQ(copy.faceCount(), original.faceCount() + 200);
 }

@@ -8,6 +8,7 @@
 #include "mesh/quality.h"
 #include "mesh/structured_mesh.h"
 #include "mesh_invariants.h"
+#include "mesh/mesh_checkpoint.h"
 #include "ops/trim_remesh.h"
 
 using namespace shellforge;
@@ -172,4 +173,95 @@ TEST(TrimRemesh, CircleAroundASpherePole) {
     expectCurveInMesh(m, cap, r.curveVertices[0]);
     EXPECT_EQ(m.regions().size(), 2u);
     for (auto v : m.mesh().vertices()) EXPECT_NEAR(m.position(v).norm(), 1.0, 1e-9);
+}
+
+// A checkpoint opened before trimAndRemesh undoes it exactly: same handles, connectivity,
+// flags, regions and R-tree contents as the mesh had, on a plane (closed and open curves), a
+// cylinder (across the seam) and a sphere (round the pole).
+namespace {
+
+TrimCurve circleOnPlane(double cx, double cy, double r, int n) {
+    TrimCurve c;
+    c.closed = true;
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * kPi * i / n;
+        const Vec3 p(cx + r * std::cos(a), cy + r * std::sin(a), 0);
+        c.positions.push_back(p);
+        c.uv.emplace_back(p.x() / 4, p.y() / 4);
+    }
+    return c;
+}
+
+void expectUndoneExactly(const Surface& surface, const ShellMesh& original,
+                         const std::vector<TrimCurve>& curves) {
+    ShellMesh m = original;
+    MeshCheckpoint checkpoint(m);
+    TrimOptions options;
+    options.findRegions = false;
+    trimAndRemesh(m, surface, curves, options, &checkpoint);
+    ASSERT_NE(m.mesh().n_faces(), original.mesh().n_faces()) << "the trim changed nothing";
+    checkpoint.restore();
+    shellforge::testing::expectIdenticalMesh(m, original);
+}
+
+}  // namespace
+
+TEST(TrimRemesh, CheckpointUndoesCurvesOnAPlane) {
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(0, 4, 0), kTol);
+    ShellMesh original = meshStructured(*plane, SideParameters::uniform(16, 16), kTol);
+    original.regions()[0].attributes.thickness = 0.02;
+    TrimCurve line;
+    for (int i = 0; i <= 16; ++i) {
+        const Vec3 p(4.0 * i / 16, 3.375, 0);
+        line.positions.push_back(p);
+        line.uv.emplace_back(p.x() / 4, p.y() / 4);
+    }
+    expectUndoneExactly(*plane, original, {circleOnPlane(2, 2, 1, 25)});
+    expectUndoneExactly(*plane, original, {line});
+    // Two curves, the second inserted into the first one's band.
+    expectUndoneExactly(*plane, original, {circleOnPlane(2, 2, 1, 25), circleOnPlane(2.2, 2, 0.5, 13)});
+}
+
+TEST(TrimRemesh, CheckpointUndoesARingAcrossTheSeamAndACapRoundThePole) {
+    auto cylinder = makeCylinder(Vec3(0, 0, 0), Vec3(0, 0, 1), 1.0, 4.0, std::nullopt, kTol);
+    const ShellMesh tube = meshStructured(*cylinder, SideParameters::uniform(48, 32), kTol);
+    TrimCurve ring;
+    ring.closed = true;
+    for (int i = 0; i < 48; ++i) {
+        const double u = (i + 0.3) / 48;
+        const double v = 0.4 + 0.05 * std::sin(2 * kPi * u);
+        ring.uv.emplace_back(u, v);
+        ring.positions.push_back(cylinder->point(u - std::floor(u), v));
+    }
+    expectUndoneExactly(*cylinder, tube, {ring});
+
+    auto sphere = makeSphere(Vec3(0, 0, 0), Vec3(0, 0, 1), 1.0, kTol);
+    const ShellMesh ball = meshStructured(*sphere, SideParameters::uniform(32, 32), kTol);
+    TrimCurve cap;
+    cap.closed = true;
+    for (int i = 0; i < 16; ++i) {
+        const double u = double(i) / 16, v = 1.0 - std::acos(0.93) / kPi;
+        cap.uv.emplace_back(u, v);
+        cap.positions.push_back(sphere->point(u, v));
+    }
+    expectUndoneExactly(*sphere, ball, {cap});
+}
+
+TEST(TrimRemesh, AFailureAfterAnInsertedCurveLeavesTheMeshAsItWas) {
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(0, 4, 0), kTol);
+    const ShellMesh original = meshStructured(*plane, SideParameters::uniform(16, 16), kTol);
+    ShellMesh m = original;
+    TrimCurve offTheMesh = circleOnPlane(2, 2, 1, 25);
+    offTheMesh.positions[3] = Vec3(9, 9, 0);  // the second curve fails after the first is in
+    offTheMesh.uv[3] = Vec2(2.25, 2.25);
+    bool threw = false;
+    try {
+        MeshCheckpoint checkpoint(m);
+        trimAndRemesh(m, *plane, {circleOnPlane(2, 2, 1, 25), offTheMesh}, TrimOptions{}, &checkpoint);
+        checkpoint.commit();
+    } catch (const TrimError&) {
+        threw = true;
+    }
+    EXPECT_TRUE(threw);
+    shellforge::testing::expectIdenticalMesh(m, original);
 }

@@ -1,0 +1,74 @@
+#include "mesh/mesh_checkpoint.h"
+
+#include <stdexcept>
+
+namespace shellforge {
+
+MeshCheckpoint::MeshCheckpoint(ShellMesh& mesh)
+    : m_shell(mesh),
+      m_vertices(mesh.mesh().n_vertices()),
+      m_edges(mesh.mesh().n_edges()),
+      m_faces(mesh.mesh().n_faces()),
+      m_regions(mesh.regions()) {
+    // The state kept per element is ShellMesh's properties and the kernel's items, points and
+    // status: a mesh carrying more properties than a fresh ShellMesh could not be restored.
+    static const ShellMesh fresh;
+    const TriMesh& a = mesh.mesh();
+    const TriMesh& b = fresh.mesh();
+    if (a.n_vprops() != b.n_vprops() || a.n_eprops() != b.n_eprops() ||
+        a.n_hprops() != b.n_hprops() || a.n_fprops() != b.n_fprops())
+        throw std::logic_error("MeshCheckpoint: the mesh has properties a checkpoint does not keep");
+    mesh.faceIndex().startRecording();
+}
+
+MeshCheckpoint::~MeshCheckpoint() {
+    if (m_open) restore();
+}
+
+void MeshCheckpoint::keepStar(TriMesh::VertexHandle v) {
+    TriMesh& mesh = m_shell.mesh();
+    if (std::size_t(v.idx()) >= m_vertices) return;  // added since: dropped on restore
+    if (m_vertexKept.insert(v.idx()).second)
+        m_keptVertices.push_back({v, mesh.vertex(v), mesh.status(v), mesh.point(v), m_shell.uv(v)});
+    for (auto h : mesh.voh_range(v)) {
+        const auto e = mesh.edge_handle(h);
+        if (std::size_t(e.idx()) < m_edges && m_edgeKept.insert(e.idx()).second)
+            m_keptEdges.push_back({e, mesh.edge(e), mesh.status(e), m_shell.edgeFlags(e)});
+        const auto f = mesh.face_handle(h);
+        if (f.is_valid() && std::size_t(f.idx()) < m_faces && m_faceKept.insert(f.idx()).second)
+            m_keptFaces.push_back({f, mesh.face(f), mesh.status(f), m_shell.faceRegion(f)});
+    }
+}
+
+void MeshCheckpoint::commit() {
+    if (!m_open) return;
+    m_open = false;
+    m_shell.faceIndex().stopRecording();
+}
+
+void MeshCheckpoint::restore() {
+    if (!m_open) return;
+    m_open = false;
+    m_shell.faceIndex().undoRecorded();
+    TriMesh& mesh = m_shell.mesh();
+    for (const auto& s : m_keptVertices) {
+        mesh.vertex(s.handle) = s.item;
+        mesh.status(s.handle) = s.status;
+        mesh.point(s.handle) = s.point;
+        m_shell.setUv(s.handle, s.uv);
+    }
+    for (const auto& s : m_keptEdges) {
+        mesh.edge(s.handle) = s.item;
+        mesh.status(s.handle) = s.status;
+        m_shell.setEdgeFlags(s.handle, s.flags);
+    }
+    for (const auto& s : m_keptFaces) {
+        mesh.face(s.handle) = s.item;
+        mesh.status(s.handle) = s.status;
+        m_shell.setFaceRegion(s.handle, s.region);
+    }
+    mesh.resize(m_vertices, m_edges, m_faces);
+    m_shell.regions() = m_regions;
+}
+
+}  // namespace shellforge
