@@ -33,7 +33,13 @@ ShellMesh::ShellMesh(const ShellMesh& other) : ShellMesh() {
     if (from.n_vprops() == to.n_vprops() && from.n_eprops() == to.n_eprops() &&
         from.n_fprops() == to.n_fprops() && from.n_hprops() == to.n_hprops()) {
         to.reserve(withRoom(from.n_vertices()), withRoom(from.n_edges()), withRoom(from.n_faces()));
-        to.assign_connectivity(from);  // the items and their status
+        to.assign_connectivity(from);  // the items (not their status: copied below)
+        to.property(to.vertex_status_pph()).data_vector() =
+            from.property(from.vertex_status_pph()).data_vector();
+        to.property(to.edge_status_pph()).data_vector() =
+            from.property(from.edge_status_pph()).data_vector();
+        to.property(to.face_status_pph()).data_vector() =
+            from.property(from.face_status_pph()).data_vector();
         to.property(to.points_pph()).data_vector() = from.property(from.points_pph()).data_vector();
         to.property(m_uv).data_vector() = from.property(other.m_uv).data_vector();
         to.property(m_edgeFlags).data_vector() = from.property(other.m_edgeFlags).data_vector();

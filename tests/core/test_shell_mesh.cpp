@@ -93,7 +93,12 @@ TEST(ShellMesh, ACopyIsIdenticalAndKeepsRoomForLocalEdits) {
     auto cylinder = makeCylinder(Vec3(0, 0, 0), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, 1e-9);
     ShellMesh original = meshStructured(*cylinder, SideParameters::uniform(64, 32), 1e-9);
     original.regions()[0].attributes.material = "S355";
+    // Deleted elements (local edits never collect garbage) are copied as deleted.
+    original.faceIndex().remove(7, original.faceBox(original.mesh().face_handle(7)));
+    original.mesh().delete_face(original.mesh().face_handle(7), false);
+    ASSERT_EQ(original.faceCount(), original.mesh().n_faces() - 1);
     ShellMesh copy = original;
+    EXPECT_EQ(copy.faceCount(), original.faceCount());
     shellforge::testing::expectIdenticalMesh(copy, original);
     // Adding a few hundred elements moves no array: the copy has spare capacity.
     const auto* points = copy.mesh().points();
