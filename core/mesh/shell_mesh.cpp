@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <unordered_map>
 
 #include <Eigen/Geometry>
 
@@ -165,6 +167,138 @@ void ShellMesh::findRegions() {
     for (std::size_t i = 0; i < previous.size() && i < m_regions.size(); ++i) {
         m_regions[i].removed = previous[i].removed;
         m_regions[i].attributes = previous[i].attributes;
+    }
+}
+
+void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created) {
+    using FH = TriMesh::FaceHandle;
+    TriMesh& m = *m_mesh;
+    auto crossable = [&](TriMesh::HalfedgeHandle h) {
+        return !(edgeFlags(m.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming));
+    };
+    // 1. The created faces' connected pieces, and the old region each one touches.
+    std::unordered_map<int, int> pieceOf;  // created face -> piece
+    for (FH f : created)
+        if (!m.status(f).deleted()) pieceOf.emplace(f.idx(), -1);
+    struct Piece {
+        std::vector<FH> faces;
+        int parent = -1;  // the region it belongs to before any split
+    };
+    std::vector<Piece> pieces;
+    for (FH seed : created) {
+        auto it = pieceOf.find(seed.idx());
+        if (it == pieceOf.end() || it->second >= 0) continue;
+        Piece piece;
+        const int id = int(pieces.size());
+        it->second = id;
+        piece.faces.push_back(seed);
+        int touched = -1;
+        for (std::size_t k = 0; k < piece.faces.size(); ++k)
+            for (auto h : m.fh_range(piece.faces[k])) {
+                const FH g = m.opposite_face_handle(h);
+                if (!g.is_valid() || !crossable(h)) continue;
+                auto gi = pieceOf.find(g.idx());
+                if (gi == pieceOf.end()) {
+                    const int r = faceRegion(g);
+                    if (touched >= 0 && r != touched) return findRegions();  // regions joined
+                    touched = r;
+                } else if (gi->second < 0) {
+                    gi->second = id;
+                    piece.faces.push_back(g);
+                }
+            }
+        piece.parent = touched >= 0 ? touched : faceRegion(seed);
+        if (piece.parent >= int(m_regions.size())) return findRegions();
+        pieces.push_back(std::move(piece));
+    }
+
+    // 2. Per region, its pieces; one piece: nothing is cut off. Several: flood fills from each
+    // over the region's faces, in lockstep; fills that meet merge; a fill that ends before all
+    // the others is a region of its own.
+    std::map<int, std::vector<int>> piecesOf;
+    for (std::size_t p = 0; p < pieces.size(); ++p) piecesOf[pieces[p].parent].push_back(int(p));
+    auto newRegion = [&](int parent) {
+        Region region{int(m_regions.size()), false, {}};
+        if (parent >= 0) {
+            region.removed = m_regions[std::size_t(parent)].removed;
+            region.attributes = m_regions[std::size_t(parent)].attributes;
+        }
+        m_regions.push_back(region);
+        return region.id;
+    };
+    for (const auto& [region, members] : piecesOf) {
+        if (region < 0) {  // new faces with no region around them and none they replaced
+            for (int p : members) {
+                const int id = newRegion(-1);
+                for (FH f : pieces[std::size_t(p)].faces) setFaceRegion(f, id);
+            }
+            continue;
+        }
+        if (members.size() == 1) {
+            for (FH f : pieces[std::size_t(members[0])].faces) setFaceRegion(f, region);
+            continue;
+        }
+        // Fill g marks its faces -(2 + g) in the region property (the region's unvisited faces
+        // hold `region` >= 0), so no per-face memory beyond the faces visited.
+        const int n = int(members.size());
+        std::vector<int> root(members.size());
+        std::vector<std::vector<FH>> visited(members.size());
+        std::vector<std::size_t> head(members.size(), 0);
+        for (int g = 0; g < n; ++g) {
+            root[std::size_t(g)] = g;
+            visited[std::size_t(g)] = pieces[std::size_t(members[std::size_t(g)])].faces;
+            for (FH f : visited[std::size_t(g)]) setFaceRegion(f, -(2 + g));
+        }
+        auto find = [&](int g) {
+            while (root[std::size_t(g)] != g) g = root[std::size_t(g)];
+            return g;
+        };
+        auto running = [&](int g) { return head[std::size_t(g)] < visited[std::size_t(g)].size(); };
+        auto liveRoots = [&] {
+            std::vector<bool> live(members.size(), false);
+            int count = 0;
+            for (int g = 0; g < n; ++g)
+                if (running(g) && !live[std::size_t(find(g))]) live[std::size_t(find(g))] = true, ++count;
+            return count;
+        };
+        constexpr std::size_t kStep = 64;  // faces a fill takes per turn
+        while (liveRoots() > 1) {
+            for (int g = 0; g < n; ++g) {
+                for (std::size_t k = 0; k < kStep && running(g); ++k) {
+                    const FH f = visited[std::size_t(g)][head[std::size_t(g)]++];
+                    for (auto h : m.fh_range(f)) {
+                        const FH o = m.opposite_face_handle(h);
+                        if (!o.is_valid() || !crossable(h)) continue;
+                        const int label = faceRegion(o);
+                        if (label == region) {
+                            setFaceRegion(o, -(2 + g));
+                            visited[std::size_t(g)].push_back(o);
+                        } else if (label <= -2) {
+                            const int a = find(g), b = find(-label - 2);
+                            if (a != b) root[std::size_t(std::max(a, b))] = std::min(a, b);
+                        }
+                    }
+                }
+            }
+        }
+        // The fill still running (or, if all ended, the largest) keeps the id: its unvisited
+        // faces still hold it. The others are complete and get new ids.
+        std::vector<std::size_t> size(members.size(), 0);
+        int keeper = -1;
+        for (int g = 0; g < n; ++g) {
+            size[std::size_t(find(g))] += visited[std::size_t(g)].size();
+            if (running(g)) keeper = find(g);
+        }
+        if (keeper < 0)
+            for (int g = 0; g < n; ++g)
+                if (find(g) == g && (keeper < 0 || size[std::size_t(g)] > size[std::size_t(keeper)])) keeper = g;
+        std::vector<int> idOfRoot(members.size(), -1);
+        for (int g = 0; g < n; ++g) {
+            const int r = find(g);
+            int& id = idOfRoot[std::size_t(r)];
+            if (id < 0) id = r == keeper ? region : newRegion(region);
+            for (FH f : visited[std::size_t(g)]) setFaceRegion(f, id);
+        }
     }
 }
 

@@ -96,6 +96,16 @@ public:
     // removed flag that region i had before.
     void findRegions();
 
+    // findRegions() after a local edit, at the cost of the edit rather than of the mesh. The
+    // faces in `created` are new, their region a placeholder (the region they replaced, or -1);
+    // every other live face still has the region it had. A region that stays in one piece
+    // keeps its id; of a region the edit cut in pieces (a new trimming curve), one piece keeps
+    // the id and the others get new ids after the last, with the region's attributes and
+    // removed flag; the pieces are told apart by flood fills from the edited faces, run in
+    // lockstep and stopped when all but one have ended, so the work is the smaller pieces', not
+    // the region's. Where the edit joined regions it falls back to findRegions().
+    void updateRegions(const std::vector<TriMesh::FaceHandle>& created);
+
     Box3 faceBox(TriMesh::FaceHandle f) const;
     FaceIndex& faceIndex() { return m_faceIndex; }
     const FaceIndex& faceIndex() const { return m_faceIndex; }

@@ -1,6 +1,7 @@
 #include "ops/intersect.h"
 
 #include <chrono>
+#include <future>
 
 #include "ops/intersection_curves.h"
 #include "ops/trim_remesh.h"
@@ -60,23 +61,33 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     trim.tolerance = parameters.tolerance;
     trim.smooth = parameters.smooth;
     trim.findRegions = false;  // after both succeed: a restore keeps only the stars' regions
-    TrimResult resultA, resultB;
-    try {
-        resultA = trimAndRemesh(meshA, a, trimCurvesFor(found, 0), trim, &undoA);
-    } catch (const TrimError& e) {
-        throw TrimError("surface \"" + nameA + "\" (intersected with \"" + nameB +
-                        "\"): " + e.what());
-    }
-    try {
-        resultB = trimAndRemesh(meshB, b, trimCurvesFor(found, 1), trim, &undoB);
-    } catch (const TrimError& e) {
-        throw TrimError("surface \"" + nameB + "\" (intersected with \"" + nameA +
-                        "\"): " + e.what());
-    }
-    const auto regionsStart = Clock::now();
-    meshA.findRegions();
-    meshB.findRegions();
-    out.regionsSeconds = since(regionsStart);
+    // The two meshes' edits share nothing but the curves (read only) and the surfaces (const),
+    // so on large meshes they run side by side, one per core. Errors are reported A first, as
+    // when they ran in sequence.
+    const bool large = meshA.mesh().n_faces() + meshB.mesh().n_faces() > 40000;
+    const std::vector<TrimCurve> curvesA = trimCurvesFor(found, 0), curvesB = trimCurvesFor(found, 1);
+    auto trimOne = [&](ShellMesh& mesh, const Surface& s, const std::vector<TrimCurve>& curves,
+                       MeshCheckpoint& undo, const std::string& name, const std::string& other) {
+        try {
+            TrimResult r = trimAndRemesh(mesh, s, curves, trim, &undo);
+            const auto regionsStart = Clock::now();
+            mesh.updateRegions(r.createdFaces);
+            r.regionsSeconds = since(regionsStart);
+            return r;
+        } catch (const TrimError& e) {
+            throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
+                            "\"): " + e.what());
+        }
+    };
+    const auto trimStart = Clock::now();
+    // Declared after the checkpoints: if A throws, the future's destructor waits for B's edit
+    // to end before B's checkpoint restores it (a deferred B never runs).
+    auto futureB = std::async(large ? std::launch::async : std::launch::deferred,
+                              [&] { return trimOne(meshB, b, curvesB, undoB, nameB, nameA); });
+    const TrimResult resultA = trimOne(meshA, a, curvesA, undoA, nameA, nameB);
+    const TrimResult resultB = futureB.get();
+    out.trimSeconds = since(trimStart);
+    out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
     undoA.commit();
     undoB.commit();
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;

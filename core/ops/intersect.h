@@ -24,8 +24,10 @@ struct IntersectOutcome {
         std::vector<Vec2> uvA, uvB;  // their (u,v) on each surface
     };
     std::vector<Curve> curves;
+    // remesh, smooth and regions are summed over the two meshes, whose edits run side by side
+    // on large meshes; trimSeconds is the wall time of both edits with their regions.
     double pointsSeconds = 0, curvesSeconds = 0, remeshSeconds = 0, smoothSeconds = 0,
-           regionsSeconds = 0, totalSeconds = 0;
+           regionsSeconds = 0, trimSeconds = 0, totalSeconds = 0;
     int facesChangedA = 0, facesChangedB = 0;
     QualityStats bandBefore, bandAfter;
     int regionsA = 0, regionsB = 0;

@@ -654,6 +654,10 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     // vertices of the new faces) is a band vertex.
     if (m_checkpoint)
         for (int vi : bandVertices) m_checkpoint->keepStar(m_mesh.vertex_handle(vi));
+    // The new faces' region until the regions are found again: the band's, if it had one.
+    int bandRegion = m_shell.faceRegion(m_mesh.face_handle(*band.begin()));
+    for (int fi : band)
+        if (m_shell.faceRegion(m_mesh.face_handle(fi)) != bandRegion) bandRegion = -1;
     for (int fi : band) {
         const FH f = m_mesh.face_handle(fi);
         m_shell.faceIndex().remove(fi, m_shell.faceBox(f));
@@ -693,7 +697,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         if (!f.is_valid())
             fail("the re-triangulated band does not fit the mesh",
                  m_shell.position(vertexOfPoint[std::size_t(t[0])]));
-        m_shell.setFaceRegion(f, 0);
+        m_shell.setFaceRegion(f, bandRegion);
         created.push_back(f);
     }
     std::unordered_set<int> createdSet;
@@ -867,6 +871,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         result.alphaAfter.push_back(m_shell.faceAlpha(f));
     }
     result.facesChanged += int(created.size() + oldBoxes.size());
+    result.createdFaces.insert(result.createdFaces.end(), created.begin(), created.end());
     result.smoothSeconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - smoothStart).count();
     return nodeVertex;

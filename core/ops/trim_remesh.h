@@ -35,10 +35,14 @@ struct TrimResult {
     // Per curve, the mesh vertex of each node (closed curves: no repeated first node).
     std::vector<std::vector<TriMesh::VertexHandle>> curveVertices;
     int facesChanged = 0;             // faces created or moved
+    // Faces created (a later curve may have deleted some of them again): their region is a
+    // placeholder until the regions are found (ShellMesh::updateRegions).
+    std::vector<TriMesh::FaceHandle> createdFaces;
     std::vector<double> alphaBefore;  // of the re-triangulated band before smoothing
     std::vector<double> alphaAfter;   // of every face created or moved, after smoothing
     double remeshSeconds = 0.0;       // band, chart, triangulation, swaps
     double smoothSeconds = 0.0;
+    double regionsSeconds = 0.0;      // set by callers that find the regions themselves
 };
 
 class TrimError : public std::runtime_error {

@@ -20,10 +20,12 @@
 //                  does, here timed on their own: "R-tree A", "R-tree B");
 //   intersect    = intersectSurfaces alone on copies that carry their indexes (the interactive
 //                  case); its stages are IntersectOutcome's points, curves, remesh, smooth and
-//                  total, and "rest" = total - the four stages (copying both meshes inside
-//                  intersectSurfaces, findRegions, assembling the outcome);
-//   copy A+B     = copying both ShellMeshes (with their R-trees) as intersectSurfaces does;
-//   regions A+B  = ShellMesh::findRegions on both trimmed meshes (trimAndRemesh ends with it).
+//                  total; remesh, smooth and regions are sums over both meshes, whose edits
+//                  run side by side ("trim" is their wall time), and "rest" = total - points -
+//                  curves - trim (checkpoints, assembling the outcome);
+//   copy A+B     = copying both ShellMeshes (with their R-trees), as a document keeping the
+//                  meshes before an operation does (intersectSurfaces itself copies nothing);
+//   regions A+B  = ShellMesh::findRegions on both trimmed meshes, one after the other.
 // Memory, from the first intersect-only run: the heap is trimmed and VmHWM reset (clear_refs
 // = 5) just before intersectSurfaces; "VmHWM" is the process peak during the call (pristine
 // meshes and the working copies included), "growth" the peak minus the RSS before the call,
@@ -123,7 +125,8 @@ struct Row {
     int runs = 0;
     double meshSeconds = 0;  // meshStructured of both (with their R-trees), first run only
     // IntersectOutcome (intersect-only runs, medians)
-    double points = 0, curves = 0, remesh = 0, smooth = 0, total = 0, rest = 0;
+    double points = 0, curves = 0, remesh = 0, smooth = 0, regionsInside = 0, trim = 0, total = 0,
+           rest = 0;
     // separately timed (medians)
     double rtreeA = 0, rtreeB = 0, endToEnd = 0, e2eIntersect = 0, copy = 0, regions = 0;
     int curveCount = 0, curveNodes = 0, facesChanged = 0, regionsA = 0, regionsB = 0;
@@ -238,8 +241,8 @@ bool runSize(long requested, int runs, bool withCgal, Row& row) {
         requested, g.nuMain, g.nvMain, g.nuBranch, g.nvBranch, row.faces(), row.meshSeconds);
 
     const IntersectParameters parameters;  // tolerance 1e-9, spacing 1, smoothing on
-    std::vector<double> points, curves, remesh, smooth, total, rest, rtreeA, rtreeB, endToEnd,
-        e2eIntersect, copy, regions;
+    std::vector<double> points, curves, remesh, smooth, regionsInside, trim, total, rest, rtreeA,
+        rtreeB, endToEnd, e2eIntersect, copy, regions;
     try {
         for (int run = 0; run < runs; ++run) {
             // End to end: both indexes built, then the intersection.
@@ -290,9 +293,11 @@ bool runSize(long requested, int runs, bool withCgal, Row& row) {
                 curves.push_back(out.curvesSeconds);
                 remesh.push_back(out.remeshSeconds);
                 smooth.push_back(out.smoothSeconds);
+                regionsInside.push_back(out.regionsSeconds);
+                trim.push_back(out.trimSeconds);
                 total.push_back(out.totalSeconds);
                 rest.push_back(out.totalSeconds - out.pointsSeconds - out.curvesSeconds -
-                               out.remeshSeconds - out.smoothSeconds);
+                               out.trimSeconds);
                 if (run == 0) {
                     row.curveCount = int(out.curves.size());
                     row.facesChanged = out.facesChangedA + out.facesChangedB;
@@ -323,6 +328,8 @@ bool runSize(long requested, int runs, bool withCgal, Row& row) {
     row.smooth = median(smooth);
     row.total = median(total);
     row.rest = median(rest);
+    row.regionsInside = median(regionsInside);
+    row.trim = median(trim);
     row.rtreeA = median(rtreeA);
     row.rtreeB = median(rtreeB);
     row.endToEnd = median(endToEnd);
@@ -361,14 +368,19 @@ double ms(double s) { return 1e3 * s; }
 void printTables(const std::vector<Row>& rows) {
     constexpr double kEndToEndTarget = 0.5, kIntersectTarget = 0.05, kBytesPerFaceTarget = 1024.0;
     std::printf("\nstages of intersectSurfaces with indexes present (ms, median of the runs)\n");
-    std::printf("%10s %8s %8s %4s %6s %7s | %8s %8s %8s %8s %8s | %8s\n", "faces", "main", "branch",
-                "crv", "nodes", "changed", "points", "curves", "remesh", "smooth", "rest", "total");
+    std::printf("%10s %8s %8s %4s %6s %7s | %8s %8s %8s %8s %8s %8s %8s | %8s\n", "faces", "main",
+                "branch", "crv", "nodes", "changed", "points", "curves", "(remesh", "smooth",
+                "regions)", "trim", "rest", "total");
     for (const Row& r : rows)
-        std::printf("%10zu %8zu %8zu %4d %6d %7d | %8.2f %8.2f %8.2f %8.2f %8.2f | %8.2f\n",
-                    r.faces(), r.facesA, r.facesB, r.curveCount, r.curveNodes, r.facesChanged,
-                    ms(r.points), ms(r.curves), ms(r.remesh), ms(r.smooth), ms(r.rest),
-                    ms(r.total));
-    std::printf("  rest = total - stages: both ShellMesh copies, findRegions, the outcome\n");
+        std::printf(
+            "%10zu %8zu %8zu %4d %6d %7d | %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f | %8.2f\n",
+            r.faces(), r.facesA, r.facesB, r.curveCount, r.curveNodes, r.facesChanged,
+            ms(r.points), ms(r.curves), ms(r.remesh), ms(r.smooth), ms(r.regionsInside), ms(r.trim),
+            ms(r.rest), ms(r.total));
+    std::printf(
+        "  trim = wall time of both meshes' edits (run side by side on large meshes), each edit\n"
+        "  being (remesh, smooth, regions) summed over the two; rest = total - points - curves -\n"
+        "  trim: checkpoints, curve nodes and gaps for the outcome\n");
 
     std::printf("\nindexes, end to end, memory (ms, median; memory from the first run)\n");
     std::printf("%10s %4s | %9s %9s %9s %9s | %9s %9s %9s | %8s %8s %7s %7s\n", "faces", "runs",

@@ -117,4 +117,25 @@ inline void expectIdenticalMesh(const ShellMesh& a, const ShellMesh& b) {
     }
 }
 
+// The mesh's regions are the components findRegions() finds (ids may differ): a one-to-one
+// map between the two numberings over the live faces, and no region without faces.
+inline void expectRegionsAreTheComponents(const ShellMesh& mesh) {
+    ShellMesh full = mesh;
+    full.findRegions();
+    EXPECT_EQ(mesh.regions().size(), full.regions().size());
+    std::map<int, int> forward, backward;
+    int mismatches = 0;
+    for (auto f : mesh.mesh().faces()) {
+        const int a = mesh.faceRegion(f), b = full.faceRegion(f);
+        if (a < 0 || a >= int(mesh.regions().size())) {
+            ++mismatches;
+            continue;
+        }
+        mismatches += forward.emplace(a, b).first->second != b;
+        mismatches += backward.emplace(b, a).first->second != a;
+    }
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_EQ(forward.size(), mesh.regions().size());
+}
+
 }  // namespace shellforge::testing

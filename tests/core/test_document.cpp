@@ -85,6 +85,8 @@ TEST(Document, EveryIntersectionExampleMeetsItsFloors) {
                                                  shellforge::testing::kAnyTopology);
             // Every face not removed is at least as good as the floor of the issue.
             for (auto f : s.mesh.mesh().faces()) EXPECT_GE(s.mesh.faceAlpha(f), 0.05);
+            // The regions found locally after each intersection are the mesh's components.
+            shellforge::testing::expectRegionsAreTheComponents(s.mesh);
         }
         double size = 0;
         for (const auto& s : ev.surfaces) {

@@ -115,3 +115,69 @@ TEST(ShellMesh, ACopyIsIdenticalAndKeepsRoomForLocalEdits) {
     EXPECT_EQ(&copy.mesh().property(flagsHandle, copy.mesh().edge_handle(0u)), flags);
     EXPECT_EQ(copy.faceCount(), original.faceCount() + 200);
 }
+
+namespace {
+// Flags the grid edges of the square loop [x0,x1] x [y0,y1] (grid step 1) as trimming and
+// returns the faces next to them, their region reset as a local edit leaves it.
+std::vector<TriMesh::FaceHandle> trimSquare(ShellMesh& m, double x0, double y0, double x1, double y1) {
+    std::vector<TriMesh::FaceHandle> created;
+    auto onLoop = [&](const Vec3& p) {
+        const bool inX = p.x() > x0 - 1e-9 && p.x() < x1 + 1e-9, inY = p.y() > y0 - 1e-9 && p.y() < y1 + 1e-9;
+        return ((std::abs(p.x() - x0) < 1e-9 || std::abs(p.x() - x1) < 1e-9) && inY) ||
+               ((std::abs(p.y() - y0) < 1e-9 || std::abs(p.y() - y1) < 1e-9) && inX);
+    };
+    for (auto e : m.mesh().edges()) {
+        const auto h = m.mesh().halfedge_handle(e, 0);
+        const Vec3 a = m.position(m.mesh().from_vertex_handle(h)), b = m.position(m.mesh().to_vertex_handle(h));
+        if (!onLoop(a) || !onLoop(b) || !onLoop(0.5 * (a + b))) continue;
+        if (std::abs(a.x() - b.x()) > 1e-9 && std::abs(a.y() - b.y()) > 1e-9) continue;  // a diagonal
+        m.setEdgeFlags(e, m.edgeFlags(e) | EdgeOnTrimming);
+        for (int k = 0; k < 2; ++k) {
+            const auto f = m.mesh().face_handle(m.mesh().halfedge_handle(e, k));
+            if (f.is_valid()) created.push_back(f);
+        }
+    }
+    return created;
+}
+}  // namespace
+
+TEST(ShellMesh, UpdateRegionsSplitsOnlyWhatANewCurveCutsOff) {
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(12, 0, 0), Vec3(0, 12, 0), 1e-9);
+    ShellMesh m = meshStructured(*plane, SideParameters::uniform(12, 12), 1e-9);
+    m.regions()[0].attributes.thickness = 0.025;
+    // A square loop cuts off its inside: a second region, with the plate's thickness.
+    auto created = trimSquare(m, 2, 2, 5, 5);
+    for (auto f : created) m.setFaceRegion(f, 0);
+    m.updateRegions(created);
+    shellforge::testing::expectRegionsAreTheComponents(m);
+    ASSERT_EQ(m.regions().size(), 2u);
+    EXPECT_EQ(m.faceRegion(m.nearestFace(Vec3(10, 10, 0))), 0);  // the large piece keeps its id
+    EXPECT_EQ(m.faceRegion(m.nearestFace(Vec3(3.5, 3.5, 0))), 1);
+    EXPECT_EQ(m.regions()[1].attributes.thickness, 0.025);
+    // Two more loops, one inside the first square's piece, one outside; the faces handed over
+    // carry the placeholder -1 (no region known).
+    m.regions()[0].removed = true;
+    created = trimSquare(m, 3, 3, 4, 4);
+    auto more = trimSquare(m, 7, 7, 10, 9);
+    created.insert(created.end(), more.begin(), more.end());
+    for (auto f : created) m.setFaceRegion(f, -1);
+    m.updateRegions(created);
+    shellforge::testing::expectRegionsAreTheComponents(m);
+    EXPECT_EQ(m.regions().size(), 4u);
+    EXPECT_TRUE(m.regions()[std::size_t(m.faceRegion(m.nearestFace(Vec3(8.5, 8, 0))))].removed);
+    // An open cut that separates nothing leaves the regions alone.
+    ShellMesh open = meshStructured(*plane, SideParameters::uniform(12, 12), 1e-9);
+    std::vector<TriMesh::FaceHandle> touched;
+    for (auto e : open.mesh().edges()) {
+        const auto h = open.mesh().halfedge_handle(e, 0);
+        const Vec3 a = open.position(open.mesh().from_vertex_handle(h)), b = open.position(open.mesh().to_vertex_handle(h));
+        if (std::abs(a.y() - 6) < 1e-9 && std::abs(b.y() - 6) < 1e-9 && a.x() > 2.5 && b.x() > 2.5 && a.x() < 9.5 && b.x() < 9.5) {
+            open.setEdgeFlags(e, EdgeOnTrimming);
+            for (int k = 0; k < 2; ++k) touched.push_back(open.mesh().face_handle(open.mesh().halfedge_handle(e, k)));
+        }
+    }
+    ASSERT_FALSE(touched.empty());
+    open.updateRegions(touched);
+    EXPECT_EQ(open.regions().size(), 1u);
+    shellforge::testing::expectRegionsAreTheComponents(open);
+}
