@@ -261,20 +261,27 @@ void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created) {
                 if (running(g) && !live[std::size_t(find(g))]) live[std::size_t(find(g))] = true, ++count;
             return count;
         };
+        // The fills are most of the work (on a T joint, half the branch): straight on the
+        // arrays, a face's three half-edges by next(), an edge by half-edge index / 2.
+        std::vector<int>& label = m.property(m_region).data_vector();
+        const std::vector<std::uint8_t>& flags = m.property(m_edgeFlags).data_vector();
         constexpr std::size_t kStep = 64;  // faces a fill takes per turn
         while (liveRoots() > 1) {
             for (int g = 0; g < n; ++g) {
+                std::vector<FH>& fill = visited[std::size_t(g)];
                 for (std::size_t k = 0; k < kStep && running(g); ++k) {
-                    const FH f = visited[std::size_t(g)][head[std::size_t(g)]++];
-                    for (auto h : m.fh_range(f)) {
-                        const FH o = m.opposite_face_handle(h);
-                        if (!o.is_valid() || !crossable(h)) continue;
-                        const int label = faceRegion(o);
-                        if (label == region) {
-                            setFaceRegion(o, -(2 + g));
-                            visited[std::size_t(g)].push_back(o);
-                        } else if (label <= -2) {
-                            const int a = find(g), b = find(-label - 2);
+                    const FH f = fill[head[std::size_t(g)]++];
+                    auto h = m.halfedge_handle(f);
+                    for (int side = 0; side < 3; ++side, h = m.next_halfedge_handle(h)) {
+                        if (flags[std::size_t(h.idx() >> 1)] & (EdgeOnBoundary | EdgeOnTrimming)) continue;
+                        const FH o = m.face_handle(TriMesh::HalfedgeHandle(h.idx() ^ 1));
+                        if (!o.is_valid()) continue;
+                        int& l = label[std::size_t(o.idx())];
+                        if (l == region) {
+                            l = -(2 + g);
+                            fill.push_back(o);
+                        } else if (l <= -2) {
+                            const int a = find(g), b = find(-l - 2);
                             if (a != b) root[std::size_t(std::max(a, b))] = std::min(a, b);
                         }
                     }

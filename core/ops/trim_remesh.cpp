@@ -342,11 +342,11 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     const double eps = 1e-9;
 
     // 1. Faces holding each node and crossed by each segment (straight in (u,v)).
+    // The first node through the R-tree, each next one where the walk along the segment to it
+    // ends (a search per node cost more than the walks).
     std::vector<FH> nodeFace(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        nodeFace[i] = locate(curve.positions[i], curve.uv[i], eps);
-        if (!nodeFace[i].is_valid()) fail("curve node is not on the mesh", curve.positions[i]);
-    }
+    nodeFace[0] = locate(curve.positions[0], curve.uv[0], eps);
+    if (!nodeFace[0].is_valid()) fail("curve node is not on the mesh", curve.positions[0]);
     std::unordered_set<int> core;
     std::unordered_map<int, std::vector<int>> segmentsOfFace;  // for distances
     const std::size_t segments = curve.closed ? n : n - 1;
@@ -357,8 +357,12 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
                 core.insert(f.idx());
                 segmentsOfFace[f.idx()].push_back(int(i));
             });
-        if (!end.is_valid())
+        if (!end.is_valid()) {
+            if (!locate(curve.positions[j], curve.uv[j], eps).is_valid())
+                fail("curve node is not on the mesh", curve.positions[j]);
             fail("trimming curve leaves the mesh between two nodes", curve.positions[i]);
+        }
+        if (j != 0) nodeFace[j] = end;
     }
     // A node on a face's edge or vertex: the faces around it belong to the band too.
     for (std::size_t i = 0; i < n; ++i) {
@@ -561,16 +565,46 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         scale = std::max(scale, edgeLength(m_shell, m_mesh.edge_handle(h)));
     const double mergeDistance = 1e-7 * scale;
 
-    // Curve nodes; a node on a kept vertex (a boundary vertex) becomes that vertex.
+    // Curve nodes; a node on a kept vertex (a boundary vertex) becomes that vertex. The band's
+    // points and rim edges are looked up through a grid of cells as large as the longest rim
+    // edge (every node against every point was most of building the domain on a fine band).
+    const double cell = std::max(scale, 1e-300);
+    auto cellKey = [&](long long i, long long j) {
+        return (std::uint64_t(i) * 0x9E3779B97F4A7C15ull) ^ std::uint64_t(j);
+    };
+    auto cellOf = [&](const Vec2& x) {
+        return std::pair<long long, long long>((long long)std::floor(x.x() / cell),
+                                               (long long)std::floor(x.y() / cell));
+    };
+    std::unordered_map<std::uint64_t, std::vector<int>> pointsInCell, edgesInCell;
+    for (const auto& [vi, pid] : pointOfVertex) {
+        const auto [i, j] = cellOf(domain.points[std::size_t(pid)]);
+        pointsInCell[cellKey(i, j)].push_back(pid);
+    }
+    for (std::size_t e = 0; e < boundaryEdges.size(); ++e) {
+        const Vec2 a = domain.points[std::size_t(boundaryEdges[e][0])],
+                   b = domain.points[std::size_t(boundaryEdges[e][1])];
+        const Vec2 slack = Vec2::Constant(1e-6 * cell);
+        const auto [i0, j0] = cellOf(a.cwiseMin(b) - slack);
+        const auto [i1, j1] = cellOf(a.cwiseMax(b) + slack);
+        for (long long i = i0; i <= i1; ++i)
+            for (long long j = j0; j <= j1; ++j) edgesInCell[cellKey(i, j)].push_back(int(e));
+    }
     std::vector<int> nodePoint(n, -1);
     std::vector<VH> nodeVertex(n);
     std::map<int, std::pair<int, int>> splitOfBoundaryEdge;  // boundary edge index -> nodes
     for (std::size_t i = 0; i < n; ++i) {
         const Vec2 x = chart.map(curve.uv[i] + nodeShift, curve.positions[i]);
-        for (const auto& [vi, pid] : pointOfVertex)
-            if ((domain.points[std::size_t(pid)] - x).norm() <= mergeDistance) {
-                nodePoint[i] = pid;
-                nodeVertex[i] = m_mesh.vertex_handle(vi);
+        const auto [ci, cj] = cellOf(x);
+        for (long long di = -1; di <= 1 && nodePoint[i] < 0; ++di)
+            for (long long dj = -1; dj <= 1; ++dj) {
+                auto it = pointsInCell.find(cellKey(ci + di, cj + dj));
+                if (it == pointsInCell.end()) continue;
+                for (int pid : it->second)
+                    if ((domain.points[std::size_t(pid)] - x).norm() <= mergeDistance) {
+                        nodePoint[i] = pid;
+                        nodeVertex[i] = vertexOfPoint[std::size_t(pid)];
+                    }
             }
         if (nodePoint[i] >= 0) continue;
         nodePoint[i] = int(domain.points.size());
@@ -578,7 +612,12 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         pointUv.push_back(curve.uv[i] + nodeShift);
         vertexOfPoint.push_back(VH());
         // On a boundary edge of the band? Then that edge is split (boundary edges never go).
-        for (std::size_t e = 0; e < boundaryEdges.size(); ++e) {
+        auto candidates = edgesInCell.find(cellKey(ci, cj));
+        if (candidates == edgesInCell.end()) continue;
+        std::vector<int> edgesHere = candidates->second;
+        std::sort(edgesHere.begin(), edgesHere.end());  // the last edge found wins, as before
+        for (const int ei : edgesHere) {
+            const auto e = std::size_t(ei);
             const Vec2 a = domain.points[std::size_t(boundaryEdges[e][0])],
                        b = domain.points[std::size_t(boundaryEdges[e][1])];
             const double length = (b - a).norm();
