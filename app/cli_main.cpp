@@ -161,6 +161,11 @@ int runModel(const Options& o) {
     const double exportSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tExport).count();
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     writeFileAtomically(reportPath.string(), reportJson(model, ev, written, total));
+    // Warnings go to stderr even with --quiet: a regression run must not miss them.
+    for (std::size_t i = 0; i < ev.operations.size(); ++i)
+        if (ev.operations[i].intersect)
+            for (const auto& w : ev.operations[i].intersect->warnings)
+                std::cerr << "warning: " << o.input << ": operations[" << i << "]: " << w << "\n";
 
     if (!o.quiet) {
         std::size_t faces = 0, vertices = 0;

@@ -3,12 +3,16 @@
 #include <chrono>
 #include <future>
 
+#include "geometry/internal/text.h"
 #include "ops/intersection_curves.h"
 #include "ops/trim_remesh.h"
 
 namespace shellforge {
 
 namespace {
+// The floor for any triangle of a finished mesh.
+constexpr double kSliverAlpha = 0.05;
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
@@ -90,6 +94,21 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
     undoA.commit();
     undoB.commit();
+    // A band can only be as good as the mesh it joins: faces far larger than the curve's node
+    // spacing (rim edges cannot be split, they are shared) leave slivers. Said, not hidden.
+    for (const auto* r : {&resultA, &resultB}) {
+        if (!(r->worst.alpha < kSliverAlpha)) continue;
+        const std::string& name = r == &resultA ? nameA : nameB;
+        const double factor = std::ceil(r->worst.longestEdge / std::max(r->worst.nodeSpacing, 1e-300));
+        out.warnings.push_back(
+            "surface \"" + name + "\": the mesh is too coarse for the curve near " +
+            internal::formatPoint(r->worst.centroid, 6) + ": a re-meshed triangle has alpha " +
+            internal::formatNumber(r->worst.alpha, 3) + " (its edges up to " +
+            internal::formatNumber(r->worst.longestEdge, 4) + " against curve nodes " +
+            internal::formatNumber(r->worst.nodeSpacing, 4) + " apart); use about " +
+            std::to_string(int(std::min(1e6, std::max(2.0, factor)))) +
+            " times more segments there");
+    }
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;
     out.smoothSeconds = resultA.smoothSeconds + resultB.smoothSeconds;
     out.facesChangedA = resultA.facesChanged;

@@ -899,15 +899,28 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         swapEdges(true);
         smoothVertices(1, 1);
     }
+    double curveLength = 0;
+    for (std::size_t i = 0; i < segments; ++i)
+        curveLength += (curve.positions[(i + 1) % n] - curve.positions[i]).norm();
+    auto record = [&](FH f) {
+        const double alpha = m_shell.faceAlpha(f);
+        result.alphaAfter.push_back(alpha);
+        if (alpha >= result.worst.alpha) return;
+        auto fv = m_mesh.cfv_iter(f);
+        const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv), c = m_shell.position(*++fv);
+        result.worst = {alpha, (a + b + c) / 3.0,
+                        std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}),
+                        curveLength / double(std::max<std::size_t>(segments, 1))};
+    };
     for (auto& [fi, box] : oldBoxes) {
         const FH f = m_mesh.face_handle(fi);
         m_shell.faceIndex().remove(fi, box);
         m_shell.faceIndex().insert(fi, m_shell.faceBox(f));
-        result.alphaAfter.push_back(m_shell.faceAlpha(f));
+        record(f);
     }
     for (FH f : created) {
         m_shell.faceIndex().insert(f.idx(), m_shell.faceBox(f));
-        result.alphaAfter.push_back(m_shell.faceAlpha(f));
+        record(f);
     }
     result.facesChanged += int(created.size() + oldBoxes.size());
     result.createdFaces.insert(result.createdFaces.end(), created.begin(), created.end());

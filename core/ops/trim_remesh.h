@@ -40,6 +40,12 @@ struct TrimResult {
     std::vector<TriMesh::FaceHandle> createdFaces;
     std::vector<double> alphaBefore;  // of the re-triangulated band before smoothing
     std::vector<double> alphaAfter;   // of every face created or moved, after smoothing
+    // The worst of them: where it is, its longest edge and the curve's node spacing there.
+    struct Worst {
+        double alpha = 1.0;
+        Vec3 centroid = Vec3::Zero();
+        double longestEdge = 0.0, nodeSpacing = 0.0;
+    } worst;
     double remeshSeconds = 0.0;       // band, chart, triangulation, swaps
     double smoothSeconds = 0.0;
     double regionsSeconds = 0.0;      // set by callers that find the regions themselves

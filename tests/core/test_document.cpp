@@ -293,3 +293,27 @@ TEST(Document, IntersectingTwoSpheresTrimsBoth) {
         for (const auto& s : ev.surfaces) shellforge::testing::expectValidMesh(s.mesh, s.surface.get(), 2, 0, 0.2);
     }
 }
+
+TEST(Document, ABandNoBetterThanASliverIsReportedWithAHint) {
+    // A thin pin through a plate meshed with 2 triangles: the whole circle lies inside one
+    // face, and rim edges 20 times longer than the curve's node spacing leave a sliver that no
+    // smoothing mends. The operation succeeds, and the report says why and what to do.
+    auto model = [](int plateSegments) {
+        const std::string s = std::to_string(plateSegments);
+        return std::string(R"({"shellforge": 1, "surfaces": {
+          "plate": {"type": "plane", "origin": [-2,-2,0], "u": [4,0,0], "v": [0,4,0], "segments": [)") +
+               s + "," + s + R"(]},
+          "pin": {"type": "cylinder", "center": [1,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
+         "operations": [{"op": "intersect", "surfaces": ["plate", "pin"]}]})";
+    };
+    const Evaluation coarse = evaluateModel(parseModel(model(1), "pin.json"));
+    const auto& warnings = coarse.operations.at(0).intersect->warnings;
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("surface \"plate\": the mesh is too coarse for the curve"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("times more segments there"), std::string::npos) << warnings[0];
+    EXPECT_LT(coarse.operations.at(0).intersect->bandAfter.min, 0.05);
+    // Taking the hint (19 times more segments): no sliver, no warning.
+    const Evaluation fine = evaluateModel(parseModel(model(19), "pin.json"));
+    EXPECT_TRUE(fine.operations.at(0).intersect->warnings.empty());
+    EXPECT_GE(fine.operations.at(0).intersect->bandAfter.min, 0.3);
+}
