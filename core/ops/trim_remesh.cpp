@@ -856,13 +856,21 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         m_shell.setUv(v, uv);
         double after = 1.0;
         for (auto f : m_mesh.vf_range(v)) after = std::min(after, m_shell.faceAlpha(f));
-        // The normals (surface evaluations) only for a move that the quality accepts.
-        bool ok = after >= before - 1e-12;
-        for (auto f : m_mesh.vf_range(v)) {
-            if (!ok) break;
-            auto fv = m_mesh.fv_begin(f);
-            const VH a = *fv, b = *++fv, c = *++fv;
-            ok = faceNormalOk(a, b, c);
+        // No fold: every face around the moved vertex faces the way the surface does there.
+        // One normal (a surface evaluation) at the vertex, only for a move the quality accepts;
+        // a ring bending by a right angle would be far too coarse for the band anyway.
+        bool ok = after >= before - 1e-12 && after > 1e-3;
+        if (ok) {
+            const Vec3 normal = m_surface.normal(uv.x(), uv.y());
+            for (auto f : m_mesh.vf_range(v)) {
+                auto fv = m_mesh.cfv_iter(f);
+                const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
+                           c = m_shell.position(*++fv);
+                if (!((b - a).cross(c - a).dot(normal) > 0)) {
+                    ok = false;
+                    break;
+                }
+            }
         }
         if (ok) return true;
         m_mesh.set_point(v, toOm(oldP));
