@@ -1267,9 +1267,11 @@ private:
         for (const auto& [key, list] : pairPoints)
             if (list.size() >= 2) keys.push_back(key);
         std::sort(keys.begin(), keys.end());
+        std::vector<std::vector<int>*> lists;
+        lists.reserve(keys.size());
         for (const std::uint64_t key : keys) {
             std::vector<int>& list = pairPoints[key];
-            const int fA = int(key >> 32), fB = int(key & 0xffffffffu);
+            lists.push_back(&list);
             if (list.size() > 2) {
                 // Along the curve's local direction (the pair's two farthest points).
                 std::size_t ia = 0, ib = 1;
@@ -1284,6 +1286,29 @@ private:
                     return (pt(a).p - origin).dot(dir) < (pt(b).p - origin).dot(dir);
                 });
             }
+        }
+        // The arcs between neighbours (a relaxation onto both surfaces each: most of this
+        // stage) are independent: on long curves, half of them on a second thread.
+        std::vector<std::vector<Arc>> arcsOf(keys.size());
+        auto computeArcs = [&](std::size_t k0, std::size_t k1) {
+            for (std::size_t k = k0; k < k1; ++k) {
+                const std::vector<int>& list = *lists[k];
+                const int fA = int(keys[k] >> 32), fB = int(keys[k] & 0xffffffffu);
+                arcsOf[k].resize(list.size() - 1);
+                for (std::size_t i = 0; i + 1 < list.size(); ++i)
+                    arcsOf[k][i] = arcInside(list[i], list[i + 1], fA, fB);
+            }
+        };
+        {
+            const std::size_t half = keys.size() / 2;
+            auto other = std::async(keys.size() > 256 ? std::launch::async : std::launch::deferred,
+                                    [&] { computeArcs(half, keys.size()); });
+            computeArcs(0, half);
+            other.get();
+        }
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+            const std::vector<int>& list = *lists[k];
+            const int fA = int(keys[k] >> 32), fB = int(keys[k] & 0xffffffffu);
             // Within one face pair the curve is nearly straight, so this order is the order
             // along the curve: join neighbours whose arc stays inside the pair. A point that only
             // touches the pair (a vertex or edge it shares with faces the curve does cross) is
@@ -1294,7 +1319,7 @@ private:
             bool inRun = false;
             int first = -1;
             for (std::size_t i = 0; i + 1 < list.size(); ++i) {
-                const Arc arc = arcInside(list[i], list[i + 1], fA, fB);
+                const Arc arc = arcsOf[k][i];
                 if (arc == Arc::Outside) {
                     inRun = false;
                     continue;
