@@ -317,3 +317,32 @@ TEST(Document, ABandNoBetterThanASliverIsReportedWithAHint) {
     EXPECT_TRUE(fine.operations.at(0).intersect->warnings.empty());
     EXPECT_GE(fine.operations.at(0).intersect->bandAfter.min, 0.3);
 }
+
+TEST(Document, ALargeTJointIsTrimmedWithBothMeshesEditedSideBySide) {
+    // Above 40,000 faces the two meshes' edits run on two threads: the same checks as on the
+    // examples (valid meshes, regions = components, both meshes share the curve nodes).
+    Model m = example("tjoint_coarse");
+    m.surfaces[0].segments = {252, 128};  // ~64.5k + ~16k faces
+    m.surfaces[1].segments = {126, 64};
+    const Evaluation ev = evaluateModel(m);
+    ASSERT_GT(ev.surfaces[0].mesh.faceCount() + ev.surfaces[1].mesh.faceCount(), 40000u);
+    const IntersectOutcome& x = *ev.operations.at(0).intersect;
+    ASSERT_EQ(x.curves.size(), 1u);
+    EXPECT_TRUE(x.curves[0].closed);
+    EXPECT_EQ(x.regionsA, 2);
+    EXPECT_EQ(x.regionsB, 2);
+    EXPECT_GE(x.bandAfter.min, 0.4);
+    for (const auto& s : ev.surfaces) {
+        shellforge::testing::expectValidMesh(s.mesh, s.surface.get(), shellforge::testing::kAnyTopology,
+                                             shellforge::testing::kAnyTopology);
+        shellforge::testing::expectRegionsAreTheComponents(s.mesh);
+    }
+    // Every curve node is a vertex of both meshes.
+    for (const Vec3& p : x.curves[0].points)
+        for (const auto& s : ev.surfaces) {
+            double nearest = 1e300;
+            const auto f = s.mesh.nearestFace(p);
+            for (auto v : s.mesh.mesh().fv_range(f)) nearest = std::min(nearest, (s.mesh.position(v) - p).norm());
+            EXPECT_LT(nearest, 1e-12);
+        }
+}
