@@ -216,16 +216,21 @@ double chartAlpha(const Vec2& a, const Vec2& b, const Vec2& c) {
 void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
                              std::vector<Vec2>& pointUv,
                              std::vector<std::array<int, 3>>& triangles) {
-    std::set<std::pair<int, int>> fixedEdges;
+    std::unordered_set<std::pair<int, int>, PairHash> fixedEdges;
+    fixedEdges.reserve(2 * (domain.boundary.size() + domain.constraints.size()));
     for (const auto& e : domain.boundary) fixedEdges.insert(edgeKey(e[0], e[1]));
     for (const auto& e : domain.constraints) fixedEdges.insert(edgeKey(e[0], e[1]));
     for (int round = 0; round < 4; ++round) {
-        std::map<std::pair<int, int>, std::vector<int>> trianglesOfEdge;
+        // Lookups only (never iterated): hashed.
+        std::unordered_map<std::pair<int, int>, std::array<int, 2>, PairHash> trianglesOfEdge;
+        trianglesOfEdge.reserve(2 * triangles.size());
         for (std::size_t t = 0; t < triangles.size(); ++t)
-            for (int k = 0; k < 3; ++k)
-                trianglesOfEdge[edgeKey(triangles[t][std::size_t(k)],
-                                        triangles[t][std::size_t((k + 1) % 3)])]
-                    .push_back(int(t));
+            for (int k = 0; k < 3; ++k) {
+                auto [it, inserted] = trianglesOfEdge.try_emplace(
+                    edgeKey(triangles[t][std::size_t(k)], triangles[t][std::size_t((k + 1) % 3)]),
+                    std::array<int, 2>{int(t), -1});
+                if (!inserted) it->second[1] = int(t);
+            }
         std::vector<Vec2> added, addedUv;
         for (std::size_t t = 0; t < triangles.size(); ++t) {
             const auto& tri = triangles[t];
@@ -246,8 +251,10 @@ void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
             for (int k = 0; k < 3; ++k) {
                 const auto key = edgeKey(tri[std::size_t(k)], tri[std::size_t((k + 1) % 3)]);
                 if (fixedEdges.count(key)) continue;
-                for (int u : trianglesOfEdge[key])
-                    if (u != int(t)) candidates.push_back(u);
+                const auto it = trianglesOfEdge.find(key);
+                if (it == trianglesOfEdge.end()) continue;
+                for (int u : it->second)
+                    if (u >= 0 && u != int(t)) candidates.push_back(u);
             }
             int holder = -1;
             Vec3 weights;
@@ -676,6 +683,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
 
     // 5. Swap the band in: remember edge flags by vertex pair, delete, add.
     std::unordered_map<std::pair<int, int>, std::uint8_t, PairHash> flagsOf;
+    flagsOf.reserve(3 * band.size() + 2 * triangles.size());
     for (int fi : band)
         for (auto h : m_mesh.fh_range(m_mesh.face_handle(fi))) {
             const EH e = m_mesh.edge_handle(h);
