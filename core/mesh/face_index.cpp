@@ -116,6 +116,24 @@ void FaceIndex::insert(int face, const Box3& box) {
     t.repackIfWorthIt();
 }
 
+void FaceIndex::insert(const std::vector<std::pair<int, Box3>>& faces) {
+    Tree& t = *m_tree;
+    // Packing costs about what the tree holds: worth it when the new faces are a good part.
+    if (faces.size() < 64 || 4 * faces.size() < t.edits.size()) {
+        for (const auto& [face, box] : faces) insert(face, box);
+        return;
+    }
+    std::vector<Entry> entries(t.edits.begin(), t.edits.end());
+    entries.reserve(entries.size() + faces.size());
+    for (const auto& [face, box] : faces) {
+        if (t.recording) t.log.push_back({face, box, true});
+        entries.emplace_back(toBg(box), face);
+        t.setState(face, InEdits);
+    }
+    t.edits = EditTree(entries.begin(), entries.end());
+    t.repackIfWorthIt();
+}
+
 bool FaceIndex::remove(int face, const Box3& box) {
     Tree& t = *m_tree;
     if (face < 0 || std::size_t(face) >= t.state.size()) return false;

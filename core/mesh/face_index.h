@@ -28,6 +28,9 @@ public:
     // Local edits. remove() needs the box the face was inserted with; returns false if absent.
     void insert(int face, const Box3& box);
     bool remove(int face, const Box3& box);
+    // Many faces at once (a re-meshed band): packed into the small tree together with what it
+    // holds when they are many next to it, which is far faster than one insert each.
+    void insert(const std::vector<std::pair<int, Box3>>& faces);
 
     // An undo log of local edits (for MeshCheckpoint): while recording, insert() and remove()
     // are remembered; undoRecorded() reverts them, newest first, and stops recording;

@@ -28,14 +28,16 @@ MeshCheckpoint::~MeshCheckpoint() {
 void MeshCheckpoint::keepStar(TriMesh::VertexHandle v) {
     TriMesh& mesh = m_shell.mesh();
     if (std::size_t(v.idx()) >= m_vertices) return;  // added since: dropped on restore
-    if (m_vertexKept.insert(v.idx()).second)
-        m_keptVertices.push_back({v, mesh.vertex(v), mesh.status(v), mesh.point(v), m_shell.uv(v)});
+    // An element may be kept more than once (stars overlap, a later edit hands it over again
+    // after changing it): restore() goes newest first, so the first state kept is the one that
+    // stays. Cheaper than looking each element up in a set.
+    m_keptVertices.push_back({v, mesh.vertex(v), mesh.status(v), mesh.point(v), m_shell.uv(v)});
     for (auto h : mesh.voh_range(v)) {
         const auto e = mesh.edge_handle(h);
-        if (std::size_t(e.idx()) < m_edges && m_edgeKept.insert(e.idx()).second)
+        if (std::size_t(e.idx()) < m_edges)
             m_keptEdges.push_back({e, mesh.edge(e), mesh.status(e), m_shell.edgeFlags(e)});
         const auto f = mesh.face_handle(h);
-        if (f.is_valid() && std::size_t(f.idx()) < m_faces && m_faceKept.insert(f.idx()).second)
+        if (f.is_valid() && std::size_t(f.idx()) < m_faces)
             m_keptFaces.push_back({f, mesh.face(f), mesh.status(f), m_shell.faceRegion(f)});
     }
 }
@@ -51,18 +53,21 @@ void MeshCheckpoint::restore() {
     m_open = false;
     m_shell.faceIndex().undoRecorded();
     TriMesh& mesh = m_shell.mesh();
-    for (const auto& s : m_keptVertices) {
+    for (auto it = m_keptVertices.rbegin(); it != m_keptVertices.rend(); ++it) {
+        const VertexState& s = *it;
         mesh.vertex(s.handle) = s.item;
         mesh.status(s.handle) = s.status;
         mesh.point(s.handle) = s.point;
         m_shell.setUv(s.handle, s.uv);
     }
-    for (const auto& s : m_keptEdges) {
+    for (auto it = m_keptEdges.rbegin(); it != m_keptEdges.rend(); ++it) {
+        const EdgeState& s = *it;
         mesh.edge(s.handle) = s.item;
         mesh.status(s.handle) = s.status;
         m_shell.setEdgeFlags(s.handle, s.flags);
     }
-    for (const auto& s : m_keptFaces) {
+    for (auto it = m_keptFaces.rbegin(); it != m_keptFaces.rend(); ++it) {
+        const FaceState& s = *it;
         mesh.face(s.handle) = s.item;
         mesh.status(s.handle) = s.status;
         m_shell.setFaceRegion(s.handle, s.region);

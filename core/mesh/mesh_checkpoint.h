@@ -11,7 +11,6 @@
 // half-edge, status, region). OpenMesh's add_face, delete_face, delete_vertex and flip change
 // only the elements of the stars of the vertices they work on, so an edit that hands over
 // every existing vertex it deletes, moves or connects to is undone exactly.
-#include <unordered_set>
 #include <vector>
 
 #include "mesh/shell_mesh.h"
@@ -58,7 +57,6 @@ private:
     std::vector<VertexState> m_keptVertices;
     std::vector<EdgeState> m_keptEdges;
     std::vector<FaceState> m_keptFaces;
-    std::unordered_set<int> m_vertexKept, m_edgeKept, m_faceKept;
     bool m_open = true;
 };
 

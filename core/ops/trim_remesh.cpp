@@ -928,16 +928,19 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
                         std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}),
                         curveLength / double(std::max<std::size_t>(segments, 1))};
     };
+    std::vector<std::pair<int, Box3>> indexed;
+    indexed.reserve(oldBoxes.size() + created.size());
     for (auto& [fi, box] : oldBoxes) {
         const FH f = m_mesh.face_handle(fi);
         m_shell.faceIndex().remove(fi, box);
-        m_shell.faceIndex().insert(fi, m_shell.faceBox(f));
+        indexed.emplace_back(fi, m_shell.faceBox(f));
         record(f);
     }
     for (FH f : created) {
-        m_shell.faceIndex().insert(f.idx(), m_shell.faceBox(f));
+        indexed.emplace_back(f.idx(), m_shell.faceBox(f));
         record(f);
     }
+    m_shell.faceIndex().insert(indexed);
     result.facesChanged += int(created.size() + oldBoxes.size());
     result.createdFaces.insert(result.createdFaces.end(), created.begin(), created.end());
     result.smoothSeconds +=

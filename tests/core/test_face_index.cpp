@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <random>
 
 #include "geometry/surface.h"
@@ -123,4 +125,54 @@ TEST(FaceIndex, ManyEditsKeepQueriesAndNearestOrderExact) {
             if (alive[f]) expected.push_back(int(f));
         EXPECT_EQ(order, expected);
     }
+}
+
+TEST(FaceIndex, BatchInsertsAndTheirUndoMatchBruteForce) {
+    // Batches big enough to be packed into the small tree, and small ones inserted one by
+    // one, mixed with removals; then the recorded edits undone: queries match a brute-force
+    // scan of the boxes that should be there at every step.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> coord(0.0, 10.0);
+    auto randomBox = [&] {
+        const Vec3 c(coord(rng), coord(rng), coord(rng));
+        return Box3{c, c + Vec3::Constant(0.3)};
+    };
+    std::vector<Box3> boxes;
+    for (int i = 0; i < 3000; ++i) boxes.push_back(randomBox());
+    FaceIndex index;
+    index.build(boxes);
+    std::map<int, Box3> live;
+    for (int i = 0; i < 3000; ++i) live[i] = boxes[std::size_t(i)];
+    const std::map<int, Box3> before = live;
+    auto expectMatches = [&](const char* when) {
+        EXPECT_EQ(index.size(), live.size()) << when;
+        for (int q = 0; q < 40; ++q) {
+            const Box3 box = randomBox();
+            const Box3 query{box.min - Vec3::Constant(0.5), box.max + Vec3::Constant(0.5)};
+            auto found = index.query(query);
+            std::sort(found.begin(), found.end());
+            std::vector<int> expected;
+            for (const auto& [f, b] : live)
+                if ((b.min.array() <= query.max.array()).all() && (b.max.array() >= query.min.array()).all())
+                    expected.push_back(f);
+            ASSERT_EQ(found, expected) << when;
+        }
+    };
+    index.startRecording();
+    int next = 3000;
+    for (int round = 0; round < 6; ++round) {
+        for (int k = 0; k < 200; ++k) {
+            const int f = int(rng() % 3000u);
+            if (live.count(f) && index.remove(f, live[f])) live.erase(f);
+        }
+        std::vector<std::pair<int, Box3>> batch;
+        const int count = round % 2 ? 30 : 900;  // one by one, then packed
+        for (int k = 0; k < count; ++k) batch.emplace_back(next++, randomBox());
+        index.insert(batch);
+        for (const auto& [f, b] : batch) live[f] = b;
+        expectMatches("after a batch");
+    }
+    index.undoRecorded();
+    live = before;
+    expectMatches("after the undo");
 }
