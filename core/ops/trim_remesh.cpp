@@ -356,6 +356,9 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     if (!nodeFace[0].is_valid()) fail("curve node is not on the mesh", curve.positions[0]);
     std::unordered_set<int> core;
     std::unordered_map<int, std::vector<int>> segmentsOfFace;  // for distances
+    // Hashed containers that are only looked up (never iterated, so their bucket counts do not
+    // change the result) are sized up front: rehashing was a good part of re-meshing a band.
+    segmentsOfFace.reserve(8 * n);
     const std::size_t segments = curve.closed ? n : n - 1;
     for (std::size_t i = 0; i < segments; ++i) {
         const std::size_t j = (i + 1) % n;
@@ -410,6 +413,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         changed = false;
         std::vector<VH> pinched;
         std::unordered_set<int> seen;
+        seen.reserve(2 * band.size());
         for (int fi : band)
             for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi))) {
                 if (!seen.insert(v.idx()).second || m_mesh.is_boundary(v)) continue;
@@ -499,9 +503,11 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     // Unwrapped (u,v) of band vertices by propagation from the first node's face (non-wrapping
     // charts need one continuous copy of the band).
     std::unordered_map<int, Vec2> uvOf;
+    uvOf.reserve(bandVertices.size());
     {
         std::vector<FH> stack{nodeFace[0]};
         std::unordered_set<int> visited{nodeFace[0].idx()};
+        visited.reserve(band.size());
         if (!band.count(nodeFace[0].idx())) band.insert(nodeFace[0].idx());
         for (auto v : m_mesh.fv_range(nodeFace[0])) uvOf[v.idx()] = m_shell.uvNear(v, curve.uv[0]);
         while (!stack.empty()) {
@@ -748,6 +754,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         created.push_back(f);
     }
     std::unordered_set<int> createdSet;
+    createdSet.reserve(created.size());
     for (FH f : created) createdSet.insert(f.idx());
     for (FH f : created)
         for (auto h : m_mesh.fh_range(f)) {
@@ -780,8 +787,10 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         // edge refused once is not examined again until one of its faces changes (a flip bumps
         // both faces' versions): later passes cost only what the flips touched.
         std::unordered_map<int, std::uint32_t> faceVersion;
+        faceVersion.reserve(created.size());
         // By edge: its two faces (lower index first) and their versions when it was refused.
         std::unordered_map<int, std::array<std::uint32_t, 4>> refusedAt;
+        refusedAt.reserve(2 * created.size());
         for (int pass = 0; pass < 8; ++pass) {
             int flips = 0;
             for (FH f : created) {
@@ -845,6 +854,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     // 7. Smoothing of the band's free vertices (not on curves or boundaries).
     std::vector<VH> freeVertices;
     std::unordered_set<int> freeSet;
+    freeSet.reserve(created.size());
     for (FH f : created)
         for (auto v : m_mesh.fv_range(f))
             if (!isFixedVertex(m_shell, v) && !isDegenerateVertex(m_shell, m_surface, v) &&
