@@ -64,7 +64,7 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     TrimOptions trim;
     trim.tolerance = parameters.tolerance;
     trim.smooth = parameters.smooth;
-    trim.findRegions = false;  // after both succeed: a restore keeps only the stars' regions
+    trim.findRegions = false;  // found below, once both edits have succeeded
     // The two meshes' edits share nothing but the curves (read only) and the surfaces (const),
     // so on large meshes they run side by side, one per core. Errors are reported A first, as
     // when they ran in sequence.
@@ -73,11 +73,7 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     auto trimOne = [&](ShellMesh& mesh, const Surface& s, const std::vector<TrimCurve>& curves,
                        MeshCheckpoint& undo, const std::string& name, const std::string& other) {
         try {
-            TrimResult r = trimAndRemesh(mesh, s, curves, trim, &undo);
-            const auto regionsStart = Clock::now();
-            mesh.updateRegions(r.createdFaces);
-            r.regionsSeconds = since(regionsStart);
-            return r;
+            return trimAndRemesh(mesh, s, curves, trim, &undo);
         } catch (const TrimError& e) {
             throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
                             "\"): " + e.what());
@@ -88,8 +84,21 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     // to end before B's checkpoint restores it (a deferred B never runs).
     auto futureB = std::async(large ? std::launch::async : std::launch::deferred,
                               [&] { return trimOne(meshB, b, curvesB, undoB, nameB, nameA); });
-    const TrimResult resultA = trimOne(meshA, a, curvesA, undoA, nameA, nameB);
-    const TrimResult resultB = futureB.get();
+    TrimResult resultA = trimOne(meshA, a, curvesA, undoA, nameA, nameB);
+    TrimResult resultB = futureB.get();
+    // Regions only once both edits stand: relabelling reaches beyond the checkpoints' stars
+    // (a piece cut off gets a new id), so it must not run before a restore could still come.
+    auto regionsOf = [&](ShellMesh& mesh, TrimResult& r) {
+        const auto regionsStart = Clock::now();
+        mesh.updateRegions(r.createdFaces);
+        r.regionsSeconds = since(regionsStart);
+    };
+    {
+        auto regionsB = std::async(large ? std::launch::async : std::launch::deferred,
+                                   [&] { regionsOf(meshB, resultB); });
+        regionsOf(meshA, resultA);
+        regionsB.get();
+    }
     out.trimSeconds = since(trimStart);
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
     undoA.commit();
