@@ -42,6 +42,11 @@ void MeshCheckpoint::keepStar(TriMesh::VertexHandle v) {
     }
 }
 
+void MeshCheckpoint::keepRegions(const std::vector<std::pair<TriMesh::FaceHandle, int>>& previous) {
+    for (const auto& [f, region] : previous)
+        if (std::size_t(f.idx()) < m_faces) m_keptRegions.emplace_back(f, region);
+}
+
 void MeshCheckpoint::commit() {
     if (!m_open) return;
     m_open = false;
@@ -72,6 +77,9 @@ void MeshCheckpoint::restore() {
         mesh.status(s.handle) = s.status;
         m_shell.setFaceRegion(s.handle, s.region);
     }
+    // Faces outside the stars hold their region from before the edit; those in a star were
+    // restored above with the same value.
+    for (const auto& [f, region] : m_keptRegions) m_shell.setFaceRegion(f, region);
     mesh.resize(m_vertices, m_edges, m_faces);
     m_shell.regions() = m_regions;
 }

@@ -27,6 +27,9 @@ public:
     ~MeshCheckpoint();
 
     void keepStar(TriMesh::VertexHandle v);
+    // Faces an edit moved to another region (ShellMesh::updateRegions lists them), with the
+    // region each had: a relabelling reaches beyond the stars.
+    void keepRegions(const std::vector<std::pair<TriMesh::FaceHandle, int>>& previous);
     void commit();   // keep the edit; the checkpoint is spent
     void restore();  // undo the edit; the checkpoint is spent
 
@@ -57,6 +60,7 @@ private:
     std::vector<VertexState> m_keptVertices;
     std::vector<EdgeState> m_keptEdges;
     std::vector<FaceState> m_keptFaces;
+    std::vector<std::pair<TriMesh::FaceHandle, int>> m_keptRegions;
     bool m_open = true;
 };
 

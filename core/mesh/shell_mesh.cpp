@@ -170,9 +170,24 @@ void ShellMesh::findRegions() {
     }
 }
 
-void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created) {
+void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created,
+                              std::vector<std::pair<TriMesh::FaceHandle, int>>* changed) {
     using FH = TriMesh::FaceHandle;
     TriMesh& m = *m_mesh;
+    // The whole search, for the rare edit that joined regions; the faces it relabels recorded.
+    auto findAll = [&] {
+        if (!changed) return findRegions();
+        std::vector<int> before = m.property(m_region).data_vector();
+        const std::unordered_map<int, int> isNew = [&] {
+            std::unordered_map<int, int> s;
+            for (FH f : created) s.emplace(f.idx(), 0);
+            return s;
+        }();
+        findRegions();
+        for (auto f : m.faces())
+            if (!isNew.count(f.idx()) && faceRegion(f) != before[std::size_t(f.idx())])
+                changed->emplace_back(f, before[std::size_t(f.idx())]);
+    };
     auto crossable = [&](TriMesh::HalfedgeHandle h) {
         return !(edgeFlags(m.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming));
     };
@@ -200,7 +215,7 @@ void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created) {
                 auto gi = pieceOf.find(g.idx());
                 if (gi == pieceOf.end()) {
                     const int r = faceRegion(g);
-                    if (touched >= 0 && r != touched) return findRegions();  // regions joined
+                    if (touched >= 0 && r != touched) return findAll();  // regions joined
                     touched = r;
                 } else if (gi->second < 0) {
                     gi->second = id;
@@ -208,7 +223,7 @@ void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created) {
                 }
             }
         piece.parent = touched >= 0 ? touched : faceRegion(seed);
-        if (piece.parent >= int(m_regions.size())) return findRegions();
+        if (piece.parent >= int(m_regions.size())) return findAll();
         pieces.push_back(std::move(piece));
     }
 
@@ -304,7 +319,12 @@ void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created) {
             const int r = find(g);
             int& id = idOfRoot[std::size_t(r)];
             if (id < 0) id = r == keeper ? region : newRegion(region);
-            for (FH f : visited[std::size_t(g)]) setFaceRegion(f, id);
+            const std::vector<FH>& fill = visited[std::size_t(g)];
+            for (FH f : fill) setFaceRegion(f, id);
+            // Old faces (after the piece's own) that leave the region: recorded for an undo.
+            if (changed && id != region)
+                for (std::size_t k = pieces[std::size_t(members[std::size_t(g)])].faces.size(); k < fill.size(); ++k)
+                    changed->emplace_back(fill[k], region);
         }
     }
 }

@@ -103,8 +103,11 @@ public:
     // the id and the others get new ids after the last, with the region's attributes and
     // removed flag; the pieces are told apart by flood fills from the edited faces, run in
     // lockstep and stopped when all but one have ended, so the work is the smaller pieces', not
-    // the region's. Where the edit joined regions it falls back to findRegions().
-    void updateRegions(const std::vector<TriMesh::FaceHandle>& created);
+    // the region's. Where the edit joined regions it falls back to findRegions(). With
+    // `changed`, every face that existed before and now has another region is appended with
+    // the region it had (for MeshCheckpoint::keepRegions).
+    void updateRegions(const std::vector<TriMesh::FaceHandle>& created,
+                       std::vector<std::pair<TriMesh::FaceHandle, int>>* changed = nullptr);
 
     Box3 faceBox(TriMesh::FaceHandle f) const;
     FaceIndex& faceIndex() { return m_faceIndex; }

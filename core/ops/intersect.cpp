@@ -64,7 +64,7 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     TrimOptions trim;
     trim.tolerance = parameters.tolerance;
     trim.smooth = parameters.smooth;
-    trim.findRegions = false;  // found below, once both edits have succeeded
+    trim.findRegions = false;  // found locally below, undoably
     // The two meshes' edits share nothing but the curves (read only) and the surfaces (const),
     // so on large meshes they run side by side, one per core. Errors are reported A first, as
     // when they ran in sequence.
@@ -73,7 +73,15 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     auto trimOne = [&](ShellMesh& mesh, const Surface& s, const std::vector<TrimCurve>& curves,
                        MeshCheckpoint& undo, const std::string& name, const std::string& other) {
         try {
-            return trimAndRemesh(mesh, s, curves, trim, &undo);
+            TrimResult r = trimAndRemesh(mesh, s, curves, trim, &undo);
+            // Regions at once, on this mesh's thread; the faces they relabel go to the
+            // checkpoint, so a failure of the other mesh's edit still restores this one exactly.
+            const auto regionsStart = Clock::now();
+            std::vector<std::pair<TriMesh::FaceHandle, int>> relabelled;
+            mesh.updateRegions(r.createdFaces, &relabelled);
+            undo.keepRegions(relabelled);
+            r.regionsSeconds = since(regionsStart);
+            return r;
         } catch (const TrimError& e) {
             throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
                             "\"): " + e.what());
@@ -84,21 +92,8 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     // to end before B's checkpoint restores it (a deferred B never runs).
     auto futureB = std::async(large ? std::launch::async : std::launch::deferred,
                               [&] { return trimOne(meshB, b, curvesB, undoB, nameB, nameA); });
-    TrimResult resultA = trimOne(meshA, a, curvesA, undoA, nameA, nameB);
-    TrimResult resultB = futureB.get();
-    // Regions only once both edits stand: relabelling reaches beyond the checkpoints' stars
-    // (a piece cut off gets a new id), so it must not run before a restore could still come.
-    auto regionsOf = [&](ShellMesh& mesh, TrimResult& r) {
-        const auto regionsStart = Clock::now();
-        mesh.updateRegions(r.createdFaces);
-        r.regionsSeconds = since(regionsStart);
-    };
-    {
-        auto regionsB = std::async(large ? std::launch::async : std::launch::deferred,
-                                   [&] { regionsOf(meshB, resultB); });
-        regionsOf(meshA, resultA);
-        regionsB.get();
-    }
+    const TrimResult resultA = trimOne(meshA, a, curvesA, undoA, nameA, nameB);
+    const TrimResult resultB = futureB.get();
     out.trimSeconds = since(trimStart);
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
     undoA.commit();

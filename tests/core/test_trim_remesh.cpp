@@ -198,8 +198,13 @@ void expectUndoneExactly(const Surface& surface, const ShellMesh& original,
     MeshCheckpoint checkpoint(m);
     TrimOptions options;
     options.findRegions = false;
-    trimAndRemesh(m, surface, curves, options, &checkpoint);
+    const TrimResult r = trimAndRemesh(m, surface, curves, options, &checkpoint);
     ASSERT_NE(m.mesh().n_faces(), original.mesh().n_faces()) << "the trim changed nothing";
+    // Regions found locally, as intersect does, with the faces they relabel handed over too.
+    std::vector<std::pair<TriMesh::FaceHandle, int>> relabelled;
+    m.updateRegions(r.createdFaces, &relabelled);
+    shellforge::testing::expectRegionsAreTheComponents(m);
+    checkpoint.keepRegions(relabelled);
     checkpoint.restore();
     shellforge::testing::expectIdenticalMesh(m, original);
 }
@@ -217,6 +222,21 @@ TEST(TrimRemesh, CheckpointUndoesCurvesOnAPlane) {
         line.uv.emplace_back(p.x() / 4, p.y() / 4);
     }
     expectUndoneExactly(*plane, original, {circleOnPlane(2, 2, 1, 25)});
+    {
+        // The circle cuts off old faces beyond its band: updateRegions reports them.
+        ShellMesh m = original;
+        TrimOptions options;
+        options.findRegions = false;
+        const TrimResult r = trimAndRemesh(m, *plane, {circleOnPlane(2, 2, 1, 25)}, options);
+        std::vector<std::pair<TriMesh::FaceHandle, int>> relabelled;
+        m.updateRegions(r.createdFaces, &relabelled);
+        EXPECT_FALSE(relabelled.empty());
+        for (const auto& [f, region] : relabelled) {
+            EXPECT_LT(std::size_t(f.idx()), original.mesh().n_faces());
+            EXPECT_EQ(region, original.faceRegion(f));
+            EXPECT_NE(m.faceRegion(f), region);
+        }
+    }
     expectUndoneExactly(*plane, original, {line});
     // Two curves, the second inserted into the first one's band.
     expectUndoneExactly(*plane, original, {circleOnPlane(2, 2, 1, 25), circleOnPlane(2.2, 2, 0.5, 13)});
