@@ -754,6 +754,8 @@ DirectionResult edgesAgainstFaces(const std::array<Side, 2>& sides, int x, const
     };
     std::vector<EdgeWork> edges;
     edges.reserve(kChunk);
+    std::unordered_map<int, double> reachOfFace;  // face of Y -> 1.5 x its sag
+    reachOfFace.reserve(4096);
     for (const int chunk : work) {
         if (abort.load(std::memory_order_relaxed)) break;
         edges.clear();
@@ -870,7 +872,12 @@ DirectionResult edgesAgainstFaces(const std::array<Side, 2>& sides, int x, const
             const Box3 wide = inflated(box, Y.sagBound);
             for (std::size_t i = 0; i < faces.size(); ++i) {
                 if (!overlap(wide, boxes[i])) continue;
-                if (faceReach[i] < 0.0) faceReach[i] = 1.5 * faceSag(Y, faces[i]);
+                if (faceReach[i] < 0.0) {
+                    // Neighbouring chunks meet the same faces: their bulge is computed once.
+                    auto [it, fresh] = reachOfFace.try_emplace(faces[i], 0.0);
+                    if (fresh) it->second = 1.5 * faceSag(Y, faces[i]);
+                    faceReach[i] = it->second;
+                }
                 if (!overlap(box, inflated(boxes[i], faceReach[i]))) continue;
                 const double margin = ew.reach + faceReach[i];
                 const FH fh = my.face_handle(faces[i]);
