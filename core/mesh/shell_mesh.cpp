@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <Eigen/Geometry>
 
@@ -177,12 +178,9 @@ void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created,
     // The whole search, for the rare edit that joined regions; the faces it relabels recorded.
     auto findAll = [&] {
         if (!changed) return findRegions();
-        std::vector<int> before = m.property(m_region).data_vector();
-        const std::unordered_map<int, int> isNew = [&] {
-            std::unordered_map<int, int> s;
-            for (FH f : created) s.emplace(f.idx(), 0);
-            return s;
-        }();
+        const std::vector<int> before = m.property(m_region).data_vector();
+        std::unordered_set<int> isNew;
+        for (FH f : created) isNew.insert(f.idx());
         findRegions();
         for (auto f : m.faces())
             if (!isNew.count(f.idx()) && faceRegion(f) != before[std::size_t(f.idx())])

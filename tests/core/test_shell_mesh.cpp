@@ -181,3 +181,34 @@ TEST(ShellMesh, UpdateRegionsSplitsOnlyWhatANewCurveCutsOff) {
     EXPECT_EQ(open.regions().size(), 1u);
     shellforge::testing::expectRegionsAreTheComponents(open);
 }
+
+TEST(ShellMesh, UpdateRegionsFallsBackWhereAnEditJoinedRegions) {
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(0, 4, 0), 1e-9);
+    ShellMesh m = meshStructured(*plane, SideParameters::uniform(4, 4), 1e-9);
+    std::vector<TriMesh::EdgeHandle> line;
+    for (auto e : m.mesh().edges()) {
+        const auto h = m.mesh().halfedge_handle(e, 0);
+        const Vec3 a = m.position(m.mesh().from_vertex_handle(h)), b = m.position(m.mesh().to_vertex_handle(h));
+        if (std::abs(a.x() - 2) < 1e-12 && std::abs(b.x() - 2) < 1e-12 && !m.mesh().is_boundary(e)) {
+            m.setEdgeFlags(e, EdgeOnTrimming);
+            line.push_back(e);
+        }
+    }
+    m.findRegions();
+    ASSERT_EQ(m.regions().size(), 2u);
+    // An edit that takes the line away between two faces joins the regions again.
+    const auto e = line[0];
+    m.setEdgeFlags(e, 0);
+    std::vector<TriMesh::FaceHandle> created{m.mesh().face_handle(m.mesh().halfedge_handle(e, 0)),
+                                             m.mesh().face_handle(m.mesh().halfedge_handle(e, 1))};
+    std::vector<std::pair<TriMesh::FaceHandle, int>> changed;
+    const ShellMesh before = m;
+    m.updateRegions(created, &changed);
+    EXPECT_EQ(m.regions().size(), 1u);
+    shellforge::testing::expectRegionsAreTheComponents(m);
+    EXPECT_FALSE(changed.empty());
+    for (const auto& [f, region] : changed) {
+        EXPECT_EQ(region, before.faceRegion(f));
+        EXPECT_NE(m.faceRegion(f), region);
+    }
+}
