@@ -267,11 +267,12 @@ void ShellMesh::updateRegions(const std::vector<TriMesh::FaceHandle>& created,
             return g;
         };
         auto running = [&](int g) { return head[std::size_t(g)] < visited[std::size_t(g)].size(); };
+        std::vector<char> live(members.size());  // per root, reused every turn
         auto liveRoots = [&] {
-            std::vector<bool> live(members.size(), false);
+            std::fill(live.begin(), live.end(), 0);
             int count = 0;
             for (int g = 0; g < n; ++g)
-                if (running(g) && !live[std::size_t(find(g))]) live[std::size_t(find(g))] = true, ++count;
+                if (running(g) && !live[std::size_t(find(g))]) live[std::size_t(find(g))] = 1, ++count;
             return count;
         };
         // The fills are most of the work (on a T joint, half the branch): straight on the
@@ -366,30 +367,51 @@ void ShellMesh::rebuildFaceIndex() {
         if (m_mesh->status(f).deleted()) m_faceIndex.remove(f.idx(), boxes[std::size_t(f.idx())]);
 }
 
-double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    // Region-based closest point (Voronoi regions of the vertices, edges and face).
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                            Vec3* barycentric) {
+    Vec3 unused;
+    Vec3& bary = barycentric ? *barycentric : unused;
     const Vec3 ab = b - a, ac = c - a, ap = p - a;
     const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) return (p - a).norm();
+    if (d1 <= 0 && d2 <= 0) return bary = Vec3(1, 0, 0), a;
     const Vec3 bp = p - b;
     const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return (p - b).norm();
+    if (d3 >= 0 && d4 <= d3) return bary = Vec3(0, 1, 0), b;
     const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        const double v = d1 / (d1 - d3);
+        bary = Vec3(1 - v, v, 0);
+        return a + v * ab;
+    }
     const Vec3 cp = p - c;
     const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return (p - c).norm();
+    if (d6 >= 0 && d5 <= d6) return bary = Vec3(0, 0, 1), c;
     const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        const double w = d2 / (d2 - d6);
+        bary = Vec3(1 - w, 0, w);
+        return a + w * ac;
+    }
     const double va = d3 * d6 - d5 * d4;
     if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
         const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (p - (b + (c - b) * w)).norm();
+        bary = Vec3(0, 1 - w, w);
+        return b + w * (c - b);
     }
     const double denom = va + vb + vc;
-    if (!(std::abs(denom) > 0.0)) return std::min({(p - a).norm(), (p - b).norm(), (p - c).norm()});
+    if (!(std::abs(denom) > 0.0)) {  // no area: its nearest vertex
+        const double da = (p - a).squaredNorm(), db = (p - b).squaredNorm(), dc = (p - c).squaredNorm();
+        if (da <= db && da <= dc) return bary = Vec3(1, 0, 0), a;
+        if (db <= dc) return bary = Vec3(0, 1, 0), b;
+        return bary = Vec3(0, 0, 1), c;
+    }
     const double v = vb / denom, w = vc / denom;
-    return (p - (a + ab * v + ac * w)).norm();
+    bary = Vec3(1 - v - w, v, w);
+    return a + v * ab + w * ac;
+}
+
+double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    return (p - closestPointOnTriangle(p, a, b, c)).norm();
 }
 
 TriMesh::FaceHandle ShellMesh::nearestFace(const Vec3& p, double* distance) const {

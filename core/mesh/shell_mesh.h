@@ -147,6 +147,11 @@ private:
 inline Vec3 toVec3(const OpenMesh::Vec3d& p) { return Vec3(p[0], p[1], p[2]); }
 inline OpenMesh::Vec3d toOm(const Vec3& p) { return OpenMesh::Vec3d(p.x(), p.y(), p.z()); }
 
+// The point of triangle abc closest to p (Voronoi regions of its vertices, edges and face),
+// and its barycentric coordinates; a triangle without area gives its vertex nearest to p.
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                            Vec3* barycentric = nullptr);
+
 // Distance from p to triangle abc.
 double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 

@@ -110,42 +110,6 @@ bool overlap(const Box3& a, const Box3& b) {
 // ---------------------------------------------------------------------------------------------
 // Closest points (the quick facet test that seeds each Newton solve)
 
-// Closest point of triangle abc to p and its barycentric coordinates (Voronoi regions).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& bary) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) return bary = Vec3(1, 0, 0), a;
-    const Vec3 bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return bary = Vec3(0, 1, 0), b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-        const double v = d1 / (d1 - d3);
-        bary = Vec3(1 - v, v, 0);
-        return a + v * ab;
-    }
-    const Vec3 cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return bary = Vec3(0, 0, 1), c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-        const double w = d2 / (d2 - d6);
-        bary = Vec3(1 - w, 0, w);
-        return a + w * ac;
-    }
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        bary = Vec3(0, 1 - w, w);
-        return b + w * (c - b);
-    }
-    const double denom = va + vb + vc;
-    if (!(std::abs(denom) > 0.0)) return bary = Vec3(1, 0, 0), a;
-    const double v = vb / denom, w = vc / denom;
-    bary = Vec3(1 - v - w, v, w);
-    return a + v * ab + w * ac;
-}
-
 // Closest points of segments p0p1 and q0q1: parameters s (on p) and t (on q); the distance.
 double segmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1, double& s,
                       double& t) {
@@ -188,7 +152,7 @@ double segmentTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& 
         const double s0 = dp / (dp - dq);
         const Vec3 x = p + s0 * (q - p);
         Vec3 bx;
-        const Vec3 cx = closestOnTriangle(x, a, b, c, bx);
+        const Vec3 cx = closestPointOnTriangle(x, a, b, c, &bx);
         // Inside up to round-off (which grows for slivers: the Voronoi tests cancel).
         if ((cx - x).norm() <= 1e-9 * ((b - a).norm() + (c - a).norm())) {
             s = s0;
@@ -198,11 +162,11 @@ double segmentTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& 
     }
     double best = std::numeric_limits<double>::infinity();
     Vec3 bb;
-    const Vec3 cp = closestOnTriangle(p, a, b, c, bb);
+    const Vec3 cp = closestPointOnTriangle(p, a, b, c, &bb);
     best = (cp - p).norm();
     s = 0.0;
     bary = bb;
-    const Vec3 cq = closestOnTriangle(q, a, b, c, bb);
+    const Vec3 cq = closestPointOnTriangle(q, a, b, c, &bb);
     if ((cq - q).norm() < best) {
         best = (cq - q).norm();
         s = 1.0;
