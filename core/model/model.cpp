@@ -18,6 +18,12 @@ const SurfaceSpec* Model::findSurface(const std::string& name) const {
     return nullptr;
 }
 
+const MaterialSpec* Model::findMaterial(const std::string& name) const {
+    for (const auto& m : materials)
+        if (m.name == name) return &m;
+    return nullptr;
+}
+
 double modelTolerance(const Model& model) {
     if (model.tolerance) return *model.tolerance;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;

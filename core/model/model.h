@@ -9,6 +9,7 @@
 
 #include "geometry/error.h"
 #include "geometry/types.h"
+#include "io/fe_model.h"
 #include "model/kinds.h"
 #include "model/operations.h"
 
@@ -65,8 +66,74 @@ struct ExportSpec {
     std::string path;
     std::vector<std::string> surfaces;  // empty: all
     bool ascii = false;                 // STL only
+    // Element shape of the solver decks (.inp .bdf .fem): Quad4/Quad8 give quads where the mesh
+    // is still the structured grid and triangles elsewhere; Tri6/Quad8 have mid-side nodes on
+    // the exact surface. Other formats take Tri3 only.
+    ElementShape elements = ElementShape::Tri3;
 
     bool operator==(const ExportSpec&) const = default;
+};
+
+// "materials": {"S355": {"E": 2.1e11, "nu": 0.3, "rho": 7850, "yield": 3.55e8}}.
+struct MaterialSpec {
+    std::string name;
+    double youngsModulus = 0.0;         // "E" > 0
+    double poissonRatio = 0.0;          // "nu", in (-1, 0.5)
+    std::optional<double> density;      // "rho" > 0
+    std::optional<double> yieldStress;  // "yield" > 0
+
+    bool operator==(const MaterialSpec&) const = default;
+};
+
+enum class SupportKind { Fixed, Pinned, Dofs, Symmetry };
+
+// A support of the "analysis" section. Fixed/Pinned/Dofs hold the boundary or trimming curve of
+// `surface` nearest to `near` (the chain of flagged edges between junctions and corners);
+// Symmetry holds every node on the plane (within the model tolerance) in the symmetry
+// conditions of its normal, which must be along x, y or z.
+struct SupportSpec {
+    SupportKind kind = SupportKind::Fixed;
+    std::array<bool, 6> dofs{};          // the degrees of freedom held (from kind, or the list)
+    std::string surface;                 // Fixed, Pinned, Dofs
+    Vec3 near = Vec3::Zero();
+    Vec3 planePoint = Vec3::Zero();      // Symmetry
+    Vec3 planeNormal = Vec3(0, 0, 1);
+
+    bool operator==(const SupportSpec&) const = default;
+};
+
+enum class LoadKind { Pressure, Hydrostatic, Gravity, Force };
+
+struct LoadSpec {
+    LoadKind kind = LoadKind::Pressure;
+    std::string surface;                 // Pressure
+    std::optional<Vec3> near;            // Pressure: one region; unset: all kept regions of surface
+    double value = 0.0;                  // Pressure, along S_u x S_v when positive
+    double waterLevel = 0.0;             // Hydrostatic: z of the water plane
+    double density = 1025.0;             // Hydrostatic: sea water
+    double g = 9.81;                     // Hydrostatic
+    Vec3 acceleration = Vec3(0, 0, -9.81);  // Gravity
+    Vec3 point = Vec3::Zero();           // Force: applied at the nearest node
+    Vec3 force = Vec3::Zero();           // Force
+
+    bool operator==(const LoadSpec&) const = default;
+};
+
+struct LoadCaseSpec {
+    std::string name;
+    std::vector<LoadSpec> loads;
+
+    bool operator==(const LoadCaseSpec&) const = default;
+};
+
+// The "analysis" section: supports and load cases ("loads": one case named LOAD1; "cases": named).
+struct AnalysisSpec {
+    std::vector<SupportSpec> supports;
+    std::vector<LoadCaseSpec> cases;
+    bool namedCases = false;             // written back as "cases" rather than "loads"
+
+    bool empty() const { return supports.empty() && cases.empty(); }
+    bool operator==(const AnalysisSpec&) const = default;
 };
 
 struct Model {
@@ -76,11 +143,14 @@ struct Model {
     std::optional<double> tolerance;  // absolute; default 1e-9 x bounding-box diagonal
     std::vector<CurveSpec> curves;    // in file order
     std::vector<SurfaceSpec> surfaces;
+    std::vector<MaterialSpec> materials;  // in file order
     std::vector<OperationSpec> operations;
+    std::optional<AnalysisSpec> analysis;
     std::vector<ExportSpec> exports;
 
     const CurveSpec* findCurve(const std::string& name) const;
     const SurfaceSpec* findSurface(const std::string& name) const;
+    const MaterialSpec* findMaterial(const std::string& name) const;
     // Same in every field a model file holds.
     bool operator==(const Model&) const = default;
 };

@@ -83,7 +83,7 @@ TEST(ModelReader, CheckedSpecsGetTheReadersMessages) {
               "m.json: operations[2].near[1]: expected a finite number, got nan");
     EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), {}}),
               "m.json: operations[2].attributes: expected at least one of: material, thickness");
-    EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), {std::nullopt, -2.0}}),
+    EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), {.thickness = -2.0}}),
               "m.json: operations[2].attributes.thickness: must be > 0, got -2");
     ExtrudeSpec extrude;
     extrude.surface = "p";

@@ -1,0 +1,47 @@
+#pragma once
+// The "analysis" section resolved on an assembled FE mesh (model/fe_assembly.h): each support
+// to the nodes it holds, each load to element pressures, nodal forces or a gravity field, with
+// its resultant for the report's equilibrium check; and the one call an export goes through.
+#include <string>
+#include <vector>
+
+#include "io/fe_model.h"
+#include "model/document.h"
+#include "model/fe_assembly.h"
+#include "model/model.h"
+
+namespace shellforge {
+
+// Fills fe.supports and fe.cases from model.analysis (nothing when it has none). Throws
+// ModelError naming `fileName` and the JSON path of the support or load that cannot be resolved
+// (a surface left out of this export, no boundary curve near, no node on a symmetry plane, a
+// region without material or thickness under gravity, a material without density).
+void resolveAnalysis(const Model& model, const Evaluation& evaluation, const FeMeshMap& map,
+                     FeModel& fe, const std::string& fileName);
+
+// What the report states of the analysis: per support the nodes it holds, per load case the
+// resultant of each load and in total (on the Tri3 assembly of all surfaces).
+struct AnalysisSummary {
+    struct Support {
+        std::string name;
+        std::size_t nodes = 0;
+    };
+    struct Case {
+        std::string name;
+        std::vector<Vec3> loadTotals;  // one per load, in order
+        Vec3 total = Vec3::Zero();
+    };
+    std::vector<Support> supports;
+    std::vector<Case> cases;
+};
+AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluation,
+                                  const std::string& fileName);
+
+// Writes export `spec` of `model` to `path`: solver decks (.inp .bdf .fem) through
+// assembleFeMesh + resolveAnalysis + writeFeModel, the other formats through flattenSurfaces +
+// writeMesh. The CLI and the GUI both export through here. Throws ModelError (model problems)
+// or MeshIoError (the file).
+void writeExport(const Model& model, const Evaluation& evaluation, const ExportSpec& spec,
+                 const std::string& path, const std::string& fileName);
+
+}  // namespace shellforge
