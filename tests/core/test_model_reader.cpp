@@ -34,6 +34,12 @@ const char* kMinimal = R"({"shellforge": 1, "surfaces": {"p": {"type": "plane", 
 
 }  // namespace
 
+RegionAttributes thinnerThanNothing() {
+    RegionAttributes a;
+    a.thickness = -2.0;
+    return a;
+}
+
 TEST(ModelReader, EveryExampleRoundTrips) {
     const auto files = examples();
     ASSERT_GE(files.size(), 4u);
@@ -83,7 +89,7 @@ TEST(ModelReader, CheckedSpecsGetTheReadersMessages) {
               "m.json: operations[2].near[1]: expected a finite number, got nan");
     EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), {}}),
               "m.json: operations[2].attributes: expected at least one of: material, thickness");
-    EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), {.thickness = -2.0}}),
+    EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), thinnerThanNothing()}),
               "m.json: operations[2].attributes.thickness: must be > 0, got -2");
     ExtrudeSpec extrude;
     extrude.surface = "p";
