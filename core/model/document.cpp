@@ -146,6 +146,8 @@ OperationResult apply(const SetAttributesSpec& op, OperationRun& run) {
     Region& region = regionNear(op.surface, op.near, run);
     if (op.attributes.material) region.attributes.material = op.attributes.material;
     if (op.attributes.thickness) region.attributes.thickness = op.attributes.thickness;
+    if (op.attributes.offset) region.attributes.offset = op.attributes.offset;
+    if (op.attributes.wetted) region.attributes.wetted = op.attributes.wetted;
     return {};
 }
 

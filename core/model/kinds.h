@@ -9,6 +9,7 @@
 #include <string_view>
 #include <utility>
 
+#include "io/fe_model.h"
 #include "ops/extrude_direction.h"
 
 namespace shellforge {
@@ -51,6 +52,16 @@ struct KindNames<ExtrudeDirection> {
     static constexpr std::array<std::pair<ExtrudeDirection, std::string_view>, 2> table{{
         {ExtrudeDirection::Out, "out"},
         {ExtrudeDirection::In, "in"},
+    }};
+};
+
+template <>
+struct KindNames<ElementShape> {
+    static constexpr std::array<std::pair<ElementShape, std::string_view>, 4> table{{
+        {ElementShape::Tri3, "tri3"},
+        {ElementShape::Tri6, "tri6"},
+        {ElementShape::Quad4, "quad4"},
+        {ElementShape::Quad8, "quad8"},
     }};
 };
 

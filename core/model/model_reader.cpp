@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/fe_writers.h"
 #include "io/mesh_io.h"
 #include "model/internal/model_json.h"
 #include "model/model.h"
@@ -217,15 +218,16 @@ namespace {
 
 ExportSpec readExport(const Reader& r, const Json& j, const std::string& path, const Model& model) {
     r.expectObject(j, path);
-    r.onlyKeys(j, path, {"path", "surfaces", "ascii"});
+    r.onlyKeys(j, path, {"path", "surfaces", "ascii", "elements"});
     ExportSpec e;
     e.path = r.string(r.required(j, path, "path"), Reader::child(path, "path"));
     if (e.path.empty()) r.fail(Reader::child(path, "path"), "must not be empty");
     const auto format = formatFromPath(e.path);
-    if (!format) {
+    const auto deck = deckFormatFromPath(e.path);
+    if (!format && !deck) {
         const auto dot = e.path.find_last_of('.');
         const std::string ext = dot == std::string::npos ? std::string("(none)") : "\"" + e.path.substr(dot) + "\"";
-        r.fail(Reader::child(path, "path"), "unknown extension " + ext + " (expected .obj, .stl, .vtk, .msh or .inp)");
+        r.fail(Reader::child(path, "path"), "unknown extension " + ext + " (expected .obj, .stl, .vtk, .msh, .inp, .bdf or .fem)");
     }
     if (j.contains("surfaces")) {
         const Json& s = j["surfaces"];
@@ -235,7 +237,15 @@ ExportSpec readExport(const Reader& r, const Json& j, const std::string& path, c
     }
     if (j.contains("ascii")) {
         e.ascii = r.boolean(j["ascii"], Reader::child(path, "ascii"));
-        if (*format != MeshFormat::Stl) r.fail(Reader::child(path, "ascii"), "applies to .stl exports only");
+        if (format != MeshFormat::Stl) r.fail(Reader::child(path, "ascii"), "applies to .stl exports only");
+    }
+    if (j.contains("elements")) {
+        const std::string ep = Reader::child(path, "elements");
+        const auto shape = kindFromName<ElementShape>(r.string(j["elements"], ep));
+        if (!shape) r.fail(ep, "expected one of " + kindNameList<ElementShape>() + ", got " + j["elements"].dump());
+        if (!deck && *shape != ElementShape::Tri3)
+            r.fail(ep, "applies to solver decks (.inp, .bdf, .fem) only; other formats hold 3-node triangles");
+        e.elements = *shape;
     }
     return e;
 }
@@ -268,7 +278,8 @@ Model parseModel(const std::string& text, const std::string& fileName) {
     }
     const Reader r(fileName);
     r.expectObject(root, "(top level)");
-    r.onlyKeys(root, "", {"shellforge", "name", "units", "tolerance", "curves", "surfaces", "operations", "export"});
+    r.onlyKeys(root, "", {"shellforge", "name", "units", "tolerance", "curves", "surfaces", "materials", "operations",
+                         "analysis", "export"});
     Model m;
     const Json& version = r.required(root, "", "shellforge");
     m.schema = r.integer(version, "shellforge", 1);
@@ -287,11 +298,14 @@ Model parseModel(const std::string& text, const std::string& fileName) {
         for (auto it = root["surfaces"].begin(); it != root["surfaces"].end(); ++it)
             m.surfaces.push_back(readSurface(r, it.value(), "surfaces." + it.key(), it.key(), m));
     }
+    // Before the operations: set_attributes names materials.
+    if (root.contains("materials")) m.materials = readMaterials(r, root["materials"]);
     if (root.contains("operations")) {
         r.expectArray(root["operations"], "operations");
         for (std::size_t i = 0; i < root["operations"].size(); ++i)
             m.operations.push_back(readOperation(r, root["operations"][i], Reader::item("operations", i), m));
     }
+    if (root.contains("analysis")) m.analysis = readAnalysis(r, root["analysis"], m);
     if (root.contains("export")) {
         r.expectArray(root["export"], "export");
         for (std::size_t i = 0; i < root["export"].size(); ++i)

@@ -112,15 +112,18 @@ std::string writeModelJson(const Model& model) {
     Json surfaces = Json::object();
     for (const auto& s : model.surfaces) surfaces[s.name] = surfaceJson(s);
     root["surfaces"] = surfaces;
+    if (!model.materials.empty()) root["materials"] = materialsJson(model.materials);
     Json operations = Json::array();
     for (const auto& o : model.operations) operations.push_back(operationJson(o));
     root["operations"] = operations;
+    if (model.analysis) root["analysis"] = analysisJson(*model.analysis);
     Json exports = Json::array();
     for (const auto& e : model.exports) {
         Json j;
         j["path"] = e.path;
         if (!e.surfaces.empty()) j["surfaces"] = e.surfaces;
         if (e.ascii) j["ascii"] = true;
+        if (e.elements != ElementShape::Tri3) j["elements"] = kindName(e.elements);
         exports.push_back(j);
     }
     root["export"] = exports;

@@ -66,10 +66,27 @@ SetAttributesSpec readSpec(std::type_identity<SetAttributesSpec>, const Reader& 
     const Json& a = r.required(j, path, "attributes");
     const std::string ap = Reader::child(path, "attributes");
     r.expectObject(a, ap);
-    r.onlyKeys(a, ap, {"material", "thickness"});
-    if (a.empty()) r.fail(ap, "expected at least one of: material, thickness");
-    if (a.contains("material")) o.attributes.material = r.string(a["material"], Reader::child(ap, "material"));
+    r.onlyKeys(a, ap, {"material", "thickness", "offset", "wetted"});
+    if (a.empty()) r.fail(ap, "expected at least one of: material, thickness, offset, wetted");
+    if (a.contains("material")) {
+        const std::string mp = Reader::child(ap, "material");
+        o.attributes.material = r.string(a["material"], mp);
+        if (!model.findMaterial(*o.attributes.material)) {
+            std::string known;
+            for (const auto& m : model.materials) known += (known.empty() ? "" : ", ") + m.name;
+            r.fail(mp, "material \"" + *o.attributes.material + "\" is not defined in \"materials\"" +
+                           (known.empty() ? std::string(" (the model defines none)") : " (defined: " + known + ")"));
+        }
+    }
     if (a.contains("thickness")) o.attributes.thickness = r.positive(a, ap, "thickness");
+    o.attributes.offset = r.optionalNumber(a, ap, "offset");
+    if (a.contains("wetted")) {
+        const std::string wp = Reader::child(ap, "wetted");
+        const std::string side = r.string(a["wetted"], wp);
+        if (side == "normal") o.attributes.wetted = WettedSide::Normal;
+        else if (side == "opposite") o.attributes.wetted = WettedSide::Opposite;
+        else r.fail(wp, "expected \"normal\" (the sea on the side of S_u x S_v) or \"opposite\", got \"" + side + "\"");
+    }
     return o;
 }
 
@@ -79,6 +96,8 @@ void writeSpec(const SetAttributesSpec& o, Json& j) {
     Json a = Json::object();
     if (o.attributes.material) a["material"] = *o.attributes.material;
     if (o.attributes.thickness) a["thickness"] = *o.attributes.thickness;
+    if (o.attributes.offset) a["offset"] = *o.attributes.offset;
+    if (o.attributes.wetted) a["wetted"] = *o.attributes.wetted == WettedSide::Normal ? "normal" : "opposite";
     j["attributes"] = a;
 }
 

@@ -83,6 +83,8 @@ Json surfaceJson(const EvaluatedSurface& s) {
         Json attributes = Json::object();
         if (r.attributes.material) attributes["material"] = *r.attributes.material;
         if (r.attributes.thickness) attributes["thickness"] = *r.attributes.thickness;
+        if (r.attributes.offset) attributes["offset"] = *r.attributes.offset;
+        if (r.attributes.wetted) attributes["wetted"] = *r.attributes.wetted == WettedSide::Normal ? "normal" : "opposite";
         j["attributes"] = attributes;
         regions.push_back(j);
     }

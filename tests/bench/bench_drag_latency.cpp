@@ -49,6 +49,7 @@ std::string benchModel(bool withIntersection) {
     "pontoon": {"type": "plane", "origin": [0, 10, -10], "u": [40, 0, 0], "v": [0, 10, 0],
                 "segments": [60, 36]}
   },
+  "materials": {"S355": {"E": 2.1e11, "nu": 0.3, "rho": 7850}},
   "operations": [)" +
            ops + R"(],
   "export": []

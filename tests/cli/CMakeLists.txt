@@ -105,7 +105,7 @@ bad_model(schema_version [[shellforge: schema version 2 is not supported \(this 
 bad_model(undefined_curve [[surfaces\.deck\.boundary\[2\]: curve "topp" is not defined]] CHECK)
 bad_model(undefined_surface_op [[operations\[0\]\.surface: surface "plat" is not defined]] CHECK)
 bad_model(undefined_surface_export [[export\[0\]\.surfaces\[1\]: surface "deck" is not defined]] CHECK)
-bad_model(unknown_extension [[export\[0\]\.path: unknown extension "\.step" \(expected \.obj, \.stl, \.vtk, \.msh or \.inp\)]] CHECK)
+bad_model(unknown_extension [[export\[0\]\.path: unknown extension "\.step" \(expected \.obj, \.stl, \.vtk, \.msh, \.inp, \.bdf or \.fem\)]] CHECK)
 # Found while evaluating (run only: check validates the file, it does not build the geometry).
 bad_model(arc_off_radius [[curves\.a1: end point is at distance 2 from center but start is at 1 ]])
 bad_model(coons_gap [[surfaces\.deck: curves "bottom" and "right" do not meet: gap 0\.5]])

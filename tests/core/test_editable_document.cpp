@@ -324,7 +324,7 @@ TEST(EditableDocument, AddedOperationsGetTheReadersMessages) {
               "deck_plates.json: operations[2].spacing: must be > 0, got 0");
     EXPECT_EQ(refusal(IntersectSpec{{"column", "nothere"}, {}, {}}),
               "deck_plates.json: operations[2].surfaces[1]: surface \"nothere\" is not defined");
-    EXPECT_EQ(refusal(SetAttributesSpec{"column", Vec3::Zero(), {"steel", 0.0}}),
+    EXPECT_EQ(refusal(SetAttributesSpec{"column", Vec3::Zero(), {"S355", 0.0}}),
               "deck_plates.json: operations[2].attributes.thickness: must be > 0, got 0");
     ExtrudeSpec extrude;
     extrude.surface = "deck_south";

@@ -32,13 +32,13 @@ std::string errorOf(const std::string& text) {
 const char* kMinimal = R"({"shellforge": 1, "surfaces": {"p": {"type": "plane", "origin": [0,0,0],
     "u": [1,0,0], "v": [0,1,0], "segments": [2,2]}}})";
 
-}  // namespace
-
 RegionAttributes thinnerThanNothing() {
     RegionAttributes a;
     a.thickness = -2.0;
     return a;
 }
+
+}  // namespace
 
 TEST(ModelReader, EveryExampleRoundTrips) {
     const auto files = examples();
@@ -88,7 +88,7 @@ TEST(ModelReader, CheckedSpecsGetTheReadersMessages) {
     EXPECT_EQ(errorOfOperation(RemoveRegionSpec{"p", Vec3(0, std::nan(""), 0)}),
               "m.json: operations[2].near[1]: expected a finite number, got nan");
     EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), {}}),
-              "m.json: operations[2].attributes: expected at least one of: material, thickness");
+              "m.json: operations[2].attributes: expected at least one of: material, thickness, offset, wetted");
     EXPECT_EQ(errorOfOperation(SetAttributesSpec{"p", Vec3::Zero(), thinnerThanNothing()}),
               "m.json: operations[2].attributes.thickness: must be > 0, got -2");
     ExtrudeSpec extrude;
@@ -167,7 +167,7 @@ TEST(ModelReader, ErrorsNameFileAndPath) {
               std::string::npos);
     EXPECT_EQ(errorOf(std::string(kMinimal).replace(std::string(kMinimal).size() - 1, 1,
                                                     R"(, "export": [{"path": "x.xyz"}]})")),
-              "m.json: export[0].path: unknown extension \".xyz\" (expected .obj, .stl, .vtk, .msh or .inp)");
+              "m.json: export[0].path: unknown extension \".xyz\" (expected .obj, .stl, .vtk, .msh, .inp, .bdf or .fem)");
     EXPECT_EQ(errorOf(std::string(kMinimal).replace(std::string(kMinimal).size() - 1, 1,
                                                     R"(, "operations": [{"op": "remove_region", "surface": "q", "near": [0,0,0]}]})")),
               "m.json: operations[0].surface: surface \"q\" is not defined");
@@ -180,4 +180,78 @@ TEST(ModelReader, MissingFile) {
     } catch (const ModelError& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/model.json: cannot open model file"), std::string::npos);
     }
+}
+
+namespace {
+
+// A plane with materials and an analysis section; `analysis` replaces the whole section.
+std::string analysisModel(const std::string& analysis, const std::string& materials =
+                              R"({"S355": {"E": 2.1e11, "nu": 0.3, "rho": 7850, "yield": 3.55e8}})") {
+    return R"({"shellforge": 1,
+      "surfaces": {"p": {"type": "plane", "origin": [0,0,0], "u": [1,0,0], "v": [0,1,0], "segments": [2,2]}},
+      "materials": )" + materials + R"(,
+      "operations": [{"op": "set_attributes", "surface": "p", "near": [0.5, 0.5, 0],
+                      "attributes": {"material": "S355", "thickness": 0.01, "offset": 0.005, "wetted": "opposite"}}],
+      "analysis": )" + analysis + R"(,
+      "export": [{"path": "p.bdf", "elements": "quad8"}]})";
+}
+
+}  // namespace
+
+TEST(ModelReader, MaterialsAnalysisAndElementShapesReadAndRoundTrip) {
+    const Model m = parseModel(analysisModel(R"({
+        "supports": [{"support": "fixed", "surface": "p", "near": [0, 0.5, 0]},
+                     {"support": [1, 3, 5], "surface": "p", "near": [1, 0.5, 0]},
+                     {"support": "symmetry", "plane": {"point": [0, 0, 0], "normal": [0, -2, 0]}}],
+        "cases": {"operating": [{"load": "pressure", "surface": "p", "value": 1e5},
+                                {"load": "gravity"}],
+                  "storm": [{"load": "hydrostatic", "water_level": 3},
+                            {"load": "force", "point": [1, 1, 0], "value": [0, 0, -10]}]}})"),
+                               "m.json");
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_EQ(m.materials[0].youngsModulus, 2.1e11);
+    EXPECT_EQ(m.materials[0].density.value_or(0), 7850.0);
+    EXPECT_EQ(m.materials[0].yieldStress.value_or(0), 3.55e8);
+    const auto& attributes = std::get<SetAttributesSpec>(m.operations[0]).attributes;
+    EXPECT_EQ(attributes.offset.value_or(0), 0.005);
+    EXPECT_EQ(attributes.wetted, WettedSide::Opposite);
+    ASSERT_TRUE(m.analysis);
+    ASSERT_EQ(m.analysis->supports.size(), 3u);
+    EXPECT_EQ(m.analysis->supports[0].dofs, (std::array<bool, 6>{true, true, true, true, true, true}));
+    EXPECT_EQ(m.analysis->supports[1].dofs, (std::array<bool, 6>{true, false, true, false, true, false}));
+    // Symmetry about y = 0: no y translation, no rotation about x or z.
+    EXPECT_EQ(m.analysis->supports[2].dofs, (std::array<bool, 6>{false, true, false, true, false, true}));
+    ASSERT_EQ(m.analysis->cases.size(), 2u);
+    EXPECT_EQ(m.analysis->cases[1].name, "storm");
+    EXPECT_EQ(m.analysis->cases[1].loads[0].density, 1025.0);
+    EXPECT_EQ(m.analysis->cases[0].loads[1].acceleration, Vec3(0, 0, -9.81));
+    EXPECT_EQ(m.exports[0].elements, ElementShape::Quad8);
+    const Model again = parseModel(writeModelJson(m), "m.json");
+    EXPECT_TRUE(again == m);
+    // One unnamed case is written back as "loads".
+    const Model single = parseModel(analysisModel(R"({"loads": [{"load": "gravity", "acceleration": [0, 0, -1]}]})"), "m.json");
+    EXPECT_EQ(single.analysis->cases[0].name, "LOAD1");
+    EXPECT_TRUE(parseModel(writeModelJson(single), "m.json") == single);
+}
+
+TEST(ModelReader, AnalysisErrorsNameThePath) {
+    EXPECT_EQ(errorOf(analysisModel(R"({"supports": [{"support": "clamped", "surface": "p", "near": [0,0,0]}]})")),
+              "m.json: analysis.supports[0].support: expected \"fixed\", \"pinned\", \"symmetry\" or a list of degrees of freedom 1-6, got \"clamped\"");
+    EXPECT_EQ(errorOf(analysisModel(R"({"supports": [{"support": [1, 7], "surface": "p", "near": [0,0,0]}]})")),
+              "m.json: analysis.supports[0].support[1]: must be a degree of freedom 1-6, got 7");
+    EXPECT_EQ(errorOf(analysisModel(R"({"supports": [{"support": "symmetry", "plane": {"point": [0,0,0], "normal": [1,1,0]}}]})")),
+              "m.json: analysis.supports[0].plane.normal: a symmetry plane's normal must be along x, y or z (got (1, 1, 0)); for another plane, hold the degrees of freedom by a list");
+    EXPECT_EQ(errorOf(analysisModel(R"({"loads": [{"load": "pressure", "surface": "q", "value": 1}]})")),
+              "m.json: analysis.loads[0].surface: surface \"q\" is not defined");
+    EXPECT_EQ(errorOf(analysisModel(R"({"loads": [], "cases": {}})")),
+              "m.json: analysis: give either \"loads\" (one load case) or \"cases\" (named load cases), not both");
+    EXPECT_EQ(errorOf(analysisModel(R"({"cases": {"storm": []}})")),
+              "m.json: analysis.cases.storm: a load case needs at least one load");
+    EXPECT_EQ(errorOf(analysisModel(R"({})", R"({"S355": {"E": 2.1e11, "nu": 0.5}})")),
+              "m.json: materials.S355.nu: must be in (-1, 0.5), got 0.5");
+    EXPECT_EQ(errorOf(analysisModel(R"({})", R"({"S275": {"E": 2.1e11, "nu": 0.3}})")),
+              "m.json: operations[0].attributes.material: material \"S355\" is not defined in \"materials\" (defined: S275)");
+    std::string stl = analysisModel(R"({})");
+    stl.replace(stl.find("p.bdf"), 5, "p.stl");
+    EXPECT_EQ(errorOf(stl), "m.json: export[0].elements: applies to solver decks (.inp, .bdf, .fem) only; other formats hold 3-node triangles");
 }

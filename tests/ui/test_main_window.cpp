@@ -566,7 +566,7 @@ void TestMainWindow::setAttributesToolUsesThePrompt() {
     m_window->setAttributesPrompt([&](const QString& region, const RegionAttributes&) {
         asked = region;
         RegionAttributes a;
-        a.material = "S460";
+        a.material = "S275";
         a.thickness = 0.04;
         return std::optional<RegionAttributes>(a);
     });
@@ -576,7 +576,7 @@ void TestMainWindow::setAttributesToolUsesThePrompt() {
     QCOMPARE(asked, QString("deck_south region 0"));
     const Evaluation* ev = m_window->session()->document().evaluation();
     const Region& region = ev->findSurface("deck_south")->mesh.regions()[0];
-    QCOMPARE(region.attributes.material.value_or(""), std::string("S460"));
+    QCOMPARE(region.attributes.material.value_or(""), std::string("S275"));
     QCOMPARE(region.attributes.thickness.value_or(0), 0.04);
 }
 

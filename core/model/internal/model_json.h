@@ -164,6 +164,12 @@ SurfaceSpec readSurface(const Reader& r, const Json& j, const std::string& path,
 Json curveJson(const CurveSpec& c);
 Json surfaceJson(const SurfaceSpec& s);
 
+// analysis_spec.cpp: the "materials" and "analysis" sections.
+std::vector<MaterialSpec> readMaterials(const Reader& r, const Json& j);
+AnalysisSpec readAnalysis(const Reader& r, const Json& j, const Model& model);
+Json materialsJson(const std::vector<MaterialSpec>& materials);
+Json analysisJson(const AnalysisSpec& analysis);
+
 // operations.cpp: one entry of "operations", through the registry.
 OperationSpec readOperation(const Reader& r, const Json& j, const std::string& path, const Model& model);
 Json operationJson(const OperationSpec& op);
