@@ -129,6 +129,9 @@ int runModel(const Options& o) {
     const fs::path reportPath = o.report.empty() ? outDir / "report.json" : fs::path(o.report);
 
     Evaluation ev;
+    AnalysisSummary analysis;
+    std::vector<std::string> written;
+    double exportSeconds = 0.0;
     try {
         ev = evaluateModel(model, eo);
         // Check every export's folder before writing any file, so a bad path writes nothing.
@@ -138,29 +141,26 @@ int runModel(const Options& o) {
             if (!fs::is_directory(folder))
                 throw ModelError(o.input + ": export[" + std::to_string(i) + "].path: folder " + folder.string() + " does not exist");
         }
+        // Supports and loads are resolved before any file is written: one that cannot be
+        // resolved fails the run with nothing written.
+        analysis = summarizeAnalysis(model, ev, o.input);
+        const auto tExport = SteadyClock::now();
+        for (std::size_t i = 0; i < model.exports.size(); ++i) {
+            const auto& e = model.exports[i];
+            try {
+                writeExport(model, ev, e, (outDir / e.path).string(), o.input);
+            } catch (const MeshIoError& err) {
+                throw ModelError(o.input + ": export[" + std::to_string(i) + "].path: " + err.what());
+            }
+            written.push_back(e.path);
+        }
+        exportSeconds = secondsSince(tExport);
     } catch (const std::exception& e) {
         writeFileAtomically(reportPath.string(), failureReportJson(model.name, e.what()));
         throw;
     }
-
-    std::vector<std::string> written;
-    const auto tExport = SteadyClock::now();
-    for (std::size_t i = 0; i < model.exports.size(); ++i) {
-        const auto& e = model.exports[i];
-        const fs::path target = outDir / e.path;
-        WriteOptions wo;
-        wo.stlAscii = e.ascii;
-        wo.title = model.name;
-        try {
-            writeMesh(target.string(), flattenSurfaces(ev, e.surfaces, std::max(ev.tolerance, 1e-12)), wo);
-        } catch (const MeshIoError& err) {
-            throw ModelError(o.input + ": export[" + std::to_string(i) + "].path: " + err.what());
-        }
-        written.push_back(e.path);
-    }
-    const double exportSeconds = secondsSince(tExport);
     const double total = secondsSince(t0);
-    writeFileAtomically(reportPath.string(), reportJson(model, ev, written, total));
+    writeFileAtomically(reportPath.string(), reportJson(model, ev, written, total, analysis));
     // Warnings go to stderr even with --quiet: a regression run must not miss them.
     for (const auto& w : operationWarnings(ev)) std::cerr << "warning: " << o.input << ": " << w << "\n";
 

@@ -57,6 +57,7 @@ shellforge_core_part(shellforge_model
   model/model_reader.cpp
   model/model_writer.cpp
   model/analysis_spec.cpp
+  model/analysis.cpp
   model/operations.cpp
   model/handles.cpp
   model/document.cpp

@@ -29,7 +29,9 @@
 
 #include "attributes_dialog.h"
 #include "geometry/stroke.h"
+#include "io/fe_writers.h"
 #include "io/mesh_io.h"
+#include "model/analysis.h"
 #include "model/ray_cast.h"
 #include "messages_panel.h"
 #include "model_tree.h"
@@ -233,8 +235,8 @@ void MainWindow::createActions() {
         const QString base = QFileInfo(m_session->filePath()).completeBaseName();
         const QString path = QFileDialog::getSaveFileName(
             this, tr("Export mesh"), base.isEmpty() ? QString("model.msh") : base + ".msh",
-            tr("Gmsh MSH 4.1 (*.msh);;Abaqus INP (*.inp);;VTK legacy (*.vtk);;Wavefront OBJ "
-               "(*.obj);;STL (*.stl)"));
+            tr("Gmsh MSH 4.1 (*.msh);;Abaqus/CalculiX INP (*.inp);;Nastran BDF (*.bdf);;Sesam FEM "
+               "(*.fem);;VTK legacy (*.vtk);;Wavefront OBJ (*.obj);;STL (*.stl)"));
         if (!path.isEmpty()) exportMesh(path);
     });
     m_quitAction = new QAction(tr("&Quit"), this);
@@ -404,21 +406,22 @@ bool MainWindow::exportMesh(const QString& path) {
                     tr("Nothing to export: the model has not evaluated successfully"));
         return false;
     }
-    if (!formatFromPath(path.toStdString())) {
-        showMessage(
-            MessageLevel::Error,
-            tr("Cannot export %1: unknown extension (expected .obj, .stl, .vtk, .msh or .inp)")
-                .arg(path));
+    if (!formatFromPath(path.toStdString()) && !deckFormatFromPath(path.toStdString())) {
+        showMessage(MessageLevel::Error,
+                    tr("Cannot export %1: unknown extension (expected .obj, .stl, .vtk, .msh, "
+                       ".inp, .bdf or .fem)")
+                        .arg(path));
         return false;
     }
     if (m_session->document().hasError())
         showMessage(MessageLevel::Warning,
                     tr("The model fails to evaluate: exporting the last good result"));
     try {
-        WriteOptions options;
-        options.title = m_session->document().model().name;
-        writeMesh(path.toStdString(), flattenSurfaces(*ev, {}, std::max(ev->tolerance, 1e-12)),
-                  options);
+        // The CLI's export path: solver decks with the model's analysis, meshes as they are.
+        ExportSpec spec;
+        spec.path = path.toStdString();
+        const Model& model = m_session->document().model();
+        writeExport(model, *ev, spec, spec.path, m_session->filePath().toStdString());
     } catch (const std::exception& e) {
         showMessage(MessageLevel::Error, tr("Cannot export %1: %2").arg(path, qs(e.what())));
         return false;

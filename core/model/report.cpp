@@ -97,10 +97,41 @@ Json surfaceJson(const EvaluatedSurface& s) {
     return j;
 }
 
+
+
+Json vecJson(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+std::string_view loadName(LoadKind kind) {
+    switch (kind) {
+        case LoadKind::Pressure: return "pressure";
+        case LoadKind::Hydrostatic: return "hydrostatic";
+        case LoadKind::Gravity: return "gravity";
+        case LoadKind::Force: return "force";
+    }
+    return "?";
+}
+
+// Per support the nodes it holds, per load case each load's resultant and the case's: what the
+// analyst checks equilibrium against before running the solver.
+Json analysisJson(const AnalysisSpec& spec, const AnalysisSummary& summary) {
+    Json supports = Json::array();
+    for (const auto& s : summary.supports) supports.push_back(Json{{"name", s.name}, {"nodes", s.nodes}});
+    Json cases = Json::array();
+    for (std::size_t c = 0; c < summary.cases.size(); ++c) {
+        Json loads = Json::array();
+        for (std::size_t l = 0; l < summary.cases[c].loadTotals.size(); ++l)
+            loads.push_back(Json{{"load", loadName(spec.cases.at(c).loads.at(l).kind)},
+                                 {"total_force", vecJson(summary.cases[c].loadTotals[l])}});
+        cases.push_back(Json{{"name", summary.cases[c].name}, {"loads", loads},
+                             {"total_force", vecJson(summary.cases[c].total)}});
+    }
+    return Json{{"supports", supports}, {"cases", cases}};
+}
+
 }  // namespace
 
 std::string reportJson(const Model& model, const Evaluation& ev, const std::vector<std::string>& exports,
-                       double totalSeconds) {
+                       double totalSeconds, const AnalysisSummary& analysis) {
     Json root;
     root["shellforge"] = kModelSchemaVersion;
     root["model"] = model.name;
@@ -113,6 +144,7 @@ std::string reportJson(const Model& model, const Evaluation& ev, const std::vect
     for (std::size_t i = 0; i < ev.operations.size(); ++i)
         operations.push_back(operationJson(model.operations.at(i), ev.operations[i]));
     root["operations"] = operations;
+    if (model.analysis) root["analysis"] = analysisJson(*model.analysis, analysis);
     root["exports"] = exports;
     return root.dump(2) + "\n";
 }
