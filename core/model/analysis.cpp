@@ -364,6 +364,37 @@ AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluati
     return summary;
 }
 
+AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, std::size_t caseIndex,
+                                const std::string& fileName) {
+    AnalysisPicture picture;
+    if (!model.analysis) return picture;
+    FeMeshMap map;
+    FeModel fe = assembleFeMesh(model, evaluation, {}, ElementShape::Tri3, fileName, &map);
+    resolveAnalysis(model, evaluation, map, fe, fileName);
+    for (const FeSupport& s : fe.supports) {
+        std::vector<Vec3> points;
+        for (int n : s.nodes) points.push_back(fe.nodes[std::size_t(n)]);
+        picture.supportPoints.push_back(std::move(points));
+    }
+    if (caseIndex >= fe.cases.size()) return picture;
+    const Resolver r{model, evaluation, map, fe, fileName};
+    std::vector<double> pressure(fe.elements.size(), 0.0);
+    const LoadCaseSpec& spec = model.analysis->cases[caseIndex];
+    for (std::size_t l = 0; l < spec.loads.size(); ++l) {
+        const FeLoad& load = fe.cases[caseIndex].loads[l];
+        if (spec.loads[l].kind == LoadKind::Hydrostatic) picture.waterLevels.push_back(spec.loads[l].waterLevel);
+        for (const FeElementPressure& p : load.pressures)
+            pressure[std::size_t(p.element)] += p.value * surfaceSign(r, p.element);
+        picture.total += load.total;
+    }
+    for (std::size_t e = 0; e < fe.elements.size(); ++e) {
+        if (pressure[e] == 0.0) continue;
+        for (int face : map.elements[e].faces)
+            if (face >= 0) picture.pressures.push_back({map.elements[e].surface, face, pressure[e]});
+    }
+    return picture;
+}
+
 void writeExport(const Model& model, const Evaluation& evaluation, const ExportSpec& spec, const std::string& path,
                  const std::string& fileName) {
     if (deckFormatFromPath(path)) {

@@ -37,6 +37,25 @@ struct AnalysisSummary {
 AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluation,
                                   const std::string& fileName);
 
+// What the viewport draws of the analysis: the nodes each support holds, the pressure of one
+// load case on every kept face (its pressure and hydrostatic loads summed; positive along the
+// surface's S_u x S_v, the side it pushes towards), and the water planes of its hydrostatic loads.
+struct AnalysisPicture {
+    std::vector<std::vector<Vec3>> supportPoints;  // per support, its nodes' positions
+    struct FacePressure {
+        int surface = 0;  // index into Evaluation::surfaces
+        int face = 0;     // face index of its ShellMesh
+        double value = 0.0;
+    };
+    std::vector<FacePressure> pressures;  // faces with a non-zero pressure
+    std::vector<double> waterLevels;      // z of each hydrostatic load's water plane
+    Vec3 total = Vec3::Zero();            // the case's resultant force
+};
+// Throws ModelError as resolveAnalysis does; an empty picture when the model has no analysis.
+// `caseIndex` past the last case gives the supports only.
+AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, std::size_t caseIndex,
+                                const std::string& fileName);
+
 // Writes export `spec` of `model` to `path`: solver decks (.inp .bdf .fem) through
 // assembleFeMesh + resolveAnalysis + writeFeModel, the other formats through flattenSurfaces +
 // writeMesh. The CLI and the GUI both export through here. Throws ModelError (model problems)
