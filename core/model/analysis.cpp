@@ -206,47 +206,69 @@ FeLoad pressureLoad(const Resolver& r, const LoadSpec& spec, const std::string& 
     return load;
 }
 
-// Is the side the element's normal points to inside the model? Counts the kept faces of every
-// surface a ray from just off the centroid along the normal crosses: odd is inside.
-bool normalPointsInside(const Resolver& r, int element) {
-    const FeElement& e = r.fe.elements[std::size_t(element)];
-    const Vec3 n = areaVector(r.fe, e).normalized();
-    const double step = std::max(r.ev.tolerance * 1e3, 1e-9);
-    int crossings = 0;
-    for (const EvaluatedSurface& s : r.ev.surfaces) {
-        Vec3 origin = centroid(r.fe, e) + step * n;
-        for (int hits = 0; hits < 10000; ++hits) {
-            const auto hit = s.mesh.rayCast(origin, n, 1e30, true);
-            if (!hit) break;
-            ++crossings;
-            origin = hit->point + step * n;
-        }
+// Directions spread evenly over the sphere (a Fibonacci lattice), for the escape test below.
+std::vector<Vec3> sphereDirections(int count) {
+    std::vector<Vec3> directions;
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < count; ++i) {
+        const double z = 1.0 - 2.0 * (i + 0.5) / count, r = std::sqrt(1.0 - z * z);
+        directions.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
     }
-    return crossings % 2 == 1;
+    return directions;
 }
 
-// Per element: +1 where the sea is on the side of the element's normal, -1 where opposite.
-// A region's "wetted" attribute names the side (relative to S_u x S_v); unset, the side that
-// faces away from the model's interior, voted by a few of the region's elements.
-std::vector<double> waterSides(const Resolver& r) {
-    std::vector<double> side(r.fe.elements.size(), 1.0);
+// Does the open space on the `side` (+1 / -1) of the element's normal reach infinity? A ray
+// from just off the centroid that meets no kept face of any surface says so. Ray parity would
+// not do: a deck plate over a pontoon is crossed once by a ray that is outside all along.
+bool sideEscapes(const Resolver& r, int element, double side, const std::vector<Vec3>& directions) {
+    const FeElement& e = r.fe.elements[std::size_t(element)];
+    const Vec3 a = areaVector(r.fe, e);
+    const Vec3 n = side * a.normalized();
+    const Vec3 origin = centroid(r.fe, e) + 1e-3 * std::sqrt(a.norm()) * n;
+    for (const Vec3& d : directions) {
+        if (d.dot(n) < 0.05) continue;
+        bool blocked = false;
+        for (std::size_t s = 0; s < r.ev.surfaces.size() && !blocked; ++s)
+            blocked = r.ev.surfaces[s].mesh.rayCast(origin, d, 1e30, true).has_value();
+        if (!blocked) return true;
+    }
+    return false;
+}
+
+// The side of a region the sea is on relative to S_u x S_v: its "wetted" attribute, else the
+// side open to infinity when only one is (a closed hull's outside), voted by a few elements;
+// 0 when neither is (an internal bulkhead: not wetted); +1 when both are (an open shell,
+// whose side the attribute should name).
+double regionWaterSide(const Resolver& r, const Region& region, const std::vector<int>& elements) {
+    if (region.attributes.wetted) return *region.attributes.wetted == WettedSide::Normal ? 1.0 : -1.0;
+    static const std::vector<Vec3> directions = sphereDirections(48);
+    int normalSide = 0, oppositeSide = 0, enclosed = 0;
+    const std::size_t step = std::max<std::size_t>(1, elements.size() / 3);
+    for (std::size_t k = 0; k < elements.size(); k += step) {
+        const double sign = surfaceSign(r, elements[k]);
+        const bool plus = sideEscapes(r, elements[k], 1.0, directions);
+        const bool minus = sideEscapes(r, elements[k], -1.0, directions);
+        if (plus && !minus) ++(sign > 0 ? normalSide : oppositeSide);
+        else if (minus && !plus) ++(sign > 0 ? oppositeSide : normalSide);
+        else if (!plus && !minus) ++enclosed;
+        else ++normalSide;
+    }
+    if (enclosed > normalSide + oppositeSide) return 0.0;
+    return oppositeSide > normalSide ? -1.0 : 1.0;
+}
+
+// Per element: +1 where the sea is on the side of the element's normal, -1 where opposite, 0
+// where the element is not wetted. Only regions with an element below the water are decided.
+std::vector<double> waterSides(const Resolver& r, double waterLevel) {
+    std::vector<double> side(r.fe.elements.size(), 0.0);
     std::map<std::pair<int, int>, std::vector<int>> byRegion;
     for (std::size_t e = 0; e < r.fe.elements.size(); ++e)
-        byRegion[{r.map.elements[e].surface, r.map.elements[e].region}].push_back(int(e));
+        if (centroid(r.fe, r.fe.elements[e]).z() < waterLevel)
+            byRegion[{r.map.elements[e].surface, r.map.elements[e].region}].push_back(int(e));
     for (const auto& [key, elements] : byRegion) {
         const Region& region = r.ev.surfaces[std::size_t(key.first)].mesh.regions()[std::size_t(key.second)];
-        std::optional<double> regionSide;  // relative to S_u x S_v
-        if (region.attributes.wetted) {
-            regionSide = *region.attributes.wetted == WettedSide::Normal ? 1.0 : -1.0;
-        } else {
-            int outward = 0, samples = 0;
-            for (std::size_t k = 0; k < elements.size(); k += std::max<std::size_t>(1, elements.size() / 5), ++samples) {
-                const bool inside = normalPointsInside(r, elements[k]);
-                outward += (inside ? -1 : 1) * int(surfaceSign(r, elements[k]));
-            }
-            regionSide = outward >= 0 ? 1.0 : -1.0;
-        }
-        for (int e : elements) side[std::size_t(e)] = *regionSide * surfaceSign(r, e);
+        const double regionSide = regionWaterSide(r, region, elements);
+        for (int e : elements) side[std::size_t(e)] = regionSide * surfaceSign(r, e);
     }
     return side;
 }
@@ -254,9 +276,9 @@ std::vector<double> waterSides(const Resolver& r) {
 FeLoad hydrostaticLoad(const Resolver& r, const LoadSpec& spec) {
     FeLoad load;
     load.kind = FeLoadKind::Hydrostatic;
-    const std::vector<double> side = waterSides(r);
+    const std::vector<double> side = waterSides(r, spec.waterLevel);
     for (std::size_t e = 0; e < r.fe.elements.size(); ++e) {
-        if (!regionKept(r.ev, r.map.elements[e])) continue;
+        if (side[e] == 0.0 || !regionKept(r.ev, r.map.elements[e])) continue;
         const double depth = spec.waterLevel - centroid(r.fe, r.fe.elements[e]).z();
         if (depth <= 0) continue;
         // The sea pushes from its side onto the shell: against the normal when the sea is on
