@@ -9,10 +9,12 @@
 // (columns 1-8, left-justified) and four 16-character data fields (4E16.8). A data record
 // with more than four items goes on in the following lines, whose identifier field is blank.
 // Text lines (DATE, TD* names) are read in A-format, 72 characters, the first 8 blank.
-// Every number, integers included, is written in exponent form with a decimal point,
-// right-aligned in its field with at least one blank before it: an E16.8 input field without a
+// Every number, integers included, is written in exponent form with a decimal point and the
+// most digits that fit in 15 characters, behind one blank: an E16.8 input field without a
 // decimal point has its last 8 digits read as the fraction, and the blank keeps readers that
-// split on blanks (FEDEM's, for one) reading the same numbers as the column-exact FORTRAN read.
+// split on blanks (FEDEM's, adapy's) reading the same numbers as the column-exact FORTRAN read.
+// That is 10 significant digits (9 with a minus sign or a three-digit exponent, 8 with both),
+// so integers up to 10 digits are exact.
 //
 // Numbering (SIF 6-65, 6-80, 6-56): internal node and element numbers run 1..N in FeModel
 // order, and the records of GNODE, GCOORD, GELMNT1 and GELREF1 follow that order. External
@@ -192,8 +194,9 @@ ElementData elementData(const FeModel& model) {
     for (std::size_t i = 0; i < model.elements.size(); ++i) {
         const FeElement& e = model.elements[i];
         const double offset = model.groups[std::size_t(e.group)].offset;
+        if (offset == 0.0) continue;
         const Vec3 n = unitNormal(model, e);
-        if (offset == 0.0 || n.isZero()) continue;
+        if (n.isZero()) continue;
         const Vec3 v = -offset * n;
         const std::array<double, 3> key = {v.x(), v.y(), v.z()};
         auto [it, added] = eccentricityNumber.emplace(key, int(data.eccentricities.size()) + 1);

@@ -10,3 +10,5 @@ shellforge_core_test(test_ops shellforge_ops test_surface_newton.cpp test_inters
 shellforge_core_test(test_imprint shellforge_ops test_imprint.cpp)
 shellforge_core_test(test_mesh_optimize shellforge_ops test_mesh_optimize.cpp)
 shellforge_core_test(test_extrude shellforge_core test_extrude.cpp)
+# Sesam FEM export (issue 13), read back by a strict reader of the record layout.
+shellforge_core_test(test_sesam shellforge_io test_sesam.cpp sesam_reader.cpp)

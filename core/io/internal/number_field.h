@@ -4,7 +4,6 @@
 // (at least 1). Shared by the deck writers (INP 20, BDF large field 16, Sesam 16 characters).
 #include <algorithm>
 #include <charconv>
-#include <cstring>
 #include <string>
 
 namespace shellforge::number_field {
@@ -24,24 +23,21 @@ inline std::string within(double v, std::size_t width) {
     return std::string(buffer, formatWithin(v, width, buffer));
 }
 
-// Exponent form for FORTRAN Ew.d fields (Sesam's 4E16.8): "d.dddE+XX" with an upper-case E and
-// always a decimal point -- an Ew.d input field without one has its last d digits read as the
-// fraction ("1E+00" read by E16.8 is 1e-8). The shortest round-trip mantissa if it fits in
-// `width`, else the most significant digits that fit; -0 is written as 0. Returns the length
-// (<= width for any finite value when width >= 9: "-1.0E-308").
+// Exponent form for FORTRAN Ew.d fields (Sesam's 4E16.8): "d.dddE+XX", upper-case E, always a
+// decimal point -- an Ew.d input field without one has its last d digits read as the fraction
+// ("1E+00" read by E16.8 is 1e-8) -- and the most fraction digits that fit in `width` (at least
+// one), so it reads back as the same double whenever its shortest form would fit, and every
+// field has the conventional look (" 1.000000000E+00"; DNV's own reader takes integer fields
+// only with 8 or 9 fraction digits). -0 is written as 0. Returns the length (<= width for any
+// finite value when width >= 9: "-1.0E-308").
 inline std::size_t formatExponentWithin(double v, std::size_t width, char* out) {
     constexpr std::size_t kRoom = 32;
     if (v == 0.0) v = 0.0;  // drops the sign of -0
-    auto result = std::to_chars(out, out + kRoom, v, std::chars_format::scientific);
-    char* e = std::find(out, result.ptr, 'e');
-    if (std::find(out, e, '.') == e) {  // "1e+00": one significant digit, give it its ".0"
-        std::memmove(e + 2, e, static_cast<std::size_t>(result.ptr - e));
-        e[0] = '.';
-        e[1] = '0';
-        result.ptr += 2;
-    }
-    for (int fraction = 15; static_cast<std::size_t>(result.ptr - out) > width && fraction > 1; --fraction)
+    std::to_chars_result result{out, std::errc{}};
+    for (int fraction = 16; fraction >= 1; --fraction) {
         result = std::to_chars(out, out + kRoom, v, std::chars_format::scientific, fraction);
+        if (static_cast<std::size_t>(result.ptr - out) <= width) break;
+    }
     std::replace(out, result.ptr, 'e', 'E');
     return static_cast<std::size_t>(result.ptr - out);
 }
