@@ -3,8 +3,11 @@
 // 16-character field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
+#include <map>
 #include <random>
 #include <sstream>
 
