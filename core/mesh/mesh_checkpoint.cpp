@@ -41,7 +41,8 @@ void MeshCheckpoint::keepStar(TriMesh::VertexHandle v) {
             m_keptEdges.push_back({e, mesh.edge(e), mesh.status(e), m_shell.edgeFlags(e)});
         const auto f = mesh.face_handle(h);
         if (f.is_valid() && std::size_t(f.idx()) < m_faces)
-            m_keptFaces.push_back({f, mesh.face(f), mesh.status(f), m_shell.faceRegion(f)});
+            m_keptFaces.push_back({f, mesh.face(f), mesh.status(f), m_shell.faceRegion(f),
+                                    m_shell.structuredCell(f)});
     }
 }
 
@@ -88,6 +89,7 @@ void MeshCheckpoint::restore() {
         mesh.face(s.handle) = s.item;
         mesh.status(s.handle) = s.status;
         m_shell.setFaceRegion(s.handle, s.region);
+        m_shell.setStructuredCell(s.handle, s.cell);
     }
     // Faces outside the stars hold their region from before the edit; those in a star were
     // restored above with the same value.

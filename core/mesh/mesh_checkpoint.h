@@ -4,19 +4,20 @@
 // back exactly what was there and drops every element added since.
 //
 // "Exactly": the same element arrays (deleted entries included, so every handle means what it
-// meant), connectivity, status, positions, (u,v), edge flags, face regions, the region list and
-// the face R-tree's contents (the tree's shape may differ; what a query finds does not). An
-// R-tree that was empty when the checkpoint was opened (built by the edit) is empty again.
+// meant), connectivity, status, positions, (u,v), edge flags, face regions and structured
+// cells, the region list and the face R-tree's contents (the tree's shape may differ; what a
+// query finds does not). An R-tree that was empty when the checkpoint was opened (built by the
+// edit) is empty again.
 //
 // What keepStar(v) covers: v itself (position, (u,v), outgoing half-edge, status), every edge
 // at v (both half-edges: face, vertex, next, prev; status, flags) and every face at v (its
-// half-edge, status, region). OpenMesh's add_face, delete_face, delete_vertex, collapse and
-// flip change only the elements of the stars of the vertices they work on (for a collapse of
-// v0 onto v1: the vertices of the faces at v0), so an edit that hands over every existing
-// vertex it deletes, moves or connects to, before it does, is undone exactly. A test counts as
-// an edit too: is_collapse_ok tags the one-rings of both ends of the edge (the TAGGED status
-// bit, left set). Handing a vertex over again, after the edit changed it, is harmless: the
-// first state kept is the one restored.
+// half-edge, status, region, structured cell). OpenMesh's add_face, delete_face,
+// delete_vertex, collapse and flip change only the elements of the stars of the vertices they
+// work on (for a collapse of v0 onto v1: the vertices of the faces at v0), so an edit that
+// hands over every existing vertex it deletes, moves or connects to, before it does, is undone
+// exactly. A test counts as an edit too: is_collapse_ok tags the one-rings of both ends of the
+// edge (the TAGGED status bit, left set). Handing a vertex over again, after the edit changed
+// it, is harmless: the first state kept is the one restored.
 // Faces the edit relabels beyond the stars (finding regions again) go to keepRegions.
 //
 // Preconditions: one open checkpoint per mesh at a time (it records the R-tree's edits); the
@@ -70,6 +71,7 @@ private:
         TriMesh::Face item;
         OpenMesh::Attributes::StatusInfo status;
         int region;
+        int cell;  // structuredCell
     };
 
     ShellMesh& m_shell;

@@ -17,6 +17,7 @@ ShellMesh::ShellMesh() : m_mesh(std::make_unique<TriMesh>()) {
     m_mesh->add_property(m_uv, "shellforge:uv");
     m_mesh->add_property(m_edgeFlags, "shellforge:edge_flags");
     m_mesh->add_property(m_region, "shellforge:region");
+    m_mesh->add_property(m_cell, "shellforge:structured_cell");
 }
 namespace {
 // Spare capacity a mesh keeps in its element arrays: local edits (an intersection's band, an
@@ -47,11 +48,13 @@ ShellMesh::ShellMesh(const ShellMesh& other) : ShellMesh() {
         to.property(m_uv).data_vector() = from.property(other.m_uv).data_vector();
         to.property(m_edgeFlags).data_vector() = from.property(other.m_edgeFlags).data_vector();
         to.property(m_region).data_vector() = from.property(other.m_region).data_vector();
+        to.property(m_cell).data_vector() = from.property(other.m_cell).data_vector();
     } else {
         m_mesh = std::make_unique<TriMesh>(from);
         m_uv = other.m_uv;
         m_edgeFlags = other.m_edgeFlags;
         m_region = other.m_region;
+        m_cell = other.m_cell;
     }
     m_regions = other.m_regions;
     m_faceIndex = other.m_faceIndex;

@@ -92,6 +92,14 @@ public:
     int faceRegion(TriMesh::FaceHandle f) const { return m_mesh->property(m_region, f); }
     void setFaceRegion(TriMesh::FaceHandle f, int region) { m_mesh->property(m_region, f) = region; }
 
+    // The structured grid cell a face is half of (cell index + 1; meshStructured sets it), 0
+    // for any other face. Two live faces of one cell sharing an edge are the cell's quad (the
+    // FE export's Quad4/Quad8). New faces get 0 (OpenMesh value-initialises the property), so
+    // only edits that keep a face's handle but change its vertices (collapse, split, flip)
+    // have to clear it, and they do.
+    int structuredCell(TriMesh::FaceHandle f) const { return m_mesh->property(m_cell, f); }
+    void setStructuredCell(TriMesh::FaceHandle f, int cell) { m_mesh->property(m_cell, f) = cell; }
+
     std::vector<Region>& regions() { return m_regions; }
     const std::vector<Region>& regions() const { return m_regions; }
 
@@ -162,6 +170,7 @@ private:
     OpenMesh::VPropHandleT<Vec2> m_uv;
     OpenMesh::EPropHandleT<std::uint8_t> m_edgeFlags;
     OpenMesh::FPropHandleT<int> m_region;
+    OpenMesh::FPropHandleT<int> m_cell;
     std::vector<Region> m_regions;
     FaceIndex m_faceIndex;
     double m_periodU = 0.0, m_periodV = 0.0;

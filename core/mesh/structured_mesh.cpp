@@ -169,10 +169,14 @@ VertexNumbering numberVertices(const NodeGrid& grid, const GridWelds& welds,
 // The triangles as vertex numbers, counter-clockwise in (u,v) so the face normal follows
 // su x sv: each quad split by its shorter 3D diagonal, a quad with a welded edge (at a pole)
 // one triangle, a quad welded to a segment none.
+// `cells` gets, per triangle, its cell's index + 1 when the cell is split in two (the pair the
+// FE export merges back into a quad), else 0.
 std::vector<std::array<int, 3>> gridTriangles(const NodeGrid& grid, const std::vector<Vec3>& points,
-                                              const std::vector<int>& vertexOf) {
+                                              const std::vector<int>& vertexOf,
+                                              std::vector<int>& cells) {
     std::vector<std::array<int, 3>> triangles;
     triangles.reserve(2 * std::size_t(grid.nu) * std::size_t(grid.nv));
+    cells.reserve(triangles.capacity());
     std::array<int, 4> ring{};
     for (int j = 0; j < grid.nv; ++j) {
         for (int i = 0; i < grid.nu; ++i) {
@@ -185,7 +189,10 @@ std::vector<std::array<int, 3>> gridTriangles(const NodeGrid& grid, const std::v
             if (n > 1 && ring[0] == ring[std::size_t(n - 1)]) --n;
             if (n == 3) {
                 triangles.push_back({ring[0], ring[1], ring[2]});
+                cells.push_back(0);
             } else if (n == 4) {
+                const int cell = j * grid.nu + i + 1;
+                cells.insert(cells.end(), {cell, cell});
                 const double ac = (points[corner[0]] - points[corner[2]]).squaredNorm();
                 const double bd = (points[corner[1]] - points[corner[3]]).squaredNorm();
                 // Ties (a cylinder's quads are rectangles) go to the a-c diagonal every time.
@@ -226,7 +233,8 @@ FaceIndex indexTriangles(const std::vector<std::array<int, 3>>& triangles,
 // non-manifold: a surface folded onto itself within tolerance).
 bool addVerticesAndFaces(ShellMesh& result, const NodeGrid& grid, const std::vector<Vec3>& points,
                          const VertexNumbering& numbering,
-                         const std::vector<std::array<int, 3>>& triangles) {
+                         const std::vector<std::array<int, 3>>& triangles,
+                         const std::vector<int>& cells) {
     TriMesh& mesh = result.mesh();
     const std::size_t quads = std::size_t(grid.nu) * std::size_t(grid.nv);
     result.reserveRoom(numbering.gridOfVertex.size(), 3 * quads + std::size_t(grid.nu + grid.nv),
@@ -236,10 +244,16 @@ bool addVerticesAndFaces(ShellMesh& result, const NodeGrid& grid, const std::vec
         result.setUv(vh, grid.uv(grid.column(g), grid.row(g)));
     }
     bool allFacesAdded = true;
-    for (const auto& t : triangles)
-        allFacesAdded &= mesh.add_face(mesh.vertex_handle(t[0]), mesh.vertex_handle(t[1]),
-                                       mesh.vertex_handle(t[2]))
-                             .is_valid();
+    for (std::size_t k = 0; k < triangles.size(); ++k) {
+        const auto& t = triangles[k];
+        const auto f = mesh.add_face(mesh.vertex_handle(t[0]), mesh.vertex_handle(t[1]),
+                                     mesh.vertex_handle(t[2]));
+        // Set on the face added, not by index: a refused face shifts the face numbers.
+        if (f.is_valid())
+            result.setStructuredCell(f, cells[k]);
+        else
+            allFacesAdded = false;
+    }
     for (auto e : mesh.edges())
         result.setEdgeFlags(e,
                             mesh.is_boundary(e) ? std::uint8_t(EdgeOnBoundary) : std::uint8_t(0));
@@ -253,8 +267,9 @@ ShellMesh meshStructured(const Surface& surface, const SideParameters& sides, do
     const std::vector<Vec3> points = nodePoints(surface, grid);
     const GridWelds welds = findWelds(surface, grid, points, tolerance);
     const VertexNumbering numbering = numberVertices(grid, welds, points, tolerance);
+    std::vector<int> cells;
     const std::vector<std::array<int, 3>> triangles =
-        gridTriangles(grid, points, numbering.vertexOf);
+        gridTriangles(grid, points, numbering.vertexOf, cells);
 
     // The R-tree on a second thread while this one builds the half-edge mesh: the two take
     // about the same time and do not touch each other's data. Small meshes skip the thread
@@ -265,7 +280,8 @@ ShellMesh meshStructured(const Surface& surface, const SideParameters& sides, do
 
     ShellMesh result;
     result.setPeriods(welds.closedU ? 1.0 : 0.0, welds.closedV ? 1.0 : 0.0);
-    const bool allFacesAdded = addVerticesAndFaces(result, grid, points, numbering, triangles);
+    const bool allFacesAdded =
+        addVerticesAndFaces(result, grid, points, numbering, triangles, cells);
     result.findRegions();
     FaceIndex faceIndex = futureIndex.get();
     // A refused face leaves the face numbers out of step with the triangle list: the index is

@@ -30,7 +30,8 @@ public:
 // surface's u = 1 column is its u = 0 column) and sides that collapse to a point (a sphere's
 // pole, a cone's apex; within `tolerance`) become one vertex, their quads single triangles, so
 // the mesh is manifold with no degenerate face. Edges on the open boundary are flagged
-// EdgeOnBoundary; one region; the face R-tree is built. The mesh's periods are 1 in the
+// EdgeOnBoundary; one region; the two faces of each split quad carry its cell
+// (ShellMesh::structuredCell); the face R-tree is built. The mesh's periods are 1 in the
 // surface's periodic directions.
 //
 // Throws MeshingError, naming the side or the nodes, when a side has no segment, does not run

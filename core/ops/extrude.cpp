@@ -184,8 +184,11 @@ void mergeShortRingEdges(ShellMesh& shell, std::vector<VH>& ring, double minLeng
             if (!ok) continue;
             for (FH f : changed) shell.faceIndex().remove(f.idx(), shell.faceBox(f));
             m.collapse(h);
-            for (FH f : changed)
-                if (!m.status(f).deleted()) shell.faceIndex().insert(f.idx(), shell.faceBox(f));
+            for (FH f : changed) {
+                if (m.status(f).deleted()) continue;
+                shell.faceIndex().insert(f.idx(), shell.faceBox(f));
+                shell.setStructuredCell(f, 0);  // a corner moved: no longer half of a grid cell
+            }
             ring.erase(ring.begin() + long(j));
             if (j < i) --i;
         }

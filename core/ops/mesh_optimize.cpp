@@ -544,6 +544,7 @@ bool Optimizer::trySplit(EH e) {
         bool hasC = false;
         for (auto v : m_mesh.fv_range(f)) hasC = hasC || v == c;
         m_shell.setFaceRegion(f, hasC ? region0 : region1);
+        m_shell.setStructuredCell(f, 0);  // the split kept two handles: no longer grid cells
         markNewFace(f);
     }
     unsettleAround(vm);
@@ -643,6 +644,8 @@ void Optimizer::collapseOnto(HH h, const Placement& place) {
                                                         m_shell.edgeFlags(m_mesh.edge_handle(p)))};
     }
     m_mesh.collapse(h);
+    // The faces kept round v1 changed corners: no longer halves of grid cells.
+    for (auto f : m_mesh.vf_range(v1)) m_shell.setStructuredCell(f, 0);
     m_mesh.set_point(v1, toOm(place.point));
     touch(v1);
     m_shell.setUv(v1, place.uv);
@@ -697,6 +700,12 @@ bool Optimizer::trySwap(EH e) {
             if (std::isfinite(radius) && gapNew > kSqrt2 * gapOld + 1e-3 * (cc.p - cd.p).norm())
                 return false;
         }
+    }
+    // Flipping a grid cell's diagonal leaves the cell's quad; any other flip makes faces that
+    // span two cells.
+    if (m_shell.structuredCell(f0) != m_shell.structuredCell(f1) || !m_shell.structuredCell(f0)) {
+        m_shell.setStructuredCell(f0, 0);
+        m_shell.setStructuredCell(f1, 0);
     }
     m_mesh.flip(e);
     touch(a);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "geometry/curve.h"
 #include "geometry/surface.h"
@@ -144,4 +145,45 @@ TEST(StructuredMesh, RejectsInconsistentSides) {
     EXPECT_THROW(meshStructured(*plane, p, kTol), MeshingError);
     auto cyl = makeCylinder(Vec3(0, 0, 0), Vec3(0, 0, 1), 1.0, 1.0, std::nullopt, kTol);
     EXPECT_THROW(meshStructured(*cyl, SideParameters::uniform(2, 4), kTol), MeshingError);
+}
+
+// The FE export merges the two halves of a grid cell back into a quad: each split cell's two
+// faces carry its index + 1 and share an edge; a pole's single triangles carry 0; a copy keeps
+// the cells and a face added later has none.
+TEST(StructuredMesh, FacesCarryTheirGridCell) {
+    auto ball = makeSphere(Vec3(0, 0, 0), Vec3(0, 0, 1), 1.0, kTol);
+    const int nu = 12, nv = 6;
+    ShellMesh m = meshStructured(*ball, SideParameters::uniform(nu, nv), kTol);
+    std::map<int, std::vector<TriMesh::FaceHandle>> byCell;
+    int untagged = 0;
+    for (auto f : m.mesh().faces()) {
+        if (m.structuredCell(f) == 0)
+            ++untagged;
+        else
+            byCell[m.structuredCell(f)].push_back(f);
+    }
+    EXPECT_EQ(untagged, 2 * nu);  // the pole rows
+    EXPECT_EQ(byCell.size(), std::size_t(nu * (nv - 2)));
+    for (const auto& [cell, faces] : byCell) {
+        ASSERT_EQ(faces.size(), 2u);
+        EXPECT_GT(cell, nu);  // row 0 is the bottom pole's
+        EXPECT_LE(cell, nu * (nv - 1));
+        bool adjacent = false;
+        for (auto h : m.mesh().fh_range(faces[0])) adjacent |= m.mesh().opposite_face_handle(h) == faces[1];
+        EXPECT_TRUE(adjacent) << "cell " << cell;
+    }
+    ShellMesh copy = m;
+    for (auto f : m.mesh().faces()) ASSERT_EQ(copy.structuredCell(f), m.structuredCell(f));
+    // A face added by an edit is no grid cell's.
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), kTol);
+    ShellMesh flat = meshStructured(*plane, SideParameters::uniform(2, 2), kTol);
+    TriMesh& t = flat.mesh();
+    TriMesh::HalfedgeHandle h;
+    for (auto g : t.halfedges())
+        if (t.is_boundary(g)) h = g;
+    ASSERT_TRUE(h.is_valid());
+    const auto f = t.add_face(t.from_vertex_handle(h), t.to_vertex_handle(h), t.add_vertex(toOm(Vec3(0.5, -1, 0))));
+    ASSERT_TRUE(f.is_valid());
+    EXPECT_EQ(flat.structuredCell(f), 0);
+    EXPECT_NE(flat.structuredCell(t.face_handle(0)), 0);
 }
