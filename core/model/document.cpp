@@ -7,6 +7,7 @@
 
 #include "geometry/stopwatch.h"
 #include "mesh/structured_mesh.h"
+#include "model/internal/flat_surfaces.h"
 #include "ops/intersection_curves.h"
 #include "ops/trim_remesh.h"
 
@@ -295,26 +296,62 @@ std::vector<std::string> operationWarnings(const Evaluation& ev, std::size_t fir
     return out;
 }
 
-IndexedMesh flattenSurfaces(const Evaluation& ev, const std::vector<std::string>& names, double mergeDistance) {
-    IndexedMesh out;
-    // Candidate nodes for merging, bucketed by a grid of cell size mergeDistance * 4.
-    const double cell = std::max(mergeDistance, 1e-300) * 4.0;
-    struct Key {
-        long long x, y, z;
-        bool operator==(const Key&) const = default;
-    };
-    struct KeyHash {
-        std::size_t operator()(const Key& k) const {
-            return std::size_t(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
-        }
-    };
-    std::unordered_map<Key, std::vector<std::pair<int, int>>, KeyHash> buckets;  // node, surface
-    auto keyOf = [&](const Vec3& p) {
-        return Key{(long long)std::floor(p.x() / cell), (long long)std::floor(p.y() / cell), (long long)std::floor(p.z() / cell)};
-    };
+namespace detail {
 
+PointBuckets::PointBuckets(double mergeDistance)
+    : m_distance(mergeDistance), m_cell(std::max(mergeDistance, 1e-300) * 4.0) {}
+
+PointBuckets::Key PointBuckets::keyOf(const Vec3& p) const {
+    return Key{(long long)std::floor(p.x() / m_cell), (long long)std::floor(p.y() / m_cell),
+               (long long)std::floor(p.z() / m_cell)};
+}
+
+void PointBuckets::insert(const Vec3& p, int id, int owner) { m_buckets[keyOf(p)].emplace_back(id, owner); }
+
+namespace {
+
+// Numbers one surface's vertices as they are met: a vertex on a boundary or trimming edge takes
+// a node of an earlier surface within the merge distance, if there is one.
+class SurfaceNumbering {
+public:
+    SurfaceNumbering(const ShellMesh& mesh, int surfaceNumber, FlatSurfaces& out, PointBuckets& buckets)
+        : m_mesh(mesh), m_number(surfaceNumber), m_out(out), m_buckets(buckets),
+          m_node(mesh.mesh().n_vertices(), -1) {}
+
+    int node(TriMesh::VertexHandle v) {
+        int& n = m_node[std::size_t(v.idx())];
+        if (n >= 0) return n;
+        const Vec3 p = m_mesh.position(v);
+        bool onCurve = false;
+        for (auto e : m_mesh.mesh().ve_range(v))
+            onCurve = onCurve || (m_mesh.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming));
+        if (onCurve) n = m_buckets.find(p, m_number, [&](int id) { return m_out.nodes[std::size_t(id)]; });
+        if (n < 0) {
+            n = int(m_out.nodes.size());
+            m_out.nodes.push_back(p);
+            if (onCurve) m_buckets.insert(p, n, m_number);
+        }
+        return n;
+    }
+    std::vector<int> take() { return std::move(m_node); }
+
+private:
+    const ShellMesh& m_mesh;
+    int m_number;
+    FlatSurfaces& m_out;
+    PointBuckets& m_buckets;
+    std::vector<int> m_node;
+};
+
+}  // namespace
+
+FlatSurfaces flattenKeptFaces(const Evaluation& ev, const std::vector<std::string>& names, double mergeDistance) {
+    FlatSurfaces out;
+    out.vertexNode.resize(ev.surfaces.size());
+    PointBuckets buckets(mergeDistance);
     int surfaceNumber = 0;
-    for (const auto& s : ev.surfaces) {
+    for (std::size_t si = 0; si < ev.surfaces.size(); ++si) {
+        const EvaluatedSurface& s = ev.surfaces[si];
         if (!names.empty() && std::find(names.begin(), names.end(), s.name) == names.end()) continue;
         const TriMesh& m = s.mesh.mesh();
         const auto& regions = s.mesh.regions();
@@ -322,48 +359,42 @@ IndexedMesh flattenSurfaces(const Evaluation& ev, const std::vector<std::string>
         for (std::size_t r = 0; r < regions.size(); ++r) {
             if (regions[r].removed) continue;
             groupOfRegion[r] = int(out.groups.size());
-            out.groups.push_back({s.name + "_r" + std::to_string(regions[r].id), regions[r].attributes.material,
-                                  regions[r].attributes.thickness});
+            out.groups.push_back({int(si), int(r), s.name + "_r" + std::to_string(regions[r].id)});
         }
-        std::vector<int> node(m.n_vertices(), -1);
-        auto nodeOf = [&](TriMesh::VertexHandle v) {
-            int& n = node[std::size_t(v.idx())];
-            if (n >= 0) return n;
-            const Vec3 p = s.mesh.position(v);
-            bool onCurve = false;
-            for (auto e : m.ve_range(v)) onCurve = onCurve || (s.mesh.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming));
-            if (onCurve) {
-                const Key k = keyOf(p);
-                for (long long dx = -1; dx <= 1 && n < 0; ++dx)
-                    for (long long dy = -1; dy <= 1 && n < 0; ++dy)
-                        for (long long dz = -1; dz <= 1 && n < 0; ++dz) {
-                            auto it = buckets.find(Key{k.x + dx, k.y + dy, k.z + dz});
-                            if (it == buckets.end()) continue;
-                            for (auto [candidate, owner] : it->second)
-                                if (owner != surfaceNumber && (out.nodes[std::size_t(candidate)] - p).norm() <= mergeDistance) {
-                                    n = candidate;
-                                    break;
-                                }
-                        }
-            }
-            if (n < 0) {
-                n = int(out.nodes.size());
-                out.nodes.push_back(p);
-                if (onCurve) buckets[keyOf(p)].emplace_back(n, surfaceNumber);
-            }
-            return n;
-        };
+        SurfaceNumbering numbering(s.mesh, surfaceNumber, out, buckets);
         for (auto f : m.faces()) {
             const int region = s.mesh.faceRegion(f);
             if (regions[std::size_t(region)].removed) continue;
-            std::array<int, 3> tri{};
-            int k = 0;
-            for (auto v : m.fv_range(f)) tri[std::size_t(k++)] = nodeOf(v);
-            out.triangles.push_back(tri);
-            out.triangleGroup.push_back(groupOfRegion[std::size_t(region)]);
-            out.triangleQuality.push_back(s.mesh.faceAlpha(f));
+            for (auto v : m.fv_range(f)) numbering.node(v);
+            out.faces.push_back({int(si), f.idx(), groupOfRegion[std::size_t(region)]});
         }
+        out.vertexNode[si] = numbering.take();
         ++surfaceNumber;
+    }
+    return out;
+}
+
+}  // namespace detail
+
+IndexedMesh flattenSurfaces(const Evaluation& ev, const std::vector<std::string>& names, double mergeDistance) {
+    const detail::FlatSurfaces flat = detail::flattenKeptFaces(ev, names, mergeDistance);
+    IndexedMesh out;
+    out.nodes = flat.nodes;
+    for (const detail::FlatGroup& g : flat.groups) {
+        const RegionAttributes& a = ev.surfaces[std::size_t(g.surface)].mesh.regions()[std::size_t(g.region)].attributes;
+        out.groups.push_back({g.name, a.material, a.thickness});
+    }
+    out.triangles.reserve(flat.faces.size());
+    for (const detail::FlatFace& face : flat.faces) {
+        const ShellMesh& mesh = ev.surfaces[std::size_t(face.surface)].mesh;
+        const auto f = mesh.mesh().face_handle(face.face);
+        const std::vector<int>& node = flat.vertexNode[std::size_t(face.surface)];
+        std::array<int, 3> tri{};
+        int k = 0;
+        for (auto v : mesh.mesh().fv_range(f)) tri[std::size_t(k++)] = node[std::size_t(v.idx())];
+        out.triangles.push_back(tri);
+        out.triangleGroup.push_back(face.group);
+        out.triangleQuality.push_back(mesh.faceAlpha(f));
     }
     return out;
 }
