@@ -58,6 +58,7 @@ shellforge_core_part(shellforge_model
   model/operations.cpp
   model/handles.cpp
   model/document.cpp
+  model/fe_assembly.cpp
   model/editable_document.cpp
   model/report.cpp
   model/ray_cast.cpp)
