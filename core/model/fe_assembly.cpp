@@ -151,8 +151,9 @@ private:
 
 // S at the middle of the edge's (u,v); on a trimming edge the point on both surfaces; the
 // straight middle where an end is off the surface, and where the curved middle is farther from
-// the chord than a quarter of the edge's length (an edge whose (u,v) do not describe it, such
-// as one across an extruded wall between two vertices left on the surface).
+// the chord's middle than half the chord (more than a half turn of an arc: an edge whose (u,v)
+// do not describe it, such as one across an extruded wall between two vertices left on the
+// surface).
 Vec3 MidSideNodes::middle(int s, HH h) {
     const EvaluatedSurface& surface = m_ev.surfaces[std::size_t(s)];
     const TriMesh& m = surface.mesh.mesh();
@@ -168,7 +169,7 @@ Vec3 MidSideNodes::middle(int s, HH h) {
     const EH e = m.edge_handle(h);
     if (surface.mesh.edgeFlags(e) & EdgeOnTrimming)
         if (const auto both = onBoth(s, e, uvMiddle, q, pb - pa)) q = *both;
-    return (q - straight).norm() <= 0.25 * (pb - pa).norm() ? q : straight;
+    return (q - straight).norm() <= 0.5 * (pb - pa).norm() ? q : straight;
 }
 
 // The point on both surfaces of a trimming edge, by Newton from the S-middle in the plane
@@ -302,7 +303,10 @@ FeModel assembleFeMesh(const Model& model, const Evaluation& evaluation,
 
     const std::vector<ElementDraft> drafts = draftElements(evaluation, flat, quads);
     fe.elements.reserve(drafts.size());
-    if (map) map->elements.reserve(drafts.size());
+    if (map) {
+        *map = FeMeshMap{};
+        map->elements.reserve(drafts.size());
+    }
     for (const ElementDraft& d : drafts) {
         const TriMesh& m = evaluation.surfaces[std::size_t(d.surface)].mesh.mesh();
         const std::vector<int>& vertexNode = flat.vertexNode[std::size_t(d.surface)];

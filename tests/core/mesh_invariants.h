@@ -99,6 +99,7 @@ inline void expectIdenticalMesh(const ShellMesh& a, const ShellMesh& b) {
         differ(x.halfedge_handle(f) != y.halfedge_handle(f), "half-edge of face", f.idx());
         differ(x.status(f).bits() != y.status(f).bits(), "status of face", f.idx());
         differ(a.faceRegion(f) != b.faceRegion(f), "region of face", f.idx());
+        differ(a.structuredCell(f) != b.structuredCell(f), "structured cell of face", f.idx());
     }
     // Broken connectivity could send the face circulators below round forever.
     ASSERT_EQ(differences, 0);

@@ -375,4 +375,40 @@ TEST(FeAssembly, PlatformTri6IsConforming) {
     const auto uses = expectConforming(fe, 3);
     const auto junction = std::count_if(uses.begin(), uses.end(), [](const auto& u) { return u.second == 3; });
     std::cout << "platform Tri6: " << junction << " sides at three-plate junctions\n";
+    EXPECT_GT(junction, 0);
+
+    const FeModel quads = assembleFeMesh(model, ev, {}, ElementShape::Quad8, "platform.json");
+    const auto quadCount = std::count_if(quads.elements.begin(), quads.elements.end(),
+                                         [](const FeElement& e) { return e.shape == ElementShape::Quad8; });
+    std::cout << "platform Quad8: " << quadCount << " quads, " << quads.elements.size() - std::size_t(quadCount)
+              << " triangles\n";
+    EXPECT_EQ(std::size_t(quadCount) * 2 + (quads.elements.size() - std::size_t(quadCount)), faces);
+    expectConforming(quads, 3);
+}
+
+// At a sphere's poles the (u,v) of the pole vertex is arbitrary in u: the pole's edges still get
+// their meridian's middle. The pole rows are single triangles, the other cells quads.
+TEST(FeAssembly, SpherePolesGetMeridianMiddles) {
+    const Model model = parseModel(R"({"shellforge": 1, "surfaces": {"ball": {"type": "sphere",
+        "center": [1, 2, 3], "axis": [0, 0, 1], "radius": 2, "segments": [12, 6]}}})", "m.json");
+    const Evaluation ev = evaluateModel(model);
+    const Vec3 centre(1, 2, 3);
+    const FeModel quads = assembleFeMesh(model, ev, {}, ElementShape::Quad8, "m.json");
+    std::size_t quadCount = 0, triangleCount = 0;
+    double worst = 0.0;
+    for (const FeElement& e : quads.elements) {
+        (e.shape == ElementShape::Quad8 ? quadCount : triangleCount) += 1;
+        const int n = cornerCount(e.shape);
+        for (int k = 0; k < n; ++k) {
+            const Vec3& m = quads.nodes[std::size_t(e.nodes[std::size_t(n + k)])];
+            const Vec3& a = quads.nodes[std::size_t(e.nodes[std::size_t(k)])];
+            const Vec3& b = quads.nodes[std::size_t(e.nodes[std::size_t((k + 1) % n)])];
+            worst = std::max(worst, std::abs((m - centre).norm() - 2.0));
+            EXPECT_NEAR((m - a).norm(), (m - b).norm(), 1e-12);
+        }
+    }
+    EXPECT_EQ(quadCount, 12u * 4u);
+    EXPECT_EQ(triangleCount, 2u * 12u);
+    EXPECT_LT(worst, 1e-12);
+    expectConforming(quads);
 }
