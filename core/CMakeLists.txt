@@ -24,7 +24,10 @@ target_link_libraries(shellforge_geometry PUBLIC Eigen3::Eigen)
 shellforge_core_part(shellforge_io
   io/atomic_file.cpp
   io/mesh_writers.cpp
-  io/mesh_readers.cpp)
+  io/mesh_readers.cpp
+  io/fe_writers.cpp
+  io/inp_writer.cpp
+  io/bdf_writer.cpp)
 target_link_libraries(shellforge_io PUBLIC Eigen3::Eigen)
 
 # OpenMesh is public: ShellMesh (mesh/shell_mesh.h) is an OpenMesh TriMesh.

@@ -1,4 +1,5 @@
-// Mesh writers: OBJ, STL (binary/ASCII), legacy VTK, Gmsh MSH 4.1 and Abaqus INP.
+// Mesh writers: OBJ, STL (binary/ASCII), legacy VTK, Gmsh MSH 4.1 and Abaqus INP (through the
+// solver-deck writer, inp_writer.cpp).
 //
 // Every writer formats the whole file into one std::string with std::to_chars (shortest
 // round-trip for doubles: exact on re-read, and several times faster than iostreams), then hands
@@ -14,9 +15,9 @@
 #include <limits>
 #include <string>
 #include <string_view>
-#include <unordered_set>
 #include <vector>
 
+#include "io/fe_writers.h"
 #include "io/mesh_io.h"
 
 namespace shellforge {
@@ -43,18 +44,6 @@ public:
         return *this;
     }
     TextBuffer& putDouble(double v) { return putNumber(v); }
-    // The shortest text that reads back as v if it fits in `width` characters, else v rounded
-    // to the most significant digits that fit (CalculiX reads at most 20 characters of a
-    // field; the shortest form of a double can take 24, e.g. -1.2246467991473532e-16).
-    TextBuffer& putDoubleWithin(double v, size_t width) {
-        ensure(kLongestNumber);
-        char* at = text_.data() + used_;
-        auto result = std::to_chars(at, at + kLongestNumber, v);
-        for (int digits = 16; static_cast<size_t>(result.ptr - at) > width && digits > 1; --digits)
-            result = std::to_chars(at, at + kLongestNumber, v, std::chars_format::general, digits);
-        used_ += static_cast<size_t>(result.ptr - at);
-        return *this;
-    }
     TextBuffer& putFloat(float v) { return putNumber(v); }
     TextBuffer& putInt(long long v) { return putNumber(v); }
 
@@ -394,105 +383,6 @@ std::string writeMsh(const GroupedMesh& g) {
     return out.take();
 }
 
-// ---------------------------------------------------------------------------------------------
-// Abaqus INP
-
-// Abaqus labels: letters, digits and underscores, starting with a letter, at most 80
-// characters, compared case-insensitively (Abaqus upper-cases unquoted labels).
-class AbaqusNames {
-public:
-    std::string make(std::string_view raw, std::string_view fallback) {
-        std::string name;
-        for (char c : raw) {
-            bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
-            name.push_back(ok ? c : '_');
-        }
-        if (name.empty()) name = fallback;
-        if (!((name[0] >= 'a' && name[0] <= 'z') || (name[0] >= 'A' && name[0] <= 'Z'))) {
-            name.insert(0, "G_");
-        }
-        if (name.size() > 80) name.resize(80);
-        std::string unique = name;
-        for (int suffix = 2; used_.count(upper(unique)); ++suffix) {
-            // Appended piecewise: "_" + std::to_string() trips a GCC 12 -Wrestrict false alarm.
-            std::string tail = std::to_string(suffix);
-            unique = name.substr(0, 80 - tail.size() - 1);
-            unique += '_';
-            unique += tail;
-        }
-        used_.insert(upper(unique));
-        return unique;
-    }
-
-private:
-    static std::string upper(std::string s) {
-        for (char& c : s) {
-            if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-        }
-        return s;
-    }
-    std::unordered_set<std::string> used_;
-};
-
-// CalculiX (and Abaqus in fixed-width reading) take at most 20 characters per data field.
-constexpr size_t kInpFieldWidth = 20;
-
-std::string writeInp(const GroupedMesh& g, const WriteOptions& options) {
-    const IndexedMesh& mesh = g.mesh;
-    TextBuffer out(mesh.nodes.size() * 72 + mesh.triangles.size() * 40 + g.groups.size() * 200 +
-                   512);
-    out.put("*HEADING\n").put(singleLine(options.title)).put('\n');
-    out.put("** written by ShellForge\n*NODE\n");
-    for (size_t v = 0; v < mesh.nodes.size(); ++v) {
-        const Vec3& p = mesh.nodes[v];
-        out.putInt(v + 1).put(", ").putDoubleWithin(p.x(), kInpFieldWidth).put(", ");
-        out.putDoubleWithin(p.y(), kInpFieldWidth).put(", ").putDoubleWithin(p.z(), kInpFieldWidth);
-        out.put('\n');
-    }
-
-    // Element sets and materials are separate namespaces in Abaqus, so each gets its own.
-    AbaqusNames names, materialNames;
-    std::vector<std::string> elset(g.groups.size());
-    for (size_t i = 0; i < g.groups.size(); ++i) elset[i] = names.make(g.groups[i].name, "GROUP");
-
-    // Element ids are triangle index + 1, so results map straight back to the mesh. Groups
-    // without triangles are left out: Abaqus rejects an empty *ELEMENT block.
-    for (size_t i = 0; i < g.groups.size(); ++i) {
-        if (g.groupStart[i] == g.groupStart[i + 1]) continue;
-        out.put("*ELEMENT, TYPE=S3, ELSET=").put(elset[i]).put('\n');
-        for (size_t k = g.groupStart[i]; k < g.groupStart[i + 1]; ++k) {
-            int t = g.order[k];
-            const auto& tri = mesh.triangles[t];
-            out.putInt(t + 1).put(", ").putInt(tri[0] + 1).put(", ").putInt(tri[1] + 1);
-            out.put(", ").putInt(tri[2] + 1).put('\n');
-        }
-    }
-
-    std::vector<std::string> materialSource;  // raw material names, first-use order
-    std::vector<std::string> materialLabel;
-    auto materialFor = [&](const std::optional<std::string>& raw) -> const std::string& {
-        std::string key = raw ? *raw : std::string();  // "" = the default material
-        for (size_t k = 0; k < materialSource.size(); ++k) {
-            if (materialSource[k] == key) return materialLabel[k];
-        }
-        materialSource.push_back(key);
-        materialLabel.push_back(materialNames.make(key, "SHELL_MATERIAL"));
-        return materialLabel.back();
-    };
-    for (size_t i = 0; i < g.groups.size(); ++i) {
-        const MeshGroup& group = g.groups[i];
-        if (!group.thickness || g.groupStart[i] == g.groupStart[i + 1]) continue;
-        const std::string& material = materialFor(group.material);
-        out.put("*SHELL SECTION, ELSET=").put(elset[i]).put(", MATERIAL=").put(material);
-        out.put('\n').putDoubleWithin(*group.thickness, kInpFieldWidth).put('\n');
-    }
-    for (const std::string& label : materialLabel) {
-        out.put("*MATERIAL, NAME=").put(label).put('\n');
-        out.put("** material properties to be defined by the analyst\n");
-    }
-    return out.take();
-}
-
 std::string lowerExtension(const std::string& path) {
     size_t slash = path.find_last_of('/');
     size_t dot = path.find_last_of('.');
@@ -505,6 +395,38 @@ std::string lowerExtension(const std::string& path) {
 }
 
 }  // namespace
+
+// Here rather than in fe_writers.cpp: writeMesh needs it, and fe_writers.cpp's dispatch would
+// pull every deck writer into programs that only write meshes.
+FeModel feModelFromMesh(const IndexedMesh& mesh, const std::string& title) {
+    FeModel model;
+    model.title = title;
+    model.nodes = mesh.nodes;
+    const std::vector<MeshGroup> groups =
+        mesh.groups.empty() ? std::vector<MeshGroup>{MeshGroup{"default", std::nullopt, std::nullopt}} : mesh.groups;
+    for (const MeshGroup& g : groups) {
+        FeGroup group{g.name, std::nullopt, g.thickness, 0.0};
+        if (g.material) {
+            int index = 0;
+            while (static_cast<size_t>(index) < model.materials.size() &&
+                   model.materials[static_cast<size_t>(index)].name != *g.material)
+                ++index;
+            if (static_cast<size_t>(index) == model.materials.size())
+                model.materials.push_back(FeMaterial{*g.material, 0.0, 0.0, {}, {}});
+            group.material = index;
+        }
+        model.groups.push_back(group);
+    }
+    model.elements.reserve(mesh.triangles.size());
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+        FeElement e;
+        e.shape = ElementShape::Tri3;
+        for (int k = 0; k < 3; ++k) e.nodes[static_cast<size_t>(k)] = mesh.triangles[t][static_cast<size_t>(k)];
+        e.group = mesh.triangleGroup.empty() ? 0 : mesh.triangleGroup[t];
+        model.elements.push_back(e);
+    }
+    return model;
+}
 
 std::optional<MeshFormat> formatFromPath(const std::string& path) {
     std::string ext = lowerExtension(path);
@@ -541,7 +463,8 @@ void writeMesh(const std::string& path, const IndexedMesh& mesh, const WriteOpti
             contents = writeMsh(groupMesh(mesh));
             break;
         case MeshFormat::Inp:
-            contents = writeInp(groupMesh(mesh), options);
+            // One INP writer: the mesh-only deck is the FE model's deck without an analysis.
+            contents = inpDeckText(feModelFromMesh(mesh, options.title));
             break;
     }
     writeFileAtomically(path, contents);
