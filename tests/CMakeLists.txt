@@ -1,15 +1,16 @@
 include(GoogleTest)
 
-# shellforge_core_test(NAME LIBRARY sources...): a GoogleTest executable for one part of core,
-# linked against that part only and labelled "core", so `ctest -L core` runs everything that
-# needs no display.
+# shellforge_core_test(NAME LIBRARY sources... [LABELS more...]): a GoogleTest executable for
+# one part of core, linked against that part only and labelled "core", so `ctest -L core` runs
+# everything that needs no display (and the extra labels, e.g. "solver" for tests running one).
 function(shellforge_core_test name library)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "LABELS")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main shellforge_warnings)
   target_compile_definitions(${name} PRIVATE
     SHELLFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHELLFORGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  gtest_discover_tests(${name} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "core;${arg_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)

@@ -254,7 +254,7 @@ void writeStepLoads(std::string& out, const FeModel& model, const CaseLoads& loa
         if (value == 0.0) continue;
         putInt(out, element + 1);
         out += ", P, ";
-        putNumber(out, -value);  // P pushes against the normal
+        putNumber(out, value);  // P on a shell acts along its normal, as FeElementPressure
         out += '\n';
     }
     const double g = loads.gravity.norm();
