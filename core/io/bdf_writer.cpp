@@ -19,17 +19,23 @@
 namespace shellforge {
 namespace {
 
-// The most digits of v that fit in `width` characters with a decimal point, upper-case E.
+// The most digits of v that fit in `width` characters, with the decimal point Nastran needs in
+// every real and an upper-case E.
 std::string real(double v, size_t width) {
     std::string text;
     for (int digits = 17; digits >= 1; --digits) {
         char buffer[40];
         auto result = digits == 17 ? std::to_chars(buffer, buffer + sizeof buffer, v)
-                                   : std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, digits);
+                                   : std::to_chars(buffer, buffer + sizeof buffer, v,
+                                                   std::chars_format::general, digits);
         text.assign(buffer, result.ptr);
         size_t e = text.find('e');
         if (e != std::string::npos) text[e] = 'E';
-        if (text.find('.') == std::string::npos) text.insert(e == std::string::npos ? text.size() : e, ".");
+        if (text.find('.') == std::string::npos)
+            text.insert(e == std::string::npos ? text.size() : e, ".");
+        // "0.25" -> ".25": Nastran reads it, and the field holds one more digit.
+        const size_t zero = text[0] == '-' ? 1 : 0;
+        if (text.compare(zero, 2, "0.") == 0 && text.size() > zero + 2) text.erase(zero, 1);
         if (text.size() <= width) break;
     }
     return text;
@@ -50,8 +56,12 @@ public:
         out_ += text;
         out_ += '\n';
     }
-    void small(std::string_view name, std::vector<std::string> fields) { card(name, std::move(fields), 8, '+'); }
-    void large(std::string_view name, std::vector<std::string> fields) { card(std::string(name) + '*', std::move(fields), 16, '*'); }
+    void small(std::string_view name, std::vector<std::string> fields) {
+        card(name, std::move(fields), 8, '+');
+    }
+    void large(std::string_view name, std::vector<std::string> fields) {
+        card(std::string(name) + '*', std::move(fields), 16, '*');
+    }
     std::string take() { return std::move(out_); }
 
 private:
@@ -92,7 +102,8 @@ private:
 };
 
 bool hasSection(const FeModel& model, const FeGroup& g) {
-    return g.material && g.thickness && model.materials[static_cast<size_t>(*g.material)].youngsModulus > 0;
+    return g.material && g.thickness &&
+           model.materials[static_cast<size_t>(*g.material)].youngsModulus > 0;
 }
 
 void writeCaseControl(Cards& cards, const FeModel& model) {
@@ -111,7 +122,8 @@ void writeCaseControl(Cards& cards, const FeModel& model) {
         if (label.size() > 56) label.resize(56);
         cards.line("SUBCASE " + integer(static_cast<long long>(c + 1)));
         cards.line("  LABEL = " + label);
-        if (!model.cases[c].loads.empty()) cards.line("  LOAD = " + integer(static_cast<long long>(c + 1)));
+        if (!model.cases[c].loads.empty())
+            cards.line("  LOAD = " + integer(static_cast<long long>(c + 1)));
     }
 }
 
@@ -126,8 +138,8 @@ void writeProperties(Cards& cards, const FeModel& model) {
         const std::string yield = m.yieldStress ? real(*m.yieldStress, 16) : "";
         // G blank: Nastran derives it from E and NU; the yield stress goes in the stress limits.
         cards.large("MAT1", {integer(static_cast<long long>(i + 1)), real(m.youngsModulus, 16), "",
-                             real(m.poissonRatio, 16), m.density ? real(*m.density, 16) : "", "", "", "",
-                             yield, yield});
+                             real(m.poissonRatio, 16), m.density ? real(*m.density, 16) : "", "",
+                             "", "", yield, yield});
     }
     for (size_t g = 0; g < model.groups.size(); ++g) {
         const FeGroup& group = model.groups[g];
@@ -137,7 +149,8 @@ void writeProperties(Cards& cards, const FeModel& model) {
             continue;
         }
         const std::string mid = integer(*group.material + 1);
-        cards.large("PSHELL", {integer(static_cast<long long>(g + 1)), mid, real(*group.thickness, 16), mid, "", mid});
+        cards.large("PSHELL", {integer(static_cast<long long>(g + 1)), mid,
+                               real(*group.thickness, 16), mid, "", mid});
     }
 }
 
@@ -146,7 +159,8 @@ void writeElements(Cards& cards, const FeModel& model, const std::vector<int>& o
         const FeElement& e = model.elements[static_cast<size_t>(index)];
         const double offset = model.groups[static_cast<size_t>(e.group)].offset;
         std::vector<std::string> f{integer(index + 1), integer(e.group + 1)};
-        for (int n = 0; n < nodeCount(e.shape); ++n) f.push_back(integer(e.nodes[static_cast<size_t>(n)] + 1));
+        for (int n = 0; n < nodeCount(e.shape); ++n)
+            f.push_back(integer(e.nodes[static_cast<size_t>(n)] + 1));
         const std::string zoffs = offset != 0.0 ? real(-offset, 8) : "";
         switch (e.shape) {
             case ElementShape::Tri3:
@@ -177,7 +191,8 @@ void writeSupports(Cards& cards, const FeModel& model) {
         }
         if (dofs.empty() || s.nodes.empty()) continue;
         cards.comment("support " + s.name);
-        std::vector<std::string> f{"1", dofs};  // every support in SPC set 1, chosen above the subcases
+        std::vector<std::string> f{"1",
+                                   dofs};  // every support in SPC set 1, chosen above the subcases
         for (int n : s.nodes) f.push_back(integer(n + 1));
         cards.small("SPC1", f);
     }
@@ -202,7 +217,8 @@ void writeLoads(Cards& cards, const FeModel& model) {
             const double a = load.acceleration.norm();
             if (load.kind == FeLoadKind::Gravity && a > 0) {
                 cards.large("GRAV", {sid, "", real(a, 16), real(load.acceleration.x() / a, 16),
-                                     real(load.acceleration.y() / a, 16), real(load.acceleration.z() / a, 16)});
+                                     real(load.acceleration.y() / a, 16),
+                                     real(load.acceleration.z() / a, 16)});
             }
         }
         cards.large("LOAD", combination);
@@ -222,7 +238,8 @@ std::string bdfText(const FeModel& model) {
     writeProperties(cards, model);
     for (size_t v = 0; v < model.nodes.size(); ++v) {
         const Vec3& p = model.nodes[v];
-        cards.large("GRID", {integer(static_cast<long long>(v + 1)), "", real(p.x(), 16), real(p.y(), 16), real(p.z(), 16)});
+        cards.large("GRID", {integer(static_cast<long long>(v + 1)), "", real(p.x(), 16),
+                             real(p.y(), 16), real(p.z(), 16)});
     }
     writeElements(cards, model, order);
     writeSupports(cards, model);

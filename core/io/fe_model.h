@@ -69,7 +69,8 @@ struct FeSupport {
 
 // A uniform pressure on one element: the load is `value` times the element's area acting along
 // the element's normal (right-hand rule of its corner order). Each writer converts this to its
-// format's sign convention (Abaqus P pushes against the normal, Nastran PLOAD4 along it).
+// format's sign convention (CalculiX/Abaqus *DLOAD P on shells and Nastran PLOAD4 both act along
+// the normal, as CalculiX confirms: tests/core/test_fe_writers.cpp).
 struct FeElementPressure {
     int element = 0;
     double value = 0.0;

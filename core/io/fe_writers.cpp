@@ -27,7 +27,9 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
-bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool finite(const Vec3& v) {
+    return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 std::string quoted(const std::string& name) { return "\"" + name + "\""; }
 
@@ -37,7 +39,8 @@ void validateMesh(const std::string& path, const FeModel& model) {
         model.elements.size() >= static_cast<size_t>(std::numeric_limits<int>::max()))
         fail(path, "too many nodes or elements");
     for (size_t i = 0; i < nodeTotal; ++i) {
-        if (!finite(model.nodes[i])) fail(path, "node " + std::to_string(i) + " has a non-finite coordinate");
+        if (!finite(model.nodes[i]))
+            fail(path, "node " + std::to_string(i) + " has a non-finite coordinate");
     }
     for (size_t e = 0; e < model.elements.size(); ++e) {
         const FeElement& element = model.elements[e];
@@ -45,17 +48,20 @@ void validateMesh(const std::string& path, const FeModel& model) {
         for (int k = 0; k < n; ++k) {
             const int node = element.nodes[static_cast<size_t>(k)];
             if (node < 0 || static_cast<size_t>(node) >= nodeTotal) {
-                fail(path, "element " + std::to_string(e) + " refers to node " + std::to_string(node) +
-                               " but the model has " + std::to_string(nodeTotal) + " nodes");
+                fail(path, "element " + std::to_string(e) + " refers to node " +
+                               std::to_string(node) + " but the model has " +
+                               std::to_string(nodeTotal) + " nodes");
             }
             for (int j = 0; j < k; ++j) {
                 if (element.nodes[static_cast<size_t>(j)] == node)
-                    fail(path, "element " + std::to_string(e) + " uses node " + std::to_string(node) + " twice");
+                    fail(path, "element " + std::to_string(e) + " uses node " +
+                                   std::to_string(node) + " twice");
             }
         }
         if (element.group < 0 || static_cast<size_t>(element.group) >= model.groups.size()) {
-            fail(path, "element " + std::to_string(e) + " is in group " + std::to_string(element.group) +
-                           " but the model has " + std::to_string(model.groups.size()) + " groups");
+            fail(path, "element " + std::to_string(e) + " is in group " +
+                           std::to_string(element.group) + " but the model has " +
+                           std::to_string(model.groups.size()) + " groups");
         }
     }
 }
@@ -63,24 +69,29 @@ void validateMesh(const std::string& path, const FeModel& model) {
 void validateProperties(const std::string& path, const FeModel& model) {
     for (const FeMaterial& m : model.materials) {
         const bool ok = std::isfinite(m.youngsModulus) && m.youngsModulus >= 0 &&
-                        std::isfinite(m.poissonRatio) && m.poissonRatio > -1 && m.poissonRatio < 0.5 &&
+                        std::isfinite(m.poissonRatio) && m.poissonRatio > -1 &&
+                        m.poissonRatio < 0.5 &&
                         (!m.density || (std::isfinite(*m.density) && *m.density >= 0)) &&
                         (!m.yieldStress || (std::isfinite(*m.yieldStress) && *m.yieldStress > 0));
         if (!ok) {
-            fail(path, "material " + quoted(m.name) +
-                           " needs E >= 0, -1 < nu < 0.5, density >= 0 and yield stress > 0 (finite)");
+            fail(path,
+                 "material " + quoted(m.name) +
+                     " needs E >= 0, -1 < nu < 0.5, density >= 0 and yield stress > 0 (finite)");
         }
     }
     for (const FeGroup& g : model.groups) {
-        if (g.material && (*g.material < 0 || static_cast<size_t>(*g.material) >= model.materials.size())) {
-            fail(path, "group " + quoted(g.name) + " refers to material " + std::to_string(*g.material) +
-                           " but the model has " + std::to_string(model.materials.size()) + " materials");
+        if (g.material &&
+            (*g.material < 0 || static_cast<size_t>(*g.material) >= model.materials.size())) {
+            fail(path, "group " + quoted(g.name) + " refers to material " +
+                           std::to_string(*g.material) + " but the model has " +
+                           std::to_string(model.materials.size()) + " materials");
         }
         if (g.thickness && !(std::isfinite(*g.thickness) && *g.thickness > 0)) {
-            fail(path, "group " + quoted(g.name) + " has thickness " + std::to_string(*g.thickness) +
-                           "; it must be positive");
+            fail(path, "group " + quoted(g.name) + " has thickness " +
+                           std::to_string(*g.thickness) + "; it must be positive");
         }
-        if (!std::isfinite(g.offset)) fail(path, "group " + quoted(g.name) + " has a non-finite offset");
+        if (!std::isfinite(g.offset))
+            fail(path, "group " + quoted(g.name) + " has a non-finite offset");
     }
 }
 
@@ -94,7 +105,8 @@ void validateAnalysis(const std::string& path, const FeModel& model) {
         const FeGroup& g = model.groups[i];
         if (!used[i]) continue;
         if (!g.material || !g.thickness) {
-            fail(path, "group " + quoted(g.name) + " has no " + (g.material ? "thickness" : "material") +
+            fail(path, "group " + quoted(g.name) + " has no " +
+                           (g.material ? "thickness" : "material") +
                            "; an analysis needs a material and a thickness for every group");
         }
         const FeMaterial& m = model.materials[static_cast<size_t>(*g.material)];
@@ -107,18 +119,22 @@ void validateAnalysis(const std::string& path, const FeModel& model) {
     for (const FeLoadCase& c : model.cases) {
         for (const FeLoad& load : c.loads) {
             if (load.kind == FeLoadKind::Gravity && !anyDensity)
-                fail(path, "load case " + quoted(c.name) + " has gravity but no material has a density");
+                fail(path,
+                     "load case " + quoted(c.name) + " has gravity but no material has a density");
         }
     }
 }
 
 void validateSupportsAndLoads(const std::string& path, const FeModel& model) {
-    const auto nodeInRange = [&](int n) { return n >= 0 && static_cast<size_t>(n) < model.nodes.size(); };
+    const auto nodeInRange = [&](int n) {
+        return n >= 0 && static_cast<size_t>(n) < model.nodes.size();
+    };
     for (const FeSupport& s : model.supports) {
         for (size_t k = 0; k < s.nodes.size(); ++k) {
             if (!nodeInRange(s.nodes[k]))
-                fail(path, "support " + quoted(s.name) + " refers to node " + std::to_string(s.nodes[k]) +
-                               " but the model has " + std::to_string(model.nodes.size()) + " nodes");
+                fail(path, "support " + quoted(s.name) + " refers to node " +
+                               std::to_string(s.nodes[k]) + " but the model has " +
+                               std::to_string(model.nodes.size()) + " nodes");
             if (k > 0 && s.nodes[k] <= s.nodes[k - 1])
                 fail(path, "support " + quoted(s.name) + " lists its nodes out of order or twice");
         }
@@ -128,14 +144,16 @@ void validateSupportsAndLoads(const std::string& path, const FeModel& model) {
         for (const FeLoad& load : c.loads) {
             for (const FeElementPressure& p : load.pressures) {
                 if (p.element < 0 || static_cast<size_t>(p.element) >= model.elements.size())
-                    fail(path, where + " loads element " + std::to_string(p.element) + " but the model has " +
-                                   std::to_string(model.elements.size()) + " elements");
+                    fail(path, where + " loads element " + std::to_string(p.element) +
+                                   " but the model has " + std::to_string(model.elements.size()) +
+                                   " elements");
                 if (!std::isfinite(p.value)) fail(path, where + " has a non-finite pressure");
             }
             for (const FeNodalForce& f : load.forces) {
                 if (!nodeInRange(f.node))
-                    fail(path, where + " loads node " + std::to_string(f.node) + " but the model has " +
-                                   std::to_string(model.nodes.size()) + " nodes");
+                    fail(path, where + " loads node " + std::to_string(f.node) +
+                                   " but the model has " + std::to_string(model.nodes.size()) +
+                                   " nodes");
                 if (!finite(f.force)) fail(path, where + " has a non-finite force");
             }
             if (!finite(load.acceleration)) fail(path, where + " has a non-finite acceleration");
@@ -171,9 +189,15 @@ void writeFeModel(const std::string& path, const FeModel& model) {
     validateFeModel(path, model);
     std::string text;
     switch (*format) {
-        case DeckFormat::Inp: text = inpDeckText(model); break;
-        case DeckFormat::Bdf: text = bdfText(model); break;
-        case DeckFormat::Fem: text = sesamFemText(model); break;
+        case DeckFormat::Inp:
+            text = inpDeckText(model);
+            break;
+        case DeckFormat::Bdf:
+            text = bdfText(model);
+            break;
+        case DeckFormat::Fem:
+            text = sesamFemText(model);
+            break;
     }
     writeFileAtomically(path, text);
 }

@@ -2,10 +2,15 @@
 // analysis (supports or load cases) a deck CalculiX and Abaqus run as it is.
 //
 // Conventions checked with CalculiX 2.20 (tests/core/test_fe_writers.cpp):
-// - *DLOAD P on a shell pushes against the element normal, so FeElementPressure (along the
-//   normal) is written with its sign flipped;
+// - *DLOAD P on a shell acts along the element normal (a positive P lifts a plate whose corners
+//   run counter-clockwise seen from above; the Abaqus manual says the same of conventional
+//   shells: "the force vector points along the element SPOS normal"), so FeElementPressure is
+//   written as it is;
 // - *SHELL SECTION OFFSET is the reference (nodal) surface's distance from the mid-surface in
-//   thicknesses, along the normal: FeGroup::offset / thickness.
+//   thicknesses, along the normal: FeGroup::offset / thickness (OFFSET=0.5 expands the shell
+//   below its nodes).
+// - CalculiX prints reactions without the loads that land on supported nodes themselves, so a
+//   reaction total equals minus the applied total only when no load acts on a supported node.
 // Every data field fits in 20 characters: CalculiX reads no more of a field.
 #include <algorithm>
 #include <cmath>
@@ -38,7 +43,8 @@ public:
             name.push_back(ok ? c : '_');
         }
         if (name.empty()) name = fallback;
-        if (!((name[0] >= 'a' && name[0] <= 'z') || (name[0] >= 'A' && name[0] <= 'Z'))) name.insert(0, "G_");
+        if (!((name[0] >= 'a' && name[0] <= 'z') || (name[0] >= 'A' && name[0] <= 'Z')))
+            name.insert(0, "G_");
         if (name.size() > 80) name.resize(80);
         std::string unique = name;
         for (int suffix = 2; used_.count(upper(unique)); ++suffix) {
@@ -70,10 +76,14 @@ void putInt(std::string& out, long long v) { out += std::to_string(v); }
 
 const char* elementType(ElementShape shape) {
     switch (shape) {
-        case ElementShape::Tri3: return "S3";
-        case ElementShape::Tri6: return "S6";
-        case ElementShape::Quad4: return "S4";  // full integration: S4R hourglasses in CalculiX
-        case ElementShape::Quad8: return "S8R";
+        case ElementShape::Tri3:
+            return "S3";
+        case ElementShape::Tri6:
+            return "S6";
+        case ElementShape::Quad4:
+            return "S4";  // full integration: S4R hourglasses in CalculiX
+        case ElementShape::Quad8:
+            return "S8R";
     }
     return "S3";
 }
@@ -81,11 +91,11 @@ const char* elementType(ElementShape shape) {
 // The labels of everything the deck names; element sets, node sets and materials are separate
 // namespaces.
 struct Labels {
-    std::vector<std::string> elset;        // per group
-    std::vector<std::string> material;     // per material
-    std::string placeholderMaterial;       // for sections without a material (mesh-only decks)
-    std::vector<std::string> support;      // per support
-    std::string supported, all;            // union of the supports; every node
+    std::vector<std::string> elset;     // per group
+    std::vector<std::string> material;  // per material
+    std::string placeholderMaterial;    // for sections without a material (mesh-only decks)
+    std::vector<std::string> support;   // per support
+    std::string supported, all;         // union of the supports; every node
 };
 
 void writeNodes(std::string& out, const FeModel& model) {
@@ -139,7 +149,8 @@ void writeSections(std::string& out, const FeModel& model, const std::vector<siz
         if (group.material) {
             material = labels.material[static_cast<size_t>(*group.material)];
         } else {
-            if (labels.placeholderMaterial.empty()) labels.placeholderMaterial = materialNames.make("", "SHELL_MATERIAL");
+            if (labels.placeholderMaterial.empty())
+                labels.placeholderMaterial = materialNames.make("", "SHELL_MATERIAL");
             material = labels.placeholderMaterial;
         }
         out += "*SHELL SECTION, ELSET=" + labels.elset[g] + ", MATERIAL=" + material;
@@ -215,12 +226,15 @@ void writeSupports(std::string& out, const FeModel& model, const Labels& labels)
         const FeSupport& support = model.supports[s];
         if (support.nodes.empty()) continue;
         for (int first = 0; first < 6; ++first) {
-            if (!support.dofs[static_cast<size_t>(first)] || (first > 0 && support.dofs[static_cast<size_t>(first - 1)])) continue;
+            if (!support.dofs[static_cast<size_t>(first)] ||
+                (first > 0 && support.dofs[static_cast<size_t>(first - 1)]))
+                continue;
             int last = first;
             while (last + 1 < 6 && support.dofs[static_cast<size_t>(last + 1)]) ++last;
             if (!opened) out += "*BOUNDARY\n";
             opened = true;
-            out += labels.support[s] + ", " + std::to_string(first + 1) + ", " + std::to_string(last + 1) + '\n';
+            out += labels.support[s] + ", " + std::to_string(first + 1) + ", " +
+                   std::to_string(last + 1) + '\n';
         }
     }
 }
@@ -246,8 +260,8 @@ CaseLoads sumLoads(const FeLoadCase& c) {
     return sum;
 }
 
-void writeStepLoads(std::string& out, const FeModel& model, const CaseLoads& loads, const Labels& labels,
-                    const std::vector<size_t>& groupStart) {
+void writeStepLoads(std::string& out, const FeModel& model, const CaseLoads& loads,
+                    const Labels& labels, const std::vector<size_t>& groupStart) {
     // OP=NEW in every step: a case must not inherit the loads of the one before.
     out += "*DLOAD, OP=NEW\n";
     for (const auto& [element, value] : loads.pressure) {
@@ -261,7 +275,8 @@ void writeStepLoads(std::string& out, const FeModel& model, const CaseLoads& loa
     for (size_t i = 0; g > 0 && i < model.groups.size(); ++i) {
         const FeGroup& group = model.groups[i];
         if (groupStart[i] == groupStart[i + 1] || !group.material) continue;
-        const std::optional<double>& rho = model.materials[static_cast<size_t>(*group.material)].density;
+        const std::optional<double>& rho =
+            model.materials[static_cast<size_t>(*group.material)].density;
         if (!rho || !(*rho > 0)) continue;  // GRAV needs a density; massless groups feel nothing
         out += labels.elset[i] + ", GRAV, ";
         putNumber(out, g);
@@ -305,8 +320,10 @@ std::string inpDeckText(const FeModel& model) {
     Labels labels;
     AbaqusNames elsetNames, nsetNames, materialNames;
     for (const FeGroup& g : model.groups) labels.elset.push_back(elsetNames.make(g.name, "GROUP"));
-    for (const FeMaterial& m : model.materials) labels.material.push_back(materialNames.make(m.name, "MATERIAL"));
-    for (const FeSupport& s : model.supports) labels.support.push_back(nsetNames.make(s.name, "SUPPORT"));
+    for (const FeMaterial& m : model.materials)
+        labels.material.push_back(materialNames.make(m.name, "MATERIAL"));
+    for (const FeSupport& s : model.supports)
+        labels.support.push_back(nsetNames.make(s.name, "SUPPORT"));
     labels.supported = nsetNames.make("SF_SUPPORTED", "");
     labels.all = nsetNames.make("SF_ALL", "");
 

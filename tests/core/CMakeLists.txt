@@ -11,4 +11,4 @@ shellforge_core_test(test_imprint shellforge_ops test_imprint.cpp)
 shellforge_core_test(test_mesh_optimize shellforge_ops test_mesh_optimize.cpp)
 shellforge_core_test(test_extrude shellforge_core test_extrude.cpp)
 # Solver decks (issue 13); runs CalculiX and meshio, which scripts/setup installs.
-shellforge_core_test(test_fe_writers shellforge_io test_fe_writers.cpp LABELS solver)
+shellforge_core_test(test_fe_writers shellforge_io test_fe_writers.cpp)
