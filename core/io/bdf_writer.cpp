@@ -32,7 +32,7 @@ std::string real(double v, size_t width) {
         size_t e = text.find('e');
         if (e != std::string::npos) text[e] = 'E';
         if (text.find('.') == std::string::npos)
-            text.insert(e == std::string::npos ? text.size() : e, ".");
+            text.insert(e == std::string::npos ? text.size() : e, 1, '.');
         // "0.25" -> ".25": Nastran reads it, and the field holds one more digit.
         const size_t zero = text[0] == '-' ? 1 : 0;
         if (text.compare(zero, 2, "0.") == 0 && text.size() > zero + 2) text.erase(zero, 1);
@@ -48,9 +48,9 @@ std::string integer(long long v) { return std::to_string(v); }
 class Cards {
 public:
     void comment(std::string_view text) {
-        out_ += "$ ";
-        out_ += deck_text::singleLine(text);
-        out_ += '\n';
+        std::string line = "$ " + deck_text::singleLine(text);
+        if (line.size() > 80) line.resize(80);  // some readers take no longer lines
+        out_ += line + '\n';
     }
     void line(std::string_view text) {
         out_ += text;
@@ -101,6 +101,26 @@ private:
     unsigned long continuations_ = 0;
 };
 
+// Loads that write no card (no forces, no acceleration) get no load set: Nastran refuses a LOAD
+// that refers to a set with no cards, and a LOAD with nothing to combine.
+bool writesCards(const FeLoad& load) {
+    return !load.pressures.empty() || !load.forces.empty() ||
+           (load.kind == FeLoadKind::Gravity && load.acceleration.norm() > 0);
+}
+
+bool writesCards(const FeLoadCase& c) {
+    for (const FeLoad& load : c.loads) {
+        if (writesCards(load)) return true;
+    }
+    return false;
+}
+
+bool writesSpc(const FeSupport& s) {
+    bool any = false;
+    for (bool held : s.dofs) any = any || held;
+    return any && !s.nodes.empty();
+}
+
 bool hasSection(const FeModel& model, const FeGroup& g) {
     return g.material && g.thickness &&
            model.materials[static_cast<size_t>(*g.material)].youngsModulus > 0;
@@ -113,7 +133,9 @@ void writeCaseControl(Cards& cards, const FeModel& model) {
     cards.line("CEND");
     cards.line("TITLE = " + title);
     cards.line("ECHO = NONE");
-    if (!model.supports.empty()) cards.line("SPC = 1");
+    bool anySpc = false;
+    for (const FeSupport& s : model.supports) anySpc = anySpc || writesSpc(s);
+    if (anySpc) cards.line("SPC = 1");
     cards.line("DISPLACEMENT = ALL");
     cards.line("STRESS = ALL");
     cards.line("SPCFORCES = ALL");
@@ -122,7 +144,7 @@ void writeCaseControl(Cards& cards, const FeModel& model) {
         if (label.size() > 56) label.resize(56);
         cards.line("SUBCASE " + integer(static_cast<long long>(c + 1)));
         cards.line("  LABEL = " + label);
-        if (!model.cases[c].loads.empty())
+        if (writesCards(model.cases[c]))
             cards.line("  LOAD = " + integer(static_cast<long long>(c + 1)));
     }
 }
@@ -185,11 +207,11 @@ void writeElements(Cards& cards, const FeModel& model, const std::vector<int>& o
 
 void writeSupports(Cards& cards, const FeModel& model) {
     for (const FeSupport& s : model.supports) {
+        if (!writesSpc(s)) continue;
         std::string dofs;
         for (int k = 0; k < 6; ++k) {
             if (s.dofs[static_cast<size_t>(k)]) dofs += static_cast<char>('1' + k);
         }
-        if (dofs.empty() || s.nodes.empty()) continue;
         cards.comment("support " + s.name);
         std::vector<std::string> f{"1",
                                    dofs};  // every support in SPC set 1, chosen above the subcases
@@ -203,10 +225,11 @@ void writeLoads(Cards& cards, const FeModel& model) {
     long long nextSet = static_cast<long long>(model.cases.size()) + 1;
     for (size_t c = 0; c < model.cases.size(); ++c) {
         const FeLoadCase& lc = model.cases[c];
-        if (lc.loads.empty()) continue;
+        if (!writesCards(lc)) continue;
         cards.comment("load case " + lc.name);
         std::vector<std::string> combination{integer(static_cast<long long>(c + 1)), "1."};
         for (const FeLoad& load : lc.loads) {
+            if (!writesCards(load)) continue;
             const std::string sid = integer(nextSet++);
             combination.insert(combination.end(), {"1.", sid});
             for (const FeElementPressure& p : load.pressures)

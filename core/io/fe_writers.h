@@ -17,8 +17,10 @@ enum class DeckFormat { Inp, Bdf, Fem };
 std::optional<DeckFormat> deckFormatFromPath(const std::string& path);
 
 // Checks `model` (finite coordinates, node indices in range, element groups in range, group
-// materials in range, positive thicknesses, support and load references in range) and throws
-// MeshIoError ("cannot write PATH: what") on the first defect.
+// materials in range, positive thicknesses, support and load references in range; with an
+// analysis also a material with E > 0 and a thickness for every group with elements, and a
+// density somewhere for gravity) and throws MeshIoError ("cannot write PATH: what") on the
+// first defect, naming the group, material, support or load case.
 void validateFeModel(const std::string& path, const FeModel& model);
 
 // The file texts. Preconditions: validateFeModel passed. Every number fits its format's field

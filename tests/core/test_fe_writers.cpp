@@ -902,9 +902,11 @@ TEST_F(FeWritersTest, MeshioReadsTheBdf) {
     EXPECT_EQ(points, m.nodes.size());
     std::vector<std::string> expectedCells;
     for (const FeElement& e : m.elements) {
-        std::string row = "cell " + meshioType.at(e.shape) + " " + std::to_string(e.group + 1);
+        // Appended piecewise: " " + std::to_string() trips a GCC 12 -Wrestrict false alarm.
+        std::string row = "cell " + meshioType.at(e.shape);
+        (row += ' ') += std::to_string(e.group + 1);
         for (int n = 0; n < nodeCount(e.shape); ++n)
-            row += " " + std::to_string(e.nodes[static_cast<size_t>(n)]);
+            (row += ' ') += std::to_string(e.nodes[static_cast<size_t>(n)]);
         expectedCells.push_back(row);
     }
     EXPECT_EQ(cells, expectedCells);  // types, groups (property ids) and nodes, in element order
@@ -968,6 +970,27 @@ TEST_F(FeWritersTest, DefectsAreRefusedNamingWhatIsWrong) {
     m.materials[0].youngsModulus = 0.0;
     EXPECT_NO_THROW(writeFeModel(path("mesh.inp"), m));
     EXPECT_NO_THROW(writeFeModel(path("mesh.bdf"), m));
+}
+
+// Nastran refuses a LOAD or SPC selection with nothing behind it: loads without cards and
+// supports holding nothing are left out, with their selection in the case control.
+TEST_F(FeWritersTest, BdfLeavesOutEmptyLoadsAndSupports) {
+    FeModel m = mixedModel();
+    for (FeSupport& s : m.supports) s.dofs.fill(false);
+    m.cases = {FeLoadCase{"EMPTY",
+                          {FeLoad{FeLoadKind::Force, {}, {}, Vec3::Zero(), Vec3::Zero()},
+                           FeLoad{FeLoadKind::Gravity, {}, {}, Vec3::Zero(), Vec3::Zero()}}}};
+    const BdfDeck d = readBdf(bdfText(m));
+    EXPECT_TRUE(d.problems.empty()) << joined(d.problems);
+    EXPECT_TRUE(subcaseLoads(d).empty());
+    EXPECT_EQ(std::find(d.caseControl.begin(), d.caseControl.end(), "SPC = 1"),
+              d.caseControl.end());
+    for (const BdfCard& c : d.cards) {
+        EXPECT_TRUE(c.name != "LOAD" && c.name != "SPC1" && c.name != "FORCE" && c.name != "GRAV")
+            << c.name;
+    }
+    EXPECT_NE(std::find(d.caseControl.begin(), d.caseControl.end(), "SUBCASE 1"),
+              d.caseControl.end());
 }
 
 TEST_F(FeWritersTest, FormatFollowsTheExtension) {
@@ -1095,7 +1118,9 @@ TEST_F(FeWritersTest, CalculixCantileverMatchesBeamTheory) {
         const double ratio = cantileverRatio(dir_ / shapeName(shape), shape, 10, 2);
         std::printf("cantilever %s (10 x 2 cells): tip deflection / (P L^3 / 3EI) = %.5f\n",
                     shapeName(shape), ratio);
-        if (shape != ElementShape::Tri3) EXPECT_NEAR(ratio, 1.0, 0.03) << shapeName(shape);
+        if (shape != ElementShape::Tri3) {  // S3 locks: reported, not asserted
+            EXPECT_NEAR(ratio, 1.0, 0.03) << shapeName(shape);
+        }
     }
 }
 
