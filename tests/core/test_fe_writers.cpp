@@ -28,10 +28,9 @@
 namespace shellforge {
 
 // sesam_writer.cpp is written on another branch; until it lands, this stands in so that
-// writeFeModel links. Never called: no test writes a .fem.
-#ifndef SHELLFORGE_HAVE_SESAM_WRITER
-std::string sesamFemText(const FeModel&) { return "sesam writer not on this branch\n"; }
-#endif
+// writeFeModel links (no test writes a .fem). Weak, so the real one wins once it is in
+// shellforge_io; delete this then.
+__attribute__((weak)) std::string sesamFemText(const FeModel&) { return "no Sesam writer here\n"; }
 
 namespace {
 
@@ -1292,6 +1291,36 @@ TEST_F(FeWritersTest, CalculixLoadCasesAreIndependentSteps) {
     // The steps differ: the tip goes down in the first, up in the second.
     EXPECT_LT(meanTipZ(plate, runs[0][0]), 0.0);
     EXPECT_GT(meanTipZ(plate, runs[0][1]), 0.0);
+}
+
+// The deck of every shape, two materials, an offset, odd names and two cases of every load kind
+// runs as it is (no CalculiX warning). The first case (gravity) moves every plate; the second
+// loads only panels 0 and 1, so panels 2 and 3 stay where they are: nothing of the first case's
+// gravity or forces is left in the second step.
+TEST_F(FeWritersTest, CalculixRunsTheMixedDeck) {
+    FeModel m = mixedModel();
+    for (FeSupport& s : m.supports) s.dofs.fill(true);  // pinned plates would be mechanisms
+    const std::vector<StepResults> steps = runCalculix(dir_, m);
+    ASSERT_EQ(steps.size(), m.cases.size());
+    for (size_t k = 0; k < steps.size(); ++k) {
+        ASSERT_EQ(steps[k].displacement.size(), m.nodes.size());
+        std::vector<double> largest(m.groups.size(), 0.0);
+        for (const FeElement& e : m.elements) {
+            double& group = largest[static_cast<size_t>(e.group)];
+            for (int n = 0; n < nodeCount(e.shape); ++n)
+                group = std::max(
+                    group, steps[k].displacement.at(e.nodes[static_cast<size_t>(n)] + 1).norm());
+        }
+        for (size_t g = 0; g < m.groups.size(); ++g) {
+            std::printf("step %zu, %s: largest displacement %.3e\n", k + 1,
+                        m.groups[g].name.c_str(), largest[g]);
+            if (k == 0 || g < 2) {
+                EXPECT_GT(largest[g], 1e-9) << m.groups[g].name;
+            } else {
+                EXPECT_EQ(largest[g], 0.0) << m.groups[g].name;
+            }
+        }
+    }
 }
 
 }  // namespace
