@@ -12,3 +12,5 @@ shellforge_core_test(test_mesh_optimize shellforge_ops test_mesh_optimize.cpp)
 shellforge_core_test(test_extrude shellforge_core test_extrude.cpp)
 # Sesam FEM export (issue 13), read back by a strict reader of the record layout.
 shellforge_core_test(test_sesam shellforge_io test_sesam.cpp sesam_reader.cpp)
+# Solver decks (issue 13); runs CalculiX and meshio, which scripts/setup installs.
+shellforge_core_test(test_fe_writers shellforge_io test_fe_writers.cpp)
