@@ -308,7 +308,8 @@ void writeStep(std::string& out, const FeModel& model, const FeLoadCase& c, cons
     if (anySupported) out += "*NODE PRINT, NSET=" + labels.supported + ", TOTALS=YES\nRF\n";
     if (model.nodes.size() <= kPrintAllNodesUpTo && !model.nodes.empty())
         out += "*NODE PRINT, NSET=" + labels.all + "\nU\n";
-    out += "*NODE FILE\nU\n*EL FILE\nS\n*END STEP\n";
+    // OUTPUT=2D: results on the shell nodes themselves, not on the 3D elements CalculiX expands them to.
+    out += "*NODE FILE, OUTPUT=2D\nU\n*EL FILE, OUTPUT=2D\nS\n*END STEP\n";
 }
 
 }  // namespace

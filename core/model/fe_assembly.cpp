@@ -164,7 +164,9 @@ Vec3 MidSideNodes::middle(int s, HH h) {
     if (!uvA || !uvB) return straight;
     Vec2 ua = *uvA, ub = unwrapNear(*uvB, ua, surface.mesh.periods());
     fixPoles(*surface.surface, ua, ub);
-    const Vec2 uvMiddle = 0.5 * (ua + ub);
+    // Across a seam the unwrapped middle can lie outside the domain, where a closed Coons
+    // patch (a pontoon's tube) is clamped, not periodic: evaluate its copy inside.
+    const Vec2 uvMiddle = surface.mesh.wrapUv(0.5 * (ua + ub));
     Vec3 q = surface.surface->point(uvMiddle.x(), uvMiddle.y());
     const EH e = m.edge_handle(h);
     if (surface.mesh.edgeFlags(e) & EdgeOnTrimming)
@@ -188,7 +190,7 @@ std::optional<Vec3> MidSideNodes::onBoth(int s, EH e, const Vec2& uvMiddle, cons
     Vec2 ua = *a, ub = unwrapNear(*b, ua, second.mesh.periods());
     fixPoles(*second.surface, ua, ub);
     const SurfaceSurfacePoint hit = relaxOntoBoth(*surface.surface, uvMiddle, *second.surface,
-                                                  0.5 * (ua + ub), start, chord, m_tolerance);
+                                                  second.mesh.wrapUv(0.5 * (ua + ub)), start, chord, m_tolerance);
     if (hit.status != SolveStatus::Converged) return std::nullopt;
     return hit.point;
 }

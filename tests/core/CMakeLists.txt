@@ -14,3 +14,5 @@ shellforge_core_test(test_extrude shellforge_core test_extrude.cpp)
 shellforge_core_test(test_sesam shellforge_io test_sesam.cpp sesam_reader.cpp)
 # Solver decks (issue 13); runs CalculiX and meshio, which scripts/setup installs.
 shellforge_core_test(test_fe_writers shellforge_io test_fe_writers.cpp)
+# The examples' decks run by CalculiX and compared with analytic solutions (issue 13).
+shellforge_core_test(test_solver_runs shellforge_core test_solver_runs.cpp)

@@ -26,21 +26,11 @@ const char* kCylinder = R"({"shellforge": 1,
   "surfaces": {"shell": {"type": "cylinder", "center": [0,0,0], "axis": [0,0,1], "radius": 1,
                          "height": 2, "segments": [16, 8]}}})";
 
-// The cylinder with two materials (set here: the reader does not read "materials" yet).
+// The cylinder with two materials.
 Model cylinderModel() {
     Model model = parseModel(kCylinder, "m.json");
     model.materials.push_back({"S355", 2.1e11, 0.3, 7850.0, std::nullopt});
     model.materials.push_back({"AL", 7e10, 0.33, std::nullopt, std::nullopt});
-    return model;
-}
-
-// An example with a material of every name its regions use (the examples name "S355" without
-// defining it: the reader does not read "materials" yet).
-Model withRegionMaterials(Model model, const Evaluation& ev) {
-    for (const auto& s : ev.surfaces)
-        for (const auto& r : s.mesh.regions())
-            if (r.attributes.material && !model.findMaterial(*r.attributes.material))
-                model.materials.push_back({*r.attributes.material, 2.1e11, 0.3, 7850.0, std::nullopt});
     return model;
 }
 
@@ -170,7 +160,7 @@ TEST(FeAssembly, Tri3IsTheFlattenedMesh) {
     for (const char* name : {"tjoint_coarse", "deck_boss"}) {
         SCOPED_TRACE(name);
         const Evaluation ev = evaluateModel(example(name));
-        const Model model = withRegionMaterials(example(name), ev);
+        const Model model = example(name);
         const IndexedMesh flat = flattenSurfaces(ev, {}, std::max(ev.tolerance, 1e-12));
         FeMeshMap map;
         const FeModel fe = assembleFeMesh(model, ev, {}, ElementShape::Tri3, name, &map);
@@ -292,7 +282,7 @@ TEST(FeAssembly, TJointQuad4IsQuadDominant) {
 // though its vertices have no (u,v)).
 TEST(FeAssembly, ExtrudedPartHasStraightMiddles) {
     const Evaluation ev = evaluateModel(example("deck_boss"));
-    const Model model = withRegionMaterials(example("deck_boss"), ev);
+    const Model model = example("deck_boss");
     ASSERT_TRUE(ev.surfaces[0].extrudedBy);
     FeModel fe;
     ASSERT_NO_THROW(fe = assembleFeMesh(model, ev, {}, ElementShape::Tri6, "deck_boss.json"));
@@ -362,7 +352,7 @@ TEST(FeAssembly, UndefinedMaterialIsAModelError) {
 // there is kept): those sides have three elements.
 TEST(FeAssembly, PlatformTri6IsConforming) {
     const Evaluation ev = evaluateModel(example("platform"));
-    const Model model = withRegionMaterials(example("platform"), ev);
+    const Model model = example("platform");
     const auto start = std::chrono::steady_clock::now();
     const FeModel fe = assembleFeMesh(model, ev, {}, ElementShape::Tri6, "platform.json");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -384,6 +374,27 @@ TEST(FeAssembly, PlatformTri6IsConforming) {
               << " triangles\n";
     EXPECT_EQ(std::size_t(quadCount) * 2 + (quads.elements.size() - std::size_t(quadCount)), faces);
     expectConforming(quads, 3);
+    // Across the seam of a closed Coons tube (the pontoons) the unwrapped (u,v) middle lay
+    // outside the domain and gave the seam's point: a mid-side node on a corner of its side,
+    // half a chord off its middle, which CalculiX refuses ("size of estimated shell normal ...
+    // is smaller than 1.e-10"). A quad whose corner smoothing moved across a crease of the
+    // pontoon's section has its middle on the crease: 0.35 chord off, the most there is.
+    double worst = 0.0, nearestCorner = 1.0;
+    for (const FeElement& e : quads.elements) {
+        if (e.shape != ElementShape::Quad8) continue;
+        const int corners = cornerCount(e.shape);
+        for (int k = 0; k < nodeCount(e.shape) - corners; ++k) {
+            const Vec3& a = quads.nodes[std::size_t(e.nodes[std::size_t(k)])];
+            const Vec3& b = quads.nodes[std::size_t(e.nodes[std::size_t((k + 1) % corners)])];
+            const Vec3& mid = quads.nodes[std::size_t(e.nodes[std::size_t(corners + k)])];
+            worst = std::max(worst, (mid - 0.5 * (a + b)).norm() / (b - a).norm());
+            nearestCorner = std::min({nearestCorner, (mid - a).norm() / (b - a).norm(), (mid - b).norm() / (b - a).norm()});
+        }
+    }
+    std::cout << "platform Quad8: mid-side nodes within " << worst << " chord of their chord's middle, "
+              << nearestCorner << " chord from a corner at least\n";
+    EXPECT_LT(worst, 0.45);
+    EXPECT_GT(nearestCorner, 0.3);
 }
 
 // At a sphere's poles the (u,v) of the pole vertex is arbitrary in u: the pole's edges still get
