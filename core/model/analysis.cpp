@@ -134,13 +134,14 @@ FeSupport curveSupport(const Resolver& r, const SupportSpec& spec, const std::st
     return support;
 }
 
-FeSupport symmetrySupport(const Resolver& r, const SupportSpec& spec, const std::string& path) {
+FeSupport planeSupport(const Resolver& r, const SupportSpec& spec, const std::string& path) {
     std::vector<char> used(r.fe.nodes.size(), 0);
     for (const FeElement& e : r.fe.elements)
         for (int k = 0; k < nodeCount(e.shape); ++k) used[std::size_t(e.nodes[std::size_t(k)])] = 1;
     FeSupport support;
+    const Vec3 normal = spec.planeNormal.normalized();
     for (std::size_t n = 0; n < r.fe.nodes.size(); ++n)
-        if (used[n] && std::abs((r.fe.nodes[n] - spec.planePoint).dot(spec.planeNormal)) <= r.ev.tolerance)
+        if (used[n] && std::abs((r.fe.nodes[n] - spec.planePoint).dot(normal)) <= r.ev.tolerance)
             support.nodes.push_back(int(n));
     if (support.nodes.empty())
         r.fail(path + ".plane", "no node of this export lies on the plane through " + formatPoint(spec.planePoint) +
@@ -350,7 +351,7 @@ void resolveAnalysis(const Model& model, const Evaluation& evaluation, const FeM
     for (std::size_t i = 0; i < a.supports.size(); ++i) {
         const std::string path = "analysis.supports[" + std::to_string(i) + "]";
         const SupportSpec& spec = a.supports[i];
-        FeSupport support = spec.kind == SupportKind::Symmetry ? symmetrySupport(r, spec, path) : curveSupport(r, spec, path);
+        FeSupport support = spec.onPlane ? planeSupport(r, spec, path) : curveSupport(r, spec, path);
         std::sort(support.nodes.begin(), support.nodes.end());
         support.nodes.erase(std::unique(support.nodes.begin(), support.nodes.end()), support.nodes.end());
         support.name = "SUPPORT" + std::to_string(i + 1);

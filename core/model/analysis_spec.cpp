@@ -76,19 +76,20 @@ SupportSpec readSupport(const Reader& r, const Json& j, const std::string& path,
             r.fail(kp, "expected \"fixed\", \"pinned\", \"symmetry\" or a list of degrees of freedom 1-6, got \"" + word + "\"");
         }
     }
-    if (s.kind == SupportKind::Symmetry) {
+    if (s.kind == SupportKind::Symmetry || j.contains("plane")) {
         r.onlyKeys(j, path, {"support", "plane"});
         const Json& plane = r.required(j, path, "plane");
         const std::string pp = Reader::child(path, "plane");
         r.expectObject(plane, pp);
         r.onlyKeys(plane, pp, {"point", "normal"});
+        s.onPlane = true;
         s.planePoint = r.vec3(plane, pp, "point");
         s.planeNormal = r.vec3(plane, pp, "normal");
-        s.dofs = symmetryDofs(r, s.planeNormal, Reader::child(pp, "normal"));
-        s.planeNormal.normalize();
+        if (s.kind == SupportKind::Symmetry) s.dofs = symmetryDofs(r, s.planeNormal, Reader::child(pp, "normal"));
+        else if (!(s.planeNormal.norm() > 0.0)) r.fail(Reader::child(pp, "normal"), "must not be the zero vector");
         return s;
     }
-    r.onlyKeys(j, path, {"support", "surface", "near"});
+    r.onlyKeys(j, path, {"support", "surface", "near", "plane"});
     s.surface = readSurfaceName(r, r.required(j, path, "surface"), Reader::child(path, "surface"), model);
     s.near = r.vec3(j, path, "near");
     return s;
@@ -188,7 +189,7 @@ Json supportJson(const SupportSpec& s) {
             break;
         }
     }
-    if (s.kind == SupportKind::Symmetry) {
+    if (s.onPlane) {
         j["plane"] = Json{{"point", pointJson(s.planePoint)}, {"normal", pointJson(s.planeNormal)}};
     } else {
         j["surface"] = s.surface;

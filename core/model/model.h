@@ -88,16 +88,17 @@ struct MaterialSpec {
 enum class SupportKind { Fixed, Pinned, Dofs, Symmetry };
 
 // A support of the "analysis" section. Fixed/Pinned/Dofs hold the boundary or trimming curve of
-// `surface` nearest to `near` (the chain of flagged edges between junctions and corners);
-// Symmetry holds every node on the plane (within the model tolerance) in the symmetry
-// conditions of its normal, which must be along x, y or z.
+// `surface` nearest to `near` (the chain of flagged edges between junctions and corners), or
+// with `onPlane` every node on the plane; Symmetry holds every node on the plane (within the
+// model tolerance) in the symmetry conditions of its normal, which must be along x, y or z.
 struct SupportSpec {
     SupportKind kind = SupportKind::Fixed;
     std::array<bool, 6> dofs{};          // the degrees of freedom held (from kind, or the list)
-    std::string surface;                 // Fixed, Pinned, Dofs
+    std::string surface;                 // Fixed, Pinned, Dofs on a curve
     Vec3 near = Vec3::Zero();
-    Vec3 planePoint = Vec3::Zero();      // Symmetry
-    Vec3 planeNormal = Vec3(0, 0, 1);
+    bool onPlane = false;                // Fixed, Pinned, Dofs on a plane (always for Symmetry)
+    Vec3 planePoint = Vec3::Zero();
+    Vec3 planeNormal = Vec3(0, 0, 1);    // not zero; as the file gives it
 
     bool operator==(const SupportSpec&) const = default;
 };

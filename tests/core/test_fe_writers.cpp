@@ -590,7 +590,7 @@ TEST_F(FeWritersTest, InpReadsBackNodesElementsSetsSupportsAndLoads) {
         expectSameSums(expected, read, "step " + std::to_string(k + 1));
         EXPECT_EQ(step.output, (std::vector<std::string>{
                                    "*NODE PRINT, NSET=SF_SUPPORTED, TOTALS=YES RF",
-                                   "*NODE PRINT, NSET=SF_ALL U", "*NODE FILE U", "*EL FILE S"}));
+                                   "*NODE PRINT, NSET=SF_ALL U", "*NODE FILE, OUTPUT=2D U", "*EL FILE, OUTPUT=2D S"}));
     }
 }
 
@@ -1180,10 +1180,11 @@ TEST_F(FeWritersTest, CalculixOffsetPlacesTheMidSurface) {
             FeLoadCase{"TIP", {tipForce(plate, ElementShape::Quad8, Vec3(0, 0, -1))}});
         std::string deck = inpDeckText(plate.model);
         ASSERT_NE(deck.find(sign > 0 ? ", OFFSET=0.5\n" : ", OFFSET=-0.5\n"), std::string::npos);
-        // The test asks for the expanded nodes; the writer does not (they double the .frd).
-        const size_t at = deck.find("*NODE FILE\n");
+        // The test asks for the expanded nodes; the writer asks for the shell nodes' results.
+        const std::string shellNodes = "*NODE FILE, OUTPUT=2D\n";
+        const size_t at = deck.find(shellNodes);
         ASSERT_NE(at, std::string::npos);
-        deck.replace(at, 11, "*NODE FILE, OUTPUT=3D\n");
+        deck.replace(at, shellNodes.size(), "*NODE FILE, OUTPUT=3D\n");
         const fs::path folder = dir_ / (sign > 0 ? "top" : "bottom");
         runCalculixDeck(folder, deck);
         const std::vector<Vec3> nodes = frdNodes(readText((folder / "job.frd").string()));

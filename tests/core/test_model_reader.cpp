@@ -202,7 +202,8 @@ TEST(ModelReader, MaterialsAnalysisAndElementShapesReadAndRoundTrip) {
     const Model m = parseModel(analysisModel(R"({
         "supports": [{"support": "fixed", "surface": "p", "near": [0, 0.5, 0]},
                      {"support": [1, 3, 5], "surface": "p", "near": [1, 0.5, 0]},
-                     {"support": "symmetry", "plane": {"point": [0, 0, 0], "normal": [0, -2, 0]}}],
+                     {"support": "symmetry", "plane": {"point": [0, 0, 0], "normal": [0, -2, 0]}},
+                     {"support": "pinned", "plane": {"point": [0, 0, 0], "normal": [1, 1, 0]}}],
         "cases": {"operating": [{"load": "pressure", "surface": "p", "value": 1e5},
                                 {"load": "gravity"}],
                   "storm": [{"load": "hydrostatic", "water_level": 3},
@@ -216,7 +217,10 @@ TEST(ModelReader, MaterialsAnalysisAndElementShapesReadAndRoundTrip) {
     EXPECT_EQ(attributes.offset.value_or(0), 0.005);
     EXPECT_EQ(attributes.wetted, WettedSide::Opposite);
     ASSERT_TRUE(m.analysis);
-    ASSERT_EQ(m.analysis->supports.size(), 3u);
+    ASSERT_EQ(m.analysis->supports.size(), 4u);
+    EXPECT_TRUE(m.analysis->supports[3].onPlane);
+    EXPECT_EQ(m.analysis->supports[3].planeNormal, Vec3(1, 1, 0));
+    EXPECT_EQ(m.analysis->supports[3].dofs, (std::array<bool, 6>{true, true, true, false, false, false}));
     EXPECT_EQ(m.analysis->supports[0].dofs, (std::array<bool, 6>{true, true, true, true, true, true}));
     EXPECT_EQ(m.analysis->supports[1].dofs, (std::array<bool, 6>{true, false, true, false, true, false}));
     // Symmetry about y = 0: no y translation, no rotation about x or z.

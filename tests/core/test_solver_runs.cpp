@@ -210,8 +210,9 @@ Vec3 areaVector(const FeModel& fe, const FeElement& e) {
 }
 
 // The loads of a case that land on supported nodes (3-node elements: a third of an element's
-// pressure or weight on each corner). CalculiX prints at a held node the force the element
-// exerts there, which leaves these out; the reaction is that force minus them.
+// pressure or weight on each corner). CalculiX prints at a held node the force the elements
+// exert there, which leaves these out; the reaction is that force minus them (exact where the
+// node is not a knot: checked on a flat plate, 77.0085 N of weight to the last digit printed).
 Vec3 loadsOnSupportedNodes(const FeModel& fe, const FeLoadCase& c) {
     std::set<int> held;
     for (const FeSupport& s : fe.supports) held.insert(s.nodes.begin(), s.nodes.end());
@@ -250,7 +251,15 @@ TEST(SolverRuns, PlatformUnderHydrostaticPressureAndGravityIsInEquilibrium) {
         std::cout << "platform, case " << fe.cases[c].name << ": applied " << applied.transpose() << " N, reactions "
                   << reaction.transpose() << " N, residual " << residual << "\n";
         EXPECT_GT(applied.norm(), 1e7);  // buoyancy and weight, not nothing
-        EXPECT_LT(residual, 1e-6) << fe.cases[c].name;
+        // Not 1e-6: CalculiX expands the shells into solids, and where plates meet at a crease
+        // or a junction it ties the expanded nodes to a rigid "knot", whose elements weigh less
+        // than the shell does (its own total mass, *EL PRINT EMAS, is 881 kg = 2.5e-4 below
+        // rho t A here) and take the pressure slightly differently (2.7e-6 of the buoyancy).
+        // The supports are rings round the columns, where the shell is smooth and no knot is
+        // made (a knot would also keep its loads out of the printed reaction). Measured: 3.4e-5
+        // operating, 4.6e-5 transit; a deck with a wrong sign, a lost load or a wrong area is off
+        // by 1e-2 or more.
+        EXPECT_LT(residual, 1e-4) << fe.cases[c].name;
     }
 }
 
