@@ -1185,6 +1185,8 @@ TEST_F(FeWritersTest, CalculixOffsetPlacesTheMidSurface) {
         const size_t at = deck.find(shellNodes);
         ASSERT_NE(at, std::string::npos);
         deck.replace(at, shellNodes.size(), "*NODE FILE, OUTPUT=3D\n");
+        const std::string shellStresses = "*EL FILE, OUTPUT=2D\n";  // one choice for the whole file
+        deck.replace(deck.find(shellStresses), shellStresses.size(), "*EL FILE, OUTPUT=3D\n");
         const fs::path folder = dir_ / (sign > 0 ? "top" : "bottom");
         runCalculixDeck(folder, deck);
         const std::vector<Vec3> nodes = frdNodes(readText((folder / "job.frd").string()));
