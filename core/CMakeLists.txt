@@ -27,7 +27,8 @@ shellforge_core_part(shellforge_io
   io/mesh_readers.cpp
   io/fe_writers.cpp
   io/inp_writer.cpp
-  io/bdf_writer.cpp)
+  io/bdf_writer.cpp
+  io/sesam_writer.cpp)
 target_link_libraries(shellforge_io PUBLIC Eigen3::Eigen)
 
 # OpenMesh is public: ShellMesh (mesh/shell_mesh.h) is an OpenMesh TriMesh.
