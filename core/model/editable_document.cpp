@@ -244,6 +244,81 @@ void EditableDocument::removeOperation(std::size_t index) {
     touched();
 }
 
+void EditableDocument::setMaterial(const MaterialSpec& material) {
+    MaterialSpec checked = checkedMaterial(material, m_options.fileName);
+    for (auto& m : m_model.materials) {
+        if (m.name != checked.name) continue;
+        if (m == checked) return;
+        m = std::move(checked);
+        touched();
+        return;
+    }
+    m_model.materials.push_back(std::move(checked));
+    touched();
+}
+
+void EditableDocument::removeMaterial(const std::string& name) {
+    const std::string path = "materials." + name;
+    if (!m_model.findMaterial(name)) fail(path, "no such material");
+    for (std::size_t i = 0; i < m_model.operations.size(); ++i) {
+        const auto* op = std::get_if<SetAttributesSpec>(&m_model.operations[i]);
+        if (op && op->attributes.material == name)
+            fail(path, "material \"" + name + "\" is used by operations[" + std::to_string(i) +
+                           "] (set_attributes on " + op->surface + "); remove or change that first");
+    }
+    std::erase_if(m_model.materials, [&](const MaterialSpec& m) { return m.name == name; });
+    touched();
+}
+
+void EditableDocument::setAnalysis(AnalysisSpec analysis) {
+    // Written as one "loads" list, a second case or another name would be lost on reading.
+    analysis.namedCases = analysis.cases.size() > 1 || (analysis.cases.size() == 1 && analysis.cases[0].name != "LOAD1");
+    for (std::size_t i = 0; i < analysis.cases.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (analysis.cases[i].name == analysis.cases[j].name)
+                fail("analysis.cases." + analysis.cases[i].name, "a load case of this name exists already");
+    std::optional<AnalysisSpec> next;
+    if (!analysis.empty()) next = checkedAnalysis(analysis, m_model, m_options.fileName);
+    if (next == m_model.analysis) return;
+    m_model.analysis = std::move(next);
+    touched();
+}
+
+void EditableDocument::addSupport(const SupportSpec& support) {
+    AnalysisSpec a = m_model.analysis.value_or(AnalysisSpec{});
+    a.supports.push_back(support);
+    setAnalysis(std::move(a));
+}
+
+void EditableDocument::removeSupport(std::size_t index) {
+    AnalysisSpec a = m_model.analysis.value_or(AnalysisSpec{});
+    if (index >= a.supports.size())
+        fail("analysis.supports[" + std::to_string(index) + "]", "no such support");
+    a.supports.erase(a.supports.begin() + std::ptrdiff_t(index));
+    setAnalysis(std::move(a));
+}
+
+void EditableDocument::addLoad(const std::string& caseName, const LoadSpec& load) {
+    AnalysisSpec a = m_model.analysis.value_or(AnalysisSpec{});
+    auto it = std::find_if(a.cases.begin(), a.cases.end(), [&](const LoadCaseSpec& c) { return c.name == caseName; });
+    if (it == a.cases.end()) {
+        a.cases.push_back({caseName, {}});
+        it = a.cases.end() - 1;
+    }
+    it->loads.push_back(load);
+    setAnalysis(std::move(a));
+}
+
+void EditableDocument::removeLoad(std::size_t caseIndex, std::size_t loadIndex) {
+    AnalysisSpec a = m_model.analysis.value_or(AnalysisSpec{});
+    if (caseIndex >= a.cases.size() || loadIndex >= a.cases[caseIndex].loads.size())
+        fail("analysis.cases[" + std::to_string(caseIndex) + "][" + std::to_string(loadIndex) + "]", "no such load");
+    auto& loads = a.cases[caseIndex].loads;
+    loads.erase(loads.begin() + std::ptrdiff_t(loadIndex));
+    if (loads.empty()) a.cases.erase(a.cases.begin() + std::ptrdiff_t(caseIndex));
+    setAnalysis(std::move(a));
+}
+
 std::vector<Handle> EditableDocument::handles() const {
     // Handles edit the document they came from: const here because finding them does not.
     auto* self = const_cast<EditableDocument*>(this);

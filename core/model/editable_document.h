@@ -88,6 +88,21 @@ public:
     // Inserts at `index` (default: at the end), checked by checkedOperation (operations.h).
     void addOperation(const OperationSpec& op, std::optional<std::size_t> index = std::nullopt);
     void removeOperation(std::size_t index);
+    // Materials: adds `material`, or replaces the one of that name, checked by checkedMaterial.
+    // removeMaterial refuses one that a set_attributes operation names (the file would not read).
+    void setMaterial(const MaterialSpec& material);
+    void removeMaterial(const std::string& name);
+    // The "analysis" section as a whole, checked by checkedAnalysis; an empty one removes the
+    // section. Cases are written as named "cases" once there is more than one, or one not
+    // called LOAD1 (a "loads" list is one case, LOAD1). Neither edit invalidates a stage.
+    void setAnalysis(AnalysisSpec analysis);
+    // Shorthands over setAnalysis: a support at the end; a load at the end of case `caseName`
+    // (a new case at the end when none has that name); removals by index, a case going with
+    // its last load (the reader wants at least one load per case).
+    void addSupport(const SupportSpec& support);
+    void removeSupport(std::size_t index);
+    void addLoad(const std::string& caseName, const LoadSpec& load);
+    void removeLoad(std::size_t caseIndex, std::size_t loadIndex);
 
     // Every draggable point of the model (modelHandles, handles.h), applying to this
     // document. A handle's apply() checks nothing: drags keep radii > 0 by construction.

@@ -170,6 +170,11 @@ std::string writeModelJson(const Model& model);
 // operations (checkedOperation).
 CurveSpec checkedCurve(const CurveSpec& curve, const std::string& fileName);
 SurfaceSpec checkedSurface(const SurfaceSpec& surface, const Model& model, const std::string& fileName);
+// The same for one material (path "materials.<name>") and for the whole "analysis" section
+// (surfaces named in it must be surfaces of `model`), e.g.
+// `deck.json: materials.S355.nu: must be in (-1, 0.5), got 0.7`.
+MaterialSpec checkedMaterial(const MaterialSpec& material, const std::string& fileName);
+AnalysisSpec checkedAnalysis(const AnalysisSpec& analysis, const Model& model, const std::string& fileName);
 
 // Absolute tolerance: model.tolerance, else 1e-9 x the diagonal of the box of all the
 // model's defining points (0 extent gives 1e-9).

@@ -339,4 +339,12 @@ SurfaceSpec checkedSurface(const SurfaceSpec& surface, const Model& model, const
     return readSurface(Reader(fileName), surfaceJson(surface), "surfaces." + surface.name, surface.name, model);
 }
 
+MaterialSpec checkedMaterial(const MaterialSpec& material, const std::string& fileName) {
+    return readMaterials(Reader(fileName), materialsJson({material})).at(0);
+}
+
+AnalysisSpec checkedAnalysis(const AnalysisSpec& analysis, const Model& model, const std::string& fileName) {
+    return readAnalysis(Reader(fileName), analysisJson(analysis), model);
+}
+
 }  // namespace shellforge

@@ -459,3 +459,82 @@ TEST(EditableDocument, RemovedOperationsLeaveNoTraceInTheirSurfaces) {
         expectMatchesFresh(doc);
     }
 }
+
+TEST(EditableDocument, MaterialEditsAreCheckedAsTheFileIs) {
+    EditableDocument doc(example("pressurised_cylinder"));
+    doc.setFileName("vessel.json");
+    const Model before = doc.model();
+    MaterialSpec bad{"S355", 2.1e11, 0.7, 7850.0, std::nullopt};
+    try {
+        doc.setMaterial(bad);
+        FAIL() << "nu = 0.7 accepted";
+    } catch (const ModelError& e) {
+        EXPECT_STREQ(e.what(), "vessel.json: materials.S355.nu: must be in (-1, 0.5), got 0.7");
+    }
+    EXPECT_EQ(doc.model(), before);
+    // Used by the set_attributes operation: refused, with the operation named.
+    EXPECT_THROW(doc.removeMaterial("S355"), ModelError);
+    EXPECT_EQ(doc.model(), before);
+
+    doc.setMaterial({"AL6082", 7e10, 0.33, 2700.0, 2.6e8});
+    ASSERT_EQ(doc.model().materials.size(), 2u);
+    EXPECT_EQ(doc.model().materials[1].poissonRatio, 0.33);
+    doc.setMaterial({"AL6082", 7e10, 0.34, std::nullopt, std::nullopt});  // replaced in place
+    ASSERT_EQ(doc.model().materials.size(), 2u);
+    EXPECT_FALSE(doc.model().materials[1].density);
+    // What the document holds reads back from its file to the same model.
+    EXPECT_EQ(parseModel(writeModelJson(doc.model()), "x.json"), doc.model());
+    doc.removeMaterial("AL6082");
+    EXPECT_EQ(doc.model(), before);
+}
+
+TEST(EditableDocument, AnalysisEditsWriteEntriesTheReaderReadsBack) {
+    EditableDocument doc(example("pressurised_cylinder"));
+    doc.setFileName("vessel.json");
+    const std::uint64_t revision = doc.revision();
+    SupportSpec pinned;
+    pinned.kind = SupportKind::Pinned;
+    pinned.dofs = {true, true, true, false, false, false};
+    pinned.surface = "shell";
+    pinned.near = Vec3(1, 0, 4);
+    doc.addSupport(pinned);
+    EXPECT_GT(doc.revision(), revision);
+    ASSERT_EQ(doc.model().analysis->supports.size(), 2u);
+    EXPECT_EQ(doc.model().analysis->supports[1], pinned);
+
+    LoadSpec gravity;
+    gravity.kind = LoadKind::Gravity;
+    doc.addLoad("LOAD1", gravity);  // the existing case
+    ASSERT_EQ(doc.model().analysis->cases.size(), 1u);
+    EXPECT_FALSE(doc.model().analysis->namedCases);
+    EXPECT_EQ(doc.model().analysis->cases[0].loads.size(), 2u);
+    doc.addLoad("STORM", gravity);  // a second case: the file needs named cases now
+    ASSERT_EQ(doc.model().analysis->cases.size(), 2u);
+    EXPECT_TRUE(doc.model().analysis->namedCases);
+    EXPECT_EQ(parseModel(writeModelJson(doc.model()), "x.json"), doc.model());
+
+    // A surface the model does not have: the reader's message, nothing changed.
+    const Model before = doc.model();
+    LoadSpec pressure;
+    pressure.surface = "hull";
+    pressure.value = 1.0;
+    try {
+        doc.addLoad("STORM", pressure);
+        FAIL() << "unknown surface accepted";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("vessel.json: analysis.cases.STORM[1].surface"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(doc.model(), before);
+    EXPECT_THROW(doc.addLoad("", gravity), ModelError);
+    EXPECT_THROW(doc.removeSupport(7), ModelError);
+
+    doc.removeLoad(1, 0);  // STORM's only load: the case goes with it
+    ASSERT_EQ(doc.model().analysis->cases.size(), 1u);
+    EXPECT_FALSE(doc.model().analysis->namedCases);
+    doc.removeSupport(1);
+    doc.removeLoad(0, 1);
+    EXPECT_EQ(doc.model(), example("pressurised_cylinder"));
+    doc.removeSupport(0);
+    doc.removeLoad(0, 0);
+    EXPECT_FALSE(doc.model().analysis);  // nothing left: no section
+}
