@@ -11,7 +11,9 @@ set(SHELLFORGE_SHADERS
   mesh.vert mesh.geom mesh.frag
   line.vert line.geom line.frag
   handle.vert handle.geom handle.frag
-  pick.vert pick.frag)
+  pick.vert pick.frag
+  marker.vert marker.geom marker.frag
+  flat.vert flat.frag)
 list(TRANSFORM SHELLFORGE_SHADERS PREPEND ${SHELLFORGE_SHADER_DIR}/ OUTPUT_VARIABLE shader_files)
 string(REPLACE ";" "," shader_names "${SHELLFORGE_SHADERS}")
 set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
@@ -23,6 +25,7 @@ add_custom_command(OUTPUT ${shader_cpp}
   VERBATIM)
 
 add_library(shellforge_render STATIC
+  analysis_overlay.cpp analysis_overlay.h
   camera.cpp camera.h
   colors.cpp colors.h
   gl_program.cpp gl_program.h

@@ -69,6 +69,14 @@ Rgb qualityColor(float alpha) {
     return kQualityStops.back().color;
 }
 
+Rgb pressureColor(float t) {
+    const float a = std::isnan(t) ? 0.0f : std::clamp(t, -1.0f, 1.0f);
+    const Rgb& end = a < 0.0f ? kPressureNegative : kPressurePositive;
+    const float w = std::abs(a);
+    return {kPressureZero.r + (end.r - kPressureZero.r) * w, kPressureZero.g + (end.g - kPressureZero.g) * w,
+            kPressureZero.b + (end.b - kPressureZero.b) * w};
+}
+
 std::vector<LegendTick> qualityLegend() {
     return std::vector<LegendTick>(kQualityStops.begin(), kQualityStops.end());
 }

@@ -33,6 +33,14 @@ struct LegendTick {
 // through them (linear interpolation between consecutive ticks is exact) and label each.
 std::vector<LegendTick> qualityLegend();
 
+// The diverging map of the pressure overlay for t = pressure / max |pressure| in [-1, 1]
+// (clamped): kPressureNegative at -1, kPressureZero at 0, kPressurePositive at 1, linear in
+// between; the fragment shader mixes the same three colours. Positive pushes along S_u x S_v.
+inline constexpr Rgb kPressureNegative{0.17f, 0.35f, 0.80f};
+inline constexpr Rgb kPressureZero{0.93f, 0.93f, 0.90f};
+inline constexpr Rgb kPressurePositive{0.80f, 0.14f, 0.12f};
+Rgb pressureColor(float t);
+
 // Tints mixed over the base colour (mix(base, tint, amount)): hovered and selected surfaces or
 // regions, and the back side of faces so inside and outside of a shell differ at a glance.
 inline constexpr Rgb kHoverTint{0.55f, 0.85f, 1.00f};
@@ -48,5 +56,8 @@ inline constexpr Rgb kBoundaryColor{0.05f, 0.05f, 0.06f};
 inline constexpr Rgb kTrimmingColor{0.95f, 0.20f, 0.55f};
 inline constexpr Rgb kHandleColor{1.00f, 1.00f, 1.00f};
 inline constexpr Rgb kHandleActiveColor{1.00f, 0.80f, 0.10f};
+inline constexpr Rgb kSupportColor{0.10f, 0.75f, 0.20f};  // support symbols at held nodes
+inline constexpr Rgb kWaterColor{0.20f, 0.50f, 0.85f};
+inline constexpr float kWaterOpacity = 0.30f;
 
 }  // namespace shellforge

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "analysis_overlay.h"
 #include "gl_program.h"
 #include "renderer.h"
 #include "shader_sources.h"
@@ -74,6 +75,10 @@ struct GpuSurface {
     // Bounds of the vertices, for skipping surfaces the pick ray misses.
     glm::dvec3 boxMin{1.0}, boxMax{-1.0};
     GpuLines boundary, trimming;
+    // The analysis overlay's pressure per triangle (a buffer texture), made on first use.
+    GLuint pressureData = 0, pressureTexture = 0;
+    std::size_t pressureBytes = 0;
+    bool hasPressure = false;
     // For picking: triangle -> ShellMesh face and region.
     std::vector<std::uint32_t> faceIds;
     std::vector<std::int32_t> faceRegions;
@@ -89,13 +94,17 @@ void blendKeepingOpaque() {
 
 struct SceneRenderer::Impl {
     Renderer background;
-    Program mesh, line, handle, pick;
+    Program mesh, line, handle, pick, marker, flat;
     std::vector<GpuSurface> surfaces;
     RendererStats stats;
     GLint maxTextureBufferSize = 0;
 
     GLuint handleVao = 0, handleBuffer = 0;
     std::vector<glm::dvec3> uploadedHandles;
+
+    // The analysis overlay's support symbols (points) and water planes (two triangles each).
+    GLuint markerVao = 0, markerBuffer = 0, waterVao = 0, waterBuffer = 0;
+    GLsizei markerCount = 0, waterVertexCount = 0;
 
     GLuint pickFbo = 0, pickColor = 0, pickDepth = 0;
     int pickWidth = 0, pickHeight = 0;
@@ -207,6 +216,7 @@ struct SceneRenderer::Impl {
         glBindTexture(GL_TEXTURE_BUFFER, 0);
         gpu.hasFaceData = triangles > 0 && triangles <= std::size_t(maxTextureBufferSize);
         gpu.indexCount = GLsizei(surface.indices.size());
+        gpu.hasPressure = false;  // of the old triangles: the overlay is set again after this
         gpu.uvIndexCount = GLsizei(std::min(surface.uvIndices.size(), surface.indices.size()));
         gpu.vertexCount = surface.vertexCount();
         gpu.maxIndex = 0;
@@ -269,6 +279,10 @@ struct SceneRenderer::Impl {
         glDeleteVertexArrays(2, vaos);
         glDeleteBuffers(6, buffers);
         glDeleteTextures(1, &gpu.faceTexture);
+        if (gpu.pressureData != 0) {
+            glDeleteBuffers(1, &gpu.pressureData);
+            glDeleteTextures(1, &gpu.pressureTexture);
+        }
         releaseLines(gpu.boundary);
         releaseLines(gpu.trimming);
         gpu = GpuSurface{};
@@ -357,12 +371,22 @@ struct SceneRenderer::Impl {
             mesh.set("uSelected", s == options.selectedSurface);
             mesh.set("uSelectedRegion", options.selectedRegion);
             mesh.set("uHasFaceData", gpu.hasFaceData);
+            const bool pressure = options.showAnalysis && gpu.hasPressure;
+            mesh.set("uHasPressure", pressure);
+            if (pressure) {
+                glActiveTexture(GL_TEXTURE1);
+                glBindTexture(GL_TEXTURE_BUFFER, gpu.pressureTexture);
+                glActiveTexture(GL_TEXTURE0);
+            }
             glBindTexture(GL_TEXTURE_BUFFER, gpu.faceTexture);
             glBindVertexArray(uvView ? gpu.uvVao : gpu.vao);
             glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
             triangles += std::uint64_t(count / 3);
         }
         glBindTexture(GL_TEXTURE_BUFFER, 0);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_BUFFER, 0);
+        glActiveTexture(GL_TEXTURE0);
         glDisable(GL_BLEND);
         stats.trianglesLastFrame = triangles;
     }
@@ -397,6 +421,75 @@ struct SceneRenderer::Impl {
         }
         glDepthMask(GL_TRUE);
         glDisable(GL_BLEND);
+    }
+
+    // A vertex array of one 3-float attribute over its own buffer, made on first use.
+    void ensurePointArray(GLuint& vao, GLuint& buffer) {
+        if (vao != 0) return;
+        glGenVertexArrays(1, &vao);
+        glGenBuffers(1, &buffer);
+        glBindVertexArray(vao);
+        attribute(0, buffer, 3);
+        glBindVertexArray(0);
+        glBindBuffer(GL_ARRAY_BUFFER, 0);
+    }
+
+    void uploadPoints(GLuint buffer, const std::vector<glm::dvec3>& points) {
+        std::vector<float> data;
+        data.reserve(points.size() * 3);
+        for (const glm::dvec3& p : points) data.insert(data.end(), {float(p.x), float(p.y), float(p.z)});
+        glBindBuffer(GL_ARRAY_BUFFER, buffer);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+        glBindBuffer(GL_ARRAY_BUFFER, 0);
+        ++stats.bufferUploads;
+    }
+
+    void uploadPressure(GpuSurface& gpu, const std::vector<float>& pressure) {
+        gpu.hasPressure = !pressure.empty() && pressure.size() == faceCountOf(gpu) &&
+                          pressure.size() <= std::size_t(maxTextureBufferSize);
+        if (!gpu.hasPressure) return;
+        if (gpu.pressureData == 0) {
+            glGenBuffers(1, &gpu.pressureData);
+            glGenTextures(1, &gpu.pressureTexture);
+        }
+        upload(gpu.pressureData, gpu.pressureBytes, pressure, GL_STATIC_DRAW);
+        // Attached after the upload, as the face data is (Mesa sizes the texture then).
+        glBindTexture(GL_TEXTURE_BUFFER, gpu.pressureTexture);
+        glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, gpu.pressureData);
+        glBindTexture(GL_TEXTURE_BUFFER, 0);
+    }
+
+    static std::size_t faceCountOf(const GpuSurface& gpu) { return std::size_t(gpu.indexCount) / 3; }
+
+    // Support symbols (depth-tested: the far side of the model hides them) and water planes
+    // (translucent, not writing depth, so the model shows through from both sides).
+    void drawAnalysis(const Camera& camera, const DisplayOptions& options) {
+        if (!options.showAnalysis || options.viewMode == ViewMode::ParameterSpace) return;
+        const bool perspective = camera.projectionMode() == ProjectionMode::Perspective;
+        if (markerCount > 0) {
+            glUseProgram(marker.id);
+            setCameraUniforms(marker, camera);
+            marker.set("uViewport", glm::vec2(camera.width(), camera.height()));
+            marker.set("uSize", std::max(options.supportSizePx, 1.0f));
+            marker.set("uPerspective", perspective);
+            marker.set("uDepthPull", perspective ? 0.004f : float(0.004 * camera.distance()));
+            marker.set("uColor", kSupportColor);
+            glBindVertexArray(markerVao);
+            glDrawArrays(GL_POINTS, 0, markerCount);
+        }
+        if (waterVertexCount > 0) {
+            glUseProgram(flat.id);
+            setCameraUniforms(flat, camera);
+            flat.set("uColor", kWaterColor);
+            flat.set("uOpacity", kWaterOpacity);
+            glEnable(GL_BLEND);
+            blendKeepingOpaque();
+            glDepthMask(GL_FALSE);
+            glBindVertexArray(waterVao);
+            glDrawArrays(GL_TRIANGLES, 0, waterVertexCount);
+            glDepthMask(GL_TRUE);
+            glDisable(GL_BLEND);
+        }
     }
 
     void drawHandles(const Camera& camera, const DisplayOptions& options) {
@@ -458,6 +551,8 @@ bool SceneRenderer::initialize(std::string* error) {
         {&impl.line, "line", "line.vert", "line.geom", "line.frag"},
         {&impl.handle, "handle", "handle.vert", "handle.geom", "handle.frag"},
         {&impl.pick, "pick", "pick.vert", nullptr, "pick.frag"},
+        {&impl.marker, "marker", "marker.vert", "marker.geom", "marker.frag"},
+        {&impl.flat, "flat", "flat.vert", nullptr, "flat.frag"},
     };
     for (const ProgramSpec& spec : specs) {
         auto source = [](const char* name) {
@@ -483,6 +578,9 @@ bool SceneRenderer::initialize(std::string* error) {
     // Uniforms that never change are program state: set once here.
     glUseProgram(impl.mesh.id);
     impl.mesh.set("uFaceData", 0);
+    impl.mesh.set("uPressure", 1);
+    const Rgb pressureStops[3] = {kPressureNegative, kPressureZero, kPressurePositive};
+    glUniform3fv(impl.mesh.location("uPressureColors"), 3, &pressureStops[0].r);
     std::array<float, 3 * 12> palette{};
     for (int i = 0; i < 12; ++i) {
         const Rgb c = regionColor(i);
@@ -533,11 +631,19 @@ void SceneRenderer::release() {
         impl.handleVao = impl.handleBuffer = 0;
     }
     impl.uploadedHandles.clear();
+    for (GLuint* vao : {&impl.markerVao, &impl.waterVao})
+        if (*vao != 0) glDeleteVertexArrays(1, vao);
+    for (GLuint* buffer : {&impl.markerBuffer, &impl.waterBuffer})
+        if (*buffer != 0) glDeleteBuffers(1, buffer);
+    impl.markerVao = impl.waterVao = impl.markerBuffer = impl.waterBuffer = 0;
+    impl.markerCount = impl.waterVertexCount = 0;
     impl.releasePickTarget();
     impl.mesh.release();
     impl.line.release();
     impl.handle.release();
     impl.pick.release();
+    impl.marker.release();
+    impl.flat.release();
     impl.background.release();
 }
 
@@ -550,6 +656,25 @@ void SceneRenderer::setScene(const RenderScene& scene) {
         impl.surfaces.push_back(impl.createSurface());
         impl.uploadSurface(impl.surfaces.back(), surface);
     }
+}
+
+void SceneRenderer::setAnalysisOverlay(const AnalysisOverlay& overlay) {
+    if (!isInitialized()) return;
+    Impl& impl = *m_impl;
+    for (std::size_t s = 0; s < impl.surfaces.size(); ++s)
+        impl.uploadPressure(impl.surfaces[s], s < overlay.pressures.size() ? overlay.pressures[s] : std::vector<float>{});
+    impl.ensurePointArray(impl.markerVao, impl.markerBuffer);
+    impl.uploadPoints(impl.markerBuffer, overlay.supportPoints);
+    impl.markerCount = GLsizei(overlay.supportPoints.size());
+    std::vector<glm::dvec3> water;
+    for (const auto& q : overlay.waterPlanes) water.insert(water.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+    impl.ensurePointArray(impl.waterVao, impl.waterBuffer);
+    impl.uploadPoints(impl.waterBuffer, water);
+    impl.waterVertexCount = GLsizei(water.size());
+}
+
+bool SceneRenderer::hasPressure(int surface) const {
+    return surface >= 0 && surface < surfaceCount() && m_impl->surfaces[std::size_t(surface)].hasPressure;
 }
 
 void SceneRenderer::clearScene() {
@@ -603,6 +728,7 @@ void SceneRenderer::render(const Camera& camera, const DisplayOptions& options) 
     glDisable(GL_BLEND);
     impl.drawSurfaces(camera, options);
     impl.drawLines(camera, options);
+    impl.drawAnalysis(camera, options);
     impl.drawHandles(camera, options);
     glBindVertexArray(0);
     glUseProgram(0);

@@ -22,6 +22,10 @@
 #include "render_scene.h"
 
 namespace shellforge {
+struct AnalysisOverlay;
+}
+
+namespace shellforge {
 
 enum class ColorMode {
     Surface,  // surfaceColor(surface index)
@@ -58,6 +62,10 @@ struct DisplayOptions {
     std::vector<glm::dvec3> handles;
     float handleSizePx = 9.0f;
     int activeHandle = -1;  // drawn in kHandleActiveColor
+
+    // The analysis overlay (setAnalysisOverlay): support symbols, pressure colours, water.
+    bool showAnalysis = true;
+    float supportSizePx = 11.0f;
 
     bool background = true;  // the gradient; false: clear to transparent black
 };
@@ -103,6 +111,12 @@ public:
     void setScene(const RenderScene& scene);
     void clearScene();
     int surfaceCount() const;
+    // The analysis overlay (analysis_overlay.h) of the current scene, uploaded once and drawn
+    // while DisplayOptions::showAnalysis. The pressures belong to the surfaces: setScene and
+    // updateSurface drop or mismatch them, so set the overlay again after those.
+    void setAnalysisOverlay(const AnalysisOverlay& overlay);
+    // Whether surface `surface` has pressure colours uploaded (a test's check).
+    bool hasPressure(int surface) const;
     // Replaces surface `index` (0 <= index < surfaceCount()) after an edit: each buffer whose
     // size is unchanged is updated in place (glBufferSubData), the others are reallocated;
     // other surfaces are not touched. Returns false (nothing changed) for a bad index.

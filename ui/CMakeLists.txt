@@ -3,9 +3,12 @@
 set(CMAKE_AUTOMOC ON)
 find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Charts)
 add_library(shellforge_ui STATIC
+  analysis_panel.cpp analysis_panel.h
+  analysis_text.cpp analysis_text.h
   attributes_dialog.cpp attributes_dialog.h
   document_session.cpp document_session.h
   main_window.cpp main_window.h
+  materials_panel.cpp materials_panel.h
   messages_panel.cpp messages_panel.h
   model_tree.cpp model_tree.h
   properties_panel.cpp properties_panel.h

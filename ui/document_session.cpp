@@ -126,17 +126,21 @@ void DocumentSession::restore(const Model& model, const QString& originalPath) {
 
 bool DocumentSession::edit(const QString& text,
                            const std::function<void(EditableDocument&)>& change) {
-    return applyEdit(text, change, /*keepIfEvaluationFails=*/true);
+    return applyEdit(text, change, Keep::Always);
 }
 
 bool DocumentSession::editIfItEvaluates(const QString& text,
                                         const std::function<void(EditableDocument&)>& change) {
-    return applyEdit(text, change, /*keepIfEvaluationFails=*/false);
+    return applyEdit(text, change, Keep::IfItEvaluates);
+}
+
+bool DocumentSession::editAnalysis(const QString& text,
+                                   const std::function<void(EditableDocument&)>& change) {
+    return applyEdit(text, change, Keep::IfTheAnalysisResolves);
 }
 
 bool DocumentSession::applyEdit(const QString& text,
-                                const std::function<void(EditableDocument&)>& change,
-                                bool keepIfEvaluationFails) {
+                                const std::function<void(EditableDocument&)>& change, Keep keep) {
     if (m_drag) endDrag();
     Model before = m_document.model();
     try {
@@ -150,10 +154,16 @@ bool DocumentSession::applyEdit(const QString& text,
     // A model that already failed cannot tell whether this edit works: it is kept, as edit()
     // keeps it, and the evaluation message says what fails.
     const bool alreadyFailing = m_document.hasError();
-    if (!keepIfEvaluationFails && !alreadyFailing && !evaluateDocument()) {
-        emit message(MessageLevel::Error,
-                     tr("%1: %2 (nothing was changed)")
-                         .arg(text, QString::fromStdString(m_document.error())));
+    QString refusal;
+    if (keep != Keep::Always && !alreadyFailing) {
+        if (!evaluateDocument()) {
+            refusal = QString::fromStdString(m_document.error());
+        } else if (keep == Keep::IfTheAnalysisResolves && !updateAnalysis() && m_document.model().analysis) {
+            refusal = m_analysis.error;
+        }
+    }
+    if (!refusal.isEmpty()) {
+        emit message(MessageLevel::Error, tr("%1: %2 (nothing was changed)").arg(text, refusal));
         m_document.replaceModel(before);
         evaluate();
         return false;
@@ -250,6 +260,63 @@ void DocumentSession::evaluate() {
     }
     if (!m_drag) reportNewWarnings();
     emit evaluated();
+}
+
+bool DocumentSession::updateAnalysis() {
+    const std::uint64_t revision = m_document.revision();
+    if (m_analysis.revision == revision || (m_drag && m_analysis.revision != 0)) return m_analysis.summary.has_value();
+    m_analysis = AnalysisCache{};
+    m_analysis.revision = revision;
+    const Evaluation* ev = m_document.evaluation();
+    if (!m_document.model().analysis) {
+        m_analysis.error = tr("The model has no analysis section");
+        return false;
+    }
+    if (!m_document.isEvaluated()) {
+        // Asked between an edit and its evaluation: nothing to cache, the revision stays.
+        m_analysis.revision = 0;
+        m_analysis.error = tr("The model is not evaluated yet");
+        return false;
+    }
+    if (!ev || m_document.hasError()) {
+        m_analysis.error = tr("The model fails to evaluate: no analysis to show");
+        return false;
+    }
+    try {
+        m_analysis.summary = summarizeAnalysis(m_document.model(), *ev, m_document.options().fileName);
+    } catch (const ModelError& e) {
+        m_analysis.error = QString::fromStdString(e.what());
+        m_analysis.resolutionFailed = true;
+        return false;
+    }
+    return true;
+}
+
+const AnalysisSummary* DocumentSession::analysisSummary(QString* error) {
+    const bool ok = updateAnalysis();
+    if (error) *error = m_analysis.error;
+    // A resolution failure is the model's problem, said once (as evaluation failures are).
+    const bool resolutionFailed = !ok && m_analysis.resolutionFailed;
+    if (resolutionFailed && m_analysis.error != m_reportedAnalysisError)
+        emit message(MessageLevel::Error, m_analysis.error);
+    m_reportedAnalysisError = resolutionFailed ? m_analysis.error : QString();
+    return ok ? &*m_analysis.summary : nullptr;
+}
+
+const AnalysisPicture* DocumentSession::analysisPicture(std::size_t caseIndex, QString* error) {
+    if (!analysisSummary(error)) return nullptr;
+    if (m_analysis.pictureCase != caseIndex) {
+        // Resolved on the very evaluation the summary came from: it cannot fail differently.
+        try {
+            m_analysis.picture = shellforge::analysisPicture(m_document.model(), *m_document.evaluation(), caseIndex,
+                                                             m_document.options().fileName);
+        } catch (const ModelError& e) {
+            if (error) *error = QString::fromStdString(e.what());
+            return nullptr;
+        }
+        m_analysis.pictureCase = caseIndex;
+    }
+    return &m_analysis.picture;
 }
 
 void DocumentSession::setPath(const QString& path) {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <optional>
 
+#include "model/analysis.h"
 #include "model/editable_document.h"
 
 class QUndoStack;
@@ -62,6 +63,21 @@ public:
     // the way. On a model that failed already the edit is kept, as edit() keeps it.
     bool editIfItEvaluates(const QString& text,
                            const std::function<void(EditableDocument&)>& change);
+    // Like editIfItEvaluates, for the "materials" and "analysis" sections: kept only if the
+    // analysis also resolves on the evaluated model (summarizeAnalysis, what the CLI's report
+    // runs), else that message is reported and nothing changes. So a saved model replays
+    // headless to the same result.
+    bool editAnalysis(const QString& text, const std::function<void(EditableDocument&)>& change);
+
+    // The analysis of the evaluated model: what the report lists (per support the nodes held,
+    // per case each load's total force) and what the viewport draws of one load case.
+    // Computed when first asked after an edit (cached by the document's revision; during a
+    // drag the last result stays). Null, with the reason in *error, when the model has no
+    // analysis section, fails to evaluate, or its analysis does not resolve (that message is
+    // also reported, once while it lasts).
+    const AnalysisSummary* analysisSummary(QString* error = nullptr);
+    const AnalysisPicture* analysisPicture(std::size_t caseIndex, QString* error = nullptr);
+
     // Direct manipulation: beginDrag remembers the model, each dragTo applies the handle at a
     // new position and re-evaluates, endDrag records the whole drag as one undo step (nothing
     // when the model ended where it began); cancelDrag puts the model back.
@@ -95,8 +111,11 @@ signals:
     void lastMessageChanged(MessageLevel level, const QString& text);
 
 private:
-    bool applyEdit(const QString& text, const std::function<void(EditableDocument&)>& change,
-                   bool keepIfEvaluationFails);
+    enum class Keep { Always, IfItEvaluates, IfTheAnalysisResolves };
+    bool applyEdit(const QString& text, const std::function<void(EditableDocument&)>& change, Keep keep);
+    // Fills m_analysis for the current revision if it is older; false when there is nothing
+    // (m_analysis.error says why).
+    bool updateAnalysis();
     void evaluate();
     // m_document.evaluate(), keeping the warnings of the operations it ran in m_newWarnings.
     bool evaluateDocument();
@@ -116,6 +135,16 @@ private:
         Model before;
     };
     std::optional<Drag> m_drag;
+    struct AnalysisCache {
+        std::uint64_t revision = 0;  // of the document; 0: never computed
+        std::optional<AnalysisSummary> summary;
+        std::optional<std::size_t> pictureCase;
+        AnalysisPicture picture;
+        QString error;
+        bool resolutionFailed = false;  // error is summarizeAnalysis's message
+    };
+    AnalysisCache m_analysis;
+    QString m_reportedAnalysisError;
 };
 
 }  // namespace shellforge

@@ -11,6 +11,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QKeySequence>
 #include <QLabel>
 #include <QMenu>
@@ -27,12 +28,14 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "analysis_panel.h"
 #include "attributes_dialog.h"
 #include "geometry/stroke.h"
 #include "io/fe_writers.h"
 #include "io/mesh_io.h"
 #include "model/analysis.h"
 #include "model/ray_cast.h"
+#include "materials_panel.h"
 #include "messages_panel.h"
 #include "model_tree.h"
 #include "properties_panel.h"
@@ -90,6 +93,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     fitToScreen();
 
     m_viewport->setSession(m_session);
+    m_viewport->setLoadCase(m_analysis->caseIndex());
+    connect(m_analysis, &AnalysisPanel::caseChanged, m_viewport, &ViewportWidget::setLoadCase);
+    connect(m_analysis, &AnalysisPanel::analysisShownChanged, m_viewport, &ViewportWidget::setAnalysisShown);
     connect(m_viewport, &ViewportWidget::glInitialized, this, &MainWindow::showGlReady);
     // Queued: a dialog must not open from inside initializeGL, with the GL context current.
     connect(m_viewport, &ViewportWidget::glInitializationFailed, this, &MainWindow::showGlFailure,
@@ -174,6 +180,26 @@ void MainWindow::createDocks() {
     addDockWidget(Qt::RightDockWidgetArea, qualityDock);
     connect(m_quality, &QualityPanel::scopeChanged, this, &MainWindow::refreshQuality);
 
+    m_materials = new MaterialsPanel(m_session, this);
+    auto* materialsDock = new QDockWidget(tr("Materials"), this);
+    materialsDock->setObjectName("materialsDock");
+    materialsDock->setWidget(m_materials);
+    addDockWidget(Qt::RightDockWidgetArea, materialsDock);
+    tabifyDockWidget(qualityDock, materialsDock);
+
+    m_analysis = new AnalysisPanel(m_session, this);
+    auto* analysisDock = new QDockWidget(tr("Analysis"), this);
+    analysisDock->setObjectName("analysisDock");
+    analysisDock->setWidget(m_analysis);
+    addDockWidget(Qt::RightDockWidgetArea, analysisDock);
+    tabifyDockWidget(materialsDock, analysisDock);
+    qualityDock->raise();
+    connect(m_analysis, &AnalysisPanel::pickRequested, this, [this](AnalysisPanel::Pick pick) {
+        setTool(pick == AnalysisPanel::Pick::Support    ? Tool::AddSupport
+                : pick == AnalysisPanel::Pick::Pressure ? Tool::AddPressure
+                                                        : Tool::AddForce);
+    });
+
     m_messages = new MessagesPanel(this);
     m_messagesDock = new QDockWidget(tr("Messages"), this);
     m_messagesDock->setObjectName("messagesDock");
@@ -257,6 +283,11 @@ void MainWindow::createActions() {
     m_redoAction->setShortcuts({QKeySequence(Qt::CTRL | Qt::Key_Y),
                                 QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)});
     m_redoAction->setObjectName("actionRedo");
+    m_deleteAction = new QAction(tr("&Delete"), this);
+    m_deleteAction->setObjectName("actionDelete");
+    m_deleteAction->setShortcut(QKeySequence::Delete);
+    m_deleteAction->setStatusTip(tr("Delete the selected support, load or operation"));
+    connect(m_deleteAction, &QAction::triggered, this, &MainWindow::deleteSelected);
 
     m_toolGroup = new QActionGroup(this);
     m_toolGroup->setExclusive(true);
@@ -267,6 +298,9 @@ void MainWindow::createActions() {
         {Tool::RemoveRegion, tr("Remove region")},
         {Tool::SetAttributes, tr("Set attributes")},
         {Tool::Sketch, tr("Sketch and extrude")},
+        {Tool::AddSupport, tr("Add support")},
+        {Tool::AddPressure, tr("Add pressure")},
+        {Tool::AddForce, tr("Add force")},
     };
     for (const auto& [tool, text] : tools) {
         QAction* a = m_toolGroup->addAction(text);
@@ -297,6 +331,8 @@ void MainWindow::createMenus() {
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
     edit->addAction(m_undoAction);
     edit->addAction(m_redoAction);
+    edit->addSeparator();
+    edit->addAction(m_deleteAction);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     auto addViewAction = [&](const QString& text, const QKeySequence& key, auto slot) {
@@ -591,6 +627,15 @@ void MainWindow::setTool(Tool tool) {
             statusBar()->showMessage(
                 tr("Sketch: draw a closed stroke on a surface (right drag orbits)"));
             break;
+        case Tool::AddSupport:
+            statusBar()->showMessage(tr("Add support: click on a boundary or trimming curve (Analysis panel: what it holds)"));
+            break;
+        case Tool::AddPressure:
+            statusBar()->showMessage(tr("Add pressure: pick a region (Analysis panel: value, load case)"));
+            break;
+        case Tool::AddForce:
+            statusBar()->showMessage(tr("Add force: pick a point on the model (Analysis panel: force, load case)"));
+            break;
         case Tool::Select:
             statusBar()->clearMessage();
             break;
@@ -788,6 +833,10 @@ void MainWindow::onViewportClicked(const ViewportPick& pick) {
         showMessage(MessageLevel::Warning, tr("Pick in the 3D view for this tool"));
         return;
     }
+    if (m_tool == Tool::AddSupport || m_tool == Tool::AddPressure || m_tool == Tool::AddForce) {
+        runAnalysisTool(pick);
+        return;
+    }
     if (!surface) return;
     if (m_tool == Tool::Intersect) {
         if (m_intersectFirst == surface->name) {
@@ -845,13 +894,73 @@ void MainWindow::runRegionTool(Tool tool, const std::string& surfaceName, int re
     if (m_attributesPrompt) {
         chosen = m_attributesPrompt(regionName, current);
     } else {
-        AttributesDialog dialog(regionName, current, this);
+        AttributesDialog dialog(regionName, current, m_session->document().model().materials,
+                                [this] { return defineMaterial(); }, this);
         if (dialog.exec() == QDialog::Accepted) chosen = dialog.attributes();
     }
-    if (!chosen || (!chosen->material && !chosen->thickness)) return;
+    if (!chosen || *chosen == RegionAttributes{}) return;
     const SetAttributesSpec op{surfaceName, near, *chosen};
     m_session->editIfItEvaluates(tr("Set attributes of %1").arg(regionName),
                                  [&](EditableDocument& d) { d.addOperation(op); });
+}
+
+// A material for the attributes dialog's New button: named by the user, with steel's values
+// (editable in the Materials panel afterwards), one undoable edit.
+std::optional<QString> MainWindow::defineMaterial() {
+    bool ok = false;
+    const QString name = QInputDialog::getText(this, tr("New material"), tr("Name:"), QLineEdit::Normal, "S355", &ok).trimmed();
+    if (!ok || name.isEmpty()) return std::nullopt;
+    if (m_session->document().model().findMaterial(name.toStdString())) return name;
+    if (!m_materials->addMaterial(name)) return std::nullopt;
+    return name;
+}
+
+// The analysis tools: the click becomes the entry's point ("near" or the force's point), so
+// the saved model replays headless to the same supports and loads.
+void MainWindow::runAnalysisTool(const ViewportPick& pick) {
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    if (!ev) return;
+    const Model& model = m_session->document().model();
+    if (m_tool == Tool::AddSupport) {
+        // Within a few pixels of a drawn boundary or trimming curve (also beside the surface).
+        const double radius = 8.0 * m_viewport->devicePixelRatioF();
+        const auto line = nearestLine(m_viewport->camera(), pick.pixel, m_viewport->scene(), radius);
+        if (!line || line->surface < 0 || std::size_t(line->surface) >= ev->surfaces.size()) {
+            showMessage(MessageLevel::Warning, tr("Add support: click on a boundary or trimming curve"));
+            return;
+        }
+        const Vec3 near(line->world.x, line->world.y, line->world.z);
+        if (m_analysis->addSupportAt(ev->surfaces[std::size_t(line->surface)].name, near))
+            setSelection(Selection::support(int(model.analysis->supports.size()) - 1));
+        return;
+    }
+    if (pick.surface < 0 || std::size_t(pick.surface) >= ev->surfaces.size()) {
+        showMessage(MessageLevel::Warning, m_tool == Tool::AddPressure ? tr("Add pressure: pick a region of a surface")
+                                                                       : tr("Add force: pick a point on a surface"));
+        return;
+    }
+    const bool added = m_tool == Tool::AddPressure
+                           ? m_analysis->addPressureAt(ev->surfaces[std::size_t(pick.surface)].name, pick.world)
+                           : m_analysis->addForceAt(pick.world);
+    if (!added) return;
+    const std::size_t c = m_analysis->caseIndex();
+    if (model.analysis && c < model.analysis->cases.size())
+        setSelection(Selection::load(int(c), int(model.analysis->cases[c].loads.size()) - 1));
+}
+
+void MainWindow::deleteSelected() {
+    const Selection s = m_selection;
+    if (s.kind == Selection::Kind::Support) {
+        m_session->editAnalysis(tr("Delete support %1").arg(s.index + 1),
+                                [&](EditableDocument& d) { d.removeSupport(std::size_t(s.index)); });
+    } else if (s.kind == Selection::Kind::Load) {
+        m_session->editAnalysis(tr("Delete load %1").arg(s.index + 1), [&](EditableDocument& d) {
+            d.removeLoad(std::size_t(s.loadCase), std::size_t(s.index));
+        });
+    } else if (s.kind == Selection::Kind::Operation) {
+        m_session->edit(tr("Delete operation %1").arg(s.index + 1),
+                        [&](EditableDocument& d) { d.removeOperation(std::size_t(s.index)); });
+    }
 }
 
 // --- refresh --------------------------------------------------------------------------------
@@ -886,6 +995,14 @@ void MainWindow::refreshPanels() {
         case Selection::Kind::Operation:
             exists = std::size_t(m_selection.index) < model.operations.size();
             break;
+        case Selection::Kind::Support:
+            exists = model.analysis && std::size_t(m_selection.index) < model.analysis->supports.size();
+            break;
+        case Selection::Kind::Load:
+            exists = model.analysis && std::size_t(m_selection.loadCase) < model.analysis->cases.size() &&
+                     std::size_t(m_selection.index) < model.analysis->cases[std::size_t(m_selection.loadCase)].loads.size();
+            break;
+        case Selection::Kind::Analysis:
         case Selection::Kind::None:
             break;
     }

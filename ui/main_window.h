@@ -28,10 +28,14 @@ class ModelTree;
 class PropertiesPanel;
 class QualityPanel;
 class MessagesPanel;
+class MaterialsPanel;
+class AnalysisPanel;
 struct ViewportPick;
 struct SketchStroke;
 
-enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch };
+// The last three place analysis entries by a click: a support on the boundary or trimming
+// curve nearest the click, a pressure on the region clicked, a force at the point clicked.
+enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce };
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -46,6 +50,8 @@ public:
     PropertiesPanel* propertiesPanel() const { return m_properties; }
     QualityPanel* qualityPanel() const { return m_quality; }
     MessagesPanel* messagesPanel() const { return m_messages; }
+    MaterialsPanel* materialsPanel() const { return m_materials; }
+    AnalysisPanel* analysisPanel() const { return m_analysis; }
     QAction* quitAction() const { return m_quitAction; }
     // Permanent status bar text: the GL version once initialized, or the failure.
     QString glStatusText() const;
@@ -110,6 +116,10 @@ private:
     void onViewportClicked(const ViewportPick& pick);
     void onEvaluated();
     void runRegionTool(Tool tool, const std::string& surface, int region, const Vec3& near);
+    void runAnalysisTool(const ViewportPick& pick);
+    // Delete (the key, Edit > Delete): the selected support, load or operation.
+    void deleteSelected();
+    std::optional<QString> defineMaterial();
     void showGlReady(const QString& version);
     void showGlFailure(const QString& error);
     void showMessage(MessageLevel level, const QString& text);
@@ -120,6 +130,8 @@ private:
     PropertiesPanel* m_properties = nullptr;
     QualityPanel* m_quality = nullptr;
     MessagesPanel* m_messages = nullptr;
+    MaterialsPanel* m_materials = nullptr;
+    AnalysisPanel* m_analysis = nullptr;
     QDockWidget* m_messagesDock = nullptr;
     QWidget* m_recoveryBar = nullptr;
     QLabel* m_recoveryText = nullptr;
@@ -134,6 +146,7 @@ private:
     QAction* m_exportAction = nullptr;
     QAction* m_undoAction = nullptr;
     QAction* m_redoAction = nullptr;
+    QAction* m_deleteAction = nullptr;
     QAction* m_parameterSpaceAction = nullptr;
     QActionGroup* m_toolGroup = nullptr;
 

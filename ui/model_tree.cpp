@@ -6,13 +6,14 @@
 #include <QSignalBlocker>
 
 #include "model/document.h"
+#include "analysis_text.h"
 #include "model/model.h"
 
 namespace shellforge {
 
 namespace {
 
-enum Role { KindRole = Qt::UserRole, NameRole, NumberRole };
+enum Role { KindRole = Qt::UserRole, NameRole, NumberRole, CaseRole };
 
 QString point(const Vec3& p) {
     return QString("(%1, %2, %3)")
@@ -61,10 +62,13 @@ ModelTree::ModelTree(QWidget* parent) : QTreeWidget(parent) {
     m_curves = new QTreeWidgetItem(this, QStringList{tr("Curves")});
     m_surfaces = new QTreeWidgetItem(this, QStringList{tr("Surfaces")});
     m_operations = new QTreeWidgetItem(this, QStringList{tr("Operations")});
-    for (auto* group : {m_curves, m_surfaces, m_operations}) {
+    m_analysis = new QTreeWidgetItem(this, QStringList{tr("Analysis")});
+    for (auto* group : {m_curves, m_surfaces, m_operations, m_analysis}) {
         group->setData(0, KindRole, int(Selection::Kind::None));
         group->setExpanded(true);
     }
+    // Selecting the group shows the analysis totals in Properties.
+    m_analysis->setData(0, KindRole, int(Selection::Kind::Analysis));
     // No current item is never the user's choice: it is what deleting rows leaves.
     connect(this, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
         if (!m_updating && item) emit selectionChangedByUser(selectionOf(item));
@@ -76,11 +80,11 @@ void ModelTree::rebuild(const Model& model, const Evaluation* evaluation,
     m_updating = true;
     // An edit rebuilds the rows: the user's expanded rows and scroll position survive it.
     QSet<QString> expanded;
-    for (auto* group : {m_curves, m_surfaces, m_operations})
+    for (auto* group : {m_curves, m_surfaces, m_operations, m_analysis})
         for (int i = 0; i < group->childCount(); ++i)
             if (group->child(i)->isExpanded()) expanded.insert(rowKey(group->child(i)));
     const int scroll = verticalScrollBar()->value();
-    for (auto* group : {m_curves, m_surfaces, m_operations}) qDeleteAll(group->takeChildren());
+    for (auto* group : {m_curves, m_surfaces, m_operations, m_analysis}) qDeleteAll(group->takeChildren());
 
     for (const auto& c : model.curves) {
         makeItem(
@@ -114,15 +118,36 @@ void ModelTree::rebuild(const Model& model, const Evaluation* evaluation,
         makeItem(m_operations, tr("%1. %2").arg(i + 1).arg(qs(operationName(op))), operationDetail(op),
                  Selection::Kind::Operation, {}, int(i));
     }
+    addAnalysisRows(model);
     m_curves->setText(1, tr("%1").arg(model.curves.size()));
     m_surfaces->setText(1, tr("%1").arg(model.surfaces.size()));
     m_operations->setText(1, tr("%1").arg(model.operations.size()));
-    for (auto* group : {m_curves, m_surfaces, m_operations})
+    for (auto* group : {m_curves, m_surfaces, m_operations, m_analysis})
         for (int i = 0; i < group->childCount(); ++i)
-            if (expanded.contains(rowKey(group->child(i)))) group->child(i)->setExpanded(true);
+            if (expanded.contains(rowKey(group->child(i))) || group == m_analysis) group->child(i)->setExpanded(true);
     m_updating = false;
     showSelection(selection, /*scroll=*/false);
     verticalScrollBar()->setValue(scroll);
+}
+
+void ModelTree::addAnalysisRows(const Model& model) {
+    const AnalysisSpec a = model.analysis.value_or(AnalysisSpec{});
+    for (std::size_t i = 0; i < a.supports.size(); ++i)
+        makeItem(m_analysis, tr("support %1").arg(i + 1), supportText(a.supports[i]), Selection::Kind::Support, {},
+                 int(i));
+    for (std::size_t c = 0; c < a.cases.size(); ++c) {
+        const LoadCaseSpec& loadCase = a.cases[c];
+        auto* caseItem = makeItem(m_analysis, tr("case %1").arg(QString::fromStdString(loadCase.name)),
+                                  tr("%1 loads").arg(loadCase.loads.size()), Selection::Kind::Analysis, loadCase.name,
+                                  int(c));
+        for (std::size_t l = 0; l < loadCase.loads.size(); ++l) {
+            const LoadSpec& load = loadCase.loads[l];
+            auto* item = makeItem(caseItem, tr("%1. %2").arg(l + 1).arg(loadKindText(load)), loadText(load),
+                                  Selection::Kind::Load, loadCase.name, int(l));
+            item->setData(0, CaseRole, int(c));
+        }
+    }
+    m_analysis->setText(1, tr("%1 supports, %2 cases").arg(a.supports.size()).arg(a.cases.size()));
 }
 
 QString ModelTree::rowKey(const QTreeWidgetItem* item) {
@@ -137,12 +162,26 @@ QTreeWidgetItem* ModelTree::itemFor(const Selection& selection) const {
     if (s.kind == Selection::Kind::CurvePoint) s = Selection::curve(s.name);
     QTreeWidgetItem* group = s.isCurveLike()                        ? m_curves
                              : s.kind == Selection::Kind::Operation ? m_operations
+                             : s.isAnalysisLike()                   ? m_analysis
                                                                     : m_surfaces;
     if (s.kind == Selection::Kind::None) return nullptr;
+    if (s.kind == Selection::Kind::Analysis) return m_analysis;
+    if (s.kind == Selection::Kind::Load) {
+        for (int i = 0; i < group->childCount(); ++i) {
+            QTreeWidgetItem* caseItem = group->child(i);
+            if (caseItem->data(0, KindRole).toInt() != int(Selection::Kind::Analysis) ||
+                caseItem->data(0, NumberRole).toInt() != s.loadCase)
+                continue;
+            for (int j = 0; j < caseItem->childCount(); ++j)
+                if (caseItem->child(j)->data(0, NumberRole).toInt() == s.index) return caseItem->child(j);
+        }
+        return nullptr;
+    }
     for (int i = 0; i < group->childCount(); ++i) {
         QTreeWidgetItem* item = group->child(i);
-        if (s.kind == Selection::Kind::Operation) {
-            if (item->data(0, NumberRole).toInt() == s.index) return item;
+        if (s.kind == Selection::Kind::Operation || s.kind == Selection::Kind::Support) {
+            if (item->data(0, KindRole).toInt() == int(s.kind) && item->data(0, NumberRole).toInt() == s.index)
+                return item;
             continue;
         }
         if (item->data(0, NameRole).toString().toStdString() != s.name) continue;
@@ -176,7 +215,10 @@ Selection ModelTree::selectionOf(const QTreeWidgetItem* item) {
     s.name = item->data(0, NameRole).toString().toStdString();
     const int number = item->data(0, NumberRole).toInt();
     if (s.kind == Selection::Kind::Region) s.region = number;
-    if (s.kind == Selection::Kind::Operation) s.index = number;
+    if (s.kind == Selection::Kind::Operation || s.kind == Selection::Kind::Support) s.index = number;
+    if (s.kind == Selection::Kind::Load) return Selection::load(item->data(0, CaseRole).toInt(), number);
+    // A case row or the group: the analysis as a whole.
+    if (s.kind == Selection::Kind::Analysis) return Selection::analysis();
     return s;
 }
 

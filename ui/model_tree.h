@@ -1,6 +1,6 @@
 #pragma once
-// The model tree: curves, surfaces with their regions (from the evaluation shown), and the
-// operations in order. Selecting an item selects that entity everywhere; the window keeps the
+// The model tree: curves, surfaces with their regions (from the evaluation shown), the
+// operations in order, and the analysis section (supports; load cases with their loads). Selecting an item selects that entity everywhere; the window keeps the
 // tree in step with selections made in the viewport.
 #include <QTreeWidget>
 
@@ -34,12 +34,14 @@ signals:
 
 private:
     static Selection selectionOf(const QTreeWidgetItem* item);
+    void addAnalysisRows(const Model& model);
     // Identifies a row across rebuilds: its entity kind, name and number.
     static QString rowKey(const QTreeWidgetItem* item);
 
     QTreeWidgetItem* m_curves = nullptr;
     QTreeWidgetItem* m_surfaces = nullptr;
     QTreeWidgetItem* m_operations = nullptr;
+    QTreeWidgetItem* m_analysis = nullptr;  // supports, then one row per load case with its loads
     bool m_updating = false;
 };
 

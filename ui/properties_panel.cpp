@@ -10,6 +10,7 @@
 #include <QVBoxLayout>
 #include <limits>
 
+#include "analysis_text.h"
 #include "document_session.h"
 
 namespace shellforge {
@@ -78,6 +79,19 @@ void PropertiesPanel::rebuild() {
         case Selection::Kind::Operation:
             if (m_selection.index >= 0 && std::size_t(m_selection.index) < model.operations.size())
                 addOperationFields(m_selection.index);
+            break;
+        case Selection::Kind::Support:
+            if (model.analysis && m_selection.index >= 0 && std::size_t(m_selection.index) < model.analysis->supports.size())
+                addSupportFields(m_selection.index);
+            break;
+        case Selection::Kind::Load:
+            if (model.analysis && m_selection.loadCase >= 0 &&
+                std::size_t(m_selection.loadCase) < model.analysis->cases.size() && m_selection.index >= 0 &&
+                std::size_t(m_selection.index) < model.analysis->cases[std::size_t(m_selection.loadCase)].loads.size())
+                addLoadFields(m_selection.loadCase, m_selection.index);
+            break;
+        case Selection::Kind::Analysis:
+            addAnalysisFields();
             break;
         case Selection::Kind::None:
             break;
@@ -303,6 +317,12 @@ void PropertiesPanel::addRegionFields(const std::string& name, int region) {
                        new QLabel(r.attributes.thickness ? QString::number(*r.attributes.thickness)
                                                          : QString("-"),
                                   m_content));
+        m_form->addRow(tr("Offset"), new QLabel(r.attributes.offset ? QString::number(*r.attributes.offset) : QString("-"),
+                                                m_content));
+        m_form->addRow(tr("Wetted side"), new QLabel(!r.attributes.wetted ? tr("default")
+                                                     : *r.attributes.wetted == WettedSide::Normal ? tr("normal")
+                                                                                                  : tr("opposite"),
+                                                     m_content));
         m_form->addRow(tr("Removed"), new QLabel(r.removed ? tr("yes") : tr("no"), m_content));
     }
     auto* attributes = new QPushButton(tr("Set attributes..."), m_content);
@@ -325,6 +345,9 @@ void PropertiesPanel::addOperationFields(int index) {
     auto addAttributes = [&](const RegionAttributes& attributes) {
         if (attributes.material) label(tr("Material"), qs(*attributes.material));
         if (attributes.thickness) label(tr("Thickness"), QString::number(*attributes.thickness));
+        if (attributes.offset) label(tr("Offset"), QString::number(*attributes.offset));
+        if (attributes.wetted)
+            label(tr("Wetted side"), *attributes.wetted == WettedSide::Normal ? tr("normal") : tr("opposite"));
     };
     std::visit(Overloaded{
                    [&](const IntersectSpec& op) {
@@ -360,6 +383,96 @@ void PropertiesPanel::addOperationFields(int index) {
                         [&](EditableDocument& d) { d.removeOperation(std::size_t(index)); });
     });
     m_form->addRow(remove);
+}
+
+}  // namespace shellforge
+
+namespace shellforge {
+
+const AnalysisSummary* PropertiesPanel::analysisSummaryRow() {
+    QString error;
+    const AnalysisSummary* summary = m_session->analysisSummary(&error);
+    if (!summary) {
+        auto* why = new QLabel(error, m_content);
+        why->setObjectName("analysisError");
+        why->setWordWrap(true);
+        m_form->addRow(tr("Totals"), why);
+    }
+    return summary;
+}
+
+void PropertiesPanel::addSupportFields(int index) {
+    const SupportSpec& spec = m_session->document().model().analysis->supports[std::size_t(index)];
+    m_form->addRow(tr("Support"), new QLabel(tr("support %1 (SUPPORT%1 in the decks)").arg(index + 1), m_content));
+    m_form->addRow(tr("Holds"), new QLabel(supportKindText(spec), m_content));
+    if (spec.kind == SupportKind::Symmetry) {
+        m_form->addRow(tr("Plane point"), new QLabel(vectorText(spec.planePoint), m_content));
+        m_form->addRow(tr("Plane normal"), new QLabel(vectorText(spec.planeNormal), m_content));
+    } else {
+        m_form->addRow(tr("Surface"), new QLabel(qs(spec.surface), m_content));
+        m_form->addRow(tr("Near"), new QLabel(vectorText(spec.near), m_content));
+    }
+    if (const AnalysisSummary* summary = analysisSummaryRow(); summary && std::size_t(index) < summary->supports.size()) {
+        auto* nodes = new QLabel(QString::number(summary->supports[std::size_t(index)].nodes), m_content);
+        nodes->setObjectName("supportNodes");
+        m_form->addRow(tr("Nodes held"), nodes);
+    }
+    auto* remove = new QPushButton(tr("Delete support"), m_content);
+    remove->setObjectName("deleteSupport");
+    connect(remove, &QPushButton::clicked, this, [this, index] {
+        m_session->editAnalysis(tr("Delete support %1").arg(index + 1),
+                                [&](EditableDocument& d) { d.removeSupport(std::size_t(index)); });
+    });
+    m_form->addRow(remove);
+}
+
+void PropertiesPanel::addLoadFields(int loadCase, int index) {
+    const LoadCaseSpec& c = m_session->document().model().analysis->cases[std::size_t(loadCase)];
+    const LoadSpec& spec = c.loads[std::size_t(index)];
+    m_form->addRow(tr("Load"), new QLabel(tr("%1. %2").arg(index + 1).arg(loadKindText(spec)), m_content));
+    m_form->addRow(tr("Load case"), new QLabel(qs(c.name), m_content));
+    m_form->addRow(tr("Value"), new QLabel(loadText(spec), m_content));
+    if (const AnalysisSummary* summary = analysisSummaryRow()) {
+        const auto& cases = summary->cases;
+        if (std::size_t(loadCase) < cases.size() && std::size_t(index) < cases[std::size_t(loadCase)].loadTotals.size()) {
+            auto* total = new QLabel(vectorText(cases[std::size_t(loadCase)].loadTotals[std::size_t(index)]), m_content);
+            total->setObjectName("loadTotal");
+            total->setTextInteractionFlags(Qt::TextSelectableByMouse);
+            m_form->addRow(tr("Total force"), total);
+        }
+    }
+    auto* remove = new QPushButton(tr("Delete load"), m_content);
+    remove->setObjectName("deleteLoad");
+    connect(remove, &QPushButton::clicked, this, [this, loadCase, index, name = c.name] {
+        m_session->editAnalysis(tr("Delete load %1 of %2").arg(index + 1).arg(qs(name)), [&](EditableDocument& d) {
+            d.removeLoad(std::size_t(loadCase), std::size_t(index));
+        });
+    });
+    m_form->addRow(remove);
+}
+
+// The numbers the CLI's report.json lists under "analysis", for the equilibrium check.
+void PropertiesPanel::addAnalysisFields() {
+    const auto& analysis = m_session->document().model().analysis;
+    m_form->addRow(tr("Analysis"), new QLabel(analysis ? tr("%1 supports, %2 load cases")
+                                                             .arg(analysis->supports.size())
+                                                             .arg(analysis->cases.size())
+                                                       : tr("none (add supports and loads with the Analysis panel)"),
+                                              m_content));
+    if (!analysis) return;
+    const AnalysisSummary* summary = analysisSummaryRow();
+    if (!summary) return;
+    for (std::size_t i = 0; i < summary->supports.size(); ++i) {
+        auto* nodes = new QLabel(tr("%1 nodes").arg(summary->supports[i].nodes), m_content);
+        nodes->setObjectName(QString("supportNodes%1").arg(i));
+        m_form->addRow(qs(summary->supports[i].name), nodes);
+    }
+    for (std::size_t c = 0; c < summary->cases.size(); ++c) {
+        auto* total = new QLabel(vectorText(summary->cases[c].total), m_content);
+        total->setObjectName(QString("caseTotal%1").arg(c));
+        total->setTextInteractionFlags(Qt::TextSelectableByMouse);
+        m_form->addRow(tr("%1 total force").arg(qs(summary->cases[c].name)), total);
+    }
 }
 
 }  // namespace shellforge

@@ -12,6 +12,7 @@ class QScrollArea;
 namespace shellforge {
 
 class DocumentSession;
+struct AnalysisSummary;
 
 class PropertiesPanel : public QWidget {
     Q_OBJECT
@@ -35,6 +36,11 @@ private:
     void addSurfaceFields(const std::string& name);
     void addRegionFields(const std::string& name, int region);
     void addOperationFields(int index);
+    void addSupportFields(int index);
+    void addLoadFields(int loadCase, int index);
+    void addAnalysisFields();
+    // The report's numbers (summarizeAnalysis), or a row saying why there are none; null then.
+    const AnalysisSummary* analysisSummaryRow();
 
     DocumentSession* m_session;
     Selection m_selection;

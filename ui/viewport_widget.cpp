@@ -131,7 +131,35 @@ void ViewportWidget::refreshScene() {
     if (!m_scene.empty()) m_camera.setSceneBounds(m_scene.boxMin, m_scene.boxMax);
     if (m_options.parameterSurface >= int(m_scene.surfaces.size())) setParameterSpaceSurface(-1);
     if (m_options.selectedSurface >= int(m_scene.surfaces.size())) setSelection(-1, -1);
+    refreshOverlay();
     uploadScene();
+    update();
+}
+
+void ViewportWidget::refreshOverlay() {
+    if (!m_session) return;
+    const std::uint64_t revision = m_session->document().revision();
+    // A drag keeps the picture it began with (the session does not resolve the analysis per
+    // step); faces it no longer matches are dropped by the renderer's size check.
+    if ((revision == m_overlayRevision && m_loadCase == m_overlayCase) || m_session->isDragging()) return;
+    const AnalysisPicture* picture = m_session->analysisPicture(m_loadCase);
+    m_overlay = picture ? buildAnalysisOverlay(*picture, m_scene) : AnalysisOverlay{};
+    // Before the edit's evaluation there is nothing yet: asked again once it is evaluated.
+    m_overlayRevision = m_session->document().isEvaluated() ? revision : 0;
+    m_overlayCase = m_loadCase;
+    m_overlayDirty = true;
+}
+
+void ViewportWidget::setLoadCase(std::size_t caseIndex) {
+    if (caseIndex == m_loadCase) return;
+    m_loadCase = caseIndex;
+    refreshOverlay();
+    uploadScene();
+    update();
+}
+
+void ViewportWidget::setAnalysisShown(bool shown) {
+    m_options.showAnalysis = shown;
     update();
 }
 
@@ -148,7 +176,9 @@ void ViewportWidget::uploadScene() {
                 m_dirtySurfaces.push_back(i);
         m_staleSurfaces.clear();
     }
-    if (!m_sceneDirty && m_dirtySurfaces.empty() && m_movedSurfaces.empty()) return;
+    if (!m_sceneDirty && m_dirtySurfaces.empty() && m_movedSurfaces.empty() && !m_overlayDirty) return;
+    // Pressures belong to the uploaded triangles: a re-uploaded surface needs them again.
+    const bool overlayDue = m_overlayDirty || m_sceneDirty || !m_dirtySurfaces.empty();
     makeCurrent();
     const int count = int(m_scene.surfaces.size());
     if (m_sceneDirty) {
@@ -174,6 +204,8 @@ void ViewportWidget::uploadScene() {
             std::erase(m_staleSurfaces, i);
         }
     }
+    if (overlayDue) m_renderer.setAnalysisOverlay(m_overlay);
+    m_overlayDirty = false;
     doneCurrent();
     if (!m_dirtySurfaces.empty() || m_sceneDirty) m_fullUploadClock.restart();
     m_sceneDirty = false;
@@ -273,6 +305,7 @@ ViewportPick ViewportWidget::pickAt(const QPoint& position) {
     ViewportPick pick;
     pick.parameterSpace = showsParameterSpace();
     const glm::dvec2 pixel = devicePixel(position);
+    pick.pixel = pixel;
     if (const auto h = handleAt(pixel)) {
         pick.handle = *h;
         pick.world = m_handles[std::size_t(*h)].position;
@@ -670,6 +703,7 @@ void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
         m_session->endDrag();
         m_options.activeHandle = -1;
         m_dragHandle = -1;
+        refreshOverlay();  // the analysis where the drag ended
         uploadScene();  // what only moved during the drag gets its lines and colours now
         update();
         return;

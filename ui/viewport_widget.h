@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "analysis_overlay.h"
 #include "camera.h"
 #include "model/editable_document.h"
 #include "render_scene.h"
@@ -30,6 +31,7 @@ struct ViewportPick {
     int surface = -1;  // index into the evaluation's surfaces, -1 for none
     int region = -1;   // region id of the face under the cursor
     Vec3 world = Vec3::Zero();
+    glm::dvec2 pixel{0.0};        // where, in device pixels (for picking curves near it)
     int handle = -1;              // index into handles() when a handle was under the cursor
     bool parameterSpace = false;  // picked in the (u,v) view: world is (u, v, 0)
 };
@@ -90,6 +92,13 @@ public:
     void setHandleDragEnabled(bool enabled) { m_handleDragEnabled = enabled; }
 
     void setSelection(int surface, int region);
+    // The analysis overlay: supports, the pressure of load case `caseIndex` (past the last
+    // case: none) and its water planes, from the session's analysisPicture, rebuilt when the
+    // document's revision or the case changes (not per frame).
+    void setLoadCase(std::size_t caseIndex);
+    std::size_t loadCase() const { return m_loadCase; }
+    void setAnalysisShown(bool shown);
+    const AnalysisOverlay& analysisOverlay() const { return m_overlay; }
     // Sketching: while enabled a left drag draws a stroke (shown as it is drawn) instead of
     // orbiting, and the right button orbits; each finished stroke is emitted with its camera.
     void setSketchEnabled(bool enabled);
@@ -139,6 +148,7 @@ private:
 
     void releaseGl();
     void refreshScene();
+    void refreshOverlay();
     void uploadScene();
     glm::dvec2 devicePixel(const QPointF& position) const;
     Camera& activeCamera();
@@ -164,6 +174,11 @@ private:
     QTimer m_hoverTimer;
     QPoint m_hoverPosition;
     DisplayOptions m_options;
+    AnalysisOverlay m_overlay;
+    std::size_t m_loadCase = 0;
+    std::uint64_t m_overlayRevision = 0;  // the document revision m_overlay is of (0: none)
+    std::size_t m_overlayCase = 0;
+    bool m_overlayDirty = false;          // m_overlay must go to the renderer
     DisplayStyle m_style = DisplayStyle::ShadedEdges;
     std::vector<Handle> m_handles;
     bool m_handleDragEnabled = true;

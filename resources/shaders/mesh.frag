@@ -12,6 +12,11 @@ uniform samplerBuffer uFaceData;  // per triangle (gl_PrimitiveID): region id, a
 uniform vec3 uRegionPalette[kPaletteSize];
 uniform vec3 uQualityColors[kQualityStops];
 uniform float uQualityValues[kQualityStops];
+// The analysis overlay: per triangle the pressure / max |pressure| (0: none), drawn over the
+// colour mode with the diverging map of colors.h (negative, zero, positive).
+uniform bool uHasPressure;
+uniform samplerBuffer uPressure;
+uniform vec3 uPressureColors[3];
 
 uniform bool uHovered;
 uniform bool uSelected;
@@ -63,6 +68,12 @@ void main() {
         base = uRegionPalette[index < 0 ? index + kPaletteSize : index];
     } else if (uColorMode == 2 && uHasFaceData) {
         base = qualityColor(alpha);
+    }
+    if (uHasPressure) {
+        float p = clamp(texelFetch(uPressure, gl_PrimitiveID).x, -1.0, 1.0);
+        if (p != 0.0) {
+            base = mix(uPressureColors[1], p < 0.0 ? uPressureColors[0] : uPressureColors[2], abs(p));
+        }
     }
     if (uSelected && (uSelectedRegion < 0 || uSelectedRegion == region)) {
         base = mix(base, uSelectTint, uSelectAmount);

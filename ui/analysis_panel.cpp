@@ -1,0 +1,255 @@
+#include "analysis_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QScrollArea>
+#include <QSignalBlocker>
+#include <QVBoxLayout>
+#include <limits>
+
+#include "analysis_text.h"
+#include "document_session.h"
+
+namespace shellforge {
+
+namespace {
+
+constexpr double kRange = 1e15;
+
+QDoubleSpinBox* numberBox(QWidget* parent, const QString& name, double value, double minimum = -kRange) {
+    auto* box = new QDoubleSpinBox(parent);
+    box->setObjectName(name);
+    box->setDecimals(6);
+    box->setRange(minimum, kRange);
+    box->setValue(value);
+    box->setMinimumWidth(70);
+    return box;
+}
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+}  // namespace
+
+QWidget* AnalysisPanel::vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value) {
+    auto* row = new QWidget(this);
+    auto* h = new QHBoxLayout(row);
+    h->setContentsMargins(0, 0, 0, 0);
+    const char* axes[] = {"X", "Y", "Z"};
+    for (int k = 0; k < 3; ++k) {
+        boxes[std::size_t(k)] = numberBox(row, name + axes[k], value[k]);
+        h->addWidget(boxes[std::size_t(k)]);
+    }
+    return row;
+}
+
+AnalysisPanel::AnalysisPanel(DocumentSession* session, QWidget* parent) : QWidget(parent), m_session(session) {
+    setObjectName("analysisPanel");
+    auto* content = new QWidget;
+    auto* layout = new QVBoxLayout(content);
+
+    auto* caseForm = new QFormLayout;
+    m_case = new QComboBox(content);
+    m_case->setObjectName("loadCase");
+    m_case->setEditable(true);
+    m_case->setToolTip(tr("The load case new loads go to and the viewport shows; type a name for a new one"));
+    caseForm->addRow(tr("Load case"), m_case);
+    m_show = new QCheckBox(tr("Show supports, pressure and water"), content);
+    m_show->setObjectName("showAnalysis");
+    m_show->setChecked(true);
+    caseForm->addRow(m_show);
+    layout->addLayout(caseForm);
+
+    auto group = [&](const QString& title) {
+        auto* box = new QGroupBox(title, content);
+        auto* form = new QFormLayout(box);
+        layout->addWidget(box);
+        return form;
+    };
+    auto button = [&](const QString& text, const QString& name) {
+        auto* b = new QPushButton(text, content);
+        b->setObjectName(name);
+        return b;
+    };
+
+    QFormLayout* support = group(tr("Support"));
+    m_supportKind = new QComboBox(content);
+    m_supportKind->setObjectName("supportKind");
+    m_supportKind->addItems({tr("fixed"), tr("pinned"), tr("degrees of freedom")});
+    m_dofs = new QLineEdit("1 2 3", content);
+    m_dofs->setObjectName("supportDofs");
+    m_dofs->setToolTip(tr("The degrees of freedom held, 1-6 (1-3 translations, 4-6 rotations)"));
+    m_dofs->setEnabled(false);
+    auto* pickSupport = button(tr("Pick a curve..."), "pickSupport");
+    support->addRow(tr("Holds"), m_supportKind);
+    support->addRow(tr("Degrees of freedom"), m_dofs);
+    support->addRow(pickSupport);
+
+    QFormLayout* pressure = group(tr("Pressure"));
+    m_pressure = numberBox(content, "pressureValue", 1e5);
+    auto* pickPressure = button(tr("Pick a region..."), "pickPressure");
+    pressure->addRow(tr("Value (along S_u x S_v)"), m_pressure);
+    pressure->addRow(pickPressure);
+
+    QFormLayout* water = group(tr("Hydrostatic"));
+    m_waterLevel = numberBox(content, "waterLevel", 0.0);
+    m_waterDensity = numberBox(content, "waterDensity", 1025.0, 0.0);
+    m_waterG = numberBox(content, "waterG", 9.81, 0.0);
+    auto* addWater = button(tr("Add hydrostatic"), "addHydrostatic");
+    water->addRow(tr("Water level z"), m_waterLevel);
+    water->addRow(tr("Density"), m_waterDensity);
+    water->addRow(tr("g"), m_waterG);
+    water->addRow(addWater);
+
+    QFormLayout* gravity = group(tr("Gravity"));
+    gravity->addRow(tr("Acceleration"), vectorRow(m_gravity, "gravity", Vec3(0, 0, -9.81)));
+    auto* addGravityButton = button(tr("Add gravity"), "addGravity");
+    gravity->addRow(addGravityButton);
+
+    QFormLayout* force = group(tr("Force"));
+    force->addRow(tr("Point"), vectorRow(m_forcePoint, "forcePoint", Vec3::Zero()));
+    force->addRow(tr("Force"), vectorRow(m_force, "force", Vec3(0, 0, -1000)));
+    auto* addForceButton = button(tr("Add at the point"), "addForce");
+    auto* pickForce = button(tr("Pick a point..."), "pickForce");
+    force->addRow(addForceButton);
+    force->addRow(pickForce);
+    layout->addStretch(1);
+
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidgetResizable(true);
+    scroll->setWidget(content);
+    auto* outer = new QVBoxLayout(this);
+    outer->setContentsMargins(0, 0, 0, 0);
+    outer->addWidget(scroll);
+
+    connect(m_supportKind, &QComboBox::currentIndexChanged, this, [this](int i) { m_dofs->setEnabled(i == 2); });
+    connect(pickSupport, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Support); });
+    connect(pickPressure, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Pressure); });
+    connect(pickForce, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Force); });
+    connect(addWater, &QPushButton::clicked, this, &AnalysisPanel::addHydrostatic);
+    connect(addGravityButton, &QPushButton::clicked, this, &AnalysisPanel::addGravity);
+    connect(addForceButton, &QPushButton::clicked, this, [this] {
+        addForceAt(Vec3(m_forcePoint[0]->value(), m_forcePoint[1]->value(), m_forcePoint[2]->value()));
+    });
+    connect(m_case, &QComboBox::currentTextChanged, this, [this] { emit caseChanged(caseIndex()); });
+    connect(m_show, &QCheckBox::toggled, this, &AnalysisPanel::analysisShownChanged);
+    connect(session, &DocumentSession::evaluated, this, &AnalysisPanel::rebuild);
+    // Another model: its own first case, not the name chosen for the last one.
+    connect(session, &DocumentSession::documentReset, this, [this] { m_case->setCurrentText(QString()); });
+    rebuild();
+}
+
+std::string AnalysisPanel::caseName() const {
+    const std::string name = m_case->currentText().trimmed().toStdString();
+    return name.empty() ? std::string("LOAD1") : name;
+}
+
+std::size_t AnalysisPanel::caseIndex() const {
+    const auto& analysis = m_session->document().model().analysis;
+    const std::string name = caseName();
+    std::size_t i = 0;
+    if (analysis)
+        while (i < analysis->cases.size() && analysis->cases[i].name != name) ++i;
+    return analysis && i < analysis->cases.size() ? i : std::numeric_limits<std::size_t>::max();
+}
+
+void AnalysisPanel::setCaseName(const QString& name) { m_case->setCurrentText(name); }
+
+bool AnalysisPanel::analysisShown() const { return m_show->isChecked(); }
+
+void AnalysisPanel::rebuild() {
+    const QString current = m_case->currentText();
+    const QSignalBlocker blocker(m_case);
+    m_case->clear();
+    const auto& analysis = m_session->document().model().analysis;
+    if (analysis)
+        for (const auto& c : analysis->cases) m_case->addItem(qs(c.name));
+    if (m_case->count() == 0) m_case->addItem("LOAD1");
+    // The chosen name stays, also one with no load yet (a case an undo took away included:
+    // the next load recreates it).
+    m_case->setCurrentText(current.isEmpty() ? m_case->itemText(0) : current);
+    emit caseChanged(caseIndex());
+}
+
+std::optional<SupportSpec> AnalysisPanel::supportKind() {
+    SupportSpec s;
+    switch (m_supportKind->currentIndex()) {
+        case 0:
+            s.kind = SupportKind::Fixed;
+            s.dofs = {true, true, true, true, true, true};
+            return s;
+        case 1:
+            s.kind = SupportKind::Pinned;
+            s.dofs = {true, true, true, false, false, false};
+            return s;
+        default: break;
+    }
+    s.kind = SupportKind::Dofs;
+    for (const QString& word : m_dofs->text().split(QRegularExpression("[\\s,]+"), Qt::SkipEmptyParts)) {
+        bool ok = false;
+        const int dof = word.toInt(&ok);
+        if (!ok || dof < 1 || dof > 6) {
+            m_session->report(MessageLevel::Error,
+                              tr("Add support: \"%1\" is not a degree of freedom 1-6").arg(word));
+            return std::nullopt;
+        }
+        s.dofs[std::size_t(dof - 1)] = true;
+    }
+    return s;  // none listed: the reader says so
+}
+
+bool AnalysisPanel::addSupportAt(const std::string& surface, const Vec3& near) {
+    std::optional<SupportSpec> s = supportKind();
+    if (!s) return false;
+    s->surface = surface;
+    s->near = near;
+    return m_session->editAnalysis(tr("Add %1 support on %2").arg(supportKindText(*s), qs(surface)),
+                                   [&](EditableDocument& d) { d.addSupport(*s); });
+}
+
+bool AnalysisPanel::addLoad(const QString& text, const LoadSpec& load) {
+    const std::string name = caseName();
+    return m_session->editAnalysis(tr("%1 (case %2)").arg(text, qs(name)),
+                                   [&](EditableDocument& d) { d.addLoad(name, load); });
+}
+
+bool AnalysisPanel::addPressureAt(const std::string& surface, const Vec3& near) {
+    LoadSpec l;
+    l.kind = LoadKind::Pressure;
+    l.surface = surface;
+    l.near = near;
+    l.value = m_pressure->value();
+    return addLoad(tr("Add pressure on %1").arg(qs(surface)), l);
+}
+
+bool AnalysisPanel::addForceAt(const Vec3& point) {
+    LoadSpec l;
+    l.kind = LoadKind::Force;
+    l.point = point;
+    l.force = Vec3(m_force[0]->value(), m_force[1]->value(), m_force[2]->value());
+    return addLoad(tr("Add force"), l);
+}
+
+bool AnalysisPanel::addHydrostatic() {
+    LoadSpec l;
+    l.kind = LoadKind::Hydrostatic;
+    l.waterLevel = m_waterLevel->value();
+    l.density = m_waterDensity->value();
+    l.g = m_waterG->value();
+    return addLoad(tr("Add hydrostatic"), l);
+}
+
+bool AnalysisPanel::addGravity() {
+    LoadSpec l;
+    l.kind = LoadKind::Gravity;
+    l.acceleration = Vec3(m_gravity[0]->value(), m_gravity[1]->value(), m_gravity[2]->value());
+    return addLoad(tr("Add gravity"), l);
+}
+
+}  // namespace shellforge

@@ -1,0 +1,77 @@
+#pragma once
+// The analysis panel: the load case new loads go to (and the viewport draws), chosen or typed
+// as a new name; what a support holds; the values of pressure, hydrostatic, gravity and force
+// loads. Supports, pressures and picked forces are placed by a click in the viewport (the
+// window's analysis tools call add*At); the others are added from here. Every addition is one
+// undoable edit writing "analysis" entries, checked by the model reader and resolved as the
+// CLI resolves them (DocumentSession::editAnalysis), so a refused one changes nothing.
+#include <QWidget>
+#include <array>
+#include <cstddef>
+#include <optional>
+
+#include "model/model.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLineEdit;
+class QPushButton;
+
+namespace shellforge {
+
+class DocumentSession;
+
+class AnalysisPanel : public QWidget {
+    Q_OBJECT
+
+public:
+    enum class Pick { Support, Pressure, Force };
+
+    explicit AnalysisPanel(DocumentSession* session, QWidget* parent = nullptr);
+
+    // The case loads are added to: the combo's text (LOAD1 when empty).
+    std::string caseName() const;
+    // Its index in the model's cases; past the last when it has no load yet.
+    std::size_t caseIndex() const;
+    void setCaseName(const QString& name);
+    bool analysisShown() const;
+
+    // What the tools add where the user clicked: a support of the chosen kind on the boundary
+    // or trimming curve of `surface` nearest `near`; a pressure on the region of `surface`
+    // holding the face nearest `near`; a force at the node nearest `point`.
+    bool addSupportAt(const std::string& surface, const Vec3& near);
+    bool addPressureAt(const std::string& surface, const Vec3& near);
+    bool addForceAt(const Vec3& point);
+    bool addHydrostatic();
+    bool addGravity();
+
+    // Refills the case list from the model (keeping the chosen name).
+    void rebuild();
+
+signals:
+    // A "pick" button: the window switches to that tool.
+    void pickRequested(Pick pick);
+    void caseChanged(std::size_t caseIndex);
+    void analysisShownChanged(bool shown);
+
+private:
+    std::optional<SupportSpec> supportKind();
+    bool addLoad(const QString& text, const LoadSpec& load);
+    QWidget* vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value);
+
+    DocumentSession* m_session;
+    QComboBox* m_case = nullptr;
+    QComboBox* m_supportKind = nullptr;
+    QLineEdit* m_dofs = nullptr;
+    QDoubleSpinBox* m_pressure = nullptr;
+    QDoubleSpinBox* m_waterLevel = nullptr;
+    QDoubleSpinBox* m_waterDensity = nullptr;
+    QDoubleSpinBox* m_waterG = nullptr;
+    std::array<QDoubleSpinBox*, 3> m_gravity{};
+    std::array<QDoubleSpinBox*, 3> m_forcePoint{};
+    std::array<QDoubleSpinBox*, 3> m_force{};
+    QCheckBox* m_show = nullptr;
+};
+
+}  // namespace shellforge
