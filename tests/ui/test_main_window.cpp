@@ -32,7 +32,17 @@
 #include <cmath>
 #include <string>
 
+#include <QCheckBox>
+#include <QComboBox>
+#include <QPushButton>
+#include <QTableWidget>
+
+#include "analysis_panel.h"
+#include "analysis_text.h"
+#include "attributes_dialog.h"
 #include "main_window.h"
+#include "materials_panel.h"
+#include "model/analysis.h"
 #include "messages_panel.h"
 #include "model_tree.h"
 #include "properties_panel.h"
@@ -121,7 +131,16 @@ private slots:
     void treeKeepsExpandedRowsAfterAnEdit();
     void redoHasCtrlYAndCtrlShiftZ();
     void windowOpensAtASizeForTheScreen();
+
+    void materialsPanelAddsEditsAndRefusesAsTheReaderDoes();
+    void supportPickedOnABoundaryHoldsTheNodesTheReportCounts();
+    void pressurePickedOnARegionColoursItsFaces();
+    void hydrostaticDrawsTheWaterPlaneAndRefusedLoadsChangeNothing();
+    void attributesDialogOffersTheModelsMaterials();
 private:
+    template <class T>
+    T* analysisChild(const char* name) const;
+    QPoint facingPoint(double radius, double z) const;
     void showAndWaitForGl();
     void checkCountsAgree(const QString& modelPath);
     void openPlatform();
@@ -207,9 +226,11 @@ void TestMainWindow::opensExample() {
     const RenderScene& scene = m_window->viewport()->scene();
     QCOMPARE(scene.surfaces[0].name, std::string("column"));
     QCOMPARE(scene.triangleCount(), std::size_t(7408));
-    // The tree lists the model: 7 curves, 7 surfaces (with a region each), 7 operations.
+    // The tree lists the model: 7 curves, 7 surfaces (with a region each), 7 operations, and
+    // an empty analysis section.
     ModelTree* tree = m_window->modelTree();
-    QCOMPARE(tree->topLevelItemCount(), 3);
+    QCOMPARE(tree->topLevelItemCount(), 4);
+    QCOMPARE(tree->topLevelItem(3)->childCount(), 0);
     QCOMPARE(tree->topLevelItem(0)->childCount(), 7);
     QCOMPARE(tree->topLevelItem(1)->childCount(), 7);
     QCOMPARE(tree->topLevelItem(1)->child(5)->text(0), QString("deck_south"));
@@ -1011,4 +1032,218 @@ void TestMainWindow::sketchToolRefusesBadStrokes() {
     QCOMPARE(session->undoStack()->count(), undoSteps);
     QVERIFY(m_window->messagesPanel()->lastError().contains("nothing was changed"));
     QVERIFY(!session->document().hasError());
+}
+
+// --- analysis hand-off (issue 13): materials, supports, loads -----------------------------
+
+template <class T>
+T* TestMainWindow::analysisChild(const char* name) const {
+    T* child = m_window->analysisPanel()->findChild<T*>(name);
+    if (!child) qWarning("no analysis panel child %s", name);
+    return child;
+}
+
+// The point of a z-axis cylinder of this radius at height z that faces the camera, on screen.
+QPoint TestMainWindow::facingPoint(double radius, double z) const {
+    const glm::dvec3 f = m_window->viewport()->camera().forward();
+    const glm::dvec2 towardsEye = glm::normalize(glm::dvec2(-f.x, -f.y));
+    return widgetPoint(Vec3(radius * towardsEye.x, radius * towardsEye.y, z));
+}
+
+void TestMainWindow::materialsPanelAddsEditsAndRefusesAsTheReaderDoes() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("cylinder")));
+    MaterialsPanel* panel = m_window->materialsPanel();
+    QTableWidget* table = panel->table();
+    QTRY_COMPARE(table->rowCount(), 1);
+    auto* name = panel->findChild<QLineEdit*>("newMaterialName");
+    QVERIFY(name);
+    name->setText("AL6082");
+    QTest::mouseClick(panel->findChild<QPushButton*>("addMaterial"), Qt::LeftButton);
+    const Model& model = m_window->session()->document().model();
+    QCOMPARE(model.materials.size(), std::size_t(2));
+    QVERIFY(model.findMaterial("AL6082"));
+    QTRY_COMPARE(table->rowCount(), 2);
+    QCOMPARE(table->item(1, 0)->text(), QString("AL6082"));
+
+    // A cell edit is an undoable edit of that material.
+    table->item(1, 2)->setText("0.33");
+    QCOMPARE(model.findMaterial("AL6082")->poissonRatio, 0.33);
+    // nu = 0.7: the reader's message (file, JSON path, what was expected), nothing changed.
+    const Model before = model;
+    const int undoSteps = m_window->session()->undoStack()->count();
+    QTRY_COMPARE(table->item(1, 2)->text(), QString("0.33"));
+    table->item(1, 2)->setText("0.7");
+    QVERIFY2(lastMessage(m_window).contains("cylinder.json: materials.AL6082.nu: must be in (-1, 0.5), got 0.7"),
+             qPrintable(lastMessage(m_window)));
+    QCOMPARE(m_window->session()->document().model(), before);
+    QCOMPARE(m_window->session()->undoStack()->count(), undoSteps);
+    QTRY_COMPARE(table->item(1, 2)->text(), QString("0.33"));  // the table shows the model again
+    // A material a region uses cannot go: the file would not read.
+    table->selectRow(0);
+    QTest::mouseClick(panel->findChild<QPushButton*>("removeMaterial"), Qt::LeftButton);
+    QVERIFY(model.findMaterial("S355"));
+    QVERIFY2(lastMessage(m_window).contains("is used by operations[0]"), qPrintable(lastMessage(m_window)));
+
+    m_window->session()->undoStack()->undo();
+    QCOMPARE(model.findMaterial("AL6082")->poissonRatio, 0.3);
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!model.findMaterial("AL6082"));
+    QTRY_COMPARE(table->rowCount(), 1);
+}
+
+// A click on the cylinder's top edge adds a support there; Properties states the nodes it
+// holds, the number summarizeAnalysis and the CLI's report.json give; undo takes it away.
+void TestMainWindow::supportPickedOnABoundaryHoldsTheNodesTheReportCounts() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("cylinder")));  // no analysis section
+    QTRY_VERIFY(!m_window->viewport()->scene().empty());
+    m_window->viewport()->setStandardView(StandardView::Iso);
+    QVERIFY(m_window->viewport()->analysisOverlay().supportPoints.empty());
+    analysisChild<QComboBox>("supportKind")->setCurrentIndex(1);  // pinned
+    QTest::mouseClick(analysisChild<QPushButton>("pickSupport"), Qt::LeftButton);
+    QCOMPARE(m_window->tool(), Tool::AddSupport);
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, facingPoint(1.0, 2.0));
+
+    const EditableDocument& doc = m_window->session()->document();
+    QVERIFY(doc.model().analysis);
+    QCOMPARE(doc.model().analysis->supports.size(), std::size_t(1));
+    const SupportSpec& support = doc.model().analysis->supports[0];
+    QCOMPARE(support.kind, SupportKind::Pinned);
+    QCOMPARE(support.surface, std::string("main"));
+    QVERIFY2(std::abs(support.near.z() - 2.0) < 1e-3, qPrintable(vectorText(support.near)));
+
+    const AnalysisSummary summary = summarizeAnalysis(doc.model(), *doc.evaluation(), "cylinder.json");
+    QCOMPARE(summary.supports.at(0).nodes, std::size_t(48));  // the top circle's nodes
+    QCOMPARE(m_window->selection(), Selection::support(0));
+    auto* nodes = m_window->propertiesPanel()->findChild<QLabel*>("supportNodes");
+    QVERIFY(nodes);
+    // Read now: the panel rebuilds its labels after the next evaluation.
+    const QString nodeCount = nodes->text();
+    QCOMPARE(nodeCount, QString::number(summary.supports[0].nodes));
+    QCOMPARE(m_window->viewport()->analysisOverlay().supportPoints.size(), summary.supports[0].nodes);
+    QTRY_VERIFY(m_window->modelTree()->itemFor(Selection::support(0)));
+
+    // Saved, the model replays headless to the same count.
+    const QString saved = m_dir.filePath("supported.json");
+    QVERIFY(m_window->saveFile(saved));
+    const QString out = m_dir.filePath("supported_out");
+    QDir().mkpath(out);
+    const auto [report, err] = runCli(saved, out);
+    QVERIFY2(report.value("ok").toBool(), qPrintable(err));
+    const QJsonArray supports = report.value("analysis").toObject().value("supports").toArray();
+    QCOMPARE(supports.size(), qsizetype(1));
+    QCOMPARE(supports[0].toObject().value("nodes").toInteger(), nodeCount.toLongLong());
+
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!doc.model().analysis);
+    QVERIFY(m_window->viewport()->analysisOverlay().supportPoints.empty());
+    QTRY_COMPARE(m_window->selection(), Selection::none());
+}
+
+// A pressure picked on the cylinder colours every kept triangle in the render data (the
+// overlay and the renderer's per-face buffer); Properties states its total force as the
+// summary does; undo removes it and the colours.
+void TestMainWindow::pressurePickedOnARegionColoursItsFaces() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("cylinder")));
+    QTRY_VERIFY(!m_window->viewport()->scene().empty());
+    m_window->viewport()->setStandardView(StandardView::Iso);
+    ViewportWidget* viewport = m_window->viewport();
+    QVERIFY(!viewport->renderer().hasPressure(0));
+    analysisChild<QDoubleSpinBox>("pressureValue")->setValue(2.5e4);
+    m_window->analysisPanel()->setCaseName("SEA");
+    QTest::mouseClick(analysisChild<QPushButton>("pickPressure"), Qt::LeftButton);
+    QCOMPARE(m_window->tool(), Tool::AddPressure);
+    QTest::mouseClick(viewport, Qt::LeftButton, Qt::NoModifier, facingPoint(1.0, 0.0));
+
+    const EditableDocument& doc = m_window->session()->document();
+    QVERIFY(doc.model().analysis);
+    QCOMPARE(doc.model().analysis->cases.size(), std::size_t(1));
+    QCOMPARE(doc.model().analysis->cases[0].name, std::string("SEA"));
+    const LoadSpec& load = doc.model().analysis->cases[0].loads.at(0);
+    QCOMPARE(load.kind, LoadKind::Pressure);
+    QCOMPARE(load.value, 2.5e4);
+    QVERIFY(load.near);
+    // One region: every kept triangle carries the pressure, at full scale.
+    const AnalysisOverlay& overlay = viewport->analysisOverlay();
+    QCOMPARE(overlay.maxPressure, 2.5e4);
+    QCOMPARE(overlay.pressedTriangles(0), viewport->scene().surfaces[0].triangleCount());
+    QCOMPARE(std::abs(overlay.pressures[0][0]), 1.0f);
+    QVERIFY(viewport->renderer().hasPressure(0));
+
+    const AnalysisSummary summary = summarizeAnalysis(doc.model(), *doc.evaluation(), "cylinder.json");
+    QCOMPARE(m_window->selection(), Selection::load(0, 0));
+    auto* total = m_window->propertiesPanel()->findChild<QLabel*>("loadTotal");
+    QVERIFY(total);
+    QCOMPARE(total->text(), vectorText(summary.cases.at(0).loadTotals.at(0)));
+
+    // The analysis as a whole: each case's total force.
+    m_window->setSelection(Selection::analysis());
+    auto* caseTotal = m_window->propertiesPanel()->findChild<QLabel*>("caseTotal0");
+    QVERIFY(caseTotal);
+    QCOMPARE(caseTotal->text(), vectorText(summary.cases[0].total));
+
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!doc.model().analysis);
+    QCOMPARE(viewport->analysisOverlay().maxPressure, 0.0);
+    QCOMPARE(viewport->analysisOverlay().pressedTriangles(0), std::size_t(0));
+    QVERIFY(!viewport->renderer().hasPressure(0));
+}
+
+void TestMainWindow::hydrostaticDrawsTheWaterPlaneAndRefusedLoadsChangeNothing() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("pressurised_cylinder")));
+    QTRY_VERIFY(!m_window->viewport()->scene().empty());
+    analysisChild<QDoubleSpinBox>("waterLevel")->setValue(2.5);
+    QTest::mouseClick(analysisChild<QPushButton>("addHydrostatic"), Qt::LeftButton);
+    const EditableDocument& doc = m_window->session()->document();
+    QCOMPARE(doc.model().analysis->cases.at(0).loads.size(), std::size_t(2));
+    const AnalysisOverlay& overlay = m_window->viewport()->analysisOverlay();
+    QCOMPARE(overlay.waterPlanes.size(), std::size_t(1));
+    for (const glm::dvec3& corner : overlay.waterPlanes[0]) QCOMPARE(corner.z, 2.5);
+    // The plane spans the model's box (the cylinder of radius 1 round the z axis).
+    QVERIFY(overlay.waterPlanes[0][0].x < -1.0 && overlay.waterPlanes[0][2].x > 1.0);
+
+    // A force with a non-finite component cannot be written to a file: refused by the reader.
+    const Model before = doc.model();
+    const int steps = m_window->session()->undoStack()->count();
+    LoadSpec force;
+    force.kind = LoadKind::Force;
+    force.force = Vec3(std::nan(""), 0, 0);
+    QVERIFY(!m_window->session()->editAnalysis("Add force", [&](EditableDocument& d) { d.addLoad("LOAD1", force); }));
+    QVERIFY2(lastMessage(m_window).contains("analysis.loads[2].value[0]: expected a finite number"),
+             qPrintable(lastMessage(m_window)));
+    QCOMPARE(doc.model(), before);
+    QCOMPARE(m_window->session()->undoStack()->count(), steps);
+
+    m_window->session()->undoStack()->undo();
+    QVERIFY(m_window->viewport()->analysisOverlay().waterPlanes.empty());
+}
+
+void TestMainWindow::attributesDialogOffersTheModelsMaterials() {
+    const std::vector<MaterialSpec> materials = {{"S355", 2.1e11, 0.3, 7850.0, 3.55e8}, {"AL6082", 7e10, 0.33, {}, {}}};
+    int defined = 0;
+    AttributesDialog dialog("deck region 0", RegionAttributes{}, materials, [&]() -> std::optional<QString> {
+        ++defined;
+        return QString("S460");
+    });
+    auto* material = dialog.findChild<QComboBox*>("material");
+    QVERIFY(material);
+    QCOMPARE(material->count(), 2);
+    material->setCurrentIndex(1);
+    dialog.findChild<QDoubleSpinBox*>("offset")->setValue(0.005);
+    for (QCheckBox* box : dialog.findChildren<QCheckBox*>())
+        if (box->text() == "Offset") box->setChecked(true);
+    dialog.findChild<QComboBox*>("wetted")->setCurrentIndex(2);
+    RegionAttributes a = dialog.attributes();
+    QCOMPARE(a.material.value_or(""), std::string("AL6082"));
+    QCOMPARE(a.offset.value_or(0.0), 0.005);
+    QVERIFY(a.wetted == WettedSide::Opposite);
+    QVERIFY(a.thickness.has_value());
+    // New...: the defined material is added to the list and chosen.
+    QTest::mouseClick(dialog.findChild<QPushButton*>("newMaterial"), Qt::LeftButton);
+    QCOMPARE(defined, 1);
+    QCOMPARE(material->count(), 3);
+    QCOMPARE(dialog.attributes().material.value_or(""), std::string("S460"));
 }
