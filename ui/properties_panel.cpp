@@ -106,6 +106,8 @@ void PropertiesPanel::rebuild() {
                                    m_content);
         summary->setWordWrap(true);
         m_form->addRow(summary);
+        // The equilibrium check at a glance: the report's analysis totals.
+        if (model.analysis) addAnalysisFields();
     }
     m_scroll->setWidget(m_content);
 }

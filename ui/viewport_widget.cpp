@@ -523,10 +523,16 @@ void ViewportWidget::drawOverlay() {
         m_legendKey = legendKey;
         m_legend = legendKey == "none" ? QImage() : buildLegend(ratio);
     }
+    const bool pressure = m_options.showAnalysis && m_overlay.maxPressure > 0.0 && !showsParameterSpace();
+    const QString pressureKey = pressure ? QString::number(m_overlay.maxPressure, 'g', 6) + "|" + QString::number(ratio) : QString();
+    if (pressureKey != m_pressureLegendKey) {
+        m_pressureLegendKey = pressureKey;
+        m_pressureLegend = pressure ? buildPressureLegend(ratio) : QImage();
+    }
     m_overlayRatio = ratio;
 
     const bool sketch = !m_strokePixels.empty() || !m_sketchGuide.empty();
-    if (m_caption.isNull() && m_banner.isNull() && m_legend.isNull() && !sketch) return;
+    if (m_caption.isNull() && m_banner.isNull() && m_legend.isNull() && m_pressureLegend.isNull() && !sketch) return;
     QPainter painter(this);
     if (sketch) drawSketch(painter);
     if (!m_caption.isNull()) painter.drawImage(QPoint(pad, pad), m_caption);
@@ -534,6 +540,40 @@ void ViewportWidget::drawOverlay() {
         painter.drawImage(QPoint(pad, height() - pad - int(m_banner.height() / ratio)), m_banner);
     if (!m_legend.isNull())
         painter.drawImage(QPoint(width() - pad - int(m_legend.width() / ratio), pad), m_legend);
+    if (!m_pressureLegend.isNull()) {
+        const int top = pad + (m_legend.isNull() ? 0 : int(m_legend.height() / ratio) + pad);
+        painter.drawImage(QPoint(width() - pad - int(m_pressureLegend.width() / ratio), top), m_pressureLegend);
+    }
+}
+
+// The diverging pressure map from -max to +max of the load case shown.
+QImage ViewportWidget::buildPressureLegend(qreal ratio) const {
+    const QFont font = overlayFont();
+    const QFontMetrics metrics(font);
+    const double max = m_overlay.maxPressure;
+    const QStringList labels = {"+" + QString::number(max, 'g', 3), "0", QString::number(-max, 'g', 3)};
+    int labelWidth = metrics.horizontalAdvance(tr("pressure"));
+    for (const QString& l : labels) labelWidth = std::max(labelWidth, metrics.horizontalAdvance(l) + 26);
+    const int barWidth = 16, barHeight = 120, lineHeight = metrics.height();
+    const QSize size(labelWidth + 14, barHeight + lineHeight + 16);
+    QImage image = makeOverlayImage(size, ratio);
+    QPainter painter(&image);
+    painter.setFont(font);
+    painter.fillRect(QRect(QPoint(0, 0), size), QColor(0, 0, 0, 120));
+    painter.setPen(Qt::white);
+    painter.drawText(6, 4 + metrics.ascent(), tr("pressure"));
+    const int x = 6, y = lineHeight + 8;
+    QLinearGradient gradient(0, y + barHeight, 0, y);  // -max at the bottom
+    gradient.setColorAt(0.0, toQColor(kPressureNegative));
+    gradient.setColorAt(0.5, toQColor(kPressureZero));
+    gradient.setColorAt(1.0, toQColor(kPressurePositive));
+    painter.fillRect(QRect(x, y, barWidth, barHeight), gradient);
+    for (int i = 0; i < 3; ++i) {
+        const int ty = y + i * barHeight / 2;
+        painter.drawLine(x + barWidth, ty, x + barWidth + 3, ty);
+        painter.drawText(x + barWidth + 8, ty + metrics.ascent() / 2 - 1, labels[i]);
+    }
+    return image;
 }
 
 QImage ViewportWidget::buildLegend(qreal ratio) const {

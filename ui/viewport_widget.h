@@ -158,6 +158,7 @@ private:
     void drawSketch(QPainter& painter);
     void updateHover();
     QImage buildLegend(qreal ratio) const;
+    QImage buildPressureLegend(qreal ratio) const;
     void fitParameterSpace();
 
     DocumentSession* m_session = nullptr;
@@ -202,6 +203,8 @@ private:
     // Overlay images, rebuilt only when their content changes (see drawOverlay).
     QImage m_legend, m_caption, m_banner;
     QString m_legendKey, m_captionText, m_bannerText;
+    QImage m_pressureLegend;
+    QString m_pressureLegendKey;
     qreal m_overlayRatio = 0.0;
 
     bool m_glReady = false;

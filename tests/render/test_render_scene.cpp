@@ -7,7 +7,10 @@
 #include <set>
 #include <string>
 
+#include "analysis_overlay.h"
 #include "camera.h"
+#include "colors.h"
+#include "model/analysis.h"
 #include "mesh/shell_mesh.h"
 #include "model/document.h"
 #include "model/model.h"
@@ -224,4 +227,42 @@ TEST(RenderScene, VerticesOffTheSurfaceTakeTheirFacesNormals) {
         EXPECT_GT(glm::dot(n, glm::normalize(glm::dvec3(p.x, p.y, 0.0))), 0.8) << "vertex " << v;
     }
     EXPECT_GT(wall, 8);
+}
+
+// The analysis overlay matches a picture's faces to the scene's kept triangles by face index,
+// scales pressures by the largest, and spans the water plane over the scene's box.
+TEST(AnalysisOverlay, PressuresLandOnTheTrianglesOfTheirFaces) {
+    const Evaluation ev = evaluateText(kCylinder);
+    const RenderScene scene = shellforge::buildRenderScene(ev);
+    const RenderSurface& surface = scene.surfaces.at(0);
+    ASSERT_GT(surface.triangleCount(), 3u);
+    shellforge::AnalysisPicture picture;
+    picture.supportPoints = {{shellforge::Vec3(1, 0, -2), shellforge::Vec3(0, 1, -2)}, {shellforge::Vec3(1, 0, 2)}};
+    const int faceA = int(surface.faceIds[1]), faceB = int(surface.faceIds[2]);
+    picture.pressures = {{0, faceA, 50.0}, {0, faceB, -200.0}, {0, 1 << 30, 7.0}, {3, 0, 1.0}};
+    picture.waterLevels = {0.5};
+    const shellforge::AnalysisOverlay overlay = shellforge::buildAnalysisOverlay(picture, scene);
+    EXPECT_EQ(overlay.supportPoints.size(), 3u);
+    EXPECT_EQ(overlay.maxPressure, 200.0);
+    ASSERT_EQ(overlay.pressures.size(), 1u);
+    ASSERT_EQ(overlay.pressures[0].size(), surface.triangleCount());
+    EXPECT_FLOAT_EQ(overlay.pressures[0][1], 0.25f);
+    EXPECT_FLOAT_EQ(overlay.pressures[0][2], -1.0f);
+    EXPECT_EQ(overlay.pressedTriangles(0), 2u);  // a face the scene lacks, a surface it lacks: skipped
+    ASSERT_EQ(overlay.waterPlanes.size(), 1u);
+    for (const glm::dvec3& corner : overlay.waterPlanes[0]) {
+        EXPECT_EQ(corner.z, 0.5);
+        EXPECT_GT(std::abs(corner.x), 1.0);  // beyond the cylinder's radius
+    }
+    EXPECT_TRUE(shellforge::buildAnalysisOverlay(shellforge::AnalysisPicture{}, scene).empty());
+}
+
+TEST(AnalysisOverlay, PressureColoursDiverge) {
+    const shellforge::Rgb zero = shellforge::pressureColor(0.0f), high = shellforge::pressureColor(1.0f);
+    const shellforge::Rgb low = shellforge::pressureColor(-1.0f), half = shellforge::pressureColor(0.5f);
+    EXPECT_EQ(zero.r, shellforge::kPressureZero.r);
+    EXPECT_EQ(high.r, shellforge::kPressurePositive.r);
+    EXPECT_EQ(low.b, shellforge::kPressureNegative.b);
+    EXPECT_FLOAT_EQ(half.g, 0.5f * (shellforge::kPressureZero.g + shellforge::kPressurePositive.g));
+    EXPECT_EQ(shellforge::pressureColor(4.0f).r, high.r);  // clamped
 }

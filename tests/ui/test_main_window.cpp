@@ -1139,6 +1139,15 @@ void TestMainWindow::supportPickedOnABoundaryHoldsTheNodesTheReportCounts() {
     QVERIFY(!doc.model().analysis);
     QVERIFY(m_window->viewport()->analysisOverlay().supportPoints.empty());
     QTRY_COMPARE(m_window->selection(), Selection::none());
+    // Redo brings it back; selected in the tree, Edit > Delete removes it as one more step.
+    m_window->session()->undoStack()->redo();
+    QCOMPARE(doc.model().analysis->supports.size(), std::size_t(1));
+    QTRY_VERIFY(m_window->modelTree()->itemFor(Selection::support(0)));
+    m_window->modelTree()->setCurrentItem(m_window->modelTree()->itemFor(Selection::support(0)));
+    QCOMPARE(m_window->selection(), Selection::support(0));
+    m_window->findChild<QAction*>("actionDelete")->trigger();
+    QVERIFY(!doc.model().analysis);
+    QVERIFY(m_window->session()->undoStack()->canUndo());
 }
 
 // A pressure picked on the cylinder colours every kept triangle in the render data (the
