@@ -49,11 +49,27 @@ QWidget* AnalysisPanel::vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const Q
     return row;
 }
 
+namespace {
+
+QFormLayout* addGroup(QWidget* content, QVBoxLayout* layout, const QString& title) {
+    auto* box = new QGroupBox(title, content);
+    auto* form = new QFormLayout(box);
+    layout->addWidget(box);
+    return form;
+}
+
+QPushButton* namedButton(QWidget* parent, const QString& text, const QString& name) {
+    auto* b = new QPushButton(text, parent);
+    b->setObjectName(name);
+    return b;
+}
+
+}  // namespace
+
 AnalysisPanel::AnalysisPanel(DocumentSession* session, QWidget* parent) : QWidget(parent), m_session(session) {
     setObjectName("analysisPanel");
     auto* content = new QWidget;
     auto* layout = new QVBoxLayout(content);
-
     auto* caseForm = new QFormLayout;
     m_case = new QComboBox(content);
     m_case->setObjectName("loadCase");
@@ -65,60 +81,8 @@ AnalysisPanel::AnalysisPanel(DocumentSession* session, QWidget* parent) : QWidge
     m_show->setChecked(true);
     caseForm->addRow(m_show);
     layout->addLayout(caseForm);
-
-    auto group = [&](const QString& title) {
-        auto* box = new QGroupBox(title, content);
-        auto* form = new QFormLayout(box);
-        layout->addWidget(box);
-        return form;
-    };
-    auto button = [&](const QString& text, const QString& name) {
-        auto* b = new QPushButton(text, content);
-        b->setObjectName(name);
-        return b;
-    };
-
-    QFormLayout* support = group(tr("Support"));
-    m_supportKind = new QComboBox(content);
-    m_supportKind->setObjectName("supportKind");
-    m_supportKind->addItems({tr("fixed"), tr("pinned"), tr("degrees of freedom")});
-    m_dofs = new QLineEdit("1 2 3", content);
-    m_dofs->setObjectName("supportDofs");
-    m_dofs->setToolTip(tr("The degrees of freedom held, 1-6 (1-3 translations, 4-6 rotations)"));
-    m_dofs->setEnabled(false);
-    auto* pickSupport = button(tr("Pick a curve..."), "pickSupport");
-    support->addRow(tr("Holds"), m_supportKind);
-    support->addRow(tr("Degrees of freedom"), m_dofs);
-    support->addRow(pickSupport);
-
-    QFormLayout* pressure = group(tr("Pressure"));
-    m_pressure = numberBox(content, "pressureValue", 1e5);
-    auto* pickPressure = button(tr("Pick a region..."), "pickPressure");
-    pressure->addRow(tr("Value (along S_u x S_v)"), m_pressure);
-    pressure->addRow(pickPressure);
-
-    QFormLayout* water = group(tr("Hydrostatic"));
-    m_waterLevel = numberBox(content, "waterLevel", 0.0);
-    m_waterDensity = numberBox(content, "waterDensity", 1025.0, 0.0);
-    m_waterG = numberBox(content, "waterG", 9.81, 0.0);
-    auto* addWater = button(tr("Add hydrostatic"), "addHydrostatic");
-    water->addRow(tr("Water level z"), m_waterLevel);
-    water->addRow(tr("Density"), m_waterDensity);
-    water->addRow(tr("g"), m_waterG);
-    water->addRow(addWater);
-
-    QFormLayout* gravity = group(tr("Gravity"));
-    gravity->addRow(tr("Acceleration"), vectorRow(m_gravity, "gravity", Vec3(0, 0, -9.81)));
-    auto* addGravityButton = button(tr("Add gravity"), "addGravity");
-    gravity->addRow(addGravityButton);
-
-    QFormLayout* force = group(tr("Force"));
-    force->addRow(tr("Point"), vectorRow(m_forcePoint, "forcePoint", Vec3::Zero()));
-    force->addRow(tr("Force"), vectorRow(m_force, "force", Vec3(0, 0, -1000)));
-    auto* addForceButton = button(tr("Add at the point"), "addForce");
-    auto* pickForce = button(tr("Pick a point..."), "pickForce");
-    force->addRow(addForceButton);
-    force->addRow(pickForce);
+    addPickedGroups(content, layout);
+    addTypedGroups(content, layout);
     layout->addStretch(1);
 
     auto* scroll = new QScrollArea(this);
@@ -128,21 +92,69 @@ AnalysisPanel::AnalysisPanel(DocumentSession* session, QWidget* parent) : QWidge
     outer->setContentsMargins(0, 0, 0, 0);
     outer->addWidget(scroll);
 
-    connect(m_supportKind, &QComboBox::currentIndexChanged, this, [this](int i) { m_dofs->setEnabled(i == 2); });
-    connect(pickSupport, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Support); });
-    connect(pickPressure, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Pressure); });
-    connect(pickForce, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Force); });
-    connect(addWater, &QPushButton::clicked, this, &AnalysisPanel::addHydrostatic);
-    connect(addGravityButton, &QPushButton::clicked, this, &AnalysisPanel::addGravity);
-    connect(addForceButton, &QPushButton::clicked, this, [this] {
-        addForceAt(Vec3(m_forcePoint[0]->value(), m_forcePoint[1]->value(), m_forcePoint[2]->value()));
-    });
     connect(m_case, &QComboBox::currentTextChanged, this, [this] { emit caseChanged(caseIndex()); });
     connect(m_show, &QCheckBox::toggled, this, &AnalysisPanel::analysisShownChanged);
     connect(session, &DocumentSession::evaluated, this, &AnalysisPanel::rebuild);
     // Another model: its own first case, not the name chosen for the last one.
     connect(session, &DocumentSession::documentReset, this, [this] { m_case->setCurrentText(QString()); });
     rebuild();
+}
+
+// Support and pressure: their values here, their place by a click in the viewport.
+void AnalysisPanel::addPickedGroups(QWidget* content, QVBoxLayout* layout) {
+    QFormLayout* support = addGroup(content, layout, tr("Support"));
+    m_supportKind = new QComboBox(content);
+    m_supportKind->setObjectName("supportKind");
+    m_supportKind->addItems({tr("fixed"), tr("pinned"), tr("degrees of freedom")});
+    m_dofs = new QLineEdit("1 2 3", content);
+    m_dofs->setObjectName("supportDofs");
+    m_dofs->setToolTip(tr("The degrees of freedom held, 1-6 (1-3 translations, 4-6 rotations)"));
+    m_dofs->setEnabled(false);
+    auto* pickSupport = namedButton(content, tr("Pick a curve..."), "pickSupport");
+    support->addRow(tr("Holds"), m_supportKind);
+    support->addRow(tr("Degrees of freedom"), m_dofs);
+    support->addRow(pickSupport);
+    connect(m_supportKind, &QComboBox::currentIndexChanged, this, [this](int i) { m_dofs->setEnabled(i == 2); });
+    connect(pickSupport, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Support); });
+
+    QFormLayout* pressure = addGroup(content, layout, tr("Pressure"));
+    m_pressure = numberBox(content, "pressureValue", 1e5);
+    auto* pickPressure = namedButton(content, tr("Pick a region..."), "pickPressure");
+    pressure->addRow(tr("Value (along S_u x S_v)"), m_pressure);
+    pressure->addRow(pickPressure);
+    connect(pickPressure, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Pressure); });
+}
+
+// Hydrostatic, gravity and force: added from their values (a force's point may be picked).
+void AnalysisPanel::addTypedGroups(QWidget* content, QVBoxLayout* layout) {
+    QFormLayout* water = addGroup(content, layout, tr("Hydrostatic"));
+    m_waterLevel = numberBox(content, "waterLevel", 0.0);
+    m_waterDensity = numberBox(content, "waterDensity", 1025.0, 0.0);
+    m_waterG = numberBox(content, "waterG", 9.81, 0.0);
+    auto* addWater = namedButton(content, tr("Add hydrostatic"), "addHydrostatic");
+    water->addRow(tr("Water level z"), m_waterLevel);
+    water->addRow(tr("Density"), m_waterDensity);
+    water->addRow(tr("g"), m_waterG);
+    water->addRow(addWater);
+    connect(addWater, &QPushButton::clicked, this, &AnalysisPanel::addHydrostatic);
+
+    QFormLayout* gravity = addGroup(content, layout, tr("Gravity"));
+    gravity->addRow(tr("Acceleration"), vectorRow(m_gravity, "gravity", Vec3(0, 0, -9.81)));
+    auto* addGravityButton = namedButton(content, tr("Add gravity"), "addGravity");
+    gravity->addRow(addGravityButton);
+    connect(addGravityButton, &QPushButton::clicked, this, &AnalysisPanel::addGravity);
+
+    QFormLayout* force = addGroup(content, layout, tr("Force"));
+    force->addRow(tr("Point"), vectorRow(m_forcePoint, "forcePoint", Vec3::Zero()));
+    force->addRow(tr("Force"), vectorRow(m_force, "force", Vec3(0, 0, -1000)));
+    auto* addForceButton = namedButton(content, tr("Add at the point"), "addForce");
+    auto* pickForce = namedButton(content, tr("Pick a point..."), "pickForce");
+    force->addRow(addForceButton);
+    force->addRow(pickForce);
+    connect(addForceButton, &QPushButton::clicked, this, [this] {
+        addForceAt(Vec3(m_forcePoint[0]->value(), m_forcePoint[1]->value(), m_forcePoint[2]->value()));
+    });
+    connect(pickForce, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Force); });
 }
 
 std::string AnalysisPanel::caseName() const {

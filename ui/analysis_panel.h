@@ -17,6 +17,7 @@ class QComboBox;
 class QDoubleSpinBox;
 class QLineEdit;
 class QPushButton;
+class QVBoxLayout;
 
 namespace shellforge {
 
@@ -56,6 +57,8 @@ signals:
     void analysisShownChanged(bool shown);
 
 private:
+    void addPickedGroups(QWidget* content, QVBoxLayout* layout);
+    void addTypedGroups(QWidget* content, QVBoxLayout* layout);
     std::optional<SupportSpec> supportKind();
     bool addLoad(const QString& text, const LoadSpec& load);
     QWidget* vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value);

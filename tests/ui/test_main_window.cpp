@@ -137,6 +137,7 @@ private slots:
     void pressurePickedOnARegionColoursItsFaces();
     void hydrostaticDrawsTheWaterPlaneAndRefusedLoadsChangeNothing();
     void attributesDialogOffersTheModelsMaterials();
+    void gravityWithoutThicknessIsRefusedAsTheCliRefusesIt();
 private:
     template <class T>
     T* analysisChild(const char* name) const;
@@ -1255,4 +1256,18 @@ void TestMainWindow::attributesDialogOffersTheModelsMaterials() {
     QCOMPARE(defined, 1);
     QCOMPARE(material->count(), 3);
     QCOMPARE(dialog.attributes().material.value_or(""), std::string("S460"));
+}
+
+// The torus has no set_attributes: gravity cannot be resolved (no thickness, no material), so
+// the CLI would fail the run; the GUI refuses the load with the resolver's message.
+void TestMainWindow::gravityWithoutThicknessIsRefusedAsTheCliRefusesIt() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("torus")));
+    const Model before = m_window->session()->document().model();
+    QTest::mouseClick(analysisChild<QPushButton>("addGravity"), Qt::LeftButton);
+    QVERIFY2(lastMessage(m_window).contains("analysis.loads[0]: gravity needs a material and a thickness on every region"),
+             qPrintable(lastMessage(m_window)));
+    QVERIFY(lastMessage(m_window).endsWith("(nothing was changed)"));
+    QCOMPARE(m_window->session()->document().model(), before);
+    QVERIFY(!m_window->session()->undoStack()->canUndo());
 }
