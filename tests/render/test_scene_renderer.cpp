@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "analysis_overlay.h"
 #include "camera.h"
 #include "colors.h"
 #include "gl_program.h"
@@ -224,6 +225,39 @@ TEST_F(SceneRendererTest, QualityColoursMatchTheColormap) {
     ASSERT_GE(legend.size(), 2u);
     EXPECT_EQ(legend.front().value, 0.0f);
     EXPECT_EQ(legend.back().value, 1.0f);
+}
+
+// The analysis overlay: pressure colours from the diverging map over the colour mode, support
+// symbols at their nodes, a water plane blended over what lies below it.
+TEST_F(SceneRendererTest, AnalysisOverlayPressureSupportsAndWater) {
+    const RenderScene scene = sceneOf({makeGrid("a", -3.0, -1.0, 2.0, 3), makeGrid("b", -1.0, -1.0, 2.0, 3),
+                                       makeGrid("c", 1.0, -1.0, 2.0, 3)});
+    m_renderer.setScene(scene);
+    shellforge::AnalysisOverlay overlay;
+    overlay.maxPressure = 2.0;
+    overlay.pressures = {std::vector<float>(18, 1.0f), std::vector<float>(18, -0.5f), {}};
+    overlay.supportPoints = {{-2.0, 0.5, 0.0}};
+    overlay.waterPlanes = {{glm::dvec3(1.2, -0.8, 0.5), glm::dvec3(2.8, -0.8, 0.5), glm::dvec3(2.8, 0.8, 0.5),
+                            glm::dvec3(1.2, 0.8, 0.5)}};
+    m_renderer.setAnalysisOverlay(overlay);
+    EXPECT_TRUE(m_renderer.hasPressure(0));
+    EXPECT_FALSE(m_renderer.hasPressure(2));
+    const Camera camera = topCamera({-3.2, -1.2, 0.0}, {3.2, 1.2, 0.0});
+    DisplayOptions options = flatOptions();
+    QImage image = draw(camera, options);
+    EXPECT_TRUE(colorNear(image.pixelColor(pixelOf(camera, {-2.0, -0.4, 0.0})), shellforge::pressureColor(1.0f)));
+    EXPECT_TRUE(colorNear(image.pixelColor(pixelOf(camera, {0.1, 0.1, 0.0})), shellforge::pressureColor(-0.5f)));
+    EXPECT_TRUE(colorNear(image.pixelColor(pixelOf(camera, {2.0, 0.1, 0.0})),
+                          mix(shellforge::surfaceColor(2), shellforge::kWaterColor, shellforge::kWaterOpacity)));
+    // The symbol stands on its node: its body lies below it on screen.
+    const QPoint node = pixelOf(camera, {-2.0, 0.5, 0.0});
+    EXPECT_TRUE(colorNear(image.pixelColor(node + QPoint(0, 7)), shellforge::kSupportColor));
+    // Hidden with the overlay: the colour mode's colours again.
+    options.showAnalysis = false;
+    image = draw(camera, options);
+    EXPECT_TRUE(colorNear(image.pixelColor(pixelOf(camera, {-2.0, -0.4, 0.0})), shellforge::surfaceColor(0)));
+    EXPECT_TRUE(colorNear(image.pixelColor(pixelOf(camera, {2.0, 0.1, 0.0})), shellforge::surfaceColor(2)));
+    EXPECT_TRUE(colorNear(image.pixelColor(node + QPoint(0, 7)), shellforge::surfaceColor(0)));
 }
 
 TEST_F(SceneRendererTest, ColourByRegion) {
