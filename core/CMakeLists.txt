@@ -26,9 +26,9 @@ shellforge_core_part(shellforge_io
   io/mesh_writers.cpp
   io/mesh_readers.cpp
   io/fe_writers.cpp
+  io/sesam_writer.cpp
   io/inp_writer.cpp
-  io/bdf_writer.cpp
-  io/sesam_writer.cpp)
+  io/bdf_writer.cpp)
 target_link_libraries(shellforge_io PUBLIC Eigen3::Eigen)
 
 # OpenMesh is public: ShellMesh (mesh/shell_mesh.h) is an OpenMesh TriMesh.
