@@ -241,6 +241,8 @@ bool AnalysisPanel::addPressureAt(const std::string& surface, const Vec3& near) 
 }
 
 bool AnalysisPanel::addForceAt(const Vec3& point) {
+    // A picked point shows in the boxes, so the next typed force can start from it.
+    for (int k = 0; k < 3; ++k) m_forcePoint[std::size_t(k)]->setValue(point[k]);
     LoadSpec l;
     l.kind = LoadKind::Force;
     l.point = point;
