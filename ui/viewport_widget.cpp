@@ -131,6 +131,7 @@ void ViewportWidget::refreshScene() {
     if (!m_scene.empty()) m_camera.setSceneBounds(m_scene.boxMin, m_scene.boxMax);
     if (m_options.parameterSurface >= int(m_scene.surfaces.size())) setParameterSpaceSurface(-1);
     if (m_options.selectedSurface >= int(m_scene.surfaces.size())) setSelection(-1, -1);
+    ++m_sceneStamp;  // an overlay matched to the scene before is stale now
     refreshOverlay();
     uploadScene();
     update();
@@ -141,12 +142,14 @@ void ViewportWidget::refreshOverlay() {
     const std::uint64_t revision = m_session->document().revision();
     // A drag keeps the picture it began with (the session does not resolve the analysis per
     // step); faces it no longer matches are dropped by the renderer's size check.
-    if ((revision == m_overlayRevision && m_loadCase == m_overlayCase) || m_session->isDragging()) return;
+    const bool current = revision == m_overlayRevision && m_loadCase == m_overlayCase && m_sceneStamp == m_overlayStamp;
+    if (current || m_session->isDragging()) return;
     const AnalysisPicture* picture = m_session->analysisPicture(m_loadCase);
     m_overlay = picture ? buildAnalysisOverlay(*picture, m_scene) : AnalysisOverlay{};
     // Before the edit's evaluation there is nothing yet: asked again once it is evaluated.
     m_overlayRevision = m_session->document().isEvaluated() ? revision : 0;
     m_overlayCase = m_loadCase;
+    m_overlayStamp = m_sceneStamp;
     m_overlayDirty = true;
 }
 

@@ -179,6 +179,9 @@ private:
     std::size_t m_loadCase = 0;
     std::uint64_t m_overlayRevision = 0;  // the document revision m_overlay is of (0: none)
     std::size_t m_overlayCase = 0;
+    // m_scene's version and the one m_overlay's triangles were matched to: a case chosen
+    // between an evaluation and the scene's refresh must not keep an overlay of the old scene.
+    std::uint64_t m_sceneStamp = 0, m_overlayStamp = 0;
     bool m_overlayDirty = false;          // m_overlay must go to the renderer
     DisplayStyle m_style = DisplayStyle::ShadedEdges;
     std::vector<Handle> m_handles;

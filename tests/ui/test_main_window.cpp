@@ -138,6 +138,7 @@ private slots:
     void hydrostaticDrawsTheWaterPlaneAndRefusedLoadsChangeNothing();
     void attributesDialogOffersTheModelsMaterials();
     void gravityWithoutThicknessIsRefusedAsTheCliRefusesIt();
+    void namedLoadCasesAreDrawnFromTheFirstAndSwitched();
 private:
     template <class T>
     T* analysisChild(const char* name) const;
@@ -1270,4 +1271,29 @@ void TestMainWindow::gravityWithoutThicknessIsRefusedAsTheCliRefusesIt() {
     QVERIFY(lastMessage(m_window).endsWith("(nothing was changed)"));
     QCOMPARE(m_window->session()->document().model(), before);
     QVERIFY(!m_window->session()->undoStack()->canUndo());
+}
+
+// The platform's cases are named: the first is drawn as soon as the model opens (its water
+// plane and the pontoons' pressure), and choosing the other case in the panel draws that one.
+void TestMainWindow::namedLoadCasesAreDrawnFromTheFirstAndSwitched() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("platform")));
+    QCOMPARE(m_window->analysisPanel()->caseName(), std::string("operating"));
+    ViewportWidget* viewport = m_window->viewport();
+    const AnalysisOverlay& overlay = viewport->analysisOverlay();
+    QCOMPARE(overlay.waterPlanes.size(), std::size_t(1));
+    QCOMPARE(overlay.waterPlanes[0][0].z, 20.0);
+    const Evaluation& ev = *m_window->session()->document().evaluation();
+    int pontoon = -1;
+    for (std::size_t i = 0; i < ev.surfaces.size(); ++i)
+        if (ev.surfaces[i].name == "pontoon_port") pontoon = int(i);
+    QVERIFY(pontoon >= 0);
+    // Under water all but the faces the columns cut away: every kept triangle bar a few.
+    const std::size_t pressed = overlay.pressedTriangles(std::size_t(pontoon));
+    QVERIFY2(pressed > viewport->scene().surfaces[std::size_t(pontoon)].triangleCount() / 2, qPrintable(QString::number(pressed)));
+    QVERIFY(viewport->renderer().hasPressure(pontoon));
+    QVERIFY(overlay.pressedTriangles(0) == 0);  // the deck is above the water
+    analysisChild<QComboBox>("loadCase")->setCurrentText("transit");
+    QCOMPARE(viewport->loadCase(), std::size_t(1));
+    QCOMPARE(viewport->analysisOverlay().waterPlanes.at(0)[0].z, 6.5);
 }
