@@ -139,6 +139,7 @@ private slots:
     void attributesDialogOffersTheModelsMaterials();
     void gravityWithoutThicknessIsRefusedAsTheCliRefusesIt();
     void namedLoadCasesAreDrawnFromTheFirstAndSwitched();
+    void forcesTypedOrPickedTotalWhatTheyAre();
 private:
     template <class T>
     T* analysisChild(const char* name) const;
@@ -1296,4 +1297,36 @@ void TestMainWindow::namedLoadCasesAreDrawnFromTheFirstAndSwitched() {
     analysisChild<QComboBox>("loadCase")->setCurrentText("transit");
     QCOMPARE(viewport->loadCase(), std::size_t(1));
     QCOMPARE(viewport->analysisOverlay().waterPlanes.at(0)[0].z, 6.5);
+}
+
+// A force typed into the panel and one placed by a click: each load's total is its vector,
+// as the report gives it, and the picked point is where the click landed on the plate.
+void TestMainWindow::forcesTypedOrPickedTotalWhatTheyAre() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("cantilever_plate")));
+    m_window->viewport()->setStandardView(StandardView::Top);
+    const std::array<const char*, 3> force = {"forceX", "forceY", "forceZ"};
+    const double typed[3] = {10.0, 0.0, -500.0};
+    for (int k = 0; k < 3; ++k) analysisChild<QDoubleSpinBox>(force[std::size_t(k)])->setValue(typed[k]);
+    analysisChild<QDoubleSpinBox>("forcePointX")->setValue(0.5);
+    QTest::mouseClick(analysisChild<QPushButton>("addForce"), Qt::LeftButton);
+    const EditableDocument& doc = m_window->session()->document();
+    QCOMPARE(doc.model().analysis->cases.at(0).loads.size(), std::size_t(2));
+    QCOMPARE(doc.model().analysis->cases[0].loads[1].point, Vec3(0.5, 0, 0));
+    AnalysisSummary summary = summarizeAnalysis(doc.model(), *doc.evaluation(), "cantilever_plate.json");
+    QCOMPARE(summary.cases.at(0).loadTotals.at(1), Vec3(10.0, 0.0, -500.0));
+    QCOMPARE(m_window->selection(), Selection::none());  // typed: the selection stays
+
+    QTest::mouseClick(analysisChild<QPushButton>("pickForce"), Qt::LeftButton);
+    QCOMPARE(m_window->tool(), Tool::AddForce);
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(Vec3(0.25, 0.02, 0)));
+    QCOMPARE(doc.model().analysis->cases[0].loads.size(), std::size_t(3));
+    const Vec3 picked = doc.model().analysis->cases[0].loads[2].point;
+    QVERIFY2((picked - Vec3(0.25, 0.02, 0)).norm() < 0.01, qPrintable(vectorText(picked)));
+    summary = summarizeAnalysis(doc.model(), *doc.evaluation(), "cantilever_plate.json");
+    QCOMPARE(m_window->selection(), Selection::load(0, 2));
+    auto* total = m_window->propertiesPanel()->findChild<QLabel*>("loadTotal");
+    QVERIFY(total);
+    QCOMPARE(total->text(), vectorText(summary.cases[0].loadTotals[2]));
+    QCOMPARE(summary.cases[0].loadTotals[2], Vec3(10.0, 0.0, -500.0));
 }
