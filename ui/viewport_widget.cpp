@@ -131,7 +131,38 @@ void ViewportWidget::refreshScene() {
     if (!m_scene.empty()) m_camera.setSceneBounds(m_scene.boxMin, m_scene.boxMax);
     if (m_options.parameterSurface >= int(m_scene.surfaces.size())) setParameterSpaceSurface(-1);
     if (m_options.selectedSurface >= int(m_scene.surfaces.size())) setSelection(-1, -1);
+    ++m_sceneStamp;  // an overlay matched to the scene before is stale now
+    refreshOverlay();
     uploadScene();
+    update();
+}
+
+void ViewportWidget::refreshOverlay() {
+    if (!m_session) return;
+    const std::uint64_t revision = m_session->document().revision();
+    // A drag keeps the picture it began with (the session does not resolve the analysis per
+    // step); faces it no longer matches are dropped by the renderer's size check.
+    const bool current = revision == m_overlayRevision && m_loadCase == m_overlayCase && m_sceneStamp == m_overlayStamp;
+    if (current || m_session->isDragging()) return;
+    const AnalysisPicture* picture = m_session->analysisPicture(m_loadCase);
+    m_overlay = picture ? buildAnalysisOverlay(*picture, m_scene) : AnalysisOverlay{};
+    // Before the edit's evaluation there is nothing yet: asked again once it is evaluated.
+    m_overlayRevision = m_session->document().isEvaluated() ? revision : 0;
+    m_overlayCase = m_loadCase;
+    m_overlayStamp = m_sceneStamp;
+    m_overlayDirty = true;
+}
+
+void ViewportWidget::setLoadCase(std::size_t caseIndex) {
+    if (caseIndex == m_loadCase) return;
+    m_loadCase = caseIndex;
+    refreshOverlay();
+    uploadScene();
+    update();
+}
+
+void ViewportWidget::setAnalysisShown(bool shown) {
+    m_options.showAnalysis = shown;
     update();
 }
 
@@ -148,7 +179,9 @@ void ViewportWidget::uploadScene() {
                 m_dirtySurfaces.push_back(i);
         m_staleSurfaces.clear();
     }
-    if (!m_sceneDirty && m_dirtySurfaces.empty() && m_movedSurfaces.empty()) return;
+    if (!m_sceneDirty && m_dirtySurfaces.empty() && m_movedSurfaces.empty() && !m_overlayDirty) return;
+    // Pressures belong to the uploaded triangles: a re-uploaded surface needs them again.
+    const bool overlayDue = m_overlayDirty || m_sceneDirty || !m_dirtySurfaces.empty();
     makeCurrent();
     const int count = int(m_scene.surfaces.size());
     if (m_sceneDirty) {
@@ -174,6 +207,8 @@ void ViewportWidget::uploadScene() {
             std::erase(m_staleSurfaces, i);
         }
     }
+    if (overlayDue) m_renderer.setAnalysisOverlay(m_overlay);
+    m_overlayDirty = false;
     doneCurrent();
     if (!m_dirtySurfaces.empty() || m_sceneDirty) m_fullUploadClock.restart();
     m_sceneDirty = false;
@@ -273,6 +308,7 @@ ViewportPick ViewportWidget::pickAt(const QPoint& position) {
     ViewportPick pick;
     pick.parameterSpace = showsParameterSpace();
     const glm::dvec2 pixel = devicePixel(position);
+    pick.pixel = pixel;
     if (const auto h = handleAt(pixel)) {
         pick.handle = *h;
         pick.world = m_handles[std::size_t(*h)].position;
@@ -490,10 +526,16 @@ void ViewportWidget::drawOverlay() {
         m_legendKey = legendKey;
         m_legend = legendKey == "none" ? QImage() : buildLegend(ratio);
     }
+    const bool pressure = m_options.showAnalysis && m_overlay.maxPressure > 0.0 && !showsParameterSpace();
+    const QString pressureKey = pressure ? QString::number(m_overlay.maxPressure, 'g', 6) + "|" + QString::number(ratio) : QString();
+    if (pressureKey != m_pressureLegendKey) {
+        m_pressureLegendKey = pressureKey;
+        m_pressureLegend = pressure ? buildPressureLegend(ratio) : QImage();
+    }
     m_overlayRatio = ratio;
 
     const bool sketch = !m_strokePixels.empty() || !m_sketchGuide.empty();
-    if (m_caption.isNull() && m_banner.isNull() && m_legend.isNull() && !sketch) return;
+    if (m_caption.isNull() && m_banner.isNull() && m_legend.isNull() && m_pressureLegend.isNull() && !sketch) return;
     QPainter painter(this);
     if (sketch) drawSketch(painter);
     if (!m_caption.isNull()) painter.drawImage(QPoint(pad, pad), m_caption);
@@ -501,6 +543,40 @@ void ViewportWidget::drawOverlay() {
         painter.drawImage(QPoint(pad, height() - pad - int(m_banner.height() / ratio)), m_banner);
     if (!m_legend.isNull())
         painter.drawImage(QPoint(width() - pad - int(m_legend.width() / ratio), pad), m_legend);
+    if (!m_pressureLegend.isNull()) {
+        const int top = pad + (m_legend.isNull() ? 0 : int(m_legend.height() / ratio) + pad);
+        painter.drawImage(QPoint(width() - pad - int(m_pressureLegend.width() / ratio), top), m_pressureLegend);
+    }
+}
+
+// The diverging pressure map from -max to +max of the load case shown.
+QImage ViewportWidget::buildPressureLegend(qreal ratio) const {
+    const QFont font = overlayFont();
+    const QFontMetrics metrics(font);
+    const double max = m_overlay.maxPressure;
+    const QStringList labels = {"+" + QString::number(max, 'g', 3), "0", QString::number(-max, 'g', 3)};
+    int labelWidth = metrics.horizontalAdvance(tr("pressure"));
+    for (const QString& l : labels) labelWidth = std::max(labelWidth, metrics.horizontalAdvance(l) + 26);
+    const int barWidth = 16, barHeight = 120, lineHeight = metrics.height();
+    const QSize size(labelWidth + 14, barHeight + lineHeight + 16);
+    QImage image = makeOverlayImage(size, ratio);
+    QPainter painter(&image);
+    painter.setFont(font);
+    painter.fillRect(QRect(QPoint(0, 0), size), QColor(0, 0, 0, 120));
+    painter.setPen(Qt::white);
+    painter.drawText(6, 4 + metrics.ascent(), tr("pressure"));
+    const int x = 6, y = lineHeight + 8;
+    QLinearGradient gradient(0, y + barHeight, 0, y);  // -max at the bottom
+    gradient.setColorAt(0.0, toQColor(kPressureNegative));
+    gradient.setColorAt(0.5, toQColor(kPressureZero));
+    gradient.setColorAt(1.0, toQColor(kPressurePositive));
+    painter.fillRect(QRect(x, y, barWidth, barHeight), gradient);
+    for (int i = 0; i < 3; ++i) {
+        const int ty = y + i * barHeight / 2;
+        painter.drawLine(x + barWidth, ty, x + barWidth + 3, ty);
+        painter.drawText(x + barWidth + 8, ty + metrics.ascent() / 2 - 1, labels[i]);
+    }
+    return image;
 }
 
 QImage ViewportWidget::buildLegend(qreal ratio) const {
@@ -670,6 +746,7 @@ void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
         m_session->endDrag();
         m_options.activeHandle = -1;
         m_dragHandle = -1;
+        refreshOverlay();  // the analysis where the drag ended
         uploadScene();  // what only moved during the drag gets its lines and colours now
         update();
         return;
