@@ -263,4 +263,45 @@ TEST(SolverRuns, PlatformUnderHydrostaticPressureAndGravityIsInEquilibrium) {
     }
 }
 
+// Another reader of the Nastran deck: Debian's meshio (for /usr/bin/python3) reads the
+// platform's quad-dominant second-order BDF with every node, every element of each type and
+// every region as its property id (the groups survive the export).
+TEST(SolverRuns, MeshioReadsThePlatformBdfWithItsGroups) {
+    const Model model = example("platform");
+    const Evaluation ev = evaluateModel(model);
+    const fs::path dir = freshFolder("platform_bdf");
+    ExportSpec spec;
+    spec.path = (dir / "platform.bdf").string();
+    spec.elements = ElementShape::Quad8;
+    writeExport(model, ev, spec, spec.path, model.name);
+    std::ofstream(dir / "count.py") << "import sys, collections, meshio\n"
+                                       "m = meshio.read(sys.argv[1], file_format='nastran')\n"
+                                       "print('points', len(m.points))\n"
+                                       "for block, refs in zip(m.cells, m.cell_data['nastran:ref']):\n"
+                                       "    for ref, n in sorted(collections.Counter(int(r) for r in refs).items()):\n"
+                                       "        print(block.type, ref, n)\n";
+    const std::string command = "/usr/bin/python3 '" + (dir / "count.py").string() + "' '" + spec.path + "' > '" +
+                                (dir / "meshio.txt").string() + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << "meshio failed (scripts/setup installs python3-meshio), see "
+                                               << dir / "meshio.txt";
+    const FeModel fe = assembleFeMesh(model, ev, {}, ElementShape::Quad8, model.name);
+    std::map<std::pair<std::string, int>, int> expected, read;  // (meshio type, property id) -> elements
+    for (const FeElement& e : fe.elements)
+        ++expected[{e.shape == ElementShape::Quad8 ? "quad8" : "triangle6", e.group + 1}];
+    std::ifstream in(dir / "meshio.txt");
+    std::size_t points = 0;
+    for (std::string type; in >> type;) {
+        if (type == "points") {
+            in >> points;
+            continue;
+        }
+        int ref = 0, count = 0;
+        in >> ref >> count;
+        read[{type, ref}] += count;
+    }
+    EXPECT_EQ(points, fe.nodes.size());
+    EXPECT_EQ(read, expected);
+    EXPECT_EQ(expected.size() > fe.groups.size(), true);  // quads and triangles in several groups
+}
+
 }  // namespace
