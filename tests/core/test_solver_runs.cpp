@@ -251,14 +251,16 @@ TEST(SolverRuns, PlatformUnderHydrostaticPressureAndGravityIsInEquilibrium) {
         std::cout << "platform, case " << fe.cases[c].name << ": applied " << applied.transpose() << " N, reactions "
                   << reaction.transpose() << " N, residual " << residual << "\n";
         EXPECT_GT(applied.norm(), 1e7);  // buoyancy and weight, not nothing
-        // Not 1e-6: CalculiX expands the shells into solids, and where plates meet at a crease
-        // or a junction it ties the expanded nodes to a rigid "knot", whose elements weigh less
-        // than the shell does (its own total mass, *EL PRINT EMAS, is 881 kg = 2.5e-4 below
-        // rho t A here) and take the pressure slightly differently (2.7e-6 of the buoyancy).
-        // The supports are rings round the columns, where the shell is smooth and no knot is
-        // made (a knot would also keep its loads out of the printed reaction). Measured: 3.4e-5
-        // operating, 4.6e-5 transit; a deck with a wrong sign, a lost load or a wrong area is off
-        // by 1e-2 or more.
+        // Not 1e-6: CalculiX expands the shells into solids before it solves, and the solids
+        // it builds from these facets weigh less than the shell: its own total mass (*EL PRINT
+        // EMAS) is 3,547,632 kg against 3,548,513 kg = sum of rho t A (2.5e-4 less); the
+        // buoyancy it applies differs by 2.7e-6 (both measured with one load per case). The
+        // supports are rings round the columns, where the shell is smooth: where plates meet,
+        // CalculiX ties the expanded nodes into a rigid "knot" and the loads there no longer
+        // add up in the printed reaction. Measured: 3.4e-5 operating, 4.6e-5 transit; a deck
+        // with a wrong sign, a lost load or a wrong area is off by 1e-2 or more. (Quad8 decks,
+        // whose elements follow the curved surface, came out no closer: 3.3e-5, in 8 minutes
+        // and 6 GB instead of 26 s.)
         EXPECT_LT(residual, 1e-4) << fe.cases[c].name;
     }
 }
