@@ -251,10 +251,12 @@ TEST(SolverRuns, PlatformUnderHydrostaticPressureAndGravityIsInEquilibrium) {
         std::cout << "platform, case " << fe.cases[c].name << ": applied " << applied.transpose() << " N, reactions "
                   << reaction.transpose() << " N, residual " << residual << "\n";
         EXPECT_GT(applied.norm(), 1e7);  // buoyancy and weight, not nothing
-        // Not 1e-6: CalculiX expands the shells into solids before it solves, and the solids
-        // it builds from these facets weigh less than the shell: its own total mass (*EL PRINT
-        // EMAS) is 3,547,632 kg against 3,548,513 kg = sum of rho t A (2.5e-4 less); the
-        // buoyancy it applies differs by 2.7e-6 (both measured with one load per case). The
+        // Not 1e-6: CalculiX expands the shells into solids before it solves, along normals it
+        // averages at the nodes; on the columns' 80 flat facets those lean 2.25 degrees off each
+        // facet's own, so its solid is cos(2.25 deg) thinner: its own mass (*EL PRINT EMAS) of
+        // each column is 7.66e-4 below rho t A (1 - cos = 7.7e-4), the flat deck's agrees to
+        // 1e-8, and over the model it is 3,547,632 kg against 3,548,513 kg (2.5e-4 less); the
+        // buoyancy it applies differs by 2.7e-6 (measured with one load per case). The
         // supports are rings round the columns, where the shell is smooth: where plates meet,
         // CalculiX ties the expanded nodes into a rigid "knot" and the loads there no longer
         // add up in the printed reaction. Measured: 3.4e-5 operating, 4.6e-5 transit; a deck
