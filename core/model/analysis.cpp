@@ -207,6 +207,29 @@ FeLoad pressureLoad(const Resolver& r, const LoadSpec& spec, const std::string& 
     return load;
 }
 
+// The element's mean depth below the water plane z0 over its whole (flat, corner) area: the
+// integral of max(0, z0 - z) over the part below the plane, which is clipped off exactly, so an
+// element cut by the waterline carries the load of its wet part only.
+double meanDepth(const FeModel& fe, const FeElement& e, double z0) {
+    std::vector<Vec3> corners;
+    for (int k = 0; k < cornerCount(e.shape); ++k) corners.push_back(fe.nodes[std::size_t(e.nodes[std::size_t(k)])]);
+    std::vector<Vec3> wet;  // the polygon clipped to z <= z0 (Sutherland-Hodgman, one plane)
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+        const Vec3& a = corners[k];
+        const Vec3& b = corners[(k + 1) % corners.size()];
+        if (a.z() <= z0) wet.push_back(a);
+        if ((a.z() < z0) != (b.z() < z0) && a.z() != b.z()) wet.push_back(a + (z0 - a.z()) / (b.z() - a.z()) * (b - a));
+    }
+    double integral = 0.0, area = 0.0;
+    for (std::size_t k = 1; k + 1 < wet.size(); ++k) {  // fan: depth is linear, so centroid x area
+        const Vec3 c = (wet[0] + wet[k] + wet[k + 1]) / 3.0;
+        integral += 0.5 * (wet[k] - wet[0]).cross(wet[k + 1] - wet[0]).norm() * (z0 - c.z());
+    }
+    for (std::size_t k = 1; k + 1 < corners.size(); ++k)
+        area += 0.5 * (corners[k] - corners[0]).cross(corners[k + 1] - corners[0]).norm();
+    return area > 0 ? integral / area : 0.0;
+}
+
 // Directions spread evenly over the sphere (a Fibonacci lattice), for the escape test below.
 std::vector<Vec3> sphereDirections(int count) {
     std::vector<Vec3> directions;
@@ -264,7 +287,7 @@ std::vector<double> waterSides(const Resolver& r, double waterLevel) {
     std::vector<double> side(r.fe.elements.size(), 0.0);
     std::map<std::pair<int, int>, std::vector<int>> byRegion;
     for (std::size_t e = 0; e < r.fe.elements.size(); ++e)
-        if (centroid(r.fe, r.fe.elements[e]).z() < waterLevel)
+        if (meanDepth(r.fe, r.fe.elements[e], waterLevel) > 0)
             byRegion[{r.map.elements[e].surface, r.map.elements[e].region}].push_back(int(e));
     for (const auto& [key, elements] : byRegion) {
         const Region& region = r.ev.surfaces[std::size_t(key.first)].mesh.regions()[std::size_t(key.second)];
@@ -280,7 +303,7 @@ FeLoad hydrostaticLoad(const Resolver& r, const LoadSpec& spec) {
     const std::vector<double> side = waterSides(r, spec.waterLevel);
     for (std::size_t e = 0; e < r.fe.elements.size(); ++e) {
         if (side[e] == 0.0 || !regionKept(r.ev, r.map.elements[e])) continue;
-        const double depth = spec.waterLevel - centroid(r.fe, r.fe.elements[e]).z();
+        const double depth = meanDepth(r.fe, r.fe.elements[e], spec.waterLevel);
         if (depth <= 0) continue;
         // The sea pushes from its side onto the shell: against the normal when the sea is on
         // the normal's side.
