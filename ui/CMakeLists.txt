@@ -6,6 +6,8 @@ add_library(shellforge_ui STATIC
   analysis_panel.cpp analysis_panel.h
   analysis_text.cpp analysis_text.h
   attributes_dialog.cpp attributes_dialog.h
+  dialog_runner.h
+  export_dialog.cpp export_dialog.h
   document_session.cpp document_session.h
   main_window.cpp main_window.h
   materials_panel.cpp materials_panel.h

@@ -30,6 +30,7 @@
 
 #include "analysis_panel.h"
 #include "attributes_dialog.h"
+#include "export_dialog.h"
 #include "geometry/stroke.h"
 #include "io/fe_writers.h"
 #include "io/mesh_io.h"
@@ -435,7 +436,25 @@ bool MainWindow::saveFile(const QString& path) {
     return true;
 }
 
-bool MainWindow::exportMesh(const QString& path) {
+int MainWindow::runDialog(QDialog& dialog) {
+    if (m_dialogRunner) return m_dialogRunner(dialog);
+    return m_interactive ? dialog.exec() : int(QDialog::Accepted);
+}
+
+std::optional<ElementShape> MainWindow::askElementShape(const QString& path) {
+    ElementShape initial = ElementShape::Tri3;
+    const QString suffix = QFileInfo(path).suffix().toLower();
+    for (const ExportSpec& e : m_session->document().model().exports)
+        if (QFileInfo(qs(e.path)).suffix().toLower() == suffix) {
+            initial = e.elements;
+            break;
+        }
+    ElementShapeDialog dialog(QFileInfo(path).fileName(), initial, this);
+    if (runDialog(dialog) != QDialog::Accepted) return std::nullopt;
+    return dialog.elements();
+}
+
+bool MainWindow::exportMesh(const QString& path, std::optional<ElementShape> elements) {
     const Evaluation* ev = m_session->document().evaluation();
     if (!ev) {
         showMessage(MessageLevel::Error,
@@ -449,6 +468,12 @@ bool MainWindow::exportMesh(const QString& path) {
                         .arg(path));
         return false;
     }
+    // Only decks have element shapes; the other writers take triangles only.
+    const bool deck = deckFormatFromPath(path.toStdString()).has_value();
+    if (deck && !elements) {
+        elements = askElementShape(path);
+        if (!elements) return false;  // cancelled
+    }
     if (m_session->document().hasError())
         showMessage(MessageLevel::Warning,
                     tr("The model fails to evaluate: exporting the last good result"));
@@ -456,13 +481,19 @@ bool MainWindow::exportMesh(const QString& path) {
         // The CLI's export path: solver decks with the model's analysis, meshes as they are.
         ExportSpec spec;
         spec.path = path.toStdString();
+        if (deck) spec.elements = *elements;
         const Model& model = m_session->document().model();
         writeExport(model, *ev, spec, spec.path, m_session->filePath().toStdString());
     } catch (const std::exception& e) {
         showMessage(MessageLevel::Error, tr("Cannot export %1: %2").arg(path, qs(e.what())));
         return false;
     }
-    showMessage(MessageLevel::Info, tr("Exported %1").arg(path));
+    if (deck) {
+        const std::string_view shape = kindName(*elements);
+        showMessage(MessageLevel::Info, tr("Exported %1 (%2 elements)").arg(path, QString::fromUtf8(shape.data(), qsizetype(shape.size()))));
+    } else {
+        showMessage(MessageLevel::Info, tr("Exported %1").arg(path));
+    }
     return true;
 }
 

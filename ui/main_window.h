@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "camera.h"
+#include "dialog_runner.h"
 #include "document_session.h"
 #include "selection.h"
 
@@ -60,7 +61,9 @@ public:
     // Failures are reported in the messages panel; the window stays as it was.
     bool openFile(const QString& path);
     bool saveFile(const QString& path);
-    bool exportMesh(const QString& path);  // format from the extension: obj, stl, vtk, msh, inp
+    // Format from the extension: obj, stl, vtk, msh, or a solver deck (inp, bdf, fem), whose
+    // element shape is `elements`, or, when not given, asked for (askElementShape).
+    bool exportMesh(const QString& path, std::optional<ElementShape> elements = std::nullopt);
     void newFile();
 
     void setTool(Tool tool);
@@ -75,6 +78,10 @@ public:
     using AttributesPrompt = std::function<std::optional<RegionAttributes>(
         const QString& region, const RegionAttributes& current)>;
     void setAttributesPrompt(AttributesPrompt prompt) { m_attributesPrompt = std::move(prompt); }
+    // How the small dialogs (element shape, support) are run: exec() when interactive; when
+    // not, `runner` (tests fill the dialog), or accepted as prefilled if there is none.
+    void setDialogRunner(DialogRunner runner) { m_dialogRunner = std::move(runner); }
+    int runDialog(QDialog& dialog);
 
     // Autosave: every `interval` ms while there are unsaved changes the model is written to
     // autosavePath() (atomically); the file is removed when the changes are saved or
@@ -120,6 +127,9 @@ private:
     // Delete (the key, Edit > Delete): the selected support, load or operation.
     void deleteSelected();
     std::optional<QString> defineMaterial();
+    // The element shape of a solver deck written to `path`: the dialog, prefilled with the
+    // model's own export entry of that extension if it has one, else tri3; nothing: cancelled.
+    std::optional<ElementShape> askElementShape(const QString& path);
     void showGlReady(const QString& version);
     void showGlFailure(const QString& error);
     void showMessage(MessageLevel level, const QString& text);
@@ -162,6 +172,7 @@ private:
     QAction* m_digAction = nullptr;  // sketch: dig a cavity instead of growing a boss
     bool m_interactive = true;
     AttributesPrompt m_attributesPrompt;
+    DialogRunner m_dialogRunner;
     std::map<std::string, std::pair<std::uint64_t, QualityStats>> m_qualityCache;
     QTimer m_panelTimer;
     QTimer m_autosaveTimer;

@@ -40,6 +40,7 @@
 #include "analysis_panel.h"
 #include "analysis_text.h"
 #include "attributes_dialog.h"
+#include "export_dialog.h"
 #include "main_window.h"
 #include "materials_panel.h"
 #include "model/analysis.h"
@@ -118,6 +119,7 @@ private slots:
     void qualityPanelFollowsSelection();
     void parameterSpaceViewShowsTheSurface();
     void exportWritesEveryFormat();
+    void exportOfADeckAsksForTheElementShape();
     void autosaveIsOfferedAfterACrashAndRemovedOnCleanExit();
     void screenshotWritesANonUniformPng();
     void screenshotOfABrokenModelFails();
@@ -637,6 +639,58 @@ void TestMainWindow::exportWritesEveryFormat() {
         QVERIFY(QFileInfo(path).size() > 1000);
     }
     QVERIFY(!m_window->exportMesh(m_dir.filePath("platform.step")));
+}
+
+namespace {
+// The element keywords of an INP file ("*ELEMENT, TYPE=S8R, ELSET=..."), each once.
+QStringList inpElementTypes(const QString& path) {
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly)) return {};
+    QStringList types;
+    const QRegularExpression type("^\\*ELEMENT,\\s*TYPE=(\\w+)", QRegularExpression::CaseInsensitiveOption);
+    for (const QString& line : QString::fromUtf8(file.readAll()).split('\n'))
+        if (const auto m = type.match(line); m.hasMatch() && !types.contains(m.captured(1))) types << m.captured(1);
+    return types;
+}
+}  // namespace
+
+// File > Export of a deck asks for the element shape (the dialog starts at tri3) and writes
+// it; meshes do not ask. A cancelled dialog writes nothing.
+void TestMainWindow::exportOfADeckAsksForTheElementShape() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("cylinder")));
+    int asked = 0;
+    int choice = 3;  // quad8
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        ++asked;
+        auto* shape = dialog.findChild<QComboBox*>("elementShape");
+        if (!shape) return int(QDialog::Rejected);
+        if (shape->currentIndex() != 0) qWarning("the element shape did not start at tri3");
+        if (choice < 0) return int(QDialog::Rejected);
+        shape->setCurrentIndex(choice);
+        return int(QDialog::Accepted);
+    });
+    const QString quad8 = m_dir.filePath("cylinder_quad8.inp");
+    QVERIFY(m_window->exportMesh(quad8));
+    QCOMPARE(asked, 1);
+    QCOMPARE(inpElementTypes(quad8), QStringList{"S8R"});
+    choice = 1;  // tri6
+    const QString tri6 = m_dir.filePath("cylinder_tri6.inp");
+    QVERIFY(m_window->exportMesh(tri6));
+    QCOMPARE(asked, 2);
+    QCOMPARE(inpElementTypes(tri6), QStringList{"S6"});
+    QVERIFY(lastMessage(m_window).contains("tri6 elements"));
+    // A mesh format takes triangles only: no question.
+    QVERIFY(m_window->exportMesh(m_dir.filePath("cylinder.msh")));
+    QCOMPARE(asked, 2);
+    choice = -1;
+    const QString cancelled = m_dir.filePath("cylinder_cancelled.bdf");
+    QVERIFY(!m_window->exportMesh(cancelled));
+    QCOMPARE(asked, 3);
+    QVERIFY(!QFileInfo::exists(cancelled));
+
+    ElementShapeDialog dialog("x.fem", ElementShape::Quad4);
+    QCOMPARE(dialog.elements(), ElementShape::Quad4);
 }
 
 void TestMainWindow::autosaveIsOfferedAfterACrashAndRemovedOnCleanExit() {
