@@ -16,6 +16,7 @@ add_library(shellforge_ui STATIC
   properties_panel.cpp properties_panel.h
   quality_panel.cpp quality_panel.h
   selection.h
+  support_dialog.cpp support_dialog.h
   viewport_widget.cpp viewport_widget.h)
 target_include_directories(shellforge_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(shellforge_ui PUBLIC cxx_std_20)

@@ -16,6 +16,7 @@
 
 #include "analysis_text.h"
 #include "document_session.h"
+#include "support_dialog.h"
 
 namespace shellforge {
 
@@ -105,23 +106,46 @@ void AnalysisPanel::addPickedGroups(QWidget* content, QVBoxLayout* layout) {
     QFormLayout* support = addGroup(content, layout, tr("Support"));
     m_supportKind = new QComboBox(content);
     m_supportKind->setObjectName("supportKind");
-    m_supportKind->addItems({tr("fixed"), tr("pinned"), tr("degrees of freedom")});
+    m_supportKind->addItems({tr("fixed"), tr("pinned"), tr("degrees of freedom"), tr("symmetry")});
     m_dofs = new QLineEdit("1 2 3", content);
     m_dofs->setObjectName("supportDofs");
     m_dofs->setToolTip(tr("The degrees of freedom held, 1-6 (1-3 translations, 4-6 rotations)"));
     m_dofs->setEnabled(false);
-    auto* pickSupport = namedButton(content, tr("Pick a curve..."), "pickSupport");
+    m_supportPlace = new QComboBox(content);
+    m_supportPlace->setObjectName("supportPlace");
+    m_supportPlace->addItems({tr("the curve clicked"), tr("a plane (through a clicked point, or typed)")});
+    m_pickSupport = namedButton(content, tr("Pick a curve..."), "pickSupport");
+    auto* planeSupport = namedButton(content, tr("On a plane..."), "planeSupport");
+    planeSupport->setToolTip(tr("Type the plane's point and normal"));
     support->addRow(tr("Holds"), m_supportKind);
     support->addRow(tr("Degrees of freedom"), m_dofs);
-    support->addRow(pickSupport);
-    connect(m_supportKind, &QComboBox::currentIndexChanged, this, [this](int i) { m_dofs->setEnabled(i == 2); });
-    connect(pickSupport, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Support); });
+    support->addRow(tr("On"), m_supportPlace);
+    support->addRow(m_pickSupport);
+    support->addRow(planeSupport);
+    connect(m_supportKind, &QComboBox::currentIndexChanged, this, [this](int i) {
+        m_dofs->setEnabled(i == 2);
+        // Symmetry is a plane's (the reader takes it no other way).
+        if (i == 3) m_supportPlace->setCurrentIndex(1);
+        m_supportPlace->setEnabled(i != 3);
+    });
+    connect(m_supportPlace, &QComboBox::currentIndexChanged, this, [this](int i) {
+        m_pickSupport->setText(i == 1 ? tr("Pick a point of the plane...") : tr("Pick a curve..."));
+    });
+    connect(m_pickSupport, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Support); });
+    connect(planeSupport, &QPushButton::clicked, this, [this] { addSupportOnPlane(std::nullopt); });
 
     QFormLayout* pressure = addGroup(content, layout, tr("Pressure"));
     m_pressure = numberBox(content, "pressureValue", 1e5);
+    m_pressureWhole = new QCheckBox(tr("Whole surface (all its kept regions)"), content);
+    m_pressureWhole->setObjectName("pressureWhole");
+    m_pressureWhole->setToolTip(tr("Unchecked: the region clicked only"));
     auto* pickPressure = namedButton(content, tr("Pick a region..."), "pickPressure");
     pressure->addRow(tr("Value (along S_u x S_v)"), m_pressure);
+    pressure->addRow(m_pressureWhole);
     pressure->addRow(pickPressure);
+    connect(m_pressureWhole, &QCheckBox::toggled, this, [pickPressure](bool whole) {
+        pickPressure->setText(whole ? tr("Pick a surface...") : tr("Pick a region..."));
+    });
     connect(pickPressure, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Pressure); });
 }
 
@@ -200,20 +224,27 @@ std::optional<SupportSpec> AnalysisPanel::supportKind() {
             s.kind = SupportKind::Pinned;
             s.dofs = {true, true, true, false, false, false};
             return s;
+        case 3:
+            s.kind = SupportKind::Symmetry;
+            return s;
         default: break;
     }
     s.kind = SupportKind::Dofs;
-    for (const QString& word : m_dofs->text().split(QRegularExpression("[\\s,]+"), Qt::SkipEmptyParts)) {
-        bool ok = false;
-        const int dof = word.toInt(&ok);
-        if (!ok || dof < 1 || dof > 6) {
-            m_session->report(MessageLevel::Error,
-                              tr("Add support: \"%1\" is not a degree of freedom 1-6").arg(word));
-            return std::nullopt;
-        }
-        s.dofs[std::size_t(dof - 1)] = true;
+    QString bad;
+    const auto dofs = dofsFromText(m_dofs->text(), &bad);
+    if (!dofs) {
+        m_session->report(MessageLevel::Error, tr("Add support: \"%1\" is not a degree of freedom 1-6").arg(bad));
+        return std::nullopt;
     }
+    s.dofs = *dofs;
     return s;  // none listed: the reader says so
+}
+
+bool AnalysisPanel::addSupport(const SupportSpec& support, const QString& where) {
+    const bool added = m_session->editAnalysis(tr("Add %1 support %2").arg(supportKindText(support), where),
+                                               [&](EditableDocument& d) { d.addSupport(support); });
+    if (added) emit supportAdded(int(m_session->document().model().analysis->supports.size()) - 1);
+    return added;
 }
 
 bool AnalysisPanel::addSupportAt(const std::string& surface, const Vec3& near) {
@@ -221,8 +252,53 @@ bool AnalysisPanel::addSupportAt(const std::string& surface, const Vec3& near) {
     if (!s) return false;
     s->surface = surface;
     s->near = near;
-    return m_session->editAnalysis(tr("Add %1 support on %2").arg(supportKindText(*s), qs(surface)),
-                                   [&](EditableDocument& d) { d.addSupport(*s); });
+    return addSupport(*s, tr("on %1").arg(qs(surface)));
+}
+
+bool AnalysisPanel::supportsOnPlane() const { return m_supportPlace->currentIndex() == 1; }
+
+int AnalysisPanel::runDialog(QDialog& dialog) { return m_dialogRunner ? m_dialogRunner(dialog) : dialog.exec(); }
+
+std::vector<std::string> AnalysisPanel::supportSurfaceNames() const {
+    std::vector<std::string> names;
+    for (const SurfaceSpec& s : m_session->document().model().surfaces) names.push_back(s.name);
+    return names;
+}
+
+bool AnalysisPanel::addSupportOnPlane(const std::optional<Vec3>& picked) {
+    std::optional<SupportSpec> initial = supportKind();
+    if (!initial) return false;
+    initial->onPlane = true;
+    initial->planePoint = picked.value_or(m_planePoint);
+    initial->planeNormal = m_planeNormal;
+    SupportDialog dialog(tr("Add support on a plane"), *initial, supportSurfaceNames(), this);
+    if (runDialog(dialog) != QDialog::Accepted) return false;
+    QString error;
+    const std::optional<SupportSpec> s = dialog.support(&error);
+    if (!s) {
+        m_session->report(MessageLevel::Error, tr("Add support: %1").arg(error));
+        return false;
+    }
+    if (s->onPlane) {
+        m_planePoint = s->planePoint;
+        m_planeNormal = s->planeNormal;
+    }
+    return addSupport(*s, s->onPlane ? tr("on a plane") : tr("on %1").arg(qs(s->surface)));
+}
+
+bool AnalysisPanel::editSupport(std::size_t index) {
+    const auto& analysis = m_session->document().model().analysis;
+    if (!analysis || index >= analysis->supports.size()) return false;
+    SupportDialog dialog(tr("Support %1").arg(index + 1), analysis->supports[index], supportSurfaceNames(), this);
+    if (runDialog(dialog) != QDialog::Accepted) return false;
+    QString error;
+    const std::optional<SupportSpec> s = dialog.support(&error);
+    if (!s) {
+        m_session->report(MessageLevel::Error, tr("Edit support %1: %2").arg(index + 1).arg(error));
+        return false;
+    }
+    return m_session->editAnalysis(tr("Edit support %1").arg(index + 1),
+                                   [&](EditableDocument& d) { d.replaceSupport(index, *s); });
 }
 
 bool AnalysisPanel::addLoad(const QString& text, const LoadSpec& load) {
@@ -235,8 +311,9 @@ bool AnalysisPanel::addPressureAt(const std::string& surface, const Vec3& near) 
     LoadSpec l;
     l.kind = LoadKind::Pressure;
     l.surface = surface;
-    l.near = near;
     l.value = m_pressure->value();
+    if (m_pressureWhole->isChecked()) return addLoad(tr("Add pressure on all of %1").arg(qs(surface)), l);
+    l.near = near;
     return addLoad(tr("Add pressure on %1").arg(qs(surface)), l);
 }
 

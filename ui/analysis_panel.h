@@ -9,7 +9,10 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <string>
+#include <vector>
 
+#include "dialog_runner.h"
 #include "model/model.h"
 
 class QCheckBox;
@@ -42,6 +45,15 @@ public:
     // or trimming curve of `surface` nearest `near`; a pressure on the region of `surface`
     // holding the face nearest `near`; a force at the node nearest `point`.
     bool addSupportAt(const std::string& surface, const Vec3& near);
+    // Whether the Add support tool places supports on a plane (the panel's "Where", or a
+    // symmetry support) rather than on the curve clicked.
+    bool supportsOnPlane() const;
+    // A support on a plane: the support dialog, prefilled with what the panel holds, the
+    // plane through `picked` (else the last plane's point) with the last plane's normal.
+    bool addSupportOnPlane(const std::optional<Vec3>& picked);
+    // The support dialog with support `index`'s values; accepted, it replaces it (one step).
+    bool editSupport(std::size_t index);
+    // With "whole surface" checked, all kept regions of `surface` (no `near` in the file).
     bool addPressureAt(const std::string& surface, const Vec3& near);
     bool addForceAt(const Vec3& point);
     bool addHydrostatic();
@@ -49,17 +61,24 @@ public:
 
     // Refills the case list from the model (keeping the chosen name).
     void rebuild();
+    // How the support dialog is run (exec() when not set).
+    void setDialogRunner(DialogRunner runner) { m_dialogRunner = std::move(runner); }
 
 signals:
     // A "pick" button: the window switches to that tool.
     void pickRequested(Pick pick);
     void caseChanged(std::size_t caseIndex);
     void analysisShownChanged(bool shown);
+    // A support was added (by a click or the dialog): its index; the window selects it.
+    void supportAdded(int index);
 
 private:
     void addPickedGroups(QWidget* content, QVBoxLayout* layout);
     void addTypedGroups(QWidget* content, QVBoxLayout* layout);
     std::optional<SupportSpec> supportKind();
+    bool addSupport(const SupportSpec& support, const QString& where);
+    int runDialog(QDialog& dialog);
+    std::vector<std::string> supportSurfaceNames() const;
     bool addLoad(const QString& text, const LoadSpec& load);
     QWidget* vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value);
 
@@ -67,7 +86,13 @@ private:
     QComboBox* m_case = nullptr;
     QComboBox* m_supportKind = nullptr;
     QLineEdit* m_dofs = nullptr;
+    QComboBox* m_supportPlace = nullptr;
+    QPushButton* m_pickSupport = nullptr;
+    // The plane of the last plane support, to start the next one from.
+    Vec3 m_planePoint = Vec3::Zero();
+    Vec3 m_planeNormal = Vec3(0, 0, 1);
     QDoubleSpinBox* m_pressure = nullptr;
+    QCheckBox* m_pressureWhole = nullptr;
     QDoubleSpinBox* m_waterLevel = nullptr;
     QDoubleSpinBox* m_waterDensity = nullptr;
     QDoubleSpinBox* m_waterG = nullptr;
@@ -75,6 +100,7 @@ private:
     std::array<QDoubleSpinBox*, 3> m_forcePoint{};
     std::array<QDoubleSpinBox*, 3> m_force{};
     QCheckBox* m_show = nullptr;
+    DialogRunner m_dialogRunner;
 };
 
 }  // namespace shellforge

@@ -1,6 +1,7 @@
 #include "analysis_text.h"
 
 #include <QCoreApplication>
+#include <QRegularExpression>
 #include <QStringList>
 
 namespace shellforge {
@@ -21,15 +22,34 @@ QString supportKindText(const SupportSpec& support) {
         case SupportKind::Symmetry: return tr("symmetry");
         case SupportKind::Dofs: break;
     }
-    QStringList dofs;
+    return tr("dofs %1").arg(dofsText(support.dofs));
+}
+
+QString dofsText(const std::array<bool, 6>& dofs) {
+    QStringList list;
     for (int k = 0; k < 6; ++k)
-        if (support.dofs[std::size_t(k)]) dofs << QString::number(k + 1);
-    return tr("dofs %1").arg(dofs.join(' '));
+        if (dofs[std::size_t(k)]) list << QString::number(k + 1);
+    return list.join(' ');
+}
+
+std::optional<std::array<bool, 6>> dofsFromText(const QString& text, QString* bad) {
+    std::array<bool, 6> dofs{};
+    for (const QString& word : text.split(QRegularExpression("[\\s,]+"), Qt::SkipEmptyParts)) {
+        bool ok = false;
+        const int dof = word.toInt(&ok);
+        if (!ok || dof < 1 || dof > 6) {
+            if (bad) *bad = word;
+            return std::nullopt;
+        }
+        dofs[std::size_t(dof - 1)] = true;
+    }
+    return dofs;
 }
 
 QString supportText(const SupportSpec& support) {
-    if (support.kind == SupportKind::Symmetry)
-        return tr("symmetry, plane through %1 normal %2").arg(vectorText(support.planePoint), vectorText(support.planeNormal));
+    if (support.onPlane || support.kind == SupportKind::Symmetry)
+        return tr("%1, plane through %2 normal %3")
+            .arg(supportKindText(support), vectorText(support.planePoint), vectorText(support.planeNormal));
     return tr("%1, %2 near %3").arg(supportKindText(support), qs(support.surface), vectorText(support.near));
 }
 

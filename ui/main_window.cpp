@@ -195,6 +195,10 @@ void MainWindow::createDocks() {
     addDockWidget(Qt::RightDockWidgetArea, analysisDock);
     tabifyDockWidget(materialsDock, analysisDock);
     qualityDock->raise();
+    m_analysis->setDialogRunner([this](QDialog& dialog) { return runDialog(dialog); });
+    connect(m_analysis, &AnalysisPanel::supportAdded, this, [this](int index) { setSelection(Selection::support(index)); });
+    connect(m_properties, &PropertiesPanel::editSupportRequested, this,
+            [this](int index) { m_analysis->editSupport(std::size_t(index)); });
     connect(m_analysis, &AnalysisPanel::pickRequested, this, [this](AnalysisPanel::Pick pick) {
         setTool(pick == AnalysisPanel::Pick::Support    ? Tool::AddSupport
                 : pick == AnalysisPanel::Pick::Pressure ? Tool::AddPressure
@@ -659,10 +663,12 @@ void MainWindow::setTool(Tool tool) {
                 tr("Sketch: draw a closed stroke on a surface (right drag orbits)"));
             break;
         case Tool::AddSupport:
-            statusBar()->showMessage(tr("Add support: click on a boundary or trimming curve (Analysis panel: what it holds)"));
+            statusBar()->showMessage(m_analysis->supportsOnPlane()
+                                         ? tr("Add support: click a point of the plane (the dialog then asks for its normal)")
+                                         : tr("Add support: click on a boundary or trimming curve (Analysis panel: what it holds)"));
             break;
         case Tool::AddPressure:
-            statusBar()->showMessage(tr("Add pressure: pick a region (Analysis panel: value, load case)"));
+            statusBar()->showMessage(tr("Add pressure: pick a region, or a surface with \"Whole surface\" (Analysis panel: value, load case)"));
             break;
         case Tool::AddForce:
             statusBar()->showMessage(tr("Add force: pick a point on the model (Analysis panel: force, load case)"));
@@ -952,6 +958,16 @@ void MainWindow::runAnalysisTool(const ViewportPick& pick) {
     const Evaluation* ev = m_session->document().displayEvaluation();
     if (!ev) return;
     const Model& model = m_session->document().model();
+    if (m_tool == Tool::AddSupport && m_analysis->supportsOnPlane()) {
+        // The click gives the plane's point only; the dialog gives the rest.
+        if (pick.surface < 0 || std::size_t(pick.surface) >= ev->surfaces.size()) {
+            showMessage(MessageLevel::Warning, tr("Add support: click on the model for the plane's point, or use "
+                                                  "On a plane... in the Analysis panel to type it"));
+            return;
+        }
+        m_analysis->addSupportOnPlane(pick.world);
+        return;
+    }
     if (m_tool == Tool::AddSupport) {
         // Within a few pixels of a drawn boundary or trimming curve (also beside the surface).
         const double radius = 8.0 * m_viewport->devicePixelRatioF();
@@ -961,8 +977,7 @@ void MainWindow::runAnalysisTool(const ViewportPick& pick) {
             return;
         }
         const Vec3 near(line->world.x, line->world.y, line->world.z);
-        if (m_analysis->addSupportAt(ev->surfaces[std::size_t(line->surface)].name, near))
-            setSelection(Selection::support(int(model.analysis->supports.size()) - 1));
+        m_analysis->addSupportAt(ev->surfaces[std::size_t(line->surface)].name, near);  // selected by supportAdded
         return;
     }
     if (pick.surface < 0 || std::size_t(pick.surface) >= ev->surfaces.size()) {

@@ -407,7 +407,7 @@ void PropertiesPanel::addSupportFields(int index) {
     const SupportSpec& spec = m_session->document().model().analysis->supports[std::size_t(index)];
     m_form->addRow(tr("Support"), new QLabel(tr("support %1 (SUPPORT%1 in the decks)").arg(index + 1), m_content));
     m_form->addRow(tr("Holds"), new QLabel(supportKindText(spec), m_content));
-    if (spec.kind == SupportKind::Symmetry) {
+    if (spec.onPlane || spec.kind == SupportKind::Symmetry) {
         m_form->addRow(tr("Plane point"), new QLabel(vectorText(spec.planePoint), m_content));
         m_form->addRow(tr("Plane normal"), new QLabel(vectorText(spec.planeNormal), m_content));
     } else {
@@ -419,6 +419,10 @@ void PropertiesPanel::addSupportFields(int index) {
         nodes->setObjectName("supportNodes");
         m_form->addRow(tr("Nodes held"), nodes);
     }
+    auto* edit = new QPushButton(tr("Edit support..."), m_content);
+    edit->setObjectName("editSupport");
+    connect(edit, &QPushButton::clicked, this, [this, index] { emit editSupportRequested(index); });
+    m_form->addRow(edit);
     auto* remove = new QPushButton(tr("Delete support"), m_content);
     remove->setObjectName("deleteSupport");
     connect(remove, &QPushButton::clicked, this, [this, index] {

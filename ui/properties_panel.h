@@ -29,6 +29,8 @@ signals:
     void setAttributesRequested(const std::string& surface, int region);
     void removeRegionRequested(const std::string& surface, int region);
     void parameterSpaceRequested(const std::string& surface);
+    // Edit... of a support: the window opens the support dialog with its values.
+    void editSupportRequested(int index);
 
 private:
     void rebuild();

@@ -319,6 +319,22 @@ void EditableDocument::removeLoad(std::size_t caseIndex, std::size_t loadIndex) 
     setAnalysis(std::move(a));
 }
 
+void EditableDocument::replaceSupport(std::size_t index, const SupportSpec& support) {
+    AnalysisSpec a = m_model.analysis.value_or(AnalysisSpec{});
+    if (index >= a.supports.size())
+        fail("analysis.supports[" + std::to_string(index) + "]", "no such support");
+    a.supports[index] = support;
+    setAnalysis(std::move(a));
+}
+
+void EditableDocument::replaceLoad(std::size_t caseIndex, std::size_t loadIndex, const LoadSpec& load) {
+    AnalysisSpec a = m_model.analysis.value_or(AnalysisSpec{});
+    if (caseIndex >= a.cases.size() || loadIndex >= a.cases[caseIndex].loads.size())
+        fail("analysis.cases[" + std::to_string(caseIndex) + "][" + std::to_string(loadIndex) + "]", "no such load");
+    a.cases[caseIndex].loads[loadIndex] = load;
+    setAnalysis(std::move(a));
+}
+
 std::vector<Handle> EditableDocument::handles() const {
     // Handles edit the document they came from: const here because finding them does not.
     auto* self = const_cast<EditableDocument*>(this);

@@ -97,12 +97,15 @@ public:
     // called LOAD1 (a "loads" list is one case, LOAD1). Neither edit invalidates a stage.
     void setAnalysis(AnalysisSpec analysis);
     // Shorthands over setAnalysis: a support at the end; a load at the end of case `caseName`
-    // (a new case at the end when none has that name); removals by index, a case going with
+    // (a new case at the end when none has that name); removals and replacements by index, a case going with
     // its last load (the reader wants at least one load per case).
     void addSupport(const SupportSpec& support);
     void removeSupport(std::size_t index);
     void addLoad(const std::string& caseName, const LoadSpec& load);
     void removeLoad(std::size_t caseIndex, std::size_t loadIndex);
+    // In place (the same index, the same case): an edited support or load.
+    void replaceSupport(std::size_t index, const SupportSpec& support);
+    void replaceLoad(std::size_t caseIndex, std::size_t loadIndex, const LoadSpec& load);
 
     // Every draggable point of the model (modelHandles, handles.h), applying to this
     // document. A handle's apply() checks nothing: drags keep radii > 0 by construction.

@@ -41,6 +41,7 @@
 #include "analysis_text.h"
 #include "attributes_dialog.h"
 #include "export_dialog.h"
+#include "support_dialog.h"
 #include "main_window.h"
 #include "materials_panel.h"
 #include "model/analysis.h"
@@ -142,6 +143,8 @@ private slots:
     void gravityWithoutThicknessIsRefusedAsTheCliRefusesIt();
     void namedLoadCasesAreDrawnFromTheFirstAndSwitched();
     void forcesTypedOrPickedTotalWhatTheyAre();
+    void symmetrySupportOnAPlaneHoldsTheNodesTheReportCounts();
+    void pressureOnAWholeSurfaceCoversEveryKeptRegion();
 private:
     template <class T>
     T* analysisChild(const char* name) const;
@@ -1383,4 +1386,167 @@ void TestMainWindow::forcesTypedOrPickedTotalWhatTheyAre() {
     QVERIFY(total);
     QCOMPARE(total->text(), vectorText(summary.cases[0].loadTotals[2]));
     QCOMPARE(summary.cases[0].loadTotals[2], Vec3(10.0, 0.0, -500.0));
+}
+
+namespace {
+// The support dialog's plane as the test types it: the point's y, and the normal as an axis
+// item ("x", "y", "z") or, with "typed", `normal`. Returns the point the dialog was prefilled with.
+struct PlaneInput {
+    std::optional<double> pointY, pointZ;
+    QString axis = "y";
+    Vec3 normal = Vec3::Zero();
+};
+Vec3 fillPlane(QDialog& dialog, const PlaneInput& input) {
+    auto box = [&](const char* name) { return dialog.findChild<QDoubleSpinBox*>(name); };
+    const Vec3 prefilled(box("planePointX")->value(), box("planePointY")->value(), box("planePointZ")->value());
+    if (input.pointY) box("planePointY")->setValue(*input.pointY);
+    if (input.pointZ) box("planePointZ")->setValue(*input.pointZ);
+    auto* axis = dialog.findChild<QComboBox*>("planeNormalAxis");
+    axis->setCurrentIndex(axis->findText(input.axis));
+    if (input.axis == "typed") {
+        box("planeNormalX")->setValue(input.normal.x());
+        box("planeNormalY")->setValue(input.normal.y());
+        box("planeNormalZ")->setValue(input.normal.z());
+    }
+    return prefilled;
+}
+}  // namespace
+
+// The Add support tool's plane mode: a click on the cylinder gives the dialog its point; the
+// plane typed onto y = 0 with normal y makes a symmetry support whose nodes Properties states
+// as summarizeAnalysis and the CLI's report count them. A normal off the axes is refused with
+// the reader's message, nothing changed; "On a plane..." starts from the last plane.
+void TestMainWindow::symmetrySupportOnAPlaneHoldsTheNodesTheReportCounts() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("cylinder")));
+    QTRY_VERIFY(!m_window->viewport()->scene().empty());
+    m_window->viewport()->setStandardView(StandardView::Iso);
+    analysisChild<QComboBox>("supportKind")->setCurrentIndex(3);  // symmetry
+    QCOMPARE(analysisChild<QComboBox>("supportPlace")->currentIndex(), 1);  // a plane, then
+    QVERIFY(m_window->analysisPanel()->supportsOnPlane());
+    PlaneInput input{0.0, std::nullopt, "typed", Vec3(1, 1, 0)};
+    Vec3 prefilled = Vec3::Zero();
+    int asked = 0;
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        ++asked;
+        if (auto* kind = dialog.findChild<QComboBox*>("supportKind"); !kind || kind->currentIndex() != 3) return int(QDialog::Rejected);
+        prefilled = fillPlane(dialog, input);
+        return int(QDialog::Accepted);
+    });
+    QTest::mouseClick(analysisChild<QPushButton>("pickSupport"), Qt::LeftButton);
+    QCOMPARE(m_window->tool(), Tool::AddSupport);
+    const EditableDocument& doc = m_window->session()->document();
+    const int steps = m_window->session()->undoStack()->count();
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, facingPoint(1.0, 0.5));
+    QCOMPARE(asked, 1);
+    // Prefilled with the point clicked, on the cylinder of radius 1 at z = 0.5.
+    QVERIFY2(std::abs(prefilled.z() - 0.5) < 0.01 && std::abs(std::hypot(prefilled.x(), prefilled.y()) - 1.0) < 0.01,
+             qPrintable(vectorText(prefilled)));
+    QVERIFY2(lastMessage(m_window).contains("analysis.supports[0].plane.normal: a symmetry plane's normal must be along x, y or z"),
+             qPrintable(lastMessage(m_window)));
+    QVERIFY(!doc.model().analysis);
+    QCOMPARE(m_window->session()->undoStack()->count(), steps);
+
+    input.axis = "y";
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, facingPoint(1.0, 0.5));
+    QCOMPARE(asked, 2);
+    QVERIFY(doc.model().analysis);
+    const SupportSpec& support = doc.model().analysis->supports.at(0);
+    QCOMPARE(support.kind, SupportKind::Symmetry);
+    QVERIFY(support.onPlane);
+    QCOMPARE(support.planeNormal, Vec3(0, 1, 0));
+    QCOMPARE(support.planePoint.y(), 0.0);
+    const AnalysisSummary summary = summarizeAnalysis(doc.model(), *doc.evaluation(), "cylinder.json");
+    QCOMPARE(summary.supports.at(0).nodes, std::size_t(50));  // two lines of 25 nodes, at x = +-1
+    QCOMPARE(m_window->selection(), Selection::support(0));
+    auto* nodes = m_window->propertiesPanel()->findChild<QLabel*>("supportNodes");
+    QVERIFY(nodes);
+    const QString nodeCount = nodes->text();
+    QCOMPARE(nodeCount, QString::number(summary.supports[0].nodes));
+    QCOMPARE(m_window->viewport()->analysisOverlay().supportPoints.size(), summary.supports[0].nodes);
+
+    const QString saved = m_dir.filePath("symmetry.json");
+    QVERIFY(m_window->saveFile(saved));
+    const QString out = m_dir.filePath("symmetry_out");
+    QDir().mkpath(out);
+    const auto [report, err] = runCli(saved, out);
+    QVERIFY2(report.value("ok").toBool(), qPrintable(err));
+    const QJsonArray supports = report.value("analysis").toObject().value("supports").toArray();
+    QCOMPARE(supports.size(), qsizetype(1));
+    QCOMPARE(supports[0].toObject().value("nodes").toInteger(), nodeCount.toLongLong());
+
+    // Typed, no click: pinned on the plane z = 2 (the top circle), starting from the last
+    // plane's point and normal.
+    analysisChild<QComboBox>("supportKind")->setCurrentIndex(1);
+    input = PlaneInput{std::nullopt, 2.0, "z", Vec3::Zero()};
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        ++asked;
+        if (dialog.findChild<QComboBox*>("planeNormalAxis")->currentText() != "y") return int(QDialog::Rejected);
+        prefilled = fillPlane(dialog, input);
+        return int(QDialog::Accepted);
+    });
+    QTest::mouseClick(analysisChild<QPushButton>("planeSupport"), Qt::LeftButton);
+    QCOMPARE(asked, 3);
+    QCOMPARE(prefilled.y(), 0.0);
+    QCOMPARE(doc.model().analysis->supports.size(), std::size_t(2));
+    const SupportSpec& top = doc.model().analysis->supports[1];
+    QCOMPARE(top.kind, SupportKind::Pinned);
+    QVERIFY(top.onPlane);
+    QCOMPARE(top.planeNormal, Vec3(0, 0, 1));
+    QVERIFY(supportText(top).startsWith("pinned, plane through"));
+    QCOMPARE(summarizeAnalysis(doc.model(), *doc.evaluation(), "cylinder.json").supports.at(1).nodes, std::size_t(48));
+    QCOMPARE(m_window->selection(), Selection::support(1));
+
+    m_window->session()->undoStack()->undo();
+    QCOMPARE(doc.model().analysis->supports.size(), std::size_t(1));
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!doc.model().analysis);
+}
+
+// "Whole surface": the pressure goes on every kept region of the surface clicked (no `near`
+// in the file); without it only the region clicked. The vessel has two kept regions (the
+// nozzle's reinforcement and the rest) and the nozzle's opening removed.
+void TestMainWindow::pressureOnAWholeSurfaceCoversEveryKeptRegion() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("vessel_nozzle")));
+    QTRY_VERIFY(!m_window->viewport()->scene().empty());
+    m_window->viewport()->setStandardView(StandardView::Iso);
+    const EditableDocument& doc = m_window->session()->document();
+    const EvaluatedSurface* vessel = doc.evaluation()->findSurface("vessel");
+    QVERIFY(vessel);
+    const std::size_t index = std::size_t(vessel - doc.evaluation()->surfaces.data());
+    const FaceCounts counts = faceCounts(vessel->mesh);
+    QCOMPARE(counts.regionFaces.size(), std::size_t(3));
+    ViewportWidget* viewport = m_window->viewport();
+
+    analysisChild<QDoubleSpinBox>("pressureValue")->setValue(3e4);
+    QTest::mouseClick(analysisChild<QPushButton>("pickPressure"), Qt::LeftButton);
+    QCOMPARE(m_window->tool(), Tool::AddPressure);
+    QTest::mouseClick(viewport, Qt::LeftButton, Qt::NoModifier, facingPoint(2.0, 0.5));
+    QVERIFY(doc.model().analysis);
+    QVERIFY(doc.model().analysis->cases.at(0).loads.at(0).near);
+    // The region clicked only: the big one, not the reinforcement.
+    const std::size_t regionOnly = viewport->analysisOverlay().pressedTriangles(index);
+    QCOMPARE(regionOnly, counts.regionFaces[0]);
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!doc.model().analysis);
+
+    analysisChild<QCheckBox>("pressureWhole")->setChecked(true);
+    QTest::mouseClick(viewport, Qt::LeftButton, Qt::NoModifier, facingPoint(2.0, 0.5));
+    QVERIFY(doc.model().analysis);
+    const LoadSpec& load = doc.model().analysis->cases.at(0).loads.at(0);
+    QCOMPARE(load.surface, std::string("vessel"));
+    QCOMPARE(load.value, 3e4);
+    QVERIFY(!load.near);
+    QCOMPARE(viewport->analysisOverlay().pressedTriangles(index), counts.kept);
+    QVERIFY(counts.kept > regionOnly);
+    QCOMPARE(m_window->selection(), Selection::load(0, 0));
+    QTRY_VERIFY(m_window->modelTree()->itemFor(Selection::load(0, 0)));  // the tree rebuilds after the edit
+    // Written without `near`, read back as the whole surface.
+    const Model reread = parseModel(writeModelJson(doc.model()), "vessel_nozzle.json");
+    QVERIFY(!reread.analysis->cases.at(0).loads.at(0).near);
+    QCOMPARE(reread.analysis, doc.model().analysis);
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!doc.model().analysis);
+    QCOMPARE(viewport->analysisOverlay().pressedTriangles(index), std::size_t(0));
 }
