@@ -16,6 +16,7 @@
 
 #include "analysis_text.h"
 #include "document_session.h"
+#include "load_dialog.h"
 #include "support_dialog.h"
 
 namespace shellforge {
@@ -299,6 +300,18 @@ bool AnalysisPanel::editSupport(std::size_t index) {
     }
     return m_session->editAnalysis(tr("Edit support %1").arg(index + 1),
                                    [&](EditableDocument& d) { d.replaceSupport(index, *s); });
+}
+
+bool AnalysisPanel::editLoad(std::size_t caseIndex, std::size_t loadIndex) {
+    const auto& analysis = m_session->document().model().analysis;
+    if (!analysis || caseIndex >= analysis->cases.size() || loadIndex >= analysis->cases[caseIndex].loads.size())
+        return false;
+    const LoadCaseSpec& c = analysis->cases[caseIndex];
+    const QString text = tr("Edit load %1 of %2").arg(loadIndex + 1).arg(qs(c.name));
+    LoadDialog dialog(text, c.loads[loadIndex], supportSurfaceNames(), this);
+    if (runDialog(dialog) != QDialog::Accepted) return false;
+    const LoadSpec load = dialog.load();
+    return m_session->editAnalysis(text, [&](EditableDocument& d) { d.replaceLoad(caseIndex, loadIndex, load); });
 }
 
 bool AnalysisPanel::addLoad(const QString& text, const LoadSpec& load) {

@@ -53,6 +53,8 @@ public:
     bool addSupportOnPlane(const std::optional<Vec3>& picked);
     // The support dialog with support `index`'s values; accepted, it replaces it (one step).
     bool editSupport(std::size_t index);
+    // The load dialog with load `loadIndex` of case `caseIndex`; accepted, it replaces it.
+    bool editLoad(std::size_t caseIndex, std::size_t loadIndex);
     // With "whole surface" checked, all kept regions of `surface` (no `near` in the file).
     bool addPressureAt(const std::string& surface, const Vec3& near);
     bool addForceAt(const Vec3& point);

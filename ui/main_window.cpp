@@ -199,6 +199,9 @@ void MainWindow::createDocks() {
     connect(m_analysis, &AnalysisPanel::supportAdded, this, [this](int index) { setSelection(Selection::support(index)); });
     connect(m_properties, &PropertiesPanel::editSupportRequested, this,
             [this](int index) { m_analysis->editSupport(std::size_t(index)); });
+    connect(m_properties, &PropertiesPanel::editLoadRequested, this, [this](int loadCase, int index) {
+        m_analysis->editLoad(std::size_t(loadCase), std::size_t(index));
+    });
     connect(m_analysis, &AnalysisPanel::pickRequested, this, [this](AnalysisPanel::Pick pick) {
         setTool(pick == AnalysisPanel::Pick::Support    ? Tool::AddSupport
                 : pick == AnalysisPanel::Pick::Pressure ? Tool::AddPressure

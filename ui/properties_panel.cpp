@@ -447,6 +447,10 @@ void PropertiesPanel::addLoadFields(int loadCase, int index) {
             m_form->addRow(tr("Total force"), total);
         }
     }
+    auto* edit = new QPushButton(tr("Edit load..."), m_content);
+    edit->setObjectName("editLoad");
+    connect(edit, &QPushButton::clicked, this, [this, loadCase, index] { emit editLoadRequested(loadCase, index); });
+    m_form->addRow(edit);
     auto* remove = new QPushButton(tr("Delete load"), m_content);
     remove->setObjectName("deleteLoad");
     connect(remove, &QPushButton::clicked, this, [this, loadCase, index, name = c.name] {

@@ -31,6 +31,7 @@ signals:
     void parameterSpaceRequested(const std::string& surface);
     // Edit... of a support: the window opens the support dialog with its values.
     void editSupportRequested(int index);
+    void editLoadRequested(int loadCase, int index);
 
 private:
     void rebuild();

@@ -145,6 +145,7 @@ private slots:
     void forcesTypedOrPickedTotalWhatTheyAre();
     void symmetrySupportOnAPlaneHoldsTheNodesTheReportCounts();
     void pressureOnAWholeSurfaceCoversEveryKeptRegion();
+    void supportsAndLoadsAreEditedInPlaceAsOneStep();
 private:
     template <class T>
     T* analysisChild(const char* name) const;
@@ -1549,4 +1550,84 @@ void TestMainWindow::pressureOnAWholeSurfaceCoversEveryKeptRegion() {
     m_window->session()->undoStack()->undo();
     QVERIFY(!doc.model().analysis);
     QCOMPARE(viewport->analysisOverlay().pressedTriangles(index), std::size_t(0));
+}
+
+// Properties' Edit support... / Edit load...: the dialog opens with the entry's values; what is
+// changed there replaces the entry in place, one undo step; a bad degree of freedom or a
+// cancel changes nothing.
+void TestMainWindow::supportsAndLoadsAreEditedInPlaceAsOneStep() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("pressurised_cylinder")));
+    const EditableDocument& doc = m_window->session()->document();
+    const Model original = doc.model();
+    QString dofs = "3";
+    std::vector<QString> seen;
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        auto* kind = dialog.findChild<QComboBox*>("supportKind");
+        auto* surface = dialog.findChild<QComboBox*>("supportSurface");
+        auto* nearX = dialog.findChild<QDoubleSpinBox*>("supportNearX");
+        if (!kind || !surface || !nearX) return int(QDialog::Rejected);
+        seen.push_back(QString("%1 %2 %3").arg(kind->currentText(), surface->currentText()).arg(nearX->value()));
+        if (dofs.isEmpty()) return int(QDialog::Rejected);
+        kind->setCurrentIndex(2);
+        dialog.findChild<QLineEdit*>("supportDofs")->setText(dofs);
+        return int(QDialog::Accepted);
+    });
+    m_window->setSelection(Selection::support(0));
+    auto* edit = m_window->propertiesPanel()->findChild<QPushButton*>("editSupport");
+    QVERIFY(edit);
+    QTest::mouseClick(edit, Qt::LeftButton);
+    QCOMPARE(seen, std::vector<QString>{"fixed shell 1"});  // prefilled with the support's values
+    const SupportSpec& support = doc.model().analysis->supports.at(0);
+    QCOMPARE(support.kind, SupportKind::Dofs);
+    QCOMPARE(support.dofs, (std::array<bool, 6>{false, false, true, false, false, false}));
+    QCOMPARE(support.surface, std::string("shell"));
+    QCOMPARE(support.near, Vec3(1, 0, 0));
+    QCOMPARE(doc.model().analysis->supports.size(), std::size_t(1));
+    QCOMPARE(summarizeAnalysis(doc.model(), *doc.evaluation(), "pressurised_cylinder.json").supports.at(0).nodes,
+             std::size_t(64));
+    QCOMPARE(m_window->session()->undoStack()->count(), 1);
+    const Model edited = doc.model();
+
+    // Refused before the model is touched: the panel's message, nothing recorded.
+    dofs = "3 7";
+    m_window->setSelection(Selection::none());
+    m_window->setSelection(Selection::support(0));
+    QTest::mouseClick(m_window->propertiesPanel()->findChild<QPushButton*>("editSupport"), Qt::LeftButton);
+    QVERIFY2(lastMessage(m_window).contains("\"7\" is not a degree of freedom 1-6"), qPrintable(lastMessage(m_window)));
+    QCOMPARE(doc.model(), edited);
+    dofs.clear();  // cancelled
+    QTest::mouseClick(m_window->propertiesPanel()->findChild<QPushButton*>("editSupport"), Qt::LeftButton);
+    QCOMPARE(doc.model(), edited);
+    QCOMPARE(m_window->session()->undoStack()->count(), 1);
+
+    // The pressure: its value doubled, still on the whole shell.
+    bool wasWhole = false;
+    double wasValue = 0.0;
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        auto* value = dialog.findChild<QDoubleSpinBox*>("loadValue");
+        auto* whole = dialog.findChild<QCheckBox*>("loadWhole");
+        if (!value || !whole) return int(QDialog::Rejected);
+        wasValue = value->value();
+        wasWhole = whole->isChecked();
+        value->setValue(2e5);
+        return int(QDialog::Accepted);
+    });
+    m_window->setSelection(Selection::load(0, 0));
+    auto* editLoad = m_window->propertiesPanel()->findChild<QPushButton*>("editLoad");
+    QVERIFY(editLoad);
+    QTest::mouseClick(editLoad, Qt::LeftButton);
+    QCOMPARE(wasValue, 1e5);
+    QVERIFY(wasWhole);
+    const LoadSpec& load = doc.model().analysis->cases.at(0).loads.at(0);
+    QCOMPARE(load.value, 2e5);
+    QVERIFY(!load.near);
+    QCOMPARE(load.surface, std::string("shell"));
+    QCOMPARE(m_window->viewport()->analysisOverlay().maxPressure, 2e5);
+    QCOMPARE(m_window->session()->undoStack()->count(), 2);
+
+    m_window->session()->undoStack()->undo();
+    QCOMPARE(doc.model(), edited);
+    m_window->session()->undoStack()->undo();
+    QCOMPARE(doc.model(), original);
 }
