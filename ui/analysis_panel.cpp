@@ -280,6 +280,7 @@ bool AnalysisPanel::addSupportOnPlane(const std::optional<Vec3>& picked) {
         m_session->report(MessageLevel::Error, tr("Add support: %1").arg(error));
         return false;
     }
+    // Kept even if the edit is refused: the next dialog starts from what was typed, to correct it.
     if (s->onPlane) {
         m_planePoint = s->planePoint;
         m_planeNormal = s->planeNormal;

@@ -2,7 +2,9 @@
 // The analysis panel: the load case new loads go to (and the viewport draws), chosen or typed
 // as a new name; what a support holds; the values of pressure, hydrostatic, gravity and force
 // loads. Supports, pressures and picked forces are placed by a click in the viewport (the
-// window's analysis tools call add*At); the others are added from here. Every addition is one
+// window's analysis tools call add*At; a support on a plane goes through the support dialog,
+// its point from the click or typed); the others are added from here. Properties' Edit
+// buttons come here too (edit*: the entry's values in a dialog, replaced in place). Every addition is one
 // undoable edit writing "analysis" entries, checked by the model reader and resolved as the
 // CLI resolves them (DocumentSession::editAnalysis), so a refused one changes nothing.
 #include <QWidget>

@@ -1476,19 +1476,30 @@ void TestMainWindow::symmetrySupportOnAPlaneHoldsTheNodesTheReportCounts() {
     QCOMPARE(supports.size(), qsizetype(1));
     QCOMPARE(supports[0].toObject().value("nodes").toInteger(), nodeCount.toLongLong());
 
-    // Typed, no click: pinned on the plane z = 2 (the top circle), starting from the last
-    // plane's point and normal.
+    // Typed, no click: pinned on a plane, starting from the last plane's point and normal.
+    // Above the cylinder (z = 5) no node is on it: the resolver's message, nothing changed.
     analysisChild<QComboBox>("supportKind")->setCurrentIndex(1);
-    input = PlaneInput{std::nullopt, 2.0, "z", Vec3::Zero()};
+    QString expectedAxis = "y";
+    input = PlaneInput{std::nullopt, 5.0, "z", Vec3::Zero()};
     m_window->setDialogRunner([&](QDialog& dialog) {
         ++asked;
-        if (dialog.findChild<QComboBox*>("planeNormalAxis")->currentText() != "y") return int(QDialog::Rejected);
+        if (dialog.findChild<QComboBox*>("planeNormalAxis")->currentText() != expectedAxis) return int(QDialog::Rejected);
         prefilled = fillPlane(dialog, input);
         return int(QDialog::Accepted);
     });
+    const Model symmetric = doc.model();
     QTest::mouseClick(analysisChild<QPushButton>("planeSupport"), Qt::LeftButton);
     QCOMPARE(asked, 3);
     QCOMPARE(prefilled.y(), 0.0);
+    QVERIFY2(lastMessage(m_window).contains("analysis.supports[1].plane: no node of this export lies on the plane"),
+             qPrintable(lastMessage(m_window)));
+    QCOMPARE(doc.model(), symmetric);
+    // The refused plane is offered again, to be corrected: z = 2, the top circle.
+    expectedAxis = "z";
+    input.pointZ = 2.0;
+    QTest::mouseClick(analysisChild<QPushButton>("planeSupport"), Qt::LeftButton);
+    QCOMPARE(asked, 4);
+    QCOMPARE(prefilled.z(), 5.0);
     QCOMPARE(doc.model().analysis->supports.size(), std::size_t(2));
     const SupportSpec& top = doc.model().analysis->supports[1];
     QCOMPARE(top.kind, SupportKind::Pinned);
