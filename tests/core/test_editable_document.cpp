@@ -528,6 +528,34 @@ TEST(EditableDocument, AnalysisEditsWriteEntriesTheReaderReadsBack) {
     EXPECT_THROW(doc.addLoad("", gravity), ModelError);
     EXPECT_THROW(doc.removeSupport(7), ModelError);
 
+    // In place: the index and the case stay; a symmetry plane off the axes is the reader's
+    // error, nothing changed.
+    SupportSpec symmetry;
+    symmetry.kind = SupportKind::Symmetry;
+    symmetry.onPlane = true;
+    symmetry.planeNormal = Vec3(0, 2, 0);
+    doc.replaceSupport(1, symmetry);
+    ASSERT_EQ(doc.model().analysis->supports.size(), 2u);
+    EXPECT_EQ(doc.model().analysis->supports[1].kind, SupportKind::Symmetry);
+    EXPECT_EQ(doc.model().analysis->supports[1].dofs, (std::array<bool, 6>{false, true, false, true, false, true}));
+    const Model withSymmetry = doc.model();
+    symmetry.planeNormal = Vec3(0, 1, 1);
+    try {
+        doc.replaceSupport(1, symmetry);
+        FAIL() << "an oblique symmetry plane accepted";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("analysis.supports[1].plane.normal: a symmetry plane's normal must be along x, y or z"),
+                  std::string::npos) << e.what();
+    }
+    EXPECT_EQ(doc.model(), withSymmetry);
+    EXPECT_THROW(doc.replaceSupport(2, pinned), ModelError);
+    doc.replaceSupport(1, pinned);
+    gravity.acceleration = Vec3(0, 0, -1);
+    doc.replaceLoad(1, 0, gravity);
+    EXPECT_EQ(doc.model().analysis->cases[1].name, "STORM");
+    EXPECT_EQ(doc.model().analysis->cases[1].loads.at(0).acceleration, Vec3(0, 0, -1));
+    EXPECT_THROW(doc.replaceLoad(1, 1, gravity), ModelError);
+
     doc.removeLoad(1, 0);  // STORM's only load: the case goes with it
     ASSERT_EQ(doc.model().analysis->cases.size(), 1u);
     EXPECT_FALSE(doc.model().analysis->namedCases);
