@@ -131,6 +131,7 @@ void AnalysisPanel::addPickedGroups(QWidget* content, QVBoxLayout* layout) {
     });
     connect(m_supportPlace, &QComboBox::currentIndexChanged, this, [this](int i) {
         m_pickSupport->setText(i == 1 ? tr("Pick a point of the plane...") : tr("Pick a curve..."));
+        emit supportPlaceChanged(i == 1);
     });
     connect(m_pickSupport, &QPushButton::clicked, this, [this] { emit pickRequested(Pick::Support); });
     connect(planeSupport, &QPushButton::clicked, this, [this] { addSupportOnPlane(std::nullopt); });

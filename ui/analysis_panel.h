@@ -75,6 +75,8 @@ signals:
     void analysisShownChanged(bool shown);
     // A support was added (by a click or the dialog): its index; the window selects it.
     void supportAdded(int index);
+    // The support's "On" changed (curve or plane): the tool's prompt changes with it.
+    void supportPlaceChanged(bool onPlane);
 
 private:
     void addPickedGroups(QWidget* content, QVBoxLayout* layout);

@@ -196,6 +196,9 @@ void MainWindow::createDocks() {
     tabifyDockWidget(materialsDock, analysisDock);
     qualityDock->raise();
     m_analysis->setDialogRunner([this](QDialog& dialog) { return runDialog(dialog); });
+    connect(m_analysis, &AnalysisPanel::supportPlaceChanged, this, [this] {
+        if (m_tool == Tool::AddSupport) setTool(Tool::AddSupport);  // its prompt
+    });
     connect(m_analysis, &AnalysisPanel::supportAdded, this, [this](int index) { setSelection(Selection::support(index)); });
     connect(m_properties, &PropertiesPanel::editSupportRequested, this,
             [this](int index) { m_analysis->editSupport(std::size_t(index)); });
