@@ -6,7 +6,10 @@ add_library(shellforge_ui STATIC
   analysis_panel.cpp analysis_panel.h
   analysis_text.cpp analysis_text.h
   attributes_dialog.cpp attributes_dialog.h
+  dialog_runner.h
+  export_dialog.cpp export_dialog.h
   document_session.cpp document_session.h
+  load_dialog.cpp load_dialog.h
   main_window.cpp main_window.h
   materials_panel.cpp materials_panel.h
   messages_panel.cpp messages_panel.h
@@ -14,6 +17,7 @@ add_library(shellforge_ui STATIC
   properties_panel.cpp properties_panel.h
   quality_panel.cpp quality_panel.h
   selection.h
+  support_dialog.cpp support_dialog.h
   viewport_widget.cpp viewport_widget.h)
 target_include_directories(shellforge_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(shellforge_ui PUBLIC cxx_std_20)

@@ -30,6 +30,7 @@
 
 #include "analysis_panel.h"
 #include "attributes_dialog.h"
+#include "export_dialog.h"
 #include "geometry/stroke.h"
 #include "io/fe_writers.h"
 #include "io/mesh_io.h"
@@ -194,6 +195,16 @@ void MainWindow::createDocks() {
     addDockWidget(Qt::RightDockWidgetArea, analysisDock);
     tabifyDockWidget(materialsDock, analysisDock);
     qualityDock->raise();
+    m_analysis->setDialogRunner([this](QDialog& dialog) { return runDialog(dialog); });
+    connect(m_analysis, &AnalysisPanel::supportPlaceChanged, this, [this] {
+        if (m_tool == Tool::AddSupport) setTool(Tool::AddSupport);  // its prompt
+    });
+    connect(m_analysis, &AnalysisPanel::supportAdded, this, [this](int index) { setSelection(Selection::support(index)); });
+    connect(m_properties, &PropertiesPanel::editSupportRequested, this,
+            [this](int index) { m_analysis->editSupport(std::size_t(index)); });
+    connect(m_properties, &PropertiesPanel::editLoadRequested, this, [this](int loadCase, int index) {
+        m_analysis->editLoad(std::size_t(loadCase), std::size_t(index));
+    });
     connect(m_analysis, &AnalysisPanel::pickRequested, this, [this](AnalysisPanel::Pick pick) {
         setTool(pick == AnalysisPanel::Pick::Support    ? Tool::AddSupport
                 : pick == AnalysisPanel::Pick::Pressure ? Tool::AddPressure
@@ -435,7 +446,25 @@ bool MainWindow::saveFile(const QString& path) {
     return true;
 }
 
-bool MainWindow::exportMesh(const QString& path) {
+int MainWindow::runDialog(QDialog& dialog) {
+    if (m_dialogRunner) return m_dialogRunner(dialog);
+    return m_interactive ? dialog.exec() : int(QDialog::Accepted);
+}
+
+std::optional<ElementShape> MainWindow::askElementShape(const QString& path) {
+    ElementShape initial = ElementShape::Tri3;
+    const QString suffix = QFileInfo(path).suffix().toLower();
+    for (const ExportSpec& e : m_session->document().model().exports)
+        if (QFileInfo(qs(e.path)).suffix().toLower() == suffix) {
+            initial = e.elements;
+            break;
+        }
+    ElementShapeDialog dialog(QFileInfo(path).fileName(), initial, this);
+    if (runDialog(dialog) != QDialog::Accepted) return std::nullopt;
+    return dialog.elements();
+}
+
+bool MainWindow::exportMesh(const QString& path, std::optional<ElementShape> elements) {
     const Evaluation* ev = m_session->document().evaluation();
     if (!ev) {
         showMessage(MessageLevel::Error,
@@ -449,6 +478,12 @@ bool MainWindow::exportMesh(const QString& path) {
                         .arg(path));
         return false;
     }
+    // Only decks have element shapes; the other writers take triangles only.
+    const bool deck = deckFormatFromPath(path.toStdString()).has_value();
+    if (deck && !elements) {
+        elements = askElementShape(path);
+        if (!elements) return false;  // cancelled
+    }
     if (m_session->document().hasError())
         showMessage(MessageLevel::Warning,
                     tr("The model fails to evaluate: exporting the last good result"));
@@ -456,13 +491,19 @@ bool MainWindow::exportMesh(const QString& path) {
         // The CLI's export path: solver decks with the model's analysis, meshes as they are.
         ExportSpec spec;
         spec.path = path.toStdString();
+        if (deck) spec.elements = *elements;
         const Model& model = m_session->document().model();
         writeExport(model, *ev, spec, spec.path, m_session->filePath().toStdString());
     } catch (const std::exception& e) {
         showMessage(MessageLevel::Error, tr("Cannot export %1: %2").arg(path, qs(e.what())));
         return false;
     }
-    showMessage(MessageLevel::Info, tr("Exported %1").arg(path));
+    if (deck) {
+        const std::string_view shape = kindName(*elements);
+        showMessage(MessageLevel::Info, tr("Exported %1 (%2 elements)").arg(path, QString::fromUtf8(shape.data(), qsizetype(shape.size()))));
+    } else {
+        showMessage(MessageLevel::Info, tr("Exported %1").arg(path));
+    }
     return true;
 }
 
@@ -628,10 +669,12 @@ void MainWindow::setTool(Tool tool) {
                 tr("Sketch: draw a closed stroke on a surface (right drag orbits)"));
             break;
         case Tool::AddSupport:
-            statusBar()->showMessage(tr("Add support: click on a boundary or trimming curve (Analysis panel: what it holds)"));
+            statusBar()->showMessage(m_analysis->supportsOnPlane()
+                                         ? tr("Add support: click a point of the plane (the dialog then asks for its normal)")
+                                         : tr("Add support: click on a boundary or trimming curve (Analysis panel: what it holds)"));
             break;
         case Tool::AddPressure:
-            statusBar()->showMessage(tr("Add pressure: pick a region (Analysis panel: value, load case)"));
+            statusBar()->showMessage(tr("Add pressure: pick a region, or a surface with \"Whole surface\" (Analysis panel: value, load case)"));
             break;
         case Tool::AddForce:
             statusBar()->showMessage(tr("Add force: pick a point on the model (Analysis panel: force, load case)"));
@@ -921,6 +964,16 @@ void MainWindow::runAnalysisTool(const ViewportPick& pick) {
     const Evaluation* ev = m_session->document().displayEvaluation();
     if (!ev) return;
     const Model& model = m_session->document().model();
+    if (m_tool == Tool::AddSupport && m_analysis->supportsOnPlane()) {
+        // The click gives the plane's point only; the dialog gives the rest.
+        if (pick.surface < 0 || std::size_t(pick.surface) >= ev->surfaces.size()) {
+            showMessage(MessageLevel::Warning, tr("Add support: click on the model for the plane's point, or use "
+                                                  "On a plane... in the Analysis panel to type it"));
+            return;
+        }
+        m_analysis->addSupportOnPlane(pick.world);
+        return;
+    }
     if (m_tool == Tool::AddSupport) {
         // Within a few pixels of a drawn boundary or trimming curve (also beside the surface).
         const double radius = 8.0 * m_viewport->devicePixelRatioF();
@@ -930,8 +983,7 @@ void MainWindow::runAnalysisTool(const ViewportPick& pick) {
             return;
         }
         const Vec3 near(line->world.x, line->world.y, line->world.z);
-        if (m_analysis->addSupportAt(ev->surfaces[std::size_t(line->surface)].name, near))
-            setSelection(Selection::support(int(model.analysis->supports.size()) - 1));
+        m_analysis->addSupportAt(ev->surfaces[std::size_t(line->surface)].name, near);  // selected by supportAdded
         return;
     }
     if (pick.surface < 0 || std::size_t(pick.surface) >= ev->surfaces.size()) {
