@@ -308,4 +308,47 @@ TEST(SolverRuns, MeshioReadsThePlatformBdfWithItsGroups) {
     EXPECT_EQ(expected.size() > fe.groups.size(), true);  // quads and triangles in several groups
 }
 
+// The trimmed, extruded and Coons examples' second-order decks as CalculiX reads them: every
+// element gets a shell normal and an expansion (the pontoon seam's mid-side nodes once made it
+// refuse a deck: "size of estimated shell normal ... is smaller than 1.e-10"). Each region gets
+// one material and thickness, a support and a small load, so the deck is complete.
+// A pontoon: a Coons tube swept from a closed rectangular section along a seam line, whose
+// (u,v) is periodic across the section's closing point.
+const char* kPontoon = R"({"shellforge": 1, "name": "pontoon",
+  "curves": {
+    "aft": {"type": "polyline", "points": [[0, 8, 0], [0, 8, 4], [0, 0, 4], [0, 0, 0], [0, 8, 0]], "segments": 24},
+    "fwd": {"type": "polyline", "points": [[20, 8, 0], [20, 8, 4], [20, 0, 4], [20, 0, 0], [20, 8, 0]], "segments": 24},
+    "seam": {"type": "line", "points": [[0, 8, 0], [20, 8, 0]], "segments": 10}},
+  "surfaces": {"tube": {"type": "coons", "boundary": ["aft", "seam", "fwd", "seam"]}}})";
+
+TEST(SolverRuns, SecondOrderDecksOfTheExamplesAreAccepted) {
+    for (const char* name : {"pontoon", "tjoint_coarse", "vessel_nozzle", "deck_boss"}) {
+        Model model = std::string(name) == "pontoon" ? parseModel(kPontoon, "pontoon.json") : example(name);
+        Evaluation ev = evaluateModel(model);
+        model.materials.push_back({"CHECK", 2.1e11, 0.3, 7850.0, std::nullopt});
+        for (auto& surface : ev.surfaces)
+            for (auto& region : surface.mesh.regions()) {
+                region.attributes.material = "CHECK";
+                region.attributes.thickness = 0.01;
+            }
+        const EvaluatedSurface& first = ev.surfaces.front();
+        const Vec3 corner = first.mesh.position(*first.mesh.mesh().vertices().begin());
+        AnalysisSpec analysis;
+        SupportSpec support;
+        support.kind = SupportKind::Fixed;
+        support.dofs = {true, true, true, true, true, true};
+        support.surface = first.name;
+        support.near = corner;
+        analysis.supports.push_back(support);
+        LoadSpec load;
+        load.kind = LoadKind::Gravity;
+        analysis.cases.push_back({"LOAD1", {load}});
+        model.analysis = analysis;
+        for (ElementShape shape : {ElementShape::Tri6, ElementShape::Quad8}) {
+            SCOPED_TRACE(std::string(name) + " " + shapeName(shape));
+            runCalculix(model, ev, shape, freshFolder(std::string("accepted_") + name + "_" + shapeName(shape)));
+        }
+    }
+}
+
 }  // namespace
