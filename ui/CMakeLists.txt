@@ -10,6 +10,7 @@ add_library(shellforge_ui STATIC
   export_dialog.cpp export_dialog.h
   document_session.cpp document_session.h
   load_dialog.cpp load_dialog.h
+  number_boxes.cpp number_boxes.h
   main_window.cpp main_window.h
   materials_panel.cpp materials_panel.h
   messages_panel.cpp messages_panel.h

@@ -17,41 +17,14 @@
 #include "analysis_text.h"
 #include "document_session.h"
 #include "load_dialog.h"
+#include "number_boxes.h"
 #include "support_dialog.h"
 
 namespace shellforge {
 
 namespace {
 
-constexpr double kRange = 1e15;
-
-QDoubleSpinBox* numberBox(QWidget* parent, const QString& name, double value, double minimum = -kRange) {
-    auto* box = new QDoubleSpinBox(parent);
-    box->setObjectName(name);
-    box->setDecimals(6);
-    box->setRange(minimum, kRange);
-    box->setValue(value);
-    box->setMinimumWidth(70);
-    return box;
-}
-
 QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-}  // namespace
-
-QWidget* AnalysisPanel::vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value) {
-    auto* row = new QWidget(this);
-    auto* h = new QHBoxLayout(row);
-    h->setContentsMargins(0, 0, 0, 0);
-    const char* axes[] = {"X", "Y", "Z"};
-    for (int k = 0; k < 3; ++k) {
-        boxes[std::size_t(k)] = numberBox(row, name + axes[k], value[k]);
-        h->addWidget(boxes[std::size_t(k)]);
-    }
-    return row;
-}
-
-namespace {
 
 QFormLayout* addGroup(QWidget* content, QVBoxLayout* layout, const QString& title) {
     auto* box = new QGroupBox(title, content);
@@ -137,7 +110,7 @@ void AnalysisPanel::addPickedGroups(QWidget* content, QVBoxLayout* layout) {
     connect(planeSupport, &QPushButton::clicked, this, [this] { addSupportOnPlane(std::nullopt); });
 
     QFormLayout* pressure = addGroup(content, layout, tr("Pressure"));
-    m_pressure = numberBox(content, "pressureValue", 1e5);
+    m_pressure = numberBox(content, "pressureValue", 1e5, -kNumberBoxRange, 70);
     m_pressureWhole = new QCheckBox(tr("Whole surface (all its kept regions)"), content);
     m_pressureWhole->setObjectName("pressureWhole");
     m_pressureWhole->setToolTip(tr("Unchecked: the region clicked only"));
@@ -154,9 +127,9 @@ void AnalysisPanel::addPickedGroups(QWidget* content, QVBoxLayout* layout) {
 // Hydrostatic, gravity and force: added from their values (a force's point may be picked).
 void AnalysisPanel::addTypedGroups(QWidget* content, QVBoxLayout* layout) {
     QFormLayout* water = addGroup(content, layout, tr("Hydrostatic"));
-    m_waterLevel = numberBox(content, "waterLevel", 0.0);
-    m_waterDensity = numberBox(content, "waterDensity", 1025.0, 0.0);
-    m_waterG = numberBox(content, "waterG", 9.81, 0.0);
+    m_waterLevel = numberBox(content, "waterLevel", 0.0, -kNumberBoxRange, 70);
+    m_waterDensity = numberBox(content, "waterDensity", 1025.0, 0.0, 70);
+    m_waterG = numberBox(content, "waterG", 9.81, 0.0, 70);
     auto* addWater = namedButton(content, tr("Add hydrostatic"), "addHydrostatic");
     water->addRow(tr("Water level z"), m_waterLevel);
     water->addRow(tr("Density"), m_waterDensity);
@@ -165,14 +138,14 @@ void AnalysisPanel::addTypedGroups(QWidget* content, QVBoxLayout* layout) {
     connect(addWater, &QPushButton::clicked, this, &AnalysisPanel::addHydrostatic);
 
     QFormLayout* gravity = addGroup(content, layout, tr("Gravity"));
-    gravity->addRow(tr("Acceleration"), vectorRow(m_gravity, "gravity", Vec3(0, 0, -9.81)));
+    gravity->addRow(tr("Acceleration"), vectorBoxes(content, m_gravity, "gravity", Vec3(0, 0, -9.81), 70));
     auto* addGravityButton = namedButton(content, tr("Add gravity"), "addGravity");
     gravity->addRow(addGravityButton);
     connect(addGravityButton, &QPushButton::clicked, this, &AnalysisPanel::addGravity);
 
     QFormLayout* force = addGroup(content, layout, tr("Force"));
-    force->addRow(tr("Point"), vectorRow(m_forcePoint, "forcePoint", Vec3::Zero()));
-    force->addRow(tr("Force"), vectorRow(m_force, "force", Vec3(0, 0, -1000)));
+    force->addRow(tr("Point"), vectorBoxes(content, m_forcePoint, "forcePoint", Vec3::Zero(), 70));
+    force->addRow(tr("Force"), vectorBoxes(content, m_force, "force", Vec3(0, 0, -1000), 70));
     auto* addForceButton = namedButton(content, tr("Add at the point"), "addForce");
     auto* pickForce = namedButton(content, tr("Pick a point..."), "pickForce");
     force->addRow(addForceButton);

@@ -86,7 +86,6 @@ private:
     int runDialog(QDialog& dialog);
     std::vector<std::string> supportSurfaceNames() const;
     bool addLoad(const QString& text, const LoadSpec& load);
-    QWidget* vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value);
 
     DocumentSession* m_session;
     QComboBox* m_case = nullptr;

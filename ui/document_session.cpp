@@ -283,7 +283,8 @@ bool DocumentSession::updateAnalysis() {
         return false;
     }
     try {
-        m_analysis.summary = summarizeAnalysis(m_document.model(), *ev, m_document.options().fileName);
+        m_analysis.resolved = resolveModelAnalysis(m_document.model(), *ev, m_document.options().fileName);
+        m_analysis.summary = summarizeAnalysis(m_analysis.resolved);
     } catch (const ModelError& e) {
         m_analysis.error = QString::fromStdString(e.what());
         m_analysis.resolutionFailed = true;
@@ -306,14 +307,9 @@ const AnalysisSummary* DocumentSession::analysisSummary(QString* error) {
 const AnalysisPicture* DocumentSession::analysisPicture(std::size_t caseIndex, QString* error) {
     if (!analysisSummary(error)) return nullptr;
     if (m_analysis.pictureCase != caseIndex) {
-        // Resolved on the very evaluation the summary came from: it cannot fail differently.
-        try {
-            m_analysis.picture = shellforge::analysisPicture(m_document.model(), *m_document.evaluation(), caseIndex,
-                                                             m_document.options().fileName);
-        } catch (const ModelError& e) {
-            if (error) *error = QString::fromStdString(e.what());
-            return nullptr;
-        }
+        // From the resolution the summary came from: nothing is resolved again.
+        m_analysis.picture = shellforge::analysisPicture(m_document.model(), *m_document.evaluation(),
+                                                         m_analysis.resolved, caseIndex);
         m_analysis.pictureCase = caseIndex;
     }
     return &m_analysis.picture;

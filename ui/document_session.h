@@ -137,6 +137,7 @@ private:
     std::optional<Drag> m_drag;
     struct AnalysisCache {
         std::uint64_t revision = 0;  // of the document; 0: never computed
+        ResolvedAnalysis resolved;  // the summary's and the picture's one resolution
         std::optional<AnalysisSummary> summary;
         std::optional<std::size_t> pictureCase;
         AnalysisPicture picture;

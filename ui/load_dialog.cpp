@@ -8,17 +8,9 @@
 #include <QHBoxLayout>
 #include <QVBoxLayout>
 
+#include "number_boxes.h"
+
 namespace shellforge {
-
-namespace {
-
-constexpr double kRange = 1e15;
-
-Vec3 vectorOf(const std::array<QDoubleSpinBox*, 3>& boxes) {
-    return Vec3(boxes[0]->value(), boxes[1]->value(), boxes[2]->value());
-}
-
-}  // namespace
 
 LoadDialog::LoadDialog(const QString& title, const LoadSpec& initial, const std::vector<std::string>& surfaces,
                        QWidget* parent)
@@ -42,11 +34,11 @@ LoadDialog::LoadDialog(const QString& title, const LoadSpec& initial, const std:
                 box->setEnabled(initial.near.has_value());
                 connect(m_whole, &QCheckBox::toggled, box, [box](bool whole) { box->setEnabled(!whole); });
             }
-            m_value = numberRow(form, tr("Value (along S_u x S_v)"), "loadValue", initial.value, -kRange);
+            m_value = numberRow(form, tr("Value (along S_u x S_v)"), "loadValue", initial.value, -kNumberBoxRange);
             break;
         }
         case LoadKind::Hydrostatic:
-            m_waterLevel = numberRow(form, tr("Water level z"), "waterLevel", initial.waterLevel, -kRange);
+            m_waterLevel = numberRow(form, tr("Water level z"), "waterLevel", initial.waterLevel, -kNumberBoxRange);
             m_density = numberRow(form, tr("Density"), "waterDensity", initial.density, 0.0);
             m_g = numberRow(form, tr("g"), "waterG", initial.g, 0.0);
             break;
@@ -68,33 +60,14 @@ LoadDialog::LoadDialog(const QString& title, const LoadSpec& initial, const std:
 
 QDoubleSpinBox* LoadDialog::numberRow(QFormLayout* form, const QString& label, const QString& name, double value,
                                       double minimum) {
-    auto* box = new QDoubleSpinBox(this);
-    box->setObjectName(name);
-    box->setDecimals(6);
-    box->setRange(minimum, kRange);
-    box->setValue(value);
-    box->setMinimumWidth(90);
+    QDoubleSpinBox* box = numberBox(this, name, value, minimum);
     form->addRow(label, box);
     return box;
 }
 
 void LoadDialog::vectorRow(QFormLayout* form, const QString& label, std::array<QDoubleSpinBox*, 3>& boxes,
                            const QString& name, const Vec3& value) {
-    auto* row = new QWidget(this);
-    auto* h = new QHBoxLayout(row);
-    h->setContentsMargins(0, 0, 0, 0);
-    const char* axes[] = {"X", "Y", "Z"};
-    for (int k = 0; k < 3; ++k) {
-        auto* box = new QDoubleSpinBox(row);
-        box->setObjectName(name + axes[k]);
-        box->setDecimals(6);
-        box->setRange(-kRange, kRange);
-        box->setValue(value[k]);
-        box->setMinimumWidth(90);
-        boxes[std::size_t(k)] = box;
-        h->addWidget(box);
-    }
-    form->addRow(label, row);
+    form->addRow(label, vectorBoxes(this, boxes, name, value));
 }
 
 LoadSpec LoadDialog::load() const {

@@ -11,12 +11,12 @@
 #include <cmath>
 
 #include "analysis_text.h"
+#include "number_boxes.h"
 
 namespace shellforge {
 
 namespace {
 
-constexpr double kRange = 1e15;
 enum KindItem { kFixed, kPinned, kDofs, kSymmetry };
 enum PlaceItem { kOnCurve, kOnPlane };
 enum AxisItem { kX, kY, kZ, kTyped };
@@ -81,24 +81,6 @@ SupportDialog::SupportDialog(const QString& title, const SupportSpec& initial,
     updateEnabled();
 }
 
-QWidget* SupportDialog::vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value) {
-    auto* row = new QWidget(this);
-    auto* h = new QHBoxLayout(row);
-    h->setContentsMargins(0, 0, 0, 0);
-    const char* axes[] = {"X", "Y", "Z"};
-    for (int k = 0; k < 3; ++k) {
-        auto* box = new QDoubleSpinBox(row);
-        box->setObjectName(name + axes[k]);
-        box->setDecimals(6);
-        box->setRange(-kRange, kRange);
-        box->setValue(value[k]);
-        box->setMinimumWidth(90);
-        boxes[std::size_t(k)] = box;
-        h->addWidget(box);
-    }
-    return row;
-}
-
 void SupportDialog::addWhere(const SupportSpec& initial, const std::vector<std::string>& surfaces) {
     m_curve = new QGroupBox(tr("On a curve"), this);
     auto* curve = new QFormLayout(m_curve);
@@ -107,17 +89,17 @@ void SupportDialog::addWhere(const SupportSpec& initial, const std::vector<std::
     for (const std::string& name : surfaces) m_surface->addItem(QString::fromStdString(name));
     m_surface->setCurrentText(QString::fromStdString(initial.surface));
     curve->addRow(tr("Surface"), m_surface);
-    curve->addRow(tr("Near"), vectorRow(m_near, "supportNear", initial.near));
+    curve->addRow(tr("Near"), vectorBoxes(this, m_near, "supportNear", initial.near));
 
     m_plane = new QGroupBox(tr("On a plane"), this);
     auto* plane = new QFormLayout(m_plane);
-    plane->addRow(tr("Point"), vectorRow(m_point, "planePoint", initial.planePoint));
+    plane->addRow(tr("Point"), vectorBoxes(this, m_point, "planePoint", initial.planePoint));
     m_axis = new QComboBox(m_plane);
     m_axis->setObjectName("planeNormalAxis");
     m_axis->addItems({tr("x"), tr("y"), tr("z"), tr("typed")});
     m_axis->setCurrentIndex(axisItem(initial.planeNormal));
     plane->addRow(tr("Normal"), m_axis);
-    plane->addRow(QString(), vectorRow(m_normal, "planeNormal", initial.planeNormal));
+    plane->addRow(QString(), vectorBoxes(this, m_normal, "planeNormal", initial.planeNormal));
 }
 
 void SupportDialog::setNormalFromAxis() {
@@ -161,16 +143,13 @@ std::optional<SupportSpec> SupportDialog::support(QString* error) const {
             s.dofs = *dofs;
         }
     }
-    auto vector = [](const std::array<QDoubleSpinBox*, 3>& boxes) {
-        return Vec3(boxes[0]->value(), boxes[1]->value(), boxes[2]->value());
-    };
     if (m_place->currentIndex() == kOnPlane) {
         s.onPlane = true;
-        s.planePoint = vector(m_point);
-        s.planeNormal = vector(m_normal);
+        s.planePoint = vectorOf(m_point);
+        s.planeNormal = vectorOf(m_normal);
     } else {
         s.surface = m_surface->currentText().toStdString();
-        s.near = vector(m_near);
+        s.near = vectorOf(m_near);
     }
     return s;
 }

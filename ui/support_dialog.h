@@ -31,7 +31,6 @@ public:
     std::optional<SupportSpec> support(QString* error = nullptr) const;
 
 private:
-    QWidget* vectorRow(std::array<QDoubleSpinBox*, 3>& boxes, const QString& name, const Vec3& value);
     void addWhere(const SupportSpec& initial, const std::vector<std::string>& surfaces);
     void updateEnabled();
     void setNormalFromAxis();

@@ -72,4 +72,17 @@ inline int degenerateAxis(const Surface& surface, const Vec2& uv) {
     return -1;
 }
 
+// The straight (u,v) edge between two vertices' parameters: where a parameter does not move the
+// point (a pole, an apex: degenerateAxis) it is taken from the other end, so the edge is the
+// meridian it is in 3D and not a detour through the pole's arbitrary u.
+inline void fixPoles(const Surface& surface, Vec2& a, Vec2& b) {
+    const int da = degenerateAxis(surface, a), db = degenerateAxis(surface, b);
+    for (int k = 0; k < 2; ++k) {
+        if (da == k)
+            a[k] = b[k];
+        else if (db == k)
+            b[k] = a[k];
+    }
+}
+
 }  // namespace shellforge

@@ -2,6 +2,7 @@
 // texts themselves: inp_writer.cpp, bdf_writer.cpp, sesam_writer.cpp; feModelFromMesh is in
 // mesh_writers.cpp, so that writing a mesh does not link every deck writer.
 #include "io/fe_writers.h"
+#include "io/internal/file_extension.h"
 
 #include <cmath>
 #include <limits>
@@ -16,16 +17,7 @@ constexpr const char* kSupportedDecks = ".inp .bdf .fem";
     throw MeshIoError("cannot write " + path + ": " + what);
 }
 
-std::string lowerExtension(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-    std::string ext = path.substr(dot);
-    for (char& c : ext) {
-        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-    }
-    return ext;
-}
+using file_extension::lowerExtension;
 
 bool finite(const Vec3& v) {
     return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "io/fe_writers.h"
+#include "io/internal/file_extension.h"
 #include "io/mesh_io.h"
 
 namespace shellforge {
@@ -383,16 +384,7 @@ std::string writeMsh(const GroupedMesh& g) {
     return out.take();
 }
 
-std::string lowerExtension(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-    std::string ext = path.substr(dot);
-    for (char& c : ext) {
-        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-    }
-    return ext;
-}
+using file_extension::lowerExtension;
 
 }  // namespace
 

@@ -135,13 +135,10 @@ FeSupport curveSupport(const Resolver& r, const SupportSpec& spec, const std::st
 }
 
 FeSupport planeSupport(const Resolver& r, const SupportSpec& spec, const std::string& path) {
-    std::vector<char> used(r.fe.nodes.size(), 0);
-    for (const FeElement& e : r.fe.elements)
-        for (int k = 0; k < nodeCount(e.shape); ++k) used[std::size_t(e.nodes[std::size_t(k)])] = 1;
     FeSupport support;
     const Vec3 normal = spec.planeNormal.normalized();
     for (std::size_t n = 0; n < r.fe.nodes.size(); ++n)
-        if (used[n] && std::abs((r.fe.nodes[n] - spec.planePoint).dot(normal)) <= r.ev.tolerance)
+        if (std::abs((r.fe.nodes[n] - spec.planePoint).dot(normal)) <= r.ev.tolerance)
             support.nodes.push_back(int(n));
     if (support.nodes.empty())
         r.fail(path + ".plane", "no node of this export lies on the plane through " + formatPoint(spec.planePoint) +
@@ -171,19 +168,17 @@ Vec3 centroid(const FeModel& fe, const FeElement& e) {
 // +1 where the element's normal agrees with its surface's S_u x S_v, -1 where it is opposite.
 // Where the two are about perpendicular (the wall of an extruded boss, off the surface) the
 // mesh's own orientation, which the meshers keep along S_u x S_v, decides: +1.
-double surfaceSign(const Resolver& r, int element) {
-    const FeMeshMap::ElementSource& source = r.map.elements[std::size_t(element)];
-    const EvaluatedSurface& s = r.ev.surfaces[std::size_t(source.surface)];
+double surfaceSign(const Evaluation& ev, const FeMeshMap& map, const FeModel& fe, int element) {
+    const FeMeshMap::ElementSource& source = map.elements[std::size_t(element)];
+    const EvaluatedSurface& s = ev.surfaces[std::size_t(source.surface)];
     const auto uv = s.mesh.faceUv(FH(source.faces[0]));
     const Vec2 c = (uv[0] + uv[1] + uv[2]) / 3.0;
-    const Vec3 a = areaVector(r.fe, r.fe.elements[std::size_t(element)]);
+    const Vec3 a = areaVector(fe, fe.elements[std::size_t(element)]);
     const double cosine = a.normalized().dot(s.surface->normal(c.x(), c.y()));
     return cosine < -0.1 ? -1.0 : 1.0;
 }
 
-bool regionKept(const Evaluation& ev, const FeMeshMap::ElementSource& source) {
-    return !ev.surfaces[std::size_t(source.surface)].mesh.regions()[std::size_t(source.region)].removed;
-}
+double surfaceSign(const Resolver& r, int element) { return surfaceSign(r.ev, r.map, r.fe, element); }
 
 FeLoad pressureLoad(const Resolver& r, const LoadSpec& spec, const std::string& path) {
     const int s = r.surfaceIndex(spec.surface, path + ".surface");
@@ -302,7 +297,7 @@ FeLoad hydrostaticLoad(const Resolver& r, const LoadSpec& spec) {
     load.kind = FeLoadKind::Hydrostatic;
     const std::vector<double> side = waterSides(r, spec.waterLevel);
     for (std::size_t e = 0; e < r.fe.elements.size(); ++e) {
-        if (side[e] == 0.0 || !regionKept(r.ev, r.map.elements[e])) continue;
+        if (side[e] == 0.0) continue;
         const double depth = meanDepth(r.fe, r.fe.elements[e], spec.waterLevel);
         if (depth <= 0) continue;
         // The sea pushes from its side onto the shell: against the normal when the sea is on
@@ -332,14 +327,11 @@ FeLoad gravityLoad(const Resolver& r, const LoadSpec& spec, const std::string& p
 }
 
 FeLoad forceLoad(const Resolver& r, const LoadSpec& spec, const std::string& path) {
-    std::vector<char> used(r.fe.nodes.size(), 0);
-    for (const FeElement& e : r.fe.elements)
-        for (int k = 0; k < nodeCount(e.shape); ++k) used[std::size_t(e.nodes[std::size_t(k)])] = 1;
     int nearest = -1;
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t n = 0; n < r.fe.nodes.size(); ++n) {
         const double d = (r.fe.nodes[n] - spec.point).norm();
-        if (used[n] && d < best) best = d, nearest = int(n);
+        if (d < best) best = d, nearest = int(n);
     }
     if (nearest < 0) r.fail(path, "the export has no node to apply the force at");
     FeLoad load;
@@ -392,14 +384,18 @@ void resolveAnalysis(const Model& model, const Evaluation& evaluation, const FeM
     fe.cases = std::move(cases);
 }
 
-AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluation, const std::string& fileName) {
+ResolvedAnalysis resolveModelAnalysis(const Model& model, const Evaluation& evaluation, const std::string& fileName) {
+    ResolvedAnalysis resolved;
+    if (!model.analysis) return resolved;
+    resolved.fe = assembleFeMesh(model, evaluation, {}, ElementShape::Tri3, fileName, &resolved.map);
+    resolveAnalysis(model, evaluation, resolved.map, resolved.fe, fileName);
+    return resolved;
+}
+
+AnalysisSummary summarizeAnalysis(const ResolvedAnalysis& resolved) {
     AnalysisSummary summary;
-    if (!model.analysis) return summary;
-    FeMeshMap map;
-    FeModel fe = assembleFeMesh(model, evaluation, {}, ElementShape::Tri3, fileName, &map);
-    resolveAnalysis(model, evaluation, map, fe, fileName);
-    for (const FeSupport& s : fe.supports) summary.supports.push_back({s.name, s.nodes.size()});
-    for (const FeLoadCase& c : fe.cases) {
+    for (const FeSupport& s : resolved.fe.supports) summary.supports.push_back({s.name, s.nodes.size()});
+    for (const FeLoadCase& c : resolved.fe.cases) {
         AnalysisSummary::Case out{c.name, {}, Vec3::Zero()};
         for (const FeLoad& l : c.loads) {
             out.loadTotals.push_back(l.total);
@@ -410,35 +406,41 @@ AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluati
     return summary;
 }
 
-AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, std::size_t caseIndex,
-                                const std::string& fileName) {
+AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluation, const std::string& fileName) {
+    return summarizeAnalysis(resolveModelAnalysis(model, evaluation, fileName));
+}
+
+AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, const ResolvedAnalysis& resolved,
+                                std::size_t caseIndex) {
     AnalysisPicture picture;
     if (!model.analysis) return picture;
-    FeMeshMap map;
-    FeModel fe = assembleFeMesh(model, evaluation, {}, ElementShape::Tri3, fileName, &map);
-    resolveAnalysis(model, evaluation, map, fe, fileName);
+    const FeModel& fe = resolved.fe;
     for (const FeSupport& s : fe.supports) {
         std::vector<Vec3> points;
         for (int n : s.nodes) points.push_back(fe.nodes[std::size_t(n)]);
         picture.supportPoints.push_back(std::move(points));
     }
     if (caseIndex >= fe.cases.size()) return picture;
-    const Resolver r{model, evaluation, map, fe, fileName};
     std::vector<double> pressure(fe.elements.size(), 0.0);
     const LoadCaseSpec& spec = model.analysis->cases[caseIndex];
     for (std::size_t l = 0; l < spec.loads.size(); ++l) {
         const FeLoad& load = fe.cases[caseIndex].loads[l];
         if (spec.loads[l].kind == LoadKind::Hydrostatic) picture.waterLevels.push_back(spec.loads[l].waterLevel);
         for (const FeElementPressure& p : load.pressures)
-            pressure[std::size_t(p.element)] += p.value * surfaceSign(r, p.element);
+            pressure[std::size_t(p.element)] += p.value * surfaceSign(evaluation, resolved.map, fe, p.element);
         picture.total += load.total;
     }
     for (std::size_t e = 0; e < fe.elements.size(); ++e) {
         if (pressure[e] == 0.0) continue;
-        for (int face : map.elements[e].faces)
-            if (face >= 0) picture.pressures.push_back({map.elements[e].surface, face, pressure[e]});
+        for (int face : resolved.map.elements[e].faces)
+            if (face >= 0) picture.pressures.push_back({resolved.map.elements[e].surface, face, pressure[e]});
     }
     return picture;
+}
+
+AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, std::size_t caseIndex,
+                                const std::string& fileName) {
+    return analysisPicture(model, evaluation, resolveModelAnalysis(model, evaluation, fileName), caseIndex);
 }
 
 void writeExport(const Model& model, const Evaluation& evaluation, const ExportSpec& spec, const std::string& path,

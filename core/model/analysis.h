@@ -37,6 +37,16 @@ struct AnalysisSummary {
 AnalysisSummary summarizeAnalysis(const Model& model, const Evaluation& evaluation,
                                   const std::string& fileName);
 
+// The analysis resolved once on the Tri3 assembly of all surfaces, for the summary and the
+// picture both (the GUI asks for both after every edit). Empty without an analysis section;
+// throws ModelError as resolveAnalysis does.
+struct ResolvedAnalysis {
+    FeModel fe;
+    FeMeshMap map;
+};
+ResolvedAnalysis resolveModelAnalysis(const Model& model, const Evaluation& evaluation, const std::string& fileName);
+AnalysisSummary summarizeAnalysis(const ResolvedAnalysis& resolved);
+
 // What the viewport draws of the analysis: the nodes each support holds, the pressure of one
 // load case on every kept face (its pressure and hydrostatic loads summed; positive along the
 // surface's S_u x S_v, the side it pushes towards), and the water planes of its hydrostatic loads.
@@ -55,6 +65,9 @@ struct AnalysisPicture {
 // `caseIndex` past the last case gives the supports only.
 AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, std::size_t caseIndex,
                                 const std::string& fileName);
+// The same from a resolution of `model` on `evaluation`; never throws.
+AnalysisPicture analysisPicture(const Model& model, const Evaluation& evaluation, const ResolvedAnalysis& resolved,
+                                std::size_t caseIndex);
 
 // Writes export `spec` of `model` to `path`: solver decks (.inp .bdf .fem) through
 // assembleFeMesh + resolveAnalysis + writeFeModel, the other formats through flattenSurfaces +

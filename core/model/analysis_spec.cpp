@@ -99,30 +99,33 @@ LoadSpec readLoad(const Reader& r, const Json& j, const std::string& path, const
     r.expectObject(j, path);
     const std::string kind = r.string(r.required(j, path, "load"), Reader::child(path, "load"));
     LoadSpec l;
-    if (kind == "pressure") {
-        l.kind = LoadKind::Pressure;
-        r.onlyKeys(j, path, {"load", "surface", "near", "value"});
-        l.surface = readSurfaceName(r, r.required(j, path, "surface"), Reader::child(path, "surface"), model);
-        if (j.contains("near")) l.near = r.vec3(j, path, "near");
-        l.value = r.number(j, path, "value");
-    } else if (kind == "hydrostatic") {
-        l.kind = LoadKind::Hydrostatic;
-        r.onlyKeys(j, path, {"load", "water_level", "density", "g"});
-        l.waterLevel = r.number(j, path, "water_level");
-        if (j.contains("density")) l.density = r.positive(j, path, "density");
-        if (j.contains("g")) l.g = r.positive(j, path, "g");
-    } else if (kind == "gravity") {
-        l.kind = LoadKind::Gravity;
-        r.onlyKeys(j, path, {"load", "acceleration"});
-        if (j.contains("acceleration")) l.acceleration = r.vec3(j, path, "acceleration");
-        if (!(l.acceleration.norm() > 0.0)) r.fail(Reader::child(path, "acceleration"), "must not be the zero vector");
-    } else if (kind == "force") {
-        l.kind = LoadKind::Force;
-        r.onlyKeys(j, path, {"load", "point", "value"});
-        l.point = r.vec3(j, path, "point");
-        l.force = r.vec3(j, path, "value");
-    } else {
+    const std::optional<LoadKind> known = kindFromName<LoadKind>(kind);
+    if (!known)
         r.fail(Reader::child(path, "load"), "expected \"pressure\", \"hydrostatic\", \"gravity\" or \"force\", got \"" + kind + "\"");
+    l.kind = *known;
+    switch (l.kind) {
+        case LoadKind::Pressure:
+            r.onlyKeys(j, path, {"load", "surface", "near", "value"});
+            l.surface = readSurfaceName(r, r.required(j, path, "surface"), Reader::child(path, "surface"), model);
+            if (j.contains("near")) l.near = r.vec3(j, path, "near");
+            l.value = r.number(j, path, "value");
+            break;
+        case LoadKind::Hydrostatic:
+            r.onlyKeys(j, path, {"load", "water_level", "density", "g"});
+            l.waterLevel = r.number(j, path, "water_level");
+            if (j.contains("density")) l.density = r.positive(j, path, "density");
+            if (j.contains("g")) l.g = r.positive(j, path, "g");
+            break;
+        case LoadKind::Gravity:
+            r.onlyKeys(j, path, {"load", "acceleration"});
+            if (j.contains("acceleration")) l.acceleration = r.vec3(j, path, "acceleration");
+            if (!(l.acceleration.norm() > 0.0)) r.fail(Reader::child(path, "acceleration"), "must not be the zero vector");
+            break;
+        case LoadKind::Force:
+            r.onlyKeys(j, path, {"load", "point", "value"});
+            l.point = r.vec3(j, path, "point");
+            l.force = r.vec3(j, path, "value");
+            break;
     }
     return l;
 }
@@ -200,25 +203,22 @@ Json supportJson(const SupportSpec& s) {
 
 Json loadJson(const LoadSpec& l) {
     Json j;
+    j["load"] = kindName(l.kind);
     switch (l.kind) {
         case LoadKind::Pressure:
-            j["load"] = "pressure";
             j["surface"] = l.surface;
             if (l.near) j["near"] = pointJson(*l.near);
             j["value"] = l.value;
             break;
         case LoadKind::Hydrostatic:
-            j["load"] = "hydrostatic";
             j["water_level"] = l.waterLevel;
             j["density"] = l.density;
             j["g"] = l.g;
             break;
         case LoadKind::Gravity:
-            j["load"] = "gravity";
             j["acceleration"] = pointJson(l.acceleration);
             break;
         case LoadKind::Force:
-            j["load"] = "force";
             j["point"] = pointJson(l.point);
             j["value"] = pointJson(l.force);
             break;

@@ -17,19 +17,6 @@ namespace shellforge {
 namespace {
 using namespace mesh_handles;
 
-// The edge (u,v) between two ends of a surface: where a parameter does not move the point (a
-// pole, an apex: degenerateAxis) it is taken from the other end, so the edge is the meridian it
-// is in 3D and not a detour through the pole's arbitrary u.
-void fixPoles(const Surface& surface, Vec2& a, Vec2& b) {
-    const int da = degenerateAxis(surface, a), db = degenerateAxis(surface, b);
-    for (int k = 0; k < 2; ++k) {
-        if (da == k)
-            a[k] = b[k];
-        else if (db == k)
-            b[k] = a[k];
-    }
-}
-
 // Whether mesh vertices lie on their exact surface: (u,v) finite (an extrusion gives its
 // vertices off the surface NaN) and S(u,v) at the vertex within the tolerance. Evaluated once
 // per vertex asked about.

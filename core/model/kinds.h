@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "io/fe_model.h"
+#include "mesh/region_attributes.h"
 #include "ops/extrude_direction.h"
 
 namespace shellforge {
@@ -17,6 +18,9 @@ namespace shellforge {
 enum class CurveKind { Line, Arc, Polyline, Spline, Bezier, Nurbs };
 
 enum class SurfaceKind { Coons, Plane, Cylinder, Cone, Sphere, Torus, Nurbs };
+
+// The loads of a model's "analysis" section (model.h: LoadSpec).
+enum class LoadKind { Pressure, Hydrostatic, Gravity, Force };
 
 // KindNames<Kind>::table: every enumerator with its file word, in the order messages list them.
 template <class Kind>
@@ -62,6 +66,24 @@ struct KindNames<ElementShape> {
         {ElementShape::Tri6, "tri6"},
         {ElementShape::Quad4, "quad4"},
         {ElementShape::Quad8, "quad8"},
+    }};
+};
+
+template <>
+struct KindNames<LoadKind> {
+    static constexpr std::array<std::pair<LoadKind, std::string_view>, 4> table{{
+        {LoadKind::Pressure, "pressure"},
+        {LoadKind::Hydrostatic, "hydrostatic"},
+        {LoadKind::Gravity, "gravity"},
+        {LoadKind::Force, "force"},
+    }};
+};
+
+template <>
+struct KindNames<WettedSide> {
+    static constexpr std::array<std::pair<WettedSide, std::string_view>, 2> table{{
+        {WettedSide::Normal, "normal"},
+        {WettedSide::Opposite, "opposite"},
     }};
 };
 

@@ -103,8 +103,6 @@ struct SupportSpec {
     bool operator==(const SupportSpec&) const = default;
 };
 
-enum class LoadKind { Pressure, Hydrostatic, Gravity, Force };
-
 struct LoadSpec {
     LoadKind kind = LoadKind::Pressure;
     std::string surface;                 // Pressure

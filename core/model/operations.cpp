@@ -83,9 +83,9 @@ SetAttributesSpec readSpec(std::type_identity<SetAttributesSpec>, const Reader& 
     if (a.contains("wetted")) {
         const std::string wp = Reader::child(ap, "wetted");
         const std::string side = r.string(a["wetted"], wp);
-        if (side == "normal") o.attributes.wetted = WettedSide::Normal;
-        else if (side == "opposite") o.attributes.wetted = WettedSide::Opposite;
-        else r.fail(wp, "expected \"normal\" (the sea on the side of S_u x S_v) or \"opposite\", got \"" + side + "\"");
+        o.attributes.wetted = kindFromName<WettedSide>(side);
+        if (!o.attributes.wetted)
+            r.fail(wp, "expected \"normal\" (the sea on the side of S_u x S_v) or \"opposite\", got \"" + side + "\"");
     }
     return o;
 }
@@ -97,7 +97,7 @@ void writeSpec(const SetAttributesSpec& o, Json& j) {
     if (o.attributes.material) a["material"] = *o.attributes.material;
     if (o.attributes.thickness) a["thickness"] = *o.attributes.thickness;
     if (o.attributes.offset) a["offset"] = *o.attributes.offset;
-    if (o.attributes.wetted) a["wetted"] = *o.attributes.wetted == WettedSide::Normal ? "normal" : "opposite";
+    if (o.attributes.wetted) a["wetted"] = kindName(*o.attributes.wetted);
     j["attributes"] = a;
 }
 

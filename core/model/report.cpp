@@ -84,7 +84,7 @@ Json surfaceJson(const EvaluatedSurface& s) {
         if (r.attributes.material) attributes["material"] = *r.attributes.material;
         if (r.attributes.thickness) attributes["thickness"] = *r.attributes.thickness;
         if (r.attributes.offset) attributes["offset"] = *r.attributes.offset;
-        if (r.attributes.wetted) attributes["wetted"] = *r.attributes.wetted == WettedSide::Normal ? "normal" : "opposite";
+        if (r.attributes.wetted) attributes["wetted"] = kindName(*r.attributes.wetted);
         j["attributes"] = attributes;
         regions.push_back(j);
     }
@@ -101,16 +101,6 @@ Json surfaceJson(const EvaluatedSurface& s) {
 
 Json vecJson(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
-std::string_view loadName(LoadKind kind) {
-    switch (kind) {
-        case LoadKind::Pressure: return "pressure";
-        case LoadKind::Hydrostatic: return "hydrostatic";
-        case LoadKind::Gravity: return "gravity";
-        case LoadKind::Force: return "force";
-    }
-    return "?";
-}
-
 // Per support the nodes it holds, per load case each load's resultant and the case's: what the
 // analyst checks equilibrium against before running the solver.
 Json analysisJson(const AnalysisSpec& spec, const AnalysisSummary& summary) {
@@ -120,7 +110,7 @@ Json analysisJson(const AnalysisSpec& spec, const AnalysisSummary& summary) {
     for (std::size_t c = 0; c < summary.cases.size(); ++c) {
         Json loads = Json::array();
         for (std::size_t l = 0; l < summary.cases[c].loadTotals.size(); ++l)
-            loads.push_back(Json{{"load", loadName(spec.cases.at(c).loads.at(l).kind)},
+            loads.push_back(Json{{"load", kindName(spec.cases.at(c).loads.at(l).kind)},
                                  {"total_force", vecJson(summary.cases[c].loadTotals[l])}});
         cases.push_back(Json{{"name", summary.cases[c].name}, {"loads", loads},
                              {"total_force", vecJson(summary.cases[c].total)}});

@@ -92,18 +92,8 @@ struct Point {
     Simplex s[2];  // the lowest simplex of A, of B, it lies on
 };
 
-// Straight edge in (u,v) between two vertices' parameters; at a pole (a parameter that does
-// not move the point there, degenerateAxis) that parameter is taken from the other end, so the
-// edge is the meridian it is in 3D.
-inline void fixPoles(const Side& s, Vec2& a, Vec2& b) {
-    const int da = degenerateAxis(*s.surface, a), db = degenerateAxis(*s.surface, b);
-    for (int k = 0; k < 2; ++k) {
-        if (da == k)
-            a[k] = b[k];
-        else if (db == k)
-            b[k] = a[k];
-    }
-}
+// fixPoles (geometry/chart.h) on a side's surface.
+inline void fixPoles(const Side& s, Vec2& a, Vec2& b) { fixPoles(*s.surface, a, b); }
 
 struct FaceFrame {
     std::array<VH, 3> v;
