@@ -18,8 +18,9 @@ shellforge_core_part(shellforge_geometry
   geometry/nurbs_surface.cpp
   geometry/coons.cpp
   geometry/lines.cpp
-  geometry/stroke.cpp)
-target_link_libraries(shellforge_geometry PUBLIC Eigen3::Eigen)
+  geometry/stroke.cpp
+  geometry/predicates.cpp)
+target_link_libraries(shellforge_geometry PUBLIC Eigen3::Eigen PRIVATE Boost::boost)
 
 shellforge_core_part(shellforge_io
   io/atomic_file.cpp

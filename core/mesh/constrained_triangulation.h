@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "geometry/error.h"
+#include "geometry/predicates.h"  // orientation, inCircle: the triangulator's exact predicates
 #include "geometry/types.h"
 
 namespace shellforge {
@@ -37,12 +38,5 @@ public:
 // `domain` is only read. O(n log n) expected for n points in general position (Hilbert-curve
 // insertion order), plus per boundary or constraint edge the triangles it crosses.
 std::vector<std::array<int, 3>> triangulateDomain(const PlanarDomain& domain);
-
-// Exact predicates (sign of the determinant): > 0 if c is left of a->b / d inside the circle
-// through counter-clockwise a, b, c; 0 when collinear / cocircular. Floating point with an
-// error bound first, exact integer arithmetic when the bound does not decide. Throw
-// std::domain_error on a non-finite coordinate.
-int orientation(const Vec2& a, const Vec2& b, const Vec2& c);
-int inCircle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
 
 }  // namespace shellforge

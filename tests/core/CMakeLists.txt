@@ -1,5 +1,5 @@
 shellforge_core_test(test_geometry shellforge_geometry test_curves.cpp test_surfaces.cpp test_chart.cpp
-  test_lines.cpp test_stroke.cpp)
+  test_lines.cpp test_stroke.cpp test_predicates.cpp)
 shellforge_core_test(test_io shellforge_io test_mesh_io.cpp)
 shellforge_core_test(test_mesh shellforge_mesh test_shell_mesh.cpp test_structured_mesh.cpp test_face_index.cpp test_quality.cpp
   test_constrained_triangulation.cpp)
