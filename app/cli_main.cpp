@@ -162,6 +162,7 @@ int runModel(const Options& o) {
     const double total = secondsSince(t0);
     writeFileAtomically(reportPath.string(), reportJson(model, ev, written, total, analysis));
     // Warnings go to stderr even with --quiet: a regression run must not miss them.
+    for (const auto& w : importWarnings(ev)) std::cerr << "warning: " << o.input << ": " << w << "\n";
     for (const auto& w : operationWarnings(ev)) std::cerr << "warning: " << o.input << ": " << w << "\n";
 
     if (!o.quiet) {

@@ -39,7 +39,8 @@ shellforge_core_part(shellforge_mesh
   mesh/face_index.cpp
   mesh/mesh_checkpoint.cpp
   mesh/quality.cpp
-  mesh/constrained_triangulation.cpp)
+  mesh/constrained_triangulation.cpp
+  mesh/facet_shell.cpp)
 target_link_libraries(shellforge_mesh PUBLIC shellforge_geometry OpenMeshCore PRIVATE Boost::boost)
 
 # Operations on meshed surfaces: intersection and trimming (Coelho, Gattass and de Figueiredo),

@@ -220,11 +220,17 @@ void DocumentSession::applyModel(const Model& model) {
 bool DocumentSession::evaluateDocument() {
     const bool ok = m_document.evaluate();
     const std::size_t run = std::size_t(m_document.lastStats().operationsRun);
+    if (ok && m_document.lastStats().surfacesMeshed > 0) {
+        // A faceted file read again: its repairs and defects, as the CLI prints them.
+        m_newWarnings.clear();
+        for (const std::string& w : importWarnings(*m_document.evaluation()))
+            m_newWarnings.push_back(QString::fromStdString(m_document.options().fileName + ": " + w));
+    }
     if (ok && run > 0) {
         // evaluate() re-runs the operations from the first invalid one to the last: those
         // are the ones this evaluation produced warnings for.
         const Evaluation& ev = *m_document.evaluation();
-        m_newWarnings.clear();
+        if (m_document.lastStats().surfacesMeshed == 0) m_newWarnings.clear();
         for (const std::string& w : operationWarnings(ev, ev.operations.size() - run))
             m_newWarnings.push_back(QString::fromStdString(m_document.options().fileName + ": " + w));
     }

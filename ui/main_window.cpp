@@ -276,6 +276,16 @@ void MainWindow::createActions() {
                "(*.fem);;VTK legacy (*.vtk);;Wavefront OBJ (*.obj);;STL (*.stl)"));
         if (!path.isEmpty()) exportMesh(path);
     });
+    m_importAction = new QAction(tr("&Import faceted file…"), this);
+    m_importAction->setObjectName("actionImport");
+    m_importAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_I));
+    m_importAction->setStatusTip(tr("Add an STL, OBJ, OFF, PLY, VRML or DXF file as a faceted surface"));
+    connect(m_importAction, &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getOpenFileName(
+            this, tr("Import faceted file"), QFileInfo(m_session->filePath()).absolutePath(),
+            tr("Faceted files (*.stl *.obj *.off *.ply *.wrl *.dxf);;All files (*)"));
+        if (!path.isEmpty()) importFacetedFile(path);
+    });
     m_quitAction = new QAction(tr("&Quit"), this);
     m_quitAction->setObjectName("actionQuit");
     // Spelled out: QKeySequence::Quit has no binding on Windows.
@@ -335,6 +345,7 @@ void MainWindow::createMenus() {
     file->addAction(m_saveAction);
     file->addAction(m_saveAsAction);
     file->addSeparator();
+    file->addAction(m_importAction);
     file->addAction(m_exportAction);
     file->addSeparator();
     file->addAction(m_quitAction);
@@ -437,6 +448,30 @@ bool MainWindow::openFile(const QString& path) {
     }
     addRecentFile(QFileInfo(path).absoluteFilePath());
     return true;
+}
+
+bool MainWindow::importFacetedFile(const QString& path) {
+    const QFileInfo info(path);
+    const Model& model = m_session->document().model();
+    // A name of the file's stem that no surface has yet: hull, hull_2, ...
+    std::string stem = info.completeBaseName().toStdString();
+    if (stem.empty()) stem = "mesh";
+    std::string name = stem;
+    for (int k = 2; modelHasSurface(model, name); ++k) name = stem + "_" + std::to_string(k);
+    SurfaceSpec surface;
+    surface.name = name;
+    surface.kind = SurfaceKind::Mesh;
+    const QString modelFile = m_session->filePath();
+    surface.file = (modelFile.isEmpty() ? info.absoluteFilePath()
+                                        : QFileInfo(modelFile).absoluteDir().relativeFilePath(info.absoluteFilePath()))
+                       .toStdString();
+    const bool ok = m_session->editIfItEvaluates(tr("Import %1").arg(info.fileName()),
+                                                 [&](EditableDocument& d) { d.addSurface(surface); });
+    if (!ok) {
+        m_messagesDock->show();
+        m_messagesDock->raise();
+    }
+    return ok;
 }
 
 bool MainWindow::saveFile(const QString& path) {

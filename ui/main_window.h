@@ -64,6 +64,10 @@ public:
     // Format from the extension: obj, stl, vtk, msh, or a solver deck (inp, bdf, fem), whose
     // element shape is `elements`, or, when not given, asked for (askElementShape).
     bool exportMesh(const QString& path, std::optional<ElementShape> elements = std::nullopt);
+    // Adds the faceted file at `path` (STL, OBJ, OFF, PLY, VRML, DXF) as a surface of kind mesh,
+    // named after the file, its path relative to the model file's folder when the model has
+    // one. Refused (messages panel, nothing changed) when the file cannot be read.
+    bool importFacetedFile(const QString& path);
     void newFile();
 
     void setTool(Tool tool);
@@ -154,6 +158,7 @@ private:
     QAction* m_saveAction = nullptr;
     QAction* m_saveAsAction = nullptr;
     QAction* m_exportAction = nullptr;
+    QAction* m_importAction = nullptr;
     QAction* m_undoAction = nullptr;
     QAction* m_redoAction = nullptr;
     QAction* m_deleteAction = nullptr;

@@ -33,6 +33,15 @@ QString operationDetail(const OperationSpec& spec) {
             [](const RemoveRegionSpec& op) {
                 return QString::fromStdString(op.surface) + ModelTree::tr(" near ") + point(op.near);
             },
+            [](const KeepRegionSpec& op) {
+                return QString::fromStdString(op.surface) + ModelTree::tr(" near ") + point(op.near);
+            },
+            [](const BooleanSpec& op) {
+                const char* sign = op.operation == BooleanKind::Union          ? " u "
+                                   : op.operation == BooleanKind::Intersection ? " n "
+                                                                               : " - ";
+                return QString::fromStdString(op.result + " = " + op.surfaces[0] + sign + op.surfaces[1]);
+            },
             [](const SetAttributesSpec& op) {
                 return QString::fromStdString(op.surface) + ModelTree::tr(" near ") + point(op.near);
             },

@@ -183,7 +183,7 @@ void PropertiesPanel::addSurfaceFields(const std::string& name) {
         for (int k = 0; k < 4; ++k)
             m_form->addRow(tr("Boundary %1").arg(sides[k]),
                            new QLabel(qs(s.boundary[std::size_t(k)]), m_content));
-    } else {
+    } else if (s.kind != SurfaceKind::Mesh) {
         auto* row = new QWidget(m_content);
         auto* h = new QHBoxLayout(row);
         h->setContentsMargins(0, 0, 0, 0);
@@ -264,6 +264,16 @@ void PropertiesPanel::addSurfaceFields(const std::string& name) {
                 addScalar(tr("minor radius"), "minor_radius", s.minorRadius, tiny);
             }
             break;
+        case SurfaceKind::Mesh: {
+            const MeshTransform t = s.transform.value_or(MeshTransform{});
+            m_form->addRow(tr("File"), new QLabel(qs(s.file), m_content));
+            addVector(tr("translate"), "translate", t.translate);
+            addScalar(tr("scale"), "scale", t.scale, tiny);
+            addScalar(tr("rotation (deg)"), "rotate_deg", t.rotateDeg, -360.0);
+            addVector(tr("rotation axis"), "rotate_axis", t.rotateAxis);
+            addVector(tr("rotation centre"), "rotate_center", t.rotateCenter);
+            break;
+        }
         case SurfaceKind::Nurbs:
             m_form->addRow(tr("Degree"),
                            new QLabel(tr("%1 x %2").arg(s.degree[0]).arg(s.degree[1]), m_content));
@@ -360,6 +370,15 @@ void PropertiesPanel::addOperationFields(int index) {
                    [&](const RemoveRegionSpec& op) {
                        label(tr("Surface"), qs(op.surface));
                        label(tr("Near"), pointText(op.near));
+                   },
+                   [&](const KeepRegionSpec& op) {
+                       label(tr("Surface"), qs(op.surface));
+                       label(tr("Near"), pointText(op.near));
+                   },
+                   [&](const BooleanSpec& op) {
+                       label(tr("Boolean"), qs(kindName(op.operation)));
+                       label(tr("Surfaces"), qs(op.surfaces[0]) + ", " + qs(op.surfaces[1]));
+                       label(tr("Result"), qs(op.result));
                    },
                    [&](const SetAttributesSpec& op) {
                        label(tr("Surface"), qs(op.surface));

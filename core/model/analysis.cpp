@@ -171,6 +171,7 @@ Vec3 centroid(const FeModel& fe, const FeElement& e) {
 double surfaceSign(const Evaluation& ev, const FeMeshMap& map, const FeModel& fe, int element) {
     const FeMeshMap::ElementSource& source = map.elements[std::size_t(element)];
     const EvaluatedSurface& s = ev.surfaces[std::size_t(source.surface)];
+    if (!s.surface) return 1.0;  // faceted: the facet's own normal is the surface's
     const auto uv = s.mesh.faceUv(FH(source.faces[0]));
     const Vec2 c = (uv[0] + uv[1] + uv[2]) / 3.0;
     const Vec3 a = areaVector(fe, fe.elements[std::size_t(element)]);

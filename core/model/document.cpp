@@ -6,6 +6,8 @@
 #include <unordered_map>
 
 #include "geometry/stopwatch.h"
+#include "io/facet_readers.h"
+#include "mesh/facet_shell.h"
 #include "mesh/structured_mesh.h"
 #include "model/internal/flat_surfaces.h"
 #include "ops/intersection_curves.h"
@@ -56,7 +58,8 @@ std::vector<double> curveNodes(const CurveSpec& spec, const Curve& curve) {
 // Every kind but coons.
 std::shared_ptr<const Surface> buildPrimitive(const SurfaceSpec& s, double tol) {
     switch (s.kind) {
-        case SurfaceKind::Coons: break;
+        case SurfaceKind::Coons:
+        case SurfaceKind::Mesh: break;
         case SurfaceKind::Plane: return makePlane(s.origin, s.u, s.v, tol);
         case SurfaceKind::Cylinder: return makeCylinder(s.center, s.axis, s.radius, s.height, s.anglesDeg, tol);
         case SurfaceKind::Cone: return makeCone(s.center, s.axis, s.coneRadius[0], s.coneRadius[1], s.height, tol);
@@ -69,7 +72,26 @@ std::shared_ptr<const Surface> buildPrimitive(const SurfaceSpec& s, double tol) 
             return makeNurbsSurface(s.degree[0], s.degree[1], s.control, weights, s.knotsU, s.knotsV, tol);
         }
     }
-    throw GeometryError("a Coons patch is not a primitive");
+    throw GeometryError("a Coons patch or a faceted surface is not a primitive");
+}
+
+// A faceted surface's file, relative to the model file's folder unless absolute.
+std::string facetFilePath(const SurfaceSpec& s, const std::string& modelFile) {
+    if (s.file.empty() || s.file.front() == '/') return s.file;
+    const auto slash = modelFile.find_last_of('/');
+    return slash == std::string::npos ? s.file : modelFile.substr(0, slash + 1) + s.file;
+}
+
+// Reads, places and repairs a faceted surface's file. The readers' and the repair's errors
+// name the file; the caller adds the model file and the surface's path.
+void buildFacetedSurface(const SurfaceSpec& s, const std::string& modelFile, double tolerance,
+                         EvaluatedSurface& out) {
+    PolygonSoup soup = readPolygonSoup(facetFilePath(s, modelFile));
+    if (s.transform)
+        for (Vec3& p : soup.points) p = s.transform->apply(p);
+    RepairedFacets repaired = repairFacets(soup, s.weldTolerance.value_or(tolerance));
+    out.mesh = buildFacetShell(repaired.mesh).mesh;
+    out.import = std::make_shared<const FacetImportReport>(std::move(repaired.report));
 }
 
 // Spec-level checks, so that they are refused before anything is built or allocated.
@@ -143,6 +165,12 @@ OperationResult apply(const RemoveRegionSpec& op, OperationRun& run) {
     return {};
 }
 
+OperationResult apply(const KeepRegionSpec& op, OperationRun& run) {
+    const Region& kept = regionNear(op.surface, op.near, run);
+    for (Region& r : run.ev.findSurface(op.surface)->mesh.regions()) r.removed = r.id != kept.id;
+    return {};
+}
+
 OperationResult apply(const SetAttributesSpec& op, OperationRun& run) {
     Region& region = regionNear(op.surface, op.near, run);
     if (op.attributes.material) region.attributes.material = op.attributes.material;
@@ -150,6 +178,59 @@ OperationResult apply(const SetAttributesSpec& op, OperationRun& run) {
     if (op.attributes.offset) region.attributes.offset = op.attributes.offset;
     if (op.attributes.wetted) region.attributes.wetted = op.attributes.wetted;
     return {};
+}
+
+// A faceted mesh imprinted along its curves with another: the new faces take the attributes and
+// the removed flag of the region their source face was in; regions are found anew between the
+// curves (and the mesh's borders).
+ShellMesh reimprinted(const ShellMesh& before, const FacetMesh& imprinted, const std::vector<int>& source,
+                      const std::vector<int>& sourceRegion, const std::vector<std::array<int, 2>>& curves) {
+    FacetShellOptions options;
+    options.trimmingEdges = &curves;
+    ShellMesh after = buildFacetShell(imprinted, options).mesh;
+    std::vector<bool> set(after.regions().size(), false);
+    for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
+        const auto r = std::size_t(after.faceRegion(after.mesh().face_handle(int(t))));
+        if (set[r]) continue;
+        const Region& old = before.regions()[std::size_t(sourceRegion[std::size_t(source[t])])];
+        after.regions()[r].attributes = old.attributes;
+        after.regions()[r].removed = old.removed;
+        set[r] = true;
+    }
+    return after;
+}
+
+// Two faceted surfaces imprinted on each other (mesh_boolean's imprint), every live face
+// included (removed regions stay removed); each region classified against the other mesh.
+// Both meshes are replaced only when everything succeeded.
+OperationResult intersectFaceted(EvaluatedSurface& a, EvaluatedSurface& b, OperationRun& run) {
+    std::vector<int> regionA, regionB;
+    const FacetMesh fa = keptFacets(a.mesh, &regionA, true), fb = keptFacets(b.mesh, &regionB, true);
+    const ImprintedPair pair = imprintMeshes(fa, fb);
+    ShellMesh newA = reimprinted(a.mesh, pair.a, pair.sourceA, regionA, pair.curveEdges);
+    ShellMesh newB = reimprinted(b.mesh, pair.b, pair.sourceB, regionB, pair.curveEdges);
+    FacetIntersectOutcome out;
+    out.curves = pair.curveCount;
+    out.splitTrianglesA = pair.splitTrianglesA;
+    out.splitTrianglesB = pair.splitTrianglesB;
+    out.times = pair.times;
+    auto sides = [](const ShellMesh& mesh, const FacetMesh& imprinted, const std::vector<Coincidence>& coincident,
+                    const FacetMesh& other) {
+        MeshRegions regions;
+        regions.regionCount = int(mesh.regions().size());
+        for (std::size_t t = 0; t < imprinted.triangles.size(); ++t)
+            regions.regionOfTriangle.push_back(mesh.faceRegion(mesh.mesh().face_handle(int(t))));
+        return classifyRegions(imprinted, regions, coincident, other);
+    };
+    out.sideA = sides(newA, pair.a, pair.coincidentA, fb);
+    out.sideB = sides(newB, pair.b, pair.coincidentB, fa);
+    if (pair.curveCount == 0)
+        out.warnings.push_back("surfaces \"" + a.name + "\" and \"" + b.name + "\" do not intersect: no curve");
+    a.mesh = std::move(newA);
+    b.mesh = std::move(newB);
+    OperationResult result;
+    result.facetIntersect = std::move(out);
+    return result;
 }
 
 OperationResult apply(const IntersectSpec& op, OperationRun& run) {
@@ -161,6 +242,12 @@ OperationResult apply(const IntersectSpec& op, OperationRun& run) {
                                          std::to_string(*s->extrudedBy) +
                                          "]: its mesh is no longer on its surface and cannot be intersected (intersect before extruding)");
     }
+    if (!a->surface && !b->surface) return intersectFaceted(*a, *b, run);
+    if (!a->surface || !b->surface)
+        throw run.fail(run.path, "surface \"" + (a->surface ? b : a)->name + "\" is faceted and \"" +
+                                     (a->surface ? a : b)->name +
+                                     "\" is not: intersecting a faceted surface with an exact one is not supported yet "
+                                     "(intersect two faceted surfaces, or combine them with a \"boolean\" operation)");
     IntersectParameters parameters;
     parameters.tolerance = run.ev.tolerance;
     parameters.spacing = op.spacing.value_or(1.0);
@@ -189,6 +276,56 @@ OperationResult apply(const ExtrudeSpec& op, OperationRun& run) {
         throw run.fail(run.path, "extrude on surface \"" + op.surface + "\": " + e.what());
     }
     if (!target->extrudedBy) target->extrudedBy = run.index;
+    return result;
+}
+
+BooleanOperation booleanOperation(BooleanKind kind) {
+    switch (kind) {
+        case BooleanKind::Union: return BooleanOperation::Union;
+        case BooleanKind::Intersection: return BooleanOperation::Intersection;
+        case BooleanKind::Difference: return BooleanOperation::Difference;
+    }
+    return BooleanOperation::Union;
+}
+
+// The edges between a triangle that came from one operand and one from the other: where the
+// result crosses the curves, which become its trimming edges (the pieces its regions).
+std::vector<std::array<int, 2>> sourceSeams(const BooleanResult& r) {
+    std::unordered_map<std::uint64_t, MeshSource> firstSource;
+    std::vector<std::array<int, 2>> seams;
+    for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t) {
+        const auto& tri = r.mesh.triangles[t];
+        for (int k = 0; k < 3; ++k) {
+            int u = tri[std::size_t(k)], v = tri[std::size_t((k + 1) % 3)];
+            if (u > v) std::swap(u, v);
+            const std::uint64_t key = (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v);
+            const auto [it, inserted] = firstSource.emplace(key, r.source[t]);
+            if (!inserted && it->second != r.source[t]) seams.push_back({u, v});
+        }
+    }
+    return seams;
+}
+
+OperationResult apply(const BooleanSpec& op, OperationRun& run) {
+    const EvaluatedSurface* a = run.ev.findSurface(op.surfaces[0]);
+    const EvaluatedSurface* b = run.ev.findSurface(op.surfaces[1]);
+    if (!a || !b) throw run.fail(run.path + ".surfaces", "surface \"" + (a ? op.surfaces[1] : op.surfaces[0]) + "\" does not exist yet");
+    if (run.ev.findSurface(op.result)) throw run.fail(run.path + ".result", "surface \"" + op.result + "\" already exists");
+    BooleanResult r = booleanMeshes(keptFacets(a->mesh), keptFacets(b->mesh), booleanOperation(op.operation));
+    // The core names its operands a and b; the report names the model's surfaces.
+    for (std::string& w : r.warnings) w = "\"" + op.result + "\": " + w;
+    const std::vector<std::array<int, 2>> seams = sourceSeams(r);
+    FacetShellOptions options;
+    options.trimmingEdges = &seams;
+    EvaluatedSurface out;
+    out.name = op.result;
+    out.mesh = buildFacetShell(r.mesh, options).mesh;
+    run.ev.surfaces.push_back(std::move(out));
+    OperationResult result;
+    r.mesh = {};
+    r.source.clear();
+    r.sourceTriangle.clear();
+    result.boolean = std::move(r);
     return result;
 }
 
@@ -225,14 +362,18 @@ Evaluation evaluateModel(const Model& model, const EvaluateOptions& options) {
         EvaluatedSurface out;
         out.name = s.name;
         try {
-            SideParameters sides;
-            if (s.kind == SurfaceKind::Coons) {
-                out.surface = buildCoons(model, s, ev, sides);
+            if (s.kind == SurfaceKind::Mesh) {
+                buildFacetedSurface(s, file, ev.tolerance, out);
             } else {
-                out.surface = buildPrimitive(s, ev.tolerance);
-                sides = SideParameters::uniform(s.segments[0], s.segments[1]);
+                SideParameters sides;
+                if (s.kind == SurfaceKind::Coons) {
+                    out.surface = buildCoons(model, s, ev, sides);
+                } else {
+                    out.surface = buildPrimitive(s, ev.tolerance);
+                    sides = SideParameters::uniform(s.segments[0], s.segments[1]);
+                }
+                out.mesh = meshStructured(*out.surface, sides, ev.tolerance);
             }
-            out.mesh = meshStructured(*out.surface, sides, ev.tolerance);
         } catch (const Error& e) {
             throw ModelError(file + ": surfaces." + s.name + ": " + e.what());
         }
@@ -291,10 +432,23 @@ FaceCounts faceCounts(const ShellMesh& mesh) {
 
 std::vector<std::string> operationWarnings(const Evaluation& ev, std::size_t first) {
     std::vector<std::string> out;
-    for (std::size_t i = first; i < ev.operations.size(); ++i)
-        if (ev.operations[i].intersect)
-            for (const auto& w : ev.operations[i].intersect->warnings)
-                out.push_back("operations[" + std::to_string(i) + "]: " + w);
+    for (std::size_t i = first; i < ev.operations.size(); ++i) {
+        const OperationResult& r = ev.operations[i];
+        const std::vector<std::string>* warnings = r.intersect ? &r.intersect->warnings
+                                                   : r.facetIntersect ? &r.facetIntersect->warnings
+                                                   : r.boolean ? &r.boolean->warnings
+                                                               : nullptr;
+        if (warnings)
+            for (const auto& w : *warnings) out.push_back("operations[" + std::to_string(i) + "]: " + w);
+    }
+    return out;
+}
+
+std::vector<std::string> importWarnings(const Evaluation& ev) {
+    std::vector<std::string> out;
+    for (const auto& s : ev.surfaces)
+        if (s.import)
+            for (const auto& w : s.import->warnings) out.push_back("surfaces." + s.name + ": " + w);
     return out;
 }
 

@@ -9,28 +9,44 @@
 #include "geometry/curve.h"
 #include "geometry/surface.h"
 #include "io/mesh_io.h"
+#include "mesh/facet_repair.h"
 #include "mesh/quality.h"
 #include "mesh/shell_mesh.h"
 #include "model/model.h"
 #include "ops/extrude.h"
 #include "ops/intersect.h"
+#include "ops/mesh_boolean.h"
 
 namespace shellforge {
 
 struct EvaluatedSurface {
     std::string name;
-    std::shared_ptr<const Surface> surface;
+    std::shared_ptr<const Surface> surface;  // null for a faceted surface (kind mesh, a Boolean's result)
     ShellMesh mesh;
     // Index of the first extrude operation that changed the mesh: from then on part of the mesh
     // is off the exact surface, so it can no longer be intersected.
     std::optional<std::size_t> extrudedBy;
+    // A faceted surface read from a file: what was read and repaired (shared by copies).
+    std::shared_ptr<const FacetImportReport> import;
+};
+
+// An intersection of two faceted surfaces: the curves imprinted on both, and where each region
+// of one lies with respect to the other (by its generalized winding number).
+struct FacetIntersectOutcome {
+    int curves = 0;
+    int splitTrianglesA = 0, splitTrianglesB = 0;
+    std::vector<RegionSide> sideA, sideB;  // [region id] after the operation
+    ImprintTimes times;
+    std::vector<std::string> warnings;
 };
 
 // What operation i of the model did (Evaluation::operations[i]).
 struct OperationResult {
     double seconds = 0.0;
     std::optional<IntersectOutcome> intersect;  // for an IntersectSpec: curves, timings, quality
+    std::optional<FacetIntersectOutcome> facetIntersect;  // for an IntersectSpec of faceted surfaces
     std::optional<ExtrudeResult> extrude;       // for an ExtrudeSpec: faces, rings, timings, quality
+    std::optional<BooleanResult> boolean;       // for a BooleanSpec: counts, volume, timings (mesh left empty)
 };
 
 struct Evaluation {
@@ -91,5 +107,9 @@ FaceCounts faceCounts(const ShellMesh& mesh);
 // The warnings of an evaluation's operations, as the CLI prints them after "warning: <file>: ":
 // "operations[i]: <warning>" for each operation i >= `first`, in order. Never throws.
 std::vector<std::string> operationWarnings(const Evaluation& evaluation, std::size_t first = 0);
+
+// The repairs and defects of the faceted surfaces' files, as the CLI prints them:
+// "surfaces.<name>: <warning>" in surface order. Never throws.
+std::vector<std::string> importWarnings(const Evaluation& evaluation);
 
 }  // namespace shellforge

@@ -189,6 +189,12 @@ void EditableDocument::setSurfaceParameter(const std::string& surface, const std
         s.majorRadius = value;
     else if (key == "minor_radius" && torus)
         s.minorRadius = value;
+    else if (key == "scale" && k == SurfaceKind::Mesh)
+        s.meshTransform().scale = value;
+    else if (key == "rotate_deg" && k == SurfaceKind::Mesh)
+        s.meshTransform().rotateDeg = value;
+    else if (key == "weld_tolerance" && k == SurfaceKind::Mesh)
+        s.weldTolerance = value;
     else
         fail("surfaces." + surface + "." + key, "a " + std::string(kindName(k)) + " surface has no parameter \"" + key + "\"");
     replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
@@ -211,6 +217,12 @@ void EditableDocument::setSurfaceVector(const std::string& surface, const std::s
         s.u = value;
     else if (key == "v" && plane)
         s.v = value;
+    else if (key == "translate" && k == SurfaceKind::Mesh)
+        s.meshTransform().translate = value;
+    else if (key == "rotate_axis" && k == SurfaceKind::Mesh)
+        s.meshTransform().rotateAxis = value;
+    else if (key == "rotate_center" && k == SurfaceKind::Mesh)
+        s.meshTransform().rotateCenter = value;
     else
         fail("surfaces." + surface + "." + key, "a " + std::string(kindName(k)) + " surface has no point field \"" + key + "\"");
     replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
@@ -220,8 +232,18 @@ void EditableDocument::setSurfaceSegments(const std::string& surface, int nu, in
     SurfaceSpec s = *surfaceSpec(surface);
     if (s.kind == SurfaceKind::Coons)
         fail("surfaces." + surface + ".segments", "a Coons patch takes its segments from its curves");
+    if (s.kind == SurfaceKind::Mesh)
+        fail("surfaces." + surface + ".segments", "a faceted surface has the faces of its file");
     s.segments = {nu, nv};
     replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
+}
+
+void EditableDocument::addSurface(const SurfaceSpec& surface) {
+    if (surface.name.empty()) fail("surfaces", "a surface needs a name");
+    if (modelHasSurface(m_model, surface.name))
+        fail("surfaces." + surface.name, "a surface named \"" + surface.name + "\" exists already");
+    m_model.surfaces.push_back(checkedSurface(surface, m_model, m_options.fileName));
+    touched();
 }
 
 void EditableDocument::addOperation(const OperationSpec& op, std::optional<std::size_t> index) {
@@ -435,6 +457,7 @@ void EditableDocument::meshSurfaces(double tolerance) {
         stage.surface.name = s.name;
         stage.surface.surface = std::shared_ptr<const Surface>(owner, owner->surface.get());
         stage.surface.mesh = std::move(out.mesh);
+        stage.surface.import = out.import;
         stage.valid = true;
         m_surfaceVersion[s.name] = m_nextVersion++;
         ++m_stats.surfacesMeshed;
@@ -466,7 +489,8 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
         // goes back there if this evaluation fails.
         if (!laterOperation && m_good && k < m_good->surfaces.size() && m_good->surfaces[k].name == s.name &&
             k < m_goodVersions.size() && m_goodVersions[k] == m_surfaceVersion[s.name]) {
-            ev.surfaces.push_back({s.name, surface, std::move(m_good->surfaces[k].mesh), extrudedBy});
+            ev.surfaces.push_back({s.name, surface, std::move(m_good->surfaces[k].mesh), extrudedBy,
+                                   m_surfaceStages.at(s.name).surface.import});
             borrowed.emplace_back(ev.surfaces.size() - 1, k);
             continue;
         }
@@ -475,7 +499,19 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
             auto it = m_operationStages[i].after.find(s.name);
             if (it != m_operationStages[i].after.end()) mesh = &it->second;
         }
-        ev.surfaces.push_back({s.name, surface, *mesh, extrudedBy});
+        ev.surfaces.push_back({s.name, surface, *mesh, extrudedBy, m_surfaceStages.at(s.name).surface.import});
+    }
+    // The results of the Booleans before `first`, in operation order as evaluateModel adds them,
+    // as the last operation before `first` involving them left them.
+    for (std::size_t i = 0; i < first; ++i) {
+        const auto* boolean = std::get_if<BooleanSpec>(&m_model.operations[i]);
+        if (!boolean) continue;
+        const ShellMesh* mesh = nullptr;
+        for (std::size_t j = i; j < first; ++j) {
+            auto it = m_operationStages[j].after.find(boolean->result);
+            if (it != m_operationStages[j].after.end()) mesh = &it->second;
+        }
+        if (mesh) ev.surfaces.push_back({boolean->result, nullptr, *mesh, std::nullopt, nullptr});
     }
     for (std::size_t i = 0; i < first; ++i) ev.operations.push_back(m_operationStages[i].result);
 }

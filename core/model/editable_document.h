@@ -86,6 +86,9 @@ public:
     void setSurfaceVector(const std::string& surface, const std::string& key, const Vec3& value);
     void setSurfaceSegments(const std::string& surface, int nu, int nv);
     // Inserts at `index` (default: at the end), checked by checkedOperation (operations.h).
+    // Appends a new surface (a faceted import, a primitive), checked as the reader checks one;
+    // its name must be new (no surface and no Boolean result has it).
+    void addSurface(const SurfaceSpec& surface);
     void addOperation(const OperationSpec& op, std::optional<std::size_t> index = std::nullopt);
     void removeOperation(std::size_t index);
     // Materials: adds `material`, or replaces the one of that name, checked by checkedMaterial.

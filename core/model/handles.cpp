@@ -28,6 +28,7 @@ const char* handleKindName(HandleKind kind) {
         case HandleKind::TopRadiusPoint: return "top radius";
         case HandleKind::MinorRadiusPoint: return "minor radius";
         case HandleKind::SurfaceControl: return "control point";
+        case HandleKind::Placement: return "placement";
     }
     return "handle";
 }
@@ -329,7 +330,8 @@ void addRadiusHandles(const SurfaceSpec& surface, const AddSurfaceHandle& add) {
             break;
         case SurfaceKind::Coons:
         case SurfaceKind::Plane:
-        case SurfaceKind::Nurbs: break;
+        case SurfaceKind::Nurbs:
+        case SurfaceKind::Mesh: break;
     }
 }
 
@@ -368,6 +370,11 @@ void appendSurfaceHandles(const SurfaceSpec& surface, const std::function<void(c
         case SurfaceKind::Coons: break;  // its curves' handles move it
         case SurfaceKind::Plane: addPlaneHandles(surface, add); break;
         case SurfaceKind::Nurbs: addNurbsHandles(surface, add); break;
+        case SurfaceKind::Mesh:
+            // The file's origin, where the translation puts it: dragging it moves the facets.
+            add(HandleKind::Placement, "transform", 0, surface.transform ? surface.transform->translate : Vec3::Zero(),
+                [](SurfaceSpec& s, const Vec3& p) { s.meshTransform().translate = p; });
+            break;
         case SurfaceKind::Cylinder:
         case SurfaceKind::Cone:
         case SurfaceKind::Sphere:

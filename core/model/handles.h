@@ -31,6 +31,7 @@ enum class HandleKind {
     TopRadiusPoint,    // cone: top radius
     MinorRadiusPoint,  // torus: minor radius
     SurfaceControl,    // nurbs surface: control[i][j], index i * columns + j
+    Placement,         // mesh: transform.translate (moves the faceted surface)
 };
 
 // A short name for messages and the GUI ("line end", "arc centre", "radius", ...).

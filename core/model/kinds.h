@@ -17,7 +17,11 @@ namespace shellforge {
 
 enum class CurveKind { Line, Arc, Polyline, Spline, Bezier, Nurbs };
 
-enum class SurfaceKind { Coons, Plane, Cylinder, Cone, Sphere, Torus, Nurbs };
+// Mesh: a faceted surface read from a file (STL, OBJ, OFF, PLY, VRML, DXF); it has no (u,v).
+enum class SurfaceKind { Coons, Plane, Cylinder, Cone, Sphere, Torus, Nurbs, Mesh };
+
+// The faceted Booleans of a "boolean" operation.
+enum class BooleanKind { Union, Intersection, Difference };
 
 // The loads of a model's "analysis" section (model.h: LoadSpec).
 enum class LoadKind { Pressure, Hydrostatic, Gravity, Force };
@@ -40,7 +44,7 @@ struct KindNames<CurveKind> {
 
 template <>
 struct KindNames<SurfaceKind> {
-    static constexpr std::array<std::pair<SurfaceKind, std::string_view>, 7> table{{
+    static constexpr std::array<std::pair<SurfaceKind, std::string_view>, 8> table{{
         {SurfaceKind::Coons, "coons"},
         {SurfaceKind::Plane, "plane"},
         {SurfaceKind::Cylinder, "cylinder"},
@@ -48,6 +52,7 @@ struct KindNames<SurfaceKind> {
         {SurfaceKind::Sphere, "sphere"},
         {SurfaceKind::Torus, "torus"},
         {SurfaceKind::Nurbs, "nurbs"},
+        {SurfaceKind::Mesh, "mesh"},
     }};
 };
 
@@ -66,6 +71,15 @@ struct KindNames<ElementShape> {
         {ElementShape::Tri6, "tri6"},
         {ElementShape::Quad4, "quad4"},
         {ElementShape::Quad8, "quad8"},
+    }};
+};
+
+template <>
+struct KindNames<BooleanKind> {
+    static constexpr std::array<std::pair<BooleanKind, std::string_view>, 3> table{{
+        {BooleanKind::Union, "union"},
+        {BooleanKind::Intersection, "intersection"},
+        {BooleanKind::Difference, "difference"},
     }};
 };
 

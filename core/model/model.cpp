@@ -18,10 +18,26 @@ const SurfaceSpec* Model::findSurface(const std::string& name) const {
     return nullptr;
 }
 
+bool modelHasSurface(const Model& model, const std::string& name) {
+    if (model.findSurface(name)) return true;
+    for (const auto& op : model.operations)
+        if (const auto* b = std::get_if<BooleanSpec>(&op); b && b->result == name) return true;
+    return false;
+}
+
 const MaterialSpec* Model::findMaterial(const std::string& name) const {
     for (const auto& m : materials)
         if (m.name == name) return &m;
     return nullptr;
+}
+
+Vec3 MeshTransform::apply(const Vec3& p) const {
+    Vec3 q = scale * p;
+    if (rotateDeg != 0.0) {
+        const Eigen::AngleAxisd rotation(rotateDeg * M_PI / 180.0, rotateAxis.normalized());
+        q = rotateCenter + rotation * (q - rotateCenter);
+    }
+    return q + translate;
 }
 
 double modelTolerance(const Model& model) {
@@ -56,6 +72,7 @@ double modelTolerance(const Model& model) {
             }
             case SurfaceKind::Sphere: addBall(s.center, s.radius); break;
             case SurfaceKind::Torus: addBall(s.center, s.majorRadius + s.minorRadius); break;
+            case SurfaceKind::Mesh: break;  // its points are in its file, read only by evaluation
             case SurfaceKind::Nurbs:
                 for (const auto& row : s.control)
                     for (const auto& p : row) add(p);
@@ -79,6 +96,7 @@ double estimatedFaceCount(const Model& model) {
     };
     for (const auto& s : model.surfaces) {
         // The larger of each opposite pair: a mismatch is refused later, but only after this.
+        if (s.kind == SurfaceKind::Mesh) continue;  // as many as its file has: known once read
         if (s.kind == SurfaceKind::Coons)
             faces += 2.0 * std::max(curveSegments(s.boundary[0]), curveSegments(s.boundary[2])) *
                      std::max(curveSegments(s.boundary[1]), curveSegments(s.boundary[3]));

@@ -41,6 +41,20 @@ struct CurveSpec {
     bool operator==(const CurveSpec&) const = default;
 };
 
+// Placement of a faceted surface, applied to the file's points after reading, in this order:
+// scale about the origin, rotation about `rotateCenter`, translation.
+struct MeshTransform {
+    Vec3 translate = Vec3::Zero();
+    Vec3 rotateAxis = Vec3(0, 0, 1);   // not zero
+    double rotateDeg = 0.0;
+    Vec3 rotateCenter = Vec3::Zero();
+    double scale = 1.0;                // > 0
+
+    bool isIdentity() const { return translate.isZero(0.0) && rotateDeg == 0.0 && scale == 1.0; }
+    Vec3 apply(const Vec3& p) const;
+    bool operator==(const MeshTransform&) const = default;
+};
+
 struct SurfaceSpec {
     std::string name;
     SurfaceKind kind = SurfaceKind::Plane;
@@ -57,8 +71,16 @@ struct SurfaceSpec {
     std::vector<std::vector<Vec3>> control;       // nurbs [u][v]
     std::vector<std::vector<double>> weights;     // nurbs (optional: all 1)
     std::vector<double> knotsU, knotsV;           // nurbs
-    std::array<int, 2> segments{0, 0};            // all but coons
+    std::array<int, 2> segments{0, 0};            // all but coons and mesh
+    std::string file;                             // mesh: path as written (relative to the model file)
+    std::optional<double> weldTolerance;          // mesh: >= 0; default the model tolerance
+    std::optional<MeshTransform> transform;       // mesh
 
+    // The transform, made the identity first when there is none (for edits of one field).
+    MeshTransform& meshTransform() {
+        if (!transform) transform.emplace();
+        return *transform;
+    }
     bool operator==(const SurfaceSpec&) const = default;
 };
 
@@ -174,6 +196,10 @@ SurfaceSpec checkedSurface(const SurfaceSpec& surface, const Model& model, const
 // `deck.json: materials.S355.nu: must be in (-1, 0.5), got 0.7`.
 MaterialSpec checkedMaterial(const MaterialSpec& material, const std::string& fileName);
 AnalysisSpec checkedAnalysis(const AnalysisSpec& analysis, const Model& model, const std::string& fileName);
+
+// Whether `name` is a surface of the model: one of model.surfaces or the result of one of
+// model.operations' Booleans.
+bool modelHasSurface(const Model& model, const std::string& name);
 
 // Absolute tolerance: model.tolerance, else 1e-9 x the diagonal of the box of all the
 // model's defining points (0 extent gives 1e-9).

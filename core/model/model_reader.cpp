@@ -122,11 +122,45 @@ void readNurbsSurface(const Reader& r, const Json& j, const std::string& path, S
     s.knotsV = r.numbers(r.required(j, path, "knots_v"), child("knots_v"));
 }
 
-// The keys of a primitive (every kind but coons), "segments" aside.
+// "transform": {"translate": [x, y, z], "rotate": {"axis": [..], "angle_deg": a, "center": [..]},
+// "scale": s}, every key optional.
+MeshTransform readMeshTransform(const Reader& r, const Json& j, const std::string& path) {
+    r.expectObject(j, path);
+    r.onlyKeys(j, path, {"translate", "rotate", "scale"});
+    MeshTransform t;
+    if (j.contains("translate")) t.translate = r.vec3(j, path, "translate");
+    if (j.contains("scale")) t.scale = r.positive(j, path, "scale");
+    if (j.contains("rotate")) {
+        const std::string rp = Reader::child(path, "rotate");
+        const Json& rot = j["rotate"];
+        r.expectObject(rot, rp);
+        r.onlyKeys(rot, rp, {"axis", "angle_deg", "center"});
+        t.rotateAxis = r.vec3(rot, rp, "axis");
+        if (!(t.rotateAxis.norm() > 0.0)) r.fail(Reader::child(rp, "axis"), "must not be the zero vector");
+        t.rotateDeg = r.number(r.required(rot, rp, "angle_deg"), Reader::child(rp, "angle_deg"));
+        if (rot.contains("center")) t.rotateCenter = r.vec3(rot, rp, "center");
+    }
+    return t;
+}
+
+void readMeshSurface(const Reader& r, const Json& j, const std::string& path, SurfaceSpec& s) {
+    r.onlyKeys(j, path, {"type", "file", "weld_tolerance", "transform"});
+    s.file = r.string(r.required(j, path, "file"), Reader::child(path, "file"));
+    if (s.file.empty()) r.fail(Reader::child(path, "file"), "must not be empty");
+    if (j.contains("weld_tolerance")) {
+        s.weldTolerance = r.number(j["weld_tolerance"], Reader::child(path, "weld_tolerance"));
+        if (*s.weldTolerance < 0.0)
+            r.fail(Reader::child(path, "weld_tolerance"), "must be >= 0, got " + formatNumber(*s.weldTolerance, 12));
+    }
+    if (j.contains("transform")) s.transform = readMeshTransform(r, j["transform"], Reader::child(path, "transform"));
+}
+
+// The keys of a primitive (every kind but coons and mesh), "segments" aside.
 void readPrimitive(const Reader& r, const Json& j, const std::string& path, SurfaceSpec& s) {
     auto child = [&](const std::string& key) { return Reader::child(path, key); };
     switch (s.kind) {
-        case SurfaceKind::Coons: break;  // readCoonsBoundary
+        case SurfaceKind::Coons:  // readCoonsBoundary
+        case SurfaceKind::Mesh: break;  // readMeshSurface
         case SurfaceKind::Plane:
             r.onlyKeys(j, path, {"type", "origin", "u", "v", "segments"});
             s.origin = r.vec3(j, path, "origin");
@@ -199,6 +233,10 @@ SurfaceSpec readSurface(const Reader& r, const Json& j, const std::string& path,
         readCoonsBoundary(r, j, path, model, s);
         return s;
     }
+    if (s.kind == SurfaceKind::Mesh) {
+        readMeshSurface(r, j, path, s);
+        return s;
+    }
     readPrimitive(r, j, path, s);
     s.segments = r.segmentPair(j, path);
     return s;
@@ -206,7 +244,7 @@ SurfaceSpec readSurface(const Reader& r, const Json& j, const std::string& path,
 
 std::string readSurfaceName(const Reader& r, const Json& j, const std::string& path, const Model& model) {
     const std::string name = r.string(j, path);
-    if (!model.findSurface(name)) r.fail(path, "surface \"" + name + "\" is not defined");
+    if (!modelHasSurface(model, name)) r.fail(path, "surface \"" + name + "\" is not defined");
     return name;
 }
 

@@ -53,6 +53,24 @@ Json surfaceJson(const SurfaceSpec& s) {
         case SurfaceKind::Coons:
             j["boundary"] = Json::array({s.boundary[0], s.boundary[1], s.boundary[2], s.boundary[3]});
             return j;  // its segments are its curves'
+        case SurfaceKind::Mesh:
+            j["file"] = s.file;
+            if (s.weldTolerance) j["weld_tolerance"] = *s.weldTolerance;
+            if (s.transform) {
+                const MeshTransform& t = *s.transform;
+                Json tj = Json::object();
+                if (!t.translate.isZero(0.0)) tj["translate"] = pointJson(t.translate);
+                if (t.rotateDeg != 0.0 || t.rotateAxis != Vec3(0, 0, 1) || !t.rotateCenter.isZero(0.0)) {
+                    Json rj;
+                    rj["axis"] = pointJson(t.rotateAxis);
+                    rj["angle_deg"] = t.rotateDeg;
+                    if (!t.rotateCenter.isZero(0.0)) rj["center"] = pointJson(t.rotateCenter);
+                    tj["rotate"] = rj;
+                }
+                if (t.scale != 1.0) tj["scale"] = t.scale;
+                j["transform"] = tj;
+            }
+            return j;  // its faces are the file's
         case SurfaceKind::Plane:
             j["origin"] = pointJson(s.origin);
             j["u"] = pointJson(s.u);

@@ -57,6 +57,17 @@ void writeSpec(const RemoveRegionSpec& o, Json& j) {
     j["near"] = pointJson(o.near);
 }
 
+KeepRegionSpec readSpec(std::type_identity<KeepRegionSpec>, const Reader& r, const Json& j,
+                        const std::string& path, const Model& model) {
+    const RemoveRegionSpec region = readSpec(std::type_identity<RemoveRegionSpec>{}, r, j, path, model);
+    return KeepRegionSpec{region.surface, region.near};
+}
+
+void writeSpec(const KeepRegionSpec& o, Json& j) {
+    j["surface"] = o.surface;
+    j["near"] = pointJson(o.near);
+}
+
 SetAttributesSpec readSpec(std::type_identity<SetAttributesSpec>, const Reader& r, const Json& j,
                            const std::string& path, const Model& model) {
     r.onlyKeys(j, path, {"op", "surface", "near", "attributes"});
@@ -196,6 +207,34 @@ void writeSpec(const ExtrudeSpec& o, Json& j) {
     j["profile"] = profile;
     j["direction"] = std::string(kindName(o.direction));
     if (o.edgeLength) j["edge_length"] = *o.edgeLength;
+}
+
+// --- boolean ------------------------------------------------------------------------------
+
+BooleanSpec readSpec(std::type_identity<BooleanSpec>, const Reader& r, const Json& j, const std::string& path,
+                     const Model& model) {
+    auto child = [&](const std::string& key) { return Reader::child(path, key); };
+    r.onlyKeys(j, path, {"op", "operation", "surfaces", "result"});
+    BooleanSpec o;
+    const std::string operation = r.string(r.required(j, path, "operation"), child("operation"));
+    const auto kind = kindFromName<BooleanKind>(operation);
+    if (!kind) r.fail(child("operation"), "expected one of " + kindNameList<BooleanKind>() + ", got \"" + operation + "\"");
+    o.operation = *kind;
+    const Json& s = r.required(j, path, "surfaces");
+    if (!s.is_array() || s.size() != 2) r.fail(child("surfaces"), "expected the names of two surfaces");
+    for (std::size_t i = 0; i < 2; ++i)
+        o.surfaces[i] = readSurfaceName(r, s[i], Reader::item(child("surfaces"), i), model);
+    o.result = r.string(r.required(j, path, "result"), child("result"));
+    if (o.result.empty()) r.fail(child("result"), "must not be empty");
+    if (modelHasSurface(model, o.result))
+        r.fail(child("result"), "surface \"" + o.result + "\" already exists: name a new surface");
+    return o;
+}
+
+void writeSpec(const BooleanSpec& o, Json& j) {
+    j["operation"] = std::string(kindName(o.operation));
+    j["surfaces"] = Json::array({o.surfaces[0], o.surfaces[1]});
+    j["result"] = o.result;
 }
 
 // --- the registry -------------------------------------------------------------------------

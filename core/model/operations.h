@@ -4,15 +4,17 @@
 // reader and the writer of model files, EditableDocument and the GUI all go through it, so an
 // operation is parsed and validated in one place (operations.cpp) with one set of messages.
 //
-// Adding an operation, shown with the existing four:
+// Adding an operation, shown with the existing ones:
 //   1. A spec here: a struct with `static constexpr std::string_view kName` (the "op" word of
 //      the file), its fields, `involvedSurfaces()` (the surfaces it reads or changes: an edit
 //      of one of them re-runs the operation, and EditableDocument caches these meshes after
 //      it) and a defaulted operator==; then append it to OperationSpec.
 //        IntersectSpec "intersect"        {surfaces, spacing, smooth}      -> both surfaces
 //        RemoveRegionSpec "remove_region" {surface, near}                  -> surface
+//        KeepRegionSpec "keep_region"     {surface, near}                  -> surface
 //        SetAttributesSpec "set_attributes" {surface, near, attributes}    -> surface
 //        ExtrudeSpec "extrude"            {surface, base, profile..., direction, edgeLength}
+//        BooleanSpec "boolean"            {operation, surfaces, result}    -> all three
 //   2. Its reader/writer entry in operations.cpp: `readSpec(std::type_identity<Spec>, ...)`,
 //      which checks every key and value with the message a model file gets, and
 //      `writeSpec(const Spec&, Json&)`, which writes what readSpec reads back to the same spec.
@@ -60,6 +62,17 @@ struct RemoveRegionSpec {
     bool operator==(const RemoveRegionSpec&) const = default;
 };
 
+// Keeps only the region holding the face nearest to `near`: every other region of the surface
+// is removed (the complement of remove_region, for picking one piece after a cut).
+struct KeepRegionSpec {
+    static constexpr std::string_view kName = "keep_region";
+    std::string surface;
+    Vec3 near = Vec3::Zero();
+
+    std::vector<std::string> involvedSurfaces() const { return {surface}; }
+    bool operator==(const KeepRegionSpec&) const = default;
+};
+
 // Sets material and/or thickness on the region holding the face nearest to `near`.
 struct SetAttributesSpec {
     static constexpr std::string_view kName = "set_attributes";
@@ -88,8 +101,22 @@ struct ExtrudeSpec {
     bool operator==(const ExtrudeSpec&) const = default;
 };
 
+// A new faceted surface `result` from the kept faces of two surfaces (faceted or meshed
+// patches), which stay in the model: union, intersection or difference (surfaces[0] minus
+// surfaces[1]). Later operations and exports may name `result` like any surface.
+struct BooleanSpec {
+    static constexpr std::string_view kName = "boolean";
+    BooleanKind operation = BooleanKind::Union;
+    std::array<std::string, 2> surfaces;  // may name one surface twice (A u A = A)
+    std::string result;                   // a name no surface and no earlier result has
+
+    std::vector<std::string> involvedSurfaces() const { return {surfaces[0], surfaces[1], result}; }
+    bool operator==(const BooleanSpec&) const = default;
+};
+
 // One operation of a model. The order of the alternatives is the order messages list them in.
-using OperationSpec = std::variant<IntersectSpec, RemoveRegionSpec, SetAttributesSpec, ExtrudeSpec>;
+using OperationSpec = std::variant<IntersectSpec, RemoveRegionSpec, KeepRegionSpec, SetAttributesSpec,
+                                   ExtrudeSpec, BooleanSpec>;
 
 // Visitor built from lambdas: std::visit(Overloaded{[](const IntersectSpec&) {...}, ...}, op).
 template <class... F>

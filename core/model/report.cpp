@@ -57,15 +57,108 @@ void addExtrude(const ExtrudeSpec& spec, const ExtrudeResult& x, double seconds,
     j["quality"] = qualityJson(x.quality);
 }
 
+const char* sideName(RegionSide side) {
+    switch (side) {
+        case RegionSide::Outside: return "outside";
+        case RegionSide::Inside: return "inside";
+        case RegionSide::OnSame: return "on, same normal";
+        case RegionSide::OnOpposite: return "on, opposite normal";
+    }
+    return "outside";
+}
+
+// Per region of one surface, where it lies with respect to the other: {"id", "inside": {other: bool}, "side"}.
+Json regionSidesJson(const std::vector<RegionSide>& sides, const std::string& other) {
+    Json regions = Json::array();
+    for (std::size_t r = 0; r < sides.size(); ++r)
+        regions.push_back(Json{{"id", r}, {"inside", Json{{other, sides[r] == RegionSide::Inside}}},
+                               {"side", sideName(sides[r])}});
+    return regions;
+}
+
+// The report entry of an intersection of two faceted surfaces: curves, split faces, timings and
+// each region's side of the other surface.
+void addFacetIntersect(const IntersectSpec& spec, const FacetIntersectOutcome& x, double seconds, Json& j) {
+    j["surfaces"] = Json::array({spec.surfaces[0], spec.surfaces[1]});
+    j["faceted"] = true;
+    j["time_s"] = Json{{"index", x.times.index}, {"intersect", x.times.intersect},
+                       {"retriangulate", x.times.retriangulate}, {"total", seconds}};
+    j["curves"] = x.curves;
+    j["faces_split"] = Json{{spec.surfaces[0], x.splitTrianglesA}, {spec.surfaces[1], x.splitTrianglesB}};
+    j["regions"] = Json{{spec.surfaces[0], regionSidesJson(x.sideA, spec.surfaces[1])},
+                        {spec.surfaces[1], regionSidesJson(x.sideB, spec.surfaces[0])}};
+    j["warnings"] = x.warnings;
+}
+
+// The report entry of a Boolean: the result's faces, whether it is closed, volume and area,
+// curves, regions kept from each operand, time per stage.
+void addBoolean(const BooleanSpec& spec, const BooleanResult& x, double seconds, Json& j) {
+    j["operation"] = std::string(kindName(spec.operation));
+    j["surfaces"] = Json::array({spec.surfaces[0], spec.surfaces[1]});
+    j["result"] = spec.result;
+    j["faces"] = x.triangles;
+    j["closed"] = x.closed;
+    j["components"] = x.components;
+    if (x.closed) j["volume"] = x.volume;
+    j["area"] = x.area;
+    j["curves"] = x.curves;
+    j["regions_kept"] = Json{{spec.surfaces[0], x.keptRegionsA}, {spec.surfaces[1], x.keptRegionsB}};
+    j["regions_found"] = Json{{spec.surfaces[0], x.regionsA}, {spec.surfaces[1], x.regionsB}};
+    j["time_s"] = Json{{"index", x.times.index}, {"intersect", x.times.intersect},
+                       {"retriangulate", x.times.retriangulate}, {"regions", x.times.regions},
+                       {"classify", x.times.classify}, {"select", x.times.select}, {"total", seconds}};
+    j["warnings"] = x.warnings;
+}
+
 // {"op": ..., then what the operation reports}: operations without results give their time.
 Json operationJson(const OperationSpec& spec, const OperationResult& result) {
     Json j;
     j["op"] = std::string(operationName(spec));
     const auto* intersect = std::get_if<IntersectSpec>(&spec);
     const auto* extrude = std::get_if<ExtrudeSpec>(&spec);
+    const auto* boolean = std::get_if<BooleanSpec>(&spec);
     if (intersect && result.intersect) addIntersect(*intersect, *result.intersect, result.seconds, j);
+    else if (intersect && result.facetIntersect) addFacetIntersect(*intersect, *result.facetIntersect, result.seconds, j);
     else if (extrude && result.extrude) addExtrude(*extrude, *result.extrude, result.seconds, j);
+    else if (boolean && result.boolean) addBoolean(*boolean, *result.boolean, result.seconds, j);
     else j["time_s"] = result.seconds;
+    return j;
+}
+
+Json defectsJson(const std::vector<FacetDefect>& places) {
+    Json a = Json::array();
+    for (const auto& d : places) {
+        Json j{{"point", Json::array({d.point.x(), d.point.y(), d.point.z()})}};
+        if (d.filePlace >= 0) j["file_place"] = d.filePlace;
+        a.push_back(j);
+    }
+    return a;
+}
+
+// What was read from a faceted surface's file and what the repair did: every defect counted,
+// with up to FacetImportReport::kMaxPlaces places each.
+Json importJson(const FacetImportReport& r) {
+    Json j;
+    j["format"] = r.format;
+    j["places_are"] = r.placesAreBytes ? "byte offsets" : "lines";
+    j["points_read"] = r.pointsRead;
+    j["polygons_read"] = r.polygonsRead;
+    j["vertices_welded"] = r.verticesWelded;
+    j["points_unused"] = r.pointsUnreferenced;
+    j["polygons_triangulated"] = r.polygonsTriangulated;
+    j["degenerate_faces_dropped"] = Json{{"count", r.degenerateFacesDropped}, {"places", defectsJson(r.degenerateFacePlaces)}};
+    j["duplicate_faces_dropped"] = Json{{"count", r.duplicateFacesDropped}, {"places", defectsJson(r.duplicateFacePlaces)}};
+    j["faces_flipped"] = r.facesFlipped;
+    j["non_orientable_components"] = r.nonOrientableComponents;
+    j["non_manifold_edges"] = Json{{"count", r.nonManifoldEdges}, {"places", defectsJson(r.nonManifoldEdgePlaces)}};
+    j["non_manifold_vertices"] = Json{{"count", r.nonManifoldVertices}, {"places", defectsJson(r.nonManifoldVertexPlaces)}};
+    j["boundary_loops"] = r.boundaryLoops;
+    j["self_intersections"] = Json{{"count", r.selfIntersections}, {"places", defectsJson(r.selfIntersectionPlaces)}};
+    j["components"] = r.components;
+    j["closed"] = r.closed;
+    if (r.volume) j["volume"] = *r.volume;
+    j["area"] = r.area;
+    j["warnings"] = r.warnings;
     return j;
 }
 
@@ -94,6 +187,7 @@ Json surfaceJson(const EvaluatedSurface& s) {
     j["area"] = counts.keptArea;
     j["regions"] = regions;
     j["quality"] = qualityJson(surfaceQuality(mesh));
+    if (s.import) j["import"] = importJson(*s.import);
     return j;
 }
 

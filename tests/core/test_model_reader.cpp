@@ -259,3 +259,63 @@ TEST(ModelReader, AnalysisErrorsNameThePath) {
     stl.replace(stl.find("p.bdf"), 5, "p.stl");
     EXPECT_EQ(errorOf(stl), "m.json: export[0].elements: applies to solver decks (.inp, .bdf, .fem) only; other formats hold 3-node triangles");
 }
+
+TEST(ModelReader, FacetedSurfacesKeepRegionAndBooleansReadAndRoundTrip) {
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "hull": {"type": "mesh", "file": "parts/hull.stl", "weld_tolerance": 1e-6,
+                 "transform": {"translate": [1, 2, 3], "rotate": {"axis": [0, 0, 2], "angle_deg": 90, "center": [1, 0, 0]},
+                               "scale": 2}},
+        "block": {"type": "mesh", "file": "block.obj"}},
+      "operations": [
+        {"op": "boolean", "operation": "difference", "surfaces": ["hull", "block"], "result": "cut"},
+        {"op": "keep_region", "surface": "cut", "near": [0, 0, 0]}],
+      "export": [{"path": "cut.stl", "surfaces": ["cut"]}]})";
+    const Model m = parseModel(text, "m.json");
+    ASSERT_EQ(m.surfaces.size(), 2u);
+    const SurfaceSpec& hull = m.surfaces[0];
+    EXPECT_EQ(hull.kind, SurfaceKind::Mesh);
+    EXPECT_EQ(hull.file, "parts/hull.stl");
+    EXPECT_EQ(hull.weldTolerance, 1e-6);
+    ASSERT_TRUE(hull.transform);
+    EXPECT_EQ(hull.transform->scale, 2.0);
+    // Scale, then the rotation about its centre, then the translation.
+    const Vec3 p = hull.transform->apply(Vec3(1, 0, 0));  // scaled to (2, 0, 0), turned to (1, 1, 0)
+    EXPECT_NEAR((p - Vec3(2, 3, 3)).norm(), 0.0, 1e-12);
+    EXPECT_FALSE(m.surfaces[1].transform);
+    ASSERT_EQ(m.operations.size(), 2u);
+    const auto* boolean = std::get_if<BooleanSpec>(&m.operations[0]);
+    ASSERT_TRUE(boolean);
+    EXPECT_EQ(boolean->operation, BooleanKind::Difference);
+    EXPECT_EQ(boolean->result, "cut");
+    EXPECT_TRUE(std::holds_alternative<KeepRegionSpec>(m.operations[1]));
+    EXPECT_TRUE(modelHasSurface(m, "cut"));
+    EXPECT_EQ(estimatedFaceCount(m), 0.0);
+    const Model back = parseModel(writeModelJson(m), "w.json");
+    EXPECT_TRUE(back == m);
+}
+
+TEST(ModelReader, FacetedSurfaceAndBooleanErrorsNameThePath) {
+    auto withSurface = [](const std::string& hull) {
+        return R"({"shellforge": 1, "surfaces": {"hull": )" + hull + "}}";
+    };
+    EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh"})")), "m.json: surfaces.hull: missing required key \"file\"");
+    EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "segments": [2, 2]})")),
+              "m.json: surfaces.hull: unknown key \"segments\" (expected one of: type, file, weld_tolerance, transform)");
+    EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "weld_tolerance": -1})")),
+              "m.json: surfaces.hull.weld_tolerance: must be >= 0, got -1");
+    EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "transform": {"scale": 0}})")),
+              "m.json: surfaces.hull.transform.scale: must be > 0, got 0");
+    EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "transform": {"rotate": {"axis": [0, 0, 0], "angle_deg": 3}}})")),
+              "m.json: surfaces.hull.transform.rotate.axis: must not be the zero vector");
+    const std::string two = R"({"shellforge": 1, "surfaces": {"a": {"type": "mesh", "file": "a.stl"},
+        "b": {"type": "mesh", "file": "b.stl"}}, "operations": [)";
+    EXPECT_EQ(errorOf(two + R"({"op": "boolean", "operation": "xor", "surfaces": ["a", "b"], "result": "c"}]})"),
+              "m.json: operations[0].operation: expected one of union, intersection, difference, got \"xor\"");
+    EXPECT_EQ(errorOf(two + R"({"op": "boolean", "operation": "union", "surfaces": ["a", "b"], "result": "b"}]})"),
+              "m.json: operations[0].result: surface \"b\" already exists: name a new surface");
+    // A result is a surface only after its Boolean.
+    EXPECT_EQ(errorOf(two + R"({"op": "keep_region", "surface": "c", "near": [0, 0, 0]},
+        {"op": "boolean", "operation": "union", "surfaces": ["a", "b"], "result": "c"}]})"),
+              "m.json: operations[0].surface: surface \"c\" is not defined");
+}

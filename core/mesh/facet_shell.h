@@ -1,0 +1,44 @@
+#pragma once
+// A faceted surface as the model holds it: a ShellMesh (so that regions, removal, attributes,
+// picking, extrusion and the exports work on it as on a patch) built from plain triangles.
+// Its vertices have no (u,v): every one is NaN, which the mesh operations read as "off any
+// exact surface" (new points stay on the facets).
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "mesh/facet_mesh.h"
+#include "mesh/shell_mesh.h"
+
+namespace shellforge {
+
+struct FacetShellOptions {
+    // Edges (point index pairs of the input, either order) to flag EdgeOnTrimming: the curves
+    // an intersection or a Boolean imprinted. They separate regions.
+    const std::vector<std::array<int, 2>>* trimmingEdges = nullptr;
+    // Region id per triangle (ids 0..n-1); unset: regions found from the edge flags.
+    const std::vector<int>* triangleRegion = nullptr;
+};
+
+struct FacetShell {
+    ShellMesh mesh;
+    // Face handle index per input triangle (the triangle order is kept: face k is triangle k).
+    // Vertices duplicated so that the half-edge mesh could hold a triangle at a non-manifold
+    // edge or vertex (the triangle is then attached by its other edges only).
+    std::size_t verticesDuplicated = 0;
+};
+
+// Every triangle becomes face k (same order); the points the triangles use become the vertices,
+// in point order (points no triangle uses are left out; duplicates appended after). Edges with one face are flagged EdgeOnBoundary (the open borders of a shell),
+// those in options.trimmingEdges EdgeOnTrimming; regions from options or findRegions(); the face
+// index is built. Triangles must be valid (indices in range, three distinct corners): repaired
+// input (mesh/facet_repair) is. Throws std::invalid_argument otherwise. O(n log n).
+FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& options = {});
+
+// The kept faces (regions not removed) of a ShellMesh as plain triangles, with their region per
+// triangle when `triangleRegion` is given; vertices renumbered densely. O(n).
+// With `includeRemoved`, every live face (for edits that keep removed regions as they are).
+FacetMesh keptFacets(const ShellMesh& mesh, std::vector<int>* triangleRegion = nullptr,
+                     bool includeRemoved = false);
+
+}  // namespace shellforge
