@@ -4,7 +4,7 @@ shellforge_core_test(test_io shellforge_io test_mesh_io.cpp)
 shellforge_core_test(test_mesh shellforge_mesh test_shell_mesh.cpp test_structured_mesh.cpp test_face_index.cpp test_quality.cpp
   test_constrained_triangulation.cpp test_facet_shell.cpp)
 shellforge_core_test(test_model shellforge_core test_model_reader.cpp test_document.cpp
-  test_editable_document.cpp test_ray_cast.cpp test_fe_assembly.cpp)
+  test_editable_document.cpp test_ray_cast.cpp test_fe_assembly.cpp test_faceted_model.cpp)
 shellforge_core_test(test_ops shellforge_ops test_surface_newton.cpp test_intersection_curves.cpp test_trim_remesh.cpp)
 # Sketch-and-extrude (issue 5), one program per part.
 shellforge_core_test(test_imprint shellforge_ops test_imprint.cpp)
