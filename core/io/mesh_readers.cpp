@@ -21,213 +21,21 @@
 #include <utility>
 #include <vector>
 
+#include "io/internal/text_scan.h"
 #include "io/mesh_io.h"
 
 namespace shellforge {
 namespace {
 
+using text_scan::equalsIgnoreCase;
+using text_scan::Lexer;
+using text_scan::parseDouble;
+using text_scan::parseFloat;
+using text_scan::parseInt;
+using text_scan::Places;
+using text_scan::readLittleEndian32;
+
 constexpr std::string_view kReadableExtensions = ".obj .stl .msh";
-
-std::string readWholeFile(const std::string& path) {
-    std::FILE* file = std::fopen(path.c_str(), "rb");
-    if (!file) throw MeshIoError("cannot open " + path + ": " + std::strerror(errno));
-    std::string data;
-    // Read in chunks until EOF rather than trusting the size reported up front, which is wrong
-    // for pipes and for files that change while being read.
-    constexpr size_t kChunk = size_t{1} << 20;
-    size_t used = 0;
-    for (;;) {
-        data.resize(used + kChunk);
-        size_t got = std::fread(data.data() + used, 1, kChunk, file);
-        used += got;
-        if (got < kChunk) break;
-    }
-    data.resize(used);
-    bool failed = std::ferror(file);
-    int error = errno;
-    std::fclose(file);
-    if (failed) throw MeshIoError("cannot read " + path + ": " + std::strerror(error));
-    return data;
-}
-
-// A token as shown in a message: quoted, shortened, with unprintable bytes escaped, so that
-// garbage input gives a readable one-line message.
-std::string show(std::string_view token) {
-    if (token.empty()) return "nothing";
-    std::string out = "\"";
-    size_t n = std::min<size_t>(token.size(), 40);
-    for (size_t i = 0; i < n; ++i) {
-        unsigned char c = static_cast<unsigned char>(token[i]);
-        if (c >= 32 && c < 127) {
-            out.push_back(static_cast<char>(c));
-        } else {
-            char hex[8];
-            std::snprintf(hex, sizeof hex, "\\x%02x", c);
-            out += hex;
-        }
-    }
-    if (token.size() > n) out += "...";
-    return out + "\"";
-}
-
-bool parseDouble(std::string_view s, double& value) {
-    if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);  // from_chars rejects '+'
-    if (s.empty()) return false;
-    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-    return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(value);
-}
-
-bool parseFloat(std::string_view s, float& value) {
-    if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
-    if (s.empty()) return false;
-    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-    return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(value);
-}
-
-bool parseInt(std::string_view s, long long& value) {
-    if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
-    if (s.empty()) return false;
-    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-    return ec == std::errc() && ptr == s.data() + s.size();
-}
-
-bool equalsIgnoreCase(std::string_view a, std::string_view b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 0; i < a.size(); ++i) {
-        char x = a[i], y = b[i];
-        if (x >= 'A' && x <= 'Z') x = static_cast<char>(x - 'A' + 'a');
-        if (y >= 'A' && y <= 'Z') y = static_cast<char>(y - 'A' + 'a');
-        if (x != y) return false;
-    }
-    return true;
-}
-
-// Whitespace-separated tokens with line numbers. next() crosses line ends (MSH, ASCII STL);
-// nextOnLine() and skipLine() give the line structure OBJ and MSH element lists need.
-class Lexer {
-public:
-    Lexer(const std::string& path, std::string_view text)
-        : path_(path), p_(text.data()), end_(text.data() + text.size()) {}
-
-    std::string_view next() {
-        while (p_ < end_ && isSpace(*p_)) {
-            if (*p_ == '\n') ++line_;
-            ++p_;
-        }
-        // At the end of the file, errors point at the last token read, not at the empty line
-        // after the final newline.
-        if (p_ >= end_) return {};
-        return take();
-    }
-
-    // A token as shown in a message; an empty one is the end of the line or of the file.
-    std::string describe(std::string_view token) const {
-        if (!token.empty()) return show(token);
-        return p_ >= end_ ? "the end of the file" : "the end of the line";
-    }
-
-    std::string_view nextOnLine() {
-        while (p_ < end_ && *p_ != '\n' && isSpace(*p_)) ++p_;
-        if (p_ < end_ && *p_ == '\n') {
-            tokenLine_ = line_;
-            return {};
-        }
-        return take();
-    }
-
-    // The rest of the current line without surrounding blanks; stays on the line.
-    std::string_view restOfLine() {
-        while (p_ < end_ && *p_ != '\n' && isSpace(*p_)) ++p_;
-        const char* start = p_;
-        while (p_ < end_ && *p_ != '\n') ++p_;
-        const char* stop = p_;
-        while (stop > start && isSpace(stop[-1])) --stop;
-        tokenLine_ = line_;
-        return {start, static_cast<size_t>(stop - start)};
-    }
-
-    void skipLine() {
-        while (p_ < end_ && *p_ != '\n') ++p_;
-        if (p_ < end_) {
-            ++p_;
-            ++line_;
-        }
-    }
-
-    bool atEnd() const { return p_ >= end_; }
-    size_t remainingBytes() const { return static_cast<size_t>(end_ - p_); }
-    int line() const { return tokenLine_; }
-
-    [[noreturn]] void fail(const std::string& what) const {
-        throw MeshIoError(path_ + ":" + std::to_string(tokenLine_) + ": " + what);
-    }
-
-    double number(std::string_view what) {
-        std::string_view token = next();
-        double value;
-        if (!parseDouble(token, value))
-            fail("expected " + std::string(what) + ", found " + describe(token));
-        return value;
-    }
-
-    long long integer(std::string_view what) {
-        std::string_view token = next();
-        long long value;
-        if (!parseInt(token, value))
-            fail("expected " + std::string(what) + ", found " + describe(token));
-        return value;
-    }
-
-    // A non-negative count; also bounded by what the remaining bytes could possibly hold, so
-    // a garbage header cannot make the caller reserve terabytes.
-    size_t count(std::string_view what) {
-        long long value = integer(what);
-        if (value < 0)
-            fail(std::string(what) + " must not be negative, found " + std::to_string(value));
-        if (static_cast<unsigned long long>(value) > remainingBytes() + 1) {
-            fail(std::string(what) + " is " + std::to_string(value) +
-                 " but the rest of the file is far too short for that");
-        }
-        return static_cast<size_t>(value);
-    }
-
-    void expect(std::string_view keyword) {
-        std::string_view token = next();
-        if (!equalsIgnoreCase(token, keyword))
-            fail("expected \"" + std::string(keyword) + "\", found " + describe(token));
-    }
-
-    // A double-quoted string on the current line (MSH physical names may contain spaces).
-    std::string quoted(std::string_view what) {
-        while (p_ < end_ && *p_ != '\n' && isSpace(*p_)) ++p_;
-        tokenLine_ = line_;
-        if (p_ >= end_ || *p_ != '"') fail("expected " + std::string(what) + " in double quotes");
-        const char* start = ++p_;
-        while (p_ < end_ && *p_ != '"' && *p_ != '\n') ++p_;
-        if (p_ >= end_ || *p_ != '"') fail("unterminated " + std::string(what));
-        std::string value(start, p_);
-        ++p_;
-        return value;
-    }
-
-private:
-    static bool isSpace(char c) {
-        return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-    }
-
-    std::string_view take() {
-        tokenLine_ = line_;
-        const char* start = p_;
-        while (p_ < end_ && !isSpace(*p_)) ++p_;
-        return {start, static_cast<size_t>(p_ - start)};
-    }
-
-    const std::string& path_;
-    const char* p_;
-    const char* end_;
-    int line_ = 1;
-    int tokenLine_ = 1;
-};
 
 // Groups looked up by name, created on first use so that names which never get a triangle
 // (an OBJ "o" line followed by "g" lines, say) do not become empty groups.
@@ -251,7 +59,8 @@ private:
 IndexedMesh readObj(const std::string& path, std::string_view text) {
     IndexedMesh mesh;
     GroupTable groups(mesh);
-    Lexer lex(path, text);
+    const Places places(path, Places::Style::PathColon);
+    Lexer lex(places, text);
     std::string groupName = "default";
     int group = -1;  // resolved lazily at the first face after a g/o line
     std::vector<int> polygon;
@@ -349,10 +158,6 @@ private:
     std::unordered_map<FloatPoint, int, FloatPointHash> index_;
 };
 
-uint32_t readLittleEndian32(const unsigned char* p) {
-    return uint32_t{p[0]} | (uint32_t{p[1]} << 8) | (uint32_t{p[2]} << 16) | (uint32_t{p[3]} << 24);
-}
-
 IndexedMesh readStlBinary(const std::string& path, std::string_view data, uint32_t count) {
     IndexedMesh mesh;
     mesh.groups.push_back(MeshGroup{"default", std::nullopt, std::nullopt});
@@ -383,7 +188,8 @@ IndexedMesh readStlAscii(const std::string& path, std::string_view text) {
     IndexedMesh mesh;
     GroupTable groups(mesh);
     VertexMerger merger(mesh);
-    Lexer lex(path, text);
+    const Places places(path, Places::Style::PathColon);
+    Lexer lex(places, text);
     std::vector<int> loop;
 
     lex.expect("solid");
@@ -473,7 +279,10 @@ struct MshTriangle {
 class MshReader {
 public:
     MshReader(const std::string& path, std::string_view text)
-        : path_(path), lex_(path, text), groups_(mesh_) {}
+        :   path_(path),
+          places_(path, Places::Style::PathColon),
+          lex_(places_, text),
+          groups_(mesh_) {}
 
     IndexedMesh read() {
         bool sawFormat = false;
@@ -733,6 +542,7 @@ private:
     }
 
     const std::string& path_;
+    Places places_;
     Lexer lex_;
     IndexedMesh mesh_;
     GroupTable groups_;
@@ -760,7 +570,8 @@ IndexedMesh readMesh(const std::string& path) {
                           " files is not supported (readable: " + std::string(kReadableExtensions) +
                           ")");
     }
-    const std::string data = readWholeFile(path);
+    const std::string data =
+        text_scan::readWholeFile(Places(path, Places::Style::PathColon));
     switch (*format) {
         case MeshFormat::Obj:
             return readObj(path, data);
