@@ -29,7 +29,11 @@ shellforge_core_part(shellforge_io
   io/fe_writers.cpp
   io/sesam_writer.cpp
   io/inp_writer.cpp
-  io/bdf_writer.cpp)
+  io/bdf_writer.cpp
+  io/facet_readers.cpp
+  io/ply_reader.cpp
+  io/vrml_reader.cpp
+  io/dxf_reader.cpp)
 target_link_libraries(shellforge_io PUBLIC Eigen3::Eigen)
 
 # OpenMesh is public: ShellMesh (mesh/shell_mesh.h) is an OpenMesh TriMesh.
