@@ -1,9 +1,281 @@
+// ASCII DXF: the faceted entities of the ENTITIES section (3DFACE, polyface POLYLINE with its
+// VERTEX records, MESH). Written by hand rather than with dxflib or DIME: the group-code format
+// is two lines per value and these three entities are fully specified by a dozen codes, while
+// dxflib (GPL-2, callbacks through a creation interface) reports no line position for bad data
+// and DIME's last release is from 2011; both would be a dependency for ~300 lines.
+// BLOCKS are not expanded (INSERT is ignored), so only geometry in model space is read.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+#include <vector>
+
 #include "io/internal/soup_readers.h"
+#include "io/internal/text_scan.h"
 
 namespace shellforge::soup_readers {
+namespace {
 
-PolygonSoup readDxf(const text_scan::Places& places, std::string_view) {
-    throw MeshIoError(places.file("not yet"));
+using text_scan::Places;
+
+struct DxfPair {
+    int code = 0;
+    std::string_view value;
+    long line = 0;  // of the group code
+};
+
+// An entity: its type (the value of its 0 group) and the groups up to the next 0 group.
+struct DxfEntity {
+    std::string_view type;
+    long line = 0;
+    std::vector<DxfPair> groups;
+};
+
+class DxfReader {
+public:
+    DxfReader(const Places& places, std::string_view text)
+        : places_(places), p_(text.data()), end_(text.data() + text.size()) {}
+
+    PolygonSoup read() {
+        soup_.format = "DXF";
+        DxfPair pair;
+        while (nextPair(pair)) {
+            if (pair.code != 0 || pair.value != "SECTION") continue;
+            if (!nextPair(pair)) break;
+            if (pair.code == 2 && pair.value == "ENTITIES") readEntities(pair.line);
+        }
+        return std::move(soup_);
+    }
+
+private:
+    // One group: a code line and a value line, both trimmed. False at the end of the file.
+    bool nextPair(DxfPair& pair) {
+        if (havePending_) {
+            havePending_ = false;
+            pair = pending_;
+            return true;
+        }
+        std::string_view code = nextLine();
+        if (p_ >= end_ && code.empty()) return false;
+        pair.line = line_;
+        long long value = 0;
+        if (!text_scan::parseInt(code, value) || value < -5 || value > 1071)
+            fail(pair.line, "expected a group code (an integer 0 to 1071), found " + text_scan::show(code));
+        if (p_ >= end_) fail(pair.line, "the file ends after group code " + std::to_string(value) + ", before its value");
+        pair.code = static_cast<int>(value);
+        pair.value = nextLine();
+        return true;
+    }
+
+    std::string_view nextLine() {
+        const char* start = p_;
+        while (p_ < end_ && *p_ != '\n') ++p_;
+        const char* stop = p_;
+        if (p_ < end_) ++p_;
+        ++line_;
+        while (start < stop && text_scan::Lexer::isSpace(*start)) ++start;
+        while (stop > start && text_scan::Lexer::isSpace(stop[-1])) --stop;
+        return {start, static_cast<size_t>(stop - start)};
+    }
+
+    [[noreturn]] void fail(long line, const std::string& what) const {
+        throw MeshIoError(places_.line(line, what));
+    }
+
+    // The next entity, false at ENDSEC. The pair ending it (the next 0 group) is kept pending.
+    bool nextEntity(DxfEntity& entity, long sectionLine) {
+        DxfPair pair;
+        if (!nextPair(pair)) fail(sectionLine, "the ENTITIES section has no ENDSEC");
+        if (pair.code != 0) fail(pair.line, "expected an entity (group code 0), found group code " + std::to_string(pair.code));
+        if (pair.value == "ENDSEC") return false;
+        entity.type = pair.value;
+        entity.line = pair.line;
+        entity.groups.clear();
+        while (nextPair(pair)) {
+            if (pair.code == 0) {
+                pending_ = pair;
+                havePending_ = true;
+                break;
+            }
+            entity.groups.push_back(pair);
+        }
+        return true;
+    }
+
+    void readEntities(long sectionLine) {
+        DxfEntity entity;
+        while (nextEntity(entity, sectionLine)) {
+            if (entity.type == "3DFACE") {
+                face3d(entity);
+            } else if (entity.type == "POLYLINE") {
+                polyline(entity, sectionLine);
+            } else if (entity.type == "MESH") {
+                mesh(entity);
+            }
+            // LWPOLYLINE, LINE, INSERT, TEXT, ... carry no facets (INSERT: blocks not expanded).
+        }
+    }
+
+    double real(const DxfPair& pair) const {
+        double value;
+        const text_scan::NumberRead read = text_scan::readNumber(pair.value, value);
+        if (read == text_scan::NumberRead::NotFinite)
+            fail(pair.line + 1, "coordinate " + text_scan::show(pair.value) + " (group " + std::to_string(pair.code) +
+                                    ") is not a finite number");
+        if (read != text_scan::NumberRead::Ok)
+            fail(pair.line + 1, "expected a number for group " + std::to_string(pair.code) + ", found " +
+                                    text_scan::show(pair.value));
+        return value;
+    }
+
+    long long integer(const DxfPair& pair) const {
+        long long value;
+        if (!text_scan::parseInt(pair.value, value))
+            fail(pair.line + 1, "expected an integer for group " + std::to_string(pair.code) + ", found " +
+                                    text_scan::show(pair.value));
+        return value;
+    }
+
+    // Corner k's coordinate axis a is group 10 + k + 10 a (10/20/30 .. 13/23/33).
+    void face3d(const DxfEntity& e) {
+        Vec3 corner[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        bool fourth = false;
+        for (const DxfPair& g : e.groups) {
+            if (g.code < 10 || g.code > 33 || g.code % 10 > 3) continue;
+            corner[g.code % 10][g.code / 10 - 1] = real(g);
+            if (g.code % 10 == 3) fourth = true;
+        }
+        // A triangle is written with its fourth corner equal to its third.
+        const int n = fourth && corner[3] != corner[2] ? 4 : 3;
+        if (soup_.points.size() + 4 > kMaxIndex) fail(e.line, "too many points");
+        for (int k = 0; k < n; ++k) {
+            soup_.corners.push_back(static_cast<int>(soup_.points.size()));
+            soup_.points.push_back(corner[k]);
+        }
+        closePolygon(places_, soup_, e.line);
+    }
+
+    long long flags(const DxfEntity& e) const {
+        for (const DxfPair& g : e.groups) {
+            if (g.code == 70) return integer(g);
+        }
+        return 0;
+    }
+
+    // POLYLINE then VERTEX entities then SEQEND; a polyface mesh (flag 64) has coordinate
+    // vertices (flags 64 | 128) and face records (128: corners 71..74, 1-based, negative for an
+    // invisible edge, 0 for none). Other polylines are lines: their vertices are skipped.
+    void polyline(const DxfEntity& start, long sectionLine) {
+        const bool polyface = (flags(start) & 64) != 0;
+        const size_t base = soup_.points.size();
+        const size_t firstPolygon = soup_.polygonCount();
+        DxfEntity v;
+        for (;;) {
+            if (!nextEntity(v, sectionLine)) fail(start.line, "the POLYLINE has no SEQEND");
+            if (v.type == "SEQEND") break;
+            if (v.type != "VERTEX")
+                fail(v.line, "expected VERTEX or SEQEND after the POLYLINE of line " + std::to_string(start.line) +
+                                 ", found " + text_scan::show(v.type));
+            if (!polyface) continue;
+            const long long f = flags(v);
+            if ((f & 128) && (f & 64)) {
+                polyfaceVertex(v);
+            } else if (f & 128) {
+                polyfaceFace(v, base);
+            }
+        }
+        // Face records may precede coordinates in a careless writer: indices are checked now.
+        const size_t vertices = soup_.points.size() - base;
+        for (size_t k = firstPolygon; k < soup_.polygonCount(); ++k) {
+            for (int c = soup_.offsets[k]; c < soup_.offsets[k + 1]; ++c) {
+                if (static_cast<size_t>(soup_.corners[c]) - base < vertices) continue;
+                fail(soup_.polygonPlace[k], "face record refers to vertex " + std::to_string(soup_.corners[c] - base + 1) +
+                                                " but the polyface mesh has " + std::to_string(vertices) + " vertices");
+            }
+        }
+    }
+
+    void polyfaceVertex(const DxfEntity& v) {
+        Vec3 p = Vec3::Zero();
+        for (const DxfPair& g : v.groups) {
+            if (g.code == 10 || g.code == 20 || g.code == 30) p[g.code / 10 - 1] = real(g);
+        }
+        if (soup_.points.size() >= kMaxIndex) fail(v.line, "too many points");
+        soup_.points.push_back(p);
+    }
+
+    void polyfaceFace(const DxfEntity& v, size_t base) {
+        int corners = 0;
+        for (const DxfPair& g : v.groups) {
+            if (g.code < 71 || g.code > 74) continue;
+            const long long index = std::llabs(integer(g));
+            if (index == 0) continue;
+            if (index > static_cast<long long>(kMaxIndex - base)) fail(g.line + 1, "vertex index out of range");
+            soup_.corners.push_back(static_cast<int>(base + static_cast<size_t>(index) - 1));
+            ++corners;
+        }
+        if (corners < 3)
+            fail(v.line, "a polyface face record with " + std::to_string(corners) + " corners (3 or 4 expected)");
+        closePolygon(places_, soup_, v.line);
+    }
+
+    // MESH (AutoCAD 2010): 92 vertex count, the vertices (10/20/30), 93 face list size, then 90
+    // values: per face its corner count and that many 0-based indices.
+    void mesh(const DxfEntity& e) {
+        const std::vector<DxfPair>& g = e.groups;
+        const size_t base = soup_.points.size();
+        size_t i = 0;
+        while (i < g.size() && g[i].code != 92) ++i;
+        if (i == g.size()) fail(e.line, "a MESH without its vertex count (group 92)");
+        const long long vertices = integer(g[i++]);
+        if (vertices < 0 || static_cast<unsigned long long>(vertices) > (g.size() - i) / 3)
+            fail(g[i - 1].line, "MESH vertex count " + std::to_string(vertices) + " is more than its groups hold");
+        for (long long k = 0; k < vertices; ++k, i += 3) {
+            if (g[i].code != 10 || g[i + 1].code != 20 || g[i + 2].code != 30)
+                fail(g[i].line, "expected the groups 10, 20, 30 of MESH vertex " + std::to_string(k + 1));
+            soup_.points.emplace_back(real(g[i]), real(g[i + 1]), real(g[i + 2]));
+        }
+        while (i < g.size() && g[i].code != 93) ++i;
+        if (i == g.size()) fail(e.line, "a MESH without its face list (group 93)");
+        const long long size = integer(g[i++]);
+        if (size < 0 || static_cast<unsigned long long>(size) > g.size() - i)
+            fail(g[i - 1].line, "MESH face list size " + std::to_string(size) + " is more than its groups hold");
+        const size_t end = i + static_cast<size_t>(size);
+        for (size_t k = i; k < end; ++k) {
+            if (g[k].code != 90) fail(g[k].line, "expected group 90 in the MESH face list, found group " + std::to_string(g[k].code));
+        }
+        while (i < end) {
+            const long place = g[i].line;
+            const long long n = integer(g[i++]);
+            if (n < 3 || static_cast<unsigned long long>(n) > end - i)
+                fail(place, "a MESH face of " + std::to_string(n) + " corners (3 or more, within the list, expected)");
+            for (long long k = 0; k < n; ++k, ++i) {
+                const long long index = integer(g[i]);
+                if (index < 0 || index >= vertices)
+                    fail(g[i].line, "MESH face index " + std::to_string(index) + " is out of range (" +
+                                        std::to_string(vertices) + " vertices, indices start at 0)");
+                soup_.corners.push_back(static_cast<int>(base + static_cast<size_t>(index)));
+            }
+            closePolygon(places_, soup_, place);
+        }
+    }
+
+    const Places& places_;
+    const char* p_;
+    const char* end_;
+    long line_ = 0;
+    DxfPair pending_;
+    bool havePending_ = false;
+    PolygonSoup soup_;
+};
+
+}  // namespace
+
+PolygonSoup readDxf(const Places& places, std::string_view text) {
+    if (text.substr(0, 18) == "AutoCAD Binary DXF")
+        throw MeshIoError(places.file("binary DXF is not supported; save the drawing as ASCII DXF"));
+    return DxfReader(places, text).read();
 }
 
 }  // namespace shellforge::soup_readers

@@ -437,5 +437,228 @@ TEST_F(FacetReadersTest, PlyHeaderAndIndexErrors) {
     expectError("e.ply", "ply\nformat ascii 1.0\nelement vertex 0\n", {"end_header"});
 }
 
+// ---------------------------------------------------------------------------------------------
+// VRML 2.0
+
+std::string vrmlCube() {
+    std::string out = "#VRML V2.0 utf8\n# a unit cube\nShape {\n  geometry IndexedFaceSet {\n"
+                      "    coord Coordinate {\n      point [\n";
+    for (const Vec3& p : kCubePoints) out += "        " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + ",\n";
+    out += "      ]\n    }\n    coordIndex [\n";
+    for (const auto& q : kCubeQuads)
+        out += "      " + std::to_string(q[0]) + ", " + std::to_string(q[1]) + ", " + std::to_string(q[2]) +
+               ", " + std::to_string(q[3]) + ", -1,\n";
+    return out + "    ]\n  }\n}\n";
+}
+
+TEST_F(FacetReadersTest, VrmlCubeWithLinesOfFaces) {
+    PolygonSoup soup = read("cube.wrl", vrmlCube());
+    EXPECT_EQ(soup.format, "VRML 2.0");
+    expectSoup(soup, kCubePoints, kCubeQuads);
+    EXPECT_EQ(soup.polygonPlace[0], 18);
+    EXPECT_EQ(soup.polygonPlace[5], 23);
+}
+
+TEST_F(FacetReadersTest, VrmlNestedTransformsApplyInVrmlOrder) {
+    PolygonSoup soup = read("nested.WRL",
+                            "#VRML V2.0 utf8\n"
+                            "Transform { translation 10 0 0  rotation 0 0 1 1.5707963267948966\n"
+                            "  children [\n"
+                            "    Transform { translation 0 2 0 scale 2 2 2 children [\n"
+                            "      Shape { geometry IndexedFaceSet { coord Coordinate { point [ 1 0 0, 0 1 0, 0 0 1 ] }\n"
+                            "              coordIndex [ 0 1 2 -1 ] } }\n"
+                            "    ] }\n"
+                            "  ]\n"
+                            "}\n"
+                            "Transform { center 1 0 0 rotation 0 0 1 1.5707963267948966 children\n"
+                            "  Shape { geometry IndexedFaceSet { coord Coordinate { point [ 2 0 0, 3 0 0, 2 1 0 ] }\n"
+                            "          coordIndex [ 0 1 2 ] } } }\n"
+                            "Transform { scaleOrientation 0 0 1 1.5707963267948966 scale 2 1 1 children [\n"
+                            "  Shape { geometry IndexedFaceSet { coord Coordinate { point [ 0 1 0, 1 0 0, 0 0 1 ] }\n"
+                            "          coordIndex [ 0 1 2 ] } } ] }\n");
+    // Inner: x -> 2x + (0,2,0); outer: a quarter turn about z, (x,y,z) -> (-y,x,z), then +10 x.
+    // Second: about the center (1,0,0). Third: scaled by 2 along the turned x axis, that is y.
+    expectSoup(soup,
+               {{8, 2, 0}, {6, 0, 0}, {8, 0, 2}, {1, 1, 0}, {1, 2, 0}, {0, 1, 0}, {0, 2, 0}, {1, 0, 0}, {0, 0, 1}},
+               {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}});
+    EXPECT_EQ(soup.polygonPlace[0], 6);
+    EXPECT_EQ(soup.polygonPlace[1], 12);
+}
+
+TEST_F(FacetReadersTest, VrmlDefUseAndSkippedNodes) {
+    PolygonSoup soup = read("scene.wrl",
+                            "#VRML V2.0 utf8\n"
+                            "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
+                            "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
+                            "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
+                            "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
+                            "Thing { size 2 }  # an instance of the PROTO, skipped\n"
+                            "DEF box Transform { children [\n"
+                            "  Shape {\n"
+                            "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
+                            "    geometry IndexedFaceSet {\n"
+                            "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
+                            "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
+                            "      normal Normal { vector [ 0 0 1 ] }\n"
+                            "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
+                            "      coordIndex [ 0 1 2 3 -1 ]\n"
+                            "      texCoordIndex [ 0 1 1 0 -1 ]\n"
+                            "    }\n"
+                            "  }\n"
+                            "  Shape { geometry Box { size 1 1 1 } }\n"
+                            "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
+                            "] }\n"
+                            "Transform { translation 0 0 5 children USE box }\n"
+                            "ROUTE a.b TO c.d\n");
+    // The box twice (the second 5 up), each with a quad and a triangle on the shared points.
+    ASSERT_EQ(soup.polygonCount(), 4u);
+    EXPECT_EQ(polygon(soup, 0).size(), 4u);
+    EXPECT_EQ(polygon(soup, 1).size(), 3u);
+    EXPECT_EQ(soup.points.size(), 16u);
+    const Vec3 last = soup.points[static_cast<size_t>(polygon(soup, 3)[0])];
+    EXPECT_LT((last - Vec3(0, 0, 5)).norm(), 1e-12);
+    EXPECT_EQ(soup.polygonPlace[0], 15);
+    EXPECT_EQ(soup.polygonPlace[3], 20);
+}
+
+TEST_F(FacetReadersTest, VrmlErrorsNameTheLine) {
+    expectError("a.wrl", "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [ 0 0 0 ] }\n"
+                         " coordIndex [ 0 0 1 ] } }\n",
+                {"line 4", "coordIndex 1 is out of range", "1 points"});
+    expectError("b.wrl", "#VRML V2.0 utf8\nGroup { children [\n Shape {\n", {"line 3", "unterminated \"{\""});
+    expectError("b2.wrl", "#VRML V2.0 utf8\nGroup { children [\n Shape { }\n", {"line 2", "unterminated \"[\""});
+    expectError("c.wrl", "#VRML V2.0 utf8\nViewpoint { description \"x }\n", {"line 2", "unterminated string"});
+    expectError("d.wrl", "#VRML V1.0 ascii\nSeparator { }\n", {"line 1", "VRML 1.0 is not supported"});
+    expectError("e.wrl", "#VRML V2.0 utf8\nShape { geometry USE nothing }\n", {"line 2", "USE \"nothing\" names no DEF"});
+    expectError("f.wrl", "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate {\n point [ 0 0 nan ] } } }\n",
+                {"line 3", "\"nan\" is not a finite number"});
+    expectError("g.wrl", "#VRML V2.0 utf8\nWorldInfo { info [ \"a\" } ]\n", {"line 2", "\"}\" closes the \"[\""});
+    expectError("h.wrl", "#VRML V2.0 utf8\nGroup { }\n", {"no faces"});
+}
+
+TEST_F(FacetReadersTest, VrmlUseExplosionIsRefused) {
+    std::string text = "#VRML V2.0 utf8\nDEF g0 Shape { geometry IndexedFaceSet { coord Coordinate { point "
+                       "[ 0 0 0, 1 0 0, 0 1 0 ] } coordIndex [ 0 1 2 ] } }\n";
+    for (int k = 1; k <= 40; ++k)
+        text += "DEF g" + std::to_string(k) + " Group { children [ USE g" + std::to_string(k - 1) + " USE g" +
+                std::to_string(k - 1) + " ] }\n";
+    expectError("boom.wrl", text, {"more than 50000000 points and corners"});
+    std::string deep = "#VRML V2.0 utf8\n";
+    for (int k = 0; k < 100000; ++k) deep += "Group { children [ ";
+    expectError("deep.wrl", deep, {"nested more than"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// DXF, written at test time by ezdxf (scripts/setup installs python3-ezdxf): a missing ezdxf
+// fails the test rather than skipping it.
+
+class DxfTest : public FacetReadersTest {
+protected:
+    // Runs `body` (Python, with `doc`, `msp`, `pts` and `quads` defined) and saves to `name`.
+    std::string writeWithEzdxf(const std::string& name, const std::string& body) const {
+        std::string script = "import sys\nimport ezdxf\ndoc = ezdxf.new('R2010')\nmsp = doc.modelspace()\npts = [";
+        for (const Vec3& p : kCubePoints) script += "(" + num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "),";
+        script += "]\nquads = [";
+        for (const auto& q : kCubeQuads)
+            script += "(" + std::to_string(q[0]) + "," + std::to_string(q[1]) + "," + std::to_string(q[2]) + "," +
+                      std::to_string(q[3]) + "),";
+        script += "]\n" + body + "\ndoc.saveas(sys.argv[1])\n";
+        const std::string scriptPath = write(name + ".py", script);
+        const std::string command = "/usr/bin/python3 " + scriptPath + " " + path(name) + " 2>&1";
+        EXPECT_EQ(std::system(command.c_str()), 0) << "ezdxf could not write " << name
+                                                   << " (is python3-ezdxf installed? scripts/setup)";
+        return path(name);
+    }
+
+    static std::vector<std::vector<Vec3>> cubeQuadPoints() {
+        std::vector<std::vector<Vec3>> out;
+        for (const auto& q : kCubeQuads) out.push_back({kCubePoints[q[0]], kCubePoints[q[1]], kCubePoints[q[2]], kCubePoints[q[3]]});
+        return out;
+    }
+
+    // The 1-based line of the group code 0 before the first `type` entity of ENTITIES.
+    long firstEntityLine(const std::string& file, const std::string& type) const {
+        std::ifstream in(file);
+        std::string line;
+        bool entities = false;
+        for (long n = 1; std::getline(in, line); ++n) {
+            while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+            entities = entities || line == "ENTITIES";
+            if (entities && line == type) return n - 1;
+        }
+        return -1;
+    }
+
+    // How many polyface coordinate vertices (flags 64 | 128) the file holds.
+    static size_t coordinateVertices(const std::string& file) {
+        std::ifstream in(file);
+        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        size_t n = 0;
+        for (size_t at = text.find("\n 70\n192\n"); at != std::string::npos; at = text.find("\n 70\n192\n", at + 1)) ++n;
+        return n;
+    }
+};
+
+TEST_F(DxfTest, CubeOf3dFacesWithTrianglesWhenTheFourthCornerRepeats) {
+    const std::string file = writeWithEzdxf("faces.dxf",
+                                            "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
+                                            "msp.add_3dface([pts[0], pts[1], pts[2]])\n"
+                                            "blk = doc.blocks.new(name='B')\nblk.add_3dface([pts[0], pts[1], pts[5]])\n"
+                                            "msp.add_blockref('B', (5, 5, 5))\nmsp.add_line((0, 0, 0), (1, 1, 1))\n");
+    PolygonSoup soup = readPolygonSoup(file);
+    EXPECT_EQ(soup.format, "DXF");
+    std::vector<std::vector<Vec3>> expected = cubeQuadPoints();
+    expected.push_back({kCubePoints[0], kCubePoints[1], kCubePoints[2]});
+    EXPECT_EQ(polygonPoints(soup), expected);  // the block's face is not in model space
+    EXPECT_EQ(soup.points.size(), 27u);
+    EXPECT_EQ(soup.polygonPlace[0], firstEntityLine(file, "3DFACE"));
+    EXPECT_GT(soup.polygonPlace[1], soup.polygonPlace[0]);
+}
+
+TEST_F(DxfTest, PolyfaceCubeFromAppendFace) {
+    const std::string file = writeWithEzdxf("polyface.dxf",
+                                            "pf = msp.add_polyface()\nfor q in quads:\n    pf.append_face([pts[i] for i in q])\n"
+                                            "pf2 = msp.add_polyface()\nfor q in quads:\n    pf2.append_face([pts[i] for i in q])\n"
+                                            "pf2.optimize()\n");
+    PolygonSoup soup = readPolygonSoup(file);
+    ASSERT_EQ(soup.polygonCount(), 12u);
+    std::vector<std::vector<Vec3>> expected = cubeQuadPoints();
+    std::vector<std::vector<Vec3>> both = expected;
+    both.insert(both.end(), expected.begin(), expected.end());
+    EXPECT_EQ(polygonPoints(soup), both);
+    // As written: one point per coordinate VERTEX (ezdxf shares equal corners of a polyface).
+    EXPECT_EQ(soup.points.size(), coordinateVertices(file));
+    EXPECT_GE(soup.points.size(), 16u);
+    EXPECT_GT(soup.polygonPlace[0], firstEntityLine(file, "POLYLINE"));
+}
+
+TEST_F(DxfTest, MeshEntityCube) {
+    const std::string file = writeWithEzdxf("mesh.dxf",
+                                            "m = msp.add_mesh()\nwith m.edit_data() as d:\n"
+                                            "    d.vertices = pts\n    d.faces = quads\n");
+    PolygonSoup soup = readPolygonSoup(file);
+    expectSoup(soup, kCubePoints, kCubeQuads);
+}
+
+TEST_F(DxfTest, BinaryAndBadDxfFail) {
+    expectError("bin.dxf", std::string("AutoCAD Binary DXF\r\n\x1a\0\0\0", 25), {"binary DXF is not supported"});
+    const std::string head = "  0\nSECTION\n  2\nENTITIES\n  0\n3DFACE\n 10\n";
+    expectError("nan.dxf", head + "nan\n  0\nENDSEC\n  0\nEOF\n", {"line 8", "coordinate \"nan\" (group 10) is not a finite"});
+    expectError("code.dxf", head + "0\nten\nx\n", {"line 9", "expected a group code", "\"ten\""});
+    expectError("open.dxf", head + "0\n", {"line 3", "the ENTITIES section has no ENDSEC"});
+    const std::string polyface =
+        "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n64\n"
+        "  0\nVERTEX\n 10\n0\n 20\n0\n 30\n0\n 70\n192\n  0\nVERTEX\n 10\n1\n 20\n0\n 30\n0\n 70\n192\n"
+        "  0\nVERTEX\n 10\n0\n 20\n1\n 30\n0\n 70\n192\n"
+        "  0\nVERTEX\n 70\n128\n 71\n1\n 72\n-2\n 73\n";
+    PolygonSoup soup = read("ok.dxf", polyface + "3\n  0\nSEQEND\n  0\nENDSEC\n  0\nEOF\n");
+    expectSoup(soup, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
+    EXPECT_EQ(soup.polygonPlace[0], 39);
+    expectError("range.dxf", polyface + "4\n  0\nSEQEND\n  0\nENDSEC\n  0\nEOF\n",
+                {"line 39", "refers to vertex 4 but the polyface mesh has 3 vertices"});
+    expectError("seq.dxf", polyface + "3\n  0\nENDSEC\n  0\nEOF\n", {"line 5", "the POLYLINE has no SEQEND"});
+    expectError("empty.dxf", "  0\nSECTION\n  2\nENTITIES\n  0\nENDSEC\n  0\nEOF\n", {"no faces"});
+}
+
 }  // namespace
 }  // namespace shellforge
