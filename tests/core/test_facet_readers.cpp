@@ -4,7 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
+#include <iostream>
+#include <typeinfo>
+#include <utility>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -658,6 +663,143 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
                 {"line 39", "refers to vertex 4 but the polyface mesh has 3 vertices"});
     expectError("seq.dxf", polyface + "3\n  0\nENDSEC\n  0\nEOF\n", {"line 5", "the POLYLINE has no SEQEND"});
     expectError("empty.dxf", "  0\nSECTION\n  2\nENTITIES\n  0\nENDSEC\n  0\nEOF\n", {"no faces"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every format
+
+TEST_F(FacetReadersTest, EmptyMissingAndUnknownFilesFail) {
+    for (const char* name : {"e.stl", "e.obj", "e.off", "e.ply", "e.wrl", "e.dxf"})
+        expectError(name, "", {"cannot read \"" + path(name) + "\": the file is empty"});
+    expectError("m.3ds", "x", {"unknown faceted format extension \".3ds\"", ".stl .obj .off .ply .wrl .dxf"});
+    expectError("noext", "x", {"no file extension"});
+    try {
+        readPolygonSoup(path("missing.obj"));
+        ADD_FAILURE() << "no error for a missing file";
+    } catch (const MeshIoError& e) {
+        EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+    }
+}
+
+// Deterministic damage to a good file: a cut, a few bytes changed, a line deleted or repeated.
+std::string mutate(const std::string& good, std::mt19937& random) {
+    std::string bad = good;
+    switch (random() % 4) {
+        case 0:
+            bad.resize(random() % good.size());
+            break;
+        case 1:
+            for (int k = 0; k < 1 + static_cast<int>(random() % 4); ++k)
+                bad[random() % bad.size()] = static_cast<char>(random() % 256);
+            break;
+        case 2:
+        case 3: {
+            std::vector<size_t> starts{0};
+            for (size_t i = 0; i + 1 < good.size(); ++i)
+                if (good[i] == '\n') starts.push_back(i + 1);
+            const size_t line = random() % starts.size();
+            const size_t end = line + 1 < starts.size() ? starts[line + 1] : good.size();
+            const std::string text = good.substr(starts[line], end - starts[line]);
+            if (random() % 4 == 2) bad.erase(starts[line], end - starts[line]);
+            else bad.insert(starts[line], text);
+            break;
+        }
+    }
+    return bad;
+}
+
+class FacetMutationTest : public DxfTest {};
+
+TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
+    std::vector<std::pair<std::string, std::string>> good = {
+        {"a.stl", stlBinary(cubeFacets())},
+        {"b.stl", stlBinary(cubeFacets(), "solid binary")},
+        {"c.stl", stlAscii(cubeFacets())},
+        {"d.obj", cubeObj()},
+        {"e.off", cubeOff("COFF")},
+        {"f.ply", cubePlyAscii()},
+        {"g.ply", cubePlyBinary(false, false, true)},
+        {"h.ply", cubePlyBinary(true, true, false)},
+        {"i.wrl", vrmlCube()},
+    };
+    const std::string dxf = writeWithEzdxf("src.dxf",
+                                           "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
+                                           "pf = msp.add_polyface()\nfor q in quads:\n    pf.append_face([pts[i] for i in q])\n"
+                                           "m = msp.add_mesh()\nwith m.edit_data() as d:\n    d.vertices = pts\n    d.faces = quads\n");
+    std::ifstream in(dxf, std::ios::binary);
+    good.emplace_back("j.dxf", std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+    std::mt19937 random(20261217);
+    for (const auto& [name, bytes] : good) {
+        ASSERT_NO_THROW(read(name, bytes)) << name;
+        int valid = 0, errors = 0;
+        for (int round = 0; round < 300; ++round) {
+            const std::string bad = mutate(bytes, random);
+            try {
+                PolygonSoup soup = read("bad_" + name, bad);
+                expectValid(soup);
+                ++valid;
+            } catch (const MeshIoError&) {
+                ++errors;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << name << " round " << round << ": " << typeid(e).name() << ": " << e.what();
+            }
+        }
+        EXPECT_GT(errors, 0) << name;  // damage is noticed
+        std::cout << name << ": " << valid << " read, " << errors << " refused\n";
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Speed: a million triangles
+
+double secondsToRead(const std::string& file, size_t polygons) {
+    const auto start = std::chrono::steady_clock::now();
+    PolygonSoup soup = readPolygonSoup(file);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(soup.polygonCount(), polygons);
+    return seconds;
+}
+
+TEST_F(FacetReadersTest, AMillionTrianglesReadQuickly) {
+    constexpr int kSide = 708;  // 2 x 707 x 707 = 999698 triangles
+    std::string obj, ply = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                           std::to_string(kSide * kSide) + "\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face " + std::to_string(2 * (kSide - 1) * (kSide - 1)) +
+                           "\nproperty list uchar int vertex_indices\nend_header\n";
+    std::vector<std::vector<Vec3>> none;
+    std::string stl = stlBinary(none);
+    for (int j = 0; j < kSide; ++j) {
+        for (int i = 0; i < kSide; ++i) {
+            obj += "v " + std::to_string(i) + " " + std::to_string(j) + " 0.125\n";
+            for (float x : {static_cast<float>(i), static_cast<float>(j), 0.125f}) append<float>(ply, x);
+        }
+    }
+    uint32_t triangles = 0;
+    for (int j = 0; j + 1 < kSide; ++j) {
+        for (int i = 0; i + 1 < kSide; ++i) {
+            const int a = j * kSide + i, b = a + 1, c = a + kSide + 1, d = a + kSide;
+            for (const std::array<int, 3>& t : {std::array<int, 3>{a, b, c}, std::array<int, 3>{a, c, d}}) {
+                obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+                append<uint8_t>(ply, 3);
+                for (int k : t) append<int32_t>(ply, k);
+                for (int k = 0; k < 3; ++k) append<float>(stl, 0.0f);
+                for (int k : t)
+                    for (float x : {static_cast<float>(k % kSide), static_cast<float>(k / kSide), 0.125f}) append<float>(stl, x);
+                append<uint16_t>(stl, 0);
+                ++triangles;
+            }
+        }
+    }
+    std::memcpy(&stl[80], &triangles, 4);
+    const double stlSeconds = secondsToRead(write("big.stl", stl), triangles);
+    const double plySeconds = secondsToRead(write("big.ply", ply), triangles);
+    const double objSeconds = secondsToRead(write("big.obj", obj), triangles);
+    std::cout << triangles << " triangles: binary STL " << stlSeconds << " s, binary PLY " << plySeconds
+              << " s, ASCII OBJ " << objSeconds << " s (" << obj.size() / 1000000 << " MB)\n";
+    // Generous bounds for a loaded machine; a per-token allocation or a quadratic step fails them.
+    EXPECT_LT(stlSeconds, 2.0);
+    EXPECT_LT(plySeconds, 2.0);
+    EXPECT_LT(objSeconds, 6.0);
 }
 
 }  // namespace
