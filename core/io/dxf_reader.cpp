@@ -61,8 +61,11 @@ private:
         pair.line = line_;
         long long value = 0;
         if (!text_scan::parseInt(code, value) || value < -5 || value > 1071)
-            fail(pair.line, "expected a group code (an integer 0 to 1071), found " + text_scan::show(code));
-        if (p_ >= end_) fail(pair.line, "the file ends after group code " + std::to_string(value) + ", before its value");
+            fail(pair.line,
+                 "expected a group code (an integer 0 to 1071), found " + text_scan::show(code));
+        if (p_ >= end_)
+            fail(pair.line,
+                 "the file ends after group code " + std::to_string(value) + ", before its value");
         pair.code = static_cast<int>(value);
         pair.value = nextLine();
         return true;
@@ -87,7 +90,9 @@ private:
     bool nextEntity(DxfEntity& entity, long sectionLine) {
         DxfPair pair;
         if (!nextPair(pair)) fail(sectionLine, "the ENTITIES section has no ENDSEC");
-        if (pair.code != 0) fail(pair.line, "expected an entity (group code 0), found group code " + std::to_string(pair.code));
+        if (pair.code != 0)
+            fail(pair.line, "expected an entity (group code 0), found group code " +
+                                std::to_string(pair.code));
         if (pair.value == "ENDSEC") return false;
         entity.type = pair.value;
         entity.line = pair.line;
@@ -121,19 +126,19 @@ private:
         double value;
         const text_scan::NumberRead read = text_scan::readNumber(pair.value, value);
         if (read == text_scan::NumberRead::NotFinite)
-            fail(pair.line + 1, "coordinate " + text_scan::show(pair.value) + " (group " + std::to_string(pair.code) +
-                                    ") is not a finite number");
+            fail(pair.line + 1, "coordinate " + text_scan::show(pair.value) + " (group " +
+                                    std::to_string(pair.code) + ") is not a finite number");
         if (read != text_scan::NumberRead::Ok)
-            fail(pair.line + 1, "expected a number for group " + std::to_string(pair.code) + ", found " +
-                                    text_scan::show(pair.value));
+            fail(pair.line + 1, "expected a number for group " + std::to_string(pair.code) +
+                                    ", found " + text_scan::show(pair.value));
         return value;
     }
 
     long long integer(const DxfPair& pair) const {
         long long value;
         if (!text_scan::parseInt(pair.value, value))
-            fail(pair.line + 1, "expected an integer for group " + std::to_string(pair.code) + ", found " +
-                                    text_scan::show(pair.value));
+            fail(pair.line + 1, "expected an integer for group " + std::to_string(pair.code) +
+                                    ", found " + text_scan::show(pair.value));
         return value;
     }
 
@@ -175,8 +180,8 @@ private:
             if (!nextEntity(v, sectionLine)) fail(start.line, "the POLYLINE has no SEQEND");
             if (v.type == "SEQEND") break;
             if (v.type != "VERTEX")
-                fail(v.line, "expected VERTEX or SEQEND after the POLYLINE of line " + std::to_string(start.line) +
-                                 ", found " + text_scan::show(v.type));
+                fail(v.line, "expected VERTEX or SEQEND after the POLYLINE of line " +
+                                 std::to_string(start.line) + ", found " + text_scan::show(v.type));
             if (!polyface) continue;
             const long long f = flags(v);
             if ((f & 128) && (f & 64)) {
@@ -190,8 +195,9 @@ private:
         for (size_t k = firstPolygon; k < soup_.polygonCount(); ++k) {
             for (int c = soup_.offsets[k]; c < soup_.offsets[k + 1]; ++c) {
                 if (static_cast<size_t>(soup_.corners[c]) - base < vertices) continue;
-                fail(soup_.polygonPlace[k], "face record refers to vertex " + std::to_string(soup_.corners[c] - base + 1) +
-                                                " but the polyface mesh has " + std::to_string(vertices) + " vertices");
+                fail(soup_.polygonPlace[k],
+                     "face record refers to vertex " + std::to_string(soup_.corners[c] - base + 1) +
+                         " but the polyface mesh has " + std::to_string(vertices) + " vertices");
             }
         }
     }
@@ -211,12 +217,14 @@ private:
             if (g.code < 71 || g.code > 74) continue;
             const long long index = std::llabs(integer(g));
             if (index == 0) continue;
-            if (index > static_cast<long long>(kMaxIndex - base)) fail(g.line + 1, "vertex index out of range");
+            if (index > static_cast<long long>(kMaxIndex - base))
+                fail(g.line + 1, "vertex index out of range");
             soup_.corners.push_back(static_cast<int>(base + static_cast<size_t>(index) - 1));
             ++corners;
         }
         if (corners < 3)
-            fail(v.line, "a polyface face record with " + std::to_string(corners) + " corners (3 or 4 expected)");
+            fail(v.line, "a polyface face record with " + std::to_string(corners) +
+                             " corners (3 or 4 expected)");
         closePolygon(places_, soup_, v.line);
     }
 
@@ -230,31 +238,38 @@ private:
         if (i == g.size()) fail(e.line, "a MESH without its vertex count (group 92)");
         const long long vertices = integer(g[i++]);
         if (vertices < 0 || static_cast<unsigned long long>(vertices) > (g.size() - i) / 3)
-            fail(g[i - 1].line, "MESH vertex count " + std::to_string(vertices) + " is more than its groups hold");
+            fail(g[i - 1].line,
+                 "MESH vertex count " + std::to_string(vertices) + " is more than its groups hold");
         for (long long k = 0; k < vertices; ++k, i += 3) {
             if (g[i].code != 10 || g[i + 1].code != 20 || g[i + 2].code != 30)
-                fail(g[i].line, "expected the groups 10, 20, 30 of MESH vertex " + std::to_string(k + 1));
+                fail(g[i].line,
+                     "expected the groups 10, 20, 30 of MESH vertex " + std::to_string(k + 1));
             soup_.points.emplace_back(real(g[i]), real(g[i + 1]), real(g[i + 2]));
         }
         while (i < g.size() && g[i].code != 93) ++i;
         if (i == g.size()) fail(e.line, "a MESH without its face list (group 93)");
         const long long size = integer(g[i++]);
         if (size < 0 || static_cast<unsigned long long>(size) > g.size() - i)
-            fail(g[i - 1].line, "MESH face list size " + std::to_string(size) + " is more than its groups hold");
+            fail(g[i - 1].line,
+                 "MESH face list size " + std::to_string(size) + " is more than its groups hold");
         const size_t end = i + static_cast<size_t>(size);
         for (size_t k = i; k < end; ++k) {
-            if (g[k].code != 90) fail(g[k].line, "expected group 90 in the MESH face list, found group " + std::to_string(g[k].code));
+            if (g[k].code != 90)
+                fail(g[k].line, "expected group 90 in the MESH face list, found group " +
+                                    std::to_string(g[k].code));
         }
         while (i < end) {
             const long place = g[i].line;
             const long long n = integer(g[i++]);
             if (n < 3 || static_cast<unsigned long long>(n) > end - i)
-                fail(place, "a MESH face of " + std::to_string(n) + " corners (3 or more, within the list, expected)");
+                fail(place, "a MESH face of " + std::to_string(n) +
+                                " corners (3 or more, within the list, expected)");
             for (long long k = 0; k < n; ++k, ++i) {
                 const long long index = integer(g[i]);
                 if (index < 0 || index >= vertices)
-                    fail(g[i].line, "MESH face index " + std::to_string(index) + " is out of range (" +
-                                        std::to_string(vertices) + " vertices, indices start at 0)");
+                    fail(g[i].line, "MESH face index " + std::to_string(index) +
+                                        " is out of range (" + std::to_string(vertices) +
+                                        " vertices, indices start at 0)");
                 soup_.corners.push_back(static_cast<int>(base + static_cast<size_t>(index)));
             }
             closePolygon(places_, soup_, place);
@@ -274,7 +289,8 @@ private:
 
 PolygonSoup readDxf(const Places& places, std::string_view text) {
     if (text.substr(0, 18) == "AutoCAD Binary DXF")
-        throw MeshIoError(places.file("binary DXF is not supported; save the drawing as ASCII DXF"));
+        throw MeshIoError(
+            places.file("binary DXF is not supported; save the drawing as ASCII DXF"));
     return DxfReader(places, text).read();
 }
 

@@ -149,9 +149,10 @@ bool looksLikeAsciiStl(std::string_view data) {
 
 [[noreturn]] void failStlSize(const Places& places, uint64_t size, uint32_t count) {
     if (size < kStlHeader) {
-        throw MeshIoError(places.byte(
-            size, "file ends inside the 84-byte header of a binary STL (and it is not ASCII "
-                  "STL, which starts with \"solid\" and holds only text)"));
+        throw MeshIoError(
+            places.byte(size,
+                        "file ends inside the 84-byte header of a binary STL (and it is not ASCII "
+                        "STL, which starts with \"solid\" and holds only text)"));
     }
     const uint64_t expected = kStlHeader + kStlFacet * count;
     const std::string sizes = " (binary STL: 84 + 50 x " + std::to_string(count) + " = " +
@@ -174,8 +175,8 @@ PolygonSoup readStl(const Places& places, std::string_view data) {
     // The size decides first: some binary exporters start the header with "solid".
     uint32_t count = 0;
     if (data.size() >= kStlHeader) {
-        count = text_scan::readLittleEndian32(reinterpret_cast<const unsigned char*>(data.data()) +
-                                              80);
+        count =
+            text_scan::readLittleEndian32(reinterpret_cast<const unsigned char*>(data.data()) + 80);
         if (data.size() == kStlHeader + kStlFacet * count)
             return readStlBinary(places, data, count);
     }
@@ -314,10 +315,10 @@ Reader readerFor(const Places& places) {
     if (ext == ".ply") return soup_readers::readPly;
     if (ext == ".wrl" || ext == ".vrml") return soup_readers::readVrml;
     if (ext == ".dxf") return soup_readers::readDxf;
-    throw MeshIoError(places.file(
-        (ext.empty() ? std::string("no file extension")
-                     : "unknown faceted format extension \"" + ext + "\"") +
-        " (readable: .stl .obj .off .ply .wrl .dxf)"));
+    throw MeshIoError(
+        places.file((ext.empty() ? std::string("no file extension")
+                                 : "unknown faceted format extension \"" + ext + "\"") +
+                    " (readable: .stl .obj .off .ply .wrl .dxf)"));
 }
 
 // What every reader promises; a reader bug shows here as an error rather than as a bad index
@@ -336,7 +337,8 @@ void checkSoup(const Places& places, const PolygonSoup& soup) {
         static_cast<size_t>(soup.offsets.back()) != soup.corners.size())
         throw MeshIoError(places.file("internal error: inconsistent polygon table"));
     for (size_t k = 0; k < soup.polygonCount(); ++k) {
-        if (soup.offsets[k + 1] - soup.offsets[k] < 3) fail(k, "a polygon with fewer than 3 corners");
+        if (soup.offsets[k + 1] - soup.offsets[k] < 3)
+            fail(k, "a polygon with fewer than 3 corners");
         for (int c = soup.offsets[k]; c < soup.offsets[k + 1]; ++c) {
             if (soup.corners[c] < 0 || static_cast<size_t>(soup.corners[c]) >= soup.points.size())
                 fail(k, "corner index " + std::to_string(soup.corners[c]) + " is out of range");

@@ -279,7 +279,7 @@ struct MshTriangle {
 class MshReader {
 public:
     MshReader(const std::string& path, std::string_view text)
-        :   path_(path),
+        : path_(path),
           places_(path, Places::Style::PathColon),
           lex_(places_, text),
           groups_(mesh_) {}
@@ -570,8 +570,7 @@ IndexedMesh readMesh(const std::string& path) {
                           " files is not supported (readable: " + std::string(kReadableExtensions) +
                           ")");
     }
-    const std::string data =
-        text_scan::readWholeFile(Places(path, Places::Style::PathColon));
+    const std::string data = text_scan::readWholeFile(Places(path, Places::Style::PathColon));
     switch (*format) {
         case MeshFormat::Obj:
             return readObj(path, data);

@@ -26,23 +26,27 @@ struct PlyTypeName {
     PlyType type;
 };
 constexpr PlyTypeName kPlyTypes[] = {
-    {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-    {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-    {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-    {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-    {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+    {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+    {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+    {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+    {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+    {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
     {"float64", PlyType::Float64}};
 
 size_t sizeOf(PlyType t) {
     switch (t) {
         case PlyType::Int8:
-        case PlyType::UInt8: return 1;
+        case PlyType::UInt8:
+            return 1;
         case PlyType::Int16:
-        case PlyType::UInt16: return 2;
+        case PlyType::UInt16:
+            return 2;
         case PlyType::Int32:
         case PlyType::UInt32:
-        case PlyType::Float32: return 4;
-        case PlyType::Float64: return 8;
+        case PlyType::Float32:
+            return 4;
+        case PlyType::Float64:
+            return 8;
     }
     return 8;
 }
@@ -137,8 +141,9 @@ void checkRoles(const Lexer& lex, const PlyHeader& header) {
             if (face) lex.fail("more than one \"face\" element");
             face = true;
             if (seen[3] != 1) {
-                lex.fail("the face element needs one list property named vertex_indices or "
-                         "vertex_index");
+                lex.fail(
+                    "the face element needs one list property named vertex_indices or "
+                    "vertex_index");
             }
         }
     }
@@ -189,7 +194,8 @@ void checkCounts(const Places& places, const PlyHeader& header, uint64_t bodyByt
     for (const PlyElement& e : header.elements) {
         uint64_t record = 0;
         for (const PlyProperty& p : e.properties) {
-            record += header.format == PlyFormat::Ascii ? 2 : sizeOf(p.isList ? p.countType : p.type);
+            record +=
+                header.format == PlyFormat::Ascii ? 2 : sizeOf(p.isList ? p.countType : p.type);
         }
         const uint64_t room = bodyBytes + 1 - std::min(needed, bodyBytes);
         if (record > 0 && e.count > room / record) {
@@ -230,8 +236,8 @@ public:
             if (e.name == "face") closePolygon(places_, soup_, place);
             token = lex_.nextOnLine();
             if (!token.empty()) {
-                lex_.fail("expected the end of " + recordName(e, i) + " (one record a line), found " +
-                          lex_.describe(token));
+                lex_.fail("expected the end of " + recordName(e, i) +
+                          " (one record a line), found " + lex_.describe(token));
             }
         }
     }
@@ -240,14 +246,14 @@ private:
     // Messages are built only on failure: this runs once per value of the file.
     [[noreturn]] void failValue(const PlyElement& e, uint64_t i, const PlyProperty& p,
                                 std::string_view what, std::string_view token) const {
-        lex_.numberFrom(token, std::string(what) + " of property \"" + p.name + "\" of " +
-                                   recordName(e, i));
+        lex_.numberFrom(
+            token, std::string(what) + " of property \"" + p.name + "\" of " + recordName(e, i));
         lex_.fail("expected an integer " + std::string(what) + " of property \"" + p.name +
                   "\" of " + recordName(e, i) + ", found " + lex_.describe(token));
     }
 
-    void readProperty(const PlyElement& e, uint64_t i, const PlyProperty& p,
-                      std::string_view token, Vec3& point) {
+    void readProperty(const PlyElement& e, uint64_t i, const PlyProperty& p, std::string_view token,
+                      Vec3& point) {
         double value;
         if (!p.isList) {
             if (text_scan::readNumber(token, value) != text_scan::NumberRead::Ok)
@@ -318,16 +324,17 @@ public:
 private:
     void need(size_t bytes, const PlyElement& e, uint64_t i, const PlyProperty& p) const {
         if (static_cast<size_t>(end_ - p_) >= bytes) return;
-        throw MeshIoError(places_.byte(static_cast<uint64_t>(p_ - begin_),
-                                       "file ends inside " + recordName(e, i) + " (property \"" +
-                                           p.name + "\")"));
+        throw MeshIoError(places_.byte(
+            static_cast<uint64_t>(p_ - begin_),
+            "file ends inside " + recordName(e, i) + " (property \"" + p.name + "\")"));
     }
 
     template <class T>
     T take() {
-        using Bits = std::conditional_t<sizeof(T) == 1, uint8_t,
-                     std::conditional_t<sizeof(T) == 2, uint16_t,
-                     std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>>>;
+        using Bits = std::conditional_t<
+            sizeof(T) == 1, uint8_t,
+            std::conditional_t<sizeof(T) == 2, uint16_t,
+                               std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>>>;
         Bits bits;
         std::memcpy(&bits, p_, sizeof bits);
         p_ += sizeof bits;
@@ -337,14 +344,22 @@ private:
 
     double value(PlyType t) {
         switch (t) {
-            case PlyType::Int8: return take<int8_t>();
-            case PlyType::UInt8: return take<uint8_t>();
-            case PlyType::Int16: return take<int16_t>();
-            case PlyType::UInt16: return take<uint16_t>();
-            case PlyType::Int32: return take<int32_t>();
-            case PlyType::UInt32: return take<uint32_t>();
-            case PlyType::Float32: return take<float>();
-            case PlyType::Float64: return take<double>();
+            case PlyType::Int8:
+                return take<int8_t>();
+            case PlyType::UInt8:
+                return take<uint8_t>();
+            case PlyType::Int16:
+                return take<int16_t>();
+            case PlyType::UInt16:
+                return take<uint16_t>();
+            case PlyType::Int32:
+                return take<int32_t>();
+            case PlyType::UInt32:
+                return take<uint32_t>();
+            case PlyType::Float32:
+                return take<float>();
+            case PlyType::Float64:
+                return take<double>();
         }
         return 0;
     }
@@ -357,7 +372,8 @@ private:
             if (p.role == Role::Skipped) return;
             if (!std::isfinite(v)) {
                 throw MeshIoError(places_.byte(at, "property \"" + p.name + "\" of " +
-                                                       recordName(e, i) + " is not a finite number"));
+                                                       recordName(e, i) +
+                                                       " is not a finite number"));
             }
             point[static_cast<int>(p.role)] = v;
             return;
@@ -366,9 +382,9 @@ private:
         const double n = value(p.countType);
         const size_t item = sizeOf(p.type);
         if (n < 0 || n > static_cast<double>(end_ - p_) / static_cast<double>(item)) {
-            throw MeshIoError(places_.byte(at, "list count " + std::to_string(static_cast<long long>(n)) +
-                                                   " of property \"" + p.name + "\" of " +
-                                                   recordName(e, i) + " runs past the end of the file"));
+            throw MeshIoError(places_.byte(
+                at, "list count " + std::to_string(static_cast<long long>(n)) + " of property \"" +
+                        p.name + "\" of " + recordName(e, i) + " runs past the end of the file"));
         }
         if (p.role != Role::Corners) {
             p_ += static_cast<size_t>(n) * item;
@@ -381,9 +397,9 @@ private:
         for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
             const double index = value(p.type);
             if (index < 0 || index > static_cast<double>(kMaxIndex)) {
-                throw MeshIoError(places_.byte(at, recordName(e, i) + ": vertex index " +
-                                                       std::to_string(static_cast<long long>(index)) +
-                                                       " is out of range"));
+                throw MeshIoError(places_.byte(
+                    at, recordName(e, i) + ": vertex index " +
+                            std::to_string(static_cast<long long>(index)) + " is out of range"));
             }
             soup_.corners.push_back(static_cast<int>(index));
         }

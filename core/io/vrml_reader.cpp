@@ -110,20 +110,21 @@ struct VrmlNode {
     enum class Kind { Transform, Group, Shape, FaceSet, Coordinate, Other };
     Kind kind = Kind::Other;
     long line = 0;
-    int depth = 1;                                        // levels below and including this one
-    Eigen::Affine3d local = Eigen::Affine3d::Identity();  // Transform
+    int depth = 1;                                          // levels below and including this one
+    Eigen::Affine3d local = Eigen::Affine3d::Identity();    // Transform
     std::vector<std::shared_ptr<const VrmlNode>> children;  // grouping; Shape: its geometry
-    int visibleChild = -1;                                // Switch, LOD: only this child; -1 all
-    bool showNone = false;                                // Switch with whichChoice -1
-    std::shared_ptr<const VrmlNode> coord;                // IndexedFaceSet
-    std::vector<int> coordIndex;                          // IndexedFaceSet, -1 ends a face
-    std::vector<long> indexLine;                          // the line of each coordIndex entry
-    std::vector<Vec3> points;                             // Coordinate
+    int visibleChild = -1;                                  // Switch, LOD: only this child; -1 all
+    bool showNone = false;                                  // Switch with whichChoice -1
+    std::shared_ptr<const VrmlNode> coord;                  // IndexedFaceSet
+    std::vector<int> coordIndex;                            // IndexedFaceSet, -1 ends a face
+    std::vector<long> indexLine;                            // the line of each coordIndex entry
+    std::vector<Vec3> points;                               // Coordinate
 };
 using NodePtr = std::shared_ptr<const VrmlNode>;
 
 bool isNumberStart(std::string_view t) {
-    return !t.empty() && ((t[0] >= '0' && t[0] <= '9') || t[0] == '-' || t[0] == '+' || t[0] == '.');
+    return !t.empty() &&
+           ((t[0] >= '0' && t[0] <= '9') || t[0] == '-' || t[0] == '+' || t[0] == '.');
 }
 
 bool isBracket(std::string_view t) { return t == "{" || t == "}" || t == "[" || t == "]"; }
@@ -155,7 +156,8 @@ private:
         if (token == "USE") {
             std::string_view name = tokens_.next();
             auto it = defs_.find(std::string(name));
-            if (it == defs_.end()) tokens_.fail("USE " + VrmlTokens::describe(name) + " names no DEF before it");
+            if (it == defs_.end())
+                tokens_.fail("USE " + VrmlTokens::describe(name) + " names no DEF before it");
             return it->second;
         }
         if (token == "PROTO") {
@@ -181,7 +183,8 @@ private:
     NodePtr nodeOfType(std::string_view type, int depth) {
         if (type.empty() || isBracket(type) || type[0] == '"' || isNumberStart(type))
             tokens_.fail("expected a node type, found " + VrmlTokens::describe(type));
-        if (depth > kMaxDepth) tokens_.fail("nodes nested more than " + std::to_string(kMaxDepth) + " deep");
+        if (depth > kMaxDepth)
+            tokens_.fail("nodes nested more than " + std::to_string(kMaxDepth) + " deep");
         auto node = std::make_shared<VrmlNode>();
         node->line = tokens_.line();
         if (tokens_.next() != "{") tokens_.fail("expected \"{\" after " + std::string(type));
@@ -202,10 +205,12 @@ private:
             return node;
         }
         fields(*node, open, depth);
-        for (const NodePtr& child : node->children) node->depth = std::max(node->depth, child->depth + 1);
+        for (const NodePtr& child : node->children)
+            node->depth = std::max(node->depth, child->depth + 1);
         if (node->coord) node->depth = std::max(node->depth, node->coord->depth + 1);
         if (node->depth > kMaxDepth)
-            tokens_.fail("nodes nested (with USE) more than " + std::to_string(kMaxDepth) + " deep");
+            tokens_.fail("nodes nested (with USE) more than " + std::to_string(kMaxDepth) +
+                         " deep");
         return node;
     }
 
@@ -217,7 +222,8 @@ private:
             pending = {};
             if (field == "}") return;
             if (field.empty()) tokens_.failAt(open, "unterminated \"{\" (the file ends inside it)");
-            if (isBracket(field)) tokens_.fail("expected a field name, found " + VrmlTokens::describe(field));
+            if (isBracket(field))
+                tokens_.fail("expected a field name, found " + VrmlTokens::describe(field));
             if (!readField(node, field, depth)) pending = skipValue(depth);
         }
     }
@@ -252,12 +258,18 @@ private:
     // The composed matrix of Transform: T * C * R * SR * S * -SR * -C (VRML97 6.52).
     bool transformField(VrmlNode& node, std::string_view field) {
         auto& t = transform_[&node];
-        if (field == "translation") t.translation = vec3("translation");
-        else if (field == "center") t.center = vec3("center");
-        else if (field == "scale") t.scale = vec3("scale");
-        else if (field == "rotation") t.rotation = rotation("rotation");
-        else if (field == "scaleOrientation") t.scaleOrientation = rotation("scaleOrientation");
-        else return false;
+        if (field == "translation")
+            t.translation = vec3("translation");
+        else if (field == "center")
+            t.center = vec3("center");
+        else if (field == "scale")
+            t.scale = vec3("scale");
+        else if (field == "rotation")
+            t.rotation = rotation("rotation");
+        else if (field == "scaleOrientation")
+            t.scaleOrientation = rotation("scaleOrientation");
+        else
+            return false;
         node.local = Eigen::Translation3d(t.translation) * Eigen::Translation3d(t.center) *
                      t.rotation * t.scaleOrientation * Eigen::Scaling(t.scale) *
                      t.scaleOrientation.inverse() * Eigen::Translation3d(-t.center);
@@ -269,9 +281,11 @@ private:
         double value;
         const text_scan::NumberRead read = text_scan::readNumber(token, value);
         if (read == text_scan::NumberRead::NotFinite)
-            tokens_.fail(std::string(what) + " " + text_scan::show(token) + " is not a finite number");
+            tokens_.fail(std::string(what) + " " + text_scan::show(token) +
+                         " is not a finite number");
         if (read != text_scan::NumberRead::Ok)
-            tokens_.fail("expected " + std::string(what) + ", found " + VrmlTokens::describe(token));
+            tokens_.fail("expected " + std::string(what) + ", found " +
+                         VrmlTokens::describe(token));
         return value;
     }
 
@@ -279,7 +293,8 @@ private:
         std::string_view token = tokens_.next();
         long long value;
         if (!text_scan::parseInt(token, value))
-            tokens_.fail("expected an integer " + std::string(what) + ", found " + VrmlTokens::describe(token));
+            tokens_.fail("expected an integer " + std::string(what) + ", found " +
+                         VrmlTokens::describe(token));
         return value;
     }
 
@@ -306,7 +321,8 @@ private:
         tokens_.next();
         const long open = tokens_.line();
         while (tokens_.peek() != "]") {
-            if (tokens_.peek().empty()) tokens_.failAt(open, "unterminated \"[\" (the file ends inside it)");
+            if (tokens_.peek().empty())
+                tokens_.failAt(open, "unterminated \"[\" (the file ends inside it)");
             if (NodePtr node = statement(depth + 1)) out.push_back(node);
         }
         tokens_.next();
@@ -321,7 +337,8 @@ private:
         tokens_.next();
         const long open = tokens_.line();
         while (tokens_.peek() != "]") {
-            if (tokens_.peek().empty()) tokens_.failAt(open, "unterminated \"[\" (the file ends inside it)");
+            if (tokens_.peek().empty())
+                tokens_.failAt(open, "unterminated \"[\" (the file ends inside it)");
             if (out.size() >= kMaxIndex) tokens_.fail("too many points");
             out.push_back(vec3("a point coordinate"));
         }
@@ -333,10 +350,12 @@ private:
         if (bracketed) tokens_.next();
         const long open = tokens_.line();
         while (!bracketed || tokens_.peek() != "]") {
-            if (tokens_.peek().empty()) tokens_.failAt(open, "unterminated \"[\" (the file ends inside it)");
+            if (tokens_.peek().empty())
+                tokens_.failAt(open, "unterminated \"[\" (the file ends inside it)");
             const long long index = integer("coordIndex entry");
             if (index < -1 || index > static_cast<long long>(kMaxIndex))
-                tokens_.fail("coordIndex entry " + std::to_string(index) + " (-1 or a point index expected)");
+                tokens_.fail("coordIndex entry " + std::to_string(index) +
+                             " (-1 or a point index expected)");
             node.coordIndex.push_back(static_cast<int>(index));
             node.indexLine.push_back(tokens_.line());
             if (!bracketed) return;
@@ -390,8 +409,9 @@ private:
                 lines.push_back(tokens_.line());
             } else if (token == "}" || token == "]") {
                 if ((token == "}") != (stack.back() == '{'))
-                    tokens_.fail("\"" + std::string(token) + "\" closes the \"" + std::string(1, stack.back()) +
-                                 "\" of line " + std::to_string(lines.back()));
+                    tokens_.fail("\"" + std::string(token) + "\" closes the \"" +
+                                 std::string(1, stack.back()) + "\" of line " +
+                                 std::to_string(lines.back()));
                 stack.pop_back();
                 lines.pop_back();
             }
@@ -436,10 +456,12 @@ public:
     uint64_t cost(const NodePtr& node) {
         auto [it, inserted] = cost_.try_emplace(node.get(), 0);
         if (!inserted) return it->second;
-        uint64_t total = node->kind == VrmlNode::Kind::FaceSet
-                             ? node->coordIndex.size() + (node->coord ? node->coord->points.size() : 0)
-                             : 0;
-        for (const NodePtr& child : node->children) total = std::min(total + cost(child), kMaxEmitted + 1);
+        uint64_t total =
+            node->kind == VrmlNode::Kind::FaceSet
+                ? node->coordIndex.size() + (node->coord ? node->coord->points.size() : 0)
+                : 0;
+        for (const NodePtr& child : node->children)
+            total = std::min(total + cost(child), kMaxEmitted + 1);
         cost_[node.get()] = total;
         return total;
     }
@@ -447,7 +469,9 @@ public:
 private:
     void faceSet(const VrmlNode& node, const Eigen::Affine3d& toWorld) {
         if (node.coordIndex.empty()) return;
-        if (!node.coord) throw MeshIoError(places_.line(node.line, "an IndexedFaceSet with coordIndex but no coord"));
+        if (!node.coord)
+            throw MeshIoError(
+                places_.line(node.line, "an IndexedFaceSet with coordIndex but no coord"));
         const size_t base = soup_.points.size();
         const std::vector<Vec3>& points = node.coord->points;
         for (const Vec3& p : points) soup_.points.push_back(toWorld * p);
@@ -455,17 +479,21 @@ private:
         for (size_t k = 0; k <= node.coordIndex.size(); ++k) {
             if (k < node.coordIndex.size() && node.coordIndex[k] >= 0) {
                 if (static_cast<size_t>(node.coordIndex[k]) >= points.size()) {
-                    throw MeshIoError(places_.line(node.indexLine[k],
-                        "coordIndex " + std::to_string(node.coordIndex[k]) + " is out of range (the Coordinate of line " +
-                            std::to_string(node.coord->line) + " has " + std::to_string(points.size()) + " points)"));
+                    throw MeshIoError(places_.line(
+                        node.indexLine[k], "coordIndex " + std::to_string(node.coordIndex[k]) +
+                                               " is out of range (the Coordinate of line " +
+                                               std::to_string(node.coord->line) + " has " +
+                                               std::to_string(points.size()) + " points)"));
                 }
-                soup_.corners.push_back(static_cast<int>(base + static_cast<size_t>(node.coordIndex[k])));
+                soup_.corners.push_back(
+                    static_cast<int>(base + static_cast<size_t>(node.coordIndex[k])));
                 continue;
             }
             const size_t corners = k - start;
             if (corners > 0 && corners < 3)
-                throw MeshIoError(places_.line(node.indexLine[start], "a face of " + std::to_string(corners) +
-                                                                          " corners (3 or more expected)"));
+                throw MeshIoError(places_.line(
+                    node.indexLine[start],
+                    "a face of " + std::to_string(corners) + " corners (3 or more expected)"));
             if (corners > 0) closePolygon(places_, soup_, node.indexLine[start]);
             start = k + 1;
         }
@@ -480,7 +508,8 @@ void checkHeader(const Places& places, std::string_view text) {
     const std::string_view first = text.substr(0, text.find('\n'));
     if (first.substr(0, 10) == "#VRML V2.0") return;
     if (first.substr(0, 10) == "#VRML V1.0")
-        throw MeshIoError(places.line(1, "VRML 1.0 is not supported (only VRML 2.0, \"#VRML V2.0 utf8\")"));
+        throw MeshIoError(
+            places.line(1, "VRML 1.0 is not supported (only VRML 2.0, \"#VRML V2.0 utf8\")"));
     throw MeshIoError(places.line(1, "expected the header \"#VRML V2.0 utf8\", found " +
                                          text_scan::show(first.substr(0, 40))));
 }

@@ -7,9 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <iostream>
-#include <typeinfo>
-#include <utility>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -20,10 +17,13 @@
 #include <fstream>
 #include <functional>
 #include <initializer_list>
+#include <iostream>
 #include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
 #include "io/facet_readers.h"
@@ -85,7 +85,8 @@ void expectValid(const PolygonSoup& soup) {
     ASSERT_EQ(soup.offsets.front(), 0);
     ASSERT_EQ(static_cast<size_t>(soup.offsets.back()), soup.corners.size());
     ASSERT_EQ(soup.polygonPlace.size(), soup.polygonCount());
-    for (size_t k = 0; k < soup.polygonCount(); ++k) ASSERT_GE(soup.offsets[k + 1] - soup.offsets[k], 3);
+    for (size_t k = 0; k < soup.polygonCount(); ++k)
+        ASSERT_GE(soup.offsets[k + 1] - soup.offsets[k], 3);
     for (int c : soup.corners) {
         ASSERT_GE(c, 0);
         ASSERT_LT(static_cast<size_t>(c), soup.points.size());
@@ -125,7 +126,8 @@ std::string stlAscii(const std::vector<std::vector<Vec3>>& facets) {
     std::string out = "solid cube\n";
     for (const auto& f : facets) {
         out += "  facet normal 0 0 0\n    outer loop\n";
-        for (const Vec3& p : f) out += "      vertex " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
+        for (const Vec3& p : f)
+            out += "      vertex " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
         out += "    endloop\n  endfacet\n";
     }
     return out + "endsolid cube\n";
@@ -133,7 +135,8 @@ std::string stlAscii(const std::vector<std::vector<Vec3>>& facets) {
 
 std::string cubeObj() {
     std::string out = "# cube\no cube\n";
-    for (const Vec3& p : kCubePoints) out += "v " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
+    for (const Vec3& p : kCubePoints)
+        out += "v " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
     out += "vn 0 0 1\nvt 0 0\ng side\nusemtl steel\ns off\n";
     for (const auto& q : kCubeQuads)
         out += "f " + std::to_string(q[0] + 1) + " " + std::to_string(q[1] + 1) + " " +
@@ -149,8 +152,8 @@ std::string cubeOff(const std::string& header = "OFF") {
         out += "  # corner\n";
     }
     for (const auto& q : kCubeQuads)
-        out += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) +
-               " " + std::to_string(q[3]) + " 255 0 0\n";
+        out += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " +
+               std::to_string(q[2]) + " " + std::to_string(q[3]) + " 255 0 0\n";
     return out;
 }
 
@@ -160,10 +163,11 @@ std::string cubePlyAscii() {
         "property float y\nproperty float z\nproperty uchar red\nelement face 6\n"
         "property list uchar int vertex_indices\nproperty int flags\nelement edge 1\n"
         "property int vertex1\nproperty int vertex2\nend_header\n";
-    for (const Vec3& p : kCubePoints) out += num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + " 200\n";
+    for (const Vec3& p : kCubePoints)
+        out += num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + " 200\n";
     for (const auto& q : kCubeQuads)
-        out += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) +
-               " " + std::to_string(q[3]) + " 7\n";
+        out += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " +
+               std::to_string(q[2]) + " " + std::to_string(q[3]) + " 7\n";
     return out + "0 1\n";
 }
 
@@ -172,21 +176,26 @@ std::string cubePlyAscii() {
 std::string cubePlyBinary(bool bigEndian, bool doubles, bool intCounts) {
     const std::string real = doubles ? "double" : "float";
     const std::string count = intCounts ? "int" : "uchar";
-    std::string out = "ply\nformat " + std::string(bigEndian ? "binary_big_endian" : "binary_little_endian") +
-                      " 1.0\nelement vertex 8\nproperty short id\nproperty " + real + " x\nproperty " +
-                      real + " y\nproperty " + real + " z\nelement face 6\nproperty list " + count +
-                      " uint vertex_index\nproperty list uchar float texcoord\nelement extra 2\n"
-                      "property double w\nend_header\n";
+    std::string out =
+        "ply\nformat " + std::string(bigEndian ? "binary_big_endian" : "binary_little_endian") +
+        " 1.0\nelement vertex 8\nproperty short id\nproperty " + real + " x\nproperty " + real +
+        " y\nproperty " + real + " z\nelement face 6\nproperty list " + count +
+        " uint vertex_index\nproperty list uchar float texcoord\nelement extra 2\n"
+        "property double w\nend_header\n";
     for (size_t i = 0; i < kCubePoints.size(); ++i) {
         append<int16_t>(out, static_cast<int16_t>(i), bigEndian);
         for (int k = 0; k < 3; ++k) {
-            if (doubles) append<double>(out, kCubePoints[i][k], bigEndian);
-            else append<float>(out, static_cast<float>(kCubePoints[i][k]), bigEndian);
+            if (doubles)
+                append<double>(out, kCubePoints[i][k], bigEndian);
+            else
+                append<float>(out, static_cast<float>(kCubePoints[i][k]), bigEndian);
         }
     }
     for (const auto& q : kCubeQuads) {
-        if (intCounts) append<int32_t>(out, 4, bigEndian);
-        else append<uint8_t>(out, 4);
+        if (intCounts)
+            append<int32_t>(out, 4, bigEndian);
+        else
+            append<uint8_t>(out, 4);
         for (int c : q) append<uint32_t>(out, static_cast<uint32_t>(c), bigEndian);
         append<uint8_t>(out, 2);
         append<float>(out, 0.25f, bigEndian);
@@ -261,10 +270,12 @@ TEST_F(FacetReadersTest, TruncatedBinaryStlNamesTheByteAndTheFacet) {
     for (int i = 0; i < 20; ++i) facets.push_back({{0, 0, 0}, {1, 0, 0}, {0, 1.0 + i, 0}});
     const std::string bytes = stlBinary(facets).substr(0, 700);
     expectError("hull.stl", bytes,
-                {"cannot read \"" + path("hull.stl") + "\": byte 684: file ends inside facet 13 of 20 "
+                {"cannot read \"" + path("hull.stl") +
+                 "\": byte 684: file ends inside facet 13 of 20 "
                  "(binary STL: 84 + 50 x 20 = 1084 bytes expected, 700 found)"});
     // A "solid" header does not turn a truncated binary file into bad ASCII.
-    expectError("cut.stl", stlBinary(facets, "solid x").substr(0, 700), {"byte 684", "facet 13 of 20"});
+    expectError("cut.stl", stlBinary(facets, "solid x").substr(0, 700),
+                {"byte 684", "facet 13 of 20"});
 }
 
 TEST_F(FacetReadersTest, BinaryStlClaimingBillionsOfFacetsFailsWithoutAllocating) {
@@ -281,7 +292,8 @@ TEST_F(FacetReadersTest, BinaryStlWithNanNamesTheByte) {
     std::string bytes = stlBinary(cubeFacets());
     const float nan = std::nanf("");
     std::memcpy(&bytes[84 + 50 + 12 + 12 + 4], &nan, 4);  // facet 2, corner 2, y
-    expectError("nan.stl", bytes, {"byte 162", "facet 2 of 12", "y coordinate of corner 2", "not a finite"});
+    expectError("nan.stl", bytes,
+                {"byte 162", "facet 2 of 12", "y coordinate of corner 2", "not a finite"});
 }
 
 TEST_F(FacetReadersTest, AsciiStlCubeWithLinesOfFacets) {
@@ -295,11 +307,12 @@ TEST_F(FacetReadersTest, AsciiStlCubeWithLinesOfFacets) {
 }
 
 TEST_F(FacetReadersTest, AsciiStlKeepsQuadFacetsAndReadsSeveralSolids) {
-    PolygonSoup soup = read("quad.stl",
-                            "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                            "vertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid a\nsolid b\n"
-                            "FACET NORMAL 0 0 1\nOUTER LOOP\nVERTEX 0 0 1\nVERTEX 1 0 1\nVERTEX 1 1 1\n"
-                            "ENDLOOP\nENDFACET\nENDSOLID b\n");
+    PolygonSoup soup =
+        read("quad.stl",
+             "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+             "vertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid a\nsolid b\n"
+             "FACET NORMAL 0 0 1\nOUTER LOOP\nVERTEX 0 0 1\nVERTEX 1 0 1\nVERTEX 1 1 1\n"
+             "ENDLOOP\nENDFACET\nENDSOLID b\n");
     ASSERT_EQ(soup.polygonCount(), 2u);
     EXPECT_EQ(polygon(soup, 0).size(), 4u);
     EXPECT_EQ(polygon(soup, 1).size(), 3u);
@@ -310,7 +323,8 @@ TEST_F(FacetReadersTest, AsciiStlWithNanNamesTheLine) {
     expectError("nan.stl",
                 "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n"
                 "vertex 0 1 0\nendloop\nendfacet\nendsolid a\n",
-                {"cannot read \"" + path("nan.stl") + "\": line 5: coordinate \"nan\" is not a finite number"});
+                {"cannot read \"" + path("nan.stl") +
+                 "\": line 5: coordinate \"nan\" is not a finite number"});
     expectError("open.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n",
                 {"line 4", "expected \"vertex\" or \"endloop\", found the end of the file"});
     expectError("none.stl", "solid a\nendsolid a\n", {"no faces"});
@@ -344,13 +358,16 @@ TEST_F(FacetReadersTest, ObjBadIndicesNameTheLine) {
     std::string eight;
     for (int i = 0; i < 8; ++i) eight += "v " + std::to_string(i) + " 0 0\n";
     expectError("a.obj", eight + "\n\n\nf 1 2 3\nf 0 1 2\n",
-                {"cannot read \"" + path("a.obj") + "\": line 13: face index 0 (OBJ indices start at 1; "
+                {"cannot read \"" + path("a.obj") +
+                 "\": line 13: face index 0 (OBJ indices start at 1; "
                  "8 vertices defined)"});
-    expectError("b.obj", eight + "f 1 2 9\n", {"line 9", "face index 9 is out of range", "8 vertices"});
+    expectError("b.obj", eight + "f 1 2 9\n",
+                {"line 9", "face index 9 is out of range", "8 vertices"});
     expectError("c.obj", eight + "f 1 2 -9\n", {"line 9", "face index -9 is out of range"});
     expectError("d.obj", eight + "f 1 2\n", {"line 9", "at least 3 corners, found 2"});
     expectError("e.obj", eight + "f 1 2 x\n", {"line 9", "vertex index", "\"x\""});
-    expectError("f.obj", "v 0 0 0\nv 1 inf 0\n", {"line 2", "y coordinate \"inf\" is not a finite number"});
+    expectError("f.obj", "v 0 0 0\nv 1 inf 0\n",
+                {"line 2", "y coordinate \"inf\" is not a finite number"});
     expectError("g.obj", eight, {"no faces", "8 points"});
 }
 
@@ -370,7 +387,8 @@ TEST_F(FacetReadersTest, OffErrorsNameTheLine) {
     expectError("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
                 {"line 6", "vertex index 3 is out of range", "3 vertices"});
     expectError("b.off", "OFX\n3 1 0\n", {"line 1", "expected an OFF header", "\"OFX\""});
-    expectError("c.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", {"line 4", "x coordinate", "end of the file"});
+    expectError("c.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n",
+                {"line 4", "x coordinate", "end of the file"});
     expectError("d.off", "OFF\n300000000 1 0\n0 0 0\n", {"line 2", "300000000 vertices"});
     expectError("e.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", {"line 6", "2 corners"});
 }
@@ -390,7 +408,8 @@ TEST_F(FacetReadersTest, PlyBinaryCubeInBothByteOrdersAndTypes) {
     for (bool big : {false, true}) {
         for (bool doubles : {false, true}) {
             for (bool intCounts : {false, true}) {
-                SCOPED_TRACE(std::to_string(big) + std::to_string(doubles) + std::to_string(intCounts));
+                SCOPED_TRACE(std::to_string(big) + std::to_string(doubles) +
+                             std::to_string(intCounts));
                 const std::string bytes = cubePlyBinary(big, doubles, intCounts);
                 PolygonSoup soup = read("cube.ply", bytes);
                 EXPECT_EQ(soup.format, big ? "PLY binary big endian" : "PLY binary little endian");
@@ -411,18 +430,23 @@ TEST_F(FacetReadersTest, PlyWrongElementCountsFail) {
     std::string more = ascii;
     more.replace(more.find("element face 6"), 14, "element face 7");
     // The seventh face is the edge record: a list of 0 corners.
-    expectError("more.ply", more, {"line 30", "element \"face\" record 7 of 7: a face with 0 corners"});
+    expectError("more.ply", more,
+                {"line 30", "element \"face\" record 7 of 7: a face with 0 corners"});
     std::string huge = ascii;
     huge.replace(huge.find("element vertex 8"), 16, "element vertex 4000000000");
-    expectError("huge.ply", huge, {"line 4", "\"vertex\" announces 4000000000 records, more than the data"});
+    expectError("huge.ply", huge,
+                {"line 4", "\"vertex\" announces 4000000000 records, more than the data"});
     std::string fewer = ascii;
     fewer.replace(fewer.find("element vertex 8"), 16, "element vertex 7");
-    expectError("fewer.ply", fewer, {"line 23", "element \"face\" record 1 of 6: a face with 0 corners"});
+    expectError("fewer.ply", fewer,
+                {"line 23", "element \"face\" record 1 of 6: a face with 0 corners"});
     std::string binary = cubePlyBinary(false, false, false);
     binary.replace(binary.find("element vertex 8"), 16, "element vertex 9");
-    expectError("bin.ply", binary, {"byte 381: element \"face\" record 1 of 6: a face with 0 corners"});
+    expectError("bin.ply", binary,
+                {"byte 381: element \"face\" record 1 of 6: a face with 0 corners"});
     std::string cut = cubePlyBinary(true, true, true);
-    expectError("cut.ply", cut.substr(0, cut.size() - 12), {"byte", "file ends inside element \"extra\" record 1 of 2"});
+    expectError("cut.ply", cut.substr(0, cut.size() - 12),
+                {"byte", "file ends inside element \"extra\" record 1 of 2"});
 }
 
 TEST_F(FacetReadersTest, PlyHeaderAndIndexErrors) {
@@ -432,7 +456,8 @@ TEST_F(FacetReadersTest, PlyHeaderAndIndexErrors) {
     expectError("f.ply", format, {"line 2", "unknown PLY format \"binary_middle_endian\""});
     std::string index = ascii;
     index.replace(index.find("4 3 0 4 7"), 9, "4 3 0 4 8");
-    expectError("i.ply", index, {"line 29", "face 6 refers to vertex 8 but the file has 8 vertices"});
+    expectError("i.ply", index,
+                {"line 29", "face 6 refers to vertex 8 but the file has 8 vertices"});
     std::string type = ascii;
     type.replace(type.find("property float y"), 16, "property real y");
     expectError("t.ply", type, {"line 6", "unknown PLY property type \"real\""});
@@ -446,13 +471,15 @@ TEST_F(FacetReadersTest, PlyHeaderAndIndexErrors) {
 // VRML 2.0
 
 std::string vrmlCube() {
-    std::string out = "#VRML V2.0 utf8\n# a unit cube\nShape {\n  geometry IndexedFaceSet {\n"
-                      "    coord Coordinate {\n      point [\n";
-    for (const Vec3& p : kCubePoints) out += "        " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + ",\n";
+    std::string out =
+        "#VRML V2.0 utf8\n# a unit cube\nShape {\n  geometry IndexedFaceSet {\n"
+        "    coord Coordinate {\n      point [\n";
+    for (const Vec3& p : kCubePoints)
+        out += "        " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + ",\n";
     out += "      ]\n    }\n    coordIndex [\n";
     for (const auto& q : kCubeQuads)
-        out += "      " + std::to_string(q[0]) + ", " + std::to_string(q[1]) + ", " + std::to_string(q[2]) +
-               ", " + std::to_string(q[3]) + ", -1,\n";
+        out += "      " + std::to_string(q[0]) + ", " + std::to_string(q[1]) + ", " +
+               std::to_string(q[2]) + ", " + std::to_string(q[3]) + ", -1,\n";
     return out + "    ]\n  }\n}\n";
 }
 
@@ -465,56 +492,67 @@ TEST_F(FacetReadersTest, VrmlCubeWithLinesOfFaces) {
 }
 
 TEST_F(FacetReadersTest, VrmlNestedTransformsApplyInVrmlOrder) {
-    PolygonSoup soup = read("nested.WRL",
-                            "#VRML V2.0 utf8\n"
-                            "Transform { translation 10 0 0  rotation 0 0 1 1.5707963267948966\n"
-                            "  children [\n"
-                            "    Transform { translation 0 2 0 scale 2 2 2 children [\n"
-                            "      Shape { geometry IndexedFaceSet { coord Coordinate { point [ 1 0 0, 0 1 0, 0 0 1 ] }\n"
-                            "              coordIndex [ 0 1 2 -1 ] } }\n"
-                            "    ] }\n"
-                            "  ]\n"
-                            "}\n"
-                            "Transform { center 1 0 0 rotation 0 0 1 1.5707963267948966 children\n"
-                            "  Shape { geometry IndexedFaceSet { coord Coordinate { point [ 2 0 0, 3 0 0, 2 1 0 ] }\n"
-                            "          coordIndex [ 0 1 2 ] } } }\n"
-                            "Transform { scaleOrientation 0 0 1 1.5707963267948966 scale 2 1 1 children [\n"
-                            "  Shape { geometry IndexedFaceSet { coord Coordinate { point [ 0 1 0, 1 0 0, 0 0 1 ] }\n"
-                            "          coordIndex [ 0 1 2 ] } } ] }\n");
+    PolygonSoup soup = read(
+        "nested.WRL",
+        "#VRML V2.0 utf8\n"
+        "Transform { translation 10 0 0  rotation 0 0 1 1.5707963267948966\n"
+        "  children [\n"
+        "    Transform { translation 0 2 0 scale 2 2 2 children [\n"
+        "      Shape { geometry IndexedFaceSet { coord Coordinate { point [ 1 0 0, 0 1 0, 0 0 1 ] "
+        "}\n"
+        "              coordIndex [ 0 1 2 -1 ] } }\n"
+        "    ] }\n"
+        "  ]\n"
+        "}\n"
+        "Transform { center 1 0 0 rotation 0 0 1 1.5707963267948966 children\n"
+        "  Shape { geometry IndexedFaceSet { coord Coordinate { point [ 2 0 0, 3 0 0, 2 1 0 ] }\n"
+        "          coordIndex [ 0 1 2 ] } } }\n"
+        "Transform { scaleOrientation 0 0 1 1.5707963267948966 scale 2 1 1 children [\n"
+        "  Shape { geometry IndexedFaceSet { coord Coordinate { point [ 0 1 0, 1 0 0, 0 0 1 ] }\n"
+        "          coordIndex [ 0 1 2 ] } } ] }\n");
     // Inner: x -> 2x + (0,2,0); outer: a quarter turn about z, (x,y,z) -> (-y,x,z), then +10 x.
     // Second: about the center (1,0,0). Third: scaled by 2 along the turned x axis, that is y.
     expectSoup(soup,
-               {{8, 2, 0}, {6, 0, 0}, {8, 0, 2}, {1, 1, 0}, {1, 2, 0}, {0, 1, 0}, {0, 2, 0}, {1, 0, 0}, {0, 0, 1}},
+               {{8, 2, 0},
+                {6, 0, 0},
+                {8, 0, 2},
+                {1, 1, 0},
+                {1, 2, 0},
+                {0, 1, 0},
+                {0, 2, 0},
+                {1, 0, 0},
+                {0, 0, 1}},
                {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}});
     EXPECT_EQ(soup.polygonPlace[0], 6);
     EXPECT_EQ(soup.polygonPlace[1], 12);
 }
 
 TEST_F(FacetReadersTest, VrmlDefUseAndSkippedNodes) {
-    PolygonSoup soup = read("scene.wrl",
-                            "#VRML V2.0 utf8\n"
-                            "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
-                            "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
-                            "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
-                            "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
-                            "Thing { size 2 }  # an instance of the PROTO, skipped\n"
-                            "DEF box Transform { children [\n"
-                            "  Shape {\n"
-                            "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
-                            "    geometry IndexedFaceSet {\n"
-                            "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
-                            "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
-                            "      normal Normal { vector [ 0 0 1 ] }\n"
-                            "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
-                            "      coordIndex [ 0 1 2 3 -1 ]\n"
-                            "      texCoordIndex [ 0 1 1 0 -1 ]\n"
-                            "    }\n"
-                            "  }\n"
-                            "  Shape { geometry Box { size 1 1 1 } }\n"
-                            "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
-                            "] }\n"
-                            "Transform { translation 0 0 5 children USE box }\n"
-                            "ROUTE a.b TO c.d\n");
+    PolygonSoup soup =
+        read("scene.wrl",
+             "#VRML V2.0 utf8\n"
+             "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
+             "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
+             "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
+             "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
+             "Thing { size 2 }  # an instance of the PROTO, skipped\n"
+             "DEF box Transform { children [\n"
+             "  Shape {\n"
+             "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
+             "    geometry IndexedFaceSet {\n"
+             "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
+             "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
+             "      normal Normal { vector [ 0 0 1 ] }\n"
+             "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
+             "      coordIndex [ 0 1 2 3 -1 ]\n"
+             "      texCoordIndex [ 0 1 1 0 -1 ]\n"
+             "    }\n"
+             "  }\n"
+             "  Shape { geometry Box { size 1 1 1 } }\n"
+             "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
+             "] }\n"
+             "Transform { translation 0 0 5 children USE box }\n"
+             "ROUTE a.b TO c.d\n");
     // The box twice (the second 5 up), each with a quad and a triangle on the shared points.
     ASSERT_EQ(soup.polygonCount(), 4u);
     EXPECT_EQ(polygon(soup, 0).size(), 4u);
@@ -527,26 +565,37 @@ TEST_F(FacetReadersTest, VrmlDefUseAndSkippedNodes) {
 }
 
 TEST_F(FacetReadersTest, VrmlErrorsNameTheLine) {
-    expectError("a.wrl", "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [ 0 0 0 ] }\n"
-                         " coordIndex [ 0 0 1 ] } }\n",
+    expectError("a.wrl",
+                "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {\n coord Coordinate { point [ 0 "
+                "0 0 ] }\n"
+                " coordIndex [ 0 0 1 ] } }\n",
                 {"line 4", "coordIndex 1 is out of range", "1 points"});
-    expectError("b.wrl", "#VRML V2.0 utf8\nGroup { children [\n Shape {\n", {"line 3", "unterminated \"{\""});
-    expectError("b2.wrl", "#VRML V2.0 utf8\nGroup { children [\n Shape { }\n", {"line 2", "unterminated \"[\""});
-    expectError("c.wrl", "#VRML V2.0 utf8\nViewpoint { description \"x }\n", {"line 2", "unterminated string"});
-    expectError("d.wrl", "#VRML V1.0 ascii\nSeparator { }\n", {"line 1", "VRML 1.0 is not supported"});
-    expectError("e.wrl", "#VRML V2.0 utf8\nShape { geometry USE nothing }\n", {"line 2", "USE \"nothing\" names no DEF"});
-    expectError("f.wrl", "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate {\n point [ 0 0 nan ] } } }\n",
+    expectError("b.wrl", "#VRML V2.0 utf8\nGroup { children [\n Shape {\n",
+                {"line 3", "unterminated \"{\""});
+    expectError("b2.wrl", "#VRML V2.0 utf8\nGroup { children [\n Shape { }\n",
+                {"line 2", "unterminated \"[\""});
+    expectError("c.wrl", "#VRML V2.0 utf8\nViewpoint { description \"x }\n",
+                {"line 2", "unterminated string"});
+    expectError("d.wrl", "#VRML V1.0 ascii\nSeparator { }\n",
+                {"line 1", "VRML 1.0 is not supported"});
+    expectError("e.wrl", "#VRML V2.0 utf8\nShape { geometry USE nothing }\n",
+                {"line 2", "USE \"nothing\" names no DEF"});
+    expectError("f.wrl",
+                "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate {\n point [ 0 "
+                "0 nan ] } } }\n",
                 {"line 3", "\"nan\" is not a finite number"});
-    expectError("g.wrl", "#VRML V2.0 utf8\nWorldInfo { info [ \"a\" } ]\n", {"line 2", "\"}\" closes the \"[\""});
+    expectError("g.wrl", "#VRML V2.0 utf8\nWorldInfo { info [ \"a\" } ]\n",
+                {"line 2", "\"}\" closes the \"[\""});
     expectError("h.wrl", "#VRML V2.0 utf8\nGroup { }\n", {"no faces"});
 }
 
 TEST_F(FacetReadersTest, VrmlUseExplosionIsRefused) {
-    std::string text = "#VRML V2.0 utf8\nDEF g0 Shape { geometry IndexedFaceSet { coord Coordinate { point "
-                       "[ 0 0 0, 1 0 0, 0 1 0 ] } coordIndex [ 0 1 2 ] } }\n";
+    std::string text =
+        "#VRML V2.0 utf8\nDEF g0 Shape { geometry IndexedFaceSet { coord Coordinate { point "
+        "[ 0 0 0, 1 0 0, 0 1 0 ] } coordIndex [ 0 1 2 ] } }\n";
     for (int k = 1; k <= 40; ++k)
-        text += "DEF g" + std::to_string(k) + " Group { children [ USE g" + std::to_string(k - 1) + " USE g" +
-                std::to_string(k - 1) + " ] }\n";
+        text += "DEF g" + std::to_string(k) + " Group { children [ USE g" + std::to_string(k - 1) +
+                " USE g" + std::to_string(k - 1) + " ] }\n";
     expectError("boom.wrl", text, {"more than 50000000 points and corners"});
     std::string deep = "#VRML V2.0 utf8\n";
     for (int k = 0; k < 100000; ++k) deep += "Group { children [ ";
@@ -561,23 +610,27 @@ class DxfTest : public FacetReadersTest {
 protected:
     // Runs `body` (Python, with `doc`, `msp`, `pts` and `quads` defined) and saves to `name`.
     std::string writeWithEzdxf(const std::string& name, const std::string& body) const {
-        std::string script = "import sys\nimport ezdxf\ndoc = ezdxf.new('R2010')\nmsp = doc.modelspace()\npts = [";
-        for (const Vec3& p : kCubePoints) script += "(" + num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "),";
+        std::string script =
+            "import sys\nimport ezdxf\ndoc = ezdxf.new('R2010')\nmsp = doc.modelspace()\npts = [";
+        for (const Vec3& p : kCubePoints)
+            script += "(" + num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "),";
         script += "]\nquads = [";
         for (const auto& q : kCubeQuads)
-            script += "(" + std::to_string(q[0]) + "," + std::to_string(q[1]) + "," + std::to_string(q[2]) + "," +
-                      std::to_string(q[3]) + "),";
+            script += "(" + std::to_string(q[0]) + "," + std::to_string(q[1]) + "," +
+                      std::to_string(q[2]) + "," + std::to_string(q[3]) + "),";
         script += "]\n" + body + "\ndoc.saveas(sys.argv[1])\n";
         const std::string scriptPath = write(name + ".py", script);
         const std::string command = "/usr/bin/python3 " + scriptPath + " " + path(name) + " 2>&1";
-        EXPECT_EQ(std::system(command.c_str()), 0) << "ezdxf could not write " << name
-                                                   << " (is python3-ezdxf installed? scripts/setup)";
+        EXPECT_EQ(std::system(command.c_str()), 0)
+            << "ezdxf could not write " << name << " (is python3-ezdxf installed? scripts/setup)";
         return path(name);
     }
 
     static std::vector<std::vector<Vec3>> cubeQuadPoints() {
         std::vector<std::vector<Vec3>> out;
-        for (const auto& q : kCubeQuads) out.push_back({kCubePoints[q[0]], kCubePoints[q[1]], kCubePoints[q[2]], kCubePoints[q[3]]});
+        for (const auto& q : kCubeQuads)
+            out.push_back(
+                {kCubePoints[q[0]], kCubePoints[q[1]], kCubePoints[q[2]], kCubePoints[q[3]]});
         return out;
     }
 
@@ -597,19 +650,23 @@ protected:
     // How many polyface coordinate vertices (flags 64 | 128) the file holds.
     static size_t coordinateVertices(const std::string& file) {
         std::ifstream in(file);
-        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string text((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
         size_t n = 0;
-        for (size_t at = text.find("\n 70\n192\n"); at != std::string::npos; at = text.find("\n 70\n192\n", at + 1)) ++n;
+        for (size_t at = text.find("\n 70\n192\n"); at != std::string::npos;
+             at = text.find("\n 70\n192\n", at + 1))
+            ++n;
         return n;
     }
 };
 
 TEST_F(DxfTest, CubeOf3dFacesWithTrianglesWhenTheFourthCornerRepeats) {
-    const std::string file = writeWithEzdxf("faces.dxf",
-                                            "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
-                                            "msp.add_3dface([pts[0], pts[1], pts[2]])\n"
-                                            "blk = doc.blocks.new(name='B')\nblk.add_3dface([pts[0], pts[1], pts[5]])\n"
-                                            "msp.add_blockref('B', (5, 5, 5))\nmsp.add_line((0, 0, 0), (1, 1, 1))\n");
+    const std::string file =
+        writeWithEzdxf("faces.dxf",
+                       "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
+                       "msp.add_3dface([pts[0], pts[1], pts[2]])\n"
+                       "blk = doc.blocks.new(name='B')\nblk.add_3dface([pts[0], pts[1], pts[5]])\n"
+                       "msp.add_blockref('B', (5, 5, 5))\nmsp.add_line((0, 0, 0), (1, 1, 1))\n");
     PolygonSoup soup = readPolygonSoup(file);
     EXPECT_EQ(soup.format, "DXF");
     std::vector<std::vector<Vec3>> expected = cubeQuadPoints();
@@ -621,10 +678,11 @@ TEST_F(DxfTest, CubeOf3dFacesWithTrianglesWhenTheFourthCornerRepeats) {
 }
 
 TEST_F(DxfTest, PolyfaceCubeFromAppendFace) {
-    const std::string file = writeWithEzdxf("polyface.dxf",
-                                            "pf = msp.add_polyface()\nfor q in quads:\n    pf.append_face([pts[i] for i in q])\n"
-                                            "pf2 = msp.add_polyface()\nfor q in quads:\n    pf2.append_face([pts[i] for i in q])\n"
-                                            "pf2.optimize()\n");
+    const std::string file = writeWithEzdxf(
+        "polyface.dxf",
+        "pf = msp.add_polyface()\nfor q in quads:\n    pf.append_face([pts[i] for i in q])\n"
+        "pf2 = msp.add_polyface()\nfor q in quads:\n    pf2.append_face([pts[i] for i in q])\n"
+        "pf2.optimize()\n");
     PolygonSoup soup = readPolygonSoup(file);
     ASSERT_EQ(soup.polygonCount(), 12u);
     std::vector<std::vector<Vec3>> expected = cubeQuadPoints();
@@ -646,14 +704,17 @@ TEST_F(DxfTest, MeshEntityCube) {
 }
 
 TEST_F(DxfTest, BinaryAndBadDxfFail) {
-    expectError("bin.dxf", std::string("AutoCAD Binary DXF\r\n\x1a\0\0\0", 25), {"binary DXF is not supported"});
+    expectError("bin.dxf", std::string("AutoCAD Binary DXF\r\n\x1a\0\0\0", 25),
+                {"binary DXF is not supported"});
     const std::string head = "  0\nSECTION\n  2\nENTITIES\n  0\n3DFACE\n 10\n";
-    expectError("nan.dxf", head + "nan\n  0\nENDSEC\n  0\nEOF\n", {"line 8", "coordinate \"nan\" (group 10) is not a finite"});
+    expectError("nan.dxf", head + "nan\n  0\nENDSEC\n  0\nEOF\n",
+                {"line 8", "coordinate \"nan\" (group 10) is not a finite"});
     expectError("code.dxf", head + "0\nten\nx\n", {"line 9", "expected a group code", "\"ten\""});
     expectError("open.dxf", head + "0\n", {"line 3", "the ENTITIES section has no ENDSEC"});
     const std::string polyface =
         "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n64\n"
-        "  0\nVERTEX\n 10\n0\n 20\n0\n 30\n0\n 70\n192\n  0\nVERTEX\n 10\n1\n 20\n0\n 30\n0\n 70\n192\n"
+        "  0\nVERTEX\n 10\n0\n 20\n0\n 30\n0\n 70\n192\n  0\nVERTEX\n 10\n1\n 20\n0\n 30\n0\n "
+        "70\n192\n"
         "  0\nVERTEX\n 10\n0\n 20\n1\n 30\n0\n 70\n192\n"
         "  0\nVERTEX\n 70\n128\n 71\n1\n 72\n-2\n 73\n";
     PolygonSoup soup = read("ok.dxf", polyface + "3\n  0\nSEQEND\n  0\nENDSEC\n  0\nEOF\n");
@@ -661,7 +722,8 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
     EXPECT_EQ(soup.polygonPlace[0], 39);
     expectError("range.dxf", polyface + "4\n  0\nSEQEND\n  0\nENDSEC\n  0\nEOF\n",
                 {"line 39", "refers to vertex 4 but the polyface mesh has 3 vertices"});
-    expectError("seq.dxf", polyface + "3\n  0\nENDSEC\n  0\nEOF\n", {"line 5", "the POLYLINE has no SEQEND"});
+    expectError("seq.dxf", polyface + "3\n  0\nENDSEC\n  0\nEOF\n",
+                {"line 5", "the POLYLINE has no SEQEND"});
     expectError("empty.dxf", "  0\nSECTION\n  2\nENTITIES\n  0\nENDSEC\n  0\nEOF\n", {"no faces"});
 }
 
@@ -671,13 +733,15 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
 TEST_F(FacetReadersTest, EmptyMissingAndUnknownFilesFail) {
     for (const char* name : {"e.stl", "e.obj", "e.off", "e.ply", "e.wrl", "e.dxf"})
         expectError(name, "", {"cannot read \"" + path(name) + "\": the file is empty"});
-    expectError("m.3ds", "x", {"unknown faceted format extension \".3ds\"", ".stl .obj .off .ply .wrl .dxf"});
+    expectError("m.3ds", "x",
+                {"unknown faceted format extension \".3ds\"", ".stl .obj .off .ply .wrl .dxf"});
     expectError("noext", "x", {"no file extension"});
     try {
         readPolygonSoup(path("missing.obj"));
         ADD_FAILURE() << "no error for a missing file";
     } catch (const MeshIoError& e) {
-        EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+            << e.what();
     }
 }
 
@@ -700,8 +764,10 @@ std::string mutate(const std::string& good, std::mt19937& random) {
             const size_t line = random() % starts.size();
             const size_t end = line + 1 < starts.size() ? starts[line + 1] : good.size();
             const std::string text = good.substr(starts[line], end - starts[line]);
-            if (random() % 4 == 2) bad.erase(starts[line], end - starts[line]);
-            else bad.insert(starts[line], text);
+            if (random() % 4 == 2)
+                bad.erase(starts[line], end - starts[line]);
+            else
+                bad.insert(starts[line], text);
             break;
         }
     }
@@ -722,12 +788,15 @@ TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
         {"h.ply", cubePlyBinary(true, true, false)},
         {"i.wrl", vrmlCube()},
     };
-    const std::string dxf = writeWithEzdxf("src.dxf",
-                                           "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
-                                           "pf = msp.add_polyface()\nfor q in quads:\n    pf.append_face([pts[i] for i in q])\n"
-                                           "m = msp.add_mesh()\nwith m.edit_data() as d:\n    d.vertices = pts\n    d.faces = quads\n");
+    const std::string dxf = writeWithEzdxf(
+        "src.dxf",
+        "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
+        "pf = msp.add_polyface()\nfor q in quads:\n    pf.append_face([pts[i] for i in q])\n"
+        "m = msp.add_mesh()\nwith m.edit_data() as d:\n    d.vertices = pts\n    d.faces = "
+        "quads\n");
     std::ifstream in(dxf, std::ios::binary);
-    good.emplace_back("j.dxf", std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+    good.emplace_back("j.dxf", std::string((std::istreambuf_iterator<char>(in)),
+                                           std::istreambuf_iterator<char>()));
     std::mt19937 random(20261217);
     for (const auto& [name, bytes] : good) {
         ASSERT_NO_THROW(read(name, bytes)) << name;
@@ -741,7 +810,8 @@ TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
             } catch (const MeshIoError&) {
                 ++errors;
             } catch (const std::exception& e) {
-                ADD_FAILURE() << name << " round " << round << ": " << typeid(e).name() << ": " << e.what();
+                ADD_FAILURE() << name << " round " << round << ": " << typeid(e).name() << ": "
+                              << e.what();
             }
         }
         EXPECT_GT(errors, 0) << name;  // damage is noticed
@@ -755,7 +825,8 @@ TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
 double secondsToRead(const std::string& file, size_t polygons) {
     const auto start = std::chrono::steady_clock::now();
     PolygonSoup soup = readPolygonSoup(file);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_EQ(soup.polygonCount(), polygons);
     return seconds;
 }
@@ -763,28 +834,35 @@ double secondsToRead(const std::string& file, size_t polygons) {
 TEST_F(FacetReadersTest, AMillionTrianglesReadQuickly) {
     constexpr int kSide = 708;  // 2 x 707 x 707 = 999698 triangles
     std::string obj, ply = "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                           std::to_string(kSide * kSide) + "\nproperty float x\nproperty float y\nproperty float z\n"
-                           "element face " + std::to_string(2 * (kSide - 1) * (kSide - 1)) +
+                           std::to_string(kSide * kSide) +
+                           "\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face " +
+                           std::to_string(2 * (kSide - 1) * (kSide - 1)) +
                            "\nproperty list uchar int vertex_indices\nend_header\n";
     std::vector<std::vector<Vec3>> none;
     std::string stl = stlBinary(none);
     for (int j = 0; j < kSide; ++j) {
         for (int i = 0; i < kSide; ++i) {
             obj += "v " + std::to_string(i) + " " + std::to_string(j) + " 0.125\n";
-            for (float x : {static_cast<float>(i), static_cast<float>(j), 0.125f}) append<float>(ply, x);
+            for (float x : {static_cast<float>(i), static_cast<float>(j), 0.125f})
+                append<float>(ply, x);
         }
     }
     uint32_t triangles = 0;
     for (int j = 0; j + 1 < kSide; ++j) {
         for (int i = 0; i + 1 < kSide; ++i) {
             const int a = j * kSide + i, b = a + 1, c = a + kSide + 1, d = a + kSide;
-            for (const std::array<int, 3>& t : {std::array<int, 3>{a, b, c}, std::array<int, 3>{a, c, d}}) {
-                obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+            for (const std::array<int, 3>& t :
+                 {std::array<int, 3>{a, b, c}, std::array<int, 3>{a, c, d}}) {
+                obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " +
+                       std::to_string(t[2] + 1) + "\n";
                 append<uint8_t>(ply, 3);
                 for (int k : t) append<int32_t>(ply, k);
                 for (int k = 0; k < 3; ++k) append<float>(stl, 0.0f);
                 for (int k : t)
-                    for (float x : {static_cast<float>(k % kSide), static_cast<float>(k / kSide), 0.125f}) append<float>(stl, x);
+                    for (float x :
+                         {static_cast<float>(k % kSide), static_cast<float>(k / kSide), 0.125f})
+                        append<float>(stl, x);
                 append<uint16_t>(stl, 0);
                 ++triangles;
             }
@@ -794,8 +872,9 @@ TEST_F(FacetReadersTest, AMillionTrianglesReadQuickly) {
     const double stlSeconds = secondsToRead(write("big.stl", stl), triangles);
     const double plySeconds = secondsToRead(write("big.ply", ply), triangles);
     const double objSeconds = secondsToRead(write("big.obj", obj), triangles);
-    std::cout << triangles << " triangles: binary STL " << stlSeconds << " s, binary PLY " << plySeconds
-              << " s, ASCII OBJ " << objSeconds << " s (" << obj.size() / 1000000 << " MB)\n";
+    std::cout << triangles << " triangles: binary STL " << stlSeconds << " s, binary PLY "
+              << plySeconds << " s, ASCII OBJ " << objSeconds << " s (" << obj.size() / 1000000
+              << " MB)\n";
     // Generous bounds for a loaded machine; a per-token allocation or a quadratic step fails them.
     EXPECT_LT(stlSeconds, 2.0);
     EXPECT_LT(plySeconds, 2.0);
