@@ -187,15 +187,21 @@ PlyHeader readHeader(Lexer& lex) {
     return header;
 }
 
-// Smallest size of one record: fixed properties and list counts (binary), 2 bytes a value
-// (text: a digit and a separator). A count larger than the data allows fails before allocation.
+// Smallest size of one record: fixed properties, list counts and a face's 3 corners (binary),
+// 2 bytes a value (text: a digit and a separator). A count larger than the data allows fails
+// here, before anything is reserved for it.
 void checkCounts(const Places& places, const PlyHeader& header, uint64_t bodyBytes) {
     uint64_t needed = 0;
     for (const PlyElement& e : header.elements) {
         uint64_t record = 0;
         for (const PlyProperty& p : e.properties) {
-            record +=
-                header.format == PlyFormat::Ascii ? 2 : sizeOf(p.isList ? p.countType : p.type);
+            // A face's corner list holds 3 indices at least.
+            const uint64_t values = p.role == Role::Corners ? 4 : 1;
+            if (header.format == PlyFormat::Ascii)
+                record += 2 * values;
+            else
+                record +=
+                    p.isList ? sizeOf(p.countType) + (values - 1) * sizeOf(p.type) : sizeOf(p.type);
         }
         const uint64_t room = bodyBytes + 1 - std::min(needed, bodyBytes);
         if (record > 0 && e.count > room / record) {

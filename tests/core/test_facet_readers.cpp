@@ -724,6 +724,9 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
                 {"line 39", "refers to vertex 4 but the polyface mesh has 3 vertices"});
     expectError("seq.dxf", polyface + "3\n  0\nENDSEC\n  0\nEOF\n",
                 {"line 5", "the POLYLINE has no SEQEND"});
+    expectError("mesh.dxf",
+                "  0\nSECTION\n  2\nENTITIES\n  0\nMESH\n 92\n1000000000\n 10\n0\n  0\nENDSEC\n",
+                {"line 7", "MESH vertex count 1000000000 is more than its groups hold"});
     expectError("empty.dxf", "  0\nSECTION\n  2\nENTITIES\n  0\nENDSEC\n  0\nEOF\n", {"no faces"});
 }
 
