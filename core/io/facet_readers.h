@@ -16,7 +16,7 @@ namespace shellforge {
 //   .off  OFF, COFF, NOFF, CNOFF, STOFF headers; extra per-vertex and per-face data ignored
 //   .ply  ASCII and binary (either byte order); x y z of any numeric type, a face list named
 //         vertex_indices or vertex_index; every other property and element skipped
-//   .wrl  VRML 2.0: IndexedFaceSet in Shape, under Transform/Group/children, DEF/USE; points
+//   .wrl  (or .vrml) VRML 2.0: IndexedFaceSet in Shape, under Transform/Group/children, DEF/USE; points
 //         transformed to world coordinates; every other node skipped
 //   .dxf  ASCII DXF: 3DFACE, polyface POLYLINE/VERTEX, MESH in ENTITIES (BLOCKS not expanded)
 // The result has at least one polygon, every polygon 3 or more corners, every corner a valid

@@ -425,6 +425,23 @@ TEST_F(FacetReadersTest, PlyBinaryCubeInBothByteOrdersAndTypes) {
     }
 }
 
+TEST_F(FacetReadersTest, PlyIntegerCoordinatesAndShortIndices) {
+    std::string bytes =
+        "ply\nformat binary_big_endian 1.0\nelement vertex 8\nproperty int x\nproperty uchar y\n"
+        "property int16 z\nelement face 6\nproperty list ushort ushort "
+        "vertex_indices\nend_header\n";
+    for (const Vec3& p : kCubePoints) {
+        append<int32_t>(bytes, static_cast<int32_t>(p.x()), true);
+        append<uint8_t>(bytes, static_cast<uint8_t>(p.y()));
+        append<int16_t>(bytes, static_cast<int16_t>(p.z()), true);
+    }
+    for (const auto& q : kCubeQuads) {
+        append<uint16_t>(bytes, 4, true);
+        for (int c : q) append<uint16_t>(bytes, static_cast<uint16_t>(c), true);
+    }
+    expectSoup(read("int.ply", bytes), kCubePoints, kCubeQuads);
+}
+
 TEST_F(FacetReadersTest, PlyWrongElementCountsFail) {
     std::string ascii = cubePlyAscii();
     std::string more = ascii;
