@@ -19,7 +19,8 @@ shellforge_core_part(shellforge_geometry
   geometry/coons.cpp
   geometry/lines.cpp
   geometry/stroke.cpp
-  geometry/predicates.cpp)
+  geometry/predicates.cpp
+  geometry/triangle_intersection.cpp)
 target_link_libraries(shellforge_geometry PUBLIC Eigen3::Eigen PRIVATE Boost::boost)
 
 shellforge_core_part(shellforge_io
@@ -39,7 +40,12 @@ shellforge_core_part(shellforge_mesh
   mesh/face_index.cpp
   mesh/mesh_checkpoint.cpp
   mesh/quality.cpp
-  mesh/constrained_triangulation.cpp)
+  mesh/constrained_triangulation.cpp
+  mesh/facet_repair.cpp
+  mesh/internal/point_weld.cpp
+  mesh/internal/polygon_split.cpp
+  mesh/internal/facet_topology.cpp
+  mesh/internal/self_intersections.cpp)
 target_link_libraries(shellforge_mesh PUBLIC shellforge_geometry OpenMeshCore PRIVATE Boost::boost)
 
 # Operations on meshed surfaces: intersection and trimming (Coelho, Gattass and de Figueiredo),

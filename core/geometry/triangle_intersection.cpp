@@ -1,0 +1,210 @@
+// Exact triangle and segment intersection tests built on orient3d (see the header).
+//
+// Two closed triangles that are not coplanar meet, if at all, along the line where their planes
+// cross; each triangle cuts that line in a segment whose ends lie on the triangle's edges, and
+// the two segments overlap exactly when an end of one lies in the other triangle. So they
+// intersect iff some edge of one meets the other triangle: six segment-triangle tests, each a
+// plane-side test and a line-through-triangle test (three orient3d on the line). Coplanar
+// triangles are tested in 2D, in an axis projection where dropping a coordinate is exact.
+#include "geometry/triangle_intersection.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "geometry/predicates.h"
+
+namespace shellforge {
+namespace {
+
+// Projection dropping coordinate `axis`, keeping the other two in cyclic order (y z, z x, x y), so
+// a triangle whose normal has a positive component along `axis` stays counter-clockwise.
+Vec2 project(const Vec3& p, int axis) {
+    return Vec2(p[(axis + 1) % 3], p[(axis + 2) % 3]);
+}
+
+// An axis whose projection keeps triangle abc non-degenerate (exact test), trying the dominant
+// component of the floating-point normal first; -1 when abc is degenerate.
+int projectionAxis(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 n = (b - a).cross(c - a).cwiseAbs();
+    std::array<int, 3> order{0, 1, 2};
+    std::sort(order.begin(), order.end(), [&](int i, int j) { return n[i] > n[j]; });
+    for (int axis : order) {
+        if (orientation(project(a, axis), project(b, axis), project(c, axis)) != 0) return axis;
+    }
+    return -1;
+}
+
+bool mixedSigns(int s1, int s2, int s3) {
+    return (s1 > 0 || s2 > 0 || s3 > 0) && (s1 < 0 || s2 < 0 || s3 < 0);
+}
+
+// r, collinear with p q, lies on the closed segment p q.
+bool onCollinearSegment(const Vec2& p, const Vec2& q, const Vec2& r) {
+    return std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
+           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
+}
+
+bool segmentsIntersect2d(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+    const int d1 = orientation(p1, p2, q1), d2 = orientation(p1, p2, q2);
+    const int d3 = orientation(q1, q2, p1), d4 = orientation(q1, q2, p2);
+    if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+    return (d1 == 0 && onCollinearSegment(p1, p2, q1)) ||
+           (d2 == 0 && onCollinearSegment(p1, p2, q2)) ||
+           (d3 == 0 && onCollinearSegment(q1, q2, p1)) ||
+           (d4 == 0 && onCollinearSegment(q1, q2, p2));
+}
+
+bool pointInTriangle2d(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
+    return !mixedSigns(orientation(a, b, p), orientation(b, c, p), orientation(c, a, p));
+}
+
+bool segmentIntersectsTriangle2d(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b,
+                                 const Vec2& c) {
+    return pointInTriangle2d(p, a, b, c) || pointInTriangle2d(q, a, b, c) ||
+           segmentsIntersect2d(p, q, a, b) || segmentsIntersect2d(p, q, b, c) ||
+           segmentsIntersect2d(p, q, c, a);
+}
+
+// sp, sq: the sides of p and q of the plane of abc (orient3d signs), already known to callers.
+bool segmentMeetsTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Vec3& a,
+                          const Vec3& b, const Vec3& c) {
+    if (sp * sq > 0) return false;
+    if (sp == 0 && sq == 0) {
+        const int axis = projectionAxis(a, b, c);
+        if (axis < 0) return false;
+        return segmentIntersectsTriangle2d(project(p, axis), project(q, axis), project(a, axis),
+                                           project(b, axis), project(c, axis));
+    }
+    // The segment reaches the plane, at one point; it is in the closed triangle iff the line pq
+    // passes through it: the three signs around the line are not strictly mixed.
+    return !mixedSigns(orient3d(p, q, a, b), orient3d(p, q, b, c), orient3d(p, q, c, a));
+}
+
+bool coplanarTrianglesIntersect(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    int axis = projectionAxis(a[0], a[1], a[2]);
+    if (axis < 0) axis = projectionAxis(b[0], b[1], b[2]);
+    if (axis < 0) return false;
+    std::array<Vec2, 3> p, q;
+    for (int i = 0; i < 3; ++i) p[i] = project(a[i], axis), q[i] = project(b[i], axis);
+    for (int i = 0; i < 3; ++i) {
+        if (pointInTriangle2d(p[i], q[0], q[1], q[2]) || pointInTriangle2d(q[i], p[0], p[1], p[2]))
+            return true;
+        for (int j = 0; j < 3; ++j) {
+            if (segmentsIntersect2d(p[i], p[(i + 1) % 3], q[j], q[(j + 1) % 3])) return true;
+        }
+    }
+    return false;
+}
+
+bool allSameStrictSign(const std::array<int, 3>& s) {
+    return (s[0] > 0 && s[1] > 0 && s[2] > 0) || (s[0] < 0 && s[1] < 0 && s[2] < 0);
+}
+
+}  // namespace
+
+bool segmentIntersectsTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                               const Vec3& c) {
+    return segmentMeetsTriangle(p, q, orient3d(a, b, c, p), orient3d(a, b, c, q), a, b, c);
+}
+
+bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                        const Vec3& b1, const Vec3& b2) {
+    const std::array<Vec3, 3> a{a0, a1, a2}, b{b0, b1, b2};
+    std::array<int, 3> sb{}, sa{};  // sides of b's corners of a's plane, and of a's of b's
+    for (int i = 0; i < 3; ++i) sb[i] = orient3d(a0, a1, a2, b[i]);
+    if (allSameStrictSign(sb)) return false;
+    for (int i = 0; i < 3; ++i) sa[i] = orient3d(b0, b1, b2, a[i]);
+    if (allSameStrictSign(sa)) return false;
+    if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanarTrianglesIntersect(a, b);
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        if (segmentMeetsTriangle(a[i], a[j], sa[i], sa[j], b0, b1, b2)) return true;
+        if (segmentMeetsTriangle(b[i], b[j], sb[i], sb[j], a0, a1, a2)) return true;
+    }
+    return false;
+}
+
+// With v shared, the intersection (convex, containing v) has another point iff it has one on the
+// edge opposite v of either triangle: along the planes' common line both triangles' sections
+// start at v, and the shorter one ends on its triangle's opposite edge; in the coplanar case a
+// vertex of the overlap other than v is a corner or an edge crossing, which the same two
+// opposite-edge tests see (a crossing of the edges through v means they overlap and a corner of
+// one lies on the other).
+bool trianglesIntersectBesidesVertex(const Vec3& v, const Vec3& a1, const Vec3& a2, const Vec3& b1,
+                                     const Vec3& b2) {
+    const int sb1 = orient3d(v, a1, a2, b1), sb2 = orient3d(v, a1, a2, b2);
+    if (sb1 * sb2 > 0) return false;  // b touches a's plane only at v
+    const int sa1 = orient3d(v, b1, b2, a1), sa2 = orient3d(v, b1, b2, a2);
+    if (sa1 * sa2 > 0) return false;
+    return segmentMeetsTriangle(a1, a2, sa1, sa2, v, b1, b2) ||
+           segmentMeetsTriangle(b1, b2, sb1, sb2, v, a1, a2);
+}
+
+bool trianglesIntersectBesidesEdge(const Vec3& u, const Vec3& w, const Vec3& p, const Vec3& q) {
+    if (orient3d(u, w, p, q) != 0) return false;
+    const int axis = projectionAxis(u, w, p);
+    if (axis < 0) return false;
+    const Vec2 pu = project(u, axis), pw = project(w, axis);
+    const int sp = orientation(pu, pw, project(p, axis));
+    const int sq = orientation(pu, pw, project(q, axis));
+    return sp != 0 && sp == sq;
+}
+
+namespace {
+
+// Floating-point point where segment pq (known to meet the plane of abc) crosses it.
+Vec3 planeCrossing(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 n = (b - a).cross(c - a);
+    const double dp = n.dot(p - a), dq = n.dot(q - a);
+    const double t = dp == dq ? 0.5 : std::clamp(dp / (dp - dq), 0.0, 1.0);
+    return p + t * (q - p);
+}
+
+// Coplanar case: corners of one inside the other and crossings of their edges (2D parameters).
+Vec3 coplanarIntersectionPoint(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    int axis = projectionAxis(a[0], a[1], a[2]);
+    if (axis < 0) axis = std::max(projectionAxis(b[0], b[1], b[2]), 0);
+    std::array<Vec2, 3> p, q;
+    for (int i = 0; i < 3; ++i) p[i] = project(a[i], axis), q[i] = project(b[i], axis);
+    Vec3 sum = Vec3::Zero();
+    int count = 0;
+    for (int i = 0; i < 3; ++i) {
+        if (pointInTriangle2d(p[i], q[0], q[1], q[2])) sum += a[i], ++count;
+        if (pointInTriangle2d(q[i], p[0], p[1], p[2])) sum += b[i], ++count;
+        for (int j = 0; j < 3; ++j) {
+            const int i2 = (i + 1) % 3, j2 = (j + 1) % 3;
+            const Vec2 d1 = p[i2] - p[i], d2 = q[j2] - q[j], r = q[j] - p[i];
+            const double den = d1.x() * d2.y() - d1.y() * d2.x();
+            if (den == 0.0 || !segmentsIntersect2d(p[i], p[i2], q[j], q[j2])) continue;
+            const double t = std::clamp((r.x() * d2.y() - r.y() * d2.x()) / den, 0.0, 1.0);
+            sum += a[i] + t * (a[i2] - a[i]), ++count;
+        }
+    }
+    return count ? Vec3(sum / count) : a[0];
+}
+
+}  // namespace
+
+std::optional<Vec3> triangleIntersectionPoint(const Vec3& a0, const Vec3& a1, const Vec3& a2,
+                                              const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+    if (!trianglesIntersect(a0, a1, a2, b0, b1, b2)) return std::nullopt;
+    const std::array<Vec3, 3> a{a0, a1, a2}, b{b0, b1, b2};
+    std::array<int, 3> sb{};
+    for (int i = 0; i < 3; ++i) sb[i] = orient3d(a0, a1, a2, b[i]);
+    if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanarIntersectionPoint(a, b);
+    Vec3 sum = Vec3::Zero();
+    int count = 0;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        if (segmentIntersectsTriangle(a[i], a[j], b0, b1, b2)) {
+            sum += planeCrossing(a[i], a[j], b0, b1, b2), ++count;
+        }
+        if (segmentIntersectsTriangle(b[i], b[j], a0, a1, a2)) {
+            sum += planeCrossing(b[i], b[j], a0, a1, a2), ++count;
+        }
+    }
+    return count ? Vec3(sum / count) : a0;
+}
+
+}  // namespace shellforge

@@ -1,0 +1,299 @@
+// The facet repair: soup -> welded, triangulated, deduplicated, oriented triangles, and the report
+// (the steps are listed in the header). Each step is a function below; the topological ones live
+// in mesh/internal (point_weld, polygon_split, facet_topology, self_intersections).
+#include "mesh/facet_repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "geometry/format.h"
+#include "geometry/predicates.h"
+#include "mesh/internal/facet_topology.h"
+#include "mesh/internal/id_hash_table.h"
+#include "mesh/internal/point_weld.h"
+#include "mesh/internal/polygon_split.h"
+#include "mesh/internal/self_intersections.h"
+
+namespace shellforge {
+namespace {
+
+using internal::Triangle;
+
+std::string placeSuffix(long place, bool bytes) {
+    if (place < 0) return "";
+    return std::string(bytes ? " (byte " : " (line ") + std::to_string(place) + ")";
+}
+
+std::string polygonText(const PolygonSoup& soup, std::size_t k) {
+    const long place = k < soup.polygonPlace.size() ? soup.polygonPlace[k] : -1;
+    return "polygon " + std::to_string(k) + placeSuffix(place, soup.placesAreBytes);
+}
+
+void checkSoup(const PolygonSoup& soup, double tolerance) {
+    if (!std::isfinite(tolerance) || tolerance < 0.0) {
+        throw FacetRepairError("the weld tolerance must be a finite distance of 0 or more, not " +
+                               formatNumber(tolerance));
+    }
+    for (std::size_t i = 0; i < soup.points.size(); ++i) {
+        if (!soup.points[i].allFinite()) {
+            throw FacetRepairError("point " + std::to_string(i) + " of the " + soup.format +
+                                   " data has a non-finite coordinate " +
+                                   formatPoint(soup.points[i]));
+        }
+    }
+    if (soup.offsets.empty() || soup.offsets.front() != 0 ||
+        std::size_t(soup.offsets.back()) != soup.corners.size()) {
+        throw FacetRepairError("the polygon offsets do not start at 0 and end at the " +
+                               std::to_string(soup.corners.size()) + " corners");
+    }
+    const long n = long(soup.points.size());
+    for (std::size_t k = 0; k + 1 < soup.offsets.size(); ++k) {
+        if (soup.offsets[k + 1] < soup.offsets[k]) {
+            throw FacetRepairError("the polygon offsets decrease at " + polygonText(soup, k));
+        }
+        for (int c = soup.offsets[k]; c < soup.offsets[k + 1]; ++c) {
+            const int v = soup.corners[std::size_t(c)];
+            if (v < 0 || v >= n) {
+                throw FacetRepairError(polygonText(soup, k) + " refers to point " +
+                                       std::to_string(v) + ", but there are " + std::to_string(n) +
+                                       " points");
+            }
+        }
+    }
+}
+
+struct Work {
+    const PolygonSoup& soup;
+    FacetImportReport& report;
+    std::vector<int> weld;            // per soup point, its representative
+    std::vector<Triangle> triangles;  // soup point indices until compacted
+    std::vector<int> source;          // per triangle, its polygon
+
+    long filePlace(int polygon) const {
+        return std::size_t(polygon) < soup.polygonPlace.size() ? soup.polygonPlace[std::size_t(polygon)] : -1;
+    }
+    void addPlace(std::vector<FacetDefect>& places, const Vec3& point, int polygon) const {
+        if (places.size() < FacetImportReport::kMaxPlaces) places.push_back({point, filePlace(polygon)});
+    }
+};
+
+Vec3 meanOf(const std::vector<Vec3>& points, const int* corners, int n) {
+    Vec3 sum = Vec3::Zero();
+    for (int i = 0; i < n; ++i) sum += points[std::size_t(corners[i])];
+    return n ? Vec3(sum / n) : Vec3::Zero();
+}
+
+// Step 3: welded corners, consecutive repeats removed, polygons split into triangles.
+void splitPolygons(Work& w) {
+    const PolygonSoup& soup = w.soup;
+    std::vector<int> corners;
+    internal::PolygonSplitScratch scratch;
+    w.triangles.reserve(soup.corners.size() / 3 + soup.polygonCount());
+    w.source.reserve(w.triangles.capacity());
+    for (std::size_t k = 0; k < soup.polygonCount(); ++k) {
+        corners.clear();
+        for (int c = soup.offsets[k]; c < soup.offsets[k + 1]; ++c) {
+            const int v = w.weld[std::size_t(soup.corners[std::size_t(c)])];
+            if (corners.empty() || corners.back() != v) corners.push_back(v);
+        }
+        while (corners.size() > 1 && corners.back() == corners.front()) corners.pop_back();
+        const int n = int(corners.size());
+        bool ok = n >= 3;
+        if (n == 3) {
+            w.triangles.push_back({corners[0], corners[1], corners[2]});
+        } else if (ok) {
+            ok = internal::splitPolygon(soup.points, corners.data(), n, w.triangles, scratch);
+            if (ok) ++w.report.polygonsTriangulated;
+        }
+        if (!ok) {
+            ++w.report.degenerateFacesDropped;
+            w.addPlace(w.report.degenerateFacePlaces, meanOf(soup.points, corners.data(), n), int(k));
+        }
+        w.source.resize(w.triangles.size(), int(k));
+    }
+}
+
+// Three distinct points, exactly collinear iff collinear in all three axis projections.
+bool zeroArea(const Vec3& a, const Vec3& b, const Vec3& c) {
+    for (int axis = 0; axis < 3; ++axis) {
+        const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+        if (orientation(Vec2(a[i], a[j]), Vec2(b[i], b[j]), Vec2(c[i], c[j])) != 0) return false;
+    }
+    return true;
+}
+
+// Step 4: degenerate triangles, then duplicates, removed in place (order kept).
+void dropDegenerateAndDuplicates(Work& w) {
+    const std::vector<Vec3>& pts = w.soup.points;
+    internal::IdHashTable seen(w.triangles.size());
+    std::vector<Triangle> sorted(w.triangles.size());
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+        const Triangle t = w.triangles[f];
+        const Vec3 centre = (pts[std::size_t(t[0])] + pts[std::size_t(t[1])] + pts[std::size_t(t[2])]) / 3.0;
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+            zeroArea(pts[std::size_t(t[0])], pts[std::size_t(t[1])], pts[std::size_t(t[2])])) {
+            ++w.report.degenerateFacesDropped;
+            w.addPlace(w.report.degenerateFacePlaces, centre, w.source[f]);
+            continue;
+        }
+        Triangle key = t;
+        std::sort(key.begin(), key.end());
+        sorted[kept] = key;
+        const std::uint64_t hash = std::uint64_t(key[0]) ^
+                                   internal::mixBits(std::uint64_t(key[1]) ^ internal::mixBits(std::uint64_t(key[2])));
+        if (seen.findOrInsert(hash, int(kept), [&](int g) { return sorted[std::size_t(g)] == key; }) !=
+            int(kept)) {
+            ++w.report.duplicateFacesDropped;
+            w.addPlace(w.report.duplicateFacePlaces, centre, w.source[f]);
+            continue;
+        }
+        w.triangles[kept] = t;
+        w.source[kept] = w.source[f];
+        ++kept;
+    }
+    w.triangles.resize(kept);
+    w.source.resize(kept);
+}
+
+// Step 5 prelude: the points the triangles use, renumbered in the soup's order.
+std::vector<Vec3> compactPoints(Work& w) {
+    std::vector<int> index(w.soup.points.size(), -1);
+    for (const Triangle& t : w.triangles)
+        for (int v : t) index[std::size_t(v)] = 0;
+    std::vector<Vec3> points;
+    for (std::size_t i = 0; i < index.size(); ++i) {
+        if (index[i] == 0) index[i] = int(points.size()), points.push_back(w.soup.points[i]);
+    }
+    for (Triangle& t : w.triangles)
+        for (int& v : t) v = index[std::size_t(v)];
+    return points;
+}
+
+void countUnreferenced(const PolygonSoup& soup, FacetImportReport& report) {
+    std::vector<std::uint8_t> used(soup.points.size(), 0);
+    for (int v : soup.corners) used[std::size_t(v)] = 1;
+    report.pointsUnreferenced = int(std::count(used.begin(), used.end(), 0));
+}
+
+// Steps 5 to 7 on the compacted mesh: topology, orientation, defects found, measures.
+void analyse(Work& w, FacetMesh& mesh) {
+    FacetImportReport& r = w.report;
+    const std::vector<Vec3>& pts = mesh.points;
+    std::vector<Triangle>& tris = mesh.triangles;
+    internal::FacetTopology topo = internal::buildTopology(tris, int(pts.size()));
+    r.nonManifoldEdges = int(topo.nonManifoldEdges.size());
+    for (const auto& e : topo.nonManifoldEdges) {
+        w.addPlace(r.nonManifoldEdgePlaces, 0.5 * (pts[std::size_t(e.a)] + pts[std::size_t(e.b)]),
+                   w.source[std::size_t(e.face)]);
+    }
+    Vec3 lo = pts.empty() ? Vec3::Zero() : pts[0], hi = lo;
+    for (const Vec3& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const internal::OrientationSummary o = internal::orientComponents(tris, topo, pts, 0.5 * (lo + hi));
+    r.components = o.components;
+    r.facesFlipped = o.facesFlipped;
+    r.nonOrientableComponents = o.nonOrientableComponents;
+    r.nonManifoldVertices = internal::findNonManifoldVertices(tris, topo, [&](int v, int f) {
+        w.addPlace(r.nonManifoldVertexPlaces, pts[std::size_t(v)], w.source[std::size_t(f)]);
+    });
+    const internal::BoundarySummary b = internal::findBoundaryLoops(tris, topo, int(pts.size()));
+    r.boundaryEdges = b.edges;
+    r.boundaryLoops = b.loops;
+    for (const Triangle& t : tris) {
+        const Vec3& a = pts[std::size_t(t[0])];
+        r.area += 0.5 * (pts[std::size_t(t[1])] - a).cross(pts[std::size_t(t[2])] - a).norm();
+    }
+    const bool orientable = o.nonOrientableComponents == 0;
+    r.closed = !tris.empty() && b.edges == 0 && r.nonManifoldEdges == 0 && orientable;
+    if (!tris.empty() && o.openComponents == 0 && orientable) r.volume = o.closedVolume;
+    r.selfIntersections = internal::findSelfIntersections(pts, tris, [&](int f, int, const Vec3& at) {
+        w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
+    });
+}
+
+std::string firstAt(const std::vector<FacetDefect>& places, bool bytes) {
+    if (places.empty()) return "";
+    return ", the first at " + formatPoint(places[0].point, 6) + placeSuffix(places[0].filePlace, bytes);
+}
+
+std::string count(int n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool empty) {
+    auto& out = r.warnings;
+    const bool by = r.placesAreBytes;
+    if (movedWelds > 0)
+        out.push_back(count(movedWelds, "point was", "points were") +
+                      " merged with a point less than " + formatNumber(tolerance, 6) +
+                      " away (the weld tolerance).");
+    if (r.pointsUnreferenced > 0)
+        out.push_back(count(r.pointsUnreferenced, "point is", "points are") +
+                      " used by no polygon and left out.");
+    if (r.degenerateFacesDropped > 0)
+        out.push_back(count(r.degenerateFacesDropped, "degenerate face was", "degenerate faces were") +
+                      " dropped (corners repeated after welding, zero area, or a polygon crossing "
+                      "itself)" + firstAt(r.degenerateFacePlaces, by) + ".");
+    if (r.duplicateFacesDropped > 0)
+        out.push_back(count(r.duplicateFacesDropped, "face repeats", "faces repeat") +
+                      " the corners of an earlier face and " +
+                      (r.duplicateFacesDropped == 1 ? "was" : "were") + " dropped" +
+                      firstAt(r.duplicateFacePlaces, by) + ".");
+    if (r.facesFlipped > 0)
+        out.push_back(count(r.facesFlipped, "face was", "faces were") +
+                      " turned over to make the orientation consistent (outward where the surface "
+                      "is closed).");
+    if (r.nonOrientableComponents > 0)
+        out.push_back(count(r.nonOrientableComponents, "part", "parts") +
+                      " of the surface cannot be oriented consistently (like a Moebius strip): "
+                      "some neighbouring faces keep opposite orientations.");
+    if (r.nonManifoldEdges > 0)
+        out.push_back(count(r.nonManifoldEdges, "edge is", "edges are") +
+                      " shared by more than two faces" + firstAt(r.nonManifoldEdgePlaces, by) + ".");
+    if (r.nonManifoldVertices > 0)
+        out.push_back(count(r.nonManifoldVertices, "vertex joins", "vertices join") +
+                      " faces that are not otherwise connected around it" +
+                      firstAt(r.nonManifoldVertexPlaces, by) + ".");
+    if (r.boundaryLoops > 0)
+        out.push_back("The surface is open: " + count(r.boundaryLoops, "boundary loop", "boundary loops") +
+                      " (holes or borders) of " + count(r.boundaryEdges, "edge", "edges") + " in all.");
+    if (r.selfIntersections > 0)
+        out.push_back(count(r.selfIntersections, "pair", "pairs") + " of faces intersect" +
+                      firstAt(r.selfIntersectionPlaces, by) + ".");
+    if (empty)
+        out.push_back(r.degenerateFacesDropped > 0
+                          ? "No face left after removing " +
+                                count(r.degenerateFacesDropped, "degenerate face.", "degenerate faces.")
+                          : std::string("The file has no faces."));
+}
+
+}  // namespace
+
+RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance) {
+    checkSoup(soup, weldTolerance);
+    RepairedFacets out;
+    FacetImportReport& r = out.report;
+    r.format = soup.format;
+    r.placesAreBytes = soup.placesAreBytes;
+    r.pointsRead = int(soup.points.size());
+    r.polygonsRead = int(soup.polygonCount());
+    countUnreferenced(soup, r);
+    Work w{soup, r, internal::weldPoints(soup.points, weldTolerance), {}, {}};
+    int movedWelds = 0;
+    for (std::size_t i = 0; i < w.weld.size(); ++i) {
+        if (w.weld[i] == int(i)) continue;
+        ++r.verticesWelded;
+        movedWelds += soup.points[i] != soup.points[std::size_t(w.weld[i])];
+    }
+    splitPolygons(w);
+    dropDegenerateAndDuplicates(w);
+    out.mesh.points = compactPoints(w);
+    out.mesh.triangles = std::move(w.triangles);
+    analyse(w, out.mesh);
+    out.triangleSource = std::move(w.source);
+    writeWarnings(r, movedWelds, weldTolerance, out.mesh.triangles.empty());
+    return out;
+}
+
+}  // namespace shellforge
