@@ -20,6 +20,9 @@ namespace {
 
 using internal::Triangle;
 
+// Marks a polygon that did not give triangles, until the degenerate faces are counted.
+constexpr Triangle kDroppedPolygon{-1, -1, -1};
+
 std::string placeSuffix(long place, bool bytes) {
     if (place < 0) return "";
     return std::string(bytes ? " (byte " : " (line ") + std::to_string(place) + ")";
@@ -106,10 +109,7 @@ void splitPolygons(Work& w) {
             ok = internal::splitPolygon(soup.points, corners.data(), n, w.triangles, scratch);
             if (ok) ++w.report.polygonsTriangulated;
         }
-        if (!ok) {
-            ++w.report.degenerateFacesDropped;
-            w.addPlace(w.report.degenerateFacePlaces, meanOf(soup.points, corners.data(), n), int(k));
-        }
+        if (!ok) w.triangles.push_back(kDroppedPolygon);  // counted in file order with the rest
         w.source.resize(w.triangles.size(), int(k));
     }
 }
@@ -131,6 +131,15 @@ void dropDegenerateAndDuplicates(Work& w) {
     std::size_t kept = 0;
     for (std::size_t f = 0; f < w.triangles.size(); ++f) {
         const Triangle t = w.triangles[f];
+        if (t == kDroppedPolygon) {
+            const PolygonSoup& soup = w.soup;
+            const std::size_t k = std::size_t(w.source[f]);
+            const int* corners = soup.corners.data() + soup.offsets[k];
+            ++w.report.degenerateFacesDropped;
+            w.addPlace(w.report.degenerateFacePlaces,
+                       meanOf(soup.points, corners, soup.offsets[k + 1] - soup.offsets[k]), int(k));
+            continue;
+        }
         const Vec3 centre = (pts[std::size_t(t[0])] + pts[std::size_t(t[1])] + pts[std::size_t(t[2])]) / 3.0;
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
             zeroArea(pts[std::size_t(t[0])], pts[std::size_t(t[1])], pts[std::size_t(t[2])])) {
