@@ -23,6 +23,37 @@ Vec2 project(const Vec3& p, int axis) {
     return Vec2(p[(axis + 1) % 3], p[(axis + 2) % 3]);
 }
 
+// The sign of orient3d(a, b, c, d) when floating point alone certifies it, else kUnknown. Meshes
+// made of planar quads (any tessellated surface of revolution) give many nearly coplanar corner
+// quadruples whose exact sign costs microseconds; the tests below look at the certain signs
+// first and ask orient3d() (exact) only for the ones still needed. The bound is the same kind
+// as predicates.cpp's (errors <= 7u of the permanent without underflow or overflow), with margin.
+constexpr int kUnknown = 2;
+
+int quickOrient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    const Vec3 u = b - a, v = c - a, w = d - a;
+    constexpr double lo = 0x1p-300, hi = 0x1p300;
+    for (const Vec3* x : {&u, &v, &w})
+        for (int k = 0; k < 3; ++k) {
+            const double m = std::fabs((*x)[k]);
+            if (m != 0.0 && (m < lo || m > hi || !(m == m))) return kUnknown;
+        }
+    const double m1a = v.y() * w.z(), m1b = v.z() * w.y();
+    const double m2a = v.z() * w.x(), m2b = v.x() * w.z();
+    const double m3a = v.x() * w.y(), m3b = v.y() * w.x();
+    const double det = u.x() * (m1a - m1b) + u.y() * (m2a - m2b) + u.z() * (m3a - m3b);
+    const double permanent = std::fabs(u.x()) * (std::fabs(m1a) + std::fabs(m1b)) +
+                             std::fabs(u.y()) * (std::fabs(m2a) + std::fabs(m2b)) +
+                             std::fabs(u.z()) * (std::fabs(m3a) + std::fabs(m3b));
+    const double bound = 12.0 * 0x1p-53 * permanent;
+    if (det > bound) return 1;
+    if (-det > bound) return -1;
+    return permanent == 0.0 ? 0 : kUnknown;
+}
+
+// Both signs known and equal, nonzero: the two points are strictly on one side.
+bool surelyOneSide(int s1, int s2) { return s1 != kUnknown && s2 != kUnknown && s1 * s2 > 0; }
+
 // An axis whose projection keeps triangle abc non-degenerate (exact test), trying the dominant
 // component of the floating-point normal first; -1 when abc is degenerate.
 int projectionAxis(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -78,7 +109,14 @@ bool segmentMeetsTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Ve
     }
     // The segment reaches the plane, at one point; it is in the closed triangle iff the line pq
     // passes through it: the three signs around the line are not strictly mixed.
-    return !mixedSigns(orient3d(p, q, a, b), orient3d(p, q, b, c), orient3d(p, q, c, a));
+    std::array<int, 3> s{quickOrient3d(p, q, a, b), quickOrient3d(p, q, b, c), quickOrient3d(p, q, c, a)};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (s[i] != kUnknown && s[j] != kUnknown && s[i] * s[j] < 0) return false;
+    const std::array<const Vec3*, 4> ring{&a, &b, &c, &a};
+    for (int i = 0; i < 3; ++i)
+        if (s[i] == kUnknown) s[i] = orient3d(p, q, *ring[i], *ring[i + 1]);
+    return !mixedSigns(s[0], s[1], s[2]);
 }
 
 bool coplanarTrianglesIntersect(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
@@ -112,10 +150,17 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
                         const Vec3& b1, const Vec3& b2) {
     const std::array<Vec3, 3> a{a0, a1, a2}, b{b0, b1, b2};
     std::array<int, 3> sb{}, sa{};  // sides of b's corners of a's plane, and of a's of b's
-    for (int i = 0; i < 3; ++i) sb[i] = orient3d(a0, a1, a2, b[i]);
-    if (allSameStrictSign(sb)) return false;
-    for (int i = 0; i < 3; ++i) sa[i] = orient3d(b0, b1, b2, a[i]);
-    if (allSameStrictSign(sa)) return false;
+    for (int i = 0; i < 3; ++i) sb[i] = quickOrient3d(a0, a1, a2, b[i]);
+    if (allSameStrictSign(sb) && sb[0] != kUnknown && sb[1] != kUnknown && sb[2] != kUnknown)
+        return false;
+    for (int i = 0; i < 3; ++i) sa[i] = quickOrient3d(b0, b1, b2, a[i]);
+    if (allSameStrictSign(sa) && sa[0] != kUnknown && sa[1] != kUnknown && sa[2] != kUnknown)
+        return false;
+    for (int i = 0; i < 3; ++i) {
+        if (sb[i] == kUnknown) sb[i] = orient3d(a0, a1, a2, b[i]);
+        if (sa[i] == kUnknown) sa[i] = orient3d(b0, b1, b2, a[i]);
+    }
+    if (allSameStrictSign(sb) || allSameStrictSign(sa)) return false;
     if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanarTrianglesIntersect(a, b);
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3;
@@ -133,22 +178,31 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
 // one lies on the other).
 bool trianglesIntersectBesidesVertex(const Vec3& v, const Vec3& a1, const Vec3& a2, const Vec3& b1,
                                      const Vec3& b2) {
-    const int sb1 = orient3d(v, a1, a2, b1), sb2 = orient3d(v, a1, a2, b2);
-    if (sb1 * sb2 > 0) return false;  // b touches a's plane only at v
-    const int sa1 = orient3d(v, b1, b2, a1), sa2 = orient3d(v, b1, b2, a2);
+    int sb1 = quickOrient3d(v, a1, a2, b1), sb2 = quickOrient3d(v, a1, a2, b2);
+    if (surelyOneSide(sb1, sb2)) return false;  // b touches a's plane only at v
+    int sa1 = quickOrient3d(v, b1, b2, a1), sa2 = quickOrient3d(v, b1, b2, a2);
+    if (surelyOneSide(sa1, sa2)) return false;
+    if (sb1 == kUnknown) sb1 = orient3d(v, a1, a2, b1);
+    if (sb2 == kUnknown) sb2 = orient3d(v, a1, a2, b2);
+    if (sb1 * sb2 > 0) return false;
+    if (sa1 == kUnknown) sa1 = orient3d(v, b1, b2, a1);
+    if (sa2 == kUnknown) sa2 = orient3d(v, b1, b2, a2);
     if (sa1 * sa2 > 0) return false;
     return segmentMeetsTriangle(a1, a2, sa1, sa2, v, b1, b2) ||
            segmentMeetsTriangle(b1, b2, sb1, sb2, v, a1, a2);
 }
 
+// The sides are taken first in a projection where u w p is not degenerate: for coplanar points
+// they are the sides in the plane, and opposite sides (the usual case in a mesh) settle it
+// without the orient3d of four nearly coplanar points (the corners of a flat quad), which would
+// need the exact path.
 bool trianglesIntersectBesidesEdge(const Vec3& u, const Vec3& w, const Vec3& p, const Vec3& q) {
-    if (orient3d(u, w, p, q) != 0) return false;
     const int axis = projectionAxis(u, w, p);
     if (axis < 0) return false;
     const Vec2 pu = project(u, axis), pw = project(w, axis);
     const int sp = orientation(pu, pw, project(p, axis));
     const int sq = orientation(pu, pw, project(q, axis));
-    return sp != 0 && sp == sq;
+    return sp != 0 && sp == sq && orient3d(u, w, p, q) == 0;
 }
 
 namespace {

@@ -4,11 +4,13 @@
 #include "mesh/facet_repair.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
 #include "geometry/format.h"
 #include "geometry/predicates.h"
+#include "geometry/stopwatch.h"
 #include "mesh/internal/facet_topology.h"
 #include "mesh/internal/id_hash_table.h"
 #include "mesh/internal/point_weld.h"
@@ -187,7 +189,8 @@ void countUnreferenced(const PolygonSoup& soup, FacetImportReport& report) {
 }
 
 // Steps 5 to 7 on the compacted mesh: topology, orientation, defects found, measures.
-void analyse(Work& w, FacetMesh& mesh) {
+template <class Lap>
+void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
     FacetImportReport& r = w.report;
     const std::vector<Vec3>& pts = mesh.points;
     std::vector<Triangle>& tris = mesh.triangles;
@@ -216,9 +219,11 @@ void analyse(Work& w, FacetMesh& mesh) {
     const bool orientable = o.nonOrientableComponents == 0;
     r.closed = !tris.empty() && b.edges == 0 && r.nonManifoldEdges == 0 && orientable;
     if (!tris.empty() && o.openComponents == 0 && orientable) r.volume = o.closedVolume;
+    lap(t.topology);
     r.selfIntersections = internal::findSelfIntersections(pts, tris, [&](int f, int, const Vec3& at) {
         w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
     });
+    lap(t.selfIntersections);
 }
 
 std::string firstAt(const std::vector<FacetDefect>& places, bool bytes) {
@@ -279,7 +284,15 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
 
 }  // namespace
 
-RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance) {
+RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
+                            FacetRepairTimings* timings) {
+    FacetRepairTimings t;
+    const auto start = SteadyClock::now();
+    auto lap = [&, last = start](double& into) mutable {
+        const auto now = SteadyClock::now();
+        into = std::chrono::duration<double>(now - last).count();
+        last = now;
+    };
     checkSoup(soup, weldTolerance);
     RepairedFacets out;
     FacetImportReport& r = out.report;
@@ -288,6 +301,7 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance) {
     r.pointsRead = int(soup.points.size());
     r.polygonsRead = int(soup.polygonCount());
     countUnreferenced(soup, r);
+    lap(t.check);
     Work w{soup, r, internal::weldPoints(soup.points, weldTolerance), {}, {}};
     int movedWelds = 0;
     for (std::size_t i = 0; i < w.weld.size(); ++i) {
@@ -295,13 +309,18 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance) {
         ++r.verticesWelded;
         movedWelds += soup.points[i] != soup.points[std::size_t(w.weld[i])];
     }
+    lap(t.weld);
     splitPolygons(w);
+    lap(t.split);
     dropDegenerateAndDuplicates(w);
     out.mesh.points = compactPoints(w);
     out.mesh.triangles = std::move(w.triangles);
-    analyse(w, out.mesh);
+    lap(t.clean);
+    analyse(w, out.mesh, t, lap);
     out.triangleSource = std::move(w.source);
     writeWarnings(r, movedWelds, weldTolerance, out.mesh.triangles.empty());
+    t.total = secondsSince(start);
+    if (timings) *timings = t;
     return out;
 }
 

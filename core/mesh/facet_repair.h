@@ -92,8 +92,15 @@ struct RepairedFacets {
     std::vector<int> triangleSource;  // per triangle, the index of its polygon in the soup
 };
 
+// Wall-clock seconds of the steps, for benchmarks (not part of the deterministic result).
+struct FacetRepairTimings {
+    double check = 0, weld = 0, split = 0, clean = 0, topology = 0, selfIntersections = 0, total = 0;
+};
+
 // The repaired mesh and its report (see the steps above). weldTolerance is a distance in model
 // units (0: only exactly coincident points weld; negative or non-finite: FacetRepairError).
-RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance);
+// `timings`, when given, receives the time each step took.
+RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
+                            FacetRepairTimings* timings = nullptr);
 
 }  // namespace shellforge

@@ -36,3 +36,10 @@ add_executable(bench_extrude bench_extrude.cpp)
 target_link_libraries(bench_extrude PRIVATE shellforge_core shellforge_warnings)
 add_test(NAME bench_extrude_smoke COMMAND bench_extrude --faces 10000 --runs 1)
 set_tests_properties(bench_extrude_smoke PROPERTIES LABELS bench TIMEOUT 60)
+
+# bench_facet_repair: repairFacets on an STL-like sphere (every triangle its own 3 points) at 100k
+# and 1M triangles: the steps' times and peak memory. Target: about 1 s for 1M on one core.
+add_executable(bench_facet_repair bench_facet_repair.cpp)
+target_link_libraries(bench_facet_repair PRIVATE shellforge_mesh shellforge_warnings)
+add_test(NAME bench_facet_repair_smoke COMMAND bench_facet_repair --sizes 10000 --runs 1)
+set_tests_properties(bench_facet_repair_smoke PROPERTIES LABELS bench TIMEOUT 60)
