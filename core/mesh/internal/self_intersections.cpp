@@ -1,10 +1,24 @@
+// Self-intersections: candidate pairs from a hashed uniform grid of face boxes, exact tests.
+//
+// The grid's cells are about as wide as the mean face box, so an ordinary face covers a few
+// cells and a cell holds a few faces. A pair of faces is examined in one cell only: the one
+// holding the lowest corner of the intersection of their boxes, so nothing is tested twice and
+// nothing needs a set of seen pairs. Faces much larger than the cells (more than kMaxCells cells)
+// are not put in the grid; they are tested against everything through a packed R-tree, built
+// only when there are such faces.
 #include "mesh/internal/self_intersections.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <boost/iterator/function_output_iterator.hpp>
 
 #include "geometry/triangle_intersection.h"
+#include "mesh/internal/id_hash_table.h"
 
 namespace shellforge::internal {
 namespace {
@@ -15,11 +29,154 @@ using BgPoint = bg::model::point<double, 3, bg::cs::cartesian>;
 using BgBox = bg::model::box<BgPoint>;
 using Entry = std::pair<BgBox, int>;
 
-BgBox faceBox(const std::vector<Vec3>& points, const Triangle& t) {
-    const Vec3& a = points[std::size_t(t[0])];
-    const Vec3 lo = a.cwiseMin(points[std::size_t(t[1])]).cwiseMin(points[std::size_t(t[2])]);
-    const Vec3 hi = a.cwiseMax(points[std::size_t(t[1])]).cwiseMax(points[std::size_t(t[2])]);
-    return BgBox(BgPoint(lo.x(), lo.y(), lo.z()), BgPoint(hi.x(), hi.y(), hi.z()));
+constexpr std::int64_t kMaxCells = 64;
+
+struct Box {
+    Vec3 lo, hi;
+    bool touches(const Box& o) const {
+        return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
+    }
+};
+
+using Cell = std::array<int, 3>;
+
+bool sameCell(const Cell& a, const Cell& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+
+struct Grid {
+    Vec3 origin;
+    double width = 1.0;
+    Cell cellOf(const Vec3& p) const {
+        Cell c;
+        for (int k = 0; k < 3; ++k) {
+            constexpr double limit = 0x1p30;  // far cells share an index: slower, never wrong
+            c[k] = int(std::clamp(std::floor((p[k] - origin[k]) / width), -limit, limit));
+        }
+        return c;
+    }
+    static std::int64_t cellsIn(const Cell& lo, const Cell& hi) {
+        std::int64_t n = 1;
+        for (int k = 0; k < 3; ++k) n *= std::int64_t(hi[k]) - lo[k] + 1;
+        return n;
+    }
+};
+
+std::uint64_t cellHash(const Cell& c) {
+    return std::uint32_t(c[0]) ^ mixBits((std::uint64_t(std::uint32_t(c[1])) << 32) ^ std::uint32_t(c[2]));
+}
+
+std::vector<Box> faceBoxes(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles) {
+    std::vector<Box> boxes(triangles.size());
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+        const Vec3 &a = points[std::size_t(triangles[f][0])], &b = points[std::size_t(triangles[f][1])],
+                   &c = points[std::size_t(triangles[f][2])];
+        boxes[f] = {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
+    }
+    return boxes;
+}
+
+Grid makeGrid(const std::vector<Box>& boxes) {
+    Grid grid;
+    grid.origin = boxes.empty() ? Vec3::Zero() : boxes[0].lo;
+    double extent = 0.0;
+    for (const Box& b : boxes) {
+        grid.origin = grid.origin.cwiseMin(b.lo);
+        extent += (b.hi - b.lo).maxCoeff();
+    }
+    extent /= double(std::max<std::size_t>(boxes.size(), 1));
+    grid.width = std::isfinite(extent) && extent > 0.0 ? extent : 1.0;
+    return grid;
+}
+
+// The faces of each occupied cell (compressed rows), and the faces left out as too large.
+struct CellLists {
+    std::vector<Cell> cells;
+    std::vector<Cell> lowCell;  // per face, the cell of its box's low corner
+    std::vector<int> offsets, faces, large;
+};
+
+CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
+    CellLists out;
+    std::vector<std::pair<Cell, Cell>> range(boxes.size());
+    std::size_t incidences = 0;
+    for (std::size_t f = 0; f < boxes.size(); ++f) {
+        range[f] = {grid.cellOf(boxes[f].lo), grid.cellOf(boxes[f].hi)};
+        out.lowCell.push_back(range[f].first);
+        const std::int64_t n = Grid::cellsIn(range[f].first, range[f].second);
+        if (n > kMaxCells) out.large.push_back(int(f));
+        else incidences += std::size_t(n);
+    }
+    IdHashTable table(incidences);
+    std::vector<int> cellOfIncidence;
+    cellOfIncidence.reserve(incidences);
+    std::vector<int> count;
+    auto forEachCell = [&](std::size_t f, auto&& visit) {
+        const auto& [lo, hi] = range[f];
+        if (Grid::cellsIn(lo, hi) > kMaxCells) return;
+        Cell c;
+        for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
+            for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
+                for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) visit(c);
+    };
+    for (std::size_t f = 0; f < boxes.size(); ++f) {
+        forEachCell(f, [&](const Cell& c) {
+            const int id = table.findOrInsert(cellHash(c), int(out.cells.size()),
+                                              [&](int k) { return sameCell(out.cells[std::size_t(k)], c); });
+            if (id == int(out.cells.size())) out.cells.push_back(c), count.push_back(0);
+            ++count[std::size_t(id)];
+            cellOfIncidence.push_back(id);
+        });
+    }
+    out.offsets.assign(out.cells.size() + 1, 0);
+    for (std::size_t k = 0; k < count.size(); ++k) out.offsets[k + 1] = out.offsets[k] + count[k];
+    std::vector<int> fill(out.offsets.begin(), out.offsets.end() - 1);
+    out.faces.resize(incidences);
+    std::size_t next = 0;
+    for (std::size_t f = 0; f < boxes.size(); ++f) {
+        forEachCell(f, [&](const Cell&) {
+            out.faces[std::size_t(fill[std::size_t(cellOfIncidence[next++])]++)] = int(f);
+        });
+    }
+    return out;
+}
+
+// Pairs of faces whose boxes touch, each once, with f < g.
+template <class Visit>
+void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
+    const Grid grid = makeGrid(boxes);
+    const CellLists lists = fillCells(grid, boxes);
+    for (std::size_t k = 0; k < lists.cells.size(); ++k) {
+        const int begin = lists.offsets[k], end = lists.offsets[k + 1];
+        for (int i = begin; i < end; ++i) {
+            const int f = lists.faces[std::size_t(i)];
+            for (int j = i + 1; j < end; ++j) {
+                const int g = lists.faces[std::size_t(j)];
+                const Box &bf = boxes[std::size_t(f)], &bg = boxes[std::size_t(g)];
+                // The cell of the low corner of the boxes' intersection (floor is monotone).
+                const Cell &lf = lists.lowCell[std::size_t(f)], &lg = lists.lowCell[std::size_t(g)];
+                const Cell owner{std::max(lf[0], lg[0]), std::max(lf[1], lg[1]), std::max(lf[2], lg[2])};
+                if (!sameCell(owner, lists.cells[k]) || !bf.touches(bg)) continue;
+                visit(std::min(f, g), std::max(f, g));
+            }
+        }
+    }
+    if (lists.large.empty()) return;
+    std::vector<Entry> entries;
+    entries.reserve(boxes.size());
+    for (std::size_t f = 0; f < boxes.size(); ++f) {
+        const Box& b = boxes[f];
+        entries.emplace_back(BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())),
+                             int(f));
+    }
+    const bgi::rtree<Entry, bgi::rstar<16, 4>> tree(entries.begin(), entries.end());  // packing
+    std::vector<std::uint8_t> isLarge(boxes.size(), 0);
+    for (int f : lists.large) isLarge[std::size_t(f)] = 1;
+    for (int f : lists.large) {
+        auto hit = [&](const Entry& e) {
+            const int g = e.second;
+            if (g != f && (!isLarge[std::size_t(g)] || f < g)) visit(std::min(f, g), std::max(f, g));
+        };
+        tree.query(bgi::intersects(entries[std::size_t(f)].first), boost::make_function_output_iterator(hit));
+    }
 }
 
 }  // namespace
@@ -48,26 +205,18 @@ bool facesIntersect(const std::vector<Vec3>& points, const Triangle& a, const Tr
 
 int findSelfIntersections(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                           const std::function<void(int, int, const Vec3&)>& onPair) {
-    std::vector<Entry> entries;
-    entries.reserve(triangles.size());
-    for (std::size_t f = 0; f < triangles.size(); ++f)
-        entries.emplace_back(faceBox(points, triangles[f]), int(f));
-    const bgi::rtree<Entry, bgi::rstar<16, 4>> tree(entries.begin(), entries.end());  // packing
-    int count = 0;
-    for (std::size_t f = 0; f < triangles.size(); ++f) {
-        const Triangle& a = triangles[f];
-        auto visit = [&](const Entry& e) {
-            if (e.second <= int(f)) return;
-            const Triangle& b = triangles[std::size_t(e.second)];
-            if (!facesIntersect(points, a, b)) return;
-            ++count;
-            auto P = [&](const Triangle& t, int i) -> const Vec3& { return points[std::size_t(t[i])]; };
-            const auto at = triangleIntersectionPoint(P(a, 0), P(a, 1), P(a, 2), P(b, 0), P(b, 1), P(b, 2));
-            onPair(int(f), e.second, at.value_or(P(a, 0)));
-        };
-        tree.query(bgi::intersects(entries[f].first), boost::make_function_output_iterator(visit));
+    const std::vector<Box> boxes = faceBoxes(points, triangles);
+    std::vector<std::pair<int, int>> found;
+    forEachCandidatePair(boxes, [&](int f, int g) {
+        if (facesIntersect(points, triangles[std::size_t(f)], triangles[std::size_t(g)])) found.emplace_back(f, g);
+    });
+    std::sort(found.begin(), found.end());  // the grid's order is deterministic; this one is readable
+    auto P = [&](int f, int i) -> const Vec3& { return points[std::size_t(triangles[std::size_t(f)][i])]; };
+    for (const auto& [f, g] : found) {
+        const auto at = triangleIntersectionPoint(P(f, 0), P(f, 1), P(f, 2), P(g, 0), P(g, 1), P(g, 2));
+        onPair(f, g, at.value_or(P(f, 0)));
     }
-    return count;
+    return int(found.size());
 }
 
 }  // namespace shellforge::internal
