@@ -53,7 +53,10 @@ shellforge_core_part(shellforge_ops
   ops/intersect.cpp
   ops/imprint.cpp
   ops/mesh_optimize.cpp
-  ops/extrude.cpp)
+  ops/extrude.cpp
+  ops/mesh_boolean.cpp
+  ops/internal/boolean_pair.cpp
+  ops/internal/boolean_imprint.cpp)
 target_link_libraries(shellforge_ops PUBLIC shellforge_mesh PRIVATE Boost::boost)
 
 shellforge_core_part(shellforge_model

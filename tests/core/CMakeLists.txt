@@ -17,3 +17,4 @@ shellforge_core_test(test_fe_writers shellforge_io test_fe_writers.cpp)
 # The examples' decks run by CalculiX and compared with analytic solutions (issue 13).
 shellforge_core_test(test_solver_runs shellforge_core test_solver_runs.cpp)
 shellforge_core_test(test_analysis shellforge_core test_analysis.cpp)
+shellforge_core_test(test_mesh_boolean shellforge_ops test_mesh_boolean.cpp)

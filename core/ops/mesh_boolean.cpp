@@ -1,0 +1,268 @@
+// Regions, classification, selection and merging of the faceted Booleans (imprintMeshes is in
+// internal/boolean_imprint.cpp).
+#include "ops/mesh_boolean.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_set>
+
+#include "geometry/stopwatch.h"
+
+namespace shellforge {
+namespace {
+
+// Triangles around each point (compressed rows), for edge adjacency without a hash map.
+struct PointTriangles {
+    std::vector<int> offset, triangles;
+    explicit PointTriangles(const FacetMesh& m) : offset(m.points.size() + 1, 0) {
+        for (const auto& t : m.triangles)
+            for (int v : t) ++offset[std::size_t(v) + 1];
+        std::partial_sum(offset.begin(), offset.end(), offset.begin());
+        triangles.resize(std::size_t(offset.back()));
+        std::vector<int> fill(offset.begin(), offset.end() - 1);
+        for (std::size_t t = 0; t < m.triangles.size(); ++t)
+            for (int v : m.triangles[t]) triangles[std::size_t(fill[std::size_t(v)]++)] = int(t);
+    }
+};
+
+// The triangles other than t with an edge on points u, v: how many run it u->v (same
+// direction as t) and v->u, and the last one seen.
+struct EdgeNeighbours {
+    int same = 0, opposite = 0, last = -1;
+};
+EdgeNeighbours edgeNeighbours(const FacetMesh& m, const PointTriangles& pt, int t, int u, int v) {
+    EdgeNeighbours out;
+    for (int i = pt.offset[std::size_t(u)]; i < pt.offset[std::size_t(u) + 1]; ++i) {
+        const int s = pt.triangles[std::size_t(i)];
+        if (s == t) continue;
+        const auto& f = m.triangles[std::size_t(s)];
+        for (int k = 0; k < 3; ++k) {
+            const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
+            if (a == u && b == v) ++out.same, out.last = s;
+            else if (a == v && b == u) ++out.opposite, out.last = s;
+        }
+    }
+    return out;
+}
+
+struct UnionFind {
+    std::vector<int> parent;
+    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int x) {
+        while (parent[std::size_t(x)] != x) x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+        return x;
+    }
+    void join(int a, int b) {
+        a = find(a), b = find(b);
+        if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
+    }
+};
+
+std::uint64_t undirectedKey(int u, int v) {
+    if (u > v) std::swap(u, v);
+    return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v);
+}
+
+// Components of triangles joined across edges with exactly two triangles, except `cut` edges.
+MeshRegions components(const FacetMesh& m, const std::unordered_set<std::uint64_t>* cut) {
+    const PointTriangles pt(m);
+    // Points on a cut edge: the hash set is only asked about edges between two of them.
+    std::vector<bool> onCut(cut ? m.points.size() : 0, false);
+    if (cut)
+        for (std::uint64_t e : *cut) onCut[std::size_t(e >> 32)] = onCut[std::size_t(e & 0xffffffffu)] = true;
+    UnionFind uf(m.triangles.size());
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const auto& f = m.triangles[t];
+        for (int k = 0; k < 3; ++k) {
+            const int u = f[std::size_t(k)], v = f[std::size_t((k + 1) % 3)];
+            const EdgeNeighbours n = edgeNeighbours(m, pt, int(t), u, v);
+            if (n.same + n.opposite != 1) continue;
+            if (cut && onCut[std::size_t(u)] && onCut[std::size_t(v)] && cut->count(undirectedKey(u, v))) continue;
+            uf.join(int(t), n.last);
+        }
+    }
+    MeshRegions out;
+    out.regionOfTriangle.assign(m.triangles.size(), -1);
+    std::vector<int> label(m.triangles.size(), -1);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const int r = uf.find(int(t));
+        if (label[std::size_t(r)] < 0) label[std::size_t(r)] = out.regionCount++;
+        out.regionOfTriangle[t] = label[std::size_t(r)];
+    }
+    return out;
+}
+
+bool isClosed(const FacetMesh& m) {
+    if (m.triangles.empty()) return false;
+    const PointTriangles pt(m);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const auto& f = m.triangles[t];
+        for (int k = 0; k < 3; ++k) {
+            const EdgeNeighbours n = edgeNeighbours(m, pt, int(t), f[std::size_t(k)], f[std::size_t((k + 1) % 3)]);
+            if (n.same != 0 || n.opposite != 1) return false;
+        }
+    }
+    return true;
+}
+
+double triangleArea(const FacetMesh& m, const std::array<int, 3>& t) {
+    const Vec3& a = m.points[std::size_t(t[0])];
+    return 0.5 * (m.points[std::size_t(t[1])] - a).cross(m.points[std::size_t(t[2])] - a).norm();
+}
+
+}  // namespace
+
+double meshVolume(const FacetMesh& mesh) {
+    double v = 0.0;
+    for (const auto& t : mesh.triangles)
+        v += mesh.points[std::size_t(t[0])].dot(mesh.points[std::size_t(t[1])].cross(mesh.points[std::size_t(t[2])]));
+    return v / 6.0;
+}
+
+double meshArea(const FacetMesh& mesh) {
+    double a = 0.0;
+    for (const auto& t : mesh.triangles) a += triangleArea(mesh, t);
+    return a;
+}
+
+MeshRegions findRegions(const FacetMesh& mesh, const std::vector<std::array<int, 2>>& curveEdges) {
+    std::unordered_set<std::uint64_t> cut;
+    cut.reserve(curveEdges.size() * 2);
+    for (const auto& e : curveEdges) cut.insert(undirectedKey(e[0], e[1]));
+    return components(mesh, &cut);
+}
+
+double windingNumber(const FacetMesh& mesh, const Vec3& p) {
+    // Solid angle of each triangle seen from p (Van Oosterom and Strackee).
+    double sum = 0.0;
+    for (const auto& t : mesh.triangles) {
+        const Vec3 a = mesh.points[std::size_t(t[0])] - p;
+        const Vec3 b = mesh.points[std::size_t(t[1])] - p;
+        const Vec3 c = mesh.points[std::size_t(t[2])] - p;
+        const double la = a.norm(), lb = b.norm(), lc = c.norm();
+        const double det = a.dot(b.cross(c));
+        const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+        sum += 2.0 * std::atan2(det, den);
+    }
+    return sum / (4.0 * M_PI);
+}
+
+std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRegions& regions,
+                                        const std::vector<Coincidence>& coincident, const FacetMesh& other) {
+    std::vector<int> best(std::size_t(regions.regionCount), -1);
+    std::vector<double> bestArea(std::size_t(regions.regionCount), -1.0);
+    for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
+        const int r = regions.regionOfTriangle[t];
+        const double area = triangleArea(imprinted, imprinted.triangles[t]);
+        if (area > bestArea[std::size_t(r)]) bestArea[std::size_t(r)] = area, best[std::size_t(r)] = int(t);
+    }
+    std::vector<RegionSide> out(std::size_t(regions.regionCount), RegionSide::Outside);
+    for (int r = 0; r < regions.regionCount; ++r) {
+        const int t = best[std::size_t(r)];
+        if (t < 0) continue;
+        const Coincidence c = coincident.empty() ? Coincidence::None : coincident[std::size_t(t)];
+        if (c == Coincidence::Same) {
+            out[std::size_t(r)] = RegionSide::OnSame;
+            continue;
+        }
+        if (c == Coincidence::Opposite) {
+            out[std::size_t(r)] = RegionSide::OnOpposite;
+            continue;
+        }
+        const auto& f = imprinted.triangles[std::size_t(t)];
+        const Vec3 sample = (imprinted.points[std::size_t(f[0])] + imprinted.points[std::size_t(f[1])] +
+                             imprinted.points[std::size_t(f[2])]) / 3.0;
+        out[std::size_t(r)] = windingNumber(other, sample) > 0.5 ? RegionSide::Inside : RegionSide::Outside;
+    }
+    return out;
+}
+
+namespace {
+
+bool keepFromA(BooleanOperation op, RegionSide s) {
+    switch (op) {
+        case BooleanOperation::Union: return s == RegionSide::Outside || s == RegionSide::OnSame;
+        case BooleanOperation::Intersection: return s == RegionSide::Inside || s == RegionSide::OnSame;
+        case BooleanOperation::Difference: return s == RegionSide::Outside || s == RegionSide::OnOpposite;
+    }
+    return false;
+}
+
+bool keepFromB(BooleanOperation op, RegionSide s) {
+    return op == BooleanOperation::Union ? s == RegionSide::Outside : s == RegionSide::Inside;
+}
+
+const char* emptyMessage(BooleanOperation op) {
+    switch (op) {
+        case BooleanOperation::Union: return "the union of a and b is empty";
+        case BooleanOperation::Intersection: return "the intersection of a and b is empty";
+        case BooleanOperation::Difference: return "the difference a - b is empty";
+    }
+    return "the result is empty";
+}
+
+// Appends the kept triangles of one imprinted side to the result, by point index.
+void appendKept(const FacetMesh& side, const std::vector<int>& source, const MeshRegions& regions,
+                const std::vector<bool>& keep, bool flip, MeshSource tag, std::vector<int>& remap,
+                BooleanResult& result) {
+    for (std::size_t t = 0; t < side.triangles.size(); ++t) {
+        if (!keep[std::size_t(regions.regionOfTriangle[t])]) continue;
+        std::array<int, 3> f = side.triangles[t];
+        if (flip) std::swap(f[1], f[2]);
+        for (int& v : f) {
+            int& r = remap[std::size_t(v)];
+            if (r < 0) {
+                r = int(result.mesh.points.size());
+                result.mesh.points.push_back(side.points[std::size_t(v)]);
+            }
+            v = r;
+        }
+        result.mesh.triangles.push_back(f);
+        result.source.push_back(tag);
+        result.sourceTriangle.push_back(source[t]);
+    }
+}
+
+}  // namespace
+
+BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op) {
+    const auto start = SteadyClock::now();
+    BooleanResult result;
+    ImprintedPair imprint = imprintMeshes(a, b);
+    result.times.index = imprint.times.index;
+    result.times.intersect = imprint.times.intersect;
+    result.times.retriangulate = imprint.times.retriangulate;
+    result.curves = imprint.curveCount;
+
+    auto t0 = SteadyClock::now();
+    const MeshRegions ra = findRegions(imprint.a, imprint.curveEdges);
+    const MeshRegions rb = findRegions(imprint.b, imprint.curveEdges);
+    result.regionsA = ra.regionCount;
+    result.regionsB = rb.regionCount;
+    result.times.regions = secondsSince(t0);
+
+    t0 = SteadyClock::now();
+    const auto sideA = classifyRegions(imprint.a, ra, imprint.coincidentA, b);
+    const auto sideB = classifyRegions(imprint.b, rb, imprint.coincidentB, a);
+    result.times.classify = secondsSince(t0);
+
+    t0 = SteadyClock::now();
+    std::vector<bool> keepA(sideA.size()), keepB(sideB.size());
+    for (std::size_t r = 0; r < sideA.size(); ++r) result.keptRegionsA += (keepA[r] = keepFromA(op, sideA[r]));
+    for (std::size_t r = 0; r < sideB.size(); ++r) result.keptRegionsB += (keepB[r] = keepFromB(op, sideB[r]));
+    std::vector<int> remap(imprint.a.points.size(), -1);
+    appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, result);
+    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference, MeshSource::B, remap, result);
+    result.triangles = int(result.mesh.triangles.size());
+    result.volume = meshVolume(result.mesh);
+    result.area = meshArea(result.mesh);
+    result.closed = isClosed(result.mesh);
+    result.components = components(result.mesh, nullptr).regionCount;
+    if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op));
+    result.times.select = secondsSince(t0);
+    result.times.total = secondsSince(start);
+    return result;
+}
+
+}  // namespace shellforge
