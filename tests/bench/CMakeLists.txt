@@ -36,3 +36,15 @@ add_executable(bench_extrude bench_extrude.cpp)
 target_link_libraries(bench_extrude PRIVATE shellforge_core shellforge_warnings)
 add_test(NAME bench_extrude_smoke COMMAND bench_extrude --faces 10000 --runs 1)
 set_tests_properties(bench_extrude_smoke PROPERTIES LABELS bench TIMEOUT 60)
+
+# bench_boolean: union of two overlapping UV spheres at 10k, 100k, 1M faces (stages, end to end,
+# faces/s, bytes per face). With CGAL found (optional, never a dependency of the product) it also
+# times PMP::corefine_and_compute_union on the same meshes and compares the volumes.
+add_executable(bench_boolean bench_boolean.cpp)
+target_link_libraries(bench_boolean PRIVATE shellforge_core shellforge_warnings)
+if(CGAL_FOUND)
+  target_link_libraries(bench_boolean PRIVATE CGAL::CGAL)
+  target_compile_definitions(bench_boolean PRIVATE SHELLFORGE_BENCH_WITH_CGAL)
+endif()
+add_test(NAME bench_boolean_smoke COMMAND bench_boolean --sizes 10000)
+set_tests_properties(bench_boolean_smoke PROPERTIES LABELS bench TIMEOUT 120)

@@ -1,0 +1,249 @@
+// bench_boolean: the union of two overlapping UV spheres (radius 1; the second rotated by 0.5
+// rad about (1, 2, 3) and shifted by 0.3 along (1, 1, 1)/sqrt 3) at about 10k, 100k and 1M
+// faces in total.
+//
+//   bench_boolean [--sizes 10000,100000,1000000] [--runs N] [--no-cgal]
+//
+// Prints per-stage times of booleanMeshes (index, intersect, re-triangulate, regions, classify,
+// select), end to end, faces per second (input faces over end to end), and memory: the growth
+// of the process peak (VmHWM, reset before the call) during the call, per input face. With CGAL
+// found at configure time (find_package(CGAL QUIET); never a dependency of the product) it
+// also runs PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; conversion
+// outside the clock) and prints the ratio and both volumes side by side. Times are medians of
+// the runs (3 below 500k faces, 1 above, unless --runs). Targets from the issue: at 1M faces a
+// quarter of CGAL's time end to end, under 400 B per face.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "../core/facet_shapes.h"
+#include "bench_util.h"
+#include "geometry/stopwatch.h"
+#include "ops/mesh_boolean.h"
+
+#ifdef SHELLFORGE_BENCH_WITH_CGAL
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Surface_mesh.h>
+#endif
+
+namespace shellforge {
+namespace {
+
+using bench::median;
+
+struct Memory {
+    double growth = 0.0;  // peak during the call minus the resident size before it, bytes
+    bool isolated = false;
+};
+
+template <class Work>
+Memory measureMemory(Work&& work) {
+    Memory m;
+    bench::trimHeap();
+    m.isolated = bench::resetPeak();
+    const double before = bench::statusBytes("VmRSS");
+    work();
+    m.growth = std::max(0.0, bench::statusBytes("VmHWM") - before);
+    return m;
+}
+
+struct Row {
+    std::size_t faces = 0;
+    BooleanTimes times;  // medians per stage
+    double faceRate = 0.0;
+    Memory memory;
+    double volume = 0.0;
+    int triangles = 0, curves = 0;
+    bool closed = false;
+    bool cgal = false;
+    double cgalTime = 0.0, cgalVolume = 0.0;
+    Memory cgalMemory;
+    std::string cgalError;
+};
+
+#ifdef SHELLFORGE_BENCH_WITH_CGAL
+using CgalKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CgalMesh = CGAL::Surface_mesh<CgalKernel::Point_3>;
+
+CgalMesh toCgal(const FacetMesh& m) {
+    CgalMesh out;
+    out.reserve(CgalMesh::size_type(m.points.size()), CgalMesh::size_type(3 * m.triangles.size() / 2),
+                CgalMesh::size_type(m.triangles.size()));
+    std::vector<CgalMesh::Vertex_index> vertex;
+    vertex.reserve(m.points.size());
+    for (const Vec3& p : m.points) vertex.push_back(out.add_vertex(CgalKernel::Point_3(p.x(), p.y(), p.z())));
+    for (const auto& t : m.triangles)
+        out.add_face(vertex[std::size_t(t[0])], vertex[std::size_t(t[1])], vertex[std::size_t(t[2])]);
+    return out;
+}
+
+void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
+    namespace PMP = CGAL::Polygon_mesh_processing;
+    std::vector<double> times;
+    for (int run = 0; run < runs; ++run) {
+        CgalMesh ca = toCgal(a), cb = toCgal(b), out;
+        bool ok = false;
+        auto work = [&] {
+            const auto t0 = SteadyClock::now();
+            ok = PMP::corefine_and_compute_union(ca, cb, out);
+            times.push_back(secondsSince(t0));
+        };
+        if (run == 0) row.cgalMemory = measureMemory(work);
+        else work();
+        if (!ok) {
+            row.cgalError = "corefine_and_compute_union returned false";
+            return;
+        }
+        if (run == 0) row.cgalVolume = CGAL::to_double(PMP::volume(out));
+    }
+    row.cgal = true;
+    row.cgalTime = median(times);
+}
+#endif
+
+Row runSize(long requested, int runs, bool withCgal) {
+    // 2 s (r - 1) triangles per sphere with s = 2 r: about requested / 2 each.
+    const int rings = std::max(4, int(std::lround(std::sqrt(double(requested) / 8.0))));
+    const FacetMesh a = testing::uvSphere(Vec3::Zero(), 1.0, 2 * rings, rings);
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.5, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    const FacetMesh b = testing::transformed(a, rot, Vec3::Zero(), 0.3 * Vec3(1, 1, 1).normalized());
+    Row row;
+    row.faces = a.triangles.size() + b.triangles.size();
+    std::vector<BooleanTimes> all;
+    for (int run = 0; run < runs; ++run) {
+        BooleanResult r;
+        auto work = [&] { r = booleanMeshes(a, b, BooleanOperation::Union); };
+        if (run == 0) row.memory = measureMemory(work);
+        else work();
+        all.push_back(r.times);
+        if (run == 0) {
+            row.volume = r.volume;
+            row.triangles = r.triangles;
+            row.curves = r.curves;
+            row.closed = r.closed;
+        }
+    }
+    auto med = [&](double BooleanTimes::*field) {
+        std::vector<double> v;
+        for (const auto& t : all) v.push_back(t.*field);
+        return median(v);
+    };
+    row.times.index = med(&BooleanTimes::index);
+    row.times.intersect = med(&BooleanTimes::intersect);
+    row.times.retriangulate = med(&BooleanTimes::retriangulate);
+    row.times.regions = med(&BooleanTimes::regions);
+    row.times.classify = med(&BooleanTimes::classify);
+    row.times.select = med(&BooleanTimes::select);
+    row.times.total = med(&BooleanTimes::total);
+    row.faceRate = double(row.faces) / row.times.total;
+#ifdef SHELLFORGE_BENCH_WITH_CGAL
+    if (withCgal) runCgal(a, b, runs, row);
+#else
+    (void)withCgal;
+#endif
+    return row;
+}
+
+long parseSize(const std::string& s) {
+    char* end = nullptr;
+    double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str()) return -1;
+    if (*end == 'k' || *end == 'K') v *= 1e3, ++end;
+    else if (*end == 'm' || *end == 'M') v *= 1e6, ++end;
+    if (*end != '\0' || !(v >= 100)) return -1;
+    return long(std::llround(v));
+}
+
+double ms(double s) { return 1e3 * s; }
+
+void printRows(const std::vector<Row>& rows) {
+    std::printf("\nShellForge booleanMeshes (union; ms, median)\n");
+    std::printf("%9s | %7s %7s %7s %7s %7s %7s | %8s | %9s | %7s | %6s %5s %6s\n", "faces", "index", "isect",
+                "retri", "regions", "classify", "select", "e2e", "faces/s", "B/face", "curves", "closed", "tris");
+    for (const Row& r : rows)
+        std::printf("%9zu | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %9.3g | %7.0f | %6d %5s %6d\n", r.faces,
+                    ms(r.times.index), ms(r.times.intersect), ms(r.times.retriangulate), ms(r.times.regions),
+                    ms(r.times.classify), ms(r.times.select), ms(r.times.total), r.faceRate,
+                    r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO", r.triangles);
+#ifdef SHELLFORGE_BENCH_WITH_CGAL
+    std::printf("\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
+                CGAL_VERSION_STR);
+    std::printf("%9s | %9s %9s | %9s | %7s | %17s %17s %9s\n", "faces", "SF e2e", "CGAL", "SF/CGAL", "B/face",
+                "SF volume", "CGAL volume", "rel diff");
+    for (const Row& r : rows) {
+        if (!r.cgal) {
+            std::printf("%9zu | CGAL not run%s%s\n", r.faces, r.cgalError.empty() ? "" : ": ", r.cgalError.c_str());
+            continue;
+        }
+        std::printf("%9zu | %9.1f %9.1f | %9.3f | %7.0f | %17.12f %17.12f %9.2e\n", r.faces, ms(r.times.total),
+                    ms(r.cgalTime), r.times.total / r.cgalTime, r.cgalMemory.growth / double(r.faces), r.volume,
+                    r.cgalVolume, std::abs(r.volume - r.cgalVolume) / std::abs(r.cgalVolume));
+    }
+    std::printf("  targets at 1M faces: SF/CGAL <= 0.25, ShellForge under 400 B/face\n");
+#else
+    std::printf("\n(CGAL not found at configure time: no comparison)\n");
+#endif
+    std::printf("  B/face = growth of the peak resident size (VmHWM reset before the call) over the input faces%s\n",
+                rows.empty() || rows[0].memory.isolated ? "" : " (VmHWM could not be reset: upper bound)");
+}
+
+}  // namespace
+}  // namespace shellforge
+
+int main(int argc, char** argv) {
+    using namespace shellforge;
+    std::vector<long> sizes{10000, 100000, 1000000};
+    int runsOverride = 0;
+    bool withCgal = true;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--sizes" && i + 1 < argc) {
+            sizes.clear();
+            const std::string list = argv[++i];
+            std::size_t start = 0;
+            while (start <= list.size()) {
+                const std::size_t comma = std::min(list.find(',', start), list.size());
+                const long size = parseSize(list.substr(start, comma - start));
+                if (size < 0) {
+                    std::fprintf(stderr, "bench_boolean: bad size in \"%s\" (at least 100; k, M allowed)\n", list.c_str());
+                    return 2;
+                }
+                sizes.push_back(size);
+                start = comma + 1;
+            }
+        } else if (arg == "--runs" && i + 1 < argc) {
+            runsOverride = std::atoi(argv[++i]);
+            if (runsOverride < 1) {
+                std::fprintf(stderr, "bench_boolean: --runs needs a positive count\n");
+                return 2;
+            }
+        } else if (arg == "--no-cgal") {
+            withCgal = false;
+        } else {
+            std::fprintf(stderr, "usage: %s [--sizes 10000,100000,1M] [--runs N] [--no-cgal]\n", argv[0]);
+            return 2;
+        }
+    }
+    std::sort(sizes.begin(), sizes.end());
+    std::printf("bench_boolean: union of two UV spheres (r 1, the second rotated 0.5 rad and shifted 0.3)\n");
+    std::vector<Row> rows;
+    for (long size : sizes) {
+        const int runs = runsOverride ? runsOverride : (size > 500000 ? 1 : 3);
+        rows.push_back(runSize(size, runs, withCgal));
+        std::printf("  %zu faces done\n", rows.back().faces);
+        std::fflush(stdout);
+    }
+    printRows(rows);
+    for (const Row& r : rows)
+        if (!r.closed || r.curves != 1) {
+            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s\n", r.faces, r.curves,
+                        r.closed ? "closed" : "not closed");
+            return 1;
+        }
+    return 0;
+}
