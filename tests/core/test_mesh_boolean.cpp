@@ -50,7 +50,12 @@ void expectClosedManifold(const BooleanResult& r) {
     int bad = 0;
     for (const auto& [e, n] : directed) {
         auto rev = directed.find({e.second, e.first});
-        if (n != 1 || rev == directed.end() || rev->second != 1) ++bad;
+        if (n != 1 || rev == directed.end() || rev->second != 1) {
+            if (++bad <= 4)
+                ADD_FAILURE() << "edge " << r.mesh.points[std::size_t(e.first)].transpose() << " -> "
+                              << r.mesh.points[std::size_t(e.second)].transpose() << " used " << n << " times, reverse "
+                              << (rev == directed.end() ? 0 : rev->second);
+        }
     }
     EXPECT_EQ(bad, 0) << "directed edges used other than once each way";
     EXPECT_EQ(degenerate, 0);
@@ -67,8 +72,12 @@ void expectIdentities(const FacetMesh& a, const FacetMesh& b, double tolerance =
     const double scale = std::max(va, vb);
     EXPECT_NEAR(u.volume + i.volume, va + vb, tolerance * scale);
     EXPECT_NEAR(d.volume, va - i.volume, tolerance * scale);
-    for (const BooleanResult* r : {&u, &i, &d})
-        if (!r->mesh.triangles.empty()) expectClosedManifold(*r);
+    const char* names[] = {"union", "intersection", "difference"};
+    const BooleanResult* results[] = {&u, &i, &d};
+    for (int k = 0; k < 3; ++k) {
+        SCOPED_TRACE(names[k]);
+        if (!results[k]->mesh.triangles.empty()) expectClosedManifold(*results[k]);
+    }
 }
 
 TEST(MeshBoolean, CubesSharingAFaceUniteIntoOneClosedBoxOfVolumeTwo) {
@@ -141,6 +150,65 @@ TEST(MeshBoolean, CubesWithCoplanarCapsGiveExactVolumes) {
     expectIdentities(a, unitCube(Vec3(0.5, 0.25, 0)));
     const BooleanResult u2 = booleanMeshes(a, unitCube(Vec3(0.5, 0.25, 0)), BooleanOperation::Union);
     EXPECT_NEAR(u2.volume, 2.0 - 0.375, 1e-14);
+}
+
+// Axis-aligned offsets on a quarter grid: faces coplanar, edges through vertices, edges crossing
+// face diagonals exactly, vertices on faces and edges: every degenerate contact of two cubes.
+TEST(MeshBoolean, CubesOffsetOnAQuarterGridKeepExactVolumes) {
+    const double steps[] = {0.0, 0.25, 0.5, 1.0};
+    for (double x : steps)
+        for (double y : steps)
+            for (double z : steps) {
+                SCOPED_TRACE(::testing::Message() << x << " " << y << " " << z);
+                const FacetMesh b = unitCube(Vec3(x, y, z));
+                const double overlap = (1 - x) * (1 - y) * (1 - z);
+                const BooleanResult u = booleanMeshes(unitCube(), b, BooleanOperation::Union);
+                const BooleanResult i = booleanMeshes(unitCube(), b, BooleanOperation::Intersection);
+                const BooleanResult d = booleanMeshes(unitCube(), b, BooleanOperation::Difference);
+                EXPECT_NEAR(u.volume, 2.0 - overlap, 1e-14);
+                EXPECT_NEAR(i.volume, overlap, 1e-14);
+                EXPECT_NEAR(d.volume, 1.0 - overlap, 1e-14);
+                const bool touching = x == 1.0 || y == 1.0 || z == 1.0;
+                if (!touching) {  // touching along a face, edge or corner: checked above
+                    expectClosedManifold(u);
+                    expectClosedManifold(i);
+                    if (overlap < 1.0) expectClosedManifold(d);
+                }
+            }
+}
+
+// A cube balanced on an edge or a corner against another: vertices exactly on faces and edges.
+TEST(MeshBoolean, ACubeTouchingAFaceWithACornerOrAnEdgeKeepsTheIdentities) {
+    const FacetMesh a = unitCube();
+    // Exact 90 degree turns keep coordinates exact; a pyramid-like contact is made by a
+    // tetrahedron whose apex is on a's top face, then pushed 0.25 into it.
+    FacetMesh tet;
+    tet.points = {{0.5, 0.5, 1.0}, {0.0, 0.0, 2.0}, {1.0, 0.0, 2.0}, {0.5, 1.0, 2.0}};
+    tet.triangles = {{0, 2, 1}, {0, 3, 2}, {0, 1, 3}, {1, 2, 3}};
+    ASSERT_GT(meshVolume(tet), 0.0);
+    expectIdentities(a, tet);
+    const BooleanResult u = booleanMeshes(a, tet, BooleanOperation::Union);
+    EXPECT_NEAR(u.volume, 1.0 + meshVolume(tet), 1e-14);
+    EXPECT_EQ(u.components, 2);  // they share one point only
+    for (Vec3& p : tet.points) p.z() -= 0.25;
+    expectIdentities(a, tet);
+    // An edge lying in a's top face, crossing it: the edge from (-0.5, 0.5, 1) to (1.5, 0.5, 1).
+    FacetMesh wedge;
+    wedge.points = {{-0.5, 0.5, 1.0}, {1.5, 0.5, 1.0}, {-0.5, 0.0, 1.5}, {1.5, 0.0, 1.5}, {-0.5, 1.0, 1.5}, {1.5, 1.0, 1.5}};
+    wedge.triangles = {{0, 1, 3}, {0, 3, 2}, {0, 4, 5}, {0, 5, 1}, {2, 3, 5}, {2, 5, 4}, {0, 2, 4}, {1, 5, 3}};
+    ASSERT_GT(meshVolume(wedge), 0.0);
+    // Touching along a segment: the union is non-manifold there (four triangles on each piece
+    // of the segment), the volumes still add up; the intersection is empty.
+    const BooleanResult touching = booleanMeshes(a, wedge, BooleanOperation::Union);
+    EXPECT_NEAR(touching.volume, 1.0 + meshVolume(wedge), 1e-14);
+    EXPECT_FALSE(touching.closed);
+    EXPECT_EQ(touching.components, 2);
+    EXPECT_TRUE(booleanMeshes(a, wedge, BooleanOperation::Intersection).mesh.triangles.empty());
+    const BooleanResult cut = booleanMeshes(a, wedge, BooleanOperation::Difference);
+    EXPECT_NEAR(cut.volume, 1.0, 1e-14);
+    expectClosedManifold(cut);
+    for (Vec3& p : wedge.points) p.z() -= 0.2;
+    expectIdentities(a, wedge);
 }
 
 TEST(MeshBoolean, NearlyCoplanarFacesKeepTheVolumeIdentities) {
