@@ -26,21 +26,43 @@ struct PointTriangles {
     }
 };
 
-// The triangles other than t with an edge on points u, v: how many run it u->v (same
-// direction as t) and v->u, and the last one seen.
-struct EdgeNeighbours {
-    int same = 0, opposite = 0, last = -1;
+// Per half-edge 3 t + k (from corner k to k + 1 of triangle t): the other triangle on that edge
+// when exactly two triangles have it, else -1; and whether the two run it in opposite directions.
+// Each edge with two triangles is looked up once, from its first half-edge.
+struct EdgeMates {
+    std::vector<int> mate;
+    std::vector<std::uint8_t> opposite;
 };
-EdgeNeighbours edgeNeighbours(const FacetMesh& m, const PointTriangles& pt, int t, int u, int v) {
-    EdgeNeighbours out;
-    for (int i = pt.offset[std::size_t(u)]; i < pt.offset[std::size_t(u) + 1]; ++i) {
-        const int s = pt.triangles[std::size_t(i)];
-        if (s == t) continue;
-        const auto& f = m.triangles[std::size_t(s)];
+EdgeMates edgeMates(const FacetMesh& m) {
+    const PointTriangles pt(m);
+    EdgeMates out;
+    out.mate.assign(3 * m.triangles.size(), -2);  // -2: not looked up yet
+    out.opposite.assign(3 * m.triangles.size(), 0);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const auto& f = m.triangles[t];
         for (int k = 0; k < 3; ++k) {
-            const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
-            if (a == u && b == v) ++out.same, out.last = s;
-            else if (a == v && b == u) ++out.opposite, out.last = s;
+            if (out.mate[3 * t + std::size_t(k)] != -2) continue;
+            const int u = f[std::size_t(k)], v = f[std::size_t((k + 1) % 3)];
+            int count = 0, other = -1, otherEdge = 0;
+            bool reversed = false;
+            for (int i = pt.offset[std::size_t(u)]; i < pt.offset[std::size_t(u) + 1]; ++i) {
+                const int s = pt.triangles[std::size_t(i)];
+                if (s == int(t)) continue;
+                const auto& g = m.triangles[std::size_t(s)];
+                for (int j = 0; j < 3; ++j) {
+                    const int a = g[std::size_t(j)], b = g[std::size_t((j + 1) % 3)];
+                    if ((a == u && b == v) || (a == v && b == u)) {
+                        ++count, other = s, otherEdge = j, reversed = (a == v);
+                    }
+                }
+            }
+            if (count == 1) {
+                out.mate[3 * t + std::size_t(k)] = other;
+                out.mate[3 * std::size_t(other) + std::size_t(otherEdge)] = int(t);
+                out.opposite[3 * t + std::size_t(k)] = out.opposite[3 * std::size_t(other) + std::size_t(otherEdge)] = reversed;
+            } else {
+                out.mate[3 * t + std::size_t(k)] = -1;
+            }
         }
     }
     return out;
@@ -65,8 +87,7 @@ std::uint64_t undirectedKey(int u, int v) {
 }
 
 // Components of triangles joined across edges with exactly two triangles, except `cut` edges.
-MeshRegions components(const FacetMesh& m, const std::unordered_set<std::uint64_t>* cut) {
-    const PointTriangles pt(m);
+MeshRegions components(const FacetMesh& m, const EdgeMates& mates, const std::unordered_set<std::uint64_t>* cut) {
     // Points on a cut edge: the hash set is only asked about edges between two of them.
     std::vector<bool> onCut(cut ? m.points.size() : 0, false);
     if (cut)
@@ -75,11 +96,11 @@ MeshRegions components(const FacetMesh& m, const std::unordered_set<std::uint64_
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
         const auto& f = m.triangles[t];
         for (int k = 0; k < 3; ++k) {
+            const int s = mates.mate[3 * t + std::size_t(k)];
+            if (s < int(t)) continue;  // no mate, or joined from the mate's side
             const int u = f[std::size_t(k)], v = f[std::size_t((k + 1) % 3)];
-            const EdgeNeighbours n = edgeNeighbours(m, pt, int(t), u, v);
-            if (n.same + n.opposite != 1) continue;
             if (cut && onCut[std::size_t(u)] && onCut[std::size_t(v)] && cut->count(undirectedKey(u, v))) continue;
-            uf.join(int(t), n.last);
+            uf.join(int(t), s);
         }
     }
     MeshRegions out;
@@ -93,16 +114,10 @@ MeshRegions components(const FacetMesh& m, const std::unordered_set<std::uint64_
     return out;
 }
 
-bool isClosed(const FacetMesh& m) {
+bool isClosed(const FacetMesh& m, const EdgeMates& mates) {
     if (m.triangles.empty()) return false;
-    const PointTriangles pt(m);
-    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-        const auto& f = m.triangles[t];
-        for (int k = 0; k < 3; ++k) {
-            const EdgeNeighbours n = edgeNeighbours(m, pt, int(t), f[std::size_t(k)], f[std::size_t((k + 1) % 3)]);
-            if (n.same != 0 || n.opposite != 1) return false;
-        }
-    }
+    for (std::size_t h = 0; h < mates.mate.size(); ++h)
+        if (mates.mate[h] < 0 || !mates.opposite[h]) return false;
     return true;
 }
 
@@ -130,7 +145,7 @@ MeshRegions findRegions(const FacetMesh& mesh, const std::vector<std::array<int,
     std::unordered_set<std::uint64_t> cut;
     cut.reserve(curveEdges.size() * 2);
     for (const auto& e : curveEdges) cut.insert(undirectedKey(e[0], e[1]));
-    return components(mesh, &cut);
+    return components(mesh, edgeMates(mesh), &cut);
 }
 
 double windingNumber(const FacetMesh& mesh, const Vec3& p) {
@@ -257,8 +272,9 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
     result.triangles = int(result.mesh.triangles.size());
     result.volume = meshVolume(result.mesh);
     result.area = meshArea(result.mesh);
-    result.closed = isClosed(result.mesh);
-    result.components = components(result.mesh, nullptr).regionCount;
+    const EdgeMates mates = edgeMates(result.mesh);
+    result.closed = isClosed(result.mesh, mates);
+    result.components = components(result.mesh, mates, nullptr).regionCount;
     if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op));
     result.times.select = secondsSince(t0);
     result.times.total = secondsSince(start);

@@ -147,7 +147,7 @@ private:
         return out;
     }
     int globalId(int side, int v) const { return side == 0 ? v : m_idB[std::size_t(v)]; }
-    void buildPointTable(const Box& overlap);
+    void buildPointTable(const std::vector<std::pair<int, int>>& pairs);
     std::vector<std::pair<int, int>> candidatePairs(const Box& boxA, const Box& boxB);
     void processPair(int ta, int tb);
     void coplanarPair(int ta, const Tri& A, int tb, const Tri& B);
@@ -166,14 +166,14 @@ private:
     std::vector<int> m_idB;
     std::unordered_map<PointKey, int, PointKeyHash> m_keys;
     std::unordered_map<std::uint64_t, std::vector<int>> m_edgePoints;
-    std::unordered_map<int, int> m_workIndex[2];
+    std::vector<int> m_workIndex[2];  // per input triangle: index into m_work, or -1
     std::vector<TriangleWork> m_work[2];
     std::vector<std::array<int, 2>> m_curve;
     std::vector<CoplanarRecord> m_records;
     long long m_intersecting = 0;
 };
 
-void Imprinter::buildPointTable(const Box& overlap) {
+void Imprinter::buildPointTable(const std::vector<std::pair<int, int>>& pairs) {
     const auto& pa = m_mesh[0]->points;
     const auto& pb = m_mesh[1]->points;
     m_points.reserve(pa.size() + pb.size() + 1024);
@@ -181,18 +181,67 @@ void Imprinter::buildPointTable(const Box& overlap) {
     m_points.insert(m_points.end(), pb.begin(), pb.end());
     m_idB.resize(pb.size());
     std::iota(m_idB.begin(), m_idB.end(), int(pa.size()));
-    // Only points in the overlap of the two boxes can be shared. +0.0 turns -0 into +0.
-    auto inside = [&](const Vec3& p) { return (p.array() >= overlap.lo.array()).all() && (p.array() <= overlap.hi.array()).all(); };
+    // Only corners of candidate pairs can coincide (their boxes meet). +0.0 turns -0 into +0.
+    std::vector<int> cornersA, cornersB;
+    for (const auto& [ta, tb] : pairs) {
+        for (int v : m_mesh[0]->triangles[std::size_t(ta)]) cornersA.push_back(v);
+        for (int v : m_mesh[1]->triangles[std::size_t(tb)]) cornersB.push_back(v);
+    }
+    for (auto* c : {&cornersA, &cornersB}) {
+        std::sort(c->begin(), c->end());
+        c->erase(std::unique(c->begin(), c->end()), c->end());
+    }
     std::unordered_map<CoordKey, int, CoordKeyHash> index;
-    for (std::size_t i = 0; i < pa.size(); ++i)
-        if (inside(pa[i])) index.emplace(CoordKey{pa[i].x() + 0.0, pa[i].y() + 0.0, pa[i].z() + 0.0}, int(i));
-    if (index.empty()) return;
-    for (std::size_t j = 0; j < pb.size(); ++j) {
-        if (!inside(pb[j])) continue;
-        auto it = index.find(CoordKey{pb[j].x() + 0.0, pb[j].y() + 0.0, pb[j].z() + 0.0});
-        if (it != index.end()) m_idB[j] = it->second;
+    index.reserve(cornersA.size());
+    for (int i : cornersA) {
+        const Vec3& p = pa[std::size_t(i)];
+        index.emplace(CoordKey{p.x() + 0.0, p.y() + 0.0, p.z() + 0.0}, i);
+    }
+    for (int j : cornersB) {
+        const Vec3& p = pb[std::size_t(j)];
+        auto it = index.find(CoordKey{p.x() + 0.0, p.y() + 0.0, p.z() + 0.0});
+        if (it != index.end()) m_idB[std::size_t(j)] = it->second;
     }
 }
+
+// A coarse occupancy grid over the overlap of the two boxes: a triangle of one mesh can only
+// meet the other mesh if its box covers a cell that a box of the other covers. Cells are found
+// by the same monotone rounding on both sides, so two boxes that meet share a cell.
+class OccupancyGrid {
+public:
+    OccupancyGrid(const Box& region, std::size_t faces) : m_lo(region.lo) {
+        const Vec3 extent = (region.hi - region.lo).cwiseMax(Vec3::Constant(1e-300));
+        const double target = std::clamp(std::cbrt(double(faces)), 4.0, 160.0);
+        m_cell = extent.maxCoeff() / target;
+        for (int k = 0; k < 3; ++k) m_n[k] = std::max(1, std::min(int(target) + 1, int(extent[k] / m_cell) + 1));
+        m_bits.assign(std::size_t(m_n[0]) * std::size_t(m_n[1]) * std::size_t(m_n[2]), 0);
+    }
+    // Cell range of box b clamped to the grid; false when b misses the region.
+    bool range(const Box& b, const Box& region, std::array<int, 3>& lo, std::array<int, 3>& hi) const {
+        if (!b.meets(region)) return false;
+        for (int k = 0; k < 3; ++k) {
+            lo[std::size_t(k)] = cellOf(std::max(b.lo[k], region.lo[k]), k);
+            hi[std::size_t(k)] = cellOf(std::min(b.hi[k], region.hi[k]), k);
+        }
+        return true;
+    }
+    template <class F>
+    bool forCells(const std::array<int, 3>& lo, const std::array<int, 3>& hi, F&& f) {
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                    if (f(m_bits[(std::size_t(z) * std::size_t(m_n[1]) + std::size_t(y)) * std::size_t(m_n[0]) + std::size_t(x)]))
+                        return true;
+        return false;
+    }
+
+private:
+    int cellOf(double x, int k) const { return std::clamp(int(std::floor((x - m_lo[k]) / m_cell)), 0, m_n[k] - 1); }
+    Vec3 m_lo;
+    double m_cell = 1.0;
+    int m_n[3] = {1, 1, 1};
+    std::vector<std::uint8_t> m_bits;
+};
 
 std::vector<std::pair<int, int>> Imprinter::candidatePairs(const Box& boxA, const Box& boxB) {
     std::vector<std::pair<int, int>> pairs;
@@ -200,31 +249,48 @@ std::vector<std::pair<int, int>> Imprinter::candidatePairs(const Box& boxA, cons
     Box overlap;
     overlap.lo = boxA.lo.cwiseMax(boxB.lo);
     overlap.hi = boxA.hi.cwiseMin(boxB.hi);
+    const auto& ta = m_mesh[0]->triangles;
     const auto& tb = m_mesh[1]->triangles;
+    // Cells covered by b, then a's triangles on such cells (marking theirs), then b's triangles
+    // on cells of those: only triangles near the other surface reach the R-tree.
+    OccupancyGrid gridB(overlap, ta.size() + tb.size()), gridA(overlap, ta.size() + tb.size());
+    std::array<int, 3> lo, hi;
+    for (const auto& t : tb)
+        if (gridB.range(triangleBox(m_mesh[1]->points, t), overlap, lo, hi))
+            gridB.forCells(lo, hi, [](std::uint8_t& c) { c = 1; return false; });
+    std::vector<int> nearA;
+    std::vector<Box> boxesA;
+    for (std::size_t t = 0; t < ta.size(); ++t) {
+        const Box b = triangleBox(m_mesh[0]->points, ta[t]);
+        if (!gridB.range(b, overlap, lo, hi) || !gridB.forCells(lo, hi, [](std::uint8_t& c) { return c != 0; })) continue;
+        gridA.forCells(lo, hi, [](std::uint8_t& c) { c = 1; return false; });
+        nearA.push_back(int(t));
+        boxesA.push_back(b);
+    }
+    auto bgBox = [](const Box& b) { return BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())); };
     std::vector<Entry> entries;
     for (std::size_t t = 0; t < tb.size(); ++t) {
         const Box b = triangleBox(m_mesh[1]->points, tb[t]);
-        if (!b.meets(overlap)) continue;
-        entries.emplace_back(BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())), int(t));
+        if (!gridA.range(b, overlap, lo, hi) || !gridA.forCells(lo, hi, [](std::uint8_t& c) { return c != 0; })) continue;
+        entries.emplace_back(bgBox(b), int(t));
     }
     if (entries.empty()) return pairs;
     const bgi::rtree<Entry, bgi::rstar<16, 4>> tree(entries.begin(), entries.end());  // packing
-    std::vector<Entry>().swap(entries);
-    const auto& ta = m_mesh[0]->triangles;
-    for (std::size_t t = 0; t < ta.size(); ++t) {
-        const Box b = triangleBox(m_mesh[0]->points, ta[t]);
-        if (!b.meets(overlap)) continue;
-        const BgBox q(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z()));
-        tree.query(bgi::intersects(q), boost::make_function_output_iterator(
-                                           [&](const Entry& e) { pairs.emplace_back(int(t), e.second); }));
+    for (std::size_t i = 0; i < nearA.size(); ++i) {
+        const int t = nearA[i];
+        tree.query(bgi::intersects(bgBox(boxesA[i])),
+                   boost::make_function_output_iterator([&](const Entry& e) { pairs.emplace_back(t, e.second); }));
     }
     return pairs;
 }
 
 TriangleWork& Imprinter::work(int side, int t) {
-    auto [it, inserted] = m_workIndex[side].emplace(t, int(m_work[side].size()));
-    if (inserted) m_work[side].emplace_back();
-    return m_work[side][std::size_t(it->second)];
+    int& slot = m_workIndex[side][std::size_t(t)];
+    if (slot < 0) {
+        slot = int(m_work[side].size());
+        m_work[side].emplace_back();
+    }
+    return m_work[side][std::size_t(slot)];
 }
 
 void Imprinter::registerPoint(int side, int t, const Tri& T, Feature f, int id) {
@@ -468,9 +534,9 @@ void Imprinter::assemble(int side, FacetMesh& out, std::vector<int>& source, std
     source.reserve(out.triangles.capacity());
     coincident.reserve(out.triangles.capacity());
     for (std::size_t t = 0; t < tris.size(); ++t) {
-        auto it = m_workIndex[side].find(int(t));
-        if (it != m_workIndex[side].end()) {
-            retriangulate(side, int(t), m_work[side][std::size_t(it->second)], out.triangles, source, coincident);
+        const int slot = m_workIndex[side][t];
+        if (slot >= 0) {
+            retriangulate(side, int(t), m_work[side][std::size_t(slot)], out.triangles, source, coincident);
             continue;
         }
         const auto& src = tris[t];
@@ -509,11 +575,10 @@ ImprintedPair Imprinter::run() {
     Box boxA, boxB;
     for (const Vec3& p : m_mesh[0]->points) boxA.add(p);
     for (const Vec3& p : m_mesh[1]->points) boxB.add(p);
-    Box overlap;
-    overlap.lo = boxA.lo.cwiseMax(boxB.lo);
-    overlap.hi = boxA.hi.cwiseMin(boxB.hi);
-    buildPointTable(overlap);
+    m_workIndex[0].assign(m_mesh[0]->triangles.size(), -1);
+    m_workIndex[1].assign(m_mesh[1]->triangles.size(), -1);
     const auto pairs = candidatePairs(boxA, boxB);
+    buildPointTable(pairs);
     result.candidatePairs = static_cast<long long>(pairs.size());
     result.times.index = secondsSince(start);
 
