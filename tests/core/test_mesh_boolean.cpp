@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <set>
@@ -360,6 +361,53 @@ TEST(MeshBoolean, InvalidInputThrowsAClearErrorAndLeavesTheInputAsItWas) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("mesh a: triangle 5 uses point 8, out of range"), std::string::npos) << e.what();
     }
+}
+
+}  // namespace
+}  // namespace shellforge
+
+namespace shellforge {
+namespace {
+
+// A sphere against itself turned by 1e-2 down to 1e-12 rad (and shifted a little): the two
+// surfaces cross everywhere at tiny angles, the hardest case for the rounded new points.
+// SHELLFORGE_BOOLEAN_STRESS=N runs N placements instead of 12.
+TEST(MeshBoolean, ASphereAgainstItselfTurnedByTinyAnglesKeepsTheIdentities) {
+    const char* env = std::getenv("SHELLFORGE_BOOLEAN_STRESS");
+    const int n = env ? std::atoi(env) : 12;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    const FacetMesh sphere = icosphere(Vec3::Zero(), 1.0, 3);
+    for (int i = 0; i < n; ++i) {
+        const double angle = std::pow(10.0, -2.0 - 10.0 * (0.5 + 0.5 * unit(rng)));
+        const Vec3 axis(unit(rng), unit(rng), unit(rng));
+        const double shift = i % 2 ? 0.0 : std::pow(10.0, -3.0 - 10.0 * (0.5 + 0.5 * unit(rng)));
+        const FacetMesh b = transformed(sphere, rotation(angle, axis), Vec3::Zero(), shift * Vec3(unit(rng), unit(rng), unit(rng)));
+        SCOPED_TRACE(::testing::Message() << i << " angle " << angle << " shift " << shift);
+        expectIdentities(sphere, b, 1e-9);
+    }
+}
+
+// Below about 1e-13 rad the rounded intersection points of two nearly coincident surfaces can
+// swap places inside a triangle: then the Boolean throws a BooleanError naming the triangle
+// (a known limit of constructing points in double), never returns a broken mesh.
+TEST(MeshBoolean, NearlyCoincidentSurfacesGiveAValidResultOrABooleanError) {
+    const FacetMesh sphere = icosphere(Vec3::Zero(), 1.0, 3);
+    int thrown = 0;
+    for (double angle : {1.92945e-14, 7.22034e-14, 3e-15}) {
+        const FacetMesh b = transformed(sphere, rotation(angle, Vec3(0.3, -0.7, 0.2)), Vec3::Zero(), Vec3::Zero());
+        for (BooleanOperation op : {BooleanOperation::Union, BooleanOperation::Intersection}) {
+            try {
+                const BooleanResult r = booleanMeshes(sphere, b, op);
+                EXPECT_NEAR(r.volume, meshVolume(sphere), 1e-9);
+                expectClosedManifold(r);
+            } catch (const BooleanError& e) {
+                ++thrown;
+                EXPECT_NE(std::string(e.what()).find("could not be re-triangulated"), std::string::npos) << e.what();
+            }
+        }
+    }
+    std::printf("nearly coincident spheres: %d of 6 Booleans threw\n", thrown);
 }
 
 }  // namespace
