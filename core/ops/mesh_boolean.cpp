@@ -59,7 +59,8 @@ EdgeMates edgeMates(const FacetMesh& m) {
             if (count == 1) {
                 out.mate[3 * t + std::size_t(k)] = other;
                 out.mate[3 * std::size_t(other) + std::size_t(otherEdge)] = int(t);
-                out.opposite[3 * t + std::size_t(k)] = out.opposite[3 * std::size_t(other) + std::size_t(otherEdge)] = reversed;
+                out.opposite[3 * t + std::size_t(k)] =
+                    out.opposite[3 * std::size_t(other) + std::size_t(otherEdge)] = reversed;
             } else {
                 out.mate[3 * t + std::size_t(k)] = -1;
             }
@@ -72,7 +73,8 @@ struct UnionFind {
     std::vector<int> parent;
     explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
     int find(int x) {
-        while (parent[std::size_t(x)] != x) x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+        while (parent[std::size_t(x)] != x)
+            x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
         return x;
     }
     void join(int a, int b) {
@@ -87,11 +89,13 @@ std::uint64_t undirectedKey(int u, int v) {
 }
 
 // Components of triangles joined across edges with exactly two triangles, except `cut` edges.
-MeshRegions components(const FacetMesh& m, const EdgeMates& mates, const std::unordered_set<std::uint64_t>* cut) {
+MeshRegions components(const FacetMesh& m, const EdgeMates& mates,
+                       const std::unordered_set<std::uint64_t>* cut) {
     // Points on a cut edge: the hash set is only asked about edges between two of them.
     std::vector<bool> onCut(cut ? m.points.size() : 0, false);
     if (cut)
-        for (std::uint64_t e : *cut) onCut[std::size_t(e >> 32)] = onCut[std::size_t(e & 0xffffffffu)] = true;
+        for (std::uint64_t e : *cut)
+            onCut[std::size_t(e >> 32)] = onCut[std::size_t(e & 0xffffffffu)] = true;
     UnionFind uf(m.triangles.size());
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
         const auto& f = m.triangles[t];
@@ -99,7 +103,9 @@ MeshRegions components(const FacetMesh& m, const EdgeMates& mates, const std::un
             const int s = mates.mate[3 * t + std::size_t(k)];
             if (s < int(t)) continue;  // no mate, or joined from the mate's side
             const int u = f[std::size_t(k)], v = f[std::size_t((k + 1) % 3)];
-            if (cut && onCut[std::size_t(u)] && onCut[std::size_t(v)] && cut->count(undirectedKey(u, v))) continue;
+            if (cut && onCut[std::size_t(u)] && onCut[std::size_t(v)] &&
+                cut->count(undirectedKey(u, v)))
+                continue;
             uf.join(int(t), s);
         }
     }
@@ -131,7 +137,8 @@ double triangleArea(const FacetMesh& m, const std::array<int, 3>& t) {
 double meshVolume(const FacetMesh& mesh) {
     double v = 0.0;
     for (const auto& t : mesh.triangles)
-        v += mesh.points[std::size_t(t[0])].dot(mesh.points[std::size_t(t[1])].cross(mesh.points[std::size_t(t[2])]));
+        v += mesh.points[std::size_t(t[0])].dot(
+            mesh.points[std::size_t(t[1])].cross(mesh.points[std::size_t(t[2])]));
     return v / 6.0;
 }
 
@@ -164,13 +171,15 @@ double windingNumber(const FacetMesh& mesh, const Vec3& p) {
 }
 
 std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRegions& regions,
-                                        const std::vector<Coincidence>& coincident, const FacetMesh& other) {
+                                        const std::vector<Coincidence>& coincident,
+                                        const FacetMesh& other) {
     std::vector<int> best(std::size_t(regions.regionCount), -1);
     std::vector<double> bestArea(std::size_t(regions.regionCount), -1.0);
     for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
         const int r = regions.regionOfTriangle[t];
         const double area = triangleArea(imprinted, imprinted.triangles[t]);
-        if (area > bestArea[std::size_t(r)]) bestArea[std::size_t(r)] = area, best[std::size_t(r)] = int(t);
+        if (area > bestArea[std::size_t(r)])
+            bestArea[std::size_t(r)] = area, best[std::size_t(r)] = int(t);
     }
     std::vector<RegionSide> out(std::size_t(regions.regionCount), RegionSide::Outside);
     for (int r = 0; r < regions.regionCount; ++r) {
@@ -186,9 +195,12 @@ std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRe
             continue;
         }
         const auto& f = imprinted.triangles[std::size_t(t)];
-        const Vec3 sample = (imprinted.points[std::size_t(f[0])] + imprinted.points[std::size_t(f[1])] +
-                             imprinted.points[std::size_t(f[2])]) / 3.0;
-        out[std::size_t(r)] = windingNumber(other, sample) > 0.5 ? RegionSide::Inside : RegionSide::Outside;
+        const Vec3 sample =
+            (imprinted.points[std::size_t(f[0])] + imprinted.points[std::size_t(f[1])] +
+             imprinted.points[std::size_t(f[2])]) /
+            3.0;
+        out[std::size_t(r)] =
+            windingNumber(other, sample) > 0.5 ? RegionSide::Inside : RegionSide::Outside;
     }
     return out;
 }
@@ -197,9 +209,12 @@ namespace {
 
 bool keepFromA(BooleanOperation op, RegionSide s) {
     switch (op) {
-        case BooleanOperation::Union: return s == RegionSide::Outside || s == RegionSide::OnSame;
-        case BooleanOperation::Intersection: return s == RegionSide::Inside || s == RegionSide::OnSame;
-        case BooleanOperation::Difference: return s == RegionSide::Outside || s == RegionSide::OnOpposite;
+        case BooleanOperation::Union:
+            return s == RegionSide::Outside || s == RegionSide::OnSame;
+        case BooleanOperation::Intersection:
+            return s == RegionSide::Inside || s == RegionSide::OnSame;
+        case BooleanOperation::Difference:
+            return s == RegionSide::Outside || s == RegionSide::OnOpposite;
     }
     return false;
 }
@@ -210,9 +225,12 @@ bool keepFromB(BooleanOperation op, RegionSide s) {
 
 const char* emptyMessage(BooleanOperation op) {
     switch (op) {
-        case BooleanOperation::Union: return "the union of a and b is empty";
-        case BooleanOperation::Intersection: return "the intersection of a and b is empty";
-        case BooleanOperation::Difference: return "the difference a - b is empty";
+        case BooleanOperation::Union:
+            return "the union of a and b is empty";
+        case BooleanOperation::Intersection:
+            return "the intersection of a and b is empty";
+        case BooleanOperation::Difference:
+            return "the difference a - b is empty";
     }
     return "the result is empty";
 }
@@ -264,11 +282,14 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
 
     t0 = SteadyClock::now();
     std::vector<bool> keepA(sideA.size()), keepB(sideB.size());
-    for (std::size_t r = 0; r < sideA.size(); ++r) result.keptRegionsA += (keepA[r] = keepFromA(op, sideA[r]));
-    for (std::size_t r = 0; r < sideB.size(); ++r) result.keptRegionsB += (keepB[r] = keepFromB(op, sideB[r]));
+    for (std::size_t r = 0; r < sideA.size(); ++r)
+        result.keptRegionsA += (keepA[r] = keepFromA(op, sideA[r]));
+    for (std::size_t r = 0; r < sideB.size(); ++r)
+        result.keptRegionsB += (keepB[r] = keepFromB(op, sideB[r]));
     std::vector<int> remap(imprint.a.points.size(), -1);
     appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, result);
-    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference, MeshSource::B, remap, result);
+    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference,
+               MeshSource::B, remap, result);
     result.triangles = int(result.mesh.triangles.size());
     result.volume = meshVolume(result.mesh);
     result.area = meshArea(result.mesh);

@@ -101,13 +101,13 @@ struct BooleanTimes {
 enum class MeshSource : std::uint8_t { A, B };
 
 struct BooleanResult {
-    FacetMesh mesh;                  // compact: every point used
-    std::vector<MeshSource> source;  // per triangle
-    std::vector<int> sourceTriangle; // per triangle: the input triangle (of a or b) it came from
+    FacetMesh mesh;                   // compact: every point used
+    std::vector<MeshSource> source;   // per triangle
+    std::vector<int> sourceTriangle;  // per triangle: the input triangle (of a or b) it came from
     int triangles = 0, curves = 0;
     int regionsA = 0, regionsB = 0;          // regions found on each imprinted mesh
     int keptRegionsA = 0, keptRegionsB = 0;  // regions selected from each
-    int components = 0;  // connected by edges with exactly two triangles
+    int components = 0;                      // connected by edges with exactly two triangles
     // Every edge has exactly two triangles that run it in opposite directions.
     bool closed = false;
     double volume = 0.0;  // signed: positive for a closed outward-oriented mesh

@@ -72,13 +72,16 @@ using CgalMesh = CGAL::Surface_mesh<CgalKernel::Point_3>;
 
 CgalMesh toCgal(const FacetMesh& m) {
     CgalMesh out;
-    out.reserve(CgalMesh::size_type(m.points.size()), CgalMesh::size_type(3 * m.triangles.size() / 2),
+    out.reserve(CgalMesh::size_type(m.points.size()),
+                CgalMesh::size_type(3 * m.triangles.size() / 2),
                 CgalMesh::size_type(m.triangles.size()));
     std::vector<CgalMesh::Vertex_index> vertex;
     vertex.reserve(m.points.size());
-    for (const Vec3& p : m.points) vertex.push_back(out.add_vertex(CgalKernel::Point_3(p.x(), p.y(), p.z())));
+    for (const Vec3& p : m.points)
+        vertex.push_back(out.add_vertex(CgalKernel::Point_3(p.x(), p.y(), p.z())));
     for (const auto& t : m.triangles)
-        out.add_face(vertex[std::size_t(t[0])], vertex[std::size_t(t[1])], vertex[std::size_t(t[2])]);
+        out.add_face(vertex[std::size_t(t[0])], vertex[std::size_t(t[1])],
+                     vertex[std::size_t(t[2])]);
     return out;
 }
 
@@ -93,8 +96,10 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
             ok = PMP::corefine_and_compute_union(ca, cb, out);
             times.push_back(secondsSince(t0));
         };
-        if (run == 0) row.cgalMemory = measureMemory(work);
-        else work();
+        if (run == 0)
+            row.cgalMemory = measureMemory(work);
+        else
+            work();
         if (!ok) {
             row.cgalError = "corefine_and_compute_union returned false";
             return;
@@ -110,16 +115,20 @@ Row runSize(long requested, int runs, bool withCgal) {
     // 2 s (r - 1) triangles per sphere with s = 2 r: about requested / 2 each.
     const int rings = std::max(4, int(std::lround(std::sqrt(double(requested) / 8.0))));
     const FacetMesh a = testing::uvSphere(Vec3::Zero(), 1.0, 2 * rings, rings);
-    const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.5, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-    const FacetMesh b = testing::transformed(a, rot, Vec3::Zero(), 0.3 * Vec3(1, 1, 1).normalized());
+    const Eigen::Matrix3d rot =
+        Eigen::AngleAxisd(0.5, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    const FacetMesh b =
+        testing::transformed(a, rot, Vec3::Zero(), 0.3 * Vec3(1, 1, 1).normalized());
     Row row;
     row.faces = a.triangles.size() + b.triangles.size();
     std::vector<BooleanTimes> all;
     for (int run = 0; run < runs; ++run) {
         BooleanResult r;
         auto work = [&] { r = booleanMeshes(a, b, BooleanOperation::Union); };
-        if (run == 0) row.memory = measureMemory(work);
-        else work();
+        if (run == 0)
+            row.memory = measureMemory(work);
+        else
+            work();
         all.push_back(r.times);
         if (run == 0) {
             row.volume = r.volume;
@@ -153,8 +162,10 @@ long parseSize(const std::string& s) {
     char* end = nullptr;
     double v = std::strtod(s.c_str(), &end);
     if (end == s.c_str()) return -1;
-    if (*end == 'k' || *end == 'K') v *= 1e3, ++end;
-    else if (*end == 'm' || *end == 'M') v *= 1e6, ++end;
+    if (*end == 'k' || *end == 'K')
+        v *= 1e3, ++end;
+    else if (*end == 'm' || *end == 'M')
+        v *= 1e6, ++end;
     if (*end != '\0' || !(v >= 100)) return -1;
     return long(std::llround(v));
 }
@@ -163,33 +174,41 @@ double ms(double s) { return 1e3 * s; }
 
 void printRows(const std::vector<Row>& rows) {
     std::printf("\nShellForge booleanMeshes (union; ms, median)\n");
-    std::printf("%9s | %7s %7s %7s %7s %7s %7s | %8s | %9s | %7s | %6s %5s %6s\n", "faces", "index", "isect",
-                "retri", "regions", "classify", "select", "e2e", "faces/s", "B/face", "curves", "closed", "tris");
+    std::printf("%9s | %7s %7s %7s %7s %7s %7s | %8s | %9s | %7s | %6s %5s %6s\n", "faces", "index",
+                "isect", "retri", "regions", "classify", "select", "e2e", "faces/s", "B/face",
+                "curves", "closed", "tris");
     for (const Row& r : rows)
-        std::printf("%9zu | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %9.3g | %7.0f | %6d %5s %6d\n", r.faces,
-                    ms(r.times.index), ms(r.times.intersect), ms(r.times.retriangulate), ms(r.times.regions),
-                    ms(r.times.classify), ms(r.times.select), ms(r.times.total), r.faceRate,
-                    r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO", r.triangles);
+        std::printf(
+            "%9zu | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %9.3g | %7.0f | %6d %5s %6d\n",
+            r.faces, ms(r.times.index), ms(r.times.intersect), ms(r.times.retriangulate),
+            ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.total),
+            r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
+            r.triangles);
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
-    std::printf("\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
-                CGAL_VERSION_STR);
-    std::printf("%9s | %9s %9s | %9s | %7s | %17s %17s %9s\n", "faces", "SF e2e", "CGAL", "SF/CGAL", "B/face",
-                "SF volume", "CGAL volume", "rel diff");
+    std::printf(
+        "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
+        CGAL_VERSION_STR);
+    std::printf("%9s | %9s %9s | %9s | %7s | %17s %17s %9s\n", "faces", "SF e2e", "CGAL", "SF/CGAL",
+                "B/face", "SF volume", "CGAL volume", "rel diff");
     for (const Row& r : rows) {
         if (!r.cgal) {
-            std::printf("%9zu | CGAL not run%s%s\n", r.faces, r.cgalError.empty() ? "" : ": ", r.cgalError.c_str());
+            std::printf("%9zu | CGAL not run%s%s\n", r.faces, r.cgalError.empty() ? "" : ": ",
+                        r.cgalError.c_str());
             continue;
         }
-        std::printf("%9zu | %9.1f %9.1f | %9.3f | %7.0f | %17.12f %17.12f %9.2e\n", r.faces, ms(r.times.total),
-                    ms(r.cgalTime), r.times.total / r.cgalTime, r.cgalMemory.growth / double(r.faces), r.volume,
-                    r.cgalVolume, std::abs(r.volume - r.cgalVolume) / std::abs(r.cgalVolume));
+        std::printf("%9zu | %9.1f %9.1f | %9.3f | %7.0f | %17.12f %17.12f %9.2e\n", r.faces,
+                    ms(r.times.total), ms(r.cgalTime), r.times.total / r.cgalTime,
+                    r.cgalMemory.growth / double(r.faces), r.volume, r.cgalVolume,
+                    std::abs(r.volume - r.cgalVolume) / std::abs(r.cgalVolume));
     }
     std::printf("  targets at 1M faces: SF/CGAL <= 0.25, ShellForge under 400 B/face\n");
 #else
     std::printf("\n(CGAL not found at configure time: no comparison)\n");
 #endif
-    std::printf("  B/face = growth of the peak resident size (VmHWM reset before the call) over the input faces%s\n",
-                rows.empty() || rows[0].memory.isolated ? "" : " (VmHWM could not be reset: upper bound)");
+    std::printf(
+        "  B/face = growth of the peak resident size (VmHWM reset before the call) over the input "
+        "faces%s\n",
+        rows.empty() || rows[0].memory.isolated ? "" : " (VmHWM could not be reset: upper bound)");
 }
 
 }  // namespace
@@ -210,7 +229,9 @@ int main(int argc, char** argv) {
                 const std::size_t comma = std::min(list.find(',', start), list.size());
                 const long size = parseSize(list.substr(start, comma - start));
                 if (size < 0) {
-                    std::fprintf(stderr, "bench_boolean: bad size in \"%s\" (at least 100; k, M allowed)\n", list.c_str());
+                    std::fprintf(stderr,
+                                 "bench_boolean: bad size in \"%s\" (at least 100; k, M allowed)\n",
+                                 list.c_str());
                     return 2;
                 }
                 sizes.push_back(size);
@@ -225,12 +246,15 @@ int main(int argc, char** argv) {
         } else if (arg == "--no-cgal") {
             withCgal = false;
         } else {
-            std::fprintf(stderr, "usage: %s [--sizes 10000,100000,1M] [--runs N] [--no-cgal]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s [--sizes 10000,100000,1M] [--runs N] [--no-cgal]\n",
+                         argv[0]);
             return 2;
         }
     }
     std::sort(sizes.begin(), sizes.end());
-    std::printf("bench_boolean: union of two UV spheres (r 1, the second rotated 0.5 rad and shifted 0.3)\n");
+    std::printf(
+        "bench_boolean: union of two UV spheres (r 1, the second rotated 0.5 rad and shifted "
+        "0.3)\n");
     std::vector<Row> rows;
     for (long size : sizes) {
         const int runs = runsOverride ? runsOverride : (size > 500000 ? 1 : 3);
@@ -241,8 +265,8 @@ int main(int argc, char** argv) {
     printRows(rows);
     for (const Row& r : rows)
         if (!r.closed || r.curves != 1) {
-            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s\n", r.faces, r.curves,
-                        r.closed ? "closed" : "not closed");
+            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s\n", r.faces,
+                        r.curves, r.closed ? "closed" : "not closed");
             return 1;
         }
     return 0;

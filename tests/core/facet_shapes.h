@@ -13,9 +13,11 @@ namespace shellforge::testing {
 inline FacetMesh box(const Vec3& lo, const Vec3& hi) {
     FacetMesh m;
     for (int i = 0; i < 8; ++i)
-        m.points.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+        m.points.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                              i & 4 ? hi.z() : lo.z());
     // Faces as quads (outward), two triangles each.
-    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
     for (const auto& q : quads) {
         m.triangles.push_back({q[0], q[1], q[2]});
         m.triangles.push_back({q[0], q[2], q[3]});
@@ -25,13 +27,14 @@ inline FacetMesh box(const Vec3& lo, const Vec3& hi) {
 
 inline FacetMesh icosphere(const Vec3& centre, double radius, int subdivisions) {
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<Vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                           {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                           {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
     for (auto& q : p) q.normalize();
-    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    std::vector<std::array<int, 3>> f = {
+        {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     for (int s = 0; s < subdivisions; ++s) {
         std::map<std::pair<int, int>, int> mid;
         auto middle = [&](int a, int b) {
@@ -43,7 +46,8 @@ inline FacetMesh icosphere(const Vec3& centre, double radius, int subdivisions) 
         };
         std::vector<std::array<int, 3>> g;
         for (const auto& tri : f) {
-            const int a = middle(tri[0], tri[1]), b = middle(tri[1], tri[2]), c = middle(tri[2], tri[0]);
+            const int a = middle(tri[0], tri[1]), b = middle(tri[1], tri[2]),
+                      c = middle(tri[2], tri[0]);
             g.push_back({tri[0], a, c});
             g.push_back({tri[1], b, a});
             g.push_back({tri[2], c, b});
@@ -65,7 +69,8 @@ inline FacetMesh uvSphere(const Vec3& centre, double radius, int segments, int r
         const double theta = M_PI * r / rings;
         for (int s = 0; s < segments; ++s) {
             const double phi = 2.0 * M_PI * s / segments;
-            m.points.push_back(centre + radius * Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+            m.points.push_back(centre + radius * Vec3(std::sin(theta) * std::cos(phi),
+                                                      std::sin(theta) * std::sin(phi),
                                                       std::cos(theta)));
         }
     }
@@ -78,7 +83,8 @@ inline FacetMesh uvSphere(const Vec3& centre, double radius, int segments, int r
             m.triangles.push_back({at(r, s), at(r + 1, s), at(r + 1, s + 1)});
             m.triangles.push_back({at(r, s), at(r + 1, s + 1), at(r, s + 1)});
         }
-    for (int s = 0; s < segments; ++s) m.triangles.push_back({south, at(rings - 1, s + 1), at(rings - 1, s)});
+    for (int s = 0; s < segments; ++s)
+        m.triangles.push_back({south, at(rings - 1, s + 1), at(rings - 1, s)});
     return m;
 }
 
@@ -88,7 +94,8 @@ inline FacetMesh torus(const Vec3& centre, double major, double minor, int nu, i
         for (int j = 0; j < nv; ++j) {
             const double u = 2.0 * M_PI * i / nu, v = 2.0 * M_PI * j / nv;
             m.points.push_back(centre + Vec3((major + minor * std::cos(v)) * std::cos(u),
-                                             (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)));
+                                             (major + minor * std::cos(v)) * std::sin(u),
+                                             minor * std::sin(v)));
         }
     auto at = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
     for (int i = 0; i < nu; ++i)
@@ -102,12 +109,14 @@ inline FacetMesh torus(const Vec3& centre, double major, double minor, int nu, i
 // A regular `segments`-gon prism of circumradius `radius` along z from base.z() to
 // base.z() + height, caps as fans around their centres. Volume: segments/2 r^2 sin(2 pi /
 // segments) height.
-inline FacetMesh cylinder(const Vec3& base, double radius, double height, int segments, double phase = 0.0) {
+inline FacetMesh cylinder(const Vec3& base, double radius, double height, int segments,
+                          double phase = 0.0) {
     FacetMesh m;
     for (int k = 0; k < 2; ++k)
         for (int s = 0; s < segments; ++s) {
             const double phi = phase + 2.0 * M_PI * s / segments;
-            m.points.push_back(base + Vec3(radius * std::cos(phi), radius * std::sin(phi), k * height));
+            m.points.push_back(base +
+                               Vec3(radius * std::cos(phi), radius * std::sin(phi), k * height));
         }
     const int bottom = int(m.points.size());
     m.points.push_back(base);
@@ -123,7 +132,8 @@ inline FacetMesh cylinder(const Vec3& base, double radius, double height, int se
     return m;
 }
 
-inline FacetMesh transformed(FacetMesh m, const Eigen::Matrix3d& rotation, const Vec3& about, const Vec3& shift) {
+inline FacetMesh transformed(FacetMesh m, const Eigen::Matrix3d& rotation, const Vec3& about,
+                             const Vec3& shift) {
     for (Vec3& p : m.points) p = rotation * (p - about) + about + shift;
     return m;
 }

@@ -26,10 +26,13 @@ using testing::transformed;
 
 FacetMesh unitCube(const Vec3& lo = Vec3::Zero()) { return box(lo, lo + Vec3::Ones()); }
 
-Eigen::Matrix3d rotation(double angle, const Vec3& axis) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+Eigen::Matrix3d rotation(double angle, const Vec3& axis) {
+    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
 
 double alpha(const FacetMesh& m, const std::array<int, 3>& t) {
-    const Vec3 &a = m.points[std::size_t(t[0])], &b = m.points[std::size_t(t[1])], &c = m.points[std::size_t(t[2])];
+    const Vec3 &a = m.points[std::size_t(t[0])], &b = m.points[std::size_t(t[1])],
+               &c = m.points[std::size_t(t[2])];
     const double l = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
     return l > 0 ? 2.0 * std::sqrt(3.0) * (b - a).cross(c - a).norm() / l : 0.0;
 }
@@ -46,15 +49,18 @@ void expectClosedManifold(const BooleanResult& r) {
         for (int k = 0; k < 3; ++k) ++directed[{t[std::size_t(k)], t[std::size_t((k + 1) % 3)]}];
         const Vec3 &a = r.mesh.points[std::size_t(t[0])], &b = r.mesh.points[std::size_t(t[1])],
                    &c = r.mesh.points[std::size_t(t[2])];
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || (b - a).cross(c - a).squaredNorm() == 0.0) ++degenerate;
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+            (b - a).cross(c - a).squaredNorm() == 0.0)
+            ++degenerate;
     }
     int bad = 0;
     for (const auto& [e, n] : directed) {
         auto rev = directed.find({e.second, e.first});
         if (n != 1 || rev == directed.end() || rev->second != 1) {
             if (++bad <= 4)
-                ADD_FAILURE() << "edge " << r.mesh.points[std::size_t(e.first)].transpose() << " -> "
-                              << r.mesh.points[std::size_t(e.second)].transpose() << " used " << n << " times, reverse "
+                ADD_FAILURE() << "edge " << r.mesh.points[std::size_t(e.first)].transpose()
+                              << " -> " << r.mesh.points[std::size_t(e.second)].transpose()
+                              << " used " << n << " times, reverse "
                               << (rev == directed.end() ? 0 : rev->second);
         }
     }
@@ -82,12 +88,14 @@ void expectIdentities(const FacetMesh& a, const FacetMesh& b, double tolerance =
 }
 
 TEST(MeshBoolean, CubesSharingAFaceUniteIntoOneClosedBoxOfVolumeTwo) {
-    const BooleanResult r = booleanMeshes(unitCube(), unitCube(Vec3(1, 0, 0)), BooleanOperation::Union);
+    const BooleanResult r =
+        booleanMeshes(unitCube(), unitCube(Vec3(1, 0, 0)), BooleanOperation::Union);
     EXPECT_NEAR(r.volume, 2.0, 1e-12);
     EXPECT_NEAR(r.area, 10.0, 1e-12);  // the shared face is gone from both
     EXPECT_EQ(r.components, 1);
     expectClosedManifold(r);
-    const BooleanResult i = booleanMeshes(unitCube(), unitCube(Vec3(1, 0, 0)), BooleanOperation::Intersection);
+    const BooleanResult i =
+        booleanMeshes(unitCube(), unitCube(Vec3(1, 0, 0)), BooleanOperation::Intersection);
     EXPECT_TRUE(i.mesh.triangles.empty());
     ASSERT_EQ(i.warnings.size(), 1u);
     EXPECT_EQ(i.warnings[0], "the intersection of a and b is empty");
@@ -97,7 +105,8 @@ TEST(MeshBoolean, CubesSharingAFaceUniteIntoOneClosedBoxOfVolumeTwo) {
 // edge has four triangles, so it is not closed in the strict sense (non-manifold edge); joined
 // only across manifold edges it is two components.
 TEST(MeshBoolean, CubesSharingOnlyAnEdgeGiveTwoComponentsMeetingAtANonManifoldEdge) {
-    const BooleanResult r = booleanMeshes(unitCube(), unitCube(Vec3(1, 1, 0)), BooleanOperation::Union);
+    const BooleanResult r =
+        booleanMeshes(unitCube(), unitCube(Vec3(1, 1, 0)), BooleanOperation::Union);
     EXPECT_NEAR(r.volume, 2.0, 1e-12);
     EXPECT_NEAR(r.area, 12.0, 1e-12);
     EXPECT_EQ(r.components, 2);
@@ -107,7 +116,8 @@ TEST(MeshBoolean, CubesSharingOnlyAnEdgeGiveTwoComponentsMeetingAtANonManifoldEd
 
 // Sharing a corner: every edge still has two triangles (closed), the corner point is shared.
 TEST(MeshBoolean, CubesSharingOnlyACornerGiveTwoComponentsSharingAPoint) {
-    const BooleanResult r = booleanMeshes(unitCube(), unitCube(Vec3(1, 1, 1)), BooleanOperation::Union);
+    const BooleanResult r =
+        booleanMeshes(unitCube(), unitCube(Vec3(1, 1, 1)), BooleanOperation::Union);
     EXPECT_NEAR(r.volume, 2.0, 1e-12);
     EXPECT_EQ(r.components, 2);
     EXPECT_TRUE(r.closed);
@@ -149,7 +159,8 @@ TEST(MeshBoolean, CubesWithCoplanarCapsGiveExactVolumes) {
     for (const BooleanResult* r : {&u, &i, &d}) expectClosedManifold(*r);
     // Shifted in two directions: caps and sides overlap in part.
     expectIdentities(a, unitCube(Vec3(0.5, 0.25, 0)));
-    const BooleanResult u2 = booleanMeshes(a, unitCube(Vec3(0.5, 0.25, 0)), BooleanOperation::Union);
+    const BooleanResult u2 =
+        booleanMeshes(a, unitCube(Vec3(0.5, 0.25, 0)), BooleanOperation::Union);
     EXPECT_NEAR(u2.volume, 2.0 - 0.375, 1e-14);
 }
 
@@ -164,7 +175,8 @@ TEST(MeshBoolean, CubesOffsetOnAQuarterGridKeepExactVolumes) {
                 const FacetMesh b = unitCube(Vec3(x, y, z));
                 const double overlap = (1 - x) * (1 - y) * (1 - z);
                 const BooleanResult u = booleanMeshes(unitCube(), b, BooleanOperation::Union);
-                const BooleanResult i = booleanMeshes(unitCube(), b, BooleanOperation::Intersection);
+                const BooleanResult i =
+                    booleanMeshes(unitCube(), b, BooleanOperation::Intersection);
                 const BooleanResult d = booleanMeshes(unitCube(), b, BooleanOperation::Difference);
                 EXPECT_NEAR(u.volume, 2.0 - overlap, 1e-14);
                 EXPECT_NEAR(i.volume, overlap, 1e-14);
@@ -195,8 +207,10 @@ TEST(MeshBoolean, ACubeTouchingAFaceWithACornerOrAnEdgeKeepsTheIdentities) {
     expectIdentities(a, tet);
     // An edge lying in a's top face, crossing it: the edge from (-0.5, 0.5, 1) to (1.5, 0.5, 1).
     FacetMesh wedge;
-    wedge.points = {{-0.5, 0.5, 1.0}, {1.5, 0.5, 1.0}, {-0.5, 0.0, 1.5}, {1.5, 0.0, 1.5}, {-0.5, 1.0, 1.5}, {1.5, 1.0, 1.5}};
-    wedge.triangles = {{0, 1, 3}, {0, 3, 2}, {0, 4, 5}, {0, 5, 1}, {2, 3, 5}, {2, 5, 4}, {0, 2, 4}, {1, 5, 3}};
+    wedge.points = {{-0.5, 0.5, 1.0}, {1.5, 0.5, 1.0},  {-0.5, 0.0, 1.5},
+                    {1.5, 0.0, 1.5},  {-0.5, 1.0, 1.5}, {1.5, 1.0, 1.5}};
+    wedge.triangles = {{0, 1, 3}, {0, 3, 2}, {0, 4, 5}, {0, 5, 1},
+                       {2, 3, 5}, {2, 5, 4}, {0, 2, 4}, {1, 5, 3}};
     ASSERT_GT(meshVolume(wedge), 0.0);
     // Touching along a segment: the union is non-manifold there (four triangles on each piece
     // of the segment), the volumes still add up; the intersection is empty.
@@ -218,15 +232,18 @@ TEST(MeshBoolean, NearlyCoplanarFacesKeepTheVolumeIdentities) {
     for (double angle : {1e-3, 1e-9, 1e-13}) {
         SCOPED_TRACE(angle);
         // Rotated about the vertical axis: the caps stay exactly coplanar, the sides nearly.
-        expectIdentities(a, transformed(unitCube(Vec3(0.5, 0, 0)), rotation(angle, Vec3::UnitZ()), centre, Vec3::Zero()));
+        expectIdentities(a, transformed(unitCube(Vec3(0.5, 0, 0)), rotation(angle, Vec3::UnitZ()),
+                                        centre, Vec3::Zero()));
         // Tilted: the caps are nearly coplanar too.
-        expectIdentities(a, transformed(unitCube(Vec3(0.5, 0, 0)), rotation(angle, Vec3(1, 1, 0)), centre, Vec3::Zero()));
+        expectIdentities(a, transformed(unitCube(Vec3(0.5, 0, 0)), rotation(angle, Vec3(1, 1, 0)),
+                                        centre, Vec3::Zero()));
     }
 }
 
 TEST(MeshBoolean, RandomRigidPlacementsKeepTheVolumeIdentities) {
     const FacetMesh sphere = icosphere(Vec3::Zero(), 1.0, 4);  // 5120 triangles
-    const FacetMesh others[] = {icosphere(Vec3::Zero(), 0.8, 4), torus(Vec3::Zero(), 0.8, 0.3, 48, 24),
+    const FacetMesh others[] = {icosphere(Vec3::Zero(), 0.8, 4),
+                                torus(Vec3::Zero(), 0.8, 0.3, 48, 24),
                                 box(Vec3(-0.6, -0.6, -0.6), Vec3(0.6, 0.6, 0.6))};
     std::mt19937 rng(20261217);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -235,7 +252,8 @@ TEST(MeshBoolean, RandomRigidPlacementsKeepTheVolumeIdentities) {
         const Vec3 axis(unit(rng), unit(rng), unit(rng));
         const double angle = 3.0 * unit(rng);
         const Vec3 shift = 0.7 * Vec3(unit(rng), unit(rng), unit(rng));
-        const FacetMesh b = transformed(others[placement % 3], rotation(angle, axis), Vec3::Zero(), shift);
+        const FacetMesh b =
+            transformed(others[placement % 3], rotation(angle, axis), Vec3::Zero(), shift);
         expectIdentities(sphere, b);
     }
 }
@@ -283,6 +301,7 @@ TEST(MeshBoolean, TwentyDrilledHolesKeepAClosedManifoldPlateOfTheRightVolume) {
     const double r = 0.3;
     const double prism = 0.5 * segments * r * r * std::sin(2.0 * M_PI / segments);
     double minAlpha = 1.0;
+    int newFaces = 0, worseThanSource = 0;  // over the twenty Booleans
     for (int k = 0; k < 20; ++k) {
         SCOPED_TRACE(k);
         const Vec3 centre(0.5 + (k % 10), 1.0 + 2.0 * (k / 10) + 0.05 * (k % 3), -0.5);
@@ -291,10 +310,33 @@ TEST(MeshBoolean, TwentyDrilledHolesKeepAClosedManifoldPlateOfTheRightVolume) {
         expectClosedManifold(res);
         const double expected = w * d * h - (k + 1) * prism * h;
         EXPECT_NEAR(res.volume, expected, 1e-9 * expected);
-        for (std::size_t t = 0; t < res.mesh.triangles.size(); ++t) minAlpha = std::min(minAlpha, alpha(res.mesh, res.mesh.triangles[t]));
+        for (std::size_t t = 0; t < res.mesh.triangles.size(); ++t) {
+            const double q = alpha(res.mesh, res.mesh.triangles[t]);
+            const FacetMesh& in = res.source[t] == MeshSource::A ? plate : drill;
+            const double before = alpha(in, in.triangles[std::size_t(res.sourceTriangle[t])]);
+            minAlpha = std::min(minAlpha, q);
+            newFaces += q != before;
+            worseThanSource += q < std::min(0.05, before) - 1e-12;
+        }
         plate = res.mesh;
     }
-    std::printf("twenty holes: %zu triangles, min alpha %.4f\n", plate.triangles.size(), minAlpha);
+    int below005 = 0, below001 = 0;
+    const std::array<int, 3>* worst = nullptr;
+    for (const auto& t : plate.triangles) {
+        const double q = alpha(plate, t);
+        below005 += q < 0.05;
+        below001 += q < 0.01;
+        if (q == minAlpha) worst = &t;
+    }
+    std::printf(
+        "twenty holes: %zu triangles, min alpha %.3g, %d below 0.05, %d below 0.01; over the 20 "
+        "Booleans "
+        "%d new faces, %d of them below both 0.05 and their input face's alpha\n",
+        plate.triangles.size(), minAlpha, below005, below001, newFaces, worseThanSource);
+    if (worst)
+        for (int v : *worst)
+            std::printf("  worst corner %s\n",
+                        ::testing::PrintToString(plate.points[std::size_t(v)].transpose()).c_str());
     // What the re-triangulation without Steiner points guarantees: no degenerate triangle.
     EXPECT_GT(minAlpha, 0.0);
 }
@@ -312,16 +354,17 @@ TEST(MeshBoolean, DisjointMeshesUniteIntoTwoComponentsAndDoNotIntersect) {
     const BooleanResult d = booleanMeshes(a, b, BooleanOperation::Difference);
     EXPECT_NEAR(d.volume, 1.0, 1e-15);
     // b inside a: the difference is a with a cavity (two components, one inside out).
-    const BooleanResult cavity = booleanMeshes(box(Vec3(-2, -2, -2), Vec3(2, 2, 2)), icosphere(Vec3::Zero(), 1.0, 2),
-                                               BooleanOperation::Difference);
+    const BooleanResult cavity =
+        booleanMeshes(box(Vec3(-2, -2, -2), Vec3(2, 2, 2)), icosphere(Vec3::Zero(), 1.0, 2),
+                      BooleanOperation::Difference);
     EXPECT_EQ(cavity.components, 2);
     EXPECT_NEAR(cavity.volume, 64.0 - meshVolume(icosphere(Vec3::Zero(), 1.0, 2)), 1e-12);
 }
 
 TEST(MeshBoolean, ImprintGivesBothMeshesTheSameCurvePoints) {
     const FacetMesh a = icosphere(Vec3::Zero(), 1.0, 3);
-    const FacetMesh b = transformed(torus(Vec3::Zero(), 0.9, 0.3, 40, 20), rotation(0.4, Vec3(1, 0, 0)), Vec3::Zero(),
-                                    Vec3(0.1, 0, 0));
+    const FacetMesh b = transformed(torus(Vec3::Zero(), 0.9, 0.3, 40, 20),
+                                    rotation(0.4, Vec3(1, 0, 0)), Vec3::Zero(), Vec3(0.1, 0, 0));
     const ImprintedPair p = imprintMeshes(a, b);
     EXPECT_EQ(p.curveCount, 2);  // the torus crosses the sphere in two loops
     ASSERT_EQ(p.a.points.size(), p.b.points.size());
@@ -329,7 +372,8 @@ TEST(MeshBoolean, ImprintGivesBothMeshesTheSameCurvePoints) {
     auto edges = [](const FacetMesh& m) {
         std::set<std::pair<int, int>> e;
         for (const auto& t : m.triangles)
-            for (int k = 0; k < 3; ++k) e.insert(std::minmax(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
+            for (int k = 0; k < 3; ++k)
+                e.insert(std::minmax(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
         return e;
     };
     const auto ea = edges(p.a), eb = edges(p.b);
@@ -339,7 +383,8 @@ TEST(MeshBoolean, ImprintGivesBothMeshesTheSameCurvePoints) {
     EXPECT_EQ(p.sourceA.size(), p.a.triangles.size());
     EXPECT_EQ(p.sourceB.size(), p.b.triangles.size());
     EXPECT_EQ(findRegions(p.a, p.curveEdges).regionCount, 3);  // two loops on a sphere
-    EXPECT_EQ(findRegions(p.b, p.curveEdges).regionCount, 2);  // the tube cut twice: an arc in, an arc out
+    EXPECT_EQ(findRegions(p.b, p.curveEdges).regionCount,
+              2);  // the tube cut twice: an arc in, an arc out
 }
 
 TEST(MeshBoolean, InvalidInputThrowsAClearErrorAndLeavesTheInputAsItWas) {
@@ -350,7 +395,9 @@ TEST(MeshBoolean, InvalidInputThrowsAClearErrorAndLeavesTheInputAsItWas) {
         booleanMeshes(a, b, BooleanOperation::Union);
         ADD_FAILURE() << "no error";
     } catch (const BooleanError& e) {
-        EXPECT_NE(std::string(e.what()).find("mesh b: point 3 has a non-finite coordinate"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("mesh b: point 3 has a non-finite coordinate"),
+                  std::string::npos)
+            << e.what();
     }
     EXPECT_EQ(b.triangles, before.triangles);
     FacetMesh c = unitCube();
@@ -359,7 +406,9 @@ TEST(MeshBoolean, InvalidInputThrowsAClearErrorAndLeavesTheInputAsItWas) {
         booleanMeshes(c, a, BooleanOperation::Union);
         ADD_FAILURE() << "no error";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("mesh a: triangle 5 uses point 8, out of range"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("mesh a: triangle 5 uses point 8, out of range"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -382,7 +431,8 @@ TEST(MeshBoolean, ASphereAgainstItselfTurnedByTinyAnglesKeepsTheIdentities) {
         const double angle = std::pow(10.0, -2.0 - 10.0 * (0.5 + 0.5 * unit(rng)));
         const Vec3 axis(unit(rng), unit(rng), unit(rng));
         const double shift = i % 2 ? 0.0 : std::pow(10.0, -3.0 - 10.0 * (0.5 + 0.5 * unit(rng)));
-        const FacetMesh b = transformed(sphere, rotation(angle, axis), Vec3::Zero(), shift * Vec3(unit(rng), unit(rng), unit(rng)));
+        const FacetMesh b = transformed(sphere, rotation(angle, axis), Vec3::Zero(),
+                                        shift * Vec3(unit(rng), unit(rng), unit(rng)));
         SCOPED_TRACE(::testing::Message() << i << " angle " << angle << " shift " << shift);
         expectIdentities(sphere, b, 1e-9);
     }
@@ -395,7 +445,8 @@ TEST(MeshBoolean, NearlyCoincidentSurfacesGiveAValidResultOrABooleanError) {
     const FacetMesh sphere = icosphere(Vec3::Zero(), 1.0, 3);
     int thrown = 0;
     for (double angle : {1.92945e-14, 7.22034e-14, 3e-15}) {
-        const FacetMesh b = transformed(sphere, rotation(angle, Vec3(0.3, -0.7, 0.2)), Vec3::Zero(), Vec3::Zero());
+        const FacetMesh b =
+            transformed(sphere, rotation(angle, Vec3(0.3, -0.7, 0.2)), Vec3::Zero(), Vec3::Zero());
         for (BooleanOperation op : {BooleanOperation::Union, BooleanOperation::Intersection}) {
             try {
                 const BooleanResult r = booleanMeshes(sphere, b, op);
@@ -403,7 +454,9 @@ TEST(MeshBoolean, NearlyCoincidentSurfacesGiveAValidResultOrABooleanError) {
                 expectClosedManifold(r);
             } catch (const BooleanError& e) {
                 ++thrown;
-                EXPECT_NE(std::string(e.what()).find("could not be re-triangulated"), std::string::npos) << e.what();
+                EXPECT_NE(std::string(e.what()).find("could not be re-triangulated"),
+                          std::string::npos)
+                    << e.what();
             }
         }
     }

@@ -60,8 +60,9 @@ void validate(const FacetMesh& m, const char* name) {
         for (int v : m.triangles[t])
             if (v < 0 || v >= n)
                 throw BooleanError(std::string("mesh ") + name + ": triangle " + std::to_string(t) +
-                                   " uses point " + std::to_string(v) + ", out of range (the mesh has " +
-                                   std::to_string(n) + " points)");
+                                   " uses point " + std::to_string(v) +
+                                   ", out of range (the mesh has " + std::to_string(n) +
+                                   " points)");
 }
 
 struct Box {
@@ -71,7 +72,9 @@ struct Box {
         lo = lo.cwiseMin(p);
         hi = hi.cwiseMax(p);
     }
-    bool meets(const Box& o) const { return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all(); }
+    bool meets(const Box& o) const {
+        return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
+    }
 };
 
 Box triangleBox(const std::vector<Vec3>& pts, const std::array<int, 3>& t) {
@@ -107,7 +110,8 @@ struct CoordKeyHash {
         std::memcpy(&a, &k.x, 8);
         std::memcpy(&b, &k.y, 8);
         std::memcpy(&c, &k.z, 8);
-        std::uint64_t h = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full ^ c;
+        std::uint64_t h =
+            a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full ^ c;
         return std::size_t(h ^ (h >> 31));
     }
 };
@@ -158,7 +162,8 @@ private:
     void sortEdgePoints();
     void retriangulate(int side, int t, const TriangleWork& w, std::vector<std::array<int, 3>>& out,
                        std::vector<int>& source, std::vector<Coincidence>& coincident);
-    void assemble(int side, FacetMesh& out, std::vector<int>& source, std::vector<Coincidence>& coincident);
+    void assemble(int side, FacetMesh& out, std::vector<int>& source,
+                  std::vector<Coincidence>& coincident);
     int countCurves() const;
 
     const FacetMesh* m_mesh[2];
@@ -213,11 +218,13 @@ public:
         const Vec3 extent = (region.hi - region.lo).cwiseMax(Vec3::Constant(1e-300));
         const double target = std::clamp(std::cbrt(double(faces)), 4.0, 160.0);
         m_cell = extent.maxCoeff() / target;
-        for (int k = 0; k < 3; ++k) m_n[k] = std::max(1, std::min(int(target) + 1, int(extent[k] / m_cell) + 1));
+        for (int k = 0; k < 3; ++k)
+            m_n[k] = std::max(1, std::min(int(target) + 1, int(extent[k] / m_cell) + 1));
         m_bits.assign(std::size_t(m_n[0]) * std::size_t(m_n[1]) * std::size_t(m_n[2]), 0);
     }
     // Cell range of box b clamped to the grid; false when b misses the region.
-    bool range(const Box& b, const Box& region, std::array<int, 3>& lo, std::array<int, 3>& hi) const {
+    bool range(const Box& b, const Box& region, std::array<int, 3>& lo,
+               std::array<int, 3>& hi) const {
         if (!b.meets(region)) return false;
         for (int k = 0; k < 3; ++k) {
             lo[std::size_t(k)] = cellOf(std::max(b.lo[k], region.lo[k]), k);
@@ -230,13 +237,17 @@ public:
         for (int z = lo[2]; z <= hi[2]; ++z)
             for (int y = lo[1]; y <= hi[1]; ++y)
                 for (int x = lo[0]; x <= hi[0]; ++x)
-                    if (f(m_bits[(std::size_t(z) * std::size_t(m_n[1]) + std::size_t(y)) * std::size_t(m_n[0]) + std::size_t(x)]))
+                    if (f(m_bits[(std::size_t(z) * std::size_t(m_n[1]) + std::size_t(y)) *
+                                     std::size_t(m_n[0]) +
+                                 std::size_t(x)]))
                         return true;
         return false;
     }
 
 private:
-    int cellOf(double x, int k) const { return std::clamp(int(std::floor((x - m_lo[k]) / m_cell)), 0, m_n[k] - 1); }
+    int cellOf(double x, int k) const {
+        return std::clamp(int(std::floor((x - m_lo[k]) / m_cell)), 0, m_n[k] - 1);
+    }
     Vec3 m_lo;
     double m_cell = 1.0;
     int m_n[3] = {1, 1, 1};
@@ -257,21 +268,33 @@ std::vector<std::pair<int, int>> Imprinter::candidatePairs(const Box& boxA, cons
     std::array<int, 3> lo, hi;
     for (const auto& t : tb)
         if (gridB.range(triangleBox(m_mesh[1]->points, t), overlap, lo, hi))
-            gridB.forCells(lo, hi, [](std::uint8_t& c) { c = 1; return false; });
+            gridB.forCells(lo, hi, [](std::uint8_t& c) {
+                c = 1;
+                return false;
+            });
     std::vector<int> nearA;
     std::vector<Box> boxesA;
     for (std::size_t t = 0; t < ta.size(); ++t) {
         const Box b = triangleBox(m_mesh[0]->points, ta[t]);
-        if (!gridB.range(b, overlap, lo, hi) || !gridB.forCells(lo, hi, [](std::uint8_t& c) { return c != 0; })) continue;
-        gridA.forCells(lo, hi, [](std::uint8_t& c) { c = 1; return false; });
+        if (!gridB.range(b, overlap, lo, hi) ||
+            !gridB.forCells(lo, hi, [](std::uint8_t& c) { return c != 0; }))
+            continue;
+        gridA.forCells(lo, hi, [](std::uint8_t& c) {
+            c = 1;
+            return false;
+        });
         nearA.push_back(int(t));
         boxesA.push_back(b);
     }
-    auto bgBox = [](const Box& b) { return BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())); };
+    auto bgBox = [](const Box& b) {
+        return BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z()));
+    };
     std::vector<Entry> entries;
     for (std::size_t t = 0; t < tb.size(); ++t) {
         const Box b = triangleBox(m_mesh[1]->points, tb[t]);
-        if (!gridA.range(b, overlap, lo, hi) || !gridA.forCells(lo, hi, [](std::uint8_t& c) { return c != 0; })) continue;
+        if (!gridA.range(b, overlap, lo, hi) ||
+            !gridA.forCells(lo, hi, [](std::uint8_t& c) { return c != 0; }))
+            continue;
         entries.emplace_back(bgBox(b), int(t));
     }
     if (entries.empty()) return pairs;
@@ -279,7 +302,8 @@ std::vector<std::pair<int, int>> Imprinter::candidatePairs(const Box& boxA, cons
     for (std::size_t i = 0; i < nearA.size(); ++i) {
         const int t = nearA[i];
         tree.query(bgi::intersects(bgBox(boxesA[i])),
-                   boost::make_function_output_iterator([&](const Entry& e) { pairs.emplace_back(t, e.second); }));
+                   boost::make_function_output_iterator(
+                       [&](const Entry& e) { pairs.emplace_back(t, e.second); }));
     }
     return pairs;
 }
@@ -304,7 +328,8 @@ void Imprinter::registerPoint(int side, int t, const Tri& T, Feature f, int id) 
 }
 
 void Imprinter::addSegment(int side, int t, int p, Feature fp, int q, Feature fq) {
-    if (p == q || onCommonEdge(fp, fq)) return;  // on the triangle's boundary: split, not constrained
+    if (p == q || onCommonEdge(fp, fq))
+        return;  // on the triangle's boundary: split, not constrained
     work(side, t).constraints.push_back({std::min(p, q), std::max(p, q)});
 }
 
@@ -321,19 +346,26 @@ int Imprinter::pointId(int ta, const Tri& A, int tb, const Tri& B, const PairPoi
     int au = 0, av = 0, bu = 0, bv = 0;
     if (fa.kind == Feature::Edge) edgeEnds(A, fa.index, au, av);
     if (fb.kind == Feature::Edge) edgeEnds(B, fb.index, bu, bv);
-    if (fa.kind == Feature::Edge && fb.kind == Feature::Edge) key = PointKey{{kEdgeEdge, au, av, bu, bv}};
-    else if (fa.kind == Feature::Edge && fb.kind == Feature::Face) key = PointKey{{kEdgeAFaceB, au, av, tb, 0}};
-    else if (fb.kind == Feature::Edge && fa.kind == Feature::Face) key = PointKey{{kEdgeBFaceA, bu, bv, ta, 0}};
-    else throw std::logic_error("mesh boolean: an intersection point inside both triangles");
+    if (fa.kind == Feature::Edge && fb.kind == Feature::Edge)
+        key = PointKey{{kEdgeEdge, au, av, bu, bv}};
+    else if (fa.kind == Feature::Edge && fb.kind == Feature::Face)
+        key = PointKey{{kEdgeAFaceB, au, av, tb, 0}};
+    else if (fb.kind == Feature::Edge && fa.kind == Feature::Face)
+        key = PointKey{{kEdgeBFaceA, bu, bv, ta, 0}};
+    else
+        throw std::logic_error("mesh boolean: an intersection point inside both triangles");
     auto [it, inserted] = m_keys.emplace(key, int(m_points.size()));
     if (inserted) {
         const Vec3& pau = m_points[std::size_t(au)];
         const Vec3& pav = m_points[std::size_t(av)];
         const Vec3& pbu = m_points[std::size_t(bu)];
         const Vec3& pbv = m_points[std::size_t(bv)];
-        if (key.w[0] == kEdgeEdge) m_points.push_back(edgeEdgePoint(pau, pav, pbu, pbv));
-        else if (key.w[0] == kEdgeAFaceB) m_points.push_back(edgePlanePoint(pau, pav, B.p));
-        else m_points.push_back(edgePlanePoint(pbu, pbv, A.p));
+        if (key.w[0] == kEdgeEdge)
+            m_points.push_back(edgeEdgePoint(pau, pav, pbu, pbv));
+        else if (key.w[0] == kEdgeAFaceB)
+            m_points.push_back(edgePlanePoint(pau, pav, B.p));
+        else
+            m_points.push_back(edgePlanePoint(pbu, pbv, A.p));
     }
     return it->second;
 }
@@ -345,9 +377,11 @@ bool allStrict(const std::array<int, 3>& s) {
 void Imprinter::processPair(int ta, int tb) {
     const Tri A = tri(0, ta), B = tri(1, tb);
     std::array<int, 3> sa, sb;
-    for (int i = 0; i < 3; ++i) sa[std::size_t(i)] = orient3d(B.p[0], B.p[1], B.p[2], A.p[std::size_t(i)]);
+    for (int i = 0; i < 3; ++i)
+        sa[std::size_t(i)] = orient3d(B.p[0], B.p[1], B.p[2], A.p[std::size_t(i)]);
     if (allStrict(sa)) return;
-    for (int i = 0; i < 3; ++i) sb[std::size_t(i)] = orient3d(A.p[0], A.p[1], A.p[2], B.p[std::size_t(i)]);
+    for (int i = 0; i < 3; ++i)
+        sb[std::size_t(i)] = orient3d(A.p[0], A.p[1], A.p[2], B.p[std::size_t(i)]);
     if (allStrict(sb)) return;
     if (sa[0] == 0 && sa[1] == 0 && sa[2] == 0) return coplanarPair(ta, A, tb, B);
     if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return;  // a is degenerate: never split
@@ -362,7 +396,8 @@ void Imprinter::processPair(int ta, int tb) {
         feats[n++] = x.points[std::size_t(i)];
     }
     if (n == 0) return;
-    if (n > 2) throw std::logic_error("mesh boolean: more than two intersection points of two triangles");
+    if (n > 2)
+        throw std::logic_error("mesh boolean: more than two intersection points of two triangles");
     ++m_intersecting;
     for (int i = 0; i < n; ++i) {
         registerPoint(0, ta, A, feats[i].onA, ids[i]);
@@ -410,7 +445,8 @@ void Imprinter::coplanarPair(int ta, const Tri& A, int tb, const Tri& B) {
         const Vec2 &p = a2[std::size_t(i)], &q = a2[std::size_t((i + 1) % 3)];
         for (int k = 0; k < 3; ++k) {
             const Vec2 &r = b2[std::size_t(k)], &s = b2[std::size_t((k + 1) % 3)];
-            if (orientation(p, q, r) * orientation(p, q, s) < 0 && orientation(r, s, p) * orientation(r, s, q) < 0)
+            if (orientation(p, q, r) * orientation(p, q, s) < 0 &&
+                orientation(r, s, p) * orientation(r, s, q) < 0)
                 add(Feature{Feature::Edge, std::int8_t(i)}, Feature{Feature::Edge, std::int8_t(k)});
         }
     }
@@ -429,7 +465,8 @@ void Imprinter::coplanarPair(int ta, const Tri& A, int tb, const Tri& B) {
             int m = 0;
             for (int i = 0; i < n; ++i) {
                 const Feature f = side == 0 ? cand[i].f.onA : cand[i].f.onB;
-                if (onClosedEdge(f, e)) on[m++] = {(m_points[std::size_t(cand[i].id)] - o).dot(d), i};
+                if (onClosedEdge(f, e))
+                    on[m++] = {(m_points[std::size_t(cand[i].id)] - o).dot(d), i};
             }
             std::sort(on, on + m);
             for (int j = 0; j + 1 < m; ++j) {
@@ -463,8 +500,9 @@ void Imprinter::sortEdgePoints() {
     }
 }
 
-void Imprinter::retriangulate(int side, int t, const TriangleWork& w, std::vector<std::array<int, 3>>& out,
-                              std::vector<int>& source, std::vector<Coincidence>& coincident) {
+void Imprinter::retriangulate(int side, int t, const TriangleWork& w,
+                              std::vector<std::array<int, 3>>& out, std::vector<int>& source,
+                              std::vector<Coincidence>& coincident) {
     const Tri T = tri(side, t);
     const Projection proj = chooseProjection(T.p);
     if (proj.axis < 0) {  // exactly degenerate: kept as it is
@@ -480,8 +518,10 @@ void Imprinter::retriangulate(int side, int t, const TriangleWork& w, std::vecto
         const int u = T.id[std::size_t(k)], v = T.id[std::size_t((k + 1) % 3)];
         auto it = m_edgePoints.find(edgeKey(u, v));
         if (it == m_edgePoints.end()) continue;
-        if (u < v) ids.insert(ids.end(), it->second.begin(), it->second.end());
-        else ids.insert(ids.end(), it->second.rbegin(), it->second.rend());
+        if (u < v)
+            ids.insert(ids.end(), it->second.begin(), it->second.end());
+        else
+            ids.insert(ids.end(), it->second.rbegin(), it->second.rend());
     }
     const int boundaryCount = int(ids.size());
     for (int i = 0; i < boundaryCount; ++i) domain.boundary.push_back({i, (i + 1) % boundaryCount});
@@ -494,7 +534,8 @@ void Imprinter::retriangulate(int side, int t, const TriangleWork& w, std::vecto
     std::sort(lookup.begin(), lookup.end());
     auto local = [&](int g) {
         auto it = std::lower_bound(lookup.begin(), lookup.end(), std::make_pair(g, -1));
-        if (it == lookup.end() || it->first != g) throw std::logic_error("mesh boolean: a constraint end is not a point of its triangle");
+        if (it == lookup.end() || it->first != g)
+            throw std::logic_error("mesh boolean: a constraint end is not a point of its triangle");
         return it->second;
     };
     std::vector<std::array<int, 2>> constraints = w.constraints;
@@ -506,14 +547,18 @@ void Imprinter::retriangulate(int side, int t, const TriangleWork& w, std::vecto
     try {
         tris = triangulateDomain(domain);
     } catch (const TriangulationError& e) {
-        throw BooleanError(std::string("mesh boolean: triangle ") + std::to_string(t) + " of mesh " +
-                           (side == 0 ? "a" : "b") + " could not be re-triangulated along the intersection (" +
-                           std::to_string(ids.size()) + " points, " + std::to_string(constraints.size()) +
-                           " segments; nearly degenerate input): " + e.what());
+        throw BooleanError(
+            std::string("mesh boolean: triangle ") + std::to_string(t) + " of mesh " +
+            (side == 0 ? "a" : "b") + " could not be re-triangulated along the intersection (" +
+            std::to_string(ids.size()) + " points, " + std::to_string(constraints.size()) +
+            " segments; nearly degenerate input): " + e.what());
     }
-    auto contains = [&](const CoplanarRecord& r, int g) { return std::binary_search(r.points.begin(), r.points.end(), g); };
+    auto contains = [&](const CoplanarRecord& r, int g) {
+        return std::binary_search(r.points.begin(), r.points.end(), g);
+    };
     for (const auto& lt : tris) {
-        const std::array<int, 3> g{ids[std::size_t(lt[0])], ids[std::size_t(lt[1])], ids[std::size_t(lt[2])]};
+        const std::array<int, 3> g{ids[std::size_t(lt[0])], ids[std::size_t(lt[1])],
+                                   ids[std::size_t(lt[2])]};
         Coincidence c = Coincidence::None;
         for (int r : w.coplanar) {
             const CoplanarRecord& rec = m_records[std::size_t(r)];
@@ -528,7 +573,8 @@ void Imprinter::retriangulate(int side, int t, const TriangleWork& w, std::vecto
     }
 }
 
-void Imprinter::assemble(int side, FacetMesh& out, std::vector<int>& source, std::vector<Coincidence>& coincident) {
+void Imprinter::assemble(int side, FacetMesh& out, std::vector<int>& source,
+                         std::vector<Coincidence>& coincident) {
     const auto& tris = m_mesh[side]->triangles;
     out.triangles.reserve(tris.size() + 8 * m_work[side].size());
     source.reserve(out.triangles.capacity());
@@ -536,11 +582,13 @@ void Imprinter::assemble(int side, FacetMesh& out, std::vector<int>& source, std
     for (std::size_t t = 0; t < tris.size(); ++t) {
         const int slot = m_workIndex[side][t];
         if (slot >= 0) {
-            retriangulate(side, int(t), m_work[side][std::size_t(slot)], out.triangles, source, coincident);
+            retriangulate(side, int(t), m_work[side][std::size_t(slot)], out.triangles, source,
+                          coincident);
             continue;
         }
         const auto& src = tris[t];
-        out.triangles.push_back({globalId(side, src[0]), globalId(side, src[1]), globalId(side, src[2])});
+        out.triangles.push_back(
+            {globalId(side, src[0]), globalId(side, src[1]), globalId(side, src[2])});
         source.push_back(int(t));
         coincident.push_back(Coincidence::None);
     }

@@ -28,9 +28,12 @@ namespace {
 Feature featureFromEdgeSigns(const int s[3]) {
     int zeros = 0, positive = 0, negative = 0;
     for (int k = 0; k < 3; ++k) {
-        if (s[k] == 0) ++zeros;
-        else if (s[k] > 0) ++positive;
-        else ++negative;
+        if (s[k] == 0)
+            ++zeros;
+        else if (s[k] > 0)
+            ++positive;
+        else
+            ++negative;
     }
     if (positive > 0 && negative > 0) return Feature{};
     if (zeros == 0) return Feature{Feature::Face, 0};
@@ -41,7 +44,8 @@ Feature featureFromEdgeSigns(const int s[3]) {
     if (zeros == 2) {
         // Edges k and k+1 meet at corner k+1.
         for (int k = 0; k < 3; ++k)
-            if (s[k] == 0 && s[(k + 1) % 3] == 0) return Feature{Feature::Vertex, std::int8_t((k + 1) % 3)};
+            if (s[k] == 0 && s[(k + 1) % 3] == 0)
+                return Feature{Feature::Vertex, std::int8_t((k + 1) % 3)};
     }
     return Feature{};  // three zeros: degenerate, treated as not meeting
 }
@@ -51,7 +55,8 @@ Feature featureFromEdgeSigns(const int s[3]) {
 Feature locateInPlane(const std::array<Vec3, 3>& t, const Projection& proj, const Vec3& q) {
     const Vec2 a = proj(t[0]), b = proj(t[1]), c = proj(t[2]), p = proj(q);
     const int orient = orientation(a, b, c);  // +1 for the triangle proj was chosen for
-    int s[3] = {orientation(a, b, p) * orient, orientation(b, c, p) * orient, orientation(c, a, p) * orient};
+    int s[3] = {orientation(a, b, p) * orient, orientation(b, c, p) * orient,
+                orientation(c, a, p) * orient};
     return featureFromEdgeSigns(s);
 }
 
@@ -96,12 +101,14 @@ PairIntersection intersectTransversal(const std::array<Vec3, 3>& a, const std::a
     for (int i = 0; i < na; ++i) {
         if (clipA[i].kind == Feature::Vertex && projB.axis < 0) continue;
         const Feature onB = locateClip(a, clipA[i], b, projB);
-        if (onB.kind != Feature::Outside) out.points[std::size_t(out.count++)] = PairPoint{clipA[i], onB};
+        if (onB.kind != Feature::Outside)
+            out.points[std::size_t(out.count++)] = PairPoint{clipA[i], onB};
     }
     for (int i = 0; i < nb; ++i) {
         if (clipB[i].kind == Feature::Vertex && projA.axis < 0) continue;
         const Feature onA = locateClip(b, clipB[i], a, projA);
-        if (onA.kind != Feature::Outside) out.points[std::size_t(out.count++)] = PairPoint{onA, clipB[i]};
+        if (onA.kind != Feature::Outside)
+            out.points[std::size_t(out.count++)] = PairPoint{onA, clipB[i]};
     }
     return out;
 }
@@ -109,8 +116,10 @@ PairIntersection intersectTransversal(const std::array<Vec3, 3>& a, const std::a
 Vec3 edgePlanePoint(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t) {
     using L = long double;
     auto det = [&](const Vec3& x) {
-        const L ax = L(t[1].x()) - t[0].x(), ay = L(t[1].y()) - t[0].y(), az = L(t[1].z()) - t[0].z();
-        const L bx = L(t[2].x()) - t[0].x(), by = L(t[2].y()) - t[0].y(), bz = L(t[2].z()) - t[0].z();
+        const L ax = L(t[1].x()) - t[0].x(), ay = L(t[1].y()) - t[0].y(),
+                az = L(t[1].z()) - t[0].z();
+        const L bx = L(t[2].x()) - t[0].x(), by = L(t[2].y()) - t[0].y(),
+                bz = L(t[2].z()) - t[0].z();
         const L cx = L(x.x()) - t[0].x(), cy = L(x.y()) - t[0].y(), cz = L(x.z()) - t[0].z();
         return ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
     };
