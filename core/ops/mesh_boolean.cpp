@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
@@ -152,7 +153,10 @@ MeshRegions findRegions(const FacetMesh& mesh, const std::vector<std::array<int,
     std::unordered_set<std::uint64_t> cut;
     cut.reserve(curveEdges.size() * 2);
     for (const auto& e : curveEdges) cut.insert(undirectedKey(e[0], e[1]));
-    return components(mesh, edgeMates(mesh), &cut);
+    const EdgeMates mates = edgeMates(mesh);
+    MeshRegions out = components(mesh, mates, &cut);
+    out.closed = isClosed(mesh, mates);
+    return out;
 }
 
 double windingNumber(const FacetMesh& mesh, const Vec3& p) {
@@ -297,6 +301,22 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
     result.closed = isClosed(result.mesh, mates);
     result.components = components(result.mesh, mates, nullptr).regionCount;
     if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op));
+    if (!ra.closed && !a.triangles.empty())
+        result.warnings.push_back(
+            "mesh a is not closed: inside and outside of b's regions come from a fractional "
+            "winding number");
+    if (!rb.closed && !b.triangles.empty())
+        result.warnings.push_back(
+            "mesh b is not closed: inside and outside of a's regions come from a fractional "
+            "winding number");
+    if (ra.closed && rb.closed && !result.closed && !result.mesh.triangles.empty()) {
+        int open = 0;
+        for (int m : mates.mate) open += m < 0;
+        result.warnings.push_back(
+            "the result is not closed although a and b are: " + std::to_string(open) +
+            " triangle edges do not have exactly one neighbour (the meshes touch along "
+            "edges or faces: a non-manifold contact)");
+    }
     result.times.select = secondsSince(t0);
     result.times.total = secondsSince(start);
     return result;

@@ -71,6 +71,9 @@ ImprintedPair imprintMeshes(const FacetMesh& a, const FacetMesh& b);
 struct MeshRegions {
     std::vector<int> regionOfTriangle;
     int regionCount = 0;
+    // The mesh is closed: every edge has exactly two triangles running it in opposite
+    // directions (so its winding number is 0 or 1 off the surface).
+    bool closed = false;
 };
 MeshRegions findRegions(const FacetMesh& mesh, const std::vector<std::array<int, 2>>& curveEdges);
 

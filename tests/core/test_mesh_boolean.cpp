@@ -112,6 +112,10 @@ TEST(MeshBoolean, CubesSharingOnlyAnEdgeGiveTwoComponentsMeetingAtANonManifoldEd
     EXPECT_EQ(r.components, 2);
     EXPECT_FALSE(r.closed);
     EXPECT_EQ(r.mesh.points.size(), 14u);  // 8 + 8 - the 2 shared corners
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_NE(r.warnings[0].find("the result is not closed although a and b are: 4 triangle edges"),
+              std::string::npos)
+        << r.warnings[0];
 }
 
 // Sharing a corner: every edge still has two triangles (closed), the corner point is shared.
@@ -292,6 +296,11 @@ TEST(MeshBoolean, AnOpenPlateCuttingASphereSplitsItIntoTwoRegions) {
     // Boolean with the open plate: the part of the plate inside the sphere.
     const BooleanResult r = booleanMeshes(plate, sphere, BooleanOperation::Intersection);
     EXPECT_GT(r.keptRegionsA, 0);
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_EQ(
+        r.warnings[0],
+        "mesh a is not closed: inside and outside of b's regions come from a fractional winding "
+        "number");
 }
 
 TEST(MeshBoolean, TwentyDrilledHolesKeepAClosedManifoldPlateOfTheRightVolume) {
