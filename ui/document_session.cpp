@@ -62,6 +62,7 @@ void DocumentSession::newModel() {
     m_undo->clear();
     m_document.setModel(untitledModel());
     m_document.setFileName("untitled");
+    m_document.setModelFolder(std::string());
     setPath(QString());
     setForcedModified(false);
     m_lastError.clear();
@@ -114,6 +115,7 @@ void DocumentSession::restore(const Model& model, const QString& originalPath) {
     m_document.setModel(model);
     const QFileInfo info(originalPath);
     m_document.setFileName(originalPath.isEmpty() ? "recovered" : info.fileName().toStdString());
+    m_document.setModelFolder(originalPath.isEmpty() ? std::string() : info.absolutePath().toStdString());
     setPath(originalPath.isEmpty() ? QString() : info.absoluteFilePath());
     setForcedModified(true);
     m_lastError.clear();

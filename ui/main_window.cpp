@@ -461,9 +461,10 @@ bool MainWindow::importFacetedFile(const QString& path) {
     SurfaceSpec surface;
     surface.name = name;
     surface.kind = SurfaceKind::Mesh;
-    const QString modelFile = m_session->filePath();
-    surface.file = (modelFile.isEmpty() ? info.absoluteFilePath()
-                                        : QFileInfo(modelFile).absoluteDir().relativeFilePath(info.absoluteFilePath()))
+    // Relative to the folder the document finds its files from (the folder it was opened from),
+    // so that the saved model finds it from wherever it is saved.
+    const QString folder = QString::fromStdString(m_session->document().modelFolder());
+    surface.file = (folder.isEmpty() ? info.absoluteFilePath() : QDir(folder).relativeFilePath(info.absoluteFilePath()))
                        .toStdString();
     const bool ok = m_session->editIfItEvaluates(tr("Import %1").arg(info.fileName()),
                                                  [&](EditableDocument& d) { d.addSurface(surface); });

@@ -76,17 +76,18 @@ std::shared_ptr<const Surface> buildPrimitive(const SurfaceSpec& s, double tol) 
 }
 
 // A faceted surface's file, relative to the model file's folder unless absolute.
-std::string facetFilePath(const SurfaceSpec& s, const std::string& modelFile) {
+std::string facetFilePath(const SurfaceSpec& s, const EvaluateOptions& options) {
     if (s.file.empty() || s.file.front() == '/') return s.file;
-    const auto slash = modelFile.find_last_of('/');
-    return slash == std::string::npos ? s.file : modelFile.substr(0, slash + 1) + s.file;
+    if (!options.modelFolder.empty()) return options.modelFolder + "/" + s.file;
+    const auto slash = options.fileName.find_last_of('/');
+    return slash == std::string::npos ? s.file : options.fileName.substr(0, slash + 1) + s.file;
 }
 
 // Reads, places and repairs a faceted surface's file. The readers' and the repair's errors
 // name the file; the caller adds the model file and the surface's path.
-void buildFacetedSurface(const SurfaceSpec& s, const std::string& modelFile, double tolerance,
+void buildFacetedSurface(const SurfaceSpec& s, const EvaluateOptions& options, double tolerance,
                          EvaluatedSurface& out) {
-    PolygonSoup soup = readPolygonSoup(facetFilePath(s, modelFile));
+    PolygonSoup soup = readPolygonSoup(facetFilePath(s, options));
     if (s.transform)
         for (Vec3& p : soup.points) p = s.transform->apply(p);
     RepairedFacets repaired = repairFacets(soup, s.weldTolerance.value_or(tolerance));
@@ -363,7 +364,7 @@ Evaluation evaluateModel(const Model& model, const EvaluateOptions& options) {
         out.name = s.name;
         try {
             if (s.kind == SurfaceKind::Mesh) {
-                buildFacetedSurface(s, file, ev.tolerance, out);
+                buildFacetedSurface(s, options, ev.tolerance, out);
             } else {
                 SideParameters sides;
                 if (s.kind == SurfaceKind::Coons) {

@@ -63,6 +63,8 @@ struct Evaluation {
 
 struct EvaluateOptions {
     std::string fileName = "model";  // for messages
+    // Where the relative paths of faceted surfaces' files start; empty: the folder of fileName.
+    std::string modelFolder;
     double maxFaces = 50e6;          // refuse models whose structured meshes would be larger
 };
 

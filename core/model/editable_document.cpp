@@ -1,5 +1,7 @@
 #include "model/editable_document.h"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <set>
 
@@ -70,16 +72,40 @@ void EditableDocument::replaceModel(const Model& model) {
     std::erase_if(m_surfaceStages, [&](const auto& entry) { return !names.count(entry.first); });
 }
 
+namespace {
+
+std::string folderOf(const std::string& path) {
+    return std::filesystem::absolute(std::filesystem::path(path)).parent_path().lexically_normal().string();
+}
+
+// The model with each relative faceted file rewritten from folder `from` to folder `to`.
+void rebaseFacetFiles(Model& model, const std::string& from, const std::string& to) {
+    namespace fs = std::filesystem;
+    if (from.empty() || to.empty() || from == to) return;
+    for (SurfaceSpec& s : model.surfaces) {
+        if (s.kind != SurfaceKind::Mesh || s.file.empty() || fs::path(s.file).is_absolute()) continue;
+        const fs::path target = (fs::path(from) / s.file).lexically_normal();
+        const fs::path relative = target.lexically_relative(to);
+        s.file = relative.empty() ? target.string() : relative.string();
+    }
+}
+
+}  // namespace
+
 void EditableDocument::open(const std::string& path) {
     Model model = readModelFile(path);
     const auto slash = path.find_last_of('/');
     m_options.fileName = slash == std::string::npos ? path : path.substr(slash + 1);
     setModel(std::move(model));
+    m_options.modelFolder = folderOf(path);
 }
 
 void EditableDocument::save(const std::string& path) const {
-    writeFileAtomically(path, writeModelJson(m_model));
+    Model written = m_model;
+    rebaseFacetFiles(written, m_options.modelFolder, folderOf(path));
+    writeFileAtomically(path, writeModelJson(written));
 }
+
 
 void EditableDocument::fail(const std::string& path, const std::string& what) const {
     throw ModelError(m_options.fileName + ": " + path + ": " + what);

@@ -64,11 +64,18 @@ public:
     const EvaluateOptions& options() const { return m_options; }
     // fileName appears in every message; changing it does not invalidate anything.
     void setFileName(const std::string& fileName) { m_options.fileName = fileName; }
+    // The folder relative faceted files are found from: open() sets it to the file's folder,
+    // and it stays so for the session (save() rewrites the paths for the saved file's folder,
+    // so the model in memory, its undo states included, keeps meaning the same files).
+    void setModelFolder(const std::string& folder) { m_options.modelFolder = folder; }
+    const std::string& modelFolder() const { return m_options.modelFolder; }
 
     // Reads a model file (readModelFile: throws ModelError, the document unchanged) and makes
     // it the document, named after the file for messages. Does not evaluate.
     void open(const std::string& path);
     // writeModelJson + writeFileAtomically: throws MeshIoError, the file at path untouched.
+    // Writes the model, with the relative files of faceted surfaces rewritten to name the same
+    // files from `path`'s folder.
     void save(const std::string& path) const;
 
     // --- edits. Each changes the model at once and invalidates what depends on it; none

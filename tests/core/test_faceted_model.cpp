@@ -184,3 +184,20 @@ TEST(FacetedModel, EditableDocumentKeepsBooleanResultsAcrossIncrementalRuns) {
     EXPECT_EQ(doc.lastStats().operationsRun, 3);
     EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("cut")->mesh).removed, boreFaces);
 }
+
+TEST(FacetedModel, SaveElsewhereRewritesRelativeFilesToNameTheSameFiles) {
+    const fs::path dir = scratch("save");
+    std::ofstream(dir / "m.json") << model("");
+    EditableDocument doc;
+    doc.open((dir / "m.json").string());
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    fs::create_directories(dir / "elsewhere/deeper");
+    doc.save((dir / "elsewhere/deeper/copy.json").string());
+    const Model saved = readModelFile((dir / "elsewhere/deeper/copy.json").string());
+    EXPECT_EQ(saved.surfaces[0].file, "../../meshes/deck_module.obj");
+    // The document in memory keeps its paths, and the copy finds the same files from its folder.
+    EXPECT_EQ(doc.model().surfaces[0].file, "meshes/deck_module.obj");
+    EvaluateOptions o;
+    o.fileName = (dir / "elsewhere/deeper/copy.json").string();
+    EXPECT_EQ(evaluateModel(saved, o).surfaces[0].mesh.faceCount(), 12u);
+}

@@ -301,7 +301,7 @@ TEST(ModelReader, FacetedSurfaceAndBooleanErrorsNameThePath) {
     };
     EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh"})")), "m.json: surfaces.hull: missing required key \"file\"");
     EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "segments": [2, 2]})")),
-              "m.json: surfaces.hull: unknown key \"segments\" (expected one of: type, file, weld_tolerance, transform)");
+              "m.json: surfaces.hull.segments: unknown key (expected one of: type, file, weld_tolerance, transform)");
     EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "weld_tolerance": -1})")),
               "m.json: surfaces.hull.weld_tolerance: must be >= 0, got -1");
     EXPECT_EQ(errorOf(withSurface(R"({"type": "mesh", "file": "a.stl", "transform": {"scale": 0}})")),
