@@ -3,12 +3,15 @@
 // is two lines per value and these three entities are fully specified by a dozen codes, while
 // dxflib (GPL-2, callbacks through a creation interface) reports no line position for bad data
 // and DIME's last release is from 2011; both would be a dependency for ~300 lines.
-// BLOCKS are not expanded (INSERT is ignored), so only geometry in model space is read.
+// Blocks are expanded where INSERT (and MINSERT's grid) places them; paper space is skipped.
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "io/internal/soup_readers.h"
@@ -32,6 +35,16 @@ struct DxfEntity {
     std::vector<DxfPair> groups;
 };
 
+struct DxfBlock {
+    Vec3 base = Vec3::Zero();
+    long line = 0;
+    std::vector<DxfEntity> entities;
+};
+
+// INSERTs copy blocks, nested ones exponentially often: what they would emit is bounded first.
+constexpr uint64_t kMaxEmitted = 50'000'000;
+constexpr int kMaxInsertDepth = 100;
+
 class DxfReader {
 public:
     DxfReader(const Places& places, std::string_view text)
@@ -42,9 +55,18 @@ public:
         DxfPair pair;
         while (nextPair(pair)) {
             if (pair.code != 0 || pair.value != "SECTION") continue;
+            const long line = pair.line;
             if (!nextPair(pair)) break;
-            if (pair.code == 2 && pair.value == "ENTITIES") readEntities(pair.line);
+            if (pair.code == 2 && pair.value == "ENTITIES")
+                entities_ = entityList(line, "ENDSEC", "the ENTITIES section");
+            if (pair.code == 2 && pair.value == "BLOCKS") readBlocks(line);
         }
+        if (cost(entities_, 0) > kMaxEmitted) {
+            throw MeshIoError(
+                places_.file("the drawing, with every INSERT expanded, has more than " +
+                             std::to_string(kMaxEmitted) + " groups"));
+        }
+        emit(entities_, Eigen::Affine3d::Identity(), true);
         return std::move(soup_);
     }
 
@@ -86,14 +108,14 @@ private:
         throw MeshIoError(places_.line(line, what));
     }
 
-    // The next entity, false at ENDSEC. The pair ending it (the next 0 group) is kept pending.
-    bool nextEntity(DxfEntity& entity, long sectionLine) {
+    // The next entity (ENDSEC, ENDBLK and SEQEND included), false at the end of the file. The
+    // pair ending it (the next 0 group) is kept pending.
+    bool nextEntity(DxfEntity& entity) {
         DxfPair pair;
-        if (!nextPair(pair)) fail(sectionLine, "the ENTITIES section has no ENDSEC");
+        if (!nextPair(pair)) return false;
         if (pair.code != 0)
             fail(pair.line, "expected an entity (group code 0), found group code " +
                                 std::to_string(pair.code));
-        if (pair.value == "ENDSEC") return false;
         entity.type = pair.value;
         entity.line = pair.line;
         entity.groups.clear();
@@ -108,17 +130,61 @@ private:
         return true;
     }
 
-    void readEntities(long sectionLine) {
+    // The entities up to `end` (ENDSEC, or ENDBLK in a block) of what opened at `line`.
+    std::vector<DxfEntity> entityList(long line, std::string_view end, const std::string& what) {
+        std::vector<DxfEntity> list;
         DxfEntity entity;
-        while (nextEntity(entity, sectionLine)) {
-            if (entity.type == "3DFACE") {
-                face3d(entity);
-            } else if (entity.type == "POLYLINE") {
-                polyline(entity, sectionLine);
-            } else if (entity.type == "MESH") {
-                mesh(entity);
+        for (;;) {
+            if (!nextEntity(entity)) fail(line, what + " has no " + std::string(end));
+            if (entity.type == end) return list;
+            if (entity.type == "ENDSEC") fail(line, what + " has no " + std::string(end));
+            list.push_back(entity);
+        }
+    }
+
+    // BLOCK (name 2, base point 10/20/30), its entities, ENDBLK; up to ENDSEC.
+    void readBlocks(long sectionLine) {
+        DxfEntity entity;
+        for (;;) {
+            if (!nextEntity(entity)) fail(sectionLine, "the BLOCKS section has no ENDSEC");
+            if (entity.type == "ENDSEC") return;
+            if (entity.type != "BLOCK") continue;
+            DxfBlock block;
+            block.line = entity.line;
+            std::string_view name;
+            for (const DxfPair& g : entity.groups) {
+                if (g.code == 2) name = g.value;
+                if (g.code == 10 || g.code == 20 || g.code == 30)
+                    block.base[g.code / 10 - 1] = real(g);
             }
-            // LWPOLYLINE, LINE, INSERT, TEXT, ... carry no facets (INSERT: blocks not expanded).
+            block.entities =
+                entityList(entity.line, "ENDBLK", "the BLOCK " + text_scan::show(name));
+            blocks_[name] = std::move(block);
+        }
+    }
+
+    // Paper space (group 67 = 1) is a drawing sheet, not the model.
+    bool inPaperSpace(const DxfEntity& e) const {
+        for (const DxfPair& g : e.groups) {
+            if (g.code == 67) return integer(g) == 1;
+        }
+        return false;
+    }
+
+    void emit(const std::vector<DxfEntity>& list, const Eigen::Affine3d& toWorld, bool model) {
+        for (size_t i = 0; i < list.size(); ++i) {
+            const DxfEntity& e = list[i];
+            if (model && inPaperSpace(e)) continue;
+            if (e.type == "3DFACE") {
+                face3d(e, toWorld);
+            } else if (e.type == "POLYLINE") {
+                polyline(list, i, toWorld);
+            } else if (e.type == "MESH") {
+                mesh(e, toWorld);
+            } else if (e.type == "INSERT") {
+                insert(e, toWorld);
+            }
+            // LWPOLYLINE, LINE, TEXT, ATTRIB, ... carry no facets.
         }
     }
 
@@ -143,7 +209,7 @@ private:
     }
 
     // Corner k's coordinate axis a is group 10 + k + 10 a (10/20/30 .. 13/23/33).
-    void face3d(const DxfEntity& e) {
+    void face3d(const DxfEntity& e, const Eigen::Affine3d& toWorld) {
         Vec3 corner[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         bool fourth = false;
         for (const DxfPair& g : e.groups) {
@@ -156,7 +222,7 @@ private:
         if (soup_.points.size() + 4 > kMaxIndex) fail(e.line, "too many points");
         for (int k = 0; k < n; ++k) {
             soup_.corners.push_back(static_cast<int>(soup_.points.size()));
-            soup_.points.push_back(corner[k]);
+            soup_.points.push_back(toWorld * corner[k]);
         }
         closePolygon(places_, soup_, e.line);
     }
@@ -171,13 +237,14 @@ private:
     // POLYLINE then VERTEX entities then SEQEND; a polyface mesh (flag 64) has coordinate
     // vertices (flags 64 | 128) and face records (128: corners 71..74, 1-based, negative for an
     // invisible edge, 0 for none). Other polylines are lines: their vertices are skipped.
-    void polyline(const DxfEntity& start, long sectionLine) {
+    void polyline(const std::vector<DxfEntity>& list, size_t& i, const Eigen::Affine3d& toWorld) {
+        const DxfEntity& start = list[i];
         const bool polyface = (flags(start) & 64) != 0;
         const size_t base = soup_.points.size();
         const size_t firstPolygon = soup_.polygonCount();
-        DxfEntity v;
-        for (;;) {
-            if (!nextEntity(v, sectionLine)) fail(start.line, "the POLYLINE has no SEQEND");
+        for (++i;; ++i) {
+            if (i == list.size()) fail(start.line, "the POLYLINE has no SEQEND");
+            const DxfEntity& v = list[i];
             if (v.type == "SEQEND") break;
             if (v.type != "VERTEX")
                 fail(v.line, "expected VERTEX or SEQEND after the POLYLINE of line " +
@@ -185,7 +252,7 @@ private:
             if (!polyface) continue;
             const long long f = flags(v);
             if ((f & 128) && (f & 64)) {
-                polyfaceVertex(v);
+                polyfaceVertex(v, toWorld);
             } else if (f & 128) {
                 polyfaceFace(v, base);
             }
@@ -202,13 +269,13 @@ private:
         }
     }
 
-    void polyfaceVertex(const DxfEntity& v) {
+    void polyfaceVertex(const DxfEntity& v, const Eigen::Affine3d& toWorld) {
         Vec3 p = Vec3::Zero();
         for (const DxfPair& g : v.groups) {
             if (g.code == 10 || g.code == 20 || g.code == 30) p[g.code / 10 - 1] = real(g);
         }
         if (soup_.points.size() >= kMaxIndex) fail(v.line, "too many points");
-        soup_.points.push_back(p);
+        soup_.points.push_back(toWorld * p);
     }
 
     void polyfaceFace(const DxfEntity& v, size_t base) {
@@ -230,7 +297,7 @@ private:
 
     // MESH (AutoCAD 2010): 92 vertex count, the vertices (10/20/30), 93 face list size, then 90
     // values: per face its corner count and that many 0-based indices.
-    void mesh(const DxfEntity& e) {
+    void mesh(const DxfEntity& e, const Eigen::Affine3d& toWorld) {
         const std::vector<DxfPair>& g = e.groups;
         const size_t base = soup_.points.size();
         size_t i = 0;
@@ -240,11 +307,13 @@ private:
         if (vertices < 0 || static_cast<unsigned long long>(vertices) > (g.size() - i) / 3)
             fail(g[i - 1].line,
                  "MESH vertex count " + std::to_string(vertices) + " is more than its groups hold");
+        if (soup_.points.size() + static_cast<size_t>(vertices) > kMaxIndex)
+            fail(e.line, "too many points");
         for (long long k = 0; k < vertices; ++k, i += 3) {
             if (g[i].code != 10 || g[i + 1].code != 20 || g[i + 2].code != 30)
                 fail(g[i].line,
                      "expected the groups 10, 20, 30 of MESH vertex " + std::to_string(k + 1));
-            soup_.points.emplace_back(real(g[i]), real(g[i + 1]), real(g[i + 2]));
+            soup_.points.push_back(toWorld * Vec3(real(g[i]), real(g[i + 1]), real(g[i + 2])));
         }
         while (i < g.size() && g[i].code != 93) ++i;
         if (i == g.size()) fail(e.line, "a MESH without its face list (group 93)");
@@ -276,6 +345,100 @@ private:
         }
     }
 
+    struct InsertFields {
+        std::string_view block;
+        Vec3 at = Vec3::Zero();
+        Vec3 scale = Vec3::Ones();
+        double degrees = 0;
+        Vec3 normal = Vec3::UnitZ();
+        long long columns = 1, rows = 1;  // MINSERT's grid
+        double columnSpacing = 0, rowSpacing = 0;
+    };
+
+    InsertFields insertFields(const DxfEntity& e) const {
+        InsertFields f;
+        for (const DxfPair& g : e.groups) {
+            const int c = g.code;
+            if (c == 2) f.block = g.value;
+            if (c == 10 || c == 20 || c == 30) f.at[c / 10 - 1] = real(g);
+            if (c >= 41 && c <= 43) f.scale[c - 41] = real(g);
+            if (c == 50) f.degrees = real(g);
+            if (c == 210 || c == 220 || c == 230) f.normal[(c - 210) / 10] = real(g);
+            if (c == 70) f.columns = std::max(1LL, integer(g));
+            if (c == 71) f.rows = std::max(1LL, integer(g));
+            if (c == 44) f.columnSpacing = real(g);
+            if (c == 45) f.rowSpacing = real(g);
+        }
+        return f;
+    }
+
+    // The object coordinate system of an extrusion direction (the DXF arbitrary axis rule).
+    static Eigen::Matrix3d objectToWorld(Vec3 normal) {
+        normal = normal.norm() > 0 ? normal.normalized() : Vec3::UnitZ();
+        const bool nearZ = std::abs(normal.x()) < 1.0 / 64 && std::abs(normal.y()) < 1.0 / 64;
+        const Vec3 x = ((nearZ ? Vec3::UnitY() : Vec3::UnitZ()).cross(normal)).normalized();
+        Eigen::Matrix3d m;
+        m << x, normal.cross(x).normalized(), normal;
+        return m;
+    }
+
+    // The block's entities placed: OCS * T(at) * R(degrees) * T(grid) * S(scale) * T(-base).
+    void insert(const DxfEntity& e, const Eigen::Affine3d& toWorld) {
+        const InsertFields f = insertFields(e);
+        const DxfBlock& block = blocks_.at(f.block);  // cost() has checked it exists
+        Eigen::Affine3d ocs = Eigen::Affine3d::Identity();
+        ocs.linear() = objectToWorld(f.normal);
+        const double radians = f.degrees * 3.14159265358979323846 / 180;
+        for (long long row = 0; row < f.rows; ++row) {
+            for (long long column = 0; column < f.columns; ++column) {
+                const Vec3 grid(column * f.columnSpacing, row * f.rowSpacing, 0);
+                const Eigen::Affine3d place = ocs * Eigen::Translation3d(f.at) *
+                                              Eigen::AngleAxisd(radians, Vec3::UnitZ()) *
+                                              Eigen::Translation3d(grid) * Eigen::Scaling(f.scale) *
+                                              Eigen::Translation3d(-block.base);
+                emit(block.entities, toWorld * place, false);
+            }
+        }
+    }
+
+    // Groups the list would emit with every INSERT expanded (saturating above kMaxEmitted);
+    // fails on an unknown block, a block inserting itself, or nesting beyond kMaxInsertDepth.
+    uint64_t cost(const std::vector<DxfEntity>& list, int depth) {
+        uint64_t total = 0;
+        for (const DxfEntity& e : list) {
+            uint64_t c = e.groups.size() + 1;
+            if (e.type == "INSERT") {
+                const InsertFields f = insertFields(e);
+                const uint64_t copies = std::min<uint64_t>(
+                    static_cast<uint64_t>(f.columns) * std::min<uint64_t>(f.rows, kMaxEmitted),
+                    kMaxEmitted + 1);
+                c = std::min<uint64_t>(copies * (blockCost(f.block, e.line, depth + 1) + 1),
+                                       kMaxEmitted + 1);
+            }
+            total = std::min(total + c, kMaxEmitted + 1);
+        }
+        return total;
+    }
+
+    uint64_t blockCost(std::string_view name, long line, int depth) {
+        if (depth > kMaxInsertDepth)
+            fail(line, "INSERTs nested more than " + std::to_string(kMaxInsertDepth) + " deep");
+        auto block = blocks_.find(name);
+        if (block == blocks_.end())
+            fail(line,
+                 "INSERT of the block " + text_scan::show(name) + ", which BLOCKS does not define");
+        constexpr uint64_t kInProgress = ~uint64_t{0};
+        auto [known, inserted] = blockCost_.try_emplace(name, kInProgress);
+        if (!inserted) {
+            if (known->second == kInProgress)
+                fail(line, "the block " + text_scan::show(name) + " inserts itself");
+            return known->second;
+        }
+        const uint64_t value = cost(block->second.entities, depth);
+        blockCost_[name] = value;
+        return value;
+    }
+
     const Places& places_;
     const char* p_;
     const char* end_;
@@ -283,6 +446,9 @@ private:
     DxfPair pending_;
     bool havePending_ = false;
     PolygonSoup soup_;
+    std::vector<DxfEntity> entities_;
+    std::unordered_map<std::string_view, DxfBlock> blocks_;
+    std::unordered_map<std::string_view, uint64_t> blockCost_;
 };
 
 }  // namespace

@@ -18,7 +18,8 @@ namespace shellforge {
 //         vertex_indices or vertex_index; every other property and element skipped
 //   .wrl  (or .vrml) VRML 2.0: IndexedFaceSet in Shape, under Transform/Group/children, DEF/USE; points
 //         transformed to world coordinates; every other node skipped
-//   .dxf  ASCII DXF: 3DFACE, polyface POLYLINE/VERTEX, MESH in ENTITIES (BLOCKS not expanded)
+//   .dxf  ASCII DXF: 3DFACE, polyface POLYLINE/VERTEX and MESH in model space, blocks
+//         expanded where INSERT (and MINSERT's grid) places them
 // The result has at least one polygon, every polygon 3 or more corners, every corner a valid
 // index into points, every point finite; polygonPlace gives the line (text formats, 1-based)
 // or byte offset (binary STL and PLY) where each polygon starts.

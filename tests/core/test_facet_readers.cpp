@@ -683,13 +683,15 @@ TEST_F(DxfTest, CubeOf3dFacesWithTrianglesWhenTheFourthCornerRepeats) {
                        "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
                        "msp.add_3dface([pts[0], pts[1], pts[2]])\n"
                        "blk = doc.blocks.new(name='B')\nblk.add_3dface([pts[0], pts[1], pts[5]])\n"
+                       "doc.layout('Layout1').add_3dface([(9, 9, 9), (8, 9, 9), (8, 8, 9)])\n"
                        "msp.add_blockref('B', (5, 5, 5))\nmsp.add_line((0, 0, 0), (1, 1, 1))\n");
     PolygonSoup soup = readPolygonSoup(file);
     EXPECT_EQ(soup.format, "DXF");
     std::vector<std::vector<Vec3>> expected = cubeQuadPoints();
     expected.push_back({kCubePoints[0], kCubePoints[1], kCubePoints[2]});
-    EXPECT_EQ(polygonPoints(soup), expected);  // the block's face is not in model space
-    EXPECT_EQ(soup.points.size(), 27u);
+    expected.push_back({{5, 5, 5}, {6, 5, 5}, {6, 5, 6}});  // the block's face where inserted
+    EXPECT_EQ(polygonPoints(soup), expected);
+    EXPECT_EQ(soup.points.size(), 30u);
     EXPECT_EQ(soup.polygonPlace[0], firstEntityLine(file, "3DFACE"));
     EXPECT_GT(soup.polygonPlace[1], soup.polygonPlace[0]);
 }
@@ -720,6 +722,80 @@ TEST_F(DxfTest, MeshEntityCube) {
     expectSoup(soup, kCubePoints, kCubeQuads);
 }
 
+// ezdxf expands the INSERTs itself (virtual_entities, multi_insert) and writes the faces it
+// gets beside the drawing: the reader must place every block where ezdxf does.
+TEST_F(DxfTest, InsertsPlaceBlocksWhereEzdxfDoes) {
+    const std::string file = writeWithEzdxf(
+        "insert.dxf",
+        "blk = doc.blocks.new(name='CUBE', base_point=(0.5, 0.5, 0))\n"
+        "for q in quads:\n    blk.add_3dface([pts[i] for i in q])\n"
+        "two = doc.blocks.new(name='TWO')\n"
+        "two.add_blockref('CUBE', (3, 0, 0), dxfattribs={'rotation': 90})\n"
+        "two.add_3dface([(0, 0, 0), (1, 0, 0), (0, 1, 0)])\n"
+        "msp.add_blockref('CUBE', (10, 0, 0), dxfattribs={'xscale': 2, 'yscale': 1, 'zscale': 0.5, "
+        "'rotation': 30})\n"
+        "msp.add_blockref('CUBE', (0, 5, 0), dxfattribs={'extrusion': (0.3, 0.4, 0.866)})\n"
+        "grid = msp.add_blockref('CUBE', (0, 0, 7), dxfattribs={'rotation': 45})\n"
+        "grid.grid(size=(2, 3), spacing=(4, 5))\n"
+        "msp.add_blockref('TWO', (0, 0, -4), dxfattribs={'xscale': 1.5, 'yscale': 1.5, 'zscale': "
+        "1.5})\n"
+        "def faces(e):\n"
+        "    if e.dxftype() == '3DFACE':\n"
+        "        yield [e.dxf.vtx0, e.dxf.vtx1, e.dxf.vtx2, e.dxf.vtx3]\n"
+        "    elif e.dxftype() == 'INSERT':\n"
+        "        for one in (e.multi_insert() if e.mcount > 1 else [e]):\n"
+        "            for v in one.virtual_entities():\n"
+        "                yield from faces(v)\n"
+        "with open(sys.argv[1] + '.expected', 'w') as out:\n"
+        "    for e in msp:\n"
+        "        for f in faces(e):\n"
+        "            out.write(' '.join(repr(c) for p in f for c in p) + '\\n')\n");
+    std::vector<std::vector<Vec3>> expected;
+    std::ifstream in(file + ".expected");
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream values(line);
+        std::vector<Vec3> face(4);
+        for (Vec3& p : face) values >> p.x() >> p.y() >> p.z();
+        if (face[3] == face[2]) face.pop_back();
+        expected.push_back(face);
+    }
+    ASSERT_EQ(expected.size(), 6u + 6u + 6u * 6u + 7u);  // a grid of 2 x 3, a block in a block
+    const std::vector<std::vector<Vec3>> read = polygonPoints(readPolygonSoup(file));
+    ASSERT_EQ(read.size(), expected.size());
+    for (size_t k = 0; k < read.size(); ++k) {
+        ASSERT_EQ(read[k].size(), expected[k].size()) << "face " << k;
+        for (size_t c = 0; c < read[k].size(); ++c)
+            EXPECT_LT((read[k][c] - expected[k][c]).norm(), 1e-9)
+                << "face " << k << " corner " << c;
+    }
+}
+
+TEST_F(DxfTest, BadInsertsFail) {
+    const std::string blocks =
+        "  0\nSECTION\n  2\nBLOCKS\n  0\nBLOCK\n  2\nA\n  0\nINSERT\n  2\nA\n"
+        "  0\nENDBLK\n  0\nENDSEC\n";
+    const std::string face = "  0\n3DFACE\n 10\n0\n 11\n1\n 22\n1\n";
+    expectError("self.dxf",
+                blocks + "  0\nSECTION\n  2\nENTITIES\n  0\nINSERT\n  2\nA\n" + face +
+                    "  0\nENDSEC\n  0\nEOF\n",
+                {"line 9", "the block \"A\" inserts itself"});
+    expectError("unknown.dxf",
+                "  0\nSECTION\n  2\nENTITIES\n" + face + "  0\nINSERT\n  2\nB\n  0\nENDSEC\n",
+                {"line 13", "INSERT of the block \"B\", which BLOCKS does not define"});
+    // 12 nested blocks of 10 x 10 copies each: 10^24 faces.
+    std::string nested =
+        "  0\nSECTION\n  2\nBLOCKS\n  0\nBLOCK\n  2\nB0\n" + face + "  0\nENDBLK\n";
+    for (int k = 1; k <= 12; ++k) {
+        nested += "  0\nBLOCK\n  2\nB" + std::to_string(k) + "\n  0\nINSERT\n  2\nB" +
+                  std::to_string(k - 1) + "\n 70\n10\n 71\n10\n  0\nENDBLK\n";
+    }
+    expectError("boom.dxf",
+                nested +
+                    "  0\nENDSEC\n  0\nSECTION\n  2\nENTITIES\n  0\nINSERT\n  2\nB12\n"
+                    "  0\nENDSEC\n",
+                {"with every INSERT expanded, has more than 50000000"});
+}
+
 TEST_F(DxfTest, BinaryAndBadDxfFail) {
     expectError("bin.dxf", std::string("AutoCAD Binary DXF\r\n\x1a\0\0\0", 25),
                 {"binary DXF is not supported"});
@@ -727,7 +803,7 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
     expectError("nan.dxf", head + "nan\n  0\nENDSEC\n  0\nEOF\n",
                 {"line 8", "coordinate \"nan\" (group 10) is not a finite"});
     expectError("code.dxf", head + "0\nten\nx\n", {"line 9", "expected a group code", "\"ten\""});
-    expectError("open.dxf", head + "0\n", {"line 3", "the ENTITIES section has no ENDSEC"});
+    expectError("open.dxf", head + "0\n", {"line 1", "the ENTITIES section has no ENDSEC"});
     const std::string polyface =
         "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n64\n"
         "  0\nVERTEX\n 10\n0\n 20\n0\n 30\n0\n 70\n192\n  0\nVERTEX\n 10\n1\n 20\n0\n 30\n0\n "
