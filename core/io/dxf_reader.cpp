@@ -41,8 +41,9 @@ struct DxfBlock {
     std::vector<DxfEntity> entities;
 };
 
-// INSERTs copy blocks, nested ones exponentially often: what they would emit is bounded first.
-constexpr uint64_t kMaxEmitted = 50'000'000;
+// INSERTs copy blocks, nested ones exponentially often: what they would emit is bounded first,
+// to this many groups more than the file holds.
+constexpr uint64_t kMaxExpansion = 50'000'000;
 constexpr int kMaxInsertDepth = 100;
 
 class DxfReader {
@@ -61,10 +62,11 @@ public:
                 entities_ = entityList(line, "ENDSEC", "the ENTITIES section");
             if (pair.code == 2 && pair.value == "BLOCKS") readBlocks(line);
         }
-        if (cost(entities_, 0) > kMaxEmitted) {
-            throw MeshIoError(
-                places_.file("the drawing, with every INSERT expanded, has more than " +
-                             std::to_string(kMaxEmitted) + " groups"));
+        limit_ = kMaxExpansion + pairs_;
+        if (cost(entities_, 0) > limit_) {
+            throw MeshIoError(places_.file(
+                "the drawing, with every INSERT expanded, would hold more than " +
+                std::to_string(limit_) + " groups (" + std::to_string(pairs_) + " in the file)"));
         }
         emit(entities_, Eigen::Affine3d::Identity(), true);
         return std::move(soup_);
@@ -90,6 +92,7 @@ private:
                  "the file ends after group code " + std::to_string(value) + ", before its value");
         pair.code = static_cast<int>(value);
         pair.value = nextLine();
+        ++pairs_;
         return true;
     }
 
@@ -401,23 +404,27 @@ private:
         }
     }
 
-    // Groups the list would emit with every INSERT expanded (saturating above kMaxEmitted);
-    // fails on an unknown block, a block inserting itself, or nesting beyond kMaxInsertDepth.
+    // Groups the list would emit with every INSERT expanded (saturating above limit_); fails
+    // on an unknown block, a block inserting itself, or nesting beyond kMaxInsertDepth.
     uint64_t cost(const std::vector<DxfEntity>& list, int depth) {
         uint64_t total = 0;
         for (const DxfEntity& e : list) {
             uint64_t c = e.groups.size() + 1;
             if (e.type == "INSERT") {
                 const InsertFields f = insertFields(e);
-                const uint64_t copies = std::min<uint64_t>(
-                    static_cast<uint64_t>(f.columns) * std::min<uint64_t>(f.rows, kMaxEmitted),
-                    kMaxEmitted + 1);
-                c = std::min<uint64_t>(copies * (blockCost(f.block, e.line, depth + 1) + 1),
-                                       kMaxEmitted + 1);
+                const uint64_t copies =
+                    product(static_cast<uint64_t>(f.columns), static_cast<uint64_t>(f.rows));
+                c = product(copies, blockCost(f.block, e.line, depth + 1) + 1);
             }
-            total = std::min(total + c, kMaxEmitted + 1);
+            total = std::min(total + c, limit_ + 1);
         }
         return total;
+    }
+
+    uint64_t product(uint64_t a, uint64_t b) const {
+        uint64_t result;
+        if (__builtin_mul_overflow(a, b, &result) || result > limit_) return limit_ + 1;
+        return result;
     }
 
     uint64_t blockCost(std::string_view name, long line, int depth) {
@@ -449,6 +456,8 @@ private:
     std::vector<DxfEntity> entities_;
     std::unordered_map<std::string_view, DxfBlock> blocks_;
     std::unordered_map<std::string_view, uint64_t> blockCost_;
+    uint64_t pairs_ = 0;  // groups read
+    uint64_t limit_ = kMaxExpansion;
 };
 
 }  // namespace

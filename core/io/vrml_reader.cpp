@@ -23,8 +23,9 @@ using text_scan::Places;
 // Nodes nested deeper than this (counting what USE brings in) are refused: the parse and the
 // walk recurse once per level.
 constexpr int kMaxDepth = 500;
-// Points plus corners the walk may emit: USE can copy a shape exponentially often.
-constexpr uint64_t kMaxEmitted = 50'000'000;
+// Points plus corners the walk may emit beyond the file's size in bytes (which bounds what the
+// file writes out itself): USE can copy a shape exponentially often.
+constexpr uint64_t kMaxExpansion = 50'000'000;
 
 // Tokens of the VRML classic encoding: { } [ ] as tokens of their own, strings in double quotes
 // (with \" and \\), commas blank, '#' to the end of the line a comment.
@@ -434,7 +435,8 @@ private:
 // The walk: every IndexedFaceSet once per path to it, its points through the composed matrix.
 class SceneWalk {
 public:
-    SceneWalk(const Places& places, PolygonSoup& soup) : places_(places), soup_(soup) {}
+    SceneWalk(const Places& places, PolygonSoup& soup, uint64_t limit)
+        : places_(places), soup_(soup), limit_(limit) {}
 
     void walk(const NodePtr& node, const Eigen::Affine3d& toWorld) {
         using Kind = VrmlNode::Kind;
@@ -461,7 +463,7 @@ public:
                 ? node->coordIndex.size() + (node->coord ? node->coord->points.size() : 0)
                 : 0;
         for (const NodePtr& child : node->children)
-            total = std::min(total + cost(child), kMaxEmitted + 1);
+            total = std::min(total + cost(child), limit_ + 1);
         cost_[node.get()] = total;
         return total;
     }
@@ -501,6 +503,7 @@ private:
 
     const Places& places_;
     PolygonSoup& soup_;
+    uint64_t limit_;
     std::unordered_map<const VrmlNode*, uint64_t> cost_;
 };
 
@@ -522,12 +525,13 @@ PolygonSoup readVrml(const Places& places, std::string_view text) {
     const std::vector<NodePtr> roots = parser.parseFile();
     PolygonSoup soup;
     soup.format = "VRML 2.0";
-    SceneWalk walk(places, soup);
+    const uint64_t limit = kMaxExpansion + text.size();
+    SceneWalk walk(places, soup, limit);
     uint64_t total = 0;
-    for (const NodePtr& root : roots) total += walk.cost(root);
-    if (total > kMaxEmitted) {
-        throw MeshIoError(places.file("the scene, with every USE copied, has more than " +
-                                      std::to_string(kMaxEmitted) + " points and corners"));
+    for (const NodePtr& root : roots) total = std::min(total + walk.cost(root), limit + 1);
+    if (total > limit) {
+        throw MeshIoError(places.file("the scene, with every USE copied, would have more than " +
+                                      std::to_string(limit) + " points and corners"));
     }
     for (const NodePtr& root : roots) walk.walk(root, Eigen::Affine3d::Identity());
     return soup;

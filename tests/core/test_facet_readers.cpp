@@ -544,32 +544,34 @@ TEST_F(FacetReadersTest, VrmlNestedTransformsApplyInVrmlOrder) {
     EXPECT_EQ(soup.polygonPlace[1], 12);
 }
 
+std::string vrmlDefUseScene() {
+    return "#VRML V2.0 utf8\n"
+           "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
+           "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
+           "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
+           "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
+           "Thing { size 2 }  # an instance of the PROTO, skipped\n"
+           "DEF box Transform { children [\n"
+           "  Shape {\n"
+           "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
+           "    geometry IndexedFaceSet {\n"
+           "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
+           "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
+           "      normal Normal { vector [ 0 0 1 ] }\n"
+           "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
+           "      coordIndex [ 0 1 2 3 -1 ]\n"
+           "      texCoordIndex [ 0 1 1 0 -1 ]\n"
+           "    }\n"
+           "  }\n"
+           "  Shape { geometry Box { size 1 1 1 } }\n"
+           "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
+           "] }\n"
+           "Transform { translation 0 0 5 children USE box }\n"
+           "ROUTE a.b TO c.d\n";
+}
+
 TEST_F(FacetReadersTest, VrmlDefUseAndSkippedNodes) {
-    PolygonSoup soup =
-        read("scene.wrl",
-             "#VRML V2.0 utf8\n"
-             "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
-             "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
-             "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
-             "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
-             "Thing { size 2 }  # an instance of the PROTO, skipped\n"
-             "DEF box Transform { children [\n"
-             "  Shape {\n"
-             "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
-             "    geometry IndexedFaceSet {\n"
-             "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
-             "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
-             "      normal Normal { vector [ 0 0 1 ] }\n"
-             "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
-             "      coordIndex [ 0 1 2 3 -1 ]\n"
-             "      texCoordIndex [ 0 1 1 0 -1 ]\n"
-             "    }\n"
-             "  }\n"
-             "  Shape { geometry Box { size 1 1 1 } }\n"
-             "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
-             "] }\n"
-             "Transform { translation 0 0 5 children USE box }\n"
-             "ROUTE a.b TO c.d\n");
+    PolygonSoup soup = read("scene.wrl", vrmlDefUseScene());
     // The box twice (the second 5 up), each with a quad and a triangle on the shared points.
     ASSERT_EQ(soup.polygonCount(), 4u);
     EXPECT_EQ(polygon(soup, 0).size(), 4u);
@@ -613,7 +615,7 @@ TEST_F(FacetReadersTest, VrmlUseExplosionIsRefused) {
     for (int k = 1; k <= 40; ++k)
         text += "DEF g" + std::to_string(k) + " Group { children [ USE g" + std::to_string(k - 1) +
                 " USE g" + std::to_string(k - 1) + " ] }\n";
-    expectError("boom.wrl", text, {"more than 50000000 points and corners"});
+    expectError("boom.wrl", text, {"with every USE copied, would have more than"});
     std::string deep = "#VRML V2.0 utf8\n";
     for (int k = 0; k < 100000; ++k) deep += "Group { children [ ";
     expectError("deep.wrl", deep, {"nested more than"});
@@ -793,7 +795,7 @@ TEST_F(DxfTest, BadInsertsFail) {
                 nested +
                     "  0\nENDSEC\n  0\nSECTION\n  2\nENTITIES\n  0\nINSERT\n  2\nB12\n"
                     "  0\nENDSEC\n",
-                {"with every INSERT expanded, has more than 50000000"});
+                {"with every INSERT expanded, would hold more than"});
 }
 
 TEST_F(DxfTest, BinaryAndBadDxfFail) {
@@ -870,6 +872,31 @@ std::string mutate(const std::string& good, std::mt19937& random) {
     return bad;
 }
 
+// A small DXF of every kind of facet entity, blocks and inserts, for the mutation test.
+std::string smallDxf() {
+    auto groups = [](std::initializer_list<std::pair<int, const char*>> list) {
+        std::string out;
+        for (const auto& [code, value] : list) out += std::to_string(code) + "\n" + value + "\n";
+        return out;
+    };
+    return groups({{0, "SECTION"}, {2, "BLOCKS"}, {0, "BLOCK"},   {2, "T"},        {10, "1"},
+                   {20, "0"},      {30, "0"},     {0, "3DFACE"},  {10, "0"},       {20, "0"},
+                   {30, "0"},      {11, "1"},     {21, "0"},      {31, "0"},       {12, "1"},
+                   {22, "1"},      {32, "0"},     {13, "1"},      {23, "1"},       {33, "0"},
+                   {0, "ENDBLK"},  {0, "ENDSEC"}, {0, "SECTION"}, {2, "ENTITIES"}, {0, "INSERT"},
+                   {2, "T"},       {10, "5"},     {20, "0"},      {30, "0"},       {41, "2"},
+                   {50, "30"},     {70, "2"},     {71, "2"},      {44, "3"},       {45, "3"},
+                   {210, "0"},     {220, "0.6"},  {230, "0.8"},   {0, "POLYLINE"}, {70, "64"},
+                   {0, "VERTEX"},  {10, "0"},     {20, "0"},      {30, "0"},       {70, "192"},
+                   {0, "VERTEX"},  {10, "1"},     {20, "0"},      {30, "0"},       {70, "192"},
+                   {0, "VERTEX"},  {10, "0"},     {20, "1"},      {30, "0"},       {70, "192"},
+                   {0, "VERTEX"},  {70, "128"},   {71, "1"},      {72, "-2"},      {73, "3"},
+                   {74, "0"},      {0, "SEQEND"}, {0, "MESH"},    {92, "3"},       {10, "0"},
+                   {20, "0"},      {30, "1"},     {10, "1"},      {20, "0"},       {30, "1"},
+                   {10, "0"},      {20, "1"},     {30, "1"},      {93, "4"},       {90, "3"},
+                   {90, "0"},      {90, "1"},     {90, "2"},      {0, "ENDSEC"},   {0, "EOF"}});
+}
+
 class FacetMutationTest : public DxfTest {};
 
 TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
@@ -883,6 +910,8 @@ TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
         {"g.ply", cubePlyBinary(false, false, true)},
         {"h.ply", cubePlyBinary(true, true, false)},
         {"i.wrl", vrmlCube()},
+        {"k.wrl", vrmlDefUseScene()},
+        {"l.dxf", smallDxf()},
     };
     const std::string dxf = writeWithEzdxf(
         "src.dxf",
