@@ -478,6 +478,9 @@ TEST_F(FacetReadersTest, PlyHeaderAndIndexErrors) {
     std::string type = ascii;
     type.replace(type.find("property float y"), 16, "property real y");
     expectError("t.ply", type, {"line 6", "unknown PLY property type \"real\""});
+    std::string keyword = ascii;
+    keyword.replace(keyword.find("comment"), 7, "remark");
+    expectError("k.ply", keyword, {"line 3", "unknown PLY header keyword \"remark\""});
     std::string noFace = ascii;
     noFace.replace(noFace.find("vertex_indices"), 14, "corner_indices");
     expectError("n.ply", noFace, {"vertex_indices or vertex_index"});
