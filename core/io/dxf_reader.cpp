@@ -237,12 +237,15 @@ private:
         return 0;
     }
 
-    // POLYLINE then VERTEX entities then SEQEND; a polyface mesh (flag 64) has coordinate
+    // POLYLINE then VERTEX entities then SEQEND. A polyface mesh (flag 64) has coordinate
     // vertices (flags 64 | 128) and face records (128: corners 71..74, 1-based, negative for an
-    // invisible edge, 0 for none). Other polylines are lines: their vertices are skipped.
+    // invisible edge, 0 for none); a polygon mesh (flag 16) has M x N vertices (71, 72), row by
+    // row. Other polylines are lines: their vertices are skipped.
     void polyline(const std::vector<DxfEntity>& list, size_t& i, const Eigen::Affine3d& toWorld) {
         const DxfEntity& start = list[i];
-        const bool polyface = (flags(start) & 64) != 0;
+        const long long kind = flags(start);
+        const bool polyface = (kind & 64) != 0;
+        const bool grid = !polyface && (kind & 16) != 0;
         const size_t base = soup_.points.size();
         const size_t firstPolygon = soup_.polygonCount();
         for (++i;; ++i) {
@@ -252,14 +255,14 @@ private:
             if (v.type != "VERTEX")
                 fail(v.line, "expected VERTEX or SEQEND after the POLYLINE of line " +
                                  std::to_string(start.line) + ", found " + text_scan::show(v.type));
-            if (!polyface) continue;
             const long long f = flags(v);
-            if ((f & 128) && (f & 64)) {
-                polyfaceVertex(v, toWorld);
-            } else if (f & 128) {
+            if (grid || (polyface && (f & 128) && (f & 64))) {
+                coordinateVertex(v, toWorld);
+            } else if (polyface && (f & 128)) {
                 polyfaceFace(v, base);
             }
         }
+        if (grid) gridFaces(start, kind, base);
         // Face records may precede coordinates in a careless writer: indices are checked now.
         const size_t vertices = soup_.points.size() - base;
         for (size_t k = firstPolygon; k < soup_.polygonCount(); ++k) {
@@ -272,7 +275,35 @@ private:
         }
     }
 
-    void polyfaceVertex(const DxfEntity& v, const Eigen::Affine3d& toWorld) {
+    // The quads of an M x N polygon mesh, vertex (m, n) at m * N + n, wrapping around in M
+    // (flag 1) and in N (flag 32) when closed; placed at the POLYLINE's line.
+    void gridFaces(const DxfEntity& start, long long kind, size_t base) {
+        long long rows = 0, columns = 0;
+        for (const DxfPair& g : start.groups) {
+            if (g.code == 71) rows = integer(g);
+            if (g.code == 72) columns = integer(g);
+        }
+        const size_t vertices = soup_.points.size() - base;
+        if (rows < 0 || columns < 0 || static_cast<unsigned long long>(rows) * columns != vertices)
+            fail(start.line, "a polygon mesh of " + std::to_string(rows) + " x " +
+                                 std::to_string(columns) + " vertices (groups 71, 72) has " +
+                                 std::to_string(vertices));
+        if (rows < 2 || columns < 2) return;
+        const long long m = (kind & 1) ? rows : rows - 1;
+        const long long n = (kind & 32) ? columns : columns - 1;
+        auto at = [&](long long r, long long c) {
+            return static_cast<int>(base + static_cast<size_t>((r % rows) * columns + c % columns));
+        };
+        for (long long r = 0; r < m; ++r) {
+            for (long long c = 0; c < n; ++c) {
+                for (int corner : {at(r, c), at(r, c + 1), at(r + 1, c + 1), at(r + 1, c)})
+                    soup_.corners.push_back(corner);
+                closePolygon(places_, soup_, start.line);
+            }
+        }
+    }
+
+    void coordinateVertex(const DxfEntity& v, const Eigen::Affine3d& toWorld) {
         Vec3 p = Vec3::Zero();
         for (const DxfPair& g : v.groups) {
             if (g.code == 10 || g.code == 20 || g.code == 30) p[g.code / 10 - 1] = real(g);

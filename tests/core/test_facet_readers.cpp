@@ -669,6 +669,32 @@ protected:
         return -1;
     }
 
+    // Faces ezdxf wrote beside `file`, one a line, 4 corners (a triangle repeats its third).
+    static std::vector<std::vector<Vec3>> expectedFaces(const std::string& file) {
+        std::vector<std::vector<Vec3>> expected;
+        std::ifstream in(file + ".expected");
+        for (std::string line; std::getline(in, line);) {
+            std::istringstream values(line);
+            std::vector<Vec3> face(4);
+            for (Vec3& p : face) values >> p.x() >> p.y() >> p.z();
+            if (face[3] == face[2]) face.pop_back();
+            expected.push_back(face);
+        }
+        return expected;
+    }
+
+    static void expectFaces(const PolygonSoup& soup,
+                            const std::vector<std::vector<Vec3>>& expected) {
+        const std::vector<std::vector<Vec3>> read = polygonPoints(soup);
+        ASSERT_EQ(read.size(), expected.size());
+        for (size_t k = 0; k < read.size(); ++k) {
+            ASSERT_EQ(read[k].size(), expected[k].size()) << "face " << k;
+            for (size_t c = 0; c < read[k].size(); ++c)
+                EXPECT_LT((read[k][c] - expected[k][c]).norm(), 1e-9)
+                    << "face " << k << " corner " << c;
+        }
+    }
+
     // How many polyface coordinate vertices (flags 64 | 128) the file holds.
     static size_t coordinateVertices(const std::string& file) {
         std::ifstream in(file);
@@ -755,24 +781,34 @@ TEST_F(DxfTest, InsertsPlaceBlocksWhereEzdxfDoes) {
         "    for e in msp:\n"
         "        for f in faces(e):\n"
         "            out.write(' '.join(repr(c) for p in f for c in p) + '\\n')\n");
-    std::vector<std::vector<Vec3>> expected;
-    std::ifstream in(file + ".expected");
-    for (std::string line; std::getline(in, line);) {
-        std::istringstream values(line);
-        std::vector<Vec3> face(4);
-        for (Vec3& p : face) values >> p.x() >> p.y() >> p.z();
-        if (face[3] == face[2]) face.pop_back();
-        expected.push_back(face);
-    }
+    const std::vector<std::vector<Vec3>> expected = expectedFaces(file);
     ASSERT_EQ(expected.size(), 6u + 6u + 6u * 6u + 7u);  // a grid of 2 x 3, a block in a block
-    const std::vector<std::vector<Vec3>> read = polygonPoints(readPolygonSoup(file));
-    ASSERT_EQ(read.size(), expected.size());
-    for (size_t k = 0; k < read.size(); ++k) {
-        ASSERT_EQ(read[k].size(), expected[k].size()) << "face " << k;
-        for (size_t c = 0; c < read[k].size(); ++c)
-            EXPECT_LT((read[k][c] - expected[k][c]).norm(), 1e-9)
-                << "face " << k << " corner " << c;
-    }
+    expectFaces(readPolygonSoup(file), expected);
+}
+
+// ezdxf's MeshBuilder.from_polyface gives the faces of an open polygon mesh.
+TEST_F(DxfTest, PolygonMeshGridsLikeEzdxf) {
+    const std::string file =
+        writeWithEzdxf("grid.dxf",
+                       "grid = msp.add_polymesh(size=(3, 4))\n"
+                       "closed = msp.add_polymesh(size=(3, 4))\nclosed.close(False, True)  # in N\n"
+                       "for mesh in (grid, closed):\n"
+                       "    for m in range(3):\n"
+                       "        for n in range(4):\n"
+                       "            mesh.set_mesh_vertex((m, n), (n, m, 0.25 * m * n))\n"
+                       "from ezdxf.render import MeshBuilder\n"
+                       "with open(sys.argv[1] + '.expected', 'w') as out:\n"
+                       "    for f in MeshBuilder.from_polyface(grid).faces_as_vertices():\n"
+                       "        out.write(' '.join(repr(c) for p in f for c in p) + '\\n')\n");
+    const PolygonSoup soup = readPolygonSoup(file);
+    ASSERT_EQ(soup.polygonCount(), 6u + 8u);  // the second wraps around in N: 2 x 4 quads
+    EXPECT_EQ(soup.points.size(), 24u);
+    PolygonSoup first = soup;
+    first.offsets.resize(7);
+    first.polygonPlace.resize(6);
+    expectFaces(first, expectedFaces(file));
+    // The last quad of the closed mesh joins column 3 to column 0: (1,3) (1,0) (2,0) (2,3).
+    EXPECT_EQ(polygon(soup, 13), (std::vector<int>{12 + 7, 12 + 4, 12 + 8, 12 + 11}));
 }
 
 TEST_F(DxfTest, BadInsertsFail) {
