@@ -1,9 +1,10 @@
-// ASCII DXF: the faceted entities of the ENTITIES section (3DFACE, polyface POLYLINE with its
-// VERTEX records, MESH). Written by hand rather than with dxflib or DIME: the group-code format
-// is two lines per value and these three entities are fully specified by a dozen codes, while
-// dxflib (GPL-2, callbacks through a creation interface) reports no line position for bad data
-// and DIME's last release is from 2011; both would be a dependency for ~300 lines.
-// Blocks are expanded where INSERT (and MINSERT's grid) places them; paper space is skipped.
+// ASCII DXF: the faceted entities of model space (3DFACE, POLYLINE polyface and polygon meshes
+// with their VERTEX records, MESH), blocks expanded where INSERT places them, paper space
+// skipped. Written by hand rather than with dxflib or DIME (Debian's libdxflib-dev, libdime-dev;
+// not measured here): the format is a code line and a value line per group and these entities
+// are specified by a few dozen codes, so a reader that knows the line of every group (for the
+// messages and polygonPlace) is smaller than an adapter to either library's callbacks; dxflib is
+// GPL (QCAD's) and DIME's Debian package is a 2011 snapshot.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>

@@ -18,10 +18,10 @@ namespace shellforge {
 //         vertex_indices or vertex_index; every other property and element skipped
 //   .wrl  (or .vrml) VRML 2.0: IndexedFaceSet in Shape, under Transform and the grouping
 //         nodes, DEF/USE; points in world coordinates (one copy per use); other nodes skipped
-//   .dxf  ASCII DXF: 3DFACE, polyface POLYLINE/VERTEX and MESH in model space, blocks
-//         expanded where INSERT (and MINSERT's grid) places them
-// Not read: VRML Inline (other files) and the ccw flag (faces stay as written), DXF polygon-
-// mesh POLYLINEs (flag 16) and binary DXF, OFF in 4 or n dimensions and binary OFF.
+//   .dxf  ASCII DXF: 3DFACE, POLYLINE polyface and polygon meshes, MESH, in model space;
+//         blocks expanded where INSERT (and MINSERT's grid) places them
+// Not read: VRML Inline (other files) and the ccw flag (faces stay as written), binary DXF,
+// OFF in 4 or n dimensions and binary OFF.
 // The result has at least one polygon, every polygon 3 or more corners, every corner a valid
 // index into points, every point finite; polygonPlace gives the line (text formats, 1-based)
 // or byte offset (binary STL and PLY) where each polygon starts.
