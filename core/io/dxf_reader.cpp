@@ -285,7 +285,10 @@ private:
             if (g.code == 72) columns = integer(g);
         }
         const size_t vertices = soup_.points.size() - base;
-        if (rows < 0 || columns < 0 || static_cast<unsigned long long>(rows) * columns != vertices)
+        // rows <= vertices / columns first: the product of two garbage counts must not wrap.
+        if (rows < 0 || columns < 0 ||
+            (columns > 0 && static_cast<unsigned long long>(rows) > vertices / columns) ||
+            static_cast<unsigned long long>(rows) * columns != vertices)
             fail(start.line, "a polygon mesh of " + std::to_string(rows) + " x " +
                                  std::to_string(columns) + " vertices (groups 71, 72) has " +
                                  std::to_string(vertices));

@@ -861,6 +861,11 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
     expectError("mesh.dxf",
                 "  0\nSECTION\n  2\nENTITIES\n  0\nMESH\n 92\n1000000000\n 10\n0\n  0\nENDSEC\n",
                 {"line 7", "MESH vertex count 1000000000 is more than its groups hold"});
+    expectError(
+        "grid.dxf",
+        "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n16\n 71\n4294967296\n 72\n"
+        "4294967296\n  0\nSEQEND\n  0\nENDSEC\n",
+        {"line 5", "a polygon mesh of 4294967296 x 4294967296 vertices (groups 71, 72) has 0"});
     expectError("empty.dxf", "  0\nSECTION\n  2\nENTITIES\n  0\nENDSEC\n  0\nEOF\n", {"no faces"});
 }
 
