@@ -478,6 +478,9 @@ TEST_F(FacetReadersTest, PlyHeaderAndIndexErrors) {
     std::string type = ascii;
     type.replace(type.find("property float y"), 16, "property real y");
     expectError("t.ply", type, {"line 6", "unknown PLY property type \"real\""});
+    std::string keyword = ascii;
+    keyword.replace(keyword.find("comment"), 7, "remark");
+    expectError("k.ply", keyword, {"line 3", "unknown PLY header keyword \"remark\""});
     std::string noFace = ascii;
     noFace.replace(noFace.find("vertex_indices"), 14, "corner_indices");
     expectError("n.ply", noFace, {"vertex_indices or vertex_index"});
@@ -544,32 +547,34 @@ TEST_F(FacetReadersTest, VrmlNestedTransformsApplyInVrmlOrder) {
     EXPECT_EQ(soup.polygonPlace[1], 12);
 }
 
+std::string vrmlDefUseScene() {
+    return "#VRML V2.0 utf8\n"
+           "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
+           "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
+           "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
+           "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
+           "Thing { size 2 }  # an instance of the PROTO, skipped\n"
+           "DEF box Transform { children [\n"
+           "  Shape {\n"
+           "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
+           "    geometry IndexedFaceSet {\n"
+           "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
+           "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
+           "      normal Normal { vector [ 0 0 1 ] }\n"
+           "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
+           "      coordIndex [ 0 1 2 3 -1 ]\n"
+           "      texCoordIndex [ 0 1 1 0 -1 ]\n"
+           "    }\n"
+           "  }\n"
+           "  Shape { geometry Box { size 1 1 1 } }\n"
+           "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
+           "] }\n"
+           "Transform { translation 0 0 5 children USE box }\n"
+           "ROUTE a.b TO c.d\n";
+}
+
 TEST_F(FacetReadersTest, VrmlDefUseAndSkippedNodes) {
-    PolygonSoup soup =
-        read("scene.wrl",
-             "#VRML V2.0 utf8\n"
-             "PROTO Thing [ field SFFloat size 1 ] { Group { children [] } }\n"
-             "WorldInfo { title \"braces } and [ in a string \\\" and # too\" }\n"
-             "Viewpoint { position 0 0 10 orientation 0 1 0 0 description \"view\" }\n"
-             "NavigationInfo { type [ \"EXAMINE\", \"ANY\" ] headlight TRUE }\n"
-             "Thing { size 2 }  # an instance of the PROTO, skipped\n"
-             "DEF box Transform { children [\n"
-             "  Shape {\n"
-             "    appearance Appearance { material Material { diffuseColor 1 0 0 } }\n"
-             "    geometry IndexedFaceSet {\n"
-             "      solid FALSE creaseAngle 0.5 ccw TRUE\n"
-             "      coord DEF pts Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
-             "      normal Normal { vector [ 0 0 1 ] }\n"
-             "      texCoord DEF tc TextureCoordinate { point [ 0 0, 1 0 ] }\n"
-             "      coordIndex [ 0 1 2 3 -1 ]\n"
-             "      texCoordIndex [ 0 1 1 0 -1 ]\n"
-             "    }\n"
-             "  }\n"
-             "  Shape { geometry Box { size 1 1 1 } }\n"
-             "  Shape { geometry IndexedFaceSet { coord USE pts coordIndex [ 0 2 3 ] } }\n"
-             "] }\n"
-             "Transform { translation 0 0 5 children USE box }\n"
-             "ROUTE a.b TO c.d\n");
+    PolygonSoup soup = read("scene.wrl", vrmlDefUseScene());
     // The box twice (the second 5 up), each with a quad and a triangle on the shared points.
     ASSERT_EQ(soup.polygonCount(), 4u);
     EXPECT_EQ(polygon(soup, 0).size(), 4u);
@@ -613,7 +618,7 @@ TEST_F(FacetReadersTest, VrmlUseExplosionIsRefused) {
     for (int k = 1; k <= 40; ++k)
         text += "DEF g" + std::to_string(k) + " Group { children [ USE g" + std::to_string(k - 1) +
                 " USE g" + std::to_string(k - 1) + " ] }\n";
-    expectError("boom.wrl", text, {"more than 50000000 points and corners"});
+    expectError("boom.wrl", text, {"with every USE copied, would have more than"});
     std::string deep = "#VRML V2.0 utf8\n";
     for (int k = 0; k < 100000; ++k) deep += "Group { children [ ";
     expectError("deep.wrl", deep, {"nested more than"});
@@ -664,6 +669,32 @@ protected:
         return -1;
     }
 
+    // Faces ezdxf wrote beside `file`, one a line, 4 corners (a triangle repeats its third).
+    static std::vector<std::vector<Vec3>> expectedFaces(const std::string& file) {
+        std::vector<std::vector<Vec3>> expected;
+        std::ifstream in(file + ".expected");
+        for (std::string line; std::getline(in, line);) {
+            std::istringstream values(line);
+            std::vector<Vec3> face(4);
+            for (Vec3& p : face) values >> p.x() >> p.y() >> p.z();
+            if (face[3] == face[2]) face.pop_back();
+            expected.push_back(face);
+        }
+        return expected;
+    }
+
+    static void expectFaces(const PolygonSoup& soup,
+                            const std::vector<std::vector<Vec3>>& expected) {
+        const std::vector<std::vector<Vec3>> read = polygonPoints(soup);
+        ASSERT_EQ(read.size(), expected.size());
+        for (size_t k = 0; k < read.size(); ++k) {
+            ASSERT_EQ(read[k].size(), expected[k].size()) << "face " << k;
+            for (size_t c = 0; c < read[k].size(); ++c)
+                EXPECT_LT((read[k][c] - expected[k][c]).norm(), 1e-9)
+                    << "face " << k << " corner " << c;
+        }
+    }
+
     // How many polyface coordinate vertices (flags 64 | 128) the file holds.
     static size_t coordinateVertices(const std::string& file) {
         std::ifstream in(file);
@@ -683,13 +714,15 @@ TEST_F(DxfTest, CubeOf3dFacesWithTrianglesWhenTheFourthCornerRepeats) {
                        "for q in quads:\n    msp.add_3dface([pts[i] for i in q])\n"
                        "msp.add_3dface([pts[0], pts[1], pts[2]])\n"
                        "blk = doc.blocks.new(name='B')\nblk.add_3dface([pts[0], pts[1], pts[5]])\n"
+                       "doc.layout('Layout1').add_3dface([(9, 9, 9), (8, 9, 9), (8, 8, 9)])\n"
                        "msp.add_blockref('B', (5, 5, 5))\nmsp.add_line((0, 0, 0), (1, 1, 1))\n");
     PolygonSoup soup = readPolygonSoup(file);
     EXPECT_EQ(soup.format, "DXF");
     std::vector<std::vector<Vec3>> expected = cubeQuadPoints();
     expected.push_back({kCubePoints[0], kCubePoints[1], kCubePoints[2]});
-    EXPECT_EQ(polygonPoints(soup), expected);  // the block's face is not in model space
-    EXPECT_EQ(soup.points.size(), 27u);
+    expected.push_back({{5, 5, 5}, {6, 5, 5}, {6, 5, 6}});  // the block's face where inserted
+    EXPECT_EQ(polygonPoints(soup), expected);
+    EXPECT_EQ(soup.points.size(), 30u);
     EXPECT_EQ(soup.polygonPlace[0], firstEntityLine(file, "3DFACE"));
     EXPECT_GT(soup.polygonPlace[1], soup.polygonPlace[0]);
 }
@@ -720,6 +753,90 @@ TEST_F(DxfTest, MeshEntityCube) {
     expectSoup(soup, kCubePoints, kCubeQuads);
 }
 
+// ezdxf expands the INSERTs itself (virtual_entities, multi_insert) and writes the faces it
+// gets beside the drawing: the reader must place every block where ezdxf does.
+TEST_F(DxfTest, InsertsPlaceBlocksWhereEzdxfDoes) {
+    const std::string file = writeWithEzdxf(
+        "insert.dxf",
+        "blk = doc.blocks.new(name='CUBE', base_point=(0.5, 0.5, 0))\n"
+        "for q in quads:\n    blk.add_3dface([pts[i] for i in q])\n"
+        "two = doc.blocks.new(name='TWO')\n"
+        "two.add_blockref('CUBE', (3, 0, 0), dxfattribs={'rotation': 90})\n"
+        "two.add_3dface([(0, 0, 0), (1, 0, 0), (0, 1, 0)])\n"
+        "msp.add_blockref('CUBE', (10, 0, 0), dxfattribs={'xscale': 2, 'yscale': 1, 'zscale': 0.5, "
+        "'rotation': 30})\n"
+        "msp.add_blockref('CUBE', (0, 5, 0), dxfattribs={'extrusion': (0.3, 0.4, 0.866)})\n"
+        "grid = msp.add_blockref('CUBE', (0, 0, 7), dxfattribs={'rotation': 45})\n"
+        "grid.grid(size=(2, 3), spacing=(4, 5))\n"
+        "msp.add_blockref('TWO', (0, 0, -4), dxfattribs={'xscale': 1.5, 'yscale': 1.5, 'zscale': "
+        "1.5})\n"
+        "def faces(e):\n"
+        "    if e.dxftype() == '3DFACE':\n"
+        "        yield [e.dxf.vtx0, e.dxf.vtx1, e.dxf.vtx2, e.dxf.vtx3]\n"
+        "    elif e.dxftype() == 'INSERT':\n"
+        "        for one in (e.multi_insert() if e.mcount > 1 else [e]):\n"
+        "            for v in one.virtual_entities():\n"
+        "                yield from faces(v)\n"
+        "with open(sys.argv[1] + '.expected', 'w') as out:\n"
+        "    for e in msp:\n"
+        "        for f in faces(e):\n"
+        "            out.write(' '.join(repr(c) for p in f for c in p) + '\\n')\n");
+    const std::vector<std::vector<Vec3>> expected = expectedFaces(file);
+    ASSERT_EQ(expected.size(), 6u + 6u + 6u * 6u + 7u);  // a grid of 2 x 3, a block in a block
+    expectFaces(readPolygonSoup(file), expected);
+}
+
+// ezdxf's MeshBuilder.from_polyface gives the faces of an open polygon mesh.
+TEST_F(DxfTest, PolygonMeshGridsLikeEzdxf) {
+    const std::string file =
+        writeWithEzdxf("grid.dxf",
+                       "grid = msp.add_polymesh(size=(3, 4))\n"
+                       "closed = msp.add_polymesh(size=(3, 4))\nclosed.close(False, True)  # in N\n"
+                       "for mesh in (grid, closed):\n"
+                       "    for m in range(3):\n"
+                       "        for n in range(4):\n"
+                       "            mesh.set_mesh_vertex((m, n), (n, m, 0.25 * m * n))\n"
+                       "from ezdxf.render import MeshBuilder\n"
+                       "with open(sys.argv[1] + '.expected', 'w') as out:\n"
+                       "    for f in MeshBuilder.from_polyface(grid).faces_as_vertices():\n"
+                       "        out.write(' '.join(repr(c) for p in f for c in p) + '\\n')\n");
+    const PolygonSoup soup = readPolygonSoup(file);
+    ASSERT_EQ(soup.polygonCount(), 6u + 8u);  // the second wraps around in N: 2 x 4 quads
+    EXPECT_EQ(soup.points.size(), 24u);
+    PolygonSoup first = soup;
+    first.offsets.resize(7);
+    first.polygonPlace.resize(6);
+    expectFaces(first, expectedFaces(file));
+    // The last quad of the closed mesh joins column 3 to column 0: (1,3) (1,0) (2,0) (2,3).
+    EXPECT_EQ(polygon(soup, 13), (std::vector<int>{12 + 7, 12 + 4, 12 + 8, 12 + 11}));
+}
+
+TEST_F(DxfTest, BadInsertsFail) {
+    const std::string blocks =
+        "  0\nSECTION\n  2\nBLOCKS\n  0\nBLOCK\n  2\nA\n  0\nINSERT\n  2\nA\n"
+        "  0\nENDBLK\n  0\nENDSEC\n";
+    const std::string face = "  0\n3DFACE\n 10\n0\n 11\n1\n 22\n1\n";
+    expectError("self.dxf",
+                blocks + "  0\nSECTION\n  2\nENTITIES\n  0\nINSERT\n  2\nA\n" + face +
+                    "  0\nENDSEC\n  0\nEOF\n",
+                {"line 9", "the block \"A\" inserts itself"});
+    expectError("unknown.dxf",
+                "  0\nSECTION\n  2\nENTITIES\n" + face + "  0\nINSERT\n  2\nB\n  0\nENDSEC\n",
+                {"line 13", "INSERT of the block \"B\", which BLOCKS does not define"});
+    // 12 nested blocks of 10 x 10 copies each: 10^24 faces.
+    std::string nested =
+        "  0\nSECTION\n  2\nBLOCKS\n  0\nBLOCK\n  2\nB0\n" + face + "  0\nENDBLK\n";
+    for (int k = 1; k <= 12; ++k) {
+        nested += "  0\nBLOCK\n  2\nB" + std::to_string(k) + "\n  0\nINSERT\n  2\nB" +
+                  std::to_string(k - 1) + "\n 70\n10\n 71\n10\n  0\nENDBLK\n";
+    }
+    expectError("boom.dxf",
+                nested +
+                    "  0\nENDSEC\n  0\nSECTION\n  2\nENTITIES\n  0\nINSERT\n  2\nB12\n"
+                    "  0\nENDSEC\n",
+                {"with every INSERT expanded, would hold more than"});
+}
+
 TEST_F(DxfTest, BinaryAndBadDxfFail) {
     expectError("bin.dxf", std::string("AutoCAD Binary DXF\r\n\x1a\0\0\0", 25),
                 {"binary DXF is not supported"});
@@ -727,7 +844,7 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
     expectError("nan.dxf", head + "nan\n  0\nENDSEC\n  0\nEOF\n",
                 {"line 8", "coordinate \"nan\" (group 10) is not a finite"});
     expectError("code.dxf", head + "0\nten\nx\n", {"line 9", "expected a group code", "\"ten\""});
-    expectError("open.dxf", head + "0\n", {"line 3", "the ENTITIES section has no ENDSEC"});
+    expectError("open.dxf", head + "0\n", {"line 1", "the ENTITIES section has no ENDSEC"});
     const std::string polyface =
         "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n64\n"
         "  0\nVERTEX\n 10\n0\n 20\n0\n 30\n0\n 70\n192\n  0\nVERTEX\n 10\n1\n 20\n0\n 30\n0\n "
@@ -744,6 +861,11 @@ TEST_F(DxfTest, BinaryAndBadDxfFail) {
     expectError("mesh.dxf",
                 "  0\nSECTION\n  2\nENTITIES\n  0\nMESH\n 92\n1000000000\n 10\n0\n  0\nENDSEC\n",
                 {"line 7", "MESH vertex count 1000000000 is more than its groups hold"});
+    expectError(
+        "grid.dxf",
+        "  0\nSECTION\n  2\nENTITIES\n  0\nPOLYLINE\n 70\n16\n 71\n4294967296\n 72\n"
+        "4294967296\n  0\nSEQEND\n  0\nENDSEC\n",
+        {"line 5", "a polygon mesh of 4294967296 x 4294967296 vertices (groups 71, 72) has 0"});
     expectError("empty.dxf", "  0\nSECTION\n  2\nENTITIES\n  0\nENDSEC\n  0\nEOF\n", {"no faces"});
 }
 
@@ -794,6 +916,31 @@ std::string mutate(const std::string& good, std::mt19937& random) {
     return bad;
 }
 
+// A small DXF of every kind of facet entity, blocks and inserts, for the mutation test.
+std::string smallDxf() {
+    auto groups = [](std::initializer_list<std::pair<int, const char*>> list) {
+        std::string out;
+        for (const auto& [code, value] : list) out += std::to_string(code) + "\n" + value + "\n";
+        return out;
+    };
+    return groups({{0, "SECTION"}, {2, "BLOCKS"}, {0, "BLOCK"},   {2, "T"},        {10, "1"},
+                   {20, "0"},      {30, "0"},     {0, "3DFACE"},  {10, "0"},       {20, "0"},
+                   {30, "0"},      {11, "1"},     {21, "0"},      {31, "0"},       {12, "1"},
+                   {22, "1"},      {32, "0"},     {13, "1"},      {23, "1"},       {33, "0"},
+                   {0, "ENDBLK"},  {0, "ENDSEC"}, {0, "SECTION"}, {2, "ENTITIES"}, {0, "INSERT"},
+                   {2, "T"},       {10, "5"},     {20, "0"},      {30, "0"},       {41, "2"},
+                   {50, "30"},     {70, "2"},     {71, "2"},      {44, "3"},       {45, "3"},
+                   {210, "0"},     {220, "0.6"},  {230, "0.8"},   {0, "POLYLINE"}, {70, "64"},
+                   {0, "VERTEX"},  {10, "0"},     {20, "0"},      {30, "0"},       {70, "192"},
+                   {0, "VERTEX"},  {10, "1"},     {20, "0"},      {30, "0"},       {70, "192"},
+                   {0, "VERTEX"},  {10, "0"},     {20, "1"},      {30, "0"},       {70, "192"},
+                   {0, "VERTEX"},  {70, "128"},   {71, "1"},      {72, "-2"},      {73, "3"},
+                   {74, "0"},      {0, "SEQEND"}, {0, "MESH"},    {92, "3"},       {10, "0"},
+                   {20, "0"},      {30, "1"},     {10, "1"},      {20, "0"},       {30, "1"},
+                   {10, "0"},      {20, "1"},     {30, "1"},      {93, "4"},       {90, "3"},
+                   {90, "0"},      {90, "1"},     {90, "2"},      {0, "ENDSEC"},   {0, "EOF"}});
+}
+
 class FacetMutationTest : public DxfTest {};
 
 TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
@@ -807,6 +954,8 @@ TEST_F(FacetMutationTest, DamagedFilesGiveAValidSoupOrAMeshIoError) {
         {"g.ply", cubePlyBinary(false, false, true)},
         {"h.ply", cubePlyBinary(true, true, false)},
         {"i.wrl", vrmlCube()},
+        {"k.wrl", vrmlDefUseScene()},
+        {"l.dxf", smallDxf()},
     };
     const std::string dxf = writeWithEzdxf(
         "src.dxf",
