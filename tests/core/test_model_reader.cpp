@@ -66,8 +66,8 @@ TEST(ModelReader, EveryKindNameMapsBothWays) {
     EXPECT_EQ(kindName(ExtrudeDirection::In), "in");
     EXPECT_EQ(kindFromName<ExtrudeDirection>("out"), ExtrudeDirection::Out);
     EXPECT_FALSE(kindFromName<CurveKind>("helix"));
-    EXPECT_EQ(kindNameList<SurfaceKind>(), "coons, plane, cylinder, cone, sphere, torus, nurbs");
-    EXPECT_EQ(operationNameList(), "intersect, remove_region, set_attributes, extrude");
+    EXPECT_EQ(kindNameList<SurfaceKind>(), "coons, plane, cylinder, cone, sphere, torus, nurbs, mesh");
+    EXPECT_EQ(operationNameList(), "intersect, remove_region, keep_region, set_attributes, extrude, boolean");
     EXPECT_EQ(operationName(OperationSpec(SetAttributesSpec{})), "set_attributes");
 }
 
