@@ -26,29 +26,56 @@ Vec2 project(const Vec3& p, int axis) {
 // The sign of orient3d(a, b, c, d) when floating point alone certifies it, else kUnknown. Meshes
 // made of planar quads (any tessellated surface of revolution) give many nearly coplanar corner
 // quadruples whose exact sign costs microseconds; the tests below look at the certain signs
-// first and ask orient3d() (exact) only for the ones still needed. The bound is the same kind
-// as predicates.cpp's (errors <= 7u of the permanent without underflow or overflow), with margin.
+// first and ask orient3d() (exact) only for the ones still needed.
+//
+// QuickPlane keeps the plane of a b c (n = (b - a) x (c - a) and the sums of the absolute
+// products behind each component, N), so each point costs a dot product: det = n . (d - a) and
+// the permanent of the determinant (the same whichever row it is expanded along) is
+// N . |d - a|. With every coordinate difference at most H = 2^300 in magnitude nothing
+// overflows, and the rounding error is at most about 8u of the permanent plus, for underflowing
+// products, a few H 2^-1075 < 2^-770 in absolute terms; the bound below has margin on both.
 constexpr int kUnknown = 2;
 
-int quickOrient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-    const Vec3 u = b - a, v = c - a, w = d - a;
-    constexpr double lo = 0x1p-300, hi = 0x1p300;
-    for (const Vec3* x : {&u, &v, &w})
-        for (int k = 0; k < 3; ++k) {
-            const double m = std::fabs((*x)[k]);
-            if (m != 0.0 && (m < lo || m > hi || !(m == m))) return kUnknown;
+struct QuickPlane {
+    Vec3 origin, n, absSums;
+    bool usable = false;
+    bool m_noTiny = false;
+    QuickPlane(const Vec3& a, const Vec3& b, const Vec3& c) : origin(a) {
+        const Vec3 u = b - a, v = c - a;
+        usable = u.cwiseAbs().maxCoeff() <= kLimit && v.cwiseAbs().maxCoeff() <= kLimit;
+        m_noTiny = noTinyDifference(u) && noTinyDifference(v);
+        n = u.cross(v);
+        absSums = Vec3(std::fabs(u.y() * v.z()) + std::fabs(u.z() * v.y()),
+                       std::fabs(u.z() * v.x()) + std::fabs(u.x() * v.z()),
+                       std::fabs(u.x() * v.y()) + std::fabs(u.y() * v.x()));
+    }
+    int side(const Vec3& d) const {
+        const Vec3 w = d - origin;
+        if (!usable || !(w.cwiseAbs().maxCoeff() <= kLimit)) return kUnknown;  // NaN too
+        const double det = n.dot(w);
+        const double permanent = absSums.dot(w.cwiseAbs());
+        const double bound = 12.0 * 0x1p-53 * permanent + 0x1p-760;
+        if (det > bound) return 1;
+        if (-det > bound) return -1;
+        // Every product zero, and none by underflow: the determinant is exactly zero (a flat
+        // face of an axis-aligned model, and its coplanar neighbours).
+        if (permanent == 0.0 && noTinyDifference(w)) {
+            return m_noTiny ? 0 : kUnknown;
         }
-    const double m1a = v.y() * w.z(), m1b = v.z() * w.y();
-    const double m2a = v.z() * w.x(), m2b = v.x() * w.z();
-    const double m3a = v.x() * w.y(), m3b = v.y() * w.x();
-    const double det = u.x() * (m1a - m1b) + u.y() * (m2a - m2b) + u.z() * (m3a - m3b);
-    const double permanent = std::fabs(u.x()) * (std::fabs(m1a) + std::fabs(m1b)) +
-                             std::fabs(u.y()) * (std::fabs(m2a) + std::fabs(m2b)) +
-                             std::fabs(u.z()) * (std::fabs(m3a) + std::fabs(m3b));
-    const double bound = 12.0 * 0x1p-53 * permanent;
-    if (det > bound) return 1;
-    if (-det > bound) return -1;
-    return permanent == 0.0 ? 0 : kUnknown;
+        return kUnknown;
+    }
+    static bool noTinyDifference(const Vec3& x) {
+        for (int k = 0; k < 3; ++k) {
+            const double m = std::fabs(x[k]);
+            if (m != 0.0 && m < 0x1p-300) return false;
+        }
+        return true;
+    }
+    static constexpr double kLimit = 0x1p300;
+};
+
+int quickOrient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    return QuickPlane(a, b, c).side(d);
 }
 
 // Both signs known and equal, nonzero: the two points are strictly on one side.
@@ -150,10 +177,11 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
                         const Vec3& b1, const Vec3& b2) {
     const std::array<Vec3, 3> a{a0, a1, a2}, b{b0, b1, b2};
     std::array<int, 3> sb{}, sa{};  // sides of b's corners of a's plane, and of a's of b's
-    for (int i = 0; i < 3; ++i) sb[i] = quickOrient3d(a0, a1, a2, b[i]);
+    const QuickPlane planeA(a0, a1, a2), planeB(b0, b1, b2);
+    for (int i = 0; i < 3; ++i) sb[i] = planeA.side(b[i]);
     if (allSameStrictSign(sb) && sb[0] != kUnknown && sb[1] != kUnknown && sb[2] != kUnknown)
         return false;
-    for (int i = 0; i < 3; ++i) sa[i] = quickOrient3d(b0, b1, b2, a[i]);
+    for (int i = 0; i < 3; ++i) sa[i] = planeB.side(a[i]);
     if (allSameStrictSign(sa) && sa[0] != kUnknown && sa[1] != kUnknown && sa[2] != kUnknown)
         return false;
     for (int i = 0; i < 3; ++i) {
@@ -178,9 +206,11 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
 // one lies on the other).
 bool trianglesIntersectBesidesVertex(const Vec3& v, const Vec3& a1, const Vec3& a2, const Vec3& b1,
                                      const Vec3& b2) {
-    int sb1 = quickOrient3d(v, a1, a2, b1), sb2 = quickOrient3d(v, a1, a2, b2);
+    const QuickPlane planeA(v, a1, a2);
+    int sb1 = planeA.side(b1), sb2 = planeA.side(b2);
     if (surelyOneSide(sb1, sb2)) return false;  // b touches a's plane only at v
-    int sa1 = quickOrient3d(v, b1, b2, a1), sa2 = quickOrient3d(v, b1, b2, a2);
+    const QuickPlane planeB(v, b1, b2);
+    int sa1 = planeB.side(a1), sa2 = planeB.side(a2);
     if (surelyOneSide(sa1, sa2)) return false;
     if (sb1 == kUnknown) sb1 = orient3d(v, a1, a2, b1);
     if (sb2 == kUnknown) sb2 = orient3d(v, a1, a2, b2);

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -56,6 +57,13 @@ PolygonSoup stlSphere(long triangles) {
     return soup;
 }
 
+// Processor time of this process: on a shared machine it varies less than the wall clock.
+double cpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 std::vector<long> parseSizes(const char* text) {
     std::vector<long> sizes;
     std::stringstream in(text);
@@ -75,8 +83,8 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--runs")) runs = std::max(1, std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--tolerance")) tolerance = std::atof(argv[i + 1]);
     }
-    std::printf("%10s %8s %8s %8s %8s %8s %8s %8s %8s %9s %6s\n", "triangles", "check", "weld",
-                "split", "clean", "topology", "selfint", "total", "vertices", "peak MB", "ok");
+    std::printf("%10s %8s %8s %8s %8s %8s %8s %8s %8s %8s %9s %6s\n", "triangles", "check", "weld",
+                "split", "clean", "topology", "selfint", "total", "cpu", "vertices", "peak MB", "ok");
     for (long size : sizes) {
         const PolygonSoup soup = stlSphere(size);
         std::vector<FacetRepairTimings> t(static_cast<std::size_t>(runs));
@@ -84,7 +92,12 @@ int main(int argc, char** argv) {
         bench::resetPeak();
         const double before = bench::statusBytes("VmHWM");
         RepairedFacets r;
-        for (int k = 0; k < runs; ++k) r = repairFacets(soup, tolerance, &t[std::size_t(k)]);
+        std::vector<double> cpu;
+        for (int k = 0; k < runs; ++k) {
+            const double c0 = cpuSeconds();
+            r = repairFacets(soup, tolerance, &t[std::size_t(k)]);
+            cpu.push_back(cpuSeconds() - c0);
+        }
         const double peak = bench::statusBytes("VmHWM");
         auto med = [&](double FacetRepairTimings::*field) {
             std::vector<double> v;
@@ -92,11 +105,11 @@ int main(int argc, char** argv) {
             return bench::median(v) * 1e3;
         };
         const bool ok = r.report.closed && r.report.selfIntersections == 0 && r.report.components == 1;
-        std::printf("%10zu %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %8zu %9.0f %6s\n",
+        std::printf("%10zu %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %8zu %9.0f %6s\n",
                     soup.polygonCount(), med(&FacetRepairTimings::check), med(&FacetRepairTimings::weld),
                     med(&FacetRepairTimings::split), med(&FacetRepairTimings::clean),
                     med(&FacetRepairTimings::topology), med(&FacetRepairTimings::selfIntersections),
-                    med(&FacetRepairTimings::total), r.mesh.points.size(),
+                    med(&FacetRepairTimings::total), bench::median(cpu) * 1e3, r.mesh.points.size(),
                     before < 0 ? -1.0 : peak / 1048576.0, ok ? "yes" : "NO");
         if (!ok) return 1;
     }

@@ -9,6 +9,7 @@
 #include "mesh/internal/self_intersections.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -117,10 +118,20 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
             for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
                 for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) visit(c);
     };
+    // Faces in file order are usually near their predecessors: a small direct-mapped cache of
+    // recent cells saves most probes of the (large, randomly accessed) table.
+    std::array<int, 8192> recent;
+    recent.fill(-1);
     for (std::size_t f = 0; f < boxes.size(); ++f) {
         forEachCell(f, [&](const Cell& c) {
-            const int id = table.findOrInsert(cellHash(c), int(out.cells.size()),
-                                              [&](int k) { return sameCell(out.cells[std::size_t(k)], c); });
+            const std::uint64_t hash = cellHash(c);
+            int& cached = recent[mixBits(hash) >> 51];
+            int id = cached;
+            if (id < 0 || !sameCell(out.cells[std::size_t(id)], c)) {
+                id = table.findOrInsert(hash, int(out.cells.size()),
+                                        [&](int k) { return sameCell(out.cells[std::size_t(k)], c); });
+                cached = id;
+            }
             if (id == int(out.cells.size())) out.cells.push_back(c), count.push_back(0);
             ++count[std::size_t(id)];
             cellOfIncidence.push_back(id);
