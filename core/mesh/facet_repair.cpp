@@ -12,7 +12,6 @@
 #include "geometry/predicates.h"
 #include "geometry/stopwatch.h"
 #include "mesh/internal/facet_topology.h"
-#include "mesh/internal/id_hash_table.h"
 #include "mesh/internal/point_weld.h"
 #include "mesh/internal/polygon_split.h"
 #include "mesh/internal/self_intersections.h"
@@ -125,11 +124,9 @@ bool zeroArea(const Vec3& a, const Vec3& b, const Vec3& c) {
     return true;
 }
 
-// Step 4: degenerate triangles, then duplicates, removed in place (order kept).
-void dropDegenerateAndDuplicates(Work& w) {
+// Step 4a: degenerate triangles removed in place (order kept).
+void dropDegenerate(Work& w) {
     const std::vector<Vec3>& pts = w.soup.points;
-    internal::IdHashTable seen(w.triangles.size());
-    std::vector<Triangle> sorted(w.triangles.size());
     std::size_t kept = 0;
     for (std::size_t f = 0; f < w.triangles.size(); ++f) {
         const Triangle t = w.triangles[f];
@@ -142,25 +139,60 @@ void dropDegenerateAndDuplicates(Work& w) {
                        meanOf(soup.points, corners, soup.offsets[k + 1] - soup.offsets[k]), int(k));
             continue;
         }
-        const Vec3 centre = (pts[std::size_t(t[0])] + pts[std::size_t(t[1])] + pts[std::size_t(t[2])]) / 3.0;
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
-            zeroArea(pts[std::size_t(t[0])], pts[std::size_t(t[1])], pts[std::size_t(t[2])])) {
+        const Vec3 &a = pts[std::size_t(t[0])], &b = pts[std::size_t(t[1])], &c = pts[std::size_t(t[2])];
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || zeroArea(a, b, c)) {
             ++w.report.degenerateFacesDropped;
-            w.addPlace(w.report.degenerateFacePlaces, centre, w.source[f]);
-            continue;
-        }
-        Triangle key = t;
-        std::sort(key.begin(), key.end());
-        sorted[kept] = key;
-        const std::uint64_t hash = std::uint64_t(key[0]) ^
-                                   internal::mixBits(std::uint64_t(key[1]) ^ internal::mixBits(std::uint64_t(key[2])));
-        if (seen.findOrInsert(hash, int(kept), [&](int g) { return sorted[std::size_t(g)] == key; }) !=
-            int(kept)) {
-            ++w.report.duplicateFacesDropped;
-            w.addPlace(w.report.duplicateFacePlaces, centre, w.source[f]);
+            w.addPlace(w.report.degenerateFacePlaces, (a + b + c) / 3.0, w.source[f]);
             continue;
         }
         w.triangles[kept] = t;
+        w.source[kept] = w.source[f];
+        ++kept;
+    }
+    w.triangles.resize(kept);
+    w.source.resize(kept);
+}
+
+// Step 4b, on compacted vertex indices: duplicates share their lowest vertex, so faces are
+// bucketed by it (a counting sort, which keeps file order within a bucket and touches memory
+// in the mesh's own order, unlike a hash table) and each bucket sorted by the vertex triple.
+void dropDuplicates(Work& w, const std::vector<Vec3>& points) {
+    const std::size_t n = w.triangles.size();
+    std::vector<int> offsets(points.size() + 1, 0);
+    auto sortedOf = [&](std::size_t f) {
+        Triangle key = w.triangles[f];
+        std::sort(key.begin(), key.end());
+        return key;
+    };
+    for (std::size_t f = 0; f < n; ++f) ++offsets[std::size_t(sortedOf(f)[0]) + 1];
+    for (std::size_t v = 0; v < points.size(); ++v) offsets[v + 1] += offsets[v];
+    std::vector<std::pair<Triangle, int>> bucketed(n);
+    {
+        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+        for (std::size_t f = 0; f < n; ++f) {
+            const Triangle key = sortedOf(f);
+            bucketed[std::size_t(fill[std::size_t(key[0])]++)] = {key, int(f)};
+        }
+    }
+    std::vector<std::uint8_t> duplicate(n, 0);
+    for (std::size_t v = 0; v < points.size(); ++v) {
+        const auto begin = bucketed.begin() + offsets[v], end = bucketed.begin() + offsets[v + 1];
+        if (end - begin < 2) continue;
+        std::sort(begin, end);  // by triple, then by face: the first of equal triples is kept
+        for (auto it = begin + 1; it != end; ++it)
+            if (it->first == (it - 1)->first) duplicate[std::size_t(it->second)] = 1;
+    }
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+        if (duplicate[f]) {
+            const Triangle& t = w.triangles[f];
+            ++w.report.duplicateFacesDropped;
+            w.addPlace(w.report.duplicateFacePlaces,
+                       (points[std::size_t(t[0])] + points[std::size_t(t[1])] + points[std::size_t(t[2])]) / 3.0,
+                       w.source[f]);
+            continue;
+        }
+        w.triangles[kept] = w.triangles[f];
         w.source[kept] = w.source[f];
         ++kept;
     }
@@ -312,8 +344,9 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
     lap(t.weld);
     splitPolygons(w);
     lap(t.split);
-    dropDegenerateAndDuplicates(w);
+    dropDegenerate(w);
     out.mesh.points = compactPoints(w);
+    dropDuplicates(w, out.mesh.points);
     out.mesh.triangles = std::move(w.triangles);
     lap(t.clean);
     analyse(w, out.mesh, t, lap);

@@ -84,10 +84,21 @@ std::vector<int> weldPoints(const std::vector<Vec3>& points, double tolerance) {
     const std::size_t n = points.size();
     std::vector<int> rep(n);
     {
+        // The copies of a point in an STL-like soup come from faces near each other in the file:
+        // a small direct-mapped cache of recent first copies answers most lookups without
+        // touching the large table (whose accesses are all cache misses).
         IdHashTable exact(n);
+        std::vector<int> recent(1 << 14, -1);
         for (std::size_t i = 0; i < n; ++i) {
             const Vec3& p = points[i];
-            rep[i] = exact.findOrInsert(pointHash(p), int(i), [&](int r) { return points[r] == p; });
+            const std::uint64_t hash = pointHash(p);
+            int& cached = recent[std::size_t(mixBits(hash) >> 50)];
+            if (cached >= 0 && points[std::size_t(cached)] == p) {
+                rep[i] = cached;
+                continue;
+            }
+            rep[i] = exact.findOrInsert(hash, int(i), [&](int r) { return points[std::size_t(r)] == p; });
+            cached = rep[i];
         }
     }
     if (tolerance > 0.0) {
