@@ -11,6 +11,7 @@
 #include "geometry/predicates.h"
 #include "mesh/facet_repair.h"
 #include "mesh/internal/point_weld.h"
+#include "mesh/internal/self_intersections.h"
 
 namespace shellforge {
 namespace {
@@ -93,6 +94,22 @@ void expectCleanMesh(const RepairedFacets& r, const PolygonSoup& soup) {
         ASSERT_TRUE(seen.insert(t).second) << "duplicate face " << f;
         ASSERT_TRUE(r.triangleSource[f] >= 0 && std::size_t(r.triangleSource[f]) < soup.polygonCount());
     }
+}
+
+// Where no component is non-orientable, the two faces of every two-face edge run it in
+// opposite directions.
+void expectConsistentWhereOrientable(const RepairedFacets& r) {
+    if (r.report.nonOrientableComponents > 0) return;
+    std::map<std::pair<int, int>, std::vector<int>> faces;  // undirected edge -> +1/-1 per face
+    for (const auto& t : r.mesh.triangles)
+        for (int i = 0; i < 3; ++i) {
+            const int a = t[i], b = t[(i + 1) % 3];
+            faces[{std::min(a, b), std::max(a, b)}].push_back(a < b ? 1 : -1);
+        }
+    for (const auto& [edge, dirs] : faces)
+        if (dirs.size() == 2) {
+            ASSERT_EQ(dirs[0] + dirs[1], 0) << edge.first << " " << edge.second;
+        }
 }
 
 TEST(FacetRepair, StlCubeWeldsToEightVerticesAndUnitVolume) {
@@ -334,6 +351,26 @@ TEST(FacetRepair, CleanSphereIsClosedWithoutIntersections) {
     expectConsistentOrientation(r.mesh);
 }
 
+// A triangle far larger than the others (left out of the grid, found through the R-tree)
+// slicing a fine sphere: it crosses exactly the faces a test of every pair finds.
+TEST(FacetRepair, LargeFaceThroughAFineSphere) {
+    auto polygons = sphereTriangles(20, 40, 1.0);
+    polygons.push_back({{-5, -5, 0.1}, {5, -5, 0.13}, {0, 5, 0.07}});
+    const RepairedFacets r = repairFacets(unweldedSoup(polygons), 0.0);
+    int brute = 0;
+    const auto& tris = r.mesh.triangles;
+    for (std::size_t f = 0; f < tris.size(); ++f)
+        for (std::size_t g = f + 1; g < tris.size(); ++g)
+            brute += internal::facesIntersect(r.mesh.points, tris[f], tris[g]);
+    EXPECT_GT(brute, 40);  // at least once round the sphere
+    EXPECT_EQ(r.report.selfIntersections, brute);
+    for (const FacetDefect& d : r.report.selfIntersectionPlaces) {
+        EXPECT_NEAR(d.point.norm(), 1.0, 0.01);
+        EXPECT_GE(d.filePlace, 1);
+    }
+    EXPECT_EQ(r.report.components, 2);
+}
+
 TEST(FacetRepair, WeldToleranceMergesCloseButNotFarPoints) {
     const Polygon a{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     auto shifted = [](double d) { return Polygon{Vec3(1 + d, 0, 0), Vec3(1, 1 + d, 0), Vec3(0, 1, d)}; };
@@ -473,6 +510,13 @@ TEST(FacetRepair, RandomSoupsGiveCleanMeshes) {
         const double tolerance = std::array<double, 3>{0.0, 1e-3, 0.4}[trial % 3];
         const RepairedFacets r = repairFacets(soup, tolerance);
         expectCleanMesh(r, soup);
+        expectConsistentWhereOrientable(r);
+        // The grid finds exactly the pairs a test of every pair finds.
+        int brute = 0;
+        for (std::size_t f = 0; f < r.mesh.triangles.size(); ++f)
+            for (std::size_t g = f + 1; g < r.mesh.triangles.size(); ++g)
+                brute += internal::facesIntersect(r.mesh.points, r.mesh.triangles[f], r.mesh.triangles[g]);
+        ASSERT_EQ(r.report.selfIntersections, brute) << trial;
         const RepairedFacets again = repairFacets(soup, tolerance);
         ASSERT_EQ(again.mesh.triangles, r.mesh.triangles);
         ASSERT_EQ(again.report.selfIntersections, r.report.selfIntersections);
