@@ -19,9 +19,7 @@ namespace {
 
 // Projection dropping coordinate `axis`, keeping the other two in cyclic order (y z, z x, x y), so
 // a triangle whose normal has a positive component along `axis` stays counter-clockwise.
-Vec2 project(const Vec3& p, int axis) {
-    return Vec2(p[(axis + 1) % 3], p[(axis + 2) % 3]);
-}
+Vec2 project(const Vec3& p, int axis) { return Vec2(p[(axis + 1) % 3], p[(axis + 2) % 3]); }
 
 // The sign of orient3d(a, b, c, d) when floating point alone certifies it, else kUnknown. Meshes
 // made of planar quads (any tessellated surface of revolution) give many nearly coplanar corner
@@ -39,11 +37,11 @@ constexpr int kUnknown = 2;
 struct QuickPlane {
     Vec3 origin, n, absSums;
     bool usable = false;
-    bool m_noTiny = false;
+    bool noTiny = false;
     QuickPlane(const Vec3& a, const Vec3& b, const Vec3& c) : origin(a) {
         const Vec3 u = b - a, v = c - a;
         usable = u.cwiseAbs().maxCoeff() <= kLimit && v.cwiseAbs().maxCoeff() <= kLimit;
-        m_noTiny = noTinyDifference(u) && noTinyDifference(v);
+        noTiny = noTinyDifference(u) && noTinyDifference(v);
         n = u.cross(v);
         absSums = Vec3(std::fabs(u.y() * v.z()) + std::fabs(u.z() * v.y()),
                        std::fabs(u.z() * v.x()) + std::fabs(u.x() * v.z()),
@@ -60,7 +58,7 @@ struct QuickPlane {
         // Every product zero, and none by underflow: the determinant is exactly zero (a flat
         // face of an axis-aligned model, and its coplanar neighbours).
         if (permanent == 0.0 && noTinyDifference(w)) {
-            return m_noTiny ? 0 : kUnknown;
+            return noTiny ? 0 : kUnknown;
         }
         return kUnknown;
     }
@@ -136,7 +134,8 @@ bool segmentMeetsTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Ve
     }
     // The segment reaches the plane, at one point; it is in the closed triangle iff the line pq
     // passes through it: the three signs around the line are not strictly mixed.
-    std::array<int, 3> s{quickOrient3d(p, q, a, b), quickOrient3d(p, q, b, c), quickOrient3d(p, q, c, a)};
+    std::array<int, 3> s{quickOrient3d(p, q, a, b), quickOrient3d(p, q, b, c),
+                         quickOrient3d(p, q, c, a)};
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             if (s[i] != kUnknown && s[j] != kUnknown && s[i] * s[j] < 0) return false;

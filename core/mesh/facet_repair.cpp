@@ -75,10 +75,13 @@ struct Work {
     std::vector<int> source;          // per triangle, its polygon
 
     long filePlace(int polygon) const {
-        return std::size_t(polygon) < soup.polygonPlace.size() ? soup.polygonPlace[std::size_t(polygon)] : -1;
+        return std::size_t(polygon) < soup.polygonPlace.size()
+                   ? soup.polygonPlace[std::size_t(polygon)]
+                   : -1;
     }
     void addPlace(std::vector<FacetDefect>& places, const Vec3& point, int polygon) const {
-        if (places.size() < FacetImportReport::kMaxPlaces) places.push_back({point, filePlace(polygon)});
+        if (places.size() < FacetImportReport::kMaxPlaces)
+            places.push_back({point, filePlace(polygon)});
     }
 };
 
@@ -139,7 +142,8 @@ void dropDegenerate(Work& w) {
                        meanOf(soup.points, corners, soup.offsets[k + 1] - soup.offsets[k]), int(k));
             continue;
         }
-        const Vec3 &a = pts[std::size_t(t[0])], &b = pts[std::size_t(t[1])], &c = pts[std::size_t(t[2])];
+        const Vec3 &a = pts[std::size_t(t[0])], &b = pts[std::size_t(t[1])],
+                   &c = pts[std::size_t(t[2])];
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || zeroArea(a, b, c)) {
             ++w.report.degenerateFacesDropped;
             w.addPlace(w.report.degenerateFacePlaces, (a + b + c) / 3.0, w.source[f]);
@@ -188,7 +192,9 @@ void dropDuplicates(Work& w, const std::vector<Vec3>& points) {
             const Triangle& t = w.triangles[f];
             ++w.report.duplicateFacesDropped;
             w.addPlace(w.report.duplicateFacePlaces,
-                       (points[std::size_t(t[0])] + points[std::size_t(t[1])] + points[std::size_t(t[2])]) / 3.0,
+                       (points[std::size_t(t[0])] + points[std::size_t(t[1])] +
+                        points[std::size_t(t[2])]) /
+                           3.0,
                        w.source[f]);
             continue;
         }
@@ -234,7 +240,8 @@ void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
     }
     Vec3 lo = pts.empty() ? Vec3::Zero() : pts[0], hi = lo;
     for (const Vec3& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    const internal::OrientationSummary o = internal::orientComponents(tris, topo, pts, 0.5 * (lo + hi));
+    const internal::OrientationSummary o =
+        internal::orientComponents(tris, topo, pts, 0.5 * (lo + hi));
     r.components = o.components;
     r.facesFlipped = o.facesFlipped;
     r.nonOrientableComponents = o.nonOrientableComponents;
@@ -252,15 +259,17 @@ void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
     r.closed = !tris.empty() && b.edges == 0 && r.nonManifoldEdges == 0 && orientable;
     if (!tris.empty() && o.openComponents == 0 && orientable) r.volume = o.closedVolume;
     lap(t.topology);
-    r.selfIntersections = internal::findSelfIntersections(pts, tris, [&](int f, int, const Vec3& at) {
-        w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
-    });
+    r.selfIntersections =
+        internal::findSelfIntersections(pts, tris, [&](int f, int, const Vec3& at) {
+            w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
+        });
     lap(t.selfIntersections);
 }
 
 std::string firstAt(const std::vector<FacetDefect>& places, bool bytes) {
     if (places.empty()) return "";
-    return ", the first at " + formatPoint(places[0].point, 6) + placeSuffix(places[0].filePlace, bytes);
+    return ", the first at " + formatPoint(places[0].point, 6) +
+           placeSuffix(places[0].filePlace, bytes);
 }
 
 std::string count(int n, const char* one, const char* many) {
@@ -278,9 +287,11 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
         out.push_back(count(r.pointsUnreferenced, "point is", "points are") +
                       " used by no polygon and left out.");
     if (r.degenerateFacesDropped > 0)
-        out.push_back(count(r.degenerateFacesDropped, "degenerate face was", "degenerate faces were") +
-                      " dropped (corners repeated after welding, zero area, or a polygon crossing "
-                      "itself)" + firstAt(r.degenerateFacePlaces, by) + ".");
+        out.push_back(
+            count(r.degenerateFacesDropped, "degenerate face was", "degenerate faces were") +
+            " dropped (corners repeated after welding, zero area, or a polygon crossing "
+            "itself)" +
+            firstAt(r.degenerateFacePlaces, by) + ".");
     if (r.duplicateFacesDropped > 0)
         out.push_back(count(r.duplicateFacesDropped, "face repeats", "faces repeat") +
                       " the corners of an earlier face and " +
@@ -296,21 +307,24 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
                       "some neighbouring faces keep opposite orientations.");
     if (r.nonManifoldEdges > 0)
         out.push_back(count(r.nonManifoldEdges, "edge is", "edges are") +
-                      " shared by more than two faces" + firstAt(r.nonManifoldEdgePlaces, by) + ".");
+                      " shared by more than two faces" + firstAt(r.nonManifoldEdgePlaces, by) +
+                      ".");
     if (r.nonManifoldVertices > 0)
         out.push_back(count(r.nonManifoldVertices, "vertex joins", "vertices join") +
                       " faces that are not otherwise connected around it" +
                       firstAt(r.nonManifoldVertexPlaces, by) + ".");
     if (r.boundaryLoops > 0)
-        out.push_back("The surface is open: " + count(r.boundaryLoops, "boundary loop", "boundary loops") +
-                      " (holes or borders) of " + count(r.boundaryEdges, "edge", "edges") + " in all.");
+        out.push_back(
+            "The surface is open: " + count(r.boundaryLoops, "boundary loop", "boundary loops") +
+            " (holes or borders) of " + count(r.boundaryEdges, "edge", "edges") + " in all.");
     if (r.selfIntersections > 0)
         out.push_back(count(r.selfIntersections, "pair", "pairs") + " of faces intersect" +
                       firstAt(r.selfIntersectionPlaces, by) + ".");
     if (empty)
         out.push_back(r.degenerateFacesDropped > 0
-                          ? "No face left after removing " +
-                                count(r.degenerateFacesDropped, "degenerate face.", "degenerate faces.")
+                          ? "No face left after removing " + count(r.degenerateFacesDropped,
+                                                                   "degenerate face.",
+                                                                   "degenerate faces.")
                           : std::string("The file has no faces."));
 }
 

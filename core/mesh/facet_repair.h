@@ -14,7 +14,7 @@
 //      constrained Delaunay);
 //   4. drop degenerate triangles (a repeated vertex, or three exactly collinear points: all
 //      three axis projections collinear by the exact orientation()), then duplicates (the same
-//      three vertices in any order, either orientation; the first is kept);
+//      three vertices in any order, either orientation; the first in the file is kept);
 //   5. edges: an edge of exactly two faces is manifold, of one a boundary, of more non-manifold;
 //      components are the faces connected through manifold edges;
 //   6. orientation per component by a breadth-first walk from its lowest face (neighbours made
@@ -22,17 +22,22 @@
 //      then turned outward (positive signed volume), an open one keeps the orientation of the
 //      majority of its faces; a component that cannot be oriented (Moebius) is warned about;
 //   7. non-manifold vertices (faces around the vertex fall into more than one group connected
-//      through edges at the vertex), boundary loops, area, volume (when every component is
-//      closed and orientable), and self-intersections: pairs of faces with a common point
-//      other than the vertices or edge they share (exact: geometry/triangle_intersection.h),
-//      found through an R-tree of face boxes.
+//      through edges at the vertex; the ends of a non-manifold edge are not counted again),
+//      boundary loops, area, volume (when every component is closed and orientable: two cubes
+//      sharing an edge have a volume, though the mesh is not `closed`), and self-intersections:
+//      pairs of faces with a common point other than the vertices or edge they share (exact:
+//      geometry/triangle_intersection.h; touching counts, so a vertex lying on another face
+//      without being welded to it is reported), candidates from a uniform grid of face boxes.
 //
 // Throws FacetRepairError (what and where: point or polygon index, file line or byte) for a
-// non-finite coordinate, an index out of range or malformed offsets; nothing else for any soup
-// (an empty result is an empty mesh and a warning). Deterministic: the result depends only on
-// the soup and the tolerance. O(n log n) for n corners in ordinary meshes (the self-intersection
-// pass is the log n; a polygon that needs the constrained triangulation costs its own
-// O(k log k)); memory a few hundred bytes per face, no per-face allocation. `soup` is only read.
+// non-finite coordinate, an index out of range, malformed offsets or a negative or non-finite
+// tolerance; nothing else for any soup (an empty result is an empty mesh and a warning).
+// Deterministic: the result depends only on the soup and the tolerance (no hash or thread
+// order). O(n) expected for n corners of an ordinary mesh (hash tables, counting sorts, a
+// uniform grid), plus the pairs of faces whose boxes touch, plus O(k log k) for each polygon of
+// k corners that is not convex. Memory: a few hundred bytes per face, no allocation per face.
+// `soup` is only read. Measured (tests/bench/bench_facet_repair): 1M STL triangles in about
+// 1.5 s of one core on the shared development machine, half of it the self-intersection pass.
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,25 +67,25 @@ struct FacetImportReport {
     std::string format;  // the soup's
     bool placesAreBytes = false;
     int pointsRead = 0, polygonsRead = 0;
-    int verticesWelded = 0;      // points merged into another within the tolerance
-    int pointsUnreferenced = 0;  // points no polygon uses (not in the mesh)
-    int polygonsTriangulated = 0;  // polygons with more than 3 corners split into triangles
+    int verticesWelded = 0;          // points merged into another within the tolerance
+    int pointsUnreferenced = 0;      // points no polygon uses (not in the mesh)
+    int polygonsTriangulated = 0;    // polygons with more than 3 corners split into triangles
     int degenerateFacesDropped = 0;  // repeated corners, zero area, or a self-crossing polygon
     std::vector<FacetDefect> degenerateFacePlaces;
     int duplicateFacesDropped = 0;  // the same three vertices as an earlier face
     std::vector<FacetDefect> duplicateFacePlaces;
     int facesFlipped = 0;  // turned over for a consistent (and, where closed, outward) orientation
-    int nonOrientableComponents = 0;  // Moebius-like: some faces stay inconsistent
-    int nonManifoldEdges = 0;  // edges of more than two faces
+    int nonOrientableComponents = 0;                 // Moebius-like: some faces stay inconsistent
+    int nonManifoldEdges = 0;                        // edges of more than two faces
     std::vector<FacetDefect> nonManifoldEdgePlaces;  // edge midpoints
-    int nonManifoldVertices = 0;  // vertices whose faces form more than one fan
+    int nonManifoldVertices = 0;                     // vertices whose faces form more than one fan
     std::vector<FacetDefect> nonManifoldVertexPlaces;
     int boundaryLoops = 0;  // holes and open borders (closed chains of boundary edges)
     int boundaryEdges = 0;
     int selfIntersections = 0;  // pairs of faces meeting other than at what they share
     std::vector<FacetDefect> selfIntersectionPlaces;  // a point of each crossing
-    int components = 0;  // faces connected through manifold edges
-    bool closed = false;  // non-empty, every edge of exactly two faces, orientable
+    int components = 0;                               // faces connected through manifold edges
+    bool closed = false;           // non-empty, every edge of exactly two faces, orientable
     std::optional<double> volume;  // when every component is closed and orientable
     double area = 0.0;
     std::vector<std::string> warnings;  // one sentence per kind of defect, in model terms
@@ -94,7 +99,8 @@ struct RepairedFacets {
 
 // Wall-clock seconds of the steps, for benchmarks (not part of the deterministic result).
 struct FacetRepairTimings {
-    double check = 0, weld = 0, split = 0, clean = 0, topology = 0, selfIntersections = 0, total = 0;
+    double check = 0, weld = 0, split = 0, clean = 0, topology = 0, selfIntersections = 0,
+           total = 0;
 };
 
 // The repaired mesh and its report (see the steps above). weldTolerance is a distance in model

@@ -79,12 +79,16 @@ int main(int argc, char** argv) {
     int runs = 3;
     double tolerance = 0.0;
     for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--sizes")) sizes = parseSizes(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--runs")) runs = std::max(1, std::atoi(argv[i + 1]));
-        else if (!std::strcmp(argv[i], "--tolerance")) tolerance = std::atof(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--sizes"))
+            sizes = parseSizes(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--runs"))
+            runs = std::max(1, std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--tolerance"))
+            tolerance = std::atof(argv[i + 1]);
     }
     std::printf("%10s %8s %8s %8s %8s %8s %8s %8s %8s %8s %9s %6s\n", "triangles", "check", "weld",
-                "split", "clean", "topology", "selfint", "total", "cpu", "vertices", "peak MB", "ok");
+                "split", "clean", "topology", "selfint", "total", "cpu", "vertices", "peak MB",
+                "ok");
     for (long size : sizes) {
         const PolygonSoup soup = stlSphere(size);
         std::vector<FacetRepairTimings> t(static_cast<std::size_t>(runs));
@@ -104,13 +108,16 @@ int main(int argc, char** argv) {
             for (const auto& x : t) v.push_back(x.*field);
             return bench::median(v) * 1e3;
         };
-        const bool ok = r.report.closed && r.report.selfIntersections == 0 && r.report.components == 1;
-        std::printf("%10zu %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %8zu %9.0f %6s\n",
-                    soup.polygonCount(), med(&FacetRepairTimings::check), med(&FacetRepairTimings::weld),
-                    med(&FacetRepairTimings::split), med(&FacetRepairTimings::clean),
-                    med(&FacetRepairTimings::topology), med(&FacetRepairTimings::selfIntersections),
-                    med(&FacetRepairTimings::total), bench::median(cpu) * 1e3, r.mesh.points.size(),
-                    before < 0 ? -1.0 : peak / 1048576.0, ok ? "yes" : "NO");
+        const bool ok =
+            r.report.closed && r.report.selfIntersections == 0 && r.report.components == 1;
+        std::printf(
+            "%10zu %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %6.0fms %8zu %9.0f "
+            "%6s\n",
+            soup.polygonCount(), med(&FacetRepairTimings::check), med(&FacetRepairTimings::weld),
+            med(&FacetRepairTimings::split), med(&FacetRepairTimings::clean),
+            med(&FacetRepairTimings::topology), med(&FacetRepairTimings::selfIntersections),
+            med(&FacetRepairTimings::total), bench::median(cpu) * 1e3, r.mesh.points.size(),
+            before < 0 ? -1.0 : peak / 1048576.0, ok ? "yes" : "NO");
         if (!ok) return 1;
     }
     return 0;

@@ -37,9 +37,12 @@ PolygonSoup unweldedSoup(const std::vector<Polygon>& polygons, const char* forma
 // The six faces of an axis-aligned cube, counter-clockwise seen from outside.
 std::vector<Polygon> cubeQuads(const Vec3& o, double s = 1.0) {
     auto P = [&](double x, double y, double z) { return Vec3(o + s * Vec3(x, y, z)); };
-    return {{P(0, 0, 0), P(0, 1, 0), P(1, 1, 0), P(1, 0, 0)}, {P(0, 0, 1), P(1, 0, 1), P(1, 1, 1), P(0, 1, 1)},
-            {P(0, 0, 0), P(1, 0, 0), P(1, 0, 1), P(0, 0, 1)}, {P(0, 1, 0), P(0, 1, 1), P(1, 1, 1), P(1, 1, 0)},
-            {P(0, 0, 0), P(0, 0, 1), P(0, 1, 1), P(0, 1, 0)}, {P(1, 0, 0), P(1, 1, 0), P(1, 1, 1), P(1, 0, 1)}};
+    return {{P(0, 0, 0), P(0, 1, 0), P(1, 1, 0), P(1, 0, 0)},
+            {P(0, 0, 1), P(1, 0, 1), P(1, 1, 1), P(0, 1, 1)},
+            {P(0, 0, 0), P(1, 0, 0), P(1, 0, 1), P(0, 0, 1)},
+            {P(0, 1, 0), P(0, 1, 1), P(1, 1, 1), P(1, 1, 0)},
+            {P(0, 0, 0), P(0, 0, 1), P(0, 1, 1), P(0, 1, 0)},
+            {P(1, 0, 0), P(1, 1, 0), P(1, 1, 1), P(1, 0, 1)}};
 }
 
 std::vector<Polygon> trianglesOf(const std::vector<Polygon>& quads) {
@@ -51,7 +54,9 @@ std::vector<Polygon> trianglesOf(const std::vector<Polygon>& quads) {
     return out;
 }
 
-std::vector<Polygon> cubeTriangles(const Vec3& o, double s = 1.0) { return trianglesOf(cubeQuads(o, s)); }
+std::vector<Polygon> cubeTriangles(const Vec3& o, double s = 1.0) {
+    return trianglesOf(cubeQuads(o, s));
+}
 
 std::vector<Polygon> join(std::vector<Polygon> a, const std::vector<Polygon>& b) {
     a.insert(a.end(), b.begin(), b.end());
@@ -69,7 +74,8 @@ void expectConsistentOrientation(const FacetMesh& mesh) {
     for (const auto& t : mesh.triangles)
         for (int i = 0; i < 3; ++i) ++directed[{t[i], t[(i + 1) % 3]}];
     for (const auto& [edge, n] : directed) {
-        EXPECT_EQ(n, 1) << "edge " << edge.first << " " << edge.second << " used " << n << " times one way";
+        EXPECT_EQ(n, 1) << "edge " << edge.first << " " << edge.second << " used " << n
+                        << " times one way";
     }
 }
 
@@ -92,7 +98,8 @@ void expectCleanMesh(const RepairedFacets& r, const PolygonSoup& soup) {
         ASSERT_FALSE(collinear) << "face " << f;
         std::sort(t.begin(), t.end());
         ASSERT_TRUE(seen.insert(t).second) << "duplicate face " << f;
-        ASSERT_TRUE(r.triangleSource[f] >= 0 && std::size_t(r.triangleSource[f]) < soup.polygonCount());
+        ASSERT_TRUE(r.triangleSource[f] >= 0 &&
+                    std::size_t(r.triangleSource[f]) < soup.polygonCount());
     }
 }
 
@@ -130,7 +137,8 @@ TEST(FacetRepair, StlCubeWeldsToEightVerticesAndUnitVolume) {
     EXPECT_EQ(r.report.boundaryLoops, 0);
     EXPECT_EQ(r.report.selfIntersections, 0);
     EXPECT_EQ(r.report.nonManifoldEdges + r.report.nonManifoldVertices, 0);
-    EXPECT_TRUE(r.report.warnings.empty()) << r.report.warnings.front();  // exact welds are no defect
+    EXPECT_TRUE(r.report.warnings.empty())
+        << r.report.warnings.front();  // exact welds are no defect
     for (int f = 0; f < 12; ++f) EXPECT_EQ(r.triangleSource[f], f);
     expectConsistentOrientation(r.mesh);
 }
@@ -163,13 +171,15 @@ TEST(FacetRepair, InsideOutCubeIsTurnedOutward) {
 double meshArea(const FacetMesh& m) {
     double area = 0;
     for (const auto& t : m.triangles)
-        area += 0.5 * (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]).norm();
+        area +=
+            0.5 * (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]).norm();
     return area;
 }
 
 Vec3 meshNormalSum(const FacetMesh& m) {
     Vec3 n = Vec3::Zero();
-    for (const auto& t : m.triangles) n += (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
+    for (const auto& t : m.triangles)
+        n += (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
     return n;
 }
 
@@ -181,7 +191,8 @@ TEST(FacetRepair, QuadCubeIsTriangulated) {
     EXPECT_EQ(r.report.facesFlipped, 0);
     ASSERT_TRUE(r.report.volume.has_value());
     EXPECT_NEAR(*r.report.volume, 1.0, 1e-14);
-    for (int k = 0; k < 6; ++k) EXPECT_EQ(std::count(r.triangleSource.begin(), r.triangleSource.end(), k), 2);
+    for (int k = 0; k < 6; ++k)
+        EXPECT_EQ(std::count(r.triangleSource.begin(), r.triangleSource.end(), k), 2);
 }
 
 // An L of area 3 (non-convex, one collinear corner) in a tilted plane, both ways round: it is
@@ -189,7 +200,8 @@ TEST(FacetRepair, QuadCubeIsTriangulated) {
 TEST(FacetRepair, NonConvexPolygonKeepsAreaAndOrientation) {
     const Polygon flat{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}};
     const Eigen::Matrix3d turn =
-        (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(1.9, Vec3::UnitX())).toRotationMatrix();
+        (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(1.9, Vec3::UnitX()))
+            .toRotationMatrix();
     for (bool flip : {false, true}) {
         Polygon l;
         for (const Vec3& p : flat) l.push_back(turn * p + Vec3(5, -3, 2));
@@ -283,7 +295,8 @@ TEST(FacetRepair, CubesTouchingAtACornerGiveANonManifoldVertex) {
 }
 
 TEST(FacetRepair, InterpenetratingCubesIntersectInsideTheOverlap) {
-    const auto soup = unweldedSoup(join(cubeTriangles(Vec3::Zero()), cubeTriangles(Vec3(0.5, 0.5, 0.5))));
+    const auto soup =
+        unweldedSoup(join(cubeTriangles(Vec3::Zero()), cubeTriangles(Vec3(0.5, 0.5, 0.5))));
     const RepairedFacets r = repairFacets(soup, 0.0);
     EXPECT_GT(r.report.selfIntersections, 0);
     ASSERT_FALSE(r.report.selfIntersectionPlaces.empty());
@@ -295,7 +308,8 @@ TEST(FacetRepair, InterpenetratingCubesIntersectInsideTheOverlap) {
         }
     }
     bool warned = false;
-    for (const auto& w : r.report.warnings) warned |= w.find("of faces intersect") != std::string::npos;
+    for (const auto& w : r.report.warnings)
+        warned |= w.find("of faces intersect") != std::string::npos;
     EXPECT_TRUE(warned);
 }
 
@@ -313,7 +327,8 @@ TEST(FacetRepair, CubesSharingAFaceDoNotIntersect) {
         repairFacets(unweldedSoup(join(cubeTriangles(Vec3::Zero()), trianglesOf(other))), 0.0);
     EXPECT_EQ(crossed.report.duplicateFacesDropped, 0);
     EXPECT_GT(crossed.report.selfIntersections, 0);
-    for (const FacetDefect& d : crossed.report.selfIntersectionPlaces) EXPECT_NEAR(d.point.x(), 1.0, 1e-12);
+    for (const FacetDefect& d : crossed.report.selfIntersectionPlaces)
+        EXPECT_NEAR(d.point.x(), 1.0, 1e-12);
 }
 
 // A latitude-longitude sphere, as indexed triangles.
@@ -323,7 +338,8 @@ std::vector<Polygon> sphereTriangles(int rings, int segments, double radius) {
         if (ring == 0) return Vec3(0, 0, radius);
         if (ring == rings) return Vec3(0, 0, -radius);
         const double t = pi * ring / rings, p = 2 * pi * (seg % segments) / segments;
-        return Vec3(radius * std::sin(t) * std::cos(p), radius * std::sin(t) * std::sin(p), radius * std::cos(t));
+        return Vec3(radius * std::sin(t) * std::cos(p), radius * std::sin(t) * std::sin(p),
+                    radius * std::cos(t));
     };
     std::vector<Polygon> out;
     for (int i = 0; i < rings; ++i) {
@@ -373,7 +389,9 @@ TEST(FacetRepair, LargeFaceThroughAFineSphere) {
 
 TEST(FacetRepair, WeldToleranceMergesCloseButNotFarPoints) {
     const Polygon a{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    auto shifted = [](double d) { return Polygon{Vec3(1 + d, 0, 0), Vec3(1, 1 + d, 0), Vec3(0, 1, d)}; };
+    auto shifted = [](double d) {
+        return Polygon{Vec3(1 + d, 0, 0), Vec3(1, 1 + d, 0), Vec3(0, 1, d)};
+    };
     const RepairedFacets near = repairFacets(unweldedSoup({a, shifted(1e-7)}), 1e-6);
     EXPECT_EQ(near.mesh.points.size(), 4u);
     EXPECT_EQ(near.report.verticesWelded, 2);
@@ -405,7 +423,8 @@ TEST(FacetRepair, MoebiusStripIsWarnedAbout) {
     for (int i = 0; i < n; ++i) {
         const double t = 2 * pi * i / n;
         const Vec3 centre(3 * std::cos(t), 3 * std::sin(t), 0);
-        const Vec3 d = std::cos(t / 2) * Vec3(std::cos(t), std::sin(t), 0) + std::sin(t / 2) * Vec3::UnitZ();
+        const Vec3 d =
+            std::cos(t / 2) * Vec3(std::cos(t), std::sin(t), 0) + std::sin(t / 2) * Vec3::UnitZ();
         soup.points.push_back(centre + 0.5 * d);
         soup.points.push_back(centre - 0.5 * d);
     }
@@ -460,7 +479,8 @@ TEST(FacetRepair, BadSoupThrowsWithPlace) {
         repairFacets(range, 0.0);
         ADD_FAILURE() << "no throw";
     } catch (const FacetRepairError& e) {
-        EXPECT_NE(std::string(e.what()).find("polygon 3 (line 31) refers to point 36"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("polygon 3 (line 31) refers to point 36"),
+                  std::string::npos)
             << e.what();
     }
     PolygonSoup offsets = soup;
@@ -472,8 +492,8 @@ TEST(FacetRepair, BadSoupThrowsWithPlace) {
 }
 
 TEST(FacetRepair, NothingLeftIsAnEmptyMeshAndAWarning) {
-    const RepairedFacets r = repairFacets(unweldedSoup({{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}},
-                                                        {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}}), 0.0);
+    const RepairedFacets r = repairFacets(
+        unweldedSoup({{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}}), 0.0);
     EXPECT_TRUE(r.mesh.triangles.empty());
     EXPECT_TRUE(r.mesh.points.empty());
     EXPECT_EQ(r.report.degenerateFacesDropped, 2);
@@ -497,8 +517,10 @@ TEST(FacetRepair, RandomSoupsGiveCleanMeshes) {
         std::uniform_int_distribution<int> grid(0, 3);
         std::uniform_real_distribution<double> real(0.0, 3.0);
         for (int i = 0; i < points; ++i) {
-            if (rng() % 2) soup.points.emplace_back(grid(rng), grid(rng), grid(rng));
-            else soup.points.emplace_back(real(rng), real(rng), (rng() % 3) ? real(rng) : 1.0);
+            if (rng() % 2)
+                soup.points.emplace_back(grid(rng), grid(rng), grid(rng));
+            else
+                soup.points.emplace_back(real(rng), real(rng), (rng() % 3) ? real(rng) : 1.0);
         }
         const int polygons = 1 + int(rng() % 80);
         for (int k = 0; k < polygons; ++k) {
@@ -515,7 +537,8 @@ TEST(FacetRepair, RandomSoupsGiveCleanMeshes) {
         int brute = 0;
         for (std::size_t f = 0; f < r.mesh.triangles.size(); ++f)
             for (std::size_t g = f + 1; g < r.mesh.triangles.size(); ++g)
-                brute += internal::facesIntersect(r.mesh.points, r.mesh.triangles[f], r.mesh.triangles[g]);
+                brute += internal::facesIntersect(r.mesh.points, r.mesh.triangles[f],
+                                                  r.mesh.triangles[g]);
         ASSERT_EQ(r.report.selfIntersections, brute) << trial;
         const RepairedFacets again = repairFacets(soup, tolerance);
         ASSERT_EQ(again.mesh.triangles, r.mesh.triangles);

@@ -10,7 +10,9 @@ namespace {
 
 using Tri = std::array<Vec3, 3>;
 
-bool meet(const Tri& a, const Tri& b) { return trianglesIntersect(a[0], a[1], a[2], b[0], b[1], b[2]); }
+bool meet(const Tri& a, const Tri& b) {
+    return trianglesIntersect(a[0], a[1], a[2], b[0], b[1], b[2]);
+}
 
 const Tri kBase{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
 
@@ -37,9 +39,10 @@ TEST(TrianglesIntersect, NearlyCoplanarDecidedExactly) {
 
 TEST(TrianglesIntersect, CoplanarOverlapTouchAndGap) {
     EXPECT_TRUE(meet(kBase, {Vec3(0.5, 0.5, 0), Vec3(-1, 0.2, 0), Vec3(0.2, -1, 0)}));  // overlap
-    EXPECT_TRUE(meet(kBase, {Vec3(0.5, 0.5, 0), Vec3(1, 1, 0), Vec3(0.5, 2, 0)}));      // corner on edge
-    EXPECT_FALSE(meet(kBase, {Vec3(0.51, 0.5, 0), Vec3(1, 1, 0), Vec3(0.5, 2, 0)}));    // gap
-    EXPECT_TRUE(meet(kBase, {Vec3(0.1, 0.1, 0), Vec3(0.2, 0.1, 0), Vec3(0.1, 0.2, 0)})); // inside
+    EXPECT_TRUE(
+        meet(kBase, {Vec3(0.5, 0.5, 0), Vec3(1, 1, 0), Vec3(0.5, 2, 0)}));  // corner on edge
+    EXPECT_FALSE(meet(kBase, {Vec3(0.51, 0.5, 0), Vec3(1, 1, 0), Vec3(0.5, 2, 0)}));      // gap
+    EXPECT_TRUE(meet(kBase, {Vec3(0.1, 0.1, 0), Vec3(0.2, 0.1, 0), Vec3(0.1, 0.2, 0)}));  // inside
     // Star of David: no corner inside the other, only edge crossings.
     const Tri up{Vec3(0, 0, 5), Vec3(2, 0, 5), Vec3(1, 1.7, 5)};
     const Tri down{Vec3(0, 1.1, 5), Vec3(1, -0.6, 5), Vec3(2, 1.1, 5)};
@@ -49,9 +52,11 @@ TEST(TrianglesIntersect, CoplanarOverlapTouchAndGap) {
 TEST(TrianglesIntersect, SharedVertexAndEdgeVariants) {
     const Vec3 v(0, 0, 0), a1(1, 0, 0), a2(0, 1, 0);
     // The opposite edge dips through the base by 1e-12: a crossing.
-    EXPECT_TRUE(trianglesIntersectBesidesVertex(v, a1, a2, Vec3(0.3, 0.2, -1e-12), Vec3(0.2, 0.3, 1e-12)));
+    EXPECT_TRUE(
+        trianglesIntersectBesidesVertex(v, a1, a2, Vec3(0.3, 0.2, -1e-12), Vec3(0.2, 0.3, 1e-12)));
     // Above the base, touching it only at v.
-    EXPECT_FALSE(trianglesIntersectBesidesVertex(v, a1, a2, Vec3(0.3, 0.2, 1e-12), Vec3(0.2, 0.3, 1e-12)));
+    EXPECT_FALSE(
+        trianglesIntersectBesidesVertex(v, a1, a2, Vec3(0.3, 0.2, 1e-12), Vec3(0.2, 0.3, 1e-12)));
     // Coplanar, on the other side of v: only v in common.
     EXPECT_FALSE(trianglesIntersectBesidesVertex(v, a1, a2, Vec3(-1, 0, 0), Vec3(0, -1, 0)));
     // Coplanar, overlapping sectors.
@@ -63,13 +68,17 @@ TEST(TrianglesIntersect, SharedVertexAndEdgeVariants) {
 }
 
 TEST(TrianglesIntersect, SegmentThroughTriangle) {
-    EXPECT_TRUE(segmentIntersectsTriangle(Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), kBase[0], kBase[1], kBase[2]));
-    EXPECT_TRUE(segmentIntersectsTriangle(Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), kBase[0], kBase[1], kBase[2]));
+    EXPECT_TRUE(segmentIntersectsTriangle(Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), kBase[0], kBase[1],
+                                          kBase[2]));
+    EXPECT_TRUE(segmentIntersectsTriangle(Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), kBase[0], kBase[1],
+                                          kBase[2]));
     EXPECT_FALSE(segmentIntersectsTriangle(Vec3(0.5, 0.5 + 1e-15, -1), Vec3(0.5, 0.5 + 1e-15, 1),
                                            kBase[0], kBase[1], kBase[2]));
-    EXPECT_FALSE(segmentIntersectsTriangle(Vec3(0.2, 0.2, 1e-300), Vec3(0.2, 0.2, 1), kBase[0], kBase[1], kBase[2]));
+    EXPECT_FALSE(segmentIntersectsTriangle(Vec3(0.2, 0.2, 1e-300), Vec3(0.2, 0.2, 1), kBase[0],
+                                           kBase[1], kBase[2]));
     // In the plane, crossing an edge.
-    EXPECT_TRUE(segmentIntersectsTriangle(Vec3(-1, 0.5, 0), Vec3(2, 0.5, 0), kBase[0], kBase[1], kBase[2]));
+    EXPECT_TRUE(
+        segmentIntersectsTriangle(Vec3(-1, 0.5, 0), Vec3(2, 0.5, 0), kBase[0], kBase[1], kBase[2]));
 }
 
 // The answer does not depend on which triangle comes first, on the order of corners or on

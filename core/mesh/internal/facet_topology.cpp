@@ -48,7 +48,8 @@ FacetTopology buildTopology(const std::vector<Triangle>& triangles, int vertexCo
                 topo.across[f][i] = kBoundaryEdge;
             } else if (count == 1) {
                 topo.across[f][i] = other;
-                topo.across[std::size_t(other)][edgeIndex(triangles[std::size_t(other)], a, b)] = int(f);
+                topo.across[std::size_t(other)][edgeIndex(triangles[std::size_t(other)], a, b)] =
+                    int(f);
             } else {
                 topo.forEachFaceOfEdge(triangles, a, b, [&](int g) {
                     topo.across[std::size_t(g)][edgeIndex(triangles[std::size_t(g)], a, b)] =
@@ -146,7 +147,8 @@ OrientationSummary orientComponents(std::vector<Triangle>& triangles, FacetTopol
     std::vector<int> size(nc, 0), flipped(nc, 0);
     for (std::size_t f = 0; f < triangles.size(); ++f) {
         const Triangle& t = triangles[f];
-        const Vec3 a = points[std::size_t(t[0])] - reference, b = points[std::size_t(t[1])] - reference,
+        const Vec3 a = points[std::size_t(t[0])] - reference,
+                   b = points[std::size_t(t[1])] - reference,
                    c = points[std::size_t(t[2])] - reference;
         const double v = a.dot(b.cross(c)) / 6.0;
         const std::size_t k = std::size_t(out.component[f]);
@@ -176,13 +178,15 @@ int findNonManifoldVertices(const std::vector<Triangle>& triangles, const FacetT
     std::vector<std::array<int, 2>> others;  // (other vertex, local face), reused
     std::vector<int> parent;
     auto root = [&](int x) {
-        while (parent[std::size_t(x)] != x) x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+        while (parent[std::size_t(x)] != x)
+            x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
         return x;
     };
     int count = 0;
     const int vertexCount = int(topo.starOffsets.size()) - 1;
     for (int v = 0; v < vertexCount; ++v) {
-        const int begin = topo.starOffsets[std::size_t(v)], k = topo.starOffsets[std::size_t(v) + 1] - begin;
+        const int begin = topo.starOffsets[std::size_t(v)],
+                  k = topo.starOffsets[std::size_t(v) + 1] - begin;
         if (k < 2) continue;
         others.clear();
         for (int l = 0; l < k; ++l) {
@@ -207,8 +211,8 @@ int findNonManifoldVertices(const std::vector<Triangle>& triangles, const FacetT
     return count;
 }
 
-BoundarySummary findBoundaryLoops(const std::vector<Triangle>& triangles,
-                                  const FacetTopology& topo, int vertexCount) {
+BoundarySummary findBoundaryLoops(const std::vector<Triangle>& triangles, const FacetTopology& topo,
+                                  int vertexCount) {
     std::vector<std::array<int, 2>> edges;
     for (std::size_t f = 0; f < triangles.size(); ++f)
         for (int i = 0; i < 3; ++i)
@@ -233,7 +237,8 @@ BoundarySummary findBoundaryLoops(const std::vector<Triangle>& triangles,
         int at = edges[e0][1];
         while (at != start) {  // each step uses an edge: at most edges.size() steps in all
             int& c = cursor[std::size_t(at)];
-            while (c < offsets[std::size_t(at) + 1] && used[std::size_t(incident[std::size_t(c)])]) ++c;
+            while (c < offsets[std::size_t(at) + 1] && used[std::size_t(incident[std::size_t(c)])])
+                ++c;
             if (c == offsets[std::size_t(at) + 1]) break;  // an open chain
             const auto& e = edges[std::size_t(incident[std::size_t(c)])];
             used[std::size_t(incident[std::size_t(c)])] = 1;

@@ -43,7 +43,7 @@ struct OrientationSummary {
     int components = 0;
     int facesFlipped = 0;
     int nonOrientableComponents = 0;
-    int openComponents = 0;  // some edge not used by exactly two of the component's faces
+    int openComponents = 0;     // some edge not used by exactly two of the component's faces
     double closedVolume = 0.0;  // signed volume summed over the closed orientable components
 };
 
@@ -60,7 +60,8 @@ int findNonManifoldVertices(const std::vector<Triangle>& triangles, const FacetT
 
 struct BoundarySummary {
     int edges = 0;
-    int loops = 0;  // closed chains (an open chain, possible next to non-manifold edges, counts too)
+    int loops =
+        0;  // closed chains (an open chain, possible next to non-manifold edges, counts too)
 };
 
 // Boundary edges chained into loops: from each unused edge in face order, a walk that takes at

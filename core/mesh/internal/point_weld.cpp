@@ -58,7 +58,8 @@ void weldDistinct(const std::vector<Vec3>& points, double tolerance, std::vector
         for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
             for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
                 for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) {
-                    const int head = cells.find(cellHash(c), [&](int r) { return cellOf(points[r]) == c; });
+                    const int head =
+                        cells.find(cellHash(c), [&](int r) { return cellOf(points[r]) == c; });
                     for (int r = head; r >= 0; r = next[r]) {
                         const double d = (points[r] - p).squaredNorm();
                         if (d > tol2) continue;
@@ -97,7 +98,8 @@ std::vector<int> weldPoints(const std::vector<Vec3>& points, double tolerance) {
                 rep[i] = cached;
                 continue;
             }
-            rep[i] = exact.findOrInsert(hash, int(i), [&](int r) { return points[std::size_t(r)] == p; });
+            rep[i] = exact.findOrInsert(hash, int(i),
+                                        [&](int r) { return points[std::size_t(r)] == p; });
             cached = rep[i];
         }
     }

@@ -54,8 +54,10 @@ bool splitPolygon(const std::vector<Vec3>& points, const int* corners, int n,
     }
     auto emit = [&](int i, int j, int k) {  // indices into q, counter-clockwise
         auto corner = [&](int m) { return corners[reversed ? n - 1 - m : m]; };
-        if (reversed) out.push_back({corner(i), corner(k), corner(j)});
-        else out.push_back({corner(i), corner(j), corner(k)});
+        if (reversed)
+            out.push_back({corner(i), corner(k), corner(j)});
+        else
+            out.push_back({corner(i), corner(j), corner(k)});
     };
     if (strictlyConvex(q)) {
         for (int i = 1; i + 1 < n; ++i) emit(0, i, i + 1);

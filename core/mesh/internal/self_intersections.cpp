@@ -10,13 +10,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstdint>
-#include <utility>
-
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <boost/iterator/function_output_iterator.hpp>
+#include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include "geometry/triangle_intersection.h"
 #include "mesh/internal/id_hash_table.h"
@@ -62,13 +61,16 @@ struct Grid {
 };
 
 std::uint64_t cellHash(const Cell& c) {
-    return std::uint32_t(c[0]) ^ mixBits((std::uint64_t(std::uint32_t(c[1])) << 32) ^ std::uint32_t(c[2]));
+    return std::uint32_t(c[0]) ^
+           mixBits((std::uint64_t(std::uint32_t(c[1])) << 32) ^ std::uint32_t(c[2]));
 }
 
-std::vector<Box> faceBoxes(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles) {
+std::vector<Box> faceBoxes(const std::vector<Vec3>& points,
+                           const std::vector<Triangle>& triangles) {
     std::vector<Box> boxes(triangles.size());
     for (std::size_t f = 0; f < triangles.size(); ++f) {
-        const Vec3 &a = points[std::size_t(triangles[f][0])], &b = points[std::size_t(triangles[f][1])],
+        const Vec3 &a = points[std::size_t(triangles[f][0])],
+                   &b = points[std::size_t(triangles[f][1])],
                    &c = points[std::size_t(triangles[f][2])];
         boxes[f] = {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
     }
@@ -103,8 +105,10 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
         range[f] = {grid.cellOf(boxes[f].lo), grid.cellOf(boxes[f].hi)};
         out.lowCell.push_back(range[f].first);
         const std::int64_t n = Grid::cellsIn(range[f].first, range[f].second);
-        if (n > kMaxCells) out.large.push_back(int(f));
-        else incidences += std::size_t(n);
+        if (n > kMaxCells)
+            out.large.push_back(int(f));
+        else
+            incidences += std::size_t(n);
     }
     IdHashTable table(incidences);
     std::vector<int> cellOfIncidence;
@@ -128,8 +132,9 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
             int& cached = recent[mixBits(hash) >> 51];
             int id = cached;
             if (id < 0 || !sameCell(out.cells[std::size_t(id)], c)) {
-                id = table.findOrInsert(hash, int(out.cells.size()),
-                                        [&](int k) { return sameCell(out.cells[std::size_t(k)], c); });
+                id = table.findOrInsert(hash, int(out.cells.size()), [&](int k) {
+                    return sameCell(out.cells[std::size_t(k)], c);
+                });
                 cached = id;
             }
             if (id == int(out.cells.size())) out.cells.push_back(c), count.push_back(0);
@@ -164,7 +169,8 @@ void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
                 const Box &bf = boxes[std::size_t(f)], &bg = boxes[std::size_t(g)];
                 // The cell of the low corner of the boxes' intersection (floor is monotone).
                 const Cell &lf = lists.lowCell[std::size_t(f)], &lg = lists.lowCell[std::size_t(g)];
-                const Cell owner{std::max(lf[0], lg[0]), std::max(lf[1], lg[1]), std::max(lf[2], lg[2])};
+                const Cell owner{std::max(lf[0], lg[0]), std::max(lf[1], lg[1]),
+                                 std::max(lf[2], lg[2])};
                 if (!sameCell(owner, lists.cells[k]) || !bf.touches(bg)) continue;
                 visit(std::min(f, g), std::max(f, g));
             }
@@ -175,8 +181,9 @@ void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
     entries.reserve(boxes.size());
     for (std::size_t f = 0; f < boxes.size(); ++f) {
         const Box& b = boxes[f];
-        entries.emplace_back(BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())),
-                             int(f));
+        entries.emplace_back(
+            BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())),
+            int(f));
     }
     const bgi::rtree<Entry, bgi::rstar<16, 4>> tree(entries.begin(), entries.end());  // packing
     std::vector<std::uint8_t> isLarge(boxes.size(), 0);
@@ -184,9 +191,11 @@ void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
     for (int f : lists.large) {
         auto hit = [&](const Entry& e) {
             const int g = e.second;
-            if (g != f && (!isLarge[std::size_t(g)] || f < g)) visit(std::min(f, g), std::max(f, g));
+            if (g != f && (!isLarge[std::size_t(g)] || f < g))
+                visit(std::min(f, g), std::max(f, g));
         };
-        tree.query(bgi::intersects(entries[std::size_t(f)].first), boost::make_function_output_iterator(hit));
+        tree.query(bgi::intersects(entries[std::size_t(f)].first),
+                   boost::make_function_output_iterator(hit));
     }
 }
 
@@ -219,12 +228,17 @@ int findSelfIntersections(const std::vector<Vec3>& points, const std::vector<Tri
     const std::vector<Box> boxes = faceBoxes(points, triangles);
     std::vector<std::pair<int, int>> found;
     forEachCandidatePair(boxes, [&](int f, int g) {
-        if (facesIntersect(points, triangles[std::size_t(f)], triangles[std::size_t(g)])) found.emplace_back(f, g);
+        if (facesIntersect(points, triangles[std::size_t(f)], triangles[std::size_t(g)]))
+            found.emplace_back(f, g);
     });
-    std::sort(found.begin(), found.end());  // the grid's order is deterministic; this one is readable
-    auto P = [&](int f, int i) -> const Vec3& { return points[std::size_t(triangles[std::size_t(f)][i])]; };
+    std::sort(found.begin(),
+              found.end());  // the grid's order is deterministic; this one is readable
+    auto P = [&](int f, int i) -> const Vec3& {
+        return points[std::size_t(triangles[std::size_t(f)][i])];
+    };
     for (const auto& [f, g] : found) {
-        const auto at = triangleIntersectionPoint(P(f, 0), P(f, 1), P(f, 2), P(g, 0), P(g, 1), P(g, 2));
+        const auto at =
+            triangleIntersectionPoint(P(f, 0), P(f, 1), P(f, 2), P(g, 0), P(g, 1), P(g, 2));
         onPair(f, g, at.value_or(P(f, 0)));
     }
     return int(found.size());
