@@ -145,6 +145,32 @@ bool segmentMeetsTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Ve
     return !mixedSigns(s[0], s[1], s[2]);
 }
 
+enum class Answer { No, Yes, Unsure };
+
+// segmentMeetsTriangle from floating-point-certain signs only (sp, sq may be kUnknown): No and
+// Yes are exact answers, Unsure leaves it to the exact test.
+Answer quickSegmentMeetsTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Vec3& a,
+                                 const Vec3& b, const Vec3& c) {
+    if (surelyOneSide(sp, sq)) return Answer::No;
+    if (sp == 0 && sq == 0) {  // coplanar: the 2D test is exact and cheap
+        return segmentMeetsTriangle(p, q, 0, 0, a, b, c) ? Answer::Yes : Answer::No;
+    }
+    const std::array<int, 3> s{quickOrient3d(p, q, a, b), quickOrient3d(p, q, b, c),
+                               quickOrient3d(p, q, c, a)};
+    bool unknown = sp == kUnknown || sq == kUnknown;
+    for (int i = 0; i < 3; ++i) {
+        if (s[i] == kUnknown) {
+            unknown = true;
+            continue;
+        }
+        for (int j = 0; j < 3; ++j)
+            if (s[j] != kUnknown && s[i] * s[j] < 0) return Answer::No;  // the line misses it
+    }
+    // The sides are known and not strictly one side, not both zero: the segment reaches the plane
+    // once, and the line passes through the closed triangle.
+    return unknown ? Answer::Unsure : Answer::Yes;
+}
+
 bool coplanarTrianglesIntersect(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
     int axis = projectionAxis(a[0], a[1], a[2]);
     if (axis < 0) axis = projectionAxis(b[0], b[1], b[2]);
@@ -183,6 +209,17 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
     for (int i = 0; i < 3; ++i) sa[i] = planeB.side(a[i]);
     if (allSameStrictSign(sa) && sa[0] != kUnknown && sa[1] != kUnknown && sa[2] != kUnknown)
         return false;
+    // The six edge tests on certain signs first; the exact ones only where those are unsure.
+    std::array<Answer, 6> quick{};
+    bool unsure = false;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        quick[i] = quickSegmentMeetsTriangle(a[i], a[j], sa[i], sa[j], b0, b1, b2);
+        quick[3 + i] = quickSegmentMeetsTriangle(b[i], b[j], sb[i], sb[j], a0, a1, a2);
+        if (quick[i] == Answer::Yes || quick[3 + i] == Answer::Yes) return true;
+        unsure = unsure || quick[i] == Answer::Unsure || quick[3 + i] == Answer::Unsure;
+    }
+    if (!unsure) return false;
     for (int i = 0; i < 3; ++i) {
         if (sb[i] == kUnknown) sb[i] = orient3d(a0, a1, a2, b[i]);
         if (sa[i] == kUnknown) sa[i] = orient3d(b0, b1, b2, a[i]);
@@ -191,8 +228,11 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
     if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanarTrianglesIntersect(a, b);
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3;
-        if (segmentMeetsTriangle(a[i], a[j], sa[i], sa[j], b0, b1, b2)) return true;
-        if (segmentMeetsTriangle(b[i], b[j], sb[i], sb[j], a0, a1, a2)) return true;
+        if (quick[i] == Answer::Unsure && segmentMeetsTriangle(a[i], a[j], sa[i], sa[j], b0, b1, b2))
+            return true;
+        if (quick[3 + i] == Answer::Unsure &&
+            segmentMeetsTriangle(b[i], b[j], sb[i], sb[j], a0, a1, a2))
+            return true;
     }
     return false;
 }
@@ -211,14 +251,18 @@ bool trianglesIntersectBesidesVertex(const Vec3& v, const Vec3& a1, const Vec3& 
     const QuickPlane planeB(v, b1, b2);
     int sa1 = planeB.side(a1), sa2 = planeB.side(a2);
     if (surelyOneSide(sa1, sa2)) return false;
+    const Answer qa = quickSegmentMeetsTriangle(a1, a2, sa1, sa2, v, b1, b2);
+    const Answer qb = quickSegmentMeetsTriangle(b1, b2, sb1, sb2, v, a1, a2);
+    if (qa == Answer::Yes || qb == Answer::Yes) return true;
+    if (qa == Answer::No && qb == Answer::No) return false;
     if (sb1 == kUnknown) sb1 = orient3d(v, a1, a2, b1);
     if (sb2 == kUnknown) sb2 = orient3d(v, a1, a2, b2);
     if (sb1 * sb2 > 0) return false;
     if (sa1 == kUnknown) sa1 = orient3d(v, b1, b2, a1);
     if (sa2 == kUnknown) sa2 = orient3d(v, b1, b2, a2);
     if (sa1 * sa2 > 0) return false;
-    return segmentMeetsTriangle(a1, a2, sa1, sa2, v, b1, b2) ||
-           segmentMeetsTriangle(b1, b2, sb1, sb2, v, a1, a2);
+    return (qa == Answer::Unsure && segmentMeetsTriangle(a1, a2, sa1, sa2, v, b1, b2)) ||
+           (qb == Answer::Unsure && segmentMeetsTriangle(b1, b2, sb1, sb2, v, a1, a2));
 }
 
 // The sides are taken first in a projection where u w p is not degenerate: for coplanar points
