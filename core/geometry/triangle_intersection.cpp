@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "geometry/predicates.h"
 
@@ -29,19 +30,17 @@ Vec2 project(const Vec3& p, int axis) { return Vec2(p[(axis + 1) % 3], p[(axis +
 // QuickPlane keeps the plane of a b c (n = (b - a) x (c - a) and the sums of the absolute
 // products behind each component, N), so each point costs a dot product: det = n . (d - a) and
 // the permanent of the determinant (the same whichever row it is expanded along) is
-// N . |d - a|. With every coordinate difference at most H = 2^300 in magnitude nothing
-// overflows, and the rounding error is at most about 8u of the permanent plus, for underflowing
-// products, a few H 2^-1075 < 2^-770 in absolute terms; the bound below has margin on both.
+// P = N . |d - a|. Error analysis (u = 2^-53): without underflow or overflow the computed det is
+// within 8u P of the true one (differences u, cross products 2u of their part of N, the dot
+// product 3u); an underflowing product or difference adds at most 2^-1075 absolutely, which
+// later products scale by at most |d - a| (the factors of n are differences, whose error is
+// relative), so |error| <= 8u P + 2^-1071 (1 + |d - a|_1). Overflow or NaN anywhere makes P
+// infinite or NaN: then nothing is certain. The bound below has margin on both terms.
 constexpr int kUnknown = 2;
 
 struct QuickPlane {
-    Vec3 origin, n, absSums;
-    bool usable = false;
-    bool noTiny = false;
-    QuickPlane(const Vec3& a, const Vec3& b, const Vec3& c) : origin(a) {
-        const Vec3 u = b - a, v = c - a;
-        usable = u.cwiseAbs().maxCoeff() <= kLimit && v.cwiseAbs().maxCoeff() <= kLimit;
-        noTiny = noTinyDifference(u) && noTinyDifference(v);
+    Vec3 origin, u, v, n, absSums;
+    QuickPlane(const Vec3& a, const Vec3& b, const Vec3& c) : origin(a), u(b - a), v(c - a) {
         n = u.cross(v);
         absSums = Vec3(std::fabs(u.y() * v.z()) + std::fabs(u.z() * v.y()),
                        std::fabs(u.z() * v.x()) + std::fabs(u.x() * v.z()),
@@ -49,27 +48,26 @@ struct QuickPlane {
     }
     int side(const Vec3& d) const {
         const Vec3 w = d - origin;
-        if (!usable || !(w.cwiseAbs().maxCoeff() <= kLimit)) return kUnknown;  // NaN too
+        const Vec3 absW = w.cwiseAbs();
         const double det = n.dot(w);
-        const double permanent = absSums.dot(w.cwiseAbs());
-        const double bound = 12.0 * 0x1p-53 * permanent + 0x1p-760;
+        const double permanent = absSums.dot(absW);
+        if (!(permanent <= 0x1p1020)) return kUnknown;  // near overflow, inf or NaN
+        const double bound = 12.0 * 0x1p-53 * permanent + 0x1p-1068 * (1.0 + absW.sum());
         if (det > bound) return 1;
         if (-det > bound) return -1;
-        // Every product zero, and none by underflow: the determinant is exactly zero (a flat
-        // face of an axis-aligned model, and its coplanar neighbours).
-        if (permanent == 0.0 && noTinyDifference(w)) {
-            return noTiny ? 0 : kUnknown;
-        }
+        // Every product zero, and none by underflow (all nonzero differences large enough):
+        // the determinant is exactly zero (a flat face of an axis-aligned model and its
+        // coplanar neighbours).
+        if (permanent == 0.0 && noTiny(u) && noTiny(v) && noTiny(w)) return 0;
         return kUnknown;
     }
-    static bool noTinyDifference(const Vec3& x) {
+    static bool noTiny(const Vec3& x) {
         for (int k = 0; k < 3; ++k) {
             const double m = std::fabs(x[k]);
             if (m != 0.0 && m < 0x1p-300) return false;
         }
         return true;
     }
-    static constexpr double kLimit = 0x1p300;
 };
 
 int quickOrient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
