@@ -226,7 +226,8 @@ bool trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
     if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanarTrianglesIntersect(a, b);
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3;
-        if (quick[i] == Answer::Unsure && segmentMeetsTriangle(a[i], a[j], sa[i], sa[j], b0, b1, b2))
+        if (quick[i] == Answer::Unsure &&
+            segmentMeetsTriangle(a[i], a[j], sa[i], sa[j], b0, b1, b2))
             return true;
         if (quick[3 + i] == Answer::Unsure &&
             segmentMeetsTriangle(b[i], b[j], sb[i], sb[j], a0, a1, a2))

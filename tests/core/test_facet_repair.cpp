@@ -253,6 +253,33 @@ TEST(FacetRepair, DegenerateAndDuplicateFacesAreDroppedAndCounted) {
     expectCleanMesh(r, soup);
 }
 
+// A quad whose two corners weld into one is a triangle, not a degenerate face; points no
+// polygon uses are counted and left out; places of a binary file are bytes.
+TEST(FacetRepair, CollapsedQuadUnusedPointsAndBytePlaces) {
+    PolygonSoup soup = unweldedSoup(
+        {{{0, 0, 0}, {1, 0, 0}, {1, 1e-9, 0}, {0, 1, 0}}, {{5, 5, 5}, {5, 5, 5}, {6, 6, 6}}},
+        "STL binary");
+    soup.placesAreBytes = true;
+    soup.polygonPlace = {84, 134};
+    soup.points.push_back(Vec3(9, 9, 9));  // used by no polygon
+    const RepairedFacets r = repairFacets(soup, 1e-6);
+    EXPECT_EQ(r.mesh.triangles.size(), 1u);
+    EXPECT_EQ(r.report.polygonsTriangulated, 0);
+    EXPECT_EQ(r.report.degenerateFacesDropped, 1);
+    ASSERT_EQ(r.report.degenerateFacePlaces.size(), 1u);
+    EXPECT_EQ(r.report.degenerateFacePlaces[0].filePlace, 134);
+    EXPECT_EQ(r.report.pointsUnreferenced, 1);
+    EXPECT_EQ(r.mesh.points.size(), 3u);
+    EXPECT_NEAR(r.report.area, 0.5, 1e-12);
+    bool bytes = false, unused = false;
+    for (const auto& w : r.report.warnings) {
+        bytes |= w.find("(byte 134)") != std::string::npos;
+        unused |= w.find("1 point is used by no polygon") != std::string::npos;
+    }
+    EXPECT_TRUE(bytes);
+    EXPECT_TRUE(unused);
+}
+
 TEST(FacetRepair, OpenBoxHasOneBoundaryLoopAndNoVolume) {
     auto quads = cubeQuads(Vec3::Zero());
     quads.erase(quads.begin() + 1);  // the top
