@@ -3,6 +3,7 @@
 #include <array>
 #include <random>
 
+#include "geometry/predicates.h"
 #include "geometry/triangle_intersection.h"
 
 namespace shellforge {
@@ -104,6 +105,109 @@ TEST(TrianglesIntersect, IndependentOfOrderOnDegenerateConfigurations) {
     }
     EXPECT_GT(hits, tested / 10);
     EXPECT_LT(hits, tested);
+}
+
+// An oracle with no floating-point shortcut: every sign from the exact predicates, the plain
+// algorithm (six edge-triangle tests, or 2D tests when coplanar).
+namespace oracle {
+
+Vec2 drop(const Vec3& p, int axis) { return Vec2(p[(axis + 1) % 3], p[(axis + 2) % 3]); }
+
+int axisOf(const Tri& t) {
+    for (int axis = 0; axis < 3; ++axis)
+        if (orientation(drop(t[0], axis), drop(t[1], axis), drop(t[2], axis)) != 0) return axis;
+    return -1;
+}
+
+bool onSegment(const Vec2& p, const Vec2& q, const Vec2& r) {
+    return std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
+           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
+}
+
+bool segments2d(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+    const int d1 = orientation(p1, p2, q1), d2 = orientation(p1, p2, q2);
+    const int d3 = orientation(q1, q2, p1), d4 = orientation(q1, q2, p2);
+    if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+    return (d1 == 0 && onSegment(p1, p2, q1)) || (d2 == 0 && onSegment(p1, p2, q2)) ||
+           (d3 == 0 && onSegment(q1, q2, p1)) || (d4 == 0 && onSegment(q1, q2, p2));
+}
+
+bool inside2d(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
+    const int s1 = orientation(a, b, p), s2 = orientation(b, c, p), s3 = orientation(c, a, p);
+    return !((s1 > 0 || s2 > 0 || s3 > 0) && (s1 < 0 || s2 < 0 || s3 < 0));
+}
+
+bool segment(const Vec3& p, const Vec3& q, const Tri& t) {
+    const int sp = orient3d(t[0], t[1], t[2], p), sq = orient3d(t[0], t[1], t[2], q);
+    if (sp * sq > 0) return false;
+    if (sp == 0 && sq == 0) {
+        const int axis = axisOf(t);
+        const Vec2 a = drop(t[0], axis), b = drop(t[1], axis), c = drop(t[2], axis);
+        const Vec2 p2 = drop(p, axis), q2 = drop(q, axis);
+        return inside2d(p2, a, b, c) || inside2d(q2, a, b, c) || segments2d(p2, q2, a, b) ||
+               segments2d(p2, q2, b, c) || segments2d(p2, q2, c, a);
+    }
+    const int s1 = orient3d(p, q, t[0], t[1]), s2 = orient3d(p, q, t[1], t[2]),
+              s3 = orient3d(p, q, t[2], t[0]);
+    return !((s1 > 0 || s2 > 0 || s3 > 0) && (s1 < 0 || s2 < 0 || s3 < 0));
+}
+
+bool triangles(const Tri& a, const Tri& b) {
+    for (int i = 0; i < 3; ++i)
+        if (segment(a[i], a[(i + 1) % 3], b) || segment(b[i], b[(i + 1) % 3], a)) return true;
+    return false;  // coplanar containment is seen by the edge tests (their 2D point tests)
+}
+
+}  // namespace oracle
+
+// The floating-point shortcuts never change an answer: random triangles built to be nearly
+// degenerate (corners on a plane up to rounding, offsets of a few ulps, tiny and huge scales,
+// shared corners and edges) against the oracle.
+TEST(TrianglesIntersect, ShortcutsAgreeWithTheExactOracle) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    const double scales[] = {1.0, 1e-200, 1e200, 1e-300, 3e5};
+    int hits = 0, trials = 0;
+    for (int trial = 0; trial < 15000; ++trial) {
+        const double scale = scales[trial % 5];
+        const Vec3 origin = scale * Vec3(unit(rng), unit(rng), unit(rng)) * (trial % 3);
+        const Vec3 e1 = Vec3(unit(rng), unit(rng), unit(rng)),
+                   e2 = Vec3(unit(rng), unit(rng), unit(rng));
+        const Vec3 normal = e1.cross(e2);
+        auto onPlane = [&] {  // a point of the plane origin + span(e1, e2), rounded
+            Vec3 p = origin + scale * (unit(rng) * e1 + unit(rng) * e2);
+            const int mode = int(rng() % 4);
+            if (mode == 1) p += scale * 1e-16 * unit(rng) * normal;
+            if (mode == 2) p[int(rng() % 3)] = std::nextafter(p[int(rng() % 3)], 0.0);
+            return p;
+        };
+        Tri a{onPlane(), onPlane(), onPlane()}, b{onPlane(), onPlane(), onPlane()};
+        if (trial % 7 == 0) b[2] = origin + scale * unit(rng) * normal;  // off the plane
+        if (oracle::axisOf(a) < 0 || oracle::axisOf(b) < 0) continue;
+        ++trials;
+        const int share = trial % 4;  // 0: none, 1: a corner, 2: an edge
+        if (share == 1) b[0] = a[0];
+        if (share == 2) b[0] = a[0], b[1] = a[1];
+        if (oracle::axisOf(b) < 0) continue;
+        const bool expected = oracle::triangles(a, b);
+        hits += expected;
+        ASSERT_EQ(meet(a, b), expected) << trial;
+        if (share == 1) {
+            const bool beyond = oracle::segment(a[1], a[2], b) || oracle::segment(b[1], b[2], a);
+            ASSERT_EQ(trianglesIntersectBesidesVertex(a[0], a[1], a[2], b[1], b[2]), beyond)
+                << trial;
+        }
+        if (share == 2) {
+            const int axis = oracle::axisOf(a);
+            const Vec2 u = oracle::drop(a[0], axis), w = oracle::drop(a[1], axis);
+            const int sp = orientation(u, w, oracle::drop(a[2], axis));
+            const bool fold = orient3d(a[0], a[1], a[2], b[2]) == 0 &&
+                              sp == orientation(u, w, oracle::drop(b[2], axis));
+            ASSERT_EQ(trianglesIntersectBesidesEdge(a[0], a[1], a[2], b[2]), fold) << trial;
+        }
+    }
+    EXPECT_GT(hits, trials / 10);
+    EXPECT_LT(hits, trials - trials / 10);
 }
 
 }  // namespace
