@@ -226,9 +226,8 @@ void countUnreferenced(const PolygonSoup& soup, FacetImportReport& report) {
     report.pointsUnreferenced = int(std::count(used.begin(), used.end(), 0));
 }
 
-// Steps 5 to 7 on the compacted mesh: topology, orientation, defects found, measures.
-template <class Lap>
-void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
+// Steps 5 to 7 but the self-intersections (whose index needs memory: the topology goes first).
+void analyseTopology(Work& w, FacetMesh& mesh) {
     FacetImportReport& r = w.report;
     const std::vector<Vec3>& pts = mesh.points;
     std::vector<Triangle>& tris = mesh.triangles;
@@ -251,19 +250,13 @@ void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
     const internal::BoundarySummary b = internal::findBoundaryLoops(tris, topo, int(pts.size()));
     r.boundaryEdges = b.edges;
     r.boundaryLoops = b.loops;
-    for (const Triangle& t : tris) {
-        const Vec3& a = pts[std::size_t(t[0])];
-        r.area += 0.5 * (pts[std::size_t(t[1])] - a).cross(pts[std::size_t(t[2])] - a).norm();
+    for (const Triangle& tri : tris) {
+        const Vec3& a = pts[std::size_t(tri[0])];
+        r.area += 0.5 * (pts[std::size_t(tri[1])] - a).cross(pts[std::size_t(tri[2])] - a).norm();
     }
     const bool orientable = o.nonOrientableComponents == 0;
     r.closed = !tris.empty() && b.edges == 0 && r.nonManifoldEdges == 0 && orientable;
     if (!tris.empty() && o.openComponents == 0 && orientable) r.volume = o.closedVolume;
-    lap(t.topology);
-    r.selfIntersections =
-        internal::findSelfIntersections(pts, tris, [&](int f, int, const Vec3& at) {
-            w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
-        });
-    lap(t.selfIntersections);
 }
 
 std::string firstAt(const std::vector<FacetDefect>& places, bool bytes) {
@@ -357,13 +350,20 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
     }
     lap(t.weld);
     splitPolygons(w);
+    std::vector<int>().swap(w.weld);  // no longer needed: its memory goes to the later steps
     lap(t.split);
     dropDegenerate(w);
     out.mesh.points = compactPoints(w);
     dropDuplicates(w, out.mesh.points);
     out.mesh.triangles = std::move(w.triangles);
     lap(t.clean);
-    analyse(w, out.mesh, t, lap);
+    analyseTopology(w, out.mesh);
+    lap(t.topology);
+    r.selfIntersections = internal::findSelfIntersections(
+        out.mesh.points, out.mesh.triangles, [&](int f, int, const Vec3& at) {
+            w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
+        });
+    lap(t.selfIntersections);
     out.triangleSource = std::move(w.source);
     writeWarnings(r, movedWelds, weldTolerance, out.mesh.triangles.empty());
     t.total = secondsSince(start);

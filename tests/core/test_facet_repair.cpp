@@ -414,6 +414,33 @@ TEST(FacetRepair, LargeFaceThroughAFineSphere) {
     EXPECT_EQ(r.report.components, 2);
 }
 
+// Slanted triangles each spanning 2 x 2 x 2 grid cells, in a loose lattice with some crossing
+// their neighbours: more cells than the grid's first table holds (two per face), so it is
+// rebuilt; the result is still every crossing pair.
+TEST(FacetRepair, GridWithManyCellsPerFace) {
+    std::vector<Polygon> polygons;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> jitter(0.0, 1.5);
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 12; ++j)
+            for (int k = 0; k < 4; ++k) {
+                const Vec3 o(1.6 * i + jitter(rng), 1.6 * j + jitter(rng), 1.6 * k + jitter(rng));
+                const int turn = int(rng() % 3);  // not all parallel, so that some cross
+                auto axes = [&](const Vec3& d) {
+                    return Vec3(d[turn], d[(turn + 1) % 3], d[(turn + 2) % 3]);
+                };
+                polygons.push_back({o, o + axes(Vec3(1, 1, 0)), o + axes(Vec3(0, 1, 1))});
+            }
+    const RepairedFacets r = repairFacets(unweldedSoup(polygons), 0.0);
+    int brute = 0;
+    const auto& tris = r.mesh.triangles;
+    for (std::size_t f = 0; f < tris.size(); ++f)
+        for (std::size_t g = f + 1; g < tris.size(); ++g)
+            brute += internal::facesIntersect(r.mesh.points, tris[f], tris[g]);
+    EXPECT_GT(brute, 5);
+    EXPECT_EQ(r.report.selfIntersections, brute);
+}
+
 TEST(FacetRepair, WeldToleranceMergesCloseButNotFarPoints) {
     const Polygon a{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     auto shifted = [](double d) {

@@ -110,10 +110,7 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
         else
             incidences += std::size_t(n);
     }
-    IdHashTable table(incidences);
-    std::vector<int> cellOfIncidence;
-    cellOfIncidence.reserve(incidences);
-    std::vector<int> count;
+    std::vector<int> cellOfIncidence, count;
     auto forEachCell = [&](std::size_t f, auto&& visit) {
         const auto& [lo, hi] = range[f];
         if (Grid::cellsIn(lo, hi) > kMaxCells) return;
@@ -122,26 +119,40 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
             for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
                 for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) visit(c);
     };
+    // Cell ids in order of first use. The table is sized for about two cells per face (a
+    // surface mesh has fewer), and made as large as the incidences only when that is not enough.
     // Faces in file order are usually near their predecessors: a small direct-mapped cache of
     // recent cells saves most probes of the (large, randomly accessed) table.
-    std::array<int, 8192> recent;
-    recent.fill(-1);
-    for (std::size_t f = 0; f < boxes.size(); ++f) {
-        forEachCell(f, [&](const Cell& c) {
-            const std::uint64_t hash = cellHash(c);
-            int& cached = recent[mixBits(hash) >> 51];
-            int id = cached;
-            if (id < 0 || !sameCell(out.cells[std::size_t(id)], c)) {
-                id = table.findOrInsert(hash, int(out.cells.size()), [&](int k) {
-                    return sameCell(out.cells[std::size_t(k)], c);
-                });
-                cached = id;
-            }
-            if (id == int(out.cells.size())) out.cells.push_back(c), count.push_back(0);
-            ++count[std::size_t(id)];
-            cellOfIncidence.push_back(id);
-        });
-    }
+    auto numberCells = [&](std::size_t maxCells) {
+        out.cells.clear(), count.clear(), cellOfIncidence.clear();
+        cellOfIncidence.reserve(incidences);
+        IdHashTable table(maxCells);
+        std::array<int, 8192> recent;
+        recent.fill(-1);
+        bool fits = true;
+        for (std::size_t f = 0; f < boxes.size() && fits; ++f) {
+            forEachCell(f, [&](const Cell& c) {
+                if (!fits) return;
+                const std::uint64_t hash = cellHash(c);
+                int& cached = recent[mixBits(hash) >> 51];
+                int id = cached;
+                if (id < 0 || !sameCell(out.cells[std::size_t(id)], c)) {
+                    id = table.findOrInsert(hash, int(out.cells.size()), [&](int k) {
+                        return sameCell(out.cells[std::size_t(k)], c);
+                    });
+                    cached = id;
+                }
+                if (id == int(out.cells.size())) {
+                    out.cells.push_back(c), count.push_back(0);
+                    fits = out.cells.size() < maxCells;
+                }
+                ++count[std::size_t(id)];
+                cellOfIncidence.push_back(id);
+            });
+        }
+        return fits;
+    };
+    if (!numberCells(std::min(incidences, 2 * boxes.size()) + 1)) numberCells(incidences + 1);
     out.offsets.assign(out.cells.size() + 1, 0);
     for (std::size_t k = 0; k < count.size(); ++k) out.offsets[k + 1] = out.offsets[k] + count[k];
     std::vector<int> fill(out.offsets.begin(), out.offsets.end() - 1);
