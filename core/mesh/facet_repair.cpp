@@ -41,9 +41,9 @@ void checkSoup(const PolygonSoup& soup, double tolerance) {
     }
     for (std::size_t i = 0; i < soup.points.size(); ++i) {
         if (!soup.points[i].allFinite()) {
-            throw FacetRepairError("point " + std::to_string(i) + " of the " + soup.format +
-                                   " data has a non-finite coordinate " +
-                                   formatPoint(soup.points[i]));
+            const std::string what = soup.format.empty() ? "soup" : soup.format + " data";
+            throw FacetRepairError("point " + std::to_string(i) + " of the " + what +
+                                   " has a non-finite coordinate " + formatPoint(soup.points[i]));
         }
     }
     if (soup.offsets.empty() || soup.offsets.front() != 0 ||

@@ -159,13 +159,23 @@ TEST(FacetRepair, OneFlippedFaceIsTurnedBack) {
 }
 
 TEST(FacetRepair, InsideOutCubeIsTurnedOutward) {
-    auto triangles = cubeTriangles(Vec3(3, -2, 7), 2.0);
-    for (auto& t : triangles) t = reversed(t);
-    const RepairedFacets r = repairFacets(unweldedSoup(triangles), 0.0);
-    EXPECT_EQ(r.report.facesFlipped, 12);
-    ASSERT_TRUE(r.report.volume.has_value());
-    EXPECT_NEAR(*r.report.volume, 8.0, 1e-12);
-    expectConsistentOrientation(r.mesh);
+    for (const auto& [origin, size] :
+         {std::pair{Vec3(0, 0, 0), 1.0}, std::pair{Vec3(3, -2, 7), 2.0}}) {
+        auto triangles = cubeTriangles(origin, size);
+        for (auto& t : triangles) t = reversed(t);
+        const RepairedFacets r = repairFacets(unweldedSoup(triangles), 0.0);
+        EXPECT_EQ(r.report.facesFlipped, 12);
+        ASSERT_TRUE(r.report.volume.has_value());
+        EXPECT_NEAR(*r.report.volume, size * size * size, 1e-12);
+        EXPECT_TRUE(r.report.closed);
+        expectConsistentOrientation(r.mesh);
+        // Every face was turned: its normal now points away from the centre.
+        const Vec3 centre = origin + Vec3::Constant(0.5 * size);
+        for (const auto& t : r.mesh.triangles) {
+            const Vec3 &a = r.mesh.points[t[0]], &b = r.mesh.points[t[1]], &c = r.mesh.points[t[2]];
+            EXPECT_GT((b - a).cross(c - a).dot((a + b + c) / 3.0 - centre), 0.0);
+        }
+    }
 }
 
 double meshArea(const FacetMesh& m) {
