@@ -8,7 +8,9 @@
 // intersection. Preconditions: triangles are not degenerate (their three corners are not
 // collinear; the facet repair drops such faces first); for a degenerate triangle the answer is
 // unspecified, but the call neither crashes nor loops. Non-finite coordinates make the
-// predicates throw std::domain_error. Each call is O(1) and allocates nothing.
+// predicates throw std::domain_error. Each call is O(1). Signs that floating point certifies
+// (with a proven error bound) are used first, so the exact path of orient3d() (which allocates)
+// runs only for nearly degenerate configurations that no certain sign decides.
 #include <optional>
 
 #include "geometry/types.h"
