@@ -279,6 +279,88 @@ bool trianglesIntersectBesidesEdge(const Vec3& u, const Vec3& w, const Vec3& p, 
 
 namespace {
 
+// The exact sign of orient3d(a, b, c, d), floating point first.
+int exactSide(const QuickPlane& plane, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    const int s = plane.side(d);
+    return s != kUnknown ? s : orient3d(a, b, c, d);
+}
+
+// Coplanar triangles overlap in area iff no edge line of either has the whole other triangle on
+// its closed outer side (two convex polygons with disjoint interiors are separated by the line
+// of one of their edges).
+bool coplanarInteriorsOverlap(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    int axis = projectionAxis(a[0], a[1], a[2]);
+    if (axis < 0 || projectionAxis(b[0], b[1], b[2]) < 0) return false;
+    std::array<Vec2, 3> p, q;
+    for (int i = 0; i < 3; ++i) p[i] = project(a[i], axis), q[i] = project(b[i], axis);
+    if (orientation(p[0], p[1], p[2]) < 0) std::swap(p[1], p[2]);  // counter-clockwise
+    if (orientation(q[0], q[1], q[2]) < 0) std::swap(q[1], q[2]);
+    auto separates = [](const std::array<Vec2, 3>& t, const std::array<Vec2, 3>& other) {
+        for (int i = 0; i < 3; ++i) {
+            const Vec2 &u = t[i], &w = t[(i + 1) % 3];
+            if (orientation(u, w, other[0]) <= 0 && orientation(u, w, other[1]) <= 0 &&
+                orientation(u, w, other[2]) <= 0)
+                return true;
+        }
+        return false;
+    };
+    return !separates(p, q) && !separates(q, p);
+}
+
+// Where the plane of `other` cuts t (whose corners have the strictly mixed sides s), the two
+// ends of the cut: a corner on the plane or a crossing edge. Counts the ends in the open and in
+// the closed triangle `other`.
+void cutEndsIn(const std::array<Vec3, 3>& t, const std::array<int, 3>& s,
+               const std::array<Vec3, 3>& other, int& open, int& closed) {
+    const int axis = projectionAxis(other[0], other[1], other[2]);
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        std::array<int, 3> signs{};
+        if (s[i] == 0 && axis >= 0) {
+            const Vec2 x = project(t[i], axis);
+            for (int k = 0; k < 3; ++k)
+                signs[k] =
+                    orientation(project(other[k], axis), project(other[(k + 1) % 3], axis), x);
+        } else if (s[i] * s[j] < 0) {
+            for (int k = 0; k < 3; ++k)
+                signs[k] = orient3d(t[i], t[j], other[k], other[(k + 1) % 3]);
+        } else {
+            continue;
+        }
+        const bool mixed = mixedSigns(signs[0], signs[1], signs[2]);
+        closed += !mixed;
+        open += !mixed && signs[0] != 0 && signs[1] != 0 && signs[2] != 0;
+    }
+}
+
+bool strictlyMixed(const std::array<int, 3>& s) {
+    return (s[0] > 0 || s[1] > 0 || s[2] > 0) && (s[0] < 0 || s[1] < 0 || s[2] < 0);
+}
+
+}  // namespace
+
+// Not coplanar: each triangle's interior meets the other's plane only if its corners are
+// strictly on both sides, and then in the open part of a segment (the cut) on the planes' common
+// line. The open cuts overlap iff an end of one cut is inside the other triangle (open), or the
+// cuts coincide (both ends of one in the other, closed).
+bool trianglesCross(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                    const Vec3& b2) {
+    const std::array<Vec3, 3> a{a0, a1, a2}, b{b0, b1, b2};
+    const QuickPlane planeA(a0, a1, a2), planeB(b0, b1, b2);
+    std::array<int, 3> sa{}, sb{};
+    for (int i = 0; i < 3; ++i) sb[i] = exactSide(planeA, a0, a1, a2, b[i]);
+    if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanarInteriorsOverlap(a, b);
+    if (!strictlyMixed(sb)) return false;
+    for (int i = 0; i < 3; ++i) sa[i] = exactSide(planeB, b0, b1, b2, a[i]);
+    if (!strictlyMixed(sa)) return false;
+    int openA = 0, closedA = 0, openB = 0, closedB = 0;
+    cutEndsIn(a, sa, b, openA, closedA);
+    cutEndsIn(b, sb, a, openB, closedB);
+    return openA > 0 || openB > 0 || closedA == 2 || closedB == 2;
+}
+
+namespace {
+
 // Floating-point point where segment pq (known to meet the plane of abc) crosses it.
 Vec3 planeCrossing(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 n = (b - a).cross(c - a);

@@ -35,6 +35,13 @@ bool trianglesIntersectBesidesVertex(const Vec3& v, const Vec3& a1, const Vec3& 
 // each other). Two triangles that share an edge and are not coplanar meet only along it.
 bool trianglesIntersectBesidesEdge(const Vec3& u, const Vec3& w, const Vec3& p, const Vec3& q);
 
+// The relative interiors of the two triangles have a common point: they cross (or, coplanar,
+// overlap in area), rather than only touch. Shared corners or edges never make a crossing by
+// themselves; a corner of one lying on the other, or two faces meeting along part of an edge
+// (a T-junction), touch but do not cross. Non-degenerate triangles.
+bool trianglesCross(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                    const Vec3& b2);
+
 // A point of the intersection of two closed triangles, for messages: the mean of the points
 // where the edges of one meet the other (computed in floating point, so approximate; for
 // coplanar triangles the corners inside the other and the edge crossings). std::nullopt when

@@ -313,6 +313,11 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
     if (r.selfIntersections > 0)
         out.push_back(count(r.selfIntersections, "pair", "pairs") + " of faces intersect" +
                       firstAt(r.selfIntersectionPlaces, by) + ".");
+    if (r.touchingFaces > 0)
+        out.push_back(count(r.touchingFaces, "pair", "pairs") +
+                      " of faces touch without sharing a vertex or edge there (a vertex on "
+                      "another face, a T-junction)" +
+                      firstAt(r.touchingFacePlaces, by) + ".");
     if (empty)
         out.push_back(r.degenerateFacesDropped > 0
                           ? "No face left after removing " + count(r.degenerateFacesDropped,
@@ -359,10 +364,13 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
     lap(t.clean);
     analyseTopology(w, out.mesh);
     lap(t.topology);
-    r.selfIntersections = internal::findSelfIntersections(
-        out.mesh.points, out.mesh.triangles, [&](int f, int, const Vec3& at) {
-            w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
+    const internal::SelfIntersectionCounts contacts = internal::findSelfIntersections(
+        out.mesh.points, out.mesh.triangles, [&](int f, int, const Vec3& at, bool crosses) {
+            w.addPlace(crosses ? r.selfIntersectionPlaces : r.touchingFacePlaces, at,
+                       w.source[std::size_t(f)]);
         });
+    r.selfIntersections = contacts.crossing;
+    r.touchingFaces = contacts.touching;
     lap(t.selfIntersections);
     out.triangleSource = std::move(w.source);
     writeWarnings(r, movedWelds, weldTolerance, out.mesh.triangles.empty());

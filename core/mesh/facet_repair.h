@@ -24,10 +24,11 @@
 //   7. non-manifold vertices (faces around the vertex fall into more than one group connected
 //      through edges at the vertex; the ends of a non-manifold edge are not counted again),
 //      boundary loops, area, volume (when every component is closed and orientable: two cubes
-//      sharing an edge have a volume, though the mesh is not `closed`), and self-intersections:
-//      pairs of faces with a common point other than the vertices or edge they share (exact:
-//      geometry/triangle_intersection.h; touching counts, so a vertex lying on another face
-//      without being welded to it is reported), candidates from a uniform grid of face boxes.
+//      sharing an edge have a volume, though the mesh is not `closed`), and pairs of faces with
+//      a common point other than the vertices or edge they share, candidates from a uniform grid
+//      of face boxes, decided exactly (geometry/triangle_intersection.h): self-intersections
+//      where they cross (their interiors meet), touching faces where they only touch (a vertex
+//      on another face that was not welded to it, a T-junction).
 //
 // Throws FacetRepairError (what and where: point or polygon index, file line or byte) for a
 // non-finite coordinate, an index out of range, malformed offsets or a negative or non-finite
@@ -82,9 +83,13 @@ struct FacetImportReport {
     std::vector<FacetDefect> nonManifoldVertexPlaces;
     int boundaryLoops = 0;  // holes and open borders (closed chains of boundary edges)
     int boundaryEdges = 0;
-    int selfIntersections = 0;  // pairs of faces meeting other than at what they share
+    int selfIntersections = 0;  // pairs of faces that cross (their interiors meet)
     std::vector<FacetDefect> selfIntersectionPlaces;  // a point of each crossing
-    int components = 0;                               // faces connected through manifold edges
+    // Pairs that touch away from their shared vertices and edges without crossing: a vertex on
+    // another face, a T-junction, faces folded onto part of an edge.
+    int touchingFaces = 0;
+    std::vector<FacetDefect> touchingFacePlaces;
+    int components = 0;            // faces connected through manifold edges
     bool closed = false;           // non-empty, every edge of exactly two faces, orientable
     std::optional<double> volume;  // when every component is closed and orientable
     double area = 0.0;

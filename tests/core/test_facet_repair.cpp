@@ -119,6 +119,18 @@ void expectConsistentWhereOrientable(const RepairedFacets& r) {
         }
 }
 
+// Every pair of faces tested: {crossing, touching only}.
+std::pair<int, int> allPairContacts(const FacetMesh& m) {
+    int crossing = 0, touching = 0;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f)
+        for (std::size_t g = f + 1; g < m.triangles.size(); ++g) {
+            if (!internal::facesIntersect(m.points, m.triangles[f], m.triangles[g])) continue;
+            ++(internal::facesCross(m.points, m.triangles[f], m.triangles[g]) ? crossing
+                                                                              : touching);
+        }
+    return {crossing, touching};
+}
+
 TEST(FacetRepair, StlCubeWeldsToEightVerticesAndUnitVolume) {
     const PolygonSoup soup = unweldedSoup(cubeTriangles(Vec3::Zero()));
     ASSERT_EQ(soup.points.size(), 36u);
@@ -410,13 +422,10 @@ TEST(FacetRepair, LargeFaceThroughAFineSphere) {
     auto polygons = sphereTriangles(20, 40, 1.0);
     polygons.push_back({{-5, -5, 0.1}, {5, -5, 0.13}, {0, 5, 0.07}});
     const RepairedFacets r = repairFacets(unweldedSoup(polygons), 0.0);
-    int brute = 0;
-    const auto& tris = r.mesh.triangles;
-    for (std::size_t f = 0; f < tris.size(); ++f)
-        for (std::size_t g = f + 1; g < tris.size(); ++g)
-            brute += internal::facesIntersect(r.mesh.points, tris[f], tris[g]);
-    EXPECT_GT(brute, 40);  // at least once round the sphere
-    EXPECT_EQ(r.report.selfIntersections, brute);
+    const auto [crossing, touching] = allPairContacts(r.mesh);
+    EXPECT_GT(crossing, 40);  // at least once round the sphere
+    EXPECT_EQ(r.report.selfIntersections, crossing);
+    EXPECT_EQ(r.report.touchingFaces, touching);
     for (const FacetDefect& d : r.report.selfIntersectionPlaces) {
         EXPECT_NEAR(d.point.norm(), 1.0, 0.01);
         EXPECT_GE(d.filePlace, 1);
@@ -442,13 +451,10 @@ TEST(FacetRepair, GridWithManyCellsPerFace) {
                 polygons.push_back({o, o + axes(Vec3(1, 1, 0)), o + axes(Vec3(0, 1, 1))});
             }
     const RepairedFacets r = repairFacets(unweldedSoup(polygons), 0.0);
-    int brute = 0;
-    const auto& tris = r.mesh.triangles;
-    for (std::size_t f = 0; f < tris.size(); ++f)
-        for (std::size_t g = f + 1; g < tris.size(); ++g)
-            brute += internal::facesIntersect(r.mesh.points, tris[f], tris[g]);
-    EXPECT_GT(brute, 5);
-    EXPECT_EQ(r.report.selfIntersections, brute);
+    const auto [crossing, touching] = allPairContacts(r.mesh);
+    EXPECT_GT(crossing, 5);
+    EXPECT_EQ(r.report.selfIntersections, crossing);
+    EXPECT_EQ(r.report.touchingFaces, touching);
 }
 
 TEST(FacetRepair, WeldToleranceMergesCloseButNotFarPoints) {
@@ -515,6 +521,18 @@ TEST(FacetRepair, NearlyCoplanarCrossingIsFoundTouchingIsNot) {
     const Polygon base{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     const Polygon crossing{{0.2, 0.2, 1e-12}, {0.7, 0.1, -1e-12}, {0.1, 0.7, 1e-12}};
     EXPECT_EQ(repairFacets(unweldedSoup({base, crossing}), 0.0).report.selfIntersections, 1);
+    // A corner exactly on the base, the rest above it: touching, not crossing.
+    const Polygon corner{{0.2, 0.2, 1e-12}, {0.7, 0.1, 0.0}, {0.1, 0.7, 1e-12}};
+    const RepairedFacets touching = repairFacets(unweldedSoup({base, corner}), 0.0);
+    EXPECT_EQ(touching.report.selfIntersections, 0);
+    EXPECT_EQ(touching.report.touchingFaces, 1);
+    ASSERT_EQ(touching.report.touchingFacePlaces.size(), 1u);
+    EXPECT_NEAR((touching.report.touchingFacePlaces[0].point - Vec3(0.7, 0.1, 0)).norm(), 0, 1e-12);
+    // A T-junction: a face along part of the base's edge, at an angle.
+    const Polygon tee{{0.2, 0, 0}, {0.6, 0, 0}, {0.4, -0.3, 0.5}};
+    const RepairedFacets t = repairFacets(unweldedSoup({base, tee}), 0.0);
+    EXPECT_EQ(t.report.selfIntersections, 0);
+    EXPECT_EQ(t.report.touchingFaces, 1);
     // Sharing a corner and dipping through by 1e-12, or only touching at the corner.
     const Polygon dip{{0, 0, 0}, {0.3, 0.2, -1e-12}, {0.2, 0.3, 1e-12}};
     const Polygon touch{{0, 0, 0}, {0.3, 0.2, 1e-12}, {0.2, 0.3, 1e-12}};
@@ -598,12 +616,9 @@ TEST(FacetRepair, RandomSoupsGiveCleanMeshes) {
         expectCleanMesh(r, soup);
         expectConsistentWhereOrientable(r);
         // The grid finds exactly the pairs a test of every pair finds.
-        int brute = 0;
-        for (std::size_t f = 0; f < r.mesh.triangles.size(); ++f)
-            for (std::size_t g = f + 1; g < r.mesh.triangles.size(); ++g)
-                brute += internal::facesIntersect(r.mesh.points, r.mesh.triangles[f],
-                                                  r.mesh.triangles[g]);
-        ASSERT_EQ(r.report.selfIntersections, brute) << trial;
+        const auto [crossing, touching] = allPairContacts(r.mesh);
+        ASSERT_EQ(r.report.selfIntersections, crossing) << trial;
+        ASSERT_EQ(r.report.touchingFaces, touching) << trial;
         const RepairedFacets again = repairFacets(soup, tolerance);
         ASSERT_EQ(again.mesh.triangles, r.mesh.triangles);
         ASSERT_EQ(again.report.selfIntersections, r.report.selfIntersections);

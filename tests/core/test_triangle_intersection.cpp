@@ -68,6 +68,39 @@ TEST(TrianglesIntersect, SharedVertexAndEdgeVariants) {
     EXPECT_FALSE(trianglesIntersectBesidesEdge(v, a1, a2, Vec3(0.5, -0.3, 0)));
 }
 
+bool cross(const Tri& a, const Tri& b) {
+    return trianglesCross(a[0], a[1], a[2], b[0], b[1], b[2]);
+}
+
+TEST(TrianglesCross, CrossingTouchingAndOverlapping) {
+    EXPECT_TRUE(cross(kBase, {Vec3(0.2, 0.2, -1), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}));
+    // Nearly coplanar crossing.
+    EXPECT_TRUE(
+        cross(kBase, {Vec3(0.2, 0.2, 1e-12), Vec3(0.7, 0.1, -1e-12), Vec3(0.1, 0.7, 1e-12)}));
+    // A corner on the base's interior, on its edge, on its corner: touching only.
+    EXPECT_FALSE(cross(kBase, {Vec3(0.2, 0.2, 0), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}));
+    EXPECT_FALSE(cross(kBase, {Vec3(0.5, 0, 0), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}));
+    EXPECT_FALSE(cross(kBase, {Vec3(1, 0, 0), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}));
+    // An edge lying in the base's interior, the face standing up from it: touching.
+    EXPECT_FALSE(cross(kBase, {Vec3(0.1, 0.1, 0), Vec3(0.3, 0.2, 0), Vec3(0.2, 0.2, 1)}));
+    // ...but hanging through it: crossing.
+    EXPECT_TRUE(cross(kBase, {Vec3(0.1, 0.1, 0.5), Vec3(0.3, 0.2, 0.5), Vec3(0.2, 0.2, -1)}));
+    // Coplanar: overlapping, identical, sharing an edge on opposite sides, corner to corner.
+    EXPECT_TRUE(cross(kBase, {Vec3(0.5, 0.5, 0), Vec3(-1, 0.2, 0), Vec3(0.2, -1, 0)}));
+    EXPECT_TRUE(cross(kBase, kBase));
+    EXPECT_FALSE(cross(kBase, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}));
+    EXPECT_FALSE(cross(kBase, {Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(2, 1, 0)}));
+    // Sharing an edge: folded flat onto each other crosses, at an angle does not.
+    EXPECT_TRUE(cross(kBase, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0.3, 0)}));
+    EXPECT_FALSE(cross(kBase, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0.3, 1e-12)}));
+    // Two triangles whose cuts coincide (both from z = -1 to 1 on the z axis), each ending on the
+    // other's boundary: no end is inside the other, yet the interiors cross.
+    const Tri xz{Vec3(0, -1, -1), Vec3(0, 1, -1), Vec3(0, 0, 1)};
+    const Tri yz{Vec3(-1, 0, 1), Vec3(1, 0, 1), Vec3(0, 0, -1)};
+    EXPECT_TRUE(meet(xz, yz));
+    EXPECT_TRUE(cross(xz, yz));
+}
+
 TEST(TrianglesIntersect, SegmentThroughTriangle) {
     EXPECT_TRUE(segmentIntersectsTriangle(Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), kBase[0], kBase[1],
                                           kBase[2]));
@@ -100,6 +133,10 @@ TEST(TrianglesIntersect, IndependentOfOrderOnDegenerateConfigurations) {
         ASSERT_EQ(meet(b, a), expected) << trial;
         ASSERT_EQ(meet({a[1], a[2], a[0]}, {b[2], b[1], b[0]}), expected) << trial;
         ASSERT_EQ(meet({a[0], a[2], a[1]}, {b[1], b[0], b[2]}), expected) << trial;
+        const bool crosses = cross(a, b);
+        ASSERT_TRUE(!crosses || expected) << trial;  // crossing is a kind of meeting
+        ASSERT_EQ(cross(b, a), crosses) << trial;
+        ASSERT_EQ(cross({a[2], a[0], a[1]}, {b[0], b[2], b[1]}), crosses) << trial;
         const auto at = triangleIntersectionPoint(a[0], a[1], a[2], b[0], b[1], b[2]);
         ASSERT_EQ(at.has_value(), expected);
     }

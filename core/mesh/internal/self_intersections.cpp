@@ -247,25 +247,34 @@ bool facesIntersect(const std::vector<Vec3>& points, const Triangle& a, const Tr
     return false;  // the same three vertices: a duplicate, which the repair removed
 }
 
-int findSelfIntersections(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                          const std::function<void(int, int, const Vec3&)>& onPair) {
+bool facesCross(const std::vector<Vec3>& points, const Triangle& a, const Triangle& b) {
+    auto P = [&](int v) -> const Vec3& { return points[std::size_t(v)]; };
+    return trianglesCross(P(a[0]), P(a[1]), P(a[2]), P(b[0]), P(b[1]), P(b[2]));
+}
+
+SelfIntersectionCounts findSelfIntersections(
+    const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+    const std::function<void(int, int, const Vec3&, bool)>& onPair) {
     const std::vector<Box> boxes = faceBoxes(points, triangles);
     std::vector<std::pair<int, int>> found;
     forEachCandidatePair(boxes, [&](int f, int g) {
         if (facesIntersect(points, triangles[std::size_t(f)], triangles[std::size_t(g)]))
             found.emplace_back(f, g);
     });
-    std::sort(found.begin(),
-              found.end());  // the grid's order is deterministic; this one is readable
+    std::sort(found.begin(), found.end());  // the grid's order is deterministic; this one reads
     auto P = [&](int f, int i) -> const Vec3& {
         return points[std::size_t(triangles[std::size_t(f)][i])];
     };
+    SelfIntersectionCounts counts;
     for (const auto& [f, g] : found) {
+        const bool crosses =
+            facesCross(points, triangles[std::size_t(f)], triangles[std::size_t(g)]);
+        ++(crosses ? counts.crossing : counts.touching);
         const auto at =
             triangleIntersectionPoint(P(f, 0), P(f, 1), P(f, 2), P(g, 0), P(g, 1), P(g, 2));
-        onPair(f, g, at.value_or(P(f, 0)));
+        onPair(f, g, at.value_or(P(f, 0)), crosses);
     }
-    return int(found.size());
+    return counts;
 }
 
 }  // namespace shellforge::internal
