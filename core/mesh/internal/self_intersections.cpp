@@ -1,6 +1,6 @@
 // Self-intersections: candidate pairs from a hashed uniform grid of face boxes, exact tests.
 //
-// The grid's cells are about as wide as the mean face box, so an ordinary face covers a few
+// The grid's cells are about as wide as the median face box, so an ordinary face covers a few
 // cells and a cell holds a few faces. A pair of faces is examined in one cell only: the one
 // holding the lowest corner of the intersection of their boxes, so nothing is tested twice and
 // nothing needs a set of seen pairs. Faces much larger than the cells (more than kMaxCells cells)
@@ -77,15 +77,22 @@ std::vector<Box> faceBoxes(const std::vector<Vec3>& points,
     return boxes;
 }
 
+// Cells as wide as the median box: the mean would let a few huge faces make every cell hold
+// everything (quadratic); with the median they are the "large" faces handled apart.
 Grid makeGrid(const std::vector<Box>& boxes) {
     Grid grid;
     grid.origin = boxes.empty() ? Vec3::Zero() : boxes[0].lo;
-    double extent = 0.0;
-    for (const Box& b : boxes) {
-        grid.origin = grid.origin.cwiseMin(b.lo);
-        extent += (b.hi - b.lo).maxCoeff();
+    std::vector<double> extents(boxes.size());
+    for (std::size_t f = 0; f < boxes.size(); ++f) {
+        grid.origin = grid.origin.cwiseMin(boxes[f].lo);
+        extents[f] = (boxes[f].hi - boxes[f].lo).maxCoeff();
     }
-    extent /= double(std::max<std::size_t>(boxes.size(), 1));
+    double extent = 0.0;
+    if (!extents.empty()) {
+        const auto middle = extents.begin() + std::ptrdiff_t(extents.size() / 2);
+        std::nth_element(extents.begin(), middle, extents.end());
+        extent = *middle;
+    }
     grid.width = std::isfinite(extent) && extent > 0.0 ? extent : 1.0;
     return grid;
 }

@@ -12,7 +12,7 @@ namespace shellforge::internal {
 // point of their intersection (approximate, for messages) and whether they cross (their relative
 // interiors meet: trianglesCross) or only touch (a corner on the other face, a T-junction, a
 // fold along part of an edge). Candidates are the pairs whose boxes touch, from a hashed uniform
-// grid of face boxes (cells as wide as the mean box; faces covering more than 64 cells go
+// grid of face boxes (cells as wide as the median box; faces covering more than 64 cells go
 // through a packed R-tree instead). The tests are exact (geometry/triangle_intersection.h): faces
 // with no common vertex meet when they have any common point, faces with one common vertex when
 // they have another, faces with a common edge when they fold onto each other (coplanar, same
