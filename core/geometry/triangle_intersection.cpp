@@ -81,9 +81,8 @@ bool surelyOneSide(int s1, int s2) { return s1 != kUnknown && s2 != kUnknown && 
 // component of the floating-point normal first; -1 when abc is degenerate.
 int projectionAxis(const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 n = (b - a).cross(c - a).cwiseAbs();
-    std::array<int, 3> order{0, 1, 2};
-    std::sort(order.begin(), order.end(), [&](int i, int j) { return n[i] > n[j]; });
-    for (int axis : order) {
+    const int first = n.x() >= n.y() ? (n.x() >= n.z() ? 0 : 2) : (n.y() >= n.z() ? 1 : 2);
+    for (int axis : {first, (first + 1) % 3, (first + 2) % 3}) {
         if (orientation(project(a, axis), project(b, axis), project(c, axis)) != 0) return axis;
     }
     return -1;
