@@ -180,29 +180,20 @@ void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
     const CellLists lists = fillCells(grid, boxes);
     // A pair is visited in the cell of the low corner of its boxes' intersection (floor is
     // monotone, so that is the componentwise maximum of the faces' low cells): along each axis
-    // one of the two faces must start in this cell. The cell's faces are copied with those
-    // three bits, so the quadratic loop reads contiguous memory.
-    struct Local {
-        Box box;
-        int face;
-        unsigned startsHere;
-    };
-    std::vector<Local> local;
+    // one of the two faces must start in this cell.
     for (std::size_t k = 0; k < lists.cells.size(); ++k) {
         const Cell& c = lists.cells[k];
-        local.clear();
-        for (int i = lists.offsets[k]; i < lists.offsets[k + 1]; ++i) {
+        const int begin = lists.offsets[k], end = lists.offsets[k + 1];
+        for (int i = begin; i < end; ++i) {
             const int f = lists.faces[std::size_t(i)];
-            const Cell& low = lists.lowCell[std::size_t(f)];
-            const unsigned bits = unsigned(low[0] == c[0]) | unsigned(low[1] == c[1]) << 1 |
-                                  unsigned(low[2] == c[2]) << 2;
-            local.push_back({boxes[std::size_t(f)], f, bits});
-        }
-        for (std::size_t i = 0; i < local.size(); ++i) {
-            for (std::size_t j = i + 1; j < local.size(); ++j) {
-                if ((local[i].startsHere | local[j].startsHere) != 7u) continue;
-                if (!local[i].box.touches(local[j].box)) continue;
-                const int f = local[i].face, g = local[j].face;
+            const Cell& lf = lists.lowCell[std::size_t(f)];
+            const Box& bf = boxes[std::size_t(f)];
+            for (int j = i + 1; j < end; ++j) {
+                const int g = lists.faces[std::size_t(j)];
+                const Cell& lg = lists.lowCell[std::size_t(g)];
+                if ((lf[0] != c[0] && lg[0] != c[0]) || (lf[1] != c[1] && lg[1] != c[1]) ||
+                    (lf[2] != c[2] && lg[2] != c[2]) || !bf.touches(boxes[std::size_t(g)]))
+                    continue;
                 visit(std::min(f, g), std::max(f, g));
             }
         }
