@@ -37,8 +37,9 @@
 // order). O(n) expected for n corners of an ordinary mesh (hash tables, counting sorts, a
 // uniform grid), plus the pairs of faces whose boxes touch, plus O(k log k) for each polygon of
 // k corners that is not convex. Memory: a few hundred bytes per face, no allocation per face.
-// `soup` is only read. Measured (tests/bench/bench_facet_repair): 1M STL triangles in about
-// 1.5 s of one core on the shared development machine, half of it the self-intersection pass.
+// `soup` is only read. Measured (tests/bench/bench_facet_repair, STL-like sphere, one core of
+// the shared 2-core development machine): 100k triangles 0.2 s, 1M triangles about 2 s, of which
+// the self-intersection pass is 70% (some 9 candidate pairs per face, each an exact test).
 #include <optional>
 #include <string>
 #include <vector>
