@@ -12,7 +12,6 @@
 #include "geometry/predicates.h"
 #include "geometry/stopwatch.h"
 #include "mesh/internal/facet_topology.h"
-#include "mesh/internal/id_hash_table.h"
 #include "mesh/internal/point_weld.h"
 #include "mesh/internal/polygon_split.h"
 #include "mesh/internal/self_intersections.h"
@@ -42,9 +41,9 @@ void checkSoup(const PolygonSoup& soup, double tolerance) {
     }
     for (std::size_t i = 0; i < soup.points.size(); ++i) {
         if (!soup.points[i].allFinite()) {
-            throw FacetRepairError("point " + std::to_string(i) + " of the " + soup.format +
-                                   " data has a non-finite coordinate " +
-                                   formatPoint(soup.points[i]));
+            const std::string what = soup.format.empty() ? "soup" : soup.format + " data";
+            throw FacetRepairError("point " + std::to_string(i) + " of the " + what +
+                                   " has a non-finite coordinate " + formatPoint(soup.points[i]));
         }
     }
     if (soup.offsets.empty() || soup.offsets.front() != 0 ||
@@ -76,10 +75,13 @@ struct Work {
     std::vector<int> source;          // per triangle, its polygon
 
     long filePlace(int polygon) const {
-        return std::size_t(polygon) < soup.polygonPlace.size() ? soup.polygonPlace[std::size_t(polygon)] : -1;
+        return std::size_t(polygon) < soup.polygonPlace.size()
+                   ? soup.polygonPlace[std::size_t(polygon)]
+                   : -1;
     }
     void addPlace(std::vector<FacetDefect>& places, const Vec3& point, int polygon) const {
-        if (places.size() < FacetImportReport::kMaxPlaces) places.push_back({point, filePlace(polygon)});
+        if (places.size() < FacetImportReport::kMaxPlaces)
+            places.push_back({point, filePlace(polygon)});
     }
 };
 
@@ -125,11 +127,9 @@ bool zeroArea(const Vec3& a, const Vec3& b, const Vec3& c) {
     return true;
 }
 
-// Step 4: degenerate triangles, then duplicates, removed in place (order kept).
-void dropDegenerateAndDuplicates(Work& w) {
+// Step 4a: degenerate triangles removed in place (order kept).
+void dropDegenerate(Work& w) {
     const std::vector<Vec3>& pts = w.soup.points;
-    internal::IdHashTable seen(w.triangles.size());
-    std::vector<Triangle> sorted(w.triangles.size());
     std::size_t kept = 0;
     for (std::size_t f = 0; f < w.triangles.size(); ++f) {
         const Triangle t = w.triangles[f];
@@ -142,25 +142,63 @@ void dropDegenerateAndDuplicates(Work& w) {
                        meanOf(soup.points, corners, soup.offsets[k + 1] - soup.offsets[k]), int(k));
             continue;
         }
-        const Vec3 centre = (pts[std::size_t(t[0])] + pts[std::size_t(t[1])] + pts[std::size_t(t[2])]) / 3.0;
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
-            zeroArea(pts[std::size_t(t[0])], pts[std::size_t(t[1])], pts[std::size_t(t[2])])) {
+        const Vec3 &a = pts[std::size_t(t[0])], &b = pts[std::size_t(t[1])],
+                   &c = pts[std::size_t(t[2])];
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || zeroArea(a, b, c)) {
             ++w.report.degenerateFacesDropped;
-            w.addPlace(w.report.degenerateFacePlaces, centre, w.source[f]);
-            continue;
-        }
-        Triangle key = t;
-        std::sort(key.begin(), key.end());
-        sorted[kept] = key;
-        const std::uint64_t hash = std::uint64_t(key[0]) ^
-                                   internal::mixBits(std::uint64_t(key[1]) ^ internal::mixBits(std::uint64_t(key[2])));
-        if (seen.findOrInsert(hash, int(kept), [&](int g) { return sorted[std::size_t(g)] == key; }) !=
-            int(kept)) {
-            ++w.report.duplicateFacesDropped;
-            w.addPlace(w.report.duplicateFacePlaces, centre, w.source[f]);
+            w.addPlace(w.report.degenerateFacePlaces, (a + b + c) / 3.0, w.source[f]);
             continue;
         }
         w.triangles[kept] = t;
+        w.source[kept] = w.source[f];
+        ++kept;
+    }
+    w.triangles.resize(kept);
+    w.source.resize(kept);
+}
+
+// Step 4b, on compacted vertex indices: duplicates share their lowest vertex, so faces are
+// bucketed by it (a counting sort, which keeps file order within a bucket and touches memory
+// in the mesh's own order, unlike a hash table) and each bucket sorted by the vertex triple.
+void dropDuplicates(Work& w, const std::vector<Vec3>& points) {
+    const std::size_t n = w.triangles.size();
+    std::vector<int> offsets(points.size() + 1, 0);
+    auto sortedOf = [&](std::size_t f) {
+        Triangle key = w.triangles[f];
+        std::sort(key.begin(), key.end());
+        return key;
+    };
+    for (std::size_t f = 0; f < n; ++f) ++offsets[std::size_t(sortedOf(f)[0]) + 1];
+    for (std::size_t v = 0; v < points.size(); ++v) offsets[v + 1] += offsets[v];
+    std::vector<std::pair<Triangle, int>> bucketed(n);
+    {
+        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+        for (std::size_t f = 0; f < n; ++f) {
+            const Triangle key = sortedOf(f);
+            bucketed[std::size_t(fill[std::size_t(key[0])]++)] = {key, int(f)};
+        }
+    }
+    std::vector<std::uint8_t> duplicate(n, 0);
+    for (std::size_t v = 0; v < points.size(); ++v) {
+        const auto begin = bucketed.begin() + offsets[v], end = bucketed.begin() + offsets[v + 1];
+        if (end - begin < 2) continue;
+        std::sort(begin, end);  // by triple, then by face: the first of equal triples is kept
+        for (auto it = begin + 1; it != end; ++it)
+            if (it->first == (it - 1)->first) duplicate[std::size_t(it->second)] = 1;
+    }
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+        if (duplicate[f]) {
+            const Triangle& t = w.triangles[f];
+            ++w.report.duplicateFacesDropped;
+            w.addPlace(w.report.duplicateFacePlaces,
+                       (points[std::size_t(t[0])] + points[std::size_t(t[1])] +
+                        points[std::size_t(t[2])]) /
+                           3.0,
+                       w.source[f]);
+            continue;
+        }
+        w.triangles[kept] = w.triangles[f];
         w.source[kept] = w.source[f];
         ++kept;
     }
@@ -188,9 +226,8 @@ void countUnreferenced(const PolygonSoup& soup, FacetImportReport& report) {
     report.pointsUnreferenced = int(std::count(used.begin(), used.end(), 0));
 }
 
-// Steps 5 to 7 on the compacted mesh: topology, orientation, defects found, measures.
-template <class Lap>
-void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
+// Steps 5 to 7 but the self-intersections (whose index needs memory: the topology goes first).
+void analyseTopology(Work& w, FacetMesh& mesh) {
     FacetImportReport& r = w.report;
     const std::vector<Vec3>& pts = mesh.points;
     std::vector<Triangle>& tris = mesh.triangles;
@@ -202,7 +239,8 @@ void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
     }
     Vec3 lo = pts.empty() ? Vec3::Zero() : pts[0], hi = lo;
     for (const Vec3& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    const internal::OrientationSummary o = internal::orientComponents(tris, topo, pts, 0.5 * (lo + hi));
+    const internal::OrientationSummary o =
+        internal::orientComponents(tris, topo, pts, 0.5 * (lo + hi));
     r.components = o.components;
     r.facesFlipped = o.facesFlipped;
     r.nonOrientableComponents = o.nonOrientableComponents;
@@ -212,23 +250,19 @@ void analyse(Work& w, FacetMesh& mesh, FacetRepairTimings& t, Lap& lap) {
     const internal::BoundarySummary b = internal::findBoundaryLoops(tris, topo, int(pts.size()));
     r.boundaryEdges = b.edges;
     r.boundaryLoops = b.loops;
-    for (const Triangle& t : tris) {
-        const Vec3& a = pts[std::size_t(t[0])];
-        r.area += 0.5 * (pts[std::size_t(t[1])] - a).cross(pts[std::size_t(t[2])] - a).norm();
+    for (const Triangle& tri : tris) {
+        const Vec3& a = pts[std::size_t(tri[0])];
+        r.area += 0.5 * (pts[std::size_t(tri[1])] - a).cross(pts[std::size_t(tri[2])] - a).norm();
     }
     const bool orientable = o.nonOrientableComponents == 0;
     r.closed = !tris.empty() && b.edges == 0 && r.nonManifoldEdges == 0 && orientable;
     if (!tris.empty() && o.openComponents == 0 && orientable) r.volume = o.closedVolume;
-    lap(t.topology);
-    r.selfIntersections = internal::findSelfIntersections(pts, tris, [&](int f, int, const Vec3& at) {
-        w.addPlace(r.selfIntersectionPlaces, at, w.source[std::size_t(f)]);
-    });
-    lap(t.selfIntersections);
 }
 
 std::string firstAt(const std::vector<FacetDefect>& places, bool bytes) {
     if (places.empty()) return "";
-    return ", the first at " + formatPoint(places[0].point, 6) + placeSuffix(places[0].filePlace, bytes);
+    return ", the first at " + formatPoint(places[0].point, 6) +
+           placeSuffix(places[0].filePlace, bytes);
 }
 
 std::string count(int n, const char* one, const char* many) {
@@ -246,9 +280,11 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
         out.push_back(count(r.pointsUnreferenced, "point is", "points are") +
                       " used by no polygon and left out.");
     if (r.degenerateFacesDropped > 0)
-        out.push_back(count(r.degenerateFacesDropped, "degenerate face was", "degenerate faces were") +
-                      " dropped (corners repeated after welding, zero area, or a polygon crossing "
-                      "itself)" + firstAt(r.degenerateFacePlaces, by) + ".");
+        out.push_back(
+            count(r.degenerateFacesDropped, "degenerate face was", "degenerate faces were") +
+            " dropped (corners repeated after welding, zero area, or a polygon crossing "
+            "itself)" +
+            firstAt(r.degenerateFacePlaces, by) + ".");
     if (r.duplicateFacesDropped > 0)
         out.push_back(count(r.duplicateFacesDropped, "face repeats", "faces repeat") +
                       " the corners of an earlier face and " +
@@ -264,21 +300,29 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
                       "some neighbouring faces keep opposite orientations.");
     if (r.nonManifoldEdges > 0)
         out.push_back(count(r.nonManifoldEdges, "edge is", "edges are") +
-                      " shared by more than two faces" + firstAt(r.nonManifoldEdgePlaces, by) + ".");
+                      " shared by more than two faces" + firstAt(r.nonManifoldEdgePlaces, by) +
+                      ".");
     if (r.nonManifoldVertices > 0)
         out.push_back(count(r.nonManifoldVertices, "vertex joins", "vertices join") +
                       " faces that are not otherwise connected around it" +
                       firstAt(r.nonManifoldVertexPlaces, by) + ".");
     if (r.boundaryLoops > 0)
-        out.push_back("The surface is open: " + count(r.boundaryLoops, "boundary loop", "boundary loops") +
-                      " (holes or borders) of " + count(r.boundaryEdges, "edge", "edges") + " in all.");
+        out.push_back(
+            "The surface is open: " + count(r.boundaryLoops, "boundary loop", "boundary loops") +
+            " (holes or borders) of " + count(r.boundaryEdges, "edge", "edges") + " in all.");
     if (r.selfIntersections > 0)
         out.push_back(count(r.selfIntersections, "pair", "pairs") + " of faces intersect" +
                       firstAt(r.selfIntersectionPlaces, by) + ".");
+    if (r.touchingFaces > 0)
+        out.push_back(count(r.touchingFaces, "pair", "pairs") +
+                      " of faces touch without sharing a vertex or edge there (a vertex on "
+                      "another face, a T-junction)" +
+                      firstAt(r.touchingFacePlaces, by) + ".");
     if (empty)
         out.push_back(r.degenerateFacesDropped > 0
-                          ? "No face left after removing " +
-                                count(r.degenerateFacesDropped, "degenerate face.", "degenerate faces.")
+                          ? "No face left after removing " + count(r.degenerateFacesDropped,
+                                                                   "degenerate face.",
+                                                                   "degenerate faces.")
                           : std::string("The file has no faces."));
 }
 
@@ -311,12 +355,23 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
     }
     lap(t.weld);
     splitPolygons(w);
+    std::vector<int>().swap(w.weld);  // no longer needed: its memory goes to the later steps
     lap(t.split);
-    dropDegenerateAndDuplicates(w);
+    dropDegenerate(w);
     out.mesh.points = compactPoints(w);
+    dropDuplicates(w, out.mesh.points);
     out.mesh.triangles = std::move(w.triangles);
     lap(t.clean);
-    analyse(w, out.mesh, t, lap);
+    analyseTopology(w, out.mesh);
+    lap(t.topology);
+    const internal::SelfIntersectionCounts contacts = internal::findSelfIntersections(
+        out.mesh.points, out.mesh.triangles, [&](int f, int, const Vec3& at, bool crosses) {
+            w.addPlace(crosses ? r.selfIntersectionPlaces : r.touchingFacePlaces, at,
+                       w.source[std::size_t(f)]);
+        });
+    r.selfIntersections = contacts.crossing;
+    r.touchingFaces = contacts.touching;
+    lap(t.selfIntersections);
     out.triangleSource = std::move(w.source);
     writeWarnings(r, movedWelds, weldTolerance, out.mesh.triangles.empty());
     t.total = secondsSince(start);

@@ -11,6 +11,7 @@
 #include "geometry/predicates.h"
 #include "mesh/facet_repair.h"
 #include "mesh/internal/point_weld.h"
+#include "mesh/internal/self_intersections.h"
 
 namespace shellforge {
 namespace {
@@ -36,9 +37,12 @@ PolygonSoup unweldedSoup(const std::vector<Polygon>& polygons, const char* forma
 // The six faces of an axis-aligned cube, counter-clockwise seen from outside.
 std::vector<Polygon> cubeQuads(const Vec3& o, double s = 1.0) {
     auto P = [&](double x, double y, double z) { return Vec3(o + s * Vec3(x, y, z)); };
-    return {{P(0, 0, 0), P(0, 1, 0), P(1, 1, 0), P(1, 0, 0)}, {P(0, 0, 1), P(1, 0, 1), P(1, 1, 1), P(0, 1, 1)},
-            {P(0, 0, 0), P(1, 0, 0), P(1, 0, 1), P(0, 0, 1)}, {P(0, 1, 0), P(0, 1, 1), P(1, 1, 1), P(1, 1, 0)},
-            {P(0, 0, 0), P(0, 0, 1), P(0, 1, 1), P(0, 1, 0)}, {P(1, 0, 0), P(1, 1, 0), P(1, 1, 1), P(1, 0, 1)}};
+    return {{P(0, 0, 0), P(0, 1, 0), P(1, 1, 0), P(1, 0, 0)},
+            {P(0, 0, 1), P(1, 0, 1), P(1, 1, 1), P(0, 1, 1)},
+            {P(0, 0, 0), P(1, 0, 0), P(1, 0, 1), P(0, 0, 1)},
+            {P(0, 1, 0), P(0, 1, 1), P(1, 1, 1), P(1, 1, 0)},
+            {P(0, 0, 0), P(0, 0, 1), P(0, 1, 1), P(0, 1, 0)},
+            {P(1, 0, 0), P(1, 1, 0), P(1, 1, 1), P(1, 0, 1)}};
 }
 
 std::vector<Polygon> trianglesOf(const std::vector<Polygon>& quads) {
@@ -50,7 +54,9 @@ std::vector<Polygon> trianglesOf(const std::vector<Polygon>& quads) {
     return out;
 }
 
-std::vector<Polygon> cubeTriangles(const Vec3& o, double s = 1.0) { return trianglesOf(cubeQuads(o, s)); }
+std::vector<Polygon> cubeTriangles(const Vec3& o, double s = 1.0) {
+    return trianglesOf(cubeQuads(o, s));
+}
 
 std::vector<Polygon> join(std::vector<Polygon> a, const std::vector<Polygon>& b) {
     a.insert(a.end(), b.begin(), b.end());
@@ -68,7 +74,8 @@ void expectConsistentOrientation(const FacetMesh& mesh) {
     for (const auto& t : mesh.triangles)
         for (int i = 0; i < 3; ++i) ++directed[{t[i], t[(i + 1) % 3]}];
     for (const auto& [edge, n] : directed) {
-        EXPECT_EQ(n, 1) << "edge " << edge.first << " " << edge.second << " used " << n << " times one way";
+        EXPECT_EQ(n, 1) << "edge " << edge.first << " " << edge.second << " used " << n
+                        << " times one way";
     }
 }
 
@@ -91,8 +98,37 @@ void expectCleanMesh(const RepairedFacets& r, const PolygonSoup& soup) {
         ASSERT_FALSE(collinear) << "face " << f;
         std::sort(t.begin(), t.end());
         ASSERT_TRUE(seen.insert(t).second) << "duplicate face " << f;
-        ASSERT_TRUE(r.triangleSource[f] >= 0 && std::size_t(r.triangleSource[f]) < soup.polygonCount());
+        ASSERT_TRUE(r.triangleSource[f] >= 0 &&
+                    std::size_t(r.triangleSource[f]) < soup.polygonCount());
     }
+}
+
+// Where no component is non-orientable, the two faces of every two-face edge run it in
+// opposite directions.
+void expectConsistentWhereOrientable(const RepairedFacets& r) {
+    if (r.report.nonOrientableComponents > 0) return;
+    std::map<std::pair<int, int>, std::vector<int>> faces;  // undirected edge -> +1/-1 per face
+    for (const auto& t : r.mesh.triangles)
+        for (int i = 0; i < 3; ++i) {
+            const int a = t[i], b = t[(i + 1) % 3];
+            faces[{std::min(a, b), std::max(a, b)}].push_back(a < b ? 1 : -1);
+        }
+    for (const auto& [edge, dirs] : faces)
+        if (dirs.size() == 2) {
+            ASSERT_EQ(dirs[0] + dirs[1], 0) << edge.first << " " << edge.second;
+        }
+}
+
+// Every pair of faces tested: {crossing, touching only}.
+std::pair<int, int> allPairContacts(const FacetMesh& m) {
+    int crossing = 0, touching = 0;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f)
+        for (std::size_t g = f + 1; g < m.triangles.size(); ++g) {
+            if (!internal::facesIntersect(m.points, m.triangles[f], m.triangles[g])) continue;
+            ++(internal::facesCross(m.points, m.triangles[f], m.triangles[g]) ? crossing
+                                                                              : touching);
+        }
+    return {crossing, touching};
 }
 
 TEST(FacetRepair, StlCubeWeldsToEightVerticesAndUnitVolume) {
@@ -113,7 +149,8 @@ TEST(FacetRepair, StlCubeWeldsToEightVerticesAndUnitVolume) {
     EXPECT_EQ(r.report.boundaryLoops, 0);
     EXPECT_EQ(r.report.selfIntersections, 0);
     EXPECT_EQ(r.report.nonManifoldEdges + r.report.nonManifoldVertices, 0);
-    EXPECT_TRUE(r.report.warnings.empty()) << r.report.warnings.front();  // exact welds are no defect
+    EXPECT_TRUE(r.report.warnings.empty())
+        << r.report.warnings.front();  // exact welds are no defect
     for (int f = 0; f < 12; ++f) EXPECT_EQ(r.triangleSource[f], f);
     expectConsistentOrientation(r.mesh);
 }
@@ -134,25 +171,37 @@ TEST(FacetRepair, OneFlippedFaceIsTurnedBack) {
 }
 
 TEST(FacetRepair, InsideOutCubeIsTurnedOutward) {
-    auto triangles = cubeTriangles(Vec3(3, -2, 7), 2.0);
-    for (auto& t : triangles) t = reversed(t);
-    const RepairedFacets r = repairFacets(unweldedSoup(triangles), 0.0);
-    EXPECT_EQ(r.report.facesFlipped, 12);
-    ASSERT_TRUE(r.report.volume.has_value());
-    EXPECT_NEAR(*r.report.volume, 8.0, 1e-12);
-    expectConsistentOrientation(r.mesh);
+    for (const auto& [origin, size] :
+         {std::pair{Vec3(0, 0, 0), 1.0}, std::pair{Vec3(3, -2, 7), 2.0}}) {
+        auto triangles = cubeTriangles(origin, size);
+        for (auto& t : triangles) t = reversed(t);
+        const RepairedFacets r = repairFacets(unweldedSoup(triangles), 0.0);
+        EXPECT_EQ(r.report.facesFlipped, 12);
+        ASSERT_TRUE(r.report.volume.has_value());
+        EXPECT_NEAR(*r.report.volume, size * size * size, 1e-12);
+        EXPECT_TRUE(r.report.closed);
+        expectConsistentOrientation(r.mesh);
+        // Every face was turned: its normal now points away from the centre.
+        const Vec3 centre = origin + Vec3::Constant(0.5 * size);
+        for (const auto& t : r.mesh.triangles) {
+            const Vec3 &a = r.mesh.points[t[0]], &b = r.mesh.points[t[1]], &c = r.mesh.points[t[2]];
+            EXPECT_GT((b - a).cross(c - a).dot((a + b + c) / 3.0 - centre), 0.0);
+        }
+    }
 }
 
 double meshArea(const FacetMesh& m) {
     double area = 0;
     for (const auto& t : m.triangles)
-        area += 0.5 * (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]).norm();
+        area +=
+            0.5 * (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]).norm();
     return area;
 }
 
 Vec3 meshNormalSum(const FacetMesh& m) {
     Vec3 n = Vec3::Zero();
-    for (const auto& t : m.triangles) n += (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
+    for (const auto& t : m.triangles)
+        n += (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
     return n;
 }
 
@@ -164,7 +213,8 @@ TEST(FacetRepair, QuadCubeIsTriangulated) {
     EXPECT_EQ(r.report.facesFlipped, 0);
     ASSERT_TRUE(r.report.volume.has_value());
     EXPECT_NEAR(*r.report.volume, 1.0, 1e-14);
-    for (int k = 0; k < 6; ++k) EXPECT_EQ(std::count(r.triangleSource.begin(), r.triangleSource.end(), k), 2);
+    for (int k = 0; k < 6; ++k)
+        EXPECT_EQ(std::count(r.triangleSource.begin(), r.triangleSource.end(), k), 2);
 }
 
 // An L of area 3 (non-convex, one collinear corner) in a tilted plane, both ways round: it is
@@ -172,7 +222,8 @@ TEST(FacetRepair, QuadCubeIsTriangulated) {
 TEST(FacetRepair, NonConvexPolygonKeepsAreaAndOrientation) {
     const Polygon flat{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}};
     const Eigen::Matrix3d turn =
-        (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(1.9, Vec3::UnitX())).toRotationMatrix();
+        (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(1.9, Vec3::UnitX()))
+            .toRotationMatrix();
     for (bool flip : {false, true}) {
         Polygon l;
         for (const Vec3& p : flat) l.push_back(turn * p + Vec3(5, -3, 2));
@@ -224,6 +275,33 @@ TEST(FacetRepair, DegenerateAndDuplicateFacesAreDroppedAndCounted) {
     expectCleanMesh(r, soup);
 }
 
+// A quad whose two corners weld into one is a triangle, not a degenerate face; points no
+// polygon uses are counted and left out; places of a binary file are bytes.
+TEST(FacetRepair, CollapsedQuadUnusedPointsAndBytePlaces) {
+    PolygonSoup soup = unweldedSoup(
+        {{{0, 0, 0}, {1, 0, 0}, {1, 1e-9, 0}, {0, 1, 0}}, {{5, 5, 5}, {5, 5, 5}, {6, 6, 6}}},
+        "STL binary");
+    soup.placesAreBytes = true;
+    soup.polygonPlace = {84, 134};
+    soup.points.push_back(Vec3(9, 9, 9));  // used by no polygon
+    const RepairedFacets r = repairFacets(soup, 1e-6);
+    EXPECT_EQ(r.mesh.triangles.size(), 1u);
+    EXPECT_EQ(r.report.polygonsTriangulated, 0);
+    EXPECT_EQ(r.report.degenerateFacesDropped, 1);
+    ASSERT_EQ(r.report.degenerateFacePlaces.size(), 1u);
+    EXPECT_EQ(r.report.degenerateFacePlaces[0].filePlace, 134);
+    EXPECT_EQ(r.report.pointsUnreferenced, 1);
+    EXPECT_EQ(r.mesh.points.size(), 3u);
+    EXPECT_NEAR(r.report.area, 0.5, 1e-12);
+    bool bytes = false, unused = false;
+    for (const auto& w : r.report.warnings) {
+        bytes |= w.find("(byte 134)") != std::string::npos;
+        unused |= w.find("1 point is used by no polygon") != std::string::npos;
+    }
+    EXPECT_TRUE(bytes);
+    EXPECT_TRUE(unused);
+}
+
 TEST(FacetRepair, OpenBoxHasOneBoundaryLoopAndNoVolume) {
     auto quads = cubeQuads(Vec3::Zero());
     quads.erase(quads.begin() + 1);  // the top
@@ -266,7 +344,8 @@ TEST(FacetRepair, CubesTouchingAtACornerGiveANonManifoldVertex) {
 }
 
 TEST(FacetRepair, InterpenetratingCubesIntersectInsideTheOverlap) {
-    const auto soup = unweldedSoup(join(cubeTriangles(Vec3::Zero()), cubeTriangles(Vec3(0.5, 0.5, 0.5))));
+    const auto soup =
+        unweldedSoup(join(cubeTriangles(Vec3::Zero()), cubeTriangles(Vec3(0.5, 0.5, 0.5))));
     const RepairedFacets r = repairFacets(soup, 0.0);
     EXPECT_GT(r.report.selfIntersections, 0);
     ASSERT_FALSE(r.report.selfIntersectionPlaces.empty());
@@ -278,7 +357,8 @@ TEST(FacetRepair, InterpenetratingCubesIntersectInsideTheOverlap) {
         }
     }
     bool warned = false;
-    for (const auto& w : r.report.warnings) warned |= w.find("of faces intersect") != std::string::npos;
+    for (const auto& w : r.report.warnings)
+        warned |= w.find("of faces intersect") != std::string::npos;
     EXPECT_TRUE(warned);
 }
 
@@ -296,7 +376,8 @@ TEST(FacetRepair, CubesSharingAFaceDoNotIntersect) {
         repairFacets(unweldedSoup(join(cubeTriangles(Vec3::Zero()), trianglesOf(other))), 0.0);
     EXPECT_EQ(crossed.report.duplicateFacesDropped, 0);
     EXPECT_GT(crossed.report.selfIntersections, 0);
-    for (const FacetDefect& d : crossed.report.selfIntersectionPlaces) EXPECT_NEAR(d.point.x(), 1.0, 1e-12);
+    for (const FacetDefect& d : crossed.report.selfIntersectionPlaces)
+        EXPECT_NEAR(d.point.x(), 1.0, 1e-12);
 }
 
 // A latitude-longitude sphere, as indexed triangles.
@@ -306,7 +387,8 @@ std::vector<Polygon> sphereTriangles(int rings, int segments, double radius) {
         if (ring == 0) return Vec3(0, 0, radius);
         if (ring == rings) return Vec3(0, 0, -radius);
         const double t = pi * ring / rings, p = 2 * pi * (seg % segments) / segments;
-        return Vec3(radius * std::sin(t) * std::cos(p), radius * std::sin(t) * std::sin(p), radius * std::cos(t));
+        return Vec3(radius * std::sin(t) * std::cos(p), radius * std::sin(t) * std::sin(p),
+                    radius * std::cos(t));
     };
     std::vector<Polygon> out;
     for (int i = 0; i < rings; ++i) {
@@ -334,9 +416,52 @@ TEST(FacetRepair, CleanSphereIsClosedWithoutIntersections) {
     expectConsistentOrientation(r.mesh);
 }
 
+// A triangle far larger than the others (left out of the grid, found through the R-tree)
+// slicing a fine sphere: it crosses exactly the faces a test of every pair finds.
+TEST(FacetRepair, LargeFaceThroughAFineSphere) {
+    auto polygons = sphereTriangles(20, 40, 1.0);
+    polygons.push_back({{-5, -5, 0.1}, {5, -5, 0.13}, {0, 5, 0.07}});
+    const RepairedFacets r = repairFacets(unweldedSoup(polygons), 0.0);
+    const auto [crossing, touching] = allPairContacts(r.mesh);
+    EXPECT_GT(crossing, 40);  // at least once round the sphere
+    EXPECT_EQ(r.report.selfIntersections, crossing);
+    EXPECT_EQ(r.report.touchingFaces, touching);
+    for (const FacetDefect& d : r.report.selfIntersectionPlaces) {
+        EXPECT_NEAR(d.point.norm(), 1.0, 0.01);
+        EXPECT_GE(d.filePlace, 1);
+    }
+    EXPECT_EQ(r.report.components, 2);
+}
+
+// Slanted triangles each spanning 2 x 2 x 2 grid cells, in a loose lattice with some crossing
+// their neighbours: more cells than the grid's first table holds (two per face), so it is
+// rebuilt; the result is still every crossing pair.
+TEST(FacetRepair, GridWithManyCellsPerFace) {
+    std::vector<Polygon> polygons;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> jitter(0.0, 1.5);
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 12; ++j)
+            for (int k = 0; k < 4; ++k) {
+                const Vec3 o(1.6 * i + jitter(rng), 1.6 * j + jitter(rng), 1.6 * k + jitter(rng));
+                const int turn = int(rng() % 3);  // not all parallel, so that some cross
+                auto axes = [&](const Vec3& d) {
+                    return Vec3(d[turn], d[(turn + 1) % 3], d[(turn + 2) % 3]);
+                };
+                polygons.push_back({o, o + axes(Vec3(1, 1, 0)), o + axes(Vec3(0, 1, 1))});
+            }
+    const RepairedFacets r = repairFacets(unweldedSoup(polygons), 0.0);
+    const auto [crossing, touching] = allPairContacts(r.mesh);
+    EXPECT_GT(crossing, 5);
+    EXPECT_EQ(r.report.selfIntersections, crossing);
+    EXPECT_EQ(r.report.touchingFaces, touching);
+}
+
 TEST(FacetRepair, WeldToleranceMergesCloseButNotFarPoints) {
     const Polygon a{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    auto shifted = [](double d) { return Polygon{Vec3(1 + d, 0, 0), Vec3(1, 1 + d, 0), Vec3(0, 1, d)}; };
+    auto shifted = [](double d) {
+        return Polygon{Vec3(1 + d, 0, 0), Vec3(1, 1 + d, 0), Vec3(0, 1, d)};
+    };
     const RepairedFacets near = repairFacets(unweldedSoup({a, shifted(1e-7)}), 1e-6);
     EXPECT_EQ(near.mesh.points.size(), 4u);
     EXPECT_EQ(near.report.verticesWelded, 2);
@@ -368,7 +493,8 @@ TEST(FacetRepair, MoebiusStripIsWarnedAbout) {
     for (int i = 0; i < n; ++i) {
         const double t = 2 * pi * i / n;
         const Vec3 centre(3 * std::cos(t), 3 * std::sin(t), 0);
-        const Vec3 d = std::cos(t / 2) * Vec3(std::cos(t), std::sin(t), 0) + std::sin(t / 2) * Vec3::UnitZ();
+        const Vec3 d =
+            std::cos(t / 2) * Vec3(std::cos(t), std::sin(t), 0) + std::sin(t / 2) * Vec3::UnitZ();
         soup.points.push_back(centre + 0.5 * d);
         soup.points.push_back(centre - 0.5 * d);
     }
@@ -395,6 +521,18 @@ TEST(FacetRepair, NearlyCoplanarCrossingIsFoundTouchingIsNot) {
     const Polygon base{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     const Polygon crossing{{0.2, 0.2, 1e-12}, {0.7, 0.1, -1e-12}, {0.1, 0.7, 1e-12}};
     EXPECT_EQ(repairFacets(unweldedSoup({base, crossing}), 0.0).report.selfIntersections, 1);
+    // A corner exactly on the base, the rest above it: touching, not crossing.
+    const Polygon corner{{0.2, 0.2, 1e-12}, {0.7, 0.1, 0.0}, {0.1, 0.7, 1e-12}};
+    const RepairedFacets touching = repairFacets(unweldedSoup({base, corner}), 0.0);
+    EXPECT_EQ(touching.report.selfIntersections, 0);
+    EXPECT_EQ(touching.report.touchingFaces, 1);
+    ASSERT_EQ(touching.report.touchingFacePlaces.size(), 1u);
+    EXPECT_NEAR((touching.report.touchingFacePlaces[0].point - Vec3(0.7, 0.1, 0)).norm(), 0, 1e-12);
+    // A T-junction: a face along part of the base's edge, at an angle.
+    const Polygon tee{{0.2, 0, 0}, {0.6, 0, 0}, {0.4, -0.3, 0.5}};
+    const RepairedFacets t = repairFacets(unweldedSoup({base, tee}), 0.0);
+    EXPECT_EQ(t.report.selfIntersections, 0);
+    EXPECT_EQ(t.report.touchingFaces, 1);
     // Sharing a corner and dipping through by 1e-12, or only touching at the corner.
     const Polygon dip{{0, 0, 0}, {0.3, 0.2, -1e-12}, {0.2, 0.3, 1e-12}};
     const Polygon touch{{0, 0, 0}, {0.3, 0.2, 1e-12}, {0.2, 0.3, 1e-12}};
@@ -423,7 +561,8 @@ TEST(FacetRepair, BadSoupThrowsWithPlace) {
         repairFacets(range, 0.0);
         ADD_FAILURE() << "no throw";
     } catch (const FacetRepairError& e) {
-        EXPECT_NE(std::string(e.what()).find("polygon 3 (line 31) refers to point 36"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("polygon 3 (line 31) refers to point 36"),
+                  std::string::npos)
             << e.what();
     }
     PolygonSoup offsets = soup;
@@ -435,8 +574,8 @@ TEST(FacetRepair, BadSoupThrowsWithPlace) {
 }
 
 TEST(FacetRepair, NothingLeftIsAnEmptyMeshAndAWarning) {
-    const RepairedFacets r = repairFacets(unweldedSoup({{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}},
-                                                        {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}}), 0.0);
+    const RepairedFacets r = repairFacets(
+        unweldedSoup({{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}}), 0.0);
     EXPECT_TRUE(r.mesh.triangles.empty());
     EXPECT_TRUE(r.mesh.points.empty());
     EXPECT_EQ(r.report.degenerateFacesDropped, 2);
@@ -460,8 +599,10 @@ TEST(FacetRepair, RandomSoupsGiveCleanMeshes) {
         std::uniform_int_distribution<int> grid(0, 3);
         std::uniform_real_distribution<double> real(0.0, 3.0);
         for (int i = 0; i < points; ++i) {
-            if (rng() % 2) soup.points.emplace_back(grid(rng), grid(rng), grid(rng));
-            else soup.points.emplace_back(real(rng), real(rng), (rng() % 3) ? real(rng) : 1.0);
+            if (rng() % 2)
+                soup.points.emplace_back(grid(rng), grid(rng), grid(rng));
+            else
+                soup.points.emplace_back(real(rng), real(rng), (rng() % 3) ? real(rng) : 1.0);
         }
         const int polygons = 1 + int(rng() % 80);
         for (int k = 0; k < polygons; ++k) {
@@ -473,6 +614,11 @@ TEST(FacetRepair, RandomSoupsGiveCleanMeshes) {
         const double tolerance = std::array<double, 3>{0.0, 1e-3, 0.4}[trial % 3];
         const RepairedFacets r = repairFacets(soup, tolerance);
         expectCleanMesh(r, soup);
+        expectConsistentWhereOrientable(r);
+        // The grid finds exactly the pairs a test of every pair finds.
+        const auto [crossing, touching] = allPairContacts(r.mesh);
+        ASSERT_EQ(r.report.selfIntersections, crossing) << trial;
+        ASSERT_EQ(r.report.touchingFaces, touching) << trial;
         const RepairedFacets again = repairFacets(soup, tolerance);
         ASSERT_EQ(again.mesh.triangles, r.mesh.triangles);
         ASSERT_EQ(again.report.selfIntersections, r.report.selfIntersections);

@@ -1,6 +1,6 @@
 // Self-intersections: candidate pairs from a hashed uniform grid of face boxes, exact tests.
 //
-// The grid's cells are about as wide as the mean face box, so an ordinary face covers a few
+// The grid's cells are about as wide as the median face box, so an ordinary face covers a few
 // cells and a cell holds a few faces. A pair of faces is examined in one cell only: the one
 // holding the lowest corner of the intersection of their boxes, so nothing is tested twice and
 // nothing needs a set of seen pairs. Faces much larger than the cells (more than kMaxCells cells)
@@ -9,13 +9,13 @@
 #include "mesh/internal/self_intersections.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdint>
-#include <utility>
-
+#include <array>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <boost/iterator/function_output_iterator.hpp>
+#include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include "geometry/triangle_intersection.h"
 #include "mesh/internal/id_hash_table.h"
@@ -61,28 +61,38 @@ struct Grid {
 };
 
 std::uint64_t cellHash(const Cell& c) {
-    return std::uint32_t(c[0]) ^ mixBits((std::uint64_t(std::uint32_t(c[1])) << 32) ^ std::uint32_t(c[2]));
+    return std::uint32_t(c[0]) ^
+           mixBits((std::uint64_t(std::uint32_t(c[1])) << 32) ^ std::uint32_t(c[2]));
 }
 
-std::vector<Box> faceBoxes(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles) {
+std::vector<Box> faceBoxes(const std::vector<Vec3>& points,
+                           const std::vector<Triangle>& triangles) {
     std::vector<Box> boxes(triangles.size());
     for (std::size_t f = 0; f < triangles.size(); ++f) {
-        const Vec3 &a = points[std::size_t(triangles[f][0])], &b = points[std::size_t(triangles[f][1])],
+        const Vec3 &a = points[std::size_t(triangles[f][0])],
+                   &b = points[std::size_t(triangles[f][1])],
                    &c = points[std::size_t(triangles[f][2])];
         boxes[f] = {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
     }
     return boxes;
 }
 
+// Cells as wide as the median box: the mean would let a few huge faces make every cell hold
+// everything (quadratic); with the median they are the "large" faces handled apart.
 Grid makeGrid(const std::vector<Box>& boxes) {
     Grid grid;
     grid.origin = boxes.empty() ? Vec3::Zero() : boxes[0].lo;
-    double extent = 0.0;
-    for (const Box& b : boxes) {
-        grid.origin = grid.origin.cwiseMin(b.lo);
-        extent += (b.hi - b.lo).maxCoeff();
+    std::vector<double> extents(boxes.size());
+    for (std::size_t f = 0; f < boxes.size(); ++f) {
+        grid.origin = grid.origin.cwiseMin(boxes[f].lo);
+        extents[f] = (boxes[f].hi - boxes[f].lo).maxCoeff();
     }
-    extent /= double(std::max<std::size_t>(boxes.size(), 1));
+    double extent = 0.0;
+    if (!extents.empty()) {
+        const auto middle = extents.begin() + std::ptrdiff_t(extents.size() / 2);
+        std::nth_element(extents.begin(), middle, extents.end());
+        extent = *middle;
+    }
     grid.width = std::isfinite(extent) && extent > 0.0 ? extent : 1.0;
     return grid;
 }
@@ -102,13 +112,12 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
         range[f] = {grid.cellOf(boxes[f].lo), grid.cellOf(boxes[f].hi)};
         out.lowCell.push_back(range[f].first);
         const std::int64_t n = Grid::cellsIn(range[f].first, range[f].second);
-        if (n > kMaxCells) out.large.push_back(int(f));
-        else incidences += std::size_t(n);
+        if (n > kMaxCells)
+            out.large.push_back(int(f));
+        else
+            incidences += std::size_t(n);
     }
-    IdHashTable table(incidences);
-    std::vector<int> cellOfIncidence;
-    cellOfIncidence.reserve(incidences);
-    std::vector<int> count;
+    std::vector<int> cellOfIncidence, count;
     auto forEachCell = [&](std::size_t f, auto&& visit) {
         const auto& [lo, hi] = range[f];
         if (Grid::cellsIn(lo, hi) > kMaxCells) return;
@@ -117,15 +126,40 @@ CellLists fillCells(const Grid& grid, const std::vector<Box>& boxes) {
             for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
                 for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) visit(c);
     };
-    for (std::size_t f = 0; f < boxes.size(); ++f) {
-        forEachCell(f, [&](const Cell& c) {
-            const int id = table.findOrInsert(cellHash(c), int(out.cells.size()),
-                                              [&](int k) { return sameCell(out.cells[std::size_t(k)], c); });
-            if (id == int(out.cells.size())) out.cells.push_back(c), count.push_back(0);
-            ++count[std::size_t(id)];
-            cellOfIncidence.push_back(id);
-        });
-    }
+    // Cell ids in order of first use. The table is sized for about two cells per face (a
+    // surface mesh has fewer), and made as large as the incidences only when that is not enough.
+    // Faces in file order are usually near their predecessors: a small direct-mapped cache of
+    // recent cells saves most probes of the (large, randomly accessed) table.
+    auto numberCells = [&](std::size_t maxCells) {
+        out.cells.clear(), count.clear(), cellOfIncidence.clear();
+        cellOfIncidence.reserve(incidences);
+        IdHashTable table(maxCells);
+        std::array<int, 8192> recent;
+        recent.fill(-1);
+        bool fits = true;
+        for (std::size_t f = 0; f < boxes.size() && fits; ++f) {
+            forEachCell(f, [&](const Cell& c) {
+                if (!fits) return;
+                const std::uint64_t hash = cellHash(c);
+                int& cached = recent[mixBits(hash) >> 51];
+                int id = cached;
+                if (id < 0 || !sameCell(out.cells[std::size_t(id)], c)) {
+                    id = table.findOrInsert(hash, int(out.cells.size()), [&](int k) {
+                        return sameCell(out.cells[std::size_t(k)], c);
+                    });
+                    cached = id;
+                }
+                if (id == int(out.cells.size())) {
+                    out.cells.push_back(c), count.push_back(0);
+                    fits = out.cells.size() < maxCells;
+                }
+                ++count[std::size_t(id)];
+                cellOfIncidence.push_back(id);
+            });
+        }
+        return fits;
+    };
+    if (!numberCells(std::min(incidences, 2 * boxes.size()) + 1)) numberCells(incidences + 1);
     out.offsets.assign(out.cells.size() + 1, 0);
     for (std::size_t k = 0; k < count.size(); ++k) out.offsets[k + 1] = out.offsets[k] + count[k];
     std::vector<int> fill(out.offsets.begin(), out.offsets.end() - 1);
@@ -144,17 +178,22 @@ template <class Visit>
 void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
     const Grid grid = makeGrid(boxes);
     const CellLists lists = fillCells(grid, boxes);
+    // A pair is visited in the cell of the low corner of its boxes' intersection (floor is
+    // monotone, so that is the componentwise maximum of the faces' low cells): along each axis
+    // one of the two faces must start in this cell.
     for (std::size_t k = 0; k < lists.cells.size(); ++k) {
+        const Cell& c = lists.cells[k];
         const int begin = lists.offsets[k], end = lists.offsets[k + 1];
         for (int i = begin; i < end; ++i) {
             const int f = lists.faces[std::size_t(i)];
+            const Cell& lf = lists.lowCell[std::size_t(f)];
+            const Box& bf = boxes[std::size_t(f)];
             for (int j = i + 1; j < end; ++j) {
                 const int g = lists.faces[std::size_t(j)];
-                const Box &bf = boxes[std::size_t(f)], &bg = boxes[std::size_t(g)];
-                // The cell of the low corner of the boxes' intersection (floor is monotone).
-                const Cell &lf = lists.lowCell[std::size_t(f)], &lg = lists.lowCell[std::size_t(g)];
-                const Cell owner{std::max(lf[0], lg[0]), std::max(lf[1], lg[1]), std::max(lf[2], lg[2])};
-                if (!sameCell(owner, lists.cells[k]) || !bf.touches(bg)) continue;
+                const Cell& lg = lists.lowCell[std::size_t(g)];
+                if ((lf[0] != c[0] && lg[0] != c[0]) || (lf[1] != c[1] && lg[1] != c[1]) ||
+                    (lf[2] != c[2] && lg[2] != c[2]) || !bf.touches(boxes[std::size_t(g)]))
+                    continue;
                 visit(std::min(f, g), std::max(f, g));
             }
         }
@@ -164,8 +203,9 @@ void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
     entries.reserve(boxes.size());
     for (std::size_t f = 0; f < boxes.size(); ++f) {
         const Box& b = boxes[f];
-        entries.emplace_back(BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())),
-                             int(f));
+        entries.emplace_back(
+            BgBox(BgPoint(b.lo.x(), b.lo.y(), b.lo.z()), BgPoint(b.hi.x(), b.hi.y(), b.hi.z())),
+            int(f));
     }
     const bgi::rtree<Entry, bgi::rstar<16, 4>> tree(entries.begin(), entries.end());  // packing
     std::vector<std::uint8_t> isLarge(boxes.size(), 0);
@@ -173,9 +213,11 @@ void forEachCandidatePair(const std::vector<Box>& boxes, Visit&& visit) {
     for (int f : lists.large) {
         auto hit = [&](const Entry& e) {
             const int g = e.second;
-            if (g != f && (!isLarge[std::size_t(g)] || f < g)) visit(std::min(f, g), std::max(f, g));
+            if (g != f && (!isLarge[std::size_t(g)] || f < g))
+                visit(std::min(f, g), std::max(f, g));
         };
-        tree.query(bgi::intersects(entries[std::size_t(f)].first), boost::make_function_output_iterator(hit));
+        tree.query(bgi::intersects(entries[std::size_t(f)].first),
+                   boost::make_function_output_iterator(hit));
     }
 }
 
@@ -203,20 +245,34 @@ bool facesIntersect(const std::vector<Vec3>& points, const Triangle& a, const Tr
     return false;  // the same three vertices: a duplicate, which the repair removed
 }
 
-int findSelfIntersections(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                          const std::function<void(int, int, const Vec3&)>& onPair) {
+bool facesCross(const std::vector<Vec3>& points, const Triangle& a, const Triangle& b) {
+    auto P = [&](int v) -> const Vec3& { return points[std::size_t(v)]; };
+    return trianglesCross(P(a[0]), P(a[1]), P(a[2]), P(b[0]), P(b[1]), P(b[2]));
+}
+
+SelfIntersectionCounts findSelfIntersections(
+    const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+    const std::function<void(int, int, const Vec3&, bool)>& onPair) {
     const std::vector<Box> boxes = faceBoxes(points, triangles);
     std::vector<std::pair<int, int>> found;
     forEachCandidatePair(boxes, [&](int f, int g) {
-        if (facesIntersect(points, triangles[std::size_t(f)], triangles[std::size_t(g)])) found.emplace_back(f, g);
+        if (facesIntersect(points, triangles[std::size_t(f)], triangles[std::size_t(g)]))
+            found.emplace_back(f, g);
     });
-    std::sort(found.begin(), found.end());  // the grid's order is deterministic; this one is readable
-    auto P = [&](int f, int i) -> const Vec3& { return points[std::size_t(triangles[std::size_t(f)][i])]; };
+    std::sort(found.begin(), found.end());  // the grid's order is deterministic; this one reads
+    auto P = [&](int f, int i) -> const Vec3& {
+        return points[std::size_t(triangles[std::size_t(f)][i])];
+    };
+    SelfIntersectionCounts counts;
     for (const auto& [f, g] : found) {
-        const auto at = triangleIntersectionPoint(P(f, 0), P(f, 1), P(f, 2), P(g, 0), P(g, 1), P(g, 2));
-        onPair(f, g, at.value_or(P(f, 0)));
+        const bool crosses =
+            facesCross(points, triangles[std::size_t(f)], triangles[std::size_t(g)]);
+        ++(crosses ? counts.crossing : counts.touching);
+        const auto at =
+            triangleIntersectionPoint(P(f, 0), P(f, 1), P(f, 2), P(g, 0), P(g, 1), P(g, 2));
+        onPair(f, g, at.value_or(P(f, 0)), crosses);
     }
-    return int(found.size());
+    return counts;
 }
 
 }  // namespace shellforge::internal
