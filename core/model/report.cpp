@@ -154,6 +154,7 @@ Json importJson(const FacetImportReport& r) {
     j["non_manifold_vertices"] = Json{{"count", r.nonManifoldVertices}, {"places", defectsJson(r.nonManifoldVertexPlaces)}};
     j["boundary_loops"] = r.boundaryLoops;
     j["self_intersections"] = Json{{"count", r.selfIntersections}, {"places", defectsJson(r.selfIntersectionPlaces)}};
+    j["touching_faces"] = Json{{"count", r.touchingFaces}, {"places", defectsJson(r.touchingFacePlaces)}};
     j["components"] = r.components;
     j["closed"] = r.closed;
     if (r.volume) j["volume"] = *r.volume;
