@@ -9,6 +9,25 @@
 // side of a plane) is taken by the exact predicates of geometry/predicates.h on the input
 // coordinates. Only the new points (an edge crossing a face, two edges crossing) are
 // constructed in floating point, once per point, and shared by index by both meshes.
+//
+// Robustness rules (internal/boolean_pair.h, internal/boolean_imprint.cpp):
+// - A point of b exactly equal to a point of a is that point (same index); no tolerance.
+// - A pair of triangles is decided by the orient3d signs of each one's corners against the
+//   other's plane: all of one strict sign -> apart; all zero -> coplanar; else transversal.
+// - Transversal: the ends of the common segment are the corners on the other plane (located in
+//   the other triangle by exact 2D orientation in the projection dropping its dominant normal
+//   coordinate) and the edges crossing it (located by three orient3d of the edge against the
+//   other's edges). Each end is named by the smallest features of both triangles holding it:
+//   a vertex, edge x edge, edge x face. The name is the point's identity on both sides.
+// - Coplanar: corners of each in the other, proper edge crossings, and the pieces of each
+//   one's edges inside the other, all by exact 2D orientation; the sub-triangles with all
+//   corners in the overlap are marked coincident (Same or Opposite normal, exact sign).
+// - Shared edges and faces, a vertex on a face, edge or vertex of the other: special cases of
+//   the above (a feature of dimension 0 or 1 instead of an interior crossing).
+// - Exactly degenerate input triangles (collinear corners) are never split.
+// Known limit: surfaces nearly coincident to about 1e-13 relative (e.g. a sphere and itself
+// turned by 1e-14 rad) can give rounded new points that cross inside one triangle; the split
+// triangle then fails to re-triangulate and a BooleanError says which (no broken output).
 #include <array>
 #include <cstdint>
 #include <string>
