@@ -396,6 +396,51 @@ TEST(MeshBoolean, ImprintGivesBothMeshesTheSameCurvePoints) {
               2);  // the tube cut twice: an arc in, an arc out
 }
 
+// Region picking after an imprint: faces shared with the other mesh are classified by rule
+// (exact coplanarity and the normals' directions), the rest by the winding number.
+TEST(MeshBoolean, SharedFacesAreClassifiedOnTheOtherMeshByRule) {
+    // b shares a's face x = 1 from outside (opposite normals) and a's cap z = 1 (same normals)
+    // over half of it.
+    const FacetMesh a = unitCube(), b = box(Vec3(1, 0, 0), Vec3(2, 1, 1));
+    const FacetMesh c = box(Vec3(0.5, 0, 0.5), Vec3(1.5, 1, 1));
+    for (const FacetMesh* other : {&b, &c}) {
+        const ImprintedPair p = imprintMeshes(a, *other);
+        const MeshRegions ra = findRegions(p.a, p.curveEdges);
+        const auto sides = classifyRegions(p.a, ra, p.coincidentA, *other);
+        double onSame = 0, onOpposite = 0, inside = 0, outside = 0;
+        for (std::size_t t = 0; t < p.a.triangles.size(); ++t) {
+            const double area = meshArea(FacetMesh{p.a.points, {p.a.triangles[t]}});
+            switch (sides[std::size_t(ra.regionOfTriangle[t])]) {
+                case RegionSide::OnSame:
+                    onSame += area;
+                    break;
+                case RegionSide::OnOpposite:
+                    onOpposite += area;
+                    break;
+                case RegionSide::Inside:
+                    inside += area;
+                    break;
+                case RegionSide::Outside:
+                    outside += area;
+                    break;
+            }
+        }
+        if (other == &b) {
+            EXPECT_NEAR(onOpposite, 1.0, 1e-15);
+            EXPECT_NEAR(onSame, 0.0, 1e-15);
+            EXPECT_NEAR(outside, 5.0, 1e-15);
+        } else {
+            // c covers a's upper half on x > 0.5 and spans all of a's y: half the cap and a
+            // quarter of each face y = 0, y = 1 are shared with the same normal; the upper
+            // half of the face x = 1 is inside c.
+            EXPECT_NEAR(onSame, 0.5 + 0.25 + 0.25, 1e-15);
+            EXPECT_NEAR(onOpposite, 0.0, 1e-15);
+            EXPECT_NEAR(inside, 0.5, 1e-15);
+            EXPECT_NEAR(outside, 6.0 - 1.5, 1e-15);
+        }
+    }
+}
+
 TEST(MeshBoolean, InvalidInputThrowsAClearErrorAndLeavesTheInputAsItWas) {
     FacetMesh a = unitCube(), b = unitCube(Vec3(0.5, 0.5, 0.5));
     b.points[3].y() = std::nan("");
