@@ -508,6 +508,7 @@ TEST(MeshBoolean, NearlyCoincidentSurfacesGiveAValidResultOrABooleanError) {
                 expectClosedManifold(r);
             } catch (const BooleanError& e) {
                 ++thrown;
+                std::printf("%s\n", e.what());
                 EXPECT_NE(std::string(e.what()).find("could not be re-triangulated"),
                           std::string::npos)
                     << e.what();

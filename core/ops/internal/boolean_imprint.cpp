@@ -360,12 +360,11 @@ int Imprinter::pointId(int ta, const Tri& A, int tb, const Tri& B, const PairPoi
         const Vec3& pav = m_points[std::size_t(av)];
         const Vec3& pbu = m_points[std::size_t(bu)];
         const Vec3& pbv = m_points[std::size_t(bv)];
-        if (key.w[0] == kEdgeEdge)
-            m_points.push_back(edgeEdgePoint(pau, pav, pbu, pbv));
-        else if (key.w[0] == kEdgeAFaceB)
-            m_points.push_back(edgePlanePoint(pau, pav, B.p));
-        else
-            m_points.push_back(edgePlanePoint(pbu, pbv, A.p));
+        const PrecisePoint precise = key.w[0] == kEdgeEdge
+                                         ? edgeEdgePoint(pau, pav, pbu, pbv, A.p, B.p)
+                                     : key.w[0] == kEdgeAFaceB ? edgePlanePoint(pau, pav, B.p)
+                                                               : edgePlanePoint(pbu, pbv, A.p);
+        m_points.push_back(rounded(precise));
     }
     return it->second;
 }
@@ -547,6 +546,8 @@ void Imprinter::retriangulate(int side, int t, const TriangleWork& w,
     try {
         tris = triangulateDomain(domain);
     } catch (const TriangulationError& e) {
+        // New points closer to a line than the doubles can resolve (surfaces nearly
+        // coincident): no embedding in doubles without a fold exists, so no retry can help.
         throw BooleanError(
             std::string("mesh boolean: triangle ") + std::to_string(t) + " of mesh " +
             (side == 0 ? "a" : "b") + " could not be re-triangulated along the intersection (" +

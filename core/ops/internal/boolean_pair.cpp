@@ -1,6 +1,10 @@
 #include "ops/internal/boolean_pair.h"
 
+#include <algorithm>
+#include <boost/multiprecision/cpp_int.hpp>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "geometry/predicates.h"
 
@@ -113,44 +117,98 @@ PairIntersection intersectTransversal(const std::array<Vec3, 3>& a, const std::a
     return out;
 }
 
-Vec3 edgePlanePoint(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t) {
-    using L = long double;
-    auto det = [&](const Vec3& x) {
-        const L ax = L(t[1].x()) - t[0].x(), ay = L(t[1].y()) - t[0].y(),
-                az = L(t[1].z()) - t[0].z();
-        const L bx = L(t[2].x()) - t[0].x(), by = L(t[2].y()) - t[0].y(),
-                bz = L(t[2].z()) - t[0].z();
-        const L cx = L(x.x()) - t[0].x(), cy = L(x.y()) - t[0].y(), cz = L(x.z()) - t[0].z();
-        return ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-    };
-    const L dp = det(p), dq = det(q);
-    const L s = dp / (dp - dq);
-    Vec3 out;
-    for (int k = 0; k < 3; ++k) out[k] = double(L(p[k]) + s * (L(q[k]) - L(p[k])));
+namespace {
+
+using BigInt = boost::multiprecision::cpp_int;
+
+// Integers sharing one power-of-two scale: x[i] = out[i] * 2^exponent exactly.
+template <std::size_t N>
+std::array<BigInt, N> commonScale(const std::array<double, N>& x, int& exponent) {
+    std::array<std::int64_t, N> mantissa{};
+    std::array<int, N> e{};
+    exponent = std::numeric_limits<int>::max();
+    for (std::size_t i = 0; i < N; ++i) {
+        if (x[i] == 0.0) continue;
+        int k = 0;
+        mantissa[i] = static_cast<std::int64_t>(std::ldexp(std::frexp(x[i], &k), 53));
+        e[i] = k - 53;
+        exponent = std::min(exponent, e[i]);
+    }
+    if (exponent == std::numeric_limits<int>::max()) exponent = 0;
+    std::array<BigInt, N> out;
+    for (std::size_t i = 0; i < N; ++i) {
+        if (mantissa[i] == 0) continue;
+        BigInt m = mantissa[i] < 0 ? -mantissa[i] : mantissa[i];
+        m <<= static_cast<unsigned>(e[i] - exponent);
+        out[i] = mantissa[i] < 0 ? BigInt(-m) : m;
+    }
     return out;
 }
 
-Vec3 edgeEdgePoint(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
+// Cancellation beyond this fraction of the permanent sends a value to exact arithmetic, so a
+// returned value is within about 1e-12 relative of the true determinant.
+constexpr long double kCancellation = 1e-6L;
+
+}  // namespace
+
+long double orient3dValue(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     using L = long double;
-    L d1[3], d2[3], w[3];
-    for (int k = 0; k < 3; ++k) {
-        d1[k] = L(q[k]) - L(p[k]);
-        d2[k] = L(s[k]) - L(r[k]);
-        w[k] = L(r[k]) - L(p[k]);
-    }
-    auto cross = [](const L* x, const L* y, L* z) {
-        z[0] = x[1] * y[2] - x[2] * y[1];
-        z[1] = x[2] * y[0] - x[0] * y[2];
-        z[2] = x[0] * y[1] - x[1] * y[0];
-    };
-    L n[3], wd2[3];
-    cross(d1, d2, n);
-    cross(w, d2, wd2);
-    const L nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-    const L t = (wd2[0] * n[0] + wd2[1] * n[1] + wd2[2] * n[2]) / nn;
-    Vec3 out;
-    for (int k = 0; k < 3; ++k) out[k] = double(L(p[k]) + t * d1[k]);
+    const L bx = L(b.x()) - a.x(), by = L(b.y()) - a.y(), bz = L(b.z()) - a.z();
+    const L cx = L(c.x()) - a.x(), cy = L(c.y()) - a.y(), cz = L(c.z()) - a.z();
+    const L dx = L(d.x()) - a.x(), dy = L(d.y()) - a.y(), dz = L(d.z()) - a.z();
+    const L m1 = cy * dz - cz * dy, m2 = cz * dx - cx * dz, m3 = cx * dy - cy * dx;
+    const L det = bx * m1 + by * m2 + bz * m3;
+    const L permanent = std::fabs(bx) * (std::fabs(cy * dz) + std::fabs(cz * dy)) +
+                        std::fabs(by) * (std::fabs(cz * dx) + std::fabs(cx * dz)) +
+                        std::fabs(bz) * (std::fabs(cx * dy) + std::fabs(cy * dx));
+    if (std::fabs(det) > kCancellation * permanent) return det;
+    int e = 0;
+    const auto v = commonScale<12>(
+        {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z(), d.x(), d.y(), d.z()}, e);
+    const BigInt ex = v[3] - v[0], ey = v[4] - v[1], ez = v[5] - v[2];
+    const BigInt fx = v[6] - v[0], fy = v[7] - v[1], fz = v[8] - v[2];
+    const BigInt gx = v[9] - v[0], gy = v[10] - v[1], gz = v[11] - v[2];
+    const BigInt exact =
+        ex * (fy * gz - fz * gy) + ey * (fz * gx - fx * gz) + ez * (fx * gy - fy * gx);
+    return std::ldexp(exact.convert_to<long double>(), 3 * e);
+}
+
+long double orientationValue(const Vec2& a, const Vec2& b, const Vec2& c) {
+    using L = long double;
+    const L bx = L(b.x()) - a.x(), by = L(b.y()) - a.y();
+    const L cx = L(c.x()) - a.x(), cy = L(c.y()) - a.y();
+    const L det = bx * cy - by * cx;
+    if (std::fabs(det) > kCancellation * (std::fabs(bx * cy) + std::fabs(by * cx))) return det;
+    int e = 0;
+    const auto v = commonScale<6>({a.x(), a.y(), b.x(), b.y(), c.x(), c.y()}, e);
+    const BigInt exact = (v[2] - v[0]) * (v[5] - v[1]) - (v[3] - v[1]) * (v[4] - v[0]);
+    return std::ldexp(exact.convert_to<long double>(), 2 * e);
+}
+
+namespace {
+PrecisePoint along(const Vec3& p, const Vec3& q, long double dp, long double dq) {
+    using L = long double;
+    const L s = dp / (dp - dq);
+    PrecisePoint out;
+    for (int k = 0; k < 3; ++k) out[std::size_t(k)] = L(p[k]) + s * (L(q[k]) - L(p[k]));
     return out;
+}
+}  // namespace
+
+PrecisePoint edgePlanePoint(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t) {
+    return along(p, q, orient3dValue(t[0], t[1], t[2], p), orient3dValue(t[0], t[1], t[2], q));
+}
+
+PrecisePoint edgeEdgePoint(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s,
+                           const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    // Through a plane the edge strictly crosses, else (coplanar) in a's projection.
+    const int sp = orient3d(b[0], b[1], b[2], p), sq = orient3d(b[0], b[1], b[2], q);
+    if (sp * sq < 0) return edgePlanePoint(p, q, b);
+    const int sr = orient3d(a[0], a[1], a[2], r), ss = orient3d(a[0], a[1], a[2], s);
+    if (sr * ss < 0) return edgePlanePoint(r, s, a);
+    const Projection proj = chooseProjection(a);
+    return along(p, q, orientationValue(proj(r), proj(s), proj(p)),
+                 orientationValue(proj(r), proj(s), proj(q)));
 }
 
 }  // namespace shellforge::boolean_internal

@@ -71,10 +71,22 @@ struct PairIntersection {
 PairIntersection intersectTransversal(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b,
                                       const std::array<int, 3>& sa, const std::array<int, 3>& sb);
 
-// Parameter along the segment pq of the point where it crosses the plane of t (long double
-// determinants, for the best rounded point).
-Vec3 edgePlanePoint(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t);
-// The point where lines pq and rs meet (they do, exactly), rounded from long double.
-Vec3 edgeEdgePoint(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s);
+// New points in extended precision (long double), rounded to Vec3 for the output.
+using PrecisePoint = std::array<long double, 3>;
+inline Vec3 rounded(const PrecisePoint& p) {
+    return Vec3(double(p[0]), double(p[1]), double(p[2]));
+}
+
+// Determinant values (not only signs) of orient3d and orientation, within about 1e-12 relative:
+// long double, or exact integers on the doubles when the long double cancels too much.
+long double orient3dValue(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+long double orientationValue(const Vec2& a, const Vec2& b, const Vec2& c);
+
+// The point where segment pq, whose ends are strictly on opposite sides of t's plane, crosses it.
+PrecisePoint edgePlanePoint(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t);
+// The point where edge pq of triangle a and edge rs of triangle b cross (they do, exactly):
+// through the plane of the other triangle that one edge strictly crosses, or in a's plane.
+PrecisePoint edgeEdgePoint(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s,
+                           const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b);
 
 }  // namespace shellforge::boolean_internal
