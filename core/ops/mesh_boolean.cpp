@@ -159,20 +159,29 @@ MeshRegions findRegions(const FacetMesh& mesh, const std::vector<std::array<int,
     return out;
 }
 
-double windingNumber(const FacetMesh& mesh, const Vec3& p) {
-    // Solid angle of each triangle seen from p (Van Oosterom and Strackee).
-    double sum = 0.0;
+namespace {
+// Winding numbers of `mesh` at several points in one pass over its triangles (each triangle
+// and its points are loaded once for all of them). Solid angles by Van Oosterom and Strackee.
+std::vector<double> windingNumbers(const FacetMesh& mesh, const std::vector<Vec3>& samples) {
+    std::vector<double> sum(samples.size(), 0.0);
     for (const auto& t : mesh.triangles) {
-        const Vec3 a = mesh.points[std::size_t(t[0])] - p;
-        const Vec3 b = mesh.points[std::size_t(t[1])] - p;
-        const Vec3 c = mesh.points[std::size_t(t[2])] - p;
-        const double la = a.norm(), lb = b.norm(), lc = c.norm();
-        const double det = a.dot(b.cross(c));
-        const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
-        sum += 2.0 * std::atan2(det, den);
+        const Vec3& pa = mesh.points[std::size_t(t[0])];
+        const Vec3& pb = mesh.points[std::size_t(t[1])];
+        const Vec3& pc = mesh.points[std::size_t(t[2])];
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const Vec3 a = pa - samples[i], b = pb - samples[i], c = pc - samples[i];
+            const double la = a.norm(), lb = b.norm(), lc = c.norm();
+            const double det = a.dot(b.cross(c));
+            const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+            sum[i] += std::atan2(det, den);
+        }
     }
-    return sum / (4.0 * M_PI);
+    for (double& w : sum) w /= 2.0 * M_PI;  // 2 atan2 per triangle over 4 pi
+    return sum;
 }
+}  // namespace
+
+double windingNumber(const FacetMesh& mesh, const Vec3& p) { return windingNumbers(mesh, {p})[0]; }
 
 std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRegions& regions,
                                         const std::vector<Coincidence>& coincident,
@@ -186,26 +195,27 @@ std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRe
             bestArea[std::size_t(r)] = area, best[std::size_t(r)] = int(t);
     }
     std::vector<RegionSide> out(std::size_t(regions.regionCount), RegionSide::Outside);
+    std::vector<Vec3> samples;
+    std::vector<int> sampled;  // region of each sample
     for (int r = 0; r < regions.regionCount; ++r) {
         const int t = best[std::size_t(r)];
         if (t < 0) continue;
         const Coincidence c = coincident.empty() ? Coincidence::None : coincident[std::size_t(t)];
-        if (c == Coincidence::Same) {
-            out[std::size_t(r)] = RegionSide::OnSame;
-            continue;
-        }
-        if (c == Coincidence::Opposite) {
-            out[std::size_t(r)] = RegionSide::OnOpposite;
+        if (c != Coincidence::None) {
+            out[std::size_t(r)] =
+                c == Coincidence::Same ? RegionSide::OnSame : RegionSide::OnOpposite;
             continue;
         }
         const auto& f = imprinted.triangles[std::size_t(t)];
-        const Vec3 sample =
-            (imprinted.points[std::size_t(f[0])] + imprinted.points[std::size_t(f[1])] +
-             imprinted.points[std::size_t(f[2])]) /
-            3.0;
-        out[std::size_t(r)] =
-            windingNumber(other, sample) > 0.5 ? RegionSide::Inside : RegionSide::Outside;
+        samples.push_back((imprinted.points[std::size_t(f[0])] +
+                           imprinted.points[std::size_t(f[1])] +
+                           imprinted.points[std::size_t(f[2])]) /
+                          3.0);
+        sampled.push_back(r);
     }
+    const std::vector<double> w = windingNumbers(other, samples);
+    for (std::size_t i = 0; i < w.size(); ++i)
+        out[std::size_t(sampled[i])] = w[i] > 0.5 ? RegionSide::Inside : RegionSide::Outside;
     return out;
 }
 
