@@ -13,17 +13,28 @@
 namespace shellforge {
 namespace {
 
-// Triangles around each point (compressed rows), for edge adjacency without a hash map.
-struct PointTriangles {
-    std::vector<int> offset, triangles;
-    explicit PointTriangles(const FacetMesh& m) : offset(m.points.size() + 1, 0) {
+// The corners at each point (compressed rows), with the corner's two neighbours in the
+// triangle, so that finding the triangles on an edge reads one short contiguous row and never
+// the triangle array: edge adjacency without a hash map.
+struct PointCorners {
+    struct Corner {
+        int corner;      // 3 t + k: corner k of triangle t
+        int next, prev;  // the points at corners k + 1 and k + 2
+    };
+    std::vector<int> offset;
+    std::vector<Corner> corners;
+    explicit PointCorners(const FacetMesh& m) : offset(m.points.size() + 1, 0) {
         for (const auto& t : m.triangles)
             for (int v : t) ++offset[std::size_t(v) + 1];
         std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        triangles.resize(std::size_t(offset.back()));
+        corners.resize(std::size_t(offset.back()));
         std::vector<int> fill(offset.begin(), offset.end() - 1);
-        for (std::size_t t = 0; t < m.triangles.size(); ++t)
-            for (int v : m.triangles[t]) triangles[std::size_t(fill[std::size_t(v)]++)] = int(t);
+        for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+            const auto& f = m.triangles[t];
+            for (int k = 0; k < 3; ++k)
+                corners[std::size_t(fill[std::size_t(f[std::size_t(k)])]++)] = Corner{
+                    int(3 * t) + k, f[std::size_t((k + 1) % 3)], f[std::size_t((k + 2) % 3)]};
+        }
     }
 };
 
@@ -35,36 +46,31 @@ struct EdgeMates {
     std::vector<std::uint8_t> opposite;
 };
 EdgeMates edgeMates(const FacetMesh& m) {
-    const PointTriangles pt(m);
+    const PointCorners pc(m);
     EdgeMates out;
     out.mate.assign(3 * m.triangles.size(), -2);  // -2: not looked up yet
     out.opposite.assign(3 * m.triangles.size(), 0);
-    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-        const auto& f = m.triangles[t];
-        for (int k = 0; k < 3; ++k) {
-            if (out.mate[3 * t + std::size_t(k)] != -2) continue;
-            const int u = f[std::size_t(k)], v = f[std::size_t((k + 1) % 3)];
-            int count = 0, other = -1, otherEdge = 0;
-            bool reversed = false;
-            for (int i = pt.offset[std::size_t(u)]; i < pt.offset[std::size_t(u) + 1]; ++i) {
-                const int s = pt.triangles[std::size_t(i)];
-                if (s == int(t)) continue;
-                const auto& g = m.triangles[std::size_t(s)];
-                for (int j = 0; j < 3; ++j) {
-                    const int a = g[std::size_t(j)], b = g[std::size_t((j + 1) % 3)];
-                    if ((a == u && b == v) || (a == v && b == u)) {
-                        ++count, other = s, otherEdge = j, reversed = (a == v);
-                    }
-                }
+    for (std::size_t h = 0; h < out.mate.size(); ++h) {
+        if (out.mate[h] != -2) continue;
+        const auto& f = m.triangles[h / 3];
+        const int u = f[h % 3], v = f[(h % 3 + 1) % 3];
+        int count = 0, otherHalf = -1;
+        bool reversed = false;
+        for (int i = pc.offset[std::size_t(u)]; i < pc.offset[std::size_t(u) + 1]; ++i) {
+            const PointCorners::Corner& c = pc.corners[std::size_t(i)];
+            if (c.corner / 3 == int(h / 3)) continue;
+            if (c.next == v) ++count, otherHalf = c.corner, reversed = false;  // u -> v as well
+            if (c.prev == v) {  // v -> u: the half-edge from corner k + 2
+                ++count, reversed = true;
+                otherHalf = c.corner - c.corner % 3 + (c.corner % 3 + 2) % 3;
             }
-            if (count == 1) {
-                out.mate[3 * t + std::size_t(k)] = other;
-                out.mate[3 * std::size_t(other) + std::size_t(otherEdge)] = int(t);
-                out.opposite[3 * t + std::size_t(k)] =
-                    out.opposite[3 * std::size_t(other) + std::size_t(otherEdge)] = reversed;
-            } else {
-                out.mate[3 * t + std::size_t(k)] = -1;
-            }
+        }
+        if (count == 1) {
+            out.mate[h] = otherHalf / 3;
+            out.mate[std::size_t(otherHalf)] = int(h / 3);
+            out.opposite[h] = out.opposite[std::size_t(otherHalf)] = reversed;
+        } else {
+            out.mate[h] = -1;
         }
     }
     return out;
