@@ -158,18 +158,6 @@ Row runSize(long requested, int runs, bool withCgal) {
     return row;
 }
 
-long parseSize(const std::string& s) {
-    char* end = nullptr;
-    double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str()) return -1;
-    if (*end == 'k' || *end == 'K')
-        v *= 1e3, ++end;
-    else if (*end == 'm' || *end == 'M')
-        v *= 1e6, ++end;
-    if (*end != '\0' || !(v >= 100)) return -1;
-    return long(std::llround(v));
-}
-
 double ms(double s) { return 1e3 * s; }
 
 void printRows(const std::vector<Row>& rows) {
@@ -222,21 +210,13 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (arg == "--sizes" && i + 1 < argc) {
-            sizes.clear();
             const std::string list = argv[++i];
-            std::size_t start = 0;
-            while (start <= list.size()) {
-                const std::size_t comma = std::min(list.find(',', start), list.size());
-                const long size = parseSize(list.substr(start, comma - start));
-                if (size < 0) {
-                    std::fprintf(stderr,
-                                 "bench_boolean: bad size in \"%s\" (at least 100; k, M allowed)\n",
-                                 list.c_str());
-                    return 2;
-                }
-                sizes.push_back(size);
-                start = comma + 1;
+            const auto parsed = bench::parseSizeList(list);
+            if (!parsed) {
+                std::fprintf(stderr, "%s: bad size in \"%s\" (at least 100; k, M allowed)\n", "bench_boolean", list.c_str());
+                return 2;
             }
+            sizes = *parsed;
         } else if (arg == "--runs" && i + 1 < argc) {
             runsOverride = std::atoi(argv[++i]);
             if (runsOverride < 1) {

@@ -64,14 +64,6 @@ double cpuSeconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-std::vector<long> parseSizes(const char* text) {
-    std::vector<long> sizes;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) sizes.push_back(std::atol(item.c_str()));
-    return sizes;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,9 +71,14 @@ int main(int argc, char** argv) {
     int runs = 3;
     double tolerance = 0.0;
     for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--sizes"))
-            sizes = parseSizes(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--runs"))
+        if (!std::strcmp(argv[i], "--sizes")) {
+            const auto parsed = bench::parseSizeList(argv[i + 1]);
+            if (!parsed) {
+                std::fprintf(stderr, "bench_facet_repair: bad size in \"%s\" (at least 100; k, M allowed)\n", argv[i + 1]);
+                return 2;
+            }
+            sizes = *parsed;
+        } else if (!std::strcmp(argv[i], "--runs"))
             runs = std::max(1, std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--tolerance"))
             tolerance = std::atof(argv[i + 1]);
