@@ -201,3 +201,31 @@ TEST(FacetedModel, SaveElsewhereRewritesRelativeFilesToNameTheSameFiles) {
     o.fileName = (dir / "elsewhere/deeper/copy.json").string();
     EXPECT_EQ(evaluateModel(saved, o).surfaces[0].mesh.faceCount(), 12u);
 }
+
+// A DXF written by another program (ezdxf: a polyface cube from z = 0.5 to 1.5 over the module's
+// corner) imports and combines like any other faceted file.
+TEST(FacetedModel, DxfWrittenByEzdxfCombinesLikeAnyOtherFile) {
+    const fs::path dir = scratch("dxf");
+    const fs::path script = dir / "cube.py";
+    std::ofstream(script) << "import sys, ezdxf\n"
+                             "doc = ezdxf.new('R2010')\n"
+                             "mesh = doc.modelspace().add_polyface()\n"
+                             "p = [(x, y, z + 0.5) for z in (0, 1) for y in (0, 1) for x in (0, 1)]\n"
+                             "for f in [(0,2,3,1), (4,5,7,6), (0,1,5,4), (2,6,7,3), (0,4,6,2), (1,3,7,5)]:\n"
+                             "    mesh.append_face([p[i] for i in f])\n"
+                             "doc.saveas(sys.argv[1])\n";
+    const std::string command = "/usr/bin/python3 " + script.string() + " " + (dir / "meshes/cube.dxf").string();
+    ASSERT_EQ(std::system(command.c_str()), 0) << "ezdxf could not write the cube (scripts/setup installs python3-ezdxf)";
+    const Evaluation ev = evaluate(R"({"shellforge": 1, "surfaces": {
+        "module": {"type": "mesh", "file": "meshes/deck_module.obj"},
+        "cube": {"type": "mesh", "file": "meshes/cube.dxf"}},
+      "operations": [{"op": "boolean", "operation": "union", "surfaces": ["module", "cube"], "result": "both"}]})",
+                                  dir / "m.json");
+    ASSERT_TRUE(ev.surfaces[1].import);
+    EXPECT_EQ(ev.surfaces[1].import->format, "DXF");
+    EXPECT_TRUE(ev.surfaces[1].import->closed);
+    EXPECT_NEAR(ev.surfaces[1].import->volume.value_or(0.0), 1.0, 1e-12);
+    ASSERT_TRUE(ev.operations[0].boolean);
+    EXPECT_TRUE(ev.operations[0].boolean->closed);
+    EXPECT_NEAR(ev.operations[0].boolean->volume, 8.0 + 0.5, 1e-12);  // half the cube sticks out
+}
