@@ -3,6 +3,7 @@
 // faceted surfaces with region picking, and the same in EditableDocument's incremental runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -228,4 +229,39 @@ TEST(FacetedModel, DxfWrittenByEzdxfCombinesLikeAnyOtherFile) {
     ASSERT_TRUE(ev.operations[0].boolean);
     EXPECT_TRUE(ev.operations[0].boolean->closed);
     EXPECT_NEAR(ev.operations[0].boolean->volume, 8.0 + 0.5, 1e-12);  // half the cube sticks out
+}
+
+// An open shell with a hole (a plate, its hole inside the pipe) cutting a closed pipe: one curve
+// round the hole, the plate's ring inside the pipe classified inside, the rest outside.
+TEST(FacetedModel, PlateWithAHoleCutsThePipe) {
+    const fs::path dir = scratch("plate");
+    {
+        // The plate [0, 4] x [0, 2] at z = 0.5 with the hole [1.8, 2.2] x [0.8, 1.2]: the outer
+        // and the hole's corners joined by 8 quads.
+        std::ofstream obj(dir / "meshes/plate.obj");
+        const double outer[4][2] = {{0, 0}, {4, 0}, {4, 2}, {0, 2}};
+        const double hole[4][2] = {{1.8, 0.8}, {2.2, 0.8}, {2.2, 1.2}, {1.8, 1.2}};
+        for (const auto& p : outer) obj << "v " << p[0] << " " << p[1] << " 0.5\n";
+        for (const auto& p : hole) obj << "v " << p[0] << " " << p[1] << " 0.5\n";
+        for (int k = 0; k < 4; ++k) {
+            const int a = k + 1, b = (k + 1) % 4 + 1;
+            obj << "f " << a << " " << b << " " << b + 4 << " " << a + 4 << "\n";
+        }
+    }
+    const Evaluation ev = evaluate(R"({"shellforge": 1, "surfaces": {
+        "plate": {"type": "mesh", "file": "meshes/plate.obj"},
+        "pipe": {"type": "mesh", "file": "meshes/pipe.stl"}},
+      "operations": [{"op": "intersect", "surfaces": ["plate", "pipe"]}]})", dir / "m.json");
+    ASSERT_TRUE(ev.surfaces[0].import);
+    EXPECT_EQ(ev.surfaces[0].import->boundaryLoops, 2);
+    EXPECT_FALSE(ev.surfaces[0].import->closed);
+    ASSERT_TRUE(ev.operations[0].facetIntersect);
+    const FacetIntersectOutcome& x = *ev.operations[0].facetIntersect;
+    EXPECT_EQ(x.curves, 1);
+    ASSERT_EQ(x.sideA.size(), 2u);  // the plate: outside the pipe, and the ring round the hole
+    EXPECT_EQ(std::count(x.sideA.begin(), x.sideA.end(), RegionSide::Inside), 1);
+    const ShellMesh& plate = ev.surfaces[0].mesh;
+    const auto inner = plate.nearestFace(Vec3(2.3, 1.0, 0.5));
+    EXPECT_EQ(x.sideA[std::size_t(plate.faceRegion(inner))], RegionSide::Inside);
+    EXPECT_EQ(ev.surfaces[1].mesh.regions().size(), 2u);  // the pipe below and above the plate
 }
