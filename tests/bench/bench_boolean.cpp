@@ -12,6 +12,8 @@
 // outside the clock) and prints the ratio and both volumes side by side. Times are medians of
 // the runs (3 below 500k faces, 1 above, unless --runs). Targets from the issue: at 1M faces a
 // quarter of CGAL's time end to end, under 400 B per face.
+// Also the interactive case: b dragged in small steps, the union recomputed each step (target
+// from the issue: under 50 ms per edit).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -56,6 +58,7 @@ struct Row {
     std::size_t faces = 0;
     BooleanTimes times;  // medians per stage
     double faceRate = 0.0;
+    double editTime = 0.0;  // median seconds per drag step of b (dragEditTime), -1 if one failed
     Memory memory;
     double volume = 0.0;
     int triangles = 0, curves = 0;
@@ -111,6 +114,21 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
 }
 #endif
 
+// The interactive case: operand b dragged in 5 steps of 1e-3 along x, the union recomputed at
+// each step as the GUI does (booleanMeshes builds its indexes every time: nothing is kept live
+// between edits), median seconds per step.
+double dragEditTime(const FacetMesh& a, const FacetMesh& b) {
+    std::vector<double> steps;
+    for (int k = 1; k <= 5; ++k) {
+        const FacetMesh moved = testing::transformed(b, Eigen::Matrix3d::Identity(), Vec3::Zero(), Vec3(1e-3 * k, 0, 0));
+        const auto start = SteadyClock::now();
+        const BooleanResult r = booleanMeshes(a, moved, BooleanOperation::Union);
+        steps.push_back(secondsSince(start));
+        if (!r.closed) return -1.0;
+    }
+    return median(steps);
+}
+
 Row runSize(long requested, int runs, bool withCgal) {
     // 2 s (r - 1) triangles per sphere with s = 2 r: about requested / 2 each.
     const int rings = std::max(4, int(std::lround(std::sqrt(double(requested) / 8.0))));
@@ -150,6 +168,7 @@ Row runSize(long requested, int runs, bool withCgal) {
     row.times.select = med(&BooleanTimes::select);
     row.times.total = med(&BooleanTimes::total);
     row.faceRate = double(row.faces) / row.times.total;
+    row.editTime = dragEditTime(a, b);
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     if (withCgal) runCgal(a, b, runs, row);
 #else
@@ -172,6 +191,11 @@ void printRows(const std::vector<Row>& rows) {
             ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.total),
             r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
             r.triangles);
+    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (indexes rebuilt each step)\n");
+    std::printf("%9s | %12s | %s\n", "faces", "ms per edit", "target 50 ms");
+    for (const Row& r : rows)
+        std::printf("%9zu | %12.1f | %s\n", r.faces, ms(r.editTime),
+                    r.editTime < 0 ? "a step gave an open result" : r.editTime <= 0.05 ? "met" : "not met");
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     std::printf(
         "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
