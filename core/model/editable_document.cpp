@@ -1,5 +1,6 @@
 #include "model/editable_document.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include <algorithm>
@@ -285,6 +286,23 @@ void EditableDocument::addOperation(const OperationSpec& op, std::optional<std::
 void EditableDocument::removeOperation(std::size_t index) {
     if (index >= m_model.operations.size())
         fail("operations[" + std::to_string(index) + "]", "no such operation");
+    // What the rest of the model names must still exist (a Boolean's result used later): the
+    // reader checks the model without the operation, with its own message.
+    Model without = m_model;
+    without.operations.erase(without.operations.begin() + std::ptrdiff_t(index));
+    try {
+        parseModel(writeModelJson(without), m_options.fileName);
+    } catch (const ModelError& e) {
+        std::string why = e.what();
+        if (why.rfind(m_options.fileName + ": ", 0) == 0) why = why.substr(m_options.fileName.size() + 2);
+        // The reader numbered the operations after the deleted one one lower: name them as now.
+        std::size_t later = 0;
+        if (std::sscanf(why.c_str(), "operations[%zu]", &later) == 1 && later >= index) {
+            const std::string before = "operations[" + std::to_string(later) + "]";
+            why.replace(0, before.size(), "operations[" + std::to_string(later + 1) + "]");
+        }
+        fail("operations[" + std::to_string(index) + "]", "cannot be deleted: without it, " + why);
+    }
     forgetResultsOf(m_model.operations[index]);
     m_model.operations.erase(m_model.operations.begin() + std::ptrdiff_t(index));
     m_operationStages.erase(m_operationStages.begin() + std::ptrdiff_t(index));

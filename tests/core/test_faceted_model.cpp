@@ -265,3 +265,22 @@ TEST(FacetedModel, PlateWithAHoleCutsThePipe) {
     EXPECT_EQ(x.sideA[std::size_t(plate.faceRegion(inner))], RegionSide::Inside);
     EXPECT_EQ(ev.surfaces[1].mesh.regions().size(), 2u);  // the pipe below and above the plate
 }
+
+TEST(FacetedModel, ABooleanWhoseResultIsUsedLaterCannotBeDeleted) {
+    const fs::path dir = scratch("delete");
+    std::ofstream(dir / "m.json") << model(R"({"op": "boolean", "operation": "union", "surfaces": ["module", "pipe"], "result": "c"},
+        {"op": "keep_region", "surface": "c", "near": [0, 0, 0]})");
+    EditableDocument doc;
+    doc.open((dir / "m.json").string());
+    try {
+        doc.removeOperation(0);
+        FAIL() << "the Boolean was deleted under the operation using its result";
+    } catch (const ModelError& e) {
+        EXPECT_EQ(std::string(e.what()), "m.json: operations[0]: cannot be deleted: without it, "
+                                         "operations[1].surface: surface \"c\" is not defined");
+    }
+    EXPECT_EQ(doc.model().operations.size(), 2u);
+    doc.removeOperation(1);
+    doc.removeOperation(0);
+    EXPECT_TRUE(doc.model().operations.empty());
+}
