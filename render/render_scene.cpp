@@ -123,6 +123,110 @@ void chainEdges(const ShellMesh& mesh, const std::vector<FlaggedEdge>& edges, Li
     }
 }
 
+// Unit normal of a live face and its corners' halfedges (each pointing to its corner vertex),
+// in the order buildRenderSurface lists the triangle's vertices.
+std::array<TriMesh::HalfedgeHandle, 3> cornerHalfedges(const TriMesh& m, TriMesh::FaceHandle f) {
+    auto h = m.halfedge_handle(f);
+    std::array<TriMesh::HalfedgeHandle, 3> corners;
+    for (auto& c : corners) {
+        c = h;
+        h = m.next_halfedge_handle(h);
+    }
+    return corners;
+}
+
+glm::dvec3 faceCross(const TriMesh& m, TriMesh::FaceHandle f) {
+    const auto c = cornerHalfedges(m, f);
+    const auto a = m.point(m.to_vertex_handle(c[0])), b = m.point(m.to_vertex_handle(c[1])),
+               d = m.point(m.to_vertex_handle(c[2]));
+    const glm::dvec3 pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pd(d[0], d[1], d[2]);
+    return glm::cross(pb - pa, pd - pa);  // length: twice the area
+}
+
+// A faceted surface: sharp edges (dihedral angle over kSharpEdgeAngleDeg, or one face only)
+// split each vertex's faces into fans; every fan after the first gets a copy of the vertex, and
+// each fan the area-weighted normal of its faces. The kept triangles are re-indexed to their
+// fans' vertices and the sharp edges (not boundary or trimming) chained into out.sharp.
+void splitAtSharpEdges(const ShellMesh& mesh, const std::vector<bool>& faceKept, RenderSurface& out) {
+    const TriMesh& m = mesh.mesh();
+    const double cosSharp = std::cos(kSharpEdgeAngleDeg * 3.14159265358979323846 / 180.0);
+    std::vector<glm::dvec3> cross(m.n_faces(), glm::dvec3(0.0));
+    for (auto f : m.faces()) cross[std::size_t(f.idx())] = faceCross(m, f);
+    auto live = [&](TriMesh::FaceHandle f) { return f.is_valid() && !m.status(f).deleted(); };
+    std::vector<bool> sharp(m.n_edges(), false);
+    std::vector<FlaggedEdge> sharpLines;
+    for (auto e : m.edges()) {
+        const auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
+        if (!live(f0) || !live(f1)) {
+            sharp[std::size_t(e.idx())] = true;  // an open border: nothing to smooth across
+            continue;
+        }
+        const glm::dvec3 n0 = cross[std::size_t(f0.idx())], n1 = cross[std::size_t(f1.idx())];
+        const double l0 = glm::length(n0), l1 = glm::length(n1);
+        if (!(l0 > 0.0 && l1 > 0.0) || glm::dot(n0, n1) >= cosSharp * l0 * l1) continue;
+        sharp[std::size_t(e.idx())] = true;
+        const bool drawn = faceKept[std::size_t(f0.idx())] || faceKept[std::size_t(f1.idx())];
+        if (drawn && !(mesh.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)))
+            sharpLines.push_back({std::uint32_t(m.from_vertex_handle(m.halfedge_handle(e, 0)).idx()),
+                                  std::uint32_t(m.to_vertex_handle(m.halfedge_handle(e, 0)).idx())});
+    }
+    // Per corner (the halfedge pointing to the corner's vertex): the vertex it is drawn with.
+    std::vector<std::uint32_t> cornerVertex(m.n_halfedges(), 0);
+    std::vector<TriMesh::HalfedgeHandle> corners;
+    std::vector<int> fan;
+    for (auto v : m.vertices()) {
+        corners.clear();
+        for (auto h : m.vih_range(v))
+            if (live(m.face_handle(h))) corners.push_back(h);
+        // Fans: corners joined across the non-sharp edges at v (small union-find, valence-sized).
+        fan.assign(corners.size(), 0);
+        for (std::size_t i = 0; i < fan.size(); ++i) fan[i] = int(i);
+        auto root = [&](int i) {
+            while (fan[std::size_t(i)] != i) i = fan[std::size_t(i)];
+            return i;
+        };
+        for (std::size_t i = 0; i < corners.size(); ++i) {
+            if (sharp[std::size_t(m.edge_handle(corners[i]).idx())]) continue;
+            // Across the edge into v: the neighbour's corner at v is the halfedge before the
+            // opposite one.
+            const auto other = m.prev_halfedge_handle(m.opposite_halfedge_handle(corners[i]));
+            const auto it = std::find(corners.begin(), corners.end(), other);
+            if (it != corners.end()) fan[std::size_t(root(int(i)))] = root(int(it - corners.begin()));
+        }
+        std::vector<std::pair<int, std::uint32_t>> fanVertex;  // root -> drawn vertex
+        std::vector<glm::dvec3> fanNormal;
+        for (std::size_t i = 0; i < corners.size(); ++i) {
+            const int r = root(int(i));
+            auto found = std::find_if(fanVertex.begin(), fanVertex.end(), [r](const auto& p) { return p.first == r; });
+            if (found == fanVertex.end()) {
+                const bool first = fanVertex.empty();
+                const std::uint32_t index = first ? std::uint32_t(v.idx()) : std::uint32_t(out.positions.size() / 3);
+                if (!first) {
+                    for (int k = 0; k < 3; ++k) out.positions.push_back(out.positions[3 * std::size_t(v.idx()) + std::size_t(k)]);
+                    for (int k = 0; k < 2; ++k) out.uvs.push_back(out.uvs[2 * std::size_t(v.idx()) + std::size_t(k)]);
+                    for (int k = 0; k < 3; ++k) out.normals.push_back(0.0f);
+                }
+                fanVertex.emplace_back(r, index);
+                fanNormal.emplace_back(0.0);
+                found = fanVertex.end() - 1;
+            }
+            const auto k = std::size_t(found - fanVertex.begin());
+            fanNormal[k] += cross[std::size_t(m.face_handle(corners[i]).idx())];
+            cornerVertex[std::size_t(corners[i].idx())] = found->second;
+        }
+        for (std::size_t k = 0; k < fanVertex.size(); ++k) {
+            const double length = glm::length(fanNormal[k]);
+            if (!(length > 0.0)) continue;  // keeps the accumulated normal
+            for (int c = 0; c < 3; ++c) out.normals[3 * fanVertex[k].second + std::uint32_t(c)] = float(fanNormal[k][c] / length);
+        }
+    }
+    for (std::size_t t = 0; t < out.faceIds.size(); ++t) {
+        const auto c = cornerHalfedges(m, m.face_handle(int(out.faceIds[t])));
+        for (std::size_t k = 0; k < 3; ++k) out.indices[3 * t + k] = cornerVertex[std::size_t(c[k].idx())];
+    }
+    chainEdges(mesh, sharpLines, out.sharp);
+}
+
 }  // namespace
 
 std::size_t RenderScene::triangleCount() const {
@@ -222,6 +326,12 @@ RenderSurface buildRenderSurface(const EvaluatedSurface& evaluated) {
             for (int k = 0; k < 3; ++k) out.normals[3 * v + k] = float(n[k]);
         }
     });
+
+    if (!surface) {
+        std::vector<bool> kept(faceCount, false);
+        for (std::uint32_t fi : out.faceIds) kept[fi] = true;
+        splitAtSharpEdges(mesh, kept, out);
+    }
 
     bool anyUsed = false;
     for (std::size_t v = 0; v < vertexCount; ++v) {

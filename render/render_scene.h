@@ -32,10 +32,17 @@ struct LineSet {
     std::size_t pointCount() const { return vertexIds.size(); }
 };
 
+// A faceted surface (no exact surface) is drawn flat where neighbouring faces meet at more
+// than this angle: its sharp edges, which also get lines.
+inline constexpr double kSharpEdgeAngleDeg = 30.0;
+
 struct RenderSurface {
     std::string name;
     // Per vertex of the ShellMesh, in its vertex numbering (all vertices, also those only used
-    // by removed faces, so vertex indices need no remapping).
+    // by removed faces, so vertex indices need no remapping). A faceted surface's vertices on
+    // sharp edges get one copy per fan of faces between sharp edges beyond the first, appended
+    // after the ShellMesh's vertices (so vertexCount() may exceed the mesh's), each with the
+    // normal of its fan: the faces are flat-shaded across sharp edges, smooth elsewhere.
     std::vector<float> positions;  // xyz
     std::vector<float> normals;    // xyz, unit; the surface's exact normal at the vertex's
                                    // (u,v), turned to agree with the faces' winding; the
@@ -55,6 +62,9 @@ struct RenderSurface {
     std::vector<std::uint32_t> uvIndices;
     LineSet boundary;
     LineSet trimming;
+    // A faceted surface's sharp edges (kSharpEdgeAngleDeg) that are not boundary or trimming
+    // edges, next to a kept face; empty for exact surfaces.
+    LineSet sharp;
     int regionCount = 0;
     // Bounds of the kept faces' vertices (min > max when there are none).
     glm::dvec3 boxMin{1.0};

@@ -74,7 +74,7 @@ struct GpuSurface {
     bool hasFaceData = false;
     // Bounds of the vertices, for skipping surfaces the pick ray misses.
     glm::dvec3 boxMin{1.0}, boxMax{-1.0};
-    GpuLines boundary, trimming;
+    GpuLines boundary, trimming, sharp;
     // The analysis overlay's pressure per triangle (a buffer texture), made on first use.
     GLuint pressureData = 0, pressureTexture = 0;
     std::size_t pressureBytes = 0;
@@ -193,6 +193,7 @@ struct SceneRenderer::Impl {
         glGenTextures(1, &gpu.faceTexture);  // attached to faceData in uploadSurface
         createLines(gpu.boundary);
         createLines(gpu.trimming);
+        createLines(gpu.sharp);
         return gpu;
     }
 
@@ -226,6 +227,7 @@ struct SceneRenderer::Impl {
         gpu.faceRegions = surface.faceRegions;
         uploadLines(gpu.boundary, surface.boundary);
         uploadLines(gpu.trimming, surface.trimming);
+        uploadLines(gpu.sharp, surface.sharp);
     }
 
     static void setBox(GpuSurface& gpu, const std::vector<float>& positions) {
@@ -285,6 +287,7 @@ struct SceneRenderer::Impl {
         }
         releaseLines(gpu.boundary);
         releaseLines(gpu.trimming);
+        releaseLines(gpu.sharp);
         gpu = GpuSurface{};
     }
 
@@ -409,11 +412,17 @@ struct SceneRenderer::Impl {
         glDepthMask(GL_FALSE);
         for (int s : visibleSurfaces(options)) {
             GpuSurface& gpu = surfaces[std::size_t(s)];
+            // A faceted surface's sharp edges read as its outline, as boundaries do; the
+            // parameter view has no place for them (no (u, v)).
             const std::pair<GpuLines*, bool> sets[] = {{&gpu.boundary, options.showBoundaries},
-                                                       {&gpu.trimming, options.showTrimming}};
+                                                       {&gpu.trimming, options.showTrimming},
+                                                       {&gpu.sharp, options.showBoundaries && !uvView}};
             for (const auto& [lines, shown] : sets) {
                 if (!shown || lines->counts.empty()) continue;
-                line.set("uColor", lines == &gpu.boundary ? kBoundaryColor : kTrimmingColor);
+                line.set("uColor", lines == &gpu.trimming ? kTrimmingColor : kBoundaryColor);
+                line.set("uHalfWidth", 0.5f * std::max(lines == &gpu.sharp ? options.sharpEdgeWidthPx
+                                                                           : options.curveWidthPx,
+                                                       0.0f));
                 glBindVertexArray(uvView ? lines->uvVao : lines->vao);
                 glMultiDrawArrays(GL_LINE_STRIP, lines->firsts.data(), lines->counts.data(),
                                   GLsizei(lines->counts.size()));

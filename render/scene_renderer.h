@@ -53,6 +53,7 @@ struct DisplayOptions {
     bool showTrimming = true;
     float curveWidthPx = 3.0f;  // boundary and trimming curves, device pixels
     float edgeWidthPx = 1.0f;   // mesh edges, device pixels
+    float sharpEdgeWidthPx = 2.0f;  // a faceted surface's sharp edges (with the boundaries)
 
     int hoveredSurface = -1;   // tinted with kHoverTint
     int selectedSurface = -1;  // tinted with kSelectTint ...

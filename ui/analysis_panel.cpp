@@ -235,9 +235,7 @@ bool AnalysisPanel::supportsOnPlane() const { return m_supportPlace->currentInde
 int AnalysisPanel::runDialog(QDialog& dialog) { return m_dialogRunner ? m_dialogRunner(dialog) : dialog.exec(); }
 
 std::vector<std::string> AnalysisPanel::supportSurfaceNames() const {
-    std::vector<std::string> names;
-    for (const SurfaceSpec& s : m_session->document().model().surfaces) names.push_back(s.name);
-    return names;
+    return allSurfaceNames(m_session->document().model());  // a Boolean's result too
 }
 
 bool AnalysisPanel::addSupportOnPlane(const std::optional<Vec3>& picked) {

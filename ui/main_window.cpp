@@ -410,7 +410,8 @@ void MainWindow::createMenus() {
     connect(m_parameterSpaceAction, &QAction::toggled, this, [this](bool on) {
         syncSelectionToViews();
         if (on && !m_viewport->showsParameterSpace()) {
-            showMessage(MessageLevel::Warning, tr("Select a surface to see its parameter space"));
+            showMessage(MessageLevel::Warning, tr("Select a surface with a (u, v) parametrization to see its "
+                                                  "parameter space (faceted surfaces have none)"));
             m_parameterSpaceAction->setChecked(false);
         }
     });
@@ -865,15 +866,21 @@ void MainWindow::setSelection(const Selection& selection) {
 
 void MainWindow::syncSelectionToViews() {
     m_tree->showSelection(m_selection);
+    // The viewport numbers surfaces as the evaluation shown does: the model's, then the
+    // Booleans' results.
     int surface = -1;
-    const Model& model = m_session->document().model();
-    for (std::size_t i = 0; i < model.surfaces.size(); ++i)
-        if (m_selection.isSurfaceLike() && model.surfaces[i].name == m_selection.name)
+    bool hasParameters = false;
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    for (std::size_t i = 0; ev && m_selection.isSurfaceLike() && i < ev->surfaces.size(); ++i)
+        if (ev->surfaces[i].name == m_selection.name) {
             surface = int(i);
+            hasParameters = ev->surfaces[i].surface != nullptr;
+        }
     m_viewport->setSelection(surface,
                              m_selection.kind == Selection::Kind::Region ? m_selection.region : -1);
-    m_viewport->setParameterSpaceSurface(
-        m_parameterSpaceAction && m_parameterSpaceAction->isChecked() ? surface : -1);
+    // A faceted surface has no (u, v) to show.
+    const bool parameterSpace = m_parameterSpaceAction && m_parameterSpaceAction->isChecked();
+    m_viewport->setParameterSpaceSurface(parameterSpace && hasParameters ? surface : -1);
 }
 
 void MainWindow::onViewportClicked(const ViewportPick& pick) {
@@ -1048,6 +1055,22 @@ void MainWindow::deleteSelected() {
     } else if (s.kind == Selection::Kind::Operation) {
         m_session->edit(tr("Delete operation %1").arg(s.index + 1),
                         [&](EditableDocument& d) { d.removeOperation(std::size_t(s.index)); });
+    } else if (s.isSurfaceLike()) {
+        // Surfaces are not deleted here; a Boolean's result goes with its operation, which
+        // later operations may still name, so the user deletes it knowingly.
+        const Model& model = m_session->document().model();
+        if (const auto op = booleanProducing(model, s.name)) {
+            showMessage(MessageLevel::Warning,
+                        tr("Delete: %1 is the result of operation %2 (boolean); select and delete "
+                           "that operation to remove it")
+                            .arg(qs(s.name))
+                            .arg(*op + 1));
+        } else {
+            showMessage(MessageLevel::Warning,
+                        tr("Delete: surfaces cannot be deleted in the modeler (%1); select a "
+                           "support, load or operation")
+                            .arg(qs(s.name)));
+        }
     }
 }
 
@@ -1078,7 +1101,7 @@ void MainWindow::refreshPanels() {
             break;
         case Selection::Kind::Surface:
         case Selection::Kind::Region:
-            exists = model.findSurface(m_selection.name) != nullptr;
+            exists = modelHasSurface(model, m_selection.name);  // a Boolean's result too
             break;
         case Selection::Kind::Operation:
             exists = std::size_t(m_selection.index) < model.operations.size();

@@ -101,26 +101,13 @@ void ModelTree::rebuild(const Model& model, const Evaluation* evaluation,
             tr("%1, %2 segments").arg(qs(kindName(c.kind))).arg(curveSegmentCount(c)),
             Selection::Kind::Curve, c.name, -1);
     }
-    for (const auto& s : model.surfaces) {
-        QString detail = qs(kindName(s.kind));
-        const EvaluatedSurface* es = evaluation ? evaluation->findSurface(s.name) : nullptr;
-        // The counts the report gives: live faces, the surface's over its kept regions.
-        const FaceCounts counts = es ? faceCounts(es->mesh) : FaceCounts{};
-        if (es) detail += tr(", %1 faces").arg(counts.kept);
-        auto* item = makeItem(m_surfaces, QString::fromStdString(s.name), detail,
-                              Selection::Kind::Surface, s.name, -1);
-        if (!es) continue;
-        for (std::size_t r = 0; r < es->mesh.regions().size(); ++r) {
-            const Region& region = es->mesh.regions()[r];
-            QString info = tr("%1 faces").arg(counts.regionFaces[r]);
-            if (region.attributes.material)
-                info += ", " + QString::fromStdString(*region.attributes.material);
-            if (region.attributes.thickness)
-                info += tr(", t = %1").arg(*region.attributes.thickness);
-            if (region.removed) info += tr(", removed");
-            makeItem(item, tr("region %1").arg(region.id), info, Selection::Kind::Region, s.name,
-                     region.id);
-        }
+    // Surfaces of the model, then the Booleans' results (which only the evaluation holds).
+    int surfaceRows = 0;
+    for (const std::string& name : allSurfaceNames(model)) {
+        const SurfaceSpec* spec = model.findSurface(name);
+        QString detail = spec ? qs(kindName(spec->kind)) : tr("mesh (boolean result)");
+        addSurfaceRow(name, detail, evaluation ? evaluation->findSurface(name) : nullptr);
+        ++surfaceRows;
     }
     for (std::size_t i = 0; i < model.operations.size(); ++i) {
         const OperationSpec& op = model.operations[i];
@@ -129,7 +116,7 @@ void ModelTree::rebuild(const Model& model, const Evaluation* evaluation,
     }
     addAnalysisRows(model);
     m_curves->setText(1, tr("%1").arg(model.curves.size()));
-    m_surfaces->setText(1, tr("%1").arg(model.surfaces.size()));
+    m_surfaces->setText(1, tr("%1").arg(surfaceRows));
     m_operations->setText(1, tr("%1").arg(model.operations.size()));
     for (auto* group : {m_curves, m_surfaces, m_operations, m_analysis})
         for (int i = 0; i < group->childCount(); ++i)
@@ -137,6 +124,22 @@ void ModelTree::rebuild(const Model& model, const Evaluation* evaluation,
     m_updating = false;
     showSelection(selection, /*scroll=*/false);
     verticalScrollBar()->setValue(scroll);
+}
+
+void ModelTree::addSurfaceRow(const std::string& name, QString detail, const EvaluatedSurface* es) {
+    // The counts the report gives: live faces, the surface's over its kept regions.
+    const FaceCounts counts = es ? faceCounts(es->mesh) : FaceCounts{};
+    if (es) detail += tr(", %1 faces").arg(counts.kept);
+    auto* item = makeItem(m_surfaces, QString::fromStdString(name), detail, Selection::Kind::Surface, name, -1);
+    if (!es) return;
+    for (std::size_t r = 0; r < es->mesh.regions().size(); ++r) {
+        const Region& region = es->mesh.regions()[r];
+        QString info = tr("%1 faces").arg(counts.regionFaces[r]);
+        if (region.attributes.material) info += ", " + QString::fromStdString(*region.attributes.material);
+        if (region.attributes.thickness) info += tr(", t = %1").arg(*region.attributes.thickness);
+        if (region.removed) info += tr(", removed");
+        makeItem(item, tr("region %1").arg(region.id), info, Selection::Kind::Region, name, region.id);
+    }
 }
 
 void ModelTree::addAnalysisRows(const Model& model) {

@@ -1,5 +1,6 @@
 #pragma once
-// The model tree: curves, surfaces with their regions (from the evaluation shown), the
+// The model tree: curves, surfaces with their regions (from the evaluation shown; the
+// Booleans' results listed after the model's surfaces, "(boolean result)"), the
 // operations in order, and the analysis section (supports; load cases with their loads). Selecting an item selects that entity everywhere; the window keeps the
 // tree in step with selections made in the viewport.
 #include <QTreeWidget>
@@ -10,6 +11,7 @@ namespace shellforge {
 
 struct Model;
 struct Evaluation;
+struct EvaluatedSurface;
 
 class ModelTree : public QTreeWidget {
     Q_OBJECT
@@ -35,6 +37,8 @@ signals:
 private:
     static Selection selectionOf(const QTreeWidgetItem* item);
     void addAnalysisRows(const Model& model);
+    // A surface's row (`detail`: its kind) with its face count and a row per region.
+    void addSurfaceRow(const std::string& name, QString detail, const EvaluatedSurface* es);
     // Identifies a row across rebuilds: its entity kind, name and number.
     static QString rowKey(const QTreeWidgetItem* item);
 

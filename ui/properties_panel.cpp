@@ -70,10 +70,13 @@ void PropertiesPanel::rebuild() {
             if (model.findCurve(m_selection.name)) addCurveFields(m_selection.name);
             break;
         case Selection::Kind::Surface:
-            if (model.findSurface(m_selection.name)) addSurfaceFields(m_selection.name);
+            if (model.findSurface(m_selection.name))
+                addSurfaceFields(m_selection.name);
+            else if (const auto op = booleanProducing(model, m_selection.name))
+                addResultSurfaceFields(m_selection.name, *op);
             break;
         case Selection::Kind::Region:
-            if (model.findSurface(m_selection.name))
+            if (modelHasSurface(model, m_selection.name))
                 addRegionFields(m_selection.name, m_selection.region);
             break;
         case Selection::Kind::Operation:
@@ -285,29 +288,99 @@ void PropertiesPanel::addSurfaceFields(const std::string& name) {
             break;
     }
 
-    if (const Evaluation* ev = m_session->document().displayEvaluation()) {
-        if (const EvaluatedSurface* es = ev->findSurface(name)) {
-            // The counts the report gives: live elements; faces of the kept regions.
-            const FaceCounts counts = faceCounts(es->mesh);
-            auto* mesh = new QLabel(tr("%1 vertices, %2 faces, %3 regions")
-                                        .arg(es->mesh.vertexCount())
-                                        .arg(counts.kept)
-                                        .arg(es->mesh.regions().size()),
-                                    m_content);
-            mesh->setObjectName("meshCounts");
-            m_form->addRow(tr("Mesh"), mesh);
-            if (counts.removed > 0) {
-                auto* removed = new QLabel(tr("%1 faces (not counted above)").arg(counts.removed), m_content);
-                removed->setObjectName("removedFaces");
-                m_form->addRow(tr("In removed regions"), removed);
-            }
-            m_form->addRow(tr("Kept area"),
-                           new QLabel(QString::number(counts.keptArea, 'g', 8), m_content));
-        }
+    addMeshCountRows(name);
+    if (s.kind == SurfaceKind::Mesh) {
+        addImportRows(name);
+        return;  // no (u, v): no parameter space to show
     }
     auto* uv = new QPushButton(tr("Show parameter space"), m_content);
     connect(uv, &QPushButton::clicked, this, [this, name] { emit parameterSpaceRequested(name); });
     m_form->addRow(uv);
+}
+
+void PropertiesPanel::addMeshCountRows(const std::string& name) {
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    const EvaluatedSurface* es = ev ? ev->findSurface(name) : nullptr;
+    if (!es) return;
+    // The counts the report gives: live elements; faces of the kept regions.
+    const FaceCounts counts = faceCounts(es->mesh);
+    auto* mesh = new QLabel(tr("%1 vertices, %2 faces, %3 regions")
+                                .arg(es->mesh.vertexCount())
+                                .arg(counts.kept)
+                                .arg(es->mesh.regions().size()),
+                            m_content);
+    mesh->setObjectName("meshCounts");
+    m_form->addRow(tr("Mesh"), mesh);
+    if (counts.removed > 0) {
+        auto* removed = new QLabel(tr("%1 faces (not counted above)").arg(counts.removed), m_content);
+        removed->setObjectName("removedFaces");
+        m_form->addRow(tr("In removed regions"), removed);
+    }
+    m_form->addRow(tr("Kept area"), new QLabel(QString::number(counts.keptArea, 'g', 8), m_content));
+}
+
+void PropertiesPanel::addResultSurfaceFields(const std::string& name, std::size_t operation) {
+    const Model& model = m_session->document().model();
+    const auto& spec = std::get<BooleanSpec>(model.operations[operation]);
+    auto row = [&](const QString& caption, const QString& text, const char* objectName) {
+        auto* label = new QLabel(text, m_content);
+        label->setObjectName(objectName);
+        label->setWordWrap(true);
+        m_form->addRow(caption, label);
+    };
+    m_form->addRow(tr("Surface"), new QLabel(qs(name), m_content));
+    row(tr("Type"), tr("mesh (boolean result)"), "surfaceType");
+    row(tr("Made by"),
+        tr("operation %1: boolean %2 of %3 and %4 (delete that operation to remove it)")
+            .arg(operation + 1)
+            .arg(qs(kindName(spec.operation)), qs(spec.surfaces[0]), qs(spec.surfaces[1])),
+        "resultOperation");
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    const BooleanResult* result = ev && operation < ev->operations.size() && ev->operations[operation].boolean
+                                      ? &*ev->operations[operation].boolean
+                                      : nullptr;
+    if (!result || !ev->findSurface(name)) {
+        row(tr("Result"), tr("not evaluated (the model fails before this operation)"), "resultMissing");
+        return;
+    }
+    addMeshCountRows(name);
+    row(tr("Closed"), result->closed ? tr("yes") : tr("no"), "booleanClosed");
+    // The report gives a volume for a closed result only: an open one encloses none.
+    row(tr("Volume"), result->closed ? QString::number(result->volume, 'g', 8) : tr("- (open)"), "booleanVolume");
+    row(tr("Components"), QString::number(result->components), "booleanComponents");
+    row(tr("Curves"), QString::number(result->curves), "booleanCurves");
+    row(tr("Regions kept"),
+        tr("%1 of %2 from %3, %4 of %5 from %6")
+            .arg(result->keptRegionsA).arg(result->regionsA).arg(qs(spec.surfaces[0]))
+            .arg(result->keptRegionsB).arg(result->regionsB).arg(qs(spec.surfaces[1])),
+        "booleanRegionsKept");
+}
+
+void PropertiesPanel::addImportRows(const std::string& name) {
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    const EvaluatedSurface* es = ev ? ev->findSurface(name) : nullptr;
+    if (!es || !es->import) return;
+    const FacetImportReport& r = *es->import;
+    // Object names are the report's keys (report.json "import"), for tests and scripts.
+    auto row = [&](const QString& caption, const QString& text, const char* key) {
+        auto* label = new QLabel(text, m_content);
+        label->setObjectName(QString("import_") + key);
+        m_form->addRow(caption, label);
+    };
+    auto count = [](int n) { return QString::number(n); };
+    row(tr("Format"), qs(r.format), "format");
+    row(tr("Points read"), tr("%1 (%2 polygons)").arg(r.pointsRead).arg(r.polygonsRead), "points_read");
+    row(tr("Welded"), count(r.verticesWelded), "vertices_welded");
+    row(tr("Faces flipped"), count(r.facesFlipped), "faces_flipped");
+    row(tr("Dropped"), tr("%1 degenerate, %2 duplicate").arg(r.degenerateFacesDropped).arg(r.duplicateFacesDropped),
+        "faces_dropped");
+    row(tr("Non-manifold"), tr("%1 edges, %2 vertices").arg(r.nonManifoldEdges).arg(r.nonManifoldVertices),
+        "non_manifold");
+    row(tr("Boundary loops"), count(r.boundaryLoops), "boundary_loops");
+    row(tr("Self-intersections"), count(r.selfIntersections), "self_intersections");
+    row(tr("Touching faces"), count(r.touchingFaces), "touching_faces");
+    row(tr("Closed"), r.closed ? tr("yes") : tr("no"), "closed");
+    row(tr("Volume"), r.volume ? QString::number(*r.volume, 'g', 8) : tr("- (not closed)"), "volume");
 }
 
 void PropertiesPanel::addRegionFields(const std::string& name, int region) {

@@ -2,7 +2,11 @@
 // The properties panel: the fields of the selected entity (segments, radii, points, ...),
 // each editable; every change goes through the DocumentSession as one undoable edit. The
 // panel is rebuilt from the model after each change, so it always shows what the model holds.
+// A Boolean's result (no SurfaceSpec) and a faceted surface's import report are read-only rows
+// of the evaluation shown, with the numbers and names the CLI's report gives.
 #include <QWidget>
+#include <cstddef>
+#include <string>
 
 #include "selection.h"
 
@@ -37,6 +41,13 @@ private:
     void rebuild();
     void addCurveFields(const std::string& name);
     void addSurfaceFields(const std::string& name);
+    // A Boolean's result: no SurfaceSpec; its counts, the operation that made it and what
+    // that operation reported (OperationResult::boolean).
+    void addResultSurfaceFields(const std::string& name, std::size_t operation);
+    // Vertices, faces, regions and kept area of an evaluated surface, as the report counts.
+    void addMeshCountRows(const std::string& name);
+    // What was read from a faceted surface's file and repaired (the report's "import").
+    void addImportRows(const std::string& name);
     void addRegionFields(const std::string& name, int region);
     void addOperationFields(int index);
     void addSupportFields(int index);

@@ -25,6 +25,20 @@ bool modelHasSurface(const Model& model, const std::string& name) {
     return false;
 }
 
+std::optional<std::size_t> booleanProducing(const Model& model, const std::string& name) {
+    for (std::size_t i = 0; i < model.operations.size(); ++i)
+        if (const auto* b = std::get_if<BooleanSpec>(&model.operations[i]); b && b->result == name) return i;
+    return std::nullopt;
+}
+
+std::vector<std::string> allSurfaceNames(const Model& model) {
+    std::vector<std::string> names;
+    for (const auto& s : model.surfaces) names.push_back(s.name);
+    for (const auto& op : model.operations)
+        if (const auto* b = std::get_if<BooleanSpec>(&op)) names.push_back(b->result);
+    return names;
+}
+
 const MaterialSpec* Model::findMaterial(const std::string& name) const {
     for (const auto& m : materials)
         if (m.name == name) return &m;

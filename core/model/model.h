@@ -200,6 +200,11 @@ AnalysisSpec checkedAnalysis(const AnalysisSpec& analysis, const Model& model, c
 // Whether `name` is a surface of the model: one of model.surfaces or the result of one of
 // model.operations' Booleans.
 bool modelHasSurface(const Model& model, const std::string& name);
+// The index of the Boolean operation whose result is `name`, or nothing (a surface of
+// model.surfaces, or no surface).
+std::optional<std::size_t> booleanProducing(const Model& model, const std::string& name);
+// Every surface name in evaluation order: model.surfaces, then the Booleans' results.
+std::vector<std::string> allSurfaceNames(const Model& model);
 
 // Absolute tolerance: model.tolerance, else 1e-9 x the diagonal of the box of all the
 // model's defining points (0 extent gives 1e-9).

@@ -11,6 +11,7 @@
 #include "camera.h"
 #include "colors.h"
 #include "model/analysis.h"
+#include "mesh/facet_shell.h"
 #include "mesh/shell_mesh.h"
 #include "model/document.h"
 #include "model/model.h"
@@ -265,4 +266,60 @@ TEST(AnalysisOverlay, PressureColoursDiverge) {
     EXPECT_EQ(low.b, shellforge::kPressureNegative.b);
     EXPECT_FLOAT_EQ(half.g, 0.5f * (shellforge::kPressureZero.g + shellforge::kPressurePositive.g));
     EXPECT_EQ(shellforge::pressureColor(4.0f).r, high.r);  // clamped
+}
+
+namespace {
+
+// The unit cube as 12 outward triangles over its 8 corners, a faceted surface's evaluation.
+shellforge::EvaluatedSurface facetedCube() {
+    shellforge::FacetMesh cube;
+    for (int i = 0; i < 8; ++i) cube.points.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+    cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                      {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    shellforge::EvaluatedSurface s;
+    s.name = "cube";
+    s.mesh = shellforge::buildFacetShell(cube).mesh;
+    return s;
+}
+
+}  // namespace
+
+TEST(RenderScene, FacetedCubeIsFlatShadedWithTwelveSharpEdges) {
+    const RenderSurface s = shellforge::buildRenderSurface(facetedCube());
+    ASSERT_EQ(s.triangleCount(), 12u);
+    // Every corner of a cube is on three faces of different planes: three drawn vertices.
+    EXPECT_EQ(s.vertexCount(), 24u);
+    EXPECT_EQ(s.normals.size(), s.positions.size());
+    EXPECT_EQ(s.uvs.size(), 2 * s.vertexCount());
+    for (std::size_t t = 0; t < s.triangleCount(); ++t) {
+        const glm::dvec3 a = position(s, s.indices[3 * t]), b = position(s, s.indices[3 * t + 1]),
+                         c = position(s, s.indices[3 * t + 2]);
+        const glm::dvec3 face = glm::normalize(glm::cross(b - a, c - a));
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(glm::dot(normal(s, s.indices[3 * t + std::size_t(k)]), face), 1.0, 1e-6) << "triangle " << t;
+    }
+    // The twelve cube edges, each one mesh edge; the face diagonals are not sharp.
+    EXPECT_EQ(s.sharp.polylineCount(), 12u);
+    EXPECT_EQ(s.sharp.pointCount(), 24u);
+    EXPECT_EQ(s.boundary.polylineCount(), 0u);
+}
+
+TEST(RenderScene, ShallowFoldOfAFacetedSurfaceStaysSmooth) {
+    // Two triangles meeting at 10 degrees: under the sharp angle, one shared normal.
+    shellforge::FacetMesh fold;
+    const double z = std::tan(10.0 * M_PI / 180.0);
+    fold.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, z}};
+    fold.triangles = {{0, 1, 2}, {1, 3, 2}};
+    shellforge::EvaluatedSurface surface;
+    surface.mesh = shellforge::buildFacetShell(fold).mesh;
+    const RenderSurface s = shellforge::buildRenderSurface(surface);
+    EXPECT_EQ(s.vertexCount(), 4u);
+    EXPECT_EQ(s.sharp.polylineCount(), 0u);
+    EXPECT_EQ(s.boundary.polylineCount(), 1u);  // the open border, drawn as a boundary
+}
+
+TEST(RenderScene, ExactSurfacesHaveNoSharpEdges) {
+    const RenderScene scene = shellforge::buildRenderScene(evaluateText(kCylinder));
+    EXPECT_EQ(scene.surfaces[0].sharp.polylineCount(), 0u);
+    EXPECT_EQ(scene.surfaces[0].vertexCount(), scene.surfaces[0].positions.size() / 3);
 }
