@@ -332,7 +332,8 @@ struct SceneRenderer::Impl {
         program.set("uProjection", camera.projection());
     }
 
-    // The surfaces a frame shows: all of them, or the parameter-space one.
+    // The surfaces a frame shows (and picking sees): all of them but the hidden ones, or the
+    // parameter-space one.
     std::vector<int> visibleSurfaces(const DisplayOptions& options) const {
         std::vector<int> result;
         if (options.viewMode == ViewMode::ParameterSpace) {
@@ -341,7 +342,9 @@ struct SceneRenderer::Impl {
             }
             return result;
         }
-        for (int i = 0; i < int(surfaces.size()); ++i) result.push_back(i);
+        for (int i = 0; i < int(surfaces.size()); ++i)
+            if (std::find(options.hiddenSurfaces.begin(), options.hiddenSurfaces.end(), i) == options.hiddenSurfaces.end())
+                result.push_back(i);
         return result;
     }
 

@@ -55,6 +55,9 @@ struct DisplayOptions {
     float edgeWidthPx = 1.0f;   // mesh edges, device pixels
     float sharpEdgeWidthPx = 2.0f;  // a faceted surface's sharp edges (with the boundaries)
 
+    // Surfaces neither drawn nor picked in the model view (e.g. a Boolean's operands, which
+    // its result would otherwise be buried in).
+    std::vector<int> hiddenSurfaces;
     int hoveredSurface = -1;   // tinted with kHoverTint
     int selectedSurface = -1;  // tinted with kSelectTint ...
     int selectedRegion = -1;   // ... only this region of it, or the whole surface when -1

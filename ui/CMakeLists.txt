@@ -6,8 +6,10 @@ add_library(shellforge_ui STATIC
   analysis_panel.cpp analysis_panel.h
   analysis_text.cpp analysis_text.h
   attributes_dialog.cpp attributes_dialog.h
+  boolean_dialog.cpp boolean_dialog.h
   dialog_runner.h
   export_dialog.cpp export_dialog.h
+  facet_preview.cpp facet_preview.h
   document_session.cpp document_session.h
   load_dialog.cpp load_dialog.h
   number_boxes.cpp number_boxes.h

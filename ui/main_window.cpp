@@ -30,6 +30,7 @@
 
 #include "analysis_panel.h"
 #include "attributes_dialog.h"
+#include "boolean_dialog.h"
 #include "export_dialog.h"
 #include "geometry/stroke.h"
 #include "io/fe_writers.h"
@@ -121,6 +122,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(m_session, &DocumentSession::documentReset, this, [this] {
         m_selection = Selection::none();
         m_intersectFirst.clear();
+        m_booleanFirst.clear();
     });
     connect(m_session, &DocumentSession::filePathChanged, this, &MainWindow::updateTitle);
     connect(m_session, &DocumentSession::modifiedChanged, this, [this](bool modified) {
@@ -316,6 +318,7 @@ void MainWindow::createActions() {
         {Tool::Select, tr("Select")},
         {Tool::Drag, tr("Drag handles")},
         {Tool::Intersect, tr("Intersect two surfaces")},
+        {Tool::Boolean, tr("Boolean of two surfaces")},
         {Tool::RemoveRegion, tr("Remove region")},
         {Tool::SetAttributes, tr("Set attributes")},
         {Tool::Sketch, tr("Sketch and extrude")},
@@ -331,6 +334,21 @@ void MainWindow::createActions() {
         a->setChecked(tool == Tool::Select);
         connect(a, &QAction::triggered, this, [this, tool = tool] { setTool(tool); });
     }
+    m_booleanDialogAction = new QAction(tr("Boolean of two surfaces..."), this);
+    m_booleanDialogAction->setObjectName("actionBooleanDialog");
+    m_booleanDialogAction->setStatusTip(tr("Choose two surfaces and one of their union, intersection and differences"));
+    connect(m_booleanDialogAction, &QAction::triggered, this, [this] {
+        // A: the selected surface, else the first; B: the next one.
+        const Evaluation* ev = m_session->document().displayEvaluation();
+        if (!ev || ev->surfaces.empty()) {
+            showMessage(MessageLevel::Warning, tr("Boolean: the model has no evaluated surface"));
+            return;
+        }
+        std::size_t a = 0;
+        for (std::size_t i = 0; i < ev->surfaces.size(); ++i)
+            if (m_selection.isSurfaceLike() && ev->surfaces[i].name == m_selection.name) a = i;
+        runBooleanDialog(ev->surfaces[a].name, ev->surfaces[(a + 1) % ev->surfaces.size()].name);
+    });
     m_digAction = new QAction(tr("Dig"), this);
     m_digAction->setObjectName("actionDig");
     m_digAction->setCheckable(true);
@@ -404,6 +422,11 @@ void MainWindow::createMenus() {
                 [this, mode = mode] { m_viewport->setColorMode(mode); });
     }
     view->addSeparator();
+    m_showOperandsAction = view->addAction(tr("Show the operands of Booleans"));
+    m_showOperandsAction->setObjectName("actionShowOperands");
+    m_showOperandsAction->setCheckable(true);
+    m_showOperandsAction->setStatusTip(tr("Draw the surfaces a Boolean combined (hidden by default, except when selected)"));
+    connect(m_showOperandsAction, &QAction::toggled, this, [this] { syncSelectionToViews(); });
     m_parameterSpaceAction = view->addAction(tr("Parameter space of the selected surface"));
     m_parameterSpaceAction->setCheckable(true);
     m_parameterSpaceAction->setShortcut(QKeySequence(Qt::Key_U));
@@ -418,6 +441,7 @@ void MainWindow::createMenus() {
 
     QMenu* tools = menuBar()->addMenu(tr("&Tools"));
     tools->addActions(m_toolGroup->actions());
+    tools->addAction(m_booleanDialogAction);
     tools->addAction(m_digAction);
 
     QToolBar* bar = addToolBar(tr("Main"));
@@ -682,6 +706,7 @@ QImage MainWindow::renderScreenshot(StandardView view, int timeoutMs) {
 void MainWindow::setTool(Tool tool) {
     m_tool = tool;
     m_intersectFirst.clear();
+    m_booleanFirst.clear();
     resetSketch();
     m_viewport->setSketchEnabled(tool == Tool::Sketch);
     for (QAction* a : m_toolGroup->actions())
@@ -691,6 +716,9 @@ void MainWindow::setTool(Tool tool) {
     switch (tool) {
         case Tool::Intersect:
             statusBar()->showMessage(tr("Intersect: pick the first surface"));
+            break;
+        case Tool::Boolean:
+            statusBar()->showMessage(tr("Boolean: pick surface A"));
             break;
         case Tool::RemoveRegion:
             statusBar()->showMessage(tr("Remove region: pick a region"));
@@ -878,6 +906,17 @@ void MainWindow::syncSelectionToViews() {
         }
     m_viewport->setSelection(surface,
                              m_selection.kind == Selection::Kind::Region ? m_selection.region : -1);
+    // A Boolean's operands would bury its result: hidden unless asked for or selected.
+    std::vector<int> hidden;
+    const bool showOperands = m_showOperandsAction && m_showOperandsAction->isChecked();
+    for (const auto& op : m_session->document().model().operations) {
+        const auto* b = std::get_if<BooleanSpec>(&op);
+        if (!b || !ev || showOperands) continue;
+        for (std::size_t i = 0; i < ev->surfaces.size(); ++i)
+            if ((ev->surfaces[i].name == b->surfaces[0] || ev->surfaces[i].name == b->surfaces[1]) && int(i) != surface)
+                hidden.push_back(int(i));
+    }
+    m_viewport->setHiddenSurfaces(std::move(hidden));
     // A faceted surface has no (u, v) to show.
     const bool parameterSpace = m_parameterSpaceAction && m_parameterSpaceAction->isChecked();
     m_viewport->setParameterSpaceSurface(parameterSpace && hasParameters ? surface : -1);
@@ -951,7 +990,55 @@ void MainWindow::onViewportClicked(const ViewportPick& pick) {
         statusBar()->showMessage(tr("Intersect: pick the first surface"));
         return;
     }
+    if (m_tool == Tool::Boolean) {
+        onBooleanPick(surface->name);
+        return;
+    }
     runRegionTool(m_tool, surface->name, pick.region, pick.world);
+}
+
+void MainWindow::onBooleanPick(const std::string& surface) {
+    if (m_booleanFirst.empty()) {
+        m_booleanFirst = surface;
+        setSelection(Selection::surface(surface));
+        statusBar()->showMessage(tr("Boolean of %1 and: pick surface B").arg(qs(surface)));
+        return;
+    }
+    if (m_booleanFirst == surface) {
+        showMessage(MessageLevel::Warning,
+                    tr("Boolean: %1 is already picked as A; pick a different surface B").arg(qs(surface)));
+        return;
+    }
+    const std::string first = m_booleanFirst;
+    m_booleanFirst.clear();
+    runBooleanDialog(first, surface);
+    statusBar()->showMessage(tr("Boolean: pick surface A"));
+}
+
+bool MainWindow::runBooleanDialog(const std::string& a, const std::string& b) {
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    if (!ev || !ev->findSurface(a) || !ev->findSurface(b)) {
+        showMessage(MessageLevel::Warning, tr("Boolean: %1 and %2 must be evaluated surfaces").arg(qs(a), qs(b)));
+        return false;
+    }
+    BooleanDialog dialog(*ev, m_session->document().model(), a, b, this);
+    if (runDialog(dialog) != QDialog::Accepted) return false;
+    const std::optional<BooleanSpec> spec = dialog.spec();
+    if (!spec) {
+        showMessage(MessageLevel::Warning, tr("Boolean: no result was chosen and named; nothing changed"));
+        return false;
+    }
+    const char* signs[] = {" ∪ ", " ∩ ", " − "};
+    const QString text = tr("Boolean %1 = %2%3%4")
+                             .arg(qs(spec->result), qs(spec->surfaces[0]), signs[int(spec->operation)],
+                                  qs(spec->surfaces[1]));
+    if (!m_session->editIfItEvaluates(text, [&](EditableDocument& d) { d.addOperation(*spec); })) {
+        m_messagesDock->show();
+        m_messagesDock->raise();
+        return false;
+    }
+    setSelection(Selection::surface(spec->result));
+    return true;
 }
 
 // Adds a remove_region or set_attributes operation for a region; `near` is the picked point,

@@ -36,7 +36,9 @@ struct SketchStroke;
 
 // The last three place analysis entries by a click: a support on the boundary or trimming
 // curve nearest the click, a pressure on the region clicked, a force at the point clicked.
-enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce };
+// Boolean: pick A, then B; the dialog shows the four results to choose from. (Last in the enum
+// so the tools' object names, "tool<n>", stay as they were; it sits next to Intersect.)
+enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce, Boolean };
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -69,6 +71,10 @@ public:
     // one. Refused (messages panel, nothing changed) when the file cannot be read.
     bool importFacetedFile(const QString& path);
     void newFile();
+    // The Boolean dialog for surfaces a and b (either changeable there, both names of the
+    // evaluation shown): the chosen candidate becomes one undoable `boolean` operation, kept
+    // only if the model evaluates with it. Returns whether it was added.
+    bool runBooleanDialog(const std::string& a, const std::string& b);
 
     void setTool(Tool tool);
     Tool tool() const { return m_tool; }
@@ -127,6 +133,7 @@ private:
     void onViewportClicked(const ViewportPick& pick);
     void onEvaluated();
     void runRegionTool(Tool tool, const std::string& surface, int region, const Vec3& near);
+    void onBooleanPick(const std::string& surface);
     void runAnalysisTool(const ViewportPick& pick);
     // Delete (the key, Edit > Delete): the selected support, load or operation.
     void deleteSelected();
@@ -163,11 +170,14 @@ private:
     QAction* m_redoAction = nullptr;
     QAction* m_deleteAction = nullptr;
     QAction* m_parameterSpaceAction = nullptr;
+    QAction* m_showOperandsAction = nullptr;  // View: draw the operands of Booleans
+    QAction* m_booleanDialogAction = nullptr;  // Tools > Boolean of two surfaces...
     QActionGroup* m_toolGroup = nullptr;
 
     Selection m_selection;
     Tool m_tool = Tool::Select;
     std::string m_intersectFirst;  // the intersect tool's first surface
+    std::string m_booleanFirst;    // the Boolean tool's surface A
     // The sketch tool's base ring (first stroke), on surface m_sketchSurface; empty: none yet.
     std::vector<Vec3> m_sketchBase;
     std::string m_sketchSurface;

@@ -289,6 +289,12 @@ void ViewportWidget::setSelection(int surface, int region) {
     update();
 }
 
+void ViewportWidget::setHiddenSurfaces(std::vector<int> surfaces) {
+    if (surfaces == m_options.hiddenSurfaces) return;
+    m_options.hiddenSurfaces = std::move(surfaces);
+    update();
+}
+
 Camera& ViewportWidget::activeCamera() { return showsParameterSpace() ? m_uvCamera : m_camera; }
 
 glm::dvec2 ViewportWidget::devicePixel(const QPointF& position) const {

@@ -92,6 +92,9 @@ public:
     void setHandleDragEnabled(bool enabled) { m_handleDragEnabled = enabled; }
 
     void setSelection(int surface, int region);
+    // Surfaces (scene indices) not drawn nor picked in the 3D view.
+    void setHiddenSurfaces(std::vector<int> surfaces);
+    const std::vector<int>& hiddenSurfaces() const { return m_options.hiddenSurfaces; }
     // The analysis overlay: supports, the pressure of load case `caseIndex` (past the last
     // case: none) and its water planes, from the session's analysisPicture, rebuilt when the
     // document's revision or the case changes (not per frame).
