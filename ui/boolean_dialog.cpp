@@ -162,7 +162,8 @@ void BooleanDialog::computeCandidates() {
             }
         }
         m_previews[std::size_t(i)] = renderFacetPreview(c.result ? c.result->mesh : FacetMesh{}, camera,
-                                                        kPreviewSize, previewColor());
+                                                        kPreviewSize, previewColor(),
+                                                        c.result && c.result->closed);
     }
 }
 

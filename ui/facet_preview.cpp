@@ -20,7 +20,7 @@ QColor mixed(const QColor& base, const Rgb& tint, float amount) {
 
 }  // namespace
 
-QImage renderFacetPreview(const FacetMesh& mesh, Camera camera, QSize size, QColor color) {
+QImage renderFacetPreview(const FacetMesh& mesh, Camera camera, QSize size, QColor color, bool closed) {
     QImage image(size, QImage::Format_RGB32);
     image.fill(QColor(236, 239, 243));
     camera.setViewport(size.width(), size.height());
@@ -32,6 +32,8 @@ QImage renderFacetPreview(const FacetMesh& mesh, Camera camera, QSize size, QCol
     std::vector<Projected> faces;
     faces.reserve(mesh.triangles.size());
     const glm::dvec3 eye = camera.eye();
+    // A light over the viewer's left shoulder, so that faces of different directions differ.
+    const glm::dvec3 light = glm::normalize(0.5 * camera.up() - 0.35 * camera.right() - 0.8 * camera.forward());
     for (const auto& t : mesh.triangles) {
         std::array<glm::dvec3, 3> p;
         for (int k = 0; k < 3; ++k) {
@@ -50,10 +52,12 @@ QImage renderFacetPreview(const FacetMesh& mesh, Camera camera, QSize size, QCol
             face.depth += s.depth;
         }
         if (!visible) continue;
-        // Lit from the eye: brightness by the angle to the view ray through the face.
         const glm::dvec3 toEye = glm::normalize(eye - (p[0] + p[1] + p[2]) / 3.0);
         const double facing = glm::dot(n / length, toEye);
-        const double shade = 0.35 + 0.65 * std::abs(facing);
+        // A closed shell's back faces are hidden anyway; dropping them spares the depth sort
+        // (by centroid, approximate for large faces) the chance to paint one over a front face.
+        if (closed && facing < 0.0) continue;
+        const double shade = 0.3 + 0.7 * std::abs(glm::dot(n / length, light));
         const QColor lit = QColor::fromRgbF(float(color.redF() * shade), float(color.greenF() * shade),
                                             float(color.blueF() * shade));
         face.color = facing < 0.0 ? mixed(lit, kBackFaceTint, kBackFaceAmount) : lit;

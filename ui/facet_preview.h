@@ -14,8 +14,8 @@
 namespace shellforge {
 
 // `camera` frames the picture (its viewport is set to `size` here). Faces seen from behind
-// (the inside of a shell) are tinted as the viewport tints them. An empty mesh gives the
-// background only.
-QImage renderFacetPreview(const FacetMesh& mesh, Camera camera, QSize size, QColor color);
+// (the inside of an open shell) are tinted as the viewport tints them; a `closed` mesh's are
+// left out. An empty mesh gives the background only.
+QImage renderFacetPreview(const FacetMesh& mesh, Camera camera, QSize size, QColor color, bool closed);
 
 }  // namespace shellforge

@@ -40,6 +40,7 @@
 #include "analysis_panel.h"
 #include "analysis_text.h"
 #include "attributes_dialog.h"
+#include "boolean_dialog.h"
 #include "export_dialog.h"
 #include "support_dialog.h"
 #include "main_window.h"
@@ -146,7 +147,16 @@ private slots:
     void symmetrySupportOnAPlaneHoldsTheNodesTheReportCounts();
     void pressureOnAWholeSurfaceCoversEveryKeptRegion();
     void supportsAndLoadsAreEditedInPlaceAsOneStep();
+
+    void importedStlReportsItsRepairsInMessagesAndProperties();
+    void booleanToolAddsTheChosenCandidateAsOneOperation();
+    void booleanResultIsListedSelectableAndNotDeletedAlone();
+    void draggingAnOperandReRunsTheBoolean();
 private:
+    // The two faceted surfaces of the deck module example, without its operations.
+    QString writeModuleAndPipeModel();
+    // Box (lo, hi) of an evaluated surface's vertices.
+    std::pair<Vec3, Vec3> surfaceBox(const std::string& name) const;
     template <class T>
     T* analysisChild(const char* name) const;
     QPoint facingPoint(double radius, double z) const;
@@ -1641,4 +1651,239 @@ void TestMainWindow::supportsAndLoadsAreEditedInPlaceAsOneStep() {
     QCOMPARE(doc.model(), edited);
     m_window->session()->undoStack()->undo();
     QCOMPARE(doc.model(), original);
+}
+
+// --- faceted surfaces and Booleans ------------------------------------------------------------
+
+QString TestMainWindow::writeModuleAndPipeModel() {
+    const QString meshes = QString(SHELLFORGE_SOURCE_DIR "/resources/examples/meshes/");
+    const QString path = m_dir.filePath("module_and_pipe.json");
+    QFile file(path);
+    if (!file.open(QIODevice::WriteOnly)) return {};
+    file.write(QString(R"({"shellforge": 1, "name": "module_and_pipe", "surfaces": {
+        "module": {"type": "mesh", "file": "%1deck_module.obj"},
+        "pipe": {"type": "mesh", "file": "%1pipe.stl"}}})")
+                   .arg(meshes)
+                   .toUtf8());
+    return path;
+}
+
+std::pair<Vec3, Vec3> TestMainWindow::surfaceBox(const std::string& name) const {
+    const EvaluatedSurface* s = m_window->session()->document().displayEvaluation()->findSurface(name);
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (auto v : s->mesh.mesh().vertices()) {
+        lo = lo.cwiseMin(s->mesh.position(v));
+        hi = hi.cwiseMax(s->mesh.position(v));
+    }
+    return {lo, hi};
+}
+
+// A unit cube written as ASCII STL with one triangle inside out: the import turns it over,
+// says so in the Messages panel, and Properties shows the report the CLI writes.
+void TestMainWindow::importedStlReportsItsRepairsInMessagesAndProperties() {
+    showAndWaitForGl();
+    const int corners[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 5, 7}};  // last: inside out
+    QString stl = "solid cube\n";
+    for (const auto& t : corners) {
+        stl += " facet normal 0 0 0\n  outer loop\n";
+        for (int c : t) stl += QString("   vertex %1 %2 %3\n").arg(c & 1).arg((c >> 1) & 1).arg((c >> 2) & 1);
+        stl += "  endloop\n endfacet\n";
+    }
+    stl += "endsolid cube\n";
+    const QString path = m_dir.filePath("cube.stl");
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(stl.toUtf8());
+    file.close();
+
+    DocumentSession* session = m_window->session();
+    QVERIFY(m_window->importFacetedFile(path));
+    const SurfaceSpec* cube = session->document().model().findSurface("cube");
+    QVERIFY(cube);
+    QCOMPARE(cube->kind, SurfaceKind::Mesh);
+    QCOMPARE(session->undoStack()->count(), 1);
+    bool flipReported = false;
+    for (int i = 0; i < m_window->messagesPanel()->count(); ++i)
+        flipReported |= m_window->messagesPanel()->text(i).contains("surfaces.cube: 1 face was turned over");
+    QVERIFY(flipReported);
+
+    QTest::qWait(20);
+    m_window->setSelection(Selection::surface("cube"));
+    auto label = [&](const char* name) {
+        auto* l = m_window->propertiesPanel()->findChild<QLabel*>(name);
+        return l ? l->text() : QString("(no %1)").arg(name);
+    };
+    QVERIFY2(label("import_format").contains("stl", Qt::CaseInsensitive), qPrintable(label("import_format")));
+    QCOMPARE(label("import_faces_flipped"), QString("1"));
+    QVERIFY(label("import_points_read").startsWith("36 (12 polygons)"));
+    QCOMPARE(label("import_vertices_welded"), QString("28"));
+    QCOMPARE(label("import_closed"), QString("yes"));
+    QCOMPARE(label("import_volume").toDouble(), 1.0);
+    QCOMPARE(label("import_boundary_loops"), QString("0"));
+    QVERIFY(label("meshCounts").contains("8 vertices, 12 faces"));
+    // No (u, v): no parameter-space button, and the view refuses with a reason.
+    for (auto* button : m_window->propertiesPanel()->findChildren<QPushButton*>())
+        QVERIFY(!button->text().contains("parameter space"));
+    // Drawn flat with its 12 sharp edges.
+    QTRY_COMPARE(m_window->viewport()->scene().surfaces.size(), std::size_t(1));
+    QCOMPARE(m_window->viewport()->scene().surfaces[0].sharp.polylineCount(), std::size_t(12));
+}
+
+// Pick A (module) and B (pipe) in the viewport; the dialog offers the four results; the chosen
+// one (A - B) becomes one boolean operation; undo removes it; the saved file replays headless to
+// the same face count.
+void TestMainWindow::booleanToolAddsTheChosenCandidateAsOneOperation() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(writeModuleAndPipeModel()));
+    QVERIFY(!m_window->session()->document().hasError());
+    m_window->viewport()->setStandardView(StandardView::Top);
+    QTest::qWait(50);
+    DocumentSession* session = m_window->session();
+    const auto [moduleLo, moduleHi] = surfaceBox("module");
+    const auto [pipeLo, pipeHi] = surfaceBox("pipe");
+    const Vec3 onModule(moduleLo.x() + 0.1 * (moduleHi.x() - moduleLo.x()), 0.5 * (moduleLo.y() + moduleHi.y()), moduleHi.z());
+    const Vec3 onPipe = 0.5 * (pipeLo + pipeHi) + Vec3(0, 0, 0.5 * (pipeHi.z() - pipeLo.z()));
+
+    int asked = 0;
+    QStringList problems;
+    long long chosenFaces = -1;
+    double chosenVolume = 0.0;
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        ++asked;
+        auto* boolean = qobject_cast<BooleanDialog*>(&dialog);
+        if (!boolean) return int(QDialog::Rejected);
+        for (int i = 0; i < BooleanDialog::kCandidates; ++i) {
+            if (!boolean->candidate(i).result) problems << QString("candidate %1 failed: %2").arg(i).arg(boolean->candidate(i).error);
+            // Something drawn over the background (the corner pixel).
+            const QImage preview = boolean->preview(i);
+            int drawn = 0;
+            for (int y = 0; y < preview.height(); y += 4)
+                for (int x = 0; x < preview.width(); x += 4) drawn += preview.pixel(x, y) != preview.pixel(0, 0);
+            if (drawn < 20) problems << QString("candidate %1 has an empty preview").arg(i);
+        }
+        if (qEnvironmentVariableIsSet("SHELLFORGE_DIALOG_PNG")) {
+            dialog.show();
+            QTest::qWait(50);
+            dialog.grab().save(qEnvironmentVariable("SHELLFORGE_DIALOG_PNG"));
+        }
+        // B - A is a difference with the surfaces swapped.
+        boolean->choose(3);
+        const auto swapped = boolean->spec();
+        if (!swapped || swapped->operation != BooleanKind::Difference ||
+            swapped->surfaces != std::array<std::string, 2>{"pipe", "module"})
+            return int(QDialog::Rejected);
+        boolean->choose(2);
+        boolean->setResultName("module");  // taken: refused in the dialog
+        if (boolean->spec()) return int(QDialog::Rejected);
+        boolean->setResultName("cutout");
+        chosenFaces = boolean->candidate(2).result->triangles;
+        chosenVolume = boolean->candidate(2).result->volume;
+        return int(QDialog::Accepted);
+    });
+    m_window->setTool(Tool::Boolean);
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(onModule));
+    QCOMPARE(m_window->selection().name, std::string("module"));
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(onPipe));
+    QCOMPARE(asked, 1);
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join("; ")));
+    const Model& model = session->document().model();
+    QCOMPARE(model.operations.size(), std::size_t(1));
+    const auto* op = std::get_if<BooleanSpec>(&model.operations[0]);
+    QVERIFY(op);
+    QCOMPARE(op->operation, BooleanKind::Difference);
+    QVERIFY((op->surfaces == std::array<std::string, 2>{"module", "pipe"}));
+    QCOMPARE(op->result, std::string("cutout"));
+    QCOMPARE(session->undoStack()->count(), 1);
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    const EvaluatedSurface* cutout = session->document().evaluation()->findSurface("cutout");
+    QVERIFY(cutout);
+    QCOMPARE((long long)faceCounts(cutout->mesh).kept, chosenFaces);
+    QVERIFY(chosenVolume > 0.0 && chosenVolume < 8.0);  // the box less the pipe's part in it
+    QCOMPARE(m_window->selection(), Selection::surface("cutout"));
+    // The operands are hidden under the result, unless selected.
+    QTRY_COMPARE(m_window->viewport()->hiddenSurfaces(), (std::vector<int>{0, 1}));
+
+    // Saved and replayed headless: the same faces.
+    const QString saved = m_dir.filePath("module_minus_pipe.json");
+    QVERIFY(m_window->saveFile(saved));
+    const QString out = m_dir.filePath("module_minus_pipe_out");
+    QDir().mkpath(out);
+    const QJsonObject report = runCli(saved, out).first;
+    QVERIFY(report.value("ok").toBool());
+    QCOMPARE(report.value("surfaces").toObject().value("cutout").toObject().value("faces").toInteger(), chosenFaces);
+
+    session->undoStack()->undo();
+    QVERIFY(session->document().model().operations.empty());
+    QVERIFY(!session->document().evaluation()->findSurface("cutout"));
+    QTest::qWait(20);
+    QCOMPARE(m_window->selection(), Selection::none());
+    QVERIFY(!m_window->modelTree()->itemFor(Selection::surface("cutout")));
+
+    // Cancelled: nothing changes.
+    m_window->setDialogRunner([](QDialog&) { return int(QDialog::Rejected); });
+    QVERIFY(!m_window->runBooleanDialog("module", "pipe"));
+    QVERIFY(session->document().model().operations.empty());
+}
+
+// The example's result "cut" is in the tree under Surfaces; selecting it there shows its
+// Properties (the Boolean's counts and the operation that made it); Delete refuses, naming it.
+void TestMainWindow::booleanResultIsListedSelectableAndNotDeletedAlone() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("deck_module_cutout")));
+    QVERIFY(!m_window->session()->document().hasError());
+    QTest::qWait(20);
+    QTreeWidgetItem* row = m_window->modelTree()->itemFor(Selection::surface("cut"));
+    QVERIFY(row);
+    QVERIFY2(row->text(1).contains("(boolean result)"), qPrintable(row->text(1)));
+    const Evaluation& ev = *m_window->session()->document().evaluation();
+    const BooleanResult& result = *ev.operations[0].boolean;
+    QCOMPARE(firstNumber(row->text(1)), (long long)result.triangles);
+    QCOMPARE(row->childCount(), int(ev.findSurface("cut")->mesh.regions().size()));
+    m_window->modelTree()->setCurrentItem(row);
+    QCOMPARE(m_window->selection(), Selection::surface("cut"));
+    auto text = [&](const char* name) {
+        auto* l = m_window->propertiesPanel()->findChild<QLabel*>(name);
+        return l ? l->text() : QString();
+    };
+    QVERIFY2(text("resultOperation").contains("operation 1: boolean difference of module and pipe"),
+             qPrintable(text("resultOperation")));
+    QCOMPARE(text("booleanClosed"), QString(result.closed ? "yes" : "no"));
+    if (result.closed) QCOMPARE(text("booleanVolume").toDouble(), QString::number(result.volume, 'g', 8).toDouble());
+    QVERIFY(text("meshCounts").contains(QString("%1 faces").arg(result.triangles)));
+    // A region of it, picked from the tree.
+    m_window->modelTree()->setCurrentItem(row->child(0));
+    QCOMPARE(m_window->selection(), Selection::regionOf("cut", 0));
+    QVERIFY(!text("regionFaces").isEmpty());
+
+    m_window->setSelection(Selection::surface("cut"));
+    const Model before = m_window->session()->document().model();
+    m_window->findChild<QAction*>("actionDelete")->trigger();
+    QVERIFY2(lastMessage(m_window).contains("result of operation 1"), qPrintable(lastMessage(m_window)));
+    QVERIFY(m_window->session()->document().model() == before);
+    QCOMPARE(m_window->session()->undoStack()->count(), 0);
+}
+
+// The pipe's placement handle dragged: the Boolean re-runs on the moved pipe, without error.
+void TestMainWindow::draggingAnOperandReRunsTheBoolean() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("deck_module_cutout")));
+    DocumentSession* session = m_window->session();
+    const BooleanResult before = *session->document().evaluation()->operations[0].boolean;
+    m_window->setSelection(Selection::surface("pipe"));
+    const Handle* placement = nullptr;
+    for (const Handle& h : m_window->viewport()->handles())
+        if (h.name == "pipe" && h.kind == HandleKind::Placement) placement = &h;
+    QVERIFY(placement);
+    const Handle handle = *placement;
+    // Across the box's side: part of the pipe leaves the box, so the cut changes.
+    session->beginDrag(handle);
+    for (int i = 1; i <= 4; ++i) session->dragTo(handle.position + Vec3(0.2 * i, 0.225 * i, 0));
+    session->endDrag();
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    QCOMPARE(session->undoStack()->count(), 1);
+    const BooleanResult& after = *session->document().evaluation()->operations[0].boolean;
+    QVERIFY(after.triangles != before.triangles || std::abs(after.volume - before.volume) > 1e-9);
+    QCOMPARE(session->document().model().findSurface("pipe")->transform->translate, Vec3(0.8, 0.9, 0));
+    QVERIFY(m_window->messagesPanel()->lastError().isEmpty());
 }
