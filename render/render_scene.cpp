@@ -443,9 +443,11 @@ RenderScene buildRenderScene(const Evaluation& evaluation) {
 }
 
 std::optional<LineHit> nearestLine(const Camera& camera, const glm::dvec2& pixel,
-                                   const RenderScene& scene, double radiusPx) {
+                                   const RenderScene& scene, double radiusPx,
+                                   const std::vector<int>& skipSurfaces) {
     std::optional<LineHit> best;
     for (std::size_t s = 0; s < scene.surfaces.size(); ++s) {
+        if (std::find(skipSurfaces.begin(), skipSurfaces.end(), int(s)) != skipSurfaces.end()) continue;
         const RenderSurface& surface = scene.surfaces[s];
         for (const LineKind kind : {LineKind::Boundary, LineKind::Trimming}) {
             const LineSet& lines = kind == LineKind::Boundary ? surface.boundary : surface.trimming;

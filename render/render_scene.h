@@ -105,7 +105,9 @@ struct LineHit {
     double distancePx = 0.0;  // from the pixel to the segment on screen
     glm::dvec3 world{0.0};    // the segment's point nearest to the pixel
 };
+// Surfaces whose index is in `skipSurfaces` (hidden ones) are left out.
 std::optional<LineHit> nearestLine(const Camera& camera, const glm::dvec2& pixel,
-                                   const RenderScene& scene, double radiusPx);
+                                   const RenderScene& scene, double radiusPx,
+                                   const std::vector<int>& skipSurfaces = {});
 
 }  // namespace shellforge

@@ -753,13 +753,13 @@ void MainWindow::setTool(Tool tool) {
 namespace {
 // The surface and point under a pixel: the camera's ray through it, cast onto the model.
 std::optional<std::pair<std::string, Vec3>> castOntoModel(const Evaluation& ev, const Camera& camera,
-                                                          const glm::dvec2& pixel) {
+                                                          const glm::dvec2& pixel, const std::vector<int>& hidden) {
     const Ray ray = camera.rayThrough(pixel);
     const Vec3 origin(ray.origin.x, ray.origin.y, ray.origin.z);
     const Vec3 direction(ray.direction.x, ray.direction.y, ray.direction.z);
     // Far beyond anything in view: the model lies within a few camera distances.
     const double reach = 1e3 * (camera.distance() + 1.0);
-    const auto hit = castRay(ev, origin, direction, reach);
+    const auto hit = castRay(ev, origin, direction, reach, hidden);  // what the user sees
     if (!hit) return std::nullopt;
     return std::make_pair(ev.surfaces[hit->surface].name, hit->hit.point);
 }
@@ -772,7 +772,7 @@ void MainWindow::onStrokeExtended(const glm::dvec2& pixel, bool first) {
     const Evaluation* ev = m_session->document().displayEvaluation();
     if (first) m_strokeHits.clear();
     if (!ev) return;
-    m_strokeHits.push_back(castOntoModel(*ev, m_viewport->camera(), pixel));
+    m_strokeHits.push_back(castOntoModel(*ev, m_viewport->camera(), pixel, m_viewport->hiddenSurfaces()));
     std::vector<Vec3> onSurface;
     for (const auto& h : m_strokeHits)
         if (h) onSurface.push_back(h->second);
@@ -806,7 +806,7 @@ void MainWindow::onSketchStroke(const SketchStroke& stroke) {
         if (m_strokeHits.size() != stroke.pixels.size()) {
             m_strokeHits.clear();
             for (const glm::dvec2& pixel : stroke.pixels)
-                m_strokeHits.push_back(castOntoModel(*ev, stroke.camera, pixel));
+                m_strokeHits.push_back(castOntoModel(*ev, stroke.camera, pixel, m_viewport->hiddenSurfaces()));
         }
         std::vector<Vec3> points;
         std::map<std::string, int> votes;
@@ -1107,7 +1107,8 @@ void MainWindow::runAnalysisTool(const ViewportPick& pick) {
     if (m_tool == Tool::AddSupport) {
         // Within a few pixels of a drawn boundary or trimming curve (also beside the surface).
         const double radius = 8.0 * m_viewport->devicePixelRatioF();
-        const auto line = nearestLine(m_viewport->camera(), pick.pixel, m_viewport->scene(), radius);
+        const auto line = nearestLine(m_viewport->camera(), pick.pixel, m_viewport->scene(), radius,
+                                      m_viewport->hiddenSurfaces());
         if (!line || line->surface < 0 || std::size_t(line->surface) >= ev->surfaces.size()) {
             showMessage(MessageLevel::Warning, tr("Add support: click on a boundary or trimming curve"));
             return;

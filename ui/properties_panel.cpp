@@ -100,11 +100,14 @@ void PropertiesPanel::rebuild() {
             break;
     }
     if (m_form->rowCount() == 0) {
-        auto* summary = new QLabel(tr("Model %1: %2 curves, %3 surfaces, %4 operations. "
+        const std::size_t results = allSurfaceNames(model).size() - model.surfaces.size();
+        const QString surfaces = results ? tr("%1 surfaces (and %2 Boolean results)").arg(model.surfaces.size()).arg(results)
+                                         : tr("%1 surfaces").arg(model.surfaces.size());
+        auto* summary = new QLabel(tr("Model %1: %2 curves, %3, %4 operations. "
                                       "Select an entity in the tree or the viewport.")
                                        .arg(qs(model.name))
                                        .arg(model.curves.size())
-                                       .arg(model.surfaces.size())
+                                       .arg(surfaces)
                                        .arg(model.operations.size()),
                                    m_content);
         summary->setWordWrap(true);

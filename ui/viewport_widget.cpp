@@ -520,8 +520,10 @@ void ViewportWidget::drawOverlay() {
     }
 
     QString legendKey = QString::number(int(m_options.colorMode)) + "|" + QString::number(ratio);
-    if (m_options.colorMode == ColorMode::Surface)
+    if (m_options.colorMode == ColorMode::Surface) {
         for (const auto& s : m_scene.surfaces) legendKey += "|" + QString::fromStdString(s.name);
+        for (int hidden : m_options.hiddenSurfaces) legendKey += "|h" + QString::number(hidden);
+    }
     if (m_options.colorMode == ColorMode::Region) {
         int regions = 0;
         for (const auto& s : m_scene.surfaces) regions = std::max(regions, s.regionCount);
@@ -616,7 +618,9 @@ QImage ViewportWidget::buildLegend(qreal ratio) const {
     std::vector<QColor> colors;
     if (m_options.colorMode == ColorMode::Surface) {
         for (std::size_t i = 0; i < m_scene.surfaces.size() && i < 16; ++i) {
-            labels << QString::fromStdString(m_scene.surfaces[i].name);
+            const bool hidden = std::find(m_options.hiddenSurfaces.begin(), m_options.hiddenSurfaces.end(), int(i)) !=
+                                m_options.hiddenSurfaces.end();
+            labels << QString::fromStdString(m_scene.surfaces[i].name) + (hidden ? tr(" (hidden)") : QString());
             colors.push_back(toQColor(surfaceColor(int(i))));
         }
     } else {
