@@ -92,6 +92,38 @@ std::pair<QJsonObject, QString> runCli(const QString& model, const QString& out)
     return {QJsonDocument::fromJson(report.readAll()).object(), err};
 }
 
+// What is wrong with a Boolean dialog's candidates: one that failed, or a blank preview. With
+// SHELLFORGE_DIALOG_PNG set, the dialog is also saved there as a picture (to look at it).
+QStringList candidateProblems(BooleanDialog& dialog);
+
+// The faces the CLI's report gives `surface` of the model at `path` (-1 if it failed).
+long long cliFaces(const QString& path, const QString& surface) {
+    const QString out = path + "_out";
+    QDir().mkpath(out);
+    const QJsonObject report = runCli(path, out).first;
+    if (!report.value("ok").toBool()) return -1;
+    return report.value("surfaces").toObject().value(surface).toObject().value("faces").toInteger(-1);
+}
+
+QStringList candidateProblems(BooleanDialog& dialog) {
+    QStringList problems;
+    for (int i = 0; i < BooleanDialog::kCandidates; ++i) {
+        if (!dialog.candidate(i).result) problems << QString("candidate %1 failed: %2").arg(i).arg(dialog.candidate(i).error);
+        // Something drawn over the background (the corner pixel).
+        const QImage preview = dialog.preview(i);
+        int drawn = 0;
+        for (int y = 0; y < preview.height(); y += 4)
+            for (int x = 0; x < preview.width(); x += 4) drawn += preview.pixel(x, y) != preview.pixel(0, 0);
+        if (drawn < 20) problems << QString("candidate %1 has an empty preview").arg(i);
+    }
+    if (qEnvironmentVariableIsSet("SHELLFORGE_DIALOG_PNG")) {
+        dialog.show();
+        QTest::qWait(50);
+        dialog.grab().save(qEnvironmentVariable("SHELLFORGE_DIALOG_PNG"));
+    }
+    return problems;
+}
+
 }  // namespace
 
 class TestMainWindow : public QObject {
@@ -1753,20 +1785,7 @@ void TestMainWindow::booleanToolAddsTheChosenCandidateAsOneOperation() {
         ++asked;
         auto* boolean = qobject_cast<BooleanDialog*>(&dialog);
         if (!boolean) return int(QDialog::Rejected);
-        for (int i = 0; i < BooleanDialog::kCandidates; ++i) {
-            if (!boolean->candidate(i).result) problems << QString("candidate %1 failed: %2").arg(i).arg(boolean->candidate(i).error);
-            // Something drawn over the background (the corner pixel).
-            const QImage preview = boolean->preview(i);
-            int drawn = 0;
-            for (int y = 0; y < preview.height(); y += 4)
-                for (int x = 0; x < preview.width(); x += 4) drawn += preview.pixel(x, y) != preview.pixel(0, 0);
-            if (drawn < 20) problems << QString("candidate %1 has an empty preview").arg(i);
-        }
-        if (qEnvironmentVariableIsSet("SHELLFORGE_DIALOG_PNG")) {
-            dialog.show();
-            QTest::qWait(50);
-            dialog.grab().save(qEnvironmentVariable("SHELLFORGE_DIALOG_PNG"));
-        }
+        problems = candidateProblems(*boolean);
         // B - A is a difference with the surfaces swapped.
         boolean->choose(3);
         const auto swapped = boolean->spec();
@@ -1807,11 +1826,7 @@ void TestMainWindow::booleanToolAddsTheChosenCandidateAsOneOperation() {
     // Saved and replayed headless: the same faces.
     const QString saved = m_dir.filePath("module_minus_pipe.json");
     QVERIFY(m_window->saveFile(saved));
-    const QString out = m_dir.filePath("module_minus_pipe_out");
-    QDir().mkpath(out);
-    const QJsonObject report = runCli(saved, out).first;
-    QVERIFY(report.value("ok").toBool());
-    QCOMPARE(report.value("surfaces").toObject().value("cutout").toObject().value("faces").toInteger(), chosenFaces);
+    QCOMPARE(cliFaces(saved, "cutout"), chosenFaces);
 
     session->undoStack()->undo();
     QVERIFY(session->document().model().operations.empty());
@@ -1854,6 +1869,14 @@ void TestMainWindow::booleanResultIsListedSelectableAndNotDeletedAlone() {
     // A region of it, picked from the tree.
     m_window->modelTree()->setCurrentItem(row->child(0));
     QCOMPARE(m_window->selection(), Selection::regionOf("cut", 0));
+    QVERIFY(!text("regionFaces").isEmpty());
+
+    // Picked in the viewport (the operands are hidden, so the click lands on the result).
+    m_window->setSelection(Selection::none());
+    m_window->viewport()->setStandardView(StandardView::Top);
+    QTest::qWait(50);
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(Vec3(0.4, 1.0, 1.0)));
+    QCOMPARE(m_window->selection().name, std::string("cut"));
     QVERIFY(!text("regionFaces").isEmpty());
 
     m_window->setSelection(Selection::surface("cut"));
