@@ -172,8 +172,11 @@ void splitAtSharpEdges(const ShellMesh& mesh, const std::vector<bool>& faceKept,
     }
     // Per corner (the halfedge pointing to the corner's vertex): the vertex it is drawn with.
     std::vector<std::uint32_t> cornerVertex(m.n_halfedges(), 0);
+    // Per vertex, reused: its corners, their fans (union-find), each fan's vertex and normal.
     std::vector<TriMesh::HalfedgeHandle> corners;
     std::vector<int> fan;
+    std::vector<std::pair<int, std::uint32_t>> fanVertex;
+    std::vector<glm::dvec3> fanNormal;
     for (auto v : m.vertices()) {
         corners.clear();
         for (auto h : m.vih_range(v))
@@ -193,8 +196,8 @@ void splitAtSharpEdges(const ShellMesh& mesh, const std::vector<bool>& faceKept,
             const auto it = std::find(corners.begin(), corners.end(), other);
             if (it != corners.end()) fan[std::size_t(root(int(i)))] = root(int(it - corners.begin()));
         }
-        std::vector<std::pair<int, std::uint32_t>> fanVertex;  // root -> drawn vertex
-        std::vector<glm::dvec3> fanNormal;
+        fanVertex.clear();
+        fanNormal.clear();
         for (std::size_t i = 0; i < corners.size(); ++i) {
             const int r = root(int(i));
             auto found = std::find_if(fanVertex.begin(), fanVertex.end(), [r](const auto& p) { return p.first == r; });
