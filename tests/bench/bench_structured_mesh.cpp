@@ -166,7 +166,11 @@ int main(int argc, char** argv) {
     // --- flatten --------------------------------------------------------------------------
     Evaluation evaluation;
     evaluation.tolerance = tolerance;
-    evaluation.surfaces.push_back(EvaluatedSurface{"cylinder", cylinder, std::move(mesh)});
+    EvaluatedSurface evaluated;
+    evaluated.name = "cylinder";
+    evaluated.surface = cylinder;
+    evaluated.mesh = std::move(mesh);
+    evaluation.surfaces.push_back(std::move(evaluated));
     IndexedMesh flat;
     PhaseMemory flattenMemory;
     const auto flattenTimes = runPhase(
