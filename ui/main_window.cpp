@@ -320,6 +320,7 @@ void MainWindow::createActions() {
         {Tool::Intersect, tr("Intersect two surfaces")},
         {Tool::Boolean, tr("Boolean of two surfaces")},
         {Tool::RemoveRegion, tr("Remove region")},
+        {Tool::KeepRegion, tr("Keep region")},
         {Tool::SetAttributes, tr("Set attributes")},
         {Tool::Sketch, tr("Sketch and extrude")},
         {Tool::AddSupport, tr("Add support")},
@@ -723,6 +724,9 @@ void MainWindow::setTool(Tool tool) {
         case Tool::RemoveRegion:
             statusBar()->showMessage(tr("Remove region: pick a region"));
             break;
+        case Tool::KeepRegion:
+            statusBar()->showMessage(tr("Keep region: pick the region to keep (the surface's others are removed)"));
+            break;
         case Tool::SetAttributes:
             statusBar()->showMessage(tr("Set attributes: pick a region"));
             break;
@@ -1041,7 +1045,7 @@ bool MainWindow::runBooleanDialog(const std::string& a, const std::string& b) {
     return true;
 }
 
-// Adds a remove_region or set_attributes operation for a region; `near` is the picked point,
+// Adds a remove_region, keep_region or set_attributes operation for a region; `near` is the picked point,
 // or NaN to use a point of the region (from the panel's buttons).
 void MainWindow::runRegionTool(Tool tool, const std::string& surfaceName, int region,
                                const Vec3& nearPoint) {
@@ -1059,6 +1063,12 @@ void MainWindow::runRegionTool(Tool tool, const std::string& surfaceName, int re
     if (tool == Tool::RemoveRegion) {
         const RemoveRegionSpec op{surfaceName, near};
         m_session->editIfItEvaluates(tr("Remove %1").arg(regionName),
+                                     [&](EditableDocument& d) { d.addOperation(op); });
+        return;
+    }
+    if (tool == Tool::KeepRegion) {
+        const KeepRegionSpec op{surfaceName, near};
+        m_session->editIfItEvaluates(tr("Keep %1").arg(regionName),
                                      [&](EditableDocument& d) { d.addOperation(op); });
         return;
     }

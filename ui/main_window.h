@@ -38,7 +38,8 @@ struct SketchStroke;
 // curve nearest the click, a pressure on the region clicked, a force at the point clicked.
 // Boolean: pick A, then B; the dialog shows the four results to choose from. (Last in the enum
 // so the tools' object names, "tool<n>", stay as they were; it sits next to Intersect.)
-enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce, Boolean };
+enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce, Boolean,
+                  KeepRegion };
 
 class MainWindow : public QMainWindow {
     Q_OBJECT

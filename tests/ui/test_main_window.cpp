@@ -149,6 +149,7 @@ private slots:
     void failingEvaluationKeepsLastGoodMesh();
     void intersectToolRefusesAnOperationThatFails();
     void removeRegionToolAddsOperation();
+    void keepRegionToolRemovesTheOtherRegions();
     void setAttributesToolUsesThePrompt();
     void qualityPanelFollowsSelection();
     void parameterSpaceViewShowsTheSurface();
@@ -630,6 +631,30 @@ void TestMainWindow::removeRegionToolAddsOperation() {
     QVERIFY(!m_window->session()->document().hasError());
     // The deck is gone from the picture.
     QCOMPARE(m_window->viewport()->scene().surfaces[5].triangleCount(), std::size_t(0));
+}
+
+// Keep region on a Boolean's result (the deck module minus the pipe): the outer skin picked on
+// the top, the bore removed; one undo step.
+void TestMainWindow::keepRegionToolRemovesTheOtherRegions() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("deck_module_cutout")));
+    m_window->viewport()->setStandardView(StandardView::Top);
+    QTest::qWait(50);
+    m_window->setTool(Tool::KeepRegion);
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(Vec3(0.4, 1.0, 1.0)));
+    const Model& model = m_window->session()->document().model();
+    const auto* keep = std::get_if<KeepRegionSpec>(&model.operations.back());
+    QVERIFY(keep);
+    QCOMPARE(keep->surface, std::string("cut"));
+    QVERIFY(!m_window->session()->document().hasError());
+    const EvaluatedSurface* cut = m_window->session()->document().evaluation()->findSurface("cut");
+    QVERIFY(cut);
+    const auto& regions = cut->mesh.regions();
+    QCOMPARE(regions.size(), std::size_t(2));
+    const auto picked = std::size_t(cut->mesh.faceRegion(cut->mesh.nearestFace(Vec3(0.4, 1.0, 1.0))));
+    for (const Region& r : regions) QCOMPARE(r.removed, std::size_t(r.id) != picked);
+    m_window->session()->undoStack()->undo();
+    QVERIFY(!std::holds_alternative<KeepRegionSpec>(m_window->session()->document().model().operations.back()));
 }
 
 void TestMainWindow::setAttributesToolUsesThePrompt() {
