@@ -23,15 +23,6 @@ constexpr QSize kPreviewSize(200, 160);
 
 QString qs(const std::string& s) { return QString::fromStdString(s); }
 
-BooleanOperation coreOperation(BooleanKind kind) {
-    switch (kind) {
-        case BooleanKind::Union: return BooleanOperation::Union;
-        case BooleanKind::Intersection: return BooleanOperation::Intersection;
-        case BooleanKind::Difference: return BooleanOperation::Difference;
-    }
-    return BooleanOperation::Union;
-}
-
 QColor previewColor() {
     const Rgb c = surfaceColor(0);
     return QColor::fromRgbF(c.r, c.g, c.b);
@@ -127,9 +118,9 @@ void BooleanDialog::computeCandidates() {
     const EvaluatedSurface* a = m_evaluation.findSurface(m_a);
     const EvaluatedSurface* b = m_evaluation.findSurface(m_b);
     const FacetMesh fa = a ? keptFacets(a->mesh) : FacetMesh{}, fb = b ? keptFacets(b->mesh) : FacetMesh{};
-    const std::array<std::pair<BooleanKind, bool>, kCandidates> kinds{
-        {{BooleanKind::Union, false}, {BooleanKind::Intersection, false}, {BooleanKind::Difference, false},
-         {BooleanKind::Difference, true}}};
+    const std::array<std::pair<BooleanOperation, bool>, kCandidates> kinds{
+        {{BooleanOperation::Union, false}, {BooleanOperation::Intersection, false}, {BooleanOperation::Difference, false},
+         {BooleanOperation::Difference, true}}};
     const QString na = qs(m_a), nb = qs(m_b);
     const QString titles[] = {na + " ∪ " + nb, na + " ∩ " + nb, na + " − " + nb, nb + " − " + na};
     // One frame for all four, the operands' box, so the candidates compare at a glance.
@@ -155,8 +146,8 @@ void BooleanDialog::computeCandidates() {
             c.error = tr("surface \"%1\" is not evaluated").arg(a ? nb : na);
         } else {
             try {
-                c.result = c.swapped ? booleanMeshes(fb, fa, coreOperation(c.operation))
-                                     : booleanMeshes(fa, fb, coreOperation(c.operation));
+                c.result = c.swapped ? booleanMeshes(fb, fa, c.operation)
+                                     : booleanMeshes(fa, fb, c.operation);
             } catch (const std::exception& e) {
                 c.error = QString::fromStdString(e.what());
             }

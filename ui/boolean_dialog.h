@@ -23,7 +23,7 @@ class QToolButton;
 namespace shellforge {
 
 struct BooleanCandidate {
-    BooleanKind operation = BooleanKind::Union;
+    BooleanOperation operation = BooleanOperation::Union;
     bool swapped = false;  // B - A: a difference with the surfaces swapped
     QString title;         // "A ∪ B" with the surfaces' names
     std::optional<BooleanResult> result;  // its mesh kept for the preview

@@ -37,8 +37,8 @@ QString operationDetail(const OperationSpec& spec) {
                 return QString::fromStdString(op.surface) + ModelTree::tr(" near ") + point(op.near);
             },
             [](const BooleanSpec& op) {
-                const char* sign = op.operation == BooleanKind::Union          ? " u "
-                                   : op.operation == BooleanKind::Intersection ? " n "
+                const char* sign = op.operation == BooleanOperation::Union          ? " u "
+                                   : op.operation == BooleanOperation::Intersection ? " n "
                                                                                : " - ";
                 return QString::fromStdString(op.result + " = " + op.surfaces[0] + sign + op.surfaces[1]);
             },

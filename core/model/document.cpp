@@ -204,7 +204,7 @@ ShellMesh reimprinted(const ShellMesh& before, const FacetMesh& imprinted, const
 // Two faceted surfaces imprinted on each other (mesh_boolean's imprint), every live face
 // included (removed regions stay removed); each region classified against the other mesh.
 // Both meshes are replaced only when everything succeeded.
-OperationResult intersectFaceted(EvaluatedSurface& a, EvaluatedSurface& b, OperationRun& run) {
+OperationResult intersectFaceted(EvaluatedSurface& a, EvaluatedSurface& b) {
     std::vector<int> regionA, regionB;
     const FacetMesh fa = keptFacets(a.mesh, &regionA, true), fb = keptFacets(b.mesh, &regionB, true);
     const ImprintedPair pair = imprintMeshes(fa, fb);
@@ -243,7 +243,7 @@ OperationResult apply(const IntersectSpec& op, OperationRun& run) {
                                          std::to_string(*s->extrudedBy) +
                                          "]: its mesh is no longer on its surface and cannot be intersected (intersect before extruding)");
     }
-    if (!a->surface && !b->surface) return intersectFaceted(*a, *b, run);
+    if (!a->surface && !b->surface) return intersectFaceted(*a, *b);
     if (!a->surface || !b->surface)
         throw run.fail(run.path, "surface \"" + (a->surface ? b : a)->name + "\" is faceted and \"" +
                                      (a->surface ? a : b)->name +
@@ -280,15 +280,6 @@ OperationResult apply(const ExtrudeSpec& op, OperationRun& run) {
     return result;
 }
 
-BooleanOperation booleanOperation(BooleanKind kind) {
-    switch (kind) {
-        case BooleanKind::Union: return BooleanOperation::Union;
-        case BooleanKind::Intersection: return BooleanOperation::Intersection;
-        case BooleanKind::Difference: return BooleanOperation::Difference;
-    }
-    return BooleanOperation::Union;
-}
-
 // The edges between a triangle that came from one operand and one from the other: where the
 // result crosses the curves, which become its trimming edges (the pieces its regions).
 std::vector<std::array<int, 2>> sourceSeams(const BooleanResult& r) {
@@ -312,9 +303,8 @@ OperationResult apply(const BooleanSpec& op, OperationRun& run) {
     const EvaluatedSurface* b = run.ev.findSurface(op.surfaces[1]);
     if (!a || !b) throw run.fail(run.path + ".surfaces", "surface \"" + (a ? op.surfaces[1] : op.surfaces[0]) + "\" does not exist yet");
     if (run.ev.findSurface(op.result)) throw run.fail(run.path + ".result", "surface \"" + op.result + "\" already exists");
-    BooleanResult r = booleanMeshes(keptFacets(a->mesh), keptFacets(b->mesh), booleanOperation(op.operation));
-    // The core names its operands a and b; the report names the model's surfaces.
-    for (std::string& w : r.warnings) w = "\"" + op.result + "\": " + w;
+    BooleanResult r = booleanMeshes(keptFacets(a->mesh), keptFacets(b->mesh), op.operation,
+                                    {"\"" + op.surfaces[0] + "\"", "\"" + op.surfaces[1] + "\""});
     const std::vector<std::array<int, 2>> seams = sourceSeams(r);
     FacetShellOptions options;
     options.trimmingEdges = &seams;

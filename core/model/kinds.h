@@ -11,6 +11,7 @@
 
 #include "io/fe_model.h"
 #include "mesh/region_attributes.h"
+#include "ops/boolean_operation.h"
 #include "ops/extrude_direction.h"
 
 namespace shellforge {
@@ -19,9 +20,6 @@ enum class CurveKind { Line, Arc, Polyline, Spline, Bezier, Nurbs };
 
 // Mesh: a faceted surface read from a file (STL, OBJ, OFF, PLY, VRML, DXF); it has no (u,v).
 enum class SurfaceKind { Coons, Plane, Cylinder, Cone, Sphere, Torus, Nurbs, Mesh };
-
-// The faceted Booleans of a "boolean" operation.
-enum class BooleanKind { Union, Intersection, Difference };
 
 // The loads of a model's "analysis" section (model.h: LoadSpec).
 enum class LoadKind { Pressure, Hydrostatic, Gravity, Force };
@@ -75,11 +73,11 @@ struct KindNames<ElementShape> {
 };
 
 template <>
-struct KindNames<BooleanKind> {
-    static constexpr std::array<std::pair<BooleanKind, std::string_view>, 3> table{{
-        {BooleanKind::Union, "union"},
-        {BooleanKind::Intersection, "intersection"},
-        {BooleanKind::Difference, "difference"},
+struct KindNames<BooleanOperation> {
+    static constexpr std::array<std::pair<BooleanOperation, std::string_view>, 3> table{{
+        {BooleanOperation::Union, "union"},
+        {BooleanOperation::Intersection, "intersection"},
+        {BooleanOperation::Difference, "difference"},
     }};
 };
 

@@ -18,13 +18,6 @@ const SurfaceSpec* Model::findSurface(const std::string& name) const {
     return nullptr;
 }
 
-bool modelHasSurface(const Model& model, const std::string& name) {
-    if (model.findSurface(name)) return true;
-    for (const auto& op : model.operations)
-        if (const auto* b = std::get_if<BooleanSpec>(&op); b && b->result == name) return true;
-    return false;
-}
-
 std::optional<std::size_t> booleanProducing(const Model& model, const std::string& name) {
     for (std::size_t i = 0; i < model.operations.size(); ++i)
         if (const auto* b = std::get_if<BooleanSpec>(&model.operations[i]); b && b->result == name) return i;
@@ -37,6 +30,10 @@ std::vector<std::string> allSurfaceNames(const Model& model) {
     for (const auto& op : model.operations)
         if (const auto* b = std::get_if<BooleanSpec>(&op)) names.push_back(b->result);
     return names;
+}
+
+bool modelHasSurface(const Model& model, const std::string& name) {
+    return model.findSurface(name) || booleanProducing(model, name);
 }
 
 const MaterialSpec* Model::findMaterial(const std::string& name) const {

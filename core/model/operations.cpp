@@ -217,8 +217,8 @@ BooleanSpec readSpec(std::type_identity<BooleanSpec>, const Reader& r, const Jso
     r.onlyKeys(j, path, {"op", "operation", "surfaces", "result"});
     BooleanSpec o;
     const std::string operation = r.string(r.required(j, path, "operation"), child("operation"));
-    const auto kind = kindFromName<BooleanKind>(operation);
-    if (!kind) r.fail(child("operation"), "expected one of " + kindNameList<BooleanKind>() + ", got \"" + operation + "\"");
+    const auto kind = kindFromName<BooleanOperation>(operation);
+    if (!kind) r.fail(child("operation"), "expected one of " + kindNameList<BooleanOperation>() + ", got \"" + operation + "\"");
     o.operation = *kind;
     const Json& s = r.required(j, path, "surfaces");
     if (!s.is_array() || s.size() != 2) r.fail(child("surfaces"), "expected the names of two surfaces");

@@ -106,7 +106,7 @@ struct ExtrudeSpec {
 // surfaces[1]). Later operations and exports may name `result` like any surface.
 struct BooleanSpec {
     static constexpr std::string_view kName = "boolean";
-    BooleanKind operation = BooleanKind::Union;
+    BooleanOperation operation = BooleanOperation::Union;
     std::array<std::string, 2> surfaces;  // may name one surface twice (A u A = A)
     std::string result;                   // a name no surface and no earlier result has
 

@@ -243,14 +243,14 @@ bool keepFromB(BooleanOperation op, RegionSide s) {
     return op == BooleanOperation::Union ? s == RegionSide::Outside : s == RegionSide::Inside;
 }
 
-const char* emptyMessage(BooleanOperation op) {
+std::string emptyMessage(BooleanOperation op, const std::string& a, const std::string& b) {
     switch (op) {
         case BooleanOperation::Union:
-            return "the union of a and b is empty";
+            return "the union of " + a + " and " + b + " is empty";
         case BooleanOperation::Intersection:
-            return "the intersection of a and b is empty";
+            return "the intersection of " + a + " and " + b + " is empty";
         case BooleanOperation::Difference:
-            return "the difference a - b is empty";
+            return "the difference " + a + " - " + b + " is empty";
     }
     return "the result is empty";
 }
@@ -279,7 +279,10 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
 
 }  // namespace
 
-BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op) {
+BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
+                            const std::array<std::string, 2>& names) {
+    const std::string& nameA = names[0];
+    const std::string& nameB = names[1];
     const auto start = SteadyClock::now();
     BooleanResult result;
     ImprintedPair imprint = imprintMeshes(a, b);
@@ -316,20 +319,18 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
     const EdgeMates mates = edgeMates(result.mesh);
     result.closed = isClosed(result.mesh, mates);
     result.components = components(result.mesh, mates, nullptr).regionCount;
-    if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op));
+    if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op, nameA, nameB));
     if (!ra.closed && !a.triangles.empty())
-        result.warnings.push_back(
-            "mesh a is not closed: inside and outside of b's regions come from a fractional "
-            "winding number");
+        result.warnings.push_back("mesh " + nameA + " is not closed: inside and outside of " + nameB +
+                                  "'s regions come from a fractional winding number");
     if (!rb.closed && !b.triangles.empty())
-        result.warnings.push_back(
-            "mesh b is not closed: inside and outside of a's regions come from a fractional "
-            "winding number");
+        result.warnings.push_back("mesh " + nameB + " is not closed: inside and outside of " + nameA +
+                                  "'s regions come from a fractional winding number");
     if (ra.closed && rb.closed && !result.closed && !result.mesh.triangles.empty()) {
         int open = 0;
         for (int m : mates.mate) open += m < 0;
         result.warnings.push_back(
-            "the result is not closed although a and b are: " + std::to_string(open) +
+            "the result is not closed although " + nameA + " and " + nameB + " are: " + std::to_string(open) +
             " triangle edges do not have exactly one neighbour (the meshes touch along "
             "edges or faces: a non-manifold contact)");
     }

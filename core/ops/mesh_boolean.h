@@ -35,6 +35,7 @@
 
 #include "geometry/error.h"
 #include "mesh/facet_mesh.h"
+#include "ops/boolean_operation.h"
 
 namespace shellforge {
 
@@ -112,8 +113,6 @@ std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRe
                                         const std::vector<Coincidence>& coincident,
                                         const FacetMesh& other);
 
-enum class BooleanOperation { Union, Intersection, Difference };
-
 struct BooleanTimes {
     double index = 0.0, intersect = 0.0, retriangulate = 0.0;
     double regions = 0.0, classify = 0.0, select = 0.0;
@@ -145,7 +144,9 @@ struct BooleanResult {
 // (curve points are shared by construction; no tolerance), so the result has no duplicate
 // triangle and no T-junction along the curves. An empty result is an empty mesh with a
 // warning, not an error. Throws BooleanError as imprintMeshes does; the inputs are only read.
-BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op);
+// `names` are what the warnings call the operands (the model's surface names).
+BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
+                            const std::array<std::string, 2>& names = {"a", "b"});
 
 // Signed volume (divergence theorem) and area of a triangle mesh. O(n).
 double meshVolume(const FacetMesh& mesh);

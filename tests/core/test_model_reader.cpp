@@ -286,7 +286,7 @@ TEST(ModelReader, FacetedSurfacesKeepRegionAndBooleansReadAndRoundTrip) {
     ASSERT_EQ(m.operations.size(), 2u);
     const auto* boolean = std::get_if<BooleanSpec>(&m.operations[0]);
     ASSERT_TRUE(boolean);
-    EXPECT_EQ(boolean->operation, BooleanKind::Difference);
+    EXPECT_EQ(boolean->operation, BooleanOperation::Difference);
     EXPECT_EQ(boolean->result, "cut");
     EXPECT_TRUE(std::holds_alternative<KeepRegionSpec>(m.operations[1]));
     EXPECT_TRUE(modelHasSurface(m, "cut"));

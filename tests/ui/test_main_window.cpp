@@ -1814,7 +1814,7 @@ void TestMainWindow::booleanToolAddsTheChosenCandidateAsOneOperation() {
         // B - A is a difference with the surfaces swapped.
         boolean->choose(3);
         const auto swapped = boolean->spec();
-        if (!swapped || swapped->operation != BooleanKind::Difference ||
+        if (!swapped || swapped->operation != BooleanOperation::Difference ||
             swapped->surfaces != std::array<std::string, 2>{"pipe", "module"})
             return int(QDialog::Rejected);
         boolean->choose(2);
@@ -1835,7 +1835,7 @@ void TestMainWindow::booleanToolAddsTheChosenCandidateAsOneOperation() {
     QCOMPARE(model.operations.size(), std::size_t(1));
     const auto* op = std::get_if<BooleanSpec>(&model.operations[0]);
     QVERIFY(op);
-    QCOMPARE(op->operation, BooleanKind::Difference);
+    QCOMPARE(op->operation, BooleanOperation::Difference);
     QVERIFY((op->surfaces == std::array<std::string, 2>{"module", "pipe"}));
     QCOMPARE(op->result, std::string("cutout"));
     QCOMPARE(session->undoStack()->count(), 1);
