@@ -44,6 +44,7 @@ shellforge_core_part(shellforge_mesh
   mesh/face_index.cpp
   mesh/mesh_checkpoint.cpp
   mesh/quality.cpp
+  mesh/metric.cpp
   mesh/constrained_triangulation.cpp
   mesh/facet_shell.cpp
   mesh/facet_repair.cpp
