@@ -75,6 +75,7 @@ shellforge_core_part(shellforge_model
   model/model.cpp
   model/model_reader.cpp
   model/model_writer.cpp
+  model/surface_meshing_json.cpp
   model/analysis_spec.cpp
   model/analysis.cpp
   model/operations.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <unordered_map>
 
@@ -98,7 +99,7 @@ void buildFacetedSurface(const SurfaceSpec& s, const EvaluateOptions& options, d
 // Spec-level checks, so that they are refused before anything is built or allocated.
 void checkCoonsSegments(const Model& model, const std::string& file) {
     for (const auto& s : model.surfaces) {
-        if (s.kind != SurfaceKind::Coons) continue;
+        if (s.kind != SurfaceKind::Coons || s.mesh.type != MesherKind::Structured) continue;
         for (int k = 0; k < 2; ++k) {
             const int a = curveSegmentCount(*model.findCurve(s.boundary[std::size_t(k)]));
             const int b = curveSegmentCount(*model.findCurve(s.boundary[std::size_t(k + 2)]));
@@ -113,30 +114,116 @@ void checkCoonsSegments(const Model& model, const std::string& file) {
     }
 }
 
-// A Coons patch over its four curves (built in ev.curves), with the node parameters of its
-// sides taken from the curves' discretizations, each reversed where the patch runs it backwards.
+const Curve* builtCurve(const Model& model, const Evaluation& ev, const std::string& name) {
+    for (std::size_t i = 0; i < model.curves.size(); ++i)
+        if (model.curves[i].name == name) return ev.curves[i].second.get();
+    return nullptr;
+}
+
+// A Coons patch over its four curves (built in ev.curves), and how its sides run along them.
 std::shared_ptr<const Surface> buildCoons(const Model& model, const SurfaceSpec& s, const Evaluation& ev,
-                                          SideParameters& sides) {
+                                          std::array<CoonsSide, 4>& coonsSides) {
     std::array<const Curve*, 4> curves{};
-    std::array<const CurveSpec*, 4> specs{};
-    for (std::size_t k = 0; k < 4; ++k)
-        for (std::size_t i = 0; i < model.curves.size(); ++i)
-            if (model.curves[i].name == s.boundary[k]) specs[k] = &model.curves[i], curves[k] = ev.curves[i].second.get();
-    std::array<CoonsSide, 4> coonsSides;
-    auto surface = makeCoons(curves, s.boundary, ev.tolerance, &coonsSides);
-    std::array<std::vector<double>, 4> params;
-    for (std::size_t k = 0; k < 4; ++k) {
-        params[k] = curveNodes(*specs[k], *curves[k]);
-        if (coonsSides[k].reversed) {
-            for (double& t : params[k]) t = 1.0 - t;
-            std::reverse(params[k].begin(), params[k].end());
+    for (std::size_t k = 0; k < 4; ++k) curves[k] = builtCurve(model, ev, s.boundary[k]);
+    return makeCoons(curves, s.boundary, ev.tolerance, &coonsSides);
+}
+
+// A Coons side's node parameters from its curve's: reversed where the patch runs it backwards.
+std::vector<double> sideNodes(std::vector<double> curveParameters, const CoonsSide& side) {
+    if (side.reversed) {
+        for (double& t : curveParameters) t = 1.0 - t;
+        std::reverse(curveParameters.begin(), curveParameters.end());
+    }
+    return curveParameters;
+}
+
+bool frontal(const SurfaceSpec& s) { return s.mesh.type == MesherKind::Frontal; }
+
+// A surface between being built and being meshed.
+struct BuiltSurface {
+    std::shared_ptr<const Surface> surface;     // null for a faceted surface
+    std::array<CoonsSide, 4> coonsSides{};
+    std::shared_ptr<const SizeField> sizeField;  // frontal surfaces
+};
+
+// The nodes of every curve a frontal surface uses, decided once for all the surfaces using it
+// so that their meshes share them: the curve's own discretization (its segments) when a
+// structured surface uses it too, else unit length in the finest of the users' metrics.
+std::map<std::string, std::vector<double>> sharedCurveNodes(const Model& model, const Evaluation& ev,
+                                                            const std::vector<BuiltSurface>& built) {
+    std::map<std::string, std::vector<CurveUser>> users;
+    std::map<std::string, bool> structuredUser;
+    for (std::size_t i = 0; i < model.surfaces.size(); ++i) {
+        const SurfaceSpec& s = model.surfaces[i];
+        for (const auto& name : boundingCurves(s)) {
+            if (frontal(s)) users[name].push_back({built[i].surface.get(), built[i].sizeField.get()});
+            else structuredUser[name] = true;
         }
     }
-    sides.bottom = params[0];
-    sides.right = params[1];
-    sides.top = params[2];
-    sides.left = params[3];
-    return surface;
+    std::map<std::string, std::vector<double>> nodes;
+    for (const auto& [name, list] : users) {
+        const Curve* curve = builtCurve(model, ev, name);
+        try {
+            nodes[name] = structuredUser[name] ? curveNodes(*model.findCurve(name), *curve)
+                                               : metricCurveNodes({name, curve, {}}, list, ev.tolerance);
+        } catch (const Error& e) {
+            throw ModelError("curves." + name + ": " + e.what());
+        }
+    }
+    return nodes;
+}
+
+std::shared_ptr<const SizeField> buildSizeField(const Model& model, const SurfaceSpec& s, const Evaluation& ev) {
+    std::vector<const Curve*> attractorCurves;
+    for (const auto& a : s.mesh.size.curves) attractorCurves.push_back(builtCurve(model, ev, a.curve));
+    return std::make_shared<const SizeField>(s.mesh.size, attractorCurves);
+}
+
+// Meshes a built surface: transfinite from its sides, or frontal with the shared curve nodes.
+void meshSurface(const Model& model, const SurfaceSpec& s, const BuiltSurface& b, const Evaluation& ev,
+                 const std::map<std::string, std::vector<double>>& nodes, const EvaluateOptions& options,
+                 EvaluatedSurface& out) {
+    if (!frontal(s)) {
+        SideParameters sides;
+        if (s.kind == SurfaceKind::Coons) {
+            std::array<std::vector<double>, 4> params;
+            for (std::size_t k = 0; k < 4; ++k) {
+                const Curve* curve = builtCurve(model, ev, s.boundary[k]);
+                params[k] = sideNodes(curveNodes(*model.findCurve(s.boundary[k]), *curve), b.coonsSides[k]);
+            }
+            sides.bottom = params[0];
+            sides.right = params[1];
+            sides.top = params[2];
+            sides.left = params[3];
+        } else {
+            sides = SideParameters::uniform(s.segments[0], s.segments[1]);
+        }
+        out.mesh = meshStructured(*out.surface, sides, ev.tolerance);
+        return;
+    }
+    auto frontalCurve = [&](const std::string& name) {
+        return FrontalCurve{name, builtCurve(model, ev, name), nodes.at(name)};
+    };
+    FrontalSurfaceInput input;
+    input.surface = out.surface.get();
+    input.size = b.sizeField.get();
+    input.tolerance = ev.tolerance;
+    if (s.kind == SurfaceKind::Coons && !(s.trim && !s.trim->outer.empty()))
+        for (std::size_t k = 0; k < 4; ++k) input.sides[k] = sideNodes(nodes.at(s.boundary[k]), b.coonsSides[k]);
+    if (s.trim) {
+        for (const auto& name : s.trim->outer) input.outer.push_back(frontalCurve(name));
+        for (const auto& hole : s.trim->holes) {
+            input.holes.emplace_back();
+            for (const auto& name : hole) input.holes.back().push_back(frontalCurve(name));
+        }
+        for (const auto& name : s.trim->cracks) input.cracks.push_back(frontalCurve(name));
+    }
+    input.adaptivePasses = s.mesh.passes;
+    input.mesher.maxNodes = std::size_t(std::max(1.0, options.maxFaces));
+    FrontalSurfaceReport report;
+    out.mesh = meshFrontalSurface(input, &report);
+    out.sizeField = b.sizeField;
+    out.frontal = std::move(report);
 }
 
 // What an apply function needs besides its spec: the evaluation it edits and how to name
@@ -349,22 +436,34 @@ Evaluation evaluateModel(const Model& model, const EvaluateOptions& options) {
             throw ModelError(file + ": curves." + c.name + ": " + e.what());
         }
     }
-    for (const auto& s : model.surfaces) {
+    // Every exact surface first: a curve shared by frontal surfaces gets its nodes from all of
+    // their metrics before any of them is meshed.
+    std::vector<BuiltSurface> built(model.surfaces.size());
+    for (std::size_t i = 0; i < model.surfaces.size(); ++i) {
+        const SurfaceSpec& s = model.surfaces[i];
+        try {
+            if (s.kind == SurfaceKind::Coons) built[i].surface = buildCoons(model, s, ev, built[i].coonsSides);
+            else if (s.kind != SurfaceKind::Mesh) built[i].surface = buildPrimitive(s, ev.tolerance);
+            if (frontal(s)) built[i].sizeField = buildSizeField(model, s, ev);
+        } catch (const Error& e) {
+            throw ModelError(file + ": surfaces." + s.name + ": " + e.what());
+        }
+    }
+    std::map<std::string, std::vector<double>> nodes;
+    try {
+        nodes = sharedCurveNodes(model, ev, built);
+    } catch (const Error& e) {
+        throw ModelError(file + ": " + e.what());
+    }
+    for (std::size_t i = 0; i < model.surfaces.size(); ++i) {
+        const SurfaceSpec& s = model.surfaces[i];
+        if (!options.meshOnly.empty() && s.name != options.meshOnly) continue;
         EvaluatedSurface out;
         out.name = s.name;
+        out.surface = built[i].surface;
         try {
-            if (s.kind == SurfaceKind::Mesh) {
-                buildFacetedSurface(s, options, ev.tolerance, out);
-            } else {
-                SideParameters sides;
-                if (s.kind == SurfaceKind::Coons) {
-                    out.surface = buildCoons(model, s, ev, sides);
-                } else {
-                    out.surface = buildPrimitive(s, ev.tolerance);
-                    sides = SideParameters::uniform(s.segments[0], s.segments[1]);
-                }
-                out.mesh = meshStructured(*out.surface, sides, ev.tolerance);
-            }
+            if (s.kind == SurfaceKind::Mesh) buildFacetedSurface(s, options, ev.tolerance, out);
+            else meshSurface(model, s, built[i], ev, nodes, options, out);
         } catch (const Error& e) {
             throw ModelError(file + ": surfaces." + s.name + ": " + e.what());
         }

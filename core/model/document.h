@@ -10,6 +10,7 @@
 #include "geometry/surface.h"
 #include "io/mesh_io.h"
 #include "mesh/facet_repair.h"
+#include "mesh/frontal_surface.h"
 #include "mesh/quality.h"
 #include "mesh/shell_mesh.h"
 #include "model/model.h"
@@ -28,6 +29,10 @@ struct EvaluatedSurface {
     std::optional<std::size_t> extrudedBy;
     // A faceted surface read from a file: what was read and repaired (shared by copies).
     std::shared_ptr<const FacetImportReport> import;
+    // A surface meshed by the frontal mesher: its size field (shared by copies; it refers to the
+    // evaluation's curves) and what the mesher did.
+    std::shared_ptr<const SizeField> sizeField;
+    std::optional<FrontalSurfaceReport> frontal;
 };
 
 // An intersection of two faceted surfaces: the curves imprinted on both, and where each region
@@ -66,6 +71,9 @@ struct EvaluateOptions {
     // Where the relative paths of faceted surfaces' files start; empty: the folder of fileName.
     std::string modelFolder;
     double maxFaces = 50e6;          // refuse models whose structured meshes would be larger
+    // Mesh only this surface (the others are built, not meshed: they decide the nodes of the
+    // curves they share with it). Empty: every surface. For a model without operations.
+    std::string meshOnly;
 };
 
 // Builds and meshes everything and runs the operations. Throws ModelError naming the file, the

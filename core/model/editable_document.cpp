@@ -14,7 +14,18 @@ namespace shellforge {
 namespace {
 
 bool usesCurve(const SurfaceSpec& s, const std::string& curve) {
-    return s.kind == SurfaceKind::Coons && std::find(s.boundary.begin(), s.boundary.end(), curve) != s.boundary.end();
+    const auto names = curvesUsedBy(s);
+    return std::find(names.begin(), names.end(), curve) != names.end();
+}
+
+// Frontal surfaces share the nodes of a bounding curve, decided from all their metrics: a change
+// to one re-meshes the others on that curve.
+bool sharesNodes(const SurfaceSpec& a, const SurfaceSpec& b) {
+    if (a.name == b.name || a.mesh.type != MesherKind::Frontal || b.mesh.type != MesherKind::Frontal) return false;
+    const auto curves = boundingCurves(b);
+    for (const auto& c : boundingCurves(a))
+        if (std::find(curves.begin(), curves.end(), c) != curves.end()) return true;
+    return false;
 }
 
 }  // namespace
@@ -136,11 +147,17 @@ void EditableDocument::invalidateCurve(const std::string& name) {
 }
 
 void EditableDocument::invalidateSurface(const std::string& name) {
-    m_surfaceStages[name].valid = false;
-    for (std::size_t i = 0; i < m_model.operations.size(); ++i) {
-        if (involves(m_model.operations[i], name)) {
-            invalidateOperationsFrom(i);
-            break;
+    std::vector<std::string> names{name};
+    if (const SurfaceSpec* spec = m_model.findSurface(name))
+        for (const auto& other : m_model.surfaces)
+            if (sharesNodes(*spec, other)) names.push_back(other.name);
+    for (const auto& n : names) {
+        m_surfaceStages[n].valid = false;
+        for (std::size_t i = 0; i < m_model.operations.size(); ++i) {
+            if (involves(m_model.operations[i], n)) {
+                invalidateOperationsFrom(i);
+                break;
+            }
         }
     }
 }
@@ -261,6 +278,8 @@ void EditableDocument::setSurfaceSegments(const std::string& surface, int nu, in
         fail("surfaces." + surface + ".segments", "a Coons patch takes its segments from its curves");
     if (s.kind == SurfaceKind::Mesh)
         fail("surfaces." + surface + ".segments", "a faceted surface has the faces of its file");
+    if (s.mesh.type == MesherKind::Frontal)
+        fail("surfaces." + surface + ".segments", "a frontal mesh takes its element sizes from mesh.size, not segments");
     s.segments = {nu, nv};
     replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
 }
@@ -486,22 +505,35 @@ void EditableDocument::meshSurfaces(double tolerance) {
         SurfaceStage& stage = m_surfaceStages[s.name];
         if (stage.valid) continue;
         Model sub = subModel(m_model, tolerance);
-        for (const auto& c : m_model.curves)
-            if (usesCurve(s, c.name)) sub.curves.push_back(c);
+        // With the frontal surfaces it shares curve nodes with (built, not meshed), so that the
+        // nodes are those of the whole model's evaluation.
         sub.surfaces = {s};
-        Evaluation built = evaluateModel(sub, m_options);
+        for (const auto& other : m_model.surfaces)
+            if (sharesNodes(s, other)) sub.surfaces.push_back(other);
+        for (const auto& c : m_model.curves)
+            for (const auto& user : sub.surfaces)
+                if (usesCurve(user, c.name)) {
+                    sub.curves.push_back(c);
+                    break;
+                }
+        EvaluateOptions options = m_options;
+        options.meshOnly = s.name;
+        Evaluation built = evaluateModel(sub, options);
         EvaluatedSurface& out = built.surfaces.at(0);
-        // A Coons patch points at its curves without owning them: the surface handed out
-        // keeps the sub-evaluation's curves alive, however long any copy of it lives.
+        // A Coons patch and a size field point at their curves without owning them: what is
+        // handed out keeps the sub-evaluation's curves alive, however long any copy of it lives.
         struct Owner {
             std::shared_ptr<const Surface> surface;
+            std::shared_ptr<const SizeField> sizeField;
             std::vector<std::pair<std::string, std::shared_ptr<const Curve>>> curves;
         };
-        auto owner = std::make_shared<Owner>(Owner{out.surface, std::move(built.curves)});
+        auto owner = std::make_shared<Owner>(Owner{out.surface, out.sizeField, std::move(built.curves)});
         stage.surface.name = s.name;
         stage.surface.surface = std::shared_ptr<const Surface>(owner, owner->surface.get());
+        stage.surface.sizeField = owner->sizeField ? std::shared_ptr<const SizeField>(owner, owner->sizeField.get()) : nullptr;
         stage.surface.mesh = std::move(out.mesh);
         stage.surface.import = out.import;
+        stage.surface.frontal = out.frontal;
         stage.valid = true;
         m_surfaceVersion[s.name] = m_nextVersion++;
         ++m_stats.surfacesMeshed;
@@ -533,8 +565,9 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
         // goes back there if this evaluation fails.
         if (!laterOperation && m_good && k < m_good->surfaces.size() && m_good->surfaces[k].name == s.name &&
             k < m_goodVersions.size() && m_goodVersions[k] == m_surfaceVersion[s.name]) {
-            ev.surfaces.push_back({s.name, surface, std::move(m_good->surfaces[k].mesh), extrudedBy,
-                                   m_surfaceStages.at(s.name).surface.import});
+            const EvaluatedSurface& stage = m_surfaceStages.at(s.name).surface;
+            ev.surfaces.push_back({s.name, surface, std::move(m_good->surfaces[k].mesh), extrudedBy, stage.import,
+                                   stage.sizeField, stage.frontal});
             borrowed.emplace_back(ev.surfaces.size() - 1, k);
             continue;
         }
@@ -543,7 +576,8 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
             auto it = m_operationStages[i].after.find(s.name);
             if (it != m_operationStages[i].after.end()) mesh = &it->second;
         }
-        ev.surfaces.push_back({s.name, surface, *mesh, extrudedBy, m_surfaceStages.at(s.name).surface.import});
+        const EvaluatedSurface& stage = m_surfaceStages.at(s.name).surface;
+        ev.surfaces.push_back({s.name, surface, *mesh, extrudedBy, stage.import, stage.sizeField, stage.frontal});
     }
     // The results of the Booleans before `first`, in operation order as evaluateModel adds them,
     // as the last operation before `first` involving them left them.
@@ -555,7 +589,7 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
             auto it = m_operationStages[j].after.find(boolean->result);
             if (it != m_operationStages[j].after.end()) mesh = &it->second;
         }
-        if (mesh) ev.surfaces.push_back({boolean->result, nullptr, *mesh, std::nullopt, nullptr});
+        if (mesh) ev.surfaces.push_back({boolean->result, nullptr, *mesh, std::nullopt, nullptr, nullptr, std::nullopt});
     }
     for (std::size_t i = 0; i < first; ++i) ev.operations.push_back(m_operationStages[i].result);
 }

@@ -22,6 +22,8 @@ enum class CurveKind { Line, Arc, Polyline, Spline, Bezier, Nurbs };
 enum class SurfaceKind { Coons, Plane, Cylinder, Cone, Sphere, Torus, Nurbs, Mesh };
 
 // The loads of a model's "analysis" section (model.h: LoadSpec).
+// How a surface is meshed: transfinite from its sides, or by the metric frontal mesher.
+enum class MesherKind { Structured, Frontal };
 enum class LoadKind { Pressure, Hydrostatic, Gravity, Force };
 
 // KindNames<Kind>::table: every enumerator with its file word, in the order messages list them.
@@ -51,6 +53,14 @@ struct KindNames<SurfaceKind> {
         {SurfaceKind::Torus, "torus"},
         {SurfaceKind::Nurbs, "nurbs"},
         {SurfaceKind::Mesh, "mesh"},
+    }};
+};
+
+template <>
+struct KindNames<MesherKind> {
+    static constexpr std::array<std::pair<MesherKind, std::string_view>, 2> table{{
+        {MesherKind::Structured, "structured"},
+        {MesherKind::Frontal, "frontal"},
     }};
 };
 

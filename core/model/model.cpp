@@ -94,6 +94,28 @@ double modelTolerance(const Model& model) {
     return 1e-9 * (diagonal > 0.0 ? diagonal : 1.0);
 }
 
+std::vector<std::string> boundingCurves(const SurfaceSpec& s) {
+    std::vector<std::string> names;
+    if (s.kind == SurfaceKind::Coons) names.assign(s.boundary.begin(), s.boundary.end());
+    if (s.trim) {
+        names.insert(names.end(), s.trim->outer.begin(), s.trim->outer.end());
+        for (const auto& hole : s.trim->holes) names.insert(names.end(), hole.begin(), hole.end());
+        names.insert(names.end(), s.trim->cracks.begin(), s.trim->cracks.end());
+    }
+    std::vector<std::string> unique;
+    for (const auto& n : names)
+        if (std::find(unique.begin(), unique.end(), n) == unique.end()) unique.push_back(n);
+    return unique;
+}
+
+std::vector<std::string> curvesUsedBy(const SurfaceSpec& s) {
+    std::vector<std::string> names = boundingCurves(s);
+    if (s.mesh.type == MesherKind::Frontal)
+        for (const auto& a : s.mesh.size.curves)
+            if (std::find(names.begin(), names.end(), a.curve) == names.end()) names.push_back(a.curve);
+    return names;
+}
+
 int curveSegmentCount(const CurveSpec& curve) {
     if (curve.segments) return *curve.segments;
     return int(std::max<std::size_t>(curve.points.size(), 2) - 1);

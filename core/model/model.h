@@ -10,6 +10,7 @@
 #include "geometry/error.h"
 #include "geometry/types.h"
 #include "io/fe_model.h"
+#include "mesh/size_field.h"
 #include "model/kinds.h"
 #include "model/operations.h"
 
@@ -55,6 +56,25 @@ struct MeshTransform {
     bool operator==(const MeshTransform&) const = default;
 };
 
+// "mesh": {"type": "frontal", "size": SIZE, "passes": n}; the default is structured.
+struct SurfaceMeshSpec {
+    MesherKind type = MesherKind::Structured;
+    SizeFieldSpec size;  // frontal: the metric field (mesh/size_field.h)
+    int passes = 2;      // frontal: adaptive passes after the first, >= 0
+
+    bool operator==(const SurfaceMeshSpec&) const = default;
+};
+
+// "trim": {"outer": [curves], "holes": [[curves], ...], "cracks": [curves]}: model curves on the
+// surface. Outer empty: the surface's natural boundary.
+struct TrimSpec {
+    std::vector<std::string> outer;
+    std::vector<std::vector<std::string>> holes;
+    std::vector<std::string> cracks;
+
+    bool operator==(const TrimSpec&) const = default;
+};
+
 struct SurfaceSpec {
     std::string name;
     SurfaceKind kind = SurfaceKind::Plane;
@@ -71,7 +91,9 @@ struct SurfaceSpec {
     std::vector<std::vector<Vec3>> control;       // nurbs [u][v]
     std::vector<std::vector<double>> weights;     // nurbs (optional: all 1)
     std::vector<double> knotsU, knotsV;           // nurbs
-    std::array<int, 2> segments{0, 0};            // all but coons and mesh
+    std::array<int, 2> segments{0, 0};            // all but coons and mesh; frontal: unused (0)
+    SurfaceMeshSpec mesh;                         // all but kind mesh
+    std::optional<TrimSpec> trim;                 // frontal only
     std::string file;                             // mesh: path as written (relative to the model file)
     std::optional<double> weldTolerance;          // mesh: >= 0; default the model tolerance
     std::optional<MeshTransform> transform;       // mesh
@@ -205,6 +227,13 @@ bool modelHasSurface(const Model& model, const std::string& name);
 std::optional<std::size_t> booleanProducing(const Model& model, const std::string& name);
 // Every surface name in evaluation order: model.surfaces, then the Booleans' results.
 std::vector<std::string> allSurfaceNames(const Model& model);
+
+// The model curves a surface uses: a Coons patch's sides, its trimming curves, its size field's
+// curve attractors (each once, in that order).
+std::vector<std::string> curvesUsedBy(const SurfaceSpec& surface);
+// The curves that bound or trim it (Coons sides, trim loops and cracks): those whose nodes its
+// mesh shares with the other surfaces using them.
+std::vector<std::string> boundingCurves(const SurfaceSpec& surface);
 
 // Absolute tolerance: model.tolerance, else 1e-9 x the diagonal of the box of all the
 // model's defining points (0 extent gives 1e-9).

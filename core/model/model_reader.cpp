@@ -229,16 +229,23 @@ SurfaceSpec readSurface(const Reader& r, const Json& j, const std::string& path,
     const auto kind = kindFromName<SurfaceKind>(type);
     if (!kind) r.fail(Reader::child(path, "type"), "unknown surface type \"" + type + "\" (expected one of: " + kindNameList<SurfaceKind>() + ")");
     s.kind = *kind;
+    readSurfaceMeshing(r, j, path, model, s);
+    // The shape's readers see the shape's keys only.
+    Json shape = j;
+    shape.erase("mesh");
+    shape.erase("trim");
     if (s.kind == SurfaceKind::Coons) {
-        readCoonsBoundary(r, j, path, model, s);
+        readCoonsBoundary(r, shape, path, model, s);
         return s;
     }
     if (s.kind == SurfaceKind::Mesh) {
-        readMeshSurface(r, j, path, s);
+        readMeshSurface(r, shape, path, s);
         return s;
     }
-    readPrimitive(r, j, path, s);
-    s.segments = r.segmentPair(j, path);
+    readPrimitive(r, shape, path, s);
+    if (s.mesh.type == MesherKind::Structured) s.segments = r.segmentPair(shape, path);
+    else if (shape.contains("segments"))
+        r.fail(Reader::child(path, "segments"), "a frontal mesh takes its element sizes from mesh.size, not segments");
     return s;
 }
 

@@ -52,6 +52,7 @@ Json surfaceJson(const SurfaceSpec& s) {
     switch (s.kind) {
         case SurfaceKind::Coons:
             j["boundary"] = Json::array({s.boundary[0], s.boundary[1], s.boundary[2], s.boundary[3]});
+            writeSurfaceMeshing(s, j);
             return j;  // its segments are its curves'
         case SurfaceKind::Mesh:
             j["file"] = s.file;
@@ -111,7 +112,8 @@ Json surfaceJson(const SurfaceSpec& s) {
             break;
         }
     }
-    j["segments"] = Json::array({s.segments[0], s.segments[1]});
+    if (s.mesh.type == MesherKind::Structured) j["segments"] = Json::array({s.segments[0], s.segments[1]});
+    writeSurfaceMeshing(s, j);
     return j;
 }
 

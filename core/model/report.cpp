@@ -163,6 +163,29 @@ Json importJson(const FacetImportReport& r) {
     return j;
 }
 
+Json frontalQualityJson(const FrontalQuality& q) {
+    Json j;
+    j["alpha"] = qualityJson(q.alpha);
+    j["metric_alpha"] = Json{{"mean", q.metricAlphaMean}, {"min", q.metricAlphaMin}};
+    j["edges"] = q.edges;
+    j["edges_length_0.7_1.3"] = q.edgesNearUnit;
+    j["edges_length_sqrt2"] = q.edgesWithinSqrt2;
+    return j;
+}
+
+// A frontal mesh: its elements, time per stage and quality in the size field's metric.
+Json frontalJson(const FrontalSurfaceReport& r) {
+    Json passes = Json::array();
+    for (const auto& p : r.times.passes) passes.push_back(Json{{"front", p.front}, {"enhancement", p.enhancement}});
+    Json j;
+    j["type"] = "frontal";
+    j["elements"] = r.elements;
+    j["time_s"] = Json{{"boundary", r.times.boundary}, {"passes", passes}, {"weld", r.times.weld}};
+    j["passes"] = r.times.passes.size();
+    j["quality"] = frontalQualityJson(r.quality);
+    return j;
+}
+
 Json surfaceJson(const EvaluatedSurface& s) {
     const ShellMesh& mesh = s.mesh;
     const FaceCounts counts = faceCounts(mesh);
@@ -189,6 +212,7 @@ Json surfaceJson(const EvaluatedSurface& s) {
     j["regions"] = regions;
     j["quality"] = qualityJson(surfaceQuality(mesh));
     if (s.import) j["import"] = importJson(*s.import);
+    if (s.frontal) j["mesh"] = frontalJson(*s.frontal);
     return j;
 }
 

@@ -319,3 +319,91 @@ TEST(ModelReader, FacetedSurfaceAndBooleanErrorsNameThePath) {
         {"op": "boolean", "operation": "union", "surfaces": ["a", "b"], "result": "c"}]})"),
               "m.json: operations[0].surface: surface \"c\" is not defined");
 }
+
+namespace {
+
+// A deck with two circular holes meshed by the frontal mesher; `mesh` and `trim` replace its keys.
+std::string frontalModel(const std::string& mesh, const std::string& trim = R"({"holes": [["hole"]]})") {
+    return R"({"shellforge": 1,
+      "curves": {"hole": {"type": "arc", "center": [1,1,0], "start": [1.4,1,0], "end": [1.4,1,0],
+                          "normal": [0,0,1], "sweep_deg": 360, "segments": 16},
+                 "weld": {"type": "line", "points": [[0,0.5,0],[2,0.5,0]], "segments": 4}},
+      "surfaces": {"deck": {"type": "plane", "origin": [0,0,0], "u": [2,0,0], "v": [0,2,0],
+                            "mesh": )" + mesh + (trim.empty() ? std::string() : R"(, "trim": )" + trim) + R"(}}})";
+}
+
+}  // namespace
+
+TEST(ModelReader, FrontalMeshAndTrimRoundTrip) {
+    const Model m = parseModel(frontalModel(R"({"type": "frontal", "size": {"default": 0.1, "min": 0.01, "max": 0.2,
+        "growth": 1.3, "curvature": {"chord": 0.001},
+        "attractors": [{"point": [1, 1, 0], "size": 0.02, "radius": 0.1},
+                       {"curve": "weld", "size": 0.01, "radius": 0.05, "along": 0.05}],
+        "anisotropic": [{"direction": [1, 0, 0], "size": 0.5, "across": 0.1,
+                         "region": {"box": [[0, 0, -1], [2, 0.4, 1]]}}]}, "passes": 3})",
+                                            R"({"holes": [["hole"]], "cracks": ["weld"]})"),
+                                "m.json");
+    const SurfaceSpec& deck = m.surfaces.at(0);
+    EXPECT_EQ(deck.mesh.type, MesherKind::Frontal);
+    EXPECT_EQ(deck.mesh.passes, 3);
+    EXPECT_EQ(deck.segments, (std::array<int, 2>{0, 0}));
+    const SizeFieldSpec& size = deck.mesh.size;
+    EXPECT_EQ(size.defaultSize, 0.1);
+    EXPECT_EQ(size.min, 0.01);
+    EXPECT_EQ(size.max, 0.2);
+    EXPECT_EQ(size.growth, 1.3);
+    EXPECT_EQ(size.chord, 0.001);
+    ASSERT_EQ(size.points.size(), 1u);
+    EXPECT_EQ(size.points[0].radius, 0.1);
+    ASSERT_EQ(size.curves.size(), 1u);
+    EXPECT_EQ(size.curves[0].curve, "weld");
+    EXPECT_EQ(size.curves[0].along, 0.05);
+    ASSERT_EQ(size.anisotropic.size(), 1u);
+    ASSERT_TRUE(size.anisotropic[0].region);
+    EXPECT_EQ(size.anisotropic[0].region->max, Vec3(2, 0.4, 1));
+    ASSERT_TRUE(deck.trim);
+    EXPECT_TRUE(deck.trim->outer.empty());
+    EXPECT_EQ(deck.trim->holes, (std::vector<std::vector<std::string>>{{"hole"}}));
+    EXPECT_EQ(deck.trim->cracks, (std::vector<std::string>{"weld"}));
+    EXPECT_EQ(curvesUsedBy(deck), (std::vector<std::string>{"hole", "weld"}));
+    EXPECT_EQ(boundingCurves(deck), (std::vector<std::string>{"hole", "weld"}));
+    const std::string written = writeModelJson(m);
+    EXPECT_TRUE(parseModel(written, "w.json") == m);
+    EXPECT_EQ(written.find("\"segments\": [0, 0]"), std::string::npos);
+
+    // A uniform size is written back as a number, the default passes left out.
+    const Model uniform = parseModel(frontalModel(R"({"type": "frontal", "size": 0.05})", ""), "m.json");
+    EXPECT_TRUE(uniform.surfaces.at(0).mesh.size.isUniform());
+    EXPECT_NE(writeModelJson(uniform).find("\"size\": 0.05"), std::string::npos);
+    EXPECT_EQ(writeModelJson(uniform).find("passes"), std::string::npos);
+    EXPECT_TRUE(parseModel(writeModelJson(uniform), "w.json") == uniform);
+}
+
+TEST(ModelReader, FrontalMeshErrorsNameThePath) {
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "delaunay", "size": 0.1})")),
+              "m.json: surfaces.deck.mesh.type: unknown mesher \"delaunay\" (expected one of: structured, frontal)");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal"})")), "m.json: surfaces.deck.mesh: missing required key \"size\"");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": -1})")), "m.json: surfaces.deck.mesh.size: must be > 0, got -1");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": {"default": 0.1, "growth": 1}})")),
+              "m.json: surfaces.deck.mesh.size.growth: must be > 1, got 1");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": {"default": 0.1, "min": 0.3, "max": 0.2}})")),
+              "m.json: surfaces.deck.mesh.size.min: must be <= max (0.2), got 0.3");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": {"default": 0.1, "attractors": [{"size": 0.1}]}})")),
+              "m.json: surfaces.deck.mesh.size.attractors[0]: an attractor takes either \"point\" or \"curve\"");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": {"default": 0.1, "attractors": [{"curve": "stiffener", "size": 0.1}]}})")),
+              "m.json: surfaces.deck.mesh.size.attractors[0].curve: curve \"stiffener\" is not defined");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": {"default": 0.1, "anisotropic": [{"direction": [0,0,0], "size": 1, "across": 0.1}]}})")),
+              "m.json: surfaces.deck.mesh.size.anisotropic[0].direction: must not be the zero vector");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "structured"})")),
+              "m.json: surfaces.deck.trim: a trimmed surface is meshed by the frontal mesher: add \"mesh\": {\"type\": \"frontal\", \"size\": ...}");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": 0.1})", R"({"holes": [["hole", "hole"]]})")),
+              "m.json: surfaces.deck.trim.holes[0][1]: curve \"hole\" is used twice in the trim");
+    EXPECT_EQ(errorOf(frontalModel(R"({"type": "frontal", "size": 0.1})", R"({"outer": []})")),
+              "m.json: surfaces.deck.trim.outer: expected at least one curve");
+    EXPECT_EQ(errorOf(R"({"shellforge": 1, "surfaces": {"p": {"type": "plane", "origin": [0,0,0], "u": [1,0,0],
+        "v": [0,1,0], "segments": [2,2], "mesh": {"type": "frontal", "size": 0.1}}}})"),
+              "m.json: surfaces.p.segments: a frontal mesh takes its element sizes from mesh.size, not segments");
+    EXPECT_EQ(errorOf(R"({"shellforge": 1, "surfaces": {"h": {"type": "mesh", "file": "h.stl",
+        "mesh": {"type": "frontal", "size": 0.1}}}})"),
+              "m.json: surfaces.h.mesh: a faceted surface (type mesh) has the faces of its file: it is not meshed again");
+}

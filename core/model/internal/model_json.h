@@ -164,6 +164,10 @@ SurfaceSpec readSurface(const Reader& r, const Json& j, const std::string& path,
 Json curveJson(const CurveSpec& c);
 Json surfaceJson(const SurfaceSpec& s);
 
+// surface_meshing_json.cpp: a surface's "mesh" and "trim" keys (the surface's kind already read).
+void readSurfaceMeshing(const Reader& r, const Json& j, const std::string& path, const Model& model, SurfaceSpec& s);
+void writeSurfaceMeshing(const SurfaceSpec& s, Json& j);
+
 // analysis_spec.cpp: the "materials" and "analysis" sections.
 std::vector<MaterialSpec> readMaterials(const Reader& r, const Json& j);
 AnalysisSpec readAnalysis(const Reader& r, const Json& j, const Model& model);
