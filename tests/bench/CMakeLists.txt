@@ -55,3 +55,11 @@ if(CGAL_FOUND)
 endif()
 add_test(NAME bench_boolean_smoke COMMAND bench_boolean --sizes 10000)
 set_tests_properties(bench_boolean_smoke PROPERTIES LABELS bench TIMEOUT 120)
+
+# bench_mesher: the frontal mesher end to end on a plate with four holes and a trimmed NURBS
+# patch at 10k, 100k, 1M elements (elements/s, count against the estimate, quality). With gmsh on
+# PATH (optional, never a dependency of the product) it meshes the plate with gmsh -2 too.
+add_executable(bench_mesher bench_mesher.cpp)
+target_link_libraries(bench_mesher PRIVATE shellforge_core shellforge_warnings)
+add_test(NAME bench_mesher_smoke COMMAND bench_mesher --sizes 2000 --no-gmsh)
+set_tests_properties(bench_mesher_smoke PROPERTIES LABELS bench TIMEOUT 60)
