@@ -46,6 +46,10 @@ QString operationDetail(const OperationSpec& spec) {
                 return QString::fromStdString(op.surface) + ModelTree::tr(" near ") + point(op.near);
             },
             [](const ExtrudeSpec& op) { return QString::fromStdString(op.surface) + ", " + qs(kindName(op.direction)); },
+            [](const RemeshSpec& op) {
+                return QString::fromStdString(op.surface) + ModelTree::tr(" near ") + point(op.near) +
+                       ModelTree::tr(", size %1").arg(op.size.defaultSize);
+            },
         },
         spec);
 }

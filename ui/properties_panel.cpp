@@ -471,6 +471,12 @@ void PropertiesPanel::addOperationFields(int index) {
                                                 : tr("%1 points in 3D").arg(op.profilePoints.size()));
                        if (op.edgeLength) label(tr("Edge length"), QString::number(*op.edgeLength));
                    },
+                   [&](const RemeshSpec& op) {
+                       label(tr("Surface"), qs(op.surface));
+                       label(tr("Near"), pointText(op.near));
+                       label(tr("Element size"), QString::number(op.size.defaultSize));
+                       label(tr("Adaptive passes"), QString::number(op.passes));
+                   },
                },
                spec);
     auto* remove = new QPushButton(tr("Delete operation"), m_content);

@@ -9,6 +9,7 @@
 #include "geometry/stopwatch.h"
 #include "io/facet_readers.h"
 #include "mesh/facet_shell.h"
+#include "mesh/frontal_remesh.h"
 #include "mesh/structured_mesh.h"
 #include "model/internal/flat_surfaces.h"
 #include "ops/intersection_curves.h"
@@ -266,6 +267,24 @@ OperationResult apply(const SetAttributesSpec& op, OperationRun& run) {
     if (op.attributes.offset) region.attributes.offset = op.attributes.offset;
     if (op.attributes.wetted) region.attributes.wetted = op.attributes.wetted;
     return {};
+}
+
+OperationResult apply(const RemeshSpec& op, OperationRun& run) {
+    EvaluatedSurface* target = run.ev.findSurface(op.surface);
+    if (!target->surface) throw run.fail(run.path + ".surface", "surface \"" + op.surface + "\" is faceted: it has no (u,v) to mesh in");
+    if (target->extrudedBy)
+        throw run.fail(run.path + ".surface", "surface \"" + op.surface + "\" was extruded by operations[" +
+                                                  std::to_string(*target->extrudedBy) + "]: its mesh is off the surface there");
+    const auto seed = target->mesh.nearestFace(op.near);
+    if (!seed.is_valid()) throw run.fail(run.path + ".surface", "surface \"" + op.surface + "\" has no faces");
+    std::vector<const Curve*> attractorCurves;
+    for (const auto& a : op.size.curves)
+        for (const auto& [name, curve] : run.ev.curves)
+            if (name == a.curve) attractorCurves.push_back(curve.get());
+    const SizeField size(op.size, attractorCurves);
+    OperationResult result;
+    result.remesh = remeshRegion(target->mesh, seed, *target->surface, size, op.passes);
+    return result;
 }
 
 // A faceted mesh imprinted along its curves with another: the new faces take the attributes and

@@ -10,6 +10,7 @@
 #include "geometry/surface.h"
 #include "io/mesh_io.h"
 #include "mesh/facet_repair.h"
+#include "mesh/frontal_remesh.h"
 #include "mesh/frontal_surface.h"
 #include "mesh/quality.h"
 #include "mesh/shell_mesh.h"
@@ -52,6 +53,7 @@ struct OperationResult {
     std::optional<FacetIntersectOutcome> facetIntersect;  // for an IntersectSpec of faceted surfaces
     std::optional<ExtrudeResult> extrude;       // for an ExtrudeSpec: faces, rings, timings, quality
     std::optional<BooleanResult> boolean;       // for a BooleanSpec: counts, volume, timings (mesh left empty)
+    std::optional<RegionRemeshResult> remesh;   // for a RemeshSpec: faces, timings, quality
 };
 
 struct Evaluation {

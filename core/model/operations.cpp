@@ -237,6 +237,28 @@ void writeSpec(const BooleanSpec& o, Json& j) {
     j["result"] = o.result;
 }
 
+// --- remesh -------------------------------------------------------------------------------
+
+RemeshSpec readSpec(std::type_identity<RemeshSpec>, const Reader& r, const Json& j, const std::string& path,
+                    const Model& model) {
+    r.onlyKeys(j, path, {"op", "surface", "near", "size", "passes"});
+    RemeshSpec o;
+    o.surface = readSurfaceName(r, r.required(j, path, "surface"), Reader::child(path, "surface"), model);
+    if (const SurfaceSpec* s = model.findSurface(o.surface); !s || s->kind == SurfaceKind::Mesh)
+        r.fail(Reader::child(path, "surface"), "surface \"" + o.surface + "\" is faceted (or a Boolean's result): it has no (u,v) to mesh in");
+    o.near = r.vec3(j, path, "near");
+    o.size = readSizeField(r, r.required(j, path, "size"), Reader::child(path, "size"), model);
+    if (j.contains("passes")) o.passes = readPasses(r, j["passes"], Reader::child(path, "passes"));
+    return o;
+}
+
+void writeSpec(const RemeshSpec& o, Json& j) {
+    j["surface"] = o.surface;
+    j["near"] = pointJson(o.near);
+    j["size"] = sizeFieldJson(o.size);
+    if (o.passes != 2) j["passes"] = o.passes;
+}
+
 // --- the registry -------------------------------------------------------------------------
 
 // The alternative of OperationSpec whose kName is `name`, read by its readSpec.

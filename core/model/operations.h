@@ -15,6 +15,7 @@
 //        SetAttributesSpec "set_attributes" {surface, near, attributes}    -> surface
 //        ExtrudeSpec "extrude"            {surface, base, profile..., direction, edgeLength}
 //        BooleanSpec "boolean"            {operation, surfaces, result}    -> all three
+//        RemeshSpec "remesh"              {surface, near, size, passes}    -> surface
 //   2. Its reader/writer entry in operations.cpp: `readSpec(std::type_identity<Spec>, ...)`,
 //      which checks every key and value with the message a model file gets, and
 //      `writeSpec(const Spec&, Json&)`, which writes what readSpec reads back to the same spec.
@@ -35,6 +36,7 @@
 #include "geometry/screen_camera.h"
 #include "geometry/types.h"
 #include "mesh/region_attributes.h"
+#include "mesh/size_field.h"
 #include "model/kinds.h"
 
 namespace shellforge {
@@ -114,9 +116,23 @@ struct BooleanSpec {
     bool operator==(const BooleanSpec&) const = default;
 };
 
+// Meshes the region holding the face nearest to `near` again with the frontal mesher and the
+// size field `size`, keeping every node on its boundary (the neighbours stay conforming), its id
+// and its attributes: graded elements around a hole an intersection cut.
+struct RemeshSpec {
+    static constexpr std::string_view kName = "remesh";
+    std::string surface;
+    Vec3 near = Vec3::Zero();
+    SizeFieldSpec size;
+    int passes = 2;  // adaptive passes after the first, 0..10
+
+    std::vector<std::string> involvedSurfaces() const { return {surface}; }
+    bool operator==(const RemeshSpec&) const = default;
+};
+
 // One operation of a model. The order of the alternatives is the order messages list them in.
 using OperationSpec = std::variant<IntersectSpec, RemoveRegionSpec, KeepRegionSpec, SetAttributesSpec,
-                                   ExtrudeSpec, BooleanSpec>;
+                                   ExtrudeSpec, BooleanSpec, RemeshSpec>;
 
 // Visitor built from lambdas: std::visit(Overloaded{[](const IntersectSpec&) {...}, ...}, op).
 template <class... F>

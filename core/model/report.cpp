@@ -110,6 +110,20 @@ void addBoolean(const BooleanSpec& spec, const BooleanResult& x, double seconds,
     j["warnings"] = x.warnings;
 }
 
+Json frontalQualityJson(const FrontalQuality& q);
+
+// The report entry of a remesh: faces removed and added, time per pass, the new faces' quality.
+void addRemesh(const RemeshSpec& spec, const RegionRemeshResult& x, double seconds, Json& j) {
+    j["surface"] = spec.surface;
+    Json passes = Json::array();
+    for (const auto& p : x.passes) passes.push_back(Json{{"front", p.front}, {"enhancement", p.enhancement}});
+    j["time_s"] = Json{{"passes", passes}, {"total", seconds}};
+    j["faces_removed"] = x.facesRemoved;
+    j["faces_added"] = x.facesAdded;
+    j["passes"] = x.passes.size();
+    j["quality"] = frontalQualityJson(x.quality);
+}
+
 // {"op": ..., then what the operation reports}: operations without results give their time.
 Json operationJson(const OperationSpec& spec, const OperationResult& result) {
     Json j;
@@ -117,10 +131,12 @@ Json operationJson(const OperationSpec& spec, const OperationResult& result) {
     const auto* intersect = std::get_if<IntersectSpec>(&spec);
     const auto* extrude = std::get_if<ExtrudeSpec>(&spec);
     const auto* boolean = std::get_if<BooleanSpec>(&spec);
+    const auto* remesh = std::get_if<RemeshSpec>(&spec);
     if (intersect && result.intersect) addIntersect(*intersect, *result.intersect, result.seconds, j);
     else if (intersect && result.facetIntersect) addFacetIntersect(*intersect, *result.facetIntersect, result.seconds, j);
     else if (extrude && result.extrude) addExtrude(*extrude, *result.extrude, result.seconds, j);
     else if (boolean && result.boolean) addBoolean(*boolean, *result.boolean, result.seconds, j);
+    else if (remesh && result.remesh) addRemesh(*remesh, *result.remesh, result.seconds, j);
     else j["time_s"] = result.seconds;
     return j;
 }

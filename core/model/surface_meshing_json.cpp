@@ -29,6 +29,35 @@ double nonNegative(const Reader& r, const Json& obj, const std::string& path, co
     return x;
 }
 
+TrimSpec readTrim(const Reader& r, const Json& j, const std::string& path, const Model& model) {
+    r.expectObject(j, path);
+    r.onlyKeys(j, path, {"outer", "holes", "cracks"});
+    TrimSpec trim;
+    if (j.contains("outer")) trim.outer = curveNames(r, j["outer"], Reader::child(path, "outer"), model);
+    if (j.contains("holes")) {
+        const std::string hp = Reader::child(path, "holes");
+        r.expectArray(j["holes"], hp);
+        for (std::size_t i = 0; i < j["holes"].size(); ++i)
+            trim.holes.push_back(curveNames(r, j["holes"][i], Reader::item(hp, i), model));
+    }
+    if (j.contains("cracks")) trim.cracks = curveNames(r, j["cracks"], Reader::child(path, "cracks"), model);
+    if (trim.outer.empty() && trim.holes.empty() && trim.cracks.empty())
+        r.fail(path, "expected \"outer\", \"holes\" or \"cracks\"");
+    // A curve bounds a surface once: twice would be two coincident boundaries.
+    std::set<std::string> seen;
+    auto once = [&](const std::string& name, const std::string& where) {
+        if (!seen.insert(name).second) r.fail(where, "curve \"" + name + "\" is used twice in the trim");
+    };
+    for (std::size_t i = 0; i < trim.outer.size(); ++i) once(trim.outer[i], Reader::item(Reader::child(path, "outer"), i));
+    for (std::size_t h = 0; h < trim.holes.size(); ++h)
+        for (std::size_t i = 0; i < trim.holes[h].size(); ++i)
+            once(trim.holes[h][i], Reader::item(Reader::item(Reader::child(path, "holes"), h), i));
+    for (std::size_t i = 0; i < trim.cracks.size(); ++i) once(trim.cracks[i], Reader::item(Reader::child(path, "cracks"), i));
+    return trim;
+}
+
+}  // namespace
+
 SizeFieldSpec readSizeField(const Reader& r, const Json& j, const std::string& path, const Model& model) {
     SizeFieldSpec size;
     if (j.is_number()) {
@@ -111,33 +140,6 @@ SizeFieldSpec readSizeField(const Reader& r, const Json& j, const std::string& p
     return size;
 }
 
-TrimSpec readTrim(const Reader& r, const Json& j, const std::string& path, const Model& model) {
-    r.expectObject(j, path);
-    r.onlyKeys(j, path, {"outer", "holes", "cracks"});
-    TrimSpec trim;
-    if (j.contains("outer")) trim.outer = curveNames(r, j["outer"], Reader::child(path, "outer"), model);
-    if (j.contains("holes")) {
-        const std::string hp = Reader::child(path, "holes");
-        r.expectArray(j["holes"], hp);
-        for (std::size_t i = 0; i < j["holes"].size(); ++i)
-            trim.holes.push_back(curveNames(r, j["holes"][i], Reader::item(hp, i), model));
-    }
-    if (j.contains("cracks")) trim.cracks = curveNames(r, j["cracks"], Reader::child(path, "cracks"), model);
-    if (trim.outer.empty() && trim.holes.empty() && trim.cracks.empty())
-        r.fail(path, "expected \"outer\", \"holes\" or \"cracks\"");
-    // A curve bounds a surface once: twice would be two coincident boundaries.
-    std::set<std::string> seen;
-    auto once = [&](const std::string& name, const std::string& where) {
-        if (!seen.insert(name).second) r.fail(where, "curve \"" + name + "\" is used twice in the trim");
-    };
-    for (std::size_t i = 0; i < trim.outer.size(); ++i) once(trim.outer[i], Reader::item(Reader::child(path, "outer"), i));
-    for (std::size_t h = 0; h < trim.holes.size(); ++h)
-        for (std::size_t i = 0; i < trim.holes[h].size(); ++i)
-            once(trim.holes[h][i], Reader::item(Reader::item(Reader::child(path, "holes"), h), i));
-    for (std::size_t i = 0; i < trim.cracks.size(); ++i) once(trim.cracks[i], Reader::item(Reader::child(path, "cracks"), i));
-    return trim;
-}
-
 Json sizeFieldJson(const SizeFieldSpec& size) {
     if (size.isUniform() && size.growth == 1.2) return size.defaultSize;
     Json j;
@@ -180,7 +182,11 @@ Json sizeFieldJson(const SizeFieldSpec& size) {
     return j;
 }
 
-}  // namespace
+int readPasses(const Reader& r, const Json& j, const std::string& path) {
+    const int passes = r.integer(j, path, 0);
+    if (passes > 10) r.fail(path, "at most 10 adaptive passes, got " + std::to_string(passes));
+    return passes;
+}
 
 void readSurfaceMeshing(const Reader& r, const Json& j, const std::string& path, const Model& model, SurfaceSpec& s) {
     if (s.kind == SurfaceKind::Mesh) {
@@ -202,8 +208,7 @@ void readSurfaceMeshing(const Reader& r, const Json& j, const std::string& path,
         } else {
             r.onlyKeys(m, mp, {"type", "size", "passes"});
             s.mesh.size = readSizeField(r, r.required(m, mp, "size"), Reader::child(mp, "size"), model);
-            if (m.contains("passes")) s.mesh.passes = r.integer(m["passes"], Reader::child(mp, "passes"), 0);
-            if (s.mesh.passes > 10) r.fail(Reader::child(mp, "passes"), "at most 10 adaptive passes, got " + std::to_string(s.mesh.passes));
+            if (m.contains("passes")) s.mesh.passes = readPasses(r, m["passes"], Reader::child(mp, "passes"));
         }
     }
     if (j.contains("trim")) {

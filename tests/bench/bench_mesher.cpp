@@ -15,6 +15,7 @@
 // triangles back and prints its elements, its own 2D meshing time (from its log), the process
 // time, its alpha and the ratio. Targets from the issue: >= 200k elements/s on one thread, 8x
 // Gmsh; mean alpha >= 0.98, min >= 0.7.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "bench_util.h"
 #include "geometry/stopwatch.h"

@@ -167,6 +167,12 @@ Json surfaceJson(const SurfaceSpec& s);
 // surface_meshing_json.cpp: a surface's "mesh" and "trim" keys (the surface's kind already read).
 void readSurfaceMeshing(const Reader& r, const Json& j, const std::string& path, const Model& model, SurfaceSpec& s);
 void writeSurfaceMeshing(const SurfaceSpec& s, Json& j);
+// A size field: a number or {"default", "min", "max", "growth", "curvature", "attractors",
+// "anisotropic"}; attractor curves must be curves of `model`.
+SizeFieldSpec readSizeField(const Reader& r, const Json& j, const std::string& path, const Model& model);
+Json sizeFieldJson(const SizeFieldSpec& size);
+// "passes" of a frontal mesh or a remesh: 0..10.
+int readPasses(const Reader& r, const Json& j, const std::string& path);
 
 // analysis_spec.cpp: the "materials" and "analysis" sections.
 std::vector<MaterialSpec> readMaterials(const Reader& r, const Json& j);

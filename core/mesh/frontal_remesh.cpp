@@ -1,0 +1,238 @@
+#include "mesh/frontal_remesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "geometry/format.h"
+#include "geometry/stopwatch.h"
+#include "mesh/quality.h"
+
+namespace shellforge {
+
+namespace {
+
+using namespace mesh_handles;
+
+bool crossable(const ShellMesh& mesh, EH e) { return mesh.edgeFlags(e) == 0 && !mesh.mesh().is_boundary(e); }
+
+[[noreturn]] void refuse(const std::string& what, const Vec3& where) {
+    throw MeshingError("cannot remesh the region: " + what + " (near " + formatPoint(where) + ")");
+}
+
+// The region's faces (connected across unflagged interior edges from the seed) and an unwrapped
+// (u,v) for each of their vertices, propagated face to face so that the region is continuous in
+// one chart; a vertex reached with two different copies means the region wraps around a period.
+struct RegionChart {
+    std::vector<FH> faces;
+    std::unordered_map<int, Vec2> uv;  // vertex index -> unwrapped (u,v)
+};
+
+RegionChart regionChart(const ShellMesh& shell, FH seed) {
+    const TriMesh& m = shell.mesh();
+    const ChartPeriods periods = shell.periods();
+    RegionChart chart;
+    std::unordered_set<int> seen{seed.idx()};
+    std::vector<FH> stack{seed};
+    {
+        const VH v0 = *m.cfv_iter(seed);
+        chart.uv[v0.idx()] = shell.uv(v0);
+    }
+    while (!stack.empty()) {
+        const FH f = stack.back();
+        stack.pop_back();
+        chart.faces.push_back(f);
+        // A reference already in the chart, then every corner near it.
+        Vec2 reference = Vec2::Zero();
+        bool found = false;
+        for (VH v : m.fv_range(f))
+            if (auto it = chart.uv.find(v.idx()); it != chart.uv.end() && !found) reference = it->second, found = true;
+        for (VH v : m.fv_range(f)) {
+            const Vec2 uv = unwrapNear(shell.uv(v), reference, periods);
+            auto [it, inserted] = chart.uv.emplace(v.idx(), uv);
+            if (!inserted && (it->second - uv).cwiseAbs().maxCoeff() > 0.25)
+                refuse("it wraps around the surface's periodic direction (one chart cannot hold it)", shell.position(v));
+        }
+        for (HH h : m.fh_range(f)) {
+            const EH e = m.edge_handle(h);
+            const HH o = m.opposite_halfedge_handle(h);
+            if (!crossable(shell, e) || m.is_boundary(o)) continue;
+            const FH g = m.face_handle(o);
+            if (seen.insert(g.idx()).second) stack.push_back(g);
+        }
+    }
+    return chart;
+}
+
+// The surface metric of the size field in (u,v): J^T M J, with the curvature the size field asks
+// for (finite differences of the derivatives, steps relative to the parameter range).
+class RegionMetric final : public MetricField2 {
+public:
+    RegionMetric(const Surface& surface, const SizeField& size) : m_surface(surface), m_size(size) {}
+    Metric2 at(const Vec2& uv) const override {
+        Vec3 su, sv;
+        m_surface.derivatives(uv.x(), uv.y(), su, sv);
+        const double k = m_size.spec().chord ? maxCurvature(uv, su, sv) : 0.0;
+        return surfaceMetric(m_size.metric(m_surface.point(uv.x(), uv.y()), k), su, sv);
+    }
+
+private:
+    double maxCurvature(const Vec2& uv, const Vec3& su, const Vec3& sv) const {
+        const double h = 1e-5;
+        const double u0 = std::clamp(uv.x() - h, 0.0, 1.0), u1 = std::clamp(uv.x() + h, 0.0, 1.0);
+        const double v0 = std::clamp(uv.y() - h, 0.0, 1.0), v1 = std::clamp(uv.y() + h, 0.0, 1.0);
+        Vec3 suA, svA, suB, svB, suC, svC, suD, svD;
+        m_surface.derivatives(u0, uv.y(), suA, svA);
+        m_surface.derivatives(u1, uv.y(), suB, svB);
+        m_surface.derivatives(uv.x(), v0, suC, svC);
+        m_surface.derivatives(uv.x(), v1, suD, svD);
+        const Vec3 suu = (suB - suA) / (u1 - u0), svv = (svD - svC) / (v1 - v0);
+        const Vec3 suv = 0.5 * ((svB - svA) / (u1 - u0) + (suD - suC) / (v1 - v0));
+        const Vec3 n = su.cross(sv);
+        const double area = n.norm();
+        if (!(area > 0.0)) return 0.0;
+        const Vec3 unit = n / area;
+        const double E = su.dot(su), F = su.dot(sv), G = sv.dot(sv);
+        const double L = suu.dot(unit), M = suv.dot(unit), N = svv.dot(unit);
+        const double det = E * G - F * F;
+        const double K = (L * N - M * M) / det, H = (E * N - 2 * F * M + G * L) / (2 * det);
+        return std::abs(H) + std::sqrt(std::max(0.0, H * H - K));
+    }
+
+    const Surface& m_surface;
+    const SizeField& m_size;
+};
+
+// The region's boundary as directed chart edges (domain on the left, as its faces are
+// counter-clockwise about S_u x S_v), with the mesh vertex of every point.
+struct RegionDomain {
+    FrontalDomain domain;
+    std::vector<VH> vertexOfPoint;
+    std::map<std::pair<int, int>, std::uint8_t> edgeFlags;  // by vertex indices, lower first
+};
+
+RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart) {
+    const TriMesh& m = shell.mesh();
+    std::unordered_set<int> inRegion;
+    for (FH f : chart.faces) inRegion.insert(f.idx());
+    RegionDomain d;
+    std::unordered_map<int, int> pointOf;
+    auto point = [&](VH v) {
+        auto [it, inserted] = pointOf.emplace(v.idx(), int(d.domain.points.size()));
+        if (inserted) {
+            d.domain.points.push_back(chart.uv.at(v.idx()));
+            d.vertexOfPoint.push_back(v);
+        }
+        return it->second;
+    };
+    for (FH f : chart.faces)
+        for (HH h : m.fh_range(f)) {
+            const HH o = m.opposite_halfedge_handle(h);
+            const VH a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+            const std::uint8_t flags = shell.edgeFlags(m.edge_handle(h));
+            if (!m.is_boundary(o) && inRegion.count(m.face_handle(o).idx())) {
+                // A flagged edge with the region on both sides (a trimming curve ending inside
+                // it) stays an edge of the new mesh.
+                if (flags != 0 && h.idx() < o.idx()) {
+                    d.domain.constraints.push_back({point(a), point(b)});
+                    d.edgeFlags[{std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())}] = flags;
+                }
+                continue;
+            }
+            d.domain.boundary.push_back({point(a), point(b)});
+            d.edgeFlags[{std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())}] = flags;
+        }
+    return d;
+}
+
+}  // namespace
+
+RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surface, const SizeField& size, int passes,
+                                const FrontalOptions& options) {
+    const auto start = SteadyClock::now();
+    TriMesh& m = shell.mesh();
+    const RegionChart chart = regionChart(shell, seed);
+    // A pole or an apex: S_u x S_v vanishes there and (u,v) is no chart.
+    for (const auto& [vi, uv] : chart.uv) {
+        Vec3 su, sv;
+        surface.derivatives(uv.x(), uv.y(), su, sv);
+        if (!(su.cross(sv).norm() > 1e-12 * std::max(su.squaredNorm(), sv.squaredNorm())))
+            refuse("it touches a pole or an apex of the surface, where (u,v) is no chart", shell.position(m.vertex_handle(vi)));
+    }
+    RegionDomain d = regionDomain(shell, chart);
+
+    // Mesh on the side; the mesh is changed only once every pass has succeeded.
+    RegionRemeshResult result;
+    const RegionMetric metric(surface, size);
+    FrontalResult mesh = meshFrontal(d.domain, metric, options);
+    result.passes.push_back(mesh.times);
+    for (int pass = 0; pass < passes; ++pass) {
+        std::vector<Metric2> metrics;
+        metrics.reserve(mesh.points.size());
+        for (const Vec2& p : mesh.points) metrics.push_back(metric.at(p));
+        BackgroundMetric background(mesh, std::move(metrics));
+        background.limitGrowth(size.spec().growth);
+        mesh = meshFrontal(d.domain, background, options);
+        result.passes.push_back(mesh.times);
+    }
+
+    const std::size_t fixed = d.domain.points.size();
+    shell.reserveRoom(mesh.points.size() - fixed, 3 * mesh.triangles.size(), mesh.triangles.size());
+    const int region = shell.faceRegion(seed);
+    std::unordered_set<int> keep;
+    for (VH v : d.vertexOfPoint) keep.insert(v.idx());
+    std::unordered_set<int> dropped;
+    for (FH f : chart.faces) {
+        for (VH v : m.fv_range(f))
+            if (!keep.count(v.idx())) dropped.insert(v.idx());
+        shell.faceIndex().remove(f.idx(), shell.faceBox(f));
+        m.delete_face(f, false);
+    }
+    for (int vi : dropped) m.delete_vertex(m.vertex_handle(vi), false);
+    result.facesRemoved = chart.faces.size();
+    std::vector<VH> vertexOf = d.vertexOfPoint;
+    for (std::size_t i = fixed; i < mesh.points.size(); ++i) {
+        const Vec2 uv = mesh.points[i];
+        const VH v = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
+        shell.setUv(v, shell.wrapUv(uv));
+        vertexOf.push_back(v);
+    }
+    std::vector<std::pair<int, Box3>> indexed;
+    std::vector<double> alphas;
+    for (const auto& t : mesh.triangles) {
+        const FH f = m.add_face(vertexOf[std::size_t(t[0])], vertexOf[std::size_t(t[1])], vertexOf[std::size_t(t[2])]);
+        if (!f.is_valid()) throw std::logic_error("remeshRegion: a new face does not fit the mesh");
+        shell.setFaceRegion(f, region);
+        shell.setStructuredCell(f, 0);
+        indexed.emplace_back(f.idx(), shell.faceBox(f));
+    }
+    for (const auto& [pair, flags] : d.edgeFlags) {
+        const HH h = m.find_halfedge(m.vertex_handle(pair.first), m.vertex_handle(pair.second));
+        if (h.is_valid()) shell.setEdgeFlags(m.edge_handle(h), flags);
+    }
+    shell.faceIndex().insert(indexed);
+    result.facesAdded = mesh.triangles.size();
+
+    // The new faces' quality, as a frontal surface reports it.
+    ShellMesh region_only;
+    {
+        TriMesh& r = region_only.mesh();
+        std::vector<VH> copy(vertexOf.size());
+        for (std::size_t i = 0; i < vertexOf.size(); ++i) {
+            copy[i] = r.add_vertex(m.point(vertexOf[i]));
+            region_only.setUv(copy[i], mesh.points[i]);
+        }
+        for (const auto& t : mesh.triangles) {
+            const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);
+            if (f.is_valid()) region_only.setFaceRegion(f, 0);
+        }
+        region_only.regions().push_back(Region{});
+    }
+    result.quality = frontalQuality(region_only, surface, size);
+    result.seconds = secondsSince(start);
+    return result;
+}
+
+}  // namespace shellforge

@@ -1,0 +1,33 @@
+#pragma once
+// One region of a surface's mesh meshed again by the frontal mesher (the "remesh" operation):
+// after an intersection, a deck's region around a column hole gets elements graded by a size
+// field. Every node on the region's boundary (surface boundary, trimming curves, the edges it
+// shares with other regions) is kept, with its handle, so the neighbours stay conforming; the
+// region keeps its id and attributes, the boundary edges their flags.
+#include <cstddef>
+
+#include "geometry/surface.h"
+#include "mesh/frontal_mesher.h"
+#include "mesh/frontal_surface.h"
+#include "mesh/shell_mesh.h"
+#include "mesh/size_field.h"
+
+namespace shellforge {
+
+struct RegionRemeshResult {
+    std::size_t facesRemoved = 0, facesAdded = 0;
+    std::vector<FrontalTimes> passes;  // the first pass, then each adaptive pass
+    double seconds = 0.0;              // end to end
+    FrontalQuality quality;            // of the new faces
+};
+
+// Meshes again the region holding face `seed` (its faces connected across edges that are
+// neither boundary nor trimming edges, found from the seed: the cost is the region's, not the
+// mesh's), in the surface's (u,v) with the surface metric of `size`, with `passes` adaptive
+// passes after the first. Throws MeshingError when the region cannot be meshed in one (u,v)
+// chart: it wraps around a periodic direction (a band around a cylinder) or touches a pole or
+// an apex; TriangulationError/MeshingError from the mesher. On a throw the mesh is unchanged.
+RegionRemeshResult remeshRegion(ShellMesh& mesh, TriMesh::FaceHandle seed, const Surface& surface,
+                                const SizeField& size, int passes, const FrontalOptions& options = {});
+
+}  // namespace shellforge
