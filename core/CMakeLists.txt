@@ -51,7 +51,8 @@ shellforge_core_part(shellforge_mesh
   mesh/internal/point_weld.cpp
   mesh/internal/polygon_split.cpp
   mesh/internal/facet_topology.cpp
-  mesh/internal/self_intersections.cpp)
+  mesh/internal/self_intersections.cpp
+  mesh/frontal_surface.cpp mesh/internal/frontal_surface_geometry.cpp)
 target_link_libraries(shellforge_mesh PUBLIC shellforge_geometry OpenMeshCore PRIVATE Boost::boost)
 
 # Operations on meshed surfaces: intersection and trimming (Coelho, Gattass and de Figueiredo),

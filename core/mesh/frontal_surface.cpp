@@ -1,0 +1,973 @@
+#include "mesh/frontal_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+
+#include "geometry/format.h"
+#include "geometry/predicates.h"
+#include "geometry/stopwatch.h"
+#include "geometry/chart.h"
+#include "mesh/constrained_triangulation.h"
+#include "mesh/internal/frontal_surface_geometry.h"
+
+namespace shellforge {
+
+// The stages of meshFrontalSurface, in order: the charts and their boundary loops (natural sides
+// discretized at unit metric length, trimming curves projected onto the surface), the checks of
+// the loops against each other, the planar frontal mesh of each chart with its adaptive passes,
+// the cracks' nodes doubled, then the ShellMesh welded from the charts' triangles.
+namespace {
+
+using namespace frontal_surface;
+using mesh_handles::VH;
+
+constexpr double kPi = std::numbers::pi;
+
+const char* const kSideNames[4] = {"bottom side (v = 0)", "right side (u = 1)", "top side (v = 1)",
+                                   "left side (u = 0)"};
+
+bool periodicIn(const Surface& surface, int axis) { return axis == 0 ? surface.periodicU() : surface.periodicV(); }
+ChartPeriods periodsOf(const Surface& surface) {
+    return {surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0};
+}
+
+// Side k of the unit square at its own parameter t (u for bottom and top, v for left and right).
+Vec2 uvOnSide(int side, double t) {
+    switch (side) {
+        case 0: return Vec2(t, 0.0);
+        case 1: return Vec2(1.0, t);
+        case 2: return Vec2(t, 1.0);
+        default: return Vec2(0.0, t);
+    }
+}
+
+std::string quoted(const std::string& name) { return "\"" + name + "\""; }
+
+void checkNodeList(const std::vector<double>& nodes, const std::string& what) {
+    if (nodes.size() < 2) throw MeshingError(what + " needs at least one segment");
+    if (nodes.front() != 0.0 || nodes.back() != 1.0) throw MeshingError(what + " node parameters must run from 0 to 1");
+    for (std::size_t k = 1; k < nodes.size(); ++k)
+        if (!(nodes[k] > nodes[k - 1])) throw MeshingError(what + " node parameters must increase");
+}
+
+// A mesh vertex to be: its (u,v) as the mesh stores it and its point S(u,v).
+struct MeshNode {
+    Vec2 uv = Vec2::Zero();
+    Vec3 point = Vec3::Zero();
+};
+
+// Points in (u,v) (unwrapped) with their mesh nodes, from the first to the last, and a name for
+// messages: a side of the square or a curve.
+struct Chain {
+    std::vector<Vec2> uv;
+    std::vector<int> nodes;
+    std::string name;
+};
+
+// One planar meshing problem: a chart, the domain in it and each domain point's mesh node.
+struct Piece {
+    Chart chart;
+    FrontalDomain domain;
+    std::vector<int> nodeOf;
+    std::vector<std::string> boundaryName, constraintName;  // per boundary and constraint edge
+    std::vector<std::vector<int>> loops;                    // domain points; loops[0] the outer one
+    std::vector<std::string> loopName;
+    std::vector<std::vector<int>> cracks;  // domain points along each crack
+    std::vector<std::string> crackName;
+    double radialLimit = -1.0;  // two polar pieces: the pole's distance to the split line
+};
+
+// The metric of a chart: J^T M3 J with J = [S_x S_y], M3 the size field's at S.
+class ChartMetric final : public MetricField2 {
+public:
+    ChartMetric(const Surface& surface, const SizeField& size, const Chart& chart)
+        : m_surface(surface), m_size(size), m_chart(chart), m_curvature(size.spec().chord.has_value()) {}
+    Metric2 at(const Vec2& p) const override {
+        Vec2 uv;
+        const Eigen::Matrix2d j = m_chart.paramJacobian(p, &uv);
+        Vec3 su, sv;
+        m_surface.derivatives(uv.x(), uv.y(), su, sv);
+        const Vec3 sx = su * j(0, 0) + sv * j(1, 0), sy = su * j(0, 1) + sv * j(1, 1);
+        const Vec3 point = m_surface.point(uv.x(), uv.y());
+        return surfaceMetric(m_size.metric(point, m_curvature ? maxCurvature(m_surface, uv) : 0.0), sx, sy);
+    }
+
+private:
+    const Surface& m_surface;
+    const SizeField& m_size;
+    const Chart& m_chart;
+    bool m_curvature;
+};
+
+class Builder {
+public:
+    explicit Builder(const FrontalSurfaceInput& input)
+        : m_in(input), m_surface(*input.surface), m_size(*input.size), m_tol(input.tolerance),
+          m_curvature(input.size->spec().chord.has_value()) {}
+
+    std::vector<MeshNode> nodes;
+    std::vector<Piece> pieces;
+    // Per mesh node: the cracks' nodes doubled (their copy), -1 otherwise: filled at the weld.
+
+    void build() {
+        if (m_in.outer.empty())
+            buildNatural();
+        else
+            buildTrimmed();
+        for (Piece& piece : pieces) checkPiece(piece);
+    }
+
+    int newNode(const Vec2& uv) {
+        nodes.push_back({wrapIntoDomain(uv, periodsOf(m_surface)), m_surface.point(uv.x(), uv.y())});
+        return int(nodes.size()) - 1;
+    }
+
+    Metric3 metricAt(const Vec2& uv) const {
+        const Vec3 p = m_surface.point(uv.x(), uv.y());
+        return m_size.metric(p, m_curvature ? maxCurvature(m_surface, uv) : 0.0);
+    }
+
+private:
+    const FrontalSurfaceInput& m_in;
+    const Surface& m_surface;
+    const SizeField& m_size;
+    double m_tol;
+    bool m_curvature;
+
+    // ---- natural boundary -------------------------------------------------------------------
+
+    bool sideCollapsed(int side) const {
+        const Vec2 a = uvOnSide(side, 0.0);
+        const Vec3 p0 = m_surface.point(a.x(), a.y());
+        for (int k = 1; k <= 16; ++k) {
+            const Vec2 uv = uvOnSide(side, k / 16.0);
+            if ((m_surface.point(uv.x(), uv.y()) - p0).norm() > m_tol) return false;
+        }
+        return true;
+    }
+
+    bool closedInSpace(const Vec2& a, const Vec2& b) const {
+        return (m_surface.point(a.x(), a.y()) - m_surface.point(b.x(), b.y())).norm() <= m_tol;
+    }
+
+    // Parameters of side k from t0 to t1 (its own parameter): the caller's when it fixes them
+    // (`fixable`), else at unit metric length.
+    std::vector<double> sideParameters(int side, double t0, double t1, bool fixable, const std::string& name) {
+        const auto& fixed = m_in.sides[std::size_t(side)];
+        if (fixable && fixed) {
+            checkNodeList(*fixed, name);
+            std::vector<double> out;
+            for (double t : *fixed)
+                if (t >= t0 && t <= t1) out.push_back(t);
+            if (out.size() < 2 || out.front() != t0 || out.back() != t1)
+                throw MeshingError(name + " must have a node at parameter " + formatNumber(t0 == 0.0 ? t1 : t0) +
+                                   " where the surface's two polar charts meet");
+            return out;
+        }
+        return lineParameters([&](double t) { return uvOnSide(side, t); }, t0, t1, name);
+    }
+
+    // Parameters from t0 to t1 of the parameter line uvAt at unit metric length.
+    std::vector<double> lineParameters(const std::function<Vec2(double)>& uvAt, double t0, double t1,
+                                       const std::string& name) {
+        const bool closed = closedInSpace(uvAt(t0), uvAt(t1));
+        const std::vector<double> w = unitMetricNodes(
+            [&](double s, Vec3& p, Metric3& m) {
+                const Vec2 uv = uvAt(t0 + s * (t1 - t0));
+                p = m_surface.point(uv.x(), uv.y());
+                m = metricAt(uv);
+            },
+            closed, m_in.mesher.maxNodes, name);
+        std::vector<double> out;
+        for (double s : w) out.push_back(t0 + s * (t1 - t0));
+        out.front() = t0;
+        out.back() = t1;
+        return out;
+    }
+
+    // The chain of points uvAt(t) for the parameters, first and last nodes given, the others new
+    // or those of `share` (the other side of a seam).
+    Chain chain(const std::function<Vec2(double)>& uvAt, const std::vector<double>& ts, int first, int last,
+                const Chain* share, const std::string& name) {
+        Chain c;
+        c.name = name;
+        for (std::size_t k = 0; k < ts.size(); ++k) {
+            c.uv.push_back(uvAt(ts[k]));
+            if (k == 0)
+                c.nodes.push_back(first);
+            else if (k + 1 == ts.size())
+                c.nodes.push_back(last);
+            else
+                c.nodes.push_back(share ? share->nodes[k] : newNode(c.uv.back()));
+        }
+        return c;
+    }
+
+    static Chain reversed(Chain c) {
+        std::reverse(c.uv.begin(), c.uv.end());
+        std::reverse(c.nodes.begin(), c.nodes.end());
+        return c;
+    }
+
+    // Adds a closed loop of chains (each ending where the next starts) to the piece, mapped to
+    // its chart: consecutive points the chart maps to one (a collapsed side) are one.
+    void addChainLoop(Piece& piece, const std::vector<Chain>& chains, const std::string& loopName) {
+        std::vector<Vec2> pts;
+        std::vector<int> ids;
+        std::vector<std::string> names;
+        for (const Chain& c : chains) {
+            for (std::size_t k = 0; k + 1 < c.uv.size(); ++k) {
+                const Vec2 p = piece.chart.toChart(c.uv[k]);
+                if (!pts.empty() && pts.back() == p) {
+                    names.back() = c.name;
+                    continue;
+                }
+                pts.push_back(p);
+                ids.push_back(c.nodes[k]);
+                names.push_back(c.name);
+            }
+        }
+        while (pts.size() > 1 && pts.back() == pts.front()) {
+            pts.pop_back();
+            ids.pop_back();
+            names.pop_back();
+        }
+        addLoop(piece, pts, ids, names, loopName);
+    }
+
+    void buildNatural() {
+        std::array<bool, 4> collapsed{};
+        int count = 0;
+        for (int k = 0; k < 4; ++k) count += (collapsed[std::size_t(k)] = sideCollapsed(k));
+        if (count == 4) throw MeshingError("all four sides of the surface collapse to points: it has no area");
+        if (count == 0) return buildSquare();
+        std::vector<int> sides;
+        for (int k = 0; k < 4; ++k)
+            if (collapsed[std::size_t(k)]) sides.push_back(k);
+        if (count == 1) return buildPolar(sides[0]);
+        if (count == 2 && sides[1] - sides[0] == 2) return buildTwoPolar(sides[0], sides[1]);
+        std::string list;
+        for (int k : sides) list += (list.empty() ? "" : ", ") + std::string(kSideNames[k]);
+        throw MeshingError("the surface's sides " + list +
+                           " collapse to points next to each other: the frontal mesher charts only opposite "
+                           "collapsed sides");
+    }
+
+    // No collapsed side: the (u,v) square, seams of periodic directions as two boundary sides
+    // with the same nodes.
+    void buildSquare() {
+        const bool pu = m_surface.periodicU(), pv = m_surface.periodicV();
+        const int c00 = newNode(Vec2(0, 0));
+        const int c10 = pu ? c00 : newNode(Vec2(1, 0));
+        const int c01 = pv ? c00 : newNode(Vec2(0, 1));
+        const int c11 = pu ? c01 : (pv ? c10 : newNode(Vec2(1, 1)));
+        const auto side = [&](int k) { return [k](double t) { return uvOnSide(k, t); }; };
+        const Chain bottom = chain(side(0), sideParameters(0, 0, 1, !pv, kSideNames[0]), c00, c10, nullptr, kSideNames[0]);
+        const Chain left = chain(side(3), sideParameters(3, 0, 1, !pu, kSideNames[3]), c00, c01, nullptr, kSideNames[3]);
+        const Chain right = pu ? chain(side(1), sideParametersFrom(left), c10, c11, &left, kSideNames[1])
+                               : chain(side(1), sideParameters(1, 0, 1, true, kSideNames[1]), c10, c11, nullptr,
+                                       kSideNames[1]);
+        const Chain top = pv ? chain(side(2), sideParametersFrom(bottom), c01, c11, &bottom, kSideNames[2])
+                             : chain(side(2), sideParameters(2, 0, 1, true, kSideNames[2]), c01, c11, nullptr,
+                                     kSideNames[2]);
+        Piece piece;
+        addChainLoop(piece, {bottom, right, reversed(top), reversed(left)}, "the surface's boundary");
+        pieces.push_back(std::move(piece));
+        addInnerCurves();
+    }
+
+    static std::vector<double> sideParametersFrom(const Chain& c) {
+        std::vector<double> ts;
+        for (const Vec2& uv : c.uv) ts.push_back(c.name == kSideNames[0] || c.name == kSideNames[2] ? uv.x() : uv.y());
+        return ts;
+    }
+
+    // (u,v) of the polar parameters: s along the collapsed side, rho the distance from it.
+    static Vec2 uvOfPolar(const Chart& chart, double s, double rho) {
+        Vec2 uv;
+        uv[chart.alongAxis] = s;
+        uv[1 - chart.alongAxis] = chart.atOne ? 1.0 - rho : rho;
+        return uv;
+    }
+
+    // The square side at s = 0 / s = 1 of a polar chart (the sides next to the collapsed one).
+    static int sideAtAlong(const Chart& chart, bool one) {
+        if (chart.alongAxis == 0) return one ? 1 : 3;
+        return one ? 2 : 0;
+    }
+
+    // The parameter of the side next to the collapsed one at distance rho from it.
+    static double sideParamOfRho(const Chart& chart, double rho) { return chart.atOne ? 1.0 - rho : rho; }
+
+    // The apex angle between the two sides that meet at a collapsed side (for a sector chart).
+    double apexAngle(const Chart& chart) const {
+        constexpr double kProbe = 1e-4;  // a small step in the parameter off the apex
+        const Vec2 apexUv = uvOfPolar(chart, 0.0, 0.0);
+        const Vec3 apex = m_surface.point(apexUv.x(), apexUv.y());
+        const Vec2 a = uvOfPolar(chart, 0.0, kProbe), b = uvOfPolar(chart, 1.0, kProbe);
+        const Vec3 da = m_surface.point(a.x(), a.y()) - apex, db = m_surface.point(b.x(), b.y()) - apex;
+        const double angle = std::acos(std::clamp(da.normalized().dot(db.normalized()), -1.0, 1.0));
+        return std::isfinite(angle) ? std::clamp(angle, kPi / 12.0, kPi) : kPi / 2.0;
+    }
+
+    // The polar chart's boundary between rho = 0 and rho = rhoEnd: a disk's circle (the
+    // pole an isolated point) or a sector's sides.
+    void buildPolarPiece(int collapsedSide, double rhoEnd, Chain* sharedEnd) {
+        const int radial0 = collapsedSide;
+        Chart chart = Chart::polarAt(radial0, false, kPi);
+        const bool periodic = periodicIn(m_surface, chart.alongAxis);
+        if (periodicIn(m_surface, 1 - chart.alongAxis))
+            throw MeshingError(std::string("the surface's ") + kSideNames[collapsedSide] +
+                               " collapses to a point but the surface is closed across it: cannot chart it");
+        chart = Chart::polarAt(radial0, periodic, periodic ? 2.0 * kPi : 1.0);
+        if (!periodic) chart = Chart::polarAt(radial0, false, apexAngle(chart));
+        Piece piece;
+        piece.chart = chart;
+        piece.radialLimit = rhoEnd;
+        const int pole = newNode(uvOfPolar(chart, 0.0, 0.0));
+        const auto endLine = [&chart, rhoEnd](double s) { return uvOfPolar(chart, s, rhoEnd); };
+        const int opposite = (collapsedSide + 2) % 4;
+        const std::string endName = rhoEnd < 1.0 ? std::string("the line where the two polar charts meet")
+                                                 : std::string(kSideNames[opposite]);
+        if (periodic) {
+            // A disk: the end line is a circle, its first and last nodes one.
+            Chain end;
+            if (sharedEnd && !sharedEnd->uv.empty()) {
+                end = *sharedEnd;
+            } else {
+                std::vector<double> ts =
+                    rhoEnd < 1.0 ? lineParameters(endLine, 0.0, 1.0, endName)
+                                 : sideParameters(opposite, 0.0, 1.0, true, endName);
+                const int first = newNode(endLine(0.0));
+                end = chain(endLine, ts, first, first, nullptr, endName);
+                if (sharedEnd) *sharedEnd = end;
+            }
+            std::vector<Vec2> pts;
+            std::vector<int> ids;
+            std::vector<std::string> names;
+            for (std::size_t k = 0; k + 1 < end.uv.size(); ++k) {
+                pts.push_back(chart.toChart(end.uv[k]));
+                ids.push_back(end.nodes[k]);
+                names.push_back(endName);
+            }
+            addLoop(piece, pts, ids, names, "the surface's boundary");
+            piece.domain.points.push_back(chart.toChart(uvOfPolar(chart, 0.0, 0.0)));
+            piece.nodeOf.push_back(pole);
+        } else {
+            // A sector: pole, the side at s = 1, the end line backwards, the side at s = 0.
+            const int s0 = sideAtAlong(chart, false), s1 = sideAtAlong(chart, true);
+            const double ta = sideParamOfRho(chart, 0.0), tb = sideParamOfRho(chart, rhoEnd);
+            const auto sideRange = [&](int side) {
+                std::vector<double> ts = sideParameters(side, std::min(ta, tb), std::max(ta, tb), true, kSideNames[side]);
+                if (ta > tb) std::reverse(ts.begin(), ts.end());
+                return ts;
+            };
+            const auto onSide = [](int side) { return [side](double t) { return uvOnSide(side, t); }; };
+            Chain end;
+            int e0 = 0, e1 = 0;
+            if (sharedEnd && !sharedEnd->uv.empty()) {
+                end = *sharedEnd;
+                e0 = end.nodes.front();
+                e1 = end.nodes.back();
+            } else {
+                e0 = newNode(endLine(0.0));
+                e1 = newNode(endLine(1.0));
+                std::vector<double> ts = rhoEnd < 1.0 ? lineParameters(endLine, 0.0, 1.0, endName)
+                                                      : sideParameters(opposite, 0.0, 1.0, true, endName);
+                end = chain(endLine, ts, e0, e1, nullptr, endName);
+                if (sharedEnd) *sharedEnd = end;
+            }
+            const Chain a = chain(onSide(s0), sideRange(s0), pole, e0, nullptr, kSideNames[s0]);
+            const Chain b = chain(onSide(s1), sideRange(s1), pole, e1, nullptr, kSideNames[s1]);
+            addChainLoop(piece, {b, reversed(end), reversed(a)}, "the surface's boundary");
+        }
+        pieces.push_back(std::move(piece));
+    }
+
+    void buildPolar(int collapsedSide) {
+        buildPolarPiece(collapsedSide, 1.0, nullptr);
+        addInnerCurves();
+    }
+
+    // Two opposite collapsed sides (a sphere): a polar chart at each, meeting at the middle
+    // parameter line, whose nodes both share.
+    void buildTwoPolar(int low, int high) {
+        Chain split;
+        buildPolarPiece(low, 0.5, &split);
+        buildPolarPiece(high, 0.5, &split);
+        addInnerCurves();
+    }
+
+    // ---- trimming curves ----------------------------------------------------------------
+
+    // The curve's node parameters: its own, or at unit metric length on this surface.
+    std::vector<double> curveNodes(const FrontalCurve& c) const {
+        if (!c.curve) throw MeshingError("curve " + quoted(c.name) + " has no geometry");
+        if (!c.nodes.empty()) {
+            checkNodeList(c.nodes, "curve " + quoted(c.name));
+            return c.nodes;
+        }
+        return metricCurveNodes(c, {CurveUser{&m_surface, &m_size}}, m_tol);
+    }
+
+    Vec2 project(const FrontalCurve& c, const Vec3& p, const std::optional<Vec2>& previous) const {
+        const Projection pr =
+            previous ? projectNear(m_surface, p, *previous, m_tol) : projectGlobal(m_surface, p, m_tol);
+        if (!(pr.distance <= m_tol))
+            throw MeshingError("curve " + quoted(c.name) + " is off the surface: its point " + formatPoint(p) +
+                               " is " + formatNumber(pr.distance) + " from it (tolerance " + formatNumber(m_tol) + ")");
+        if (previous) return pr.uv;
+        return wrapIntoDomain(pr.uv, periodsOf(m_surface), false);
+    }
+
+    // A closed loop of curves, each oriented from its ends, projected in loop order: one chain
+    // per curve, each ending where the next starts (the corners are the earlier curve's nodes).
+    std::vector<Chain> loopChains(const std::vector<FrontalCurve>& curves, const std::string& what) {
+        const std::size_t n = curves.size();
+        std::vector<bool> reversedCurve(n, false);
+        const auto end = [&](std::size_t k, bool last) {
+            const bool r = reversedCurve[k];
+            return curves[k].curve->point((last != r) ? 1.0 : 0.0);
+        };
+        for (const FrontalCurve& c : curves)
+            if (!c.curve) throw MeshingError("curve " + quoted(c.name) + " has no geometry");
+        const auto gapError = [&](std::size_t a, std::size_t b, double gap) {
+            if (a == b)
+                throw MeshingError(what + ": curve " + quoted(curves[a].name) + " does not close: its ends are " +
+                                   formatNumber(gap) + " apart (tolerance " + formatNumber(m_tol) + ")");
+            throw MeshingError(what + ": curves " + quoted(curves[a].name) + " and " + quoted(curves[b].name) +
+                               " do not meet: gap " + formatNumber(gap) + " (tolerance " + formatNumber(m_tol) + ")");
+        };
+        if (n > 1) {
+            const Vec3 a0 = curves[0].curve->point(0.0), a1 = curves[0].curve->point(1.0);
+            const Vec3 b0 = curves[1].curve->point(0.0), b1 = curves[1].curve->point(1.0);
+            const double forward = std::min((a1 - b0).norm(), (a1 - b1).norm());
+            const double backward = std::min((a0 - b0).norm(), (a0 - b1).norm());
+            if (forward > m_tol && backward > m_tol) gapError(0, 1, std::min(forward, backward));
+            reversedCurve[0] = forward > m_tol;
+            for (std::size_t k = 1; k < n; ++k) {
+                const Vec3 p = end(k - 1, true);
+                const double dStart = (curves[k].curve->point(0.0) - p).norm();
+                const double dEnd = (curves[k].curve->point(1.0) - p).norm();
+                if (dStart > m_tol && dEnd > m_tol) gapError(k - 1, k, std::min(dStart, dEnd));
+                reversedCurve[k] = dStart > m_tol && dEnd <= m_tol;
+            }
+        }
+        const double closing = (end(n - 1, true) - end(0, false)).norm();
+        if (closing > m_tol) gapError(n - 1, 0, closing);
+
+        std::vector<Chain> chains;
+        std::optional<Vec2> previous;
+        int firstNode = -1;
+        Vec2 firstUv = Vec2::Zero();
+        for (std::size_t k = 0; k < n; ++k) {
+            std::vector<double> ts = curveNodes(curves[k]);
+            if (reversedCurve[k]) std::reverse(ts.begin(), ts.end());
+            Chain c;
+            c.name = curves[k].name;
+            for (std::size_t i = 0; i < ts.size(); ++i) {
+                const Vec3 p = curves[k].curve->point(ts[i]);
+                if (i == 0 && k > 0) {
+                    // The corner: the previous curve's last node.
+                    c.uv.push_back(chains.back().uv.back());
+                    c.nodes.push_back(chains.back().nodes.back());
+                    continue;
+                }
+                const Vec2 uv = project(curves[k], p, previous);
+                previous = uv;
+                const bool loopEnd = k + 1 == n && i + 1 == ts.size();
+                if (loopEnd) {
+                    if ((uv - firstUv).cwiseAbs().maxCoeff() > 0.5)
+                        throw MeshingError(what + " winds around a closed direction of the surface (at curve " +
+                                           quoted(c.name) + ", point " + formatPoint(p) +
+                                           "): the frontal mesher needs loops that close in the chart");
+                    c.uv.push_back(firstUv);
+                    c.nodes.push_back(firstNode);
+                    continue;
+                }
+                c.uv.push_back(uv);
+                c.nodes.push_back(newNode(uv));
+                if (k == 0 && i == 0) firstNode = c.nodes.back(), firstUv = uv;
+            }
+            chains.push_back(std::move(c));
+        }
+        return chains;
+    }
+
+    // The chains shifted by whole periods so that their first point lies next to `reference`.
+    void unwrapChains(std::vector<Chain>& chains, const Vec2& reference) const {
+        const ChartPeriods periods = periodsOf(m_surface);
+        const Vec2 shift = unwrapNear(chains.front().uv.front(), reference, periods) - chains.front().uv.front();
+        for (Chain& c : chains)
+            for (Vec2& uv : c.uv) uv += shift;
+    }
+
+    // The piece a curve's points lie in: the polar chart whose side of the split line holds the
+    // first point; all of them must.
+    Piece& pieceOf(const std::vector<Chain>& chains, const std::string& what) {
+        if (pieces.size() == 1) return pieces[0];
+        const Chart& chart = pieces[0].chart;
+        const auto rho = [&](const Vec2& uv) {
+            const double r = uv[1 - chart.alongAxis];
+            return chart.atOne ? 1.0 - r : r;
+        };
+        const bool first = rho(chains.front().uv.front()) <= 0.5;
+        for (const Chain& c : chains)
+            for (std::size_t k = 0; k < c.uv.size(); ++k)
+                if ((rho(c.uv[k]) <= 0.5) != first) {
+                    const Vec3 p = m_surface.point(c.uv[k].x(), c.uv[k].y());
+                    throw MeshingError(what + " (curve " + quoted(c.name) + ") crosses the middle parameter line at " +
+                                       formatPoint(p) +
+                                       " where the surface's two polar charts meet: not supported");
+                }
+        return pieces[first ? 0 : 1];
+    }
+
+    void addInnerCurves() {
+        const Vec2 middle(0.5, 0.5);
+        for (std::size_t h = 0; h < m_in.holes.size(); ++h) {
+            if (m_in.holes[h].empty()) continue;
+            const std::string what = "hole " + std::to_string(h + 1) + " (curve " + quoted(m_in.holes[h][0].name) + ")";
+            std::vector<Chain> chains = loopChains(m_in.holes[h], what);
+            unwrapChains(chains, m_in.outer.empty() ? middle : m_outerCentre);
+            Piece& piece = pieceOf(chains, what);
+            addChainLoop(piece, chains, what);
+        }
+        for (const FrontalCurve& c : m_in.cracks) {
+            const std::string what = "crack " + quoted(c.name);
+            if (!c.curve) throw MeshingError("curve " + quoted(c.name) + " has no geometry");
+            if ((c.curve->point(0.0) - c.curve->point(1.0)).norm() <= m_tol)
+                throw MeshingError(what + " is closed: a closed curve inside the surface is a hole");
+            const std::vector<double> ts = curveNodes(c);
+            Chain ch;
+            ch.name = c.name;
+            std::optional<Vec2> previous;
+            for (double t : ts) {
+                const Vec2 uv = project(c, c.curve->point(t), previous);
+                previous = uv;
+                ch.uv.push_back(uv);
+                ch.nodes.push_back(newNode(uv));
+            }
+            std::vector<Chain> chains{ch};
+            unwrapChains(chains, m_in.outer.empty() ? middle : m_outerCentre);
+            Piece& piece = pieceOf(chains, what);
+            std::vector<int> points;
+            for (std::size_t k = 0; k < chains[0].uv.size(); ++k) {
+                points.push_back(int(piece.domain.points.size()));
+                piece.domain.points.push_back(piece.chart.toChart(chains[0].uv[k]));
+                piece.nodeOf.push_back(chains[0].nodes[k]);
+                if (k > 0) {
+                    piece.domain.constraints.push_back({points[k - 1], points[k]});
+                    piece.constraintName.push_back(c.name);
+                }
+            }
+            piece.cracks.push_back(points);
+            piece.crackName.push_back(c.name);
+        }
+    }
+
+    Vec2 m_outerCentre = Vec2(0.5, 0.5);
+
+    void buildTrimmed() {
+        std::vector<Chain> chains = loopChains(m_in.outer, "the outer loop");
+        Piece piece;  // the identity chart, periodic parameters unwrapped along the loop
+        Vec2 sum = Vec2::Zero();
+        int count = 0;
+        for (const Chain& c : chains)
+            for (const Vec2& uv : c.uv) sum += uv, ++count;
+        m_outerCentre = sum / double(count);
+        addChainLoop(piece, chains, "the outer loop");
+        pieces.push_back(std::move(piece));
+        addInnerCurves();
+    }
+
+    // ---- loops and checks ------------------------------------------------------------------
+
+    // Adds a loop (chart points, their nodes, the name of the edge from each to the next),
+    // turned counter-clockwise when it is the piece's first (the outer one), clockwise otherwise.
+    static void addLoop(Piece& piece, std::vector<Vec2> pts, std::vector<int> ids, std::vector<std::string> names,
+                        const std::string& loopName) {
+        if (pts.size() < 3) throw MeshingError(loopName + " has fewer than 3 nodes: it encloses no area");
+        double area = 0.0;
+        for (std::size_t k = 0; k < pts.size(); ++k) area += cross2(pts[k], pts[(k + 1) % pts.size()]);
+        const bool outer = piece.loops.empty();
+        if ((area < 0.0) == outer) {
+            // Reversed: edge k -> k+1 becomes k+1 -> k, keeping its name.
+            std::reverse(pts.begin(), pts.end());
+            std::reverse(ids.begin(), ids.end());
+            std::reverse(names.begin(), names.end());
+            std::rotate(names.begin(), names.begin() + 1, names.end());
+        }
+        const int base = int(piece.domain.points.size());
+        std::vector<int> loop;
+        for (std::size_t k = 0; k < pts.size(); ++k) {
+            piece.domain.points.push_back(pts[k]);
+            piece.nodeOf.push_back(ids[k]);
+            loop.push_back(base + int(k));
+            piece.domain.boundary.push_back({base + int(k), base + int((k + 1) % pts.size())});
+            piece.boundaryName.push_back(names[k]);
+        }
+        piece.loops.push_back(loop);
+        piece.loopName.push_back(loopName);
+    }
+
+    Vec3 pointOf(const Piece& piece, const Vec2& xy) const {
+        const Vec2 uv = piece.chart.toParam(xy);
+        return m_surface.point(uv.x(), uv.y());
+    }
+
+    // Winding number of the closed loop about p (exact orientation tests).
+    static int winding(const std::vector<Vec2>& pts, const std::vector<int>& loop, const Vec2& p) {
+        int w = 0;
+        for (std::size_t k = 0; k < loop.size(); ++k) {
+            const Vec2& a = pts[std::size_t(loop[k])];
+            const Vec2& b = pts[std::size_t(loop[(k + 1) % loop.size()])];
+            if (a.y() <= p.y()) {
+                if (b.y() > p.y() && orientation(a, b, p) > 0) ++w;
+            } else if (b.y() <= p.y() && orientation(a, b, p) < 0) {
+                --w;
+            }
+        }
+        return w;
+    }
+
+    // No two edges (boundary or crack) cross or touch but at a shared end; holes inside the
+    // outer loop and outside each other; cracks inside the domain.
+    void checkPiece(const Piece& piece) const {
+        const auto& pts = piece.domain.points;
+        struct Segment {
+            int a, b;
+            const std::string* name;
+            double minX, maxX;
+        };
+        std::vector<Segment> segments;
+        const auto add = [&](const std::array<int, 2>& e, const std::string& name) {
+            const Vec2 &p = pts[std::size_t(e[0])], &q = pts[std::size_t(e[1])];
+            segments.push_back({e[0], e[1], &name, std::min(p.x(), q.x()), std::max(p.x(), q.x())});
+        };
+        for (std::size_t k = 0; k < piece.domain.boundary.size(); ++k) add(piece.domain.boundary[k], piece.boundaryName[k]);
+        for (std::size_t k = 0; k < piece.domain.constraints.size(); ++k)
+            add(piece.domain.constraints[k], piece.constraintName[k]);
+        std::sort(segments.begin(), segments.end(), [](const Segment& x, const Segment& y) { return x.minX < y.minX; });
+        for (std::size_t i = 0; i < segments.size(); ++i) {
+            const Segment& s = segments[i];
+            for (std::size_t j = i + 1; j < segments.size() && segments[j].minX <= s.maxX; ++j) {
+                const Segment& t = segments[j];
+                const bool shareA = s.a == t.a || s.a == t.b, shareB = s.b == t.a || s.b == t.b;
+                if (shareA && shareB) continue;
+                const Vec2 &a = pts[std::size_t(s.a)], &b = pts[std::size_t(s.b)];
+                const Vec2 &c = pts[std::size_t(t.a)], &d = pts[std::size_t(t.b)];
+                if (shareA || shareB) {
+                    // Adjacent edges meet at their shared end only, unless they fold back on
+                    // each other.
+                    const Vec2& far1 = shareA ? b : a;
+                    const Vec2& o = shareA ? a : b;
+                    const Vec2& far2 = (t.a == (shareA ? s.a : s.b)) ? d : c;
+                    if (orientation(o, far1, far2) == 0 && (far1 - o).dot(far2 - o) > 0.0)
+                        crossingError(piece, s, t, o);
+                    continue;
+                }
+                const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
+                const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
+                if (o1 * o2 > 0 || o3 * o4 > 0) continue;
+                if (o1 == 0 && o2 == 0) {
+                    // Collinear: they meet when their extents overlap.
+                    const Vec2 dir = b - a;
+                    const double ta = 0.0, tb = dir.squaredNorm();
+                    const double tc = (c - a).dot(dir), td = (d - a).dot(dir);
+                    if (std::max(tc, td) < ta || std::min(tc, td) > tb) continue;
+                }
+                const double den = cross2(b - a, d - c);
+                const Vec2 at = std::abs(den) > 0.0 ? Vec2(a + (b - a) * (cross2(c - a, d - c) / den)) : c;
+                crossingError(piece, s, t, at);
+            }
+        }
+        const auto firstOf = [&](const std::vector<int>& loop) { return pts[std::size_t(loop[0])]; };
+        for (std::size_t h = 1; h < piece.loops.size(); ++h) {
+            const Vec2 p = firstOf(piece.loops[h]);
+            if (winding(pts, piece.loops[0], p) == 0)
+                throw MeshingError(piece.loopName[h] + " lies outside " + piece.loopName[0] + " (its point " +
+                                   formatPoint(pointOf(piece, p)) + ")");
+            for (std::size_t g = 1; g < piece.loops.size(); ++g)
+                if (g != h && winding(pts, piece.loops[g], p) != 0)
+                    throw MeshingError(piece.loopName[h] + " lies inside " + piece.loopName[g] + " (its point " +
+                                       formatPoint(pointOf(piece, p)) + ")");
+        }
+        for (std::size_t c = 0; c < piece.cracks.size(); ++c) {
+            const Vec2 p = pts[std::size_t(piece.cracks[c][0])];
+            bool inside = winding(pts, piece.loops[0], p) != 0;
+            for (std::size_t g = 1; g < piece.loops.size() && inside; ++g) inside = winding(pts, piece.loops[g], p) == 0;
+            if (!inside)
+                throw MeshingError("crack " + quoted(piece.crackName[c]) + " lies outside the surface's domain (its point " +
+                                   formatPoint(pointOf(piece, p)) + ")");
+        }
+    }
+
+    template <class Segment>
+    [[noreturn]] void crossingError(const Piece& piece, const Segment& s, const Segment& t, const Vec2& at) const {
+        const std::string where = formatPoint(pointOf(piece, at));
+        if (*s.name == *t.name)
+            throw MeshingError(quoted(*s.name) + " crosses itself at " + where);
+        throw MeshingError(quoted(*s.name) + " and " + quoted(*t.name) + " cross or touch at " + where);
+    }
+};
+
+// The triangles of a crack's side that get copies of its inner nodes: at each inner node, the
+// fan from the edge to the next node counter-clockwise round to the edge to the previous one.
+// `replacement[t][c]` gets the copy's node for corner c of triangle t.
+void doubleCrack(const std::vector<int>& crack, const std::vector<std::array<int, 3>>& triangles,
+                 std::vector<std::array<int, 3>>& replacement, const std::vector<int>& nodeOfPoint,
+                 std::vector<MeshNode>& nodes, const std::vector<std::vector<int>>& trianglesOfPoint,
+                 const std::string& name) {
+    for (std::size_t k = 1; k + 1 < crack.size(); ++k) {
+        const int i = crack[k], prev = crack[k - 1], next = crack[k + 1];
+        const int copy = int(nodes.size());
+        nodes.push_back(nodes[std::size_t(nodeOfPoint[std::size_t(i)])]);
+        const auto& fan = trianglesOfPoint[std::size_t(i)];
+        // Triangle (i, a, b), counter-clockwise, steps about i from a to b.
+        int from = next;
+        for (std::size_t steps = 0; from != prev; ++steps) {
+            int found = -1, corner = 0;
+            for (int t : fan)
+                for (int c = 0; c < 3; ++c)
+                    if (triangles[std::size_t(t)][std::size_t(c)] == i &&
+                        triangles[std::size_t(t)][std::size_t((c + 1) % 3)] == from)
+                        found = t, corner = c;
+            if (found < 0 || steps >= fan.size())
+                throw MeshingError("crack " + quoted(name) + ": the mesh does not follow it at " +
+                                   formatPoint(nodes[std::size_t(copy)].point));
+            replacement[std::size_t(found)][std::size_t(corner)] = copy;
+            from = triangles[std::size_t(found)][std::size_t((corner + 2) % 3)];
+        }
+    }
+}
+
+}  // namespace
+
+ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceReport* report) {
+    if (!input.surface || !input.size) throw MeshingError("frontal meshing needs a surface and a size field");
+    if (!(input.tolerance > 0.0) || !std::isfinite(input.tolerance))
+        throw MeshingError("frontal meshing needs a positive tolerance, got " + formatNumber(input.tolerance));
+    const Surface& surface = *input.surface;
+    FrontalStageTimes times;
+
+    auto clock = SteadyClock::now();
+    Builder builder(input);
+    builder.build();
+    times.boundary = secondsSince(clock);
+
+    // Each piece meshed in its chart, then again on its previous mesh as background.
+    std::vector<FrontalResult> results;
+    for (std::size_t pass = 0; pass <= std::size_t(std::max(0, input.adaptivePasses)); ++pass) {
+        FrontalTimes passTimes;
+        for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
+            const Piece& piece = builder.pieces[p];
+            const ChartMetric metric(surface, *input.size, piece.chart);
+            try {
+                if (pass == 0) {
+                    results.push_back(meshFrontal(piece.domain, metric, input.mesher));
+                } else {
+                    std::vector<Metric2> vertexMetrics;
+                    vertexMetrics.reserve(results[p].points.size());
+                    for (const Vec2& q : results[p].points) vertexMetrics.push_back(metric.at(q));
+                    BackgroundMetric background(results[p], std::move(vertexMetrics));
+                    background.limitGrowth(input.size->spec().growth);
+                    results[p] = meshFrontal(piece.domain, background, input.mesher);
+                }
+            } catch (const TriangulationError& e) {
+                throw MeshingError(std::string("frontal meshing of the surface's chart failed: ") + e.what());
+            }
+            passTimes.front += results[p].times.front;
+            passTimes.enhancement += results[p].times.enhancement;
+        }
+        times.passes.push_back(passTimes);
+    }
+
+    clock = SteadyClock::now();
+    std::vector<MeshNode>& nodes = builder.nodes;
+    std::vector<std::array<int, 3>> faces;
+    for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
+        const Piece& piece = builder.pieces[p];
+        FrontalResult& result = results[p];
+        std::vector<int> nodeOfPoint = piece.nodeOf;
+        for (std::size_t k = piece.domain.points.size(); k < result.points.size(); ++k) {
+            const Vec2 uv = piece.chart.toParam(result.points[k]);
+            nodes.push_back({wrapIntoDomain(uv, periodsOf(surface)), surface.point(uv.x(), uv.y())});
+            nodeOfPoint.push_back(int(nodes.size()) - 1);
+        }
+        const std::vector<std::array<int, 3>>& triangles = result.triangles;
+        std::vector<std::array<int, 3>> replacement(triangles.size(), {-1, -1, -1});
+        if (!piece.cracks.empty()) {
+            std::vector<std::vector<int>> trianglesOfPoint(result.points.size());
+            for (std::size_t t = 0; t < triangles.size(); ++t)
+                for (int v : triangles[t]) trianglesOfPoint[std::size_t(v)].push_back(int(t));
+            for (std::size_t c = 0; c < piece.cracks.size(); ++c)
+                doubleCrack(piece.cracks[c], triangles, replacement, nodeOfPoint, nodes, trianglesOfPoint,
+                            piece.crackName[c]);
+        }
+        // Counter-clockwise in the chart; the chart keeps (u,v)'s orientation when
+        // d(u,v)/d(x,y) has a positive determinant (checked inside the chart, away from a pole).
+        bool flip = false;
+        if (!triangles.empty()) {
+            const auto& t0 = result.triangles[0];
+            const Vec2 c = (result.points[std::size_t(t0[0])] + result.points[std::size_t(t0[1])] +
+                            result.points[std::size_t(t0[2])]) / 3.0;
+            flip = piece.chart.paramJacobian(c, nullptr).determinant() < 0.0;
+        }
+        for (std::size_t t = 0; t < triangles.size(); ++t) {
+            std::array<int, 3> f{};
+            for (std::size_t c = 0; c < 3; ++c) {
+                const int copy = replacement[t][c];
+                f[c] = copy >= 0 ? copy : nodeOfPoint[std::size_t(triangles[t][c])];
+            }
+            if (flip) std::swap(f[1], f[2]);
+            if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0])
+                throw MeshingError("the mesh spans a whole closed direction of the surface near " +
+                                   formatPoint(nodes[std::size_t(f[0])].point) +
+                                   ": the size is too coarse for the surface");
+            faces.push_back(f);
+        }
+    }
+
+    ShellMesh shell;
+    TriMesh& mesh = shell.mesh();
+    std::vector<int> vertexOf(nodes.size(), -1);
+    for (const auto& f : faces)
+        for (int n : f) vertexOf[std::size_t(n)] = 0;
+    std::size_t used = 0;
+    for (int& v : vertexOf)
+        if (v == 0) v = int(used++);
+    shell.reserveRoom(used, used + faces.size() + 1, faces.size());
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+        if (vertexOf[n] < 0) continue;
+        const VH vh = mesh.add_vertex(toOm(nodes[n].point));
+        shell.setUv(vh, nodes[n].uv);
+    }
+    for (const auto& f : faces) {
+        const auto fh = mesh.add_face(mesh.vertex_handle(unsigned(vertexOf[std::size_t(f[0])])),
+                                      mesh.vertex_handle(unsigned(vertexOf[std::size_t(f[1])])),
+                                      mesh.vertex_handle(unsigned(vertexOf[std::size_t(f[2])])));
+        if (!fh.is_valid())
+            throw MeshingError("the charts' meshes do not weld into a manifold mesh near " +
+                               formatPoint(nodes[std::size_t(f[0])].point));
+    }
+    for (auto e : mesh.edges())
+        shell.setEdgeFlags(e, mesh.is_boundary(e) ? std::uint8_t(EdgeOnBoundary) : std::uint8_t(0));
+    shell.setPeriods(surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0);
+    shell.findRegions();
+    shell.rebuildFaceIndex();
+    times.weld = secondsSince(clock);
+
+    if (report) {
+        report->elements = shell.faceCount();
+        report->times = times;
+        report->quality = frontalQuality(shell, surface, *input.size);
+    }
+    return shell;
+}
+
+std::vector<double> metricCurveNodes(const FrontalCurve& curve, const std::vector<CurveUser>& users, double tolerance) {
+    if (!curve.curve) throw MeshingError("curve " + quoted(curve.name) + " has no geometry");
+    if (users.empty()) throw MeshingError("curve " + quoted(curve.name) + " has no surface using it");
+    const Curve& c = *curve.curve;
+    const bool closed = (c.point(0.0) - c.point(1.0)).norm() <= tolerance;
+    // Per user, the projections found so far by curve parameter: the start of the next one.
+    std::vector<std::map<double, Vec2>> found(users.size());
+    const auto path = [&](double t, Vec3& p, Metric3& m) {
+        p = c.point(t);
+        bool first = true;
+        for (std::size_t k = 0; k < users.size(); ++k) {
+            const Surface& s = *users[k].surface;
+            const SizeField& size = *users[k].size;
+            Projection pr;
+            auto& known = found[k];
+            if (known.empty()) {
+                pr = projectGlobal(s, p, tolerance);
+            } else {
+                auto it = known.lower_bound(t);
+                if (it == known.end() || (it != known.begin() && std::abs(std::prev(it)->first - t) < std::abs(it->first - t)))
+                    --it;
+                pr = projectNear(s, p, it->second, tolerance);
+            }
+            if (!(pr.distance <= tolerance))
+                throw MeshingError("curve " + quoted(curve.name) + " is off a surface that uses it: its point " +
+                                   formatPoint(p) + " is " + formatNumber(pr.distance) + " from it (tolerance " +
+                                   formatNumber(tolerance) + ")");
+            known[t] = pr.uv;
+            const Metric3 mk = size.metric(p, size.spec().chord ? maxCurvature(s, pr.uv) : 0.0);
+            m = first ? mk : intersectMetrics(m, mk);
+            first = false;
+        }
+    };
+    return unitMetricNodes(path, closed, std::size_t(50'000'000), "curve " + quoted(curve.name));
+}
+
+FrontalQuality frontalQuality(const ShellMesh& shell, const Surface& surface, const SizeField& size) {
+    const TriMesh& mesh = shell.mesh();
+    const bool curvature = size.spec().chord.has_value();
+    std::vector<Metric3> metrics(mesh.n_vertices());
+    std::vector<bool> known(mesh.n_vertices(), false);
+    const auto metricOf = [&](VH v) -> const Metric3& {
+        const std::size_t i = std::size_t(v.idx());
+        if (!known[i]) {
+            metrics[i] = size.metric(shell.position(v), curvature ? maxCurvature(surface, shell.uv(v)) : 0.0);
+            known[i] = true;
+        }
+        return metrics[i];
+    };
+    const auto counted = [&](TriMesh::FaceHandle f) {
+        if (!f.is_valid() || mesh.status(f).deleted()) return false;
+        const int r = shell.faceRegion(f);
+        return !(r >= 0 && r < int(shell.regions().size()) && shell.regions()[std::size_t(r)].removed);
+    };
+    FrontalQuality q;
+    std::vector<double> alphas;
+    double metricSum = 0.0, metricMin = 1.0;
+    for (auto f : mesh.faces()) {
+        if (!counted(f)) continue;
+        alphas.push_back(shell.faceAlpha(f));
+        std::array<VH, 3> v;
+        int i = 0;
+        for (auto fv : mesh.fv_range(f)) v[std::size_t(i++)] = fv;
+        const Vec3 a = shell.position(v[0]), b = shell.position(v[1]), c = shell.position(v[2]);
+        // alpha~ in the triangle's plane: the metrics restricted to it.
+        const Vec3 n = (b - a).cross(c - a);
+        double alpha = 0.0;
+        if (n.norm() > 0.0) {
+            const Vec3 e1 = (b - a).normalized(), e2 = n.normalized().cross(e1);
+            const std::array<Vec2, 3> p{Vec2(0, 0), Vec2((b - a).dot(e1), (b - a).dot(e2)),
+                                        Vec2((c - a).dot(e1), (c - a).dot(e2))};
+            std::array<Metric2, 3> m;
+            for (std::size_t k = 0; k < 3; ++k) m[k] = surfaceMetric(metricOf(v[k]), e1, e2);
+            alpha = metricAlpha(p, m);
+        }
+        metricSum += alpha;
+        metricMin = std::min(metricMin, alpha);
+    }
+    q.alpha = qualityStats(alphas);
+    if (!alphas.empty()) {
+        q.metricAlphaMean = metricSum / double(alphas.size());
+        q.metricAlphaMin = metricMin;
+    }
+    std::size_t nearUnit = 0, withinSqrt2 = 0;
+    for (auto e : mesh.edges()) {
+        if (mesh.status(e).deleted()) continue;
+        const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+        if (!counted(mesh.face_handle(h0)) && !counted(mesh.face_handle(h1))) continue;
+        const VH a = mesh.from_vertex_handle(h0), b = mesh.to_vertex_handle(h0);
+        const double l = metricEdgeLength3(metricOf(a), metricOf(b), shell.position(b) - shell.position(a));
+        ++q.edges;
+        nearUnit += l >= 0.7 && l <= 1.3;
+        withinSqrt2 += l >= std::sqrt(0.5) && l <= std::sqrt(2.0);
+    }
+    if (q.edges > 0) {
+        q.edgesNearUnit = double(nearUnit) / double(q.edges);
+        q.edgesWithinSqrt2 = double(withinSqrt2) / double(q.edges);
+    }
+    return q;
+}
+
+}  // namespace shellforge

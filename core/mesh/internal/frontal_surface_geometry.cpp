@@ -1,0 +1,279 @@
+#include "mesh/internal/frontal_surface_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "mesh/structured_mesh.h"  // MeshingError
+
+namespace shellforge::frontal_surface {
+
+namespace {
+
+// Below this radius (the chart's radius is the parameter distance, at most 1) the polar chart's
+// Jacobian is taken at this radius: S is smooth there, so the limit differs by O(radius).
+constexpr double kCentreRadius = 1e-7;
+
+bool periodicIn(const Surface& surface, int axis) { return axis == 0 ? surface.periodicU() : surface.periodicV(); }
+
+// uv with its non-periodic parameters clamped to [lo, 1 - lo].
+Vec2 inside(const Surface& surface, Vec2 uv, double lo) {
+    for (int k = 0; k < 2; ++k)
+        if (!periodicIn(surface, k)) uv[k] = std::clamp(uv[k], lo, 1.0 - lo);
+    return uv;
+}
+
+}  // namespace
+
+Chart Chart::polarAt(int side, bool periodic, double angle) {
+    Chart c;
+    c.polar = true;
+    c.alongAxis = (side == 0 || side == 2) ? 0 : 1;
+    c.atOne = side == 1 || side == 2;
+    c.periodic = periodic;
+    c.angle = angle;
+    // det d(r,theta)/d(u,v) > 0 keeps (u,v)'s orientation (polar (r,theta) -> (x,y) has det r).
+    c.sigma = (side == 0 || side == 1) ? -1.0 : 1.0;
+    c.theta0 = periodic ? 0.0 : -c.sigma * angle / 2.0;
+    return c;
+}
+
+Vec2 Chart::toChart(const Vec2& uv) const {
+    if (!polar) return uv;
+    const int radial = 1 - alongAxis;
+    const double rho = atOne ? 1.0 - uv[radial] : uv[radial];
+    const double theta = theta0 + sigma * angle * uv[alongAxis];
+    return Vec2(rho * std::cos(theta), rho * std::sin(theta));
+}
+
+Vec2 Chart::toParam(const Vec2& xy) const {
+    if (!polar) return xy;
+    const int radial = 1 - alongAxis;
+    const double rho = xy.norm();
+    double s = 0.0;
+    if (rho > 0.0) {
+        s = (std::atan2(xy.y(), xy.x()) - theta0) / (sigma * angle);
+        if (periodic)
+            s -= std::floor(s);
+        else
+            s = std::clamp(s, 0.0, 1.0);
+        if (s >= 1.0 && periodic) s = 0.0;
+    }
+    Vec2 uv;
+    uv[alongAxis] = s;
+    uv[radial] = atOne ? 1.0 - rho : rho;
+    return uv;
+}
+
+Eigen::Matrix2d Chart::paramJacobian(const Vec2& xy, Vec2* uvAt) const {
+    if (!polar) {
+        if (uvAt) *uvAt = xy;
+        return Eigen::Matrix2d::Identity();
+    }
+    Vec2 p = xy;
+    const double rho0 = p.norm();
+    if (rho0 < kCentreRadius) {
+        const double theta = rho0 > 0.0 ? std::atan2(p.y(), p.x()) : theta0 + sigma * angle * 0.5;
+        p = kCentreRadius * Vec2(std::cos(theta), std::sin(theta));
+    }
+    const double rho = p.norm();
+    const double c = p.x() / rho, s = p.y() / rho;
+    const int radial = 1 - alongAxis;
+    const double radialSign = atOne ? -1.0 : 1.0;
+    Eigen::Matrix2d j;
+    j(alongAxis, 0) = -s / (rho * sigma * angle);
+    j(alongAxis, 1) = c / (rho * sigma * angle);
+    j(radial, 0) = radialSign * c;
+    j(radial, 1) = radialSign * s;
+    if (uvAt) *uvAt = toParam(p);
+    return j;
+}
+
+void chartDerivatives(const Surface& surface, const Chart& chart, const Vec2& xy, Vec3& sx, Vec3& sy) {
+    Vec2 uv;
+    const Eigen::Matrix2d j = chart.paramJacobian(xy, &uv);
+    Vec3 su, sv;
+    surface.derivatives(uv.x(), uv.y(), su, sv);
+    sx = su * j(0, 0) + sv * j(1, 0);
+    sy = su * j(0, 1) + sv * j(1, 1);
+}
+
+double maxCurvature(const Surface& surface, Vec2 uv) {
+    // Away from open sides by more than the difference step, so every sample is in the domain.
+    constexpr double kInset = 1e-3, kStep = 1e-5;
+    uv = inside(surface, uv, kInset);
+    Vec3 su, sv, a, b, c, d;
+    surface.derivatives(uv.x(), uv.y(), su, sv);
+    surface.derivatives(uv.x() + kStep, uv.y(), a, b);
+    surface.derivatives(uv.x() - kStep, uv.y(), c, d);
+    const Vec3 suu = (a - c) / (2 * kStep), suv1 = (b - d) / (2 * kStep);
+    surface.derivatives(uv.x(), uv.y() + kStep, a, b);
+    surface.derivatives(uv.x(), uv.y() - kStep, c, d);
+    const Vec3 svv = (b - d) / (2 * kStep), suv2 = (a - c) / (2 * kStep);
+    const Vec3 suv = 0.5 * (suv1 + suv2);
+    const Vec3 n = su.cross(sv);
+    const double nn = n.norm();
+    const double e = su.dot(su), f = su.dot(sv), g = sv.dot(sv);
+    const double det = e * g - f * f;
+    if (!(nn > 0.0) || !(det > 1e-30 * (e * g))) return 0.0;
+    const Vec3 unit = n / nn;
+    const double l = suu.dot(unit), m = suv.dot(unit), nv = svv.dot(unit);
+    const double gauss = (l * nv - m * m) / det;
+    const double mean = (e * nv - 2 * f * m + g * l) / (2 * det);
+    const double k = std::abs(mean) + std::sqrt(std::max(0.0, mean * mean - gauss));
+    return std::isfinite(k) ? k : 0.0;
+}
+
+Projection projectFrom(const Surface& surface, const Vec3& p, const Vec2& start, double tolerance) {
+    Vec2 uv = inside(surface, start, 0.0);
+    Vec3 s = surface.point(uv.x(), uv.y());
+    double dist = (p - s).norm();
+    double lambda = -1.0;
+    // Converged when a step moves the point by far less than the tolerance.
+    const double stepTolerance = 1e-6 * tolerance;
+    for (int iter = 0; iter < 60 && dist > 0.0; ++iter) {
+        Vec3 su, sv;
+        surface.derivatives(uv.x(), uv.y(), su, sv);
+        Eigen::Matrix<double, 3, 2> j;
+        j.col(0) = su;
+        j.col(1) = sv;
+        const Eigen::Matrix2d jtj = j.transpose() * j;
+        const Vec2 g = j.transpose() * (p - s);
+        if (lambda < 0.0) lambda = 1e-9 * std::max(jtj.trace(), 1e-300);
+        bool improved = false;
+        for (int tries = 0; tries < 12 && !improved; ++tries) {
+            Eigen::Matrix2d a = jtj;
+            a(0, 0) += lambda + 1e-14 * jtj.trace();
+            a(1, 1) += lambda + 1e-14 * jtj.trace();
+            const Vec2 step = a.ldlt().solve(g);
+            if (!step.allFinite()) break;
+            const Vec2 trial = inside(surface, uv + step, 0.0);
+            const Vec3 ts = surface.point(trial.x(), trial.y());
+            const double td = (p - ts).norm();
+            if (td < dist) {
+                const double moved = (ts - s).norm();
+                uv = trial;
+                s = ts;
+                dist = td;
+                lambda = std::max(lambda * 0.1, 1e-15 * jtj.trace());
+                improved = true;
+                if (moved < stepTolerance) return {uv, dist};
+            } else {
+                lambda *= 10.0;
+            }
+        }
+        if (!improved) break;
+    }
+    return {uv, dist};
+}
+
+Projection projectGlobal(const Surface& surface, const Vec3& p, double tolerance) {
+    constexpr int kGrid = 32;
+    Vec2 best(0.5, 0.5);
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= kGrid; ++i)
+        for (int j = 0; j <= kGrid; ++j) {
+            const Vec2 uv(double(i) / kGrid, double(j) / kGrid);
+            const double d = (surface.point(uv.x(), uv.y()) - p).squaredNorm();
+            if (d < bestDistance) bestDistance = d, best = uv;
+        }
+    return projectFrom(surface, p, best, tolerance);
+}
+
+Projection projectNear(const Surface& surface, const Vec3& p, const Vec2& previous, double tolerance) {
+    Projection near = projectFrom(surface, p, previous, tolerance);
+    if (near.distance > tolerance) {
+        const Projection global = projectGlobal(surface, p, tolerance);
+        if (global.distance < near.distance) near = global;
+    }
+    const ChartPeriods periods{surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0};
+    near.uv = unwrapNear(near.uv, previous, periods);
+    return near;
+}
+
+double metricEdgeLength3(const Metric3& ma, const Metric3& mb, const Vec3& d) {
+    const double la = metricLength(ma, d), lb = metricLength(mb, d);
+    if (!(la > 0.0) || !(lb > 0.0)) return 0.5 * (la + lb);
+    const double r = la / lb;
+    if (std::abs(r - 1.0) < 1e-6) return 0.5 * (la + lb);
+    return (la - lb) / std::log(r);
+}
+
+std::vector<double> unitMetricNodes(const MetricPath& path, bool closed, std::size_t maxNodes,
+                                    const std::string& what) {
+    struct Sample {
+        double t = 0.0;
+        Vec3 p = Vec3::Zero();
+        Metric3 m = Metric3::Zero();
+    };
+    const auto sample = [&](double t) {
+        Sample s;
+        s.t = t;
+        path(t, s.p, s.m);
+        if (!s.p.allFinite() || !s.m.allFinite())
+            throw MeshingError(what + ": the size field is not finite at " + [&] {
+                std::ostringstream o;
+                o << "(" << s.p.x() << ", " << s.p.y() << ", " << s.p.z() << ")";
+                return o.str();
+            }());
+        return s;
+    };
+    constexpr int kInitial = 16;
+    std::vector<Sample> coarse;
+    for (int k = 0; k <= kInitial; ++k) coarse.push_back(sample(double(k) / kInitial));
+    double rough = 0.0;
+    for (int k = 0; k < kInitial; ++k)
+        rough += metricEdgeLength3(coarse[k].m, coarse[k + 1].m, coarse[k + 1].p - coarse[k].p);
+    if (!(rough <= double(maxNodes)))
+        throw MeshingError(what + ": about " + std::to_string(rough) + " nodes would exceed the limit of " +
+                           std::to_string(maxNodes));
+
+    // Bisection until each piece is short in the metric and its chord agrees with its halves.
+    std::vector<double> ts{0.0}, lengths{0.0};
+    const std::function<void(const Sample&, const Sample&, double, int)> refine =
+        [&](const Sample& a, const Sample& b, double lab, int depth) {
+            const Sample m = sample(0.5 * (a.t + b.t));
+            const double lam = metricEdgeLength3(a.m, m.m, m.p - a.p);
+            const double lmb = metricEdgeLength3(m.m, b.m, b.p - m.p);
+            if (depth < 24 && (lab > 0.25 || std::abs(lam + lmb - lab) > 1e-3 * std::max(lab, 1e-3))) {
+                refine(a, m, lam, depth + 1);
+                refine(m, b, lmb, depth + 1);
+                return;
+            }
+            ts.push_back(m.t);
+            lengths.push_back(lengths.back() + lam);
+            ts.push_back(b.t);
+            lengths.push_back(lengths.back() + lmb);
+        };
+    for (int k = 0; k < kInitial; ++k)
+        refine(coarse[k], coarse[k + 1],
+               metricEdgeLength3(coarse[k].m, coarse[k + 1].m, coarse[k + 1].p - coarse[k].p), 0);
+    const double total = lengths.back();
+    long n = std::max(1L, std::lround(total));
+    if (closed) n = std::max(3L, n);
+    if (std::size_t(n) > maxNodes)
+        throw MeshingError(what + ": " + std::to_string(n) + " nodes would exceed the limit of " +
+                           std::to_string(maxNodes));
+    std::vector<double> nodes{0.0};
+    std::size_t piece = 1;
+    for (long k = 1; k < n; ++k) {
+        if (!(total > 0.0)) {
+            nodes.push_back(double(k) / double(n));
+            continue;
+        }
+        const double target = total * double(k) / double(n);
+        while (piece + 1 < lengths.size() && lengths[piece] < target) ++piece;
+        const double l0 = lengths[piece - 1], l1 = lengths[piece];
+        const double w = l1 > l0 ? std::clamp((target - l0) / (l1 - l0), 0.0, 1.0) : 0.0;
+        const double t = ts[piece - 1] + w * (ts[piece] - ts[piece - 1]);
+        if (t > nodes.back() && t < 1.0) nodes.push_back(t);
+    }
+    nodes.push_back(1.0);
+    return nodes;
+}
+
+}  // namespace shellforge::frontal_surface
