@@ -80,6 +80,19 @@ struct FrontalSurfaceReport {
 // wrong: a curve off the surface, loops that do not close or cross themselves or each other, a
 // hole outside the outer loop, a crack crossing a loop, more nodes than options.maxNodes; nothing
 // is built then.
+//
+// Charts and their limits: an untrimmed surface is meshed in (u,v) (seams as two boundary sides
+// with the same nodes, welded after), in a polar chart centred on a collapsed side (a disk when
+// the direction along it is periodic, the pole then an isolated fixed node of the domain;
+// otherwise a sector of the apex angle), or, with two opposite collapsed sides, in two polar
+// charts meeting at the middle parameter line. A trimmed surface (`outer` given) is meshed in
+// (u,v) unwrapped along the outer loop: the loop must close in the chart (not wind around a
+// closed direction) and keep off collapsed sides. Holes and cracks of an untrimmed surface must
+// not cross its seams or the line between two polar charts (MeshingError naming the curve);
+// cracks lie strictly inside the domain, their tips single vertices. Curves without nodes get
+// them from metricCurveNodes on this surface alone. Boundary vertices are S at the curve nodes'
+// projections (within the tolerance of the curve points). Cost: the planar mesher's per chart
+// and pass, plus O(b^2 / sorting) for the crossing checks of the b boundary edges (a sweep in x).
 ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceReport* report = nullptr);
 
 // A surface that uses a curve, with its size field: the curve's nodes are spaced at unit length
@@ -91,11 +104,16 @@ struct CurveUser {
 // Node parameters of `curve` (0 = t_0 < ... < t_n = 1) at unit metric length in the finest of
 // the users' metrics at each point (curvature sizes taken from each surface at the curve's
 // projection onto it), n = max(1, round(metric length)) and at least 3 for a closed curve.
-// Throws MeshingError naming the curve when it is off a user's surface by more than the tolerance.
+// Throws MeshingError naming the curve when it is off a user's surface by more than the tolerance,
+// has no geometry or no user, or would need more than 50,000,000 nodes. The length is integrated
+// on adaptively bisected samples (each piece short in the metric and agreeing with its halves).
 std::vector<double> metricCurveNodes(const FrontalCurve& curve, const std::vector<CurveUser>& users, double tolerance);
 
 // The quality of a mesh against a size field, as FrontalSurfaceReport states it; faces of
-// removed regions are skipped. For a remeshed region too.
+// removed regions are skipped. For a remeshed region too. Measured in 3D: an edge's metric
+// length from the size field's metrics at its two ends (curvature taken at the vertices' (u,v)),
+// alpha~ with the metrics restricted to the triangle's plane. Never throws; O(V + F) metric
+// evaluations.
 FrontalQuality frontalQuality(const ShellMesh& mesh, const Surface& surface, const SizeField& size);
 
 }  // namespace shellforge

@@ -6,6 +6,7 @@
 #include "geometry/curve.h"
 #include "geometry/surface.h"
 #include "mesh/frontal_surface.h"
+#include "mesh/internal/frontal_surface_geometry.h"
 
 namespace shellforge {
 // True while the planar mesher is the test stand-in (frontal_standins.cpp): the strict quality
@@ -447,6 +448,71 @@ TEST(FrontalSurface, MetricCurveNodesTakeTheFinerUser) {
     // A curve off a user's surface is an error naming it.
     const auto off = makeLine(Vec3(0, 0.5, 0.2), Vec3(1, 0.5, 0.2), kTol);
     EXPECT_THROW(metricCurveNodes({"off", off.get(), {}}, {CurveUser{p1.get(), &coarse}}, kTol), MeshingError);
+}
+
+TEST(FrontalSurface, CrackCrossingAHoleIsAnError) {
+    const auto plane = makePlane(Vec3::Zero(), Vec3(1, 0, 0), Vec3(0, 1, 0), kTol);
+    const SizeField size = uniformSize(0.1);
+    const auto hole = circle(Vec3(0.5, 0.5, 0), 0.2);
+    const auto crack = makeLine(Vec3(0.2, 0.2, 0), Vec3(0.5, 0.5, 0), kTol);
+    FrontalSurfaceInput in;
+    in.surface = plane.get();
+    in.size = &size;
+    in.tolerance = kTol;
+    in.holes = {{FrontalCurve{"ring", hole.get(), {}}}};
+    in.cracks = {FrontalCurve{"slit", crack.get(), {}}};
+    try {
+        meshFrontalSurface(in);
+        FAIL() << "no error";
+    } catch (const MeshingError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("\"slit\""), std::string::npos) << m;
+        EXPECT_NE(m.find("\"ring\""), std::string::npos) << m;
+    }
+}
+
+// The polar chart: (u,v) -> (x,y) -> (u,v) round trip, the Jacobian d(u,v)/d(x,y) against
+// differences, and the orientation it keeps.
+TEST(FrontalSurfaceGeometry, PolarChartsRoundTripAndKeepTheOrientation) {
+    using frontal_surface::Chart;
+    for (int side = 0; side < 4; ++side) {
+        for (bool periodic : {true, false}) {
+            const Chart chart = Chart::polarAt(side, periodic, periodic ? 2 * kPi : 1.2);
+            for (const Vec2& uv : {Vec2(0.3, 0.4), Vec2(0.7, 0.2), Vec2(0.55, 0.9)}) {
+                const Vec2 xy = chart.toChart(uv);
+                EXPECT_LT((chart.toParam(xy) - uv).norm(), 1e-12) << side;
+                const Eigen::Matrix2d j = chart.paramJacobian(xy, nullptr);
+                const double h = 1e-6;
+                for (int k = 0; k < 2; ++k) {
+                    Vec2 d = Vec2::Zero();
+                    d[k] = h;
+                    const Vec2 diff = (chart.toParam(xy + d) - chart.toParam(xy - d)) / (2 * h);
+                    EXPECT_LT((diff - j.col(k)).norm(), 1e-5) << side << " " << k;
+                }
+                EXPECT_GT(j.determinant(), 0.0) << "side " << side;
+            }
+        }
+    }
+}
+
+TEST(FrontalSurfaceGeometry, MaxCurvatureOfSphereCylinderAndPlane) {
+    const auto sphere = makeSphere(Vec3::Zero(), Vec3(0, 0, 1), 1.5, kTol);
+    const auto cyl = makeCylinder(Vec3::Zero(), Vec3(0, 0, 1), 0.5, 2.0, std::nullopt, kTol);
+    const auto plane = makePlane(Vec3::Zero(), Vec3(1, 0, 0), Vec3(0, 1, 0), kTol);
+    for (const Vec2& uv : {Vec2(0.3, 0.4), Vec2(0.0, 0.0), Vec2(0.9, 1.0)}) {
+        EXPECT_NEAR(frontal_surface::maxCurvature(*sphere, uv), 1 / 1.5, 1e-4);
+        EXPECT_NEAR(frontal_surface::maxCurvature(*cyl, uv), 2.0, 1e-4);
+        EXPECT_NEAR(frontal_surface::maxCurvature(*plane, uv), 0.0, 1e-6);
+    }
+}
+
+TEST(FrontalSurfaceGeometry, ProjectionFindsThePointAcrossTheSeam) {
+    const auto cyl = makeCylinder(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, kTol);
+    const Vec3 p(std::cos(-0.1), std::sin(-0.1), 1.0);
+    const auto pr = frontal_surface::projectNear(*cyl, p, Vec2(0.01, 0.5), kTol);
+    EXPECT_LT(pr.distance, 1e-9);
+    EXPECT_NEAR(pr.uv.x(), -0.1 / (2 * kPi), 1e-9);  // unwrapped next to the start
+    EXPECT_NEAR(pr.uv.y(), 0.5, 1e-9);
 }
 
 // Strict floors: for the real frontal mesher only (skipped with the test stand-in).
