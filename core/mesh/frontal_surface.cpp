@@ -78,6 +78,7 @@ struct Piece {
     std::vector<std::vector<int>> cracks;  // domain points along each crack
     std::vector<std::string> crackName;
     double radialLimit = -1.0;  // two polar pieces: the pole's distance to the split line
+    int poleNode = -1;          // a disk's centre, a fixed node unless a hole encloses it
 };
 
 // The metric of a chart: J^T M3 J with J = [S_x S_y], M3 the size field's at S.
@@ -117,7 +118,18 @@ public:
             buildNatural();
         else
             buildTrimmed();
-        for (Piece& piece : pieces) checkPiece(piece);
+        for (Piece& piece : pieces) {
+            checkPiece(piece);
+            if (piece.poleNode < 0) continue;
+            const Vec2 centre = Vec2::Zero();
+            bool inHole = false;
+            for (std::size_t h = 1; h < piece.loops.size(); ++h)
+                inHole = inHole || winding(piece.domain.points, piece.loops[h], centre) != 0;
+            if (!inHole) {
+                piece.domain.points.push_back(centre);
+                piece.nodeOf.push_back(piece.poleNode);
+            }
+        }
     }
 
     int newNode(const Vec2& uv) {
@@ -354,8 +366,7 @@ private:
                 names.push_back(endName);
             }
             addLoop(piece, pts, ids, names, "the surface's boundary");
-            piece.domain.points.push_back(chart.toChart(uvOfPolar(chart, 0.0, 0.0)));
-            piece.nodeOf.push_back(pole);
+            piece.poleNode = pole;  // added with the holes known: a hole may enclose it
         } else {
             // A sector: pole, the side at s = 1, the end line backwards, the side at s = 0.
             const int s0 = sideAtAlong(chart, false), s1 = sideAtAlong(chart, true);
@@ -425,7 +436,11 @@ private:
 
     // A closed loop of curves, each oriented from its ends, projected in loop order: one chain
     // per curve, each ending where the next starts (the corners are the earlier curve's nodes).
-    std::vector<Chain> loopChains(const std::vector<FrontalCurve>& curves, const std::string& what) {
+    // `windings` (when given) gets the whole periods the loop turns through in (u,v): none for
+    // a loop that closes there, one about a pole in its polar chart.
+    std::vector<Chain> loopChains(const std::vector<FrontalCurve>& curves, const std::string& what,
+                                  Vec2* windings = nullptr) {
+        if (windings) *windings = Vec2::Zero();
         const std::size_t n = curves.size();
         std::vector<bool> reversedCurve(n, false);
         const auto end = [&](std::size_t k, bool last) {
@@ -480,10 +495,12 @@ private:
                 previous = uv;
                 const bool loopEnd = k + 1 == n && i + 1 == ts.size();
                 if (loopEnd) {
-                    if ((uv - firstUv).cwiseAbs().maxCoeff() > 0.5)
-                        throw MeshingError(what + " winds around a closed direction of the surface (at curve " +
-                                           quoted(c.name) + ", point " + formatPoint(p) +
-                                           "): the frontal mesher needs loops that close in the chart");
+                    const Vec2 turns = (uv - firstUv).array().round();
+                    if (turns != Vec2::Zero()) {
+                        if (!windings) windingError(what, c.name, p);
+                        *windings = turns;
+                        windPoint = p;
+                    }
                     c.uv.push_back(firstUv);
                     c.nodes.push_back(firstNode);
                     continue;
@@ -495,6 +512,13 @@ private:
             chains.push_back(std::move(c));
         }
         return chains;
+    }
+
+    Vec3 windPoint = Vec3::Zero();
+
+    [[noreturn]] static void windingError(const std::string& what, const std::string& curve, const Vec3& p) {
+        throw MeshingError(what + " winds around a closed direction of the surface (at curve " + quoted(curve) +
+                           ", point " + formatPoint(p) + "): the frontal mesher needs loops that close in the chart");
     }
 
     // The chains shifted by whole periods so that their first point lies next to `reference`.
@@ -531,9 +555,16 @@ private:
         for (std::size_t h = 0; h < m_in.holes.size(); ++h) {
             if (m_in.holes[h].empty()) continue;
             const std::string what = "hole " + std::to_string(h + 1) + " (curve " + quoted(m_in.holes[h][0].name) + ")";
-            std::vector<Chain> chains = loopChains(m_in.holes[h], what);
+            Vec2 windings;
+            std::vector<Chain> chains = loopChains(m_in.holes[h], what, &windings);
             unwrapChains(chains, m_in.outer.empty() ? middle : m_outerCentre);
             Piece& piece = pieceOf(chains, what);
+            // Round a pole once along the collapsed side: closed in the polar chart.
+            const Chart& chart = piece.chart;
+            if (windings != Vec2::Zero() &&
+                !(chart.polar && chart.periodic && windings[1 - chart.alongAxis] == 0.0 &&
+                  std::abs(windings[chart.alongAxis]) == 1.0))
+                windingError(what, m_in.holes[h][0].name, windPoint);
             addChainLoop(piece, chains, what);
         }
         for (const FrontalCurve& c : m_in.cracks) {

@@ -92,7 +92,8 @@ struct FrontalSurfaceReport {
 // cracks lie strictly inside the domain, their tips single vertices. Curves without nodes get
 // them from metricCurveNodes on this surface alone. Boundary vertices are S at the curve nodes'
 // projections (within the tolerance of the curve points). Cost: the planar mesher's per chart
-// and pass, plus O(b^2 / sorting) for the crossing checks of the b boundary edges (a sweep in x).
+// and pass, plus the crossing checks of the b boundary and crack edges (a sweep in x: about
+// O(b log b) for loops of even edges, O(b^2) at worst).
 ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceReport* report = nullptr);
 
 // A surface that uses a curve, with its size field: the curve's nodes are spaced at unit length

@@ -344,6 +344,33 @@ TEST(FrontalSurface, CoonsPatchWithACollapsedSideIsASector) {
     EXPECT_EQ(c.boundaryEdges, 10 + 10 + 16);
 }
 
+TEST(FrontalSurface, SphereWithHolesBesideAndAroundAPole) {
+    const auto sphere = makeSphere(Vec3::Zero(), Vec3(0, 0, 1), 1.0, kTol);
+    const SizeField size = uniformSize(0.15);
+    // A circle of the sphere about the unit axis n at distance d from the centre.
+    const auto ring = [](const Vec3& n, double d, const Vec3& across) {
+        return makeArc(d * n, d * n + std::sqrt(1 - d * d) * across, d * n + std::sqrt(1 - d * d) * across, n, 360.0,
+                       kTol);
+    };
+    const auto beside = ring(Vec3(1, 0, -1).normalized(), 0.9, Vec3(0, 1, 0));
+    const auto aroundPole = ring(Vec3(0, 0, 1), 0.9, Vec3(1, 0, 0));
+    FrontalSurfaceInput in;
+    in.surface = sphere.get();
+    in.size = &size;
+    in.tolerance = kTol;
+    in.holes = {{withNodes("beside", beside.get(), *sphere, size)}, {withNodes("cap", aroundPole.get(), *sphere, size)}};
+    const ShellMesh mesh = meshFrontalSurface(in);
+    const Counts c = expectInvariants(mesh, *sphere);
+    EXPECT_EQ(c.euler, 0);  // a sphere less two disks
+    EXPECT_EQ(c.boundaryLoops, 2);
+    EXPECT_EQ(verticesNear(mesh, Vec3(0, 0, -1)), 1);  // the south pole is a vertex
+    EXPECT_EQ(verticesNear(mesh, Vec3(0, 0, 1)), 0);   // the north one is in the cap's hole
+    std::vector<Vec3> expected = nodePoints(in.holes[0][0]), b = nodePoints(in.holes[1][0]);
+    expected.insert(expected.end(), b.begin(), b.end());
+    EXPECT_EQ(unmatched(boundaryPoints(mesh), expected), 0);
+    EXPECT_EQ(boundaryPoints(mesh).size(), expected.size());
+}
+
 TEST(FrontalSurface, CurveOffTheSurfaceIsAnErrorNamingIt) {
     const auto plane = makePlane(Vec3::Zero(), Vec3(1, 0, 0), Vec3(0, 1, 0), kTol);
     const SizeField size = uniformSize(0.1);
