@@ -8,6 +8,7 @@
 
 #include "geometry/format.h"
 #include "geometry/stopwatch.h"
+#include "mesh/internal/frontal_surface_geometry.h"
 #include "mesh/quality.h"
 
 namespace shellforge {
@@ -67,40 +68,18 @@ RegionChart regionChart(const ShellMesh& shell, FH seed) {
 }
 
 // The surface metric of the size field in (u,v): J^T M J, with the curvature the size field asks
-// for (finite differences of the derivatives, steps relative to the parameter range).
+// for.
 class RegionMetric final : public MetricField2 {
 public:
     RegionMetric(const Surface& surface, const SizeField& size) : m_surface(surface), m_size(size) {}
     Metric2 at(const Vec2& uv) const override {
         Vec3 su, sv;
         m_surface.derivatives(uv.x(), uv.y(), su, sv);
-        const double k = m_size.spec().chord ? maxCurvature(uv, su, sv) : 0.0;
+        const double k = m_size.spec().chord ? frontal_surface::maxCurvature(m_surface, uv) : 0.0;
         return surfaceMetric(m_size.metric(m_surface.point(uv.x(), uv.y()), k), su, sv);
     }
 
 private:
-    double maxCurvature(const Vec2& uv, const Vec3& su, const Vec3& sv) const {
-        const double h = 1e-5;
-        const double u0 = std::clamp(uv.x() - h, 0.0, 1.0), u1 = std::clamp(uv.x() + h, 0.0, 1.0);
-        const double v0 = std::clamp(uv.y() - h, 0.0, 1.0), v1 = std::clamp(uv.y() + h, 0.0, 1.0);
-        Vec3 suA, svA, suB, svB, suC, svC, suD, svD;
-        m_surface.derivatives(u0, uv.y(), suA, svA);
-        m_surface.derivatives(u1, uv.y(), suB, svB);
-        m_surface.derivatives(uv.x(), v0, suC, svC);
-        m_surface.derivatives(uv.x(), v1, suD, svD);
-        const Vec3 suu = (suB - suA) / (u1 - u0), svv = (svD - svC) / (v1 - v0);
-        const Vec3 suv = 0.5 * ((svB - svA) / (u1 - u0) + (suD - suC) / (v1 - v0));
-        const Vec3 n = su.cross(sv);
-        const double area = n.norm();
-        if (!(area > 0.0)) return 0.0;
-        const Vec3 unit = n / area;
-        const double E = su.dot(su), F = su.dot(sv), G = sv.dot(sv);
-        const double L = suu.dot(unit), M = suv.dot(unit), N = svv.dot(unit);
-        const double det = E * G - F * F;
-        const double K = (L * N - M * M) / det, H = (E * N - 2 * F * M + G * L) / (2 * det);
-        return std::abs(H) + std::sqrt(std::max(0.0, H * H - K));
-    }
-
     const Surface& m_surface;
     const SizeField& m_size;
 };
