@@ -1,0 +1,237 @@
+// Frontal meshes in models: the examples evaluated (quality floors of the issue, conformity of a
+// curve shared by three plates), the remesh operation after an intersection, errors with the
+// model's paths, and EditableDocument's surface-by-surface evaluation telling the same truth as
+// evaluateModel.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "mesh/quality.h"
+#include "model/document.h"
+#include "model/editable_document.h"
+#include "model/model.h"
+#include "model/report.h"
+
+using namespace shellforge;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kExamples = fs::path(SHELLFORGE_SOURCE_DIR) / "resources/examples";
+
+Evaluation evaluateExample(const std::string& name) {
+    EvaluateOptions o;
+    o.fileName = (kExamples / name).string();
+    return evaluateModel(readModelFile(o.fileName), o);
+}
+
+std::string errorOf(const std::string& text) {
+    try {
+        evaluateModel(parseModel(text, "m.json"), EvaluateOptions{"m.json"});
+    } catch (const ModelError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+// Every vertex of the mesh within `distance` of the segment a-b, as points.
+std::vector<Vec3> verticesOnSegment(const ShellMesh& mesh, const Vec3& a, const Vec3& b, double distance) {
+    std::vector<Vec3> points;
+    for (auto v : mesh.mesh().vertices()) {
+        const Vec3 p = mesh.position(v);
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        if ((a + t * (b - a) - p).norm() < distance) points.push_back(p);
+    }
+    std::sort(points.begin(), points.end(), [](const Vec3& p, const Vec3& q) { return p.y() < q.y(); });
+    return points;
+}
+
+// Manifold, consistently oriented (every interior edge used once each way): what every frontal
+// mesh must be.
+void expectManifoldAndOriented(const ShellMesh& mesh) {
+    const TriMesh& m = mesh.mesh();
+    for (auto e : m.edges()) {
+        if (m.status(e).deleted()) continue;
+        EXPECT_FALSE(m.is_boundary(e) && m.is_boundary(m.halfedge_handle(e, 0)) && m.is_boundary(m.halfedge_handle(e, 1)));
+    }
+    for (auto v : m.vertices())
+        if (!m.status(v).deleted()) EXPECT_TRUE(m.is_manifold(v));
+    for (auto f : m.faces())
+        if (!m.status(f).deleted()) EXPECT_GT(mesh.faceArea(f), 0.0);
+}
+
+}  // namespace
+
+TEST(FrontalModel, DeckWithColumnHolesIsGradedAndGood) {
+    const Evaluation ev = evaluateExample("frontal_deck.json");
+    const EvaluatedSurface& deck = ev.surfaces.at(0);
+    ASSERT_TRUE(deck.frontal);
+    expectManifoldAndOriented(deck.mesh);
+    const QualityStats q = surfaceQuality(deck.mesh);
+    EXPECT_EQ(q.count, deck.frontal->elements);
+    EXPECT_GE(q.mean, 0.95);
+    EXPECT_GE(q.min, 0.6);
+    EXPECT_GE(deck.frontal->quality.edgesNearUnit, 0.9);
+    // Graded: the edges at the holes are about 0.15, those far from them about 0.8.
+    double nearHole = 0.0, far = 0.0;
+    int nNear = 0, nFar = 0;
+    for (auto e : deck.mesh.mesh().edges()) {
+        const auto h = deck.mesh.mesh().halfedge_handle(e, 0);
+        const Vec3 a = deck.mesh.position(deck.mesh.mesh().from_vertex_handle(h));
+        const Vec3 b = deck.mesh.position(deck.mesh.mesh().to_vertex_handle(h));
+        const Vec3 mid = 0.5 * (a + b);
+        const double toHole = std::min((mid - Vec3(5, 6, 0)).norm(), (mid - Vec3(15, 6, 0)).norm()) - 1.5;
+        if (toHole < 0.1) nearHole += (b - a).norm(), ++nNear;
+        if (toHole > 3.5 && std::abs(mid.y() - 10.0) > 2.5) far += (b - a).norm(), ++nFar;
+    }
+    ASSERT_GT(nNear, 0);
+    ASSERT_GT(nFar, 0);
+    EXPECT_NEAR(nearHole / nNear, 0.15, 0.05);
+    EXPECT_NEAR(far / nFar, 0.8, 0.2);
+    // The holes' boundary nodes lie on the circles.
+    for (auto v : deck.mesh.mesh().vertices()) {
+        const Vec3 p = deck.mesh.position(v);
+        for (const Vec3 c : {Vec3(5, 6, 0), Vec3(15, 6, 0)}) EXPECT_GE((p - c).norm(), 1.5 - 1e-9);
+    }
+}
+
+TEST(FrontalModel, ShapesMeetTheQualityFloors) {
+    const Evaluation ev = evaluateExample("frontal_shapes.json");
+    ASSERT_EQ(ev.surfaces.size(), 4u);
+    for (const auto& s : ev.surfaces) {
+        SCOPED_TRACE(s.name);
+        ASSERT_TRUE(s.frontal);
+        expectManifoldAndOriented(s.mesh);
+        const QualityStats q = surfaceQuality(s.mesh);
+        EXPECT_GE(q.mean, 0.95);
+        EXPECT_GE(q.min, s.name == "buoy" ? 0.55 : 0.6);
+        EXPECT_GE(s.frontal->quality.edgesNearUnit, 0.9);
+        // Every vertex on its exact surface.
+        for (auto v : s.mesh.mesh().vertices()) {
+            const Vec2 uv = s.mesh.uv(v);
+            EXPECT_LT((s.surface->point(uv.x(), uv.y()) - s.mesh.position(v)).norm(), 1e-9);
+        }
+    }
+}
+
+TEST(FrontalModel, ThreePlatesShareTheJunctionsNodes) {
+    const Evaluation ev = evaluateExample("branch_plates.json");
+    ASSERT_EQ(ev.surfaces.size(), 3u);
+    // The finest plate (size 0.1) decides: the 2 m junction gets 20 segments on all three.
+    std::vector<std::vector<Vec3>> on;
+    for (const auto& s : ev.surfaces) on.push_back(verticesOnSegment(s.mesh, Vec3(0, 0, 0), Vec3(0, 2, 0), 1e-9));
+    ASSERT_EQ(on[0].size(), 21u);
+    for (std::size_t k = 1; k < 3; ++k) {
+        ASSERT_EQ(on[k].size(), on[0].size());
+        for (std::size_t i = 0; i < on[0].size(); ++i) EXPECT_LT((on[k][i] - on[0][i]).norm(), 1e-12);
+    }
+    // One conforming mesh: the export writes the junction's nodes once.
+    const IndexedMesh flat = flattenSurfaces(ev, {}, 1e-9);
+    std::size_t faces = 0, vertices = 0;
+    for (const auto& s : ev.surfaces) faces += s.mesh.faceCount(), vertices += s.mesh.vertexCount();
+    EXPECT_EQ(flat.triangles.size(), faces);
+    EXPECT_EQ(flat.points.size(), vertices - 2 * 21);
+}
+
+TEST(FrontalModel, EditableDocumentGivesTheSameMeshes) {
+    for (const char* name : {"branch_plates.json", "frontal_deck.json"}) {
+        SCOPED_TRACE(name);
+        const Evaluation whole = evaluateExample(name);
+        EvaluateOptions o;
+        o.fileName = (kExamples / name).string();
+        EditableDocument doc(readModelFile(o.fileName), o);
+        ASSERT_TRUE(doc.evaluate()) << doc.error();
+        ASSERT_EQ(doc.evaluation()->surfaces.size(), whole.surfaces.size());
+        for (std::size_t i = 0; i < whole.surfaces.size(); ++i) {
+            EXPECT_EQ(doc.evaluation()->surfaces[i].mesh.faceCount(), whole.surfaces[i].mesh.faceCount());
+            EXPECT_EQ(doc.evaluation()->surfaces[i].mesh.vertexCount(), whole.surfaces[i].mesh.vertexCount());
+        }
+    }
+}
+
+TEST(FrontalModel, RemeshGradesTheRegionAroundAColumnHole) {
+    // A structured deck cut by a column; its outer region meshed again, graded towards the hole.
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "deck": {"type": "plane", "origin": [0, 0, 0], "u": [10, 0, 0], "v": [0, 10, 0], "segments": [20, 20]},
+        "column": {"type": "cylinder", "center": [5, 5, -2], "axis": [0, 0, 1], "radius": 1.3, "height": 4,
+                   "segments": [48, 8]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["deck", "column"]},
+        {"op": "set_attributes", "surface": "deck", "near": [0.2, 0.2, 0], "attributes": {"thickness": 0.02}},
+        {"op": "remesh", "surface": "deck", "near": [0.2, 0.2, 0],
+         "size": {"default": 0.5, "attractors": [{"point": [5, 5, 0], "size": 0.08, "radius": 1.4}], "growth": 1.2}}]})";
+    const Model model = parseModel(text, "m.json");
+    Model before = model;
+    before.operations.pop_back();
+    const Evaluation a = evaluateModel(before, EvaluateOptions{"m.json"});
+    const Evaluation b = evaluateModel(model, EvaluateOptions{"m.json"});
+    const ShellMesh& deckA = a.findSurface("deck")->mesh;
+    const ShellMesh& deckB = b.findSurface("deck")->mesh;
+    ASSERT_TRUE(b.operations.back().remesh);
+    const RegionRemeshResult& r = *b.operations.back().remesh;
+    EXPECT_GT(r.facesAdded, 0u);
+    EXPECT_GE(r.quality.alpha.mean, 0.9);
+    EXPECT_GE(r.quality.alpha.min, 0.5);
+    // Same regions, attributes kept; the hole's disk untouched.
+    ASSERT_EQ(deckB.regions().size(), deckA.regions().size());
+    const FaceCounts ca = faceCounts(deckA), cb = faceCounts(deckB);
+    const auto outer = std::size_t(deckA.faceRegion(deckA.nearestFace(Vec3(0.2, 0.2, 0))));
+    EXPECT_EQ(deckB.regions()[outer].attributes.thickness, 0.02);
+    for (std::size_t i = 0; i < ca.regionFaces.size(); ++i) {
+        if (i == outer) continue;
+        EXPECT_EQ(cb.regionFaces[i], ca.regionFaces[i]);
+    }
+    EXPECT_NEAR(cb.regionArea[outer], ca.regionArea[outer], 1e-9 * ca.regionArea[outer]);
+    // Every node on the trimming curve and the deck's border is kept.
+    std::set<std::pair<long, long>> boundaryA, boundaryB;
+    auto collect = [](const ShellMesh& m, std::set<std::pair<long, long>>& out) {
+        for (auto e : m.mesh().edges()) {
+            if (m.mesh().status(e).deleted() || m.edgeFlags(e) == 0) continue;
+            const auto h = m.mesh().halfedge_handle(e, 0);
+            const Vec3 p = m.position(m.mesh().from_vertex_handle(h));
+            out.insert({std::lround(p.x() * 1e9), std::lround(p.y() * 1e9)});
+        }
+    };
+    collect(deckA, boundaryA);
+    collect(deckB, boundaryB);
+    EXPECT_EQ(boundaryA, boundaryB);
+    // Graded: small edges at the hole.
+    double shortest = 1e9;
+    for (auto e : deckB.mesh().edges()) {
+        if (deckB.mesh().status(e).deleted()) continue;
+        shortest = std::min(shortest, deckB.mesh().calc_edge_length(e));
+    }
+    EXPECT_LT(shortest, 0.15);
+    expectManifoldAndOriented(deckB);
+    // The report names it.
+    EXPECT_NE(reportJson(model, b, {}, 0.0).find("\"faces_added\""), std::string::npos);
+}
+
+TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {
+    // A hole curve that is not on the plane.
+    const std::string off = errorOf(R"({"shellforge": 1,
+      "curves": {"hole": {"type": "arc", "center": [1,1,0.5], "start": [1.4,1,0.5], "end": [1.4,1,0.5],
+                          "normal": [0,0,1], "sweep_deg": 360, "segments": 16}},
+      "surfaces": {"deck": {"type": "plane", "origin": [0,0,0], "u": [2,0,0], "v": [0,2,0],
+                            "mesh": {"type": "frontal", "size": 0.1}, "trim": {"holes": [["hole"]]}}}})");
+    EXPECT_NE(off.find("m.json: "), std::string::npos) << off;
+    EXPECT_NE(off.find("\"hole\""), std::string::npos) << off;
+    // A metric far too fine for the limit: a message, not a machine out of memory.
+    const std::string fine = [] {
+        try {
+            EvaluateOptions o{"m.json"};
+            o.maxFaces = 1000;
+            evaluateModel(parseModel(R"({"shellforge": 1, "surfaces": {"deck": {"type": "plane", "origin": [0,0,0],
+                "u": [2,0,0], "v": [0,2,0], "mesh": {"type": "frontal", "size": 0.001}}}})", "m.json"), o);
+        } catch (const ModelError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    }();
+    EXPECT_NE(fine.find("m.json: surfaces.deck: "), std::string::npos) << fine;
+}
