@@ -45,6 +45,7 @@ shellforge_core_part(shellforge_mesh
   mesh/mesh_checkpoint.cpp
   mesh/quality.cpp
   mesh/metric.cpp
+  mesh/size_field.cpp
   mesh/constrained_triangulation.cpp
   mesh/facet_shell.cpp
   mesh/facet_repair.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 
@@ -33,6 +34,11 @@ Eigen::Matrix<double, N, N> intersect(const Eigen::Matrix<double, N, N>& a, cons
     using Matrix = Eigen::Matrix<double, N, N>;
     Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> solver(b, a);
     if (solver.info() != Eigen::Success) return a.trace() >= b.trace() ? a : b;
+    // One unit ball inside the other: that metric, exactly (not rebuilt from the reduction with
+    // its rounding), so intersecting with a metric that asks for nothing smaller is a no-op.
+    const double roundoff = 16.0 * std::numeric_limits<double>::epsilon();
+    if (solver.eigenvalues().maxCoeff() <= 1.0 + roundoff) return a;
+    if (solver.eigenvalues().minCoeff() >= 1.0 - roundoff) return b;
     const Matrix inverse = solver.eigenvectors().inverse();
     Eigen::Matrix<double, N, 1> lambda = solver.eigenvalues().cwiseMax(1.0);
     Matrix out = inverse.transpose() * lambda.asDiagonal() * inverse;

@@ -20,3 +20,5 @@ shellforge_core_test(test_analysis shellforge_core test_analysis.cpp)
 shellforge_core_test(test_facet_readers shellforge_io test_facet_readers.cpp)
 shellforge_core_test(test_facet_repair shellforge_mesh test_facet_repair.cpp test_triangle_intersection.cpp)
 shellforge_core_test(test_mesh_boolean shellforge_ops test_mesh_boolean.cpp)
+# The frontal mesher's size field and the metric algebra under it.
+shellforge_core_test(test_size_field shellforge_mesh test_size_field.cpp)
