@@ -1,6 +1,7 @@
 #include "mesh/size_field.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -134,15 +135,22 @@ double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
     return (a + s * ab - p).norm();
 }
 
-// A polyline of the curve fine enough that the closest point on the curve lies on a segment
-// whose distance is within the largest sagitta of the polyline's distance, plus the segments'
-// R-tree when there are many.
+// One piece of a curve's polyline: the parameter range, the chord, the curve's one-sided
+// derivatives at its ends, and a bound on how far the curve strays from the chord.
+struct Piece {
+    double t0 = 0.0, t1 = 0.0;
+    Vec3 a, b;
+    Vec3 derivativeA, derivativeB;
+    double sagitta = 0.0;
+};
+
+// A polyline of the curve fine enough that the closest point of the curve lies on a piece whose
+// chord is within the piece's sagitta of the distance, plus the chords' R-tree when there are
+// many.
 struct CurvePolyline {
     const Curve* curve = nullptr;
-    std::vector<double> t;      // sample parameters, increasing, t.front() == 0, t.back() == 1
-    std::vector<Vec3> points;   // curve(t[i])
-    double maxSagitta = 0.0;    // a bound on how far the curve strays from its segments
-    double scale = 0.0;         // the polyline's bounding-box diagonal (a length of the input)
+    std::vector<Piece> pieces;  // in order along the curve, from t = 0 to t = 1
+    double maxSagitta = 0.0;
     Box3 box;                   // the samples' bounding box
     bgi::rtree<SegmentEntry, bgi::rstar<16>> tree;  // empty when the polyline is short
 
@@ -151,100 +159,93 @@ struct CurvePolyline {
         for (double b : c.breakPoints())
             if (b > spans.back() && b < 1.0) spans.push_back(b);
         spans.push_back(1.0);
+        const auto at = [&](std::size_t s, int k) {
+            return k == kInitialPiecesPerSpan ? spans[s + 1]
+                                              : spans[s] + (spans[s + 1] - spans[s]) * k / kInitialPiecesPerSpan;
+        };
         // The curve's size, for the degenerate-piece cut-off.
         Vec3 lo = c.point(0.0), hi = lo;
         for (std::size_t s = 0; s + 1 < spans.size(); ++s)
             for (int k = 0; k <= kInitialPiecesPerSpan; ++k) {
-                const Vec3 q = c.point(spans[s] + (spans[s + 1] - spans[s]) * k / kInitialPiecesPerSpan);
+                const Vec3 q = c.point(at(s, k));
                 lo = lo.cwiseMin(q);
                 hi = hi.cwiseMax(q);
             }
-        const double extent = (hi - lo).norm();
         // Pieces shorter than this are not split further (the curve's scale, not a bare number).
-        const double shortest = extent * 1e-9;
+        const double shortest = (hi - lo).norm() * 1e-9;
 
-        t.push_back(0.0);
-        points.push_back(c.point(0.0));
         for (std::size_t s = 0; s + 1 < spans.size(); ++s)
-            for (int k = 0; k < kInitialPiecesPerSpan; ++k) {
-                const double a = spans[s] + (spans[s + 1] - spans[s]) * k / kInitialPiecesPerSpan;
-                const double b = k + 1 == kInitialPiecesPerSpan
-                                     ? spans[s + 1]
-                                     : spans[s] + (spans[s + 1] - spans[s]) * (k + 1) / kInitialPiecesPerSpan;
-                refine(a, points.back(), b, c.point(b), shortest, 0);
-            }
+            for (int k = 0; k < kInitialPiecesPerSpan; ++k)
+                refine(at(s, k), c.point(at(s, k)), at(s, k + 1), c.point(at(s, k + 1)), shortest, 0);
 
-        box.min = box.max = points.front();
-        for (const Vec3& q : points) {
-            box.min = box.min.cwiseMin(q);
-            box.max = box.max.cwiseMax(q);
+        box.min = box.max = pieces.front().a;
+        for (const Piece& piece : pieces) {
+            box.min = box.min.cwiseMin(piece.b);
+            box.max = box.max.cwiseMax(piece.b);
+            maxSagitta = std::max(maxSagitta, piece.sagitta);
         }
-        scale = (box.max - box.min).norm();
-        if (segmentCount() >= kTreeThreshold) {
+        if (pieces.size() >= kTreeThreshold) {
             std::vector<SegmentEntry> entries;
-            entries.reserve(segmentCount());
-            for (std::size_t i = 0; i < segmentCount(); ++i)
-                entries.emplace_back(BgSegment(toBg(points[i]), toBg(points[i + 1])), static_cast<int>(i));
+            entries.reserve(pieces.size());
+            for (std::size_t i = 0; i < pieces.size(); ++i)
+                entries.emplace_back(BgSegment(toBg(pieces[i].a), toBg(pieces[i].b)), static_cast<int>(i));
             tree = decltype(tree)(entries);  // packed (STR) construction
         }
     }
 
-    std::size_t segmentCount() const { return points.size() - 1; }
-
-    // Appends the samples of (a, b], splitting where the curve strays from the chord.
-    void refine(double a, const Vec3& pa, double b, const Vec3& pb, double shortest, int depth) {
-        const double m = 0.5 * (a + b);
+    // Appends the pieces of [t0, t1], splitting where the curve strays from the chord.
+    void refine(double t0, const Vec3& a, double t1, const Vec3& b, double shortest, int depth) {
+        const double m = 0.5 * (t0 + t1);
         const Vec3 pm = curve->point(m);
-        const Vec3 pq1 = curve->point(0.5 * (a + m)), pq3 = curve->point(0.5 * (m + b));
-        const double chord = (pb - pa).norm();
-        const double dev = std::max({distanceToSegment(pm, pa, pb), distanceToSegment(pq1, pa, pb),
-                                     distanceToSegment(pq3, pa, pb)});
+        const Vec3 pq1 = curve->point(0.5 * (t0 + m)), pq3 = curve->point(0.5 * (m + t1));
+        const double chord = (b - a).norm();
+        const double dev =
+            std::max({distanceToSegment(pm, a, b), distanceToSegment(pq1, a, b), distanceToSegment(pq3, a, b)});
         // A loop closing on itself has a zero chord: split it by the midpoint's offset instead.
-        const double reach = std::max(chord, std::max((pm - pa).norm(), (pm - pb).norm()));
+        const double reach = std::max({chord, (pm - a).norm(), (pm - b).norm()});
         const bool split = reach > shortest && dev > kMaxRelativeSagitta * reach && depth < 40 &&
-                           static_cast<int>(points.size()) < kMaxSamples;
-        if (!split) {
-            // The sampled deviation underestimates the true one a little; twice it is a safe bound.
-            maxSagitta = std::max(maxSagitta, 2.0 * dev);
-            t.push_back(b);
-            points.push_back(pb);
+                           static_cast<int>(pieces.size()) < kMaxSamples;
+        if (split) {
+            refine(t0, a, m, pm, shortest, depth + 1);
+            refine(m, pm, t1, b, shortest, depth + 1);
             return;
         }
-        refine(a, pa, m, pm, shortest, depth + 1);
-        refine(m, pm, b, pb, shortest, depth + 1);
+        // One-sided derivatives just inside the piece (its ends may be corners). The sampled
+        // deviation underestimates the true one a little; twice it is a safe bound.
+        const double inset = (t1 - t0) * 1e-9;
+        pieces.push_back({t0, t1, a, b, curve->derivative(t0 + inset), curve->derivative(t1 - inset), 2.0 * dev});
     }
 
     struct Closest {
         double distance = std::numeric_limits<double>::infinity();
         double t = 0.0;
-        int segment = 0;
+        int piece = 0;
     };
 
-    // The closest point to p on the curve within the parameter range of segment i: its ends,
-    // and when the squared distance has a minimum inside (g = (C - p).C' goes from - to +), a
-    // safeguarded Newton solve of g(t) = 0 there.
-    void closestOnSegment(const Vec3& p, int i, Closest& best) const {
-        double lo = t[i], hi = t[i + 1];
-        const double dLo = (points[i] - p).norm(), dHi = (points[i + 1] - p).norm();
+    // The closest point to p on the curve within piece i: its ends, and when the squared
+    // distance has a minimum inside (g = (C - p).C' goes from - to +), a safeguarded Newton
+    // solve of g(t) = 0 there.
+    void closestOnPiece(const Vec3& p, int i, Closest& best) const {
+        const Piece& piece = pieces[i];
+        double lo = piece.t0, hi = piece.t1;
+        const double dLo = (piece.a - p).norm(), dHi = (piece.b - p).norm();
         if (dLo < best.distance) best = {dLo, lo, i};
         if (dHi < best.distance) best = {dHi, hi, i};
-        // One-sided derivatives, taken just inside the piece (its ends may be corners).
-        const double inset = (hi - lo) * 1e-9;
-        Vec3 d1Lo = curve->derivative(lo + inset), d1Hi = curve->derivative(hi - inset);
-        double gLo = (points[i] - p).dot(d1Lo), gHi = (points[i + 1] - p).dot(d1Hi);
+        const double gLo = (piece.a - p).dot(piece.derivativeA), gHi = (piece.b - p).dot(piece.derivativeB);
         if (!(gLo < 0.0 && gHi > 0.0)) return;
 
         // Newton on g with g' = |C'|^2 + (C - p).C'', C'' from the derivatives at the last two
-        // iterates; a step leaving the bracket [lo, hi] (or too slow to shrink it) bisects.
+        // iterates. Safeguard as in rtsafe: a step leaving the bracket [lo, hi], or one not
+        // shrinking to half the step before, becomes a bisection.
         double tPrev = lo;
-        Vec3 d1Prev = d1Lo;
+        Vec3 d1Prev = piece.derivativeA;
         // Start at the projection onto the chord.
-        const Vec3 ab = points[i + 1] - points[i];
+        const Vec3 ab = piece.b - piece.a;
         const double ab2 = ab.squaredNorm();
-        double tk = ab2 > 0.0 ? lo + std::clamp((p - points[i]).dot(ab) / ab2, 0.0, 1.0) * (hi - lo) : lo;
+        double tk = ab2 > 0.0 ? lo + std::clamp((p - piece.a).dot(ab) / ab2, 0.0, 1.0) * (hi - lo) : lo;
         if (!(tk > lo && tk < hi)) tk = 0.5 * (lo + hi);
-        const double tEps = std::numeric_limits<double>::epsilon() * 4.0;
-        double width = hi - lo;
+        const double tEps = 4.0 * std::numeric_limits<double>::epsilon();  // t in [0,1]
+        double step = hi - lo;
         for (int iter = 0; iter < 100; ++iter) {
             const Vec3 c = curve->point(tk), d1 = curve->derivative(tk);
             const double dist = (c - p).norm();
@@ -252,69 +253,81 @@ struct CurvePolyline {
             const double g = (c - p).dot(d1);
             if (g == 0.0) break;
             if (g < 0.0) lo = tk; else hi = tk;
-            if (hi - lo <= tEps * std::max(1.0, std::abs(tk))) break;
             double slope = d1.squaredNorm();
-            if (tk != tPrev) slope += (c - p).dot((d1 - d1Prev) / (tk - tPrev));
-            double next = slope > 0.0 ? tk - g / slope : 0.5 * (lo + hi);
-            // Bisect when Newton leaves the bracket or the bracket did not halve in two steps.
-            if (!(next > lo && next < hi) || (iter % 2 == 1 && hi - lo > 0.5 * width)) next = 0.5 * (lo + hi);
-            if (iter % 2 == 1) width = hi - lo;
-            if (std::abs(next - tk) <= tEps * std::max(1.0, std::abs(tk))) break;
+            if (tk != tPrev) slope += (c - p).dot(d1 - d1Prev) / (tk - tPrev);
+            const double newton = g / slope;
+            if (slope > 0.0 && std::abs(newton) <= tEps) break;  // at the root to rounding
+            double next = tk - newton;
+            if (!(slope > 0.0) || !(next > lo && next < hi) || std::abs(2.0 * g) > std::abs(step * slope))
+                next = 0.5 * (lo + hi);
+            step = next - tk;
+            if (std::abs(step) <= tEps || hi - lo <= tEps) break;
             tPrev = tk;
             d1Prev = d1;
             tk = next;
         }
     }
 
-    // Distance from p to the curve and the parameter of the closest point. `cutoff` >= 0: the
-    // caller needs nothing farther than that, and may get an infinite distance beyond it.
+    // Distance from p to the curve and the closest point's parameter. With `cutoff` >= 0 the
+    // caller needs nothing farther than that, and gets an infinite distance beyond it.
+    // A piece j can hold a point closer than the best found only if its chord is within
+    // best + sagitta_j: the nearest chord is searched first, then those.
     Closest closest(const Vec3& p, double cutoff) const {
         Closest best;
         // Distance to the bounding box, less the sagitta: a lower bound of the distance.
         const Vec3 outside = (box.min - p).cwiseMax(p - box.max).cwiseMax(0.0);
         if (cutoff >= 0.0 && outside.norm() - maxSagitta > cutoff) return best;
+        const auto chordDistance = [&](int i) { return distanceToSegment(p, pieces[i].a, pieces[i].b); };
 
         if (tree.empty()) {
-            // Short polyline: every segment near enough (distance to it within the sagitta bound
-            // of the nearest) is searched.
-            std::vector<double> segDist(segmentCount());
-            double nearest = std::numeric_limits<double>::infinity();
-            for (std::size_t i = 0; i < segmentCount(); ++i) {
-                segDist[i] = distanceToSegment(p, points[i], points[i + 1]);
-                nearest = std::min(nearest, segDist[i]);
+            std::array<double, kTreeThreshold> distance;
+            int nearest = 0;
+            for (std::size_t i = 0; i < pieces.size(); ++i) {
+                distance[i] = chordDistance(static_cast<int>(i));
+                if (distance[i] < distance[nearest]) nearest = static_cast<int>(i);
             }
-            if (cutoff >= 0.0 && nearest - maxSagitta > cutoff) return best;
-            const double reach = nearest + 2.0 * maxSagitta;
-            for (std::size_t i = 0; i < segmentCount(); ++i)
-                if (segDist[i] <= reach) closestOnSegment(p, static_cast<int>(i), best);
+            if (cutoff >= 0.0 && distance[nearest] - maxSagitta > cutoff) return best;
+            closestOnPiece(p, nearest, best);
+            for (std::size_t i = 0; i < pieces.size(); ++i)
+                if (static_cast<int>(i) != nearest && distance[i] - pieces[i].sagitta <= best.distance)
+                    closestOnPiece(p, static_cast<int>(i), best);
             return best;
         }
 
-        // The nearest segment gives an upper bound D of the distance (after the Newton solve);
-        // any closer curve point lies on a segment within D + sagitta.
-        const BgPoint q = toBg(p);
-        int nearestSegment = -1;
-        tree.query(bgi::nearest(q, 1), boost::make_function_output_iterator(
-                                           [&](const SegmentEntry& e) { nearestSegment = e.second; }));
-        const double nearest = distanceToSegment(p, points[nearestSegment], points[nearestSegment + 1]);
-        if (cutoff >= 0.0 && nearest - maxSagitta > cutoff) return best;
-        closestOnSegment(p, nearestSegment, best);
+        // The few nearest chords in increasing distance; rarely (a point near many pieces) more
+        // may qualify, and a box query finds them.
+        constexpr unsigned kNearest = 8;
+        std::array<std::pair<double, int>, kNearest> nearest;
+        unsigned found = 0;
+        tree.query(bgi::nearest(toBg(p), kNearest), boost::make_function_output_iterator([&](const SegmentEntry& e) {
+                       nearest[found++] = {chordDistance(e.second), e.second};
+                   }));
+        for (unsigned k = 1; k < found; ++k)  // insertion sort of <= 8
+            for (unsigned j = k; j > 0 && nearest[j] < nearest[j - 1]; --j) std::swap(nearest[j], nearest[j - 1]);
+        if (cutoff >= 0.0 && nearest[0].first - maxSagitta > cutoff) return best;
+        for (unsigned k = 0; k < found; ++k) {
+            const auto [distance, i] = nearest[k];
+            if (distance - maxSagitta > best.distance) return best;  // so is every farther chord
+            if (k == 0 || distance - pieces[i].sagitta <= best.distance) closestOnPiece(p, i, best);
+        }
+        if (found < kNearest) return best;
         const double reach = best.distance + maxSagitta;
         const BgBox around(toBg(p - Vec3::Constant(reach)), toBg(p + Vec3::Constant(reach)));
         tree.query(bgi::intersects(around), boost::make_function_output_iterator([&](const SegmentEntry& e) {
-                       if (e.second == nearestSegment) return;
-                       if (distanceToSegment(p, points[e.second], points[e.second + 1]) <= reach)
-                           closestOnSegment(p, e.second, best);
+                       const int i = e.second;
+                       for (unsigned k = 0; k < found; ++k)
+                           if (nearest[k].second == i) return;
+                       if (chordDistance(i) - pieces[i].sagitta <= best.distance) closestOnPiece(p, i, best);
                    }));
         return best;
     }
 
-    // Unit tangent at t, falling back on the segment's direction where the derivative vanishes.
-    Vec3 tangent(double tc, int segment) const {
+    // Unit tangent at t, falling back on the chord's direction where the derivative vanishes.
+    Vec3 tangent(double tc, int piece) const {
         const Vec3 d = curve->derivative(tc);
         if (d.squaredNorm() > 0.0 && d.allFinite()) return d.normalized();
-        const Vec3 s = points[segment + 1] - points[segment];
-        return s.squaredNorm() > 0.0 ? s.normalized() : Vec3(1, 0, 0);
+        const Vec3 chord = pieces[piece].b - pieces[piece].a;
+        return chord.squaredNorm() > 0.0 ? chord.normalized() : Vec3(1, 0, 0);
     }
 };
 
@@ -402,7 +415,7 @@ Metric3 SizeField::metric(const Vec3& p, double maxCurvature) const {
             continue;
         }
         const double hAlong = grownSize(*a.along, a.radius, s.growth, c.distance);
-        m = intersectMetrics(m, anisotropicMetric3(line.tangent(c.t, c.segment), hAlong, hAcross));
+        m = intersectMetrics(m, anisotropicMetric3(line.tangent(c.t, c.piece), hAlong, hAcross));
     }
 
     if (s.min || s.max)

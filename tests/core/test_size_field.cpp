@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -593,10 +593,11 @@ TEST(SizeField, MicroBenchmark) {
     for (int i = 0; i < 100000; ++i) samples.emplace_back(x(rng), yz(rng), yz(rng));
     const auto run = [&](const char* name, const SizeField& field) {
         double sink = 0.0;
-        const auto start = std::chrono::steady_clock::now();
+        // Processor time, not wall time: the machine is shared.
+        const std::clock_t start = std::clock();
         for (const Vec3& p : samples) sink += field.metric(p, 2.0)(0, 0);  // curvature size 0.2: intersected every time
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::printf("[ bench    ] %-28s %10.0f metric()/s (checksum %.6g)\n", name, samples.size() / seconds, sink);
+        const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+        std::printf("[ bench    ] %-28s %10.0f metric()/s of CPU time (checksum %.6g)\n", name, samples.size() / seconds, sink);
         EXPECT_TRUE(std::isfinite(sink));
     };
     run("no attractor", SizeField(plain, {}));
