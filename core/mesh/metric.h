@@ -27,7 +27,9 @@ Metric2 surfaceMetric(const Metric3& m, const Vec3& su, const Vec3& sv);
 
 // Metric intersection by simultaneous reduction: the largest metric whose unit ball lies in
 // both unit balls, so in every direction the smaller of the two sizes (up to the reduction's
-// approximation off the common eigenvectors) wins. Symmetric in its arguments.
+// approximation off the common eigenvectors) wins. Symmetric in its arguments. When one unit
+// ball holds the other (to rounding), the metric of the smaller is returned as it is, bit for
+// bit: intersecting with a metric that asks for no smaller size is a no-op.
 Metric2 intersectMetrics(const Metric2& a, const Metric2& b);
 Metric3 intersectMetrics(const Metric3& a, const Metric3& b);
 

@@ -70,20 +70,28 @@ class SizeField {
 public:
     // `attractorCurves[i]` is the curve of spec.curves[i] (not owned: must outlive the field).
     // Throws GeometryError when the spec breaks a bound noted above (the model reader checks
-    // them first, with the file and JSON path) or the counts differ.
+    // them first, with the file and JSON path) or the counts differ; the message names the
+    // field as the spec does, e.g. "size field: points[1].radius must be >= 0, got -1" or
+    // "curves[0] ('keel').along". Non-finite values break the bounds. Each curve attractor is
+    // sampled into a polyline here (pieces turning ~5 degrees at most; an R-tree of them when
+    // they are many): O(samples log samples).
     SizeField(SizeFieldSpec spec, std::vector<const Curve*> attractorCurves);
     ~SizeField();
     SizeField(SizeField&&) noexcept;
     SizeField& operator=(SizeField&&) noexcept;
 
     // The metric wanted at p on a surface whose largest absolute principal curvature there is
-    // `maxCurvature` (0 for a plane; ignored without a chord). Thread-safe (const, no caches).
+    // `maxCurvature` (0 for a plane; ignored without a chord; its sign does not matter; a
+    // non-finite value is ignored). The curvature size stops at the diameter 2 / |k| (a chord
+    // beyond half the radius). Thread-safe (const, no caches). Never throws.
     // O(attractors); a curve attractor's distance is found on a polyline of the curve refined by
-    // a few Newton steps on the curve itself, to a relative accuracy of about 1e-9.
+    // a few Newton steps on the curve itself, to a relative accuracy of about 1e-9 (O(log n) in
+    // the polyline's n pieces). Attractors too far to ask for less than the base's largest size
+    // are skipped, which changes nothing (intersecting with them returns the metric unchanged).
     Metric3 metric(const Vec3& p, double maxCurvature = 0.0) const;
     // The smallest size the field can ask for anywhere (the min clamp, else the smallest of the
     // default, zone and attractor sizes); the curvature size is not bounded below by this
-    // unless `min` is given.
+    // unless `min` is given. A `max` below all of those is the smallest size. O(1).
     double smallestSize() const;
     const SizeFieldSpec& spec() const;
 

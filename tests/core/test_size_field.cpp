@@ -285,7 +285,7 @@ TEST(SizeField, SkippingFarAttractorsGivesTheFullEvaluation) {
     SizeFieldSpec spec;
     spec.defaultSize = 1.0;
     spec.growth = 1.25;
-    spec.max = 0.9;
+    spec.max = 0.97;
     spec.anisotropic.push_back({Vec3(1, 2, 0), 0.1, 0.7, Box3{Vec3(-1, -1, -1), Vec3(1, 1, 1)}});
     spec.points.push_back({Vec3(0.5, 0, 0), 0.05, 0.2});
     spec.points.push_back({Vec3(-2, 1, 0), 0.2, 0.0});
@@ -417,8 +417,8 @@ TEST(SizeField, CurveAttractorOnAnArcMeasuresTheExactDistanceAndTangent) {
     spec.defaultSize = 1e6;
     spec.growth = 2.0;
     spec.curves.push_back({"arc", 0.2, 0.0, 0.1});
-    // A quarter (a short polyline, scanned) and 300 degrees (an R-tree of segments).
-    for (double sweepDeg : {90.0, 300.0}) {
+    // A quarter (a short polyline, scanned), 300 degrees and a full circle (an R-tree of chords).
+    for (double sweepDeg : {90.0, 300.0, 360.0}) {
         const double sweep = sweepDeg * kPi / 180;
         const auto arc = makeArc(center, center + Vec3(radius, 0, 0),
                                  center + radius * Vec3(std::cos(sweep), std::sin(sweep), 0), Vec3(0, 0, 1),
@@ -438,6 +438,69 @@ TEST(SizeField, CurveAttractorOnAnArcMeasuresTheExactDistanceAndTangent) {
         const Metric3 on = field.metric(center + radius * Vec3(std::cos(0.5), std::sin(0.5), 0));
         EXPECT_NEAR(sizeAlong(on, Vec3(-std::sin(0.5), std::cos(0.5), 0)), 0.1, 1e-12);
     }
+}
+
+// A wiggly spline (an R-tree of many pieces): the distance is the global minimum, no more than
+// the distance to any of 200000 dense samples and at most their spacing's sagitta below it.
+TEST(SizeField, CurveAttractorOnASplineFindsTheGlobalMinimum) {
+    std::vector<Vec3> knots;
+    for (int i = 0; i < 40; ++i) knots.emplace_back(i * 0.5, std::sin(i * 0.7), 0.3 * std::cos(i * 0.3));
+    const auto spline = makeSpline(knots, 1e-9);
+    SizeFieldSpec spec;
+    spec.defaultSize = 1e6;
+    spec.growth = 2.0;
+    spec.curves.push_back({"spline", 0.5, 0.0, std::nullopt});
+    const SizeField field(spec, {spline.get()});
+    std::vector<Vec3> dense;
+    for (int i = 0; i <= 200000; ++i) dense.push_back(spline->point(i / 200000.0));
+    double spacing = 0.0;
+    for (std::size_t i = 1; i < dense.size(); ++i) spacing = std::max(spacing, (dense[i] - dense[i - 1]).norm());
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> x(-3.0, 23.0), yz(-2.5, 2.5);
+    for (int i = 0; i < 300; ++i) {
+        const Vec3 p(x(rng), yz(rng), yz(rng));
+        double bruteForce = std::numeric_limits<double>::infinity();
+        for (const Vec3& q : dense) bruteForce = std::min(bruteForce, (q - p).squaredNorm());
+        bruteForce = std::sqrt(bruteForce);
+        const double distance = sizeAlong(field.metric(p), Vec3(1, 0, 0)) - 0.5;
+        EXPECT_LE(distance, bruteForce + 1e-12) << p.transpose();
+        EXPECT_GE(distance, bruteForce - spacing * spacing) << p.transpose();
+    }
+}
+
+// The cut-off of far curve attractors against the combination rule with the exact distance to
+// a line: equal to rounding near the line, the base exactly far from it.
+TEST(SizeField, SkippingFarCurveAttractorsGivesTheFullEvaluation) {
+    const Vec3 a(-1, 0.5, 0), b(3, 1.5, 1);
+    const auto line = makeLine(a, b, 1e-9);
+    SizeFieldSpec spec;
+    spec.defaultSize = 1.0;
+    spec.growth = 1.3;
+    spec.anisotropic.push_back({Vec3(0, 0, 1), 0.2, 0.8, Box3{Vec3(-1, -1, -1), Vec3(1, 1, 1)}});
+    spec.curves.push_back({"line", 0.05, 0.3, 0.15});
+    const SizeField field(spec, {line.get()});
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> coord(-5.0, 5.0);
+    int skipped = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const Vec3 p(coord(rng), coord(rng), coord(rng));
+        Metric3 expected = isotropicMetric3(spec.defaultSize);
+        const AnisotropicZone& z = spec.anisotropic[0];
+        if ((p.array() >= z.region->min.array()).all() && (p.array() <= z.region->max.array()).all())
+            expected = anisotropicMetric3(z.direction, z.size, z.across);
+        const Metric3 base = expected;
+        const double s = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        const double d = (a + s * (b - a) - p).norm();
+        const auto grown = [&](double h) { return d <= 0.3 ? h : h + 0.3 * (d - 0.3); };
+        expected = intersectMetrics(expected, anisotropicMetric3(b - a, grown(0.15), grown(0.05)));
+        const Metric3 m = field.metric(p);
+        EXPECT_LT(relativeDifference(m, expected), 1e-10) << p.transpose();
+        if (grown(0.05) >= 1.0) {
+            EXPECT_EQ(m, base) << p.transpose();
+            ++skipped;
+        }
+    }
+    EXPECT_GT(skipped, 500);  // the far case is exercised
 }
 
 TEST(SizeField, CurveAttractorOnAPolylineFindsTheNearestPiece) {
