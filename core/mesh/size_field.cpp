@@ -21,7 +21,7 @@ namespace {
 using BgPoint = bg::model::point<double, 3, bg::cs::cartesian>;
 using BgBox = bg::model::box<BgPoint>;
 using BgSegment = bg::model::segment<BgPoint>;
-using SegmentEntry = std::pair<BgSegment, int>;  // segment i joins samples i and i + 1
+using SegmentEntry = std::pair<BgSegment, int>;  // the chord of piece `second`
 
 BgPoint toBg(const Vec3& v) { return BgPoint(v.x(), v.y(), v.z()); }
 
@@ -112,7 +112,8 @@ double grownSize(double size, double radius, double growth, double d) {
 
 // The distance beyond which h(d) >= hCap: there the attractor cannot shrink a metric whose
 // sizes are all <= hCap, and intersecting with it would change nothing (mesh/metric.h returns
-// the first metric unchanged when the second contains it). Infinite-free: -1 when never.
+// the first metric unchanged when the second contains it). -1 when the attractor never asks
+// for less than hCap.
 double cutoffDistance(double size, double radius, double growth, double hCap) {
     if (size >= hCap) return -1.0;
     return radius + (hCap - size) / (growth - 1.0);
