@@ -46,6 +46,7 @@ shellforge_core_part(shellforge_mesh
   mesh/quality.cpp
   mesh/metric.cpp
   mesh/frontal_remesh.cpp
+  mesh/size_field.cpp
   mesh/constrained_triangulation.cpp
   mesh/facet_shell.cpp
   mesh/facet_repair.cpp

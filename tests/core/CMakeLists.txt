@@ -23,3 +23,5 @@ shellforge_core_test(test_mesh_boolean shellforge_ops test_mesh_boolean.cpp)
 shellforge_core_test(test_frontal_surface shellforge_mesh test_frontal_surface.cpp frontal_standins.cpp)
 # The frontal mesher in models (issue 11): examples, conformity, remesh, GUI-side evaluation.
 shellforge_core_test(test_frontal_model shellforge_core test_frontal_model.cpp)
+# The frontal mesher's size field and the metric algebra under it.
+shellforge_core_test(test_size_field shellforge_mesh test_size_field.cpp)

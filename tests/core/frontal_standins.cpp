@@ -18,26 +18,6 @@ namespace shellforge {
 extern const bool kStandInMesher;
 const bool kStandInMesher = true;
 
-// ---- SizeField: the default size, isotropic, clamped to [min, max] ----
-struct SizeField::Impl {
-    SizeFieldSpec spec;
-};
-SizeField::SizeField(SizeFieldSpec spec, std::vector<const Curve*>) : m_impl(std::make_unique<Impl>()) {
-    if (!(spec.defaultSize > 0.0)) throw GeometryError("size: default must be > 0");
-    m_impl->spec = std::move(spec);
-}
-SizeField::~SizeField() = default;
-SizeField::SizeField(SizeField&&) noexcept = default;
-SizeField& SizeField::operator=(SizeField&&) noexcept = default;
-Metric3 SizeField::metric(const Vec3&, double) const {
-    double h = m_impl->spec.defaultSize;
-    if (m_impl->spec.min) h = std::max(h, *m_impl->spec.min);
-    if (m_impl->spec.max) h = std::min(h, *m_impl->spec.max);
-    return isotropicMetric3(h);
-}
-double SizeField::smallestSize() const { return m_impl->spec.min.value_or(m_impl->spec.defaultSize); }
-const SizeFieldSpec& SizeField::spec() const { return m_impl->spec; }
-
 // ---- meshFrontal: interior grid points plus triangulateDomain ----
 FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metric, const FrontalOptions& options) {
     const auto& pts = domain.points;
