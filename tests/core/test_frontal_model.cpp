@@ -29,9 +29,15 @@ Evaluation evaluateExample(const std::string& name) {
     return evaluateModel(readModelFile(o.fileName), o);
 }
 
+EvaluateOptions options(const std::string& file) {
+    EvaluateOptions o;
+    o.fileName = file;
+    return o;
+}
+
 std::string errorOf(const std::string& text) {
     try {
-        evaluateModel(parseModel(text, "m.json"), EvaluateOptions{"m.json"});
+        evaluateModel(parseModel(text, "m.json"), options("m.json"));
     } catch (const ModelError& e) {
         return e.what();
     }
@@ -56,12 +62,14 @@ void expectManifoldAndOriented(const ShellMesh& mesh) {
     const TriMesh& m = mesh.mesh();
     for (auto e : m.edges()) {
         if (m.status(e).deleted()) continue;
-        EXPECT_FALSE(m.is_boundary(e) && m.is_boundary(m.halfedge_handle(e, 0)) && m.is_boundary(m.halfedge_handle(e, 1)));
+        EXPECT_FALSE(m.is_boundary(m.halfedge_handle(e, 0)) && m.is_boundary(m.halfedge_handle(e, 1)));
     }
-    for (auto v : m.vertices())
+    for (auto v : m.vertices()) {
         if (!m.status(v).deleted()) EXPECT_TRUE(m.is_manifold(v));
-    for (auto f : m.faces())
+    }
+    for (auto f : m.faces()) {
         if (!m.status(f).deleted()) EXPECT_GT(mesh.faceArea(f), 0.0);
+    }
 }
 
 }  // namespace
@@ -95,7 +103,7 @@ TEST(FrontalModel, DeckWithColumnHolesIsGradedAndGood) {
     // The holes' boundary nodes lie on the circles.
     for (auto v : deck.mesh.mesh().vertices()) {
         const Vec3 p = deck.mesh.position(v);
-        for (const Vec3 c : {Vec3(5, 6, 0), Vec3(15, 6, 0)}) EXPECT_GE((p - c).norm(), 1.5 - 1e-9);
+        for (const Vec3& c : {Vec3(5, 6, 0), Vec3(15, 6, 0)}) EXPECT_GE((p - c).norm(), 1.5 - 1e-9);
     }
 }
 
@@ -134,7 +142,7 @@ TEST(FrontalModel, ThreePlatesShareTheJunctionsNodes) {
     std::size_t faces = 0, vertices = 0;
     for (const auto& s : ev.surfaces) faces += s.mesh.faceCount(), vertices += s.mesh.vertexCount();
     EXPECT_EQ(flat.triangles.size(), faces);
-    EXPECT_EQ(flat.points.size(), vertices - 2 * 21);
+    EXPECT_EQ(flat.nodes.size(), vertices - 2 * 21);
 }
 
 TEST(FrontalModel, EditableDocumentGivesTheSameMeshes) {
@@ -168,8 +176,8 @@ TEST(FrontalModel, RemeshGradesTheRegionAroundAColumnHole) {
     const Model model = parseModel(text, "m.json");
     Model before = model;
     before.operations.pop_back();
-    const Evaluation a = evaluateModel(before, EvaluateOptions{"m.json"});
-    const Evaluation b = evaluateModel(model, EvaluateOptions{"m.json"});
+    const Evaluation a = evaluateModel(before, options("m.json"));
+    const Evaluation b = evaluateModel(model, options("m.json"));
     const ShellMesh& deckA = a.findSurface("deck")->mesh;
     const ShellMesh& deckB = b.findSurface("deck")->mesh;
     ASSERT_TRUE(b.operations.back().remesh);
@@ -224,7 +232,7 @@ TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {
     // A metric far too fine for the limit: a message, not a machine out of memory.
     const std::string fine = [] {
         try {
-            EvaluateOptions o{"m.json"};
+            EvaluateOptions o = options("m.json");
             o.maxFaces = 1000;
             evaluateModel(parseModel(R"({"shellforge": 1, "surfaces": {"deck": {"type": "plane", "origin": [0,0,0],
                 "u": [2,0,0], "v": [0,2,0], "mesh": {"type": "frontal", "size": 0.001}}}})", "m.json"), o);
