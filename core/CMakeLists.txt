@@ -46,6 +46,7 @@ shellforge_core_part(shellforge_mesh
   mesh/quality.cpp
   mesh/metric.cpp
   mesh/constrained_triangulation.cpp
+  mesh/frontal_mesher.cpp mesh/internal/frontal_triangulation.cpp mesh/internal/frontal_enhancement.cpp mesh/internal/frontal_background.cpp
   mesh/facet_shell.cpp
   mesh/facet_repair.cpp
   mesh/internal/point_weld.cpp

@@ -1,0 +1,238 @@
+#include "mesh/frontal_mesher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "geometry/format.h"
+#include "geometry/stopwatch.h"
+#include "mesh/constrained_triangulation.h"
+#include "mesh/internal/frontal_enhancement.h"
+#include "mesh/internal/frontal_triangulation.h"
+
+namespace shellforge {
+namespace {
+
+using frontal::MetricFrame;
+using frontal::SymMetric;
+using frontal::Triangulation;
+
+constexpr double kSqrt3 = 1.7320508075688772;
+// A triangle whose metric circumradius is below this many times the ideal 1/sqrt(3) is
+// accepted (Rebay: 1.5 keeps the front moving without leaving oversized triangles).
+constexpr double kAcceptedRatio = 1.5;
+// A new node nearer than this (metric length) to a vertex of its cavity is not inserted.
+constexpr double kMinDistance = 0.6;
+// The walk to a new node is local (about one triangle); far longer means something is wrong.
+constexpr int kWalkLimit = 4096;
+
+std::string formatPoint2(const Vec2& p) {
+    return "(" + formatNumber(p.x(), 10) + ", " + formatNumber(p.y(), 10) + ")";
+}
+
+SymMetric checkedMetric(const MetricField2& field, const Vec2& p) {
+    const Metric2 m = field.at(p);
+    const SymMetric s{m(0, 0), 0.5 * (m(0, 1) + m(1, 0)), m(1, 1)};
+    if (!std::isfinite(s.a) || !std::isfinite(s.b) || !std::isfinite(s.c) || !(s.a > 0.0) || !(s.determinant() > 0.0)) {
+        throw MeshingError("the metric at " + formatPoint2(p) + " is not finite and positive definite: [[" +
+                           formatNumber(m(0, 0), 6) + ", " + formatNumber(m(0, 1), 6) + "], [" +
+                           formatNumber(m(1, 0), 6) + ", " + formatNumber(m(1, 1), 6) + "]]");
+    }
+    return s;
+}
+
+SymMetric triangleMetric(const Triangulation& tr, int t) {
+    const SymMetric &m0 = tr.metric(tr.vertex(t, 0)), &m1 = tr.metric(tr.vertex(t, 1)), &m2 = tr.metric(tr.vertex(t, 2));
+    constexpr double kThird = 1.0 / 3.0;
+    return {kThird * (m0.a + m1.a + m2.a), kThird * (m0.b + m1.b + m2.b), kThird * (m0.c + m1.c + m2.c)};
+}
+
+// Metric circumradius over the ideal 1/sqrt(3) (1 for the unit equilateral triangle), in the
+// mean of the vertices' metrics: R = l0 l1 l2 / (4 area), area in the metric.
+double sizeRatio(const Triangulation& tr, int t) {
+    const Vec2 &p0 = tr.point(tr.vertex(t, 0)), &p1 = tr.point(tr.vertex(t, 1)), &p2 = tr.point(tr.vertex(t, 2));
+    const SymMetric m = triangleMetric(tr, t);
+    const Vec2 e0 = p2 - p1, e1 = p0 - p2, e2 = p1 - p0;
+    const double area2 = e2.x() * (-e1.y()) - e2.y() * (-e1.x());
+    const double denominator = 2.0 * std::sqrt(m.determinant()) * area2;
+    if (!(denominator > 0.0)) return 1e300;
+    const double product = std::sqrt(m.squaredLength(e0.x(), e0.y()) * m.squaredLength(e1.x(), e1.y()) *
+                                     m.squaredLength(e2.x(), e2.y()));
+    return kSqrt3 * product / denominator;
+}
+
+// The advancing front (Rebay): the active triangle most oversized is replaced by the node
+// that makes an equilateral unit triangle on its front edge.
+class Front {
+public:
+    Front(Triangulation& tr, const MetricField2& field, std::size_t maxNodes)
+        : m_tr(tr), m_field(field), m_maxNodes(maxNodes) {}
+
+    void run() {
+        m_accepted.assign(m_tr.slotCount(), 0);
+        for (int t = 0; t < m_tr.slotCount(); ++t) m_accepted[t] = sizeRatio(m_tr, t) < kAcceptedRatio;
+        for (int t = 0; t < m_tr.slotCount(); ++t) pushIfActive(t);
+        while (!m_heap.empty()) {
+            std::pop_heap(m_heap.begin(), m_heap.end());
+            const Entry e = m_heap.back();
+            m_heap.pop_back();
+            if (!m_tr.alive(e.triangle) || m_tr.generation(e.triangle) != e.generation || m_accepted[e.triangle]) continue;
+            advance(e.triangle);
+        }
+    }
+
+private:
+    struct Entry {
+        double ratio;
+        int triangle;
+        std::uint32_t generation;
+        bool operator<(const Entry& o) const { return ratio != o.ratio ? ratio < o.ratio : triangle > o.triangle; }
+    };
+
+    bool isFrontEdge(int t, int i) const {
+        if (m_tr.constrained(t, i)) return true;
+        const int n = m_tr.neighbour(t, i);
+        return n >= 0 && m_accepted[n];
+    }
+
+    void pushIfActive(int t) {
+        if (m_accepted[t]) return;
+        if (!isFrontEdge(t, 0) && !isFrontEdge(t, 1) && !isFrontEdge(t, 2)) return;
+        m_heap.push_back({sizeRatio(m_tr, t), t, m_tr.generation(t)});
+        std::push_heap(m_heap.begin(), m_heap.end());
+    }
+
+    void accept(int t) {
+        m_accepted[t] = 1;
+        for (int i = 0; i < 3; ++i) {
+            const int n = m_tr.neighbour(t, i);
+            if (n >= 0 && !m_tr.constrained(t, i)) pushIfActive(n);
+        }
+    }
+
+    // The new node on the front edge i of t: on the edge's perpendicular bisector in the
+    // edge's metric, at the height giving a triangle of circumradius max(ideal, half the
+    // edge), and no farther than the far side of t's circumcircle (so t is in the cavity).
+    Vec2 frontPoint(int t, int i) const {
+        const int a = m_tr.vertex(t, (i + 1) % 3), b = m_tr.vertex(t, (i + 2) % 3), c = m_tr.vertex(t, i);
+        const MetricFrame frame(frontal::mean(m_tr.metric(a), m_tr.metric(b)));
+        const Vec2 pa = m_tr.point(a);
+        const Vec2 ub = frame.toUnit(m_tr.point(b) - pa), uc = frame.toUnit(m_tr.point(c) - pa);
+        const double length = ub.norm(), half = 0.5 * length;
+        const Vec2 mid = 0.5 * ub, normal = Vec2(-ub.y(), ub.x()) / length;
+        // Circumcentre of (0, ub, uc).
+        const double d = 2.0 * (ub.x() * uc.y() - ub.y() * uc.x());
+        const double bb = ub.squaredNorm(), cc = uc.squaredNorm();
+        const Vec2 centre((uc.y() * bb - ub.y() * cc) / d, (ub.x() * cc - uc.x() * bb) / d);
+        const double q = (centre - mid).dot(normal), radius = centre.norm();
+        double rho = std::max(1.0 / kSqrt3, half);
+        if (q > 0.0) rho = std::min(rho, (half * half + q * q) / (2.0 * q));
+        double height = rho + std::sqrt(std::max(0.0, rho * rho - half * half));
+        height = std::min(height, 0.999 * (q + radius));
+        return pa + frame.fromUnit(mid + height * normal);
+    }
+
+    void advance(int t) {
+        int front = -1;
+        double shortest = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            if (!isFrontEdge(t, i)) continue;
+            const int a = m_tr.vertex(t, (i + 1) % 3), b = m_tr.vertex(t, (i + 2) % 3);
+            const Vec2 d = m_tr.point(b) - m_tr.point(a);
+            const double l = frontal::mean(m_tr.metric(a), m_tr.metric(b)).squaredLength(d.x(), d.y());
+            if (front < 0 || l < shortest) front = i, shortest = l;
+        }
+        const Vec2 p = frontPoint(t, front);
+        int containing = -1;
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) ||
+            m_tr.locate(t, p, containing, kWalkLimit) != Triangulation::Located::Inside) {
+            accept(t);
+            return;
+        }
+        const SymMetric m = checkedMetric(m_field, p);
+        if (static_cast<std::size_t>(m_tr.vertexCount()) + 1 > m_maxNodes) throwTooManyNodes();
+        const std::uint32_t generation = m_tr.generation(t);
+        if (m_tr.insert(p, m, containing, kMinDistance) != Triangulation::Inserted::Yes) {
+            accept(t);
+            return;
+        }
+        m_accepted.resize(m_tr.slotCount(), 0);
+        const std::vector<int>& fan = m_tr.newTriangles();
+        for (const int n : fan) m_accepted[n] = sizeRatio(m_tr, n) < kAcceptedRatio;
+        for (const int n : fan) {
+            pushIfActive(n);
+            const int outside = m_tr.neighbour(n, 2);
+            if (m_accepted[n] && outside >= 0 && !m_tr.constrained(n, 2)) pushIfActive(outside);
+        }
+        // t outside the cavity (its circumcircle in the new node's metric missed the node):
+        // accepted as it is, so the front cannot stall on it.
+        if (m_tr.alive(t) && m_tr.generation(t) == generation && !m_accepted[t]) accept(t);
+    }
+
+    [[noreturn]] void throwTooManyNodes() const {
+        // What the metric asks for: the nodes so far plus half a node per unit equilateral
+        // triangle's worth of metric area still to be meshed.
+        double area = 0.0;
+        for (int t = 0; t < m_tr.slotCount(); ++t) {
+            if (!m_tr.alive(t) || m_accepted[t]) continue;
+            const Vec2 &p0 = m_tr.point(m_tr.vertex(t, 0)), &p1 = m_tr.point(m_tr.vertex(t, 1)),
+                       &p2 = m_tr.point(m_tr.vertex(t, 2));
+            const Vec2 e1 = p1 - p0, e2 = p2 - p0;
+            area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x()) * std::sqrt(triangleMetric(m_tr, t).determinant());
+        }
+        const double wanted = m_tr.vertexCount() + area / (kSqrt3 / 4.0) / 2.0;
+        throw MeshingError("the metric asks for about " + formatNumber(wanted, 3) + " nodes, more than the limit of " +
+                           std::to_string(m_maxNodes) + " (FrontalOptions::maxNodes)");
+    }
+
+    Triangulation& m_tr;
+    const MetricField2& m_field;
+    std::size_t m_maxNodes;
+    std::vector<std::uint8_t> m_accepted;
+    std::vector<Entry> m_heap;
+};
+
+SymMetric metricThunk(const void* context, const Vec2& p) {
+    return checkedMetric(*static_cast<const MetricField2*>(context), p);
+}
+
+}  // namespace
+
+FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metric, const FrontalOptions& options) {
+    const auto start = SteadyClock::now();
+    const PlanarDomain planar{domain.points, domain.boundary, domain.constraints};
+    const std::vector<std::array<int, 3>> initial = triangulateDomain(planar);
+    if (domain.points.size() > options.maxNodes) {
+        throw MeshingError("the domain has " + std::to_string(domain.points.size()) +
+                           " boundary and constraint nodes, more than the limit of " + std::to_string(options.maxNodes) +
+                           " (FrontalOptions::maxNodes)");
+    }
+    std::vector<SymMetric> metrics;
+    metrics.reserve(domain.points.size());
+    for (const Vec2& p : domain.points) metrics.push_back(checkedMetric(metric, p));
+    std::vector<std::array<int, 2>> constrained = domain.boundary;
+    constrained.insert(constrained.end(), domain.constraints.begin(), domain.constraints.end());
+
+    Triangulation tr;
+    tr.build(domain.points, std::move(metrics), initial, std::move(constrained));
+    Front(tr, metric, options.maxNodes).run();
+    FrontalResult result;
+    result.times.front = secondsSince(start);
+
+    const auto enhancementStart = SteadyClock::now();
+    const int fixed = static_cast<int>(domain.points.size());
+    tr.buildVertexTriangles();
+    for (int cycle = 0; cycle < options.enhancementCycles; ++cycle) {
+        frontal::swapDiagonals(tr, 8);
+        frontal::smoothMetricLength(tr, fixed, metricThunk, &metric);
+        frontal::smoothQuality(tr, fixed, metricThunk, &metric);
+    }
+    if (options.enhancementCycles > 0) frontal::swapDiagonals(tr, 8);
+    result.triangles = tr.triangles();
+    result.points = tr.takePoints();
+    result.times.enhancement = secondsSince(enhancementStart);
+    return result;
+}
+
+}  // namespace shellforge

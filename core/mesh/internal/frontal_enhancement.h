@@ -1,0 +1,27 @@
+#pragma once
+// The enhancement stage of meshFrontal (Lee's metric surface meshing, mesh/frontal_mesher.h):
+// diagonal swaps raising the smaller alpha~ of the two triangles, metric-length smoothing and
+// quality smoothing of the free nodes. Each stage keeps every triangle strictly counter-clockwise
+// (exact orientation) and never moves a vertex below `fixedCount` nor flips a constrained edge.
+#include "mesh/internal/frontal_triangulation.h"
+
+namespace shellforge::frontal {
+
+// The metric at a chart point, checked (finite SPD) by the caller's function.
+using MetricAt = SymMetric (*)(const void* context, const Vec2& p);
+
+// Flips every unconstrained edge whose flip raises min alpha~ of its two triangles, pass after
+// pass until none does (at most `maxPasses`). Returns the number of flips. O(edges x passes).
+int swapDiagonals(Triangulation& mesh, int maxPasses);
+
+// Moves each free vertex to the metric-length-weighted centroid of its neighbours (the edges'
+// metric lengths balance there), when no triangle turns over and the worst alpha~ round it does
+// not drop far. Returns the number of moves. O(vertices).
+int smoothMetricLength(Triangulation& mesh, int fixedCount, MetricAt metricAt, const void* context);
+
+// Moves each free vertex toward the mean of the points that would make each surrounding
+// triangle equilateral in the metric, when the worst alpha~ round it rises and none turns over.
+// Returns the number of moves. O(vertices).
+int smoothQuality(Triangulation& mesh, int fixedCount, MetricAt metricAt, const void* context);
+
+}  // namespace shellforge::frontal

@@ -1,0 +1,291 @@
+#include "mesh/internal/frontal_triangulation.h"
+
+#include <stdexcept>
+
+#include "geometry/predicates.h"
+
+namespace shellforge::frontal {
+
+double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0, const SymMetric& m1,
+                   const SymMetric& m2) {
+    const double e01x = p1.x() - p0.x(), e01y = p1.y() - p0.y();
+    const double e12x = p2.x() - p1.x(), e12y = p2.y() - p1.y();
+    const double e20x = p0.x() - p2.x(), e20y = p0.y() - p2.y();
+    const double area2 = e01x * (-e20y) - e01y * (-e20x);
+    constexpr double kTwoSqrt3 = 3.4641016151377546;
+    double best = 1.0;
+    for (const SymMetric* m : {&m0, &m1, &m2}) {
+        const double sum = m->squaredLength(e01x, e01y) + m->squaredLength(e12x, e12y) + m->squaredLength(e20x, e20y);
+        if (!(sum > 0.0)) return 0.0;
+        best = std::min(best, kTwoSqrt3 * std::sqrt(std::max(0.0, m->determinant())) * area2 / sum);
+    }
+    return best;
+}
+
+void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metrics,
+                          const std::vector<std::array<int, 3>>& triangles,
+                          std::vector<std::array<int, 2>> constrainedEdges) {
+    m_points = std::move(points);
+    m_metrics = std::move(metrics);
+    const std::size_t n = triangles.size();
+    m_vertices.resize(3 * n);
+    m_neighbours.assign(3 * n, -1);
+    m_flags.assign(n, kAlive);
+    m_generation.assign(n, 0);
+    m_mark.assign(n, 0);
+    m_freeSlots.clear();
+    for (std::size_t t = 0; t < n; ++t)
+        for (int i = 0; i < 3; ++i) m_vertices[3 * t + i] = triangles[t][i];
+    for (auto& e : constrainedEdges)
+        if (e[0] > e[1]) std::swap(e[0], e[1]);
+    std::sort(constrainedEdges.begin(), constrainedEdges.end());
+
+    // Half-edges sorted by their undirected key pair up the neighbours.
+    struct HalfEdge {
+        int lo, hi, slot;
+        bool operator<(const HalfEdge& o) const { return lo != o.lo ? lo < o.lo : (hi != o.hi ? hi < o.hi : slot < o.slot); }
+    };
+    std::vector<HalfEdge> halfEdges;
+    halfEdges.reserve(3 * n);
+    for (std::size_t t = 0; t < n; ++t)
+        for (int i = 0; i < 3; ++i) {
+            const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+            halfEdges.push_back({std::min(a, b), std::max(a, b), static_cast<int>(3 * t + i)});
+        }
+    std::sort(halfEdges.begin(), halfEdges.end());
+    for (std::size_t k = 0; k < halfEdges.size(); ++k) {
+        const HalfEdge& h = halfEdges[k];
+        if (k + 1 < halfEdges.size() && halfEdges[k + 1].lo == h.lo && halfEdges[k + 1].hi == h.hi) {
+            m_neighbours[h.slot] = halfEdges[k + 1].slot / 3;
+            m_neighbours[halfEdges[k + 1].slot] = h.slot / 3;
+        }
+        const bool isConstrained = std::binary_search(constrainedEdges.begin(), constrainedEdges.end(),
+                                                      std::array<int, 2>{h.lo, h.hi});
+        if (isConstrained || m_neighbours[h.slot] < 0) m_flags[h.slot / 3] |= std::uint8_t(1u << (h.slot % 3));
+    }
+    m_fanByStart.assign(m_points.size(), -1);
+}
+
+Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& triangle, int stepLimit) {
+    int t = start;
+    for (int step = 0; step < stepLimit; ++step) {
+        m_walkSeed = m_walkSeed * 1664525u + 1013904223u;
+        const int first = static_cast<int>((m_walkSeed >> 16) % 3u);
+        bool moved = false, onEdge = false;
+        for (int k = 0; k < 3; ++k) {
+            const int i = (first + k) % 3;
+            const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+            const int o = orientation(m_points[a], m_points[b], p);
+            if (o < 0) {
+                if (constrained(t, i)) return Located::Outside;
+                t = m_neighbours[3 * t + i];
+                moved = true;
+                break;
+            }
+            if (o == 0) onEdge = true;
+        }
+        if (!moved) {
+            triangle = t;
+            return onEdge ? Located::Degenerate : Located::Inside;
+        }
+    }
+    return Located::Degenerate;
+}
+
+bool Triangulation::inMetricCircle(int t, const Vec2& p, const MetricFrame& frame) const {
+    const Vec2 a = frame.toUnit(m_points[m_vertices[3 * t]] - p);
+    const Vec2 b = frame.toUnit(m_points[m_vertices[3 * t + 1]] - p);
+    const Vec2 c = frame.toUnit(m_points[m_vertices[3 * t + 2]] - p);
+    const double det = a.squaredNorm() * (b.x() * c.y() - c.x() * b.y()) +
+                       b.squaredNorm() * (c.x() * a.y() - a.x() * c.y()) +
+                       c.squaredNorm() * (a.x() * b.y() - b.x() * a.y());
+    return det > 0.0;
+}
+
+int Triangulation::newSlot() {
+    if (!m_freeSlots.empty()) {
+        const int t = m_freeSlots.back();
+        m_freeSlots.pop_back();
+        return t;
+    }
+    const int t = slotCount();
+    m_vertices.resize(m_vertices.size() + 3);
+    m_neighbours.resize(m_neighbours.size() + 3);
+    m_flags.push_back(0);
+    m_generation.push_back(0);
+    m_mark.push_back(0);
+    return t;
+}
+
+void Triangulation::setEdge(int t, int i, int n, bool isConstrained) {
+    m_neighbours[3 * t + i] = n;
+    if (isConstrained)
+        m_flags[t] |= std::uint8_t(1u << i);
+    else
+        m_flags[t] &= std::uint8_t(~(1u << i));
+}
+
+Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m, int containing, double minDistance) {
+    const MetricFrame frame(m);
+    m_stamp += 2;
+    const std::uint32_t in = m_stamp, out = m_stamp + 1;
+    m_cavity.clear();
+    m_cavity.push_back(containing);
+    m_mark[containing] = in;
+    for (std::size_t k = 0; k < m_cavity.size(); ++k) {
+        const int t = m_cavity[k];
+        for (int i = 0; i < 3; ++i) {
+            if (constrained(t, i)) continue;
+            const int n = m_neighbours[3 * t + i];
+            if (m_mark[n] == in || m_mark[n] == out) continue;
+            if (inMetricCircle(n, p, frame)) {
+                m_mark[n] = in;
+                m_cavity.push_back(n);
+            } else {
+                m_mark[n] = out;
+            }
+        }
+    }
+    // Star-shape: drop any triangle whose cavity-boundary edge does not see p strictly
+    // counter-clockwise. `containing` holds p strictly inside, so it always stays.
+    for (bool changed = true; changed;) {
+        changed = false;
+        std::size_t kept = 0;
+        for (std::size_t k = 0; k < m_cavity.size(); ++k) {
+            const int t = m_cavity[k];
+            bool bad = false;
+            for (int i = 0; i < 3 && !bad && t != containing; ++i) {
+                const int n = m_neighbours[3 * t + i];
+                if (!constrained(t, i) && m_mark[n] == in) continue;
+                const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+                bad = orientation(m_points[a], m_points[b], p) <= 0;
+            }
+            if (bad) {
+                m_mark[t] = out;
+                changed = true;
+            } else {
+                m_cavity[kept++] = t;
+            }
+        }
+        m_cavity.resize(kept);
+    }
+    m_boundary.clear();
+    const double minSquared = minDistance * minDistance;
+    for (const int t : m_cavity)
+        for (int i = 0; i < 3; ++i) {
+            const int n = m_neighbours[3 * t + i];
+            const bool isConstrained = constrained(t, i);
+            if (!isConstrained && m_mark[n] == in) continue;
+            const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+            const Vec2 d = m_points[a] - p;
+            if (m.squaredLength(d.x(), d.y()) < minSquared) return Inserted::TooClose;
+            int back = -1;
+            if (n >= 0)
+                for (int j = 0; j < 3; ++j)
+                    if (m_neighbours[3 * n + j] == t) back = j;
+            m_boundary.push_back({a, b, n, back, isConstrained});
+        }
+    // A star-shaped cavity without holes has two more boundary edges than triangles; fewer
+    // means a vertex inside it, which the fan would lose.
+    if (m_boundary.size() != m_cavity.size() + 2) return Inserted::Rejected;
+
+    const int v = vertexCount();
+    m_points.push_back(p);
+    m_metrics.push_back(m);
+    m_fanByStart.push_back(-1);
+    m_newTriangles.clear();
+    for (std::size_t k = 0; k < m_boundary.size(); ++k) {
+        int t;
+        if (k < m_cavity.size()) {
+            t = m_cavity[k];
+        } else {
+            t = newSlot();
+        }
+        ++m_generation[t];
+        m_flags[t] = kAlive;
+        m_mark[t] = 0;
+        m_newTriangles.push_back(t);
+        const BoundaryEdge& e = m_boundary[k];
+        m_vertices[3 * t] = e.a;
+        m_vertices[3 * t + 1] = e.b;
+        m_vertices[3 * t + 2] = v;
+        setEdge(t, 2, e.outside, e.isConstrained);
+        if (e.outside >= 0) m_neighbours[3 * e.outside + e.outsideEdge] = t;
+        m_fanByStart[e.a] = t;
+    }
+    for (const int t : m_newTriangles) {
+        const int a = m_vertices[3 * t], b = m_vertices[3 * t + 1];
+        const int next = m_fanByStart[b];  // (b, c, v): shares (b, v), its edge 1
+        m_neighbours[3 * t] = next;
+        m_neighbours[3 * next + 1] = t;
+        (void)a;
+    }
+    for (const int t : m_newTriangles) m_fanByStart[m_vertices[3 * t]] = -1;
+    return Inserted::Yes;
+}
+
+bool Triangulation::canFlip(int t, int i, int& n, int& j) const {
+    if (constrained(t, i)) return false;
+    n = m_neighbours[3 * t + i];
+    if (n < 0) return false;
+    j = -1;
+    for (int k = 0; k < 3; ++k)
+        if (m_neighbours[3 * n + k] == t) j = k;
+    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3], r = m_vertices[3 * t + (i + 2) % 3];
+    const int s = m_vertices[3 * n + j];
+    return orientation(m_points[p], m_points[q], m_points[s]) > 0 &&
+           orientation(m_points[p], m_points[s], m_points[r]) > 0;
+}
+
+void Triangulation::flip(int t, int i, int n, int j) {
+    // t = (p, q, r) with the edge q r shared with n = (s, r, q).
+    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3], r = m_vertices[3 * t + (i + 2) % 3];
+    const int s = m_vertices[3 * n + j];
+    const int iq = (i + 1) % 3, ir = (i + 2) % 3;
+    const int tq = m_neighbours[3 * t + iq], tr = m_neighbours[3 * t + ir];  // across r-p, p-q
+    const bool cq = constrained(t, iq), cr = constrained(t, ir);
+    // In n = (s, r, q) rotated from j: the vertex after s is r.
+    const int jr = (j + 1) % 3, jq = (j + 2) % 3;
+    const int nr = m_neighbours[3 * n + jr], nq = m_neighbours[3 * n + jq];  // across q-s, s-r
+    const bool cnr = constrained(n, jr), cnq = constrained(n, jq);
+    // New t = (p, q, s), new n = (p, s, r).
+    m_vertices[3 * t] = p, m_vertices[3 * t + 1] = q, m_vertices[3 * t + 2] = s;
+    m_vertices[3 * n] = p, m_vertices[3 * n + 1] = s, m_vertices[3 * n + 2] = r;
+    m_flags[t] = kAlive;
+    m_flags[n] = kAlive;
+    setEdge(t, 0, nr, cnr);
+    setEdge(t, 1, n, false);
+    setEdge(t, 2, tr, cr);
+    setEdge(n, 0, nq, cnq);
+    setEdge(n, 1, tq, cq);
+    setEdge(n, 2, t, false);
+    if (nr >= 0)
+        for (int k = 0; k < 3; ++k)
+            if (m_neighbours[3 * nr + k] == n) m_neighbours[3 * nr + k] = t;
+    if (tq >= 0)
+        for (int k = 0; k < 3; ++k)
+            if (m_neighbours[3 * tq + k] == t) m_neighbours[3 * tq + k] = n;
+    if (!m_vertexTriangle.empty()) {
+        m_vertexTriangle[p] = t;
+        m_vertexTriangle[q] = t;
+        m_vertexTriangle[s] = t;
+        m_vertexTriangle[r] = n;
+    }
+}
+
+void Triangulation::buildVertexTriangles() {
+    m_vertexTriangle.assign(m_points.size(), -1);
+    for (int t = 0; t < slotCount(); ++t)
+        if (alive(t))
+            for (int i = 0; i < 3; ++i) m_vertexTriangle[m_vertices[3 * t + i]] = t;
+}
+
+std::vector<std::array<int, 3>> Triangulation::triangles() const {
+    std::vector<std::array<int, 3>> out;
+    out.reserve(m_flags.size());
+    for (int t = 0; t < slotCount(); ++t)
+        if (alive(t)) out.push_back({m_vertices[3 * t], m_vertices[3 * t + 1], m_vertices[3 * t + 2]});
+    return out;
+}
+
+}  // namespace shellforge::frontal

@@ -1,0 +1,134 @@
+#pragma once
+// The mutable triangulation behind meshFrontal (mesh/frontal_mesher.h): flat arrays of
+// triangles with neighbour links and per-edge constrained flags, freed slots reused, and the
+// metric cached per vertex. Topology decisions use the exact orientation predicate; metric
+// in-circle tests are floating point (the metric itself is an approximation), and a cavity they
+// produce is trimmed with exact orientation until it is star-shaped from the new point.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "geometry/types.h"
+
+namespace shellforge::frontal {
+
+// A symmetric 2x2 metric [[a, b], [b, c]]: three doubles instead of Eigen's four.
+struct SymMetric {
+    double a = 1.0, b = 0.0, c = 1.0;
+    double squaredLength(double dx, double dy) const { return a * dx * dx + 2.0 * b * dx * dy + c * dy * dy; }
+    double determinant() const { return a * c - b * b; }
+};
+
+inline SymMetric mean(const SymMetric& p, const SymMetric& q) {
+    return {0.5 * (p.a + q.a), 0.5 * (p.b + q.b), 0.5 * (p.c + q.c)};
+}
+
+// The upper-triangular factor U with U^T U = m, so |U d| is the metric length of d: chart
+// vectors mapped by U are measured with the Euclidean norm. Requires m SPD.
+struct MetricFrame {
+    double u00 = 1.0, u01 = 0.0, u11 = 1.0;
+    explicit MetricFrame(const SymMetric& m) {
+        u00 = std::sqrt(m.a);
+        u01 = m.b / u00;
+        u11 = std::sqrt(std::max(0.0, m.c - u01 * u01));
+    }
+    Vec2 toUnit(const Vec2& d) const { return {u00 * d.x() + u01 * d.y(), u11 * d.y()}; }
+    Vec2 fromUnit(const Vec2& y) const {
+        const double dy = y.y() / u11;
+        return {(y.x() - u01 * dy) / u00, dy};
+    }
+};
+
+// The Lau-Lo shape measure in the metric, alpha~ (mesh/metric.h metricAlpha), on cached
+// metrics: the smallest over the vertices of 2 sqrt(3) sqrt(det m_i) det[p1-p0, p2-p0] / sum l^2.
+double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0, const SymMetric& m1,
+                   const SymMetric& m2);
+
+class Triangulation {
+public:
+    // Triangles (counter-clockwise) over `points`; `constrainedEdges` are undirected edges
+    // (boundary and constraints) that are never crossed or flipped. O(n log n).
+    void build(std::vector<Vec2> points, std::vector<SymMetric> metrics, const std::vector<std::array<int, 3>>& triangles,
+               std::vector<std::array<int, 2>> constrainedEdges);
+
+    int vertex(int t, int i) const { return m_vertices[3 * t + i]; }
+    // The triangle across the edge opposite vertex i, -1 on the domain's boundary.
+    int neighbour(int t, int i) const { return m_neighbours[3 * t + i]; }
+    bool constrained(int t, int i) const { return (m_flags[t] >> i) & 1u; }
+    bool alive(int t) const { return m_flags[t] & kAlive; }
+    int slotCount() const { return static_cast<int>(m_flags.size()); }
+    // Changes each time slot t is given to a new triangle: tells a stale queue entry apart.
+    std::uint32_t generation(int t) const { return m_generation[t]; }
+
+    const std::vector<Vec2>& points() const { return m_points; }
+    const std::vector<SymMetric>& metrics() const { return m_metrics; }
+    const Vec2& point(int v) const { return m_points[v]; }
+    const SymMetric& metric(int v) const { return m_metrics[v]; }
+    int vertexCount() const { return static_cast<int>(m_points.size()); }
+
+    enum class Located { Inside, Outside, Degenerate };
+    // Walks from triangle `start` to the one strictly containing p (visibility walk, exact
+    // orientation, deterministic rotation of the first edge tried). Outside when the walk
+    // would cross a constrained edge or leave the triangulation; Degenerate when p lies on an
+    // edge or vertex, or the walk takes more than `stepLimit` steps.
+    Located locate(int start, const Vec2& p, int& triangle, int stepLimit);
+
+    enum class Inserted { Yes, TooClose, Rejected };
+    // Inserts p (metric m) into the triangulation by a Bowyer-Watson cavity grown from
+    // `containing` (which must strictly contain p) across unconstrained edges, in m; the
+    // cavity is trimmed until every boundary edge sees p strictly counter-clockwise. TooClose
+    // when a cavity vertex is nearer than `minDistance` in m, Rejected when the cavity would
+    // swallow a vertex. On success newTriangles() lists the fan. O(cavity size).
+    Inserted insert(const Vec2& p, const SymMetric& m, int containing, double minDistance);
+    const std::vector<int>& newTriangles() const { return m_newTriangles; }
+
+    // Flips the edge opposite vertex i of t when the two triangles form a strictly convex
+    // quad (exact orientation). Returns false (nothing changed) otherwise.
+    bool canFlip(int t, int i, int& n, int& j) const;
+    void flip(int t, int i, int n, int j);
+
+    void movePoint(int v, const Vec2& p, const SymMetric& m) {
+        m_points[v] = p;
+        m_metrics[v] = m;
+    }
+    // One triangle holding each vertex (kept current by flips), for walking round vertices.
+    void buildVertexTriangles();
+    int vertexTriangle(int v) const { return m_vertexTriangle[v]; }
+    // Index of v in triangle t (t must hold v).
+    int indexIn(int t, int v) const {
+        return m_vertices[3 * t] == v ? 0 : (m_vertices[3 * t + 1] == v ? 1 : 2);
+    }
+
+    std::vector<std::array<int, 3>> triangles() const;
+    std::vector<Vec2> takePoints() { return std::move(m_points); }
+
+private:
+    static constexpr std::uint8_t kAlive = 8;
+    void setEdge(int t, int i, int n, bool isConstrained);
+    int newSlot();
+    bool inMetricCircle(int t, const Vec2& p, const MetricFrame& frame) const;
+
+    std::vector<Vec2> m_points;
+    std::vector<SymMetric> m_metrics;
+    std::vector<int> m_vertices, m_neighbours;
+    std::vector<std::uint8_t> m_flags;  // bits 0-2: edge i constrained; bit 3: alive
+    std::vector<std::uint32_t> m_generation;
+    std::vector<int> m_freeSlots;
+    std::vector<int> m_vertexTriangle;
+
+    // Scratch of insert(), reused so an insertion allocates nothing in the steady state.
+    std::vector<std::uint32_t> m_mark;  // per slot: cavity stamp
+    std::uint32_t m_stamp = 0;
+    std::vector<int> m_cavity, m_newTriangles, m_fanByStart;
+    struct BoundaryEdge {
+        int a, b, outside, outsideEdge;
+        bool isConstrained;
+    };
+    std::vector<BoundaryEdge> m_boundary;
+    std::uint32_t m_walkSeed = 12345u;
+};
+
+}  // namespace shellforge::frontal
