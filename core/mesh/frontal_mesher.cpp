@@ -70,25 +70,64 @@ public:
         : m_tr(tr), m_field(field), m_maxNodes(maxNodes) {}
 
     void run() {
-        m_accepted.assign(m_tr.slotCount(), 0);
-        for (int t = 0; t < m_tr.slotCount(); ++t) m_accepted[t] = sizeRatio(m_tr, t) < kAcceptedRatio;
-        for (int t = 0; t < m_tr.slotCount(); ++t) pushIfActive(t);
+        const int slots = m_tr.slotCount();
+        m_ratio.resize(slots);
+        m_accepted.resize(slots);
+        m_heapPosition.assign(slots, -1);
+        for (int t = 0; t < slots; ++t) {
+            m_ratio[t] = sizeRatio(m_tr, t);
+            m_accepted[t] = m_ratio[t] < kAcceptedRatio;
+        }
+        for (int t = 0; t < slots; ++t) pushIfActive(t);
         while (!m_heap.empty()) {
-            std::pop_heap(m_heap.begin(), m_heap.end());
-            const Entry e = m_heap.back();
-            m_heap.pop_back();
-            if (!m_tr.alive(e.triangle) || m_tr.generation(e.triangle) != e.generation || m_accepted[e.triangle]) continue;
-            advance(e.triangle);
+            const int t = m_heap.front();
+            removeFromHeap(t);
+            advance(t);
         }
     }
 
 private:
-    struct Entry {
-        double ratio;
-        int triangle;
-        std::uint32_t generation;
-        bool operator<(const Entry& o) const { return ratio != o.ratio ? ratio < o.ratio : triangle > o.triangle; }
-    };
+    // The active triangles in a binary max-heap on the size ratio (ties: the lower slot first),
+    // indexed by slot so a triangle that is destroyed or accepted leaves it at once: the heap
+    // stays the size of the front, not of every triangle ever queued.
+    bool before(int s, int t) const { return m_ratio[s] != m_ratio[t] ? m_ratio[s] > m_ratio[t] : s < t; }
+    void place(std::size_t k, int t) {
+        m_heap[k] = t;
+        m_heapPosition[t] = static_cast<int>(k);
+    }
+    void siftUp(std::size_t k) {
+        const int t = m_heap[k];
+        while (k > 0) {
+            const std::size_t parent = (k - 1) / 2;
+            if (!before(t, m_heap[parent])) break;
+            place(k, m_heap[parent]);
+            k = parent;
+        }
+        place(k, t);
+    }
+    void siftDown(std::size_t k) {
+        const int t = m_heap[k];
+        for (;;) {
+            std::size_t child = 2 * k + 1;
+            if (child >= m_heap.size()) break;
+            if (child + 1 < m_heap.size() && before(m_heap[child + 1], m_heap[child])) ++child;
+            if (!before(m_heap[child], t)) break;
+            place(k, m_heap[child]);
+            k = child;
+        }
+        place(k, t);
+    }
+    void removeFromHeap(int t) {
+        const int k = m_heapPosition[t];
+        if (k < 0) return;
+        m_heapPosition[t] = -1;
+        const int last = m_heap.back();
+        m_heap.pop_back();
+        if (last == t) return;
+        place(static_cast<std::size_t>(k), last);
+        siftUp(static_cast<std::size_t>(k));
+        siftDown(static_cast<std::size_t>(m_heapPosition[last]));
+    }
 
     bool isFrontEdge(int t, int i) const {
         if (m_tr.constrained(t, i)) return true;
@@ -97,14 +136,15 @@ private:
     }
 
     void pushIfActive(int t) {
-        if (m_accepted[t]) return;
+        if (m_accepted[t] || m_heapPosition[t] >= 0) return;
         if (!isFrontEdge(t, 0) && !isFrontEdge(t, 1) && !isFrontEdge(t, 2)) return;
-        m_heap.push_back({sizeRatio(m_tr, t), t, m_tr.generation(t)});
-        std::push_heap(m_heap.begin(), m_heap.end());
+        m_heap.push_back(t);
+        siftUp(m_heap.size() - 1);
     }
 
     void accept(int t) {
         m_accepted[t] = 1;
+        removeFromHeap(t);
         for (int i = 0; i < 3; ++i) {
             const int n = m_tr.neighbour(t, i);
             if (n >= 0 && !m_tr.constrained(t, i)) pushIfActive(n);
@@ -157,9 +197,16 @@ private:
             accept(t);
             return;
         }
-        m_accepted.resize(m_tr.slotCount(), 0);
+        const std::size_t slots = static_cast<std::size_t>(m_tr.slotCount());
+        m_accepted.resize(slots, 0);
+        m_ratio.resize(slots, 0.0);
+        m_heapPosition.resize(slots, -1);
         const std::vector<int>& fan = m_tr.newTriangles();
-        for (const int n : fan) m_accepted[n] = sizeRatio(m_tr, n) < kAcceptedRatio;
+        for (const int n : fan) {
+            removeFromHeap(n);  // the slot held a cavity triangle
+            m_ratio[n] = sizeRatio(m_tr, n);
+            m_accepted[n] = m_ratio[n] < kAcceptedRatio;
+        }
         for (const int n : fan) {
             pushIfActive(n);
             const int outside = m_tr.neighbour(n, 2);
@@ -190,7 +237,8 @@ private:
     const MetricField2& m_field;
     std::size_t m_maxNodes;
     std::vector<std::uint8_t> m_accepted;
-    std::vector<Entry> m_heap;
+    std::vector<double> m_ratio;
+    std::vector<int> m_heap, m_heapPosition;
 };
 
 SymMetric metricThunk(const void* context, const Vec2& p) {
@@ -222,13 +270,18 @@ FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metri
 
     const auto enhancementStart = SteadyClock::now();
     const int fixed = static_cast<int>(domain.points.size());
+    tr.compact();
     tr.buildVertexTriangles();
+    // Every vertex is looked at in the first cycle, then only those near a change.
+    std::vector<char> active(tr.vertexCount(), 1), changed(tr.vertexCount(), 0);
     for (int cycle = 0; cycle < options.enhancementCycles; ++cycle) {
-        frontal::swapDiagonals(tr, 8);
-        frontal::smoothMetricLength(tr, fixed, metricThunk, &metric);
-        frontal::smoothQuality(tr, fixed, metricThunk, &metric);
+        frontal::swapDiagonals(tr, 8, active, changed);
+        frontal::smoothMetricLength(tr, fixed, metricThunk, &metric, active, changed);
+        frontal::smoothQuality(tr, fixed, metricThunk, &metric, active, changed);
+        active.swap(changed);
+        std::fill(changed.begin(), changed.end(), 0);
     }
-    if (options.enhancementCycles > 0) frontal::swapDiagonals(tr, 8);
+    if (options.enhancementCycles > 0) frontal::swapDiagonals(tr, 8, active, changed);
     result.triangles = tr.triangles();
     result.points = tr.takePoints();
     result.times.enhancement = secondsSince(enhancementStart);

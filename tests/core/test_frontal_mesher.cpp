@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -325,10 +326,13 @@ TEST(FrontalMesher, PrintsTheRateOnAboutAHundredThousandTriangles) {
     FrontalDomain d;
     addSquare(d, 0, 0, 1, 1, h);
     const UniformMetric metric(isotropic(h));
+    const std::clock_t cpu = std::clock();
     const FrontalResult r = meshFrontal(d, metric);
+    const double cpuSeconds = double(std::clock() - cpu) / CLOCKS_PER_SEC;
     const Figures f = measure(r, metric, true);
     report("unit square h=0.0045", r, f);
-    std::printf("[ rate     ] %.0f triangles/s\n", r.triangles.size() / (r.times.front + r.times.enhancement));
+    std::printf("[ rate     ] %.0f triangles/s wall, %.0f per CPU second\n",
+                r.triangles.size() / (r.times.front + r.times.enhancement), r.triangles.size() / cpuSeconds);
     EXPECT_GE(f.meanAlpha, 0.98);
     EXPECT_GE(f.minAlpha, 0.7);
 }
@@ -338,10 +342,13 @@ TEST(FrontalMesher, DISABLED_PrintsTheRateOnAboutAMillionTriangles) {
     FrontalDomain d;
     addSquare(d, 0, 0, 1, 1, h);
     const UniformMetric metric(isotropic(h));
+    const std::clock_t cpu = std::clock();
     const FrontalResult r = meshFrontal(d, metric);
+    const double cpuSeconds = double(std::clock() - cpu) / CLOCKS_PER_SEC;
     const Figures f = measure(r, metric, true);
     report("unit square h=0.00142", r, f);
-    std::printf("[ rate     ] %.0f triangles/s\n", r.triangles.size() / (r.times.front + r.times.enhancement));
+    std::printf("[ rate     ] %.0f triangles/s wall, %.0f per CPU second\n",
+                r.triangles.size() / (r.times.front + r.times.enhancement), r.triangles.size() / cpuSeconds);
 }
 
 // ---------------------------------------------------------------------------------------------

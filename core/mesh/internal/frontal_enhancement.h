@@ -10,18 +10,25 @@ namespace shellforge::frontal {
 // The metric at a chart point, checked (finite SPD) by the caller's function.
 using MetricAt = SymMetric (*)(const void* context, const Vec2& p);
 
-// Flips every unconstrained edge whose flip raises min alpha~ of its two triangles, pass after
-// pass until none does (at most `maxPasses`). Returns the number of flips. O(edges x passes).
-int swapDiagonals(Triangulation& mesh, int maxPasses);
+// The stages look only at what changed: `changed` (one flag per vertex) holds the vertices
+// near a flip or a significant move; a stage looks at the vertices in it or in `active` (the
+// previous cycle's changes) and adds to it.
+
+// Flips every unconstrained edge of a triangle with a changed vertex whose flip raises min
+// alpha~ of its two triangles, pass after pass until none does (at most `maxPasses`). Returns
+// the number of flips. O(edges x passes).
+int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& active, std::vector<char>& changed);
 
 // Moves each free vertex to the metric-length-weighted centroid of its neighbours (the edges'
 // metric lengths balance there), when no triangle turns over and the worst alpha~ round it does
 // not drop far. Returns the number of moves. O(vertices).
-int smoothMetricLength(Triangulation& mesh, int fixedCount, MetricAt metricAt, const void* context);
+int smoothMetricLength(Triangulation& mesh, int fixedCount, MetricAt metricAt, const void* context,
+                       const std::vector<char>& active, std::vector<char>& changed);
 
 // Moves each free vertex toward the mean of the points that would make each surrounding
 // triangle equilateral in the metric, when the worst alpha~ round it rises and none turns over.
 // Returns the number of moves. O(vertices).
-int smoothQuality(Triangulation& mesh, int fixedCount, MetricAt metricAt, const void* context);
+int smoothQuality(Triangulation& mesh, int fixedCount, MetricAt metricAt, const void* context,
+                  const std::vector<char>& active, std::vector<char>& changed);
 
 }  // namespace shellforge::frontal

@@ -13,13 +13,16 @@ double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetr
     const double e20x = p0.x() - p2.x(), e20y = p0.y() - p2.y();
     const double area2 = e01x * (-e20y) - e01y * (-e20x);
     constexpr double kTwoSqrt3 = 3.4641016151377546;
-    double best = 1.0;
-    for (const SymMetric* m : {&m0, &m1, &m2}) {
-        const double sum = m->squaredLength(e01x, e01y) + m->squaredLength(e12x, e12y) + m->squaredLength(e20x, e20y);
+    auto alphaIn = [&](const SymMetric& m) {
+        const double sum = m.squaredLength(e01x, e01y) + m.squaredLength(e12x, e12y) + m.squaredLength(e20x, e20y);
         if (!(sum > 0.0)) return 0.0;
-        best = std::min(best, kTwoSqrt3 * std::sqrt(std::max(0.0, m->determinant())) * area2 / sum);
-    }
-    return best;
+        return kTwoSqrt3 * std::sqrt(std::max(0.0, m.determinant())) * area2 / sum;
+    };
+    // One metric for all three vertices (a uniform field): one evaluation, the same value.
+    const bool same = m0.a == m1.a && m0.b == m1.b && m0.c == m1.c && m0.a == m2.a && m0.b == m2.b && m0.c == m2.c;
+    const double first = std::min(1.0, alphaIn(m0));
+    if (same) return first;
+    return std::min({first, alphaIn(m1), alphaIn(m2)});
 }
 
 void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metrics,
@@ -278,6 +281,39 @@ void Triangulation::buildVertexTriangles() {
     for (int t = 0; t < slotCount(); ++t)
         if (alive(t))
             for (int i = 0; i < 3; ++i) m_vertexTriangle[m_vertices[3 * t + i]] = t;
+}
+
+void Triangulation::compact() {
+    // Counting sort of the live triangles by their smallest vertex: the triangles round a vertex
+    // then sit near each other in memory, as the vertices (numbered along the front) do.
+    const int n = slotCount();
+    std::vector<int> start(m_points.size() + 1, 0);
+    for (int t = 0; t < n; ++t)
+        if (alive(t)) ++start[std::min({vertex(t, 0), vertex(t, 1), vertex(t, 2)}) + 1];
+    for (std::size_t v = 0; v + 1 < start.size(); ++v) start[v + 1] += start[v];
+    const int live = start.back();
+    std::vector<int> renumbered(n, -1);
+    for (int t = 0; t < n; ++t)
+        if (alive(t)) renumbered[t] = start[std::min({vertex(t, 0), vertex(t, 1), vertex(t, 2)})]++;
+    std::vector<int> vertices(3 * live), neighbours(3 * live);
+    std::vector<std::uint8_t> flags(live);
+    for (int t = 0; t < n; ++t) {
+        const int u = renumbered[t];
+        if (u < 0) continue;
+        flags[u] = m_flags[t];
+        for (int i = 0; i < 3; ++i) {
+            vertices[3 * u + i] = m_vertices[3 * t + i];
+            const int nb = m_neighbours[3 * t + i];
+            neighbours[3 * u + i] = nb < 0 ? -1 : renumbered[nb];
+        }
+    }
+    m_vertices = std::move(vertices);
+    m_neighbours = std::move(neighbours);
+    m_flags = std::move(flags);
+    m_generation.assign(live, 0);
+    m_mark.assign(live, 0);
+    m_freeSlots.clear();
+    if (!m_vertexTriangle.empty()) buildVertexTriangles();
 }
 
 std::vector<std::array<int, 3>> Triangulation::triangles() const {

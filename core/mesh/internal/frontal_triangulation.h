@@ -102,6 +102,9 @@ public:
         return m_vertices[3 * t] == v ? 0 : (m_vertices[3 * t + 1] == v ? 1 : 2);
     }
 
+    // Drops freed slots and renumbers the triangles for memory locality (generations restart).
+    // O(n).
+    void compact();
     std::vector<std::array<int, 3>> triangles() const;
     std::vector<Vec2> takePoints() { return std::move(m_points); }
 
