@@ -80,7 +80,7 @@ public:
         }
         for (int t = 0; t < slots; ++t) pushIfActive(t);
         while (!m_heap.empty()) {
-            const int t = m_heap.front();
+            const int t = m_heap.front().triangle;
             removeFromHeap(t);
             advance(t);
         }
@@ -90,43 +90,49 @@ private:
     // The active triangles in a binary max-heap on the size ratio (ties: the lower slot first),
     // indexed by slot so a triangle that is destroyed or accepted leaves it at once: the heap
     // stays the size of the front, not of every triangle ever queued.
-    bool before(int s, int t) const { return m_ratio[s] != m_ratio[t] ? m_ratio[s] > m_ratio[t] : s < t; }
-    void place(std::size_t k, int t) {
-        m_heap[k] = t;
-        m_heapPosition[t] = static_cast<int>(k);
+    struct HeapEntry {
+        double ratio;  // kept here, not looked up per slot: the sifts touch only the heap
+        int triangle;
+    };
+    static bool before(const HeapEntry& s, const HeapEntry& t) {
+        return s.ratio != t.ratio ? s.ratio > t.ratio : s.triangle < t.triangle;
+    }
+    void place(std::size_t k, const HeapEntry& e) {
+        m_heap[k] = e;
+        m_heapPosition[e.triangle] = static_cast<int>(k);
     }
     void siftUp(std::size_t k) {
-        const int t = m_heap[k];
+        const HeapEntry e = m_heap[k];
         while (k > 0) {
             const std::size_t parent = (k - 1) / 2;
-            if (!before(t, m_heap[parent])) break;
+            if (!before(e, m_heap[parent])) break;
             place(k, m_heap[parent]);
             k = parent;
         }
-        place(k, t);
+        place(k, e);
     }
     void siftDown(std::size_t k) {
-        const int t = m_heap[k];
+        const HeapEntry e = m_heap[k];
         for (;;) {
             std::size_t child = 2 * k + 1;
             if (child >= m_heap.size()) break;
             if (child + 1 < m_heap.size() && before(m_heap[child + 1], m_heap[child])) ++child;
-            if (!before(m_heap[child], t)) break;
+            if (!before(m_heap[child], e)) break;
             place(k, m_heap[child]);
             k = child;
         }
-        place(k, t);
+        place(k, e);
     }
     void removeFromHeap(int t) {
         const int k = m_heapPosition[t];
         if (k < 0) return;
         m_heapPosition[t] = -1;
-        const int last = m_heap.back();
+        const HeapEntry last = m_heap.back();
         m_heap.pop_back();
-        if (last == t) return;
+        if (last.triangle == t) return;
         place(static_cast<std::size_t>(k), last);
         siftUp(static_cast<std::size_t>(k));
-        siftDown(static_cast<std::size_t>(m_heapPosition[last]));
+        siftDown(static_cast<std::size_t>(m_heapPosition[last.triangle]));
     }
 
     bool isFrontEdge(int t, int i) const {
@@ -138,7 +144,7 @@ private:
     void pushIfActive(int t) {
         if (m_accepted[t] || m_heapPosition[t] >= 0) return;
         if (!isFrontEdge(t, 0) && !isFrontEdge(t, 1) && !isFrontEdge(t, 2)) return;
-        m_heap.push_back(t);
+        m_heap.push_back({m_ratio[t], t});
         siftUp(m_heap.size() - 1);
     }
 
@@ -184,16 +190,16 @@ private:
             if (front < 0 || l < shortest) front = i, shortest = l;
         }
         const Vec2 p = frontPoint(t, front);
-        int containing = -1;
+        int containing = -1, second = -1;
         if (!std::isfinite(p.x()) || !std::isfinite(p.y()) ||
-            m_tr.locate(t, p, containing, kWalkLimit) != Triangulation::Located::Inside) {
+            m_tr.locate(t, p, containing, second, kWalkLimit) != Triangulation::Located::Inside) {
             accept(t);
             return;
         }
         const SymMetric m = checkedMetric(m_field, p);
         if (static_cast<std::size_t>(m_tr.vertexCount()) + 1 > m_maxNodes) throwTooManyNodes();
         const std::uint32_t generation = m_tr.generation(t);
-        if (m_tr.insert(p, m, containing, kMinDistance) != Triangulation::Inserted::Yes) {
+        if (m_tr.insert(p, m, containing, second, kMinDistance) != Triangulation::Inserted::Yes) {
             accept(t);
             return;
         }
@@ -238,7 +244,8 @@ private:
     std::size_t m_maxNodes;
     std::vector<std::uint8_t> m_accepted;
     std::vector<double> m_ratio;
-    std::vector<int> m_heap, m_heapPosition;
+    std::vector<HeapEntry> m_heap;
+    std::vector<int> m_heapPosition;
 };
 
 SymMetric metricThunk(const void* context, const Vec2& p) {
@@ -270,6 +277,7 @@ FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metri
 
     const auto enhancementStart = SteadyClock::now();
     const int fixed = static_cast<int>(domain.points.size());
+    tr.renumberVertices(fixed);
     tr.compact();
     tr.buildVertexTriangles();
     // Every vertex is looked at in the first cycle, then only those near a change.

@@ -443,3 +443,67 @@ TEST(BackgroundMetric, DrivesASecondPass) {
     EXPECT_GE(f.meanAlpha, 0.9);
     EXPECT_GE(f.edgesInRange, 0.9);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Awkward inputs: valid meshes (every invariant), whatever the quality the input allows.
+
+TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
+    struct Case {
+        const char* name;
+        FrontalDomain domain;
+        std::function<Metric2(const Vec2&)> metric;
+    };
+    std::vector<Case> cases;
+    {
+        // A thin wedge: a 5 degree corner.
+        FrontalDomain d;
+        const double a = 5.0 * std::numbers::pi / 180.0;
+        addLoop(d, {{0, 0}, {1, 0}, {std::cos(a), std::sin(a)}}, [](const Vec2&) { return 0.02; });
+        cases.push_back({"wedge", d, [](const Vec2&) { return isotropic(0.02); }});
+    }
+    {
+        // Boundary nodes far coarser than the metric, and far finer.
+        FrontalDomain d;
+        addSquare(d, 0, 0, 1, 1, 0.25);
+        cases.push_back({"coarse boundary", d, [](const Vec2&) { return isotropic(0.02); }});
+        FrontalDomain e;
+        addSquare(e, 0, 0, 1, 1, 0.005);
+        cases.push_back({"fine boundary", e, [](const Vec2&) { return isotropic(0.1); }});
+    }
+    {
+        // Two separate squares, one with a square hole touching nothing.
+        FrontalDomain d;
+        addSquare(d, 0, 0, 1, 1, 0.05);
+        addSquare(d, 2, 0, 3, 1, 0.05);
+        addSquare(d, 2.3, 0.3, 2.7, 0.7, 0.05, true);
+        cases.push_back({"two parts", d, [](const Vec2&) { return isotropic(0.05); }});
+    }
+    {
+        // An anisotropic metric whose direction turns across the square (aspect 1:8).
+        FrontalDomain d;
+        addSquare(d, 0, 0, 1, 1, 0.02);
+        cases.push_back({"turning anisotropy", d, [](const Vec2& p) { return rotatedMetric(2.0 * p.x(), 0.12, 0.015); }});
+    }
+    {
+        // Cracks from a boundary point and floating in the middle, meeting at a point.
+        FrontalDomain d;
+        addSquare(d, 0, 0, 1, 1, 0.05);
+        const int centre = static_cast<int>(d.points.size());
+        d.points.push_back({0.5, 0.5});
+        d.points.push_back({0.7, 0.52});
+        d.points.push_back({0.3, 0.3});
+        d.points.push_back({0.5, 0.8});
+        d.constraints = {{centre, centre + 1}, {centre, centre + 2}, {centre, centre + 3}, {centre + 3, 50}};
+        cases.push_back({"star of cracks", d, [](const Vec2& p) { return isotropic(0.01 + 0.05 * p.y()); }});
+    }
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const FunctionMetric metric(c.metric);
+        const FrontalResult r = meshFrontal(c.domain, metric);
+        expectValidMesh(c.domain, r);
+        const Figures f = measure(r, metric, false);
+        report(c.name, r, f);
+        EXPECT_GT(f.minAlpha, 0.0);
+        expectSameMesh(r, meshFrontal(c.domain, metric));
+    }
+}

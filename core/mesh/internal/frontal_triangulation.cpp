@@ -1,6 +1,9 @@
 #include "mesh/internal/frontal_triangulation.h"
 
+#include <limits>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include "geometry/predicates.h"
 
@@ -69,12 +72,13 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
     m_fanByStart.assign(m_points.size(), -1);
 }
 
-Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& triangle, int stepLimit) {
+Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& triangle, int& second, int stepLimit) {
     int t = start;
     for (int step = 0; step < stepLimit; ++step) {
         m_walkSeed = m_walkSeed * 1664525u + 1013904223u;
         const int first = static_cast<int>((m_walkSeed >> 16) % 3u);
-        bool moved = false, onEdge = false;
+        bool moved = false;
+        int zeroEdges = 0, zeroEdge = -1;
         for (int k = 0; k < 3; ++k) {
             const int i = (first + k) % 3;
             const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
@@ -85,11 +89,15 @@ Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& tria
                 moved = true;
                 break;
             }
-            if (o == 0) onEdge = true;
+            if (o == 0) ++zeroEdges, zeroEdge = i;
         }
         if (!moved) {
             triangle = t;
-            return onEdge ? Located::Degenerate : Located::Inside;
+            second = -1;
+            if (zeroEdges == 0) return Located::Inside;
+            if (zeroEdges > 1 || constrained(t, zeroEdge)) return Located::Degenerate;
+            second = m_neighbours[3 * t + zeroEdge];
+            return Located::Inside;
         }
     }
     return Located::Degenerate;
@@ -128,13 +136,18 @@ void Triangulation::setEdge(int t, int i, int n, bool isConstrained) {
         m_flags[t] &= std::uint8_t(~(1u << i));
 }
 
-Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m, int containing, double minDistance) {
+Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m, int containing, int second,
+                                              double minDistance) {
     const MetricFrame frame(m);
     m_stamp += 2;
     const std::uint32_t in = m_stamp, out = m_stamp + 1;
     m_cavity.clear();
     m_cavity.push_back(containing);
     m_mark[containing] = in;
+    if (second >= 0) {
+        m_cavity.push_back(second);
+        m_mark[second] = in;
+    }
     for (std::size_t k = 0; k < m_cavity.size(); ++k) {
         const int t = m_cavity[k];
         for (int i = 0; i < 3; ++i) {
@@ -150,14 +163,14 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
         }
     }
     // Star-shape: drop any triangle whose cavity-boundary edge does not see p strictly
-    // counter-clockwise. `containing` holds p strictly inside, so it always stays.
+    // counter-clockwise. `containing` (with `second`) holds p strictly inside, so it stays.
     for (bool changed = true; changed;) {
         changed = false;
         std::size_t kept = 0;
         for (std::size_t k = 0; k < m_cavity.size(); ++k) {
             const int t = m_cavity[k];
             bool bad = false;
-            for (int i = 0; i < 3 && !bad && t != containing; ++i) {
+            for (int i = 0; i < 3 && !bad && t != containing && t != second; ++i) {
                 const int n = m_neighbours[3 * t + i];
                 if (!constrained(t, i) && m_mark[n] == in) continue;
                 const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
@@ -281,6 +294,50 @@ void Triangulation::buildVertexTriangles() {
     for (int t = 0; t < slotCount(); ++t)
         if (alive(t))
             for (int i = 0; i < 3; ++i) m_vertexTriangle[m_vertices[3 * t + i]] = t;
+}
+
+namespace {
+// Interleaves the bits of x and y (16 each): the Morton (Z-order) index of a grid cell.
+std::uint32_t mortonIndex(std::uint32_t x, std::uint32_t y) {
+    auto spread = [](std::uint32_t v) {
+        v = (v | (v << 8)) & 0x00FF00FFu;
+        v = (v | (v << 4)) & 0x0F0F0F0Fu;
+        v = (v | (v << 2)) & 0x33333333u;
+        v = (v | (v << 1)) & 0x55555555u;
+        return v;
+    };
+    return spread(x) | (spread(y) << 1);
+}
+}  // namespace
+
+void Triangulation::renumberVertices(int fixedCount) {
+    const int n = vertexCount();
+    if (n - fixedCount < 2) return;
+    Eigen::AlignedBox2d box;
+    for (int v = fixedCount; v < n; ++v) box.extend(m_points[v]);
+    const Vec2 extent = box.sizes().cwiseMax(std::numeric_limits<double>::min());
+    std::vector<std::pair<std::uint32_t, int>> keys;
+    keys.reserve(n - fixedCount);
+    for (int v = fixedCount; v < n; ++v) {
+        const Vec2 f = (m_points[v] - box.min()).cwiseQuotient(extent) * 65535.0;
+        keys.push_back({mortonIndex(static_cast<std::uint32_t>(f.x()), static_cast<std::uint32_t>(f.y())), v});
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<int> renumbered(n);
+    for (int v = 0; v < fixedCount; ++v) renumbered[v] = v;
+    std::vector<Vec2> points(m_points.begin(), m_points.begin() + fixedCount);
+    std::vector<SymMetric> metrics(m_metrics.begin(), m_metrics.begin() + fixedCount);
+    for (const auto& [key, v] : keys) {
+        renumbered[v] = static_cast<int>(points.size());
+        points.push_back(m_points[v]);
+        metrics.push_back(m_metrics[v]);
+    }
+    m_points = std::move(points);
+    m_metrics = std::move(metrics);
+    for (int t = 0; t < slotCount(); ++t)
+        if (alive(t))
+            for (int i = 0; i < 3; ++i) m_vertices[3 * t + i] = renumbered[m_vertices[3 * t + i]];
+    m_vertexTriangle.clear();
 }
 
 void Triangulation::compact() {

@@ -70,19 +70,21 @@ public:
     int vertexCount() const { return static_cast<int>(m_points.size()); }
 
     enum class Located { Inside, Outside, Degenerate };
-    // Walks from triangle `start` to the one strictly containing p (visibility walk, exact
-    // orientation, deterministic rotation of the first edge tried). Outside when the walk
-    // would cross a constrained edge or leave the triangulation; Degenerate when p lies on an
-    // edge or vertex, or the walk takes more than `stepLimit` steps.
-    Located locate(int start, const Vec2& p, int& triangle, int stepLimit);
+    // Walks from triangle `start` to the one containing p (visibility walk, exact orientation,
+    // deterministic rotation of the first edge tried). Inside: `triangle` holds p, strictly
+    // inside (`second` = -1) or on its edge shared with `second`, an unconstrained edge.
+    // Outside when the walk would cross a constrained edge or leave the triangulation;
+    // Degenerate when p is on a vertex or a constrained edge, or the walk takes more than
+    // `stepLimit` steps.
+    Located locate(int start, const Vec2& p, int& triangle, int& second, int stepLimit);
 
     enum class Inserted { Yes, TooClose, Rejected };
     // Inserts p (metric m) into the triangulation by a Bowyer-Watson cavity grown from
-    // `containing` (which must strictly contain p) across unconstrained edges, in m; the
+    // `containing` and `second` (as locate() found them) across unconstrained edges, in m; the
     // cavity is trimmed until every boundary edge sees p strictly counter-clockwise. TooClose
     // when a cavity vertex is nearer than `minDistance` in m, Rejected when the cavity would
     // swallow a vertex. On success newTriangles() lists the fan. O(cavity size).
-    Inserted insert(const Vec2& p, const SymMetric& m, int containing, double minDistance);
+    Inserted insert(const Vec2& p, const SymMetric& m, int containing, int second, double minDistance);
     const std::vector<int>& newTriangles() const { return m_newTriangles; }
 
     // Flips the edge opposite vertex i of t when the two triangles form a strictly convex
@@ -102,6 +104,9 @@ public:
         return m_vertices[3 * t] == v ? 0 : (m_vertices[3 * t + 1] == v ? 1 : 2);
     }
 
+    // Renumbers the vertices from fixedCount on in Z-order of their positions (neighbours near
+    // each other in memory); the first fixedCount keep their numbers. O(n log n).
+    void renumberVertices(int fixedCount);
     // Drops freed slots and renumbers the triangles for memory locality (generations restart).
     // O(n).
     void compact();
