@@ -20,7 +20,8 @@ using frontal::Triangulation;
 
 constexpr double kSqrt3 = 1.7320508075688772;
 // A triangle whose metric circumradius is below this many times the ideal 1/sqrt(3) is
-// accepted (Rebay: 1.5 keeps the front moving without leaving oversized triangles).
+// accepted: small enough that no oversized triangle is left behind the front, large enough that
+// the front does not stop to refine triangles that are merely a little big (tuned).
 constexpr double kAcceptedRatio = 1.5;
 // A new node nearer than this (metric length) to a vertex of its cavity is not inserted.
 constexpr double kMinDistance = 0.6;
@@ -189,6 +190,9 @@ private:
             const double l = frontal::mean(m_tr.metric(a), m_tr.metric(b)).squaredLength(d.x(), d.y());
             if (front < 0 || l < shortest) front = i, shortest = l;
         }
+        // Its accepted neighbour was swallowed by a cavity since t was queued: no longer on
+        // the front; it is queued again when a neighbour is accepted.
+        if (front < 0) return;
         const Vec2 p = frontPoint(t, front);
         int containing = -1, second = -1;
         if (!std::isfinite(p.x()) || !std::isfinite(p.y()) ||

@@ -65,7 +65,9 @@ struct FrontalResult {
 // for a domain that is not one (loops that do not close, cross or run the wrong way, points
 // outside, coincident points), MeshingError when options.maxNodes would be exceeded or the
 // metric is not finite and positive definite at a node. Deterministic: the same input gives the
-// same mesh. O(n log n) for n nodes.
+// same mesh. O(n log n) for n nodes. A new node is placed only strictly inside the domain and
+// at least 0.6 (metric length) from the nodes round it, so boundary spacing far from the
+// metric's gives poor triangles along that boundary, never an invalid mesh.
 FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metric, const FrontalOptions& options = {});
 
 // A metric carried by a triangulation, the previous adaptive pass: per-vertex metrics
@@ -75,12 +77,19 @@ FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metri
 // nearest vertex of the triangle the walk ended at.
 class BackgroundMetric final : public MetricField2 {
 public:
+    // Copies the mesh (counter-clockwise triangles, as meshFrontal makes them). Throws
+    // MeshingError when there is not one metric per point, a metric is not finite and positive
+    // definite (naming the vertex), a triangle names a missing point or there are no triangles.
+    // O(n log n).
     BackgroundMetric(const FrontalResult& mesh, std::vector<Metric2> vertexMetrics);
     ~BackgroundMetric() override;
     // Bounds the metric's variation (H-correction, Borouchaki et al.): along every edge the size
     // in any direction grows by at most the factor `growth` (> 1) per unit of metric length,
     // shrinking the larger side, iterated until no edge changes. O(edges x iterations).
+    // Throws MeshingError (nothing changed) unless growth is finite and > 1.
     void limitGrowth(double growth);
+    // Throws MeshingError for a non-finite p. O(1) for a point near the last one asked, O(sqrt n)
+    // walking steps otherwise.
     Metric2 at(const Vec2& p) const override;
     const std::vector<Metric2>& vertexMetrics() const;
 

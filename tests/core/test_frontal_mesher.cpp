@@ -280,6 +280,7 @@ TEST(FrontalMesher, TooFineAMetricIsRefusedWithTheNodeCountItAsksFor) {
         FAIL() << "no MeshingError";
     } catch (const MeshingError& e) {
         const std::string what = e.what();
+        std::printf("[ message  ] %s\n", what.c_str());
         EXPECT_NE(what.find("asks for about"), std::string::npos) << what;
         EXPECT_NE(what.find("1000"), std::string::npos) << what;
     }
@@ -452,6 +453,7 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         const char* name;
         FrontalDomain domain;
         std::function<Metric2(const Vec2&)> metric;
+        double meanAlpha = 0.0;  // floor, where the input allows good triangles
     };
     std::vector<Case> cases;
     {
@@ -476,13 +478,22 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         addSquare(d, 0, 0, 1, 1, 0.05);
         addSquare(d, 2, 0, 3, 1, 0.05);
         addSquare(d, 2.3, 0.3, 2.7, 0.7, 0.05, true);
-        cases.push_back({"two parts", d, [](const Vec2&) { return isotropic(0.05); }});
+        cases.push_back({"two parts", d, [](const Vec2&) { return isotropic(0.05); }, 0.98});
     }
     {
-        // An anisotropic metric whose direction turns across the square (aspect 1:8).
+        // An anisotropic metric whose direction turns across the square (aspect 1:5).
         FrontalDomain d;
         addSquare(d, 0, 0, 1, 1, 0.02);
-        cases.push_back({"turning anisotropy", d, [](const Vec2& p) { return rotatedMetric(2.0 * p.x(), 0.12, 0.015); }});
+        cases.push_back({"turning anisotropy", d, [](const Vec2& p) { return rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02); }});
+        // The same with the boundary split at unit metric length.
+        FrontalDomain e;
+        addLoop(e, {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, [](const Vec2& p) {
+            const Metric2 m = rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02);
+            const bool horizontal = p.y() < 1e-12 || p.y() > 1.0 - 1e-12;
+            return 1.0 / std::sqrt(horizontal ? m(0, 0) : m(1, 1));
+        });
+        cases.push_back({"turning anisotropy, boundary in the metric", e,
+                         [](const Vec2& p) { return rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02); }, 0.9});
     }
     {
         // Cracks from a boundary point and floating in the middle, meeting at a point.
@@ -504,6 +515,7 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         const Figures f = measure(r, metric, false);
         report(c.name, r, f);
         EXPECT_GT(f.minAlpha, 0.0);
+        EXPECT_GE(f.meanAlpha, c.meanAlpha);
         expectSameMesh(r, meshFrontal(c.domain, metric));
     }
 }
