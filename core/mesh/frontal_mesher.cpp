@@ -35,31 +35,37 @@ std::string formatPoint2(const Vec2& p) {
 SymMetric checkedMetric(const MetricField2& field, const Vec2& p) {
     const Metric2 m = field.at(p);
     const SymMetric s{m(0, 0), 0.5 * (m(0, 1) + m(1, 0)), m(1, 1)};
-    if (!std::isfinite(s.a) || !std::isfinite(s.b) || !std::isfinite(s.c) || !(s.a > 0.0) || !(s.determinant() > 0.0)) {
-        throw MeshingError("the metric at " + formatPoint2(p) + " is not finite and positive definite: [[" +
-                           formatNumber(m(0, 0), 6) + ", " + formatNumber(m(0, 1), 6) + "], [" +
-                           formatNumber(m(1, 0), 6) + ", " + formatNumber(m(1, 1), 6) + "]]");
+    if (!std::isfinite(s.a) || !std::isfinite(s.b) || !std::isfinite(s.c) || !(s.a > 0.0) ||
+        !(s.determinant() > 0.0)) {
+        throw MeshingError("the metric at " + formatPoint2(p) +
+                           " is not finite and positive definite: [[" + formatNumber(m(0, 0), 6) +
+                           ", " + formatNumber(m(0, 1), 6) + "], [" + formatNumber(m(1, 0), 6) +
+                           ", " + formatNumber(m(1, 1), 6) + "]]");
     }
     return s;
 }
 
 SymMetric triangleMetric(const Triangulation& tr, int t) {
-    const SymMetric &m0 = tr.metric(tr.vertex(t, 0)), &m1 = tr.metric(tr.vertex(t, 1)), &m2 = tr.metric(tr.vertex(t, 2));
+    const SymMetric &m0 = tr.metric(tr.vertex(t, 0)), &m1 = tr.metric(tr.vertex(t, 1)),
+                    &m2 = tr.metric(tr.vertex(t, 2));
     constexpr double kThird = 1.0 / 3.0;
-    return {kThird * (m0.a + m1.a + m2.a), kThird * (m0.b + m1.b + m2.b), kThird * (m0.c + m1.c + m2.c)};
+    return {kThird * (m0.a + m1.a + m2.a), kThird * (m0.b + m1.b + m2.b),
+            kThird * (m0.c + m1.c + m2.c)};
 }
 
 // Metric circumradius over the ideal 1/sqrt(3) (1 for the unit equilateral triangle), in the
 // mean of the vertices' metrics: R = l0 l1 l2 / (4 area), area in the metric.
 double sizeRatio(const Triangulation& tr, int t) {
-    const Vec2 &p0 = tr.point(tr.vertex(t, 0)), &p1 = tr.point(tr.vertex(t, 1)), &p2 = tr.point(tr.vertex(t, 2));
+    const Vec2 &p0 = tr.point(tr.vertex(t, 0)), &p1 = tr.point(tr.vertex(t, 1)),
+               &p2 = tr.point(tr.vertex(t, 2));
     const SymMetric m = triangleMetric(tr, t);
     const Vec2 e0 = p2 - p1, e1 = p0 - p2, e2 = p1 - p0;
     const double area2 = e2.x() * (-e1.y()) - e2.y() * (-e1.x());
     const double denominator = 2.0 * std::sqrt(m.determinant()) * area2;
     if (!(denominator > 0.0)) return 1e300;
-    const double product = std::sqrt(m.squaredLength(e0.x(), e0.y()) * m.squaredLength(e1.x(), e1.y()) *
-                                     m.squaredLength(e2.x(), e2.y()));
+    const double product =
+        std::sqrt(m.squaredLength(e0.x(), e0.y()) * m.squaredLength(e1.x(), e1.y()) *
+                  m.squaredLength(e2.x(), e2.y()));
     return kSqrt3 * product / denominator;
 }
 
@@ -162,7 +168,8 @@ private:
     // edge's metric, at the height giving a triangle of circumradius max(ideal, half the
     // edge), and no farther than the far side of t's circumcircle (so t is in the cavity).
     Vec2 frontPoint(int t, int i) const {
-        const int a = m_tr.vertex(t, (i + 1) % 3), b = m_tr.vertex(t, (i + 2) % 3), c = m_tr.vertex(t, i);
+        const int a = m_tr.vertex(t, (i + 1) % 3), b = m_tr.vertex(t, (i + 2) % 3),
+                  c = m_tr.vertex(t, i);
         const MetricFrame frame(frontal::mean(m_tr.metric(a), m_tr.metric(b)));
         const Vec2 pa = m_tr.point(a);
         const Vec2 ub = frame.toUnit(m_tr.point(b) - pa), uc = frame.toUnit(m_tr.point(c) - pa);
@@ -187,7 +194,8 @@ private:
             if (!isFrontEdge(t, i)) continue;
             const int a = m_tr.vertex(t, (i + 1) % 3), b = m_tr.vertex(t, (i + 2) % 3);
             const Vec2 d = m_tr.point(b) - m_tr.point(a);
-            const double l = frontal::mean(m_tr.metric(a), m_tr.metric(b)).squaredLength(d.x(), d.y());
+            const double l =
+                frontal::mean(m_tr.metric(a), m_tr.metric(b)).squaredLength(d.x(), d.y());
             if (front < 0 || l < shortest) front = i, shortest = l;
         }
         // Its accepted neighbour was swallowed by a cavity since t was queued: no longer on
@@ -236,11 +244,13 @@ private:
             const Vec2 &p0 = m_tr.point(m_tr.vertex(t, 0)), &p1 = m_tr.point(m_tr.vertex(t, 1)),
                        &p2 = m_tr.point(m_tr.vertex(t, 2));
             const Vec2 e1 = p1 - p0, e2 = p2 - p0;
-            area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x()) * std::sqrt(triangleMetric(m_tr, t).determinant());
+            area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x()) *
+                    std::sqrt(triangleMetric(m_tr, t).determinant());
         }
         const double wanted = m_tr.vertexCount() + area / (kSqrt3 / 4.0) / 2.0;
-        throw MeshingError("the metric asks for about " + formatNumber(wanted, 3) + " nodes, more than the limit of " +
-                           std::to_string(m_maxNodes) + " (FrontalOptions::maxNodes)");
+        throw MeshingError("the metric asks for about " + formatNumber(wanted, 3) +
+                           " nodes, more than the limit of " + std::to_string(m_maxNodes) +
+                           " (FrontalOptions::maxNodes)");
     }
 
     Triangulation& m_tr;
@@ -258,14 +268,15 @@ SymMetric metricThunk(const void* context, const Vec2& p) {
 
 }  // namespace
 
-FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metric, const FrontalOptions& options) {
+FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metric,
+                          const FrontalOptions& options) {
     const auto start = SteadyClock::now();
     const PlanarDomain planar{domain.points, domain.boundary, domain.constraints};
     const std::vector<std::array<int, 3>> initial = triangulateDomain(planar);
     if (domain.points.size() > options.maxNodes) {
         throw MeshingError("the domain has " + std::to_string(domain.points.size()) +
-                           " boundary and constraint nodes, more than the limit of " + std::to_string(options.maxNodes) +
-                           " (FrontalOptions::maxNodes)");
+                           " boundary and constraint nodes, more than the limit of " +
+                           std::to_string(options.maxNodes) + " (FrontalOptions::maxNodes)");
     }
     std::vector<SymMetric> metrics;
     metrics.reserve(domain.points.size());

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,8 +12,6 @@
 #include <numbers>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "geometry/predicates.h"
 #include "mesh/constrained_triangulation.h"
@@ -46,7 +45,8 @@ Metric2 isotropic(double h) { return Metric2::Identity() / (h * h); }
 
 // Appends a closed loop through `corners` (in order), each side split into pieces of about
 // `spacing(p)` (marched along the side), as boundary edges.
-void addLoop(FrontalDomain& d, const std::vector<Vec2>& corners, const std::function<double(const Vec2&)>& spacing) {
+void addLoop(FrontalDomain& d, const std::vector<Vec2>& corners,
+             const std::function<double(const Vec2&)>& spacing) {
     const int first = static_cast<int>(d.points.size());
     for (std::size_t k = 0; k < corners.size(); ++k) {
         const Vec2 a = corners[k], b = corners[(k + 1) % corners.size()];
@@ -65,7 +65,8 @@ void addLoop(FrontalDomain& d, const std::vector<Vec2>& corners, const std::func
     for (int i = first; i < last; ++i) d.boundary.push_back({i, i + 1 == last ? first : i + 1});
 }
 
-void addSquare(FrontalDomain& d, double x0, double y0, double x1, double y1, double h, bool hole = false) {
+void addSquare(FrontalDomain& d, double x0, double y0, double x1, double y1, double h,
+               bool hole = false) {
     std::vector<Vec2> corners{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
     if (hole) std::reverse(corners.begin(), corners.end());
     addLoop(d, corners, [h](const Vec2&) { return h; });
@@ -81,14 +82,17 @@ void addCircle(FrontalDomain& d, const Vec2& c, double r, double h, bool hole) {
     for (int k = 0; k < n; ++k) d.boundary.push_back({first + k, first + (k + 1) % n});
 }
 
-std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
+std::uint64_t key(int a, int b) {
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+}
 
 // Every invariant of the result: input points first and unchanged, every triangle strictly
 // counter-clockwise, every directed boundary edge in exactly one triangle, every other edge in
 // exactly two (opposite ways), constraints present, every point used.
 void expectValidMesh(const FrontalDomain& d, const FrontalResult& r) {
     ASSERT_GE(r.points.size(), d.points.size());
-    for (std::size_t i = 0; i < d.points.size(); ++i) ASSERT_EQ(r.points[i], d.points[i]) << "input point " << i;
+    for (std::size_t i = 0; i < d.points.size(); ++i)
+        ASSERT_EQ(r.points[i], d.points[i]) << "input point " << i;
     std::map<std::uint64_t, int> directed;
     std::vector<char> used(r.points.size(), 0);
     for (const auto& t : r.triangles) {
@@ -99,13 +103,17 @@ void expectValidMesh(const FrontalDomain& d, const FrontalResult& r) {
         }
         ASSERT_GT(orientation(r.points[t[0]], r.points[t[1]], r.points[t[2]]), 0)
             << "triangle " << t[0] << " " << t[1] << " " << t[2];
-        for (int i = 0; i < 3; ++i) ASSERT_EQ(++directed[key(t[i], t[(i + 1) % 3])], 1) << "a directed edge twice";
+        for (int i = 0; i < 3; ++i)
+            ASSERT_EQ(++directed[key(t[i], t[(i + 1) % 3])], 1) << "a directed edge twice";
     }
-    for (std::size_t v = 0; v < used.size(); ++v) ASSERT_TRUE(used[v]) << "point " << v << " unused";
+    for (std::size_t v = 0; v < used.size(); ++v)
+        ASSERT_TRUE(used[v]) << "point " << v << " unused";
     std::map<std::uint64_t, char> isBoundary;
     for (const auto& e : d.boundary) {
-        ASSERT_TRUE(directed.count(key(e[0], e[1]))) << "boundary edge " << e[0] << " " << e[1] << " missing";
-        ASSERT_FALSE(directed.count(key(e[1], e[0]))) << "boundary edge " << e[0] << " " << e[1] << " inside";
+        ASSERT_TRUE(directed.count(key(e[0], e[1])))
+            << "boundary edge " << e[0] << " " << e[1] << " missing";
+        ASSERT_FALSE(directed.count(key(e[1], e[0])))
+            << "boundary edge " << e[0] << " " << e[1] << " inside";
         isBoundary[key(e[0], e[1])] = 1;
     }
     for (const auto& e : d.constraints) {
@@ -136,7 +144,8 @@ Figures measure(const FrontalResult& r, const MetricField2& metric, bool euclide
     std::size_t inRange = 0;
     for (const auto& t : r.triangles) {
         const std::array<Vec2, 3> p{r.points[t[0]], r.points[t[1]], r.points[t[2]]};
-        alphas.push_back(euclidean ? triangleAlpha(Vec3(p[0].x(), p[0].y(), 0), Vec3(p[1].x(), p[1].y(), 0),
+        alphas.push_back(euclidean ? triangleAlpha(Vec3(p[0].x(), p[0].y(), 0),
+                                                   Vec3(p[1].x(), p[1].y(), 0),
                                                    Vec3(p[2].x(), p[2].y(), 0))
                                    : metricAlpha(p, {m[t[0]], m[t[1]], m[t[2]]}));
         for (int i = 0; i < 3; ++i) {
@@ -155,10 +164,12 @@ Figures measure(const FrontalResult& r, const MetricField2& metric, bool euclide
 }
 
 void report(const char* name, const FrontalResult& r, const Figures& f) {
-    std::printf("[ figures  ] %s: %zu nodes, %zu triangles, mean alpha %.4f, min alpha %.4f, edges in [0.7, 1.3] %.2f%%, "
-                "front %.3f s, enhancement %.3f s\n",
-                name, r.points.size(), r.triangles.size(), f.meanAlpha, f.minAlpha, 100.0 * f.edgesInRange,
-                r.times.front, r.times.enhancement);
+    std::printf(
+        "[ figures  ] %s: %zu nodes, %zu triangles, mean alpha %.4f, min alpha %.4f, edges in "
+        "[0.7, 1.3] %.2f%%, "
+        "front %.3f s, enhancement %.3f s\n",
+        name, r.points.size(), r.triangles.size(), f.meanAlpha, f.minAlpha, 100.0 * f.edgesInRange,
+        r.times.front, r.times.enhancement);
 }
 
 void expectSameMesh(const FrontalResult& a, const FrontalResult& b) {
@@ -211,7 +222,9 @@ TEST(FrontalMesher, ACrackAndSeveralHolesAreEdgesOfTheMesh) {
     // A crack: a polyline from the bottom boundary's point nearest (0.8, 0) up into the domain.
     int bottom = 0;
     for (int i = 0; i < static_cast<int>(d.points.size()); ++i)
-        if (d.points[i].y() == 0.0 && std::abs(d.points[i].x() - 0.8) < std::abs(d.points[bottom].x() - 0.8)) bottom = i;
+        if (d.points[i].y() == 0.0 &&
+            std::abs(d.points[i].x() - 0.8) < std::abs(d.points[bottom].x() - 0.8))
+            bottom = i;
     int previous = bottom;
     for (int k = 1; k <= 10; ++k) {
         d.points.push_back(d.points[bottom] + Vec2(0.01 * k, h * k));
@@ -230,7 +243,9 @@ TEST(FrontalMesher, ACrackAndSeveralHolesAreEdgesOfTheMesh) {
 }
 
 namespace {
-double gradedSize(const Vec2& p) { return std::min(0.1, 0.005 + 0.2 * (p - Vec2(0.3, 0.4)).norm()); }
+double gradedSize(const Vec2& p) {
+    return std::min(0.1, 0.005 + 0.2 * (p - Vec2(0.3, 0.4)).norm());
+}
 }  // namespace
 
 TEST(FrontalMesher, AGradedMetricIsFollowed) {
@@ -290,13 +305,15 @@ TEST(FrontalMesher, AMetricThatIsNotPositiveDefiniteIsRefusedNamingThePoint) {
     FrontalDomain d;
     addSquare(d, 0, 0, 1, 1, 0.1);
     const FunctionMetric metric([](const Vec2& p) {
-        return p.x() > 0.5 && p.y() > 0.25 ? Metric2(Eigen::Vector2d(100.0, -1.0).asDiagonal()) : isotropic(0.1);
+        return p.x() > 0.5 && p.y() > 0.25 ? Metric2(Eigen::Vector2d(100.0, -1.0).asDiagonal())
+                                           : isotropic(0.1);
     });
     try {
         meshFrontal(d, metric);
         FAIL() << "no MeshingError";
     } catch (const MeshingError& e) {
-        EXPECT_NE(std::string(e.what()).find("not finite and positive definite"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("not finite and positive definite"), std::string::npos)
+            << e.what();
     }
     const UniformMetric nan(Metric2::Constant(std::nan("")));
     EXPECT_THROW(meshFrontal(d, nan), MeshingError);
@@ -333,7 +350,8 @@ TEST(FrontalMesher, PrintsTheRateOnAboutAHundredThousandTriangles) {
     const Figures f = measure(r, metric, true);
     report("unit square h=0.0045", r, f);
     std::printf("[ rate     ] %.0f triangles/s wall, %.0f per CPU second\n",
-                r.triangles.size() / (r.times.front + r.times.enhancement), r.triangles.size() / cpuSeconds);
+                r.triangles.size() / (r.times.front + r.times.enhancement),
+                r.triangles.size() / cpuSeconds);
     EXPECT_GE(f.meanAlpha, 0.98);
     EXPECT_GE(f.minAlpha, 0.7);
 }
@@ -349,7 +367,8 @@ TEST(FrontalMesher, DISABLED_PrintsTheRateOnAboutAMillionTriangles) {
     const Figures f = measure(r, metric, true);
     report("unit square h=0.00142", r, f);
     std::printf("[ rate     ] %.0f triangles/s wall, %.0f per CPU second\n",
-                r.triangles.size() / (r.times.front + r.times.enhancement), r.triangles.size() / cpuSeconds);
+                r.triangles.size() / (r.times.front + r.times.enhancement),
+                r.triangles.size() / cpuSeconds);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -377,7 +396,8 @@ double largestGeneralizedEigenvalue(const Metric2& a, const Metric2& b) {
 TEST(BackgroundMetric, ReproducesTheVertexMetricsAtTheVerticesAndIsPositiveDefiniteInside) {
     const FrontalResult mesh = backgroundSquare();
     std::vector<Metric2> metrics;
-    for (const Vec2& p : mesh.points) metrics.push_back(rotatedMetric(3.0 * p.x(), 0.01 + 0.1 * p.y(), 0.05));
+    for (const Vec2& p : mesh.points)
+        metrics.push_back(rotatedMetric(3.0 * p.x(), 0.01 + 0.1 * p.y(), 0.05));
     const BackgroundMetric background(mesh, metrics);
     for (std::size_t v = 0; v < mesh.points.size(); ++v) {
         const Metric2 m = background.at(mesh.points[v]);
@@ -401,7 +421,8 @@ TEST(BackgroundMetric, ReproducesTheVertexMetricsAtTheVerticesAndIsPositiveDefin
 TEST(BackgroundMetric, LimitGrowthBoundsTheSizeRatioAlongEveryEdge) {
     const FrontalResult mesh = backgroundSquare();
     std::vector<Metric2> metrics;
-    for (const Vec2& p : mesh.points) metrics.push_back(isotropic((p - Vec2(0.5, 0.5)).norm() < 0.15 ? 0.001 : 0.2));
+    for (const Vec2& p : mesh.points)
+        metrics.push_back(isotropic((p - Vec2(0.5, 0.5)).norm() < 0.15 ? 0.001 : 0.2));
     BackgroundMetric background(mesh, metrics);
     const double growth = 1.5;
     background.limitGrowth(growth);
@@ -412,7 +433,8 @@ TEST(BackgroundMetric, LimitGrowthBoundsTheSizeRatioAlongEveryEdge) {
             for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
                 const double l = metricLength(limited[a], mesh.points[b] - mesh.points[a]);
                 const Metric2 bound = limited[a] * std::pow(growth, -2.0 * l);
-                EXPECT_LE(largestGeneralizedEigenvalue(bound, limited[b]), 1.0 + 1e-6) << a << " -> " << b;
+                EXPECT_LE(largestGeneralizedEigenvalue(bound, limited[b]), 1.0 + 1e-6)
+                    << a << " -> " << b;
             }
         }
     // Only shrinking: no size grew.
@@ -436,7 +458,8 @@ TEST(BackgroundMetric, DrivesASecondPass) {
     BackgroundMetric background(mesh, metrics);
     background.limitGrowth(1.3);
     FrontalDomain d;
-    addLoop(d, {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, [&](const Vec2& p) { return 1.0 / std::sqrt(background.at(p)(0, 0)); });
+    addLoop(d, {{0, 0}, {1, 0}, {1, 1}, {0, 1}},
+            [&](const Vec2& p) { return 1.0 / std::sqrt(background.at(p)(0, 0)); });
     const FrontalResult r = meshFrontal(d, background);
     expectValidMesh(d, r);
     const Figures f = measure(r, background, false);
@@ -484,7 +507,9 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         // An anisotropic metric whose direction turns across the square (aspect 1:5).
         FrontalDomain d;
         addSquare(d, 0, 0, 1, 1, 0.02);
-        cases.push_back({"turning anisotropy", d, [](const Vec2& p) { return rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02); }});
+        cases.push_back({"turning anisotropy", d, [](const Vec2& p) {
+                             return rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02);
+                         }});
         // The same with the boundary split at unit metric length.
         FrontalDomain e;
         addLoop(e, {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, [](const Vec2& p) {
@@ -493,7 +518,8 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
             return 1.0 / std::sqrt(horizontal ? m(0, 0) : m(1, 1));
         });
         cases.push_back({"turning anisotropy, boundary in the metric", e,
-                         [](const Vec2& p) { return rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02); }, 0.9});
+                         [](const Vec2& p) { return rotatedMetric(0.8 * p.x() + 0.3, 0.1, 0.02); },
+                         0.9});
     }
     {
         // Cracks from a boundary point and floating in the middle, meeting at a point.
@@ -504,8 +530,10 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         d.points.push_back({0.7, 0.52});
         d.points.push_back({0.3, 0.3});
         d.points.push_back({0.5, 0.8});
-        d.constraints = {{centre, centre + 1}, {centre, centre + 2}, {centre, centre + 3}, {centre + 3, 50}};
-        cases.push_back({"star of cracks", d, [](const Vec2& p) { return isotropic(0.01 + 0.05 * p.y()); }});
+        d.constraints = {
+            {centre, centre + 1}, {centre, centre + 2}, {centre, centre + 3}, {centre + 3, 50}};
+        cases.push_back(
+            {"star of cracks", d, [](const Vec2& p) { return isotropic(0.01 + 0.05 * p.y()); }});
     }
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);

@@ -1,10 +1,9 @@
 // BackgroundMetric (mesh/frontal_mesher.h): the metric carried by a previous mesh.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <string>
-
-#include <Eigen/Eigenvalues>
 
 #include "geometry/format.h"
 #include "geometry/predicates.h"
@@ -18,12 +17,17 @@ template <typename F>
 Metric2 applyToEigenvalues(const Metric2& m, F f) {
     Eigen::SelfAdjointEigenSolver<Metric2> solver(m);
     const Eigen::Vector2d lambda = solver.eigenvalues().unaryExpr(f);
-    const Metric2 out = solver.eigenvectors() * lambda.asDiagonal() * solver.eigenvectors().transpose();
+    const Metric2 out =
+        solver.eigenvectors() * lambda.asDiagonal() * solver.eigenvectors().transpose();
     return 0.5 * (out + out.transpose());
 }
 
-Metric2 logarithm(const Metric2& m) { return applyToEigenvalues(m, [](double x) { return std::log(x); }); }
-Metric2 exponential(const Metric2& m) { return applyToEigenvalues(m, [](double x) { return std::exp(x); }); }
+Metric2 logarithm(const Metric2& m) {
+    return applyToEigenvalues(m, [](double x) { return std::log(x); });
+}
+Metric2 exponential(const Metric2& m) {
+    return applyToEigenvalues(m, [](double x) { return std::exp(x); });
+}
 
 bool isFiniteSpd(const Metric2& m) {
     return m.allFinite() && m(0, 0) > 0.0 && m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0) > 0.0;
@@ -50,8 +54,8 @@ struct BackgroundMetric::Impl {
 BackgroundMetric::BackgroundMetric(const FrontalResult& result, std::vector<Metric2> vertexMetrics)
     : m_impl(std::make_unique<Impl>()) {
     if (vertexMetrics.size() != result.points.size()) {
-        throw MeshingError("the background mesh has " + std::to_string(result.points.size()) + " vertices but " +
-                           std::to_string(vertexMetrics.size()) + " metrics");
+        throw MeshingError("the background mesh has " + std::to_string(result.points.size()) +
+                           " vertices but " + std::to_string(vertexMetrics.size()) + " metrics");
     }
     if (result.triangles.empty()) throw MeshingError("the background mesh has no triangles");
     for (std::size_t v = 0; v < vertexMetrics.size(); ++v) {
@@ -59,16 +63,19 @@ BackgroundMetric::BackgroundMetric(const FrontalResult& result, std::vector<Metr
         m(0, 1) = m(1, 0) = 0.5 * (m(0, 1) + m(1, 0));
         if (!isFiniteSpd(m)) {
             throw MeshingError("the background metric at vertex " + std::to_string(v) + " (" +
-                               formatNumber(result.points[v].x()) + ", " + formatNumber(result.points[v].y()) +
+                               formatNumber(result.points[v].x()) + ", " +
+                               formatNumber(result.points[v].y()) +
                                ") is not finite and positive definite");
         }
     }
     for (const auto& t : result.triangles)
         for (const int v : t)
             if (v < 0 || static_cast<std::size_t>(v) >= result.points.size())
-                throw MeshingError("a background triangle refers to vertex " + std::to_string(v) + ", not one of the " +
-                                   std::to_string(result.points.size()) + " vertices");
-    m_impl->mesh.build(result.points, std::vector<frontal::SymMetric>(result.points.size()), result.triangles, {});
+                throw MeshingError("a background triangle refers to vertex " + std::to_string(v) +
+                                   ", not one of the " + std::to_string(result.points.size()) +
+                                   " vertices");
+    m_impl->mesh.build(result.points, std::vector<frontal::SymMetric>(result.points.size()),
+                       result.triangles, {});
     m_impl->metrics = std::move(vertexMetrics);
     m_impl->logs.reserve(m_impl->metrics.size());
     for (const Metric2& m : m_impl->metrics) m_impl->logs.push_back(logarithm(m));
@@ -80,7 +87,8 @@ const std::vector<Metric2>& BackgroundMetric::vertexMetrics() const { return m_i
 
 void BackgroundMetric::limitGrowth(double growth) {
     if (!(growth > 1.0) || !std::isfinite(growth)) {
-        throw MeshingError("the metric growth limit must be a finite number above 1, not " + formatNumber(growth, 6));
+        throw MeshingError("the metric growth limit must be a finite number above 1, not " +
+                           formatNumber(growth, 6));
     }
     const frontal::Triangulation& mesh = m_impl->mesh;
     std::vector<Metric2>& metrics = m_impl->metrics;
@@ -128,7 +136,8 @@ void BackgroundMetric::limitGrowth(double growth) {
 
 Metric2 BackgroundMetric::at(const Vec2& p) const {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
-        throw MeshingError("the background metric was asked at a point with a non-finite coordinate");
+        throw MeshingError(
+            "the background metric was asked at a point with a non-finite coordinate");
     }
     const Impl& impl = *m_impl;
     const frontal::Triangulation& mesh = impl.mesh;
@@ -140,19 +149,25 @@ Metric2 BackgroundMetric::at(const Vec2& p) const {
         int exit = -1;
         for (int k = 0; k < 3 && exit < 0; ++k) {
             const int i = (first + k) % 3;
-            if (orientation(mesh.point(mesh.vertex(t, (i + 1) % 3)), mesh.point(mesh.vertex(t, (i + 2) % 3)), p) < 0) exit = i;
+            if (orientation(mesh.point(mesh.vertex(t, (i + 1) % 3)),
+                            mesh.point(mesh.vertex(t, (i + 2) % 3)), p) < 0)
+                exit = i;
         }
         if (exit < 0) {
             impl.last = t;
             // Barycentric weights (areas), clamped against rounding on the edges.
-            const Vec2 &a = mesh.point(mesh.vertex(t, 0)), &b = mesh.point(mesh.vertex(t, 1)), &c = mesh.point(mesh.vertex(t, 2));
+            const Vec2 &a = mesh.point(mesh.vertex(t, 0)), &b = mesh.point(mesh.vertex(t, 1)),
+                       &c = mesh.point(mesh.vertex(t, 2));
             auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
             double w0 = std::max(0.0, cross(b - p, c - p)), w1 = std::max(0.0, cross(c - p, a - p)),
                    w2 = std::max(0.0, cross(a - p, b - p));
             const double sum = w0 + w1 + w2;
-            if (!(sum > 0.0)) w0 = w1 = w2 = 1.0 / 3.0;
-            else w0 /= sum, w1 /= sum, w2 /= sum;
-            return exponential(w0 * impl.logs[mesh.vertex(t, 0)] + w1 * impl.logs[mesh.vertex(t, 1)] +
+            if (!(sum > 0.0))
+                w0 = w1 = w2 = 1.0 / 3.0;
+            else
+                w0 /= sum, w1 /= sum, w2 /= sum;
+            return exponential(w0 * impl.logs[mesh.vertex(t, 0)] +
+                               w1 * impl.logs[mesh.vertex(t, 1)] +
                                w2 * impl.logs[mesh.vertex(t, 2)]);
         }
         const int next = mesh.neighbour(t, exit);
@@ -162,7 +177,8 @@ Metric2 BackgroundMetric::at(const Vec2& p) const {
     impl.last = t;
     int nearest = mesh.vertex(t, 0);
     for (int i = 1; i < 3; ++i)
-        if ((mesh.point(mesh.vertex(t, i)) - p).squaredNorm() < (mesh.point(nearest) - p).squaredNorm())
+        if ((mesh.point(mesh.vertex(t, i)) - p).squaredNorm() <
+            (mesh.point(nearest) - p).squaredNorm())
             nearest = mesh.vertex(t, i);
     return impl.metrics[nearest];
 }

@@ -6,7 +6,8 @@ namespace shellforge::frontal {
 namespace {
 
 double triangleAlpha(const Triangulation& mesh, int a, int b, int c) {
-    return metricAlpha(mesh.point(a), mesh.point(b), mesh.point(c), mesh.metric(a), mesh.metric(b), mesh.metric(c));
+    return metricAlpha(mesh.point(a), mesh.point(b), mesh.point(c), mesh.metric(a), mesh.metric(b),
+                       mesh.metric(c));
 }
 
 // The ring of a free vertex: the triangles round it counter-clockwise and, for each, the edge
@@ -30,12 +31,14 @@ struct Ring {
     }
     // Smallest alpha~ of the ring's triangles with the vertex at p (metric m); <= 0 when one is
     // not strictly counter-clockwise (exact orientation).
-    double worstAlpha(const Triangulation& mesh, const Vec2& p, const SymMetric& m, bool exact) const {
+    double worstAlpha(const Triangulation& mesh, const Vec2& p, const SymMetric& m,
+                      bool exact) const {
         double worst = 1.0;
         for (std::size_t k = 0; k < first.size(); ++k) {
             const int a = first[k], b = second[k];
             if (exact && orientation(p, mesh.point(a), mesh.point(b)) <= 0) return 0.0;
-            worst = std::min(worst, metricAlpha(p, mesh.point(a), mesh.point(b), m, mesh.metric(a), mesh.metric(b)));
+            worst = std::min(worst, metricAlpha(p, mesh.point(a), mesh.point(b), m, mesh.metric(a),
+                                                mesh.metric(b)));
         }
         return worst;
     }
@@ -55,7 +58,8 @@ void noteMove(const Triangulation& mesh, const Ring& ring, int v, const Vec2& fr
 
 }  // namespace
 
-int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& active, std::vector<char>& changedVertices) {
+int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& active,
+                  std::vector<char>& changedVertices) {
     const int slots = mesh.slotCount();
     std::vector<double> alpha(slots, 0.0);
     // A pass looks only at edges of triangles that changed in the pass before.
@@ -63,7 +67,8 @@ int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& a
     for (int t = 0; t < slots; ++t) {
         if (!mesh.alive(t)) continue;
         const int a = mesh.vertex(t, 0), b = mesh.vertex(t, 1), c = mesh.vertex(t, 2);
-        dirty[t] = active[a] | active[b] | active[c] | changedVertices[a] | changedVertices[b] | changedVertices[c];
+        dirty[t] = active[a] | active[b] | active[c] | changedVertices[a] | changedVertices[b] |
+                   changedVertices[c];
         if (dirty[t]) alpha[t] = triangleAlpha(mesh, a, b, c);
     }
     int total = 0;
@@ -75,10 +80,14 @@ int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& a
                 const int n0 = mesh.neighbour(t, i);
                 if (n0 < t || mesh.constrained(t, i) || !(dirty[t] || dirty[n0])) continue;
                 // A clean neighbour's alpha has not been computed yet.
-                if (!dirty[t] && !(alpha[t] > 0.0)) alpha[t] = triangleAlpha(mesh, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
+                if (!dirty[t] && !(alpha[t] > 0.0))
+                    alpha[t] = triangleAlpha(mesh, mesh.vertex(t, 0), mesh.vertex(t, 1),
+                                             mesh.vertex(t, 2));
                 if (!dirty[n0] && !(alpha[n0] > 0.0))
-                    alpha[n0] = triangleAlpha(mesh, mesh.vertex(n0, 0), mesh.vertex(n0, 1), mesh.vertex(n0, 2));
-                const int p = mesh.vertex(t, i), q = mesh.vertex(t, (i + 1) % 3), r = mesh.vertex(t, (i + 2) % 3);
+                    alpha[n0] = triangleAlpha(mesh, mesh.vertex(n0, 0), mesh.vertex(n0, 1),
+                                              mesh.vertex(n0, 2));
+                const int p = mesh.vertex(t, i), q = mesh.vertex(t, (i + 1) % 3),
+                          r = mesh.vertex(t, (i + 2) % 3);
                 int j = 0;
                 while (mesh.neighbour(n0, j) != t) ++j;
                 const int s = mesh.vertex(n0, j);
@@ -95,7 +104,8 @@ int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& a
                 alpha[t] = first;
                 alpha[n] = second;
                 changed[t] = changed[n] = 1;
-                changedVertices[p] = changedVertices[q] = changedVertices[r] = changedVertices[s] = 1;
+                changedVertices[p] = changedVertices[q] = changedVertices[r] = changedVertices[s] =
+                    1;
                 ++flips;
                 break;  // t changed: its edges are looked at again next pass
             }

@@ -17,7 +17,8 @@ using MetricAt = SymMetric (*)(const void* context, const Vec2& p);
 // Flips every unconstrained edge of a triangle with a changed vertex whose flip raises min
 // alpha~ of its two triangles, pass after pass until none does (at most `maxPasses`). Returns
 // the number of flips. O(edges x passes).
-int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& active, std::vector<char>& changed);
+int swapDiagonals(Triangulation& mesh, int maxPasses, const std::vector<char>& active,
+                  std::vector<char>& changed);
 
 // Moves each free vertex to the metric-length-weighted centroid of its neighbours (the edges'
 // metric lengths balance there), when no triangle turns over and the worst alpha~ round it does

@@ -1,28 +1,29 @@
 #include "mesh/internal/frontal_triangulation.h"
 
+#include <Eigen/Geometry>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
 
 #include "geometry/predicates.h"
 
 namespace shellforge::frontal {
 
-double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0, const SymMetric& m1,
-                   const SymMetric& m2) {
+double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
+                   const SymMetric& m1, const SymMetric& m2) {
     const double e01x = p1.x() - p0.x(), e01y = p1.y() - p0.y();
     const double e12x = p2.x() - p1.x(), e12y = p2.y() - p1.y();
     const double e20x = p0.x() - p2.x(), e20y = p0.y() - p2.y();
     const double area2 = e01x * (-e20y) - e01y * (-e20x);
     constexpr double kTwoSqrt3 = 3.4641016151377546;
     auto alphaIn = [&](const SymMetric& m) {
-        const double sum = m.squaredLength(e01x, e01y) + m.squaredLength(e12x, e12y) + m.squaredLength(e20x, e20y);
+        const double sum =
+            m.squaredLength(e01x, e01y) + m.squaredLength(e12x, e12y) + m.squaredLength(e20x, e20y);
         if (!(sum > 0.0)) return 0.0;
         return kTwoSqrt3 * std::sqrt(std::max(0.0, m.determinant())) * area2 / sum;
     };
     // One metric for all three vertices (a uniform field): one evaluation, the same value.
-    const bool same = m0.a == m1.a && m0.b == m1.b && m0.c == m1.c && m0.a == m2.a && m0.b == m2.b && m0.c == m2.c;
+    const bool same = m0.a == m1.a && m0.b == m1.b && m0.c == m1.c && m0.a == m2.a &&
+                      m0.b == m2.b && m0.c == m2.c;
     const double first = std::min(1.0, alphaIn(m0));
     if (same) return first;
     return std::min({first, alphaIn(m1), alphaIn(m2)});
@@ -49,7 +50,9 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
     // Half-edges sorted by their undirected key pair up the neighbours.
     struct HalfEdge {
         int lo, hi, slot;
-        bool operator<(const HalfEdge& o) const { return lo != o.lo ? lo < o.lo : (hi != o.hi ? hi < o.hi : slot < o.slot); }
+        bool operator<(const HalfEdge& o) const {
+            return lo != o.lo ? lo < o.lo : (hi != o.hi ? hi < o.hi : slot < o.slot);
+        }
     };
     std::vector<HalfEdge> halfEdges;
     halfEdges.reserve(3 * n);
@@ -61,18 +64,21 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
     std::sort(halfEdges.begin(), halfEdges.end());
     for (std::size_t k = 0; k < halfEdges.size(); ++k) {
         const HalfEdge& h = halfEdges[k];
-        if (k + 1 < halfEdges.size() && halfEdges[k + 1].lo == h.lo && halfEdges[k + 1].hi == h.hi) {
+        if (k + 1 < halfEdges.size() && halfEdges[k + 1].lo == h.lo &&
+            halfEdges[k + 1].hi == h.hi) {
             m_neighbours[h.slot] = halfEdges[k + 1].slot / 3;
             m_neighbours[halfEdges[k + 1].slot] = h.slot / 3;
         }
-        const bool isConstrained = std::binary_search(constrainedEdges.begin(), constrainedEdges.end(),
-                                                      std::array<int, 2>{h.lo, h.hi});
-        if (isConstrained || m_neighbours[h.slot] < 0) m_flags[h.slot / 3] |= std::uint8_t(1u << (h.slot % 3));
+        const bool isConstrained = std::binary_search(
+            constrainedEdges.begin(), constrainedEdges.end(), std::array<int, 2>{h.lo, h.hi});
+        if (isConstrained || m_neighbours[h.slot] < 0)
+            m_flags[h.slot / 3] |= std::uint8_t(1u << (h.slot % 3));
     }
     m_fanByStart.assign(m_points.size(), -1);
 }
 
-Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& triangle, int& second, int stepLimit) {
+Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& triangle, int& second,
+                                             int stepLimit) {
     int t = start;
     for (int step = 0; step < stepLimit; ++step) {
         m_walkSeed = m_walkSeed * 1664525u + 1013904223u;
@@ -136,8 +142,8 @@ void Triangulation::setEdge(int t, int i, int n, bool isConstrained) {
         m_flags[t] &= std::uint8_t(~(1u << i));
 }
 
-Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m, int containing, int second,
-                                              double minDistance) {
+Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m, int containing,
+                                              int second, double minDistance) {
     const MetricFrame frame(m);
     m_stamp += 2;
     const std::uint32_t in = m_stamp, out = m_stamp + 1;
@@ -247,7 +253,8 @@ bool Triangulation::canFlip(int t, int i, int& n, int& j) const {
     j = -1;
     for (int k = 0; k < 3; ++k)
         if (m_neighbours[3 * n + k] == t) j = k;
-    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3], r = m_vertices[3 * t + (i + 2) % 3];
+    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3],
+              r = m_vertices[3 * t + (i + 2) % 3];
     const int s = m_vertices[3 * n + j];
     return orientation(m_points[p], m_points[q], m_points[s]) > 0 &&
            orientation(m_points[p], m_points[s], m_points[r]) > 0;
@@ -255,7 +262,8 @@ bool Triangulation::canFlip(int t, int i, int& n, int& j) const {
 
 void Triangulation::flip(int t, int i, int n, int j) {
     // t = (p, q, r) with the edge q r shared with n = (s, r, q).
-    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3], r = m_vertices[3 * t + (i + 2) % 3];
+    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3],
+              r = m_vertices[3 * t + (i + 2) % 3];
     const int s = m_vertices[3 * n + j];
     const int iq = (i + 1) % 3, ir = (i + 2) % 3;
     const int tq = m_neighbours[3 * t + iq], tr = m_neighbours[3 * t + ir];  // across r-p, p-q
@@ -320,7 +328,8 @@ void Triangulation::renumberVertices(int fixedCount) {
     keys.reserve(n - fixedCount);
     for (int v = fixedCount; v < n; ++v) {
         const Vec2 f = (m_points[v] - box.min()).cwiseQuotient(extent) * 65535.0;
-        keys.push_back({mortonIndex(static_cast<std::uint32_t>(f.x()), static_cast<std::uint32_t>(f.y())), v});
+        keys.push_back(
+            {mortonIndex(static_cast<std::uint32_t>(f.x()), static_cast<std::uint32_t>(f.y())), v});
     }
     std::sort(keys.begin(), keys.end());
     std::vector<int> renumbered(n);
@@ -377,7 +386,8 @@ std::vector<std::array<int, 3>> Triangulation::triangles() const {
     std::vector<std::array<int, 3>> out;
     out.reserve(m_flags.size());
     for (int t = 0; t < slotCount(); ++t)
-        if (alive(t)) out.push_back({m_vertices[3 * t], m_vertices[3 * t + 1], m_vertices[3 * t + 2]});
+        if (alive(t))
+            out.push_back({m_vertices[3 * t], m_vertices[3 * t + 1], m_vertices[3 * t + 2]});
     return out;
 }
 

@@ -18,7 +18,9 @@ namespace shellforge::frontal {
 // A symmetric 2x2 metric [[a, b], [b, c]]: three doubles instead of Eigen's four.
 struct SymMetric {
     double a = 1.0, b = 0.0, c = 1.0;
-    double squaredLength(double dx, double dy) const { return a * dx * dx + 2.0 * b * dx * dy + c * dy * dy; }
+    double squaredLength(double dx, double dy) const {
+        return a * dx * dx + 2.0 * b * dx * dy + c * dy * dy;
+    }
     double determinant() const { return a * c - b * b; }
 };
 
@@ -44,14 +46,15 @@ struct MetricFrame {
 
 // The Lau-Lo shape measure in the metric, alpha~ (mesh/metric.h metricAlpha), on cached
 // metrics: the smallest over the vertices of 2 sqrt(3) sqrt(det m_i) det[p1-p0, p2-p0] / sum l^2.
-double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0, const SymMetric& m1,
-                   const SymMetric& m2);
+double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
+                   const SymMetric& m1, const SymMetric& m2);
 
 class Triangulation {
 public:
     // Triangles (counter-clockwise) over `points`; `constrainedEdges` are undirected edges
     // (boundary and constraints) that are never crossed or flipped. O(n log n).
-    void build(std::vector<Vec2> points, std::vector<SymMetric> metrics, const std::vector<std::array<int, 3>>& triangles,
+    void build(std::vector<Vec2> points, std::vector<SymMetric> metrics,
+               const std::vector<std::array<int, 3>>& triangles,
                std::vector<std::array<int, 2>> constrainedEdges);
 
     int vertex(int t, int i) const { return m_vertices[3 * t + i]; }
@@ -84,7 +87,8 @@ public:
     // cavity is trimmed until every boundary edge sees p strictly counter-clockwise. TooClose
     // when a cavity vertex is nearer than `minDistance` in m, Rejected when the cavity would
     // swallow a vertex. On success newTriangles() lists the fan. O(cavity size).
-    Inserted insert(const Vec2& p, const SymMetric& m, int containing, int second, double minDistance);
+    Inserted insert(const Vec2& p, const SymMetric& m, int containing, int second,
+                    double minDistance);
     const std::vector<int>& newTriangles() const { return m_newTriangles; }
 
     // Flips the edge opposite vertex i of t when the two triangles form a strictly convex
