@@ -301,6 +301,14 @@ TEST(FrontalMesher, TooFineAMetricIsRefusedWithTheNodeCountItAsksFor) {
     }
 }
 
+TEST(FrontalMesher, MoreBoundaryNodesThanTheLimitAreRefused) {
+    FrontalDomain d;
+    addSquare(d, 0, 0, 1, 1, 0.1);
+    FrontalOptions options;
+    options.maxNodes = 10;
+    EXPECT_THROW(meshFrontal(d, UniformMetric(isotropic(0.1)), options), MeshingError);
+}
+
 TEST(FrontalMesher, AMetricThatIsNotPositiveDefiniteIsRefusedNamingThePoint) {
     FrontalDomain d;
     addSquare(d, 0, 0, 1, 1, 0.1);
@@ -532,6 +540,8 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         d.points.push_back({0.5, 0.8});
         d.constraints = {
             {centre, centre + 1}, {centre, centre + 2}, {centre, centre + 3}, {centre + 3, 50}};
+        d.points.push_back({0.8, 0.2});   // a lone fixed node
+        d.points.push_back({0.81, 0.2});  // and one very near it
         cases.push_back(
             {"star of cracks", d, [](const Vec2& p) { return isotropic(0.01 + 0.05 * p.y()); }});
     }
