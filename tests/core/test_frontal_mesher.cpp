@@ -557,3 +557,25 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         expectSameMesh(r, meshFrontal(c.domain, metric));
     }
 }
+
+TEST(FrontalMesher, DISABLED_PrintsTheRateOnAHoledSquareAndAGradedMetric) {
+    {
+        const double h = 0.008;
+        FrontalDomain d;
+        addSquare(d, 0, 0, 2, 2, h);
+        addCircle(d, {1.0, 1.0}, 0.4, h, true);
+        const UniformMetric metric(isotropic(h));
+        const FrontalResult r = meshFrontal(d, metric);
+        report("square with hole h=0.008", r, measure(r, metric, true));
+        std::printf("[ rate     ] %.0f triangles/s wall\n", r.triangles.size() / (r.times.front + r.times.enhancement));
+    }
+    {
+        auto size = [](const Vec2& p) { return std::min(0.02, 0.0005 + 0.2 * (p - Vec2(0.3, 0.4)).norm()); };
+        FrontalDomain d;
+        addLoop(d, {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, size);
+        const FunctionMetric metric([&](const Vec2& p) { return isotropic(size(p)); });
+        const FrontalResult r = meshFrontal(d, metric);
+        report("graded 0.0005..0.02", r, measure(r, metric, false));
+        std::printf("[ rate     ] %.0f triangles/s wall\n", r.triangles.size() / (r.times.front + r.times.enhancement));
+    }
+}
