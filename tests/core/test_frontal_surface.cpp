@@ -9,9 +9,6 @@
 #include "mesh/internal/frontal_surface_geometry.h"
 
 namespace shellforge {
-// True while the planar mesher is the test stand-in (frontal_standins.cpp): the strict quality
-// floors then skip themselves.
-extern const bool kStandInMesher;
 }  // namespace shellforge
 
 namespace shellforge {
@@ -544,7 +541,6 @@ TEST(FrontalSurfaceGeometry, ProjectionFindsThePointAcrossTheSeam) {
 
 // Strict floors: for the real frontal mesher only (skipped with the test stand-in).
 TEST(FrontalSurfaceStrict, PlaneQuality) {
-    if (kStandInMesher) GTEST_SKIP() << "stand-in planar mesher";
     const auto plane = makePlane(Vec3::Zero(), Vec3(1, 0, 0), Vec3(0, 1, 0), kTol);
     const SizeField size = uniformSize(0.05);
     FrontalSurfaceInput in;
@@ -559,7 +555,6 @@ TEST(FrontalSurfaceStrict, PlaneQuality) {
 }
 
 TEST(FrontalSurfaceStrict, SphereQuality) {
-    if (kStandInMesher) GTEST_SKIP() << "stand-in planar mesher";
     const auto sphere = makeSphere(Vec3::Zero(), Vec3(0, 0, 1), 1.0, kTol);
     const SizeField size = uniformSize(0.1);
     FrontalSurfaceInput in;
