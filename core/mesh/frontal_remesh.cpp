@@ -145,6 +145,26 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     // Mesh on the side; the mesh is changed only once every pass has succeeded.
     RegionRemeshResult result;
     const RegionMetric metric(surface, size);
+    {
+        // The boundary is kept as it is: say where its spacing is far from the size field's.
+        double longest = 0.0, shortest = 1e300;
+        Vec3 atLongest = Vec3::Zero(), atShortest = Vec3::Zero();
+        for (const auto& e : d.domain.boundary) {
+            const Vec2 a = d.domain.points[std::size_t(e[0])], b = d.domain.points[std::size_t(e[1])];
+            const double l = metricEdgeLength(metric.at(a), metric.at(b), b - a);
+            const Vec3 mid = 0.5 * (shell.position(d.vertexOfPoint[std::size_t(e[0])]) + shell.position(d.vertexOfPoint[std::size_t(e[1])]));
+            if (l > longest) longest = l, atLongest = mid;
+            if (l < shortest) shortest = l, atShortest = mid;
+        }
+        if (longest > 2.0)
+            result.warnings.push_back("the region's boundary edges are up to " + formatNumber(longest, 3) +
+                                      " times longer than the size asks (near " + formatPoint(atLongest, 6) +
+                                      "): the boundary nodes are kept, so the elements there cannot be good; ask for a larger size there");
+        if (shortest < 0.5)
+            result.warnings.push_back("the region's boundary edges are down to " + formatNumber(shortest, 3) +
+                                      " of the size asked (near " + formatPoint(atShortest, 6) +
+                                      "): the boundary nodes are kept, so the elements there cannot be good; ask for a smaller size there");
+    }
     FrontalResult mesh = meshFrontal(d.domain, metric, options);
     result.passes.push_back(mesh.times);
     for (int pass = 0; pass < passes; ++pass) {

@@ -19,6 +19,9 @@ struct RegionRemeshResult {
     std::vector<FrontalTimes> passes;  // the first pass, then each adaptive pass
     double seconds = 0.0;              // end to end
     FrontalQuality quality;            // of the new faces
+    // Where the kept boundary nodes are spaced far from what the size field asks (the elements
+    // along them cannot be good there): the worst ratio and where.
+    std::vector<std::string> warnings;
 };
 
 // Meshes again the region holding face `seed` (its faces connected across edges that are

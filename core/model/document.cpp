@@ -546,6 +546,7 @@ std::vector<std::string> operationWarnings(const Evaluation& ev, std::size_t fir
         const std::vector<std::string>* warnings = r.intersect ? &r.intersect->warnings
                                                    : r.facetIntersect ? &r.facetIntersect->warnings
                                                    : r.boolean ? &r.boolean->warnings
+                                                   : r.remesh ? &r.remesh->warnings
                                                                : nullptr;
         if (warnings)
             for (const auto& w : *warnings) out.push_back("operations[" + std::to_string(i) + "]: " + w);

@@ -122,6 +122,7 @@ void addRemesh(const RemeshSpec& spec, const RegionRemeshResult& x, double secon
     j["faces_added"] = x.facesAdded;
     j["passes"] = x.passes.size();
     j["quality"] = frontalQualityJson(x.quality);
+    j["warnings"] = x.warnings;
 }
 
 // {"op": ..., then what the operation reports}: operations without results give their time.

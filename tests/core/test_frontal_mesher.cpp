@@ -426,6 +426,24 @@ TEST(BackgroundMetric, ReproducesTheVertexMetricsAtTheVerticesAndIsPositiveDefin
     EXPECT_TRUE(background.at({2.0, 0.5}).allFinite());
 }
 
+// A walk from one side of a hole to the other is blocked by the hole: the point must still be
+// located (a metric from the wrong place would refine the whole next pass, as it once did).
+TEST(BackgroundMetric, FindsPointsAcrossAHole) {
+    FrontalDomain d;
+    addSquare(d, 0, 0, 1, 1, 0.05);
+    addCircle(d, {0.5, 0.5}, 0.35, 0.05, true);
+    const FrontalResult mesh = meshFrontal(d, UniformMetric(isotropic(0.05)));
+    std::vector<Metric2> metrics;
+    for (const Vec2& p : mesh.points) metrics.push_back(isotropic(0.02 + 0.1 * p.x()));
+    const BackgroundMetric background(mesh, metrics);
+    // Alternate between the left and the right of the hole.
+    for (int k = 0; k < 40; ++k) {
+        const Vec2 p(k % 2 ? 0.93 : 0.07, 0.1 + 0.02 * k);
+        const double size = 1.0 / std::sqrt(background.at(p)(0, 0));
+        EXPECT_NEAR(size, 0.02 + 0.1 * p.x(), 0.1 * 0.05) << "at " << p.transpose();
+    }
+}
+
 TEST(BackgroundMetric, LimitGrowthBoundsTheSizeRatioAlongEveryEdge) {
     const FrontalResult mesh = backgroundSquare();
     std::vector<Metric2> metrics;

@@ -81,9 +81,11 @@ TEST(FrontalModel, DeckWithColumnHolesIsGradedAndGood) {
     expectManifoldAndOriented(deck.mesh);
     const QualityStats q = surfaceQuality(deck.mesh);
     EXPECT_EQ(q.count, deck.frontal->elements);
-    EXPECT_GE(q.mean, 0.95);
-    EXPECT_GE(q.min, 0.6);
-    EXPECT_GE(deck.frontal->quality.edgesNearUnit, 0.9);
+    // The stiffener's attractor is anisotropic (0.5 along, 0.12 across): shape is judged in the
+    // size field's metric, where its elements are equilateral.
+    EXPECT_GE(deck.frontal->quality.metricAlphaMean, 0.95);
+    EXPECT_GE(deck.frontal->quality.metricAlphaMin, 0.6);
+    EXPECT_GE(deck.frontal->quality.edgesNearUnit, 0.95);
     // Graded: the edges at the holes are about 0.15, those far from them about 0.8.
     double nearHole = 0.0, far = 0.0;
     int nNear = 0, nFar = 0;
@@ -172,7 +174,7 @@ TEST(FrontalModel, RemeshGradesTheRegionAroundAColumnHole) {
         {"op": "intersect", "surfaces": ["deck", "column"]},
         {"op": "set_attributes", "surface": "deck", "near": [0.2, 0.2, 0], "attributes": {"thickness": 0.02}},
         {"op": "remesh", "surface": "deck", "near": [0.2, 0.2, 0],
-         "size": {"default": 0.5, "attractors": [{"point": [5, 5, 0], "size": 0.08, "radius": 1.4}], "growth": 1.2}}]})";
+         "size": {"default": 0.7, "attractors": [{"point": [5, 5, 0], "size": 0.35, "radius": 1.4}], "growth": 1.2}}]})";
     const Model model = parseModel(text, "m.json");
     Model before = model;
     before.operations.pop_back();
@@ -214,8 +216,16 @@ TEST(FrontalModel, RemeshGradesTheRegionAroundAColumnHole) {
         if (deckB.mesh().status(e).deleted()) continue;
         shortest = std::min(shortest, deckB.mesh().calc_edge_length(e));
     }
-    EXPECT_LT(shortest, 0.15);
+    EXPECT_LT(shortest, 0.45);
     expectManifoldAndOriented(deckB);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+    // A size far finer than the kept boundary nodes: done, with a warning saying where.
+    Model tooFine = model;
+    std::get<RemeshSpec>(tooFine.operations.back()).size.points.at(0).size = 0.1;
+    const Evaluation c = evaluateModel(tooFine, options("m.json"));
+    const auto warnings = operationWarnings(c);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("operations[2]: the region's boundary edges are up to"), std::string::npos) << warnings[0];
     // The report names it.
     EXPECT_NE(reportJson(model, b, {}, 0.0).find("\"faces_added\""), std::string::npos);
 }

@@ -9,9 +9,6 @@
 #include "mesh/internal/frontal_surface_geometry.h"
 
 namespace shellforge {
-}  // namespace shellforge
-
-namespace shellforge {
 namespace {
 
 constexpr double kTol = 1e-6;
@@ -57,11 +54,18 @@ Counts expectInvariants(const ShellMesh& shell, const Surface& surface, double m
     }
     for (auto f : m.faces()) {
         degenerate += !(shell.faceArea(f) > 0.0) || shell.faceAlpha(f) < minAlpha;
-        const auto uv = shell.faceUv(f);
-        const Vec2 c = (uv[0] + uv[1] + uv[2]) / 3.0;
+        // The surface's normal at the corners where it has one (a pole's or an apex's (u,v) says
+        // nothing about the face's direction around it).
+        Vec3 normal = Vec3::Zero();
+        for (auto v : m.fv_range(f)) {
+            const Vec2 uv = shell.uv(v);
+            Vec3 su, sv;
+            surface.derivatives(uv.x(), uv.y(), su, sv);
+            if (su.cross(sv).norm() > 1e-9 * (su.squaredNorm() + sv.squaredNorm())) normal += su.cross(sv).normalized();
+        }
         auto fv = m.cfv_iter(f);
         const Vec3 a = shell.position(*fv), b = shell.position(*++fv), d = shell.position(*++fv);
-        misoriented += (b - a).cross(d - a).dot(surface.normal(c.x(), c.y())) <= 0.0;
+        misoriented += (b - a).cross(d - a).dot(normal) <= 0.0;
     }
     Counts counts;
     for (auto e : m.edges()) {

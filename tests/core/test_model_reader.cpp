@@ -67,7 +67,7 @@ TEST(ModelReader, EveryKindNameMapsBothWays) {
     EXPECT_EQ(kindFromName<ExtrudeDirection>("out"), ExtrudeDirection::Out);
     EXPECT_FALSE(kindFromName<CurveKind>("helix"));
     EXPECT_EQ(kindNameList<SurfaceKind>(), "coons, plane, cylinder, cone, sphere, torus, nurbs, mesh");
-    EXPECT_EQ(operationNameList(), "intersect, remove_region, keep_region, set_attributes, extrude, boolean");
+    EXPECT_EQ(operationNameList(), "intersect, remove_region, keep_region, set_attributes, extrude, boolean, remesh");
     EXPECT_EQ(operationName(OperationSpec(SetAttributesSpec{})), "set_attributes");
 }
 

@@ -49,7 +49,67 @@ struct BackgroundMetric::Impl {
     std::vector<Metric2> metrics, logs;
     mutable int last = 0;
     mutable std::uint32_t seed = 2463534242u;
+    // A bucket grid of the triangles (each in every cell its box meets): where a walk is blocked
+    // by a hole or a concave border, the triangle holding the point is found in its cell.
+    Vec2 lo = Vec2::Zero();
+    double cell = 1.0;
+    int nx = 1, ny = 1;
+    std::vector<int> cellStart, cellTriangles;
+
+    void buildGrid();
+    int cellOf(const Vec2& p) const {
+        const int i = std::clamp(int((p.x() - lo.x()) / cell), 0, nx - 1);
+        const int j = std::clamp(int((p.y() - lo.y()) / cell), 0, ny - 1);
+        return j * nx + i;
+    }
+    bool contains(int t, const Vec2& p) const {
+        for (int i = 0; i < 3; ++i)
+            if (orientation(mesh.point(mesh.vertex(t, (i + 1) % 3)), mesh.point(mesh.vertex(t, (i + 2) % 3)), p) < 0)
+                return false;
+        return true;
+    }
+    Metric2 interpolate(int t, const Vec2& p) const;
 };
+
+void BackgroundMetric::Impl::buildGrid() {
+    Vec2 hi = mesh.point(0);
+    lo = hi;
+    for (int v = 0; v < mesh.vertexCount(); ++v) lo = lo.cwiseMin(mesh.point(v)), hi = hi.cwiseMax(mesh.point(v));
+    const Vec2 extent = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
+    const double cells = std::max(1.0, 0.5 * double(mesh.slotCount()));
+    cell = std::sqrt(extent.x() * extent.y() / cells);
+    if (!(cell > 0.0)) cell = std::max(extent.x(), extent.y());
+    nx = std::clamp(int(extent.x() / cell) + 1, 1, 4096);
+    ny = std::clamp(int(extent.y() / cell) + 1, 1, 4096);
+    cell = std::max(extent.x() / (nx - 0.5), extent.y() / (ny - 0.5));
+    std::vector<int> count(std::size_t(nx) * std::size_t(ny) + 1, 0);
+    auto cellsOf = [&](int t, auto&& visit) {
+        Vec2 a = mesh.point(mesh.vertex(t, 0)), b = a;
+        for (int i = 1; i < 3; ++i) a = a.cwiseMin(mesh.point(mesh.vertex(t, i))), b = b.cwiseMax(mesh.point(mesh.vertex(t, i)));
+        const int c0 = cellOf(a), c1 = cellOf(b);
+        for (int j = c0 / nx; j <= c1 / nx; ++j)
+            for (int i = c0 % nx; i <= c1 % nx; ++i) visit(j * nx + i);
+    };
+    for (int t = 0; t < mesh.slotCount(); ++t) cellsOf(t, [&](int c) { ++count[std::size_t(c) + 1]; });
+    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    cellStart = count;
+    cellTriangles.resize(std::size_t(count.back()));
+    for (int t = 0; t < mesh.slotCount(); ++t) cellsOf(t, [&](int c) { cellTriangles[std::size_t(count[std::size_t(c)]++)] = t; });
+}
+
+Metric2 BackgroundMetric::Impl::interpolate(int t, const Vec2& p) const {
+    // Barycentric weights (areas), clamped against rounding on the edges.
+    const Vec2 &a = mesh.point(mesh.vertex(t, 0)), &b = mesh.point(mesh.vertex(t, 1)), &c = mesh.point(mesh.vertex(t, 2));
+    auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+    double w0 = std::max(0.0, cross(b - p, c - p)), w1 = std::max(0.0, cross(c - p, a - p)),
+           w2 = std::max(0.0, cross(a - p, b - p));
+    const double sum = w0 + w1 + w2;
+    if (!(sum > 0.0))
+        w0 = w1 = w2 = 1.0 / 3.0;
+    else
+        w0 /= sum, w1 /= sum, w2 /= sum;
+    return exponential(w0 * logs[mesh.vertex(t, 0)] + w1 * logs[mesh.vertex(t, 1)] + w2 * logs[mesh.vertex(t, 2)]);
+}
 
 BackgroundMetric::BackgroundMetric(const FrontalResult& result, std::vector<Metric2> vertexMetrics)
     : m_impl(std::make_unique<Impl>()) {
@@ -79,6 +139,7 @@ BackgroundMetric::BackgroundMetric(const FrontalResult& result, std::vector<Metr
     m_impl->metrics = std::move(vertexMetrics);
     m_impl->logs.reserve(m_impl->metrics.size());
     for (const Metric2& m : m_impl->metrics) m_impl->logs.push_back(logarithm(m));
+    m_impl->buildGrid();
 }
 
 BackgroundMetric::~BackgroundMetric() = default;
@@ -155,32 +216,30 @@ Metric2 BackgroundMetric::at(const Vec2& p) const {
         }
         if (exit < 0) {
             impl.last = t;
-            // Barycentric weights (areas), clamped against rounding on the edges.
-            const Vec2 &a = mesh.point(mesh.vertex(t, 0)), &b = mesh.point(mesh.vertex(t, 1)),
-                       &c = mesh.point(mesh.vertex(t, 2));
-            auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
-            double w0 = std::max(0.0, cross(b - p, c - p)), w1 = std::max(0.0, cross(c - p, a - p)),
-                   w2 = std::max(0.0, cross(a - p, b - p));
-            const double sum = w0 + w1 + w2;
-            if (!(sum > 0.0))
-                w0 = w1 = w2 = 1.0 / 3.0;
-            else
-                w0 /= sum, w1 /= sum, w2 /= sum;
-            return exponential(w0 * impl.logs[mesh.vertex(t, 0)] +
-                               w1 * impl.logs[mesh.vertex(t, 1)] +
-                               w2 * impl.logs[mesh.vertex(t, 2)]);
+            return impl.interpolate(t, p);
         }
         const int next = mesh.neighbour(t, exit);
         if (next < 0) break;
         t = next;
     }
-    impl.last = t;
+    // Blocked by a hole or a concave border (or p is outside): the triangles of p's cell.
+    const int c = impl.cellOf(p);
     int nearest = mesh.vertex(t, 0);
-    for (int i = 1; i < 3; ++i)
-        if ((mesh.point(mesh.vertex(t, i)) - p).squaredNorm() <
-            (mesh.point(nearest) - p).squaredNorm())
+    for (int k = impl.cellStart[std::size_t(c)]; k < impl.cellStart[std::size_t(c) + 1]; ++k) {
+        const int u = impl.cellTriangles[std::size_t(k)];
+        if (impl.contains(u, p)) {
+            impl.last = u;
+            return impl.interpolate(u, p);
+        }
+        for (int i = 0; i < 3; ++i)
+            if ((mesh.point(mesh.vertex(u, i)) - p).squaredNorm() < (mesh.point(nearest) - p).squaredNorm())
+                nearest = mesh.vertex(u, i);
+    }
+    for (int i = 0; i < 3; ++i)
+        if ((mesh.point(mesh.vertex(t, i)) - p).squaredNorm() < (mesh.point(nearest) - p).squaredNorm())
             nearest = mesh.vertex(t, i);
-    return impl.metrics[nearest];
+    impl.last = t;
+    return impl.metrics[std::size_t(nearest)];
 }
 
 }  // namespace shellforge
