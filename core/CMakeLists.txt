@@ -44,6 +44,7 @@ shellforge_core_part(shellforge_mesh
   mesh/face_index.cpp
   mesh/mesh_checkpoint.cpp
   mesh/quality.cpp
+  mesh/metric_edge_deviation.cpp
   mesh/metric.cpp
   mesh/frontal_remesh.cpp
   mesh/constrained_triangulation.cpp

@@ -81,4 +81,17 @@ std::vector<LegendTick> qualityLegend() {
     return std::vector<LegendTick>(kQualityStops.begin(), kQualityStops.end());
 }
 
+Rgb metricDeviationColor(float deviation) {
+    // NaN or infinite (a degenerate edge): the worst colour.
+    const float d = std::isfinite(deviation) ? std::clamp(deviation, 0.0f, 1.0f) : 1.0f;
+    return qualityColor(1.0f - d);
+}
+
+std::vector<LegendTick> metricDeviationLegend() {
+    std::vector<LegendTick> ticks;
+    for (auto it = kQualityStops.rbegin(); it != kQualityStops.rend(); ++it)
+        ticks.push_back({1.0f - it->value, it->color});
+    return ticks;
+}
+
 }  // namespace shellforge

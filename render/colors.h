@@ -33,6 +33,17 @@ struct LegendTick {
 // through them (linear interpolation between consecutive ticks is exact) and label each.
 std::vector<LegendTick> qualityLegend();
 
+// The metric edge-length map of frontal surfaces, for d = the worst |log2 l| of a face's edges
+// (l the metric length, 1 wanted; mesh/metric_edge_deviation.h): qualityColor(1 - d) with d
+// clamped to [0, 1], so blue where the edges have the size the field asks for and red where
+// they are a factor 2 (or more) too long or too short. Faces without a size field (structured
+// or faceted surfaces) get kNoSizeFieldColor.
+Rgb metricDeviationColor(float deviation);
+inline constexpr Rgb kNoSizeFieldColor{0.62f, 0.62f, 0.62f};
+// The map's stops as deviations d, lowest first (0 at the top of a legend, 1 at the bottom):
+// value is d and color metricDeviationColor(d).
+std::vector<LegendTick> metricDeviationLegend();
+
 // The diverging map of the pressure overlay for t = pressure / max |pressure| in [-1, 1]
 // (clamped): kPressureNegative at -1, kPressureZero at 0, kPressurePositive at 1, linear in
 // between; the fragment shader mixes the same three colours. Positive pushes along S_u x S_v.

@@ -6,6 +6,7 @@
 #include <limits>
 #include <thread>
 
+#include "mesh/metric_edge_deviation.h"
 #include "mesh/quality.h"
 #include "mesh/shell_mesh.h"
 #include "model/document.h"
@@ -301,6 +302,11 @@ RenderSurface buildRenderSurface(const EvaluatedSurface& evaluated) {
         out.faceRegions.push_back(mesh.faceRegion(f));
         out.faceAlphas.push_back(float(triangleAlpha(a, b, c)));
         for (std::uint32_t vi : v) vertexUsed[vi] = true;
+    }
+    if (evaluated.sizeField && evaluated.surface) {
+        const std::vector<float> deviation = metricEdgeLengthDeviation(mesh, *evaluated.surface, *evaluated.sizeField);
+        out.faceMetricDeviations.reserve(out.faceIds.size());
+        for (std::uint32_t f : out.faceIds) out.faceMetricDeviations.push_back(deviation[f]);
     }
 
     // Normals: the exact one of the surface at the vertex's (u,v) where there is a surface,

@@ -54,6 +54,9 @@ struct RenderSurface {
     std::vector<std::uint32_t> faceIds;     // ShellMesh face index of triangle k
     std::vector<std::int32_t> faceRegions;  // region id of triangle k
     std::vector<float> faceAlphas;          // Lau-Lo alpha of triangle k in [0,1]
+    // A frontal surface's (one with a size field): the worst |log2| of the metric lengths of
+    // triangle k's edges (metricEdgeLengthDeviation); empty for other surfaces.
+    std::vector<float> faceMetricDeviations;
     // The (u,v) mesh for the parameter-space view: point j is (uvPoints[2j], uvPoints[2j+1]);
     // triangle k is uvIndices[3k..3k+2], the same triangle as indices[3k..]. The first
     // vertexCount() points are the vertices' (u,v); faces across a periodic seam get extra

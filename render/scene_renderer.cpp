@@ -204,16 +204,20 @@ struct SceneRenderer::Impl {
         upload(gpu.uvPoints, gpu.uvPointBytes, surface.uvPoints, GL_STATIC_DRAW);
         upload(gpu.uvIndices, gpu.uvIndexBytes, surface.uvIndices, GL_STATIC_DRAW);
         const std::size_t triangles = surface.triangleCount();
-        std::vector<float> faceData(triangles * 2);
+        // Per triangle: region id, alpha, metric deviation (-1: no size field), unused.
+        std::vector<float> faceData(triangles * 4);
         for (std::size_t t = 0; t < triangles; ++t) {
-            faceData[2 * t] = t < surface.faceRegions.size() ? float(surface.faceRegions[t]) : 0.0f;
-            faceData[2 * t + 1] = t < surface.faceAlphas.size() ? surface.faceAlphas[t] : 1.0f;
+            faceData[4 * t] = t < surface.faceRegions.size() ? float(surface.faceRegions[t]) : 0.0f;
+            faceData[4 * t + 1] = t < surface.faceAlphas.size() ? surface.faceAlphas[t] : 1.0f;
+            const float d = t < surface.faceMetricDeviations.size() ? surface.faceMetricDeviations[t] : -1.0f;
+            // The shader gets the colormap's argument, as metricDeviationColor computes it.
+            faceData[4 * t + 2] = d < 0.0f ? -1.0f : std::isfinite(d) ? std::min(d, 1.0f) : 1.0f;
         }
         upload(gpu.faceData, gpu.faceBytes, faceData, GL_STATIC_DRAW);
         // Re-attached after every upload: Mesa sizes a buffer texture when it is attached, so
         // one attached while its buffer was empty (or smaller) reads zeros beyond that size.
         glBindTexture(GL_TEXTURE_BUFFER, gpu.faceTexture);
-        glTexBuffer(GL_TEXTURE_BUFFER, GL_RG32F, gpu.faceData);
+        glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, gpu.faceData);
         glBindTexture(GL_TEXTURE_BUFFER, 0);
         gpu.hasFaceData = triangles > 0 && triangles <= std::size_t(maxTextureBufferSize);
         gpu.indexCount = GLsizei(surface.indices.size());
@@ -613,6 +617,7 @@ bool SceneRenderer::initialize(std::string* error) {
     }
     glUniform3fv(impl.mesh.location("uQualityColors"), 5, stopColors.data());
     glUniform1fv(impl.mesh.location("uQualityValues"), 5, stopValues.data());
+    impl.mesh.set("uNoSizeFieldColor", kNoSizeFieldColor);
     impl.mesh.set("uHoverTint", kHoverTint);
     impl.mesh.set("uHoverAmount", kHoverAmount);
     impl.mesh.set("uSelectTint", kSelectTint);

@@ -31,6 +31,8 @@ enum class ColorMode {
     Surface,  // surfaceColor(surface index)
     Region,   // regionColor(region id)
     Quality,  // qualityColor(alpha of the face)
+    MetricLength,  // metricDeviationColor(the face's worst metric edge-length deviation) on
+                   // frontal surfaces, kNoSizeFieldColor elsewhere
 };
 
 enum class ViewMode {

@@ -412,7 +412,8 @@ void MainWindow::createMenus() {
     const std::pair<ColorMode, QString> colorItems[] = {
         {ColorMode::Surface, tr("Colour by surface")},
         {ColorMode::Region, tr("Colour by region")},
-        {ColorMode::Quality, tr("Colour by quality")}};
+        {ColorMode::Quality, tr("Colour by quality")},
+        {ColorMode::MetricLength, tr("Colour by metric edge length (frontal surfaces)")}};
     for (const auto& [mode, text] : colorItems) {
         QAction* a = view->addAction(text);
         a->setCheckable(true);

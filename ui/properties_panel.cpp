@@ -1,5 +1,6 @@
 #include "properties_panel.h"
 
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -8,6 +9,7 @@
 #include <QScrollArea>
 #include <QSpinBox>
 #include <QVBoxLayout>
+#include <functional>
 #include <limits>
 
 #include "analysis_text.h"
@@ -189,7 +191,9 @@ void PropertiesPanel::addSurfaceFields(const std::string& name) {
         for (int k = 0; k < 4; ++k)
             m_form->addRow(tr("Boundary %1").arg(sides[k]),
                            new QLabel(qs(s.boundary[std::size_t(k)]), m_content));
-    } else if (s.kind != SurfaceKind::Mesh) {
+    }
+    if (s.kind != SurfaceKind::Mesh) addMesherFields(name);
+    if (s.kind != SurfaceKind::Coons && s.kind != SurfaceKind::Mesh && s.mesh.type == MesherKind::Structured) {
         auto* row = new QWidget(m_content);
         auto* h = new QHBoxLayout(row);
         h->setContentsMargins(0, 0, 0, 0);
@@ -299,6 +303,81 @@ void PropertiesPanel::addSurfaceFields(const std::string& name) {
     auto* uv = new QPushButton(tr("Show parameter space"), m_content);
     connect(uv, &QPushButton::clicked, this, [this, name] { emit parameterSpaceRequested(name); });
     m_form->addRow(uv);
+}
+
+void PropertiesPanel::addMesherFields(const std::string& name) {
+    const SurfaceSpec& s = *m_session->document().model().findSurface(name);
+    auto* mesher = new QComboBox(m_content);
+    mesher->setObjectName("mesherKind");
+    for (MesherKind kind : {MesherKind::Structured, MesherKind::Frontal})
+        mesher->addItem(qs(kindName(kind)), int(kind));
+    mesher->setCurrentIndex(mesher->findData(int(s.mesh.type)));
+    connect(mesher, &QComboBox::currentIndexChanged, this, [this, name, mesher] {
+        const auto kind = MesherKind(mesher->currentData().toInt());
+        // Refused (a trimmed surface to structured): the model and so the panel stay as they
+        // were, and the box shows the mesher the model has again.
+        if (!m_session->edit(tr("Set mesher of %1").arg(qs(name)),
+                             [&](EditableDocument& d) { d.setSurfaceMesher(name, kind); }))
+            QMetaObject::invokeMethod(this, [this] { rebuild(); }, Qt::QueuedConnection);
+    });
+    m_form->addRow(tr("Mesher"), mesher);
+    if (s.mesh.type != MesherKind::Frontal) return;
+
+    // The size field's simple part; attractors, zones and clamps are edited in the file (the
+    // point attractors also by dragging their handles).
+    auto sizeBox = [&](const QString& label, const char* objectName, double value, double minimum,
+                       std::function<void(SizeFieldSpec&, double)> set) {
+        auto* box = numberBox(m_content, value, minimum);
+        box->setObjectName(objectName);
+        connect(box, &QDoubleSpinBox::editingFinished, this, [this, name, box, label, set] {
+            SizeFieldSpec size = m_session->document().model().findSurface(name)->mesh.size;
+            set(size, box->value());
+            m_session->edit(tr("Set %1 of %2").arg(label, qs(name)),
+                            [&](EditableDocument& d) { d.setFrontalSize(name, size); });
+        });
+        m_form->addRow(label, box);
+    };
+    sizeBox(tr("Element size"), "frontalSize", s.mesh.size.defaultSize, 0.0,
+            [](SizeFieldSpec& size, double v) { size.defaultSize = v; });
+    sizeBox(tr("Growth"), "frontalGrowth", s.mesh.size.growth, 1.0,
+            [](SizeFieldSpec& size, double v) { size.growth = v; });
+    auto* passes = new QSpinBox(m_content);
+    passes->setObjectName("frontalPasses");
+    passes->setRange(0, 1000);  // the reader's bound (10) is the model's to state
+    passes->setValue(s.mesh.passes);
+    passes->setKeyboardTracking(false);
+    connect(passes, &QSpinBox::editingFinished, this, [this, name, passes] {
+        const int n = passes->value();
+        m_session->edit(tr("Set adaptive passes of %1").arg(qs(name)),
+                        [&](EditableDocument& d) { d.setFrontalPasses(name, n); });
+    });
+    m_form->addRow(tr("Adaptive passes"), passes);
+    const std::size_t attractors = s.mesh.size.points.size() + s.mesh.size.curves.size();
+    if (attractors > 0 || !s.mesh.size.anisotropic.empty() || s.mesh.size.chord || s.mesh.size.min || s.mesh.size.max)
+        m_form->addRow(tr("Size field"),
+                       new QLabel(tr("%1 attractors, %2 anisotropic zones%3")
+                                      .arg(attractors)
+                                      .arg(s.mesh.size.anisotropic.size())
+                                      .arg(s.mesh.size.chord ? tr(", curvature") : QString()),
+                                  m_content));
+
+    // What the mesher did, as the report's "mesh" block states it.
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    const EvaluatedSurface* es = ev ? ev->findSurface(name) : nullptr;
+    if (!es || !es->frontal) return;
+    const FrontalSurfaceReport& r = *es->frontal;
+    auto row = [&](const QString& caption, const QString& text, const char* objectName) {
+        auto* label = new QLabel(text, m_content);
+        label->setObjectName(objectName);
+        m_form->addRow(caption, label);
+    };
+    auto number = [](double x) { return QString::number(x, 'f', 3); };
+    row(tr("Elements"), QString::number(r.elements), "frontalElements");
+    row(tr("Alpha mean / min"), number(r.quality.alpha.mean) + " / " + number(r.quality.alpha.min), "frontalAlpha");
+    row(tr("Metric alpha mean / min"), number(r.quality.metricAlphaMean) + " / " + number(r.quality.metricAlphaMin),
+        "frontalMetricAlpha");
+    row(tr("Edges in [0.7, 1.3]"), tr("%1 % of %2").arg(100.0 * r.quality.edgesNearUnit, 0, 'f', 1).arg(r.quality.edges),
+        "frontalEdgesNearUnit");
 }
 
 void PropertiesPanel::addMeshCountRows(const std::string& name) {

@@ -41,6 +41,9 @@ private:
     void rebuild();
     void addCurveFields(const std::string& name);
     void addSurfaceFields(const std::string& name);
+    // The mesher combo box and, for a frontal surface, its size, growth and passes editors and
+    // the read-only quality rows of EvaluatedSurface::frontal (the report's "mesh" block).
+    void addMesherFields(const std::string& name);
     // A Boolean's result: no SurfaceSpec; its counts, the operation that made it and what
     // that operation reported (OperationResult::boolean).
     void addResultSurfaceFields(const std::string& name, std::size_t operation);

@@ -591,6 +591,35 @@ QImage ViewportWidget::buildLegend(qreal ratio) const {
     const QFont font = overlayFont();
     const QFontMetrics metrics(font);
     const int lineHeight = metrics.height();
+    if (m_options.colorMode == ColorMode::MetricLength) {
+        // d = worst |log2 l| of a face's edges; the labels say how far off that is: 2^d.
+        const int barWidth = 16, barHeight = 200;
+        const QString title = tr("edge length / size");
+        const int labelWidth = metrics.horizontalAdvance(QString::fromUtf8("\u00d7 2.00 or \u00f7 2.00")) + 8;
+        const QSize size(std::max(barWidth + labelWidth + 16, metrics.horizontalAdvance(title) + 12),
+                         barHeight + 2 * lineHeight + 20);
+        QImage image = makeOverlayImage(size, ratio);
+        QPainter painter(&image);
+        painter.setFont(font);
+        painter.fillRect(QRect(QPoint(0, 0), size), QColor(0, 0, 0, 120));
+        painter.setPen(Qt::white);
+        painter.drawText(6, 4 + metrics.ascent(), title);
+        const int x = 6, y = lineHeight + 8;
+        QLinearGradient gradient(0, y, 0, y + barHeight);  // d = 0 at the top
+        for (const auto& tick : metricDeviationLegend()) gradient.setColorAt(tick.value, toQColor(tick.color));
+        painter.fillRect(QRect(x, y, barWidth, barHeight), gradient);
+        for (const auto& tick : metricDeviationLegend()) {
+            const int ty = y + int(std::lround(tick.value * barHeight));
+            const QString factor = QString::number(std::exp2(double(tick.value)), 'f', 2);
+            const QString text = tick.value == 0.0f ? tr("1 (as wanted)")
+                                                    : QString::fromUtf8("\u00d7 %1 or \u00f7 %1").arg(factor);
+            painter.drawLine(x + barWidth, ty, x + barWidth + 3, ty);
+            painter.drawText(x + barWidth + 5, ty + metrics.ascent() / 2 - 1, text);
+        }
+        painter.fillRect(QRect(x, y + barHeight + 6, barWidth, lineHeight - 4), toQColor(kNoSizeFieldColor));
+        painter.drawText(x + barWidth + 5, y + barHeight + 6 + metrics.ascent() - 2, tr("no size field"));
+        return image;
+    }
     if (m_options.colorMode == ColorMode::Quality) {
         const int barWidth = 16, barHeight = 200;
         const int labelWidth = metrics.horizontalAdvance("0.00") + 8;

@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "mesh/shell_mesh.h"
+
 namespace shellforge {
 
 double triangleAlpha(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -54,6 +56,25 @@ QualityStats combineQuality(const std::vector<QualityStats>& parts) {
     // E[x^2] - mean^2 can come out a few ulps below zero for values that are all equal.
     all.stddev = std::sqrt(std::max(squares / n - all.mean * all.mean, 0.0));
     return all;
+}
+
+double meanEdgeLength(const ShellMesh& shell) {
+    const TriMesh& mesh = shell.mesh();
+    const auto kept = [&](TriMesh::FaceHandle f) {
+        if (!f.is_valid() || mesh.status(f).deleted()) return false;
+        const int r = shell.faceRegion(f);
+        return !(r >= 0 && r < int(shell.regions().size()) && shell.regions()[std::size_t(r)].removed);
+    };
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (auto e : mesh.edges()) {
+        if (mesh.status(e).deleted()) continue;
+        const auto h = mesh.halfedge_handle(e, 0);
+        if (!kept(mesh.face_handle(h)) && !kept(mesh.face_handle(mesh.halfedge_handle(e, 1)))) continue;
+        sum += (shell.position(mesh.to_vertex_handle(h)) - shell.position(mesh.from_vertex_handle(h))).norm();
+        ++count;
+    }
+    return count ? sum / double(count) : 0.0;
 }
 
 }  // namespace shellforge

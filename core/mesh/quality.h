@@ -9,6 +9,8 @@
 
 namespace shellforge {
 
+class ShellMesh;
+
 // The Lau-Lo alpha (Lau & Lo, see README References): the triangle's area compared with that
 // of the equilateral triangle of the same mean squared edge length,
 //   alpha(ABC) = 2 sqrt(3) |AB x AC| / (|AB|^2 + |BC|^2 + |CA|^2)
@@ -35,5 +37,11 @@ QualityStats qualityStats(const std::vector<double>& alphas);
 // values up to rounding (the pooled variance loses a few digits where stddev << mean). Parts
 // with count 0 are ignored; all zero when every part is empty. Never throws; O(parts).
 QualityStats combineQuality(const std::vector<QualityStats>& parts);
+
+// The mean 3D length of the mesh's edges that border a live face of a region not removed (each
+// edge once): the uniform element size that gives about the same mesh, e.g. when a surface
+// switches from the structured to the frontal mesher. 0 when there is no such edge. Never
+// throws; O(edges).
+double meanEdgeLength(const ShellMesh& mesh);
 
 }  // namespace shellforge

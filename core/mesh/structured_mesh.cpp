@@ -1,10 +1,13 @@
 #include "mesh/structured_mesh.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <future>
 #include <sstream>
 #include <utility>
+
+#include "geometry/format.h"
 
 namespace shellforge {
 
@@ -291,6 +294,30 @@ ShellMesh meshStructured(const Surface& surface, const SideParameters& sides, do
     else
         result.rebuildFaceIndex();
     return result;
+}
+
+std::array<int, 2> structuredSegmentsForSize(const Surface& surface, double size) {
+    if (!(size > 0.0) || !std::isfinite(size))
+        throw MeshingError("element size must be a finite number > 0, got " + formatNumber(size));
+    constexpr int kPieces = 256;
+    const auto isoLength = [&](bool alongU) {
+        double length = 0.0;
+        Vec3 a = alongU ? surface.point(0.0, 0.5) : surface.point(0.5, 0.0);
+        for (int i = 1; i <= kPieces; ++i) {
+            const double t = double(i) / kPieces;
+            const Vec3 b = alongU ? surface.point(t, 0.5) : surface.point(0.5, t);
+            length += (b - a).norm();
+            a = b;
+        }
+        return length;
+    };
+    const auto count = [&](double length, bool periodic) {
+        const double n = std::round(length / size);
+        const int least = periodic ? 3 : 1;
+        if (!(n >= least)) return least;  // also NaN
+        return int(std::min(n, 1e6));
+    };
+    return {count(isoLength(true), surface.periodicU()), count(isoLength(false), surface.periodicV())};
 }
 
 }  // namespace shellforge

@@ -1,5 +1,6 @@
 #pragma once
 // Structured (transfinite) meshing of a surface from the discretizations of its four sides.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,13 @@ public:
 // O(nu nv log(nu nv)); `surface` is evaluated (nu + 1)(nv + 1) times, on the calling thread
 // only, and the R-tree is built on a second thread when the mesh has 20,000 faces or more.
 ShellMesh meshStructured(const Surface& surface, const SideParameters& sides, double tolerance);
+
+// Segment counts [nu, nv] of a structured mesh whose elements are about `size` long: the 3D
+// lengths of the iso-lines v = 0.5 (along u) and u = 0.5 (along v), each measured on a polyline
+// of 256 pieces, divided by `size` and rounded; at least 1, at least 3 in a periodic
+// direction, at most 1,000,000. For a surface switching from the frontal to the structured
+// mesher. Throws MeshingError when size is not a finite number > 0. O(1) surface evaluations
+// (514).
+std::array<int, 2> structuredSegmentsForSize(const Surface& surface, double size);
 
 }  // namespace shellforge

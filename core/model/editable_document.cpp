@@ -8,6 +8,8 @@
 
 #include "geometry/surface.h"
 #include "io/mesh_io.h"
+#include "mesh/quality.h"
+#include "mesh/structured_mesh.h"
 
 namespace shellforge {
 
@@ -281,6 +283,72 @@ void EditableDocument::setSurfaceSegments(const std::string& surface, int nu, in
     if (s.mesh.type == MesherKind::Frontal)
         fail("surfaces." + surface + ".segments", "a frontal mesh takes its element sizes from mesh.size, not segments");
     s.segments = {nu, nv};
+    replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
+}
+
+const EvaluatedSurface* EditableDocument::meshedSurface(const std::string& name) const {
+    if (auto it = m_surfaceStages.find(name); it != m_surfaceStages.end() && it->second.valid)
+        return &it->second.surface;
+    return m_good ? m_good->findSurface(name) : nullptr;
+}
+
+void EditableDocument::refuseFaceted(const SurfaceSpec& s) const {
+    if (s.kind != SurfaceKind::Mesh) return;
+    // The reader's own words: a faceted surface with a "mesh" key, checked as a file would be.
+    SurfaceSpec probe = s;
+    probe.mesh.type = MesherKind::Frontal;
+    probe.mesh.size = SizeFieldSpec{};
+    probe.mesh.size.defaultSize = 1.0;
+    checkedSurface(probe, m_model, m_options.fileName);
+    fail("surfaces." + s.name + ".mesh", "a faceted surface (type mesh) has the faces of its file: it is not meshed again");
+}
+
+void EditableDocument::setSurfaceMesher(const std::string& surface, MesherKind kind) {
+    SurfaceSpec s = *surfaceSpec(surface);
+    refuseFaceted(s);
+    if (s.mesh.type == kind) return;
+    const std::string path = "surfaces." + surface + ".mesh";
+    const EvaluatedSurface* meshed = meshedSurface(surface);
+    if (kind == MesherKind::Frontal) {
+        const double size = meshed ? meanEdgeLength(meshed->mesh) : 0.0;
+        if (!(size > 0.0)) fail(path, "has no mesh yet to take an element size from: evaluate the model first");
+        s.mesh.type = MesherKind::Frontal;
+        s.mesh.size = SizeFieldSpec{};
+        s.mesh.size.defaultSize = size;
+        s.segments = {0, 0};
+    } else {
+        const double size = s.mesh.size.defaultSize;
+        s.mesh = SurfaceMeshSpec{};
+        if (s.trim) {
+            s.segments = {1, 1};  // refused below with the reader's message: a trim needs the frontal mesher
+        } else if (s.kind != SurfaceKind::Coons) {  // a Coons patch has its curves' segments
+            if (!meshed || !meshed->surface)
+                fail(path, "has no geometry yet to count segments on: evaluate the model first");
+            try {
+                s.segments = structuredSegmentsForSize(*meshed->surface, size);
+            } catch (const MeshingError& e) {
+                fail(path + ".size", e.what());
+            }
+        }
+    }
+    replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
+}
+
+void EditableDocument::setFrontalSize(const std::string& surface, const SizeFieldSpec& size) {
+    SurfaceSpec s = *surfaceSpec(surface);
+    refuseFaceted(s);
+    if (s.mesh.type != MesherKind::Frontal)
+        fail("surfaces." + surface + ".mesh.size", "a structured mesh takes segments, not a size: make mesh.type frontal first");
+    s.mesh.size = size;
+    replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
+}
+
+void EditableDocument::setFrontalPasses(const std::string& surface, int passes) {
+    SurfaceSpec s = *surfaceSpec(surface);
+    refuseFaceted(s);
+    if (s.mesh.type != MesherKind::Frontal)
+        fail("surfaces." + surface + ".mesh.passes", "a structured mesh has no adaptive passes: make mesh.type frontal first");
+    s.mesh.passes = passes;
     replaceSurfaceSpec(checkedSurface(s, m_model, m_options.fileName));
 }
 

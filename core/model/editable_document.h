@@ -92,6 +92,21 @@ public:
     // key: center, axis, origin, u, v.
     void setSurfaceVector(const std::string& surface, const std::string& key, const Vec3& value);
     void setSurfaceSegments(const std::string& surface, int nu, int nv);
+    // The mesher of a surface ("mesh": {"type": ...}); the same kind again changes nothing.
+    // Structured -> frontal: a uniform size, the mean 3D edge length (meanEdgeLength,
+    // mesh/quality.h) of the surface's mesh as its stage meshed it (or, with the stage not
+    // evaluated since an edit, as the last good evaluation holds it, after its operations), the
+    // segments cleared; throws ModelError when there is no mesh to measure (evaluate first).
+    // Frontal -> structured: segments from the default size (structuredSegmentsForSize,
+    // mesh/structured_mesh.h; a Coons patch keeps its curves'), the size field and passes
+    // dropped; the surface's geometry comes from the same place as the mesh above. A trimmed
+    // surface is refused with the reader's message (a trim needs the frontal mesher), and so is
+    // a faceted surface (it has the faces of its file) whichever the kind.
+    void setSurfaceMesher(const std::string& surface, MesherKind kind);
+    // The size field ("mesh.size") and adaptive passes ("mesh.passes") of a frontal surface,
+    // checked as the reader checks them; a structured surface is refused (switch it first).
+    void setFrontalSize(const std::string& surface, const SizeFieldSpec& size);
+    void setFrontalPasses(const std::string& surface, int passes);
     // Inserts at `index` (default: at the end), checked by checkedOperation (operations.h).
     // Appends a new surface (a faceted import, a primitive), checked as the reader checks one;
     // its name must be new (no surface and no Boolean result has it).
@@ -169,6 +184,10 @@ private:
     [[noreturn]] void fail(const std::string& path, const std::string& what) const;
     CurveSpec* curveSpec(const std::string& name);
     SurfaceSpec* surfaceSpec(const std::string& name);
+    // The surface as meshed: its valid stage, else the last good evaluation's; null if neither.
+    const EvaluatedSurface* meshedSurface(const std::string& name) const;
+    // Throws the reader's ModelError for a faceted surface's "mesh" key.
+    void refuseFaceted(const SurfaceSpec& s) const;
     void touched();
     void invalidateCurve(const std::string& name);
     void invalidateSurface(const std::string& name);

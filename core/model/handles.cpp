@@ -29,6 +29,7 @@ const char* handleKindName(HandleKind kind) {
         case HandleKind::MinorRadiusPoint: return "minor radius";
         case HandleKind::SurfaceControl: return "control point";
         case HandleKind::Placement: return "placement";
+        case HandleKind::AttractorPoint: return "attractor";
     }
     return "handle";
 }
@@ -380,6 +381,11 @@ void appendSurfaceHandles(const SurfaceSpec& surface, const std::function<void(c
         case SurfaceKind::Sphere:
         case SurfaceKind::Torus: addRevolvedHandles(surface, add); break;
     }
+    // The size field's point attractors: dragging one moves where the mesh is fine.
+    if (surface.mesh.type == MesherKind::Frontal)
+        for (std::size_t i = 0; i < surface.mesh.size.points.size(); ++i)
+            add(HandleKind::AttractorPoint, "attractors", int(i), surface.mesh.size.points[i].point,
+                [i](SurfaceSpec& s, const Vec3& p) { s.mesh.size.points[i].point = p; });
 }
 
 }  // namespace

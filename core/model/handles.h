@@ -32,6 +32,8 @@ enum class HandleKind {
     MinorRadiusPoint,  // torus: minor radius
     SurfaceControl,    // nurbs surface: control[i][j], index i * columns + j
     Placement,         // mesh: transform.translate (moves the faceted surface)
+    AttractorPoint,    // frontal surface: mesh.size point attractor i's point (index i among
+                       // the point attractors, which the file lists before the curve ones)
 };
 
 // A short name for messages and the GUI ("line end", "arc centre", "radius", ...).

@@ -220,12 +220,16 @@ void readSurfaceMeshing(const Reader& r, const Json& j, const std::string& path,
 }
 
 void writeSurfaceMeshing(const SurfaceSpec& s, Json& j) {
-    if (s.mesh.type != MesherKind::Frontal) return;
-    Json m;
-    m["type"] = kindName(s.mesh.type);
-    m["size"] = sizeFieldJson(s.mesh.size);
-    if (s.mesh.passes != 2) m["passes"] = s.mesh.passes;
-    j["mesh"] = m;
+    if (s.mesh.type == MesherKind::Frontal) {
+        Json m;
+        m["type"] = kindName(s.mesh.type);
+        m["size"] = sizeFieldJson(s.mesh.size);
+        if (s.mesh.passes != 2) m["passes"] = s.mesh.passes;
+        j["mesh"] = m;
+    }
+    // Written whatever the mesher, so that checkedSurface gives the reader's refusal of a
+    // structured surface with a trim (an edit switching a trimmed surface to structured) rather
+    // than dropping the trim.
     if (!s.trim) return;
     Json t = Json::object();
     if (!s.trim->outer.empty()) t["outer"] = s.trim->outer;

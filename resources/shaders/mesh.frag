@@ -5,10 +5,12 @@
 const int kPaletteSize = 12;
 const int kQualityStops = 5;
 
-uniform int uColorMode;  // 0 surface, 1 region, 2 quality
+uniform int uColorMode;  // 0 surface, 1 region, 2 quality, 3 metric edge length
 uniform vec3 uSurfaceColor;
 uniform bool uHasFaceData;
-uniform samplerBuffer uFaceData;  // per triangle (gl_PrimitiveID): region id, alpha
+// Per triangle (gl_PrimitiveID): region id, alpha, metric deviation in [0,1] (-1: none).
+uniform samplerBuffer uFaceData;
+uniform vec3 uNoSizeFieldColor;
 uniform vec3 uRegionPalette[kPaletteSize];
 uniform vec3 uQualityColors[kQualityStops];
 uniform float uQualityValues[kQualityStops];
@@ -56,10 +58,12 @@ vec3 qualityColor(float alpha) {
 void main() {
     int region = -1;
     float alpha = 1.0;
+    float deviation = -1.0;
     if (uHasFaceData) {
-        vec2 face = texelFetch(uFaceData, gl_PrimitiveID).xy;
+        vec3 face = texelFetch(uFaceData, gl_PrimitiveID).xyz;
         region = int(face.x + 0.5 * sign(face.x));
         alpha = face.y;
+        deviation = face.z;
     }
 
     vec3 base = uSurfaceColor;
@@ -68,6 +72,8 @@ void main() {
         base = uRegionPalette[index < 0 ? index + kPaletteSize : index];
     } else if (uColorMode == 2 && uHasFaceData) {
         base = qualityColor(alpha);
+    } else if (uColorMode == 3 && uHasFaceData) {
+        base = deviation < 0.0 ? uNoSizeFieldColor : qualityColor(1.0 - deviation);
     }
     if (uHasPressure) {
         float p = clamp(texelFetch(uPressure, gl_PrimitiveID).x, -1.0, 1.0);

@@ -21,3 +21,5 @@ shellforge_core_test(test_facet_readers shellforge_io test_facet_readers.cpp)
 shellforge_core_test(test_facet_repair shellforge_mesh test_facet_repair.cpp test_triangle_intersection.cpp)
 shellforge_core_test(test_mesh_boolean shellforge_ops test_mesh_boolean.cpp)
 shellforge_core_test(test_frontal_surface shellforge_mesh test_frontal_surface.cpp frontal_standins.cpp)
+# The quality view's metric edge-length colouring of frontal surfaces.
+shellforge_core_test(test_metric_edge_deviation shellforge_mesh test_metric_edge_deviation.cpp)

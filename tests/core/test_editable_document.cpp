@@ -566,3 +566,169 @@ TEST(EditableDocument, AnalysisEditsWriteEntriesTheReaderReadsBack) {
     doc.removeLoad(0, 0);
     EXPECT_FALSE(doc.model().analysis);  // nothing left: no section
 }
+
+// --- the mesher of a surface (structured or frontal), as the Properties panel switches it ----
+
+namespace {
+
+// A structured plate and tube, a frontal deck with two point attractors, a frontal plate with a
+// hole (trimmed) and a faceted surface (never evaluated here: its file does not exist).
+const char* kMeshers = R"({"shellforge": 1,
+  "curves": {"hole": {"type": "polyline", "points": [[0.8, 4.4, 0], [1.2, 4.4, 0], [1.2, 4.6, 0], [0.8, 4.6, 0], [0.8, 4.4, 0]]}},
+  "surfaces": {
+    "plate": {"type": "plane", "origin": [0, 0, 0], "u": [2, 0, 0], "v": [0, 1, 0], "segments": [8, 4]},
+    "tube": {"type": "cylinder", "center": [5, 0, 0], "axis": [0, 0, 1], "radius": 0.1, "height": 10, "segments": [12, 20]},
+    "deck": {"type": "plane", "origin": [0, 2, 0], "u": [2, 0, 0], "v": [0, 1, 0],
+             "mesh": {"type": "frontal", "passes": 1,
+                      "size": {"default": 0.25, "attractors": [{"point": [0.5, 2.5, 0], "size": 0.1, "radius": 0.2},
+                                                               {"point": [1.5, 2.5, 0], "size": 0.1}]}}},
+    "holed": {"type": "plane", "origin": [0, 4, 0], "u": [2, 0, 0], "v": [0, 1, 0],
+              "mesh": {"type": "frontal", "size": 0.2, "passes": 0}, "trim": {"holes": [["hole"]]}}}})";
+
+const char* kFaceted = R"({"shellforge": 1, "surfaces": {"scan": {"type": "mesh", "file": "scan.stl"}}})";
+
+std::string editMessage(const std::function<void()>& edit) {
+    try {
+        edit();
+    } catch (const ModelError& e) {
+        return e.what();
+    }
+    return "(accepted)";
+}
+
+}  // namespace
+
+TEST(EditableDocument, SwitchingToFrontalTakesTheMeanEdgeLengthAndBackTakesSegmentsFromTheSize) {
+    EditableDocument doc(parseModel(kMeshers, "meshers.json"));
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Model before = doc.model();
+    // 9 x 5 nodes: 76 edges of 0.25 and 32 diagonals of 0.25 sqrt(2).
+    const double mean = (76 * 0.25 + 32 * 0.25 * std::sqrt(2.0)) / 108.0;
+    EXPECT_NEAR(meanEdgeLength(doc.evaluation()->findSurface("plate")->mesh), mean, 1e-12);
+
+    doc.setSurfaceMesher("plate", MesherKind::Frontal);
+    const SurfaceSpec* plate = doc.model().findSurface("plate");
+    EXPECT_EQ(plate->mesh.type, MesherKind::Frontal);
+    EXPECT_NEAR(plate->mesh.size.defaultSize, mean, 1e-12);
+    EXPECT_TRUE(plate->mesh.size.isUniform());
+    EXPECT_EQ(plate->segments, (std::array<int, 2>{0, 0}));
+    // What a file holds: written and read back, the same model.
+    EXPECT_TRUE(parseModel(writeModelJson(doc.model()), "again.json") == doc.model());
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const EvaluatedSurface* meshed = doc.evaluation()->findSurface("plate");
+    ASSERT_TRUE(meshed->frontal.has_value());
+    EXPECT_TRUE(meshed->sizeField);
+    EXPECT_EQ(meshed->frontal->elements, faceCounts(meshed->mesh).kept);
+    // Another switch to the same mesher changes nothing.
+    const auto revision = doc.revision();
+    doc.setSurfaceMesher("plate", MesherKind::Frontal);
+    EXPECT_EQ(doc.revision(), revision);
+
+    // Back: the lengths of the middle iso-lines over the size, 2 / 0.2807 and 1 / 0.2807.
+    doc.setSurfaceMesher("plate", MesherKind::Structured);
+    plate = doc.model().findSurface("plate");
+    EXPECT_EQ(plate->segments, (std::array<int, 2>{7, 4}));
+    EXPECT_TRUE(plate->mesh == SurfaceMeshSpec{});
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("plate")->mesh).kept, 2u * 7u * 4u);
+
+    // A closed direction keeps at least 3 segments: the tube's circumference is 0.63 < 1.
+    doc.setSurfaceMesher("tube", MesherKind::Frontal);
+    SizeFieldSpec coarse;
+    coarse.defaultSize = 1.0;
+    doc.setFrontalSize("tube", coarse);
+    doc.setSurfaceMesher("tube", MesherKind::Structured);
+    EXPECT_EQ(doc.model().findSurface("tube")->segments, (std::array<int, 2>{3, 10}));
+
+    // Undo is the model before: the document put back evaluates as a fresh one.
+    doc.replaceModel(before);
+    EXPECT_TRUE(doc.model() == before);
+    expectMatchesFresh(doc);
+}
+
+TEST(EditableDocument, FrontalSizeAndPassesEditsRemeshAndUndo) {
+    EditableDocument doc(parseModel(kMeshers, "meshers.json"));
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Model before = doc.model();
+    const std::size_t faces = faceCounts(doc.evaluation()->findSurface("deck")->mesh).kept;
+    SizeFieldSpec finer = before.findSurface("deck")->mesh.size;
+    finer.defaultSize = 0.1;
+    doc.setFrontalSize("deck", finer);
+    EXPECT_EQ(doc.model().findSurface("deck")->mesh.size.defaultSize, 0.1);
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_GT(faceCounts(doc.evaluation()->findSurface("deck")->mesh).kept, faces);
+    EXPECT_EQ(doc.lastStats().surfacesMeshed, 1);  // the deck alone
+    doc.setFrontalPasses("deck", 0);
+    EXPECT_EQ(doc.model().findSurface("deck")->mesh.passes, 0);
+    expectMatchesFresh(doc);
+    doc.replaceModel(before);
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("deck")->mesh).kept, faces);
+}
+
+TEST(EditableDocument, MesherEditsAFileCouldNotHoldAreRefusedWithTheReadersMessages) {
+    EditableDocument doc(parseModel(kMeshers, "meshers.json"));
+    const Model original = doc.model();
+    const auto revision = doc.revision();
+    // Nothing meshed yet: no edge length to take.
+    EXPECT_EQ(editMessage([&] { doc.setSurfaceMesher("plate", MesherKind::Frontal); }),
+              "model: surfaces.plate.mesh: has no mesh yet to take an element size from: evaluate the model first");
+    EXPECT_EQ(editMessage([&] { doc.setSurfaceMesher("holed", MesherKind::Structured); }),
+              "model: surfaces.holed.trim: a trimmed surface is meshed by the frontal mesher: add \"mesh\": "
+              "{\"type\": \"frontal\", \"size\": ...}");
+    EXPECT_EQ(editMessage([&] { doc.setFrontalSize("plate", SizeFieldSpec{0.1}); }),
+              "model: surfaces.plate.mesh.size: a structured mesh takes segments, not a size: make mesh.type frontal first");
+    EXPECT_EQ(editMessage([&] { doc.setFrontalPasses("plate", 1); }),
+              "model: surfaces.plate.mesh.passes: a structured mesh has no adaptive passes: make mesh.type frontal first");
+    SizeFieldSpec size = original.findSurface("deck")->mesh.size;
+    size.defaultSize = 0.0;
+    EXPECT_EQ(editMessage([&] { doc.setFrontalSize("deck", size); }),
+              "model: surfaces.deck.mesh.size.default: must be > 0, got 0");
+    size.defaultSize = 0.25;
+    size.growth = 1.0;
+    EXPECT_EQ(editMessage([&] { doc.setFrontalSize("deck", size); }),
+              "model: surfaces.deck.mesh.size.growth: must be > 1, got 1");
+    EXPECT_EQ(editMessage([&] { doc.setFrontalPasses("deck", 11); }),
+              "model: surfaces.deck.mesh.passes: at most 10 adaptive passes, got 11");
+    EXPECT_EQ(editMessage([&] { doc.setSurfaceMesher("nothere", MesherKind::Frontal); }),
+              "model: surfaces.nothere: no such surface");
+    EXPECT_TRUE(doc.model() == original);
+    EXPECT_EQ(doc.revision(), revision);
+
+    // A faceted surface has the faces of its file, whichever mesher is asked for.
+    EditableDocument faceted(parseModel(kFaceted, "scan.json"));
+    const std::string refusal =
+        "model: surfaces.scan.mesh: a faceted surface (type mesh) has the faces of its file: it is not meshed again";
+    EXPECT_EQ(editMessage([&] { faceted.setSurfaceMesher("scan", MesherKind::Frontal); }), refusal);
+    EXPECT_EQ(editMessage([&] { faceted.setSurfaceMesher("scan", MesherKind::Structured); }), refusal);
+    EXPECT_EQ(editMessage([&] { faceted.setFrontalPasses("scan", 1); }), refusal);
+}
+
+TEST(EditableDocument, PointAttractorsAreHandlesOfTheirFrontalSurface) {
+    EditableDocument doc(parseModel(kMeshers, "meshers.json"));
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Model original = doc.model();
+    const auto handles = doc.handles();
+    int attractors = 0;
+    for (const auto& h : handles) attractors += h.kind == HandleKind::AttractorPoint;
+    EXPECT_EQ(attractors, 2);  // the deck's two; the structured surfaces have none
+    const Handle& second = findHandle(handles, "deck", HandleKind::AttractorPoint, 1);
+    EXPECT_EQ(second.entity, HandleEntity::Surface);
+    EXPECT_EQ(second.position, Vec3(1.5, 2.5, 0));
+    EXPECT_STREQ(handleKindName(second.kind), "attractor");
+
+    const std::size_t faces = faceCounts(doc.evaluation()->findSurface("deck")->mesh).kept;
+    second.apply(Vec3(1.5, 2.8, 0.0));
+    const auto& points = doc.model().findSurface("deck")->mesh.size.points;
+    EXPECT_EQ(points[1].point, Vec3(1.5, 2.8, 0.0));
+    EXPECT_EQ(points[0].point, Vec3(0.5, 2.5, 0.0));  // the other stays
+    EXPECT_EQ(points[1].size, 0.1);
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_EQ(doc.lastStats().surfacesMeshed, 1);  // re-meshed live, the deck alone
+    EXPECT_TRUE(doc.evaluation()->findSurface("deck")->frontal.has_value());
+    // Back where it was: the model exactly, and the mesh of a fresh evaluation.
+    second.apply(second.position);
+    EXPECT_TRUE(doc.model() == original);
+    expectMatchesFresh(doc);
+    EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("deck")->mesh).kept, faces);
+}

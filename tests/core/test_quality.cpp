@@ -96,3 +96,14 @@ TEST(Quality, CombiningNothingOrOnePartChangesNothing) {
     EXPECT_EQ(equal.stddev, 0.0);
     EXPECT_EQ(equal.mean, 0.61);
 }
+
+TEST(Quality, MeanEdgeLengthOfAStructuredGridCountsEachEdgeOnce) {
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 1, 0), 1e-9);
+    ShellMesh m = meshStructured(*plane, SideParameters::uniform(8, 4), 1e-9);
+    // 9 x 5 nodes: 40 + 36 edges of 0.25 and 32 diagonals of 0.25 sqrt(2).
+    const double expected = (76 * 0.25 + 32 * 0.25 * std::sqrt(2.0)) / 108.0;
+    EXPECT_NEAR(meanEdgeLength(m), expected, 1e-12);
+    // A removed region's edges do not count: nothing left.
+    m.regions()[0].removed = true;
+    EXPECT_EQ(meanEdgeLength(m), 0.0);
+}

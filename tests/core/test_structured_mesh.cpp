@@ -187,3 +187,17 @@ TEST(StructuredMesh, FacesCarryTheirGridCell) {
     EXPECT_EQ(flat.structuredCell(f), 0);
     EXPECT_NE(flat.structuredCell(t.face_handle(0)), 0);
 }
+
+TEST(StructuredMesh, SegmentsForASizeAreTheMiddleIsoLinesOverTheSize) {
+    auto plane = makePlane(Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 1, 0), kTol);
+    EXPECT_EQ(structuredSegmentsForSize(*plane, 0.25), (std::array<int, 2>{8, 4}));
+    EXPECT_EQ(structuredSegmentsForSize(*plane, 0.3), (std::array<int, 2>{7, 3}));  // 6.67, 3.33 rounded
+    // Larger than the surface: one segment; a closed direction keeps three.
+    EXPECT_EQ(structuredSegmentsForSize(*plane, 10.0), (std::array<int, 2>{1, 1}));
+    auto cylinder = makeCylinder(Vec3(0, 0, 0), Vec3(0, 0, 1), 0.1, 10.0, std::nullopt, kTol);
+    EXPECT_EQ(structuredSegmentsForSize(*cylinder, 1.0), (std::array<int, 2>{3, 10}));
+    // 2 pi r / size on the polyline of 256 pieces: 62.83 -> 63.
+    EXPECT_EQ(structuredSegmentsForSize(*cylinder, 0.01)[0], 63);
+    EXPECT_THROW(structuredSegmentsForSize(*plane, 0.0), MeshingError);
+    EXPECT_THROW(structuredSegmentsForSize(*plane, std::nan("")), MeshingError);
+}

@@ -45,6 +45,7 @@
 #include "support_dialog.h"
 #include "main_window.h"
 #include "materials_panel.h"
+#include "mesh/quality.h"
 #include "model/analysis.h"
 #include "messages_panel.h"
 #include "model_tree.h"
@@ -185,7 +186,15 @@ private slots:
     void booleanToolAddsTheChosenCandidateAsOneOperation();
     void booleanResultIsListedSelectableAndNotDeletedAlone();
     void draggingAnOperandReRunsTheBoolean();
+
+    void frontalPlaneIsEditedFromPropertiesAndUndone();
+    void mesherComboSwitchesAStructuredPlaneToFrontalAndBack();
+    void attractorHandleAndMetricLengthColouringOfAFrontalPlane();
 private:
+    // A frontal plane "deck" (size 0.1, one adaptive pass, a point attractor) and a structured
+    // plane "plate" (4 x 4) beside it, opened in the window.
+    void openFrontalPlanes();
+    QString propertyText(const char* objectName) const;
     // The two faceted surfaces of the deck module example, without its operations.
     QString writeModuleAndPipeModel();
     // Box (lo, hi) of an evaluated surface's vertices.
@@ -1934,4 +1943,185 @@ void TestMainWindow::draggingAnOperandReRunsTheBoolean() {
     QVERIFY(after.triangles != before.triangles || std::abs(after.volume - before.volume) > 1e-9);
     QCOMPARE(session->document().model().findSurface("pipe")->transform->translate, Vec3(0.8, 0.9, 0));
     QVERIFY(m_window->messagesPanel()->lastError().isEmpty());
+}
+
+// --- frontal meshes in the Properties panel -------------------------------------------------
+
+void TestMainWindow::openFrontalPlanes() {
+    showAndWaitForGl();
+    const QString path = m_dir.filePath("frontal_planes.json");
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({"shellforge": 1, "name": "frontal_planes", "surfaces": {
+        "deck": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0],
+                 "mesh": {"type": "frontal", "passes": 1,
+                          "size": {"default": 0.1, "attractors": [{"point": [0.5, 0.5, 0], "size": 0.04, "radius": 0.1}]}}},
+        "plate": {"type": "plane", "origin": [2, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "segments": [4, 4]}}})");
+    file.close();
+    QVERIFY(m_window->openFile(path));
+    QVERIFY2(!m_window->session()->document().hasError(), m_window->session()->document().error().c_str());
+    QTRY_COMPARE(m_window->viewport()->scene().surfaces.size(), std::size_t(2));
+}
+
+QString TestMainWindow::propertyText(const char* objectName) const {
+    auto* label = m_window->propertiesPanel()->findChild<QLabel*>(objectName);
+    return label ? label->text() : QString("(no %1)").arg(objectName);
+}
+
+// The Properties rows of a frontal plane show what the document has; a finer size re-meshes it
+// finer, and undo gives the previous mesh back.
+void TestMainWindow::frontalPlaneIsEditedFromPropertiesAndUndone() {
+    openFrontalPlanes();
+    DocumentSession* session = m_window->session();
+    m_window->setSelection(Selection::surface("deck"));
+    QTest::qWait(10);
+    PropertiesPanel* panel = m_window->propertiesPanel();
+    auto* mesher = panel->findChild<QComboBox*>("mesherKind");
+    QVERIFY(mesher);
+    QCOMPARE(mesher->currentText(), QString("frontal"));
+    QVERIFY(!panel->findChild<QSpinBox*>("segmentsU"));  // a frontal mesh has no segments
+    auto* size = panel->findChild<QDoubleSpinBox*>("frontalSize");
+    auto* growth = panel->findChild<QDoubleSpinBox*>("frontalGrowth");
+    auto* passes = panel->findChild<QSpinBox*>("frontalPasses");
+    QVERIFY(size && growth && passes);
+    QCOMPARE(size->value(), 0.1);
+    QCOMPARE(growth->value(), 1.2);
+    QCOMPARE(passes->value(), 1);
+
+    const auto elements = [&] { return session->document().evaluation()->findSurface("deck")->frontal->elements; };
+    QVERIFY(session->document().evaluation()->findSurface("deck")->frontal.has_value());
+    const std::size_t faces = elements();
+    QVERIFY(faces > 0);
+    QCOMPARE(propertyText("frontalElements"), QString::number(faces));
+    QVERIFY(propertyText("meshCounts").contains(QString("%1 faces").arg(faces)));
+    const FrontalQuality& q = session->document().evaluation()->findSurface("deck")->frontal->quality;
+    QCOMPARE(propertyText("frontalAlpha"),
+             QString::number(q.alpha.mean, 'f', 3) + " / " + QString::number(q.alpha.min, 'f', 3));
+    QCOMPARE(propertyText("frontalMetricAlpha"),
+             QString::number(q.metricAlphaMean, 'f', 3) + " / " + QString::number(q.metricAlphaMin, 'f', 3));
+    QVERIFY2(propertyText("frontalEdgesNearUnit").endsWith(QString("of %1").arg(q.edges)),
+             qPrintable(propertyText("frontalEdgesNearUnit")));
+
+    size->setValue(0.05);
+    emit size->editingFinished();
+    QTest::qWait(10);
+    QCOMPARE(session->undoStack()->count(), 1);
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.size.defaultSize, 0.05);
+    // The attractor stays: only the default size changed.
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.size.points.size(), std::size_t(1));
+    const std::size_t finer = elements();
+    QVERIFY2(finer > faces, qPrintable(QString("%1 faces at 0.05, %2 at 0.1").arg(finer).arg(faces)));
+    QCOMPARE(propertyText("frontalElements"), QString::number(finer));
+
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.size.defaultSize, 0.1);
+    QCOMPARE(elements(), faces);
+    QCOMPARE(propertyText("frontalElements"), QString::number(faces));
+
+    // Passes and growth go through the reader's checks: 11 passes is refused with its message.
+    passes = panel->findChild<QSpinBox*>("frontalPasses");
+    QVERIFY(passes);
+    passes->setValue(11);
+    emit passes->editingFinished();
+    QTest::qWait(10);
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.passes, 1);
+    QVERIFY2(m_window->messagesPanel()->lastError().contains("surfaces.deck.mesh.passes: at most 10 adaptive passes, got 11"),
+             qPrintable(m_window->messagesPanel()->lastError()));
+    passes = panel->findChild<QSpinBox*>("frontalPasses");
+    passes->setValue(0);
+    emit passes->editingFinished();
+    QTest::qWait(10);
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.passes, 0);
+    QCOMPARE(session->undoStack()->count(), 1);
+}
+
+void TestMainWindow::mesherComboSwitchesAStructuredPlaneToFrontalAndBack() {
+    openFrontalPlanes();
+    DocumentSession* session = m_window->session();
+    m_window->setSelection(Selection::surface("plate"));
+    QTest::qWait(10);
+    PropertiesPanel* panel = m_window->propertiesPanel();
+    auto* mesher = panel->findChild<QComboBox*>("mesherKind");
+    QVERIFY(mesher);
+    QCOMPARE(mesher->currentText(), QString("structured"));
+    QVERIFY(panel->findChild<QSpinBox*>("segmentsU"));
+    QVERIFY(!panel->findChild<QDoubleSpinBox*>("frontalSize"));
+
+    mesher->setCurrentIndex(mesher->findText("frontal"));
+    QTest::qWait(10);
+    const SurfaceSpec* plate = session->document().model().findSurface("plate");
+    QCOMPARE(plate->mesh.type, MesherKind::Frontal);
+    // The mean edge length of the 4 x 4 grid: 40 edges of 0.25, 16 diagonals of 0.25 sqrt(2).
+    const double mean = (40 * 0.25 + 16 * 0.25 * std::sqrt(2.0)) / 56.0;
+    QVERIFY(std::abs(plate->mesh.size.defaultSize - mean) < 1e-12);
+    QCOMPARE(session->undoStack()->count(), 1);
+    const EvaluatedSurface* meshed = session->document().evaluation()->findSurface("plate");
+    QVERIFY(meshed->frontal.has_value());
+    QVERIFY(!panel->findChild<QSpinBox*>("segmentsU"));
+    auto* size = panel->findChild<QDoubleSpinBox*>("frontalSize");
+    QVERIFY(size);
+    QVERIFY(std::abs(size->value() - mean) < 1e-6);
+    QCOMPARE(propertyText("frontalElements"), QString::number(meshed->frontal->elements));
+
+    // Back: 1 / 0.2796 = 3.58 segments each way.
+    mesher = panel->findChild<QComboBox*>("mesherKind");
+    mesher->setCurrentIndex(mesher->findText("structured"));
+    QTest::qWait(10);
+    plate = session->document().model().findSurface("plate");
+    QCOMPARE(plate->mesh.type, MesherKind::Structured);
+    QCOMPARE(plate->segments, (std::array<int, 2>{4, 4}));
+    QCOMPARE(session->undoStack()->count(), 2);
+    QVERIFY(!session->document().evaluation()->findSurface("plate")->frontal.has_value());
+    QVERIFY(panel->findChild<QSpinBox*>("segmentsU"));
+
+    // Undo twice: frontal, then the model as opened.
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(session->document().model().findSurface("plate")->mesh.type, MesherKind::Frontal);
+    QCOMPARE(panel->findChild<QComboBox*>("mesherKind")->currentText(), QString("frontal"));
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(session->document().model().findSurface("plate")->segments, (std::array<int, 2>{4, 4}));
+    QCOMPARE(faceCounts(session->document().evaluation()->findSurface("plate")->mesh).kept, std::size_t(32));
+}
+
+// The deck's point attractor is a handle: dragging it moves the attractor (one undo step) and
+// re-meshes the deck. The metric edge-length colouring gives the deck per-face values and the
+// structured plate none.
+void TestMainWindow::attractorHandleAndMetricLengthColouringOfAFrontalPlane() {
+    openFrontalPlanes();
+    DocumentSession* session = m_window->session();
+    const auto handles = session->document().handles();
+    const Handle* attractor = nullptr;
+    for (const auto& h : handles)
+        if (h.kind == HandleKind::AttractorPoint && h.name == "deck") attractor = &h;
+    QVERIFY(attractor);
+    QCOMPARE(attractor->position, Vec3(0.5, 0.5, 0));
+    session->beginDrag(*attractor);
+    session->dragTo(Vec3(0.3, 0.6, 0));
+    session->dragTo(Vec3(0.25, 0.7, 0));
+    session->endDrag();
+    QCOMPARE(session->undoStack()->count(), 1);
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.size.points[0].point, Vec3(0.25, 0.7, 0));
+    QVERIFY(!session->document().hasError());
+    session->undoStack()->undo();
+    QCOMPARE(session->document().model().findSurface("deck")->mesh.size.points[0].point, Vec3(0.5, 0.5, 0));
+
+    auto* action = m_window->findChild<QAction*>(QString("colorMode%1").arg(int(ColorMode::MetricLength)));
+    QVERIFY(action);
+    action->trigger();
+    QCOMPARE(m_window->viewport()->colorMode(), ColorMode::MetricLength);
+    QTest::qWait(20);
+    const RenderScene& scene = m_window->viewport()->scene();
+    for (const auto& s : scene.surfaces) {
+        if (s.name == "deck") {
+            QCOMPARE(s.faceMetricDeviations.size(), s.triangleCount());
+            for (float d : s.faceMetricDeviations) QVERIFY(d >= 0.0f && std::isfinite(d));
+        } else {
+            QVERIFY(s.faceMetricDeviations.empty());
+        }
+    }
+    const QImage frame = m_window->viewport()->grabFramebuffer();
+    QVERIFY(!frame.isNull());
 }
