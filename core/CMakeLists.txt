@@ -47,6 +47,7 @@ shellforge_core_part(shellforge_mesh
   mesh/metric_edge_deviation.cpp
   mesh/metric.cpp
   mesh/frontal_remesh.cpp
+  mesh/size_field.cpp
   mesh/constrained_triangulation.cpp
   mesh/facet_shell.cpp
   mesh/facet_repair.cpp
