@@ -597,14 +597,15 @@ QImage ViewportWidget::buildLegend(qreal ratio) const {
         const QString title = tr("edge length / size");
         const int labelWidth = metrics.horizontalAdvance(QString::fromUtf8("\u00d7 2.00 or \u00f7 2.00")) + 8;
         const QSize size(std::max(barWidth + labelWidth + 16, metrics.horizontalAdvance(title) + 12),
-                         barHeight + 2 * lineHeight + 20);
+                         barHeight + 2 * lineHeight + 28);
         QImage image = makeOverlayImage(size, ratio);
         QPainter painter(&image);
         painter.setFont(font);
         painter.fillRect(QRect(QPoint(0, 0), size), QColor(0, 0, 0, 120));
         painter.setPen(Qt::white);
         painter.drawText(6, 4 + metrics.ascent(), title);
-        const int x = 6, y = lineHeight + 8;
+        // The top tick's label is centred on the bar's top: clear of the title.
+        const int x = 6, y = lineHeight + 8 + lineHeight / 2;
         QLinearGradient gradient(0, y, 0, y + barHeight);  // d = 0 at the top
         for (const auto& tick : metricDeviationLegend()) gradient.setColorAt(tick.value, toQColor(tick.color));
         painter.fillRect(QRect(x, y, barWidth, barHeight), gradient);

@@ -2124,4 +2124,18 @@ void TestMainWindow::attractorHandleAndMetricLengthColouringOfAFrontalPlane() {
     }
     const QImage frame = m_window->viewport()->grabFramebuffer();
     QVERIFY(!frame.isNull());
+    // The plate is grey (no size field), the deck in the map's colours (never grey). A few
+    // pixels round each centre, as mesh edges darken some.
+    const double ratio = m_window->viewport()->devicePixelRatioF();
+    const auto greyPixels = [&](const Vec3& centre) {
+        int grey = 0;
+        for (int k = 0; k < 9; ++k) {
+            const QPoint p = widgetPoint(centre + Vec3(0.05 * (k % 3 - 1), 0.05 * (k / 3 - 1), 0)) * ratio;
+            const QColor c = frame.pixelColor(p);
+            grey += std::abs(c.red() - c.green()) < 10 && std::abs(c.green() - c.blue()) < 10;
+        }
+        return grey;
+    };
+    QCOMPARE(greyPixels(Vec3(2.5, 0.5, 0)), 9);
+    QCOMPARE(greyPixels(Vec3(0.5, 0.5, 0)), 0);
 }
