@@ -676,7 +676,9 @@ TEST(EditableDocument, MesherEditsAFileCouldNotHoldAreRefusedWithTheReadersMessa
     EXPECT_EQ(editMessage([&] { doc.setSurfaceMesher("holed", MesherKind::Structured); }),
               "model: surfaces.holed.trim: a trimmed surface is meshed by the frontal mesher: add \"mesh\": "
               "{\"type\": \"frontal\", \"size\": ...}");
-    EXPECT_EQ(editMessage([&] { doc.setFrontalSize("plate", SizeFieldSpec{0.1}); }),
+    SizeFieldSpec uniform;
+    uniform.defaultSize = 0.1;
+    EXPECT_EQ(editMessage([&] { doc.setFrontalSize("plate", uniform); }),
               "model: surfaces.plate.mesh.size: a structured mesh takes segments, not a size: make mesh.type frontal first");
     EXPECT_EQ(editMessage([&] { doc.setFrontalPasses("plate", 1); }),
               "model: surfaces.plate.mesh.passes: a structured mesh has no adaptive passes: make mesh.type frontal first");

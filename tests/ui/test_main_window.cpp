@@ -2124,6 +2124,8 @@ void TestMainWindow::attractorHandleAndMetricLengthColouringOfAFrontalPlane() {
     }
     const QImage frame = m_window->viewport()->grabFramebuffer();
     QVERIFY(!frame.isNull());
+    // With SHELLFORGE_METRIC_PNG set, the frame is saved there (to look at it).
+    if (const QString png = qEnvironmentVariable("SHELLFORGE_METRIC_PNG"); !png.isEmpty()) frame.save(png);
     // The plate is grey (no size field), the deck in the map's colours (never grey). A few
     // pixels round each centre, as mesh edges darken some.
     const double ratio = m_window->viewport()->devicePixelRatioF();
