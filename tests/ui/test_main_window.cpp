@@ -191,8 +191,9 @@ private slots:
     void mesherComboSwitchesAStructuredPlaneToFrontalAndBack();
     void attractorHandleAndMetricLengthColouringOfAFrontalPlane();
 private:
-    // A frontal plane "deck" (size 0.1, one adaptive pass, a point attractor) and a structured
-    // plane "plate" (4 x 4) beside it, opened in the window.
+    // A frontal plane "deck" (size 0.1, one adaptive pass, a point attractor), a structured
+    // plane "plate" (4 x 4) beside it and a frontal plane "holed" with a square hole (trimmed),
+    // opened in the window.
     void openFrontalPlanes();
     QString propertyText(const char* objectName) const;
     // The two faceted surfaces of the deck module example, without its operations.
@@ -1952,7 +1953,11 @@ void TestMainWindow::openFrontalPlanes() {
     const QString path = m_dir.filePath("frontal_planes.json");
     QFile file(path);
     QVERIFY(file.open(QIODevice::WriteOnly));
-    file.write(R"({"shellforge": 1, "name": "frontal_planes", "surfaces": {
+    file.write(R"({"shellforge": 1, "name": "frontal_planes",
+      "curves": {"hole": {"type": "polyline", "points": [[0.4, 2.4, 0], [0.6, 2.4, 0], [0.6, 2.6, 0], [0.4, 2.6, 0], [0.4, 2.4, 0]]}},
+      "surfaces": {
+        "holed": {"type": "plane", "origin": [0, 2, 0], "u": [1, 0, 0], "v": [0, 1, 0],
+                  "mesh": {"type": "frontal", "size": 0.1}, "trim": {"holes": [["hole"]]}},
         "deck": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0],
                  "mesh": {"type": "frontal", "passes": 1,
                           "size": {"default": 0.1, "attractors": [{"point": [0.5, 0.5, 0], "size": 0.04, "radius": 0.1}]}}},
@@ -1960,7 +1965,7 @@ void TestMainWindow::openFrontalPlanes() {
     file.close();
     QVERIFY(m_window->openFile(path));
     QVERIFY2(!m_window->session()->document().hasError(), m_window->session()->document().error().c_str());
-    QTRY_COMPARE(m_window->viewport()->scene().surfaces.size(), std::size_t(2));
+    QTRY_COMPARE(m_window->viewport()->scene().surfaces.size(), std::size_t(3));
 }
 
 QString TestMainWindow::propertyText(const char* objectName) const {
@@ -2084,11 +2089,27 @@ void TestMainWindow::mesherComboSwitchesAStructuredPlaneToFrontalAndBack() {
     QTest::qWait(10);
     QCOMPARE(session->document().model().findSurface("plate")->segments, (std::array<int, 2>{4, 4}));
     QCOMPARE(faceCounts(session->document().evaluation()->findSurface("plate")->mesh).kept, std::size_t(32));
+
+    // A trimmed surface cannot be structured: refused with the reader's message, the model
+    // and the combo box as they were.
+    m_window->setSelection(Selection::surface("holed"));
+    QTest::qWait(10);
+    const Model before = session->document().model();
+    mesher = panel->findChild<QComboBox*>("mesherKind");
+    QCOMPARE(mesher->currentText(), QString("frontal"));
+    mesher->setCurrentIndex(mesher->findText("structured"));
+    QTest::qWait(20);
+    QVERIFY(session->document().model() == before);
+    QCOMPARE(session->undoStack()->index(), 0);
+    QVERIFY2(m_window->messagesPanel()->lastError().contains(
+                 "surfaces.holed.trim: a trimmed surface is meshed by the frontal mesher"),
+             qPrintable(m_window->messagesPanel()->lastError()));
+    QCOMPARE(panel->findChild<QComboBox*>("mesherKind")->currentText(), QString("frontal"));
 }
 
 // The deck's point attractor is a handle: dragging it moves the attractor (one undo step) and
-// re-meshes the deck. The metric edge-length colouring gives the deck per-face values and the
-// structured plate none.
+// re-meshes the deck. The metric edge-length colouring gives the frontal surfaces per-face values
+// and the structured plate none.
 void TestMainWindow::attractorHandleAndMetricLengthColouringOfAFrontalPlane() {
     openFrontalPlanes();
     DocumentSession* session = m_window->session();
@@ -2115,7 +2136,7 @@ void TestMainWindow::attractorHandleAndMetricLengthColouringOfAFrontalPlane() {
     QTest::qWait(20);
     const RenderScene& scene = m_window->viewport()->scene();
     for (const auto& s : scene.surfaces) {
-        if (s.name == "deck") {
+        if (s.name != "plate") {  // the frontal deck and holed plate
             QCOMPARE(s.faceMetricDeviations.size(), s.triangleCount());
             for (float d : s.faceMetricDeviations) QVERIFY(d >= 0.0f && std::isfinite(d));
         } else {
