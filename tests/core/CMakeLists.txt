@@ -26,3 +26,5 @@ shellforge_core_test(test_frontal_model shellforge_core test_frontal_model.cpp)
 # The frontal mesher's size field and the metric algebra under it.
 shellforge_core_test(test_size_field shellforge_mesh test_size_field.cpp)
 shellforge_core_test(test_frontal_mesher shellforge_mesh test_frontal_mesher.cpp)
+# The quality view's metric edge-length colouring of frontal surfaces.
+shellforge_core_test(test_metric_edge_deviation shellforge_mesh test_metric_edge_deviation.cpp)
