@@ -86,8 +86,10 @@ public:
     // Bounds the metric's variation (H-correction, Borouchaki et al.): along every edge the size
     // in any direction grows by at most the factor `growth` (> 1) per unit of metric length,
     // shrinking the larger side, iterated until no edge changes. O(edges x iterations).
-    // Throws MeshingError (nothing changed) unless growth is finite and > 1.
-    void limitGrowth(double growth);
+    // Throws MeshingError (nothing changed) unless growth is finite and > 1. Returns how many
+    // vertices got a size more than 1% smaller in some direction: 0 means the metric already
+    // grows within the bound, and another pass on it would mesh the same metric again.
+    std::size_t limitGrowth(double growth);
     // Throws MeshingError for a non-finite p. O(1) for a point near the last one asked, O(sqrt n)
     // walking steps otherwise.
     Metric2 at(const Vec2& p) const override;

@@ -168,11 +168,29 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     FrontalResult mesh = meshFrontal(d.domain, metric, options);
     result.passes.push_back(mesh.times);
     for (int pass = 0; pass < passes; ++pass) {
-        std::vector<Metric2> metrics;
-        metrics.reserve(mesh.points.size());
-        for (const Vec2& p : mesh.points) metrics.push_back(metric.at(p));
+        // The size field at the vertices, finer at kept boundary nodes spaced finer than it, growth
+        // bounded in space; no correction needed: the passes have converged.
+        const std::size_t n = mesh.points.size();
+        std::vector<Vec3> xyz(n), su(n), sv(n);
+        std::vector<Metric3> metrics3(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const Vec2& p = mesh.points[k];
+            surface.derivatives(p.x(), p.y(), su[k], sv[k]);
+            xyz[k] = surface.point(p.x(), p.y());
+            metrics3[k] = size.metric(xyz[k], size.spec().chord ? frontal_surface::maxCurvature(surface, p) : 0.0);
+        }
+        for (const auto& e : d.domain.boundary) {
+            const auto a = std::size_t(e[0]), b = std::size_t(e[1]);
+            const Vec3 dv = xyz[b] - xyz[a];
+            if (!(dv.norm() > 0.0) || std::max(metricLength(metrics3[a], dv), metricLength(metrics3[b], dv)) >= 0.8) continue;
+            const Metric3 edge = isotropicMetric3(dv.norm());
+            metrics3[a] = intersectMetrics(metrics3[a], edge);
+            metrics3[b] = intersectMetrics(metrics3[b], edge);
+        }
+        if (limitMetricGrowth(metrics3, xyz, mesh.triangles, size.spec().growth) == 0) break;
+        std::vector<Metric2> metrics(n);
+        for (std::size_t k = 0; k < n; ++k) metrics[k] = surfaceMetric(metrics3[k], su[k], sv[k]);
         BackgroundMetric background(mesh, std::move(metrics));
-        background.limitGrowth(size.spec().growth);
         mesh = meshFrontal(d.domain, background, options);
         result.passes.push_back(mesh.times);
     }

@@ -103,6 +103,44 @@ private:
     bool m_curvature;
 };
 
+// The background of the next pass: the size field's metric at the previous mesh's vertices,
+// intersected at boundary nodes with their boundary edges' lengths (a boundary finer than the
+// field, e.g. a curve shared with a finer surface, grades the elements away from it), growth
+// bounded in space, then mapped into the chart. Nothing when the bound corrects nothing: the
+// passes have converged.
+std::optional<BackgroundMetric> gradedBackground(const Piece& piece, const FrontalResult& previous, const SizeField& size,
+                                                 const Surface& surface) {
+    const bool curvature = size.spec().chord.has_value();
+    const std::size_t n = previous.points.size();
+    std::vector<Vec3> xyz(n), sx(n), sy(n);
+    std::vector<Metric3> metrics(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        Vec2 uv;
+        const Eigen::Matrix2d j = piece.chart.paramJacobian(previous.points[k], &uv);
+        Vec3 su, sv;
+        surface.derivatives(uv.x(), uv.y(), su, sv);
+        sx[k] = su * j(0, 0) + sv * j(1, 0);
+        sy[k] = su * j(0, 1) + sv * j(1, 1);
+        xyz[k] = surface.point(uv.x(), uv.y());
+        metrics[k] = size.metric(xyz[k], curvature ? maxCurvature(surface, uv) : 0.0);
+    }
+    // Only a boundary clearly finer than the field (its edges under 0.8 of the size): the unit
+    // spacing's rounding alone must not keep the passes from converging.
+    for (const auto& e : piece.domain.boundary) {
+        const auto a = std::size_t(e[0]), b = std::size_t(e[1]);
+        const Vec3 d = xyz[b] - xyz[a];
+        const double length = d.norm();
+        if (!(length > 0.0) || std::max(metricLength(metrics[a], d), metricLength(metrics[b], d)) >= 0.8) continue;
+        const Metric3 edge = isotropicMetric3(length);
+        metrics[a] = intersectMetrics(metrics[a], edge);
+        metrics[b] = intersectMetrics(metrics[b], edge);
+    }
+    if (limitMetricGrowth(metrics, xyz, previous.triangles, size.spec().growth) == 0) return std::nullopt;
+    std::vector<Metric2> chartMetrics(n);
+    for (std::size_t k = 0; k < n; ++k) chartMetrics[k] = surfaceMetric(metrics[k], sx[k], sy[k]);
+    return std::optional<BackgroundMetric>(std::in_place, previous, std::move(chartMetrics));
+}
+
 class Builder {
 public:
     explicit Builder(const FrontalSurfaceInput& input)
@@ -791,9 +829,13 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
     times.boundary = secondsSince(clock);
 
     // Each piece meshed in its chart, then again on its previous mesh as background.
+    // A pass whose background needs no growth correction would mesh the same metric again: the
+    // passes have converged, and the ones left are skipped (the report counts those run).
     std::vector<FrontalResult> results;
+    std::vector<bool> converged(builder.pieces.size(), false);
     for (std::size_t pass = 0; pass <= std::size_t(std::max(0, input.adaptivePasses)); ++pass) {
         FrontalTimes passTimes;
+        bool ran = false;
         for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
             const Piece& piece = builder.pieces[p];
             const ChartMetric metric(surface, *input.size, piece.chart);
@@ -801,19 +843,22 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
                 if (pass == 0) {
                     results.push_back(meshFrontal(piece.domain, metric, input.mesher));
                 } else {
-                    std::vector<Metric2> vertexMetrics;
-                    vertexMetrics.reserve(results[p].points.size());
-                    for (const Vec2& q : results[p].points) vertexMetrics.push_back(metric.at(q));
-                    BackgroundMetric background(results[p], std::move(vertexMetrics));
-                    background.limitGrowth(input.size->spec().growth);
-                    results[p] = meshFrontal(piece.domain, background, input.mesher);
+                    if (converged[p]) continue;
+                    std::optional<BackgroundMetric> background = gradedBackground(piece, results[p], *input.size, surface);
+                    if (!background) {
+                        converged[p] = true;
+                        continue;
+                    }
+                    results[p] = meshFrontal(piece.domain, *background, input.mesher);
                 }
+                ran = true;
             } catch (const TriangulationError& e) {
                 throw MeshingError(std::string("frontal meshing of the surface's chart failed: ") + e.what());
             }
             passTimes.front += results[p].times.front;
             passTimes.enhancement += results[p].times.enhancement;
         }
+        if (!ran) break;
         times.passes.push_back(passTimes);
     }
 

@@ -48,7 +48,9 @@ struct FrontalSurfaceInput {
     std::vector<FrontalCurve> outer;
     std::vector<std::vector<FrontalCurve>> holes;
     std::vector<FrontalCurve> cracks;
-    int adaptivePasses = 2;  // passes after the first, each on the previous mesh as background
+    // At most this many passes after the first, each on the previous mesh as background with the
+    // metric's growth bounded; they stop when the bound corrects nothing (converged).
+    int adaptivePasses = 2;
     FrontalOptions mesher;
 };
 

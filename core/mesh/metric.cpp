@@ -62,6 +62,60 @@ Metric3 intersectMetrics(const Metric3& a, const Metric3& b) { return intersect<
 Metric2 clampSizes(const Metric2& m, double hMin, double hMax) { return clamp<2>(m, hMin, hMax); }
 Metric3 clampSizes(const Metric3& m, double hMin, double hMax) { return clamp<3>(m, hMin, hMax); }
 
+namespace {
+
+// The largest lambda with a v = lambda b v: how many times a exceeds b in its worst direction.
+double largestRatio(const Metric3& a, const Metric3& b) {
+    Eigen::GeneralizedSelfAdjointEigenSolver<Metric3> solver(a, b, Eigen::EigenvaluesOnly);
+    return solver.info() == Eigen::Success ? solver.eigenvalues().maxCoeff() : 1.0;
+}
+
+}  // namespace
+
+std::size_t limitMetricGrowth(std::vector<Metric3>& metrics, const std::vector<Vec3>& points,
+                              const std::vector<std::array<int, 3>>& triangles, double growth) {
+    const std::size_t n = metrics.size();
+    std::vector<std::vector<int>> neighbours(n);
+    for (const auto& t : triangles)
+        for (int i = 0; i < 3; ++i) {
+            const auto a = std::size_t(t[std::size_t(i)]);
+            const int b = t[std::size_t((i + 1) % 3)];
+            if (std::find(neighbours[a].begin(), neighbours[a].end(), b) == neighbours[a].end()) {
+                neighbours[a].push_back(b);
+                neighbours[std::size_t(b)].push_back(int(a));
+            }
+        }
+    const std::vector<Metric3> before = metrics;
+    const double logGrowth = std::log(growth);
+    constexpr double kSlack = 1e-9;  // so that rounding in the intersection cannot re-queue forever
+    std::vector<int> queue(n);
+    for (std::size_t v = 0; v < n; ++v) queue[v] = int(v);
+    std::vector<char> queued(n, 1);
+    std::size_t head = 0;
+    while (head < queue.size()) {
+        const auto i = std::size_t(queue[head++]);
+        queued[i] = 0;
+        for (int jn : neighbours[i]) {
+            const auto j = std::size_t(jn);
+            const double length = metricLength(metrics[i], Vec3(points[j] - points[i]));
+            const Metric3 bound = metrics[i] * std::exp(-2.0 * logGrowth * length);
+            if (largestRatio(bound, metrics[j]) <= 1.0 + kSlack) continue;
+            metrics[j] = intersectMetrics(metrics[j], Metric3(bound * (1.0 + 2.0 * kSlack)));
+            if (!queued[j]) {
+                queued[j] = 1;
+                queue.push_back(int(j));
+            }
+        }
+        if (head > n && head * 2 > queue.size()) {  // keep the queue's storage bounded
+            queue.erase(queue.begin(), queue.begin() + long(head));
+            head = 0;
+        }
+    }
+    std::size_t changed = 0;
+    for (std::size_t v = 0; v < n; ++v) changed += largestRatio(metrics[v], before[v]) > 1.0201;
+    return changed;
+}
+
 double metricEdgeLength(const Metric2& ma, const Metric2& mb, const Vec2& d) {
     const double la = metricLength(ma, d), lb = metricLength(mb, d);
     if (!(la > 0.0) || !(lb > 0.0)) return 0.5 * (la + lb);

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -36,6 +38,15 @@ Metric3 intersectMetrics(const Metric3& a, const Metric3& b);
 // The metric with every size of m clamped to [hMin, hMax] (eigenvalues to [1/hMax^2, 1/hMin^2]).
 Metric2 clampSizes(const Metric2& m, double hMin, double hMax);
 Metric3 clampSizes(const Metric3& m, double hMin, double hMax);
+
+// Bounds the variation of per-vertex metrics over a triangle mesh in space (H-correction,
+// Borouchaki et al.): along every edge the size in any direction grows by at most the factor
+// `growth` (> 1) per unit of metric length, the larger side shrunk, until no edge changes. In
+// space rather than in a chart, so a chart's own distortion (a polar chart, a curved patch) is
+// not taken for a change of size. Returns how many vertices got a size more than 1% smaller in
+// some direction. O(edges x iterations).
+std::size_t limitMetricGrowth(std::vector<Metric3>& metrics, const std::vector<Vec3>& points,
+                              const std::vector<std::array<int, 3>>& triangles, double growth);
 
 // Length of d in m.
 inline double metricLength(const Metric2& m, const Vec2& d) { return std::sqrt(std::max(0.0, d.dot(m * d))); }

@@ -150,7 +150,7 @@ TEST(FrontalSurface, UnitSquareHasItsSidesAtUnitMetricLength) {
         EXPECT_NEAR(along * 10.0, std::round(along * 10.0), 1e-9);
     }
     EXPECT_EQ(report.elements, mesh.faceCount());
-    EXPECT_EQ(report.times.passes.size(), 3u);  // the first pass and two adaptive ones
+    EXPECT_EQ(report.times.passes.size(), 1u);  // a uniform field needs no adaptive pass: converged at once
     EXPECT_EQ(report.quality.alpha.count, mesh.faceCount());
     EXPECT_EQ(report.quality.edges, mesh.edgeCount());
     EXPECT_GT(report.quality.alpha.min, 0.3);

@@ -146,7 +146,7 @@ BackgroundMetric::~BackgroundMetric() = default;
 
 const std::vector<Metric2>& BackgroundMetric::vertexMetrics() const { return m_impl->metrics; }
 
-void BackgroundMetric::limitGrowth(double growth) {
+std::size_t BackgroundMetric::limitGrowth(double growth) {
     if (!(growth > 1.0) || !std::isfinite(growth)) {
         throw MeshingError("the metric growth limit must be a finite number above 1, not " +
                            formatNumber(growth, 6));
@@ -172,6 +172,7 @@ void BackgroundMetric::limitGrowth(double growth) {
     const double logGrowth = std::log(growth);
     // A relative slack on the bound, so rounding in the intersection cannot re-queue forever.
     constexpr double kSlack = 1e-9;
+    const std::vector<Metric2> before = metrics;
     std::deque<int> queue;
     std::vector<char> queued(n, 1);
     for (int v = 0; v < n; ++v) queue.push_back(v);
@@ -192,7 +193,13 @@ void BackgroundMetric::limitGrowth(double growth) {
             }
         }
     }
-    for (std::size_t v = 0; v < metrics.size(); ++v) m_impl->logs[v] = logarithm(metrics[v]);
+    std::size_t changed = 0;
+    for (std::size_t v = 0; v < metrics.size(); ++v) {
+        m_impl->logs[v] = logarithm(metrics[v]);
+        // Sizes 1% smaller: the metric 1.0201 times larger in that direction.
+        changed += largestGeneralizedEigenvalue(metrics[v], before[v]) > 1.0201;
+    }
+    return changed;
 }
 
 Metric2 BackgroundMetric::at(const Vec2& p) const {
