@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
@@ -77,6 +78,41 @@ Metric3 referenceMetric(const SizeFieldSpec& spec, const Vec3& p) {
 }  // namespace
 
 // ---- mesh/metric.h --------------------------------------------------------------------------
+
+// A strip of triangles along x with one tiny size at x = 0: the H-correction bounds the growth
+// along the strip to the factor per unit metric length, and a field already within the bound is
+// left alone (0 vertices changed).
+TEST(Metric, LimitMetricGrowthBoundsTheSizeGrowthAlongEdges) {
+    std::vector<Vec3> points;
+    std::vector<std::array<int, 3>> triangles;
+    const int n = 60;
+    for (int i = 0; i <= n; ++i) {
+        points.emplace_back(0.05 * i, 0.0, 0.0);
+        points.emplace_back(0.05 * i, 0.05, 0.0);
+    }
+    for (int i = 0; i < n; ++i) {
+        triangles.push_back({2 * i, 2 * i + 2, 2 * i + 1});
+        triangles.push_back({2 * i + 1, 2 * i + 2, 2 * i + 3});
+    }
+    std::vector<Metric3> metrics(points.size(), isotropicMetric3(1.0));
+    metrics[0] = isotropicMetric3(0.01);
+    const double growth = 1.3;
+    const std::size_t changed = limitMetricGrowth(metrics, points, triangles, growth);
+    EXPECT_GT(changed, 10u);
+    auto sizeOf = [](const Metric3& m) { return 1.0 / std::sqrt(m(0, 0)); };
+    for (const auto& t : triangles)
+        for (int k = 0; k < 3; ++k) {
+            const auto a = std::size_t(t[std::size_t(k)]), b = std::size_t(t[std::size_t((k + 1) % 3)]);
+            const double l = metricLength(metrics[a], Vec3(points[b] - points[a]));
+            EXPECT_LE(sizeOf(metrics[b]), sizeOf(metrics[a]) * std::pow(growth, l) * (1 + 1e-6));
+        }
+    EXPECT_NEAR(sizeOf(metrics[0]), 0.01, 1e-12);
+    EXPECT_LT(sizeOf(metrics[2]), 0.05);  // pulled down next to the tiny size
+    EXPECT_GT(sizeOf(metrics[2 * n]), 0.8);  // far away: nearly the field again
+    // Already within the bound: nothing changes.
+    std::vector<Metric3> again = metrics;
+    EXPECT_EQ(limitMetricGrowth(again, points, triangles, growth), 0u);
+}
 
 TEST(Metric, IsotropicAndAnisotropicSizes) {
     EXPECT_TRUE(isotropicMetric3(0.5).isApprox(Metric3::Identity() * 4.0, 1e-15));
