@@ -64,8 +64,16 @@ Metric3 clampSizes(const Metric3& m, double hMin, double hMax) { return clamp<3>
 
 namespace {
 
+// c when m is c I (a uniform or isotropic field's metrics), else 0.
+double isotropicValue(const Metric3& m) {
+    const double c = m(0, 0);
+    return m(1, 1) == c && m(2, 2) == c && m(0, 1) == 0.0 && m(0, 2) == 0.0 && m(1, 2) == 0.0 ? c : 0.0;
+}
+
 // The largest lambda with a v = lambda b v: how many times a exceeds b in its worst direction.
 double largestRatio(const Metric3& a, const Metric3& b) {
+    const double ca = isotropicValue(a), cb = isotropicValue(b);
+    if (ca > 0.0 && cb > 0.0) return ca / cb;  // the common case, without an eigen-solve
     Eigen::GeneralizedSelfAdjointEigenSolver<Metric3> solver(a, b, Eigen::EigenvaluesOnly);
     return solver.info() == Eigen::Success ? solver.eigenvalues().maxCoeff() : 1.0;
 }
@@ -112,7 +120,7 @@ std::size_t limitMetricGrowth(std::vector<Metric3>& metrics, const std::vector<V
         }
     }
     std::size_t changed = 0;
-    for (std::size_t v = 0; v < n; ++v) changed += largestRatio(metrics[v], before[v]) > 1.0201;
+    for (std::size_t v = 0; v < n; ++v) changed += metrics[v] != before[v] && largestRatio(metrics[v], before[v]) > 1.0201;
     return changed;
 }
 
