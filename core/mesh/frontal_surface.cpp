@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <future>
 #include <map>
 #include <numbers>
 
@@ -908,6 +909,20 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
         }
     }
 
+    // The R-tree on a second thread while this one builds the half-edge mesh, as the structured
+    // mesher does (face k is faces[k]: a refused face throws); small meshes skip the thread.
+    auto futureIndex = std::async(faces.size() >= 20000 ? std::launch::async : std::launch::deferred, [&] {
+        std::vector<Box3> boxes(faces.size());
+        for (std::size_t k = 0; k < faces.size(); ++k) {
+            const Vec3 &a = nodes[std::size_t(faces[k][0])].point, &b = nodes[std::size_t(faces[k][1])].point,
+                       &c = nodes[std::size_t(faces[k][2])].point;
+            boxes[k].min = a.cwiseMin(b).cwiseMin(c);
+            boxes[k].max = a.cwiseMax(b).cwiseMax(c);
+        }
+        FaceIndex index;
+        index.build(boxes);
+        return index;
+    });
     ShellMesh shell;
     TriMesh& mesh = shell.mesh();
     std::vector<int> vertexOf(nodes.size(), -1);
@@ -934,7 +949,7 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
         shell.setEdgeFlags(e, mesh.is_boundary(e) ? std::uint8_t(EdgeOnBoundary) : std::uint8_t(0));
     shell.setPeriods(surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0);
     shell.findRegions();
-    shell.rebuildFaceIndex();
+    shell.faceIndex() = futureIndex.get();
     times.weld = secondsSince(clock);
 
     if (report) {
