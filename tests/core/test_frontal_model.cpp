@@ -116,10 +116,14 @@ TEST(FrontalModel, ShapesMeetTheQualityFloors) {
         SCOPED_TRACE(s.name);
         ASSERT_TRUE(s.frontal);
         expectManifoldAndOriented(s.mesh);
+        // The isotropic floors: mean alpha 0.98, min 0.7 (0.6 on a sphere with both
+        // poles), 97% of edges within [0.7, 1.3]; a cone's apex (its 200 degrees around cannot be
+        // split into equilateral triangles) a little below.
         const QualityStats q = surfaceQuality(s.mesh);
-        EXPECT_GE(q.mean, 0.95);
-        EXPECT_GE(q.min, s.name == "buoy" ? 0.55 : 0.6);
-        EXPECT_GE(s.frontal->quality.edgesNearUnit, 0.9);
+        const bool apex = s.name == "hopper";
+        EXPECT_GE(q.mean, apex ? 0.97 : 0.98);
+        EXPECT_GE(q.min, s.name == "buoy" || apex ? 0.6 : 0.7);
+        EXPECT_GE(s.frontal->quality.edgesNearUnit, apex ? 0.95 : 0.97);
         // Every vertex on its exact surface.
         for (auto v : s.mesh.mesh().vertices()) {
             const Vec2 uv = s.mesh.uv(v);
@@ -145,6 +149,24 @@ TEST(FrontalModel, ThreePlatesShareTheJunctionsNodes) {
     for (const auto& s : ev.surfaces) faces += s.mesh.faceCount(), vertices += s.mesh.vertexCount();
     EXPECT_EQ(flat.triangles.size(), faces);
     EXPECT_EQ(flat.nodes.size(), vertices - 2 * 21);
+}
+
+TEST(FrontalModel, ThreePlatesOfOneSizeMeetTheIsotropicFloors) {
+    Model model = readModelFile((kExamples / "branch_plates.json").string());
+    for (auto& s : model.surfaces) {
+        s.mesh.size = SizeFieldSpec();
+        s.mesh.size.defaultSize = 0.1;
+    }
+    model.exports.clear();
+    const Evaluation ev = evaluateModel(model, options("branch.json"));
+    for (const auto& s : ev.surfaces) {
+        SCOPED_TRACE(s.name);
+        const QualityStats q = surfaceQuality(s.mesh);
+        EXPECT_GE(q.mean, 0.98);
+        EXPECT_GE(q.min, 0.7);
+        EXPECT_GE(s.frontal->quality.edgesNearUnit, 0.97);
+        EXPECT_EQ(verticesOnSegment(s.mesh, Vec3(0, 0, 0), Vec3(0, 2, 0), 1e-9).size(), 21u);
+    }
 }
 
 TEST(FrontalModel, EditableDocumentGivesTheSameMeshes) {
