@@ -6,6 +6,7 @@
 #include <future>
 #include <map>
 #include <numbers>
+#include <unordered_map>
 
 #include "geometry/format.h"
 #include "geometry/predicates.h"
@@ -140,6 +141,31 @@ std::optional<BackgroundMetric> gradedBackground(const Piece& piece, const Front
     std::vector<Metric2> chartMetrics(n);
     for (std::size_t k = 0; k < n; ++k) chartMetrics[k] = surfaceMetric(metrics[k], sx[k], sy[k]);
     return std::optional<BackgroundMetric>(std::in_place, previous, std::move(chartMetrics));
+}
+
+// A size field far too fine for the surface must end in a message at once, before the boundary
+// alone is triangulated (a square's sides with a million nodes each take minutes): the nodes the
+// metric asks for, estimated from each piece's chart area (the loops' signed areas) times the
+// mean metric area density sqrt(det M) at a sample of its boundary nodes, against the limit.
+void refuseTooManyNodes(const std::vector<Piece>& pieces, const Surface& surface, const SizeField& size,
+                        std::size_t maxNodes) {
+    double nodes = 0.0;
+    for (const Piece& piece : pieces) {
+        const auto& pts = piece.domain.points;
+        double area = 0.0;
+        for (const auto& e : piece.domain.boundary) area += cross2(pts[std::size_t(e[0])], pts[std::size_t(e[1])]);
+        area = 0.5 * std::abs(area);
+        const ChartMetric metric(surface, size, piece.chart);
+        const std::size_t step = std::max<std::size_t>(1, pts.size() / 64);
+        double density = 0.0;
+        int samples = 0;
+        for (std::size_t k = 0; k < pts.size(); k += step, ++samples) density += std::sqrt(std::max(0.0, metric.at(pts[k]).determinant()));
+        if (samples > 0) nodes += area * density / samples / (std::sqrt(3.0) / 4.0) / 2.0;
+        nodes += double(pts.size());
+    }
+    if (nodes > double(maxNodes))
+        throw MeshingError("the size field asks for about " + formatNumber(nodes, 3) + " nodes on this surface, more than the limit of " +
+                           std::to_string(maxNodes) + " (--max-faces): give a larger size");
 }
 
 class Builder {
@@ -721,11 +747,51 @@ private:
         for (std::size_t k = 0; k < piece.domain.boundary.size(); ++k) add(piece.domain.boundary[k], piece.boundaryName[k]);
         for (std::size_t k = 0; k < piece.domain.constraints.size(); ++k)
             add(piece.domain.constraints[k], piece.constraintName[k]);
-        std::sort(segments.begin(), segments.end(), [](const Segment& x, const Segment& y) { return x.minX < y.minX; });
-        for (std::size_t i = 0; i < segments.size(); ++i) {
-            const Segment& s = segments[i];
-            for (std::size_t j = i + 1; j < segments.size() && segments[j].minX <= s.maxX; ++j) {
-                const Segment& t = segments[j];
+        // Candidate pairs from a uniform grid of cells about two mean segment lengths wide (a
+        // sweep along x alone is quadratic on a straight side of a fine boundary): each pair is
+        // tested once, in the first cell both boxes share.
+        Vec2 lo = pts.empty() ? Vec2::Zero() : pts[0], hi = lo;
+        double totalLength = 0.0;
+        for (const Segment& g : segments) {
+            const Vec2 &p = pts[std::size_t(g.a)], &q = pts[std::size_t(g.b)];
+            lo = lo.cwiseMin(p.cwiseMin(q));
+            hi = hi.cwiseMax(p.cwiseMax(q));
+            totalLength += (q - p).norm();
+        }
+        const double extent = std::max((hi - lo).maxCoeff(), 1e-300);
+        double cellSize = segments.empty() ? extent : 2.0 * totalLength / double(segments.size());
+        cellSize = std::max(cellSize, extent / 4096.0);
+        if (!(cellSize > 0.0)) cellSize = extent;
+        const auto cellOf = [&](double x, double lowest) { return long(std::floor((x - lowest) / cellSize)); };
+        struct CellRange {
+            long x0, x1, y0, y1;
+        };
+        std::vector<CellRange> ranges(segments.size());
+        std::unordered_map<long long, std::vector<int>> cells;
+        const long long stride = cellOf(hi.x(), lo.x()) + 2;
+        for (std::size_t k = 0; k < segments.size(); ++k) {
+            const Vec2 &p = pts[std::size_t(segments[k].a)], &q = pts[std::size_t(segments[k].b)];
+            ranges[k] = {cellOf(std::min(p.x(), q.x()), lo.x()), cellOf(std::max(p.x(), q.x()), lo.x()),
+                         cellOf(std::min(p.y(), q.y()), lo.y()), cellOf(std::max(p.y(), q.y()), lo.y())};
+            for (long y = ranges[k].y0; y <= ranges[k].y1; ++y)
+                for (long x = ranges[k].x0; x <= ranges[k].x1; ++x) cells[y * stride + x].push_back(int(k));
+        }
+        std::vector<std::pair<int, int>> candidates;
+        for (const auto& [key, members] : cells) {
+            const long cx = long(key % stride), cy = long(key / stride);
+            for (std::size_t m = 0; m < members.size(); ++m)
+                for (std::size_t n = m + 1; n < members.size(); ++n) {
+                    const CellRange &r = ranges[std::size_t(members[m])], &q = ranges[std::size_t(members[n])];
+                    if (std::max(r.x0, q.x0) != cx || std::max(r.y0, q.y0) != cy) continue;  // counted in another cell
+                    candidates.emplace_back(std::min(members[m], members[n]), std::max(members[m], members[n]));
+                }
+        }
+        // In a fixed order, so that the error reported is the same on every run.
+        std::sort(candidates.begin(), candidates.end());
+        for (const auto& [i, j] : candidates) {
+            {
+                const Segment& s = segments[std::size_t(i)];
+                const Segment& t = segments[std::size_t(j)];
                 const bool shareA = s.a == t.a || s.a == t.b, shareB = s.b == t.a || s.b == t.b;
                 if (shareA && shareB) continue;
                 const Vec2 &a = pts[std::size_t(s.a)], &b = pts[std::size_t(s.b)];
@@ -828,6 +894,7 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
     Builder builder(input);
     builder.build();
     times.boundary = secondsSince(clock);
+    refuseTooManyNodes(builder.pieces, surface, *input.size, input.mesher.maxNodes);
 
     // Each piece meshed in its chart, then again on its previous mesh as background.
     // A pass whose background needs no growth correction would mesh the same metric again: the

@@ -127,6 +127,15 @@ bad_model(extrude_folding_profile [[operations\[0\]: extrude on surface "deck": 
 bad_model(extrude_singular_camera [[operations\[0\]: extrude on surface "deck": camera: the projection matrix is singular]])
 bad_model(extrude_then_intersect
   [[operations\[1\]: surface "deck" was extruded by operations\[0\]: its mesh is no longer on its surface and cannot be intersected]])
+# Frontal meshes and trimmed surfaces (issue 11).
+bad_model(frontal_segments [[surfaces\.deck\.segments: a frontal mesh takes its element sizes from mesh\.size, not segments]] CHECK)
+bad_model(trim_structured
+  [[surfaces\.deck\.trim: a trimmed surface is meshed by the frontal mesher: add "mesh": {"type": "frontal", "size": \.\.\.}]] CHECK)
+bad_model(trim_off_surface [[curves\.hole: curve "hole" is off a surface that uses it: its point \(1\.4, 1, 0\.5\) is 0\.5 from it]])
+bad_model(trim_crossing_holes [[surfaces\.deck: "west" and "east" cross or touch at \(]])
+# A size of 1e-5 on a 2 x 2 deck: about 5e10 nodes, refused from an estimate before the boundary is triangulated.
+bad_model(frontal_too_fine [[surfaces\.deck: the size field asks for about 4\.62e\+10 nodes on this surface, more than the limit of 50000000]])
+set_tests_properties(cli.bad.frontal_too_fine PROPERTIES TIMEOUT 60)
 # 100000 x 100000 segments: 2e10 faces, refused before anything is allocated (hence the timeout).
 bad_model(too_many_faces
   [[surfaces: the structured meshes would have 2e\+10 faces, more than the limit of 5e\+07 \(--max-faces\)]] CHECK)
