@@ -1,6 +1,7 @@
 #include "mesh/frontal_remesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -145,6 +146,24 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     // Mesh on the side; the mesh is changed only once every pass has succeeded.
     RegionRemeshResult result;
     const RegionMetric metric(surface, size);
+    {
+        // A size far too fine: refused at once from an estimate (the region's faces' chart area
+        // times sqrt(det M) at a sample of their centroids), not after inserting the limit's nodes.
+        double area = 0.0, density = 0.0;
+        int samples = 0;
+        const std::size_t step = std::max<std::size_t>(1, chart.faces.size() / 256);
+        for (std::size_t k = 0; k < chart.faces.size(); ++k) {
+            std::array<Vec2, 3> t;
+            int i = 0;
+            for (VH v : m.fv_range(chart.faces[k])) t[std::size_t(i++)] = chart.uv.at(v.idx());
+            area += 0.5 * std::abs(cross2(t[1] - t[0], t[2] - t[0]));
+            if (k % step == 0) density += std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant())), ++samples;
+        }
+        const double nodes = area * density / std::max(1, samples) / (std::sqrt(3.0) / 4.0) / 2.0;
+        if (nodes > double(options.maxNodes))
+            throw MeshingError("cannot remesh the region: the size field asks for about " + formatNumber(nodes, 3) +
+                               " nodes, more than the limit of " + std::to_string(options.maxNodes) + ": give a larger size");
+    }
     {
         // The boundary is kept as it is: say where its spacing is far from the size field's.
         double longest = 0.0, shortest = 1e300;

@@ -248,6 +248,17 @@ TEST(FrontalModel, RemeshGradesTheRegionAroundAColumnHole) {
     const auto warnings = operationWarnings(c);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("operations[2]: the region's boundary edges are up to"), std::string::npos) << warnings[0];
+    // A size far too fine: refused at once, the deck as it was before the operation.
+    Model wayTooFine = model;
+    std::get<RemeshSpec>(wayTooFine.operations.back()).size.defaultSize = 1e-5;
+    std::get<RemeshSpec>(wayTooFine.operations.back()).size.points.clear();
+    try {
+        evaluateModel(wayTooFine, options("m.json"));
+        ADD_FAILURE() << "no error";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("m.json: operations[2]: cannot remesh the region: the size field asks for about"),
+                  std::string::npos) << e.what();
+    }
     // The report names it.
     EXPECT_NE(reportJson(model, b, {}, 0.0).find("\"faces_added\""), std::string::npos);
 }
