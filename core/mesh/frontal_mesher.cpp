@@ -27,6 +27,8 @@ constexpr double kAcceptedRatio = 1.5;
 constexpr double kMinDistance = 0.6;
 // The walk to a new node is local (about one triangle); far longer means something is wrong.
 constexpr int kWalkLimit = 4096;
+// Triangles below this alpha~ after the enhancement cycles get the targeted last step.
+constexpr double kWorstAlpha = 0.75;
 
 std::string formatPoint2(const Vec2& p) {
     return "(" + formatNumber(p.x(), 10) + ", " + formatNumber(p.y(), 10) + ")";
@@ -297,14 +299,19 @@ FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metri
     tr.buildVertexTriangles();
     // Every vertex is looked at in the first cycle, then only those near a change.
     std::vector<char> active(tr.vertexCount(), 1), changed(tr.vertexCount(), 0);
+    frontal::TriangleQualities qualities;
+    qualities.compute(tr);
     for (int cycle = 0; cycle < options.enhancementCycles; ++cycle) {
-        frontal::swapDiagonals(tr, 8, active, changed);
-        frontal::smoothMetricLength(tr, fixed, metricThunk, &metric, active, changed);
-        frontal::smoothQuality(tr, fixed, metricThunk, &metric, active, changed);
+        frontal::swapDiagonals(tr, qualities, 8, active, changed);
+        frontal::smoothMetricLength(tr, qualities, fixed, metricThunk, &metric, active, changed);
+        frontal::smoothQuality(tr, qualities, fixed, metricThunk, &metric, active, changed);
         active.swap(changed);
         std::fill(changed.begin(), changed.end(), 0);
     }
-    if (options.enhancementCycles > 0) frontal::swapDiagonals(tr, 8, active, changed);
+    if (options.enhancementCycles > 0) {
+        frontal::swapDiagonals(tr, qualities, 8, active, changed);
+        frontal::improveWorst(tr, qualities, fixed, metricThunk, &metric, kWorstAlpha, 4);
+    }
     result.triangles = tr.triangles();
     result.points = tr.takePoints();
     result.times.enhancement = secondsSince(enhancementStart);

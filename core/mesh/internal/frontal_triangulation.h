@@ -45,9 +45,13 @@ struct MetricFrame {
 };
 
 // The Lau-Lo shape measure in the metric, alpha~ (mesh/metric.h metricAlpha), on cached
-// metrics: the smallest over the vertices of 2 sqrt(3) sqrt(det m_i) det[p1-p0, p2-p0] / sum l^2.
+// metrics: the smallest over the vertices of 2 sqrt(3) sqrt(det m_i) det[p1-p0, p2-p0] / sum l^2,
+// at most 1; <= 0 for a triangle not counter-clockwise (floating point). O(1).
 double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
                    const SymMetric& m1, const SymMetric& m2);
+// The same with the metrics' sqrt(det) given (r_i, cached per vertex): no square root.
+double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
+                   const SymMetric& m1, const SymMetric& m2, double r0, double r1, double r2);
 
 class Triangulation {
 public:
@@ -70,6 +74,8 @@ public:
     const std::vector<SymMetric>& metrics() const { return m_metrics; }
     const Vec2& point(int v) const { return m_points[v]; }
     const SymMetric& metric(int v) const { return m_metrics[v]; }
+    // sqrt(det metric(v)), cached: alpha~ needs it per vertex.
+    double rootDeterminant(int v) const { return m_rootDeterminants[v]; }
     int vertexCount() const { return static_cast<int>(m_points.size()); }
 
     enum class Located { Inside, Outside, Degenerate };
@@ -99,6 +105,7 @@ public:
     void movePoint(int v, const Vec2& p, const SymMetric& m) {
         m_points[v] = p;
         m_metrics[v] = m;
+        m_rootDeterminants[v] = std::sqrt(std::max(0.0, m.determinant()));
     }
     // One triangle holding each vertex (kept current by flips), for walking round vertices.
     void buildVertexTriangles();
@@ -125,6 +132,7 @@ private:
 
     std::vector<Vec2> m_points;
     std::vector<SymMetric> m_metrics;
+    std::vector<double> m_rootDeterminants;
     std::vector<int> m_vertices, m_neighbours;
     std::vector<std::uint8_t> m_flags;  // bits 0-2: edge i constrained; bit 3: alive
     std::vector<std::uint32_t> m_generation;
