@@ -55,20 +55,20 @@ SymMetric triangleMetric(const Triangulation& tr, int t) {
             kThird * (m0.c + m1.c + m2.c)};
 }
 
-// Metric circumradius over the ideal 1/sqrt(3) (1 for the unit equilateral triangle), in the
-// mean of the vertices' metrics: R = l0 l1 l2 / (4 area), area in the metric.
-double sizeRatio(const Triangulation& tr, int t) {
+// The square of the metric circumradius over the ideal 1/sqrt(3) (1 for the unit equilateral
+// triangle), in the mean of the vertices' metrics: R = l0 l1 l2 / (4 area), area in the metric.
+// Squared, so no square root: it only orders the front and is compared with kAcceptedRatio^2.
+double squaredSizeRatio(const Triangulation& tr, int t) {
     const Vec2 &p0 = tr.point(tr.vertex(t, 0)), &p1 = tr.point(tr.vertex(t, 1)),
                &p2 = tr.point(tr.vertex(t, 2));
     const SymMetric m = triangleMetric(tr, t);
     const Vec2 e0 = p2 - p1, e1 = p0 - p2, e2 = p1 - p0;
     const double area2 = e2.x() * (-e1.y()) - e2.y() * (-e1.x());
-    const double denominator = 2.0 * std::sqrt(m.determinant()) * area2;
-    if (!(denominator > 0.0)) return 1e300;
-    const double product =
-        std::sqrt(m.squaredLength(e0.x(), e0.y()) * m.squaredLength(e1.x(), e1.y()) *
-                  m.squaredLength(e2.x(), e2.y()));
-    return kSqrt3 * product / denominator;
+    const double determinant = m.determinant();
+    if (!(area2 > 0.0) || !(determinant > 0.0)) return 1e300;
+    const double product = m.squaredLength(e0.x(), e0.y()) * m.squaredLength(e1.x(), e1.y()) *
+                           m.squaredLength(e2.x(), e2.y());
+    return 3.0 * product / (4.0 * determinant * area2 * area2);
 }
 
 // The advancing front (Rebay): the active triangle most oversized is replaced by the node
@@ -84,8 +84,8 @@ public:
         m_accepted.resize(slots);
         m_heapPosition.assign(slots, -1);
         for (int t = 0; t < slots; ++t) {
-            m_ratio[t] = sizeRatio(m_tr, t);
-            m_accepted[t] = m_ratio[t] < kAcceptedRatio;
+            m_ratio[t] = squaredSizeRatio(m_tr, t);
+            m_accepted[t] = m_ratio[t] < kAcceptedRatio * kAcceptedRatio;
         }
         for (int t = 0; t < slots; ++t) pushIfActive(t);
         while (!m_heap.empty()) {
@@ -100,7 +100,7 @@ private:
     // indexed by slot so a triangle that is destroyed or accepted leaves it at once: the heap
     // stays the size of the front, not of every triangle ever queued.
     struct HeapEntry {
-        double ratio;  // kept here, not looked up per slot: the sifts touch only the heap
+        double ratio;  // squared size ratio, kept here, not looked up per slot: the sifts touch only the heap
         int triangle;
     };
     static bool before(const HeapEntry& s, const HeapEntry& t) {
@@ -224,8 +224,8 @@ private:
         const std::vector<int>& fan = m_tr.newTriangles();
         for (const int n : fan) {
             removeFromHeap(n);  // the slot held a cavity triangle
-            m_ratio[n] = sizeRatio(m_tr, n);
-            m_accepted[n] = m_ratio[n] < kAcceptedRatio;
+            m_ratio[n] = squaredSizeRatio(m_tr, n);
+            m_accepted[n] = m_ratio[n] < kAcceptedRatio * kAcceptedRatio;
         }
         for (const int n : fan) {
             pushIfActive(n);

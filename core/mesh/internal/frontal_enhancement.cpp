@@ -61,7 +61,7 @@ struct Ring {
     // asked only of a point about to be kept, so rejected trials cost no exact predicate.
     bool valid(const Triangulation& mesh, const Vec2& p) const {
         for (std::size_t k = 0; k < first.size(); ++k)
-            if (orientation(p, mesh.point(first[k]), mesh.point(second[k])) <= 0) return false;
+            if (orientationFiltered(p, mesh.point(first[k]), mesh.point(second[k])) <= 0) return false;
         return true;
     }
     // Moves v to p (the point trialWorst saw last) and records the ring's new alphas.
@@ -195,16 +195,19 @@ int smoothMetricLength(Triangulation& mesh, TriangleQualities& qualities, int fi
 namespace {
 constexpr double kHeight = 0.8660254037844386;  // sqrt(3) / 2
 
-// The mean of the apexes making each ring triangle equilateral in its edge's metric, on the
-// vertex's side.
+// The mean of the apexes making each ring triangle equilateral in its edge's metric M, on the
+// vertex's side: a + e/2 + h U^-1 R U e with U^T U = M and R the quarter turn, and
+// U^-1 R U = adj(M) R / sqrt(det M), so one square root per edge and no factorization.
 Vec2 idealPoint(const Triangulation& mesh, const Ring& ring) {
     Vec2 sum(0.0, 0.0);
     for (std::size_t k = 0; k < ring.first.size(); ++k) {
         const int a = ring.first[k], b = ring.second[k];
-        const MetricFrame frame(mean(mesh.metric(a), mesh.metric(b)));
-        const Vec2 e = frame.toUnit(mesh.point(b) - mesh.point(a));
-        const Vec2 apex = 0.5 * e + kHeight * Vec2(-e.y(), e.x());
-        sum += mesh.point(a) + frame.fromUnit(apex);
+        const SymMetric m = mean(mesh.metric(a), mesh.metric(b));
+        const Vec2& pa = mesh.point(a);
+        const Vec2 e = mesh.point(b) - pa;
+        const double scale = kHeight / std::sqrt(m.determinant());
+        sum += pa + 0.5 * e +
+               scale * Vec2(-(m.c * e.y() + m.b * e.x()), m.b * e.y() + m.a * e.x());
     }
     return sum / static_cast<double>(ring.first.size());
 }

@@ -108,7 +108,7 @@ Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& tria
         for (int k = 0; k < 3; ++k) {
             const int i = (first + k) % 3;
             const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
-            const int o = orientation(m_points[a], m_points[b], p);
+            const int o = orientationFiltered(m_points[a], m_points[b], p);
             if (o < 0) {
                 if (constrained(t, i)) return Located::Outside;
                 t = m_neighbours[3 * t + i];
@@ -200,7 +200,7 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
                 const int n = m_neighbours[3 * t + i];
                 if (!constrained(t, i) && m_mark[n] == in) continue;
                 const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
-                bad = orientation(m_points[a], m_points[b], p) <= 0;
+                bad = orientationFiltered(m_points[a], m_points[b], p) <= 0;
             }
             if (bad) {
                 m_mark[t] = out;
@@ -277,8 +277,8 @@ bool Triangulation::canFlip(int t, int i, int& n, int& j) const {
     const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3],
               r = m_vertices[3 * t + (i + 2) % 3];
     const int s = m_vertices[3 * n + j];
-    return orientation(m_points[p], m_points[q], m_points[s]) > 0 &&
-           orientation(m_points[p], m_points[s], m_points[r]) > 0;
+    return orientationFiltered(m_points[p], m_points[q], m_points[s]) > 0 &&
+           orientationFiltered(m_points[p], m_points[s], m_points[r]) > 0;
 }
 
 void Triangulation::flip(int t, int i, int n, int j) {

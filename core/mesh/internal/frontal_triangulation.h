@@ -11,9 +11,28 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/predicates.h"
 #include "geometry/types.h"
 
 namespace shellforge::frontal {
+
+// orientation(a, b, c) of geometry/predicates.h (exact sign), its floating-point filter inlined:
+// the hot loops of the mesher call it millions of times and almost never need the exact
+// fallback. The filter decides only where neither product can have under- or overflowed, with
+// the same 6u relative error bound as predicates.cpp. O(1).
+inline int orientationFiltered(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const double acx = a.x() - c.x(), bcx = b.x() - c.x();
+    const double acy = a.y() - c.y(), bcy = b.y() - c.y();
+    const double left = acx * bcy, right = acy * bcx;
+    const double det = left - right;
+    const double magnitude = std::fabs(left) + std::fabs(right);
+    if (magnitude > 0x1p-900 && magnitude < 0x1p900) {
+        const double bound = 6.6613381477509392e-16 * magnitude;  // 6 * 2^-53
+        if (det > bound) return 1;
+        if (-det > bound) return -1;
+    }
+    return orientation(a, b, c);
+}
 
 // A symmetric 2x2 metric [[a, b], [b, c]]: three doubles instead of Eigen's four.
 struct SymMetric {
