@@ -190,7 +190,7 @@ TEST(FrontalMesher, AUniformMetricOnTheUnitSquareGivesNearlyEquilateralUnitTrian
     const Figures f = measure(r, metric, true);
     report("unit square h=0.02", r, f);
     EXPECT_GE(f.meanAlpha, 0.98);
-    EXPECT_GE(f.minAlpha, 0.7);
+    EXPECT_GE(f.minAlpha, 0.8);  // the last step lifts the worst triangles
     EXPECT_GE(f.edgesInRange, 0.97);
     const double expected = 1.0 / (h * h * std::sqrt(3.0) / 4.0);
     EXPECT_NEAR(double(r.triangles.size()), expected, 0.1 * expected);
@@ -208,7 +208,7 @@ TEST(FrontalMesher, ASquareWithACircularHoleMeshesAroundIt) {
     const Figures f = measure(r, metric, true);
     report("square with hole h=0.05", r, f);
     EXPECT_GE(f.meanAlpha, 0.98);
-    EXPECT_GE(f.minAlpha, 0.7);
+    EXPECT_GE(f.minAlpha, 0.8);
     expectSameMesh(r, meshFrontal(d, metric));
 }
 
@@ -238,7 +238,7 @@ TEST(FrontalMesher, ACrackAndSeveralHolesAreEdgesOfTheMesh) {
     const Figures f = measure(r, metric, true);
     report("crack and holes h=0.04", r, f);
     EXPECT_GE(f.meanAlpha, 0.95);
-    EXPECT_GE(f.minAlpha, 0.5);
+    EXPECT_GE(f.minAlpha, 0.75);
     expectSameMesh(r, meshFrontal(d, metric));
 }
 
@@ -361,7 +361,7 @@ TEST(FrontalMesher, PrintsTheRateOnAboutAHundredThousandTriangles) {
                 r.triangles.size() / (r.times.front + r.times.enhancement),
                 r.triangles.size() / cpuSeconds);
     EXPECT_GE(f.meanAlpha, 0.98);
-    EXPECT_GE(f.minAlpha, 0.7);
+    EXPECT_GE(f.minAlpha, 0.75);
 }
 
 TEST(FrontalMesher, DISABLED_PrintsTheRateOnAboutAMillionTriangles) {
@@ -503,6 +503,7 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         FrontalDomain domain;
         std::function<Metric2(const Vec2&)> metric;
         double meanAlpha = 0.0;  // floor, where the input allows good triangles
+        double minAlpha = 0.0;   // floor of the worst triangle (exclusive)
     };
     std::vector<Case> cases;
     {
@@ -561,7 +562,11 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         d.points.push_back({0.8, 0.2});   // a lone fixed node
         d.points.push_back({0.81, 0.2});  // and one very near it
         cases.push_back(
-            {"star of cracks", d, [](const Vec2& p) { return isotropic(0.01 + 0.05 * p.y()); }});
+            {"star of cracks", d, [](const Vec2& p) { return isotropic(0.01 + 0.05 * p.y()); },
+             0.9,
+             // The two fixed nodes 0.01 apart force poor triangles round them; the last step on
+             // the worst triangles (meshFrontal) lifts them from below 0.2 to above 0.3.
+             0.3});
     }
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
@@ -570,7 +575,7 @@ TEST(FrontalMesher, AwkwardDomainsAndMetricsGiveValidMeshes) {
         expectValidMesh(c.domain, r);
         const Figures f = measure(r, metric, false);
         report(c.name, r, f);
-        EXPECT_GT(f.minAlpha, 0.0);
+        EXPECT_GT(f.minAlpha, c.minAlpha);
         EXPECT_GE(f.meanAlpha, c.meanAlpha);
         expectSameMesh(r, meshFrontal(c.domain, metric));
     }
