@@ -55,14 +55,12 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
     for (std::size_t v = 0; v < m_metrics.size(); ++v)
         m_rootDeterminants[v] = std::sqrt(std::max(0.0, m_metrics[v].determinant()));
     const std::size_t n = triangles.size();
-    m_vertices.resize(3 * n);
-    m_neighbours.assign(3 * n, -1);
-    m_flags.assign(n, kAlive);
+    m_triangles.assign(n, TriangleRecord{});
+    for (TriangleRecord& r : m_triangles) r.flags = kAlive;
     m_generation.assign(n, 0);
-    m_mark.assign(n, 0);
     m_freeSlots.clear();
     for (std::size_t t = 0; t < n; ++t)
-        for (int i = 0; i < 3; ++i) m_vertices[3 * t + i] = triangles[t][i];
+        for (int i = 0; i < 3; ++i) m_triangles[t].vertices[i] = triangles[t][i];
     for (auto& e : constrainedEdges)
         if (e[0] > e[1]) std::swap(e[0], e[1]);
     std::sort(constrainedEdges.begin(), constrainedEdges.end());
@@ -78,7 +76,7 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
     halfEdges.reserve(3 * n);
     for (std::size_t t = 0; t < n; ++t)
         for (int i = 0; i < 3; ++i) {
-            const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+            const int a = m_triangles[t].vertices[(i + 1) % 3], b = m_triangles[t].vertices[(i + 2) % 3];
             halfEdges.push_back({std::min(a, b), std::max(a, b), static_cast<int>(3 * t + i)});
         }
     std::sort(halfEdges.begin(), halfEdges.end());
@@ -86,13 +84,14 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
         const HalfEdge& h = halfEdges[k];
         if (k + 1 < halfEdges.size() && halfEdges[k + 1].lo == h.lo &&
             halfEdges[k + 1].hi == h.hi) {
-            m_neighbours[h.slot] = halfEdges[k + 1].slot / 3;
-            m_neighbours[halfEdges[k + 1].slot] = h.slot / 3;
+            const int other = halfEdges[k + 1].slot;
+            m_triangles[h.slot / 3].neighbours[h.slot % 3] = other / 3;
+            m_triangles[other / 3].neighbours[other % 3] = h.slot / 3;
         }
         const bool isConstrained = std::binary_search(
             constrainedEdges.begin(), constrainedEdges.end(), std::array<int, 2>{h.lo, h.hi});
-        if (isConstrained || m_neighbours[h.slot] < 0)
-            m_flags[h.slot / 3] |= std::uint8_t(1u << (h.slot % 3));
+        if (isConstrained || m_triangles[h.slot / 3].neighbours[h.slot % 3] < 0)
+            m_triangles[h.slot / 3].flags |= std::uint8_t(1u << (h.slot % 3));
     }
     m_fanByStart.assign(m_points.size(), -1);
 }
@@ -107,11 +106,11 @@ Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& tria
         int zeroEdges = 0, zeroEdge = -1;
         for (int k = 0; k < 3; ++k) {
             const int i = (first + k) % 3;
-            const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+            const int a = m_triangles[t].vertices[(i + 1) % 3], b = m_triangles[t].vertices[(i + 2) % 3];
             const int o = orientationFiltered(m_points[a], m_points[b], p);
             if (o < 0) {
                 if (constrained(t, i)) return Located::Outside;
-                t = m_neighbours[3 * t + i];
+                t = m_triangles[t].neighbours[i];
                 moved = true;
                 break;
             }
@@ -122,7 +121,7 @@ Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& tria
             second = -1;
             if (zeroEdges == 0) return Located::Inside;
             if (zeroEdges > 1 || constrained(t, zeroEdge)) return Located::Degenerate;
-            second = m_neighbours[3 * t + zeroEdge];
+            second = m_triangles[t].neighbours[zeroEdge];
             return Located::Inside;
         }
     }
@@ -130,9 +129,9 @@ Triangulation::Located Triangulation::locate(int start, const Vec2& p, int& tria
 }
 
 bool Triangulation::inMetricCircle(int t, const Vec2& p, const MetricFrame& frame) const {
-    const Vec2 a = frame.toUnit(m_points[m_vertices[3 * t]] - p);
-    const Vec2 b = frame.toUnit(m_points[m_vertices[3 * t + 1]] - p);
-    const Vec2 c = frame.toUnit(m_points[m_vertices[3 * t + 2]] - p);
+    const Vec2 a = frame.toUnit(m_points[m_triangles[t].vertices[0]] - p);
+    const Vec2 b = frame.toUnit(m_points[m_triangles[t].vertices[1]] - p);
+    const Vec2 c = frame.toUnit(m_points[m_triangles[t].vertices[2]] - p);
     const double det = a.squaredNorm() * (b.x() * c.y() - c.x() * b.y()) +
                        b.squaredNorm() * (c.x() * a.y() - a.x() * c.y()) +
                        c.squaredNorm() * (a.x() * b.y() - b.x() * a.y());
@@ -146,20 +145,17 @@ int Triangulation::newSlot() {
         return t;
     }
     const int t = slotCount();
-    m_vertices.resize(m_vertices.size() + 3);
-    m_neighbours.resize(m_neighbours.size() + 3);
-    m_flags.push_back(0);
+    m_triangles.emplace_back();
     m_generation.push_back(0);
-    m_mark.push_back(0);
     return t;
 }
 
 void Triangulation::setEdge(int t, int i, int n, bool isConstrained) {
-    m_neighbours[3 * t + i] = n;
+    m_triangles[t].neighbours[i] = n;
     if (isConstrained)
-        m_flags[t] |= std::uint8_t(1u << i);
+        m_triangles[t].flags |= std::uint8_t(1u << i);
     else
-        m_flags[t] &= std::uint8_t(~(1u << i));
+        m_triangles[t].flags &= std::uint8_t(~(1u << i));
 }
 
 Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m, int containing,
@@ -169,22 +165,22 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
     const std::uint32_t in = m_stamp, out = m_stamp + 1;
     m_cavity.clear();
     m_cavity.push_back(containing);
-    m_mark[containing] = in;
+    m_triangles[containing].mark = in;
     if (second >= 0) {
         m_cavity.push_back(second);
-        m_mark[second] = in;
+        m_triangles[second].mark = in;
     }
     for (std::size_t k = 0; k < m_cavity.size(); ++k) {
         const int t = m_cavity[k];
         for (int i = 0; i < 3; ++i) {
             if (constrained(t, i)) continue;
-            const int n = m_neighbours[3 * t + i];
-            if (m_mark[n] == in || m_mark[n] == out) continue;
+            const int n = m_triangles[t].neighbours[i];
+            if (m_triangles[n].mark == in || m_triangles[n].mark == out) continue;
             if (inMetricCircle(n, p, frame)) {
-                m_mark[n] = in;
+                m_triangles[n].mark = in;
                 m_cavity.push_back(n);
             } else {
-                m_mark[n] = out;
+                m_triangles[n].mark = out;
             }
         }
     }
@@ -197,13 +193,13 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
             const int t = m_cavity[k];
             bool bad = false;
             for (int i = 0; i < 3 && !bad && t != containing && t != second; ++i) {
-                const int n = m_neighbours[3 * t + i];
-                if (!constrained(t, i) && m_mark[n] == in) continue;
-                const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+                const int n = m_triangles[t].neighbours[i];
+                if (!constrained(t, i) && m_triangles[n].mark == in) continue;
+                const int a = m_triangles[t].vertices[(i + 1) % 3], b = m_triangles[t].vertices[(i + 2) % 3];
                 bad = orientationFiltered(m_points[a], m_points[b], p) <= 0;
             }
             if (bad) {
-                m_mark[t] = out;
+                m_triangles[t].mark = out;
                 changed = true;
             } else {
                 m_cavity[kept++] = t;
@@ -215,16 +211,16 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
     const double minSquared = minDistance * minDistance;
     for (const int t : m_cavity)
         for (int i = 0; i < 3; ++i) {
-            const int n = m_neighbours[3 * t + i];
+            const int n = m_triangles[t].neighbours[i];
             const bool isConstrained = constrained(t, i);
-            if (!isConstrained && m_mark[n] == in) continue;
-            const int a = m_vertices[3 * t + (i + 1) % 3], b = m_vertices[3 * t + (i + 2) % 3];
+            if (!isConstrained && m_triangles[n].mark == in) continue;
+            const int a = m_triangles[t].vertices[(i + 1) % 3], b = m_triangles[t].vertices[(i + 2) % 3];
             const Vec2 d = m_points[a] - p;
             if (m.squaredLength(d.x(), d.y()) < minSquared) return Inserted::TooClose;
             int back = -1;
             if (n >= 0)
                 for (int j = 0; j < 3; ++j)
-                    if (m_neighbours[3 * n + j] == t) back = j;
+                    if (m_triangles[n].neighbours[j] == t) back = j;
             m_boundary.push_back({a, b, n, back, isConstrained});
         }
     // A star-shaped cavity without holes has two more boundary edges than triangles; fewer
@@ -245,59 +241,59 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
             t = newSlot();
         }
         ++m_generation[t];
-        m_flags[t] = kAlive;
-        m_mark[t] = 0;
+        m_triangles[t].flags = kAlive;
+        m_triangles[t].mark = 0;
         m_newTriangles.push_back(t);
         const BoundaryEdge& e = m_boundary[k];
-        m_vertices[3 * t] = e.a;
-        m_vertices[3 * t + 1] = e.b;
-        m_vertices[3 * t + 2] = v;
+        m_triangles[t].vertices[0] = e.a;
+        m_triangles[t].vertices[1] = e.b;
+        m_triangles[t].vertices[2] = v;
         setEdge(t, 2, e.outside, e.isConstrained);
-        if (e.outside >= 0) m_neighbours[3 * e.outside + e.outsideEdge] = t;
+        if (e.outside >= 0) m_triangles[e.outside].neighbours[e.outsideEdge] = t;
         m_fanByStart[e.a] = t;
     }
     for (const int t : m_newTriangles) {
-        const int a = m_vertices[3 * t], b = m_vertices[3 * t + 1];
+        const int a = m_triangles[t].vertices[0], b = m_triangles[t].vertices[1];
         const int next = m_fanByStart[b];  // (b, c, v): shares (b, v), its edge 1
-        m_neighbours[3 * t] = next;
-        m_neighbours[3 * next + 1] = t;
+        m_triangles[t].neighbours[0] = next;
+        m_triangles[next].neighbours[1] = t;
         (void)a;
     }
-    for (const int t : m_newTriangles) m_fanByStart[m_vertices[3 * t]] = -1;
+    for (const int t : m_newTriangles) m_fanByStart[m_triangles[t].vertices[0]] = -1;
     return Inserted::Yes;
 }
 
 bool Triangulation::canFlip(int t, int i, int& n, int& j) const {
     if (constrained(t, i)) return false;
-    n = m_neighbours[3 * t + i];
+    n = m_triangles[t].neighbours[i];
     if (n < 0) return false;
     j = -1;
     for (int k = 0; k < 3; ++k)
-        if (m_neighbours[3 * n + k] == t) j = k;
-    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3],
-              r = m_vertices[3 * t + (i + 2) % 3];
-    const int s = m_vertices[3 * n + j];
+        if (m_triangles[n].neighbours[k] == t) j = k;
+    const int p = m_triangles[t].vertices[i], q = m_triangles[t].vertices[(i + 1) % 3],
+              r = m_triangles[t].vertices[(i + 2) % 3];
+    const int s = m_triangles[n].vertices[j];
     return orientationFiltered(m_points[p], m_points[q], m_points[s]) > 0 &&
            orientationFiltered(m_points[p], m_points[s], m_points[r]) > 0;
 }
 
 void Triangulation::flip(int t, int i, int n, int j) {
     // t = (p, q, r) with the edge q r shared with n = (s, r, q).
-    const int p = m_vertices[3 * t + i], q = m_vertices[3 * t + (i + 1) % 3],
-              r = m_vertices[3 * t + (i + 2) % 3];
-    const int s = m_vertices[3 * n + j];
+    const int p = m_triangles[t].vertices[i], q = m_triangles[t].vertices[(i + 1) % 3],
+              r = m_triangles[t].vertices[(i + 2) % 3];
+    const int s = m_triangles[n].vertices[j];
     const int iq = (i + 1) % 3, ir = (i + 2) % 3;
-    const int tq = m_neighbours[3 * t + iq], tr = m_neighbours[3 * t + ir];  // across r-p, p-q
+    const int tq = m_triangles[t].neighbours[iq], tr = m_triangles[t].neighbours[ir];  // across r-p, p-q
     const bool cq = constrained(t, iq), cr = constrained(t, ir);
     // In n = (s, r, q) rotated from j: the vertex after s is r.
     const int jr = (j + 1) % 3, jq = (j + 2) % 3;
-    const int nr = m_neighbours[3 * n + jr], nq = m_neighbours[3 * n + jq];  // across q-s, s-r
+    const int nr = m_triangles[n].neighbours[jr], nq = m_triangles[n].neighbours[jq];  // across q-s, s-r
     const bool cnr = constrained(n, jr), cnq = constrained(n, jq);
     // New t = (p, q, s), new n = (p, s, r).
-    m_vertices[3 * t] = p, m_vertices[3 * t + 1] = q, m_vertices[3 * t + 2] = s;
-    m_vertices[3 * n] = p, m_vertices[3 * n + 1] = s, m_vertices[3 * n + 2] = r;
-    m_flags[t] = kAlive;
-    m_flags[n] = kAlive;
+    m_triangles[t].vertices[0] = p, m_triangles[t].vertices[1] = q, m_triangles[t].vertices[2] = s;
+    m_triangles[n].vertices[0] = p, m_triangles[n].vertices[1] = s, m_triangles[n].vertices[2] = r;
+    m_triangles[t].flags = kAlive;
+    m_triangles[n].flags = kAlive;
     setEdge(t, 0, nr, cnr);
     setEdge(t, 1, n, false);
     setEdge(t, 2, tr, cr);
@@ -306,10 +302,10 @@ void Triangulation::flip(int t, int i, int n, int j) {
     setEdge(n, 2, t, false);
     if (nr >= 0)
         for (int k = 0; k < 3; ++k)
-            if (m_neighbours[3 * nr + k] == n) m_neighbours[3 * nr + k] = t;
+            if (m_triangles[nr].neighbours[k] == n) m_triangles[nr].neighbours[k] = t;
     if (tq >= 0)
         for (int k = 0; k < 3; ++k)
-            if (m_neighbours[3 * tq + k] == t) m_neighbours[3 * tq + k] = n;
+            if (m_triangles[tq].neighbours[k] == t) m_triangles[tq].neighbours[k] = n;
     if (!m_vertexTriangle.empty()) {
         m_vertexTriangle[p] = t;
         m_vertexTriangle[q] = t;
@@ -322,7 +318,7 @@ void Triangulation::buildVertexTriangles() {
     m_vertexTriangle.assign(m_points.size(), -1);
     for (int t = 0; t < slotCount(); ++t)
         if (alive(t))
-            for (int i = 0; i < 3; ++i) m_vertexTriangle[m_vertices[3 * t + i]] = t;
+            for (int i = 0; i < 3; ++i) m_vertexTriangle[m_triangles[t].vertices[i]] = t;
 }
 
 namespace {
@@ -370,7 +366,7 @@ void Triangulation::renumberVertices(int fixedCount) {
     m_rootDeterminants = std::move(roots);
     for (int t = 0; t < slotCount(); ++t)
         if (alive(t))
-            for (int i = 0; i < 3; ++i) m_vertices[3 * t + i] = renumbered[m_vertices[3 * t + i]];
+            for (int i = 0; i < 3; ++i) m_triangles[t].vertices[i] = renumbered[m_triangles[t].vertices[i]];
     m_vertexTriangle.clear();
 }
 
@@ -386,33 +382,29 @@ void Triangulation::compact() {
     std::vector<int> renumbered(n, -1);
     for (int t = 0; t < n; ++t)
         if (alive(t)) renumbered[t] = start[std::min({vertex(t, 0), vertex(t, 1), vertex(t, 2)})]++;
-    std::vector<int> vertices(3 * live), neighbours(3 * live);
-    std::vector<std::uint8_t> flags(live);
+    std::vector<TriangleRecord> records(live);
     for (int t = 0; t < n; ++t) {
         const int u = renumbered[t];
         if (u < 0) continue;
-        flags[u] = m_flags[t];
+        records[u].flags = m_triangles[t].flags;
         for (int i = 0; i < 3; ++i) {
-            vertices[3 * u + i] = m_vertices[3 * t + i];
-            const int nb = m_neighbours[3 * t + i];
-            neighbours[3 * u + i] = nb < 0 ? -1 : renumbered[nb];
+            records[u].vertices[i] = m_triangles[t].vertices[i];
+            const int nb = m_triangles[t].neighbours[i];
+            records[u].neighbours[i] = nb < 0 ? -1 : renumbered[nb];
         }
     }
-    m_vertices = std::move(vertices);
-    m_neighbours = std::move(neighbours);
-    m_flags = std::move(flags);
+    m_triangles = std::move(records);
     m_generation.assign(live, 0);
-    m_mark.assign(live, 0);
     m_freeSlots.clear();
     if (!m_vertexTriangle.empty()) buildVertexTriangles();
 }
 
 std::vector<std::array<int, 3>> Triangulation::triangles() const {
     std::vector<std::array<int, 3>> out;
-    out.reserve(m_flags.size());
+    out.reserve(m_triangles.size());
     for (int t = 0; t < slotCount(); ++t)
         if (alive(t))
-            out.push_back({m_vertices[3 * t], m_vertices[3 * t + 1], m_vertices[3 * t + 2]});
+            out.push_back({vertex(t, 0), vertex(t, 1), vertex(t, 2)});
     return out;
 }
 

@@ -80,12 +80,12 @@ public:
                const std::vector<std::array<int, 3>>& triangles,
                std::vector<std::array<int, 2>> constrainedEdges);
 
-    int vertex(int t, int i) const { return m_vertices[3 * t + i]; }
+    int vertex(int t, int i) const { return m_triangles[t].vertices[i]; }
     // The triangle across the edge opposite vertex i, -1 on the domain's boundary.
-    int neighbour(int t, int i) const { return m_neighbours[3 * t + i]; }
-    bool constrained(int t, int i) const { return (m_flags[t] >> i) & 1u; }
-    bool alive(int t) const { return m_flags[t] & kAlive; }
-    int slotCount() const { return static_cast<int>(m_flags.size()); }
+    int neighbour(int t, int i) const { return m_triangles[t].neighbours[i]; }
+    bool constrained(int t, int i) const { return (m_triangles[t].flags >> i) & 1u; }
+    bool alive(int t) const { return m_triangles[t].flags & kAlive; }
+    int slotCount() const { return static_cast<int>(m_triangles.size()); }
     // Changes each time slot t is given to a new triangle: tells a stale queue entry apart.
     std::uint32_t generation(int t) const { return m_generation[t]; }
 
@@ -131,7 +131,7 @@ public:
     int vertexTriangle(int v) const { return m_vertexTriangle[v]; }
     // Index of v in triangle t (t must hold v).
     int indexIn(int t, int v) const {
-        return m_vertices[3 * t] == v ? 0 : (m_vertices[3 * t + 1] == v ? 1 : 2);
+        return m_triangles[t].vertices[0] == v ? 0 : (m_triangles[t].vertices[1] == v ? 1 : 2);
     }
 
     // Renumbers the vertices from fixedCount on in Z-order of their positions (neighbours near
@@ -152,14 +152,20 @@ private:
     std::vector<Vec2> m_points;
     std::vector<SymMetric> m_metrics;
     std::vector<double> m_rootDeterminants;
-    std::vector<int> m_vertices, m_neighbours;
-    std::vector<std::uint8_t> m_flags;  // bits 0-2: edge i constrained; bit 3: alive
+    // One record per slot, 32 bytes aligned: an insertion's cavity search reads a neighbour's
+    // stamp, vertices, links and flags together, one cache line per triangle, not four.
+    struct alignas(32) TriangleRecord {
+        int vertices[3] = {0, 0, 0};
+        int neighbours[3] = {-1, -1, -1};
+        std::uint32_t mark = 0;  // cavity stamp of insert()
+        std::uint8_t flags = 0;  // bits 0-2: edge i constrained; bit 3: alive
+    };
+    std::vector<TriangleRecord> m_triangles;
     std::vector<std::uint32_t> m_generation;
     std::vector<int> m_freeSlots;
     std::vector<int> m_vertexTriangle;
 
     // Scratch of insert(), reused so an insertion allocates nothing in the steady state.
-    std::vector<std::uint32_t> m_mark;  // per slot: cavity stamp
     std::uint32_t m_stamp = 0;
     std::vector<int> m_cavity, m_newTriangles, m_fanByStart;
     struct BoundaryEdge {
