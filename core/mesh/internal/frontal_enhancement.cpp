@@ -139,15 +139,12 @@ int swapDiagonals(Triangulation& mesh, TriangleQualities& qualities, int maxPass
             for (int i = 0; i < 3; ++i) {
                 const int n0 = mesh.neighbour(t, i);
                 if (n0 < t || !(dirty[t] || dirty[n0])) continue;
-                const int p = mesh.vertex(t, i), r = mesh.vertex(t, (i + 2) % 3);
-                int j = 0;
-                while (mesh.neighbour(n0, j) != t) ++j;
-                const int s = mesh.vertex(n0, j), q = mesh.vertex(t, (i + 1) % 3);
                 int n;
                 if (!flipIfBetter(mesh, qualities, t, i, n)) continue;
                 changed[t] = changed[n] = 1;
-                changedVertices[p] = changedVertices[q] = changedVertices[r] = changedVertices[s] =
-                    1;
+                // t = (p, q, s), n = (p, s, r) now: the quad's four vertices.
+                for (int k = 0; k < 3; ++k) changedVertices[mesh.vertex(t, k)] = 1;
+                changedVertices[mesh.vertex(n, 2)] = 1;
                 ++flips;
                 break;  // t changed: its edges are looked at again next pass
             }

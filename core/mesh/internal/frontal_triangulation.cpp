@@ -14,38 +14,6 @@ double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetr
     return metricAlpha(p0, p1, p2, m0, m1, m2, root(m0), root(m1), root(m2));
 }
 
-double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
-                   const SymMetric& m1, const SymMetric& m2, double r0, double r1, double r2) {
-    const double e01x = p1.x() - p0.x(), e01y = p1.y() - p0.y();
-    const double e12x = p2.x() - p1.x(), e12y = p2.y() - p1.y();
-    const double e20x = p0.x() - p2.x(), e20y = p0.y() - p2.y();
-    const double area2 = e01x * (-e20y) - e01y * (-e20x);
-    constexpr double kTwoSqrt3 = 3.4641016151377546;
-    // Sum of the squared edge lengths in m = a Sxx + 2b Sxy + c Syy: the edges' moments once,
-    // three products per metric.
-    const double sxx = e01x * e01x + e12x * e12x + e20x * e20x;
-    const double sxy = 2.0 * (e01x * e01y + e12x * e12y + e20x * e20y);
-    const double syy = e01y * e01y + e12y * e12y + e20y * e20y;
-    auto sum = [&](const SymMetric& m) { return m.a * sxx + m.b * sxy + m.c * syy; };
-    const double s0 = sum(m0);
-    if (!(s0 > 0.0)) return 0.0;
-    // One metric for all three vertices (a uniform field): one evaluation, the same value.
-    const bool same = m0.a == m1.a && m0.b == m1.b && m0.c == m1.c && m0.a == m2.a &&
-                      m0.b == m2.b && m0.c == m2.c;
-    if (same) return std::min(1.0, kTwoSqrt3 * r0 * area2 / s0);
-    const double s1 = sum(m1), s2 = sum(m2);
-    if (!(s1 > 0.0) || !(s2 > 0.0)) return 0.0;
-    if (!(area2 > 0.0)) {
-        return std::min({1.0, kTwoSqrt3 * r0 * area2 / s0, kTwoSqrt3 * r1 * area2 / s1,
-                         kTwoSqrt3 * r2 * area2 / s2});
-    }
-    // The smallest r_i / s_i by cross-multiplication (all positive): one division.
-    double r = r0, s = s0;
-    if (r1 * s < r * s1) r = r1, s = s1;
-    if (r2 * s < r * s2) r = r2, s = s2;
-    return std::min(1.0, kTwoSqrt3 * r * area2 / s);
-}
-
 void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metrics,
                           const std::vector<std::array<int, 3>>& triangles,
                           std::vector<std::array<int, 2>> constrainedEdges) {
