@@ -25,7 +25,6 @@ void Triangulation::build(std::vector<Vec2> points, std::vector<SymMetric> metri
     const std::size_t n = triangles.size();
     m_triangles.assign(n, TriangleRecord{});
     for (TriangleRecord& r : m_triangles) r.flags = kAlive;
-    m_generation.assign(n, 0);
     m_freeSlots.clear();
     for (std::size_t t = 0; t < n; ++t)
         for (int i = 0; i < 3; ++i) m_triangles[t].vertices[i] = triangles[t][i];
@@ -114,7 +113,6 @@ int Triangulation::newSlot() {
     }
     const int t = slotCount();
     m_triangles.emplace_back();
-    m_generation.push_back(0);
     return t;
 }
 
@@ -208,7 +206,7 @@ Triangulation::Inserted Triangulation::insert(const Vec2& p, const SymMetric& m,
         } else {
             t = newSlot();
         }
-        ++m_generation[t];
+        ++m_triangles[t].generation;
         m_triangles[t].flags = kAlive;
         m_triangles[t].mark = 0;
         m_newTriangles.push_back(t);
@@ -362,7 +360,6 @@ void Triangulation::compact() {
         }
     }
     m_triangles = std::move(records);
-    m_generation.assign(live, 0);
     m_freeSlots.clear();
     if (!m_vertexTriangle.empty()) buildVertexTriangles();
 }

@@ -115,8 +115,9 @@ public:
     bool constrained(int t, int i) const { return (m_triangles[t].flags >> i) & 1u; }
     bool alive(int t) const { return m_triangles[t].flags & kAlive; }
     int slotCount() const { return static_cast<int>(m_triangles.size()); }
-    // Changes each time slot t is given to a new triangle: tells a stale queue entry apart.
-    std::uint32_t generation(int t) const { return m_generation[t]; }
+    // Changes each time slot t is given to a new triangle (modulo 2^16: enough to tell whether
+    // one insertion reused the slot).
+    std::uint32_t generation(int t) const { return m_triangles[t].generation; }
 
     const std::vector<Vec2>& points() const { return m_points; }
     const std::vector<SymMetric>& metrics() const { return m_metrics; }
@@ -187,10 +188,11 @@ private:
         int vertices[3] = {0, 0, 0};
         int neighbours[3] = {-1, -1, -1};
         std::uint32_t mark = 0;  // cavity stamp of insert()
+        std::uint16_t generation = 0;
         std::uint8_t flags = 0;  // bits 0-2: edge i constrained; bit 3: alive
     };
+    static_assert(sizeof(TriangleRecord) == 32);
     std::vector<TriangleRecord> m_triangles;
-    std::vector<std::uint32_t> m_generation;
     std::vector<int> m_freeSlots;
     std::vector<int> m_vertexTriangle;
 
