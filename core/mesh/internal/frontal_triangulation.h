@@ -11,9 +11,28 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/predicates.h"
 #include "geometry/types.h"
 
 namespace shellforge::frontal {
+
+// orientation(a, b, c) of geometry/predicates.h (exact sign), its floating-point filter inlined:
+// the hot loops of the mesher call it millions of times and almost never need the exact
+// fallback. The filter decides only where neither product can have under- or overflowed, with
+// the same 6u relative error bound as predicates.cpp. O(1).
+inline int orientationFiltered(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const double acx = a.x() - c.x(), bcx = b.x() - c.x();
+    const double acy = a.y() - c.y(), bcy = b.y() - c.y();
+    const double left = acx * bcy, right = acy * bcx;
+    const double det = left - right;
+    const double magnitude = std::fabs(left) + std::fabs(right);
+    if (magnitude > 0x1p-900 && magnitude < 0x1p900) {
+        const double bound = 6.6613381477509392e-16 * magnitude;  // 6 * 2^-53
+        if (det > bound) return 1;
+        if (-det > bound) return -1;
+    }
+    return orientation(a, b, c);
+}
 
 // A symmetric 2x2 metric [[a, b], [b, c]]: three doubles instead of Eigen's four.
 struct SymMetric {
@@ -45,9 +64,42 @@ struct MetricFrame {
 };
 
 // The Lau-Lo shape measure in the metric, alpha~ (mesh/metric.h metricAlpha), on cached
-// metrics: the smallest over the vertices of 2 sqrt(3) sqrt(det m_i) det[p1-p0, p2-p0] / sum l^2.
+// metrics: the smallest over the vertices of 2 sqrt(3) sqrt(det m_i) det[p1-p0, p2-p0] / sum l^2,
+// at most 1; <= 0 for a triangle not counter-clockwise (floating point). O(1).
 double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
                    const SymMetric& m1, const SymMetric& m2);
+// The same with the metrics' sqrt(det) given (r_i, cached per vertex): no square root.
+inline double metricAlpha(const Vec2& p0, const Vec2& p1, const Vec2& p2, const SymMetric& m0,
+                   const SymMetric& m1, const SymMetric& m2, double r0, double r1, double r2) {
+    const double e01x = p1.x() - p0.x(), e01y = p1.y() - p0.y();
+    const double e12x = p2.x() - p1.x(), e12y = p2.y() - p1.y();
+    const double e20x = p0.x() - p2.x(), e20y = p0.y() - p2.y();
+    const double area2 = e01x * (-e20y) - e01y * (-e20x);
+    constexpr double kTwoSqrt3 = 3.4641016151377546;
+    // Sum of the squared edge lengths in m = a Sxx + 2b Sxy + c Syy: the edges' moments once,
+    // three products per metric.
+    const double sxx = e01x * e01x + e12x * e12x + e20x * e20x;
+    const double sxy = 2.0 * (e01x * e01y + e12x * e12y + e20x * e20y);
+    const double syy = e01y * e01y + e12y * e12y + e20y * e20y;
+    auto sum = [&](const SymMetric& m) { return m.a * sxx + m.b * sxy + m.c * syy; };
+    const double s0 = sum(m0);
+    if (!(s0 > 0.0)) return 0.0;
+    // One metric for all three vertices (a uniform field): one evaluation, the same value.
+    const bool same = m0.a == m1.a && m0.b == m1.b && m0.c == m1.c && m0.a == m2.a &&
+                      m0.b == m2.b && m0.c == m2.c;
+    if (same) return std::min(1.0, kTwoSqrt3 * r0 * area2 / s0);
+    const double s1 = sum(m1), s2 = sum(m2);
+    if (!(s1 > 0.0) || !(s2 > 0.0)) return 0.0;
+    if (!(area2 > 0.0)) {
+        return std::min({1.0, kTwoSqrt3 * r0 * area2 / s0, kTwoSqrt3 * r1 * area2 / s1,
+                         kTwoSqrt3 * r2 * area2 / s2});
+    }
+    // The smallest r_i / s_i by cross-multiplication (all positive): one division.
+    double r = r0, s = s0;
+    if (r1 * s < r * s1) r = r1, s = s1;
+    if (r2 * s < r * s2) r = r2, s = s2;
+    return std::min(1.0, kTwoSqrt3 * r * area2 / s);
+}
 
 class Triangulation {
 public:
@@ -57,19 +109,22 @@ public:
                const std::vector<std::array<int, 3>>& triangles,
                std::vector<std::array<int, 2>> constrainedEdges);
 
-    int vertex(int t, int i) const { return m_vertices[3 * t + i]; }
+    int vertex(int t, int i) const { return m_triangles[t].vertices[i]; }
     // The triangle across the edge opposite vertex i, -1 on the domain's boundary.
-    int neighbour(int t, int i) const { return m_neighbours[3 * t + i]; }
-    bool constrained(int t, int i) const { return (m_flags[t] >> i) & 1u; }
-    bool alive(int t) const { return m_flags[t] & kAlive; }
-    int slotCount() const { return static_cast<int>(m_flags.size()); }
-    // Changes each time slot t is given to a new triangle: tells a stale queue entry apart.
-    std::uint32_t generation(int t) const { return m_generation[t]; }
+    int neighbour(int t, int i) const { return m_triangles[t].neighbours[i]; }
+    bool constrained(int t, int i) const { return (m_triangles[t].flags >> i) & 1u; }
+    bool alive(int t) const { return m_triangles[t].flags & kAlive; }
+    int slotCount() const { return static_cast<int>(m_triangles.size()); }
+    // Changes each time slot t is given to a new triangle (modulo 2^16: enough to tell whether
+    // one insertion reused the slot).
+    std::uint32_t generation(int t) const { return m_triangles[t].generation; }
 
     const std::vector<Vec2>& points() const { return m_points; }
     const std::vector<SymMetric>& metrics() const { return m_metrics; }
     const Vec2& point(int v) const { return m_points[v]; }
     const SymMetric& metric(int v) const { return m_metrics[v]; }
+    // sqrt(det metric(v)), cached: alpha~ needs it per vertex.
+    double rootDeterminant(int v) const { return m_rootDeterminants[v]; }
     int vertexCount() const { return static_cast<int>(m_points.size()); }
 
     enum class Located { Inside, Outside, Degenerate };
@@ -99,13 +154,14 @@ public:
     void movePoint(int v, const Vec2& p, const SymMetric& m) {
         m_points[v] = p;
         m_metrics[v] = m;
+        m_rootDeterminants[v] = std::sqrt(std::max(0.0, m.determinant()));
     }
     // One triangle holding each vertex (kept current by flips), for walking round vertices.
     void buildVertexTriangles();
     int vertexTriangle(int v) const { return m_vertexTriangle[v]; }
     // Index of v in triangle t (t must hold v).
     int indexIn(int t, int v) const {
-        return m_vertices[3 * t] == v ? 0 : (m_vertices[3 * t + 1] == v ? 1 : 2);
+        return m_triangles[t].vertices[0] == v ? 0 : (m_triangles[t].vertices[1] == v ? 1 : 2);
     }
 
     // Renumbers the vertices from fixedCount on in Z-order of their positions (neighbours near
@@ -125,14 +181,22 @@ private:
 
     std::vector<Vec2> m_points;
     std::vector<SymMetric> m_metrics;
-    std::vector<int> m_vertices, m_neighbours;
-    std::vector<std::uint8_t> m_flags;  // bits 0-2: edge i constrained; bit 3: alive
-    std::vector<std::uint32_t> m_generation;
+    std::vector<double> m_rootDeterminants;
+    // One record per slot, 32 bytes aligned: an insertion's cavity search reads a neighbour's
+    // stamp, vertices, links and flags together, one cache line per triangle, not four.
+    struct alignas(32) TriangleRecord {
+        int vertices[3] = {0, 0, 0};
+        int neighbours[3] = {-1, -1, -1};
+        std::uint32_t mark = 0;  // cavity stamp of insert()
+        std::uint16_t generation = 0;
+        std::uint8_t flags = 0;  // bits 0-2: edge i constrained; bit 3: alive
+    };
+    static_assert(sizeof(TriangleRecord) == 32);
+    std::vector<TriangleRecord> m_triangles;
     std::vector<int> m_freeSlots;
     std::vector<int> m_vertexTriangle;
 
     // Scratch of insert(), reused so an insertion allocates nothing in the steady state.
-    std::vector<std::uint32_t> m_mark;  // per slot: cavity stamp
     std::uint32_t m_stamp = 0;
     std::vector<int> m_cavity, m_newTriangles, m_fanByStart;
     struct BoundaryEdge {
