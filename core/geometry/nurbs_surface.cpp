@@ -57,6 +57,11 @@ public:
     }
 
     void derivatives(double u, double v, Vec3& su, Vec3& sv) const override {
+        Vec3 p;
+        evaluate(u, v, p, su, sv);
+    }
+
+    void evaluate(double u, double v, Vec3& point, Vec3& su, Vec3& sv) const override {
         Eval eu(p_ + 1), ev(q_ + 1);
         evalU(eu, u, true);
         evalV(ev, v, true);
@@ -76,6 +81,7 @@ public:
         // Chain rule: the knot range maps linearly onto [0,1].
         su = (hu.head<3>() - s * hu[3]) / h[3] * uScale_;
         sv = (hv.head<3>() - s * hv[3]) / h[3] * vScale_;
+        point = s;
     }
 
     bool periodicU() const override { return periodicU_; }

@@ -25,6 +25,12 @@ public:
     virtual Vec3 point(double u, double v) const = 0;
     // First partial derivatives dS/du and dS/dv.
     virtual void derivatives(double u, double v, Vec3& su, Vec3& sv) const = 0;
+    // The point and its derivatives at once (a NURBS surface computes the point on the way to its
+    // derivatives: the mesher asks for both at every node).
+    virtual void evaluate(double u, double v, Vec3& p, Vec3& su, Vec3& sv) const {
+        p = point(u, v);
+        derivatives(u, v, su, sv);
+    }
     // Unit normal, oriented as su x sv. Where su x sv vanishes (a sphere's pole, a cone's
     // apex) the limit normal is returned, never NaN.
     virtual Vec3 normal(double u, double v) const;

@@ -74,10 +74,10 @@ class RegionMetric final : public MetricField2 {
 public:
     RegionMetric(const Surface& surface, const SizeField& size) : m_surface(surface), m_size(size) {}
     Metric2 at(const Vec2& uv) const override {
-        Vec3 su, sv;
-        m_surface.derivatives(uv.x(), uv.y(), su, sv);
+        Vec3 p, su, sv;
+        m_surface.evaluate(uv.x(), uv.y(), p, su, sv);
         const double k = m_size.spec().chord ? frontal_surface::maxCurvature(m_surface, uv) : 0.0;
-        return surfaceMetric(m_size.metric(m_surface.point(uv.x(), uv.y()), k), su, sv);
+        return surfaceMetric(m_size.metric(p, k), su, sv);
     }
 
 private:
@@ -194,8 +194,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
         std::vector<Metric3> metrics3(n);
         for (std::size_t k = 0; k < n; ++k) {
             const Vec2& p = mesh.points[k];
-            surface.derivatives(p.x(), p.y(), su[k], sv[k]);
-            xyz[k] = surface.point(p.x(), p.y());
+            surface.evaluate(p.x(), p.y(), xyz[k], su[k], sv[k]);
             metrics3[k] = size.metric(xyz[k], size.spec().chord ? frontal_surface::maxCurvature(surface, p) : 0.0);
         }
         for (const auto& e : d.domain.boundary) {

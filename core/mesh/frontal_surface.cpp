@@ -91,10 +91,9 @@ public:
     Metric2 at(const Vec2& p) const override {
         Vec2 uv;
         const Eigen::Matrix2d j = m_chart.paramJacobian(p, &uv);
-        Vec3 su, sv;
-        m_surface.derivatives(uv.x(), uv.y(), su, sv);
+        Vec3 point, su, sv;
+        m_surface.evaluate(uv.x(), uv.y(), point, su, sv);
         const Vec3 sx = su * j(0, 0) + sv * j(1, 0), sy = su * j(0, 1) + sv * j(1, 1);
-        const Vec3 point = m_surface.point(uv.x(), uv.y());
         return surfaceMetric(m_size.metric(point, m_curvature ? maxCurvature(m_surface, uv) : 0.0), sx, sy);
     }
 
@@ -114,16 +113,26 @@ std::optional<BackgroundMetric> gradedBackground(const Piece& piece, const Front
                                                  const Surface& surface) {
     const bool curvature = size.spec().chord.has_value();
     const std::size_t n = previous.points.size();
+    if (size.spec().isUniform()) {
+        // One size everywhere: only a boundary clearly finer than it could change anything.
+        const double h = size.spec().defaultSize;
+        bool finer = false;
+        for (const auto& e : piece.domain.boundary) {
+            const Vec2 a = piece.chart.toParam(previous.points[std::size_t(e[0])]);
+            const Vec2 b = piece.chart.toParam(previous.points[std::size_t(e[1])]);
+            finer = finer || (surface.point(a.x(), a.y()) - surface.point(b.x(), b.y())).norm() < 0.8 * h;
+        }
+        if (!finer) return std::nullopt;
+    }
     std::vector<Vec3> xyz(n), sx(n), sy(n);
     std::vector<Metric3> metrics(n);
     for (std::size_t k = 0; k < n; ++k) {
         Vec2 uv;
         const Eigen::Matrix2d j = piece.chart.paramJacobian(previous.points[k], &uv);
         Vec3 su, sv;
-        surface.derivatives(uv.x(), uv.y(), su, sv);
+        surface.evaluate(uv.x(), uv.y(), xyz[k], su, sv);
         sx[k] = su * j(0, 0) + sv * j(1, 0);
         sy[k] = su * j(0, 1) + sv * j(1, 1);
-        xyz[k] = surface.point(uv.x(), uv.y());
         metrics[k] = size.metric(xyz[k], curvature ? maxCurvature(surface, uv) : 0.0);
     }
     // Only a boundary clearly finer than the field (its edges under 0.8 of the size): the unit

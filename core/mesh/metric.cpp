@@ -83,16 +83,20 @@ double largestRatio(const Metric3& a, const Metric3& b) {
 std::size_t limitMetricGrowth(std::vector<Metric3>& metrics, const std::vector<Vec3>& points,
                               const std::vector<std::array<int, 3>>& triangles, double growth) {
     const std::size_t n = metrics.size();
-    std::vector<std::vector<int>> neighbours(n);
+    // Vertex adjacency in compressed rows (each edge seen from both ends, twice inside).
+    std::vector<int> offsets(n + 1, 0), neighbours(6 * triangles.size());
     for (const auto& t : triangles)
-        for (int i = 0; i < 3; ++i) {
-            const auto a = std::size_t(t[std::size_t(i)]);
-            const int b = t[std::size_t((i + 1) % 3)];
-            if (std::find(neighbours[a].begin(), neighbours[a].end(), b) == neighbours[a].end()) {
-                neighbours[a].push_back(b);
-                neighbours[std::size_t(b)].push_back(int(a));
+        for (int v : t) offsets[std::size_t(v) + 1] += 2;
+    for (std::size_t v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
+    {
+        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+        for (const auto& t : triangles)
+            for (std::size_t i = 0; i < 3; ++i) {
+                const auto v = std::size_t(t[i]);
+                neighbours[std::size_t(fill[v]++)] = t[(i + 1) % 3];
+                neighbours[std::size_t(fill[v]++)] = t[(i + 2) % 3];
             }
-        }
+    }
     const std::vector<Metric3> before = metrics;
     const double logGrowth = std::log(growth);
     constexpr double kSlack = 1e-9;  // so that rounding in the intersection cannot re-queue forever
@@ -103,8 +107,8 @@ std::size_t limitMetricGrowth(std::vector<Metric3>& metrics, const std::vector<V
     while (head < queue.size()) {
         const auto i = std::size_t(queue[head++]);
         queued[i] = 0;
-        for (int jn : neighbours[i]) {
-            const auto j = std::size_t(jn);
+        for (int k = offsets[i]; k < offsets[i + 1]; ++k) {
+            const auto j = std::size_t(neighbours[std::size_t(k)]);
             const double length = metricLength(metrics[i], Vec3(points[j] - points[i]));
             const Metric3 bound = metrics[i] * std::exp(-2.0 * logGrowth * length);
             if (largestRatio(bound, metrics[j]) <= 1.0 + kSlack) continue;
