@@ -68,22 +68,6 @@ RegionChart regionChart(const ShellMesh& shell, FH seed) {
     return chart;
 }
 
-// The surface metric of the size field in (u,v): J^T M J, with the curvature the size field asks
-// for.
-class RegionMetric final : public MetricField2 {
-public:
-    RegionMetric(const Surface& surface, const SizeField& size) : m_surface(surface), m_size(size) {}
-    Metric2 at(const Vec2& uv) const override {
-        Vec3 p, su, sv;
-        m_surface.evaluate(uv.x(), uv.y(), p, su, sv);
-        const double k = m_size.spec().chord ? frontal_surface::maxCurvature(m_surface, uv) : 0.0;
-        return surfaceMetric(m_size.metric(p, k), su, sv);
-    }
-
-private:
-    const Surface& m_surface;
-    const SizeField& m_size;
-};
 
 // The region's boundary as directed chart edges (domain on the left, as its faces are
 // counter-clockwise about S_u x S_v), with the mesh vertex of every point.
@@ -145,7 +129,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
 
     // Mesh on the side; the mesh is changed only once every pass has succeeded.
     RegionRemeshResult result;
-    const RegionMetric metric(surface, size);
+    const frontal_surface::ChartMetric metric(surface, size, frontal_surface::Chart{});
     {
         // A size far too fine: refused at once from an estimate (the region's faces' chart area
         // times sqrt(det M) at a sample of their centroids), not after inserting the limit's nodes.
@@ -187,29 +171,10 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     FrontalResult mesh = meshFrontal(d.domain, metric, options);
     result.passes.push_back(mesh.times);
     for (int pass = 0; pass < passes; ++pass) {
-        // The size field at the vertices, finer at kept boundary nodes spaced finer than it, growth
-        // bounded in space; no correction needed: the passes have converged.
-        const std::size_t n = mesh.points.size();
-        std::vector<Vec3> xyz(n), su(n), sv(n);
-        std::vector<Metric3> metrics3(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            const Vec2& p = mesh.points[k];
-            surface.evaluate(p.x(), p.y(), xyz[k], su[k], sv[k]);
-            metrics3[k] = size.metric(xyz[k], size.spec().chord ? frontal_surface::maxCurvature(surface, p) : 0.0);
-        }
-        for (const auto& e : d.domain.boundary) {
-            const auto a = std::size_t(e[0]), b = std::size_t(e[1]);
-            const Vec3 dv = xyz[b] - xyz[a];
-            if (!(dv.norm() > 0.0) || std::max(metricLength(metrics3[a], dv), metricLength(metrics3[b], dv)) >= 0.8) continue;
-            const Metric3 edge = isotropicMetric3(dv.norm());
-            metrics3[a] = intersectMetrics(metrics3[a], edge);
-            metrics3[b] = intersectMetrics(metrics3[b], edge);
-        }
-        if (limitMetricGrowth(metrics3, xyz, mesh.triangles, size.spec().growth) == 0) break;
-        std::vector<Metric2> metrics(n);
-        for (std::size_t k = 0; k < n; ++k) metrics[k] = surfaceMetric(metrics3[k], su[k], sv[k]);
-        BackgroundMetric background(mesh, std::move(metrics));
-        mesh = meshFrontal(d.domain, background, options);
+        std::optional<BackgroundMetric> background =
+            frontal_surface::gradedBackground(frontal_surface::Chart{}, d.domain.boundary, mesh, size, surface);
+        if (!background) break;  // converged
+        mesh = meshFrontal(d.domain, *background, options);
         result.passes.push_back(mesh.times);
     }
 

@@ -84,73 +84,7 @@ struct Piece {
 };
 
 // The metric of a chart: J^T M3 J with J = [S_x S_y], M3 the size field's at S.
-class ChartMetric final : public MetricField2 {
-public:
-    ChartMetric(const Surface& surface, const SizeField& size, const Chart& chart)
-        : m_surface(surface), m_size(size), m_chart(chart), m_curvature(size.spec().chord.has_value()) {}
-    Metric2 at(const Vec2& p) const override {
-        Vec2 uv;
-        const Eigen::Matrix2d j = m_chart.paramJacobian(p, &uv);
-        Vec3 point, su, sv;
-        m_surface.evaluate(uv.x(), uv.y(), point, su, sv);
-        const Vec3 sx = su * j(0, 0) + sv * j(1, 0), sy = su * j(0, 1) + sv * j(1, 1);
-        return surfaceMetric(m_size.metric(point, m_curvature ? maxCurvature(m_surface, uv) : 0.0), sx, sy);
-    }
 
-private:
-    const Surface& m_surface;
-    const SizeField& m_size;
-    const Chart& m_chart;
-    bool m_curvature;
-};
-
-// The background of the next pass: the size field's metric at the previous mesh's vertices,
-// intersected at boundary nodes with their boundary edges' lengths (a boundary finer than the
-// field, e.g. a curve shared with a finer surface, grades the elements away from it), growth
-// bounded in space, then mapped into the chart. Nothing when the bound corrects nothing: the
-// passes have converged.
-std::optional<BackgroundMetric> gradedBackground(const Piece& piece, const FrontalResult& previous, const SizeField& size,
-                                                 const Surface& surface) {
-    const bool curvature = size.spec().chord.has_value();
-    const std::size_t n = previous.points.size();
-    if (size.spec().isUniform()) {
-        // One size everywhere: only a boundary clearly finer than it could change anything.
-        const double h = size.spec().defaultSize;
-        bool finer = false;
-        for (const auto& e : piece.domain.boundary) {
-            const Vec2 a = piece.chart.toParam(previous.points[std::size_t(e[0])]);
-            const Vec2 b = piece.chart.toParam(previous.points[std::size_t(e[1])]);
-            finer = finer || (surface.point(a.x(), a.y()) - surface.point(b.x(), b.y())).norm() < 0.8 * h;
-        }
-        if (!finer) return std::nullopt;
-    }
-    std::vector<Vec3> xyz(n), sx(n), sy(n);
-    std::vector<Metric3> metrics(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        Vec2 uv;
-        const Eigen::Matrix2d j = piece.chart.paramJacobian(previous.points[k], &uv);
-        Vec3 su, sv;
-        surface.evaluate(uv.x(), uv.y(), xyz[k], su, sv);
-        sx[k] = su * j(0, 0) + sv * j(1, 0);
-        sy[k] = su * j(0, 1) + sv * j(1, 1);
-        metrics[k] = size.metric(xyz[k], curvature ? maxCurvature(surface, uv) : 0.0);
-    }
-    // Only a boundary clearly finer than the field (its edges under 0.8 of the size): the unit
-    // spacing's rounding alone must not keep the passes from converging.
-    for (const auto& e : piece.domain.boundary) {
-        const auto a = std::size_t(e[0]), b = std::size_t(e[1]);
-        const Vec3 d = xyz[b] - xyz[a];
-        const double length = d.norm();
-        if (!(length > 0.0) || std::max(metricLength(metrics[a], d), metricLength(metrics[b], d)) >= 0.8) continue;
-        const Metric3 edge = isotropicMetric3(length);
-        metrics[a] = intersectMetrics(metrics[a], edge);
-        metrics[b] = intersectMetrics(metrics[b], edge);
-    }
-    if (limitMetricGrowth(metrics, xyz, previous.triangles, size.spec().growth) == 0) return std::nullopt;
-    std::vector<Metric2> chartMetrics(n);
-    for (std::size_t k = 0; k < n; ++k) chartMetrics[k] = surfaceMetric(metrics[k], sx[k], sy[k]);
-    return std::optional<BackgroundMetric>(std::in_place, previous, std::move(chartMetrics));
-}
 
 // A size field far too fine for the surface must end in a message at once, before the boundary
 // alone is triangulated (a square's sides with a million nodes each take minutes): the nodes the
@@ -921,7 +855,7 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
                     results.push_back(meshFrontal(piece.domain, metric, input.mesher));
                 } else {
                     if (converged[p]) continue;
-                    std::optional<BackgroundMetric> background = gradedBackground(piece, results[p], *input.size, surface);
+                    std::optional<BackgroundMetric> background = gradedBackground(piece.chart, piece.domain.boundary, results[p], *input.size, surface);
                     if (!background) {
                         converged[p] = true;
                         continue;

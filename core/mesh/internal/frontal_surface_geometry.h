@@ -2,6 +2,7 @@
 // Geometry behind meshFrontalSurface (mesh/frontal_surface.h): the charts a surface is meshed
 // in, the projection of points onto a surface, the largest principal curvature, and the
 // placement of nodes at unit metric length along a path in space.
+#include <array>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -10,7 +11,9 @@
 
 #include "geometry/surface.h"
 #include "geometry/types.h"
+#include "mesh/frontal_mesher.h"
 #include "mesh/metric.h"
+#include "mesh/size_field.h"
 
 namespace shellforge::frontal_surface {
 
@@ -43,6 +46,30 @@ struct Chart {
 
 // The surface's tangent vectors in chart coordinates at chart point xy: [S_x S_y].
 void chartDerivatives(const Surface& surface, const Chart& chart, const Vec2& xy, Vec3& sx, Vec3& sy);
+
+// The size field's metric seen in a chart: J^T M3 J with J = [S_x S_y], the curvature size
+// taken where the field has a chord. For the frontal surface's pieces and for remesh (identity
+// chart).
+class ChartMetric final : public MetricField2 {
+public:
+    ChartMetric(const Surface& surface, const SizeField& size, const Chart& chart);
+    Metric2 at(const Vec2& p) const override;
+
+private:
+    const Surface& m_surface;
+    const SizeField& m_size;
+    Chart m_chart;
+    bool m_curvature;
+};
+
+// The background of the next adaptive pass: the size field's metric at the previous mesh's
+// vertices, intersected at boundary nodes (domain edges `boundary`) clearly finer than the field
+// with their boundary edges' lengths (a curve shared with a finer surface, kept remesh nodes:
+// the elements grade away from them), growth bounded in space (limitMetricGrowth), then mapped
+// into the chart. Nothing when the bound corrects nothing: the passes have converged.
+std::optional<BackgroundMetric> gradedBackground(const Chart& chart, const std::vector<std::array<int, 2>>& boundary,
+                                                 const FrontalResult& previous, const SizeField& size,
+                                                 const Surface& surface);
 
 // The largest absolute principal curvature at (u,v) from a central-difference second fundamental
 // form (points within a small relative distance of a collapsed or open side are moved inside,
