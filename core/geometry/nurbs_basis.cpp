@@ -9,30 +9,6 @@
 
 namespace shellforge::nurbs {
 
-namespace {
-
-// Scratch space for the triangular recurrences: degrees up to 15 stay on the stack (the common
-// case, evaluated millions of times while integrating lengths), higher ones fall back to heap.
-class Scratch {
-public:
-    explicit Scratch(int size) {
-        if (size > static_cast<int>(stack_.size())) {
-            heap_.resize(static_cast<size_t>(size));
-            data_ = heap_.data();
-        } else {
-            data_ = stack_.data();
-        }
-    }
-    double& operator[](int i) { return data_[i]; }
-
-private:
-    std::array<double, 16> stack_;  // uninitialised on purpose: always written before read
-    std::vector<double> heap_;
-    double* data_ = nullptr;
-};
-
-}  // namespace
-
 int findSpan(int degree, const std::vector<double>& knots, double x) {
     const int n = static_cast<int>(knots.size()) - degree - 2;
     const double lo = knots[static_cast<size_t>(degree)];
@@ -53,59 +29,60 @@ int findSpan(int degree, const std::vector<double>& knots, double x) {
     return static_cast<int>(it - knots.begin()) - 1;
 }
 
-namespace {
+SpanBasis::SpanBasis(int degree, const std::vector<double>& knots) : m_degree(degree), m_knots(knots) {
+    const int p = degree, perSpan = p * (p + 1) / 2;
+    const int last = static_cast<int>(knots.size()) - p - 2;  // the last control index
+    m_reciprocals.assign(static_cast<size_t>((last - p + 1) * perSpan), 0.0);
+    for (int span = p; span <= last; ++span) {
+        if (!(knots[static_cast<size_t>(span)] < knots[static_cast<size_t>(span + 1)])) continue;  // never found
+        // Each difference spans [knots[span], knots[span + 1]], hence is positive.
+        double* out = m_reciprocals.data() + static_cast<size_t>((span - p) * perSpan);
+        for (int j = 1; j <= p; ++j)
+            for (int r = 0; r < j; ++r)
+                *out++ = 1.0 / (knots[static_cast<size_t>(span + r + 1)] - knots[static_cast<size_t>(span + 1 - j + r)]);
+    }
+}
 
-// Cox-de Boor recurrence organised as a triangle (NURBS Book A2.2): after step j, N holds the
-// j + 1 non-zero functions of degree j. The denominators are lengths of knot intervals that
-// contain [u_span, u_span+1), hence positive for a non-empty span. If `lower` is given it
-// receives the degree - 1 functions (the step before last), from which derivatives follow.
-void triangle(int span, double x, int degree, const std::vector<double>& knots, double* N,
-              double* lower) {
-    // x outside the span (or NaN) would extrapolate the polynomial pieces; clamp it instead.
-    const double a = knots[static_cast<size_t>(span)];
-    const double b = knots[static_cast<size_t>(span + 1)];
-    if (!(x >= a)) x = a;
+void SpanBasis::evaluate(double x, int& span, double* N, double* dN) const {
+    const int p = m_degree;
+    span = findSpan(p, m_knots, x);
+    const double a = m_knots[static_cast<size_t>(span)], b = m_knots[static_cast<size_t>(span + 1)];
+    if (!(x >= a)) x = a;  // also catches NaN
     if (x > b) x = b;
-    Scratch left(degree + 1), right(degree + 1);
+    // left[j] = x - knots[span + 1 - j], right[j] = knots[span + j] - x; lower: degree p - 1.
+    constexpr int kStack = 32;
+    std::array<double, 3 * kStack> stack;  // uninitialised on purpose: written before read
+    std::vector<double> heap;
+    double* left = stack.data();
+    if (p + 1 > kStack) {
+        heap.resize(3 * static_cast<size_t>(p + 1));
+        left = heap.data();
+    }
+    double* right = left + std::max(kStack, p + 1);
+    double* lower = right + std::max(kStack, p + 1);
+    const double* reciprocal = m_reciprocals.data() + static_cast<size_t>((span - p) * p * (p + 1) / 2);
     N[0] = 1.0;
-    if (lower && degree == 1) lower[0] = 1.0;
-    for (int j = 1; j <= degree; ++j) {
-        left[j] = x - knots[static_cast<size_t>(span + 1 - j)];
-        right[j] = knots[static_cast<size_t>(span + j)] - x;
+    lower[0] = 1.0;
+    for (int j = 1; j <= p; ++j) {
+        left[j] = x - m_knots[static_cast<size_t>(span + 1 - j)];
+        right[j] = m_knots[static_cast<size_t>(span + j)] - x;
+        if (dN && j == p) std::copy(N, N + j, lower);
         double saved = 0.0;
         for (int r = 0; r < j; ++r) {
-            const double temp = N[r] / (right[r + 1] + left[j - r]);
+            const double temp = N[r] * *reciprocal++;
             N[r] = saved + right[r + 1] * temp;
             saved = left[j - r] * temp;
         }
         N[j] = saved;
-        if (lower && j == degree - 1) std::copy(N, N + j + 1, lower);
     }
-}
-
-}  // namespace
-
-void basisFunctions(int span, double x, int degree, const std::vector<double>& knots, double* N) {
-    triangle(span, x, degree, knots, N, nullptr);
-}
-
-void basisFunctionsAndDerivatives(int span, double x, int degree, const std::vector<double>& knots,
-                                  double* N, double* dN) {
-    // N'_{i,p} = p / (u_{i+p} - u_i) N_{i,p-1} - p / (u_{i+p+1} - u_{i+1}) N_{i+1,p-1}; the
-    // degree p-1 functions non-zero on this span are N_{span-p+1..span, p-1}.
-    Scratch lower(degree + 1);
-    triangle(span, x, degree, knots, N, &lower[0]);
-    const int p = degree;
+    if (!dN) return;
+    // N'_{i,p} = p N_{i,p-1} / (u_{i+p} - u_i) - p N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}): the
+    // last level's denominators, whose reciprocals the triangle just used.
+    reciprocal -= p;
     for (int k = 0; k <= p; ++k) {
-        const int i = span - p + k;
         double d = 0.0;
-        if (k >= 1) {
-            d += lower[k - 1] / (knots[static_cast<size_t>(i + p)] - knots[static_cast<size_t>(i)]);
-        }
-        if (k <= p - 1) {
-            d -= lower[k] /
-                 (knots[static_cast<size_t>(i + p + 1)] - knots[static_cast<size_t>(i + 1)]);
-        }
+        if (k >= 1) d += lower[k - 1] * reciprocal[k - 1];
+        if (k <= p - 1) d -= lower[k] * reciprocal[k];
         dN[k] = p * d;
     }
 }

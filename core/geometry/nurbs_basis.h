@@ -18,16 +18,27 @@ namespace shellforge::nurbs {
 // search: O(log knots). Never throws.
 int findSpan(int degree, const std::vector<double>& knots, double x);
 
-// The degree + 1 non-zero basis values N_{span-degree..span, degree}(x), written to N. x is
-// clamped to [knots[span], knots[span+1]] (the basis is polynomial only there). N has room for
-// degree + 1 values; O(degree^2) (Cox-de Boor); allocates (and may throw std::bad_alloc)
-// only above degree 15.
-void basisFunctions(int span, double x, int degree, const std::vector<double>& knots, double* N);
+// The degree + 1 basis functions N_{span-degree..span, degree} non-zero on a span and their
+// first derivatives, by the Cox-de Boor triangle (NURBS Book A2.2, A2.3). The triangle's
+// denominators are knot differences, the same at every x of a span, so their reciprocals are
+// kept per span: evaluating divides nothing (surfaces are evaluated millions of times while
+// meshing). Built once from knots that passed validateKnots(): O(spans degree^2) memory.
+class SpanBasis {
+public:
+    SpanBasis() = default;
+    SpanBasis(int degree, const std::vector<double>& knots);
+    // span as findSpan(); N (and dN unless null) receive the degree + 1 values (derivatives
+    // d/dx), x clamped to the span (the basis is polynomial only there). O(degree^2); allocates
+    // (and may throw std::bad_alloc) only above degree 31.
+    void evaluate(double x, int& span, double* N, double* dN) const;
 
-// Values (N) and first derivatives d/dx (dN) of the same degree + 1 basis functions, each
-// array with room for degree + 1; O(degree^2); as basisFunctions() otherwise.
-void basisFunctionsAndDerivatives(int span, double x, int degree, const std::vector<double>& knots,
-                                  double* N, double* dN);
+private:
+    int m_degree = 0;
+    std::vector<double> m_knots;
+    // Per span from `degree`, degree (degree + 1) / 2 reciprocals, level j = 1..degree, r < j:
+    // 1 / (knots[span + r + 1] - knots[span + 1 - j + r]).
+    std::vector<double> m_reciprocals;
+};
 
 // Throws GeometryError("<what>: ...") unless degree >= 1, controlCount > degree,
 // knots.size() == controlCount + degree + 1, all knots finite and non-decreasing, the range

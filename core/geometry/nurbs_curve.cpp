@@ -21,7 +21,7 @@ class NurbsCurve final : public Curve {
 public:
     NurbsCurve(int degree, const std::vector<Vec3>& control, const std::vector<double>& weights,
                std::vector<double> knots)
-        : p_(degree), knots_(std::move(knots)) {
+        : p_(degree), knots_(std::move(knots)), basis_(p_, knots_) {
         const int n = static_cast<int>(control.size());
         weighted_.resize(control.size());
         weights_ = weights;
@@ -81,7 +81,7 @@ public:
 private:
     void evaluate(double t, Vec3& a, double& w, Vec3* da, double* dw) const {
         const double x = lo_ + clamp01(t) * (hi_ - lo_);
-        const int span = nurbs::findSpan(p_, knots_, x);
+        int span = 0;
         // Degree-sized scratch on the stack for common degrees.
         double stackN[16], stackD[16];
         std::vector<double> heapN, heapD;
@@ -93,10 +93,7 @@ private:
             N = heapN.data();
             dN = heapD.data();
         }
-        if (da)
-            nurbs::basisFunctionsAndDerivatives(span, x, p_, knots_, N, dN);
-        else
-            nurbs::basisFunctions(span, x, p_, knots_, N);
+        basis_.evaluate(x, span, N, da ? dN : nullptr);
         a.setZero();
         w = 0.0;
         if (da) {
@@ -116,6 +113,7 @@ private:
 
     int p_;
     std::vector<double> knots_;
+    nurbs::SpanBasis basis_;
     std::vector<Vec3> weighted_;
     std::vector<double> weights_;
     double lo_ = 0.0, hi_ = 1.0;

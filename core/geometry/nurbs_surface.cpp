@@ -28,7 +28,7 @@ public:
                  std::vector<double> knotsV)
         : p_(p), q_(q), nu_(static_cast<int>(control.size())),
           nv_(static_cast<int>(control.front().size())), ku_(std::move(knotsU)),
-          kv_(std::move(knotsV)) {
+          kv_(std::move(knotsV)), bu_(p_, ku_), bv_(q_, kv_) {
         // Homogeneous control points (w P, w) in one flat array, row-major along u.
         hw_.reserve(static_cast<size_t>(nu_ * nv_));
         for (int i = 0; i < nu_; ++i)
@@ -77,10 +77,11 @@ public:
             hu += eu.dN[a] * row;
             hv += eu.N[a] * rowV;
         }
-        const Vec3 s = h.head<3>() / h[3];
+        const double inverse = 1.0 / h[3];
+        const Vec3 s = h.head<3>() * inverse;
         // Chain rule: the knot range maps linearly onto [0,1].
-        su = (hu.head<3>() - s * hu[3]) / h[3] * uScale_;
-        sv = (hv.head<3>() - s * hv[3]) / h[3] * vScale_;
+        su = (hu.head<3>() - s * hu[3]) * (inverse * uScale_);
+        sv = (hv.head<3>() - s * hv[3]) * (inverse * vScale_);
         point = s;
     }
 
@@ -139,28 +140,25 @@ private:
 
     private:
         static constexpr int kStack = 16;
-        std::array<double, 2 * kStack> stack_{};
+        std::array<double, 2 * kStack> stack_;  // uninitialised on purpose: written before read
         std::vector<double> heap_;
     };
-    static void evalDir(Eval& e, double t, int deg, const std::vector<double>& knots, double t0,
-                        double scale, bool withDerivatives) {
+    static void evalDir(Eval& e, double t, const nurbs::SpanBasis& basis, double t0, double scale,
+                        bool withDerivatives) {
         t = std::clamp(t, 0.0, 1.0);
         // The end knot itself so that t = 1 lands exactly on the last span's end.
         const double x = t >= 1.0 ? t0 + scale : t0 + t * scale;
-        e.span = nurbs::findSpan(deg, knots, x);
-        if (withDerivatives)
-            nurbs::basisFunctionsAndDerivatives(e.span, x, deg, knots, e.N, e.dN);
-        else
-            nurbs::basisFunctions(e.span, x, deg, knots, e.N);
+        basis.evaluate(x, e.span, e.N, withDerivatives ? e.dN : nullptr);
     }
-    void evalU(Eval& e, double u, bool d) const { evalDir(e, u, p_, ku_, u0_, uScale_, d); }
-    void evalV(Eval& e, double v, bool d) const { evalDir(e, v, q_, kv_, v0_, vScale_, d); }
+    void evalU(Eval& e, double u, bool d) const { evalDir(e, u, bu_, u0_, uScale_, d); }
+    void evalV(Eval& e, double v, bool d) const { evalDir(e, v, bv_, v0_, vScale_, d); }
     const Eigen::Vector4d& at(int i, int j) const {
         return hw_[static_cast<size_t>(i * nv_ + j)];
     }
 
     int p_, q_, nu_, nv_;
     std::vector<double> ku_, kv_;
+    nurbs::SpanBasis bu_, bv_;
     std::vector<Eigen::Vector4d> hw_;
     double u0_ = 0, uScale_ = 1, v0_ = 0, vScale_ = 1;
     bool periodicU_ = false, periodicV_ = false;

@@ -6,15 +6,19 @@
 //             and a crack,
 // at about 10k, 100k and 1M elements (the uniform size h that gives them: area / (h^2 sqrt3/4)).
 //
-//   bench_mesher [--sizes 10000,100000,1000000] [--passes N] [--no-gmsh]
+//   bench_mesher [--sizes 10000,100000,1000000] [--passes N] [--repeat N] [--cases plate,nurbs] [--no-gmsh]
 //
 // Prints elements, time, elements per second, the element count against the uniform-field
-// estimate, Lau-Lo alpha (mean, min) and the share of edges with metric length in [0.7, 1.3].
+// estimate, Lau-Lo alpha (mean, min), the share of edges with metric length in [0.7, 1.3] and
+// the time per stage. Below 1M elements each case runs --repeat times (default 3), and so does
+// Gmsh: the times are the medians, the first (cold: the process's first pages and caches) is
+// printed beside ShellForge's.
 // With gmsh on PATH (Debian's gmsh; never a dependency of the product) it also meshes the plate
 // with `gmsh -2` (Frontal-Delaunay, Mesh.Algorithm 6, the same size) in the same run, reads the
 // triangles back and prints its elements, its own 2D meshing time (from its log), the process
 // time, its alpha and the ratio. Targets from the issue: >= 200k elements/s on one thread, 8x
 // Gmsh; mean alpha >= 0.98, min >= 0.7.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -100,22 +104,49 @@ std::string nurbsModel(double h, int passes) {
 
 struct Row {
     std::size_t elements = 0;
-    double seconds = 0.0;
+    double seconds = 0.0, coldSeconds = 0.0;
+    FrontalStageTimes stages;
     QualityStats alpha;
     double nearUnit = 0.0;
 };
 
-Row runShellForge(const Case& c, double h, int passes) {
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+Row runShellForge(const Case& c, double h, int passes, int repeat) {
     const Model model = parseModel(c.model(h, passes), c.name + ".json");
-    const auto start = SteadyClock::now();
-    const Evaluation ev = evaluateModel(model);
     Row row;
-    row.seconds = secondsSince(start);
-    const EvaluatedSurface& s = ev.surfaces.at(0);
-    row.elements = s.mesh.faceCount();
-    row.alpha = surfaceQuality(s.mesh);
-    if (s.frontal) row.nearUnit = s.frontal->quality.edgesNearUnit;
+    std::vector<double> seconds;
+    for (int k = 0; k < repeat; ++k) {
+        const auto start = SteadyClock::now();
+        const Evaluation ev = evaluateModel(model);
+        seconds.push_back(secondsSince(start));
+        if (k > 0) continue;  // every run gives the same mesh (the mesher is deterministic)
+        const EvaluatedSurface& s = ev.surfaces.at(0);
+        row.elements = s.mesh.faceCount();
+        row.alpha = surfaceQuality(s.mesh);
+        if (s.frontal) {
+            row.nearUnit = s.frontal->quality.edgesNearUnit;
+            row.stages = s.frontal->times;
+        }
+    }
+    row.coldSeconds = seconds.front();
+    row.seconds = median(seconds);
     return row;
+}
+
+std::string stageText(const FrontalStageTimes& t) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "boundary %.3f", t.boundary);
+    std::string text = buffer;
+    for (std::size_t k = 0; k < t.passes.size(); ++k) {
+        std::snprintf(buffer, sizeof buffer, "  pass %zu front %.3f enhance %.3f", k + 1, t.passes[k].front, t.passes[k].enhancement);
+        text += buffer;
+    }
+    std::snprintf(buffer, sizeof buffer, "  weld %.3f s", t.weld);
+    return text + buffer;
 }
 
 // Gmsh on the plate: OpenCASCADE square minus four disks, Frontal-Delaunay at size h.
@@ -126,7 +157,7 @@ struct GmshRow {
     QualityStats alpha;
 };
 
-GmshRow runGmsh(double h) {
+GmshRow runGmshOnce(double h) {
     GmshRow row;
     const auto dir = std::filesystem::temp_directory_path() / ("bench_mesher_gmsh_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
@@ -192,9 +223,25 @@ GmshRow runGmsh(double h) {
     return row;
 }
 
+GmshRow runGmsh(double h, int repeat) {
+    GmshRow row = runGmshOnce(h);
+    if (!row.ran || repeat < 2) return row;
+    std::vector<double> mesh{row.meshSeconds}, process{row.processSeconds};
+    for (int k = 1; k < repeat; ++k) {
+        const GmshRow again = runGmshOnce(h);
+        if (!again.ran) return row;
+        mesh.push_back(again.meshSeconds);
+        process.push_back(again.processSeconds);
+    }
+    row.meshSeconds = median(mesh);
+    row.processSeconds = median(process);
+    return row;
+}
+
 int run(int argc, char** argv) {
     std::vector<long> sizes{10000, 100000, 1000000};
-    int passes = 2;
+    int passes = 2, repeat = 3;
+    std::string caseList = "plate,nurbs";
     bool gmsh = std::system("command -v gmsh > /dev/null 2>&1") == 0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -207,30 +254,43 @@ int run(int argc, char** argv) {
             sizes = *list;
         } else if (a == "--passes" && i + 1 < argc) {
             passes = std::atoi(argv[++i]);
+        } else if (a == "--repeat" && i + 1 < argc) {
+            repeat = std::max(1, std::atoi(argv[++i]));
+        } else if (a == "--cases" && i + 1 < argc) {
+            caseList = argv[++i];
         } else if (a == "--no-gmsh") {
             gmsh = false;
         } else {
-            std::fprintf(stderr, "usage: bench_mesher [--sizes 10000,100000,1000000] [--passes N] [--no-gmsh]\n");
+            std::fprintf(stderr, "usage: bench_mesher [--sizes 10000,100000,1000000] [--passes N] [--repeat N] [--cases plate,nurbs] [--no-gmsh]\n");
             return 2;
         }
     }
     const double plateArea = 1.0 - 4.0 * kPi * 0.01;
     // The quarter cylinder's area minus the two holes (0.4 rad x 0.25 each).
     const double nurbsArea = 0.5 * kPi - 2.0 * 0.4 * 0.25;
-    const std::vector<Case> cases{{"plate", plateArea, plateModel}, {"nurbs", nurbsArea, nurbsModel}};
-    std::printf("bench_mesher: frontal mesher end to end (evaluateModel), %d adaptive passes, one thread\n", passes);
+    std::vector<Case> cases;
+    for (const Case& c : {Case{"plate", plateArea, plateModel}, Case{"nurbs", nurbsArea, nurbsModel}})
+        if (("," + caseList + ",").find("," + c.name + ",") != std::string::npos) cases.push_back(c);
+    if (cases.empty()) {
+        std::fprintf(stderr, "bench_mesher: --cases: expected plate and/or nurbs, got \"%s\"\n", caseList.c_str());
+        return 2;
+    }
+    std::printf("bench_mesher: frontal mesher end to end (evaluateModel), %d adaptive passes, one thread meshing "
+                "(the face R-tree on a second); median of %d runs below 1M elements\n", passes, repeat);
     if (!gmsh) std::printf("  (gmsh not on PATH: no comparison)\n");
     for (const auto& c : cases) {
         for (long target : sizes) {
             const double h = std::sqrt(c.area / (double(target) * std::sqrt(3.0) / 4.0));
             const double expected = c.area / (h * h * std::sqrt(3.0) / 4.0);
-            const Row r = runShellForge(c, h, passes);
-            std::printf("%-6s h %-10.4g elements %9zu (%+.1f%% of area/(h^2 sqrt3/4))  %8.3f s  %9.0f elements/s  "
+            const int runs = target < 1'000'000 ? repeat : 1;
+            const Row r = runShellForge(c, h, passes, runs);
+            std::printf("%-6s h %-10.4g elements %9zu (%+.1f%% of area/(h^2 sqrt3/4))  %8.3f s (first %.3f)  %9.0f elements/s  "
                         "alpha mean %.4f min %.4f  edges in [0.7,1.3] %.1f%%\n",
                         c.name.c_str(), h, r.elements, 100.0 * (double(r.elements) / expected - 1.0), r.seconds,
-                        double(r.elements) / r.seconds, r.alpha.mean, r.alpha.min, 100.0 * r.nearUnit);
+                        r.coldSeconds, double(r.elements) / r.seconds, r.alpha.mean, r.alpha.min, 100.0 * r.nearUnit);
+            std::printf("%-6s stages (first run): %s\n", "", stageText(r.stages).c_str());
             if (gmsh && c.name == "plate") {
-                const GmshRow g = runGmsh(h);
+                const GmshRow g = runGmsh(h, runs);
                 if (g.ran)
                     std::printf("%-6s gmsh -2 Frontal-Delaunay: elements %9zu  %8.3f s meshing 2D (%.3f s process)  "
                                 "%9.0f elements/s  alpha mean %.4f min %.4f  ShellForge / gmsh time %.3f (%.1fx faster)\n",

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -438,20 +439,33 @@ TEST(NurbsCurve, Errors) {
         "degree must be at least 1");
 }
 
+// The textbook recursive definition of N_{i,p}(x) on [k_i, k_{i+1}) (0/0 taken as 0): the
+// reference SpanBasis is checked against, written independently of it.
+double coxDeBoor(int i, int p, const std::vector<double>& k, double x, int span) {
+    if (p == 0) return i == span ? 1.0 : 0.0;
+    double value = 0.0;
+    if (k[i + p] > k[i]) value += (x - k[i]) / (k[i + p] - k[i]) * coxDeBoor(i, p - 1, k, x, span);
+    if (k[i + p + 1] > k[i + 1])
+        value += (k[i + p + 1] - x) / (k[i + p + 1] - k[i + 1]) * coxDeBoor(i + 1, p - 1, k, x, span);
+    return value;
+}
+
 TEST(NurbsBasis, PartitionOfUnityAndDerivatives) {
     const std::vector<double> k = {0, 0, 0, 0, 0.2, 0.5, 0.5, 0.7, 1, 1, 1, 1};
     const int p = 3;  // 8 control points
     nurbs::validateKnots(p, 8, k, "test");
+    const nurbs::SpanBasis basis(p, k);
     for (int i = 0; i <= 100; ++i) {
         const double x = i / 100.0;
-        const int span = nurbs::findSpan(p, k, x);
+        int span = -1;
+        double N[4], dN[4];
+        basis.evaluate(x, span, N, dN);
+        ASSERT_EQ(span, nurbs::findSpan(p, k, x));
         ASSERT_LE(k[span], x);
         ASSERT_LT(k[span], k[span + 1]);
         if (x < 1.0) {
             ASSERT_LT(x, k[span + 1]);
         }
-        double N[4], dN[4];
-        nurbs::basisFunctionsAndDerivatives(span, x, p, k, N, dN);
         double sum = 0.0, dsum = 0.0;
         for (int j = 0; j <= p; ++j) {
             EXPECT_GE(N[j], -1e-15);
@@ -464,14 +478,54 @@ TEST(NurbsBasis, PartitionOfUnityAndDerivatives) {
         const double h = 1e-6;
         const double a = std::max(k[span], x - h), b = std::min(k[span + 1], x + h);
         double Na[4], Nb[4];
-        nurbs::basisFunctions(span, a, p, k, Na);
-        nurbs::basisFunctions(span, b, p, k, Nb);
+        int spanA = span, spanB = span;
+        basis.evaluate(a, spanA, Na, nullptr);
+        basis.evaluate(b, spanB, Nb, nullptr);
+        if (spanA != span || spanB != span) continue;  // at a knot: the neighbour span's pieces
         for (int j = 0; j <= p; ++j) EXPECT_NEAR((Nb[j] - Na[j]) / (b - a), dN[j], 2e-4);
     }
     EXPECT_EQ(nurbs::findSpan(p, k, 1.0), 7);
     EXPECT_EQ(nurbs::findSpan(p, k, 5.0), 7);
     EXPECT_EQ(nurbs::findSpan(p, k, -1.0), 3);
     EXPECT_EQ(nurbs::findSpan(p, k, 0.5), 6);
+}
+
+// SpanBasis against the recursive definition, for degrees 1 to 5 with interior
+// knots of multiplicity 1 to the degree, at random points and at the knots themselves; a
+// point outside the range is clamped into the end span, as findSpan places it.
+TEST(NurbsBasis, SpanBasisAgreesWithRecursiveDefinition) {
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int p = 1; p <= 5; ++p) {
+        std::vector<double> k(std::size_t(p + 1), -0.5);
+        for (const double interior : {0.1, 0.35, 0.6})
+            for (int m = 0; m < std::min(p, int(interior * 10) % 3 + 1); ++m) k.push_back(interior);
+        k.insert(k.end(), std::size_t(p + 1), 2.0);
+        const int controls = int(k.size()) - p - 1;
+        nurbs::validateKnots(p, controls, k, "test");
+        const nurbs::SpanBasis basis(p, k);
+        std::vector<double> xs{-0.5, 0.1, 0.35, 0.6, 2.0, 3.0, -1.0};
+        for (int i = 0; i < 200; ++i) xs.push_back(-0.5 + 2.5 * unit(random));
+        for (const double x : xs) {
+            double P[6], dP[6];
+            int span = -1;
+            basis.evaluate(x, span, P, dP);
+            ASSERT_EQ(span, nurbs::findSpan(p, k, x)) << "degree " << p << " x " << x;
+            const double clamped = std::clamp(x, k[span], k[span + 1]);
+            const double h = 1e-6 * (k[span + 1] - k[span]);
+            for (int j = 0; j <= p; ++j) {
+                const int i = span - p + j;
+                EXPECT_NEAR(P[j], coxDeBoor(i, p, k, clamped, span), 1e-13) << "degree " << p << " x " << x;
+                // The slope by a central difference of this span's piece of the recursion (the
+                // span fixed, so no jump at a knot).
+                const double slope = (coxDeBoor(i, p, k, clamped + h, span) - coxDeBoor(i, p, k, clamped - h, span)) / (2 * h);
+                EXPECT_NEAR(dP[j], slope, 1e-5 * (1.0 + std::abs(slope))) << "degree " << p << " x " << x;
+            }
+            double only[6];
+            basis.evaluate(x, span, only, nullptr);
+            for (int j = 0; j <= p; ++j) EXPECT_EQ(only[j], P[j]);
+        }
+    }
 }
 
 // --- Length inversion and discretization ------------------------------------------------------
