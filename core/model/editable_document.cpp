@@ -360,6 +360,21 @@ void EditableDocument::addSurface(const SurfaceSpec& surface) {
     touched();
 }
 
+void EditableDocument::addCurve(const CurveSpec& curve) {
+    if (curve.name.empty()) fail("curves", "a curve needs a name");
+    if (m_model.findCurve(curve.name))
+        fail("curves." + curve.name, "a curve named \"" + curve.name + "\" exists already");
+    CurveSpec checked = checkedCurve(curve, m_options.fileName);
+    Model with = m_model;
+    with.curves.push_back(checked);
+    Model sub;
+    sub.tolerance = modelTolerance(with);
+    sub.curves = {checked};
+    evaluateModel(sub, m_options);  // throws the CLI's message for a curve that does not build
+    m_model.curves.push_back(std::move(checked));
+    touched();
+}
+
 void EditableDocument::addOperation(const OperationSpec& op, std::optional<std::size_t> index) {
     const std::size_t at =
         std::min(index.value_or(m_model.operations.size()), m_model.operations.size());

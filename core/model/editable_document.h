@@ -111,6 +111,12 @@ public:
     // Appends a new surface (a faceted import, a primitive), checked as the reader checks one;
     // its name must be new (no surface and no Boolean result has it).
     void addSurface(const SurfaceSpec& surface);
+    // Appends a new curve (the creation tools), checked as the reader checks one and then built
+    // as evaluation builds it (with the tolerance of the model with the curve), so a curve the
+    // CLI would refuse (a line of two equal points, three points on one line for an arc) is
+    // refused here with evaluateModel's message (`<file>: curves.<name>: ...`). Its name must be
+    // new. O(one curve build).
+    void addCurve(const CurveSpec& curve);
     void addOperation(const OperationSpec& op, std::optional<std::size_t> index = std::nullopt);
     void removeOperation(std::size_t index);
     // Materials: adds `material`, or replaces the one of that name, checked by checkedMaterial.
