@@ -100,6 +100,16 @@ struct SceneRenderer::Impl {
     GLint maxTextureBufferSize = 0;
 
     GLuint handleVao = 0, handleBuffer = 0;
+    // Guides: one buffer of every strip's points; per set its strips' ranges.
+    GLuint guideVao = 0, guideBuffer = 0;
+    struct GuideSet {
+        std::vector<GLint> firsts;
+        std::vector<GLsizei> counts;
+        Rgb color;
+        float widthPx = 1.0f;
+        bool depthTested = true;
+    };
+    std::vector<GuideSet> guideSets;
     std::vector<glm::dvec3> uploadedHandles;
 
     // The analysis overlay's support symbols (points) and water planes (two triangles each).
@@ -508,6 +518,31 @@ struct SceneRenderer::Impl {
         }
     }
 
+    void drawGuides(const Camera& camera, const DisplayOptions& options) {
+        if (guideSets.empty() || options.viewMode == ViewMode::ParameterSpace) return;
+        const bool perspective = camera.projectionMode() == ProjectionMode::Perspective;
+        glUseProgram(line.id);
+        setCameraUniforms(line, camera);
+        line.set("uViewport", glm::vec2(camera.width(), camera.height()));
+        line.set("uPerspective", perspective);
+        line.set("uDepthPull", perspective ? 0.002f : float(0.002 * camera.distance()));
+        glEnable(GL_BLEND);
+        blendKeepingOpaque();
+        glDepthMask(GL_FALSE);
+        glBindVertexArray(guideVao);
+        for (const GuideSet& set : guideSets) {
+            if (set.counts.empty()) continue;
+            if (set.depthTested) glEnable(GL_DEPTH_TEST);
+            else glDisable(GL_DEPTH_TEST);
+            line.set("uColor", set.color);
+            line.set("uHalfWidth", 0.5f * std::max(set.widthPx, 0.0f));
+            glMultiDrawArrays(GL_LINE_STRIP, set.firsts.data(), set.counts.data(), GLsizei(set.counts.size()));
+        }
+        glEnable(GL_DEPTH_TEST);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_BLEND);
+    }
+
     void drawHandles(const Camera& camera, const DisplayOptions& options) {
         if (options.handles.empty()) return;
         if (handleVao == 0) {
@@ -648,6 +683,12 @@ void SceneRenderer::release() {
         impl.handleVao = impl.handleBuffer = 0;
     }
     impl.uploadedHandles.clear();
+    if (impl.guideVao != 0) {
+        glDeleteVertexArrays(1, &impl.guideVao);
+        glDeleteBuffers(1, &impl.guideBuffer);
+        impl.guideVao = impl.guideBuffer = 0;
+    }
+    impl.guideSets.clear();
     for (GLuint* vao : {&impl.markerVao, &impl.waterVao})
         if (*vao != 0) glDeleteVertexArrays(1, vao);
     for (GLuint* buffer : {&impl.markerBuffer, &impl.waterBuffer})
@@ -701,6 +742,34 @@ void SceneRenderer::clearScene() {
     m_impl->surfaces.clear();
 }
 
+void SceneRenderer::setGuides(const std::vector<GuideLines>& guides) {
+    if (!isInitialized()) return;
+    Impl& impl = *m_impl;
+    impl.ensurePointArray(impl.guideVao, impl.guideBuffer);
+    std::vector<glm::dvec3> points;
+    impl.guideSets.clear();
+    for (const GuideLines& g : guides) {
+        Impl::GuideSet set;
+        set.color = g.color;
+        set.widthPx = g.widthPx;
+        set.depthTested = g.depthTested;
+        for (const auto& strip : g.strips) {
+            if (strip.size() < 2) continue;
+            set.firsts.push_back(GLint(points.size()));
+            set.counts.push_back(GLsizei(strip.size()));
+            points.insert(points.end(), strip.begin(), strip.end());
+        }
+        impl.guideSets.push_back(std::move(set));
+    }
+    // Not counted in stats(): guides are not scene data (a drag's upload counts stay the same).
+    std::vector<float> data;
+    data.reserve(points.size() * 3);
+    for (const glm::dvec3& p : points) data.insert(data.end(), {float(p.x), float(p.y), float(p.z)});
+    glBindBuffer(GL_ARRAY_BUFFER, impl.guideBuffer);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_DYNAMIC_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
 int SceneRenderer::surfaceCount() const { return int(m_impl->surfaces.size()); }
 
 bool SceneRenderer::updateSurface(int index, const RenderSurface& surface) {
@@ -746,6 +815,7 @@ void SceneRenderer::render(const Camera& camera, const DisplayOptions& options) 
     impl.drawSurfaces(camera, options);
     impl.drawLines(camera, options);
     impl.drawAnalysis(camera, options);
+    impl.drawGuides(camera, options);
     impl.drawHandles(camera, options);
     glBindVertexArray(0);
     glUseProgram(0);

@@ -76,6 +76,16 @@ struct DisplayOptions {
     bool background = true;  // the gradient; false: clear to transparent black
 };
 
+// Lines over the scene that belong to no surface: the work plane's grid, the model's curves, a
+// creation tool's preview. Each set is line strips of one colour and width (device pixels);
+// a set not depth-tested is drawn over everything (a preview must stay visible).
+struct GuideLines {
+    std::vector<std::vector<glm::dvec3>> strips;  // each >= 2 points to be drawn
+    Rgb color{0.3f, 0.3f, 0.35f};
+    float widthPx = 1.0f;
+    bool depthTested = true;
+};
+
 struct PickHit {
     int surface = -1;       // index into RenderScene::surfaces
     int face = -1;          // face index in that surface's ShellMesh numbering
@@ -121,6 +131,10 @@ public:
     // while DisplayOptions::showAnalysis. The pressures belong to the surfaces: setScene and
     // updateSurface drop or mismatch them, so set the overlay again after those.
     void setAnalysisOverlay(const AnalysisOverlay& overlay);
+    // The guide lines drawn in the model view (not in the parameter view, nor picked), uploaded
+    // here once (one buffer for all sets) and kept until set again; an empty list removes them.
+    // A no-op before initialize(). O(points).
+    void setGuides(const std::vector<GuideLines>& guides);
     // Whether surface `surface` has pressure colours uploaded (a test's check).
     bool hasPressure(int surface) const;
     // Replaces surface `index` (0 <= index < surfaceCount()) after an edit: each buffer whose

@@ -31,6 +31,7 @@
 #include "analysis_panel.h"
 #include "attributes_dialog.h"
 #include "boolean_dialog.h"
+#include "creation_panel.h"
 #include "export_dialog.h"
 #include "geometry/stroke.h"
 #include "io/fe_writers.h"
@@ -40,6 +41,7 @@
 #include "materials_panel.h"
 #include "messages_panel.h"
 #include "model_tree.h"
+#include "primitive_dialog.h"
 #include "properties_panel.h"
 #include "quality_panel.h"
 #include "viewport_widget.h"
@@ -103,6 +105,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(m_viewport, &ViewportWidget::glInitializationFailed, this, &MainWindow::showGlFailure,
             Qt::QueuedConnection);
     connect(m_viewport, &ViewportWidget::clicked, this, &MainWindow::onViewportClicked);
+    connect(m_viewport, &ViewportWidget::doubleClicked, this, [this](const ViewportPick& pick) {
+        if (m_creation->kind() != CreationKind::None) m_creation->doubleClick(pick);
+        else onViewportClicked(pick);
+    });
+    connect(m_viewport, &ViewportWidget::returnPressed, this, [this] { m_creation->finish(); });
+    connect(m_viewport, &ViewportWidget::escapePressed, this, [this] { m_creation->cancel(); });
+    connect(m_creation, &CreationPanel::primitiveRequested, this, &MainWindow::addPrimitive);
+    connect(m_creation, &CreationPanel::promptChanged, this, [this](const QString& prompt) {
+        if (m_creation->kind() != CreationKind::None) statusBar()->showMessage(prompt);
+    });
     connect(m_viewport, &ViewportWidget::strokeFinished, this, &MainWindow::onSketchStroke);
     connect(m_viewport, &ViewportWidget::strokeExtended, this, &MainWindow::onStrokeExtended);
     connect(m_viewport, &ViewportWidget::sketchCancelled, this, [this] {
@@ -218,6 +230,12 @@ void MainWindow::createDocks() {
     m_messagesDock->setObjectName("messagesDock");
     m_messagesDock->setWidget(m_messages);
     addDockWidget(Qt::BottomDockWidgetArea, m_messagesDock);
+
+    m_creation = new CreationPanel(m_session, m_viewport, this);
+    auto* creationDock = new QDockWidget(tr("Create"), this);
+    creationDock->setObjectName("createDock");
+    creationDock->setWidget(m_creation);
+    addDockWidget(Qt::LeftDockWidgetArea, creationDock);
 }
 
 // 85% of the screen's available area, at least 1280 x 800 where the screen has room for it;
@@ -326,6 +344,12 @@ void MainWindow::createActions() {
         {Tool::AddSupport, tr("Add support")},
         {Tool::AddPressure, tr("Add pressure")},
         {Tool::AddForce, tr("Add force")},
+        {Tool::Line, tr("Line (2 points)")},
+        {Tool::Arc, tr("Arc (centre, start, end)")},
+        {Tool::ArcThreePoints, tr("Arc through 3 points")},
+        {Tool::Polyline, tr("Polyline")},
+        {Tool::Spline, tr("Spline")},
+        {Tool::Coons, tr("Coons patch (pick 4 curves)")},
     };
     for (const auto& [tool, text] : tools) {
         QAction* a = m_toolGroup->addAction(text);
@@ -507,6 +531,25 @@ bool MainWindow::saveFile(const QString& path) {
     addRecentFile(QFileInfo(path).absoluteFilePath());
     QFile::remove(autosavePath());
     return true;
+}
+
+bool MainWindow::addPrimitive(SurfaceKind kind) {
+    const WorkPlane plane = m_creation->workPlane();
+    const Vec3 centre = m_creation->lastPoint().value_or(plane.origin());
+    const std::string prefix = kind == SurfaceKind::Plane      ? "plane"
+                               : kind == SurfaceKind::Cylinder ? "cylinder"
+                               : kind == SurfaceKind::Cone     ? "cone"
+                               : kind == SurfaceKind::Sphere   ? "sphere"
+                                                               : "torus";
+    const std::string name = m_creation->newName(prefix);
+    // Prefilled to a size the grid shows well: a few grid cells.
+    PrimitiveDialog dialog(kind, plane, centre, 4.0 * plane.spacing, name, this);
+    if (runDialog(dialog) != QDialog::Accepted) return false;
+    const SurfaceSpec surface = dialog.surface();
+    const bool added = m_session->editIfItEvaluates(tr("Add %1 %2").arg(qs(prefix), qs(name)),
+                                                    [&](EditableDocument& doc) { doc.addSurface(surface); });
+    if (added) showMessage(MessageLevel::Info, tr("Added %1 %2").arg(qs(prefix), qs(name)));
+    return added;
 }
 
 int MainWindow::runDialog(QDialog& dialog) {
@@ -715,7 +758,23 @@ void MainWindow::setTool(Tool tool) {
         if (a->data().toInt() == int(tool)) a->setChecked(true);
     m_viewport->setHandleDragEnabled(tool == Tool::Select || tool == Tool::Drag);
     refreshHandles();
+    const CreationKind creation = tool == Tool::Line             ? CreationKind::Line
+                                  : tool == Tool::Arc            ? CreationKind::ArcCentre
+                                  : tool == Tool::ArcThreePoints ? CreationKind::ArcThreePoints
+                                  : tool == Tool::Polyline       ? CreationKind::Polyline
+                                  : tool == Tool::Spline         ? CreationKind::Spline
+                                  : tool == Tool::Coons          ? CreationKind::Coons
+                                                                 : CreationKind::None;
+    m_creation->start(creation);
     switch (tool) {
+        case Tool::Line:
+        case Tool::Arc:
+        case Tool::ArcThreePoints:
+        case Tool::Polyline:
+        case Tool::Spline:
+        case Tool::Coons:
+            statusBar()->showMessage(m_creation->prompt());
+            break;
         case Tool::Intersect:
             statusBar()->showMessage(tr("Intersect: pick the first surface"));
             break;
@@ -933,6 +992,14 @@ void MainWindow::onViewportClicked(const ViewportPick& pick) {
         ev && pick.surface >= 0 && std::size_t(pick.surface) < ev->surfaces.size()
             ? &ev->surfaces[std::size_t(pick.surface)]
             : nullptr;
+    if (m_creation->kind() != CreationKind::None) {
+        if (pick.parameterSpace) {
+            showMessage(MessageLevel::Warning, tr("Pick in the 3D view for this tool"));
+            return;
+        }
+        m_creation->click(pick);
+        return;
+    }
     if (m_tool == Tool::Select || m_tool == Tool::Drag) {
         if (pick.handle >= 0 && pick.handle < int(m_viewport->handles().size())) {
             const Handle& h = m_viewport->handles()[std::size_t(pick.handle)];

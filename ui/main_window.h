@@ -31,6 +31,7 @@ class QualityPanel;
 class MessagesPanel;
 class MaterialsPanel;
 class AnalysisPanel;
+class CreationPanel;
 struct ViewportPick;
 struct SketchStroke;
 
@@ -38,8 +39,10 @@ struct SketchStroke;
 // curve nearest the click, a pressure on the region clicked, a force at the point clicked.
 // Boolean: pick A, then B; the dialog shows the four results to choose from. (Last in the enum
 // so the tools' object names, "tool<n>", stay as they were; it sits next to Intersect.)
+// The creation tools (Line ... Coons) come last for the same reason; the Create panel holds
+// their state (CreationPanel).
 enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce, Boolean,
-                  KeepRegion };
+                  KeepRegion, Line, Arc, ArcThreePoints, Polyline, Spline, Coons };
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -56,6 +59,7 @@ public:
     MessagesPanel* messagesPanel() const { return m_messages; }
     MaterialsPanel* materialsPanel() const { return m_materials; }
     AnalysisPanel* analysisPanel() const { return m_analysis; }
+    CreationPanel* creationPanel() const { return m_creation; }
     QAction* quitAction() const { return m_quitAction; }
     // Permanent status bar text: the GL version once initialized, or the failure.
     QString glStatusText() const;
@@ -76,6 +80,11 @@ public:
     // evaluation shown): the chosen candidate becomes one undoable `boolean` operation, kept
     // only if the model evaluates with it. Returns whether it was added.
     bool runBooleanDialog(const std::string& a, const std::string& b);
+    // The primitive dialog (plane, cylinder, cone, sphere, torus) prefilled from the work plane
+    // and the last point clicked or typed, run by runDialog(); the surface becomes one undoable
+    // step, kept only if the model evaluates with it (else the message, nothing changed).
+    // Returns whether it was added.
+    bool addPrimitive(SurfaceKind kind);
 
     void setTool(Tool tool);
     Tool tool() const { return m_tool; }
@@ -154,6 +163,7 @@ private:
     MessagesPanel* m_messages = nullptr;
     MaterialsPanel* m_materials = nullptr;
     AnalysisPanel* m_analysis = nullptr;
+    CreationPanel* m_creation = nullptr;
     QDockWidget* m_messagesDock = nullptr;
     QWidget* m_recoveryBar = nullptr;
     QLabel* m_recoveryText = nullptr;

@@ -398,6 +398,10 @@ void ViewportWidget::paintGL() {
     m_uvCamera.setViewport(m_camera.width(), m_camera.height());
     if (m_needsFit && !m_scene.empty()) fitAll();
     uploadScene();
+    if (m_guidesDirty) {
+        m_renderer.setGuides(m_guides);
+        m_guidesDirty = false;
+    }
     if (showsParameterSpace()) {
         // Handles are 3D points: in the (u,v) view they would land anywhere.
         DisplayOptions flat = m_options;
@@ -410,6 +414,17 @@ void ViewportWidget::paintGL() {
     ++m_frames;
     m_lastPaintMs = double(timer.nsecsElapsed()) * 1e-6;
     m_lastPaintEndNs = m_lastPaintStartNs + timer.nsecsElapsed();
+}
+
+void ViewportWidget::setGuides(std::vector<GuideLines> guides) {
+    auto same = [](const GuideLines& a, const GuideLines& b) {
+        return a.strips == b.strips && a.color.r == b.color.r && a.color.g == b.color.g && a.color.b == b.color.b &&
+               a.widthPx == b.widthPx && a.depthTested == b.depthTested;
+    };
+    if (guides.size() == m_guides.size() && std::equal(guides.begin(), guides.end(), m_guides.begin(), same)) return;
+    m_guides = std::move(guides);
+    m_guidesDirty = true;
+    update();
 }
 
 void ViewportWidget::setSketchEnabled(bool enabled) {
@@ -461,6 +476,7 @@ void ViewportWidget::releaseGl() {
     doneCurrent();
     m_glReady = false;
     m_sceneDirty = true;
+    m_guidesDirty = true;  // the new context has none
 }
 
 namespace {
@@ -825,6 +841,16 @@ void ViewportWidget::wheelEvent(QWheelEvent* event) {
     event->accept();
 }
 
+void ViewportWidget::mouseDoubleClickEvent(QMouseEvent* event) {
+    if (event->button() != Qt::LeftButton || m_sketchEnabled) {
+        QOpenGLWidget::mouseDoubleClickEvent(event);  // a press, as before
+        return;
+    }
+    // The release that follows is no click: the double-click replaces the second one.
+    m_gesture = Gesture::None;
+    emit doubleClicked(pickAt(event->position().toPoint()));
+}
+
 void ViewportWidget::keyPressEvent(QKeyEvent* event) {
     const int key = event->key();
     if (key == Qt::Key_X || key == Qt::Key_Y || key == Qt::Key_Z) {
@@ -846,6 +872,14 @@ void ViewportWidget::keyPressEvent(QKeyEvent* event) {
     }
     if (key == Qt::Key_F) {
         fitAll();
+        return;
+    }
+    if (key == Qt::Key_Escape) {
+        emit escapePressed();
+        return;
+    }
+    if (key == Qt::Key_Return || key == Qt::Key_Enter) {
+        emit returnPressed();
         return;
     }
     QOpenGLWidget::keyPressEvent(event);

@@ -110,6 +110,10 @@ public:
     void setSketchGuide(std::vector<Vec3> points, bool closed);
     const std::vector<Vec3>& sketchGuide() const { return m_sketchGuide; }
     int hoveredSurface() const { return m_options.hoveredSurface; }
+    // Lines of no surface drawn over the model (the work plane's grid, free curves, a creation
+    // tool's preview); uploaded on the next frame, and only when they changed.
+    void setGuides(std::vector<GuideLines> guides);
+    const std::vector<GuideLines>& guides() const { return m_guides; }
 
     // What is under a widget position (logical pixels); makes the context current.
     ViewportPick pickAt(const QPoint& position);
@@ -133,6 +137,11 @@ signals:
     void strokeExtended(const glm::dvec2& pixel, bool first);
     // Escape in sketch mode: the stroke being drawn is dropped; listeners drop the sketch.
     void sketchCancelled();
+    // The creation tools' keys and double-click: Escape (when no sketch or drag took it),
+    // Return/Enter, and a double-click of the left button (instead of its second click).
+    void escapePressed();
+    void returnPressed();
+    void doubleClicked(const ViewportPick& pick);
 
 protected:
     void initializeGL() override;
@@ -141,6 +150,7 @@ protected:
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
     void keyReleaseEvent(QKeyEvent* event) override;
@@ -204,6 +214,8 @@ private:
     bool m_sketchEnabled = false;
     std::vector<glm::dvec2> m_strokePixels;  // the stroke being drawn
     std::vector<Vec3> m_sketchGuide;
+    std::vector<GuideLines> m_guides;
+    bool m_guidesDirty = false;
     bool m_sketchGuideClosed = false;  // 0, Qt::Key_X, Qt::Key_Y or Qt::Key_Z
 
     // Overlay images, rebuilt only when their content changes (see drawOverlay).

@@ -183,3 +183,22 @@ TEST(WorkPlane, TypedPointsParseWithCommasOrBlanks) {
     EXPECT_FALSE(parsePoint("1, x, 3"));
     EXPECT_FALSE(parsePoint("1, 2, inf"));
 }
+
+TEST(WorkPlane, AnArcThroughThreePointsPassesThroughThemAndBuildsAsTheCliBuildsIt) {
+    // A half-circle plus: from (1,0,0) through (0,1,0) to (0,-1,0) about the origin (270 deg).
+    const CurveSpec arc = arcThroughThreePoints({1, 0, 0}, {0, 1, 0}, {0, -1, 0}, 1e-9);
+    EXPECT_LT(arc.center.norm(), 1e-12);
+    EXPECT_NEAR(*arc.sweepDeg, 270.0, 1e-9);
+    Model m;
+    CurveSpec named = arc;
+    named.name = "a";
+    named.segments = 12;
+    m.curves.push_back(checkedCurve(named, "m.json"));
+    const Evaluation ev = evaluateModel(parseModel(writeModelJson(m), "m.json"));
+    const Curve& c = *ev.curves.at(0).second;
+    EXPECT_LT((c.point(0.0) - Vec3(1, 0, 0)).norm(), 1e-9);
+    EXPECT_LT((c.point(1.0) - Vec3(0, -1, 0)).norm(), 1e-9);
+    EXPECT_LT((c.point(1.0 / 3.0) - Vec3(0, 1, 0)).norm(), 1e-9);  // a third of 270 deg: 90 deg
+    EXPECT_THROW(arcThroughThreePoints({0, 0, 0}, {1, 1, 1}, {2, 2, 2}, 1e-9), GeometryError);
+    EXPECT_THROW(arcThroughThreePoints({0, 0, 0}, {0, 0, 0}, {2, 2, 2}, 1e-9), GeometryError);
+}
