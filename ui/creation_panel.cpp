@@ -203,7 +203,14 @@ void CreationPanel::click(const ViewportPick& pick) {
 }
 
 void CreationPanel::doubleClick(const ViewportPick& pick) {
-    click(pick);
+    // The double-click's first click has added its point already (on most platforms a press
+    // and a release come before the double-click event): not again.
+    bool repeated = false;
+    if (!m_points.empty()) {
+        const ScreenPoint last = m_viewport->camera().project(g(m_points.back()));
+        repeated = last.inFront && glm::length(last.pixel - pick.pixel) <= kSnapPixels * m_viewport->devicePixelRatioF();
+    }
+    if (!repeated || m_kind == CreationKind::Coons) click(pick);
     if (m_kind == CreationKind::Polyline || m_kind == CreationKind::Spline) finish();
 }
 
@@ -277,10 +284,18 @@ bool CreationPanel::addPoint(const Vec3& p) {
         c.kind = CurveKind::Arc;
         c.center = m_points[0];
         c.start = m_points[1];
-        c.end = m_points[2];
         c.normal = workPlane().normal();
-        // The start again: the full circle about the work plane's normal.
-        if ((c.end - c.start).norm() <= modelTolerance(m_session->document().model())) c.sweepDeg = 360.0;
+        // The end point gives the direction only: a snapped or typed point is rarely on the
+        // circle, so the end is put on it (in the arc's plane).
+        const Vec3 towards = m_points[2] - c.center - (m_points[2] - c.center).dot(*c.normal) * *c.normal;
+        c.end = towards.norm() > 0.0 ? Vec3(c.center + (c.start - c.center).norm() * towards.normalized()) : m_points[2];
+        // The sweep written out, counter-clockwise about the normal: makeArc needs it for a
+        // half circle and a full one (the start again), and it says in the file what was meant.
+        const Vec3 ra = c.start - c.center, rb = c.end - c.center;
+        double sweep = std::atan2(ra.cross(rb).dot(*c.normal), ra.dot(rb)) * 180.0 / M_PI;
+        if (!(sweep > 0.0)) sweep += 360.0;
+        if ((c.end - c.start).norm() <= modelTolerance(m_session->document().model())) sweep = 360.0;
+        c.sweepDeg = sweep;
         ok = makeCurve(c, tr("arc"));
     } else if (m_kind == CreationKind::ArcThreePoints && n == 3) {
         CurveSpec c;

@@ -15,6 +15,13 @@ target_compile_definitions(test_main_window PRIVATE
 # The test runs the shellforge executable for --screenshot.
 add_dependencies(test_main_window shellforge)
 
+# The creation tools (issue 12): their own program, so that it builds and runs alone.
+add_executable(test_creation_tools test_creation_tools.cpp)
+target_link_libraries(test_creation_tools PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
+target_compile_definitions(test_creation_tools PRIVATE SHELLFORGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_creation_tools shellforge-cli)
+add_test(NAME ui.creation_tools COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_creation_tools>)
+
 add_test(NAME ui.main_window COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_main_window>)
 
 add_test(NAME ui.gui_starts_and_quits
@@ -41,8 +48,8 @@ set_tests_properties(ui.gui_version ui.gui_help ui.gui_unknown_option
 # In sanitizer builds LeakSanitizer reports allocations that libdbus and unloaded Qt plugins
 # never free, which no ShellForge code can fix; ASan's memory-error checks stay on.
 # XDG_CONFIG_HOME: settings, recent files and the autosave file stay inside the build tree.
-set_tests_properties(ui.main_window ui.gui_starts_and_quits
+set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits
   PROPERTIES LABELS ui TIMEOUT 180
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 # xvfb-run -a picks a free display number racily: never start two at once under ctest -j.
-set_tests_properties(ui.main_window ui.gui_starts_and_quits PROPERTIES RESOURCE_LOCK xvfb)
+set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits PROPERTIES RESOURCE_LOCK xvfb)
