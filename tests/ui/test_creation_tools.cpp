@@ -232,6 +232,12 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     }
     // And the file is the model: read back, it equals the document's.
     QCOMPARE(readModelFile(path.toStdString()).curves, session->document().model().curves);
+    // With SHELLFORGE_CREATION_PNG set: the window with the line tool's grid, as a picture
+    // (README's screenshot).
+    if (qEnvironmentVariableIsSet("SHELLFORGE_CREATION_PNG")) {
+        m_window->setTool(Tool::Line);
+        QVERIFY(m_window->renderScreenshot(StandardView::Iso).save(qEnvironmentVariable("SHELLFORGE_CREATION_PNG")));
+    }
 }
 
 void TestCreationTools::refusedCreationsShowTheClisMessageAndChangeNothing() {
