@@ -74,11 +74,17 @@ CreationPanel::CreationPanel(DocumentSession* session, ViewportWidget* viewport,
     m_grading->setDecimals(3);
     m_grading->setValue(1.0);
     m_grading->setToolTip(tr("Last segment length / first segment length"));
+    m_degree = new QSpinBox(curveBox);
+    m_degree->setObjectName("creationDegree");
+    m_degree->setRange(1, 9);
+    m_degree->setValue(3);
+    m_degree->setToolTip(tr("Degree of a NURBS curve (clamped uniform knots)"));
     m_pointEdit = new QLineEdit(curveBox);
     m_pointEdit->setObjectName("creationPoint");
     m_pointEdit->setPlaceholderText(tr("x, y, z  (Enter adds; empty Enter finishes)"));
     curveForm->addRow(tr("Segments"), m_segments);
     curveForm->addRow(tr("Grading"), m_grading);
+    curveForm->addRow(tr("NURBS degree"), m_degree);
     curveForm->addRow(tr("Point"), m_pointEdit);
     auto* buttons = new QHBoxLayout;
     auto* finishButton = new QPushButton(tr("Finish"), curveBox);
@@ -166,6 +172,11 @@ QString CreationPanel::prompt() const {
             return tr("%1: %2 point(s); click or type more, Enter or double-click finishes, Escape cancels")
                 .arg(m_kind == CreationKind::Polyline ? tr("Polyline") : tr("Spline"))
                 .arg(n);
+        case CreationKind::Bezier:
+        case CreationKind::Nurbs:
+            return tr("%1: %2 control point(s); click or type more, Enter or double-click finishes, Escape cancels")
+                .arg(m_kind == CreationKind::Bezier ? tr("Bezier") : tr("NURBS"))
+                .arg(n);
         case CreationKind::Coons:
             return tr("Coons patch: pick curve %1 of 4 (any order and direction), or type its name").arg(m_curves.size() + 1);
     }
@@ -211,7 +222,7 @@ void CreationPanel::doubleClick(const ViewportPick& pick) {
         repeated = last.inFront && glm::length(last.pixel - pick.pixel) <= kSnapPixels * m_viewport->devicePixelRatioF();
     }
     if (!repeated || m_kind == CreationKind::Coons) click(pick);
-    if (m_kind == CreationKind::Polyline || m_kind == CreationKind::Spline) finish();
+    if (gathersPoints()) finish();
 }
 
 std::optional<Vec3> CreationPanel::pointAt(const ViewportPick& pick) const {
@@ -322,24 +333,56 @@ bool CreationPanel::addPoint(const Vec3& p) {
     return ok;
 }
 
+bool CreationPanel::gathersPoints() const {
+    return m_kind == CreationKind::Polyline || m_kind == CreationKind::Spline || m_kind == CreationKind::Bezier ||
+           m_kind == CreationKind::Nurbs;
+}
+
+CurveSpec CreationPanel::pendingCurve() const {
+    CurveSpec c;
+    switch (m_kind) {
+        case CreationKind::Polyline: c.kind = CurveKind::Polyline; break;
+        case CreationKind::Spline: c.kind = CurveKind::Spline; break;
+        case CreationKind::Bezier: c.kind = CurveKind::Bezier; break;
+        case CreationKind::Nurbs: c.kind = CurveKind::Nurbs; break;
+        default: return c;
+    }
+    if (c.kind == CurveKind::Polyline || c.kind == CurveKind::Spline) {
+        c.points = m_points;
+    } else {
+        c.control = m_points;
+    }
+    if (c.kind == CurveKind::Nurbs) {
+        // The degree the points allow, up to the panel's: a NURBS curve of degree p needs p + 1.
+        c.degree = std::min(m_degree->value(), int(m_points.size()) - 1);
+        if (c.degree >= 1) c.knots = clampedUniformKnots(int(m_points.size()), c.degree);
+    }
+    return c;
+}
+
 bool CreationPanel::finish() {
-    if (m_kind != CreationKind::Polyline && m_kind != CreationKind::Spline) return false;
+    if (!gathersPoints()) return false;
     if (m_points.size() < 2) {
-        m_session->report(MessageLevel::Warning, tr("A %1 needs at least 2 points").arg(m_kind == CreationKind::Polyline ? tr("polyline") : tr("spline")));
+        m_session->report(MessageLevel::Warning, tr("A curve needs at least 2 points"));
         return false;
     }
-    CurveSpec c;
-    c.kind = m_kind == CreationKind::Polyline ? CurveKind::Polyline : CurveKind::Spline;
-    c.points = m_points;
-    const bool ok = makeCurve(c, m_kind == CreationKind::Polyline ? tr("polyline") : tr("spline"));
+    if (m_kind == CreationKind::Nurbs && int(m_points.size()) <= m_degree->value())
+        m_session->report(MessageLevel::Warning, tr("NURBS: %1 control points allow degree %2 at most; made with that degree")
+                                                     .arg(m_points.size()).arg(m_points.size() - 1));
+    static const char* const names[] = {"", "", "", "", "polyline", "spline", "Bezier curve", "NURBS curve", ""};
+    const bool ok = makeCurve(pendingCurve(), tr(names[int(m_kind)]));
     updatePrompt();
     refreshGuides();
     return ok;
 }
 
 bool CreationPanel::makeCurve(CurveSpec spec, const QString& what) {
-    const std::string prefix = spec.kind == CurveKind::Line ? "line" : spec.kind == CurveKind::Arc ? "arc"
-                               : spec.kind == CurveKind::Polyline ? "polyline" : "spline";
+    const std::string prefix = spec.kind == CurveKind::Line       ? "line"
+                               : spec.kind == CurveKind::Arc      ? "arc"
+                               : spec.kind == CurveKind::Polyline ? "polyline"
+                               : spec.kind == CurveKind::Spline   ? "spline"
+                               : spec.kind == CurveKind::Bezier   ? "bezier"
+                                                                  : "nurbs";
     spec.name = newName(prefix);
     spec.segments = m_segments->value();
     if (std::abs(m_grading->value() - 1.0) > 0.0) spec.grading = m_grading->value();
@@ -467,6 +510,31 @@ void CreationPanel::refreshGuides() {
         std::vector<glm::dvec3> strip;
         for (const Vec3& p : m_points) strip.push_back(g(p));
         if (strip.size() == 1) strip.push_back(strip.front());  // a dot until the next point
+        if (gathersPoints() && m_kind != CreationKind::Polyline && m_points.size() >= 2) {
+            // The curve itself as it would be built; the control polygon stays for Bezier and
+            // NURBS (thinner), and nothing replaces the points where it does not build yet.
+            try {
+                Model sub;
+                sub.tolerance = modelTolerance(m_session->document().model());
+                CurveSpec c = pendingCurve();
+                c.name = "preview";
+                c.segments = 1;
+                sub.curves.push_back(c);
+                const Evaluation built = evaluateModel(sub);
+                std::vector<glm::dvec3> curve;
+                for (int i = 0; i <= kCurveSamples; ++i) curve.push_back(g(built.curves[0].second->point(double(i) / kCurveSamples)));
+                if (m_kind != CreationKind::Spline) {
+                    GuideLines polygon;
+                    polygon.color = kPreviewColor;
+                    polygon.widthPx = 1.0f;
+                    polygon.depthTested = false;
+                    polygon.strips.push_back(strip);
+                    guides.push_back(std::move(polygon));
+                }
+                strip = std::move(curve);
+            } catch (const Error&) {
+            }
+        }
         preview.strips.push_back(std::move(strip));
         // A cross at each point, a few pixels wide.
         const double size = 4.0 * m_viewport->camera().worldPerPixelAt(g(m_points.back()));

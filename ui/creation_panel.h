@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "model/curve_construction.h"
 #include "model/work_plane.h"
 #include "scene_renderer.h"
 
@@ -31,7 +32,7 @@ class DocumentSession;
 class ViewportWidget;
 struct ViewportPick;
 
-enum class CreationKind { None, Line, ArcCentre, ArcThreePoints, Polyline, Spline, Coons };
+enum class CreationKind { None, Line, ArcCentre, ArcThreePoints, Polyline, Spline, Bezier, Nurbs, Coons };
 
 class CreationPanel : public QWidget {
     Q_OBJECT
@@ -59,7 +60,8 @@ public:
     bool addPoint(const Vec3& p);
     // The Coons tool: adds a picked curve; the patch is made at the fourth.
     bool addCurve(const std::string& name);
-    // Polyline, spline: makes the curve from the points so far (Enter, Finish).
+    // Polyline, spline, Bezier, NURBS (clamped uniform knots, the degree from the panel): makes
+    // the curve from the points so far (Enter, Finish).
     bool finish();
     // Escape: the points or curves gathered are dropped; the tool stays.
     void cancel();
@@ -87,6 +89,9 @@ signals:
 
 private:
     bool makeCurve(CurveSpec spec, const QString& what);
+    // The curve the points so far would make (polyline, spline, Bezier, NURBS), unnamed.
+    CurveSpec pendingCurve() const;
+    bool gathersPoints() const;  // a tool finished by Enter
     void onPointTyped();
     void updatePrompt();
     // The model's curves sampled for drawing and picking, by name (rebuilt per evaluation).
@@ -105,6 +110,7 @@ private:
     QDoubleSpinBox* m_offset = nullptr;
     QDoubleSpinBox* m_spacing = nullptr;
     QSpinBox* m_segments = nullptr;
+    QSpinBox* m_degree = nullptr;  // NURBS
     QDoubleSpinBox* m_grading = nullptr;
     QLineEdit* m_pointEdit = nullptr;
     QLabel* m_prompt = nullptr;

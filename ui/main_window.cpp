@@ -349,6 +349,8 @@ void MainWindow::createActions() {
         {Tool::ArcThreePoints, tr("Arc through 3 points")},
         {Tool::Polyline, tr("Polyline")},
         {Tool::Spline, tr("Spline")},
+        {Tool::Bezier, tr("Bezier (control points)")},
+        {Tool::Nurbs, tr("NURBS (control points)")},
         {Tool::Coons, tr("Coons patch (pick 4 curves)")},
     };
     for (const auto& [tool, text] : tools) {
@@ -763,6 +765,8 @@ void MainWindow::setTool(Tool tool) {
                                   : tool == Tool::ArcThreePoints ? CreationKind::ArcThreePoints
                                   : tool == Tool::Polyline       ? CreationKind::Polyline
                                   : tool == Tool::Spline         ? CreationKind::Spline
+                                  : tool == Tool::Bezier         ? CreationKind::Bezier
+                                  : tool == Tool::Nurbs          ? CreationKind::Nurbs
                                   : tool == Tool::Coons          ? CreationKind::Coons
                                                                  : CreationKind::None;
     m_creation->start(creation);
@@ -772,6 +776,8 @@ void MainWindow::setTool(Tool tool) {
         case Tool::ArcThreePoints:
         case Tool::Polyline:
         case Tool::Spline:
+        case Tool::Bezier:
+        case Tool::Nurbs:
         case Tool::Coons:
             statusBar()->showMessage(m_creation->prompt());
             break;

@@ -42,7 +42,7 @@ struct SketchStroke;
 // The creation tools (Line ... Coons) come last for the same reason; the Create panel holds
 // their state (CreationPanel).
 enum class Tool { Select, Drag, Intersect, RemoveRegion, SetAttributes, Sketch, AddSupport, AddPressure, AddForce, Boolean,
-                  KeepRegion, Line, Arc, ArcThreePoints, Polyline, Spline, Coons };
+                  KeepRegion, Line, Arc, ArcThreePoints, Polyline, Spline, Coons, Bezier, Nurbs };
 
 class MainWindow : public QMainWindow {
     Q_OBJECT

@@ -46,14 +46,3 @@ std::vector<Vec3> curveSnapPoints(const Model& model);
 std::optional<Vec3> parsePoint(const std::string& text);
 
 }  // namespace shellforge
-
-namespace shellforge {
-
-// The arc from a through m to b (the creation tools' three-point arc) as a model curve: its
-// centre the circumcentre, its normal (m - a) x (b - m) so that it turns counter-clockwise from
-// a through m, its sweep given explicitly (it may exceed 180 deg). `name`, segments and grading
-// are left to the caller. Throws GeometryError naming the points when two of them are closer
-// than `tolerance` or the three lie on one line (within tolerance). O(1).
-CurveSpec arcThroughThreePoints(const Vec3& a, const Vec3& m, const Vec3& b, double tolerance);
-
-}  // namespace shellforge

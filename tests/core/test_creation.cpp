@@ -8,6 +8,7 @@
 #include "model/coons_loop.h"
 #include "model/document.h"
 #include "model/editable_document.h"
+#include "model/curve_construction.h"
 #include "model/work_plane.h"
 
 using namespace shellforge;
@@ -201,4 +202,23 @@ TEST(WorkPlane, AnArcThroughThreePointsPassesThroughThemAndBuildsAsTheCliBuildsI
     EXPECT_LT((c.point(1.0 / 3.0) - Vec3(0, 1, 0)).norm(), 1e-9);  // a third of 270 deg: 90 deg
     EXPECT_THROW(arcThroughThreePoints({0, 0, 0}, {1, 1, 1}, {2, 2, 2}, 1e-9), GeometryError);
     EXPECT_THROW(arcThroughThreePoints({0, 0, 0}, {0, 0, 0}, {2, 2, 2}, 1e-9), GeometryError);
+}
+
+TEST(CurveConstruction, ClampedUniformKnotsGiveANurbsCurveThroughItsEndControlPoints) {
+    EXPECT_EQ(clampedUniformKnots(4, 3), (std::vector<double>{0, 0, 0, 0, 1, 1, 1, 1}));
+    EXPECT_EQ(clampedUniformKnots(5, 2), (std::vector<double>{0, 0, 0, 1.0 / 3.0, 2.0 / 3.0, 1, 1, 1}));
+    EXPECT_THROW(clampedUniformKnots(3, 3), GeometryError);
+    EXPECT_THROW(clampedUniformKnots(3, 0), GeometryError);
+    CurveSpec c;
+    c.name = "n";
+    c.kind = CurveKind::Nurbs;
+    c.degree = 3;
+    c.control = {{0, 0, 0}, {1, 2, 0}, {2, -1, 0}, {3, 1, 0}, {4, 0, 1}, {5, 0, 0}};
+    c.knots = clampedUniformKnots(int(c.control.size()), c.degree);
+    c.segments = 10;
+    Model m;
+    m.curves.push_back(checkedCurve(c, "m.json"));
+    const Evaluation ev = evaluateModel(parseModel(writeModelJson(m), "m.json"));
+    EXPECT_LT((ev.curves[0].second->point(0.0) - c.control.front()).norm(), 1e-12);
+    EXPECT_LT((ev.curves[0].second->point(1.0) - c.control.back()).norm(), 1e-12);
 }

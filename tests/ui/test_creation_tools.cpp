@@ -36,7 +36,7 @@ private slots:
     void cleanup();
     void modelBuiltFromNewWithTheToolsReplaysHeadless();
     void refusedCreationsShowTheClisMessageAndChangeNothing();
-    void escapeCancelsAndArcsAreMadeFromTheirPoints();
+    void escapeCancelsAndArcsBeziersAndNurbsAreMadeFromTheirPoints();
 
 private:
     void showAndStartNew();
@@ -309,7 +309,7 @@ void TestCreationTools::refusedCreationsShowTheClisMessageAndChangeNothing() {
     QCOMPARE(undoCount(), 5);
 }
 
-void TestCreationTools::escapeCancelsAndArcsAreMadeFromTheirPoints() {
+void TestCreationTools::escapeCancelsAndArcsBeziersAndNurbsAreMadeFromTheirPoints() {
     showAndStartNew();
     DocumentSession* session = m_window->session();
     m_window->setTool(Tool::Polyline);
@@ -344,9 +344,30 @@ void TestCreationTools::escapeCancelsAndArcsAreMadeFromTheirPoints() {
     QVERIFY2(lastMessage().contains("lie on one line"), qPrintable(lastMessage()));
     QCOMPARE(session->document().model().curves.size(), std::size_t(2));
     QCOMPARE(undoCount(), 2);
-    // Undo takes the last arc away as one step.
+    // Bezier and NURBS by control points (the NURBS of degree 3, clamped uniform knots): the
+    // curves start and end at their end control points.
+    m_window->setTool(Tool::Bezier);
+    for (const char* p : {"0,0,1", "1,2,1", "3,2,1", "4,0,1"}) typePoint(p);
+    QVERIFY(!m_window->viewport()->guides().empty());
+    typePoint("");
+    m_window->setTool(Tool::Nurbs);
+    m_window->creationPanel()->findChild<QSpinBox*>("creationDegree")->setValue(3);
+    for (const char* p : {"0,0,2", "1,1,2", "2,-1,2", "3,1,2", "4,0,2"}) typePoint(p);
+    m_window->creationPanel()->finish();
+    const Model& model = session->document().model();
+    QCOMPARE(model.curves.size(), std::size_t(4));
+    QCOMPARE(model.curves[2].kind, CurveKind::Bezier);
+    QCOMPARE(model.curves[2].control.size(), std::size_t(4));
+    QCOMPARE(model.curves[3].kind, CurveKind::Nurbs);
+    QCOMPARE(model.curves[3].degree, 3);
+    QCOMPARE(model.curves[3].knots.size(), std::size_t(5 + 3 + 1));
+    const Evaluation* ev = session->document().evaluation();
+    QVERIFY(ev && ev->curves.size() == 4);
+    QVERIFY(ev->curves[3].second->point(1.0).isApprox(Vec3(4, 0, 2)));
+    QCOMPARE(undoCount(), 4);
+    // Undo takes the last curve away as one step.
     session->undoStack()->undo();
-    QCOMPARE(session->document().model().curves.size(), std::size_t(1));
+    QCOMPARE(session->document().model().curves.size(), std::size_t(3));
 }
 
 QTEST_MAIN(TestCreationTools)
