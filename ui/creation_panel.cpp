@@ -101,16 +101,18 @@ CreationPanel::CreationPanel(DocumentSession* session, ViewportWidget* viewport,
 
     auto* surfaceBox = new QGroupBox(tr("Surfaces"), this);
     auto* surfaceGrid = new QGridLayout(surfaceBox);
-    const std::pair<SurfaceKind, QString> primitives[] = {{SurfaceKind::Plane, tr("Plane...")},
-                                                          {SurfaceKind::Cylinder, tr("Cylinder...")},
-                                                          {SurfaceKind::Cone, tr("Cone...")},
-                                                          {SurfaceKind::Sphere, tr("Sphere...")},
-                                                          {SurfaceKind::Torus, tr("Torus...")}};
+    const std::pair<SurfaceKind, QString> primitives[] = {
+        {SurfaceKind::Plane, tr("Plane...")},
+        {SurfaceKind::Cylinder, tr("Cylinder...")},
+        {SurfaceKind::Cone, tr("Cone...")},
+        {SurfaceKind::Sphere, tr("Sphere...")},
+        {SurfaceKind::Torus, tr("Torus...")}};
     int cell = 0;
     for (const auto& [kind, text] : primitives) {
         auto* b = new QPushButton(text, surfaceBox);
         b->setObjectName(QString("createPrimitive%1").arg(int(kind)));
-        connect(b, &QPushButton::clicked, this, [this, kind = kind] { emit primitiveRequested(kind); });
+        connect(b, &QPushButton::clicked, this,
+                [this, kind = kind] { emit primitiveRequested(kind); });
         surfaceGrid->addWidget(b, cell / 2, cell % 2);
         ++cell;
     }
@@ -161,24 +163,36 @@ void CreationPanel::start(CreationKind kind) {
 QString CreationPanel::prompt() const {
     const int n = int(m_points.size());
     switch (m_kind) {
-        case CreationKind::None: return tr("Pick a creation tool (Line, Arc, Polyline, Spline, Coons patch) or a surface");
-        case CreationKind::Line: return n == 0 ? tr("Line: click or type the first point") : tr("Line: the second point");
+        case CreationKind::None:
+            return tr(
+                "Pick a creation tool (Line, Arc, Polyline, Spline, Coons patch) or a surface");
+        case CreationKind::Line:
+            return n == 0 ? tr("Line: click or type the first point")
+                          : tr("Line: the second point");
         case CreationKind::ArcCentre:
-            return n == 0 ? tr("Arc: the centre") : n == 1 ? tr("Arc: the start point") : tr("Arc: the end point (counter-clockwise about the work plane's normal; the start again: a full circle)");
+            return n == 0   ? tr("Arc: the centre")
+                   : n == 1 ? tr("Arc: the start point")
+                            : tr("Arc: the end point (counter-clockwise about the work plane's "
+                                 "normal; the start again: a full circle)");
         case CreationKind::ArcThreePoints:
-            return n == 0 ? tr("Arc through three points: the start") : n == 1 ? tr("Arc: a point on the arc") : tr("Arc: the end");
+            return n == 0   ? tr("Arc through three points: the start")
+                   : n == 1 ? tr("Arc: a point on the arc")
+                            : tr("Arc: the end");
         case CreationKind::Polyline:
         case CreationKind::Spline:
-            return tr("%1: %2 point(s); click or type more, Enter or double-click finishes, Escape cancels")
+            return tr("%1: %2 point(s); click or type more, Enter or double-click finishes, Escape "
+                      "cancels")
                 .arg(m_kind == CreationKind::Polyline ? tr("Polyline") : tr("Spline"))
                 .arg(n);
         case CreationKind::Bezier:
         case CreationKind::Nurbs:
-            return tr("%1: %2 control point(s); click or type more, Enter or double-click finishes, Escape cancels")
+            return tr("%1: %2 control point(s); click or type more, Enter or double-click "
+                      "finishes, Escape cancels")
                 .arg(m_kind == CreationKind::Bezier ? tr("Bezier") : tr("NURBS"))
                 .arg(n);
         case CreationKind::Coons:
-            return tr("Coons patch: pick curve %1 of 4 (any order and direction), or type its name").arg(m_curves.size() + 1);
+            return tr("Coons patch: pick curve %1 of 4 (any order and direction), or type its name")
+                .arg(m_curves.size() + 1);
     }
     return {};
 }
@@ -202,14 +216,16 @@ void CreationPanel::click(const ViewportPick& pick) {
         if (auto curve = curveAt(pick.pixel)) {
             addCurve(*curve);
         } else {
-            m_session->report(MessageLevel::Warning, tr("Coons patch: no curve there; click on a curve"));
+            m_session->report(MessageLevel::Warning,
+                              tr("Coons patch: no curve there; click on a curve"));
         }
         return;
     }
     if (const auto p = pointAt(pick)) {
         addPoint(*p);
     } else {
-        m_session->report(MessageLevel::Warning, tr("The click misses the work plane (it is seen edge-on): turn the view or type the point"));
+        m_session->report(MessageLevel::Warning, tr("The click misses the work plane (it is seen "
+                                                    "edge-on): turn the view or type the point"));
     }
 }
 
@@ -219,7 +235,8 @@ void CreationPanel::doubleClick(const ViewportPick& pick) {
     bool repeated = false;
     if (!m_points.empty()) {
         const ScreenPoint last = m_viewport->camera().project(g(m_points.back()));
-        repeated = last.inFront && glm::length(last.pixel - pick.pixel) <= kSnapPixels * m_viewport->devicePixelRatioF();
+        repeated = last.inFront && glm::length(last.pixel - pick.pixel) <=
+                                       kSnapPixels * m_viewport->devicePixelRatioF();
     }
     if (!repeated || m_kind == CreationKind::Coons) click(pick);
     if (gathersPoints()) finish();
@@ -231,7 +248,8 @@ std::optional<Vec3> CreationPanel::pointAt(const ViewportPick& pick) const {
     std::vector<Vec3> targets = curveSnapPoints(m_session->document().model());
     const Evaluation* ev = m_session->document().displayEvaluation();
     if (ev) {
-        for (const auto& [name, curve] : ev->curves) targets.insert(targets.end(), {curve->point(0.0), curve->point(1.0)});
+        for (const auto& [name, curve] : ev->curves)
+            targets.insert(targets.end(), {curve->point(0.0), curve->point(1.0)});
         if (pick.surface >= 0 && std::size_t(pick.surface) < ev->surfaces.size()) {
             const ShellMesh& mesh = ev->surfaces[std::size_t(pick.surface)].mesh;
             const auto f = mesh.nearestFace(pick.world);
@@ -264,11 +282,13 @@ std::optional<std::string> CreationPanel::curveAt(const glm::dvec2& pixel) const
     double bestDistance = kSnapPixels * m_viewport->devicePixelRatioF();
     for (const auto& [name, samples] : m_curveSamples) {
         for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
-            const ScreenPoint a = camera.project(g(samples[i])), b = camera.project(g(samples[i + 1]));
+            const ScreenPoint a = camera.project(g(samples[i])),
+                              b = camera.project(g(samples[i + 1]));
             if (!a.inFront || !b.inFront) continue;
             const glm::dvec2 ab = b.pixel - a.pixel;
             const double len2 = glm::dot(ab, ab);
-            const double t = len2 > 0.0 ? std::clamp(glm::dot(pixel - a.pixel, ab) / len2, 0.0, 1.0) : 0.0;
+            const double t =
+                len2 > 0.0 ? std::clamp(glm::dot(pixel - a.pixel, ab) / len2, 0.0, 1.0) : 0.0;
             const double d = glm::length(pixel - (a.pixel + t * ab));
             if (d < bestDistance) {
                 bestDistance = d;
@@ -298,14 +318,18 @@ bool CreationPanel::addPoint(const Vec3& p) {
         c.normal = workPlane().normal();
         // The end point gives the direction only: a snapped or typed point is rarely on the
         // circle, so the end is put on it (in the arc's plane).
-        const Vec3 towards = m_points[2] - c.center - (m_points[2] - c.center).dot(*c.normal) * *c.normal;
-        c.end = towards.norm() > 0.0 ? Vec3(c.center + (c.start - c.center).norm() * towards.normalized()) : m_points[2];
+        const Vec3 towards =
+            m_points[2] - c.center - (m_points[2] - c.center).dot(*c.normal) * *c.normal;
+        c.end = towards.norm() > 0.0
+                    ? Vec3(c.center + (c.start - c.center).norm() * towards.normalized())
+                    : m_points[2];
         // The sweep written out, counter-clockwise about the normal: makeArc needs it for a
         // half circle and a full one (the start again), and it says in the file what was meant.
         const Vec3 ra = c.start - c.center, rb = c.end - c.center;
         double sweep = std::atan2(ra.cross(rb).dot(*c.normal), ra.dot(rb)) * 180.0 / M_PI;
         if (!(sweep > 0.0)) sweep += 360.0;
-        if ((c.end - c.start).norm() <= modelTolerance(m_session->document().model())) sweep = 360.0;
+        if ((c.end - c.start).norm() <= modelTolerance(m_session->document().model()))
+            sweep = 360.0;
         c.sweepDeg = sweep;
         ok = makeCurve(c, tr("arc"));
     } else if (m_kind == CreationKind::ArcThreePoints && n == 3) {
@@ -319,8 +343,9 @@ bool CreationPanel::addPoint(const Vec3& p) {
             with.curves.push_back(probe);
             c = arcThroughThreePoints(m_points[0], m_points[1], m_points[2], modelTolerance(with));
         } catch (const Error& e) {
-            m_session->report(MessageLevel::Error, qs(m_session->document().options().fileName + ": curves." +
-                                                      newName("arc") + ": " + e.what()));
+            m_session->report(MessageLevel::Error,
+                              qs(m_session->document().options().fileName + ": curves." +
+                                 newName("arc") + ": " + e.what()));
             m_points.clear();
             updatePrompt();
             refreshGuides();
@@ -334,18 +359,27 @@ bool CreationPanel::addPoint(const Vec3& p) {
 }
 
 bool CreationPanel::gathersPoints() const {
-    return m_kind == CreationKind::Polyline || m_kind == CreationKind::Spline || m_kind == CreationKind::Bezier ||
-           m_kind == CreationKind::Nurbs;
+    return m_kind == CreationKind::Polyline || m_kind == CreationKind::Spline ||
+           m_kind == CreationKind::Bezier || m_kind == CreationKind::Nurbs;
 }
 
 CurveSpec CreationPanel::pendingCurve() const {
     CurveSpec c;
     switch (m_kind) {
-        case CreationKind::Polyline: c.kind = CurveKind::Polyline; break;
-        case CreationKind::Spline: c.kind = CurveKind::Spline; break;
-        case CreationKind::Bezier: c.kind = CurveKind::Bezier; break;
-        case CreationKind::Nurbs: c.kind = CurveKind::Nurbs; break;
-        default: return c;
+        case CreationKind::Polyline:
+            c.kind = CurveKind::Polyline;
+            break;
+        case CreationKind::Spline:
+            c.kind = CurveKind::Spline;
+            break;
+        case CreationKind::Bezier:
+            c.kind = CurveKind::Bezier;
+            break;
+        case CreationKind::Nurbs:
+            c.kind = CurveKind::Nurbs;
+            break;
+        default:
+            return c;
     }
     if (c.kind == CurveKind::Polyline || c.kind == CurveKind::Spline) {
         c.points = m_points;
@@ -367,9 +401,13 @@ bool CreationPanel::finish() {
         return false;
     }
     if (m_kind == CreationKind::Nurbs && int(m_points.size()) <= m_degree->value())
-        m_session->report(MessageLevel::Warning, tr("NURBS: %1 control points allow degree %2 at most; made with that degree")
-                                                     .arg(m_points.size()).arg(m_points.size() - 1));
-    static const char* const names[] = {"", "", "", "", "polyline", "spline", "Bezier curve", "NURBS curve", ""};
+        m_session->report(
+            MessageLevel::Warning,
+            tr("NURBS: %1 control points allow degree %2 at most; made with that degree")
+                .arg(m_points.size())
+                .arg(m_points.size() - 1));
+    static const char* const names[] = {
+        "", "", "", "", "polyline", "spline", "Bezier curve", "NURBS curve", ""};
     const bool ok = makeCurve(pendingCurve(), tr(names[int(m_kind)]));
     updatePrompt();
     refreshGuides();
@@ -387,8 +425,9 @@ bool CreationPanel::makeCurve(CurveSpec spec, const QString& what) {
     spec.segments = m_segments->value();
     if (std::abs(m_grading->value() - 1.0) > 0.0) spec.grading = m_grading->value();
     m_points.clear();
-    const bool ok = m_session->editIfItEvaluates(tr("Add %1 %2").arg(what, qs(spec.name)),
-                                                 [&](EditableDocument& doc) { doc.addCurve(spec); });
+    const bool ok =
+        m_session->editIfItEvaluates(tr("Add %1 %2").arg(what, qs(spec.name)),
+                                     [&](EditableDocument& doc) { doc.addCurve(spec); });
     if (ok) m_session->report(MessageLevel::Info, tr("Added %1 %2").arg(what, qs(spec.name)));
     return ok;
 }
@@ -396,7 +435,8 @@ bool CreationPanel::makeCurve(CurveSpec spec, const QString& what) {
 bool CreationPanel::addCurve(const std::string& name) {
     if (m_kind != CreationKind::Coons) return false;
     if (!m_session->document().model().findCurve(name)) {
-        m_session->report(MessageLevel::Warning, tr("Coons patch: there is no curve named %1").arg(qs(name)));
+        m_session->report(MessageLevel::Warning,
+                          tr("Coons patch: there is no curve named %1").arg(qs(name)));
         return false;
     }
     m_curves.push_back(name);
@@ -448,7 +488,8 @@ void CreationPanel::onPointTyped() {
     }
     const auto p = parsePoint(text.toStdString());
     if (!p) {
-        m_session->report(MessageLevel::Warning, tr("Type a point as x, y, z (three numbers), got \"%1\"").arg(text));
+        m_session->report(MessageLevel::Warning,
+                          tr("Type a point as x, y, z (three numbers), got \"%1\"").arg(text));
         return;
     }
     m_pointEdit->clear();
@@ -464,7 +505,8 @@ void CreationPanel::sampleCurves() {
     for (const auto& [name, curve] : ev->curves) {
         if (!model.findCurve(name)) continue;
         std::vector<Vec3> samples;
-        for (int i = 0; i <= kCurveSamples; ++i) samples.push_back(curve->point(double(i) / kCurveSamples));
+        for (int i = 0; i <= kCurveSamples; ++i)
+            samples.push_back(curve->point(double(i) / kCurveSamples));
         m_curveSamples.emplace_back(name, std::move(samples));
         bool bounds = false;
         for (const auto& s : model.surfaces)
@@ -482,7 +524,8 @@ void CreationPanel::refreshGuides() {
         grid.widthPx = 1.0f;
         const WorkPlane plane = workPlane();
         const glm::dvec3 pivot = m_viewport->camera().pivot();
-        for (const auto& [a, b] : plane.gridLines({pivot.x, pivot.y, pivot.z}, 20)) grid.strips.push_back({g(a), g(b)});
+        for (const auto& [a, b] : plane.gridLines({pivot.x, pivot.y, pivot.z}, 20))
+            grid.strips.push_back({g(a), g(b)});
         guides.push_back(std::move(grid));
     }
     GuideLines curves;
@@ -496,9 +539,12 @@ void CreationPanel::refreshGuides() {
         std::vector<glm::dvec3> strip;
         for (const Vec3& p : samples) strip.push_back(g(p));
         const bool isPicked = std::find(m_curves.begin(), m_curves.end(), name) != m_curves.end();
-        const bool isFree = std::find(m_freeCurves.begin(), m_freeCurves.end(), name) != m_freeCurves.end();
-        if (isPicked) picked.strips.push_back(strip);
-        else if (isFree || m_kind == CreationKind::Coons) curves.strips.push_back(std::move(strip));
+        const bool isFree =
+            std::find(m_freeCurves.begin(), m_freeCurves.end(), name) != m_freeCurves.end();
+        if (isPicked)
+            picked.strips.push_back(strip);
+        else if (isFree || m_kind == CreationKind::Coons)
+            curves.strips.push_back(std::move(strip));
     }
     guides.push_back(std::move(curves));
     guides.push_back(std::move(picked));
@@ -522,7 +568,8 @@ void CreationPanel::refreshGuides() {
                 sub.curves.push_back(c);
                 const Evaluation built = evaluateModel(sub);
                 std::vector<glm::dvec3> curve;
-                for (int i = 0; i <= kCurveSamples; ++i) curve.push_back(g(built.curves[0].second->point(double(i) / kCurveSamples)));
+                for (int i = 0; i <= kCurveSamples; ++i)
+                    curve.push_back(g(built.curves[0].second->point(double(i) / kCurveSamples)));
                 if (m_kind != CreationKind::Spline) {
                     GuideLines polygon;
                     polygon.color = kPreviewColor;

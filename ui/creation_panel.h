@@ -32,7 +32,17 @@ class DocumentSession;
 class ViewportWidget;
 struct ViewportPick;
 
-enum class CreationKind { None, Line, ArcCentre, ArcThreePoints, Polyline, Spline, Bezier, Nurbs, Coons };
+enum class CreationKind {
+    None,
+    Line,
+    ArcCentre,
+    ArcThreePoints,
+    Polyline,
+    Spline,
+    Bezier,
+    Nurbs,
+    Coons
+};
 
 class CreationPanel : public QWidget {
     Q_OBJECT

@@ -21,19 +21,25 @@ QSpinBox* segmentsBox(QWidget* parent, const QString& name, int value) {
 
 QString kindName(SurfaceKind kind) {
     switch (kind) {
-        case SurfaceKind::Plane: return QObject::tr("plane");
-        case SurfaceKind::Cylinder: return QObject::tr("cylinder");
-        case SurfaceKind::Cone: return QObject::tr("cone");
-        case SurfaceKind::Sphere: return QObject::tr("sphere");
-        case SurfaceKind::Torus: return QObject::tr("torus");
-        default: return QObject::tr("surface");
+        case SurfaceKind::Plane:
+            return QObject::tr("plane");
+        case SurfaceKind::Cylinder:
+            return QObject::tr("cylinder");
+        case SurfaceKind::Cone:
+            return QObject::tr("cone");
+        case SurfaceKind::Sphere:
+            return QObject::tr("sphere");
+        case SurfaceKind::Torus:
+            return QObject::tr("torus");
+        default:
+            return QObject::tr("surface");
     }
 }
 
 }  // namespace
 
-PrimitiveDialog::PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const Vec3& centre, double size,
-                                 const std::string& name, QWidget* parent)
+PrimitiveDialog::PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const Vec3& centre,
+                                 double size, const std::string& name, QWidget* parent)
     : QDialog(parent), m_kind(kind), m_name(name) {
     setObjectName("primitiveDialog");
     setWindowTitle(tr("Add %1 %2").arg(kindName(kind), QString::fromStdString(name)));
@@ -49,7 +55,10 @@ PrimitiveDialog::PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const
         form->addRow(tr("Axis"), vectorBoxes(this, m_axis, "primitiveAxis", plane.normal()));
         const bool torus = kind == SurfaceKind::Torus;
         m_radius = numberBox(this, "primitiveRadius", size, 0.0);
-        form->addRow(kind == SurfaceKind::Cone ? tr("Base radius") : torus ? tr("Major radius") : tr("Radius"), m_radius);
+        form->addRow(kind == SurfaceKind::Cone ? tr("Base radius")
+                     : torus                   ? tr("Major radius")
+                                               : tr("Radius"),
+                     m_radius);
         if (kind == SurfaceKind::Cone || torus) {
             m_radius2 = numberBox(this, "primitiveRadius2", 0.5 * size, 0.0);
             form->addRow(torus ? tr("Minor radius") : tr("Top radius"), m_radius2);
@@ -59,10 +68,13 @@ PrimitiveDialog::PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const
             form->addRow(tr("Height"), m_height);
         }
         m_segmentsU = segmentsBox(this, "primitiveSegmentsU", 32);
-        m_segmentsV = segmentsBox(this, "primitiveSegmentsV", kind == SurfaceKind::Sphere || torus ? 16 : 10);
+        m_segmentsV =
+            segmentsBox(this, "primitiveSegmentsV", kind == SurfaceKind::Sphere || torus ? 16 : 10);
     }
-    form->addRow(kind == SurfaceKind::Plane ? tr("Segments along u") : tr("Segments around"), m_segmentsU);
-    form->addRow(kind == SurfaceKind::Plane ? tr("Segments along v") : tr("Segments along"), m_segmentsV);
+    form->addRow(kind == SurfaceKind::Plane ? tr("Segments along u") : tr("Segments around"),
+                 m_segmentsU);
+    form->addRow(kind == SurfaceKind::Plane ? tr("Segments along v") : tr("Segments along"),
+                 m_segmentsV);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
     connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
@@ -91,12 +103,15 @@ SurfaceSpec PrimitiveDialog::surface() const {
             s.coneRadius = {m_radius->value(), m_radius2->value()};
             s.height = m_height->value();
             break;
-        case SurfaceKind::Sphere: s.radius = m_radius->value(); break;
+        case SurfaceKind::Sphere:
+            s.radius = m_radius->value();
+            break;
         case SurfaceKind::Torus:
             s.majorRadius = m_radius->value();
             s.minorRadius = m_radius2->value();
             break;
-        default: break;
+        default:
+            break;
     }
     return s;
 }

@@ -19,8 +19,8 @@ class PrimitiveDialog : public QDialog {
 
 public:
     // kind: Plane, Cylinder, Cone, Sphere or Torus. `size`: the prefilled radius (plane: side).
-    PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const Vec3& centre, double size, const std::string& name,
-                    QWidget* parent = nullptr);
+    PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const Vec3& centre, double size,
+                    const std::string& name, QWidget* parent = nullptr);
 
     // The surface as typed (not checked: addSurface checks it).
     SurfaceSpec surface() const;

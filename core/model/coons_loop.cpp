@@ -16,7 +16,8 @@ struct NearestEnd {
     double distance = std::numeric_limits<double>::infinity();
 };
 
-NearestEnd nearestEnd(const std::array<CoonsLoopCurve, 4>& curves, const std::array<bool, 4>& used, const Vec3& p) {
+NearestEnd nearestEnd(const std::array<CoonsLoopCurve, 4>& curves, const std::array<bool, 4>& used,
+                      const Vec3& p) {
     NearestEnd best;
     for (int k = 0; k < 4; ++k) {
         if (used[std::size_t(k)]) continue;
@@ -31,12 +32,14 @@ NearestEnd nearestEnd(const std::array<CoonsLoopCurve, 4>& curves, const std::ar
 
 }  // namespace
 
-CoonsLoop orderCoonsLoop(const std::array<CoonsLoopCurve, 4>& curves, double tolerance, const std::string& where) {
+CoonsLoop orderCoonsLoop(const std::array<CoonsLoopCurve, 4>& curves, double tolerance,
+                         const std::string& where) {
     auto fail = [&](const std::string& what) { throw ModelError(where + ": " + what); };
     for (std::size_t i = 0; i < 4; ++i)
         for (std::size_t j = i + 1; j < 4; ++j)
             if (curves[i].name == curves[j].name)
-                fail("curve \"" + curves[i].name + "\" is picked twice: a Coons patch takes 4 different curves");
+                fail("curve \"" + curves[i].name +
+                     "\" is picked twice: a Coons patch takes 4 different curves");
 
     CoonsLoop loop;
     std::array<bool, 4> used{true, false, false, false};
@@ -47,10 +50,11 @@ CoonsLoop orderCoonsLoop(const std::array<CoonsLoopCurve, 4>& curves, double tol
         const NearestEnd next = nearestEnd(curves, used, at);
         const std::string& previous = loop.curves[side - 1];
         if (!(next.distance <= tolerance)) {
-            fail("the curves do not close a loop: the end of \"" + previous + "\" at " + formatPoint(at, 6) +
-                 " meets no other picked curve (nearest: an end of \"" + curves[std::size_t(next.curve)].name +
-                 "\", " + formatNumber(next.distance, 6) + " away; the model tolerance is " +
-                 formatNumber(tolerance, 6) + "). Move the ends together or pick the curves that meet there");
+            fail("the curves do not close a loop: the end of \"" + previous + "\" at " +
+                 formatPoint(at, 6) + " meets no other picked curve (nearest: an end of \"" +
+                 curves[std::size_t(next.curve)].name + "\", " + formatNumber(next.distance, 6) +
+                 " away; the model tolerance is " + formatNumber(tolerance, 6) +
+                 "). Move the ends together or pick the curves that meet there");
         }
         const CoonsLoopCurve& c = curves[std::size_t(next.curve)];
         used[std::size_t(next.curve)] = true;
@@ -61,31 +65,35 @@ CoonsLoop orderCoonsLoop(const std::array<CoonsLoopCurve, 4>& curves, double tol
     }
     const double gap = (at - curves[0].start).norm();
     if (!(gap <= tolerance)) {
-        fail("the curves do not close a loop: \"" + loop.curves[3] + "\" ends at " + formatPoint(at, 6) + ", \"" +
-             loop.curves[0] + "\" starts at " + formatPoint(curves[0].start, 6) + " (gap " + formatNumber(gap, 6) +
+        fail("the curves do not close a loop: \"" + loop.curves[3] + "\" ends at " +
+             formatPoint(at, 6) + ", \"" + loop.curves[0] + "\" starts at " +
+             formatPoint(curves[0].start, 6) + " (gap " + formatNumber(gap, 6) +
              ", the model tolerance is " + formatNumber(tolerance, 6) + ")");
     }
     for (std::size_t k = 0; k < 2; ++k) {
         const CoonsLoopCurve& a = curves[std::size_t(order[k])];
         const CoonsLoopCurve& b = curves[std::size_t(order[k + 2])];
         if (a.segments != b.segments) {
-            fail("opposite curves \"" + a.name + "\" (" + std::to_string(a.segments) + " segments) and \"" + b.name +
-                 "\" (" + std::to_string(b.segments) +
-                 " segments) must have equal segment counts: the patch's mesh is a grid, so give both the same "
+            fail("opposite curves \"" + a.name + "\" (" + std::to_string(a.segments) +
+                 " segments) and \"" + b.name + "\" (" + std::to_string(b.segments) +
+                 " segments) must have equal segment counts: the patch's mesh is a grid, so give "
+                 "both the same "
                  "segments (or mesh the patch with the frontal mesher)");
         }
     }
     return loop;
 }
 
-CoonsLoop orderCoonsLoop(const Model& model, const std::array<std::string, 4>& names, const std::string& fileName,
-                         const std::string& surfaceName) {
+CoonsLoop orderCoonsLoop(const Model& model, const std::array<std::string, 4>& names,
+                         const std::string& fileName, const std::string& surfaceName) {
     const std::string where = fileName + ": surfaces." + surfaceName + ".boundary";
     Model sub;
     sub.tolerance = modelTolerance(model);
     for (std::size_t k = 0; k < 4; ++k) {
         const CurveSpec* c = model.findCurve(names[k]);
-        if (!c) throw ModelError(where + "[" + std::to_string(k) + "]: curve \"" + names[k] + "\" is not defined");
+        if (!c)
+            throw ModelError(where + "[" + std::to_string(k) + "]: curve \"" + names[k] +
+                             "\" is not defined");
         bool seen = false;
         for (const auto& s : sub.curves) seen = seen || s.name == c->name;
         if (!seen) sub.curves.push_back(*c);

@@ -7,9 +7,12 @@ namespace shellforge {
 
 Vec3 WorkPlane::u() const {
     switch (orientation) {
-        case WorkPlaneOrientation::XY: return Vec3::UnitX();
-        case WorkPlaneOrientation::YZ: return Vec3::UnitY();
-        case WorkPlaneOrientation::ZX: return Vec3::UnitZ();
+        case WorkPlaneOrientation::XY:
+            return Vec3::UnitX();
+        case WorkPlaneOrientation::YZ:
+            return Vec3::UnitY();
+        case WorkPlaneOrientation::ZX:
+            return Vec3::UnitZ();
     }
     return Vec3::UnitX();
 }
@@ -18,9 +21,12 @@ Vec3 WorkPlane::v() const { return normal().cross(u()); }
 
 Vec3 WorkPlane::normal() const {
     switch (orientation) {
-        case WorkPlaneOrientation::XY: return Vec3::UnitZ();
-        case WorkPlaneOrientation::YZ: return Vec3::UnitX();
-        case WorkPlaneOrientation::ZX: return Vec3::UnitY();
+        case WorkPlaneOrientation::XY:
+            return Vec3::UnitZ();
+        case WorkPlaneOrientation::YZ:
+            return Vec3::UnitX();
+        case WorkPlaneOrientation::ZX:
+            return Vec3::UnitY();
     }
     return Vec3::UnitZ();
 }

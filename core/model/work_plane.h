@@ -2,10 +2,10 @@
 // The work plane of the GUI's creation tools: a coordinate plane (XY, YZ or ZX) at an offset
 // along its normal, with a square grid that clicked points snap to. Plain geometry, no Qt.
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
-#include "geometry/types.h"
 #include "geometry/types.h"
 #include "model/model.h"
 

@@ -6,9 +6,9 @@
 #include <functional>
 
 #include "model/coons_loop.h"
+#include "model/curve_construction.h"
 #include "model/document.h"
 #include "model/editable_document.h"
-#include "model/curve_construction.h"
 #include "model/work_plane.h"
 
 using namespace shellforge;
@@ -28,7 +28,8 @@ CurveSpec line(const std::string& name, const Vec3& a, const Vec3& b, int segmen
 Model rectangle(int topSegments = 4, double gap = 0.0) {
     Model m;
     m.curves = {line("bottom", {0, 0, 0}, {4, 0, 0}, 4), line("right", {4, 0, 0}, {4, 3, 0}, 3),
-                line("top", {4, 3, 0}, {0, 3, 0}, topSegments), line("left", {0, 3, 0}, {0, gap, 0}, 3)};
+                line("top", {4, 3, 0}, {0, 3, 0}, topSegments),
+                line("left", {0, 3, 0}, {0, gap, 0}, 3)};
     return m;
 }
 
@@ -45,9 +46,11 @@ std::string messageOf(const std::function<void()>& f) {
 void expectClosedLoop(const Model& m, const CoonsLoop& loop) {
     auto ends = [&](std::size_t k) {
         const CurveSpec* c = m.findCurve(loop.curves[k]);
-        return loop.reversed[k] ? std::make_pair(c->points[1], c->points[0]) : std::make_pair(c->points[0], c->points[1]);
+        return loop.reversed[k] ? std::make_pair(c->points[1], c->points[0])
+                                : std::make_pair(c->points[0], c->points[1]);
     };
-    for (std::size_t k = 0; k < 4; ++k) EXPECT_TRUE(ends(k).second.isApprox(ends((k + 1) % 4).first)) << k;
+    for (std::size_t k = 0; k < 4; ++k)
+        EXPECT_TRUE(ends(k).second.isApprox(ends((k + 1) % 4).first)) << k;
 }
 
 }  // namespace
@@ -99,15 +102,21 @@ TEST(CoonsLoop, TheOrderedLoopMeshesAsTheCliMeshesIt) {
 
 TEST(CoonsLoop, AGapIsRefusedNamingTheCurveAndTheDistance) {
     const Model m = rectangle(4, 0.5);  // "left" stops 0.5 short of "bottom"'s start
-    const std::string why = messageOf([&] { orderCoonsLoop(m, {"right", "bottom", "top", "left"}, "m.json", "deck"); });
-    EXPECT_NE(why.find("m.json: surfaces.deck.boundary: the curves do not close a loop"), std::string::npos) << why;
+    const std::string why = messageOf([&] {
+        orderCoonsLoop(m, {"right", "bottom", "top", "left"}, "m.json", "deck");
+    });
+    EXPECT_NE(why.find("m.json: surfaces.deck.boundary: the curves do not close a loop"),
+              std::string::npos)
+        << why;
     EXPECT_NE(why.find("0.5"), std::string::npos) << why;
     EXPECT_NE(why.find("\"left\""), std::string::npos) << why;
 }
 
 TEST(CoonsLoop, MismatchedOppositeCountsAreExplainedWithBothCurvesAndCounts) {
     const Model m = rectangle(6);
-    const std::string why = messageOf([&] { orderCoonsLoop(m, {"left", "top", "right", "bottom"}, "m.json", "deck"); });
+    const std::string why = messageOf([&] {
+        orderCoonsLoop(m, {"left", "top", "right", "bottom"}, "m.json", "deck");
+    });
     EXPECT_NE(why.find("\"top\" (6 segments)"), std::string::npos) << why;
     EXPECT_NE(why.find("\"bottom\" (4 segments)"), std::string::npos) << why;
     EXPECT_NE(why.find("equal segment counts"), std::string::npos) << why;
@@ -115,9 +124,13 @@ TEST(CoonsLoop, MismatchedOppositeCountsAreExplainedWithBothCurvesAndCounts) {
 
 TEST(CoonsLoop, ACurvePickedTwiceOrUndefinedIsRefused) {
     const Model m = rectangle();
-    EXPECT_NE(messageOf([&] { orderCoonsLoop(m, {"left", "top", "left", "bottom"}, "m.json", "deck"); }).find("picked twice"),
+    EXPECT_NE(messageOf([&] {
+                  orderCoonsLoop(m, {"left", "top", "left", "bottom"}, "m.json", "deck");
+              }).find("picked twice"),
               std::string::npos);
-    EXPECT_EQ(messageOf([&] { orderCoonsLoop(m, {"left", "top", "nope", "bottom"}, "m.json", "deck"); }),
+    EXPECT_EQ(messageOf([&] {
+                  orderCoonsLoop(m, {"left", "top", "nope", "bottom"}, "m.json", "deck");
+              }),
               "m.json: surfaces.deck.boundary[2]: curve \"nope\" is not defined");
 }
 
@@ -128,7 +141,9 @@ TEST(CoonsLoop, EndsWithinTheToleranceMeet) {
                                     CoonsLoopCurve{"d", {0, 1, 0}, {0, 0, 0}, 3}};
     const CoonsLoop loop = orderCoonsLoop(c, 1e-6, "here");
     EXPECT_EQ(loop.curves, (std::array<std::string, 4>{"a", "b", "c", "d"}));
-    EXPECT_NE(messageOf([&] { orderCoonsLoop(c, 1e-8, "here"); }).find("here: the curves do not close a loop"),
+    EXPECT_NE(messageOf([&] {
+                  orderCoonsLoop(c, 1e-8, "here");
+              }).find("here: the curves do not close a loop"),
               std::string::npos);
 }
 
@@ -147,9 +162,13 @@ TEST(AddCurve, ALineOfTwoEqualPointsIsRefusedWithTheClisMessageAndNothingChanges
     EXPECT_EQ(why.rfind("m.json: curves.bad: ", 0), 0u) << why;
     EXPECT_EQ(doc.model(), before);
     // A value the reader refuses, and a name in use.
-    EXPECT_NE(messageOf([&] { doc.addCurve(line("zero", {0, 0, 0}, {1, 0, 0}, 0)); }).find("curves.zero.segments"),
+    EXPECT_NE(messageOf([&] {
+                  doc.addCurve(line("zero", {0, 0, 0}, {1, 0, 0}, 0));
+              }).find("curves.zero.segments"),
               std::string::npos);
-    EXPECT_NE(messageOf([&] { doc.addCurve(line("top", {0, 0, 0}, {1, 0, 0}, 1)); }).find("exists already"),
+    EXPECT_NE(messageOf([&] {
+                  doc.addCurve(line("top", {0, 0, 0}, {1, 0, 0}, 1));
+              }).find("exists already"),
               std::string::npos);
     EXPECT_EQ(doc.model(), before);
     doc.addCurve(line("ok", {0, 0, 0}, {0, 0, 5}, 5));
@@ -206,7 +225,8 @@ TEST(WorkPlane, AnArcThroughThreePointsPassesThroughThemAndBuildsAsTheCliBuildsI
 
 TEST(CurveConstruction, ClampedUniformKnotsGiveANurbsCurveThroughItsEndControlPoints) {
     EXPECT_EQ(clampedUniformKnots(4, 3), (std::vector<double>{0, 0, 0, 0, 1, 1, 1, 1}));
-    EXPECT_EQ(clampedUniformKnots(5, 2), (std::vector<double>{0, 0, 0, 1.0 / 3.0, 2.0 / 3.0, 1, 1, 1}));
+    EXPECT_EQ(clampedUniformKnots(5, 2),
+              (std::vector<double>{0, 0, 0, 1.0 / 3.0, 2.0 / 3.0, 1, 1, 1}));
     EXPECT_THROW(clampedUniformKnots(3, 3), GeometryError);
     EXPECT_THROW(clampedUniformKnots(3, 0), GeometryError);
     CurveSpec c;

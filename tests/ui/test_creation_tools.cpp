@@ -111,7 +111,8 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     CreationPanel* panel = m_window->creationPanel();
     DocumentSession* session = m_window->session();
     // The work plane: XY at z = 0, a 0.5 grid.
-    panel->findChild<QComboBox*>("workPlaneOrientation")->setCurrentIndex(int(WorkPlaneOrientation::XY));
+    panel->findChild<QComboBox*>("workPlaneOrientation")
+        ->setCurrentIndex(int(WorkPlaneOrientation::XY));
     panel->findChild<QDoubleSpinBox*>("workPlaneOffset")->setValue(0.0);
     panel->findChild<QDoubleSpinBox*>("gridSpacing")->setValue(0.5);
     auto* segments = panel->findChild<QSpinBox*>("creationSegments");
@@ -134,8 +135,11 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     QCOMPARE(session->document().model().curves.size(), std::size_t(2));
     const CurveSpec& right = session->document().model().curves[1];
     QVERIFY2(right.points[0].isApprox(Vec3(4, 0, 0)) && right.points[1].isApprox(Vec3(4, 3, 0)),
-             qPrintable(QString("right runs (%1, %2) -> (%3, %4)").arg(right.points[0].x()).arg(right.points[0].y())
-                            .arg(right.points[1].x()).arg(right.points[1].y())));
+             qPrintable(QString("right runs (%1, %2) -> (%3, %4)")
+                            .arg(right.points[0].x())
+                            .arg(right.points[0].y())
+                            .arg(right.points[1].x())
+                            .arg(right.points[1].y())));
     // top: a polyline of three typed points, 8 segments, finished with an empty Enter.
     m_window->setTool(Tool::Polyline);
     segments->setValue(8);
@@ -150,7 +154,8 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     segments->setValue(6);
     typePoint("0, 0, 0");
     typePoint("-0.5, 1.5, 0");
-    QTest::mouseDClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint({0.01, 3.02, 0.0}));
+    QTest::mouseDClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier,
+                       widgetPoint({0.01, 3.02, 0.0}));
     const Model& model = session->document().model();
     QCOMPARE(model.curves.size(), std::size_t(4));
     QCOMPARE(model.curves[3].kind, CurveKind::Spline);
@@ -168,8 +173,8 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
             if (n == name) return c->point(0.5);
         return Vec3(Vec3::Zero());
     };
-    const std::vector<std::string> shuffled = {model.curves[2].name, model.curves[0].name, model.curves[3].name,
-                                               model.curves[1].name};
+    const std::vector<std::string> shuffled = {model.curves[2].name, model.curves[0].name,
+                                               model.curves[3].name, model.curves[1].name};
     std::vector<Vec3> middles;
     for (const auto& name : shuffled) middles.push_back(middle(name));
     for (std::size_t i = 0; i < 3; ++i) {
@@ -188,7 +193,8 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     // (the double-clicked (0, 3, 0)); the test types the centre and sizes.
     m_window->setDialogRunner([](QDialog& dialog) {
         auto box = [&](const char* name) { return dialog.findChild<QDoubleSpinBox*>(name); };
-        if (!box("primitiveAxisZ") || box("primitiveAxisZ")->value() != 1.0) return int(QDialog::Rejected);
+        if (!box("primitiveAxisZ") || box("primitiveAxisZ")->value() != 1.0)
+            return int(QDialog::Rejected);
         if (box("primitiveCenterY")->value() != 3.0) return int(QDialog::Rejected);
         box("primitiveCenterX")->setValue(8.0);
         box("primitiveCenterY")->setValue(1.5);
@@ -209,7 +215,7 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     ev = session->document().evaluation();
     QVERIFY(ev);
     QCOMPARE(ev->surfaces.size(), std::size_t(2));
-    QCOMPARE(ev->surfaces[0].mesh.mesh().n_vertices(), std::size_t(9 * 7));  // (8 + 1) x (6 + 1)
+    QCOMPARE(ev->surfaces[0].mesh.mesh().n_vertices(), std::size_t(9 * 7));   // (8 + 1) x (6 + 1)
     QCOMPARE(ev->surfaces[1].mesh.mesh().n_vertices(), std::size_t(24 * 7));  // periodic around
     QTRY_COMPARE(m_window->viewport()->scene().surfaces.size(), std::size_t(2));
 
@@ -224,7 +230,8 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
     QFile reportFile(out + "/report.json");
     QVERIFY(reportFile.open(QIODevice::ReadOnly));
-    const QJsonObject surfaces = QJsonDocument::fromJson(reportFile.readAll()).object().value("surfaces").toObject();
+    const QJsonObject surfaces =
+        QJsonDocument::fromJson(reportFile.readAll()).object().value("surfaces").toObject();
     QCOMPARE(surfaces.size(), 2);
     for (const auto& s : ev->surfaces) {
         const QJsonObject r = surfaces.value(QString::fromStdString(s.name)).toObject();
@@ -236,7 +243,8 @@ void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     // (README's screenshot).
     if (qEnvironmentVariableIsSet("SHELLFORGE_CREATION_PNG")) {
         m_window->setTool(Tool::Line);
-        QVERIFY(m_window->renderScreenshot(StandardView::Iso).save(qEnvironmentVariable("SHELLFORGE_CREATION_PNG")));
+        QVERIFY(m_window->renderScreenshot(StandardView::Iso)
+                    .save(qEnvironmentVariable("SHELLFORGE_CREATION_PNG")));
     }
 }
 
@@ -279,7 +287,8 @@ void TestCreationTools::refusedCreationsShowTheClisMessageAndChangeNothing() {
     const Model before = session->document().model();
     m_window->setTool(Tool::Coons);
     for (const char* name : {"line3", "line1", "line4", "line2"}) typePoint(name);
-    QVERIFY2(lastMessage().contains("surfaces.patch1.boundary: the curves do not close a loop"), qPrintable(lastMessage()));
+    QVERIFY2(lastMessage().contains("surfaces.patch1.boundary: the curves do not close a loop"),
+             qPrintable(lastMessage()));
     QVERIFY2(lastMessage().contains("0.5"), qPrintable(lastMessage()));
     QCOMPARE(session->document().model(), before);
     QCOMPARE(undoCount(), 4);
@@ -293,7 +302,8 @@ void TestCreationTools::refusedCreationsShowTheClisMessageAndChangeNothing() {
     const Model closed = session->document().model();
     m_window->setTool(Tool::Coons);
     for (const char* name : {"line1", "line2", "line3", "line5"}) typePoint(name);
-    QVERIFY2(lastMessage().contains("\"line2\" (8 segments)") && lastMessage().contains("\"line5\" (5 segments)"),
+    QVERIFY2(lastMessage().contains("\"line2\" (8 segments)") &&
+                 lastMessage().contains("\"line5\" (5 segments)"),
              qPrintable(lastMessage()));
     QCOMPARE(session->document().model(), closed);
     QCOMPARE(undoCount(), 5);
@@ -304,7 +314,8 @@ void TestCreationTools::refusedCreationsShowTheClisMessageAndChangeNothing() {
         return int(QDialog::Accepted);
     });
     QVERIFY(!m_window->addPrimitive(SurfaceKind::Sphere));
-    QVERIFY2(lastMessage().contains("surfaces.sphere1.radius: must be > 0"), qPrintable(lastMessage()));
+    QVERIFY2(lastMessage().contains("surfaces.sphere1.radius: must be > 0"),
+             qPrintable(lastMessage()));
     QCOMPARE(session->document().model(), closed);
     QCOMPARE(undoCount(), 5);
 }
