@@ -63,3 +63,10 @@ add_executable(bench_mesher bench_mesher.cpp)
 target_link_libraries(bench_mesher PRIVATE shellforge_core shellforge_warnings)
 add_test(NAME bench_mesher_smoke COMMAND bench_mesher --sizes 2000 --no-gmsh)
 set_tests_properties(bench_mesher_smoke PROPERTIES LABELS bench TIMEOUT 60)
+
+# bench_intersect_property: the intersection property test's generator over thousands of random
+# pairs of every surface kind (success rate per kind pair and refusal family, slowest pairs).
+add_executable(bench_intersect_property bench_intersect_property.cpp)
+target_link_libraries(bench_intersect_property PRIVATE shellforge_core shellforge_warnings)
+add_test(NAME bench_intersect_property_smoke COMMAND bench_intersect_property --pairs 28)
+set_tests_properties(bench_intersect_property_smoke PROPERTIES LABELS bench TIMEOUT 120)
