@@ -41,7 +41,12 @@ namespace {
 using namespace mesh_handles;
 
 // The face's (u,v), continuous across seams, with a degenerate (pole) vertex moved under its
-// neighbours so that point location near a pole works.
+// neighbours so that point location near a pole works. A pole spans a whole side of the
+// parameter square, so the faces of its fan cover the strip [u_k, u_k+1] x [0, h] each: the pole
+// is put at the reference's parameter along that side, clamped into the face's span. The fan
+// then tiles the strip for every reference, with no gap between neighbouring faces (placed
+// under the opposite edge's middle, the fan left saw-tooth gaps next to the pole in which a
+// node near it lay in no face and a walk along the curve found no way on).
 std::array<Vec2, 3> locationUv(const ShellMesh& m, const Surface& s, FH f, const Vec2& reference) {
     std::array<VH, 3> v;
     int k = 0;
@@ -54,8 +59,8 @@ std::array<Vec2, 3> locationUv(const ShellMesh& m, const Surface& s, FH f, const
         if (axis < 0) continue;
         const Vec2& a = uv[std::size_t((i + 1) % 3)];
         const Vec2& b = uv[std::size_t((i + 2) % 3)];
-        // The pole spans a whole side in (u,v): put it below the opposite edge's middle.
-        uv[std::size_t(i)][axis] = 0.5 * (a[axis] + b[axis]);
+        uv[std::size_t(i)][axis] = std::clamp(reference[axis], std::min(a[axis], b[axis]),
+                                              std::max(a[axis], b[axis]));
     }
     return uv;
 }

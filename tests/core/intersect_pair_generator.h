@@ -293,6 +293,7 @@ inline std::vector<std::string> meshViolations(const std::string& name, const Sh
     const auto say = [&](const std::string& what) { out.push_back("\"" + name + "\": " + what); };
     const TriMesh& m = after.mesh();
     int nonManifold = 0, misoriented = 0;
+    std::string misorientedAt;
     for (auto v : m.vertices())
         if (!m.status(v).deleted() && !m.is_isolated(v) && !m.is_manifold(v)) ++nonManifold;
     for (auto e : m.edges())
@@ -303,12 +304,34 @@ inline std::vector<std::string> meshViolations(const std::string& name, const Sh
         const Vec2 c = (uv[0] + uv[1] + uv[2]) / 3.0;
         auto fv = m.cfv_iter(f);
         const Vec3 p = after.position(*fv), q = after.position(*++fv), r = after.position(*++fv);
-        const Vec3 n = surface.normal(c.x(), c.y());
-        // Degenerate normals (a pole or an apex at the centroid's (u,v)) say nothing.
-        if (n.allFinite() && n.norm() > 0.5 && (q - p).cross(r - p).dot(n) <= 0.0) ++misoriented;
+        // The surface normal at the centroid's (u,v), except on a face at a pole or an apex:
+        // there the singular vertex's u is arbitrary, so the centroid may lie outside the face
+        // in (u,v); the normals at its regular vertices are taken instead.
+        Vec3 n = Vec3::Zero();
+        bool singular = false;
+        std::array<Vec3, 3> cross;
+        for (int k = 0; k < 3; ++k) {
+            Vec3 su, sv;
+            surface.derivatives(uv[std::size_t(k)].x(), uv[std::size_t(k)].y(), su, sv);
+            cross[std::size_t(k)] = su.cross(sv);
+            if (!(cross[std::size_t(k)].norm() > 1e-9 * (su.norm() + sv.norm()) * (su.norm() + sv.norm())))
+                singular = true;
+        }
+        if (!singular) {
+            n = surface.normal(c.x(), c.y());
+        } else {
+            for (const Vec3& x : cross)
+                if (x.allFinite() && x.norm() > 0) n += x.normalized();
+        }
+        if (n.allFinite() && n.norm() > 0.5 && (q - p).cross(r - p).dot(n) <= 0.0 &&
+            !misoriented++) {
+            const Vec3 g = (p + q + r) / 3.0;
+            misorientedAt = " (first at (" + num(g.x()) + ", " + num(g.y()) + ", " + num(g.z()) +
+                            "), (u,v) (" + num(c.x()) + ", " + num(c.y()) + "))";
+        }
     }
     if (nonManifold) say(std::to_string(nonManifold) + " non-manifold vertices or holes");
-    if (misoriented) say(std::to_string(misoriented) + " faces against the surface normal");
+    if (misoriented) say(std::to_string(misoriented) + " faces against the surface normal" + misorientedAt);
 
     // Regions: the connected components across edges that are neither boundary nor trimming.
     std::vector<int> component(m.n_faces(), -1);
