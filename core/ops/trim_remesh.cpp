@@ -146,6 +146,10 @@ struct Chart {
     Vec2 ref = Vec2::Zero();
     Eigen::Matrix2d lt = Eigen::Matrix2d::Identity();  // affine: x = lt * (uv - ref)
     double scaleAlong = 1.0, circumference = 1.0;      // wrap: metric scales at ref
+    // Wrap: +1 or -1, so that a boundary the band touches is the chart's inner circle. Its rim
+    // edges are chords of that circle, which then bulge into the hole, not into the band (with
+    // the boundary outside, the chords cut off the curve nodes next to it).
+    double alongSign = 1.0;
     Vec3 origin = Vec3::Zero(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();  // tangent plane
     double mirror = 1.0;
 
@@ -173,7 +177,8 @@ struct Chart {
     // Exponential map of a chart that wraps around (the angle, in periods) and runs along the
     // closed direction: conformal on a cylinder, so Delaunay there is Delaunay on it.
     Vec2 exponentialMap(double around, double along) const {
-        const double rho = std::exp(2.0 * std::numbers::pi * along * scaleAlong / circumference);
+        const double rho =
+            std::exp(2.0 * std::numbers::pi * alongSign * along * scaleAlong / circumference);
         const double theta = 2.0 * std::numbers::pi * around;
         return Vec2(rho * std::cos(theta), rho * std::sin(theta));
     }
@@ -484,7 +489,10 @@ private:
     void unpinch(const TrimCurve& curve, std::unordered_set<int>& band) const;
     Band takeBand(const TrimCurve& curve, const CurveFaces& on) const;
     // Stage 3.
-    Chart chooseChart(const TrimCurve& curve, const Band& band) const;
+    Chart chooseChart(const TrimCurve& curve, const Band& band,
+                      const std::unordered_map<int, Vec2>& uvOf) const;
+    std::array<bool, 2> bandWraps(const Band& band, const std::unordered_map<int, Vec2>& uvOf) const;
+    double alongSignFor(const Band& band, int axis) const;
     void makeTangentChart(const TrimCurve& curve, const Band& band, VH pole, Chart& chart) const;
     std::unordered_map<int, Vec2> unwrapBand(const TrimCurve& curve, FH start,
                                              const Band& band) const;
@@ -498,6 +506,7 @@ private:
     void addCurveNodes(const TrimCurve& curve, const Chart& chart, BandDomain& d) const;
     void splitRimAtNode(const TrimCurve& curve, std::size_t node, const RimGrid& grid,
                         BandDomain& d) const;
+    bool splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const;
     void addRimAndConstraints(const TrimCurve& curve, const Band& band, BandDomain& d) const;
     void triangulate(const TrimCurve& curve, BandDomain& d) const;
     // Stage 5.
@@ -659,7 +668,43 @@ Band CurveInserter::takeBand(const TrimCurve& curve, const CurveFaces& on) const
 
 // ---- stage 3: the chart ----
 
-Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const {
+// Whether the band goes around each closed direction: one unwrapped copy of it then cannot
+// hold every face (the propagation meets itself a period away, and some face's corners lie in
+// two copies). A curve that does not close round the tube may still have a band that does: the
+// curve passes by itself there, less than an edge away.
+std::array<bool, 2> CurveInserter::bandWraps(const Band& band,
+                                              const std::unordered_map<int, Vec2>& uvOf) const {
+    std::array<bool, 2> wraps{false, false};
+    const std::array<double, 2> period{m_shell.periodU(), m_shell.periodV()};
+    for (int fi : band.faces) {
+        std::array<Vec2, 3> uv;
+        int k = 0;
+        for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi))) uv[std::size_t(k++)] = uvOf.at(v.idx());
+        for (int axis = 0; axis < 2; ++axis) {
+            if (!(period[std::size_t(axis)] > 0)) continue;
+            for (int i = 0; i < 3; ++i)
+                if (std::abs(uv[std::size_t(i)][axis] - uv[std::size_t((i + 1) % 3)][axis]) >
+                    0.5 * period[std::size_t(axis)])
+                    wraps[std::size_t(axis)] = true;
+        }
+    }
+    return wraps;
+}
+
+// The wrap chart's alongSign (Chart): -1 when the band touches the boundary at the upper end
+// of the along parameter (`axis`) and not the one at its lower end.
+double CurveInserter::alongSignFor(const Band& band, int axis) const {
+    bool lower = false, upper = false;
+    for (int vi : band.vertices) {
+        const VH v = m_mesh.vertex_handle(vi);
+        if (!m_mesh.is_boundary(v)) continue;
+        (m_shell.wrapUv(m_shell.uv(v))[axis] > 0.5 ? upper : lower) = true;
+    }
+    return upper && !lower ? -1.0 : 1.0;
+}
+
+Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
+                                 const std::unordered_map<int, Vec2>& uvOf) const {
     Chart chart;
     // The chart works in the curve's unwrapped frame; derivatives at the wrapped point.
     chart.ref = curve.uv[0];
@@ -674,6 +719,10 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const
         if (m_shell.periodU() > 0) windU = std::round(span.x() / m_shell.periodU());
         if (m_shell.periodV() > 0) windV = std::round(span.y() / m_shell.periodV());
     }
+    // A band that wraps needs a chart that does, whether or not its curve winds.
+    const std::array<bool, 2> wraps = bandWraps(band, uvOf);
+    if (wraps[0] && windU == 0) windU = 1;
+    if (wraps[1] && windV == 0) windV = 1;
     VH pole;
     for (int vi : band.vertices)
         if (degenerateAxis(m_surface, m_shell.uv(m_mesh.vertex_handle(vi))) >= 0)
@@ -687,10 +736,12 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const
         chart.kind = Chart::Kind::WrapU;
         chart.scaleAlong = sv.norm();
         chart.circumference = su.norm();
+        chart.alongSign = alongSignFor(band, 1);
     } else if (windV != 0) {
         chart.kind = Chart::Kind::WrapV;
         chart.scaleAlong = su.norm();
         chart.circumference = sv.norm();
+        chart.alongSign = alongSignFor(band, 0);
     } else {
         Eigen::Matrix2d metric;
         metric << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
@@ -849,8 +900,39 @@ void CurveInserter::addCurveNodes(const TrimCurve& curve, const Chart& chart, Ba
             }
         if (d.nodePoint[i] >= 0) continue;
         d.nodePoint[i] = d.addPoint(x, curve.uv[i], VH());
-        splitRimAtNode(curve, i, grid, d);
+        const bool end = !curve.closed && ((i == 0 && curve.endEdge[0] >= 0) ||
+                                           (i + 1 == n && curve.endEdge[1] >= 0));
+        if (!end || !splitRimAtEnd(curve, i, d)) splitRimAtNode(curve, i, grid, d);
     }
+}
+
+// An open curve's end lies on a boundary or trimming edge by construction (TrimCurve::endEdge:
+// the point where that edge meets the other surface), so it splits the rim there whatever the
+// chart makes of it: in a wrapping chart a boundary edge is a chord of a circle and its node
+// lies off the chord, and in any chart the node may be off the edge's line by rounding (the
+// collinearity test found neither, and the edge passed through the node or the node was left
+// between the edge and the band). The rim edge is the boundary or trimming edge nearest to
+// the node in space: the end edge itself or, when an earlier curve split it, one of its
+// pieces. False when the band's rim holds no boundary or trimming edge.
+bool CurveInserter::splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const {
+    int best = -1;
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 0; e < d.rimHalfedges.size(); ++e) {
+        const HH h = d.rimHalfedges[e];
+        const EH edge = m_mesh.edge_handle(h);
+        if (!(m_shell.edgeFlags(edge) & (EdgeOnBoundary | EdgeOnTrimming)) && !m_mesh.is_boundary(edge))
+            continue;
+        const double distance =
+            segmentDistance(curve.positions[node], m_shell.position(m_mesh.from_vertex_handle(h)),
+                            m_shell.position(m_mesh.to_vertex_handle(h)));
+        if (distance < bestDistance || (distance == bestDistance && edge.idx() == curve.endEdge[node ? 1 : 0])) {
+            bestDistance = distance;
+            best = int(e);
+        }
+    }
+    if (best < 0) return false;
+    d.splitRimEdges[best] = {int(node), d.nodePoint[node]};
+    return true;
 }
 
 // A new node on a rim edge splits that edge (rim edges never go): only a boundary or
@@ -1244,8 +1326,8 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     if (n < 2 || curve.uv.size() != n) throw TrimError("a trimming curve needs at least 2 nodes");
     const CurveFaces on = locateCurve(curve);
     const Band band = takeBand(curve, on);
-    Chart chart = chooseChart(curve, band);
     const std::unordered_map<int, Vec2> uvOf = unwrapBand(curve, on.nodeFace[0], band);
+    Chart chart = chooseChart(curve, band, uvOf);
     BandDomain domain = buildDomain(curve, band, uvOf, chart);
     const NewFaces created = replaceBand(curve, band, domain);
     swapEdges(created, domain.scale, false);

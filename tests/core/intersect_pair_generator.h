@@ -304,24 +304,16 @@ inline std::vector<std::string> meshViolations(const std::string& name, const Sh
         const Vec2 c = (uv[0] + uv[1] + uv[2]) / 3.0;
         auto fv = m.cfv_iter(f);
         const Vec3 p = after.position(*fv), q = after.position(*++fv), r = after.position(*++fv);
-        // The surface normal at the centroid's (u,v), except on a face at a pole or an apex:
-        // there the singular vertex's u is arbitrary, so the centroid may lie outside the face
-        // in (u,v); the normals at its regular vertices are taken instead.
+        // The sum of the surface's unit normals at the vertices: a face's (u,v) centroid can
+        // lie far from it (a face near a pole spans much of u; a face at a pole or an apex has
+        // an arbitrary u at its singular vertex, whose normal is left out).
         Vec3 n = Vec3::Zero();
-        bool singular = false;
-        std::array<Vec3, 3> cross;
         for (int k = 0; k < 3; ++k) {
             Vec3 su, sv;
             surface.derivatives(uv[std::size_t(k)].x(), uv[std::size_t(k)].y(), su, sv);
-            cross[std::size_t(k)] = su.cross(sv);
-            if (!(cross[std::size_t(k)].norm() > 1e-9 * (su.norm() + sv.norm()) * (su.norm() + sv.norm())))
-                singular = true;
-        }
-        if (!singular) {
-            n = surface.normal(c.x(), c.y());
-        } else {
-            for (const Vec3& x : cross)
-                if (x.allFinite() && x.norm() > 0) n += x.normalized();
+            const Vec3 x = su.cross(sv);
+            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
+            if (x.allFinite() && x.norm() > 1e-9 * scale) n += x.normalized();
         }
         if (n.allFinite() && n.norm() > 0.5 && (q - p).cross(r - p).dot(n) <= 0.0 &&
             !misoriented++) {
