@@ -509,6 +509,7 @@ private:
     bool splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const;
     void addRimAndConstraints(const TrimCurve& curve, const Band& band, BandDomain& d) const;
     void triangulate(const TrimCurve& curve, BandDomain& d) const;
+    std::vector<FH> facesBeyondFoldedRim(const BandDomain& d, const Band& band) const;
     // Stage 5.
     NewFaces replaceBand(const TrimCurve& curve, const Band& band, BandDomain& d);
     EdgeFlagsByVertices rememberEdgeFlags(const Band& band, const BandDomain& d) const;
@@ -1008,6 +1009,50 @@ void CurveInserter::triangulate(const TrimCurve& curve, BandDomain& d) const {
     refineWithSteinerPoints(m_shell, d.domain, d.pointUv, d.triangles);
 }
 
+// The faces beyond the band's inner rim edges (neither boundary nor trimming: they may go) of
+// the triangles that would face against the surface: in space, from the points' positions
+// (mesh vertices, nodes and Steiner points on the surface), against the surface's normals at
+// their corners (not at a (u,v) centroid, meaningless next to a pole).
+std::vector<FH> CurveInserter::facesBeyondFoldedRim(const BandDomain& d, const Band& band) const {
+    std::vector<FH> beyond;
+    const auto position = [&](int p) {
+        // Steiner points (past vertexOfPoint's end) and nodes have no vertex yet.
+        if (std::size_t(p) < d.vertexOfPoint.size() && d.vertexOfPoint[std::size_t(p)].is_valid())
+            return m_shell.position(d.vertexOfPoint[std::size_t(p)]);
+        const Vec2 uv = m_shell.wrapUv(d.pointUv[std::size_t(p)]);
+        return m_surface.point(uv.x(), uv.y());
+    };
+    std::unordered_map<std::pair<int, int>, HH, PairHash> rimOf;
+    for (std::size_t e = 0; e < d.rimEdges.size(); ++e)
+        if (!d.splitRimEdges.count(int(e)))
+            rimOf[edgeKey(d.rimEdges[e][0], d.rimEdges[e][1])] = d.rimHalfedges[e];
+    std::unordered_set<int> added;
+    for (const auto& t : d.triangles) {
+        const Vec3 a = position(t[0]), b = position(t[1]), c = position(t[2]);
+        Vec3 normal = Vec3::Zero();
+        for (int p : t) {
+            const Vec2 uv = m_shell.wrapUv(d.pointUv[std::size_t(p)]);
+            Vec3 su, sv;
+            m_surface.derivatives(uv.x(), uv.y(), su, sv);
+            const Vec3 n = su.cross(sv);
+            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
+            if (n.allFinite() && n.norm() > 1e-9 * scale) normal += n.normalized();
+        }
+        if (!((b - a).cross(c - a).dot(normal) <= 0)) continue;
+        for (int k = 0; k < 3; ++k) {
+            const auto it = rimOf.find(edgeKey(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
+            if (it == rimOf.end()) continue;
+            const EH e = m_mesh.edge_handle(it->second);
+            if ((m_shell.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)) || m_mesh.is_boundary(e))
+                continue;
+            const FH g = m_mesh.opposite_face_handle(it->second);
+            if (g.is_valid() && !band.faces.count(g.idx()) && added.insert(g.idx()).second)
+                beyond.push_back(g);
+        }
+    }
+    return beyond;
+}
+
 // ---- stage 5: the band swapped for the triangles ----
 
 NewFaces CurveInserter::replaceBand(const TrimCurve& curve, const Band& band, BandDomain& d) {
@@ -1325,10 +1370,30 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     const std::size_t n = curve.positions.size();
     if (n < 2 || curve.uv.size() != n) throw TrimError("a trimming curve needs at least 2 nodes");
     const CurveFaces on = locateCurve(curve);
-    const Band band = takeBand(curve, on);
-    const std::unordered_map<int, Vec2> uvOf = unwrapBand(curve, on.nodeFace[0], band);
-    Chart chart = chooseChart(curve, band, uvOf);
-    BandDomain domain = buildDomain(curve, band, uvOf, chart);
+    Band band = takeBand(curve, on);
+    std::unordered_map<int, Vec2> uvOf;
+    Chart chart;
+    BandDomain domain;
+    // A triangle valid in the chart may be folded in space: a node closer to a rim edge than
+    // the surface's sag over that edge lies beyond the edge's chord. The face across the edge
+    // then joins the band (the edge goes) and the band is charted again; kMaxFoldRounds rounds
+    // bound it, each growing the band by at least a face.
+    constexpr int kMaxFoldRounds = 16;
+    for (int round = 0;; ++round) {
+        uvOf = unwrapBand(curve, on.nodeFace[0], band);
+        chart = chooseChart(curve, band, uvOf);
+        domain = buildDomain(curve, band, uvOf, chart);
+        const std::vector<FH> beyond = facesBeyondFoldedRim(domain, band);
+        if (beyond.empty()) break;
+        if (round == kMaxFoldRounds)
+            fail("the band around the trimming curve still folds in space after growing it " +
+                     std::to_string(kMaxFoldRounds) + " times (refine the mesh there)",
+                 curve.positions[0]);
+        for (FH f : beyond) {
+            band.faces.insert(f.idx());
+            for (auto v : m_mesh.fv_range(f)) band.vertices.insert(v.idx());
+        }
+    }
     const NewFaces created = replaceBand(curve, band, domain);
     swapEdges(created, domain.scale, false);
     for (FH f : created.faces) result.alphaBefore.push_back(m_shell.faceAlpha(f));

@@ -22,13 +22,14 @@ using namespace shellforge::property;
 namespace {
 
 struct Tally {
-    int pairs = 0, success = 0, noCurve = 0, refused = 0, internal = 0, violation = 0;
+    int pairs = 0, success = 0, noCurve = 0, lowBand = 0, refused = 0, internal = 0, violation = 0;
     void add(const PairOutcome& o) {
         ++pairs;
         switch (o.status) {
         case PairOutcome::Status::Success:
             ++success;
             if (o.curves == 0) ++noCurve;
+            if (o.bandBelowFloor) ++lowBand;
             break;
         case PairOutcome::Status::Refused: ++refused; break;
         case PairOutcome::Status::Internal: ++internal; break;
@@ -110,22 +111,25 @@ int main(int argc, char** argv) {
         times.push_back({o.seconds, pair.label(), o.faces});
         if (o.status == PairOutcome::Status::Refused) ++refusedFamilies[o.family];
         if (o.status == PairOutcome::Status::Internal) ++internalFamilies[o.family];
-        if (o.status == PairOutcome::Status::Violation) ++internalFamilies["invariant: " + o.family];
+        if (o.status == PairOutcome::Status::Violation) ++internalFamilies["invariant violated"];
         if (verbose && (o.status == PairOutcome::Status::Internal ||
                         o.status == PairOutcome::Status::Violation))
             std::printf("%s: %s: %s\n%s\n", pair.label().c_str(), statusName(o.status),
                         o.message.c_str(), pair.json.c_str());
     }
-    std::printf("%-22s %6s %8s %8s %8s %8s %9s\n", "kinds", "pairs", "success", "%", "refused",
-                "internal", "violation");
+    std::printf("%-22s %6s %8s %8s %8s %8s %8s %9s\n", "kinds", "pairs", "success", "%",
+                "band<min", "refused", "internal", "violation");
     const auto row = [](const std::string& name, const Tally& t) {
-        std::printf("%-22s %6d %8d %7.1f%% %8d %8d %9d\n", name.c_str(), t.pairs, t.success,
-                    100.0 * t.success / std::max(1, t.pairs), t.refused, t.internal, t.violation);
+        std::printf("%-22s %6d %8d %7.1f%% %8d %8d %8d %9d\n", name.c_str(), t.pairs, t.success,
+                    100.0 * t.success / std::max(1, t.pairs), t.lowBand, t.refused, t.internal,
+                    t.violation);
     };
     for (const auto& [kp, t] : perKind)
         row(std::string(kKinds[std::size_t(kp.first)]) + " x " + kKinds[std::size_t(kp.second)], t);
     row("all", total);
-    std::printf("successes without a curve (surfaces apart): %d\n", total.noCurve);
+    std::printf("successes without a curve (surfaces apart): %d; with a band min alpha below %.2f "
+                "(band<min): %d\n",
+                total.noCurve, minBandAlpha, total.lowBand);
     std::printf("refusals (documented):\n");
     for (const auto& [f, n] : refusedFamilies) std::printf("  %-34s %6d\n", f.c_str(), n);
     std::printf("internal failures and invariant violations:\n");

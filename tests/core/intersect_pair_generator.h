@@ -268,6 +268,7 @@ struct PairOutcome {
     double seconds = 0.0;
     int curves = 0;
     double bandMinAlpha = 1.0;
+    bool bandBelowFloor = false;  // a success whose band min alpha is below the floor asked
     std::size_t faces = 0;  // of both meshes before the operation
 };
 
@@ -406,8 +407,9 @@ inline std::vector<std::string> meshViolations(const std::string& name, const Sh
 // Builds the pair's model, meshes it, runs its intersect and classifies what happened.
 // A success is checked: both meshes manifold (no hole) and oriented with their surface normals,
 // regions = connected components across trimming edges, every curve node a mesh vertex on both
-// exact surfaces within 1e-9 x the model size, band min alpha >= `minBandAlpha`, faces far from
-// the curve unchanged. Never throws for the intersect (every exception is classified); a model
+// exact surfaces within 1e-9 x the model size, faces far from the curve unchanged, a band min
+// alpha below 0.05 warned about; a band min alpha below `minBandAlpha` is flagged
+// (PairOutcome::bandBelowFloor). Never throws for the intersect (every exception is classified); a model
 // that cannot be read or meshed is a generator bug and throws.
 inline PairOutcome runPair(const PairCase& pair, double minBandAlpha = 0.2) {
     PairOutcome out;
@@ -462,9 +464,15 @@ inline PairOutcome runPair(const PairCase& pair, double minBandAlpha = 0.2) {
                                            *ev.surfaces[1].surface, x.curves, false, size);
     v.insert(v.end(), vb.begin(), vb.end());
     out.bandMinAlpha = x.bandAfter.min;
-    if (!(x.bandAfter.min >= minBandAlpha))
-        v.push_back("band min alpha " + std::to_string(x.bandAfter.min) + " below " +
-                    std::to_string(minBandAlpha));
+    // Below the floor is counted, not a violation (the rim's faces are kept, so a band is only
+    // as good as the mesh it joins: see README "intersect"); below 0.05 the outcome must say so.
+    out.bandBelowFloor = !(x.bandAfter.min >= minBandAlpha);
+    if (x.bandAfter.min < 0.05) {
+        bool warned = false;
+        for (const auto& w : x.warnings) warned = warned || w.find("too coarse for the curve") != std::string::npos;
+        if (!warned)
+            v.push_back("band min alpha " + std::to_string(x.bandAfter.min) + " without a warning");
+    }
     if (!v.empty()) {
         out.status = PairOutcome::Status::Violation;
         out.family = "invariant";
