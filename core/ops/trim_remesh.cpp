@@ -142,7 +142,7 @@ bool isFixedVertex(const ShellMesh& m, VH v) {
 
 // A local planar chart of the surface around the band, oriented like (u,v).
 struct Chart {
-    enum class Kind { Affine, WrapU, WrapV, Tangent } kind = Kind::Affine;
+    enum class Kind { Affine, WrapU, WrapV, Tangent, Polar } kind = Kind::Affine;
     Vec2 ref = Vec2::Zero();
     Eigen::Matrix2d lt = Eigen::Matrix2d::Identity();  // affine: x = lt * (uv - ref)
     double scaleAlong = 1.0, circumference = 1.0;      // wrap: metric scales at ref
@@ -150,6 +150,12 @@ struct Chart {
     // edges are chords of that circle, which then bulge into the hole, not into the band (with
     // the boundary outside, the chords cut off the curve nodes next to it).
     double alongSign = 1.0;
+    // Polar, around a pole (a sphere's, a cone's apex): the angle is the parameter that does
+    // not move the pole (angleAxis), the radius the other one's distance from the pole's,
+    // raised to 1 / coneRatio so that a cone (whose developed angle is coneRatio turns)
+    // opens to a whole turn and the chart stays conformal at the pole.
+    int angleAxis = 0;
+    double poleRadial = 0.0, anglePeriod = 1.0, coneRatio = 1.0;
     Vec3 origin = Vec3::Zero(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();  // tangent plane
     double mirror = 1.0;
 
@@ -169,9 +175,53 @@ struct Chart {
             case Kind::Tangent:
                 x = Vec2((p - origin).dot(e1), (p - origin).dot(e2));
                 break;
+            case Kind::Polar: {
+                const double r = std::pow(std::abs(uv[1 - angleAxis] - poleRadial), 1.0 / coneRatio);
+                const double theta = 2.0 * std::numbers::pi * uv[angleAxis] / anglePeriod;
+                x = Vec2(r * std::cos(theta), r * std::sin(theta));
+                break;
+            }
         }
         x.y() *= mirror;
         return x;
+    }
+
+    // The (u,v) of chart point x, for the charts that are maps of (u,v) and not affine: the
+    // inverse of map(), its angle unwrapped near `interpolated` (x's (u,v) interpolated in its
+    // triangle, which is what affine and tangent charts keep: exact for the affine, the best
+    // guess for the tangent plane). Interpolated (u,v) put points of a polar or wrapping
+    // chart elsewhere than the triangulation had them, folding the faces around them.
+    Vec2 uvOf(const Vec2& x, const Vec2& interpolated) const {
+        const Vec2 y(x.x(), x.y() * mirror);
+        const double turn = std::atan2(y.y(), y.x()) / (2.0 * std::numbers::pi);
+        const double r = y.norm();
+        const auto near = [](double value, double period, double reference) {
+            return value + period * std::round((reference - value) / period);
+        };
+        Vec2 uv = interpolated;
+        switch (kind) {
+            case Kind::Polar: {
+                if (!(r > 0)) return interpolated;
+                const double out = std::pow(r, coneRatio);
+                uv[angleAxis] = near(turn * anglePeriod, anglePeriod, interpolated[angleAxis]);
+                uv[1 - angleAxis] = poleRadial < 0.5 ? poleRadial + out : poleRadial - out;
+                return uv;
+            }
+            case Kind::WrapU:
+            case Kind::WrapV: {
+                if (!(r > 0)) return interpolated;
+                const Vec2 z = kind == Kind::WrapU ? y : Vec2(y.y(), y.x());
+                const double angle = std::atan2(z.y(), z.x()) / (2.0 * std::numbers::pi);
+                const double along = std::log(z.norm()) * circumference /
+                                     (2.0 * std::numbers::pi * alongSign * scaleAlong);
+                const int a = kind == Kind::WrapU ? 0 : 1;
+                uv[a] = near(angle, 1.0, interpolated[a]);
+                uv[1 - a] = ref[1 - a] + along;
+                return uv;
+            }
+            default:
+                return interpolated;
+        }
     }
 
     // Exponential map of a chart that wraps around (the angle, in periods) and runs along the
@@ -287,7 +337,7 @@ bool steinerPointFits(const PlanarDomain& domain, const std::array<int, 3>& q, c
 // few rounds, unless one would crowd a vertex or encroach on a constrained edge (curve and rim
 // edges are shared with other meshes and may not be split). Steiner points get (u,v) by linear
 // interpolation in the triangle holding them.
-void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
+void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDomain& domain,
                              std::vector<Vec2>& pointUv,
                              std::vector<std::array<int, 3>>& triangles) {
     EdgeKeySet fixedEdges;
@@ -314,10 +364,11 @@ void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
             added.push_back(centre);
             // Corners unwrapped near the first: a wrapping band's copy may jump by a period.
             const Vec2 uv0 = pointUv[std::size_t(q[0])];
-            addedUv.push_back(
+            const Vec2 interpolated =
                 weights[0] * uv0 +
                 weights[1] * unwrapNear(pointUv[std::size_t(q[1])], uv0, mesh.periods()) +
-                weights[2] * unwrapNear(pointUv[std::size_t(q[2])], uv0, mesh.periods()));
+                weights[2] * unwrapNear(pointUv[std::size_t(q[2])], uv0, mesh.periods());
+            addedUv.push_back(chart.uvOf(centre, interpolated));
         }
         if (added.empty()) return;
         PlanarDomain refined = domain;
@@ -494,6 +545,7 @@ private:
     std::array<bool, 2> bandWraps(const Band& band, const std::unordered_map<int, Vec2>& uvOf) const;
     double alongSignFor(const Band& band, int axis) const;
     void makeTangentChart(const TrimCurve& curve, const Band& band, VH pole, Chart& chart) const;
+    bool makePolarChart(const Band& band, VH pole, Chart& chart) const;
     std::unordered_map<int, Vec2> unwrapBand(const TrimCurve& curve, FH start,
                                              const Band& band) const;
     // Stage 4.
@@ -508,7 +560,7 @@ private:
                         BandDomain& d) const;
     bool splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const;
     void addRimAndConstraints(const TrimCurve& curve, const Band& band, BandDomain& d) const;
-    void triangulate(const TrimCurve& curve, BandDomain& d) const;
+    void triangulate(const TrimCurve& curve, const Chart& chart, BandDomain& d) const;
     std::vector<FH> facesBeyondFoldedRim(const BandDomain& d, const Band& band) const;
     // Stage 5.
     NewFaces replaceBand(const TrimCurve& curve, const Band& band, BandDomain& d);
@@ -728,7 +780,8 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
     for (int vi : band.vertices)
         if (degenerateAxis(m_surface, m_shell.uv(m_mesh.vertex_handle(vi))) >= 0)
             pole = m_mesh.vertex_handle(vi);
-    if (pole.is_valid()) {
+    if (pole.is_valid() && makePolarChart(band, pole, chart)) {
+    } else if (pole.is_valid()) {
         makeTangentChart(curve, band, pole, chart);
     } else if (windU != 0 && windV != 0) {
         fail("a trimming curve that winds around both closed directions is not supported",
@@ -752,6 +805,47 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
         chart.lt = llt.matrixL().transpose();
     }
     return chart;
+}
+
+// (u,v) degenerate at a pole: a polar chart of (u,v) around it (Chart::Polar), which holds
+// any band with that one pole whatever part of the surface it covers (projected on a tangent
+// plane, a band reaching more than a hemisphere from the pole folded or was refused). False,
+// with the chart unchanged, when the band holds another pole or the angle does not go round
+// (a collapsed side of a patch): the tangent plane then.
+bool CurveInserter::makePolarChart(const Band& band, VH pole, Chart& chart) const {
+    const Vec2 at = m_shell.uv(pole);
+    const int axis = degenerateAxis(m_surface, at);
+    const double period = axis == 0 ? m_shell.periodU() : m_shell.periodV();
+    if (axis < 0 || !(period > 0)) return false;
+    const int radial = 1 - axis;
+    for (int vi : band.vertices) {
+        const Vec2 uv = m_shell.uv(m_mesh.vertex_handle(vi));
+        if (degenerateAxis(m_surface, uv) >= 0 && uv[radial] != at[radial]) return false;
+    }
+    // The developed angle: circumferential over radial speed times the radius, next to the
+    // pole (at a hundredth of the way to the nearest band vertex's ring, for the limit).
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int vi : band.vertices) {
+        const double d = std::abs(m_shell.uv(m_mesh.vertex_handle(vi))[radial] - at[radial]);
+        if (d > 0) nearest = std::min(nearest, d);
+    }
+    double ratio = 1.0;
+    if (std::isfinite(nearest)) {
+        Vec2 near = at;
+        const double step = 0.01 * nearest;
+        near[radial] += at[radial] < 0.5 ? step : -step;
+        Vec3 su, sv;
+        m_surface.derivatives(near.x(), near.y(), su, sv);
+        const double around = (axis == 0 ? su : sv).norm(), out = (axis == 0 ? sv : su).norm();
+        if (out > 0 && std::isfinite(around / out))
+            ratio = std::clamp(around * period / (2.0 * std::numbers::pi * out * step), 0.25, 1.0);
+    }
+    chart.kind = Chart::Kind::Polar;
+    chart.angleAxis = axis;
+    chart.poleRadial = at[radial];
+    chart.anglePeriod = period;
+    chart.coneRatio = ratio;
+    return true;
 }
 
 // (u,v) degenerate at a pole: project on the plane normal to the band's mean normal (the
@@ -825,7 +919,7 @@ BandDomain CurveInserter::buildDomain(const TrimCurve& curve, const Band& band,
         d.scale = std::max(d.scale, edgeLength(m_shell, m_mesh.edge_handle(h)));
     addCurveNodes(curve, chart, d);
     addRimAndConstraints(curve, band, d);
-    triangulate(curve, d);
+    triangulate(curve, chart, d);
     return d;
 }
 
@@ -998,7 +1092,7 @@ void CurveInserter::addRimAndConstraints(const TrimCurve& curve, const Band& ban
         }
 }
 
-void CurveInserter::triangulate(const TrimCurve& curve, BandDomain& d) const {
+void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, BandDomain& d) const {
     try {
         d.triangles = triangulateDomain(d.domain);
     } catch (const TriangulationError& e) {
@@ -1006,7 +1100,7 @@ void CurveInserter::triangulate(const TrimCurve& curve, BandDomain& d) const {
              curve.positions[0]);
     }
     d.firstSteiner = d.domain.points.size();
-    refineWithSteinerPoints(m_shell, d.domain, d.pointUv, d.triangles);
+    refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
 }
 
 // The faces beyond the band's inner rim edges (neither boundary nor trimming: they may go) of
