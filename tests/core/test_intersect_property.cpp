@@ -1,5 +1,6 @@
 // Issue 10 item 6: random pairs of every surface kind intersected through the model reader.
-// Every pair either succeeds with valid meshes or is refused for a documented reason.
+// Every pair either succeeds with valid meshes or is refused for a documented reason; and the
+// pairs behind each internal failure the generator found (item 3), fixed at the cause.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,10 +11,25 @@
 using namespace shellforge;
 using namespace shellforge::property;
 
+namespace {
+
+// The model succeeds, holding every invariant runPair checks, with at least one curve.
+void expectTrimmed(const std::string& json) {
+    PairCase pair;
+    pair.json = json;
+    const PairOutcome o = runPair(pair);
+    EXPECT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
+    EXPECT_GE(o.curves, 1);
+}
+
+}  // namespace
+
+// 280 pairs (ten of each kind pair, seeds 1000..1279): no internal failure, no broken
+// invariant; the success rate and the bands below alpha 0.2 are held at what was measured.
 TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     const auto kinds = kindPairs();
-    const int pairs = 10 * int(kinds.size());  // 280: ten of each kind pair
-    int success = 0, noCurve = 0;
+    const int pairs = 10 * int(kinds.size());
+    int success = 0, noCurve = 0, lowBand = 0;
     std::map<std::string, int> refused, internal;
     std::vector<std::string> failures;
     for (int i = 0; i < pairs; ++i) {
@@ -24,6 +40,7 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
         case PairOutcome::Status::Success:
             ++success;
             if (o.curves == 0) ++noCurve;
+            if (o.bandBelowFloor) ++lowBand;
             break;
         case PairOutcome::Status::Refused: ++refused[o.family]; break;
         case PairOutcome::Status::Internal:
@@ -35,10 +52,89 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
             break;
         }
     }
-    std::printf("%d pairs: %d succeeded (%d without a curve), %.1f%%\n", pairs, success, noCurve,
-                100.0 * success / pairs);
+    std::printf("%d pairs: %d succeeded (%.1f%%; %d without a curve, %d with a band min alpha "
+                "below 0.2)\n",
+                pairs, success, 100.0 * success / pairs, noCurve, lowBand);
     for (const auto& [f, n] : refused) std::printf("  refused, %s: %d\n", f.c_str(), n);
     for (const auto& [f, n] : internal) std::printf("  internal failure, %s: %d\n", f.c_str(), n);
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
     EXPECT_TRUE(failures.empty());
+    // Measured floors (not wishes): refusals left are meshes too coarse for the curve's topology
+    // (an edge crossed twice, 37) and bands at a pole holding both poles or a patch's collapsed
+    // side (6), which local refinement (issue 10 item 1) and more charts (item 2) would take.
+    EXPECT_GE(success, 237);
+    // Known and left: bands whose worst triangle is below alpha 0.2 (between 0.003 and 0.2, each
+    // below 0.05 warned about): the rim's faces are kept, so a band is as good as the mesh it
+    // joins. A regression past the measured count fails.
+    EXPECT_LE(lowBand, 84);
+}
+
+// Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
+// the middle of the opposite edge of each face of its fan, leaving saw-tooth gaps next to the
+// pole where a node lay in no face. Then, charted on the pole's tangent plane, the band folded.
+TEST(IntersectProperty, ANodeNextToASpherePoleIsOnTheMesh) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "sphere", "center": [0.45928895151967114, 0.0079082492745823352, -0.60297213524545401], "radius": 0.47345752321021761, "axis": [-0.26759891936049046, 0.0055933474617266251, 0.96351415808034191], "segments": [22, 11]},
+          "b": {"type": "torus", "center": [0.24738204861164864, 0.015920348180956889, -0.39987076028468715], "axis": [-0.74772885875652595, -0.40216153391718018, -0.52836318420196915], "major_radius": 0.80682545044500331, "minor_radius": 0.18091869809583361, "segments": [45, 10]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "trimming curve leaves the mesh between two nodes" (plane x sphere): the walk along the
+// curve fell into the same gaps beside the pole and found no face to go on to.
+TEST(IntersectProperty, AWalkPastASpherePoleFindsItsWay) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "plane", "origin": [-0.54141761729118354, 1.501949951947489, 0.13098960446744867], "u": [0, -0.88265000319875153, -1.7856455181108211], "v": [1.5981034102018381, -1.1469953025569732, 0.57339663154749065], "segments": [17, 17]},
+          "b": {"type": "sphere", "center": [0.59887496266007356, 0.67214506862604839, -0.32178768164952481], "radius": 0.45000318295840136, "axis": [-0.99979906124744067, -0.018974391831763814, -0.0064660330459311499], "segments": [37, 18]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "cannot re-triangulate ... boundary edge ... passes through point" (cone x Coons): the
+// curve's end lies on the cone's rim edge by construction, but whether it split that edge
+// was a collinearity test in the chart; the band, going round the cone, overlapped itself in
+// one unwrapped copy. Now the end splits its edge by topology, and the band gets a wrapping
+// chart with the rim on its inner circle.
+TEST(IntersectProperty, ACurveEndOnTheRimOfAConeSplitsIt) {
+    expectTrimmed(R"({"shellforge": 1, "curves": {
+          "b_c1": {"type": "spline", "points": [[-1.6931248548326494, 0.9397415656099416, -0.44289610423150827], [-1.838430851561091, -0.22491463147946988, -0.61000985539211328], [-1.5620299823142658, -1.3448598414855713, -0.36355620231168295]], "segments": 15},
+          "b_c2": {"type": "spline", "points": [[-1.5620299823142658, -1.3448598414855713, -0.36355620231168295], [-0.29403693070179265, -1.1569930578609946, -0.80780046032384378], [1.0120076528297803, -1.4462451157604506, -0.63507357261821329]], "segments": 16},
+          "b_c3": {"type": "spline", "points": [[1.0120076528297803, -1.4462451157604506, -0.63507357261821329], [0.79613210503055931, -0.23391062719944331, -0.77818413579081547], [1.1003195020593155, 0.99381829852350156, -0.42958339170788584]], "segments": 15},
+          "b_c4": {"type": "spline", "points": [[1.1003195020593155, 0.99381829852350156, -0.42958339170788584], [-0.27561609302528245, 1.0876679719073277, -0.19774473868339626], [-1.6931248548326494, 0.9397415656099416, -0.44289610423150827]], "segments": 16}},
+         "surfaces": {
+          "a": {"type": "cone", "center": [-0.9031005340325805, -0.31025933056523913, -0.89903304447302612], "axis": [0.72011200677536336, 0.12094330024391403, 0.68323598838473765], "radius": [0.30863079153758938, 0], "height": 1.6149901087272789, "segments": [15, 24]},
+          "b": {"type": "coons", "boundary": ["b_c1", "b_c2", "b_c3", "b_c4"]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "cannot re-triangulate ... crosses boundary edge" (torus x Coons): the curve does not
+// close round the tube, but its band does; its one unwrapped copy overlapped itself a period
+// away. A band that wraps now gets a wrapping chart.
+TEST(IntersectProperty, ABandRoundATorusTubeWhoseCurveDoesNotWind) {
+    expectTrimmed(R"({"shellforge": 1, "curves": {
+          "b_c1": {"type": "spline", "points": [[-0.2442415505740147, -0.51432983419273925, 1.6733582800144726], [-0.19707546038254561, -0.75756254547718838, 0.83499761206881429], [-0.38705125436136945, -1.1911660741384245, 0.095885310670515145]], "segments": 32},
+          "b_c2": {"type": "spline", "points": [[-0.38705125436136945, -1.1911660741384245, 0.095885310670515145], [0.6043969826460045, -0.53169783380468971, -0.23691597132421821], [1.4214889969341844, 0.1578126612391538, -0.81976759798715515]], "segments": 40},
+          "b_c3": {"type": "spline", "points": [[1.4214889969341844, 0.1578126612391538, -0.81976759798715515], [1.5562815012706839, 0.66764853278539205, 0.02085654876250255], [1.2497702525694578, 1.1390591319432175, 0.86181090588080478]], "segments": 32},
+          "b_c4": {"type": "spline", "points": [[1.2497702525694578, 1.1390591319432175, 0.86181090588080478], [0.46679817914968286, 0.39389207165298223, 1.3580984223770114], [-0.2442415505740147, -0.51432983419273925, 1.6733582800144726]], "segments": 40}},
+         "surfaces": {
+          "a": {"type": "torus", "center": [0.38743528725270171, -0.35876478188078165, -0.00065263051128766625], "axis": [-0.0098942540172575512, -0.41822249121084076, -0.90829073075906719], "major_radius": 0.84141909590264807, "minor_radius": 0.24532132390264411, "segments": [28, 8]},
+          "b": {"type": "coons", "boundary": ["b_c1", "b_c2", "b_c3", "b_c4"]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "cannot re-triangulate ... crosses boundary edge" (cone x cone): a wrapping band touching
+// the cone's upper rim had that rim on the outer circle of its chart, where the rim's chords
+// cut off the curve nodes next to it.
+TEST(IntersectProperty, ABandAlongAConeRimInAWrappingChart) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [-0.22723978308079248, 0.34336346677624802, 0.11109451700749634], "axis": [0.26460641926455047, -0.77904491203117032, 0.56839464100424009], "radius": [0.95601329864748297, 0], "height": 1.5422730854389539, "segments": [19, 10]},
+          "b": {"type": "cone", "center": [-0.39507293216243233, 0.40868603550124216, -0.13325684323347564], "axis": [0.28523059936321654, -0.45462468552661561, 0.8437771628200933], "radius": [0.49225942866039385, 0.42369445003751793], "height": 1.5015672045396549, "segments": [28, 14]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was a face against the surface normal (plane x torus): a node nearer an inner rim edge than
+// the torus's sag over it lay beyond the edge's chord in space; the band now grows across.
+TEST(IntersectProperty, ANodeCloserToARimEdgeThanTheSag) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "plane", "origin": [-0.40616374230439256, 0.83114729585159441, -1.4525301039795748], "u": [0, -2.1687864859270856, 1.5294341733603465], "v": [1.7981225294347352, 0.19385687614851396, 0.7201370019518244], "segments": [31, 22]},
+          "b": {"type": "torus", "center": [0.27380610122085969, -0.60690169817275053, -0.13821413998436416], "axis": [-0.50653740309113104, 0.71050469358952983, 0.48846999872759983], "major_radius": 0.97372706851298041, "minor_radius": 0.36223077046811175, "segments": [27, 10]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
