@@ -426,7 +426,10 @@ struct BandDomain {
     std::vector<HH> rimHalfedges;              // the same, as half-edges of band faces
     std::vector<int> nodePoint;                // per curve node, its point
     std::vector<VH> nodeVertex;                // per curve node, its mesh vertex (once it has one)
-    std::map<int, std::pair<int, int>> splitRimEdges;  // rim edge -> (node, point) on it
+    // rim edge -> the (node, point) on it, in the order they were found (both ends of a short
+    // open curve may lie on one boundary edge)
+    std::map<int, std::vector<std::pair<int, int>>> splitRimEdges;
+    std::map<int, std::vector<int>> splitChains;  // split rim edge -> its points in order
     double scale = 0.0;                                // the longest rim edge
     std::vector<std::array<int, 3>> triangles;
     std::size_t firstSteiner = 0;  // points from here on are Steiner points
@@ -559,6 +562,7 @@ private:
     void splitRimAtNode(const TrimCurve& curve, std::size_t node, const RimGrid& grid,
                         BandDomain& d) const;
     bool splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const;
+    std::vector<int> rimChain(const TrimCurve& curve, BandDomain& d, std::size_t e) const;
     void addRimAndConstraints(const TrimCurve& curve, const Band& band, BandDomain& d) const;
     void triangulate(const TrimCurve& curve, const Chart& chart, BandDomain& d) const;
     std::vector<FH> facesBeyondFoldedRim(const BandDomain& d, const Band& band) const;
@@ -1026,7 +1030,7 @@ bool CurveInserter::splitRimAtEnd(const TrimCurve& curve, std::size_t node, Band
         }
     }
     if (best < 0) return false;
-    d.splitRimEdges[best] = {int(node), d.nodePoint[node]};
+    d.splitRimEdges[best].emplace_back(int(node), d.nodePoint[node]);
     return true;
 }
 
@@ -1053,9 +1057,29 @@ void CurveInserter::splitRimAtNode(const TrimCurve& curve, std::size_t node, con
             if (!(m_shell.edgeFlags(m_mesh.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming)) &&
                 !m_mesh.is_boundary(m_mesh.edge_handle(h)))
                 fail("curve node on the rim of the re-meshed band", curve.positions[node]);
-            d.splitRimEdges[int(e)] = {int(node), d.nodePoint[node]};
+            d.splitRimEdges[int(e)].emplace_back(int(node), d.nodePoint[node]);
         }
     }
+}
+
+// Rim edge e as a chain of points: its ends, and between them the nodes that split it in their
+// order along the edge in space (recorded in d.splitChains for split edges).
+std::vector<int> CurveInserter::rimChain(const TrimCurve& curve, BandDomain& d, std::size_t e) const {
+    const auto& rim = d.rimEdges[e];
+    const auto it = d.splitRimEdges.find(int(e));
+    if (it == d.splitRimEdges.end()) return {rim[0], rim[1]};
+    const Vec3 a = m_shell.position(m_mesh.from_vertex_handle(d.rimHalfedges[e])),
+               b = m_shell.position(m_mesh.to_vertex_handle(d.rimHalfedges[e]));
+    std::vector<std::pair<double, int>> along;
+    for (const auto& [node, point] : it->second)
+        along.emplace_back((curve.positions[std::size_t(node)] - a).dot(b - a), point);
+    std::sort(along.begin(), along.end());
+    std::vector<int> chain{rim[0]};
+    for (const auto& [t, point] : along)
+        if (point != chain.back()) chain.push_back(point);
+    chain.push_back(rim[1]);
+    d.splitChains[int(e)] = chain;
+    return chain;
 }
 
 // The rim (split where nodes lie on it) as the domain's boundary; the curve's segments and
@@ -1063,13 +1087,9 @@ void CurveInserter::splitRimAtNode(const TrimCurve& curve, std::size_t node, con
 void CurveInserter::addRimAndConstraints(const TrimCurve& curve, const Band& band,
                                          BandDomain& d) const {
     for (std::size_t e = 0; e < d.rimEdges.size(); ++e) {
-        auto it = d.splitRimEdges.find(int(e));
-        if (it == d.splitRimEdges.end()) {
-            d.domain.boundary.push_back(d.rimEdges[e]);
-        } else {
-            d.domain.boundary.push_back({d.rimEdges[e][0], it->second.second});
-            d.domain.boundary.push_back({it->second.second, d.rimEdges[e][1]});
-        }
+        const std::vector<int> chain = rimChain(curve, d, e);
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k)
+            d.domain.boundary.push_back({chain[k], chain[k + 1]});
     }
     const std::size_t n = curve.positions.size(), segments = segmentCount(curve);
     for (std::size_t i = 0; i < segments; ++i) {
@@ -1233,12 +1253,12 @@ void CurveInserter::addNodeAndSteinerVertices(const TrimCurve& curve, BandDomain
 // The halves of a split rim edge keep its flags; the constraints are trimming edges.
 void CurveInserter::flagNewEdges(const BandDomain& d, EdgeFlagsByVertices& flagsOf) const {
     const auto vertexIdx = [&](int point) { return d.vertexOfPoint[std::size_t(point)].idx(); };
-    for (auto& [e, split] : d.splitRimEdges) {
-        const auto& rim = d.rimEdges[std::size_t(e)];
+    for (const auto& split : d.splitRimEdges) {
+        const auto& rim = d.rimEdges[std::size_t(split.first)];
         const std::uint8_t flags = flagsOf[edgeKey(vertexIdx(rim[0]), vertexIdx(rim[1]))];
-        const int mid = vertexIdx(split.second);
-        flagsOf[edgeKey(vertexIdx(rim[0]), mid)] = flags;
-        flagsOf[edgeKey(mid, vertexIdx(rim[1]))] = flags;
+        for (std::size_t k = 0; k + 1 < d.splitChains.at(split.first).size(); ++k)
+            flagsOf[edgeKey(vertexIdx(d.splitChains.at(split.first)[k]),
+                            vertexIdx(d.splitChains.at(split.first)[k + 1]))] = flags;
     }
     for (const auto& c : d.domain.constraints)
         flagsOf[edgeKey(vertexIdx(c[0]), vertexIdx(c[1]))] |= EdgeOnTrimming;
