@@ -138,3 +138,13 @@ TEST(IntersectProperty, ANodeCloserToARimEdgeThanTheSag) {
           "b": {"type": "torus", "center": [0.27380610122085969, -0.60690169817275053, -0.13821413998436416], "axis": [-0.50653740309113104, 0.71050469358952983, 0.48846999872759983], "major_radius": 0.97372706851298041, "minor_radius": 0.36223077046811175, "segments": [27, 10]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
+
+// Was "cannot re-triangulate ... boundary edge ... passes through point" (cone x torus, the
+// issue's collinear band vertex): both ends of a short open curve lie on one rim edge of the
+// cone; the second end's split overwrote the first's, and the rim passed through that node.
+TEST(IntersectProperty, TwoCurveEndsOnOneRimEdge) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [-1.2150718351477352, 0.397653380604229, -0.57051000536858731], "axis": [0.7631098452888404, 0.10303755118100452, 0.63800205882885963], "radius": [0.98311025216091585, 0.4686963615914107], "height": 2.1090581857843174, "segments": [34, 16]},
+          "b": {"type": "torus", "center": [-0.48107705686246194, 0.51898116773253555, 0.14718133545620535], "axis": [0.43864999821520417, -0.89482183577968932, 0.082946134796432425], "major_radius": 1.1768884469082082, "minor_radius": 0.2174251227117012, "segments": [38, 7]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
