@@ -41,7 +41,12 @@ namespace {
 using namespace mesh_handles;
 
 // The face's (u,v), continuous across seams, with a degenerate (pole) vertex moved under its
-// neighbours so that point location near a pole works.
+// neighbours so that point location near a pole works. A pole spans a whole side of the
+// parameter square, so the faces of its fan cover the strip [u_k, u_k+1] x [0, h] each: the pole
+// is put at the reference's parameter along that side, clamped into the face's span. The fan
+// then tiles the strip for every reference, with no gap between neighbouring faces (placed
+// under the opposite edge's middle, the fan left saw-tooth gaps next to the pole in which a
+// node near it lay in no face and a walk along the curve found no way on).
 std::array<Vec2, 3> locationUv(const ShellMesh& m, const Surface& s, FH f, const Vec2& reference) {
     std::array<VH, 3> v;
     int k = 0;
@@ -54,8 +59,8 @@ std::array<Vec2, 3> locationUv(const ShellMesh& m, const Surface& s, FH f, const
         if (axis < 0) continue;
         const Vec2& a = uv[std::size_t((i + 1) % 3)];
         const Vec2& b = uv[std::size_t((i + 2) % 3)];
-        // The pole spans a whole side in (u,v): put it below the opposite edge's middle.
-        uv[std::size_t(i)][axis] = 0.5 * (a[axis] + b[axis]);
+        uv[std::size_t(i)][axis] = std::clamp(reference[axis], std::min(a[axis], b[axis]),
+                                              std::max(a[axis], b[axis]));
     }
     return uv;
 }
@@ -137,10 +142,20 @@ bool isFixedVertex(const ShellMesh& m, VH v) {
 
 // A local planar chart of the surface around the band, oriented like (u,v).
 struct Chart {
-    enum class Kind { Affine, WrapU, WrapV, Tangent } kind = Kind::Affine;
+    enum class Kind { Affine, WrapU, WrapV, Tangent, Polar } kind = Kind::Affine;
     Vec2 ref = Vec2::Zero();
     Eigen::Matrix2d lt = Eigen::Matrix2d::Identity();  // affine: x = lt * (uv - ref)
     double scaleAlong = 1.0, circumference = 1.0;      // wrap: metric scales at ref
+    // Wrap: +1 or -1, so that a boundary the band touches is the chart's inner circle. Its rim
+    // edges are chords of that circle, which then bulge into the hole, not into the band (with
+    // the boundary outside, the chords cut off the curve nodes next to it).
+    double alongSign = 1.0;
+    // Polar, around a pole (a sphere's, a cone's apex): the angle is the parameter that does
+    // not move the pole (angleAxis), the radius the other one's distance from the pole's,
+    // raised to 1 / coneRatio so that a cone (whose developed angle is coneRatio turns)
+    // opens to a whole turn and the chart stays conformal at the pole.
+    int angleAxis = 0;
+    double poleRadial = 0.0, anglePeriod = 1.0, coneRatio = 1.0;
     Vec3 origin = Vec3::Zero(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();  // tangent plane
     double mirror = 1.0;
 
@@ -160,15 +175,60 @@ struct Chart {
             case Kind::Tangent:
                 x = Vec2((p - origin).dot(e1), (p - origin).dot(e2));
                 break;
+            case Kind::Polar: {
+                const double r = std::pow(std::abs(uv[1 - angleAxis] - poleRadial), 1.0 / coneRatio);
+                const double theta = 2.0 * std::numbers::pi * uv[angleAxis] / anglePeriod;
+                x = Vec2(r * std::cos(theta), r * std::sin(theta));
+                break;
+            }
         }
         x.y() *= mirror;
         return x;
     }
 
+    // The (u,v) of chart point x, for the charts that are maps of (u,v) and not affine: the
+    // inverse of map(), its angle unwrapped near `interpolated` (x's (u,v) interpolated in its
+    // triangle, which is what affine and tangent charts keep: exact for the affine, the best
+    // guess for the tangent plane). Interpolated (u,v) put points of a polar or wrapping
+    // chart elsewhere than the triangulation had them, folding the faces around them.
+    Vec2 uvOf(const Vec2& x, const Vec2& interpolated) const {
+        const Vec2 y(x.x(), x.y() * mirror);
+        const double turn = std::atan2(y.y(), y.x()) / (2.0 * std::numbers::pi);
+        const double r = y.norm();
+        const auto near = [](double value, double period, double reference) {
+            return value + period * std::round((reference - value) / period);
+        };
+        Vec2 uv = interpolated;
+        switch (kind) {
+            case Kind::Polar: {
+                if (!(r > 0)) return interpolated;
+                const double out = std::pow(r, coneRatio);
+                uv[angleAxis] = near(turn * anglePeriod, anglePeriod, interpolated[angleAxis]);
+                uv[1 - angleAxis] = poleRadial < 0.5 ? poleRadial + out : poleRadial - out;
+                return uv;
+            }
+            case Kind::WrapU:
+            case Kind::WrapV: {
+                if (!(r > 0)) return interpolated;
+                const Vec2 z = kind == Kind::WrapU ? y : Vec2(y.y(), y.x());
+                const double angle = std::atan2(z.y(), z.x()) / (2.0 * std::numbers::pi);
+                const double along = std::log(z.norm()) * circumference /
+                                     (2.0 * std::numbers::pi * alongSign * scaleAlong);
+                const int a = kind == Kind::WrapU ? 0 : 1;
+                uv[a] = near(angle, 1.0, interpolated[a]);
+                uv[1 - a] = ref[1 - a] + along;
+                return uv;
+            }
+            default:
+                return interpolated;
+        }
+    }
+
     // Exponential map of a chart that wraps around (the angle, in periods) and runs along the
     // closed direction: conformal on a cylinder, so Delaunay there is Delaunay on it.
     Vec2 exponentialMap(double around, double along) const {
-        const double rho = std::exp(2.0 * std::numbers::pi * along * scaleAlong / circumference);
+        const double rho =
+            std::exp(2.0 * std::numbers::pi * alongSign * along * scaleAlong / circumference);
         const double theta = 2.0 * std::numbers::pi * around;
         return Vec2(rho * std::cos(theta), rho * std::sin(theta));
     }
@@ -277,7 +337,7 @@ bool steinerPointFits(const PlanarDomain& domain, const std::array<int, 3>& q, c
 // few rounds, unless one would crowd a vertex or encroach on a constrained edge (curve and rim
 // edges are shared with other meshes and may not be split). Steiner points get (u,v) by linear
 // interpolation in the triangle holding them.
-void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
+void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDomain& domain,
                              std::vector<Vec2>& pointUv,
                              std::vector<std::array<int, 3>>& triangles) {
     EdgeKeySet fixedEdges;
@@ -304,10 +364,11 @@ void refineWithSteinerPoints(const ShellMesh& mesh, PlanarDomain& domain,
             added.push_back(centre);
             // Corners unwrapped near the first: a wrapping band's copy may jump by a period.
             const Vec2 uv0 = pointUv[std::size_t(q[0])];
-            addedUv.push_back(
+            const Vec2 interpolated =
                 weights[0] * uv0 +
                 weights[1] * unwrapNear(pointUv[std::size_t(q[1])], uv0, mesh.periods()) +
-                weights[2] * unwrapNear(pointUv[std::size_t(q[2])], uv0, mesh.periods()));
+                weights[2] * unwrapNear(pointUv[std::size_t(q[2])], uv0, mesh.periods());
+            addedUv.push_back(chart.uvOf(centre, interpolated));
         }
         if (added.empty()) return;
         PlanarDomain refined = domain;
@@ -365,7 +426,10 @@ struct BandDomain {
     std::vector<HH> rimHalfedges;              // the same, as half-edges of band faces
     std::vector<int> nodePoint;                // per curve node, its point
     std::vector<VH> nodeVertex;                // per curve node, its mesh vertex (once it has one)
-    std::map<int, std::pair<int, int>> splitRimEdges;  // rim edge -> (node, point) on it
+    // rim edge -> the (node, point) on it, in the order they were found (both ends of a short
+    // open curve may lie on one boundary edge)
+    std::map<int, std::vector<std::pair<int, int>>> splitRimEdges;
+    std::map<int, std::vector<int>> splitChains;  // split rim edge -> its points in order
     double scale = 0.0;                                // the longest rim edge
     std::vector<std::array<int, 3>> triangles;
     std::size_t firstSteiner = 0;  // points from here on are Steiner points
@@ -479,8 +543,12 @@ private:
     void unpinch(const TrimCurve& curve, std::unordered_set<int>& band) const;
     Band takeBand(const TrimCurve& curve, const CurveFaces& on) const;
     // Stage 3.
-    Chart chooseChart(const TrimCurve& curve, const Band& band) const;
+    Chart chooseChart(const TrimCurve& curve, const Band& band,
+                      const std::unordered_map<int, Vec2>& uvOf) const;
+    std::array<bool, 2> bandWraps(const Band& band, const std::unordered_map<int, Vec2>& uvOf) const;
+    double alongSignFor(const Band& band, int axis) const;
     void makeTangentChart(const TrimCurve& curve, const Band& band, VH pole, Chart& chart) const;
+    bool makePolarChart(const Band& band, VH pole, Chart& chart) const;
     std::unordered_map<int, Vec2> unwrapBand(const TrimCurve& curve, FH start,
                                              const Band& band) const;
     // Stage 4.
@@ -493,8 +561,11 @@ private:
     void addCurveNodes(const TrimCurve& curve, const Chart& chart, BandDomain& d) const;
     void splitRimAtNode(const TrimCurve& curve, std::size_t node, const RimGrid& grid,
                         BandDomain& d) const;
+    bool splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const;
+    std::vector<int> rimChain(const TrimCurve& curve, BandDomain& d, std::size_t e) const;
     void addRimAndConstraints(const TrimCurve& curve, const Band& band, BandDomain& d) const;
-    void triangulate(const TrimCurve& curve, BandDomain& d) const;
+    void triangulate(const TrimCurve& curve, const Chart& chart, BandDomain& d) const;
+    std::vector<FH> facesBeyondFoldedRim(const BandDomain& d, const Band& band) const;
     // Stage 5.
     NewFaces replaceBand(const TrimCurve& curve, const Band& band, BandDomain& d);
     EdgeFlagsByVertices rememberEdgeFlags(const Band& band, const BandDomain& d) const;
@@ -654,7 +725,43 @@ Band CurveInserter::takeBand(const TrimCurve& curve, const CurveFaces& on) const
 
 // ---- stage 3: the chart ----
 
-Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const {
+// Whether the band goes around each closed direction: one unwrapped copy of it then cannot
+// hold every face (the propagation meets itself a period away, and some face's corners lie in
+// two copies). A curve that does not close round the tube may still have a band that does: the
+// curve passes by itself there, less than an edge away.
+std::array<bool, 2> CurveInserter::bandWraps(const Band& band,
+                                              const std::unordered_map<int, Vec2>& uvOf) const {
+    std::array<bool, 2> wraps{false, false};
+    const std::array<double, 2> period{m_shell.periodU(), m_shell.periodV()};
+    for (int fi : band.faces) {
+        std::array<Vec2, 3> uv;
+        int k = 0;
+        for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi))) uv[std::size_t(k++)] = uvOf.at(v.idx());
+        for (int axis = 0; axis < 2; ++axis) {
+            if (!(period[std::size_t(axis)] > 0)) continue;
+            for (int i = 0; i < 3; ++i)
+                if (std::abs(uv[std::size_t(i)][axis] - uv[std::size_t((i + 1) % 3)][axis]) >
+                    0.5 * period[std::size_t(axis)])
+                    wraps[std::size_t(axis)] = true;
+        }
+    }
+    return wraps;
+}
+
+// The wrap chart's alongSign (Chart): -1 when the band touches the boundary at the upper end
+// of the along parameter (`axis`) and not the one at its lower end.
+double CurveInserter::alongSignFor(const Band& band, int axis) const {
+    bool lower = false, upper = false;
+    for (int vi : band.vertices) {
+        const VH v = m_mesh.vertex_handle(vi);
+        if (!m_mesh.is_boundary(v)) continue;
+        (m_shell.wrapUv(m_shell.uv(v))[axis] > 0.5 ? upper : lower) = true;
+    }
+    return upper && !lower ? -1.0 : 1.0;
+}
+
+Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
+                                 const std::unordered_map<int, Vec2>& uvOf) const {
     Chart chart;
     // The chart works in the curve's unwrapped frame; derivatives at the wrapped point.
     chart.ref = curve.uv[0];
@@ -669,11 +776,16 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const
         if (m_shell.periodU() > 0) windU = std::round(span.x() / m_shell.periodU());
         if (m_shell.periodV() > 0) windV = std::round(span.y() / m_shell.periodV());
     }
+    // A band that wraps needs a chart that does, whether or not its curve winds.
+    const std::array<bool, 2> wraps = bandWraps(band, uvOf);
+    if (wraps[0] && windU == 0) windU = 1;
+    if (wraps[1] && windV == 0) windV = 1;
     VH pole;
     for (int vi : band.vertices)
         if (degenerateAxis(m_surface, m_shell.uv(m_mesh.vertex_handle(vi))) >= 0)
             pole = m_mesh.vertex_handle(vi);
-    if (pole.is_valid()) {
+    if (pole.is_valid() && makePolarChart(band, pole, chart)) {
+    } else if (pole.is_valid()) {
         makeTangentChart(curve, band, pole, chart);
     } else if (windU != 0 && windV != 0) {
         fail("a trimming curve that winds around both closed directions is not supported",
@@ -682,10 +794,12 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const
         chart.kind = Chart::Kind::WrapU;
         chart.scaleAlong = sv.norm();
         chart.circumference = su.norm();
+        chart.alongSign = alongSignFor(band, 1);
     } else if (windV != 0) {
         chart.kind = Chart::Kind::WrapV;
         chart.scaleAlong = su.norm();
         chart.circumference = sv.norm();
+        chart.alongSign = alongSignFor(band, 0);
     } else {
         Eigen::Matrix2d metric;
         metric << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
@@ -695,6 +809,47 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band) const
         chart.lt = llt.matrixL().transpose();
     }
     return chart;
+}
+
+// (u,v) degenerate at a pole: a polar chart of (u,v) around it (Chart::Polar), which holds
+// any band with that one pole whatever part of the surface it covers (projected on a tangent
+// plane, a band reaching more than a hemisphere from the pole folded or was refused). False,
+// with the chart unchanged, when the band holds another pole or the angle does not go round
+// (a collapsed side of a patch): the tangent plane then.
+bool CurveInserter::makePolarChart(const Band& band, VH pole, Chart& chart) const {
+    const Vec2 at = m_shell.uv(pole);
+    const int axis = degenerateAxis(m_surface, at);
+    const double period = axis == 0 ? m_shell.periodU() : m_shell.periodV();
+    if (axis < 0 || !(period > 0)) return false;
+    const int radial = 1 - axis;
+    for (int vi : band.vertices) {
+        const Vec2 uv = m_shell.uv(m_mesh.vertex_handle(vi));
+        if (degenerateAxis(m_surface, uv) >= 0 && uv[radial] != at[radial]) return false;
+    }
+    // The developed angle: circumferential over radial speed times the radius, next to the
+    // pole (at a hundredth of the way to the nearest band vertex's ring, for the limit).
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int vi : band.vertices) {
+        const double d = std::abs(m_shell.uv(m_mesh.vertex_handle(vi))[radial] - at[radial]);
+        if (d > 0) nearest = std::min(nearest, d);
+    }
+    double ratio = 1.0;
+    if (std::isfinite(nearest)) {
+        Vec2 near = at;
+        const double step = 0.01 * nearest;
+        near[radial] += at[radial] < 0.5 ? step : -step;
+        Vec3 su, sv;
+        m_surface.derivatives(near.x(), near.y(), su, sv);
+        const double around = (axis == 0 ? su : sv).norm(), out = (axis == 0 ? sv : su).norm();
+        if (out > 0 && std::isfinite(around / out))
+            ratio = std::clamp(around * period / (2.0 * std::numbers::pi * out * step), 0.25, 1.0);
+    }
+    chart.kind = Chart::Kind::Polar;
+    chart.angleAxis = axis;
+    chart.poleRadial = at[radial];
+    chart.anglePeriod = period;
+    chart.coneRatio = ratio;
+    return true;
 }
 
 // (u,v) degenerate at a pole: project on the plane normal to the band's mean normal (the
@@ -768,7 +923,7 @@ BandDomain CurveInserter::buildDomain(const TrimCurve& curve, const Band& band,
         d.scale = std::max(d.scale, edgeLength(m_shell, m_mesh.edge_handle(h)));
     addCurveNodes(curve, chart, d);
     addRimAndConstraints(curve, band, d);
-    triangulate(curve, d);
+    triangulate(curve, chart, d);
     return d;
 }
 
@@ -844,8 +999,39 @@ void CurveInserter::addCurveNodes(const TrimCurve& curve, const Chart& chart, Ba
             }
         if (d.nodePoint[i] >= 0) continue;
         d.nodePoint[i] = d.addPoint(x, curve.uv[i], VH());
-        splitRimAtNode(curve, i, grid, d);
+        const bool end = !curve.closed && ((i == 0 && curve.endEdge[0] >= 0) ||
+                                           (i + 1 == n && curve.endEdge[1] >= 0));
+        if (!end || !splitRimAtEnd(curve, i, d)) splitRimAtNode(curve, i, grid, d);
     }
+}
+
+// An open curve's end lies on a boundary or trimming edge by construction (TrimCurve::endEdge:
+// the point where that edge meets the other surface), so it splits the rim there whatever the
+// chart makes of it: in a wrapping chart a boundary edge is a chord of a circle and its node
+// lies off the chord, and in any chart the node may be off the edge's line by rounding (the
+// collinearity test found neither, and the edge passed through the node or the node was left
+// between the edge and the band). The rim edge is the boundary or trimming edge nearest to
+// the node in space: the end edge itself or, when an earlier curve split it, one of its
+// pieces. False when the band's rim holds no boundary or trimming edge.
+bool CurveInserter::splitRimAtEnd(const TrimCurve& curve, std::size_t node, BandDomain& d) const {
+    int best = -1;
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 0; e < d.rimHalfedges.size(); ++e) {
+        const HH h = d.rimHalfedges[e];
+        const EH edge = m_mesh.edge_handle(h);
+        if (!(m_shell.edgeFlags(edge) & (EdgeOnBoundary | EdgeOnTrimming)) && !m_mesh.is_boundary(edge))
+            continue;
+        const double distance =
+            segmentDistance(curve.positions[node], m_shell.position(m_mesh.from_vertex_handle(h)),
+                            m_shell.position(m_mesh.to_vertex_handle(h)));
+        if (distance < bestDistance || (distance == bestDistance && edge.idx() == curve.endEdge[node ? 1 : 0])) {
+            bestDistance = distance;
+            best = int(e);
+        }
+    }
+    if (best < 0) return false;
+    d.splitRimEdges[best].emplace_back(int(node), d.nodePoint[node]);
+    return true;
 }
 
 // A new node on a rim edge splits that edge (rim edges never go): only a boundary or
@@ -871,9 +1057,29 @@ void CurveInserter::splitRimAtNode(const TrimCurve& curve, std::size_t node, con
             if (!(m_shell.edgeFlags(m_mesh.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming)) &&
                 !m_mesh.is_boundary(m_mesh.edge_handle(h)))
                 fail("curve node on the rim of the re-meshed band", curve.positions[node]);
-            d.splitRimEdges[int(e)] = {int(node), d.nodePoint[node]};
+            d.splitRimEdges[int(e)].emplace_back(int(node), d.nodePoint[node]);
         }
     }
+}
+
+// Rim edge e as a chain of points: its ends, and between them the nodes that split it in their
+// order along the edge in space (recorded in d.splitChains for split edges).
+std::vector<int> CurveInserter::rimChain(const TrimCurve& curve, BandDomain& d, std::size_t e) const {
+    const auto& rim = d.rimEdges[e];
+    const auto it = d.splitRimEdges.find(int(e));
+    if (it == d.splitRimEdges.end()) return {rim[0], rim[1]};
+    const Vec3 a = m_shell.position(m_mesh.from_vertex_handle(d.rimHalfedges[e])),
+               b = m_shell.position(m_mesh.to_vertex_handle(d.rimHalfedges[e]));
+    std::vector<std::pair<double, int>> along;
+    for (const auto& [node, point] : it->second)
+        along.emplace_back((curve.positions[std::size_t(node)] - a).dot(b - a), point);
+    std::sort(along.begin(), along.end());
+    std::vector<int> chain{rim[0]};
+    for (const auto& [t, point] : along)
+        if (point != chain.back()) chain.push_back(point);
+    chain.push_back(rim[1]);
+    d.splitChains[int(e)] = chain;
+    return chain;
 }
 
 // The rim (split where nodes lie on it) as the domain's boundary; the curve's segments and
@@ -881,13 +1087,9 @@ void CurveInserter::splitRimAtNode(const TrimCurve& curve, std::size_t node, con
 void CurveInserter::addRimAndConstraints(const TrimCurve& curve, const Band& band,
                                          BandDomain& d) const {
     for (std::size_t e = 0; e < d.rimEdges.size(); ++e) {
-        auto it = d.splitRimEdges.find(int(e));
-        if (it == d.splitRimEdges.end()) {
-            d.domain.boundary.push_back(d.rimEdges[e]);
-        } else {
-            d.domain.boundary.push_back({d.rimEdges[e][0], it->second.second});
-            d.domain.boundary.push_back({it->second.second, d.rimEdges[e][1]});
-        }
+        const std::vector<int> chain = rimChain(curve, d, e);
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k)
+            d.domain.boundary.push_back({chain[k], chain[k + 1]});
     }
     const std::size_t n = curve.positions.size(), segments = segmentCount(curve);
     for (std::size_t i = 0; i < segments; ++i) {
@@ -910,7 +1112,7 @@ void CurveInserter::addRimAndConstraints(const TrimCurve& curve, const Band& ban
         }
 }
 
-void CurveInserter::triangulate(const TrimCurve& curve, BandDomain& d) const {
+void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, BandDomain& d) const {
     try {
         d.triangles = triangulateDomain(d.domain);
     } catch (const TriangulationError& e) {
@@ -918,7 +1120,51 @@ void CurveInserter::triangulate(const TrimCurve& curve, BandDomain& d) const {
              curve.positions[0]);
     }
     d.firstSteiner = d.domain.points.size();
-    refineWithSteinerPoints(m_shell, d.domain, d.pointUv, d.triangles);
+    refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
+}
+
+// The faces beyond the band's inner rim edges (neither boundary nor trimming: they may go) of
+// the triangles that would face against the surface: in space, from the points' positions
+// (mesh vertices, nodes and Steiner points on the surface), against the surface's normals at
+// their corners (not at a (u,v) centroid, meaningless next to a pole).
+std::vector<FH> CurveInserter::facesBeyondFoldedRim(const BandDomain& d, const Band& band) const {
+    std::vector<FH> beyond;
+    const auto position = [&](int p) {
+        // Steiner points (past vertexOfPoint's end) and nodes have no vertex yet.
+        if (std::size_t(p) < d.vertexOfPoint.size() && d.vertexOfPoint[std::size_t(p)].is_valid())
+            return m_shell.position(d.vertexOfPoint[std::size_t(p)]);
+        const Vec2 uv = m_shell.wrapUv(d.pointUv[std::size_t(p)]);
+        return m_surface.point(uv.x(), uv.y());
+    };
+    std::unordered_map<std::pair<int, int>, HH, PairHash> rimOf;
+    for (std::size_t e = 0; e < d.rimEdges.size(); ++e)
+        if (!d.splitRimEdges.count(int(e)))
+            rimOf[edgeKey(d.rimEdges[e][0], d.rimEdges[e][1])] = d.rimHalfedges[e];
+    std::unordered_set<int> added;
+    for (const auto& t : d.triangles) {
+        const Vec3 a = position(t[0]), b = position(t[1]), c = position(t[2]);
+        Vec3 normal = Vec3::Zero();
+        for (int p : t) {
+            const Vec2 uv = m_shell.wrapUv(d.pointUv[std::size_t(p)]);
+            Vec3 su, sv;
+            m_surface.derivatives(uv.x(), uv.y(), su, sv);
+            const Vec3 n = su.cross(sv);
+            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
+            if (n.allFinite() && n.norm() > 1e-9 * scale) normal += n.normalized();
+        }
+        if (!((b - a).cross(c - a).dot(normal) <= 0)) continue;
+        for (int k = 0; k < 3; ++k) {
+            const auto it = rimOf.find(edgeKey(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
+            if (it == rimOf.end()) continue;
+            const EH e = m_mesh.edge_handle(it->second);
+            if ((m_shell.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)) || m_mesh.is_boundary(e))
+                continue;
+            const FH g = m_mesh.opposite_face_handle(it->second);
+            if (g.is_valid() && !band.faces.count(g.idx()) && added.insert(g.idx()).second)
+                beyond.push_back(g);
+        }
+    }
+    return beyond;
 }
 
 // ---- stage 5: the band swapped for the triangles ----
@@ -1007,12 +1253,12 @@ void CurveInserter::addNodeAndSteinerVertices(const TrimCurve& curve, BandDomain
 // The halves of a split rim edge keep its flags; the constraints are trimming edges.
 void CurveInserter::flagNewEdges(const BandDomain& d, EdgeFlagsByVertices& flagsOf) const {
     const auto vertexIdx = [&](int point) { return d.vertexOfPoint[std::size_t(point)].idx(); };
-    for (auto& [e, split] : d.splitRimEdges) {
-        const auto& rim = d.rimEdges[std::size_t(e)];
+    for (const auto& split : d.splitRimEdges) {
+        const auto& rim = d.rimEdges[std::size_t(split.first)];
         const std::uint8_t flags = flagsOf[edgeKey(vertexIdx(rim[0]), vertexIdx(rim[1]))];
-        const int mid = vertexIdx(split.second);
-        flagsOf[edgeKey(vertexIdx(rim[0]), mid)] = flags;
-        flagsOf[edgeKey(mid, vertexIdx(rim[1]))] = flags;
+        for (std::size_t k = 0; k + 1 < d.splitChains.at(split.first).size(); ++k)
+            flagsOf[edgeKey(vertexIdx(d.splitChains.at(split.first)[k]),
+                            vertexIdx(d.splitChains.at(split.first)[k + 1]))] = flags;
     }
     for (const auto& c : d.domain.constraints)
         flagsOf[edgeKey(vertexIdx(c[0]), vertexIdx(c[1]))] |= EdgeOnTrimming;
@@ -1238,10 +1484,30 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     const std::size_t n = curve.positions.size();
     if (n < 2 || curve.uv.size() != n) throw TrimError("a trimming curve needs at least 2 nodes");
     const CurveFaces on = locateCurve(curve);
-    const Band band = takeBand(curve, on);
-    Chart chart = chooseChart(curve, band);
-    const std::unordered_map<int, Vec2> uvOf = unwrapBand(curve, on.nodeFace[0], band);
-    BandDomain domain = buildDomain(curve, band, uvOf, chart);
+    Band band = takeBand(curve, on);
+    std::unordered_map<int, Vec2> uvOf;
+    Chart chart;
+    BandDomain domain;
+    // A triangle valid in the chart may be folded in space: a node closer to a rim edge than
+    // the surface's sag over that edge lies beyond the edge's chord. The face across the edge
+    // then joins the band (the edge goes) and the band is charted again; kMaxFoldRounds rounds
+    // bound it, each growing the band by at least a face.
+    constexpr int kMaxFoldRounds = 16;
+    for (int round = 0;; ++round) {
+        uvOf = unwrapBand(curve, on.nodeFace[0], band);
+        chart = chooseChart(curve, band, uvOf);
+        domain = buildDomain(curve, band, uvOf, chart);
+        const std::vector<FH> beyond = facesBeyondFoldedRim(domain, band);
+        if (beyond.empty()) break;
+        if (round == kMaxFoldRounds)
+            fail("the band around the trimming curve still folds in space after growing it " +
+                     std::to_string(kMaxFoldRounds) + " times (refine the mesh there)",
+                 curve.positions[0]);
+        for (FH f : beyond) {
+            band.faces.insert(f.idx());
+            for (auto v : m_mesh.fv_range(f)) band.vertices.insert(v.idx());
+        }
+    }
     const NewFaces created = replaceBand(curve, band, domain);
     swapEdges(created, domain.scale, false);
     for (FH f : created.faces) result.alphaBefore.push_back(m_shell.faceAlpha(f));
