@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <future>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <unordered_map>
@@ -81,6 +82,9 @@ struct Piece {
     std::vector<std::string> crackName;
     double radialLimit = -1.0;  // two polar pieces: the pole's distance to the split line
     int poleNode = -1;          // a disk's centre, a fixed node unless a hole encloses it
+    // The pole node, then its fan's ring nodes counter-clockwise in the chart: the fan's
+    // triangles, not meshed by the front, added at the weld (empty: no such fan).
+    std::vector<int> poleFan;
 };
 
 // The metric of a chart: J^T M3 J with J = [S_x S_y], M3 the size field's at S.
@@ -127,17 +131,32 @@ public:
         else
             buildTrimmed();
         for (Piece& piece : pieces) {
+            if (piece.poleNode >= 0) addPole(piece);
             checkPiece(piece);
-            if (piece.poleNode < 0) continue;
-            const Vec2 centre = Vec2::Zero();
-            bool inHole = false;
-            for (std::size_t h = 1; h < piece.loops.size(); ++h)
-                inHole = inHole || winding(piece.domain.points, piece.loops[h], centre) != 0;
-            if (!inHole) {
-                piece.domain.points.push_back(centre);
-                piece.nodeOf.push_back(piece.poleNode);
-            }
         }
+    }
+
+    // The pole of a disk chart, unless a hole encloses it: its fan built here from poleSeeds
+    // (the chart's metric depends on the direction at the pole, so neither the front nor the
+    // smoothing can judge triangles there), the ring a hole of the domain, the fan's triangles
+    // added at the weld; with no seeds (the boundary too near) an isolated fixed node.
+    void addPole(Piece& piece) {
+        const Vec2 centre = Vec2::Zero();
+        for (std::size_t h = 1; h < piece.loops.size(); ++h)
+            if (winding(piece.domain.points, piece.loops[h], centre) != 0) return;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const Vec2& p : piece.domain.points) nearest = std::min(nearest, p.norm());
+        const std::vector<Vec2> seeds = poleSeeds(ChartMetric(m_surface, m_size, piece.chart), nearest);
+        if (seeds.empty()) {
+            piece.domain.points.push_back(centre);
+            piece.nodeOf.push_back(piece.poleNode);
+            return;
+        }
+        std::vector<int> ids;
+        for (const Vec2& seed : seeds) ids.push_back(newNode(piece.chart.toParam(seed)));
+        piece.poleFan = ids;
+        piece.poleFan.insert(piece.poleFan.begin(), piece.poleNode);
+        addLoop(piece, seeds, ids, std::vector<std::string>(seeds.size(), "the fan round the pole"), "the fan round the pole");
     }
 
     int newNode(const Vec2& uv) {
@@ -903,6 +922,11 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
             const Vec2 c = (result.points[std::size_t(t0[0])] + result.points[std::size_t(t0[1])] +
                             result.points[std::size_t(t0[2])]) / 3.0;
             flip = piece.chart.paramJacobian(c, nullptr).determinant() < 0.0;
+        }
+        for (std::size_t k = 1; k < piece.poleFan.size(); ++k) {
+            std::array<int, 3> f{piece.poleFan[0], piece.poleFan[k], piece.poleFan[k % (piece.poleFan.size() - 1) + 1]};
+            if (flip) std::swap(f[1], f[2]);
+            faces.push_back(f);
         }
         for (std::size_t t = 0; t < triangles.size(); ++t) {
             std::array<int, 3> f{};

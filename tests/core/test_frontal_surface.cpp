@@ -309,6 +309,41 @@ TEST(FrontalSurface, ConeApexIsOneRegularVertex) {
     for (const Vec3& p : boundaryPoints(mesh)) EXPECT_NEAR(p.z(), 0.0, kTol);
 }
 
+// The pole's fan: as many triangles as 60 degree steps fit in the surface's angle round the pole
+// (its developed angle: 2 pi R / slant on a cone, 2 pi on a sphere), each nearly equilateral. Left
+// to the front, a hopper's apex closed with six triangles of alpha 0.7 to 0.8.
+TEST(FrontalSurface, PoleFanHasTheValenceOfTheDevelopedAngle) {
+    struct Case {
+        std::unique_ptr<Surface> surface;
+        Vec3 pole;
+        double size;
+        int valence;
+    };
+    std::vector<Case> cases;
+    // Developed angles 360 / 1.80 = 200 deg (3 triangles), 360 / 1.044 = 345 deg (6), 360 (6).
+    cases.push_back({makeCone(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 0.0, 1.5, kTol), Vec3(0, 0, 1.5), 0.1, 3});
+    cases.push_back({makeCone(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 0.0, 0.3, kTol), Vec3(0, 0, 0.3), 0.1, 6});
+    cases.push_back({makeSphere(Vec3::Zero(), Vec3(0, 0, 1), 1.0, kTol), Vec3(0, 0, 1), 0.1, 6});
+    for (const Case& c : cases) {
+        const SizeField size = uniformSize(c.size);
+        FrontalSurfaceInput in;
+        in.surface = c.surface.get();
+        in.size = &size;
+        in.tolerance = kTol;
+        FrontalSurfaceReport report;
+        const ShellMesh mesh = meshFrontalSurface(in, &report);
+        expectInvariants(mesh, *c.surface, 0.2);
+        ASSERT_EQ(verticesNear(mesh, c.pole), 1);
+        for (auto v : mesh.mesh().vertices()) {
+            if ((mesh.position(v) - c.pole).norm() > kTol) continue;
+            EXPECT_EQ(int(mesh.mesh().valence(v)), c.valence) << "pole at " << c.pole.transpose();
+            for (auto f : mesh.mesh().vf_range(v)) EXPECT_GT(mesh.faceAlpha(f), 0.9);
+            for (auto w : mesh.mesh().vv_range(v)) EXPECT_NEAR((mesh.position(w) - c.pole).norm(), c.size, 0.05 * c.size);
+        }
+        EXPECT_GE(report.quality.alpha.min, 0.75) << "pole at " << c.pole.transpose();
+    }
+}
+
 TEST(FrontalSurface, TorusIsClosedWithBothSeamsWelded) {
     const auto torus = makeTorus(Vec3::Zero(), Vec3(0, 0, 1), 2.0, 0.6, kTol);
     const SizeField size = uniformSize(0.35);

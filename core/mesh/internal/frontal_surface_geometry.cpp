@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <sstream>
 
@@ -17,6 +18,7 @@ namespace {
 // Below this radius (the chart's radius is the parameter distance, at most 1) the polar chart's
 // Jacobian is taken at this radius: S is smooth there, so the limit differs by O(radius).
 constexpr double kCentreRadius = 1e-7;
+constexpr double kPi = std::numbers::pi;
 
 bool periodicIn(const Surface& surface, int axis) { return axis == 0 ? surface.periodicU() : surface.periodicV(); }
 
@@ -287,6 +289,50 @@ Metric2 ChartMetric::at(const Vec2& p) const {
     m_surface.evaluate(uv.x(), uv.y(), point, su, sv);
     const Vec3 sx = su * j(0, 0) + sv * j(1, 0), sy = su * j(0, 1) + sv * j(1, 1);
     return surfaceMetric(m_size.metric(point, m_curvature ? maxCurvature(m_surface, uv) : 0.0), sx, sy);
+}
+
+std::vector<Vec2> poleSeeds(const MetricField2& metric, double nearest) {
+    if (!(nearest > 0.0) || !std::isfinite(nearest)) return {};
+    constexpr int kSamples = 64;
+    const double probe = 1e-3 * nearest;
+    // Per direction: the radial and tangential metric rates near the pole; the developed angle
+    // grows by (tangential / radial) d theta.
+    std::vector<double> developed(kSamples + 1, 0.0), radial(kSamples);
+    const auto rates = [&](double theta, double rho, double& along, double& across) {
+        const Vec2 r(std::cos(theta), std::sin(theta)), t(-r.y(), r.x());
+        const Metric2 m = metric.at(rho * r);
+        along = std::sqrt(std::max(0.0, r.dot(m * r)));
+        across = std::sqrt(std::max(0.0, t.dot(m * t)));
+    };
+    for (int j = 0; j < kSamples; ++j) {
+        double along = 0.0, across = 0.0;
+        rates(2.0 * kPi * j / kSamples, probe, along, across);
+        if (!(along > 0.0) || !std::isfinite(across)) return {};
+        radial[std::size_t(j)] = along;
+        developed[std::size_t(j + 1)] = developed[std::size_t(j)] + across / along * (2.0 * kPi / kSamples);
+    }
+    const double total = developed.back();
+    const int count = std::max(3, int(std::lround(total / (kPi / 3.0))));
+    std::vector<Vec2> seeds;
+    for (int i = 0; i < count; ++i) {
+        const double target = (i + 0.5) * total / count;
+        const auto it = std::upper_bound(developed.begin(), developed.end(), target);
+        const int j = std::clamp(int(it - developed.begin()) - 1, 0, kSamples - 1);
+        const double f = (target - developed[std::size_t(j)]) /
+                         std::max(1e-300, developed[std::size_t(j + 1)] - developed[std::size_t(j)]);
+        const double theta = 2.0 * kPi * (j + f) / kSamples;
+        // Unit metric distance along the ray: the midpoint rule on the radial rate, twice.
+        double rho = 1.0 / radial[std::size_t(j)];
+        for (int k = 0; k < 2 && rho < nearest; ++k) {
+            double along = 0.0, across = 0.0;
+            rates(theta, 0.5 * rho, along, across);
+            if (!(along > 0.0)) return {};
+            rho = 1.0 / along;
+        }
+        if (!(3.0 * rho <= nearest)) return {};
+        seeds.push_back(rho * Vec2(std::cos(theta), std::sin(theta)));
+    }
+    return seeds;
 }
 
 std::optional<BackgroundMetric> gradedBackground(const Chart& chart, const std::vector<std::array<int, 2>>& boundary,

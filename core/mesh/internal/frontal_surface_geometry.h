@@ -62,6 +62,16 @@ private:
     bool m_curvature;
 };
 
+// The ring of free nodes a pole's fan wants, the pole at the chart's origin: k = max(3,
+// round(phi / 60 deg)) nodes at unit metric distance from it, at even steps of the developed
+// angle phi round it (the metric length of a small circle over its radius: 2 pi at a sphere's
+// pole, less at a cone's apex). A fan of metric-equilateral triangles closes round the pole
+// only with that many; left to the front, it closes with what the front brings (a hopper's
+// apex: six triangles of alpha 0.7 to 0.8). `nearest` is the chart distance from the pole to the
+// nearest other domain point: no seeds when the pole is within three unit lengths of it (the
+// boundary then shapes the fan). O(64) metric evaluations.
+std::vector<Vec2> poleSeeds(const MetricField2& metric, double nearest);
+
 // The background of the next adaptive pass: the size field's metric at the previous mesh's
 // vertices, intersected at boundary nodes (domain edges `boundary`) clearly finer than the field
 // with their boundary edges' lengths (a curve shared with a finer surface, kept remesh nodes:
