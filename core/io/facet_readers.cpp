@@ -352,9 +352,15 @@ void checkSoup(const Places& places, const PolygonSoup& soup) {
 }  // namespace
 
 PolygonSoup readPolygonSoup(const std::string& path) {
+    // The extension is checked before the file is opened, so a wrong one is named as such.
+    const Places places(path, Places::Style::CannotRead);
+    readerFor(places);
+    return readPolygonSoupFromBytes(path, text_scan::readWholeFile(places));
+}
+
+PolygonSoup readPolygonSoupFromBytes(const std::string& path, std::string_view data) {
     const Places places(path, Places::Style::CannotRead);
     const Reader reader = readerFor(places);
-    const std::string data = text_scan::readWholeFile(places);
     if (data.empty()) throw MeshIoError(places.file("the file is empty"));
     PolygonSoup soup = reader(places, data);
     checkSoup(places, soup);

@@ -3,6 +3,7 @@
 // and every polygon of the file, in the file's order, nothing welded, oriented or dropped. The
 // repair (mesh/facet_repair) does the rest and reports what it changed.
 #include <string>
+#include <string_view>
 
 #include "io/mesh_io.h"  // MeshIoError
 #include "io/polygon_soup.h"
@@ -31,5 +32,9 @@ namespace shellforge {
 // O(file size) time; memory about the file plus the soup (the file is read whole). Counts in
 // headers are checked against the file size before anything is allocated for them.
 PolygonSoup readPolygonSoup(const std::string& path);
+
+// The same on a file's bytes already in memory: `path` chooses the format by its extension and
+// names the file in messages; nothing is opened. Throws as readPolygonSoup. O(data size).
+PolygonSoup readPolygonSoupFromBytes(const std::string& path, std::string_view data);
 
 }  // namespace shellforge

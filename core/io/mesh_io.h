@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "geometry/error.h"
@@ -59,6 +60,10 @@ void writeMesh(const std::string& path, const IndexedMesh& mesh, const WriteOpti
 // when the file cannot be read, its extension is unknown or not readable (.vtk, .inp), or its
 // contents are malformed. O(size).
 IndexedMesh readMesh(const std::string& path);
+
+// The same on a file's bytes already in memory (`path` gives the format by its extension and
+// names the file in messages; nothing is opened). Throws as readMesh. O(data size).
+IndexedMesh readMeshFromBytes(const std::string& path, std::string_view data);
 
 // Writes `contents` to `path` atomically (temporary file + rename). Throws MeshIoError naming
 // `path` and the system's reason (empty name, missing folder, no permission, disk full);

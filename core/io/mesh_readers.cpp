@@ -553,9 +553,8 @@ private:
     std::vector<MshTriangle> triangles_;
 };
 
-}  // namespace
-
-IndexedMesh readMesh(const std::string& path) {
+// The format of `path`'s extension if it is one readMesh reads; throws MeshIoError otherwise.
+MeshFormat checkedReadableFormat(const std::string& path) {
     std::optional<MeshFormat> format = formatFromPath(path);
     if (!format) {
         std::string ext = std::filesystem::path(path).extension().string();
@@ -570,8 +569,19 @@ IndexedMesh readMesh(const std::string& path) {
                           " files is not supported (readable: " + std::string(kReadableExtensions) +
                           ")");
     }
-    const std::string data = text_scan::readWholeFile(Places(path, Places::Style::PathColon));
-    switch (*format) {
+    return *format;
+}
+
+}  // namespace
+
+IndexedMesh readMesh(const std::string& path) {
+    // The extension is checked before the file is opened, so a wrong one is named as such.
+    checkedReadableFormat(path);
+    return readMeshFromBytes(path, text_scan::readWholeFile(Places(path, Places::Style::PathColon)));
+}
+
+IndexedMesh readMeshFromBytes(const std::string& path, std::string_view data) {
+    switch (checkedReadableFormat(path)) {
         case MeshFormat::Obj:
             return readObj(path, data);
         case MeshFormat::Stl:
