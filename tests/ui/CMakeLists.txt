@@ -17,6 +17,13 @@ add_dependencies(test_main_window shellforge)
 
 add_test(NAME ui.main_window COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_main_window>)
 
+# The GUI killed (SIGKILL) after an edit and restarted on the same settings folder: the
+# recovery bar must restore the edit (the program runs itself as the process it kills).
+add_executable(test_crash_recovery test_crash_recovery.cpp)
+target_link_libraries(test_crash_recovery PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
+target_compile_definitions(test_crash_recovery PRIVATE SHELLFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME ui.crash_recovery COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_crash_recovery>)
+
 add_test(NAME ui.gui_starts_and_quits
   COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:shellforge> --quit-after 1500)
 # Exit code 0 alone would also accept a window whose viewport never got a context.
@@ -41,8 +48,8 @@ set_tests_properties(ui.gui_version ui.gui_help ui.gui_unknown_option
 # In sanitizer builds LeakSanitizer reports allocations that libdbus and unloaded Qt plugins
 # never free, which no ShellForge code can fix; ASan's memory-error checks stay on.
 # XDG_CONFIG_HOME: settings, recent files and the autosave file stay inside the build tree.
-set_tests_properties(ui.main_window ui.gui_starts_and_quits
+set_tests_properties(ui.main_window ui.gui_starts_and_quits ui.crash_recovery
   PROPERTIES LABELS ui TIMEOUT 180
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 # xvfb-run -a picks a free display number racily: never start two at once under ctest -j.
-set_tests_properties(ui.main_window ui.gui_starts_and_quits PROPERTIES RESOURCE_LOCK xvfb)
+set_tests_properties(ui.main_window ui.gui_starts_and_quits ui.crash_recovery PROPERTIES RESOURCE_LOCK xvfb)
