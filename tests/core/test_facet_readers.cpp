@@ -1001,6 +1001,10 @@ double secondsToRead(const std::string& file, size_t polygons) {
 }
 
 TEST_F(FacetReadersTest, AMillionTrianglesReadQuickly) {
+#if defined(__SANITIZE_ADDRESS__)  // gcc and clang define it under -fsanitize=address
+    // Instrumented code is 5-50x slower: the bounds below would measure the sanitizers.
+    GTEST_SKIP() << "a speed test, meaningless in a sanitizer build";
+#endif
     constexpr int kSide = 708;  // 2 x 707 x 707 = 999698 triangles
     std::string obj, ply = "ply\nformat binary_little_endian 1.0\nelement vertex " +
                            std::to_string(kSide * kSide) +
