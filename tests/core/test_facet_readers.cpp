@@ -1001,7 +1001,7 @@ double secondsToRead(const std::string& file, size_t polygons) {
 }
 
 TEST_F(FacetReadersTest, AMillionTrianglesReadQuickly) {
-#if defined(__SANITIZE_ADDRESS__)  // gcc and clang define it under -fsanitize=address
+#if defined(__SANITIZE_ADDRESS__)  // g++ -fsanitize=address (the asan-ubsan preset)
     // Instrumented code is 5-50x slower: the bounds below would measure the sanitizers.
     GTEST_SKIP() << "a speed test, meaningless in a sanitizer build";
 #endif
