@@ -52,7 +52,11 @@ std::size_t addTriangles(const FacetMesh& facets, const std::vector<int>& vertex
                             VH(vertexOf[std::size_t(tri[2])])};
         FH f = attachable(m, v) ? m.add_face(v[0], v[1], v[2]) : FH();
         if (!f.is_valid()) {
-            for (auto& vh : v) vh = m.add_vertex(m.point(vh));
+            for (auto& vh : v) {
+                // A copy: add_vertex may reallocate the point array m.point refers into.
+                const TriMesh::Point p = m.point(vh);
+                vh = m.add_vertex(p);
+            }
             duplicated += 3;
             f = m.add_face(v[0], v[1], v[2]);
         }
