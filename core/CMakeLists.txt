@@ -42,7 +42,7 @@ shellforge_core_part(shellforge_mesh
   mesh/shell_mesh.cpp
   mesh/structured_mesh.cpp
   mesh/face_index.cpp
-  mesh/mesh_checkpoint.cpp
+  mesh/mesh_checkpoint.cpp mesh/local_refinement.cpp
   mesh/quality.cpp
   mesh/metric_edge_deviation.cpp
   mesh/metric.cpp

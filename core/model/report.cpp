@@ -38,6 +38,9 @@ void addIntersect(const IntersectSpec& spec, const IntersectOutcome& x, double s
     }
     j["curves"] = curves;
     j["faces_changed"] = Json{{spec.surfaces[0], x.facesChangedA}, {spec.surfaces[1], x.facesChangedB}};
+    // Only where a mesh was refined for the curve: reports of meshes fine enough stay as they were.
+    if (x.refinedA > 0 || x.refinedB > 0)
+        j["refined"] = Json{{spec.surfaces[0], x.refinedA}, {spec.surfaces[1], x.refinedB}};
     j["band_quality_before_smoothing"] = qualityJson(x.bandBefore);
     j["band_quality_after_smoothing"] = qualityJson(x.bandAfter);
     j["regions"] = Json{{spec.surfaces[0], x.regionsA}, {spec.surfaces[1], x.regionsB}};

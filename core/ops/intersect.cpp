@@ -1,9 +1,11 @@
 #include "ops/intersect.h"
 
 #include <future>
+#include <optional>
 
 #include "geometry/format.h"
 #include "geometry/stopwatch.h"
+#include "mesh/local_refinement.h"
 #include "ops/intersection_curves.h"
 #include "ops/trim_remesh.h"
 
@@ -15,6 +17,34 @@ using namespace mesh_handles;
 
 // The floor for any triangle of a finished mesh.
 constexpr double kSliverAlpha = 0.05;
+// Rounds of local refinement where a mesh is too coarse for the curve's topology: each halves
+// the offending edges, so 8 rounds take them to 1/256 of their length.
+constexpr int kMaxRefinementRounds = 8;
+
+// Refinement of one mesh where a CoarseMeshError says it is too coarse; the counts summed.
+void refineWhereCoarse(ShellMesh& mesh, const Surface& surface, const CoarseMeshError& e,
+                       int side, MeshCheckpoint& undo, LocalRefinement& total) {
+    std::vector<char> touched;
+    const LocalRefinement byEdges =
+        splitEdges(mesh, surface, e.edges[std::size_t(side)], undo, touched);
+    const LocalRefinement byFaces =
+        refineFaces(mesh, surface, e.faces[std::size_t(side)], undo, touched);
+    for (const LocalRefinement& r : {byEdges, byFaces}) {
+        if (r.nearFixed > 0 && total.nearFixed == 0) total.firstNearFixed = r.firstNearFixed;
+        total.faceSplits += r.faceSplits;
+        total.edgeSplits += r.edgeSplits;
+        total.nearFixed += r.nearFixed;
+    }
+}
+
+void warnIfRefinedNearFixed(const LocalRefinement& r, const std::string& name,
+                            std::vector<std::string>& warnings) {
+    if (r.nearFixed == 0) return;
+    warnings.push_back("surface \"" + name + "\": the mesh was refined for the curve next to " +
+                       "its boundary or an earlier trimming curve near " +
+                       formatPoint(r.firstNearFixed, 6) + " (" + std::to_string(r.nearFixed) +
+                       " edge splits there)");
+}
 
 std::vector<TrimCurve> trimCurvesFor(const IntersectionCurves& found, int side) {
     std::vector<TrimCurve> curves;
@@ -97,12 +127,34 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     IntersectionOptions options;
     options.tolerance = parameters.tolerance;
     options.spacing = parameters.spacing;
-    const IntersectionCurves found =
-        findIntersectionCurves({nameA, &a, &meshA}, {nameB, &b, &meshB}, options);
+    // Opened only where refinement is needed, so that meshes fine enough go through exactly as
+    // before; declared before anything that may throw while they hold edits.
+    std::optional<MeshCheckpoint> undoA, undoB;
+    LocalRefinement refinedA, refinedB;
+    const std::size_t facesA = meshA.mesh().n_faces(), facesB = meshB.mesh().n_faces();
+    IntersectionCurves found;
+    for (int round = 0;; ++round) {
+        try {
+            found = findIntersectionCurves({nameA, &a, &meshA}, {nameB, &b, &meshB}, options);
+            break;
+        } catch (const CoarseMeshError& e) {
+            // Past the bound: the refusal as it stands (the checkpoints restore both meshes).
+            if (round >= kMaxRefinementRounds ||
+                refinedA.faceSplits > int(std::max<std::size_t>(256, facesA)) ||
+                refinedB.faceSplits > int(std::max<std::size_t>(256, facesB)))
+                throw;
+            if (!undoA) undoA.emplace(meshA);
+            if (!undoB) undoB.emplace(meshB);
+            const int before = refinedA.faceSplits + refinedB.faceSplits;
+            refineWhereCoarse(meshA, a, e, 0, *undoA, refinedA);
+            refineWhereCoarse(meshB, b, e, 1, *undoB, refinedB);
+            if (refinedA.faceSplits + refinedB.faceSplits == before) throw;  // nothing to split
+        }
+    }
     out.pointsSeconds = found.pointsSeconds;
     out.curvesSeconds = found.curvesSeconds;
     out.warnings = found.warnings;
-    if (found.curves.empty()) {
+    if (found.curves.empty()) {  // any refinement is undone as the checkpoints close
         out.regionsA = int(meshA.regions().size());
         out.regionsB = int(meshB.regions().size());
         out.totalSeconds = secondsSince(start);
@@ -112,7 +164,8 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     // Both meshes are edited in place, each behind a checkpoint: if either edit fails, both
     // are restored exactly (no copy of either mesh is made, which on a million faces cost more
     // than the edit).
-    MeshCheckpoint undoA(meshA), undoB(meshB);
+    if (!undoA) undoA.emplace(meshA);
+    if (!undoB) undoB.emplace(meshB);
     TrimOptions trim;
     trim.tolerance = parameters.tolerance;
     trim.smooth = parameters.smooth;
@@ -127,14 +180,18 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     // Declared after the checkpoints: if A throws, the future's destructor waits for B's edit
     // to end before B's checkpoint restores it (a deferred B never runs).
     auto futureB = std::async(large ? std::launch::async : std::launch::deferred, [&] {
-        return trimWithRegions(meshB, b, curvesB, trim, undoB, nameB, nameA);
+        return trimWithRegions(meshB, b, curvesB, trim, *undoB, nameB, nameA);
     });
-    const TrimResult resultA = trimWithRegions(meshA, a, curvesA, trim, undoA, nameA, nameB);
+    const TrimResult resultA = trimWithRegions(meshA, a, curvesA, trim, *undoA, nameA, nameB);
     const TrimResult resultB = futureB.get();
     out.trimSeconds = secondsSince(trimStart);
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
-    undoA.commit();
-    undoB.commit();
+    undoA->commit();
+    undoB->commit();
+    out.refinedA = refinedA.faceSplits;
+    out.refinedB = refinedB.faceSplits;
+    warnIfRefinedNearFixed(refinedA, nameA, out.warnings);
+    warnIfRefinedNearFixed(refinedB, nameB, out.warnings);
     warnIfSlivers(resultA, nameA, out.warnings);
     warnIfSlivers(resultB, nameB, out.warnings);
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;

@@ -29,6 +29,9 @@ struct IntersectOutcome {
     double pointsSeconds = 0, curvesSeconds = 0, remeshSeconds = 0, smoothSeconds = 0,
            regionsSeconds = 0, trimSeconds = 0, totalSeconds = 0;
     int facesChangedA = 0, facesChangedB = 0;
+    // Face bisections made where a mesh was too coarse for the curve's topology (0: the
+    // meshes were fine enough and are trimmed exactly as they came).
+    int refinedA = 0, refinedB = 0;
     QualityStats bandBefore, bandAfter;
     int regionsA = 0, regionsB = 0;
     std::vector<std::string> warnings;
@@ -38,12 +41,18 @@ struct IntersectOutcome {
 // trimmed along them (trimAndRemesh) so that they share the curve nodes, and their regions
 // found again. Preconditions: each mesh is a mesh of its surface; the two meshes are distinct.
 // On success both meshes are edited in place; a band coarser than its curve gives a warning
-// (with about how many more segments would do), not an error. Surfaces that do not meet: no
+// (with about how many more segments would do), not an error.
+// A mesh too coarse for the curve's topology (an inner edge crossed twice, a face pair passed
+// twice: CoarseMeshError) is refined there on its exact surface (splitEdges, refineFaces in
+// mesh/local_refinement.h) and the curves are found again, at most kMaxRefinementRounds (8)
+// times, each halving the offending edges, and with at most as many face bisections per mesh
+// as the mesh had faces (at least 256); past that bound the last CoarseMeshError is thrown.
+// Refinement next to the boundary or an earlier trimming curve adds a warning saying where. Surfaces that do not meet: no
 // curve, meshes untouched, a warning.
 // On failure (IntersectionError or TrimError, naming the surfaces and where) both meshes are
 // left exactly as they were, handles included (MeshCheckpoint).
 // Large meshes are edited side by side on two threads: no one may use them during the call.
-// Complexity: that of findIntersectionCurves, then per mesh proportional to the bands, plus
+// Complexity: that of findIntersectionCurves (once per refinement round), then per mesh proportional to the bands, plus
 // the regions around the created faces (all of them where the edit joins regions).
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
                                    const std::string& nameB, const Surface& b, ShellMesh& meshB,

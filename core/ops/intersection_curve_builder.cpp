@@ -374,6 +374,8 @@ std::vector<std::vector<Builder::Arc>> Builder::arcsOf(const FacePairs& pairs) c
 // between the two ends of an arc - it would then lie on the arc - so no point is ever skipped.
 // The joined points must form one run: two runs mean the curve leaves the pair and comes back.
 void Builder::joinRuns(const FacePairs& pairs, const std::vector<std::vector<Arc>>& arcs) {
+    std::array<std::vector<int>, 2> faces;
+    std::string message;
     for (std::size_t k = 0; k < pairs.keys.size(); ++k) {
         const std::vector<int>& list = pairs.lists[k];
         const int fA = int(pairs.keys[k] >> 32), fB = int(pairs.keys[k] & 0xffffffffu);
@@ -395,14 +397,20 @@ void Builder::joinRuns(const FacePairs& pairs, const std::vector<std::vector<Arc
                 bridges_.push_back({list[i], list[i + 1], fA, fB});
         }
         if (runs > 1) {
+            faces[0].push_back(fA);
+            faces[1].push_back(fB);
+            if (!message.empty()) continue;
             const double size =
                 std::min(meanEdgeLength(sides_[0], fA), meanEdgeLength(sides_[1], fB));
-            fail("the meshes are too coarse for the curve: it passes " + std::to_string(runs) +
-                     " times through one pair of faces (edge length " + formatNumber(size, 3) +
-                     "); refine both meshes about " + std::to_string(2 * runs) + " times there",
-                 pt(first).p);
+            message = "intersection of surfaces \"" + sides_[0].name + "\" and \"" +
+                      sides_[1].name + "\": the meshes are too coarse for the curve: it passes " +
+                      std::to_string(runs) + " times through one pair of faces (edge length " +
+                      formatNumber(size, 3) + "); refine both meshes about " +
+                      std::to_string(2 * runs) + " times there near " + formatPoint(pt(first).p, 6);
         }
     }
+    // Every such pair is listed, so that a caller refining there needs one round for all.
+    if (!message.empty()) throw CoarseMeshError(message, {}, std::move(faces));
 }
 
 // A shallow excursion beyond an edge of the pair is represented in the face pair on the other

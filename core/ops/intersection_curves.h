@@ -81,6 +81,20 @@ public:
     using Error::Error;
 };
 
+// A mesh too coarse for the curve's topology, with where, so that a caller can refine there
+// and try again (intersectSurfaces does): per mesh (0: A, 1: B), the inner edges the curve
+// crosses twice with a real excursion in between, and the faces of face pairs it passes twice.
+// Indices into the meshes as they were during the call. The message is the one of the first
+// place found.
+class CoarseMeshError : public IntersectionError {
+public:
+    CoarseMeshError(const std::string& what, std::array<std::vector<int>, 2> edgesCrossedTwice,
+                    std::array<std::vector<int>, 2> facesPassedTwice)
+        : IntersectionError(what), edges(std::move(edgesCrossedTwice)),
+          faces(std::move(facesPassedTwice)) {}
+    std::array<std::vector<int>, 2> edges, faces;
+};
+
 // The intersection curves of a and b. Surfaces that do not meet, or only touch at isolated
 // points, give no curve and a warning. Points where the curve passes exactly through a mesh
 // vertex or along a mesh edge are found once, not zero or two times.
@@ -93,7 +107,7 @@ public:
 // during the call.
 //
 // What is accepted and refused, precisely:
-// - Too coarse: an inner edge crossed twice is refused only if the curve strays beyond the
+// - Too coarse (CoarseMeshError, listing every such place): an inner edge crossed twice is refused only if the curve strays beyond the
 //   edge between the two crossings by more than 5% of their distance (the message names the
 //   mesh, the edge length, where, and about how many times more segments); a shallower double
 //   crossing - the curve running nearly along an edge, which happens at any resolution - is

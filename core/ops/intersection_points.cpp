@@ -339,6 +339,7 @@ struct DoubleCrossing {
     Vec2 uvP[2], uvQ[2];  // on A, on B
     Vec3 edgeMid;         // the edge's point half-way between the two roots
     double edgeLength = 0.0;
+    int edge = -1;
 };
 
 struct DirectionResult {
@@ -824,6 +825,7 @@ void EdgeCrossings::recordDoubleCrossings(const EdgeWork& ew) {
         }
         d.edgeMid = m_X.surface->point(uvm.x(), uvm.y());
         d.edgeLength = ew.len;
+        d.edge = ew.edge;
         m_out.doubles.push_back(d);
     }
 }
@@ -894,8 +896,9 @@ std::vector<Point> mergeHits(const std::array<Side, 2>& sides, const std::vector
 // from the edge). A shallow excursion - the curve running nearly along the edge, which happens
 // at any resolution where the curve is tangent to an edge direction - is fine: the face pairs
 // join it as one run.
-void refuseDeepDoubleCrossings(const std::array<Side, 2>& sides, const Tolerances& tol,
-                               const DirectionResult& d, int side, const std::string& both) {
+void findDeepDoubleCrossings(const std::array<Side, 2>& sides, const Tolerances& tol,
+                             const DirectionResult& d, int side, const std::string& both,
+                             std::array<std::vector<int>, 2>& edges, std::string& firstMessage) {
     const Surface& a = *sides[0].surface;
     const Surface& b = *sides[1].surface;
     for (const DoubleCrossing& c : d.doubles) {
@@ -907,15 +910,17 @@ void refuseDeepDoubleCrossings(const std::array<Side, 2>& sides, const Tolerance
         const double depth =
             mid.status == SolveStatus::Converged ? (mid.point - c.edgeMid).norm() : gap;
         if (depth <= kShallow * gap + 4.0 * tol.snap) continue;
+        edges[std::size_t(side)].push_back(c.edge);
+        if (!firstMessage.empty()) continue;
         const Side& s = sides[std::size_t(side)];
         const int factor =
             int(std::ceil(std::min(1e6, 2.0 * c.edgeLength / std::max(gap, tol.tol))));
-        throw IntersectionError(both + ": the mesh of \"" + s.name +
-                                "\" is too coarse for the curve: one of its edges (length " +
-                                formatNumber(c.edgeLength, 3) + ") is crossed twice, " +
-                                formatNumber(gap, 3) + " apart, near " + formatPoint(c.p, 6) +
-                                "; use about " + std::to_string(std::max(2, factor)) +
-                                " times more segments there");
+        firstMessage = both + ": the mesh of \"" + s.name +
+                       "\" is too coarse for the curve: one of its edges (length " +
+                       formatNumber(c.edgeLength, 3) + ") is crossed twice, " +
+                       formatNumber(gap, 3) + " apart, near " + formatPoint(c.p, 6) +
+                       "; use about " + std::to_string(std::max(2, factor)) +
+                       " times more segments there";
     }
 }
 
@@ -944,8 +949,13 @@ RawIntersection findIntersectionPoints(const std::array<Side, 2>& sides, const T
                                 formatPoint(ab.coincident ? ab.coincidentAt : ba.coincidentAt, 6) +
                                 ": they cannot be intersected");
     }
-    refuseDeepDoubleCrossings(sides, tol, ab, 0, both);
-    refuseDeepDoubleCrossings(sides, tol, ba, 1, both);
+    {
+        std::array<std::vector<int>, 2> edges;
+        std::string message;
+        findDeepDoubleCrossings(sides, tol, ab, 0, both, edges, message);
+        findDeepDoubleCrossings(sides, tol, ba, 1, both, edges, message);
+        if (!message.empty()) throw CoarseMeshError(message, std::move(edges), {});
+    }
     std::vector<Hit> hits = std::move(ab.hits);
     hits.insert(hits.end(), ba.hits.begin(), ba.hits.end());
     raw.points = mergeHits(sides, hits, tol);
