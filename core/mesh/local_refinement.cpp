@@ -138,26 +138,49 @@ public:
         m_result.faceSplits += int(sides.size());
     }
 
+    // The terminal edge of f's longest-edge propagation path: the path stops at the surface's
+    // boundary, at fixed edges (split, never crossed: the faces beyond belong to another
+    // region) and at an edge that is the longest of both its faces.
+    EH terminalEdge(FH f) const {
+        HH h = longestHalfedge(m_mesh, f);
+        for (int step = 0; step < kMaxPath; ++step) {
+            const EH e = m_mesh.edge_handle(h);
+            const FH g = m_mesh.opposite_face_handle(h);
+            if (!g.is_valid() || fixedEdge(m_shell, e)) break;
+            const HH next = longestHalfedge(m_mesh, g);
+            if (m_mesh.edge_handle(next) == e) break;
+            h = next;
+        }
+        return m_mesh.edge_handle(h);
+    }
+
     // Longest-edge bisection of f (Rivara): split the terminal edge of f's longest-edge
     // propagation path until that edge is f's own longest edge.
     void refine(FH f) {
         for (int round = 0; round < kMaxSplitsPerFace; ++round) {
-            const HH own = longestHalfedge(m_mesh, f);
-            HH h = own;
-            for (int step = 0; step < kMaxPath; ++step) {
-                const EH e = m_mesh.edge_handle(h);
-                const FH g = m_mesh.opposite_face_handle(h);
-                // The path stops at the surface's boundary and at fixed edges (they are split,
-                // never crossed: the faces beyond belong to another region).
-                if (!g.is_valid() || fixedEdge(m_shell, e)) break;
-                const HH next = longestHalfedge(m_mesh, g);
-                if (m_mesh.edge_handle(next) == e) break;  // a terminal edge shared by f and g
-                h = next;
-            }
-            const bool ownEdge = m_mesh.edge_handle(h) == m_mesh.edge_handle(own);
-            split(m_mesh.edge_handle(h));
-            if (ownEdge) return;
+            const EH own = m_mesh.edge_handle(longestHalfedge(m_mesh, f));
+            const EH e = terminalEdge(f);
+            split(e);
+            if (e == own) return;
         }
+    }
+
+    // Bisects e after its faces were refined (as above) until e is the longest edge of each,
+    // so that the split halves the faces' longest edges (bounded angles) rather than a short
+    // side of a long face.
+    void refineEdge(EH e) {
+        for (int round = 0; round < kMaxSplitsPerFace; ++round) {
+            FH longer;
+            for (int k = 0; k < 2; ++k) {
+                const FH f = m_mesh.face_handle(m_mesh.halfedge_handle(e, k));
+                if (f.is_valid() && m_mesh.edge_handle(longestHalfedge(m_mesh, f)) != e &&
+                    !fixedEdge(m_shell, e))
+                    longer = f;
+            }
+            if (!longer.is_valid()) break;
+            split(terminalEdge(longer));
+        }
+        split(e);
     }
 
     LocalRefinement m_result;
@@ -183,7 +206,7 @@ LocalRefinement splitEdges(ShellMesh& mesh, const Surface& surface, const std::v
         if (splitter.isTouched(m.face_handle(m.halfedge_handle(e, 0))) ||
             splitter.isTouched(m.face_handle(m.halfedge_handle(e, 1))))
             continue;
-        splitter.split(e);
+        splitter.refineEdge(e);
     }
     return splitter.m_result;
 }

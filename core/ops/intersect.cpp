@@ -17,9 +17,6 @@ using namespace mesh_handles;
 
 // The floor for any triangle of a finished mesh.
 constexpr double kSliverAlpha = 0.05;
-// Rounds of local refinement where a mesh is too coarse for the curve's topology: each halves
-// the offending edges, so 8 rounds take them to 1/256 of their length.
-constexpr int kMaxRefinementRounds = 8;
 
 // Refinement of one mesh where a CoarseMeshError says it is too coarse; the counts summed.
 void refineWhereCoarse(ShellMesh& mesh, const Surface& surface, const CoarseMeshError& e,
@@ -139,7 +136,7 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
             break;
         } catch (const CoarseMeshError& e) {
             // Past the bound: the refusal as it stands (the checkpoints restore both meshes).
-            if (round >= kMaxRefinementRounds ||
+            if (round >= parameters.maxRefinementRounds ||
                 refinedA.faceSplits > int(std::max<std::size_t>(256, facesA)) ||
                 refinedB.faceSplits > int(std::max<std::size_t>(256, facesB)))
                 throw;

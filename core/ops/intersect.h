@@ -14,6 +14,9 @@ struct IntersectParameters {
     double tolerance = 1e-9;
     double spacing = 1.0;
     bool smooth = true;
+    // Rounds of local refinement where a mesh is too coarse for the curve's topology (0: such
+    // a mesh is refused, as before refinement existed).
+    int maxRefinementRounds = 8;
 };
 
 struct IntersectOutcome {
@@ -41,19 +44,22 @@ struct IntersectOutcome {
 // trimmed along them (trimAndRemesh) so that they share the curve nodes, and their regions
 // found again. Preconditions: each mesh is a mesh of its surface; the two meshes are distinct.
 // On success both meshes are edited in place; a band coarser than its curve gives a warning
-// (with about how many more segments would do), not an error.
-// A mesh too coarse for the curve's topology (an inner edge crossed twice, a face pair passed
-// twice: CoarseMeshError) is refined there on its exact surface (splitEdges, refineFaces in
-// mesh/local_refinement.h) and the curves are found again, at most kMaxRefinementRounds (8)
-// times, each halving the offending edges, and with at most as many face bisections per mesh
-// as the mesh had faces (at least 256); past that bound the last CoarseMeshError is thrown.
-// Refinement next to the boundary or an earlier trimming curve adds a warning saying where. Surfaces that do not meet: no
+// (with about how many more segments would do), not an error. Surfaces that do not meet: no
 // curve, meshes untouched, a warning.
+// A mesh too coarse for the curve's topology (an inner edge crossed twice, a face pair passed
+// twice: CoarseMeshError) is refined there on its exact surface (splitEdges and refineFaces,
+// mesh/local_refinement.h) and the curves are found again, at most
+// parameters.maxRefinementRounds times, each halving the offending edges, with at most as
+// many face bisections per mesh as the mesh had faces (at least 256); past that bound the
+// last CoarseMeshError is thrown. IntersectOutcome::refinedA/B count the bisections; a
+// refinement next to the boundary or an earlier trimming curve adds a warning saying where.
+// Meshes fine enough are not refined: they are trimmed exactly as before.
 // On failure (IntersectionError or TrimError, naming the surfaces and where) both meshes are
-// left exactly as they were, handles included (MeshCheckpoint).
+// left exactly as they were, handles included (MeshCheckpoint), refinement undone.
 // Large meshes are edited side by side on two threads: no one may use them during the call.
-// Complexity: that of findIntersectionCurves (once per refinement round), then per mesh proportional to the bands, plus
-// the regions around the created faces (all of them where the edit joins regions).
+// Complexity: that of findIntersectionCurves once per refinement round (plus O(log F) per
+// split), then per mesh proportional to the bands, plus the regions around the created faces
+// (all of them where the edit joins regions).
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
                                    const std::string& nameB, const Surface& b, ShellMesh& meshB,
                                    const IntersectParameters& parameters);

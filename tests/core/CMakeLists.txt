@@ -31,3 +31,4 @@ shellforge_core_test(test_frontal_mesher shellforge_mesh test_frontal_mesher.cpp
 # The quality view's metric edge-length colouring of frontal surfaces.
 shellforge_core_test(test_metric_edge_deviation shellforge_mesh test_metric_edge_deviation.cpp)
 shellforge_core_test(test_intersect_property shellforge_core test_intersect_property.cpp)
+shellforge_core_test(test_intersect_refine shellforge_core test_intersect_refine.cpp)
