@@ -105,10 +105,13 @@ TEST(IntersectRefine, ACoarseCylinderThroughACoarseSphere) {
 }
 
 TEST(IntersectRefine, TwoCoarseTori) {
-    expectRefinedInsteadOfRefused(R"(
-        "a": {"type": "torus", "center": [0, 0, 0], "axis": [0, 0, 1], "major_radius": 1, "minor_radius": 0.3, "segments": [8, 4]},
-        "b": {"type": "torus", "center": [1, 0.05, 0], "axis": [0, 1, 0.1], "major_radius": 0.45, "minor_radius": 0.25, "segments": [8, 4]})",
-        "too coarse");
+    const IntersectOutcome x = expectRefinedInsteadOfRefused(R"(
+        "a": {"type": "torus", "center": [0, 0, 0], "axis": [0, 0, 1], "major_radius": 1, "minor_radius": 0.3, "segments": [6, 3]},
+        "b": {"type": "torus", "center": [1, 0.05, 0], "axis": [0, 1, 0.1], "major_radius": 0.45, "minor_radius": 0.25, "segments": [6, 3]})",
+        "crossed twice");
+    EXPECT_EQ(x.refinedA, 0);
+    EXPECT_GT(x.refinedB, 0);
+    EXPECT_EQ(x.curves.size(), 2u);  // b's tube passes through a's twice
 }
 
 TEST(IntersectRefine, ASmallCylinderThroughAPlaneOfTwoByTwoFaces) {
