@@ -165,24 +165,6 @@ public:
         }
     }
 
-    // Bisects e after its faces were refined (as above) until e is the longest edge of each,
-    // so that the split halves the faces' longest edges (bounded angles) rather than a short
-    // side of a long face.
-    void refineEdge(EH e) {
-        for (int round = 0; round < kMaxSplitsPerFace; ++round) {
-            FH longer;
-            for (int k = 0; k < 2; ++k) {
-                const FH f = m_mesh.face_handle(m_mesh.halfedge_handle(e, k));
-                if (f.is_valid() && m_mesh.edge_handle(longestHalfedge(m_mesh, f)) != e &&
-                    !fixedEdge(m_shell, e))
-                    longer = f;
-            }
-            if (!longer.is_valid()) break;
-            split(terminalEdge(longer));
-        }
-        split(e);
-    }
-
     LocalRefinement m_result;
 
 private:
@@ -206,7 +188,7 @@ LocalRefinement splitEdges(ShellMesh& mesh, const Surface& surface, const std::v
         if (splitter.isTouched(m.face_handle(m.halfedge_handle(e, 0))) ||
             splitter.isTouched(m.face_handle(m.halfedge_handle(e, 1))))
             continue;
-        splitter.refineEdge(e);
+        splitter.split(e);
     }
     return splitter.m_result;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Local refinement of a ShellMesh on its exact surface: edges bisected at their (u,v)
 // midpoint, the new node on the surface, both faces at the edge split with it (so the mesh
-// stays conforming), and faces refined by longest-edge bisection along their longest-edge
+// stays conforming, with no propagation: an edge crossed twice by a curve must itself be split,
+// and pre-refining its faces Rivara-style first was measured worse for the trimming after), and faces refined by longest-edge bisection along their longest-edge
 // propagation path (Rivara's LEPP), which keeps the angles bounded away from 0 and the
 // propagation short. Used where a mesh is too coarse for an intersection curve's topology.
 //
@@ -28,8 +29,8 @@ struct LocalRefinement {
     Vec3 firstNearFixed = Vec3::Zero();
 };
 
-// Bisects each listed edge (indices into mesh.mesh(); deleted ones skipped) at its (u,v)
-// midpoint, unwrapped across the mesh's seams (a pole's undefined parameter taken from the
+// Bisects each listed edge itself (indices into mesh.mesh(); deleted ones skipped), and with
+// it the one or two faces at it, at the edge's (u,v) midpoint, unwrapped across the mesh's seams (a pole's undefined parameter taken from the
 // other end). Edges listed twice, or already split by an earlier entry (their index now names
 // a half), are split once: `touched` (face indices, may be shared between calls) records the
 // faces split so far, and an edge at a touched face is skipped.

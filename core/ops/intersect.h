@@ -54,6 +54,8 @@ struct IntersectOutcome {
 // last CoarseMeshError is thrown. IntersectOutcome::refinedA/B count the bisections; a
 // refinement next to the boundary or an earlier trimming curve adds a warning saying where.
 // Meshes fine enough are not refined: they are trimmed exactly as before.
+// A re-meshed band that folds over (a face turned against the surface normal: a mesh far
+// coarser than the curve) is refused with a TrimError saying where.
 // On failure (IntersectionError or TrimError, naming the surfaces and where) both meshes are
 // left exactly as they were, handles included (MeshCheckpoint), refinement undone.
 // Large meshes are edited side by side on two threads: no one may use them during the call.

@@ -238,7 +238,7 @@ struct Family {
     const char* name;
     const char* phrase;
 };
-inline constexpr std::array<Family, 11> kDocumentedRefusals = {{
+inline constexpr std::array<Family, 12> kDocumentedRefusals = {{
     {"edge crossed twice", "is crossed twice"},
     {"face pair passed twice", "times through one pair of faces"},
     {"curves touch or branch", "touch or branch"},
@@ -250,6 +250,7 @@ inline constexpr std::array<Family, 11> kDocumentedRefusals = {{
     {"trimming curves too close", "trimming curves too close"},
     {"curve node on the band's rim", "curve node on the rim of the re-meshed band"},
     {"winds around both directions", "winds around both closed directions"},
+    {"band folds over", "re-meshed band folds over"},
 }};
 // Internal failures the generator has shown (issue 10 item 3), named so they are counted.
 inline constexpr std::array<Family, 5> kInternalFailures = {{

@@ -98,16 +98,22 @@ IntersectOutcome expectRefinedInsteadOfRefused(const std::string& surfaces,
 
 TEST(IntersectRefine, ACoarseCylinderThroughACoarseSphere) {
     const IntersectOutcome x = expectRefinedInsteadOfRefused(R"(
-        "a": {"type": "sphere", "center": [0, 0, 0], "radius": 1, "axis": [0, 0, 1], "segments": [6, 3]},
-        "b": {"type": "cylinder", "center": [0.15, 0.1, -2], "axis": [0, 0.05, 1], "radius": 0.3, "height": 4, "segments": [6, 1]})",
+        "a": {"type": "sphere", "center": [0, 0, 0], "radius": 1, "axis": [0, 0, 1], "segments": [8, 4]},
+        "b": {"type": "cylinder", "center": [0.35, 0.1, -2], "axis": [0, 0.05, 1], "radius": 0.3, "height": 4, "segments": [8, 1]})",
         "too coarse");
     EXPECT_EQ(x.curves.size(), 2u);  // in at the bottom, out at the top
+    EXPECT_GT(x.refinedA, 0);
+    EXPECT_GT(x.refinedB, 0);
+    // The cylinder has one segment along its height: every split edge ends on its rim.
+    bool warned = false;
+    for (const auto& w : x.warnings) warned |= w.find("\"b\": the mesh was refined") != std::string::npos;
+    EXPECT_TRUE(warned);
 }
 
 TEST(IntersectRefine, TwoCoarseTori) {
     const IntersectOutcome x = expectRefinedInsteadOfRefused(R"(
-        "a": {"type": "torus", "center": [0, 0, 0], "axis": [0, 0, 1], "major_radius": 1, "minor_radius": 0.3, "segments": [6, 3]},
-        "b": {"type": "torus", "center": [1, 0.05, 0], "axis": [0, 1, 0.1], "major_radius": 0.45, "minor_radius": 0.25, "segments": [6, 3]})",
+        "a": {"type": "torus", "center": [0, 0, 0], "axis": [0, 0, 1], "major_radius": 1, "minor_radius": 0.3, "segments": [8, 4]},
+        "b": {"type": "torus", "center": [1, 0.05, 0], "axis": [0, 1, 0.1], "major_radius": 0.45, "minor_radius": 0.25, "segments": [8, 3]})",
         "crossed twice");
     EXPECT_EQ(x.refinedA, 0);
     EXPECT_GT(x.refinedB, 0);
@@ -205,3 +211,4 @@ TEST(LocalRefinement, SplittingABoundaryEdgeKeepsItsFlagOnBothHalves) {
     undo.restore();
     EXPECT_EQ(shell.faceCount(), faces);
 }
+
