@@ -69,14 +69,17 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     for (const auto& [f, n] : internal) std::printf("  internal failure, %s: %d\n", f.c_str(), n);
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
     EXPECT_TRUE(failures.empty());
-    // Measured floors (not wishes): refusals left are meshes too coarse for the curve's topology
-    // (an edge crossed twice, 37) and bands at a pole holding both poles or a patch's collapsed
-    // side (6), which local refinement (issue 10 item 1) and more charts (item 2) would take.
-    EXPECT_GE(success, 237);
+    // Measured floors (not wishes). Before local refinement (issue 10 item 1) 237 succeeded and
+    // 37 were refused with an edge crossed twice; refinement takes all of those. Refusals left:
+    // bands at a pole holding both poles or a patch's collapsed side (7) and one winding round
+    // both directions, which more charts (item 2) would take, and one band that folds over on
+    // a torus of four segments round its tube (torus x torus 1106).
+    EXPECT_GE(success, 271);
     // Known and left: bands whose worst triangle is below alpha 0.2 (between 0.003 and 0.2, each
     // below 0.05 warned about): the rim's faces are kept, so a band is as good as the mesh it
-    // joins. A regression past the measured count fails.
-    EXPECT_LE(lowBand, 84);
+    // joins. A regression past the measured count fails. The pairs refinement now lets through
+    // have coarse meshes, so more of them (84 before refinement).
+    EXPECT_LE(lowBand, 92);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
