@@ -25,15 +25,19 @@ void expectTrimmed(const std::string& json) {
 }  // namespace
 
 // Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 10 of 3000, to be fixed at the cause:
+// --pairs 3000, seeds 1000..3999) still shows 12 of 3000 with local refinement, to be fixed at
+// the cause:
 // - 3 "the walk along the trimming curve passed N faces" (plane, cylinder or sphere x sphere,
 //   seeds 1619, 2577, 3622): a straight (u,v) walk through a pole's fan, whose faces do not
 //   form a planar subdivision in (u,v), goes round in a cycle until its bound stops it;
-// - 4 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 1766,
-//   2942, sphere x NURBS 3345, cone x cone 3477), two of them with nodes 1e-8 from the chart's
-//   origin (a pole or a curve end next to a rim vertex);
-// - 3 faces against the surface normal (cylinder x torus 2578, cone x torus 3367, torus x Coons
-//   3487): a fold the rim-growth rule does not reach (no inner rim edge on the folded face).
+// - 8 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 1766,
+//   2942, 3782, sphere x torus 1467, 2167, cone x torus 3339, sphere x NURBS 3345, cone x cone
+//   3477), several with nodes 1e-8 from the chart's origin (a pole or a curve end next to a
+//   rim vertex); four of them were refused as too coarse before refinement;
+// - 1 "faces far from the curve were changed" (cone x sphere 2218: the cone's band round a
+//   3-node closed curve by its apex grows past three edge lengths).
+// The faces turned against the surface normal (a fold the rim-growth rule does not reach: 2578,
+// 3367, 3487 and more among the pairs refinement lets through) are refused ("band folds over").
 // 280 pairs (ten of each kind pair, seeds 1000..1279): no internal failure, no broken
 // invariant; the success rate and the bands below alpha 0.2 are held at what was measured.
 TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
