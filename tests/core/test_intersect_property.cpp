@@ -25,15 +25,19 @@ void expectTrimmed(const std::string& json) {
 }  // namespace
 
 // Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 10 of 3000, to be fixed at the cause:
+// --pairs 3000, seeds 1000..3999) still shows 12 of 3000 with local refinement, to be fixed at
+// the cause:
 // - 3 "the walk along the trimming curve passed N faces" (plane, cylinder or sphere x sphere,
 //   seeds 1619, 2577, 3622): a straight (u,v) walk through a pole's fan, whose faces do not
 //   form a planar subdivision in (u,v), goes round in a cycle until its bound stops it;
-// - 4 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 1766,
-//   2942, sphere x NURBS 3345, cone x cone 3477), two of them with nodes 1e-8 from the chart's
-//   origin (a pole or a curve end next to a rim vertex);
-// - 3 faces against the surface normal (cylinder x torus 2578, cone x torus 3367, torus x Coons
-//   3487): a fold the rim-growth rule does not reach (no inner rim edge on the folded face).
+// - 8 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 1766,
+//   2942, 3782, sphere x torus 1467, 2167, cone x torus 3339, sphere x NURBS 3345, cone x cone
+//   3477), several with nodes 1e-8 from the chart's origin (a pole or a curve end next to a
+//   rim vertex); four of them were refused as too coarse before refinement;
+// - 1 "faces far from the curve were changed" (cone x sphere 2218: the cone's band round a
+//   3-node closed curve by its apex grows past three edge lengths).
+// The faces turned against the surface normal (a fold the rim-growth rule does not reach: 2578,
+// 3367, 3487 and more among the pairs refinement lets through) are refused ("band folds over").
 // 280 pairs (ten of each kind pair, seeds 1000..1279): no internal failure, no broken
 // invariant; the success rate and the bands below alpha 0.2 are held at what was measured.
 TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
@@ -69,14 +73,17 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     for (const auto& [f, n] : internal) std::printf("  internal failure, %s: %d\n", f.c_str(), n);
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
     EXPECT_TRUE(failures.empty());
-    // Measured floors (not wishes): refusals left are meshes too coarse for the curve's topology
-    // (an edge crossed twice, 37) and bands at a pole holding both poles or a patch's collapsed
-    // side (6), which local refinement (issue 10 item 1) and more charts (item 2) would take.
-    EXPECT_GE(success, 237);
+    // Measured floors (not wishes). Before local refinement (issue 10 item 1) 237 succeeded and
+    // 37 were refused with an edge crossed twice; refinement takes all of those. Refusals left:
+    // bands at a pole holding both poles or a patch's collapsed side (7) and one winding round
+    // both directions, which more charts (item 2) would take, and one band that folds over on
+    // a torus of four segments round its tube (torus x torus 1106).
+    EXPECT_GE(success, 271);
     // Known and left: bands whose worst triangle is below alpha 0.2 (between 0.003 and 0.2, each
     // below 0.05 warned about): the rim's faces are kept, so a band is as good as the mesh it
-    // joins. A regression past the measured count fails.
-    EXPECT_LE(lowBand, 84);
+    // joins. A regression past the measured count fails. The pairs refinement now lets through
+    // have coarse meshes, so more of them (84 before refinement).
+    EXPECT_LE(lowBand, 92);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
