@@ -264,6 +264,20 @@ private:
     std::vector<int> m_heapPosition;
 };
 
+// The nodes the metric asks for, from the initial triangulation's metric area (a unit
+// equilateral triangle per sqrt(3)/4 of it, a node per two triangles) and its vertices; at most
+// maxNodes. Only sizes the arrays: a wrong guess costs a copy or unused room.
+std::size_t expectedNodes(const Triangulation& tr, std::size_t maxNodes) {
+    double area = 0.0;
+    for (int t = 0; t < tr.slotCount(); ++t) {
+        const Vec2 &p0 = tr.point(tr.vertex(t, 0)), &p1 = tr.point(tr.vertex(t, 1)), &p2 = tr.point(tr.vertex(t, 2));
+        const Vec2 e1 = p1 - p0, e2 = p2 - p0;
+        area += 0.5 * std::abs(e1.x() * e2.y() - e1.y() * e2.x()) * std::sqrt(std::max(0.0, triangleMetric(tr, t).determinant()));
+    }
+    const double nodes = 1.1 * (tr.vertexCount() + area / (kSqrt3 / 4.0) / 2.0) + 16.0;
+    return std::isfinite(nodes) ? std::size_t(std::min(nodes, double(maxNodes))) : std::size_t(tr.vertexCount());
+}
+
 SymMetric metricThunk(const void* context, const Vec2& p) {
     return checkedMetric(*static_cast<const MetricField2*>(context), p);
 }
@@ -288,6 +302,7 @@ FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metri
 
     Triangulation tr;
     tr.build(domain.points, std::move(metrics), initial, std::move(constrained));
+    tr.reserve(expectedNodes(tr, options.maxNodes));
     Front(tr, metric, options.maxNodes).run();
     FrontalResult result;
     result.times.front = secondsSince(start);

@@ -895,6 +895,13 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
     clock = SteadyClock::now();
     std::vector<MeshNode>& nodes = builder.nodes;
     std::vector<std::array<int, 3>> faces;
+    std::size_t newNodes = 0, newFaces = 0;
+    for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
+        newNodes += results[p].points.size() - builder.pieces[p].domain.points.size();
+        newFaces += results[p].triangles.size() + builder.pieces[p].poleFan.size();
+    }
+    nodes.reserve(nodes.size() + newNodes);
+    faces.reserve(newFaces);
     for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
         const Piece& piece = builder.pieces[p];
         FrontalResult& result = results[p];
@@ -1048,12 +1055,21 @@ FrontalQuality frontalQuality(const ShellMesh& shell, const Surface& surface, co
         const int r = shell.faceRegion(f);
         return !(r >= 0 && r < int(shell.regions().size()) && shell.regions()[std::size_t(r)].removed);
     };
+    // One size everywhere: the metric is I / h^2, under which alpha~ is alpha and an edge's
+    // metric length its length over h, exactly; the general path below gives the same.
+    const bool uniform = size.spec().isUniform();
+    const double h = size.spec().defaultSize;
     FrontalQuality q;
     std::vector<double> alphas;
     double metricSum = 0.0, metricMin = 1.0;
     for (auto f : mesh.faces()) {
         if (!counted(f)) continue;
         alphas.push_back(shell.faceAlpha(f));
+        if (uniform) {
+            metricSum += alphas.back();
+            metricMin = std::min(metricMin, alphas.back());
+            continue;
+        }
         std::array<VH, 3> v;
         int i = 0;
         for (auto fv : mesh.fv_range(f)) v[std::size_t(i++)] = fv;
@@ -1083,7 +1099,8 @@ FrontalQuality frontalQuality(const ShellMesh& shell, const Surface& surface, co
         const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
         if (!counted(mesh.face_handle(h0)) && !counted(mesh.face_handle(h1))) continue;
         const VH a = mesh.from_vertex_handle(h0), b = mesh.to_vertex_handle(h0);
-        const double l = metricEdgeLength3(metricOf(a), metricOf(b), shell.position(b) - shell.position(a));
+        const Vec3 d = shell.position(b) - shell.position(a);
+        const double l = uniform ? d.norm() / h : metricEdgeLength3(metricOf(a), metricOf(b), d);
         ++q.edges;
         nearUnit += l >= 0.7 && l <= 1.3;
         withinSqrt2 += l >= std::sqrt(0.5) && l <= std::sqrt(2.0);

@@ -280,6 +280,14 @@ void Triangulation::flip(int t, int i, int n, int j) {
     }
 }
 
+void Triangulation::reserve(std::size_t vertices) {
+    m_points.reserve(vertices);
+    m_metrics.reserve(vertices);
+    m_rootDeterminants.reserve(vertices);
+    m_fanByStart.reserve(vertices);
+    m_triangles.reserve(2 * vertices + 16);
+}
+
 void Triangulation::buildVertexTriangles() {
     m_vertexTriangle.assign(m_points.size(), -1);
     for (int t = 0; t < slotCount(); ++t)

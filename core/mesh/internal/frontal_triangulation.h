@@ -156,6 +156,9 @@ public:
         m_metrics[v] = m;
         m_rootDeterminants[v] = std::sqrt(std::max(0.0, m.determinant()));
     }
+    // Room for this many vertices (and their triangles) in total, so the insertions do not
+    // copy the arrays as they grow; untouched room costs no memory pages.
+    void reserve(std::size_t vertices);
     // One triangle holding each vertex (kept current by flips), for walking round vertices.
     void buildVertexTriangles();
     int vertexTriangle(int v) const { return m_vertexTriangle[v]; }
