@@ -30,6 +30,7 @@
 
 #include "geometry/format.h"
 #include "geometry/stopwatch.h"
+#include "geometry/stroke.h"
 #include "mesh/constrained_triangulation.h"
 #include "ops/imprint.h"
 #include "ops/mesh_optimize.h"
@@ -44,6 +45,9 @@ using namespace mesh_handles;
 
 // Profile corners sharper than this stay profile points (and their rings become feature edges).
 constexpr double kCornerAngleDeg = 30.0;
+// How much closer to perpendicular (the cosine of the chord with the profile's tangents) a chord
+// advancing one walker must be than one advancing both to be chosen (about 3 degrees).
+constexpr double kSweepHysteresis = 0.05;
 
 // --- the base stroke ------------------------------------------------------------------------
 
@@ -65,15 +69,13 @@ double edgeLengthNear(const ShellMesh& m, const std::vector<Vec3>& base) {
     return count ? sum / count : 0.0;
 }
 
-// The base stroke with a repeated closing point dropped; refuses strokes that are not loops.
-std::vector<Vec3> closedBase(const std::vector<Vec3>& base, double tolerance) {
-    for (std::size_t i = 0; i < base.size(); ++i)
-        if (!base[i].allFinite()) fail("base point " + std::to_string(i) + " is not finite");
-    std::vector<Vec3> points;
-    for (const Vec3& p : base)
-        if (points.empty() || (p - points.back()).norm() > tolerance) points.push_back(p);
-    if (points.size() > 1 && (points.back() - points.front()).norm() <= tolerance)
-        points.pop_back();
+// The base stroke conditioned (geometry/stroke: a hand's overshoot or loop at the close
+// trimmed; jitter and uneven spacing smoothed and resampled to the mesh's local edge length
+// `spacing`, which keeps ring nodes from crowding the mesh's vertices); refuses strokes that are
+// not loops. A stroke already even and smooth (a scripted one) is used as it is.
+std::vector<Vec3> closedBase(const std::vector<Vec3>& base, double spacing, double tolerance) {
+    const ConditionedStroke conditioned = conditionClosedStroke(base, spacing, tolerance);
+    const std::vector<Vec3>& points = conditioned.trimmed;
     if (points.size() < 3)
         fail("base ring: a closed stroke needs at least 3 distinct points, got " +
              std::to_string(points.size()));
@@ -82,13 +84,17 @@ std::vector<Vec3> closedBase(const std::vector<Vec3>& base, double tolerance) {
         length += (points[i + 1] - points[i]).norm();
     const double meanSegment = length / double(points.size() - 1);
     const double gap = (points.back() - points.front()).norm();
-    // A drawn loop ends near where it began; a gap of several stroke segments is an open stroke.
-    if (gap > 2.5 * meanSegment)
+    // A drawn loop ends near where it began; a gap of several stroke segments (or, for a stroke
+    // sampled more finely than the mesh, of more than two mesh edges) is an open stroke.
+    const double allowedGap = std::max(2.5 * meanSegment, 2.0 * spacing);
+    if (gap > allowedGap)
         fail("base ring is open: the base stroke ends at " + formatPoint(points.back(), 6) + ", " +
              formatNumber(gap, 6) + " from its start " + formatPoint(points.front(), 6) +
-             " (its segments average " + formatNumber(meanSegment, 6) +
-             "); draw the base as a closed loop");
-    return points;
+             " (at most " + formatNumber(allowedGap, 6) + "); draw the base as a closed loop");
+    if (conditioned.points.size() < 3)
+        fail("base ring: a closed stroke needs at least 3 distinct points, got " +
+             std::to_string(conditioned.points.size()));
+    return conditioned.points;
 }
 
 // The ring as a cycle of mesh vertices: the imprint's chain, with any vertices it put between
@@ -406,9 +412,11 @@ bool segmentsCross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d, d
     return side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0;
 }
 
-// Resamples a polyline to pieces of about `target`, keeping its sharp corners.
-void resample(const std::vector<Vec2>& p, double target, std::vector<Vec2>& out,
-              std::vector<char>& corner) {
+// Resamples a polyline to pieces of about `target`, keeping its sharp corners: those of
+// `givenCorners` (flags per point) when it is not empty (a conditioned hand stroke, whose
+// corners were found before smoothing), else those found here.
+void resample(const std::vector<Vec2>& p, double target, const std::vector<char>& givenCorners,
+              std::vector<Vec2>& out, std::vector<char>& corner) {
     std::vector<double> s(p.size(), 0.0);
     for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
     const double length = s.back();
@@ -433,6 +441,10 @@ void resample(const std::vector<Vec2>& p, double target, std::vector<Vec2>& out,
     }
     std::vector<std::size_t> breaks{0};
     for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+        if (!givenCorners.empty()) {
+            if (givenCorners[i]) breaks.push_back(i);
+            continue;
+        }
         if (turn[i] < kCornerAngleDeg) continue;
         if (s[i] < 0.25 * target || length - s[i] < 0.25 * target) continue;
         bool isMax = true;  // the sharpest point within `reach`
@@ -527,11 +539,107 @@ std::vector<Vec3> profileOnPlane(const ExtrudeProfile& input, const std::optiona
     return points;
 }
 
+// A piece of the profile between corners within this of the base's direction is a level (a flat
+// top or step) and is made exactly parallel to the base.
+constexpr double kLevelAngleDeg = 6.0;
+
+// The pieces of a silhouette that are meant to be level made level. A hand never draws a flat
+// top exactly parallel to the base: its corners come out a few pixels apart in height, and the
+// sweep, whose chords join points of equal walk on either side, then places rings tilted from
+// one corner to the other; where the feature ring at the corners is tilted the flat top is cut
+// into crescent-shaped regions. The rule: a piece between two corners (not touching the
+// profile's ends) whose chord is within kLevelAngleDeg of the base's direction is set to its
+// mean height (weighted by arc length), and the displacement of each of its two corners is
+// spread linearly along the neighbouring piece, down to nothing at that piece's other end, so
+// the sides stay smooth. A piece already level to `tolerance` is left as it is, so scripted
+// profiles are unchanged.
+void levelFlatPieces(std::vector<Vec2>& xy, const std::vector<char>& corner, double tolerance) {
+    std::vector<std::size_t> breaks{0};
+    for (std::size_t i = 1; i + 1 < xy.size(); ++i)
+        if (corner[i]) breaks.push_back(i);
+    breaks.push_back(xy.size() - 1);
+    const double tanLimit = std::tan(kLevelAngleDeg * std::numbers::pi / 180.0);
+    for (std::size_t k = 1; k + 2 < breaks.size(); ++k) {
+        const std::size_t i0 = breaks[k], i1 = breaks[k + 1];
+        const Vec2 chord = xy[i1] - xy[i0];
+        if (!(std::abs(chord.y()) <= tanLimit * std::abs(chord.x()))) continue;
+        double lo = xy[i0].y(), hi = lo, weighted = 0.0, length = 0.0;
+        for (std::size_t i = i0; i < i1; ++i) {
+            const double l = (xy[i + 1] - xy[i]).norm();
+            weighted += 0.5 * l * (xy[i].y() + xy[i + 1].y());
+            length += l;
+            lo = std::min(lo, xy[i + 1].y()), hi = std::max(hi, xy[i + 1].y());
+        }
+        if (!(hi - lo > tolerance) || !(length > 0.0)) continue;
+        const double level = weighted / length;
+        const double shift0 = level - xy[i0].y(), shift1 = level - xy[i1].y();
+        // Spread a corner's shift along the piece [from, to], full at `at`.
+        auto spread = [&](std::size_t from, std::size_t to, std::size_t at, double shift) {
+            double total = 0.0;
+            for (std::size_t i = from; i < to; ++i) total += (xy[i + 1] - xy[i]).norm();
+            if (!(total > 0.0)) return;
+            double walked = 0.0;
+            std::vector<double> w(to - from + 1, 0.0);
+            for (std::size_t i = from; i <= to; ++i) {
+                if (i > from) walked += (xy[i] - xy[i - 1]).norm();
+                w[i - from] = at == to ? walked / total : 1.0 - walked / total;
+            }
+            for (std::size_t i = from; i <= to; ++i)
+                if (i != at) xy[i].y() += shift * w[i - from];
+        };
+        spread(breaks[k - 1], i0, i0, shift0);
+        spread(i1, breaks[k + 2], i1, shift1);
+        for (std::size_t i = i0; i <= i1; ++i) xy[i].y() = level;
+    }
+}
+
+// A hand's silhouette made usable (geometry/stroke: split at its corners, resampled and
+// smoothed between them), its flat pieces levelled (levelFlatPieces), and the jitter where it
+// comes down onto the base trimmed: interior points within a target length of an end that dip
+// to the base or below it are dropped. A scripted profile (straight pieces of one segment) comes
+// out as it went in.
+std::vector<Vec2> conditionProfile(const std::vector<Vec2>& raw, double target, double tolerance,
+                                   std::vector<char>& corners) {
+    std::vector<char> corner;
+    bool smoothed = false;
+    std::vector<Vec2> xy = conditionOpenStroke(raw, target, kCornerAngleDeg, corner, &smoothed);
+    levelFlatPieces(xy, corner, tolerance);
+    if (!smoothed) {
+        corners.clear();  // a scripted profile: its corners are found as they always were
+        return xy;
+    }
+    const double length = [&] {
+        double l = 0.0;
+        for (std::size_t i = 0; i + 1 < xy.size(); ++i) l += (xy[i + 1] - xy[i]).norm();
+        return l;
+    }();
+    // The foot: within a target length of an end, points that have risen less than a quarter
+    // of their distance from it are the jitter of a hand coming down onto the ring (kept, they
+    // make a ring copy just above B, a band of slivers).
+    std::vector<Vec2> out{xy.front()};
+    corners.assign(1, 0);
+    double s = 0.0;
+    for (std::size_t i = 1; i + 1 < xy.size(); ++i) {
+        s += (xy[i] - xy[i - 1]).norm();
+        const bool nearStart = s < target, nearEnd = length - s < target;
+        const double rise = xy[i].y();
+        if (!corner[i] && ((nearStart && !(rise > 0.25 * (xy[i] - xy.front()).norm())) ||
+                           (nearEnd && !(rise > 0.25 * (xy[i] - xy.back()).norm()))))
+            continue;
+        out.push_back(xy[i]);
+        corners.push_back(corner[i]);
+    }
+    out.push_back(xy.back());
+    corners.push_back(0);
+    return out;
+}
+
 // The profile in its plane's (x, up) coordinates, mirrored to the extrusion's side if drawn on
 // the other, its ends put on P1' and P2'; refused if an end is far from the ring or it folds
 // back (a point not above the surface, or the polygon it closes with the base not simple).
 std::vector<Vec2> profileInPlane(const Profile& profile, const std::vector<Vec3>& points,
-                                 const Vec3& p1, const Vec3& p2, double target, double tolerance) {
+                                 const Vec3& p1, const Vec3& p2, double target, double tolerance,
+                                 std::vector<char>& corners) {
     std::vector<Vec2> xy;
     for (const Vec3& q : points) {
         const Vec2 p = profile.of(q);
@@ -555,8 +663,26 @@ std::vector<Vec2> profileInPlane(const Profile& profile, const std::vector<Vec3>
         fail("profile ends at " + formatPoint(profile.at(xy.back()), 6) + ", " +
              formatNumber(d1, 6) + " from the base ring (nearest ring point " + formatPoint(p2, 6) +
              "; at most " + formatNumber(reach, 6) + "): start and end the profile on the ring");
-    xy.front() = end0;
-    xy.back() = end1;
+    // The ends put on P1' and P2'. A hand's stroke ends some pixels from the ring vertex it
+    // meant: the move is spread over the first and last two target lengths, fading, so the sides
+    // keep their direction (moving the end alone leans the first segment, and the sweep's first
+    // ring with it). A scripted profile that ends on the ring is left as it is.
+    auto moveEnd = [&](bool atStart, const Vec2& to) {
+        const Vec2 shift = to - (atStart ? xy.front() : xy.back());
+        if (!(shift.norm() > tolerance)) return;
+        const double fade = 2.0 * target;
+        double walked = 0.0;
+        const std::size_t n = xy.size();
+        for (std::size_t k = 0; k < n && walked < fade; ++k) {
+            const std::size_t i = atStart ? k : n - 1 - k;
+            if (k > 0) walked += (xy[i] - xy[atStart ? i - 1 : i + 1]).norm();
+            if (walked < fade) xy[i] += (1.0 - walked / fade) * shift;
+        }
+        (atStart ? xy.front() : xy.back()) = to;
+    };
+    moveEnd(true, end0);
+    moveEnd(false, end1);
+    xy = conditionProfile(xy, target, tolerance, corners);
     for (std::size_t i = 1; i + 1 < xy.size(); ++i)
         if (!(xy[i].y() > 1e-3 * target))
             fail("profile folds back: point " + std::to_string(i) + " at " +
@@ -604,7 +730,9 @@ Profile makeProfile(const ShellMesh& m, const std::vector<VH>& ring, const Vec3&
     profile.up = side * (ringNormal - ringNormal.dot(profile.e1) * profile.e1).normalized();
     const std::vector<Vec3> points = profileOnPlane(input, camera, p1, planeNormal);
     profile.normal = planeNormal;
-    resample(profileInPlane(profile, points, p1, p2, target, tolerance), target, profile.xy,
+    std::vector<char> corners;
+    const std::vector<Vec2> xy = profileInPlane(profile, points, p1, p2, target, tolerance, corners);
+    resample(xy, target, corners, profile.xy,
              profile.corner);
     return profile;
 }
@@ -645,10 +773,17 @@ std::vector<Chord> sweepChords(const Profile& profile) {
         const std::array<Chord, 3> candidates{Chord{l + 1, r - 1}, Chord{l + 1, r},
                                               Chord{l, r - 1}};
         Chord best = candidates[0];
-        double bestDeviation = deviation(best.left, best.right);
-        for (std::size_t k = 1; k < 3; ++k) {
+        const double bothDeviation = deviation(best.left, best.right);
+        double bestDeviation = bothDeviation;
+        // Advancing one walker alone must be better than advancing both by a margin: a hand's
+        // sides are a few pixels off parallel, and without the margin the first ring already
+        // leans from one side's first point down to the other side's foot (pinched there, a
+        // band of slivers along B). Scripted profiles tie or differ by far more.
+        // The first chord always advances both: a ring pinched on B itself would run along B
+        // from the pinch, a strip of slivers between the wall and the deck.
+        for (std::size_t k = 1; k < 3 && step > 0; ++k) {
             const double d = deviation(candidates[k].left, candidates[k].right);
-            if (d < bestDeviation - 1e-9)
+            if (d < bothDeviation - kSweepHysteresis && d < bestDeviation - 1e-9)
                 best = candidates[k], bestDeviation = d;  // ties: advance both
         }
         // Rings must not cut through each other or through the profile: the new chord may not
@@ -903,9 +1038,12 @@ ExtrudeSetup checkInputs(const ShellMesh& mesh, const std::vector<Vec3>& base,
     if (s.liveFaces == 0) fail("the mesh has no faces");
     if (!profile.points.empty() && !profile.stroke.empty())
         fail("profile: give either a screen stroke or 3D points, not both");
-    s.basePoints = closedBase(base, s.tolerance);
+    for (std::size_t i = 0; i < base.size(); ++i)
+        if (!base[i].allFinite()) fail("base point " + std::to_string(i) + " is not finite");
+    // Measured at the stroke as drawn (before conditioning, which resamples to it).
+    const double meshEdge = edgeLengthNear(mesh, base);
+    s.basePoints = closedBase(base, meshEdge, s.tolerance);
     // Stroke off the surface: every base point within half an edge of the mesh.
-    const double meshEdge = edgeLengthNear(mesh, s.basePoints);
     s.maxDistance = std::max(0.5 * meshEdge, 100.0 * s.tolerance);
     for (std::size_t i = 0; i < s.basePoints.size(); ++i) {
         double distance = 0.0;

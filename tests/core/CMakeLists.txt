@@ -11,7 +11,7 @@ shellforge_core_test(test_ops shellforge_ops test_surface_newton.cpp test_inters
 # Sketch-and-extrude (issue 5), one program per part.
 shellforge_core_test(test_imprint shellforge_ops test_imprint.cpp)
 shellforge_core_test(test_mesh_optimize shellforge_ops test_mesh_optimize.cpp)
-shellforge_core_test(test_extrude shellforge_core test_extrude.cpp)
+shellforge_core_test(test_extrude shellforge_core test_extrude.cpp test_extrude_hand.cpp)
 # Sesam FEM export (issue 13), read back by a strict reader of the record layout.
 shellforge_core_test(test_sesam shellforge_io test_sesam.cpp sesam_reader.cpp)
 # Solver decks (issue 13); runs CalculiX and meshio, which scripts/setup installs.

@@ -548,9 +548,9 @@ TEST(ExtrudeErrors, FailuresAfterTheImprintLeaveTheMeshAsItWas) {
     // A simple polygon, but a zigzag: the chords swept up it would turn back on themselves.
     const std::vector<Vec3> zigzag = {Vec3(-kR, 0, 0), Vec3(0.5, 0, 0.2), Vec3(-0.5, 0, 0.4),
                                       Vec3(0.5, 0, 0.6), Vec3(kR, 0, 0)};
-    EXPECT_NE(
-        refusal(deck, circle(kR, 32), pointsProfile(zigzag)).find("its rings would go backwards"),
-        std::string::npos);
+    const std::string zigzagRefusal = refusal(deck, circle(kR, 32), pointsProfile(zigzag));
+    EXPECT_NE(zigzagRefusal.find("profile folds back: "), std::string::npos)
+        << zigzagRefusal;
 }
 
 // No input makes the optimization fail, so this is its test: a checkpoint handed to extrude()
