@@ -361,6 +361,19 @@ std::vector<Vec2> conditionOpenStroke(const std::vector<Vec2>& points, double sp
             if (smoothed) *smoothed = true;
             even = resampleEvenly(piece, false, 0.5 * spacing, 1);
             smoothPolyline(even, false, {}, 6, false);
+            // Drawn straight (within kStraightness of its length from its chord): made straight.
+            // A hand's straight side still leans a few degrees near its corners after
+            // smoothing, and the sweep reads those leans as the profile's direction.
+            const Vec2 a = even.front(), chord = even.back() - even.front();
+            const double length = chord.norm();
+            double farthest = 0.0;
+            for (const Vec2& p : even) {
+                const Vec2 d = p - a;
+                farthest = std::max(farthest, std::abs(chord.x() * d.y() - chord.y() * d.x()));
+            }
+            constexpr double kStraightness = 0.04;
+            if (length > 0.0 && farthest <= kStraightness * length * length)
+                even = {even.front(), even.back()};
         }
         for (std::size_t j = 1; j < even.size(); ++j) {
             out.push_back(even[j]);

@@ -104,7 +104,8 @@ std::vector<std::size_t> strokeCorners(const std::vector<Vec2>& points, double r
 // The conditioning of an open stroke drawn by hand (a silhouette): split at its strokeCorners
 // (reach 2 x spacing, `cornerAngleDeg`), each piece drawn with more than one segment resampled
 // to pieces of about spacing / 2 and smoothed with its ends, the corners, fixed (6 diffusion
-// passes: wiggles of two spacings are damped to ~3%, of four to ~40%); a
+// passes: wiggles of two spacings are damped to ~3%, of four to ~40%), and made exactly
+// straight if no point is farther than 4% of its length from its chord; a
 // piece of one segment (a scripted profile's) is kept as it is. Returns the points and, in
 // `corner`, which of them are the corners found; `smoothed` (if given) says whether any piece
 // was resampled. Precondition: spacing > 0. Never throws; O(n^2) at worst (the corners),

@@ -669,14 +669,16 @@ std::vector<Vec2> profileInPlane(const Profile& profile, const std::vector<Vec3>
     // ring with it). A scripted profile that ends on the ring is left as it is.
     auto moveEnd = [&](bool atStart, const Vec2& to) {
         const Vec2 shift = to - (atStart ? xy.front() : xy.back());
-        if (!(shift.norm() > tolerance)) return;
-        const double fade = 2.0 * target;
-        double walked = 0.0;
+        const double fade = shift.norm() > tolerance ? 2.0 * target : 0.0;
         const std::size_t n = xy.size();
-        for (std::size_t k = 0; k < n && walked < fade; ++k) {
+        double walked = 0.0;
+        Vec2 previous = atStart ? xy.front() : xy.back();  // as it was drawn
+        for (std::size_t k = 1; k + 1 < n && fade > 0.0; ++k) {
             const std::size_t i = atStart ? k : n - 1 - k;
-            if (k > 0) walked += (xy[i] - xy[atStart ? i - 1 : i + 1]).norm();
-            if (walked < fade) xy[i] += (1.0 - walked / fade) * shift;
+            walked += (xy[i] - previous).norm();
+            if (!(walked < fade)) break;
+            previous = xy[i];
+            xy[i] += (1.0 - walked / fade) * shift;
         }
         (atStart ? xy.front() : xy.back()) = to;
     };

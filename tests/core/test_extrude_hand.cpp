@@ -9,7 +9,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <random>
 #include <set>
@@ -229,6 +228,21 @@ int facesBelow(const ShellMesh& m, double alpha) {
     return count;
 }
 
+// Vertices off the surface near the top (within `band` below the highest) that are not at the
+// highest one's height: 0 when the top is flat and parallel to the deck.
+int verticesOffTheTop(const ShellMesh& m, double band) {
+    double top = -1e300;
+    for (auto v : m.mesh().vertices())
+        if (!std::isfinite(m.uv(v).x())) top = std::max(top, m.position(v).z());
+    int count = 0;
+    for (auto v : m.mesh().vertices()) {
+        if (std::isfinite(m.uv(v).x())) continue;
+        const double z = m.position(v).z();
+        count += z > top - band && z < top - 1e-9;
+    }
+    return count;
+}
+
 int regionCount(const ShellMesh& m) {
     std::set<int> regions;
     for (auto f : m.mesh().faces()) regions.insert(m.faceRegion(f));
@@ -257,8 +271,8 @@ TEST(ExtrudeByHand, TwentyHandDrawnBossesKeepTheScriptedFloors) {
     const ScreenCamera camera = sideCamera();
     const std::vector<Variant> variants = handVariants();
     ASSERT_GE(variants.size(), 20u);
-    std::printf("%-28s %6s %6s %8s %8s %6s %7s\n", "variant", "base", "prof", "ringMin", "zoneMin",
-                "<0.2", "regions");
+    std::printf("%-28s %6s %6s %8s %8s %6s %7s %6s\n", "variant", "base", "prof", "ringMin",
+                "zoneMin", "<0.2", "regions", "tilted");
     for (const Variant& variant : variants) {
         SCOPED_TRACE(variant.name);
         std::mt19937 rng(variant.seed);
@@ -273,9 +287,7 @@ TEST(ExtrudeByHand, TwentyHandDrawnBossesKeepTheScriptedFloors) {
         const int loops = boundaryLoops(deck.mesh.mesh());
         ExtrudeResult result;
         try {
-            ExtrudeOptions options;
-            options.optimize = std::getenv("SHELLFORGE_NO_OPT") == nullptr;
-            result = extrude(deck.mesh, deck.surface.get(), base, profile, ExtrudeDirection::Out, options);
+            result = extrude(deck.mesh, deck.surface.get(), base, profile, ExtrudeDirection::Out, {});
         } catch (const ExtrudeError& e) {
             std::printf("%-28s %6zu %6zu refused: %s\n", variant.name.c_str(), base.size(),
                         profile.stroke.size(), e.what());
@@ -285,46 +297,15 @@ TEST(ExtrudeByHand, TwentyHandDrawnBossesKeepTheScriptedFloors) {
         const double ringMin = minAlphaNearRing(deck.mesh, centre, r, 2.0 * result.targetLength);
         const int below = facesBelow(deck.mesh, 0.2);
         const int regions = regionCount(deck.mesh);
-        std::printf("%-28s %6zu %6zu %8.3f %8.3f %6d %7d\n", variant.name.c_str(), base.size(),
-                    profile.stroke.size(), ringMin, result.quality.min, below, regions);
-        if (std::getenv("SHELLFORGE_DEBUG_PROFILE")) {
-            for (const Vec3& p : result.profile) std::printf(" (%.3f %.3f %.3f)", p.x(), p.y(), p.z());
-            std::printf("\n");
-        }
-        if (std::getenv("SHELLFORGE_DEBUG_HAND"))
-            for (auto f : deck.mesh.mesh().faces()) {
-                if (deck.mesh.faceAlpha(f) >= 0.2) continue;
-                std::printf("   bad face %.3f:", deck.mesh.faceAlpha(f));
-                for (auto v : deck.mesh.mesh().fv_range(f)) {
-                    const Vec3 p = deck.mesh.position(v);
-                    std::printf(" (%.4f %.4f %.4f%s)", p.x(), p.y(), p.z(),
-                                std::isfinite(deck.mesh.uv(v).x()) ? "" : " off");
-                }
-                std::printf("\n");
-            }
+        const int offTop = verticesOffTheTop(deck.mesh, 0.3 * result.targetLength);
+        std::printf("%-28s %6zu %6zu %8.3f %8.3f %6d %7d %6d\n", variant.name.c_str(), base.size(),
+                    profile.stroke.size(), ringMin, result.quality.min, below, regions, offTop);
         EXPECT_GE(ringMin, 0.3);
         EXPECT_GE(result.quality.min, 0.3);
         EXPECT_EQ(below, 0);
         EXPECT_EQ(regions, 3);
+        EXPECT_EQ(offTop, 0);  // the flat top is one level region, not tilted
         expectValidMesh(deck.mesh, nullptr, kAnyTopology, loops, 0.2);
     }
 }
 
-TEST(ExtrudeByHandDebug, Dump) {
-    if (!std::getenv("SHELLFORGE_DEBUG_RING")) return;
-    for (const Variant& variant : handVariants()) {
-        if (variant.name != std::getenv("SHELLFORGE_DEBUG_RING")) continue;
-        std::mt19937 rng(variant.seed);
-        const Vec3 centre(0.1, -0.05, 0.0);
-        const double start = std::uniform_real_distribution<double>(0.0, 2.0 * kPi)(rng);
-        const std::vector<Vec3> base = handRing(centre, 0.7, start, variant.style, rng);
-        std::printf("raw:");
-        for (const Vec3& p : base) std::printf(" (%.4f %.4f)", p.x(), p.y());
-        const ConditionedStroke c = conditionClosedStroke(base, 0.1138, 1e-9);
-        std::printf("\ntrimmed %d resampled %d:", c.trimmedClose, c.resampled);
-        for (const Vec3& p : c.trimmed) std::printf(" (%.4f %.4f)", p.x(), p.y());
-        std::printf("\npoints:");
-        for (const Vec3& p : c.points) std::printf(" (%.4f %.4f)", p.x(), p.y());
-        std::printf("\n");
-    }
-}
