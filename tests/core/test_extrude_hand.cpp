@@ -202,8 +202,8 @@ std::vector<Variant> handVariants() {
     }
     for (unsigned seed = 30; seed <= 33; ++seed) {
         HandStyle s;
-        s.tiltDeg = (seed % 2 ? -1.0 : 1.0) * (1.5 + 0.8 * (seed - 30));
-        s.leanDeg = 3.0 * (seed - 31);
+        s.tiltDeg = (seed % 2 ? -1.0 : 1.0) * (1.5 + 0.8 * (int(seed) - 30));
+        s.leanDeg = 3.0 * (int(seed) - 31);
         s.cornerJitterPx = 4.0;
         s.jitterPx = 1.5;
         s.minStepPx = 2.0, s.maxStepPx = 10.0;
@@ -228,19 +228,27 @@ int facesBelow(const ShellMesh& m, double alpha) {
     return count;
 }
 
-// Vertices off the surface near the top (within `band` below the highest) that are not at the
-// highest one's height: 0 when the top is flat and parallel to the deck.
-int verticesOffTheTop(const ShellMesh& m, double band) {
-    double top = -1e300;
-    for (auto v : m.mesh().vertices())
-        if (!std::isfinite(m.uv(v).x())) top = std::max(top, m.position(v).z());
-    int count = 0;
-    for (auto v : m.mesh().vertices()) {
-        if (std::isfinite(m.uv(v).x())) continue;
-        const double z = m.position(v).z();
-        count += z > top - band && z < top - 1e-9;
+// The height range of the top region: 0 when the top is flat and parallel to the deck, as drawn.
+double topRegionHeightRange(const ShellMesh& m) {
+    const TriMesh& mesh = m.mesh();
+    // The face whose centroid is highest lies in the top (a wall face reaches down).
+    TriMesh::FaceHandle highest;
+    double highestZ = -1e300;
+    for (auto f : mesh.faces()) {
+        double z = 0.0;
+        for (auto v : mesh.fv_range(f)) z += m.position(v).z() / 3.0;
+        if (z > highestZ) highestZ = z, highest = f;
     }
-    return count;
+    const int top = m.faceRegion(highest);
+    double lo = 1e300, hi = -1e300;
+    for (auto f : mesh.faces()) {
+        if (m.faceRegion(f) != top) continue;
+        for (auto v : mesh.fv_range(f)) {
+            lo = std::min(lo, m.position(v).z());
+            hi = std::max(hi, m.position(v).z());
+        }
+    }
+    return hi - lo;
 }
 
 int regionCount(const ShellMesh& m) {
@@ -271,19 +279,22 @@ TEST(ExtrudeByHand, TwentyHandDrawnBossesKeepTheScriptedFloors) {
     const ScreenCamera camera = sideCamera();
     const std::vector<Variant> variants = handVariants();
     ASSERT_GE(variants.size(), 20u);
-    std::printf("%-28s %6s %6s %8s %8s %6s %7s %6s\n", "variant", "base", "prof", "ringMin",
-                "zoneMin", "<0.2", "regions", "tilted");
+    std::printf("%-28s %6s %6s %8s %8s %6s %7s %8s\n", "variant", "base", "prof", "ringMin",
+                "zoneMin", "<0.2", "regions", "top dz");
     for (const Variant& variant : variants) {
         SCOPED_TRACE(variant.name);
         std::mt19937 rng(variant.seed);
-        const Vec3 centre(0.1, -0.05, 0.0);
+        // The ring lands anywhere on the grid, which is of one of three sizes.
+        std::uniform_real_distribution<double> offset(-0.1, 0.1);
+        const Vec3 centre(0.1 + offset(rng), -0.05 + offset(rng), 0.0);
         const double r = 0.7, h = 0.5;
         const double start = std::uniform_real_distribution<double>(0.0, 2.0 * kPi)(rng);
+        const int deckQuads = std::array<int, 3>{40, 34, 28}[variant.seed % 3];
         const std::vector<Vec3> base = handRing(centre, r, start, variant.style, rng);
         ExtrudeProfile profile;
         profile.stroke = handSilhouette(centre, r, h, variant.style, camera, rng);
         profile.camera = camera;
-        Deck deck = planeDeck(40);  // edges 0.1
+        Deck deck = planeDeck(deckQuads);  // edges 0.1 to 0.14
         const int loops = boundaryLoops(deck.mesh.mesh());
         ExtrudeResult result;
         try {
@@ -297,14 +308,15 @@ TEST(ExtrudeByHand, TwentyHandDrawnBossesKeepTheScriptedFloors) {
         const double ringMin = minAlphaNearRing(deck.mesh, centre, r, 2.0 * result.targetLength);
         const int below = facesBelow(deck.mesh, 0.2);
         const int regions = regionCount(deck.mesh);
-        const int offTop = verticesOffTheTop(deck.mesh, 0.3 * result.targetLength);
-        std::printf("%-28s %6zu %6zu %8.3f %8.3f %6d %7d %6d\n", variant.name.c_str(), base.size(),
-                    profile.stroke.size(), ringMin, result.quality.min, below, regions, offTop);
+        const double topRange = topRegionHeightRange(deck.mesh);
+        std::printf("%-28s %6zu %6zu %8.3f %8.3f %6d %7d %8.1e\n", variant.name.c_str(),
+                    base.size(), profile.stroke.size(), ringMin, result.quality.min, below, regions,
+                    topRange);
         EXPECT_GE(ringMin, 0.3);
         EXPECT_GE(result.quality.min, 0.3);
         EXPECT_EQ(below, 0);
         EXPECT_EQ(regions, 3);
-        EXPECT_EQ(offTop, 0);  // the flat top is one level region, not tilted
+        EXPECT_LT(topRange, 1e-9);  // the flat top is one level region, not tilted
         expectValidMesh(deck.mesh, nullptr, kAnyTopology, loops, 0.2);
     }
 }
