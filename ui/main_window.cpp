@@ -945,12 +945,19 @@ void MainWindow::onSketchStroke(const SketchStroke& stroke) {
     op.direction = m_digAction->isChecked() ? ExtrudeDirection::In : ExtrudeDirection::Out;
     const QString text =
         (op.direction == ExtrudeDirection::In ? tr("Dig into %1") : tr("Extrude %1")).arg(qs(op.surface));
-    const std::string surface = m_sketchSurface;
-    resetSketch();
-    if (m_session->editIfItEvaluates(text, [&](EditableDocument& d) { d.addOperation(op); }))
+    m_viewport->setSketchGuide({}, false);
+    if (m_session->editIfItEvaluates(text, [&](EditableDocument& d) { d.addOperation(op); })) {
+        resetSketch();
         statusBar()->showMessage(tr("Sketch: %1 done; draw the next base stroke").arg(text));
-    else
-        statusBar()->showMessage(tr("Sketch: draw a closed stroke on a surface (right drag orbits)"));
+        return;
+    }
+    // Refused (the session said why and changed nothing): the base ring stays, so only the
+    // silhouette is drawn again, from the view the user has orbited to.
+    m_viewport->setSketchGuide(m_sketchBase, true);
+    showMessage(MessageLevel::Warning,
+                tr("Sketch: the silhouette was refused; the base ring on %1 is kept: draw the "
+                   "silhouette again (Escape starts over with a new base ring)")
+                    .arg(qs(m_sketchSurface)));
 }
 
 void MainWindow::setSelection(const Selection& selection) {

@@ -216,9 +216,11 @@ std::vector<Vec3> trimClosingLoop(const std::vector<Vec3>& input, double reach,
         }
         if (!cut && touchDistance > 0.0) {
             // No crossing: a loop that comes back to within touchDistance of itself without
-            // crossing (a curl drawn at the close) is cut between the two points that touch,
-            // the largest such loop first; a touch over less than 4 x touchDistance of stroke
-            // is mere jitter. Arc length runs in window order, through the closing segment.
+            // crossing (a curl drawn at the close, or one drawn so fast that it is a spike out
+            // and back) is cut between the two points that touch, the largest such loop first.
+            // Points along a smooth stroke have about their distance of stroke between them; a
+            // loop has many times that (more than 3 times, and more than 2 x touchDistance).
+            // Arc length runs in window order, through the closing segment.
             std::vector<double> arc(w.size(), 0.0);
             for (std::size_t k = 1; k < w.size(); ++k)
                 arc[k] = arc[k - 1] + (ring[w[k]] - ring[w[k - 1]]).norm();
@@ -226,8 +228,9 @@ std::vector<Vec3> trimClosingLoop(const std::vector<Vec3>& input, double reach,
             double bestArc = 0.0;
             for (std::size_t i = 0; i < w.size(); ++i)
                 for (std::size_t j = i + 2; j < w.size(); ++j)
-                    if ((ring[w[i]] - ring[w[j]]).norm() < touchDistance &&
-                        arc[j] - arc[i] > 4.0 * touchDistance && arc[j] - arc[i] > bestArc)
+                    if (const double d = (ring[w[i]] - ring[w[j]]).norm();
+                        d < touchDistance && arc[j] - arc[i] > 3.0 * d &&
+                        arc[j] - arc[i] > 2.0 * touchDistance && arc[j] - arc[i] > bestArc)
                         bestI = i, bestJ = j, bestArc = arc[j] - arc[i];
             if (bestArc > 0.0) {
                 const Vec3 joint = 0.5 * (ring[w[bestI]] + ring[w[bestJ]]);
@@ -294,7 +297,7 @@ ConditionedStroke conditionClosedStroke(const std::vector<Vec3>& input, double s
     if (points.size() < 4) return out;
     const double length = polylineLength(points, false);
     if (!(spacing > 0.0)) spacing = length / 32.0;
-    points = trimClosingLoop(points, 0.15 * length, 0.2 * spacing, &out.trimmedClose);
+    points = trimClosingLoop(points, 0.15 * length, 0.5 * spacing, &out.trimmedClose);
     if (!out.trimmedClose && isEvenAndSmooth(points)) {
         out.points = points;
         return out;
@@ -339,7 +342,20 @@ std::vector<std::size_t> strokeCorners(const std::vector<Vec2>& p, double reach,
             sharpest = turn[j] < turn[i] || (turn[j] == turn[i] && j > i);
         for (std::size_t j = i + 1; j < n && s[j] - s[i] < reach && sharpest; ++j)
             sharpest = turn[j] <= turn[i];
-        if (sharpest) corners.push_back(i);
+        if (!sharpest) continue;
+        // Measured over `reach`, every point near a corner turns about as much: the corner is
+        // the knee, the point farthest from the chord across it.
+        const Vec2 a = pointAt(s[i] - reach), b = pointAt(s[i] + reach);
+        const Vec2 chord = b - a;
+        std::size_t knee = i;
+        double farthest = -1.0;
+        for (std::size_t j = 1; j + 1 < n; ++j) {
+            if (std::abs(s[j] - s[i]) > 0.5 * reach) continue;
+            const Vec2 d = p[j] - a;
+            const double off = std::abs(chord.x() * d.y() - chord.y() * d.x());
+            if (off > farthest) farthest = off, knee = j;
+        }
+        if (corners.empty() || knee > corners.back()) corners.push_back(knee);
     }
     return corners;
 }

@@ -60,8 +60,9 @@ void smoothPolyline(std::vector<Point>& points, bool closed, const std::vector<c
 // - two drawn segments that cross: the loop between them, the smallest first, replaced by the
 //   crossing point (the closing segment last-first, which nobody drew, counts only when no
 //   drawn segments cross);
-// - else a curl that comes back within `touchDistance` of itself without crossing (more than
-//   4 x touchDistance of stroke between the two points): cut between them, the largest first;
+// - else a curl that comes back within `touchDistance` of itself without crossing, or a loop
+//   drawn so fast it is a spike out and back (more than 3 times their distance and more than
+//   2 x touchDistance of stroke between the two points): cut between them, the largest first;
 // - else an end that ran on beside the start without crossing it: cut where the end comes
 //   nearest to the start, if that is less than half the gap the stroke ends with.
 // Returns the ring without a repeated closing point; `trimmed` (if given) says whether anything
@@ -78,7 +79,8 @@ bool isEvenAndSmooth(const std::vector<Vec3>& ring, double maxSpacingRatio = 1.5
                      double maxJitter = 0.05);
 
 // The conditioning of a closed base stroke drawn by hand: the closing overshoot or loop
-// trimmed (trimClosingLoop within 15% of its length, touching within spacing / 5), and unless the rest isEvenAndSmooth,
+// trimmed (trimClosingLoop within 15% of its length, touching within spacing / 2: a loop the
+// mesh cannot resolve), and unless the rest isEvenAndSmooth,
 // resampled to pieces of a quarter of `spacing`, smoothed (4 passes, so jitter up to about
 // `spacing` is removed) and resampled to pieces of about `spacing` (at least 8 points).
 // `spacing` is the mesh's local edge length, or the stroke's length / 32 when none is known
@@ -95,7 +97,8 @@ ConditionedStroke conditionClosedStroke(const std::vector<Vec3>& points, double 
 
 // The sharp corners of an open polyline: interior points where the direction turns by at least
 // `angleDeg` between the stroke `reach` (arc length) before and `reach` after them, the sharpest
-// within `reach`, and farther than reach / 2 from either end. Measured over `reach` so that
+// within `reach`, and farther than reach / 2 from either end; each then moved to the knee, the
+// point within reach / 2 farthest from the chord across it (a drawn corner is rounded). Measured over `reach` so that
 // jitter shorter than that does not read as corners. Returns their indices in order. Never
 // throws; O(n^2) at worst (O(n k) for k points within reach).
 std::vector<std::size_t> strokeCorners(const std::vector<Vec2>& points, double reach,

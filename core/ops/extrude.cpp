@@ -48,6 +48,10 @@ constexpr double kCornerAngleDeg = 30.0;
 // How much closer to perpendicular (the cosine of the chord with the profile's tangents) a chord
 // advancing one walker must be than one advancing both to be chosen (about 3 degrees).
 constexpr double kSweepHysteresis = 0.05;
+// The same for a silhouette drawn by hand (about 17 degrees): its sides are never quite
+// parallel nor straight, and a walker advanced alone fans rings about the other one, crowding
+// them there into slivers; a hand means levels unless the profile clearly turns.
+constexpr double kHandSweepHysteresis = 0.3;
 
 // --- the base stroke ------------------------------------------------------------------------
 
@@ -378,6 +382,7 @@ struct Profile {
     std::vector<Vec2> xy;               // resampled, from (0,0) to (baseLength,0)
     std::vector<char> corner;           // per point: a sharp corner of the profile
     std::size_t first = 0, second = 0;  // ring indices of P1', P2'
+    bool drawnByHand = false;           // conditioned (smoothed) rather than scripted
 
     Vec3 at(const Vec2& p) const { return origin + p.x() * e1 + p.y() * up; }
     Vec2 of(const Vec3& p) const { return Vec2((p - origin).dot(e1), (p - origin).dot(up)); }
@@ -734,6 +739,7 @@ Profile makeProfile(const ShellMesh& m, const std::vector<VH>& ring, const Vec3&
     profile.normal = planeNormal;
     std::vector<char> corners;
     const std::vector<Vec2> xy = profileInPlane(profile, points, p1, p2, target, tolerance, corners);
+    profile.drawnByHand = !corners.empty();
     resample(xy, target, corners, profile.xy,
              profile.corner);
     return profile;
@@ -769,6 +775,7 @@ std::vector<Chord> sweepChords(const Profile& profile) {
         return std::max(std::abs(u.dot(leftTangent[l])), std::abs(u.dot(rightTangent[r])));
     };
     const double eps = 1e-9 * profile.baseLength;
+    const double hysteresis = profile.drawnByHand ? kHandSweepHysteresis : kSweepHysteresis;
     std::vector<Chord> chords;
     std::size_t l = 0, r = m;
     for (std::size_t step = 0; r > l + 1 && step <= m; ++step) {
@@ -785,7 +792,7 @@ std::vector<Chord> sweepChords(const Profile& profile) {
         // from the pinch, a strip of slivers between the wall and the deck.
         for (std::size_t k = 1; k < 3 && step > 0; ++k) {
             const double d = deviation(candidates[k].left, candidates[k].right);
-            if (d < bothDeviation - kSweepHysteresis && d < bestDeviation - 1e-9)
+            if (d < bothDeviation - hysteresis && d < bestDeviation - 1e-9)
                 best = candidates[k], bestDeviation = d;  // ties: advance both
         }
         // Rings must not cut through each other or through the profile: the new chord may not

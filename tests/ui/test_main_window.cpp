@@ -30,6 +30,8 @@
 #include <QUndoStack>
 #include <QtTest>
 #include <cmath>
+#include <random>
+#include <set>
 #include <string>
 
 #include <QCheckBox>
@@ -162,6 +164,7 @@ private slots:
     void quitActionClosesWindow();
     void sketchToolExtrudesAndReplaysHeadless();
     void sketchToolRefusesBadStrokes();
+    void sketchToolTakesHandDrawnStrokes();
 
     void countsAgreeWithTheCliReport_data();
     void countsAgreeWithTheCliReport();
@@ -208,6 +211,7 @@ private:
     void openPlatform();
     void openDeck();
     void drawStroke(const std::vector<Vec3>& points);
+    void drawPixels(const std::vector<QPoint>& pixels);
     QPoint widgetPoint(const Vec3& world) const;
 
     MainWindow* m_window = nullptr;
@@ -1170,6 +1174,132 @@ void TestMainWindow::sketchToolRefusesBadStrokes() {
     QCOMPARE(session->undoStack()->count(), undoSteps);
     QVERIFY(m_window->messagesPanel()->lastError().contains("nothing was changed"));
     QVERIFY(!session->document().hasError());
+    // The base ring is kept (shown, and said so): only the silhouette is drawn again, from the
+    // view the user has turned to, and this one extrudes on the ring drawn before.
+    QVERIFY(lastMessage(m_window).contains("base ring on deck is kept"));
+    QVERIFY(m_window->viewport()->sketchGuide().size() >= 40);
+    std::vector<Vec3> profile;
+    for (int i = 0; i <= 8; ++i) profile.push_back(Vec3(7, 10, 2.0 * i / 8));
+    for (int i = 1; i <= 24; ++i) profile.push_back(Vec3(7 + 6.0 * i / 24, 10, 2));
+    for (int i = 1; i <= 8; ++i) profile.push_back(Vec3(13, 10, 2 - 2.0 * i / 8));
+    drawStroke(profile);
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    QCOMPARE(session->document().model().operations.size(), std::size_t(1));
+    QCOMPARE(session->undoStack()->count(), undoSteps + 1);
+    QVERIFY(m_window->viewport()->sketchGuide().empty());
+}
+
+// Presses at the first pixel, moves through the others, releases at the last: one stroke as
+// the mouse gives it (no rounding to world points).
+void TestMainWindow::drawPixels(const std::vector<QPoint>& pixels) {
+    ViewportWidget* viewport = m_window->viewport();
+    QTest::mousePress(viewport, Qt::LeftButton, Qt::NoModifier, pixels.front());
+    for (std::size_t i = 1; i < pixels.size(); ++i) QTest::mouseMove(viewport, pixels[i]);
+    QTest::mouseRelease(viewport, Qt::LeftButton, Qt::NoModifier, pixels.back());
+}
+
+namespace {
+// A hand's stroke through world points: mouse events every `minStep` to `maxStep` pixels
+// along the polyline (uneven speed), each off by up to `jitter` pixels; corners are cut where
+// no event falls on them, as a quick hand cuts them.
+std::vector<QPoint> handPixels(const std::vector<QPointF>& path, double minStep, double maxStep,
+                               double jitter, std::mt19937& rng) {
+    std::uniform_real_distribution<double> step(minStep, maxStep), noise(-jitter, jitter);
+    std::vector<QPoint> out;
+    auto add = [&](const QPointF& p) {
+        out.emplace_back(int(std::lround(p.x() + noise(rng))), int(std::lround(p.y() + noise(rng))));
+    };
+    add(path.front());
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+        const QPointF a = path[k], b = path[k + 1];
+        const double length = std::hypot(b.x() - a.x(), b.y() - a.y());
+        for (double t = step(rng); t < length; t += step(rng)) add(a + (b - a) * (t / length));
+    }
+    add(path.back());
+    return out;
+}
+
+// The height range of the top region (the region of the face whose centroid is highest).
+double topHeightRange(const ShellMesh& m) {
+    TriMesh::FaceHandle highest;
+    double highestZ = -1e300;
+    for (auto f : m.mesh().faces()) {
+        double z = 0.0;
+        for (auto v : m.mesh().fv_range(f)) z += m.position(v).z() / 3.0;
+        if (z > highestZ) highestZ = z, highest = f;
+    }
+    double lo = 1e300, hi = -1e300;
+    for (auto f : m.mesh().faces()) {
+        if (m.faceRegion(f) != m.faceRegion(highest)) continue;
+        for (auto v : m.mesh().fv_range(f)) {
+            lo = std::min(lo, m.position(v).z());
+            hi = std::max(hi, m.position(v).z());
+        }
+    }
+    return hi - lo;
+}
+}  // namespace
+
+// Two hand-drawn bosses replayed through the real viewport (mouse events): a ring with jitter,
+// uneven speed and an overshoot past its start (or a small loop at the close), a silhouette
+// with jitter and a top a few degrees off level. Both extrude (no refusal) with the floors of
+// the scripted examples, three regions and a level top, and replay headless to the same mesh.
+void TestMainWindow::sketchToolTakesHandDrawnStrokes() {
+    for (const bool loopAtTheClose : {false, true}) {
+        openDeck();
+        DocumentSession* session = m_window->session();
+        m_window->setTool(Tool::Sketch);
+        std::mt19937 rng(loopAtTheClose ? 12u : 11u);
+        // The ring: radius 3 round (10, 10), on screen, one turn and then past the start.
+        std::vector<QPointF> ringPath;
+        const double overshoot = loopAtTheClose ? 0.0 : 0.25;  // radians past the start
+        for (int i = 0; i <= 96; ++i) {
+            const double a = (2.0 * M_PI + overshoot) * i / 96;
+            const QPoint p = widgetPoint(Vec3(10 + 3 * std::cos(a), 10 + 3 * std::sin(a), 0));
+            ringPath.emplace_back(p);
+        }
+        if (loopAtTheClose) {  // a curl of radius 0.3 just outside the start
+            for (int i = 1; i <= 16; ++i) {
+                const double a = M_PI + 2.3 * M_PI * i / 16;
+                ringPath.emplace_back(widgetPoint(Vec3(13.3 + 0.3 * std::cos(a), 0.3 * std::sin(a) + 10, 0)));
+            }
+        }
+        drawPixels(handPixels(ringPath, 2.0, 10.0, 2.0, rng));
+        QVERIFY2(m_window->viewport()->sketchGuide().size() >= 20, qPrintable(lastMessage(m_window)));
+        // The silhouette from the front: up, across at height 2 rising 2 degrees, down.
+        m_window->viewport()->setStandardView(StandardView::Front);
+        QTest::qWait(20);
+        const double rise = std::tan(2.0 * M_PI / 180.0) * 6.0;
+        const std::vector<QPointF> silhouette{
+            widgetPoint(Vec3(7, 10, 0)), widgetPoint(Vec3(7.05, 10, 2 - rise / 2)),
+            widgetPoint(Vec3(12.95, 10, 2 + rise / 2)), widgetPoint(Vec3(13, 10, 0))};
+        drawPixels(handPixels(silhouette, 2.0, 12.0, 2.0, rng));
+        QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+        QCOMPARE(session->document().model().operations.size(), std::size_t(1));
+        const QString path = m_dir.filePath(loopAtTheClose ? "hand_loop.json" : "hand_overshoot.json");
+        QVERIFY(m_window->saveFile(path));
+        const Evaluation& ev = *session->document().evaluation();
+        const ExtrudeResult& result = *ev.operations.back().extrude;
+        QVERIFY2(result.quality.min >= 0.3, qPrintable(QString::number(result.quality.min)));
+        const ShellMesh& mesh = ev.surfaces[0].mesh;
+        int below = 0;
+        std::set<int> regions;
+        for (auto f : mesh.mesh().faces()) {
+            below += mesh.faceAlpha(f) < 0.2;
+            regions.insert(mesh.faceRegion(f));
+        }
+        QCOMPARE(below, 0);
+        QCOMPARE(regions.size(), std::size_t(3));
+        QVERIFY2(topHeightRange(mesh) < 1e-9, qPrintable(QString::number(topHeightRange(mesh))));
+        qInfo("hand-drawn boss (%s): ring of %zu points, silhouette of %zu, min alpha %.3f",
+              loopAtTheClose ? "loop at the close" : "overshoot", std::get<ExtrudeSpec>(session->document().model().operations.back()).base.size(),
+              std::get<ExtrudeSpec>(session->document().model().operations.back()).profileStroke.size(),
+              result.quality.min);
+        // The stored strokes are the raw ones; the CLI conditions them the same way.
+        const Evaluation replay = evaluateModel(readModelFile(path.toStdString()));
+        QCOMPARE(replay.surfaces[0].mesh.faceCount(), mesh.faceCount());
+        QCOMPARE(replay.surfaces[0].mesh.vertexCount(), mesh.vertexCount());
+    }
 }
 
 // --- analysis hand-off (issue 13): materials, supports, loads -----------------------------
