@@ -17,7 +17,10 @@ StrokeClosure strokeClosure(const std::vector<Vec2>& points, double minGap, doub
     }
     for (std::size_t i = 1; i < points.size(); ++i)
         closure.length += (points[i] - points[i - 1]).norm();
+    // A hand overshoots the start: the gap is where the end passes nearest to it.
     closure.gap = (points.back() - points.front()).norm();
+    for (std::size_t i = points.size() - 1 - (points.size() - 1) / 4; i < points.size(); ++i)
+        closure.gap = std::min(closure.gap, (points[i] - points.front()).norm());
     closure.closed = !(closure.gap > std::max(minGap, relativeGap * closure.length));
     return closure;
 }

@@ -12,7 +12,8 @@ namespace shellforge {
 
 // How far a stroke's end is from its start, compared with its length.
 struct StrokeClosure {
-    double gap = 0.0;     // distance from the last point to the first
+    double gap = 0.0;     // distance from the first point to the nearest of the last quarter
+                          // of the points (the last one, unless the end overshoots the start)
     double length = 0.0;  // length of the polyline through the points
     bool closed = false;  // gap <= max(minGap, relativeGap * length)
 };

@@ -52,6 +52,15 @@ public:
 // normal of B, a boss; in: against it, a cavity) and optimizes the new faces and the mesh around
 // B towards options.targetLength (0: the mean edge length of the faces nearest to the base).
 //
+// Strokes drawn by hand are conditioned first (geometry/stroke.h), the same way for the GUI and
+// a replayed file, which stores them raw: the base's overshoot or small loop at the close is
+// trimmed, and unless it is already even and smooth (as a scripted one is, which is then used as
+// it is) it is smoothed and resampled to the mesh's local edge length; a silhouette is smoothed
+// between its corners, its drawn-straight pieces made straight, a piece within 6 degrees of the
+// base's direction made level (a flat top stays one flat region), its ends put on B with their
+// neighbours, and its sweep advances both walkers unless the profile clearly turns. A profile of
+// straight segments (a scripted one) is used as it is.
+//
 // Takes: `surface`, the mesh's exact surface, or nullptr for a faceted mesh. The profile is
 // either a screen stroke with its camera or points in 3D (not both); its ends must lie near two
 // points of B on opposite sides, and the rest on the extrusion's side (a profile drawn on the

@@ -212,3 +212,13 @@ TEST(StrokeConditioning, OpenStrokeKeepsItsCornersAndStraightensStraightSides) {
     EXPECT_FALSE(smoothed);
     EXPECT_EQ(scripted, corners);
 }
+
+TEST(Stroke, AnOvershootPastTheStartCountsAsClosed) {
+    // A small ring (length ~380 px) that runs 60 px past its start: its end is 60 px away, more
+    // than 15 px and a tenth of its length, but it passed through its start.
+    const double full = 2.0 * std::numbers::pi;
+    const StrokeClosure overshoot = strokeClosure(arc(60, full + 1.0, 70));
+    EXPECT_TRUE(overshoot.closed);
+    EXPECT_LT(overshoot.gap, 3.0);
+    EXPECT_FALSE(strokeClosure(arc(60, 0.7 * full, 50)).closed);  // open: a gap of ~80 px
+}
