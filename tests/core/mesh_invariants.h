@@ -37,9 +37,12 @@ inline void expectValidMesh(const ShellMesh& shell, const Surface* surface, int 
     const TriMesh& m = shell.mesh();
     ASSERT_GT(shell.faceCount(), 0u);
     for (auto v : m.vertices()) EXPECT_TRUE(m.is_manifold(v)) << "vertex " << v.idx();
-    if (eulerCharacteristic != kAnyTopology)
+    if (eulerCharacteristic != kAnyTopology) {
         EXPECT_EQ(int(shell.vertexCount()) - int(shell.edgeCount()) + int(shell.faceCount()), eulerCharacteristic);
-    if (boundaryLoopCount != kAnyTopology) EXPECT_EQ(boundaryLoops(m), boundaryLoopCount);
+    }
+    if (boundaryLoopCount != kAnyTopology) {
+        EXPECT_EQ(boundaryLoops(m), boundaryLoopCount);
+    }
     std::map<std::tuple<double, double, double>, int> positions;
     for (auto v : m.vertices()) {
         const Vec3 p = shell.position(v);

@@ -14,6 +14,7 @@
 #include "mesh/mesh_checkpoint.h"
 #include "mesh/structured_mesh.h"
 #include "mesh_invariants.h"
+#include "screen_cameras.h"
 #include "model/document.h"
 #include "model/editable_document.h"
 #include "ops/extrude.h"
@@ -52,49 +53,11 @@ std::vector<Vec3> circle(double r, int n, double z = 0.0) {
     return p;
 }
 
-// Column-major lookAt and perspective (OpenGL conventions).
-std::array<double, 16> lookAt(const Vec3& eye, const Vec3& centre, const Vec3& up) {
-    const Vec3 f = (centre - eye).normalized(), s = f.cross(up).normalized(), u = s.cross(f);
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.block<1, 3>(0, 0) = s.transpose();
-    m.block<1, 3>(1, 0) = u.transpose();
-    m.block<1, 3>(2, 0) = -f.transpose();
-    m(0, 3) = -s.dot(eye);
-    m(1, 3) = -u.dot(eye);
-    m(2, 3) = f.dot(eye);
-    std::array<double, 16> a{};
-    Eigen::Map<Eigen::Matrix4d>(a.data()) = m;
-    return a;
-}
+using test::lookAt;
+using test::perspective;
+using test::toPixel;
 
-std::array<double, 16> perspective(double fovyDeg, double aspect, double zNear, double zFar) {
-    const double t = 1.0 / std::tan(fovyDeg * kPi / 360.0);
-    Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
-    m(0, 0) = t / aspect;
-    m(1, 1) = t;
-    m(2, 2) = (zFar + zNear) / (zNear - zFar);
-    m(2, 3) = 2.0 * zFar * zNear / (zNear - zFar);
-    m(3, 2) = -1.0;
-    std::array<double, 16> a{};
-    Eigen::Map<Eigen::Matrix4d>(a.data()) = m;
-    return a;
-}
-
-ScreenCamera isoCamera() {
-    ScreenCamera c;
-    c.view = lookAt(Vec3(4, -9, 5), Vec3(0, 0, 0.4), Vec3(0, 0, 1));
-    c.projection = perspective(35.0, 800.0 / 600.0, 0.1, 100.0);
-    c.viewport = {800.0, 600.0};
-    return c;
-}
-
-Vec2 toPixel(const ScreenCamera& c, const Vec3& p) {
-    const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix4d>(c.projection.data()) *
-                              Eigen::Map<const Eigen::Matrix4d>(c.view.data());
-    const Eigen::Vector4d clip = m * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
-    return Vec2((clip.x() / clip.w() + 1.0) * 0.5 * c.viewport[0],
-                (1.0 - clip.y() / clip.w()) * 0.5 * c.viewport[1]);
-}
+ScreenCamera isoCamera() { return test::cameraAt(Vec3(4, -9, 5), Vec3(0, 0, 0.4)); }
 
 ExtrudeProfile pointsProfile(std::vector<Vec3> points) {
     ExtrudeProfile p;
@@ -244,7 +207,9 @@ void expectGoodExtrusion(const Deck& deck, const ExtrudeResult& result, int loop
     // New vertices are off the surface; deck vertices stay on it.
     for (auto v : deck.mesh.mesh().vertices()) {
         const Vec3 p = deck.mesh.position(v);
-        if (std::isfinite(deck.mesh.uv(v).x())) EXPECT_NEAR(p.z(), 0.0, 1e-12);
+        if (std::isfinite(deck.mesh.uv(v).x())) {
+            EXPECT_NEAR(p.z(), 0.0, 1e-12);
+        }
     }
 }
 
@@ -293,8 +258,12 @@ TEST(Extrude, RectangleProfileMakesACylinderBossWithAFlatTop) {
     for (auto v : deck.mesh.mesh().vertices()) {
         if (std::isfinite(deck.mesh.uv(v).x())) continue;
         const Vec3 p = deck.mesh.position(v);
-        if (radial(p) < kR - 0.5 * t) EXPECT_NEAR(p.z(), kH, 0.02 * t) << p.transpose();
-        if (p.z() < kH - 0.5 * t) EXPECT_NEAR(radial(p), kR, 0.02 * t + sagitta) << p.transpose();
+        if (radial(p) < kR - 0.5 * t) {
+            EXPECT_NEAR(p.z(), kH, 0.02 * t) << p.transpose();
+        }
+        if (p.z() < kH - 0.5 * t) {
+            EXPECT_NEAR(radial(p), kR, 0.02 * t + sagitta) << p.transpose();
+        }
     }
     EXPECT_NEAR(offDeckVolume(deck.mesh), kPi * kR * kR * kH, 0.02 * kPi * kR * kR * kH);
     // The profile as used: from P1' to P2' on the ring, in the plane y = 0.
