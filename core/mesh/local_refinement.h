@@ -1,9 +1,10 @@
 #pragma once
 // Local refinement of a ShellMesh on its exact surface: edges bisected at their (u,v)
 // midpoint, the new node on the surface, both faces at the edge split with it (so the mesh
-// stays conforming, with no propagation: an edge crossed twice by a curve must itself be split,
-// and pre-refining its faces Rivara-style first was measured worse for the trimming after), and faces refined by longest-edge bisection along their longest-edge
-// propagation path (Rivara's LEPP), which keeps the angles bounded away from 0 and the
+// stays conforming, with no propagation: an edge crossed twice by a curve must itself be
+// split, and pre-refining its faces Rivara-style first was measured worse for the trimming
+// after), and faces refined by longest-edge bisection along their longest-edge propagation
+// path (Rivara's LEPP), which keeps the angles bounded away from 0 and the
 // propagation short. Used where a mesh is too coarse for an intersection curve's topology.
 //
 // What an edit keeps: a split boundary or trimming edge keeps its flags on both halves (the
@@ -30,8 +31,8 @@ struct LocalRefinement {
 };
 
 // Bisects each listed edge itself (indices into mesh.mesh(); deleted ones skipped), and with
-// it the one or two faces at it, at the edge's (u,v) midpoint, unwrapped across the mesh's seams (a pole's undefined parameter taken from the
-// other end). Edges listed twice, or already split by an earlier entry (their index now names
+// it the one or two faces at it, at the edge's (u,v) midpoint, unwrapped across the mesh's
+// seams (a pole's undefined parameter taken from the other end). Edges listed twice, or already split by an earlier entry (their index now names
 // a half), are split once: `touched` (face indices, may be shared between calls) records the
 // faces split so far, and an edge at a touched face is skipped.
 // Preconditions: `mesh` is a mesh of `surface`; `checkpoint` was opened on it.
