@@ -843,31 +843,20 @@ void doubleCrack(const std::vector<int>& crack, const std::vector<std::array<int
     }
 }
 
-}  // namespace
-
-ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceReport* report) {
-    if (!input.surface || !input.size) throw MeshingError("frontal meshing needs a surface and a size field");
-    if (!(input.tolerance > 0.0) || !std::isfinite(input.tolerance))
-        throw MeshingError("frontal meshing needs a positive tolerance, got " + formatNumber(input.tolerance));
+// Each piece meshed in its chart, then again on its previous mesh as background; the time of
+// each pass run appended to `passTimesOut`.
+std::vector<FrontalResult> meshPieces(const std::vector<Piece>& pieces, const FrontalSurfaceInput& input,
+                                      std::vector<FrontalTimes>& passTimesOut) {
     const Surface& surface = *input.surface;
-    FrontalStageTimes times;
-
-    auto clock = SteadyClock::now();
-    Builder builder(input);
-    builder.build();
-    times.boundary = secondsSince(clock);
-    refuseTooManyNodes(builder.pieces, surface, *input.size, input.mesher.maxNodes);
-
-    // Each piece meshed in its chart, then again on its previous mesh as background.
     // A pass whose background needs no growth correction would mesh the same metric again: the
     // passes have converged, and the ones left are skipped (the report counts those run).
     std::vector<FrontalResult> results;
-    std::vector<bool> converged(builder.pieces.size(), false);
+    std::vector<bool> converged(pieces.size(), false);
     for (std::size_t pass = 0; pass <= std::size_t(std::max(0, input.adaptivePasses)); ++pass) {
         FrontalTimes passTimes;
         bool ran = false;
-        for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
-            const Piece& piece = builder.pieces[p];
+        for (std::size_t p = 0; p < pieces.size(); ++p) {
+            const Piece& piece = pieces[p];
             const ChartMetric metric(surface, *input.size, piece.chart);
             try {
                 if (pass == 0) {
@@ -889,21 +878,26 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
             passTimes.enhancement += results[p].times.enhancement;
         }
         if (!ran) break;
-        times.passes.push_back(passTimes);
+        passTimesOut.push_back(passTimes);
     }
 
-    clock = SteadyClock::now();
-    std::vector<MeshNode>& nodes = builder.nodes;
+    return results;
+}
+
+// The pieces' triangles as faces of mesh nodes (new nodes appended to `nodes`, cracks'
+// nodes doubled, pole fans added), counter-clockwise about S_u x S_v.
+std::vector<std::array<int, 3>> chartFaces(const std::vector<Piece>& pieces, std::vector<FrontalResult>& results,
+                                           const Surface& surface, std::vector<MeshNode>& nodes) {
     std::vector<std::array<int, 3>> faces;
     std::size_t newNodes = 0, newFaces = 0;
-    for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
-        newNodes += results[p].points.size() - builder.pieces[p].domain.points.size();
-        newFaces += results[p].triangles.size() + builder.pieces[p].poleFan.size();
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+        newNodes += results[p].points.size() - pieces[p].domain.points.size();
+        newFaces += results[p].triangles.size() + pieces[p].poleFan.size();
     }
     nodes.reserve(nodes.size() + newNodes);
     faces.reserve(newFaces);
-    for (std::size_t p = 0; p < builder.pieces.size(); ++p) {
-        const Piece& piece = builder.pieces[p];
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+        const Piece& piece = pieces[p];
         FrontalResult& result = results[p];
         std::vector<int> nodeOfPoint = piece.nodeOf;
         for (std::size_t k = piece.domain.points.size(); k < result.points.size(); ++k) {
@@ -950,6 +944,13 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
         }
     }
 
+    return faces;
+}
+
+// The half-edge mesh of the faces: boundary edges flagged, periods set, regions found, face
+// R-tree built.
+ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::array<int, 3>>& faces,
+                    const Surface& surface) {
     // The R-tree on a second thread while this one builds the half-edge mesh, as the structured
     // mesher does (face k is faces[k]: a refused face throws); small meshes skip the thread.
     auto futureIndex = std::async(faces.size() >= 20000 ? std::launch::async : std::launch::deferred, [&] {
@@ -991,6 +992,28 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
     shell.setPeriods(surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0);
     shell.findRegions();
     shell.faceIndex() = futureIndex.get();
+    return shell;
+}
+
+}  // namespace
+
+ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceReport* report) {
+    if (!input.surface || !input.size) throw MeshingError("frontal meshing needs a surface and a size field");
+    if (!(input.tolerance > 0.0) || !std::isfinite(input.tolerance))
+        throw MeshingError("frontal meshing needs a positive tolerance, got " + formatNumber(input.tolerance));
+    const Surface& surface = *input.surface;
+    FrontalStageTimes times;
+
+    auto clock = SteadyClock::now();
+    Builder builder(input);
+    builder.build();
+    times.boundary = secondsSince(clock);
+    refuseTooManyNodes(builder.pieces, surface, *input.size, input.mesher.maxNodes);
+
+    std::vector<FrontalResult> results = meshPieces(builder.pieces, input, times.passes);
+    clock = SteadyClock::now();
+    const std::vector<std::array<int, 3>> faces = chartFaces(builder.pieces, results, surface, builder.nodes);
+    ShellMesh shell = weldShell(builder.nodes, faces, surface);
     times.weld = secondsSince(clock);
 
     if (report) {
