@@ -178,7 +178,7 @@ TEST(AddCurve, ALineOfTwoEqualPointsIsRefusedWithTheClisMessageAndNothingChanges
 }
 
 TEST(WorkPlane, ClicksMeetThePlaneAndSnapToTheGrid) {
-    WorkPlane plane{WorkPlaneOrientation::ZX, 2.0, 0.5};
+    WorkPlane plane{WorkPlaneOrientation::ZX, 2.0, 0.5, std::nullopt};
     EXPECT_TRUE(plane.normal().isApprox(Vec3::UnitY()));
     EXPECT_NEAR(plane.u().cross(plane.v()).dot(plane.normal()), 1.0, 1e-15);
     const auto hit = plane.intersect({0.3, -5, 0.8}, {0, 1, 0});
@@ -193,6 +193,53 @@ TEST(WorkPlane, ClicksMeetThePlaneAndSnapToTheGrid) {
         EXPECT_NEAR(a.y(), 2.0, 1e-12);
         EXPECT_NEAR((b - a).norm(), 3.0, 1e-12);
     }
+}
+
+TEST(WorkPlane, ThroughThreePointsHasItsOriginAtTheFirstAndUTowardTheSecond) {
+    // A tilted plane: a = (1, 2, 3), b along (1, 1, 0), c above the line a-b.
+    const Vec3 a(1, 2, 3), b(3, 4, 3), c(1, 2, 5);
+    const WorkPlane plane = workPlaneThroughPoints(a, b, c, 0.25, 1e-9);
+    ASSERT_TRUE(plane.frame);
+    EXPECT_TRUE(plane.origin().isApprox(a));
+    EXPECT_TRUE(plane.u().isApprox(Vec3(1, 1, 0).normalized()));
+    EXPECT_NEAR(plane.u().cross(plane.v()).dot(plane.normal()), 1.0, 1e-15);
+    // The normal is that of (b - a) x (c - a); the three points lie on the plane, c on its +v side.
+    EXPECT_TRUE(plane.normal().isApprox((b - a).cross(c - a).normalized()));
+    for (const Vec3& p : {a, b, c}) EXPECT_NEAR((p - plane.origin()).dot(plane.normal()), 0.0, 1e-12);
+    EXPECT_GT((c - a).dot(plane.v()), 0.0);
+    // Grid nodes are counted from the first point: a point near a + 2 spacing u + 1 spacing v
+    // snaps to it, and a ray through a node meets the plane there.
+    const Vec3 node = plane.at(0.5, 0.25);
+    EXPECT_TRUE(node.isApprox(a + 0.5 * plane.u() + 0.25 * plane.v()));
+    const Vec3 near = node + 0.06 * plane.u() - 0.05 * plane.v() + 0.3 * plane.normal();
+    EXPECT_TRUE(plane.snapToGrid(near).isApprox(node));
+    const auto hit = plane.intersect(node + 4.0 * plane.normal(), -plane.normal() + 0.1 * plane.u());
+    ASSERT_TRUE(hit);
+    EXPECT_NEAR((*hit - plane.origin()).dot(plane.normal()), 0.0, 1e-12);
+    EXPECT_TRUE(hit->isApprox(node + 0.4 * plane.u()));
+    for (const auto& [p, q] : plane.gridLines(node, 2)) {
+        EXPECT_NEAR((p - a).dot(plane.normal()), 0.0, 1e-12);
+        EXPECT_NEAR((q - a).dot(plane.normal()), 0.0, 1e-12);
+    }
+}
+
+TEST(WorkPlane, ThroughThreePointsRefusesCollinearOrCoincidentPointsNamingThem) {
+    const auto message = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+        try {
+            workPlaneThroughPoints(a, b, c, 1.0, 1e-6);
+        } catch (const GeometryError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string collinear = message({0, 0, 0}, {2, 0, 0}, {5, 1e-7, 0});
+    EXPECT_NE(collinear.find("lie on one line"), std::string::npos) << collinear;
+    EXPECT_NE(collinear.find("(5, 1e-07, 0)"), std::string::npos) << collinear;
+    const std::string same = message({1, 1, 1}, {1, 1, 1}, {0, 0, 1});
+    EXPECT_NE(same.find("the second point (1, 1, 1) is the first"), std::string::npos) << same;
+    EXPECT_NE(message({0, 0, 0}, {1, 0, 0}, {0, NAN, 0}).find("not finite"), std::string::npos);
+    // Just off the line by more than the tolerance: a plane.
+    EXPECT_EQ(message({0, 0, 0}, {2, 0, 0}, {5, 1e-5, 0}), "no error");
 }
 
 TEST(WorkPlane, TypedPointsParseWithCommasOrBlanks) {
