@@ -12,7 +12,7 @@ add_library(shellforge_ui STATIC
   facet_preview.cpp facet_preview.h
   document_session.cpp document_session.h
   load_dialog.cpp load_dialog.h
-  creation_panel.cpp creation_panel.h
+  creation_panel.cpp creation_panel.h creation_placement.cpp
   number_boxes.cpp number_boxes.h
   primitive_dialog.cpp primitive_dialog.h
   main_window.cpp main_window.h

@@ -57,10 +57,31 @@ CreationPanel::CreationPanel(DocumentSession* session, ViewportWidget* viewport,
     planeForm->addRow(tr("Plane"), m_orientation);
     planeForm->addRow(tr("Offset"), m_offset);
     planeForm->addRow(tr("Grid"), m_spacing);
+    auto* threePoints = new QPushButton(tr("Through 3 points"), planeBox);
+    threePoints->setObjectName("workPlaneThreePoints");
+    threePoints->setToolTip(tr("Origin at the first point, u axis toward the second, the third "
+                               "on the plane"));
+    m_frameLabel = new QLabel(planeBox);
+    m_frameLabel->setObjectName("workPlaneFrame");
+    m_frameLabel->setWordWrap(true);
+    planeForm->addRow(threePoints);
+    planeForm->addRow(m_frameLabel);
     layout->addWidget(planeBox);
+    connect(threePoints, &QPushButton::clicked, this,
+            [this] { start(CreationKind::WorkPlanePoints); });
     for (auto* box : {m_offset, m_spacing})
         connect(box, &QDoubleSpinBox::valueChanged, this, &CreationPanel::refreshGuides);
     connect(m_orientation, &QComboBox::currentIndexChanged, this, &CreationPanel::refreshGuides);
+    // Choosing a coordinate plane or an offset leaves the three-point plane.
+    connect(m_offset, &QDoubleSpinBox::valueChanged, this, [this] {
+        m_frame.reset();
+        m_frameLabel->clear();
+    });
+    connect(m_orientation, &QComboBox::activated, this, [this] {
+        m_frame.reset();
+        m_frameLabel->clear();
+        refreshGuides();
+    });
 
     auto* curveBox = new QGroupBox(tr("Curve"), this);
     auto* curveForm = new QFormLayout(curveBox);
@@ -111,8 +132,7 @@ CreationPanel::CreationPanel(DocumentSession* session, ViewportWidget* viewport,
     for (const auto& [kind, text] : primitives) {
         auto* b = new QPushButton(text, surfaceBox);
         b->setObjectName(QString("createPrimitive%1").arg(int(kind)));
-        connect(b, &QPushButton::clicked, this,
-                [this, kind = kind] { emit primitiveRequested(kind); });
+        connect(b, &QPushButton::clicked, this, [this, kind = kind] { startPlacement(kind); });
         surfaceGrid->addWidget(b, cell / 2, cell % 2);
         ++cell;
     }
@@ -135,6 +155,7 @@ CreationPanel::CreationPanel(DocumentSession* session, ViewportWidget* viewport,
         updatePrompt();
     });
     connect(m_viewport, &ViewportWidget::cameraChanged, this, &CreationPanel::refreshGuides);
+    connect(m_viewport, &ViewportWidget::pointerMoved, this, &CreationPanel::hover);
     updatePrompt();
 }
 
@@ -143,6 +164,7 @@ WorkPlane CreationPanel::workPlane() const {
     plane.orientation = WorkPlaneOrientation(m_orientation->currentIndex());
     plane.offset = m_offset->value();
     plane.spacing = m_spacing->value();
+    plane.frame = m_frame;
     return plane;
 }
 
@@ -150,12 +172,21 @@ void CreationPanel::setWorkPlane(const WorkPlane& plane) {
     m_orientation->setCurrentIndex(int(plane.orientation));
     m_offset->setValue(plane.offset);
     m_spacing->setValue(plane.spacing);
+    m_frame = plane.frame;
+    m_frameLabel->setText(m_frame ? tr("Through 3 points: origin %1, u %2, normal %3")
+                                        .arg(qs(formatPoint(m_frame->origin, 6)),
+                                             qs(formatPoint(m_frame->u, 6)),
+                                             qs(formatPoint(m_frame->normal, 6)))
+                                  : QString());
+    refreshGuides();
 }
 
 void CreationPanel::start(CreationKind kind) {
     m_kind = kind;
     m_points.clear();
     m_curves.clear();
+    m_placed.clear();
+    m_hoverPoint.reset();
     updatePrompt();
     refreshGuides();
 }
@@ -193,6 +224,9 @@ QString CreationPanel::prompt() const {
         case CreationKind::Coons:
             return tr("Coons patch: pick curve %1 of 4 (any order and direction), or type its name")
                 .arg(m_curves.size() + 1);
+        case CreationKind::Primitive:
+        case CreationKind::WorkPlanePoints:
+            return placementPrompt();
     }
     return {};
 }
@@ -212,6 +246,10 @@ std::string CreationPanel::newName(const std::string& prefix) const {
 
 void CreationPanel::click(const ViewportPick& pick) {
     if (m_kind == CreationKind::None) return;
+    if (m_kind == CreationKind::Primitive || m_kind == CreationKind::WorkPlanePoints) {
+        placementClick(pick);
+        return;
+    }
     if (m_kind == CreationKind::Coons) {
         if (auto curve = curveAt(pick.pixel)) {
             addCurve(*curve);
@@ -301,6 +339,8 @@ std::optional<std::string> CreationPanel::curveAt(const glm::dvec2& pixel) const
 
 bool CreationPanel::addPoint(const Vec3& p) {
     if (m_kind == CreationKind::None || m_kind == CreationKind::Coons) return false;
+    if (m_kind == CreationKind::Primitive || m_kind == CreationKind::WorkPlanePoints)
+        return addPlacementPoint(p);
     m_points.push_back(p);
     m_lastPoint = p;
     bool ok = true;
@@ -395,6 +435,7 @@ CurveSpec CreationPanel::pendingCurve() const {
 }
 
 bool CreationPanel::finish() {
+    if (m_kind == CreationKind::Primitive) return finishPlacement();
     if (!gathersPoints()) return false;
     if (m_points.size() < 2) {
         m_session->report(MessageLevel::Warning, tr("A curve needs at least 2 points"));
@@ -468,6 +509,8 @@ bool CreationPanel::addCurve(const std::string& name) {
 void CreationPanel::cancel() {
     m_points.clear();
     m_curves.clear();
+    m_placed.clear();
+    m_hoverPoint.reset();
     updatePrompt();
     refreshGuides();
 }
@@ -592,6 +635,7 @@ void CreationPanel::refreshGuides() {
         }
         guides.push_back(std::move(preview));
     }
+    appendPlacementGuides(guides);
     m_viewport->setGuides(std::move(guides));
 }
 

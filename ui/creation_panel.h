@@ -41,7 +41,9 @@ enum class CreationKind {
     Spline,
     Bezier,
     Nurbs,
-    Coons
+    Coons,
+    Primitive,          // a primitive placed by clicks (startPlacement; creation_placement.cpp)
+    WorkPlanePoints     // the work plane through three points
 };
 
 class CreationPanel : public QWidget {
@@ -86,6 +88,25 @@ public:
     // The curve drawn within kSnapPixels of a pixel (device pixels), nearest first.
     std::optional<std::string> curveAt(const glm::dvec2& pixel) const;
 
+    // Placing a primitive by clicks (core/model/primitive_placement.h gives the clicks' meaning):
+    // points clicked or typed on the work plane (a cylinder's or cone's height: along the normal
+    // through the centre), a live preview following the cursor; at the last point, or at Finish
+    // (Enter) with fewer, primitivePlaced() hands the surface to the window, which shows the
+    // values in the primitive dialog for correction and adds it as one undo step. Finish with
+    // no point: primitiveRequested() (the typed dialog). Implemented in creation_placement.cpp.
+    void startPlacement(SurfaceKind kind);
+    SurfaceKind placingKind() const { return m_placing; }
+    const std::vector<Vec3>& placedPoints() const { return m_placed; }
+    // The surface the points so far and the cursor would give (the preview); nothing before the
+    // first point.
+    std::optional<SurfaceSpec> placementPreview() const;
+    // The cursor at `pixel` (device pixels): the preview follows it.
+    void hover(const glm::dvec2& pixel);
+    // The work plane through three points (WorkPlanePoints: three clicks or typed points, or
+    // this call): refused with workPlaneThroughPoints' message in the Messages panel, the plane
+    // as it was. Returns whether the plane was set.
+    bool setWorkPlaneThroughPoints(const Vec3& a, const Vec3& b, const Vec3& c);
+
     // The guides again (after an evaluation, a camera change, a new work plane).
     void refreshGuides();
 
@@ -95,6 +116,8 @@ public:
 signals:
     // A primitive's button: the window runs its dialog (MainWindow::addPrimitive).
     void primitiveRequested(SurfaceKind kind);
+    // A primitive placed by clicks: the window shows its values for correction and adds it.
+    void primitivePlaced(const SurfaceSpec& surface);
     void promptChanged(const QString& prompt);
 
 private:
@@ -106,6 +129,14 @@ private:
     void updatePrompt();
     // The model's curves sampled for drawing and picking, by name (rebuilt per evaluation).
     void sampleCurves();
+    // creation_placement.cpp: the Primitive and WorkPlanePoints kinds.
+    void placementClick(const ViewportPick& pick);
+    bool addPlacementPoint(const Vec3& p);
+    bool finishPlacement();
+    QString placementPrompt() const;
+    void appendPlacementGuides(std::vector<GuideLines>& guides) const;
+    // The point a click or the cursor gives as the placement's next point.
+    std::optional<Vec3> placementPointAt(const ViewportPick& pick) const;
 
     DocumentSession* m_session;
     ViewportWidget* m_viewport;
@@ -115,6 +146,10 @@ private:
     std::optional<Vec3> m_lastPoint;
     std::vector<std::pair<std::string, std::vector<Vec3>>> m_curveSamples;
     std::vector<std::string> m_freeCurves;  // bounding no surface: always drawn
+    SurfaceKind m_placing = SurfaceKind::Cylinder;  // the Primitive kind's surface
+    std::vector<Vec3> m_placed;                     // its points (or the plane's three)
+    std::optional<Vec3> m_hoverPoint;               // the next point under the cursor
+    std::optional<WorkPlaneFrame> m_frame;          // the work plane through three points
 
     QComboBox* m_orientation = nullptr;
     QDoubleSpinBox* m_offset = nullptr;
@@ -124,6 +159,7 @@ private:
     QDoubleSpinBox* m_grading = nullptr;
     QLineEdit* m_pointEdit = nullptr;
     QLabel* m_prompt = nullptr;
+    QLabel* m_frameLabel = nullptr;  // the three-point plane, when there is one
 };
 
 }  // namespace shellforge

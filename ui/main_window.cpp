@@ -112,6 +112,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(m_viewport, &ViewportWidget::returnPressed, this, [this] { m_creation->finish(); });
     connect(m_viewport, &ViewportWidget::escapePressed, this, [this] { m_creation->cancel(); });
     connect(m_creation, &CreationPanel::primitiveRequested, this, &MainWindow::addPrimitive);
+    connect(m_creation, &CreationPanel::primitivePlaced, this, &MainWindow::addPlacedPrimitive);
     connect(m_creation, &CreationPanel::promptChanged, this, [this](const QString& prompt) {
         if (m_creation->kind() != CreationKind::None) statusBar()->showMessage(prompt);
     });
@@ -552,6 +553,19 @@ bool MainWindow::addPrimitive(SurfaceKind kind) {
                                                     [&](EditableDocument& doc) { doc.addSurface(surface); });
     if (added) showMessage(MessageLevel::Info, tr("Added %1 %2").arg(qs(prefix), qs(name)));
     return added;
+}
+
+bool MainWindow::addPlacedPrimitive(const SurfaceSpec& placed) {
+    PrimitiveDialog dialog(placed, this);
+    if (runDialog(dialog) != QDialog::Accepted) return false;
+    const SurfaceSpec surface = dialog.surface();
+    const bool added = m_session->editIfItEvaluates(
+        tr("Place %1").arg(qs(surface.name)), [&](EditableDocument& doc) { doc.addSurface(surface); });
+    if (!added) return false;
+    showMessage(MessageLevel::Info, tr("Added %1").arg(qs(surface.name)));
+    setTool(Tool::Select);
+    setSelection(Selection::surface(surface.name));
+    return true;
 }
 
 int MainWindow::runDialog(QDialog& dialog) {

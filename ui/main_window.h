@@ -85,6 +85,11 @@ public:
     // step, kept only if the model evaluates with it (else the message, nothing changed).
     // Returns whether it was added.
     bool addPrimitive(SurfaceKind kind);
+    // A primitive placed by clicks (the Create panel's Plane... to Torus... buttons): its values
+    // in the primitive dialog for correction (run by runDialog()), then one undoable step kept
+    // only if the model evaluates with it; the new surface is then selected with its handles
+    // shown (Select tool). Returns whether it was added.
+    bool addPlacedPrimitive(const SurfaceSpec& placed);
 
     void setTool(Tool tool);
     Tool tool() const { return m_tool; }

@@ -81,6 +81,47 @@ PrimitiveDialog::PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const
     form->addRow(buttons);
 }
 
+PrimitiveDialog::PrimitiveDialog(const SurfaceSpec& placed, QWidget* parent)
+    : PrimitiveDialog(placed.kind, WorkPlane{}, placed.center, 1.0, placed.name, parent) {
+    setWindowTitle(tr("Place %1 %2: correct the values if needed")
+                       .arg(kindName(placed.kind), QString::fromStdString(placed.name)));
+    fill(placed);
+}
+
+void PrimitiveDialog::fill(const SurfaceSpec& s) {
+    const auto set = [](std::array<QDoubleSpinBox*, 3>& boxes, const Vec3& v) {
+        for (int i = 0; i < 3; ++i)
+            if (boxes[std::size_t(i)]) boxes[std::size_t(i)]->setValue(v[i]);
+    };
+    if (m_kind == SurfaceKind::Plane) {
+        set(m_centre, s.origin);
+        set(m_u, s.u);
+        set(m_v, s.v);
+    } else {
+        set(m_centre, s.center);
+        set(m_axis, s.axis);
+    }
+    switch (m_kind) {
+        case SurfaceKind::Cylinder:
+        case SurfaceKind::Sphere:
+            m_radius->setValue(s.radius);
+            break;
+        case SurfaceKind::Cone:
+            m_radius->setValue(s.coneRadius[0]);
+            m_radius2->setValue(s.coneRadius[1]);
+            break;
+        case SurfaceKind::Torus:
+            m_radius->setValue(s.majorRadius);
+            m_radius2->setValue(s.minorRadius);
+            break;
+        default:
+            break;
+    }
+    if (m_height) m_height->setValue(s.height);
+    if (s.segments[0] > 0) m_segmentsU->setValue(s.segments[0]);
+    if (s.segments[1] > 0) m_segmentsV->setValue(s.segments[1]);
+}
+
 SurfaceSpec PrimitiveDialog::surface() const {
     SurfaceSpec s;
     s.name = m_name;

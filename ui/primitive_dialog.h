@@ -22,10 +22,16 @@ public:
     PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const Vec3& centre, double size,
                     const std::string& name, QWidget* parent = nullptr);
 
+    // A primitive placed by clicks (CreationPanel::primitivePlaced): its values in the fields,
+    // for typed correction before it is added.
+    explicit PrimitiveDialog(const SurfaceSpec& placed, QWidget* parent = nullptr);
+
     // The surface as typed (not checked: addSurface checks it).
     SurfaceSpec surface() const;
 
 private:
+    void fill(const SurfaceSpec& s);
+
     SurfaceKind m_kind;
     std::string m_name;
     std::array<QDoubleSpinBox*, 3> m_centre{}, m_axis{}, m_u{}, m_v{};

@@ -775,6 +775,7 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
         emit cameraChanged();
         return;
     }
+    if (event->buttons() == Qt::NoButton) emit pointerMoved(devicePixel(position));
     if (event->buttons() == Qt::NoButton && m_glReady) {
         // A pick renders the scene once more: on a large model doing it for every move event
         // would make the cursor lag, so it runs when the cursor has paused for a moment.

@@ -142,6 +142,8 @@ signals:
     void escapePressed();
     void returnPressed();
     void doubleClicked(const ViewportPick& pick);
+    // The cursor moved with no button held (device pixels): the creation tools' live preview.
+    void pointerMoved(const glm::dvec2& pixel);
 
 protected:
     void initializeGL() override;
