@@ -549,9 +549,9 @@ bool MainWindow::addPrimitive(SurfaceKind kind) {
     PrimitiveDialog dialog(kind, plane, centre, 4.0 * plane.spacing, name, this);
     if (runDialog(dialog) != QDialog::Accepted) return false;
     const SurfaceSpec surface = dialog.surface();
-    const bool added = m_session->editIfItEvaluates(tr("Add %1 %2").arg(qs(prefix), qs(name)),
+    const bool added = m_session->editIfItEvaluates(tr("Add %1 %2").arg(qs(prefix), qs(surface.name)),
                                                     [&](EditableDocument& doc) { doc.addSurface(surface); });
-    if (added) showMessage(MessageLevel::Info, tr("Added %1 %2").arg(qs(prefix), qs(name)));
+    if (added) showMessage(MessageLevel::Info, tr("Added %1 %2").arg(qs(prefix), qs(surface.name)));
     return added;
 }
 

@@ -3,6 +3,7 @@
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QLineEdit>
 #include <QSpinBox>
 
 #include "number_boxes.h"
@@ -44,6 +45,9 @@ PrimitiveDialog::PrimitiveDialog(SurfaceKind kind, const WorkPlane& plane, const
     setObjectName("primitiveDialog");
     setWindowTitle(tr("Add %1 %2").arg(kindName(kind), QString::fromStdString(name)));
     auto* form = new QFormLayout(this);
+    m_nameEdit = new QLineEdit(QString::fromStdString(name), this);
+    m_nameEdit->setObjectName("primitiveName");
+    form->addRow(tr("Name"), m_nameEdit);
     if (kind == SurfaceKind::Plane) {
         form->addRow(tr("Origin"), vectorBoxes(this, m_centre, "primitiveCenter", centre));
         form->addRow(tr("Side u"), vectorBoxes(this, m_u, "primitiveU", size * plane.u()));
@@ -124,7 +128,8 @@ void PrimitiveDialog::fill(const SurfaceSpec& s) {
 
 SurfaceSpec PrimitiveDialog::surface() const {
     SurfaceSpec s;
-    s.name = m_name;
+    const QString typed = m_nameEdit->text().trimmed();
+    s.name = typed.isEmpty() ? m_name : typed.toStdString();
     s.kind = m_kind;
     s.segments = {m_segmentsU->value(), m_segmentsV->value()};
     if (m_kind == SurfaceKind::Plane) {

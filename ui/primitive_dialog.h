@@ -10,6 +10,7 @@
 #include "model/work_plane.h"
 
 class QDoubleSpinBox;
+class QLineEdit;
 class QSpinBox;
 
 namespace shellforge {
@@ -34,6 +35,7 @@ private:
 
     SurfaceKind m_kind;
     std::string m_name;
+    QLineEdit* m_nameEdit = nullptr;  // prefilled with m_name; addSurface checks it is new
     std::array<QDoubleSpinBox*, 3> m_centre{}, m_axis{}, m_u{}, m_v{};
     QDoubleSpinBox* m_radius = nullptr;   // cylinder, sphere, cone base, torus major
     QDoubleSpinBox* m_radius2 = nullptr;  // cone top, torus minor

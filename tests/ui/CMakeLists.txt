@@ -60,3 +60,13 @@ set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits ui
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 # xvfb-run -a picks a free display number racily: never start two at once under ctest -j.
 set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits ui.crash_recovery PROPERTIES RESOURCE_LOCK xvfb)
+
+# README's tutorial (a column on a pontoon) on the real window; SHELLFORGE_TUTORIAL_SHOTS=<folder>
+# saves its pictures.
+add_executable(test_tutorial test_tutorial.cpp)
+target_link_libraries(test_tutorial PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
+target_compile_definitions(test_tutorial PRIVATE SHELLFORGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_tutorial shellforge-cli)
+add_test(NAME ui.tutorial COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_tutorial>)
+set_tests_properties(ui.tutorial PROPERTIES LABELS ui TIMEOUT 180 RESOURCE_LOCK xvfb
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")

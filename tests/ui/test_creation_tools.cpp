@@ -19,7 +19,11 @@
 #include <QtTest>
 #include <cmath>
 
+#include <QLabel>
+#include <QPushButton>
+
 #include "creation_panel.h"
+#include "geometry/format.h"
 #include "main_window.h"
 #include "messages_panel.h"
 #include "primitive_dialog.h"
@@ -37,6 +41,7 @@ private slots:
     void modelBuiltFromNewWithTheToolsReplaysHeadless();
     void refusedCreationsShowTheClisMessageAndChangeNothing();
     void escapeCancelsAndArcsBeziersAndNurbsAreMadeFromTheirPoints();
+    void workPlaneThroughThreePointsAndPrimitivesPlacedOnIt();
 
 private:
     void showAndStartNew();
@@ -379,6 +384,94 @@ void TestCreationTools::escapeCancelsAndArcsBeziersAndNurbsAreMadeFromTheirPoint
     // Undo takes the last curve away as one step.
     session->undoStack()->undo();
     QCOMPARE(session->document().model().curves.size(), std::size_t(3));
+}
+
+// The work plane through three points (refused on one line, the plane as it was), then
+// primitives placed on it by typed points and clicks: the dialog shows the placed values, one
+// undo step each, Escape drops a placement, a radius 0 is refused with the reader's message.
+void TestCreationTools::workPlaneThroughThreePointsAndPrimitivesPlacedOnIt() {
+    showAndStartNew();
+    DocumentSession* session = m_window->session();
+    CreationPanel* panel = m_window->creationPanel();
+    const Model& model = session->document().model();
+    QTest::mouseClick(panel->findChild<QPushButton*>("workPlaneThreePoints"), Qt::LeftButton);
+    QCOMPARE(panel->kind(), CreationKind::WorkPlanePoints);
+    typePoint("0, 0, 0");
+    typePoint("1, 0, 0");
+    typePoint("3, 0, 0");
+    QVERIFY2(lastMessage().contains("lie on one line") && lastMessage().contains("(3, 0, 0)") &&
+                 lastMessage().contains("the work plane is as it was"),
+             qPrintable(lastMessage()));
+    QVERIFY(!panel->workPlane().frame);
+    // A plane tilted 45 degrees about x through (0, 0, 1): u = +x, normal (0, -1, 1)/sqrt 2.
+    typePoint("0, 0, 1");
+    typePoint("2, 0, 1");
+    typePoint("0, 1, 2");
+    const WorkPlane plane = panel->workPlane();
+    QVERIFY(plane.frame);
+    QVERIFY(plane.origin().isApprox(Vec3(0, 0, 1)));
+    QVERIFY(plane.u().isApprox(Vec3::UnitX()));
+    QVERIFY(plane.normal().isApprox(Vec3(0, -1, 1).normalized()));
+    QVERIFY(panel->findChild<QLabel*>("workPlaneFrame")->text().contains("Through 3 points"));
+    QCOMPARE(undoCount(), 0);  // the work plane is no model entry
+
+    // A sphere on it: centre and a point typed; the dialog holds the values; one undo step.
+    QString seen;
+    m_window->setDialogRunner([&](QDialog& dialog) {
+        auto box = [&](const char* name) { return dialog.findChild<QDoubleSpinBox*>(name); };
+        seen = QString("%1 %2").arg(box("primitiveRadius")->value()).arg(box("primitiveAxisZ")->value(), 0, 'f', 4);
+        return int(QDialog::Accepted);
+    });
+    panel->startPlacement(SurfaceKind::Sphere);
+    typePoint("1, 0, 1");
+    QVERIFY(panel->placementPreview());
+    QVERIFY(!m_window->viewport()->guides().empty());
+    typePoint("1, 0, 3");
+    QCOMPARE(seen, QString("2 0.7071"));
+    QCOMPARE(model.surfaces.size(), std::size_t(1));
+    QCOMPARE(model.surfaces[0].kind, SurfaceKind::Sphere);
+    QCOMPARE(undoCount(), 1);
+    QCOMPARE(m_window->selection().name, model.surfaces[0].name);
+    QVERIFY(!m_window->viewport()->handles().empty());
+
+    // Escape drops a placement: nothing added.
+    panel->setWorkPlane(WorkPlane{});
+    panel->startPlacement(SurfaceKind::Plane);
+    clickAt({7.0, 4.0, 0.0});
+    QCOMPARE(panel->placedPoints().size(), std::size_t(1));
+    m_window->viewport()->setFocus();
+    QTest::keyClick(m_window->viewport(), Qt::Key_Escape);
+    QVERIFY(panel->placedPoints().empty());
+    QCOMPARE(model.surfaces.size(), std::size_t(1));
+    // A plane by two clicked corners on the XY grid (away from the sphere, whose mesh vertices a
+    // click would snap to), (9, 5) then (6, 3): origin at the lower one.
+    m_window->setDialogRunner(nullptr);
+    panel->startPlacement(SurfaceKind::Plane);
+    clickAt({9.02, 4.97, 0.0});
+    clickAt({5.98, 3.03, 0.0});
+    QCOMPARE(model.surfaces.size(), std::size_t(2));
+    QVERIFY2(model.surfaces[1].origin.isApprox(Vec3(6, 3, 0)), formatPoint(model.surfaces[1].origin).c_str());
+    QVERIFY(model.surfaces[1].u.isApprox(Vec3(3, 0, 0)));
+    QVERIFY(model.surfaces[1].v.isApprox(Vec3(0, 2, 0)));
+    QCOMPARE(undoCount(), 2);
+    // A cylinder whose rim is its centre: radius 0, the reader's message, nothing added.
+    panel->startPlacement(SurfaceKind::Cylinder);
+    typePoint("5, 5, 0");
+    typePoint("5, 5, 0");
+    typePoint("5, 5, 2");
+    QVERIFY2(lastMessage().contains("surfaces.cylinder1.radius: must be > 0"),
+             qPrintable(lastMessage()));
+    QCOMPARE(model.surfaces.size(), std::size_t(2));
+    QCOMPARE(undoCount(), 2);
+    // A torus finished by Enter after its centre and major radius: minor radius a quarter.
+    panel->startPlacement(SurfaceKind::Torus);
+    typePoint("0, 0, 0");
+    typePoint("4, 0, 0");
+    typePoint("");
+    QCOMPARE(model.surfaces.size(), std::size_t(3));
+    QCOMPARE(model.surfaces[2].majorRadius, 4.0);
+    QCOMPARE(model.surfaces[2].minorRadius, 1.0);
+    QCOMPARE(undoCount(), 3);
 }
 
 QTEST_MAIN(TestCreationTools)
