@@ -271,8 +271,9 @@ void CreationPanel::doubleClick(const ViewportPick& pick) {
     // The double-click's first click has added its point already (on most platforms a press
     // and a release come before the double-click event): not again.
     bool repeated = false;
-    if (!m_points.empty()) {
-        const ScreenPoint last = m_viewport->camera().project(g(m_points.back()));
+    const std::vector<Vec3>& given = m_points.empty() ? m_placed : m_points;
+    if (!given.empty()) {
+        const ScreenPoint last = m_viewport->camera().project(g(given.back()));
         repeated = last.inFront && glm::length(last.pixel - pick.pixel) <=
                                        kSnapPixels * m_viewport->devicePixelRatioF();
     }
