@@ -31,6 +31,7 @@ shellforge_core_part(shellforge_io
   io/sesam_writer.cpp
   io/inp_writer.cpp
   io/bdf_writer.cpp
+  io/fe_nodal_loads.cpp
   io/facet_readers.cpp
   io/ply_reader.cpp
   io/vrml_reader.cpp

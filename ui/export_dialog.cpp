@@ -26,7 +26,8 @@ constexpr ShapeItem kShapes[] = {
 
 }  // namespace
 
-ElementShapeDialog::ElementShapeDialog(const QString& fileName, ElementShape initial, QWidget* parent)
+ElementShapeDialog::ElementShapeDialog(const QString& fileName, ElementShape initial, DeckLoads initialLoads,
+                                       QWidget* parent)
     : QDialog(parent) {
     setObjectName("elementShapeDialog");
     setWindowTitle(tr("Export %1").arg(fileName));
@@ -38,6 +39,12 @@ ElementShapeDialog::ElementShapeDialog(const QString& fileName, ElementShape ini
                          int(item.shape));
     }
     m_shape->setCurrentIndex(m_shape->findData(int(initial)));
+    m_loads = new QComboBox(this);
+    m_loads->setObjectName("deckLoads");
+    m_loads->addItem(tr("element: pressures and gravity as element loads (*DLOAD, PLOAD4, GRAV)"), int(DeckLoads::Element));
+    m_loads->addItem(tr("nodal: their equivalent nodal forces (*CLOAD, FORCE), exactly the report's totals"),
+                     int(DeckLoads::Nodal));
+    m_loads->setCurrentIndex(m_loads->findData(int(initialLoads)));
     auto* note = new QLabel(tr("Quads replace the triangle pairs of the structured grid; triangles stay "
                                "where operations re-meshed. Second-order elements have their mid-side "
                                "nodes on the exact surface."),
@@ -45,6 +52,7 @@ ElementShapeDialog::ElementShapeDialog(const QString& fileName, ElementShape ini
     note->setWordWrap(true);
     auto* form = new QFormLayout;
     form->addRow(tr("Elements"), m_shape);
+    form->addRow(tr("Loads"), m_loads);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
     connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
@@ -55,5 +63,6 @@ ElementShapeDialog::ElementShapeDialog(const QString& fileName, ElementShape ini
 }
 
 ElementShape ElementShapeDialog::elements() const { return ElementShape(m_shape->currentData().toInt()); }
+DeckLoads ElementShapeDialog::loads() const { return DeckLoads(m_loads->currentData().toInt()); }
 
 }  // namespace shellforge

@@ -559,16 +559,20 @@ int MainWindow::runDialog(QDialog& dialog) {
     return m_interactive ? dialog.exec() : int(QDialog::Accepted);
 }
 
-std::optional<ElementShape> MainWindow::askElementShape(const QString& path) {
-    ElementShape initial = ElementShape::Tri3;
+// The model's own export of that extension, if it has one: what the dialog starts from and
+// what an export with a given shape keeps of it (its loads).
+ExportSpec MainWindow::modelDeckExport(const QString& path) const {
     const QString suffix = QFileInfo(path).suffix().toLower();
     for (const ExportSpec& e : m_session->document().model().exports)
-        if (QFileInfo(qs(e.path)).suffix().toLower() == suffix) {
-            initial = e.elements;
-            break;
-        }
-    ElementShapeDialog dialog(QFileInfo(path).fileName(), initial, this);
+        if (QFileInfo(qs(e.path)).suffix().toLower() == suffix) return e;
+    return {};
+}
+
+std::optional<ElementShape> MainWindow::askElementShape(const QString& path) {
+    const ExportSpec initial = modelDeckExport(path);
+    ElementShapeDialog dialog(QFileInfo(path).fileName(), initial.elements, initial.loads, this);
     if (runDialog(dialog) != QDialog::Accepted) return std::nullopt;
+    m_deckLoads = dialog.loads();
     return dialog.elements();
 }
 
@@ -588,6 +592,7 @@ bool MainWindow::exportMesh(const QString& path, std::optional<ElementShape> ele
     }
     // Only decks have element shapes; the other writers take triangles only.
     const bool deck = deckFormatFromPath(path.toStdString()).has_value();
+    m_deckLoads = modelDeckExport(path).loads;
     if (deck && !elements) {
         elements = askElementShape(path);
         if (!elements) return false;  // cancelled
@@ -600,6 +605,7 @@ bool MainWindow::exportMesh(const QString& path, std::optional<ElementShape> ele
         ExportSpec spec;
         spec.path = path.toStdString();
         if (deck) spec.elements = *elements;
+        spec.loads = m_deckLoads;
         const Model& model = m_session->document().model();
         writeExport(model, *ev, spec, spec.path, m_session->filePath().toStdString());
     } catch (const std::exception& e) {

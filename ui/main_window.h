@@ -69,7 +69,8 @@ public:
     bool openFile(const QString& path);
     bool saveFile(const QString& path);
     // Format from the extension: obj, stl, vtk, msh, or a solver deck (inp, bdf, fem), whose
-    // element shape is `elements`, or, when not given, asked for (askElementShape).
+    // element shape is `elements`, or, when not given, asked for (askElementShape) with how the
+    // deck carries its loads; given, the loads are those of the model's export of that extension.
     bool exportMesh(const QString& path, std::optional<ElementShape> elements = std::nullopt);
     // Adds the faceted file at `path` (STL, OBJ, OFF, PLY, VRML, DXF) as a surface of kind mesh,
     // named after the file, its path relative to the model file's folder when the model has
@@ -148,9 +149,11 @@ private:
     // Delete (the key, Edit > Delete): the selected support, load or operation.
     void deleteSelected();
     std::optional<QString> defineMaterial();
-    // The element shape of a solver deck written to `path`: the dialog, prefilled with the
-    // model's own export entry of that extension if it has one, else tri3; nothing: cancelled.
+    // The element shape of a solver deck written to `path` (and its loads, into m_deckLoads): the
+    // dialog, prefilled with the model's own export entry of that extension if it has one, else
+    // tri3 and element loads; nothing: cancelled.
     std::optional<ElementShape> askElementShape(const QString& path);
+    ExportSpec modelDeckExport(const QString& path) const;
     void showGlReady(const QString& version);
     void showGlFailure(const QString& error);
     void showMessage(MessageLevel level, const QString& text);
@@ -197,6 +200,7 @@ private:
     std::vector<std::optional<std::pair<std::string, Vec3>>> m_strokeHits;
     QAction* m_digAction = nullptr;  // sketch: dig a cavity instead of growing a boss
     bool m_interactive = true;
+    DeckLoads m_deckLoads = DeckLoads::Element;  // of the deck exportMesh is writing
     AttributesPrompt m_attributesPrompt;
     DialogRunner m_dialogRunner;
     std::map<std::string, std::pair<std::uint64_t, QualityStats>> m_qualityCache;

@@ -21,6 +21,11 @@ namespace shellforge {
 // (0,1), (1,2), (2,3), (3,0) -- the order of Abaqus S6/S8R and Nastran CTRIA6/CQUAD8.
 enum class ElementShape { Tri3, Tri6, Quad4, Quad8 };
 
+// How a deck carries pressures and gravity: as element loads the solver integrates (*DLOAD,
+// PLOAD4/GRAV, Sesam's element loads), or as the nodal forces they are equivalent to
+// (io/fe_nodal_loads.h), which the solver applies exactly as the report sums them.
+enum class DeckLoads { Element, Nodal };
+
 constexpr int nodeCount(ElementShape shape) {
     switch (shape) {
         case ElementShape::Tri3: return 3;

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "geometry/format.h"
+#include "io/fe_nodal_loads.h"
 #include "io/fe_writers.h"
 #include "mesh/shell_mesh.h"
 
@@ -150,15 +151,6 @@ FeSupport planeSupport(const Resolver& r, const SupportSpec& spec, const std::st
 // ---------------------------------------------------------------------------------------------
 // Loads
 
-// The element's area vector from its corners: area times the unit normal of its corner order.
-Vec3 areaVector(const FeModel& fe, const FeElement& e) {
-    const auto& x = fe.nodes;
-    const auto& n = e.nodes;
-    if (cornerCount(e.shape) == 3)
-        return 0.5 * (x[std::size_t(n[1])] - x[std::size_t(n[0])]).cross(x[std::size_t(n[2])] - x[std::size_t(n[0])]);
-    return 0.5 * (x[std::size_t(n[2])] - x[std::size_t(n[0])]).cross(x[std::size_t(n[3])] - x[std::size_t(n[1])]);
-}
-
 Vec3 centroid(const FeModel& fe, const FeElement& e) {
     Vec3 c = Vec3::Zero();
     for (int k = 0; k < cornerCount(e.shape); ++k) c += fe.nodes[std::size_t(e.nodes[std::size_t(k)])];
@@ -174,7 +166,7 @@ double surfaceSign(const Evaluation& ev, const FeMeshMap& map, const FeModel& fe
     if (!s.surface) return 1.0;  // faceted: the facet's own normal is the surface's
     const auto uv = s.mesh.faceUv(FH(source.faces[0]));
     const Vec2 c = (uv[0] + uv[1] + uv[2]) / 3.0;
-    const Vec3 a = areaVector(fe, fe.elements[std::size_t(element)]);
+    const Vec3 a = elementAreaVector(fe, fe.elements[std::size_t(element)]);
     const double cosine = a.normalized().dot(s.surface->normal(c.x(), c.y()));
     return cosine < -0.1 ? -1.0 : 1.0;
 }
@@ -198,7 +190,7 @@ FeLoad pressureLoad(const Resolver& r, const LoadSpec& spec, const std::string& 
         if (source.surface != s || (region && source.region != *region)) continue;
         const double value = spec.value * surfaceSign(r, int(e));
         load.pressures.push_back({int(e), value});
-        load.total += value * areaVector(r.fe, r.fe.elements[e]);
+        load.total += value * elementAreaVector(r.fe, r.fe.elements[e]);
     }
     return load;
 }
@@ -242,7 +234,7 @@ std::vector<Vec3> sphereDirections(int count) {
 // not do: a deck plate over a pontoon is crossed once by a ray that is outside all along.
 bool sideEscapes(const Resolver& r, int element, double side, const std::vector<Vec3>& directions) {
     const FeElement& e = r.fe.elements[std::size_t(element)];
-    const Vec3 a = areaVector(r.fe, e);
+    const Vec3 a = elementAreaVector(r.fe, e);
     const Vec3 n = side * a.normalized();
     const Vec3 origin = centroid(r.fe, e) + 1e-3 * std::sqrt(a.norm()) * n;
     for (const Vec3& d : directions) {
@@ -305,7 +297,7 @@ FeLoad hydrostaticLoad(const Resolver& r, const LoadSpec& spec) {
         // the normal's side.
         const double value = -side[e] * spec.density * spec.g * depth;
         load.pressures.push_back({int(e), value});
-        load.total += value * areaVector(r.fe, r.fe.elements[e]);
+        load.total += value * elementAreaVector(r.fe, r.fe.elements[e]);
     }
     return load;
 }
@@ -322,7 +314,7 @@ FeLoad gravityLoad(const Resolver& r, const LoadSpec& spec, const std::string& p
         const FeMaterial& material = r.fe.materials[std::size_t(*group.material)];
         if (!material.density)
             r.fail(path, "gravity needs the density of material \"" + material.name + "\" (materials." + material.name + ".rho)");
-        load.total += *material.density * *group.thickness * areaVector(r.fe, e).norm() * spec.acceleration;
+        load.total += *material.density * *group.thickness * elementAreaVector(r.fe, e).norm() * spec.acceleration;
     }
     return load;
 }
@@ -451,6 +443,7 @@ void writeExport(const Model& model, const Evaluation& evaluation, const ExportS
         FeModel fe = assembleFeMesh(model, evaluation, spec.surfaces, spec.elements, fileName, &map);
         fe.title = model.name.empty() ? std::string("shellforge") : model.name;
         resolveAnalysis(model, evaluation, map, fe, fileName);
+        if (spec.loads == DeckLoads::Nodal) lumpLoadsToNodes(fe);
         writeFeModel(path, fe);
         return;
     }

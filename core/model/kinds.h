@@ -83,6 +83,14 @@ struct KindNames<ElementShape> {
 };
 
 template <>
+struct KindNames<DeckLoads> {
+    static constexpr std::array<std::pair<DeckLoads, std::string_view>, 2> table{{
+        {DeckLoads::Element, "element"},
+        {DeckLoads::Nodal, "nodal"},
+    }};
+};
+
+template <>
 struct KindNames<BooleanOperation> {
     static constexpr std::array<std::pair<BooleanOperation, std::string_view>, 3> table{{
         {BooleanOperation::Union, "union"},

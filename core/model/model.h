@@ -114,6 +114,9 @@ struct ExportSpec {
     // is still the structured grid and triangles elsewhere; Tri6/Quad8 have mid-side nodes on
     // the exact surface. Other formats take Tri3 only.
     ElementShape elements = ElementShape::Tri3;
+    // Pressures and gravity of the solver decks as element loads or as equivalent nodal forces
+    // ("loads": "nodal"; DeckLoads, io/fe_model.h).
+    DeckLoads loads = DeckLoads::Element;
 
     bool operator==(const ExportSpec&) const = default;
 };

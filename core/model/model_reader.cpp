@@ -263,7 +263,7 @@ namespace {
 
 ExportSpec readExport(const Reader& r, const Json& j, const std::string& path, const Model& model) {
     r.expectObject(j, path);
-    r.onlyKeys(j, path, {"path", "surfaces", "ascii", "elements"});
+    r.onlyKeys(j, path, {"path", "surfaces", "ascii", "elements", "loads"});
     ExportSpec e;
     e.path = r.string(r.required(j, path, "path"), Reader::child(path, "path"));
     if (e.path.empty()) r.fail(Reader::child(path, "path"), "must not be empty");
@@ -291,6 +291,13 @@ ExportSpec readExport(const Reader& r, const Json& j, const std::string& path, c
         if (!deck && *shape != ElementShape::Tri3)
             r.fail(ep, "applies to solver decks (.inp, .bdf, .fem) only; other formats hold 3-node triangles");
         e.elements = *shape;
+    }
+    if (j.contains("loads")) {
+        const std::string lp = Reader::child(path, "loads");
+        const auto loads = kindFromName<DeckLoads>(r.string(j["loads"], lp));
+        if (!loads) r.fail(lp, "expected one of " + kindNameList<DeckLoads>() + ", got " + j["loads"].dump());
+        if (!deck) r.fail(lp, "applies to solver decks (.inp, .bdf, .fem) only; other formats hold no loads");
+        e.loads = *loads;
     }
     return e;
 }

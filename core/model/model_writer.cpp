@@ -144,6 +144,7 @@ std::string writeModelJson(const Model& model) {
         if (!e.surfaces.empty()) j["surfaces"] = e.surfaces;
         if (e.ascii) j["ascii"] = true;
         if (e.elements != ElementShape::Tri3) j["elements"] = kindName(e.elements);
+        if (e.loads != DeckLoads::Element) j["loads"] = kindName(e.loads);
         exports.push_back(j);
     }
     root["export"] = exports;

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "io/fe_nodal_loads.h"
 #include "io/fe_writers.h"
 
 namespace shellforge {
@@ -1254,6 +1255,100 @@ TEST_F(FeWritersTest, CalculixReactionsBalanceTheLoads) {
                 reaction.x(), reaction.y(), reaction.z(), applied.x(), applied.y(), applied.z(),
                 residual);
     EXPECT_LE(residual, 1e-6);
+}
+
+// Nodal forces in place of element loads: each load keeps the resultant the report gives it
+// (pressure x vector area, rho t |area| x acceleration), nothing is left for the solver to apply.
+TEST_F(FeWritersTest, LumpedLoadsKeepEveryResultant) {
+    FeModel m = mixedModel();
+    std::vector<std::vector<Vec3>> expected(m.cases.size());
+    for (size_t c = 0; c < m.cases.size(); ++c) {
+        for (const FeLoad& load : m.cases[c].loads) {
+            Vec3 total = Vec3::Zero();
+            for (const FeNodalForce& f : load.forces) total += f.force;
+            for (const FeElementPressure& p : load.pressures)
+                total += p.value * elementAreaVector(m, m.elements[size_t(p.element)]);
+            if (load.kind == FeLoadKind::Gravity)
+                for (const FeElement& e : m.elements) {
+                    const FeGroup& g = m.groups[size_t(e.group)];
+                    total += *m.materials[size_t(*g.material)].density * *g.thickness *
+                             elementAreaVector(m, e).norm() * load.acceleration;
+                }
+            expected[c].push_back(total);
+        }
+    }
+    lumpLoadsToNodes(m);
+    for (size_t c = 0; c < m.cases.size(); ++c) {
+        for (size_t l = 0; l < m.cases[c].loads.size(); ++l) {
+            const FeLoad& load = m.cases[c].loads[l];
+            EXPECT_TRUE(load.pressures.empty());
+            EXPECT_EQ(load.acceleration, Vec3::Zero());
+            Vec3 total = Vec3::Zero();
+            std::set<int> nodes;
+            for (const FeNodalForce& f : load.forces) {
+                total += f.force;
+                EXPECT_TRUE(nodes.insert(f.node).second) << "node " << f.node << " listed twice";
+            }
+            EXPECT_GT(expected[c][l].norm(), 0.0);
+            EXPECT_LE((total - expected[c][l]).norm(), 1e-12 * expected[c][l].norm()) << m.cases[c].name << " load " << l;
+        }
+    }
+    // The deck then has pressures and gravity as *CLOAD lines only.
+    const std::string text = inpDeckText(m);
+    EXPECT_EQ(text.find(", P, "), std::string::npos);
+    EXPECT_EQ(text.find(", GRAV, "), std::string::npos);
+    EXPECT_NE(text.find("*CLOAD"), std::string::npos);
+}
+
+// The consistent load of a straight-sided element under a uniform load, node by node: Tri3
+// thirds, Quad4 quarters, Tri6 nothing on the corners and thirds on the mid-sides, Quad8 -1/12
+// on the corners and thirds on the mid-sides.
+TEST_F(FeWritersTest, LumpedSharesAreTheConsistentLoadOfEachShape) {
+    for (ElementShape shape : {ElementShape::Tri3, ElementShape::Quad4, ElementShape::Tri6, ElementShape::Quad8}) {
+        Plate plate = makePlate(shape, 1, 1);
+        FeModel& m = plate.model;
+        const FeElement e = m.elements.at(0);
+        m.elements.resize(1);
+        m.cases.push_back(FeLoadCase{"P", {uniformPressure(m, 1000.0)}});
+        const Vec3 total = 1000.0 * elementAreaVector(m, e);
+        lumpLoadsToNodes(m);
+        std::map<int, Vec3> force;
+        for (const FeNodalForce& f : m.cases[0].loads[0].forces) force[f.node] = f.force;
+        const int corners = cornerCount(shape);
+        for (int k = 0; k < nodeCount(shape); ++k) {
+            const bool corner = k < corners;
+            const double share = shape == ElementShape::Tri3    ? 1.0 / 3
+                                 : shape == ElementShape::Quad4 ? 0.25
+                                 : !corner                       ? 1.0 / 3
+                                 : shape == ElementShape::Quad8 ? -1.0 / 12
+                                                                 : 0.0;
+            const auto it = force.find(e.nodes[size_t(k)]);
+            const Vec3 got = it == force.end() ? Vec3::Zero() : it->second;
+            EXPECT_LE((got - share * total).norm(), 1e-12 * total.norm()) << shapeName(shape) << " node " << k;
+        }
+    }
+}
+
+// CalculiX with the loads as nodal forces: a flat cantilever under pressure and its weight bends
+// as with *DLOAD and GRAV (the same consistent loads on a flat plate), and its reactions balance.
+TEST_F(FeWritersTest, CalculixNodalLoadsBendAsElementLoads) {
+    for (ElementShape shape : {ElementShape::Quad8, ElementShape::Tri6}) {
+        Plate plate = makePlate(shape, 10, 2);
+        clampRoot(plate);
+        FeModel& m = plate.model;
+        m.cases.push_back(FeLoadCase{"MIXED", {uniformPressure(m, 2000.0), gravity(Vec3(0.5, -1.0, -9.81))}});
+        FeModel lumped = m;
+        lumpLoadsToNodes(lumped);
+        const std::vector<StepResults> element = runCalculix(dir_, m);
+        const std::vector<StepResults> nodal = runCalculix(dir_, lumped);
+        ASSERT_EQ(element.size(), 1u);
+        ASSERT_EQ(nodal.size(), 1u);
+        const int tip = plate.tipNodes.front();
+        const Vec3 a = element[0].displacement.at(tip + 1), b = nodal[0].displacement.at(tip + 1);
+        std::printf("%s tip displacement: element loads %.7g, nodal loads %.7g\n", shapeName(shape),
+                    a.z(), b.z());
+        EXPECT_LE((a - b).norm(), 1e-6 * a.norm()) << shapeName(shape);
+    }
 }
 
 // Two load cases give two steps, each with its own loads only (OP=NEW): the same

@@ -258,6 +258,16 @@ TEST(ModelReader, AnalysisErrorsNameThePath) {
     std::string stl = analysisModel(R"({})");
     stl.replace(stl.find("p.bdf"), 5, "p.stl");
     EXPECT_EQ(errorOf(stl), "m.json: export[0].elements: applies to solver decks (.inp, .bdf, .fem) only; other formats hold 3-node triangles");
+    std::string loads = analysisModel(R"({})");
+    const std::string quad8 = "\"elements\": \"quad8\"";
+    loads.replace(loads.find(quad8), quad8.size(), "\"loads\": \"lumped\"");
+    EXPECT_EQ(errorOf(loads), "m.json: export[0].loads: expected one of element, nodal, got \"lumped\"");
+    loads.replace(loads.find("lumped"), 6, "nodal");
+    const Model nodal = parseModel(loads, "m.json");
+    EXPECT_EQ(nodal.exports[0].loads, DeckLoads::Nodal);
+    EXPECT_TRUE(parseModel(writeModelJson(nodal), "m.json") == nodal);
+    loads.replace(loads.find("p.bdf"), 5, "p.msh");
+    EXPECT_EQ(errorOf(loads), "m.json: export[0].loads: applies to solver decks (.inp, .bdf, .fem) only; other formats hold no loads");
 }
 
 TEST(ModelReader, FacetedSurfacesKeepRegionAndBooleansReadAndRoundTrip) {

@@ -4,6 +4,7 @@
 // plate, and equilibrium of the platform under hydrostatic pressure and gravity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "io/fe_nodal_loads.h"
 #include "model/analysis.h"
 #include "model/fe_assembly.h"
 #include "model/model.h"
@@ -38,10 +40,12 @@ fs::path freshFolder(const std::string& name) {
 
 // Writes the model's deck with `shape` elements to DIR/job.inp and runs CalculiX on it; the
 // assembled FE model (the numbering the deck has) is returned.
-FeModel runCalculix(const Model& model, const Evaluation& ev, ElementShape shape, const fs::path& dir) {
+FeModel runCalculix(const Model& model, const Evaluation& ev, ElementShape shape, const fs::path& dir,
+                    DeckLoads loads = DeckLoads::Element) {
     ExportSpec spec;
     spec.path = (dir / "job.inp").string();
     spec.elements = shape;
+    spec.loads = loads;
     writeExport(model, ev, spec, spec.path, model.name);
     if (std::system("command -v ccx > /dev/null 2>&1") != 0)
         ADD_FAILURE() << "CalculiX (ccx) is not installed: run scripts/setup (it installs calculix-ccx)";
@@ -53,6 +57,7 @@ FeModel runCalculix(const Model& model, const Evaluation& ev, ElementShape shape
     FeMeshMap map;
     FeModel fe = assembleFeMesh(model, ev, {}, shape, model.name, &map);
     resolveAnalysis(model, ev, map, fe, model.name);
+    if (loads == DeckLoads::Nodal) lumpLoadsToNodes(fe);
     return fe;
 }
 
@@ -113,11 +118,12 @@ struct CylinderErrors {
 // Radial displacement and hoop stress at every node 1 m or more from the clamped end (the
 // bending boundary layer decays as exp(-z / 0.078 m) for R = 1 m, t = 10 mm), against the
 // membrane solution of an open cylinder: w = p R^2 / (E t), hoop stress p R / t.
-CylinderErrors cylinderErrors(ElementShape shape) {
+CylinderErrors cylinderErrors(ElementShape shape, DeckLoads loads = DeckLoads::Element) {
     const Model model = example("pressurised_cylinder");
     const Evaluation ev = evaluateModel(model);
-    const fs::path dir = freshFolder(std::string("cylinder_") + shapeName(shape));
-    const FeModel fe = runCalculix(model, ev, shape, dir);
+    const std::string loadsName(kindName(loads));
+    const fs::path dir = freshFolder(std::string("cylinder_") + shapeName(shape) + "_" + loadsName);
+    const FeModel fe = runCalculix(model, ev, shape, dir, loads);
     const auto results = readFrd(dir / "job.frd");
     const FrdBlock& disp = block(results, "DISP");
     const FrdBlock& stress = block(results, "STRESS");
@@ -142,7 +148,7 @@ CylinderErrors cylinderErrors(ElementShape shape) {
         errors.hoop = std::max(errors.hoop, std::abs(hoop / hoop0 - 1.0));
         ++errors.nodes;
     }
-    std::cout << "pressurised cylinder, " << shapeName(shape) << ": " << errors.nodes
+    std::cout << "pressurised cylinder, " << shapeName(shape) << ", " << loadsName << " loads: " << errors.nodes
               << " nodes checked, worst radial displacement error " << 100 * errors.radial
               << " %, worst hoop stress error " << 100 * errors.hoop << " %\n";
     return errors;
@@ -157,6 +163,17 @@ TEST(SolverRuns, PressurisedCylinderMatchesTheMembraneSolution) {
     }
     // First-order elements are reported, not held to the bound.
     for (ElementShape shape : {ElementShape::Tri3, ElementShape::Quad4}) cylinderErrors(shape);
+}
+
+// The same pressure as the nodal forces it is equivalent to (a quad8's corners pull back with
+// -1/12 of the element's load): the same answer, within the same bound.
+TEST(SolverRuns, PressurisedCylinderWithNodalLoadsMatchesTheMembraneSolution) {
+    for (ElementShape shape : {ElementShape::Tri6, ElementShape::Quad8}) {
+        const CylinderErrors e = cylinderErrors(shape, DeckLoads::Nodal);
+        EXPECT_GT(e.nodes, 1000u) << shapeName(shape);
+        EXPECT_LT(e.radial, 0.02) << shapeName(shape);
+        EXPECT_LT(e.hoop, 0.02) << shapeName(shape);
+    }
 }
 
 // Tip deflection of the cantilevered plate (L = 1 m, b = 0.1 m, t = 10 mm, clamped at x = 0, a
@@ -235,36 +252,56 @@ Vec3 loadsOnSupportedNodes(const FeModel& fe, const FeLoadCase& c) {
     return sum;
 }
 
-TEST(SolverRuns, PlatformUnderHydrostaticPressureAndGravityIsInEquilibrium) {
+// The platform's deck run by CalculiX: per load case, |reactions + report's loads| / |loads|.
+std::vector<double> platformResiduals(DeckLoads loads) {
     const Model model = example("platform");
     const Evaluation ev = evaluateModel(model);
-    const fs::path dir = freshFolder("platform");
-    const FeModel fe = runCalculix(model, ev, ElementShape::Tri3, dir);
+    const std::string loadsName(kindName(loads));
+    const fs::path dir = freshFolder("platform_" + loadsName);
+    const FeModel fe = runCalculix(model, ev, ElementShape::Tri3, dir, loads);
     const std::vector<Vec3> printed = printedReactions(dir / "job.dat");
-    ASSERT_EQ(printed.size(), fe.cases.size());
-    ASSERT_EQ(fe.cases.size(), 2u);
-    for (std::size_t c = 0; c < fe.cases.size(); ++c) {
+    EXPECT_EQ(printed.size(), fe.cases.size());
+    EXPECT_EQ(fe.cases.size(), 2u);
+    std::vector<double> residuals;
+    for (std::size_t c = 0; c < std::min(printed.size(), fe.cases.size()); ++c) {
         Vec3 applied = Vec3::Zero();
         for (const FeLoad& load : fe.cases[c].loads) applied += load.total;
         const Vec3 reaction = printed[c] - loadsOnSupportedNodes(fe, fe.cases[c]);
         const double residual = (reaction + applied).norm() / applied.norm();
-        std::cout << "platform, case " << fe.cases[c].name << ": applied " << applied.transpose() << " N, reactions "
-                  << reaction.transpose() << " N, residual " << residual << "\n";
+        std::cout << "platform, " << loadsName << " loads, case " << fe.cases[c].name << ": applied "
+                  << applied.transpose() << " N, reactions " << reaction.transpose() << " N, residual " << residual
+                  << "\n";
         EXPECT_GT(applied.norm(), 1e7);  // buoyancy and weight, not nothing
-        // Not 1e-6: CalculiX expands the shells into solids before it solves, along normals it
-        // averages at the nodes; on the columns' 80 flat facets those lean 2.25 degrees off each
-        // facet's own, so its solid is cos(2.25 deg) thinner: its own mass (*EL PRINT EMAS) of
-        // each column is 7.66e-4 below rho t A (1 - cos = 7.7e-4), the flat deck's agrees to
-        // 1e-8, and over the model it is 3,547,632 kg against 3,548,513 kg (2.5e-4 less); the
-        // buoyancy it applies differs by 2.7e-6 (measured with one load per case). The
-        // supports are rings round the columns, where the shell is smooth: where plates meet,
-        // CalculiX ties the expanded nodes into a rigid "knot" and the loads there no longer
-        // add up in the printed reaction. Measured: 3.4e-5 operating, 4.6e-5 transit; a deck
-        // with a wrong sign, a lost load or a wrong area is off by 1e-2 or more. (Quad8 decks,
-        // whose elements follow the curved surface, came out no closer: 3.3e-5, in 8 minutes
-        // and 6 GB instead of 26 s.)
-        EXPECT_LT(residual, 1e-4) << fe.cases[c].name;
+        residuals.push_back(residual);
     }
+    return residuals;
+}
+
+// The deck with its loads as nodal forces: CalculiX applies them as given, so the reactions
+// balance the report's loads to the solver's precision and the 7 digits it prints (measured:
+// 9.2e-8 operating, 2.6e-7 transit).
+TEST(SolverRuns, PlatformWithNodalLoadsIsInEquilibrium) {
+    const std::vector<double> residuals = platformResiduals(DeckLoads::Nodal);
+    ASSERT_EQ(residuals.size(), 2u);
+    for (double r : residuals) EXPECT_LT(r, 1e-6);
+}
+
+// The deck with element loads (*DLOAD P, GRAV): not 1e-6. CalculiX expands the shells into
+// solids before it solves, along normals it averages at the nodes; on the columns' 80 flat
+// facets those lean 2.25 degrees off each facet's own, so its solid is cos(2.25 deg) thinner:
+// its own mass (*EL PRINT EMAS) of each column is 7.66e-4 below rho t A (1 - cos = 7.7e-4), the
+// flat deck's agrees to 1e-8, and over the model it is 3,547,632 kg against 3,548,513 kg (2.5e-4
+// less); the buoyancy it applies differs by 2.7e-6 (measured with one load per case). The
+// supports are rings round the columns, where the shell is smooth: where plates meet, CalculiX
+// ties the expanded nodes into a rigid "knot" and the loads there no longer add up in the
+// printed reaction. Measured: 3.4e-5 operating, 4.6e-5 transit; a deck with a wrong sign, a lost
+// load or a wrong area is off by 1e-2 or more. (Quad8 decks, whose elements follow the curved
+// surface, came out no closer: 3.3e-5, in 8 minutes and 6 GB instead of 26 s.) Hence "loads":
+// "nodal" above, for an analyst who checks equilibrium against the report.
+TEST(SolverRuns, PlatformWithElementLoadsIsInEquilibriumToTheSolversMass) {
+    const std::vector<double> residuals = platformResiduals(DeckLoads::Element);
+    ASSERT_EQ(residuals.size(), 2u);
+    for (double r : residuals) EXPECT_LT(r, 1e-4);
 }
 
 // Another reader of the Nastran deck: Debian's meshio (for /usr/bin/python3) reads the

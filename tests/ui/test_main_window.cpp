@@ -774,8 +774,26 @@ void TestMainWindow::exportOfADeckAsksForTheElementShape() {
     QCOMPARE(asked, 3);
     QVERIFY(!QFileInfo::exists(cancelled));
 
-    ElementShapeDialog dialog("x.fem", ElementShape::Quad4);
+    ElementShapeDialog dialog("x.fem", ElementShape::Quad4, DeckLoads::Nodal);
     QCOMPARE(dialog.elements(), ElementShape::Quad4);
+    QCOMPARE(dialog.loads(), DeckLoads::Nodal);
+
+    // The loads as nodal forces: the pressure is written as *CLOAD lines, no *DLOAD P.
+    QVERIFY(m_window->openFile(examplePath("pressurised_cylinder")));
+    m_window->setDialogRunner([&](QDialog& d) {
+        auto* loads = d.findChild<QComboBox*>("deckLoads");
+        if (!loads) return int(QDialog::Rejected);
+        if (loads->currentData().toInt() != int(DeckLoads::Element)) qWarning("the loads did not start at element");
+        loads->setCurrentIndex(loads->findData(int(DeckLoads::Nodal)));
+        return int(QDialog::Accepted);
+    });
+    const QString nodal = m_dir.filePath("cylinder_nodal.inp");
+    QVERIFY(m_window->exportMesh(nodal));
+    QFile file(nodal);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    const QString deck = QString::fromUtf8(file.readAll());
+    QVERIFY(!deck.contains(", P, "));
+    QVERIFY(deck.contains(QRegularExpression("\\*CLOAD, OP=NEW\n\\d+, [123], ")));
 }
 
 void TestMainWindow::autosaveIsOfferedAfterACrashAndRemovedOnCleanExit() {
