@@ -375,6 +375,56 @@ void EditableDocument::addCurve(const CurveSpec& curve) {
     touched();
 }
 
+void EditableDocument::addEntities(const std::vector<CurveSpec>& curves, const std::vector<SurfaceSpec>& surfaces) {
+    Model with = m_model;
+    std::vector<CurveSpec> checkedCurves;
+    for (const CurveSpec& curve : curves) {
+        if (curve.name.empty()) fail("curves", "a curve needs a name");
+        if (with.findCurve(curve.name))
+            fail("curves." + curve.name, "a curve named \"" + curve.name + "\" exists already");
+        checkedCurves.push_back(checkedCurve(curve, m_options.fileName));
+        with.curves.push_back(checkedCurves.back());
+    }
+    if (!checkedCurves.empty()) {
+        Model sub;
+        sub.tolerance = modelTolerance(with);
+        sub.curves = checkedCurves;
+        evaluateModel(sub, m_options);  // throws the CLI's message for a curve that does not build
+    }
+    for (const SurfaceSpec& surface : surfaces) {
+        if (surface.name.empty()) fail("surfaces", "a surface needs a name");
+        if (modelHasSurface(with, surface.name))
+            fail("surfaces." + surface.name, "a surface named \"" + surface.name + "\" exists already");
+        with.surfaces.push_back(checkedSurface(surface, with, m_options.fileName));
+    }
+    if (curves.empty() && surfaces.empty()) return;
+    m_model = std::move(with);
+    touched();
+}
+
+void EditableDocument::moveEntities(const EntitySet& set, const Placement& placement) {
+    Model moved;
+    try {
+        moved = movedEntities(m_model, set, placement);
+    } catch (const ModelError& e) {
+        throw ModelError(m_options.fileName + ": " + e.what());
+    }
+    parseModel(writeModelJson(moved), m_options.fileName);  // the reader's message, unchanged model
+    replaceModel(moved);
+}
+
+void EditableDocument::removeEntities(const EntitySet& roots) {
+    if (roots.empty()) return;
+    Model without;
+    try {
+        without = withoutEntities(m_model, roots);
+    } catch (const ModelError& e) {
+        throw ModelError(m_options.fileName + ": " + e.what());
+    }
+    parseModel(writeModelJson(without), m_options.fileName);
+    replaceModel(without);
+}
+
 void EditableDocument::addOperation(const OperationSpec& op, std::optional<std::size_t> index) {
     const std::size_t at =
         std::min(index.value_or(m_model.operations.size()), m_model.operations.size());

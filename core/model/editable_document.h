@@ -36,6 +36,7 @@
 #include "model/document.h"
 #include "model/handles.h"
 #include "model/model.h"
+#include "model/model_patterns.h"
 
 namespace shellforge {
 
@@ -117,6 +118,18 @@ public:
     // refused here with evaluateModel's message (`<file>: curves.<name>: ...`). Its name must be
     // new. O(one curve build).
     void addCurve(const CurveSpec& curve);
+    // Appends several new curves and surfaces as one edit (copies, mirrors, arrays:
+    // placedCopies, model_patterns.h): names new and distinct, each curve checked and built as
+    // addCurve does it, then each surface checked as addSurface does (it may name the new
+    // curves). Throws the first ModelError, the model unchanged. O(curve builds).
+    void addEntities(const std::vector<CurveSpec>& curves, const std::vector<SurfaceSpec>& surfaces);
+    // Moves existing curves and surfaces in place (movedEntities, model_patterns.h), checked as
+    // the reader checks the whole file; throws its ModelError, the model unchanged. O(model).
+    void moveEntities(const EntitySet& set, const Placement& placement);
+    // Deletes the entities and everything depending on them (withoutEntities,
+    // model_patterns.h); the result is checked as the reader checks the file (ModelError, the
+    // model unchanged, if it were refused). Stages of what stays are kept. O(model).
+    void removeEntities(const EntitySet& roots);
     void addOperation(const OperationSpec& op, std::optional<std::size_t> index = std::nullopt);
     void removeOperation(std::size_t index);
     // Materials: adds `material`, or replaces the one of that name, checked by checkedMaterial.
