@@ -15,6 +15,7 @@ add_library(shellforge_ui STATIC
   creation_panel.cpp creation_panel.h
   number_boxes.cpp number_boxes.h
   primitive_dialog.cpp primitive_dialog.h
+  pattern_dialog.cpp pattern_dialog.h
   main_window.cpp main_window.h
   materials_panel.cpp materials_panel.h
   messages_panel.cpp messages_panel.h

@@ -27,6 +27,7 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <cmath>
+#include <tuple>
 
 #include "analysis_panel.h"
 #include "attributes_dialog.h"
@@ -41,6 +42,7 @@
 #include "materials_panel.h"
 #include "messages_panel.h"
 #include "model_tree.h"
+#include "pattern_dialog.h"
 #include "primitive_dialog.h"
 #include "properties_panel.h"
 #include "quality_panel.h"
@@ -56,6 +58,13 @@ constexpr int kDefaultAutosaveMs = 30000;
 constexpr int kPanelRefreshDuringDragMs = 150;
 
 QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+// The selected curve or surface as the pattern and delete commands take it.
+EntitySet entitiesOf(const Selection& s) {
+    if (s.isCurveLike()) return {{s.name}, {}};
+    if (s.isSurfaceLike()) return {{}, {s.name}};
+    return {};
+}
 
 }  // namespace
 
@@ -327,7 +336,7 @@ void MainWindow::createActions() {
     m_deleteAction = new QAction(tr("&Delete"), this);
     m_deleteAction->setObjectName("actionDelete");
     m_deleteAction->setShortcut(QKeySequence::Delete);
-    m_deleteAction->setStatusTip(tr("Delete the selected support, load or operation"));
+    m_deleteAction->setStatusTip(tr("Delete the selected curve, surface (with what depends on it), support, load or operation"));
     connect(m_deleteAction, &QAction::triggered, this, &MainWindow::deleteSelected);
 
     m_toolGroup = new QActionGroup(this);
@@ -400,6 +409,23 @@ void MainWindow::createMenus() {
     edit->addAction(m_redoAction);
     edit->addSeparator();
     edit->addAction(m_deleteAction);
+    // Copies, mirror and arrays of the selected curve or surface (pattern_dialog.h); also the
+    // model tree's context menu, with Delete.
+    edit->addSeparator();
+    m_tree->addAction(m_deleteAction);
+    for (const auto& [kind, text, name] : {std::tuple{PatternKind::CopyMove, tr("Copy/&Move..."), "actionCopyMove"},
+                                           std::tuple{PatternKind::Mirror, tr("M&irror..."), "actionMirror"},
+                                           std::tuple{PatternKind::LinearArray, tr("&Linear array..."), "actionLinearArray"},
+                                           std::tuple{PatternKind::PolarArray, tr("&Polar array..."), "actionPolarArray"}}) {
+        QAction* a = edit->addAction(text);
+        a->setObjectName(name);
+        connect(a, &QAction::triggered, this, [this, kind = kind] {
+            runPatternCommand(kind, *m_session, entitiesOf(m_selection), m_creation->workPlane(),
+                              [this](QDialog& d) { return runDialog(d); }, this);
+        });
+        m_tree->addAction(a);
+    }
+    m_tree->setContextMenuPolicy(Qt::ActionsContextMenu);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     auto addViewAction = [&](const QString& text, const QKeySequence& key, auto slot) {
@@ -1245,11 +1271,10 @@ void MainWindow::deleteSelected() {
                             .arg(qs(s.name))
                             .arg(*op + 1));
         } else {
-            showMessage(MessageLevel::Warning,
-                        tr("Delete: surfaces cannot be deleted in the modeler (%1); select a "
-                           "support, load or operation")
-                            .arg(qs(s.name)));
+            runDeleteCommand(*m_session, entitiesOf(s), [this](QDialog& d) { return runDialog(d); }, this);
         }
+    } else if (s.isCurveLike()) {
+        runDeleteCommand(*m_session, entitiesOf(s), [this](QDialog& d) { return runDialog(d); }, this);
     }
 }
 

@@ -22,6 +22,13 @@ target_compile_definitions(test_creation_tools PRIVATE SHELLFORGE_BIN_DIR="${CMA
 add_dependencies(test_creation_tools shellforge-cli)
 add_test(NAME ui.creation_tools COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_creation_tools>)
 
+# Copy, mirror, arrays and delete with dependents (issue 12).
+add_executable(test_pattern_tools test_pattern_tools.cpp)
+target_link_libraries(test_pattern_tools PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
+target_compile_definitions(test_pattern_tools PRIVATE SHELLFORGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_pattern_tools shellforge-cli)
+add_test(NAME ui.pattern_tools COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_pattern_tools>)
+
 add_test(NAME ui.main_window COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_main_window>)
 
 # The GUI killed (SIGKILL) after an edit and restarted on the same settings folder: the
@@ -55,8 +62,8 @@ set_tests_properties(ui.gui_version ui.gui_help ui.gui_unknown_option
 # In sanitizer builds LeakSanitizer reports allocations that libdbus and unloaded Qt plugins
 # never free, which no ShellForge code can fix; ASan's memory-error checks stay on.
 # XDG_CONFIG_HOME: settings, recent files and the autosave file stay inside the build tree.
-set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits ui.crash_recovery
+set_tests_properties(ui.main_window ui.creation_tools ui.pattern_tools ui.gui_starts_and_quits ui.crash_recovery
   PROPERTIES LABELS ui TIMEOUT 180
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 # xvfb-run -a picks a free display number racily: never start two at once under ctest -j.
-set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits ui.crash_recovery PROPERTIES RESOURCE_LOCK xvfb)
+set_tests_properties(ui.main_window ui.creation_tools ui.pattern_tools ui.gui_starts_and_quits ui.crash_recovery PROPERTIES RESOURCE_LOCK xvfb)
