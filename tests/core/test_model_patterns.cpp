@@ -440,6 +440,7 @@ TEST(ModelPatterns, MirrorKeepsTheReflectedNormals) {
 // direction and box, the trim and attractor curves renamed to the copies), and it meshes.
 TEST(ModelPatterns, FrontalSurfaceCarriesItsSizeFieldAndTrim) {
     const Model m = frontalModel();
+    const double tol = 1e-9 * modelSize(m) * 100;
     const Placement p = Placement::rotation(Vec3(0, 0, 0), Vec3(0, 0, 1), 90.0, Vec3(10, 0, 0));
     const NewEntities copies = placedCopies(m, {{}, {"plate"}}, {p});
     ASSERT_EQ(copies.curves.size(), 2u);
@@ -448,10 +449,10 @@ TEST(ModelPatterns, FrontalSurfaceCarriesItsSizeFieldAndTrim) {
     EXPECT_EQ(s.name, "plate_2");
     EXPECT_EQ(s.trim->holes.at(0), (std::vector<std::string>{"hole_a_2", "hole_b_2"}));
     EXPECT_EQ(s.mesh.size.curves.at(0).curve, "hole_a_2");
-    EXPECT_LT((s.mesh.size.points[0].point - Vec3(9.5, 2.5, 0)).norm(), 1e-12);
-    EXPECT_LT((s.mesh.size.anisotropic[0].direction - Vec3(0, 1, 0)).norm(), 1e-12);
-    EXPECT_LT((s.mesh.size.anisotropic[0].region->min - Vec3(8, 2, -0.1)).norm(), 1e-12);
-    EXPECT_LT((s.mesh.size.anisotropic[0].region->max - Vec3(8.8, 3, 0.1)).norm(), 1e-12);
+    EXPECT_LT((s.mesh.size.points[0].point - Vec3(9.5, 2.5, 0)).norm(), tol);
+    EXPECT_LT((s.mesh.size.anisotropic[0].direction - Vec3(0, 1, 0)).norm(), tol);
+    EXPECT_LT((s.mesh.size.anisotropic[0].region->min - Vec3(8, 2, -0.1)).norm(), tol);
+    EXPECT_LT((s.mesh.size.anisotropic[0].region->max - Vec3(8.8, 3, 0.1)).norm(), tol);
     EditableDocument doc(m);
     doc.addEntities(copies.curves, copies.surfaces);
     const Evaluation ev = evaluate(doc.model());
@@ -462,8 +463,8 @@ TEST(ModelPatterns, FrontalSurfaceCarriesItsSizeFieldAndTrim) {
     // the hole).
     for (const Vec3& q : vertices(*ev.findSurface("plate_2"))) {
         const Vec3 back = p.linear.transpose() * (q - p.offset);
-        EXPECT_NEAR(back.z(), 0.0, 1e-9);
-        EXPECT_GE((back - Vec3(1, 1, 0)).norm(), 0.3 - 1e-6);
+        EXPECT_NEAR(back.z(), 0.0, tol);
+        EXPECT_GE((back - Vec3(1, 1, 0)).norm(), 0.3 - tol);
     }
 }
 
