@@ -35,10 +35,14 @@ std::vector<std::string> namesIn(const QLineEdit* box) {
 
 QString kindTitle(PatternKind kind) {
     switch (kind) {
-        case PatternKind::CopyMove: return QObject::tr("Copy/Move");
-        case PatternKind::Mirror: return QObject::tr("Mirror");
-        case PatternKind::LinearArray: return QObject::tr("Linear array");
-        case PatternKind::PolarArray: return QObject::tr("Polar array");
+        case PatternKind::CopyMove:
+            return QObject::tr("Copy/Move");
+        case PatternKind::Mirror:
+            return QObject::tr("Mirror");
+        case PatternKind::LinearArray:
+            return QObject::tr("Linear array");
+        case PatternKind::PolarArray:
+            return QObject::tr("Polar array");
     }
     return {};
 }
@@ -48,12 +52,13 @@ QString kindTitle(PatternKind kind) {
 QString entitiesText(const EntitySet& entities) {
     QStringList parts;
     for (const auto& s : entities.surfaces) parts << QString::fromStdString(s);
-    for (const auto& c : entities.curves) parts << QObject::tr("curve %1").arg(QString::fromStdString(c));
+    for (const auto& c : entities.curves)
+        parts << QObject::tr("curve %1").arg(QString::fromStdString(c));
     return parts.join(", ");
 }
 
-PatternDialog::PatternDialog(PatternKind kind, const EntitySet& entities, const WorkPlane& plane, double size,
-                             QWidget* parent)
+PatternDialog::PatternDialog(PatternKind kind, const EntitySet& entities, const WorkPlane& plane,
+                             double size, QWidget* parent)
     : QDialog(parent), m_kind(kind) {
     setObjectName("patternDialog");
     setWindowTitle(kindTitle(kind));
@@ -66,8 +71,10 @@ PatternDialog::PatternDialog(PatternKind kind, const EntitySet& entities, const 
     form->addRow(tr("Curves"), m_curves);
     switch (kind) {
         case PatternKind::CopyMove:
-            form->addRow(tr("Translation"), vectorBoxes(this, m_vector, "patternVector", size * plane.u()));
-            form->addRow(tr("Then rotate about point"), vectorBoxes(this, m_point, "patternPoint", plane.origin()));
+            form->addRow(tr("Translation"),
+                         vectorBoxes(this, m_vector, "patternVector", size * plane.u()));
+            form->addRow(tr("Then rotate about point"),
+                         vectorBoxes(this, m_point, "patternPoint", plane.origin()));
             form->addRow(tr("Axis"), vectorBoxes(this, m_axis, "patternAxis", plane.normal()));
             m_angle = numberBox(this, "patternAngle", 0.0);
             form->addRow(tr("Angle (deg)"), m_angle);
@@ -76,8 +83,10 @@ PatternDialog::PatternDialog(PatternKind kind, const EntitySet& entities, const 
             form->addRow(m_move);
             break;
         case PatternKind::Mirror:
-            form->addRow(tr("Plane point"), vectorBoxes(this, m_point, "patternPoint", plane.origin()));
-            form->addRow(tr("Plane normal"), vectorBoxes(this, m_axis, "patternAxis", plane.normal()));
+            form->addRow(tr("Plane point"),
+                         vectorBoxes(this, m_point, "patternPoint", plane.origin()));
+            form->addRow(tr("Plane normal"),
+                         vectorBoxes(this, m_axis, "patternAxis", plane.normal()));
             break;
         case PatternKind::LinearArray:
             m_count = new QSpinBox(this);
@@ -85,7 +94,8 @@ PatternDialog::PatternDialog(PatternKind kind, const EntitySet& entities, const 
             m_count->setRange(2, 10000);
             m_count->setValue(2);
             form->addRow(tr("Count (with the original)"), m_count);
-            form->addRow(tr("Step"), vectorBoxes(this, m_vector, "patternVector", size * plane.u()));
+            form->addRow(tr("Step"),
+                         vectorBoxes(this, m_vector, "patternVector", size * plane.u()));
             break;
         case PatternKind::PolarArray:
             m_count = new QSpinBox(this);
@@ -93,8 +103,10 @@ PatternDialog::PatternDialog(PatternKind kind, const EntitySet& entities, const 
             m_count->setRange(2, 10000);
             m_count->setValue(4);
             form->addRow(tr("Count (with the original)"), m_count);
-            form->addRow(tr("Axis point"), vectorBoxes(this, m_point, "patternPoint", plane.origin()));
-            form->addRow(tr("Axis direction"), vectorBoxes(this, m_axis, "patternAxis", plane.normal()));
+            form->addRow(tr("Axis point"),
+                         vectorBoxes(this, m_point, "patternPoint", plane.origin()));
+            form->addRow(tr("Axis direction"),
+                         vectorBoxes(this, m_axis, "patternAxis", plane.normal()));
             m_angle = numberBox(this, "patternAngle", 360.0);
             form->addRow(tr("Total angle (deg)"), m_angle);
             break;
@@ -115,11 +127,15 @@ std::vector<Placement> PatternDialog::placements() const {
             if (m_angle->value() == 0.0) return {Placement::translation(vectorOf(m_vector))};
             // Translate first, then rotate about the (fixed) point: what the form reads.
             return {Placement::translation(vectorOf(m_vector))
-                        .then(Placement::rotation(vectorOf(m_point), vectorOf(m_axis), m_angle->value()))};
-        case PatternKind::Mirror: return {Placement::mirror(vectorOf(m_point), vectorOf(m_axis))};
-        case PatternKind::LinearArray: return linearArray(m_count->value(), vectorOf(m_vector));
+                        .then(Placement::rotation(vectorOf(m_point), vectorOf(m_axis),
+                                                  m_angle->value()))};
+        case PatternKind::Mirror:
+            return {Placement::mirror(vectorOf(m_point), vectorOf(m_axis))};
+        case PatternKind::LinearArray:
+            return linearArray(m_count->value(), vectorOf(m_vector));
         case PatternKind::PolarArray:
-            return polarArray(m_count->value(), vectorOf(m_point), vectorOf(m_axis), m_angle->value());
+            return polarArray(m_count->value(), vectorOf(m_point), vectorOf(m_axis),
+                              m_angle->value());
     }
     return {};
 }
@@ -127,15 +143,20 @@ std::vector<Placement> PatternDialog::placements() const {
 QString PatternDialog::description() const {
     const QString what = entitiesText(entities());
     switch (m_kind) {
-        case PatternKind::CopyMove: return (moves() ? tr("Move %1") : tr("Copy %1")).arg(what);
-        case PatternKind::Mirror: return tr("Mirror %1").arg(what);
-        case PatternKind::LinearArray: return tr("Linear array (%1) of %2").arg(m_count->value()).arg(what);
-        case PatternKind::PolarArray: return tr("Polar array (%1) of %2").arg(m_count->value()).arg(what);
+        case PatternKind::CopyMove:
+            return (moves() ? tr("Move %1") : tr("Copy %1")).arg(what);
+        case PatternKind::Mirror:
+            return tr("Mirror %1").arg(what);
+        case PatternKind::LinearArray:
+            return tr("Linear array (%1) of %2").arg(m_count->value()).arg(what);
+        case PatternKind::PolarArray:
+            return tr("Polar array (%1) of %2").arg(m_count->value()).arg(what);
     }
     return {};
 }
 
-DeleteDialog::DeleteDialog(const EntitySet& entities, const std::vector<Dependent>& dependents, QWidget* parent)
+DeleteDialog::DeleteDialog(const EntitySet& entities, const std::vector<Dependent>& dependents,
+                           QWidget* parent)
     : QDialog(parent) {
     setObjectName("deleteDialog");
     setWindowTitle(tr("Delete"));
@@ -145,7 +166,8 @@ DeleteDialog::DeleteDialog(const EntitySet& entities, const std::vector<Dependen
     m_text = dependents.empty() ? tr("Deleting %1 deletes nothing else.").arg(what)
                                 : tr("Deleting %1 also deletes: %2").arg(what, labels.join(", "));
     auto* layout = new QVBoxLayout(this);
-    auto* label = new QLabel(dependents.empty() ? m_text : tr("Deleting %1 also deletes:").arg(what), this);
+    auto* label =
+        new QLabel(dependents.empty() ? m_text : tr("Deleting %1 also deletes:").arg(what), this);
     label->setObjectName("deleteText");
     label->setWordWrap(true);
     layout->addWidget(label);
@@ -161,21 +183,24 @@ DeleteDialog::DeleteDialog(const EntitySet& entities, const std::vector<Dependen
     layout->addWidget(buttons);
 }
 
-bool runPatternCommand(PatternKind kind, DocumentSession& session, const EntitySet& selected, const WorkPlane& plane,
-                       const DialogRunner& run, QWidget* parent) {
+bool runPatternCommand(PatternKind kind, DocumentSession& session, const EntitySet& selected,
+                       const WorkPlane& plane, const DialogRunner& run, QWidget* parent) {
     const QString title = kindTitle(kind);
     PatternDialog dialog(kind, selected, plane, 4.0 * plane.spacing, parent);
     if (run(dialog) != QDialog::Accepted) return false;
     const EntitySet entities = dialog.entities();
     if (entities.empty()) {
-        session.report(MessageLevel::Warning, QObject::tr("%1: select or type the curves and surfaces to place").arg(title));
+        session.report(
+            MessageLevel::Warning,
+            QObject::tr("%1: select or type the curves and surfaces to place").arg(title));
         return false;
     }
     std::vector<Placement> placements;
     try {
         placements = dialog.placements();
     } catch (const GeometryError& e) {
-        session.report(MessageLevel::Error, QObject::tr("%1: %2 (nothing was changed)").arg(title, e.what()));
+        session.report(MessageLevel::Error,
+                       QObject::tr("%1: %2 (nothing was changed)").arg(title, e.what()));
         return false;
     }
     const QString text = dialog.description();
@@ -192,7 +217,8 @@ bool runPatternCommand(PatternKind kind, DocumentSession& session, const EntityS
     return changed;
 }
 
-bool runDeleteCommand(DocumentSession& session, const EntitySet& entities, const DialogRunner& run, QWidget* parent) {
+bool runDeleteCommand(DocumentSession& session, const EntitySet& entities, const DialogRunner& run,
+                      QWidget* parent) {
     std::vector<Dependent> list;
     try {
         list = dependents(session.document().model(), entities);

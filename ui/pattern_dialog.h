@@ -61,7 +61,8 @@ class DeleteDialog : public QDialog {
     Q_OBJECT
 
 public:
-    DeleteDialog(const EntitySet& entities, const std::vector<Dependent>& dependents, QWidget* parent = nullptr);
+    DeleteDialog(const EntitySet& entities, const std::vector<Dependent>& dependents,
+                 QWidget* parent = nullptr);
     // "Deleting column also deletes: operations[2] intersect column/pontoon, analysis.supports[0]"
     // (or "Deleting column deletes nothing else.").
     QString text() const { return m_text; }
@@ -76,10 +77,11 @@ QString entitiesText(const EntitySet& entities);
 // Runs the pattern dialog (through `run`) and applies it as one undo step, kept only if the
 // model evaluates with it; a refused input is reported through the session's messages and
 // changes nothing. Returns whether the model changed.
-bool runPatternCommand(PatternKind kind, DocumentSession& session, const EntitySet& selected, const WorkPlane& plane,
-                       const DialogRunner& run, QWidget* parent);
+bool runPatternCommand(PatternKind kind, DocumentSession& session, const EntitySet& selected,
+                       const WorkPlane& plane, const DialogRunner& run, QWidget* parent);
 // Lists the dependents in a DeleteDialog (through `run`); on OK deletes the entities and them as
 // one undo step. Returns whether the model changed.
-bool runDeleteCommand(DocumentSession& session, const EntitySet& entities, const DialogRunner& run, QWidget* parent);
+bool runDeleteCommand(DocumentSession& session, const EntitySet& entities, const DialogRunner& run,
+                      QWidget* parent);
 
 }  // namespace shellforge

@@ -58,19 +58,23 @@ void placeCylinderAngles(SurfaceSpec& s, const Vec3& oldAxis, const Placement& p
 
 MeshTransform placedMeshTransform(const SurfaceSpec& s, const Placement& p) {
     if (p.reflects())
-        throw ModelError("surfaces." + s.name +
-                         ": a faceted surface cannot be mirrored: its \"transform\" holds a scale, a "
-                         "rotation and a translation, no reflection (mirror the file " + s.file +
-                         " itself and import it again)");
+        throw ModelError(
+            "surfaces." + s.name +
+            ": a faceted surface cannot be mirrored: its \"transform\" holds a scale, a "
+            "rotation and a translation, no reflection (mirror the file " +
+            s.file + " itself and import it again)");
     const MeshTransform old = s.transform.value_or(MeshTransform{});
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    if (old.rotateDeg != 0.0) rotation = Eigen::AngleAxisd(old.rotateDeg * kDegree, old.rotateAxis.normalized()).toRotationMatrix();
+    if (old.rotateDeg != 0.0)
+        rotation = Eigen::AngleAxisd(old.rotateDeg * kDegree, old.rotateAxis.normalized())
+                       .toRotationMatrix();
     // p(T(x)) = L R s x + L (c - R c + t) + o: the same scale, rotation L R about the origin.
     const Eigen::Matrix3d composed = p.linear * rotation;
     const Eigen::AngleAxisd angleAxis(composed);
     MeshTransform t;
     t.scale = old.scale;
-    t.translate = p.linear * (old.rotateCenter - rotation * old.rotateCenter + old.translate) + p.offset;
+    t.translate =
+        p.linear * (old.rotateCenter - rotation * old.rotateCenter + old.translate) + p.offset;
     t.rotateCenter = Vec3::Zero();
     t.rotateDeg = angleAxis.angle() / kDegree;
     t.rotateAxis = t.rotateDeg == 0.0 ? Vec3(0, 0, 1) : Vec3(angleAxis.axis());
@@ -81,7 +85,8 @@ Box3 placedBox(const Box3& box, const Placement& p) {
     Box3 out{Vec3::Constant(std::numeric_limits<double>::infinity()),
              Vec3::Constant(-std::numeric_limits<double>::infinity())};
     for (int corner = 0; corner < 8; ++corner) {
-        const Vec3 c((corner & 1) ? box.max.x() : box.min.x(), (corner & 2) ? box.max.y() : box.min.y(),
+        const Vec3 c((corner & 1) ? box.max.x() : box.min.x(),
+                     (corner & 2) ? box.max.y() : box.min.y(),
                      (corner & 4) ? box.max.z() : box.min.z());
         const Vec3 q = p.point(c);
         out.min = out.min.cwiseMin(q);
@@ -101,8 +106,10 @@ void placeSizeField(SizeFieldSpec& size, const Placement& p) {
 // The base of a copy's name: "column_3" -> "column".
 std::string copyBase(const std::string& name) {
     const auto underscore = name.find_last_of('_');
-    if (underscore == std::string::npos || underscore == 0 || underscore + 1 == name.size()) return name;
-    if (!std::all_of(name.begin() + std::ptrdiff_t(underscore) + 1, name.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    if (underscore == std::string::npos || underscore == 0 || underscore + 1 == name.size())
+        return name;
+    if (!std::all_of(name.begin() + std::ptrdiff_t(underscore) + 1, name.end(),
+                     [](char c) { return c >= '0' && c <= '9'; }))
         return name;
     return name.substr(0, underscore);
 }
@@ -135,8 +142,10 @@ std::vector<const CurveSpec*> curvesToPlace(const Model& model, const EntitySet&
         const SurfaceSpec* s = model.findSurface(name);
         if (!s) {
             if (const auto op = booleanProducing(model, name))
-                throw ModelError("surfaces." + name + ": is the result of operations[" + std::to_string(*op) +
-                                 "] (a Boolean) and has no definition to copy: copy the Boolean's surfaces instead");
+                throw ModelError("surfaces." + name + ": is the result of operations[" +
+                                 std::to_string(*op) +
+                                 "] (a Boolean) and has no definition to copy: copy the Boolean's "
+                                 "surfaces instead");
             throw ModelError("surfaces." + name + ": no such surface");
         }
         surfaceNames.insert(name);
@@ -151,7 +160,8 @@ std::vector<const CurveSpec*> curvesToPlace(const Model& model, const EntitySet&
 }
 
 std::string operationLabel(const OperationSpec& op, std::size_t index) {
-    std::string label = "operations[" + std::to_string(index) + "] " + std::string(operationName(op));
+    std::string label =
+        "operations[" + std::to_string(index) + "] " + std::string(operationName(op));
     std::vector<std::string> names = involvedSurfaces(op);
     if (const auto* b = std::get_if<BooleanSpec>(&op)) names = {b->surfaces[0], b->surfaces[1]};
     std::string joined;
@@ -186,7 +196,8 @@ Removal closure(const Model& model, const EntitySet& roots) {
         for (const auto& s : model.surfaces) {
             if (r.surfaces.count(s.name)) continue;
             const auto used = curvesUsedBy(s);
-            if (std::any_of(used.begin(), used.end(), [&](const std::string& c) { return r.curves.count(c) > 0; })) {
+            if (std::any_of(used.begin(), used.end(),
+                            [&](const std::string& c) { return r.curves.count(c) > 0; })) {
                 r.surfaces.insert(s.name);
                 changed = true;
             }
@@ -194,10 +205,12 @@ Removal closure(const Model& model, const EntitySet& roots) {
         for (std::size_t i = 0; i < model.operations.size(); ++i) {
             if (r.operations.count(i)) continue;
             const auto names = involvedSurfaces(model.operations[i]);
-            if (std::any_of(names.begin(), names.end(), [&](const std::string& n) { return r.surfaces.count(n) > 0; })) {
+            if (std::any_of(names.begin(), names.end(),
+                            [&](const std::string& n) { return r.surfaces.count(n) > 0; })) {
                 r.operations.insert(i);
                 // A Boolean's result goes with it, and so does everything naming that result.
-                if (const auto* b = std::get_if<BooleanSpec>(&model.operations[i])) r.surfaces.insert(b->result);
+                if (const auto* b = std::get_if<BooleanSpec>(&model.operations[i]))
+                    r.surfaces.insert(b->result);
                 changed = true;
             }
         }
@@ -206,7 +219,8 @@ Removal closure(const Model& model, const EntitySet& roots) {
 }
 
 bool exportGoes(const ExportSpec& e, const std::set<std::string>& removed) {
-    return std::all_of(e.surfaces.begin(), e.surfaces.end(), [&](const std::string& n) { return removed.count(n) > 0; });
+    return std::all_of(e.surfaces.begin(), e.surfaces.end(),
+                       [&](const std::string& n) { return removed.count(n) > 0; });
 }
 
 }  // namespace
@@ -216,11 +230,13 @@ Placement Placement::translation(const Vec3& step) {
     return {Eigen::Matrix3d::Identity(), step};
 }
 
-Placement Placement::rotation(const Vec3& point, const Vec3& axis, double angleDeg, const Vec3& then) {
+Placement Placement::rotation(const Vec3& point, const Vec3& axis, double angleDeg,
+                              const Vec3& then) {
     checkFinite(point, "rotation centre");
     checkFinite(then, "translation");
     const Vec3 a = unitDirection(axis, "rotation axis");
-    if (!std::isfinite(angleDeg)) throw GeometryError("rotation angle must be finite, got " + formatNumber(angleDeg, 6));
+    if (!std::isfinite(angleDeg))
+        throw GeometryError("rotation angle must be finite, got " + formatNumber(angleDeg, 6));
     Placement p;
     p.linear = Eigen::AngleAxisd(angleDeg * kDegree, a).toRotationMatrix();
     p.offset = point - p.linear * point + then;
@@ -300,7 +316,9 @@ SurfaceSpec placedSurface(const SurfaceSpec& surface, const Placement& p) {
                 std::swap(s.segments[0], s.segments[1]);
             }
             break;
-        case SurfaceKind::Mesh: s.transform = placedMeshTransform(s, p); break;
+        case SurfaceKind::Mesh:
+            s.transform = placedMeshTransform(s, p);
+            break;
     }
     if (s.mesh.type == MesherKind::Frontal) placeSizeField(s.mesh.size, p);
     return s;
@@ -315,7 +333,8 @@ std::string freshCopyName(const std::string& name, const std::vector<std::string
     }
 }
 
-NewEntities placedCopies(const Model& model, const EntitySet& set, const std::vector<Placement>& placements) {
+NewEntities placedCopies(const Model& model, const EntitySet& set,
+                         const std::vector<Placement>& placements) {
     std::vector<const SurfaceSpec*> surfaces;
     const std::vector<const CurveSpec*> curves = curvesToPlace(model, set, surfaces);
     std::vector<std::string> curveNames, surfaceNames = allSurfaceNames(model);
@@ -355,20 +374,25 @@ Model movedEntities(const Model& model, const EntitySet& set, const Placement& p
 }
 
 std::vector<Placement> linearArray(int count, const Vec3& step) {
-    if (count < 2) throw GeometryError("linear array: count must be >= 2, got " + std::to_string(count));
+    if (count < 2)
+        throw GeometryError("linear array: count must be >= 2, got " + std::to_string(count));
     checkFinite(step, "linear array step");
-    if (!(step.norm() > 0.0)) throw GeometryError("linear array: the step must not be the zero vector");
+    if (!(step.norm() > 0.0))
+        throw GeometryError("linear array: the step must not be the zero vector");
     std::vector<Placement> out;
     for (int k = 1; k < count; ++k) out.push_back(Placement::translation(double(k) * step));
     return out;
 }
 
 std::vector<Placement> polarArray(int count, const Vec3& point, const Vec3& axis, double totalDeg) {
-    if (count < 2) throw GeometryError("polar array: count must be >= 2, got " + std::to_string(count));
+    if (count < 2)
+        throw GeometryError("polar array: count must be >= 2, got " + std::to_string(count));
     if (!std::isfinite(totalDeg) || totalDeg == 0.0)
-        throw GeometryError("polar array: the total angle must be finite and non-zero, got " + formatNumber(totalDeg, 6));
+        throw GeometryError("polar array: the total angle must be finite and non-zero, got " +
+                            formatNumber(totalDeg, 6));
     unitDirection(axis, "polar array axis");
-    const bool fullTurn = std::abs(std::abs(totalDeg) - 360.0) <= 360.0 * std::numeric_limits<double>::epsilon() * 4;
+    const bool fullTurn =
+        std::abs(std::abs(totalDeg) - 360.0) <= 360.0 * std::numeric_limits<double>::epsilon() * 4;
     const double stepDeg = fullTurn ? totalDeg / count : totalDeg / (count - 1);
     std::vector<Placement> out;
     for (int k = 1; k < count; ++k) out.push_back(Placement::rotation(point, axis, k * stepDeg));
@@ -383,27 +407,43 @@ std::vector<Dependent> dependents(const Model& model, const EntitySet& roots) {
         if (r.surfaces.count(s.name) && !rootSurfaces.count(s.name))
             out.push_back({Dependent::Kind::Surface, s.name, 0, 0, "surfaces." + s.name});
     for (std::size_t i : r.operations)
-        out.push_back({Dependent::Kind::Operation, {}, i, 0, operationLabel(model.operations[i], i)});
+        out.push_back(
+            {Dependent::Kind::Operation, {}, i, 0, operationLabel(model.operations[i], i)});
     if (model.analysis) {
         const AnalysisSpec& a = *model.analysis;
         for (std::size_t i = 0; i < a.supports.size(); ++i)
             if (!a.supports[i].onPlane && r.surfaces.count(a.supports[i].surface))
-                out.push_back({Dependent::Kind::Support, {}, i, 0, "analysis.supports[" + std::to_string(i) + "]"});
+                out.push_back({Dependent::Kind::Support,
+                               {},
+                               i,
+                               0,
+                               "analysis.supports[" + std::to_string(i) + "]"});
         for (std::size_t c = 0; c < a.cases.size(); ++c)
             for (std::size_t i = 0; i < a.cases[c].loads.size(); ++i) {
                 const LoadSpec& l = a.cases[c].loads[i];
                 if (l.kind == LoadKind::Pressure && r.surfaces.count(l.surface))
-                    out.push_back({Dependent::Kind::Load, {}, i, c,
-                                   "analysis.cases[" + std::to_string(c) + "].loads[" + std::to_string(i) + "] (" +
-                                       a.cases[c].name + ", pressure on " + l.surface + ")"});
+                    out.push_back({Dependent::Kind::Load,
+                                   {},
+                                   i,
+                                   c,
+                                   "analysis.cases[" + std::to_string(c) + "].loads[" +
+                                       std::to_string(i) + "] (" + a.cases[c].name +
+                                       ", pressure on " + l.surface + ")"});
             }
     }
     for (std::size_t i = 0; i < model.exports.size(); ++i) {
         const ExportSpec& e = model.exports[i];
-        if (std::none_of(e.surfaces.begin(), e.surfaces.end(), [&](const std::string& n) { return r.surfaces.count(n) > 0; }))
+        if (std::none_of(e.surfaces.begin(), e.surfaces.end(),
+                         [&](const std::string& n) { return r.surfaces.count(n) > 0; }))
             continue;
         const std::string label = "export[" + std::to_string(i) + "] " + e.path;
-        out.push_back({Dependent::Kind::Export, {}, i, 0, exportGoes(e, r.surfaces) ? label : label + " (loses those surfaces, keeps the others)"});
+        out.push_back({Dependent::Kind::Export,
+                       {},
+                       i,
+                       0,
+                       exportGoes(e, r.surfaces)
+                           ? label
+                           : label + " (loses those surfaces, keeps the others)"});
     }
     return out;
 }
@@ -418,9 +458,13 @@ Model withoutEntities(const Model& model, const EntitySet& roots) {
         if (!r.operations.count(i)) m.operations.push_back(model.operations[i]);
     if (m.analysis) {
         AnalysisSpec& a = *m.analysis;
-        std::erase_if(a.supports, [&](const SupportSpec& s) { return !s.onPlane && r.surfaces.count(s.surface) > 0; });
+        std::erase_if(a.supports, [&](const SupportSpec& s) {
+            return !s.onPlane && r.surfaces.count(s.surface) > 0;
+        });
         for (auto& c : a.cases)
-            std::erase_if(c.loads, [&](const LoadSpec& l) { return l.kind == LoadKind::Pressure && r.surfaces.count(l.surface) > 0; });
+            std::erase_if(c.loads, [&](const LoadSpec& l) {
+                return l.kind == LoadKind::Pressure && r.surfaces.count(l.surface) > 0;
+            });
         std::erase_if(a.cases, [](const LoadCaseSpec& c) { return c.loads.empty(); });
         if (a.empty()) m.analysis.reset();
     }

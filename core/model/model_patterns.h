@@ -54,7 +54,9 @@ struct Placement {
     // True for a reflection (det < 0): it reverses orientation. O(1).
     bool reflects() const { return linear.determinant() < 0.0; }
     // This placement followed by `next`.
-    Placement then(const Placement& next) const { return {next.linear * linear, next.linear * offset + next.offset}; }
+    Placement then(const Placement& next) const {
+        return {next.linear * linear, next.linear * offset + next.offset};
+    }
     bool isIdentity() const { return linear == Eigen::Matrix3d::Identity() && offset.isZero(0.0); }
 };
 
@@ -91,10 +93,12 @@ std::string freshCopyName(const std::string& name, const std::vector<std::string
 // copied curves. Throws ModelError for a name that is no curve / no surface of the model, for
 // a Boolean's result (it has no spec: copy the Boolean's inputs), and for what placedSurface
 // refuses. O(entities x placements).
-NewEntities placedCopies(const Model& model, const EntitySet& set, const std::vector<Placement>& placements);
+NewEntities placedCopies(const Model& model, const EntitySet& set,
+                         const std::vector<Placement>& placements);
 
 // The model with the entities of `set` (and the curves the picked surfaces use) replaced by
-// their placed versions, names kept: Move. Operations, supports and loads keep their points
+// their placed versions, names kept: Move. A curve a picked surface shares with another
+// surface moves too, so that surface follows it. Operations, supports and loads keep their points
 // (a remove_region near a point that moved away picks the region nearest to it then).
 // Throws as placedCopies.
 Model movedEntities(const Model& model, const EntitySet& set, const Placement& placement);
@@ -107,15 +111,16 @@ Model movedEntities(const Model& model, const EntitySet& set, const Placement& p
 // Throw GeometryError for count < 2 (nothing to make), a zero step, axis, or angle, or
 // non-finite input. O(count).
 std::vector<Placement> linearArray(int count, const Vec3& step);
-std::vector<Placement> polarArray(int count, const Vec3& point, const Vec3& axis, double totalDeg = 360.0);
+std::vector<Placement> polarArray(int count, const Vec3& point, const Vec3& axis,
+                                  double totalDeg = 360.0);
 
 // Something that names a removed curve or surface and goes with it.
 struct Dependent {
     enum class Kind { Surface, Operation, Support, Load, Export };
     Kind kind = Kind::Surface;
-    std::string name;          // Surface: its name
-    std::size_t index = 0;     // Operation, Support, Export: index; Load: index in its case
-    std::size_t caseIndex = 0; // Load: the index of its case
+    std::string name;           // Surface: its name
+    std::size_t index = 0;      // Operation, Support, Export: index; Load: index in its case
+    std::size_t caseIndex = 0;  // Load: the index of its case
     // As the model file names it: "surfaces.deck", "operations[2] intersect column/pontoon",
     // "analysis.supports[0]", "analysis.cases[0].loads[1] (LOAD1, pressure)", "export[0] hull.stl".
     std::string label;

@@ -25,8 +25,8 @@ CurveSpec line(const std::string& name, const Vec3& a, const Vec3& b, int segmen
     return c;
 }
 
-CurveSpec arc(const std::string& name, const Vec3& center, const Vec3& start, const Vec3& end, int segments,
-              std::optional<Vec3> normal = std::nullopt) {
+CurveSpec arc(const std::string& name, const Vec3& center, const Vec3& start, const Vec3& end,
+              int segments, std::optional<Vec3> normal = std::nullopt) {
     CurveSpec c;
     c.name = name;
     c.kind = CurveKind::Arc;
@@ -227,8 +227,8 @@ std::vector<Face> faces(const EvaluatedSurface& s) {
 }
 
 // Every vertex of `copy` is a vertex of `original` mapped by p, one to one (within tol).
-void expectMappedVertices(const EvaluatedSurface& original, const EvaluatedSurface& copy, const Placement& p,
-                          double tol) {
+void expectMappedVertices(const EvaluatedSurface& original, const EvaluatedSurface& copy,
+                          const Placement& p, double tol) {
     const auto a = vertices(original);
     const auto b = vertices(copy);
     ASSERT_EQ(a.size(), b.size());
@@ -250,7 +250,8 @@ void expectMappedVertices(const EvaluatedSurface& original, const EvaluatedSurfa
 // For every face of `copy`, the face of `original` nearest to its centroid mapped back has the
 // normal that, mapped by p, is the copy's (the mirror kept the reflected orientation). Returns
 // the smallest cosine found.
-double smallestNormalAgreement(const EvaluatedSurface& original, const EvaluatedSurface& copy, const Placement& p) {
+double smallestNormalAgreement(const EvaluatedSurface& original, const EvaluatedSurface& copy,
+                               const Placement& p) {
     const auto a = faces(original);
     const auto b = faces(copy);
     const Eigen::Matrix3d inverse = p.linear.transpose();
@@ -341,7 +342,8 @@ TEST(ModelPatterns, CopiesOfEveryKindAreTheMappedMeshes) {
                 for (const Vec3& q : vertices(*copy)) {
                     const Vec3 back = p.linear.transpose() * (q - p.offset);
                     double nearest = std::numeric_limits<double>::infinity();
-                    for (const Vec3& o : vertices(*original)) nearest = std::min(nearest, (o - back).norm());
+                    for (const Vec3& o : vertices(*original))
+                        nearest = std::min(nearest, (o - back).norm());
                     EXPECT_LT(nearest, 1.0);
                     const Vec3 c = s.center;
                     if (s.kind == SurfaceKind::Sphere) {
@@ -354,7 +356,8 @@ TEST(ModelPatterns, CopiesOfEveryKindAreTheMappedMeshes) {
                     }
                     if (s.kind == SurfaceKind::Cone) {
                         const Vec3 d = back - c;
-                        const double r = s.coneRadius[0] + d.z() / s.height * (s.coneRadius[1] - s.coneRadius[0]);
+                        const double r = s.coneRadius[0] +
+                                         d.z() / s.height * (s.coneRadius[1] - s.coneRadius[0]);
                         EXPECT_NEAR(std::hypot(d.x(), d.y()), r, tol);
                     }
                 }
@@ -373,7 +376,8 @@ TEST(ModelPatterns, RevolvedSurfacesAreExactWhenTheSeamMapsToTheSeam) {
     for (const std::string name : {"hopper", "buoy", "ring"}) {
         SCOPED_TRACE(name);
         const SurfaceSpec& s = *m.findSurface(name);
-        const Placement p = Placement::rotation(s.center, s.axis, 3 * 360.0 / s.segments[0], Vec3(0, 0, 7));
+        const Placement p =
+            Placement::rotation(s.center, s.axis, 3 * 360.0 / s.segments[0], Vec3(0, 0, 7));
         Model one;
         one.surfaces = {s};
         const NewEntities copies = placedCopies(one, {{}, {name}}, {p});
@@ -393,7 +397,8 @@ TEST(ModelPatterns, MirrorKeepsTheReflectedNormals) {
         placedCopies(m, pipe, {p});
         FAIL() << "a faceted surface was mirrored";
     } catch (const ModelError& e) {
-        EXPECT_NE(std::string(e.what()).find("surfaces.pipe: a faceted surface cannot be mirrored"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("surfaces.pipe: a faceted surface cannot be mirrored"),
+                  std::string::npos)
             << e.what();
     }
     std::erase_if(m.surfaces, [](const SurfaceSpec& s) { return s.kind == SurfaceKind::Mesh; });
@@ -497,7 +502,8 @@ TEST(ModelPatterns, PolarArrayOfFourCylinders) {
         const double angle = k * std::numbers::pi / 2;
         EXPECT_LT((s.center - Vec3(10 * std::cos(angle), 10 * std::sin(angle), -5)).norm(), tol);
         EXPECT_EQ(s.radius, 1.5);
-        expectMappedVertices(*ev.findSurface("column"), *ev.findSurface(name), placements[std::size_t(k - 1)], tol);
+        expectMappedVertices(*ev.findSurface("column"), *ev.findSurface(name),
+                             placements[std::size_t(k - 1)], tol);
     }
 }
 
@@ -531,7 +537,8 @@ TEST(ModelPatterns, LinearArrayAndFreshNames) {
         doc.addEntities({}, {bad});
         FAIL();
     } catch (const ModelError& e) {
-        EXPECT_NE(std::string(e.what()).find("surfaces.column_9.radius"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("surfaces.column_9.radius"), std::string::npos)
+            << e.what();
     }
     EXPECT_EQ(doc.model(), before);
     EXPECT_THROW(placedCopies(m, {{}, {"nothing"}}, {Placement()}), ModelError);
@@ -600,28 +607,32 @@ std::vector<std::string> labels(const std::vector<Dependent>& list) {
 
 TEST(ModelPatterns, DependentsOfACurveAndOfASurface) {
     const Model m = platform();
-    // The model as built reads (the reader accepts it), so the checks below start from a valid file.
+    // The model as built reads (the reader accepts it), so the checks below start from a valid
+    // file.
     ASSERT_NO_THROW(parseModel(writeModelJson(m), "platform.json"));
     // A curve of a Coons patch: the patch, the Boolean using it, what names its result, and the
     // load on... nothing else.
-    EXPECT_EQ(labels(dependents(m, {{"c_right"}, {}})),
-              (std::vector<std::string>{"surfaces.patch", "operations[3] boolean patch/deck -> joined",
-                                        "operations[4] keep_region joined"}));
+    EXPECT_EQ(
+        labels(dependents(m, {{"c_right"}, {}})),
+        (std::vector<std::string>{"surfaces.patch", "operations[3] boolean patch/deck -> joined",
+                                  "operations[4] keep_region joined"}));
     EXPECT_EQ(labels(dependents(m, {{}, {"column"}})),
-              (std::vector<std::string>{"operations[0] intersect column/pontoon", "operations[1] set_attributes column",
-                                        "analysis.supports[0]",
-                                        "analysis.cases[0].loads[0] (LOAD1, pressure on column)",
-                                        "export[1] column.stl",
-                                        "export[2] both.stl (loses those surfaces, keeps the others)"}));
+              (std::vector<std::string>{
+                  "operations[0] intersect column/pontoon", "operations[1] set_attributes column",
+                  "analysis.supports[0]", "analysis.cases[0].loads[0] (LOAD1, pressure on column)",
+                  "export[1] column.stl",
+                  "export[2] both.stl (loses those surfaces, keeps the others)"}));
     EXPECT_EQ(labels(dependents(m, {{}, {"joined"}})),
-              (std::vector<std::string>{"operations[3] boolean patch/deck -> joined", "operations[4] keep_region joined"}));
+              (std::vector<std::string>{"operations[3] boolean patch/deck -> joined",
+                                        "operations[4] keep_region joined"}));
     EXPECT_THROW(dependents(m, {{"nothing"}, {}}), ModelError);
 }
 
 TEST(ModelPatterns, DeleteWithDependentsReadsBack) {
     const Model m = platform();
-    for (const EntitySet& roots : {EntitySet{{"c_right"}, {}}, EntitySet{{}, {"column"}}, EntitySet{{}, {"deck", "pontoon"}},
-                                   EntitySet{{"d_left"}, {"column", "joined"}}}) {
+    for (const EntitySet& roots :
+         {EntitySet{{"c_right"}, {}}, EntitySet{{}, {"column"}}, EntitySet{{}, {"deck", "pontoon"}},
+          EntitySet{{"d_left"}, {"column", "joined"}}}) {
         const Model without = withoutEntities(m, roots);
         Model back;
         ASSERT_NO_THROW(back = parseModel(writeModelJson(without), "platform.json"));
@@ -633,9 +644,9 @@ TEST(ModelPatterns, DeleteWithDependentsReadsBack) {
     EXPECT_EQ(noColumn.surfaces.size(), m.surfaces.size() - 1);
     EXPECT_EQ(noColumn.operations.size(), 3u);  // remove_region pontoon, boolean, keep_region stay
     ASSERT_TRUE(noColumn.analysis);
-    EXPECT_EQ(noColumn.analysis->supports.size(), 1u);           // the symmetry plane stays
-    EXPECT_EQ(noColumn.analysis->cases[0].loads.size(), 1u);     // gravity stays
-    ASSERT_EQ(noColumn.exports.size(), 2u);                      // column.stl goes
+    EXPECT_EQ(noColumn.analysis->supports.size(), 1u);        // the symmetry plane stays
+    EXPECT_EQ(noColumn.analysis->cases[0].loads.size(), 1u);  // gravity stays
+    ASSERT_EQ(noColumn.exports.size(), 2u);                   // column.stl goes
     EXPECT_EQ(noColumn.exports[1].surfaces, std::vector<std::string>{"pontoon"});
     // The deck's pressure case goes with its only load.
     const Model noDeck = withoutEntities(m, {{}, {"deck"}});

@@ -156,11 +156,14 @@ void TestPatternTools::polarArrayUndoDeleteWithDependentsAndReplay() {
         for (int i = 0; list && i < list->count(); ++i) items << list->item(i)->text();
         return int(QDialog::Accepted);
     });
-    QCOMPARE(m_window->findChild<QAction*>("actionDelete")->shortcut(), QKeySequence(QKeySequence::Delete));
+    QCOMPARE(m_window->findChild<QAction*>("actionDelete")->shortcut(),
+             QKeySequence(QKeySequence::Delete));
     m_window->findChild<QAction*>("actionDelete")->trigger();
     QVERIFY2(listed.contains("Deleting column also deletes"), qPrintable(listed));
-    QCOMPARE(items, (QStringList{"operations[0] intersect column/pontoon", "analysis.supports[0]"}));
-    QVERIFY2(lastMessage().contains("Deleting column also deletes: operations[0] intersect column/pontoon, analysis.supports[0]"),
+    QCOMPARE(items,
+             (QStringList{"operations[0] intersect column/pontoon", "analysis.supports[0]"}));
+    QVERIFY2(lastMessage().contains("Deleting column also deletes: operations[0] intersect "
+                                    "column/pontoon, analysis.supports[0]"),
              qPrintable(lastMessage()));
     QCOMPARE(undoCount(), stepsBefore + 2);
     QVERIFY(!session->document().model().findSurface("column"));
@@ -194,7 +197,8 @@ void TestPatternTools::polarArrayUndoDeleteWithDependentsAndReplay() {
     QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
     QFile reportFile(out + "/report.json");
     QVERIFY(reportFile.open(QIODevice::ReadOnly));
-    const QJsonObject surfaces = QJsonDocument::fromJson(reportFile.readAll()).object().value("surfaces").toObject();
+    const QJsonObject surfaces =
+        QJsonDocument::fromJson(reportFile.readAll()).object().value("surfaces").toObject();
     QCOMPARE(surfaces.size(), int(ev->surfaces.size()));
     for (const auto& s : ev->surfaces) {
         const QJsonObject r = surfaces.value(QString::fromStdString(s.name)).toObject();
@@ -236,7 +240,8 @@ void TestPatternTools::mirrorOfACoonsPatchCopiesItsCurves() {
     QCOMPARE(model.curves.size(), std::size_t(8));
     const SurfaceSpec* mirrored = model.findSurface("patch_2");
     QVERIFY(mirrored);
-    QCOMPARE(mirrored->boundary, (std::array<std::string, 4>{"bottom_2", "left_2", "top_2", "right_2"}));
+    QCOMPARE(mirrored->boundary,
+             (std::array<std::string, 4>{"bottom_2", "left_2", "top_2", "right_2"}));
     QVERIFY(model.findCurve("right_2")->points[0].isApprox(Vec3(2, 0, 3)));
     QVERIFY(!session->document().hasError());
 
