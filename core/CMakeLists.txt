@@ -89,7 +89,8 @@ shellforge_core_part(shellforge_model
   model/fe_assembly.cpp
   model/editable_document.cpp
   model/report.cpp
-  model/ray_cast.cpp model/coons_loop.cpp model/work_plane.cpp model/curve_construction.cpp)
+  model/ray_cast.cpp model/coons_loop.cpp model/work_plane.cpp model/curve_construction.cpp
+  model/message_place.cpp)
 target_link_libraries(shellforge_model PUBLIC shellforge_ops shellforge_mesh shellforge_io PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(shellforge_core INTERFACE)

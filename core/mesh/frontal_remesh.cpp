@@ -160,13 +160,17 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
             if (l < shortest) shortest = l, atShortest = mid;
         }
         if (longest > 2.0)
-            result.warnings.push_back("the region's boundary edges are up to " + formatNumber(longest, 3) +
-                                      " times longer than the size asks (near " + formatPoint(atLongest, 6) +
-                                      "): the boundary nodes are kept, so the elements there cannot be good; ask for a larger size there");
+            addPlacedWarning(result.warnings, result.warningPlaces,
+                             "the region's boundary edges are up to " + formatNumber(longest, 3) +
+                                 " times longer than the size asks (near " + formatPoint(atLongest, 6) +
+                                 "): the boundary nodes are kept, so the elements there cannot be good; ask for a larger size there",
+                             atLongest);
         if (shortest < 0.5)
-            result.warnings.push_back("the region's boundary edges are down to " + formatNumber(shortest, 3) +
-                                      " of the size asked (near " + formatPoint(atShortest, 6) +
-                                      "): the boundary nodes are kept, so the elements there cannot be good; ask for a smaller size there");
+            addPlacedWarning(result.warnings, result.warningPlaces,
+                             "the region's boundary edges are down to " + formatNumber(shortest, 3) +
+                                 " of the size asked (near " + formatPoint(atShortest, 6) +
+                                 "): the boundary nodes are kept, so the elements there cannot be good; ask for a smaller size there",
+                             atShortest);
     }
     FrontalResult mesh = meshFrontal(d.domain, metric, options);
     result.passes.push_back(mesh.times);

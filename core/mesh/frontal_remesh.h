@@ -11,6 +11,7 @@
 #include "mesh/frontal_surface.h"
 #include "mesh/shell_mesh.h"
 #include "mesh/size_field.h"
+#include "geometry/warning_place.h"
 
 namespace shellforge {
 
@@ -22,6 +23,7 @@ struct RegionRemeshResult {
     // Where the kept boundary nodes are spaced far from what the size field asks (the elements
     // along them cannot be good there): the worst ratio and where.
     std::vector<std::string> warnings;
+    std::vector<WarningPlace> warningPlaces;  // their points (the surface is the operation's)
 };
 
 // Meshes again the region holding face `seed` (its faces connected across edges that are

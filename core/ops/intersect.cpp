@@ -36,12 +36,14 @@ void refineWhereCoarse(ShellMesh& mesh, const Surface& surface, const CoarseMesh
 }
 
 void warnIfRefinedNearFixed(const LocalRefinement& r, const std::string& name,
-                            std::vector<std::string>& warnings) {
+                            std::vector<std::string>& warnings, std::vector<WarningPlace>& places) {
     if (r.nearFixed == 0) return;
-    warnings.push_back("surface \"" + name + "\": the mesh was refined for the curve next to " +
-                       "its boundary or an earlier trimming curve near " +
-                       formatPoint(r.firstNearFixed, 6) + " (" + std::to_string(r.nearFixed) +
-                       " edge splits there)");
+    addPlacedWarning(warnings, places,
+                     "surface \"" + name + "\": the mesh was refined for the curve next to " +
+                         "its boundary or an earlier trimming curve near " +
+                         formatPoint(r.firstNearFixed, 6) + " (" + std::to_string(r.nearFixed) +
+                         " edge splits there)",
+                     r.firstNearFixed, name);
 }
 
 std::vector<TrimCurve> trimCurvesFor(const IntersectionCurves& found, int side) {
@@ -124,16 +126,18 @@ void refuseFolds(const ShellMesh& mesh, const Surface& s, const TrimResult& r,
 // A band can only be as good as the mesh it joins: faces far larger than the curve's node
 // spacing (rim edges cannot be split, they are shared) leave slivers. Said, not hidden.
 void warnIfSlivers(const TrimResult& r, const std::string& name,
-                   std::vector<std::string>& warnings) {
+                   std::vector<std::string>& warnings, std::vector<WarningPlace>& places) {
     if (!(r.worst.alpha < kSliverAlpha)) return;
     const double factor = std::ceil(r.worst.longestEdge / std::max(r.worst.nodeSpacing, 1e-300));
-    warnings.push_back("surface \"" + name + "\": the mesh is too coarse for the curve near " +
+    addPlacedWarning(warnings, places,
+                     "surface \"" + name + "\": the mesh is too coarse for the curve near " +
                        formatPoint(r.worst.centroid, 6) + ": a re-meshed triangle has alpha " +
                        formatNumber(r.worst.alpha, 3) + " (its edges up to " +
                        formatNumber(r.worst.longestEdge, 4) + " against curve nodes " +
                        formatNumber(r.worst.nodeSpacing, 4) + " apart); use about " +
                        std::to_string(int(std::min(1e6, std::max(2.0, factor)))) +
-                       " times more segments there");
+                       " times more segments there",
+                     r.worst.centroid, name);
 }
 
 // A curve as it stands in the two trimmed meshes.
@@ -192,6 +196,7 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     out.pointsSeconds = found.pointsSeconds;
     out.curvesSeconds = found.curvesSeconds;
     out.warnings = found.warnings;
+    out.warningPlaces = found.warningPlaces;
     if (found.curves.empty()) {  // any refinement is undone as the checkpoints close
         out.regionsA = int(meshA.regions().size());
         out.regionsB = int(meshB.regions().size());
@@ -230,10 +235,10 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     undoB->commit();
     out.refinedA = refinedA.faceSplits;
     out.refinedB = refinedB.faceSplits;
-    warnIfRefinedNearFixed(refinedA, nameA, out.warnings);
-    warnIfRefinedNearFixed(refinedB, nameB, out.warnings);
-    warnIfSlivers(resultA, nameA, out.warnings);
-    warnIfSlivers(resultB, nameB, out.warnings);
+    warnIfRefinedNearFixed(refinedA, nameA, out.warnings, out.warningPlaces);
+    warnIfRefinedNearFixed(refinedB, nameB, out.warnings, out.warningPlaces);
+    warnIfSlivers(resultA, nameA, out.warnings, out.warningPlaces);
+    warnIfSlivers(resultB, nameB, out.warnings, out.warningPlaces);
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;
     out.smoothSeconds = resultA.smoothSeconds + resultB.smoothSeconds;
     out.facesChangedA = resultA.facesChanged;

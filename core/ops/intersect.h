@@ -7,6 +7,7 @@
 #include "geometry/surface.h"
 #include "mesh/quality.h"
 #include "mesh/shell_mesh.h"
+#include "geometry/warning_place.h"
 
 namespace shellforge {
 
@@ -38,6 +39,7 @@ struct IntersectOutcome {
     QualityStats bandBefore, bandAfter;
     int regionsA = 0, regionsB = 0;
     std::vector<std::string> warnings;
+    std::vector<WarningPlace> warningPlaces;  // where those warnings that have a point are
 };
 
 // Intersects (a, meshA) with (b, meshB): the curves (findIntersectionCurves), then both meshes

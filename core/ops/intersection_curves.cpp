@@ -85,12 +85,15 @@ IntersectionCurves findIntersectionCurves(const SurfaceMeshRef& a, const Surface
     result.curves = buildCurves(sides, tol, opts, raw.points, result.warnings);
     if (result.curves.empty()) {
         if (raw.firstContact) throw tangent(*raw.firstContact);
-        result.warnings.push_back(both + " only touch at isolated points (" +
-                                  formatPoint(raw.points.front().p, 6) +
-                                  "): no intersection curve");
+        addPlacedWarning(result.warnings, result.warningPlaces,
+                         both + " only touch at isolated points (" +
+                             formatPoint(raw.points.front().p, 6) + "): no intersection curve",
+                         raw.points.front().p);
     } else if (raw.firstContact) {
-        result.warnings.push_back(both + " also touch tangentially near " +
-                                  formatPoint(*raw.firstContact, 6) + "; no curve is made there");
+        addPlacedWarning(result.warnings, result.warningPlaces,
+                         both + " also touch tangentially near " + formatPoint(*raw.firstContact, 6) +
+                             "; no curve is made there",
+                         *raw.firstContact);
     }
     result.curvesSeconds = secondsSince(curvesStart);
     return result;

@@ -11,6 +11,7 @@
 #include "geometry/error.h"
 #include "geometry/surface.h"
 #include "mesh/shell_mesh.h"
+#include "geometry/warning_place.h"
 
 namespace shellforge {
 
@@ -68,6 +69,7 @@ struct IntersectionOptions {
 struct IntersectionCurves {
     std::vector<IntersectionCurve> curves;  // empty if the surfaces do not meet
     std::vector<std::string> warnings;
+    std::vector<WarningPlace> warningPlaces;  // where those warnings that have a point are
     int candidatePairs = 0;      // edge-face pairs tested (from the R-tree queries)
     int intersectionPoints = 0;  // distinct raw points found
     double pointsSeconds = 0.0;  // stage 1: culling, edge x surface solves, canonical points

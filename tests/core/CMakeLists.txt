@@ -7,6 +7,7 @@ shellforge_core_test(test_model shellforge_core test_model_reader.cpp test_docum
   test_editable_document.cpp test_ray_cast.cpp test_fe_assembly.cpp test_faceted_model.cpp)
 # The GUI creation tools (issue 12).
 shellforge_core_test(test_creation shellforge_core test_creation.cpp)
+shellforge_core_test(test_message_place shellforge_core test_message_place.cpp)
 shellforge_core_test(test_ops shellforge_ops test_surface_newton.cpp test_intersection_curves.cpp test_trim_remesh.cpp)
 # Sketch-and-extrude (issue 5), one program per part.
 shellforge_core_test(test_imprint shellforge_ops test_imprint.cpp)
