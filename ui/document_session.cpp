@@ -225,18 +225,36 @@ bool DocumentSession::evaluateDocument() {
     if (ok && m_document.lastStats().surfacesMeshed > 0) {
         // A faceted file read again: its repairs and defects, as the CLI prints them.
         m_newWarnings.clear();
-        for (const std::string& w : importWarnings(*m_document.evaluation()))
-            m_newWarnings.push_back(QString::fromStdString(m_document.options().fileName + ": " + w));
+        for (const LocatedWarning& w : locatedImportWarnings(*m_document.evaluation())) keepWarning(w);
     }
     if (ok && run > 0) {
         // evaluate() re-runs the operations from the first invalid one to the last: those
         // are the ones this evaluation produced warnings for.
         const Evaluation& ev = *m_document.evaluation();
         if (m_document.lastStats().surfacesMeshed == 0) m_newWarnings.clear();
-        for (const std::string& w : operationWarnings(ev, ev.operations.size() - run))
-            m_newWarnings.push_back(QString::fromStdString(m_document.options().fileName + ": " + w));
+        for (const LocatedWarning& w : locatedOperationWarnings(m_document.model(), ev, ev.operations.size() - run))
+            keepWarning(w);
     }
     return ok;
+}
+
+void DocumentSession::keepWarning(const LocatedWarning& warning) {
+    const QString text = QString::fromStdString(m_document.options().fileName + ": " + warning.text);
+    m_newWarnings.push_back(text);
+    // Bounded like the Messages panel's list: a long session re-evaluates thousands of times.
+    if (m_warningPlaces.size() > kMaxWarningPlaces) m_warningPlaces.clear();
+    m_warningPlaces.insert(text, warning.place);
+}
+
+std::optional<ViewFrame> DocumentSession::frameOfMessage(const QString& text) const {
+    const Evaluation* ev = m_document.displayEvaluation();
+    if (!ev) return std::nullopt;
+    const auto known = m_warningPlaces.constFind(text);
+    const MessagePlace place = known != m_warningPlaces.constEnd()
+                                   ? *known
+                                   : placeOfMessage(text.toStdString(), m_document.model());
+    if (place.empty()) return std::nullopt;
+    return frameOfPlace(place, *ev);
 }
 
 void DocumentSession::reportNewWarnings() {

@@ -7,6 +7,7 @@
 // Evaluation happens right after each edit, on the GUI thread: for the models this is meant
 // for (tens of thousands of faces) a re-mesh of the touched patches takes milliseconds, and a
 // drag needs the new mesh before the next frame anyway.
+#include <QHash>
 #include <QObject>
 #include <QString>
 #include <QStringList>
@@ -15,6 +16,7 @@
 
 #include "model/analysis.h"
 #include "model/editable_document.h"
+#include "model/message_place.h"
 
 class QUndoStack;
 
@@ -91,6 +93,12 @@ public:
     // The document becomes `model` (undo/redo) and is re-evaluated.
     void applyModel(const Model& model);
 
+    // Where a message of message() is, as a sphere to frame: a warning's place as its
+    // operation kept it (locatedOperationWarnings), else the place an error's text names
+    // (placeOfMessage: "near (x, y, z)", surfaces), framed on the display evaluation
+    // (frameOfPlace). Nullopt when the message names no place or there is nothing shown.
+    std::optional<ViewFrame> frameOfMessage(const QString& text) const;
+
     // Reports a message from elsewhere in the GUI through message().
     void report(MessageLevel level, const QString& text) { emit message(level, text); }
 
@@ -120,6 +128,8 @@ private:
     // m_document.evaluate(), keeping the warnings of the operations it ran in m_newWarnings.
     bool evaluateDocument();
     void reportNewWarnings();
+    // Queues a warning for reportNewWarnings and remembers its place for frameOfMessage.
+    void keepWarning(const LocatedWarning& warning);
     void setPath(const QString& path);
     void setForcedModified(bool modified);
 
@@ -130,6 +140,8 @@ private:
     std::string m_lastError;      // reported once per distinct failure, not once per drag step
     bool m_dragReported = false;  // this drag has its message line already
     QStringList m_newWarnings;    // of the last evaluation that ran operations, not yet reported
+    static constexpr qsizetype kMaxWarningPlaces = 2000;
+    QHash<QString, MessagePlace> m_warningPlaces;  // by the text message() gave the warning
     struct Drag {
         Handle handle;
         Model before;

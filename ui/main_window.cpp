@@ -23,6 +23,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QToolButton>
 #include <map>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -140,7 +141,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(m_session, &DocumentSession::modifiedChanged, this, [this](bool modified) {
         updateTitle();
         // Saved or back to the saved state: an old recovery file would only mislead.
-        if (!modified) QFile::remove(autosavePath());
+        if (!modified) removeAutosave();
     });
 
     m_panelTimer.setSingleShot(true);
@@ -230,6 +231,11 @@ void MainWindow::createDocks() {
     m_messagesDock->setObjectName("messagesDock");
     m_messagesDock->setWidget(m_messages);
     addDockWidget(Qt::BottomDockWidgetArea, m_messagesDock);
+    // A message that names a place (a warning's point, an error's "near (...)", a surface)
+    // frames it in the viewport.
+    connect(m_messages, &MessagesPanel::messageActivated, this, [this](const QString& text) {
+        if (const auto frame = m_session->frameOfMessage(text)) m_viewport->frameSphere(frame->center, frame->radius);
+    });
 
     m_creation = new CreationPanel(m_session, m_viewport, this);
     auto* creationDock = new QDockWidget(tr("Create"), this);
@@ -481,8 +487,38 @@ void MainWindow::createMenus() {
     bar->addAction(m_undoAction);
     bar->addAction(m_redoAction);
     bar->addSeparator();
-    bar->addActions(m_toolGroup->actions());
+    // Nineteen tools do not fit a 1280 px row as text: the frequent ones are buttons, each
+    // family a drop-down button that shows (and re-runs on a click) the family's last tool.
+    std::map<Tool, QAction*> toolAction;
+    for (QAction* a : m_toolGroup->actions()) toolAction[Tool(a->data().toInt())] = a;
+    const auto addTools = [&](std::initializer_list<Tool> family) {
+        for (Tool t : family)
+            if (const auto it = toolAction.find(t); it != toolAction.end()) bar->addAction(it->second);
+    };
+    const auto addFamily = [&](const QString& name, std::initializer_list<Tool> family) {
+        auto* menu = new QMenu(name, bar);
+        for (Tool t : family)
+            if (const auto it = toolAction.find(t); it != toolAction.end()) menu->addAction(it->second);
+        if (menu->actions().isEmpty()) return;
+        auto* button = new QToolButton(bar);
+        button->setObjectName("toolFamily" + name);
+        button->setPopupMode(QToolButton::MenuButtonPopup);
+        button->setMenu(menu);
+        button->setDefaultAction(menu->actions().front());
+        connect(menu, &QMenu::triggered, button, &QToolButton::setDefaultAction);
+        bar->addWidget(button);
+    };
+    toolAction[Tool::Intersect]->setIconText(tr("Intersect"));
+    toolAction[Tool::Boolean]->setIconText(tr("Boolean"));
+    toolAction[Tool::Sketch]->setIconText(tr("Sketch"));
+    addTools({Tool::Select, Tool::Drag, Tool::Intersect, Tool::Boolean});
+    addFamily(tr("Regions"), {Tool::RemoveRegion, Tool::KeepRegion, Tool::SetAttributes});
+    addTools({Tool::Sketch});
     bar->addAction(m_digAction);
+    bar->addSeparator();
+    addFamily(tr("Curves"), {Tool::Line, Tool::Arc, Tool::ArcThreePoints, Tool::Polyline, Tool::Spline,
+                             Tool::Bezier, Tool::Nurbs, Tool::Coons});
+    addFamily(tr("Analysis"), {Tool::AddSupport, Tool::AddPressure, Tool::AddForce});
 }
 
 // --- files ----------------------------------------------------------------------------------
@@ -531,7 +567,7 @@ bool MainWindow::importFacetedFile(const QString& path) {
 bool MainWindow::saveFile(const QString& path) {
     if (!m_session->save(path)) return false;
     addRecentFile(QFileInfo(path).absoluteFilePath());
-    QFile::remove(autosavePath());
+    removeAutosave();
     return true;
 }
 
@@ -658,9 +694,10 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         event->ignore();
         return;
     }
-    // A clean exit: there is nothing to recover next time.
+    // A clean exit: there is nothing to recover next time (unless the recovery bar was never
+    // answered: then the recovered changes are still offered on the next start).
     m_autosaveTimer.stop();
-    QFile::remove(autosavePath());
+    removeAutosave();
     event->accept();
 }
 
@@ -676,8 +713,15 @@ void MainWindow::setAutosaveInterval(int milliseconds) {
     m_autosaveTimer.setInterval(milliseconds);
 }
 
+void MainWindow::removeAutosave() {
+    if (m_recoveryBar->isHidden()) QFile::remove(autosavePath());
+}
+
 void MainWindow::writeAutosave() {
     const QString path = autosavePath();
+    // While the recovery bar is unanswered the file is the crashed session's changes: neither
+    // removed nor overwritten by this session's model.
+    if (!m_recoveryBar->isHidden()) return;
     if (!m_session->isModified()) {
         QFile::remove(path);
         return;
@@ -1164,8 +1208,10 @@ void MainWindow::runRegionTool(Tool tool, const std::string& surfaceName, int re
     }
     if (!chosen || *chosen == RegionAttributes{}) return;
     const SetAttributesSpec op{surfaceName, near, *chosen};
-    m_session->editIfItEvaluates(tr("Set attributes of %1").arg(regionName),
-                                 [&](EditableDocument& d) { d.addOperation(op); });
+    // Properties then shows the region just edited, with its new attributes.
+    if (m_session->editIfItEvaluates(tr("Set attributes of %1").arg(regionName),
+                                     [&](EditableDocument& d) { d.addOperation(op); }))
+        setSelection(Selection::regionOf(surfaceName, region));
 }
 
 // A material for the attributes dialog's New button: named by the user, with steel's values

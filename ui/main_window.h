@@ -131,6 +131,8 @@ private:
     void createMenus();
     void createDocks();
     void fitToScreen();
+    // Removes the autosave file, unless the recovery bar still offers it (unanswered).
+    void removeAutosave();
     void updateTitle();
     void updateRecentMenu();
     void addRecentFile(const QString& path);

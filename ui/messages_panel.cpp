@@ -21,6 +21,12 @@ MessagesPanel::MessagesPanel(QWidget* parent) : QWidget(parent) {
     m_list->setObjectName("messagesList");
     m_list->setWordWrap(true);
     m_list->setAlternatingRowColors(true);
+    m_list->setToolTip(tr("Click a message to frame the place it names"));
+    const auto activated = [this](QListWidgetItem* item) {
+        if (item) emit messageActivated(item->data(Qt::UserRole + 1).toString());
+    };
+    connect(m_list, &QListWidget::itemClicked, this, activated);
+    connect(m_list, &QListWidget::itemActivated, this, activated);
     auto* clearButton = new QPushButton(tr("Clear"), this);
     connect(clearButton, &QPushButton::clicked, this, &MessagesPanel::clear);
     auto* buttons = new QHBoxLayout;
@@ -50,6 +56,7 @@ void MessagesPanel::addMessage(MessageLevel level, const QString& text) {
                                                              : QStyle::SP_MessageBoxInformation);
     auto* item = new QListWidgetItem(icon, QString("%1  %2").arg(stamp, text));
     item->setData(Qt::UserRole, int(level));
+    item->setData(Qt::UserRole + 1, text);
     item->setToolTip(text);
     if (level == MessageLevel::Error) item->setForeground(QColor(200, 30, 40));
     m_list->addItem(item);

@@ -28,6 +28,9 @@ public:
 
 signals:
     void errorAdded(const QString& text);
+    // A message clicked or activated (double-click, Enter): its text as addMessage got it,
+    // for the window to frame the place it names.
+    void messageActivated(const QString& text);
 
 private:
     QListWidget* m_list = nullptr;

@@ -16,6 +16,7 @@
 #include "colors.h"
 #include "document_session.h"
 #include "geometry/lines.h"
+#include "model/message_place.h"
 
 namespace shellforge {
 
@@ -128,7 +129,7 @@ void ViewportWidget::refreshScene() {
             m_staleSurfaces.clear();
         }
     }
-    if (!m_scene.empty()) m_camera.setSceneBounds(m_scene.boxMin, m_scene.boxMax);
+    if (glm::dvec3 lo, hi; shownBounds(lo, hi)) m_camera.setSceneBounds(lo, hi);
     if (m_options.parameterSurface >= int(m_scene.surfaces.size())) setParameterSpaceSurface(-1);
     if (m_options.selectedSurface >= int(m_scene.surfaces.size())) setSelection(-1, -1);
     ++m_sceneStamp;  // an overlay matched to the scene before is stale now
@@ -216,14 +217,44 @@ void ViewportWidget::uploadScene() {
     m_movedSurfaces.clear();
 }
 
+bool ViewportWidget::shownBounds(glm::dvec3& min, glm::dvec3& max) const {
+    bool any = !m_scene.empty();
+    if (any) {
+        min = m_scene.boxMin;
+        max = m_scene.boxMax;
+    }
+    const Evaluation* ev = m_session ? m_session->document().displayEvaluation() : nullptr;
+    Vec3 lo, hi;
+    if (ev && curveBounds(*ev, lo, hi)) {
+        const glm::dvec3 a(lo.x(), lo.y(), lo.z()), b(hi.x(), hi.y(), hi.z());
+        min = any ? glm::min(min, a) : a;
+        max = any ? glm::max(max, b) : b;
+        any = true;
+    }
+    return any;
+}
+
 void ViewportWidget::fitAll() {
+    glm::dvec3 lo, hi;
     if (showsParameterSpace()) {
         fitParameterSpace();
-    } else if (m_scene.empty()) {
+    } else if (!shownBounds(lo, hi)) {
         m_camera.fit(glm::dvec3(1.0), glm::dvec3(-1.0));
     } else {
-        m_camera.fit(m_scene.boxMin, m_scene.boxMax);
+        m_camera.fit(lo, hi);
     }
+    m_needsFit = false;
+    update();
+    emit cameraChanged();
+}
+
+void ViewportWidget::frameSphere(const Vec3& center, double radius) {
+    if (showsParameterSpace() || !(radius > 0.0) || !center.allFinite()) return;
+    const glm::dvec3 c(center.x(), center.y(), center.z());
+    m_camera.fit(c - glm::dvec3(radius), c + glm::dvec3(radius));
+    // fit() set the near/far box to the sphere's: put the model's back, so nothing is clipped.
+    glm::dvec3 lo, hi;
+    if (shownBounds(lo, hi)) m_camera.setSceneBounds(glm::min(lo, c - radius), glm::max(hi, c + radius));
     m_needsFit = false;
     update();
     emit cameraChanged();
@@ -396,7 +427,8 @@ void ViewportWidget::paintGL() {
     const qreal ratio = devicePixelRatioF();
     m_camera.setViewport(qRound(width() * ratio), qRound(height() * ratio));
     m_uvCamera.setViewport(m_camera.width(), m_camera.height());
-    if (m_needsFit && !m_scene.empty()) fitAll();
+    glm::dvec3 shownMin, shownMax;
+    if (m_needsFit && shownBounds(shownMin, shownMax)) fitAll();
     uploadScene();
     if (m_guidesDirty) {
         m_renderer.setGuides(m_guides);

@@ -73,8 +73,11 @@ public:
     const SceneRenderer& renderer() const { return m_renderer; }
     DisplayOptions& displayOptions() { return m_options; }
 
-    // Frames the whole model (F).
+    // Frames the whole model (F): its surfaces and its curves (a model of curves only too).
     void fitAll();
+    // Frames the sphere (centre, radius): a message's place (DocumentSession::frameOfMessage).
+    // The view direction stays; the near and far planes still cover the whole model.
+    void frameSphere(const Vec3& center, double radius);
     void setStandardView(StandardView view);  // and fits
     void toggleProjection();
 
@@ -173,6 +176,9 @@ private:
     QImage buildLegend(qreal ratio) const;
     QImage buildPressureLegend(qreal ratio) const;
     void fitParameterSpace();
+    // The box of what the 3D view shows: the scene's surfaces and the display evaluation's
+    // curves. False when there is nothing.
+    bool shownBounds(glm::dvec3& min, glm::dvec3& max) const;
 
     DocumentSession* m_session = nullptr;
     Camera m_camera;

@@ -136,26 +136,28 @@ std::optional<ViewFrame> frameOfPlace(const MessagePlace& place, const Evaluatio
             for (const EvaluatedSurface& s : ev.surfaces) looked.push_back(&s);
         const Vec3& p = *place.point;
         double best = std::numeric_limits<double>::infinity();
-        double meanEdge = 0.0;
+        double localEdge = 0.0;
+        std::vector<double> lengths;
         for (const EvaluatedSurface* s : looked) {
             const TriMesh& m = s->mesh.mesh();
             for (const auto v : m.vertices()) {
                 if (m.is_isolated(v)) continue;
                 const double d = (s->mesh.position(v) - p).squaredNorm();
                 if (!(d < best)) continue;
-                double sum = 0.0;
-                int n = 0;
-                for (const auto w : m.vv_range(v)) {
-                    sum += (s->mesh.position(w) - s->mesh.position(v)).norm();
-                    ++n;
-                }
-                if (n == 0) continue;
+                lengths.clear();
+                for (const auto w : m.vv_range(v)) lengths.push_back((s->mesh.position(w) - s->mesh.position(v)).norm());
+                if (lengths.empty()) continue;
                 best = d;
-                meanEdge = sum / n;
+                // The median: a sliver's vertex has one edge across the whole coarse face.
+                std::nth_element(lengths.begin(), lengths.begin() + std::ptrdiff_t(lengths.size() / 2), lengths.end());
+                localEdge = lengths[lengths.size() / 2];
             }
         }
+        // A point inside a large face (a sliver's centroid) is far from every vertex: the frame
+        // reaches the nearest one too.
+        double radius = std::max(kFrameEdgeLengths * localEdge,
+                                 std::isfinite(best) ? kFrameNearestVertex * std::sqrt(best) : 0.0);
         // With no mesh near (a curve-only model, a failed first evaluation): the model's size.
-        double radius = kFrameEdgeLengths * meanEdge;
         if (!(radius > 0.0)) {
             Vec3 lo, hi;
             radius = evaluationBounds(ev, lo, hi) ? 0.1 * (hi - lo).norm() : 1.0;
@@ -179,6 +181,18 @@ bool evaluationBounds(const Evaluation& ev, Vec3& min, Vec3& max) {
     bool any = false;
     Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
     for (const EvaluatedSurface& s : ev.surfaces) meshBox(s.mesh, any, lo, hi);
+    for (const auto& [name, curve] : ev.curves)
+        if (curve) curveBox(*curve, any, lo, hi);
+    if (any) {
+        min = lo;
+        max = hi;
+    }
+    return any;
+}
+
+bool curveBounds(const Evaluation& ev, Vec3& min, Vec3& max) {
+    bool any = false;
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
     for (const auto& [name, curve] : ev.curves)
         if (curve) curveBox(*curve, any, lo, hi);
     if (any) {

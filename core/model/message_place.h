@@ -46,17 +46,22 @@ struct ViewFrame {
 };
 
 // The sphere that shows a place: with a point, centred on it with a radius of a few local
-// edge lengths (kFrameEdgeLengths x the mean length of the edges at the mesh vertex nearest
-// the point, among the place's surfaces, or all surfaces when it names none that is meshed);
+// edge lengths (kFrameEdgeLengths x the median length of the edges at the mesh vertex nearest
+// the point, among the place's surfaces, or all surfaces when it names none that is meshed),
+// at least kFrameNearestVertex x the distance to that vertex (a point inside a large face);
 // without one, the bounding sphere of the named surfaces' meshes (a named curve's samples when
 // the surface has no mesh). Nullopt when there is nothing to frame. Never throws.
 // O(vertices of the surfaces looked at).
 constexpr double kFrameEdgeLengths = 4.0;
+constexpr double kFrameNearestVertex = 1.5;
 std::optional<ViewFrame> frameOfPlace(const MessagePlace& place, const Evaluation& evaluation);
 
 // The box of everything an evaluation shows: the live vertices of every surface's mesh and the
 // curves (sampled at 64 pieces each, so a model of curves only has a box too). False when
 // there is nothing (min and max are then untouched). O(vertices + curves).
 bool evaluationBounds(const Evaluation& evaluation, Vec3& min, Vec3& max);
+// The curves' part of evaluationBounds alone (a viewer that has the surfaces' box already).
+// O(curves).
+bool curveBounds(const Evaluation& evaluation, Vec3& min, Vec3& max);
 
 }  // namespace shellforge

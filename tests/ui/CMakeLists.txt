@@ -24,6 +24,12 @@ add_test(NAME ui.creation_tools COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_cr
 
 add_test(NAME ui.main_window COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_main_window>)
 
+# Messages that frame their place, actionable refusals, the small window items (issue 12).
+add_executable(test_messages test_messages.cpp)
+target_link_libraries(test_messages PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
+target_compile_definitions(test_messages PRIVATE SHELLFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME ui.messages COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_messages>)
+
 # The GUI killed (SIGKILL) after an edit and restarted on the same settings folder: the
 # recovery bar must restore the edit (the program runs itself as the process it kills).
 add_executable(test_crash_recovery test_crash_recovery.cpp)
@@ -55,8 +61,8 @@ set_tests_properties(ui.gui_version ui.gui_help ui.gui_unknown_option
 # In sanitizer builds LeakSanitizer reports allocations that libdbus and unloaded Qt plugins
 # never free, which no ShellForge code can fix; ASan's memory-error checks stay on.
 # XDG_CONFIG_HOME: settings, recent files and the autosave file stay inside the build tree.
-set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits ui.crash_recovery
+set_tests_properties(ui.main_window ui.creation_tools ui.messages ui.gui_starts_and_quits ui.crash_recovery
   PROPERTIES LABELS ui TIMEOUT 180
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 # xvfb-run -a picks a free display number racily: never start two at once under ctest -j.
-set_tests_properties(ui.main_window ui.creation_tools ui.gui_starts_and_quits ui.crash_recovery PROPERTIES RESOURCE_LOCK xvfb)
+set_tests_properties(ui.main_window ui.creation_tools ui.messages ui.gui_starts_and_quits ui.crash_recovery PROPERTIES RESOURCE_LOCK xvfb)
