@@ -502,7 +502,8 @@ private:
     }
 
     [[noreturn]] void throwThrough(int s, int point) const {
-        throw TriangulationError(segmentText(s) + " passes through " + pointText(point));
+        const Segment& seg = segments_[std::size_t(s)];
+        throw TriangulationError(segmentText(s) + " passes through " + pointText(point), {point, seg.a, seg.b});
     }
 
     // Segment insertion in four steps: where the segment leaves its first end, the walk along
@@ -568,7 +569,8 @@ private:
             const int k = edgeIndex(current, left, right);
             if (C.flags[std::size_t(k)] & kConstrained) {
                 const int other = segmentOf_.at(undirectedKey(left, right));
-                throw TriangulationError(segmentText(s) + " crosses " + segmentText(other));
+                const Segment& o = segments_[std::size_t(other)];
+                throw TriangulationError(segmentText(s) + " crosses " + segmentText(other), {a, b, o.a, o.b});
             }
             const int next = C.n[std::size_t(k)];
             if (next < 0)
@@ -784,7 +786,7 @@ private:
             if (seg.boundary) continue;
             if (label[std::size_t(findDirectedEdge(seg.a, seg.b).first)] < 0 ||
                 label[std::size_t(findDirectedEdge(seg.b, seg.a).first)] < 0) {
-                throw TriangulationError(constraintText(seg.input) + " lies outside the domain");
+                throw TriangulationError(constraintText(seg.input) + " lies outside the domain", {seg.a, seg.b});
             }
         }
         std::vector<bool> used(std::size_t(n_), false);
@@ -798,9 +800,10 @@ private:
         for (int i = 0; i < n_; ++i) {
             if (!used[std::size_t(i)]) {
                 throw TriangulationError(pointText(i) +
-                                         " lies outside the domain (beyond the outer boundary or "
-                                         "inside a hole); every point must be inside or on the "
-                                         "boundary");
+                                             " lies outside the domain (beyond the outer boundary or "
+                                             "inside a hole); every point must be inside or on the "
+                                             "boundary",
+                                         {i});
             }
         }
         return result;

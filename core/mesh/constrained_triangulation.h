@@ -23,6 +23,15 @@ struct PlanarDomain {
 class TriangulationError : public Error {
 public:
     using Error::Error;
+    // `points`: the domain points the failure is at (a crossing's four ends, a segment's ends and
+    // the point in its way, a point outside), so a caller can say where in its own terms.
+    TriangulationError(const std::string& what, std::vector<int> points)
+        : Error(what), m_points(std::move(points)) {}
+    // Empty when the failure is not at particular points (loops that do not close, ...).
+    const std::vector<int>& points() const { return m_points; }
+
+private:
+    std::vector<int> m_points;
 };
 
 // Triangles (counter-clockwise, indices into domain.points) that exactly cover the domain: every

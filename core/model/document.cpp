@@ -245,7 +245,7 @@ Region& regionNear(const std::string& surface, const Vec3& near, const Operation
     EvaluatedSurface* target = run.ev.findSurface(surface);
     double distance = 0.0;
     const auto f = target->mesh.nearestFace(near, &distance);
-    if (!f.is_valid()) throw run.fail(run.path + ".surface", "surface \"" + surface + "\" has no faces");
+    if (!f.is_valid()) throw run.fail(run.path + ".surface", "surface \"" + surface + "\" has no faces (an earlier operation left none): remove or move that operation");
     return target->mesh.regions().at(std::size_t(target->mesh.faceRegion(f)));
 }
 
@@ -276,7 +276,7 @@ OperationResult apply(const RemeshSpec& op, OperationRun& run) {
         throw run.fail(run.path + ".surface", "surface \"" + op.surface + "\" was extruded by operations[" +
                                                   std::to_string(*target->extrudedBy) + "]: its mesh is off the surface there");
     const auto seed = target->mesh.nearestFace(op.near);
-    if (!seed.is_valid()) throw run.fail(run.path + ".surface", "surface \"" + op.surface + "\" has no faces");
+    if (!seed.is_valid()) throw run.fail(run.path + ".surface", "surface \"" + op.surface + "\" has no faces (an earlier operation left none): remove or move that operation");
     std::vector<const Curve*> attractorCurves;
     for (const auto& a : op.size.curves)
         for (const auto& [name, curve] : run.ev.curves)

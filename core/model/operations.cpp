@@ -86,7 +86,8 @@ SetAttributesSpec readSpec(std::type_identity<SetAttributesSpec>, const Reader& 
             std::string known;
             for (const auto& m : model.materials) known += (known.empty() ? "" : ", ") + m.name;
             r.fail(mp, "material \"" + *o.attributes.material + "\" is not defined in \"materials\"" +
-                           (known.empty() ? std::string(" (the model defines none)") : " (defined: " + known + ")"));
+                           (known.empty() ? std::string(" (the model defines none)") : " (defined: " + known + ")") +
+                           "; define it (Materials panel, or \"materials\" in the file) or name a defined one");
         }
     }
     if (a.contains("thickness")) o.attributes.thickness = r.positive(a, ap, "thickness");

@@ -82,7 +82,7 @@ std::vector<Vec3> closedBase(const std::vector<Vec3>& base, double spacing, doub
     const std::vector<Vec3>& points = conditioned.trimmed;
     if (points.size() < 3)
         fail("base ring: a closed stroke needs at least 3 distinct points, got " +
-             std::to_string(points.size()));
+             std::to_string(points.size()) + "; draw the base as a closed loop around the boss's foot");
     double length = 0.0;
     for (std::size_t i = 0; i + 1 < points.size(); ++i)
         length += (points[i + 1] - points[i]).norm();
@@ -97,7 +97,7 @@ std::vector<Vec3> closedBase(const std::vector<Vec3>& base, double spacing, doub
              " (at most " + formatNumber(allowedGap, 6) + "); draw the base as a closed loop");
     if (conditioned.points.size() < 3)
         fail("base ring: a closed stroke needs at least 3 distinct points, got " +
-             std::to_string(conditioned.points.size()));
+             std::to_string(conditioned.points.size()) + "; draw a larger closed loop");
     return conditioned.points;
 }
 
@@ -133,7 +133,8 @@ std::vector<VH> ringOfChain(const ShellMesh& m, const std::vector<VH>& chain) {
         }
         if (!found)
             fail("base ring: the imprinted stroke is not a chain of edges between " +
-                 formatPoint(m.position(a), 6) + " and " + formatPoint(m.position(b), 6));
+                 formatPoint(m.position(a), 6) + " and " + formatPoint(m.position(b), 6) +
+                 "; draw the ring away from the surface's edges and earlier curves, or use more segments on the surface");
         std::vector<VH> between;
         for (VH v = previous[b.idx()]; v != a; v = previous[v.idx()]) between.push_back(v);
         ring.insert(ring.end(), between.rbegin(), between.rend());
@@ -143,7 +144,9 @@ std::vector<VH> ringOfChain(const ShellMesh& m, const std::vector<VH>& chain) {
         if (++seen[v.idx()] > 1)
             fail("base ring crosses itself at " + formatPoint(m.position(v), 6) +
                  ": draw a simple closed loop");
-    if (ring.size() < 3) fail("base ring has fewer than 3 vertices after imprinting");
+    if (ring.size() < 3)
+        fail("base ring has fewer than 3 vertices after imprinting; draw a larger ring or use more segments on the "
+             "surface");
     return ring;
 }
 
@@ -254,7 +257,8 @@ std::vector<FH> insideFaces(const ShellMesh& m, std::vector<VH>& ring, bool& rev
         }
     }
     if (fill[0].faces.empty() || fill[1].faces.empty())
-        fail("base ring lies on the boundary of the surface: one of its sides has no faces");
+        fail("base ring lies on the boundary of the surface: one of its sides has no faces; draw the ring inside "
+             "the surface, clear of its edges");
     int inside = -1;
     std::array<int, 2> finishOrder{-1, -1};
     int finished = 0;
@@ -296,7 +300,9 @@ std::vector<FH> insideFaces(const ShellMesh& m, std::vector<VH>& ring, bool& rev
                 inside = finishOrder[0];
         }
     }
-    if (inside < 0) fail("base ring: could not tell its inside from its outside");
+    if (inside < 0)
+        fail("base ring: could not tell its inside from its outside; draw a ring that encloses part of the "
+             "surface, clear of its edges");
     reversed = inside == 1;
     if (reversed) std::reverse(ring.begin(), ring.end());
     return std::move(fill[std::size_t(inside)].faces);
@@ -316,7 +322,8 @@ Vec3 ringNormal(const ShellMesh& m, const std::vector<VH>& ring) {
         if (n.norm() > 0.0) sum += n.normalized();
     }
     if (!(sum.norm() > 1e-12 * double(ring.size())))
-        fail("base ring: its vertex normals cancel out (no mean normal)");
+        fail("base ring: its vertex normals cancel out (no mean normal); draw a smaller ring, on a part of the "
+             "surface that faces one way");
     return sum.normalized();
 }
 
@@ -650,7 +657,9 @@ std::vector<Vec2> profileInPlane(const Profile& profile, const std::vector<Vec3>
         const Vec2 p = profile.of(q);
         if (xy.empty() || (p - xy.back()).norm() > tolerance) xy.push_back(p);
     }
-    if (xy.size() < 3) fail("profile: needs at least one point off the base ring");
+    if (xy.size() < 3)
+        fail("profile: needs at least one point off the base ring; draw the silhouette from one side of the ring, "
+             "up and over, to the other");
     // Drawn on the wrong side of the surface: mirror it through the ring's plane.
     double meanHeight = 0.0;
     for (const Vec2& p : xy) meanHeight += p.y();
@@ -692,9 +701,9 @@ std::vector<Vec2> profileInPlane(const Profile& profile, const std::vector<Vec3>
     xy = conditionProfile(xy, target, tolerance, corners);
     for (std::size_t i = 1; i + 1 < xy.size(); ++i)
         if (!(xy[i].y() > 1e-3 * target))
-            fail("profile folds back: point " + std::to_string(i) + " at " +
-                 formatPoint(profile.at(xy[i]), 6) +
-                 " is not on the extrusion's side of the surface");
+            fail("profile folds back: at " + formatPoint(profile.at(xy[i]), 6) +
+                 " it is not on the extrusion's side of the surface; draw the silhouette above the surface "
+                 "all the way between its ends");
     // The profile closed by the base segment must be a simple polygon.
     const std::size_t n = xy.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -703,7 +712,7 @@ std::vector<Vec2> profileInPlane(const Profile& profile, const std::vector<Vec3>
             if ((j + 1) % n == i) continue;  // adjacent through the closing segment
             if (segmentsTouch(a, b, xy[j], xy[(j + 1) % n]))
                 fail("profile folds back: it crosses itself near " +
-                     formatPoint(profile.at(0.5 * (a + b)), 6));
+                     formatPoint(profile.at(0.5 * (a + b)), 6) + "; draw the silhouette without loops");
         }
     }
     return xy;
@@ -731,7 +740,8 @@ Profile makeProfile(const ShellMesh& m, const std::vector<VH>& ring, const Vec3&
     // The plane through P1' and P2' parallel to n; its normal faces the camera.
     Vec3 planeNormal = profile.e1.cross(ringNormal);
     if (!(planeNormal.norm() > 1e-6))
-        fail("profile: P1'P2' is parallel to the ring's normal; no profile plane");
+        fail("profile: its ends and the ring's normal are in one line; no profile plane; start and end the "
+             "silhouette on opposite sides of the ring");
     planeNormal.normalize();
     const double side = direction == ExtrudeDirection::Out ? 1.0 : -1.0;
     profile.up = side * (ringNormal - ringNormal.dot(profile.e1) * profile.e1).normalized();
@@ -801,14 +811,17 @@ std::vector<Chord> sweepChords(const Profile& profile) {
         const auto where = [&] { return formatPoint(profile.at(0.5 * (a + b)), 6); };
         if (best.left < best.right) {
             if (segmentsCross(a, b, q[l], q[r], eps))
-                fail("profile folds back: its rings would cross near " + where());
+                fail("profile folds back: its rings would cross near " + where() +
+                     "; draw the silhouette so its width changes steadily (no overhang)");
             for (std::size_t j = best.left + 1; j + 1 < best.right; ++j)
                 if (segmentsCross(a, b, q[j], q[j + 1], eps))
-                    fail("profile folds back: a ring would cut through it near " + where());
+                    fail("profile folds back: a ring would cut through it near " + where() +
+                         "; draw the silhouette so its width changes steadily (no overhang)");
             // Backwards: the chord must move on into the part of the profile still ahead.
             const Vec2 forward = Vec2(-(q[r] - q[l]).y(), (q[r] - q[l]).x());
             if ((0.5 * (a + b) - 0.5 * (q[l] + q[r])).dot(forward) < -1e-9 * profile.baseLength)
-                fail("profile folds back: its rings would go backwards near " + where());
+                fail("profile folds back: its rings would go backwards near " + where() +
+                     "; draw the silhouette so its width changes steadily (no overhang)");
         }
         chords.push_back(best);
         l = best.left;
@@ -866,7 +879,8 @@ void sewStrip(ShellMesh& shell, const Ring& lower, const Ring& upper, std::vecto
         const FH f = mesh.add_face(t[0], t[1], t[2]);
         if (!f.is_valid())
             fail("sewing the rings failed (non-manifold strip near " +
-                 formatPoint(shell.position(t[0]), 6) + ")");
+                 formatPoint(shell.position(t[0]), 6) + "); draw the ring clear of earlier curves, or use more "
+                 "segments on the surface");
         added.push_back(f);
     }
 }
@@ -1018,7 +1032,9 @@ void closeTop(ShellMesh& mesh, const Profile& profile, const Ring& last, Chord e
         const VH a = last.vertices[j], b = last.vertices[(j + 1) % nl];
         if (a == apex || b == apex) continue;
         const FH f = mesh.mesh().add_face(a, b, apex);
-        if (!f.is_valid()) fail("closing the top failed near " + formatPoint(apexPoint, 6));
+        if (!f.is_valid())
+            fail("closing the top failed near " + formatPoint(apexPoint, 6) +
+                 "; end the silhouette with a flat or rounded top, not a spike");
         added.push_back(f);
     }
 }
@@ -1044,7 +1060,7 @@ ExtrudeSetup checkInputs(const ShellMesh& mesh, const std::vector<Vec3>& base,
         fail("target edge length must be >= 0, got " + formatNumber(options.targetLength, 6));
     s.liveFaces = mesh.faceCount();
     s.verticesBefore = mesh.mesh().n_vertices();
-    if (s.liveFaces == 0) fail("the mesh has no faces");
+    if (s.liveFaces == 0) fail("the mesh has no faces; extrude on a surface that has kept regions");
     if (!profile.points.empty() && !profile.stroke.empty())
         fail("profile: give either a screen stroke or 3D points, not both");
     for (std::size_t i = 0; i < base.size(); ++i)
@@ -1058,9 +1074,9 @@ ExtrudeSetup checkInputs(const ShellMesh& mesh, const std::vector<Vec3>& base,
         double distance = 0.0;
         mesh.nearestFace(s.basePoints[i], &distance);
         if (distance > s.maxDistance)
-            fail("base stroke is off the surface: point " + std::to_string(i) + " " +
-                 formatPoint(s.basePoints[i], 6) + " is " + formatNumber(distance, 6) +
-                 " from the mesh (at most " + formatNumber(s.maxDistance, 6) + ", half an edge)");
+            fail("base stroke is off the surface: its point " + formatPoint(s.basePoints[i], 6) + " is " +
+                 formatNumber(distance, 6) + " from the mesh (at most " + formatNumber(s.maxDistance, 6) +
+                 ", half an edge); draw the base ring on the surface");
     }
     s.target = options.targetLength > 0.0 ? options.targetLength : meshEdge;
     if (profile.points.empty()) {
@@ -1093,7 +1109,9 @@ BaseRing imprintBaseRing(ShellMesh& mesh, const Surface* surface, const ExtrudeS
     } catch (const ImprintError& e) {
         fail(std::string("base ring: ") + e.what());
     }
-    if (!imprinted.closed) fail("base ring is open: the imprinted stroke does not close");
+    if (!imprinted.closed)
+        fail("base ring is open: the imprinted stroke does not close; draw the base as a closed loop, clear of the "
+             "surface's edges");
     BaseRing base;
     base.ring = ringOfChain(mesh, imprinted.chain);
     mergeShortRingEdges(mesh, base.ring, 0.5 * setup.target, undo);

@@ -70,7 +70,9 @@ TrimResult trimWithRegions(ShellMesh& mesh, const Surface& s, const std::vector<
                            const TrimOptions& trim, MeshCheckpoint& undo, const std::string& name,
                            const std::string& other) {
     try {
-        TrimResult r = trimAndRemesh(mesh, s, curves, trim, &undo);
+        TrimOptions named = trim;
+        named.surfaceName = name;  // the advice of its messages names the surface
+        TrimResult r = trimAndRemesh(mesh, s, curves, named, &undo);
         const auto regionsStart = SteadyClock::now();
         std::vector<std::pair<TriMesh::FaceHandle, int>> relabelled;
         mesh.updateRegions(r.createdFaces, &relabelled);
@@ -119,7 +121,7 @@ void refuseFolds(const ShellMesh& mesh, const Surface& s, const TrimResult& r,
                         "\"): the re-meshed band folds over near " +
                         formatPoint((p[0] + p[1] + p[2]) / 3.0, 6) +
                         " (a face turned against the surface normal): the mesh is too coarse "
-                        "for the curve there; use more segments");
+                        "for the curve there; use more segments on surface \"" + name + "\"");
     }
 }
 

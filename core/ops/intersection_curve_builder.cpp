@@ -180,9 +180,11 @@ public:
             const IntersectionOptions& options, std::vector<std::string>& warnings)
         : sides_(sides), tol_(tol), options_(options), warnings_(warnings) {}
 
-    [[noreturn]] void fail(const std::string& what, const Vec3& where) const {
+    // "<what> near (x, y, z)", then what the user can change (`advice`, in model terms).
+    [[noreturn]] void fail(const std::string& what, const Vec3& where, const std::string& advice = {}) const {
         throw IntersectionError("intersection of surfaces \"" + sides_[0].name + "\" and \"" +
-                                sides_[1].name + "\": " + what + " near " + formatPoint(where, 6));
+                                sides_[1].name + "\": " + what + " near " + formatPoint(where, 6) +
+                                (advice.empty() ? "" : ": " + advice));
     }
 
     std::vector<IntersectionCurve> build(const std::vector<Point>& points) {
@@ -451,7 +453,9 @@ std::vector<Chain> Builder::link() {
             fail("intersection curves touch or branch (" + std::to_string(incident[i].size()) +
                      " branches meet at one point): the surfaces are tangent there or the "
                      "meshes are too coarse",
-                 pt(int(i)).p);
+                 pt(int(i)).p,
+                 "use more segments on \"" + sides_[0].name + "\" and \"" + sides_[1].name +
+                     "\" there, or move one surface so they cross at an angle");
         }
         if (incident[i].size() == 1 && !onBoundary(pt(int(i)))) {
             fail(
@@ -556,7 +560,8 @@ IntersectionCurve Builder::sample(const Chain& chain) {
         unique.pop_back();
     curve.nodes = std::move(unique);
     if ((curve.closed && curve.nodes.size() < 3) || curve.nodes.size() < 2)
-        fail("the intersection curve could not be resampled onto both surfaces", raw.P[0]);
+        fail("the intersection curve could not be resampled onto both surfaces", raw.P[0],
+             "use more segments on both there, or a smaller \"spacing\"");
     if (!chain.closed) {
         curve.ends[0] = endOf(pt(chain.points.front()));
         curve.ends[1] = endOf(pt(chain.points.back()));

@@ -74,7 +74,8 @@ IntersectionCurves findIntersectionCurves(const SurfaceMeshRef& a, const Surface
     const std::string both = "surfaces \"" + a.name + "\" and \"" + b.name + "\"";
     const auto tangent = [&](const Vec3& at) {
         return IntersectionError(both + " are tangent near " + formatPoint(at, 6) +
-                                 " (parallel normals) with no transversal intersection");
+                                 " (parallel normals) with no transversal intersection; move one surface so they cross "
+                                 "there (or keep apart)");
     };
     if (raw.points.empty()) {
         if (raw.firstContact) throw tangent(*raw.firstContact);

@@ -947,7 +947,8 @@ RawIntersection findIntersectionPoints(const std::array<Side, 2>& sides, const T
     if (ab.coincident || ba.coincident) {
         throw IntersectionError(both + " coincide (overlap over an area, parallel normals) near " +
                                 formatPoint(ab.coincident ? ab.coincidentAt : ba.coincidentAt, 6) +
-                                ": they cannot be intersected");
+                                ": they cannot be intersected; move one of them off the other, or "
+                                "remove one (two sheets on one place are one plate)");
     }
     {
         std::array<std::vector<int>, 2> edges;

@@ -531,9 +531,15 @@ private:
     MeshCheckpoint* m_checkpoint;
 
     FH locate(const Vec3& p, const Vec2& uv, double eps) const;
-    [[noreturn]] void fail(const std::string& what, const Vec3& where) const {
-        throw TrimError(what + " near " + formatPoint(where, 6));
+    // "<what> near (x, y, z)", then what the user can change (`advice`, in model terms).
+    [[noreturn]] void fail(const std::string& what, const Vec3& where, const std::string& advice = {}) const {
+        throw TrimError(what + " near " + formatPoint(where, 6) + (advice.empty() ? "" : ": " + advice));
     }
+    // The surface being trimmed as the advice names it.
+    std::string named() const {
+        return m_options.surfaceName.empty() ? std::string("this surface") : "surface \"" + m_options.surfaceName + "\"";
+    }
+    std::string moreSegments() const { return "use more segments on " + named() + " there"; }
 
     // Stage 1.
     CurveFaces locateCurve(const TrimCurve& curve) const;
@@ -601,7 +607,9 @@ CurveFaces CurveInserter::locateCurve(const TrimCurve& curve) const {
     CurveFaces on;
     on.nodeFace.resize(n);
     on.nodeFace[0] = locate(curve.positions[0], curve.uv[0], kLocateEps);
-    if (!on.nodeFace[0].is_valid()) fail("curve node is not on the mesh", curve.positions[0]);
+    if (!on.nodeFace[0].is_valid())
+        fail("curve node is not on the mesh", curve.positions[0],
+             "the curve is farther from " + named() + "'s mesh than its faces' sag allows; " + moreSegments());
     // Hashed containers that are only looked up (never iterated, so their bucket counts do not
     // change the result) are sized up front: rehashing was a good part of re-meshing a band.
     on.segmentsOfFace.reserve(8 * n);
@@ -621,13 +629,15 @@ CurveFaces CurveInserter::locateCurve(const TrimCurve& curve) const {
         if (budget == 0)
             fail("the walk along the trimming curve passed " + std::to_string(walkBudget) +
                      " faces (4 times the mesh's " + std::to_string(m_mesh.n_faces()) +
-                     ") without reaching its end: the curve's (u,v) do not follow the mesh; "
-                     "refine the mesh there",
-                 curve.positions[i]);
+                     ") without reaching its end: the curve's (u,v) do not follow the mesh",
+                 curve.positions[i], moreSegments());
         if (!end.is_valid()) {
             if (!locate(curve.positions[j], curve.uv[j], kLocateEps).is_valid())
-                fail("curve node is not on the mesh", curve.positions[j]);
-            fail("trimming curve leaves the mesh between two nodes", curve.positions[i]);
+                fail("curve node is not on the mesh", curve.positions[j],
+                     "the curve is farther from " + named() + "'s mesh than its faces' sag allows; " + moreSegments());
+            fail("trimming curve leaves the mesh between two nodes", curve.positions[i],
+                 "the curve runs off " + named() + " or along its edge there; move one surface so the "
+                 "curve stays inside or crosses the edge clearly, or " + moreSegments());
         }
         if (j != 0) on.nodeFace[j] = end;
     }
@@ -708,8 +718,8 @@ void CurveInserter::unpinch(const TrimCurve& curve, std::unordered_set<int>& ban
         if (changed && ++passes > kMaxUnpinchPasses)
             fail("the band around the trimming curve is still pinched after growing it by " +
                      std::to_string(kMaxUnpinchPasses) + " rings of faces (" +
-                     std::to_string(band.size()) + " faces): refine the mesh there",
-                 pinched.empty() ? curve.positions[0] : m_shell.position(pinched.front()));
+                     std::to_string(band.size()) + " faces)",
+                 pinched.empty() ? curve.positions[0] : m_shell.position(pinched.front()), moreSegments());
     }
 }
 
@@ -789,7 +799,9 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
         makeTangentChart(curve, band, pole, chart);
     } else if (windU != 0 && windV != 0) {
         fail("a trimming curve that winds around both closed directions is not supported",
-             curve.positions[0]);
+             curve.positions[0],
+             "move the other surface so the curve goes around " + named() + " one way only, or model " +
+                 named() + " as two patches");
     } else if (windU != 0) {
         chart.kind = Chart::Kind::WrapU;
         chart.scaleAlong = sv.norm();
@@ -805,7 +817,9 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
         metric << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
         Eigen::LLT<Eigen::Matrix2d> llt(metric);
         if (llt.info() != Eigen::Success)
-            fail("the surface is degenerate at the trimming curve", curve.positions[0]);
+            fail("the surface is degenerate at the trimming curve", curve.positions[0],
+                 "the curve passes through a pole or an apex of " + named() +
+                     " (no tangent plane there); move the other surface so the curve keeps off it");
         chart.lt = llt.matrixL().transpose();
     }
     return chart;
@@ -867,14 +881,13 @@ void CurveInserter::makeTangentChart(const TrimCurve& curve, const Band& band, V
     Vec3 normal = Vec3::Zero();
     for (int fi : band.faces) normal += faceCross(fi);
     if (!(normal.norm() > 0))
-        fail("the band around the trimming curve has no area", curve.positions[0]);
+        fail("the band around the trimming curve has no area", curve.positions[0], moreSegments());
     normal.normalize();
     for (int fi : band.faces)
         if (faceCross(fi).dot(normal) <= 0)
             fail(
-                "the band around the trimming curve near a pole does not fit in one chart "
-                "(refine the mesh there)",
-                curve.positions[0]);
+                "the band around the trimming curve near a pole does not fit in one chart",
+                curve.positions[0], "use more segments on " + named() + " around its pole");
     chart.origin = m_shell.position(pole);
     chart.e1 =
         (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
@@ -907,7 +920,8 @@ std::unordered_map<int, Vec2> CurveInserter::unwrapBand(const TrimCurve& curve, 
         }
     }
     if (visited.size() != band.faces.size())
-        fail("the band around the trimming curve is not connected", curve.positions[0]);
+        fail("the band around the trimming curve is not connected", curve.positions[0],
+             moreSegments() + ", or move one surface so the curve keeps off " + named() + "'s edge");
     return uvOf;
 }
 
@@ -975,8 +989,8 @@ void CurveInserter::addCurveNodes(const TrimCurve& curve, const Chart& chart, Ba
     for (const Vec2& x : d.domain.points)
         if (!x.allFinite())
             fail("the chart of the band around the trimming curve is not finite (the band spans "
-                 "too much of the surface; refine the mesh there)",
-                 curve.positions[0]);
+                 "too much of the surface)",
+                 curve.positions[0], moreSegments());
     const RimGrid grid(d, RimGrid::cellFor(d, mergeDistance));
     d.nodePoint.assign(n, -1);
     d.nodeVertex.assign(n, VH());
@@ -984,8 +998,8 @@ void CurveInserter::addCurveNodes(const TrimCurve& curve, const Chart& chart, Ba
         const Vec2 x = chart.map(curve.uv[i], curve.positions[i]);
         if (!x.allFinite())
             fail("the chart of the band around the trimming curve is not finite (the band spans "
-                 "too much of the surface; refine the mesh there)",
-                 curve.positions[i]);
+                 "too much of the surface)",
+                 curve.positions[i], moreSegments());
         const auto [ci, cj] = grid.cellOf(x);
         for (long long di = -1; di <= 1 && d.nodePoint[i] < 0; ++di)
             for (long long dj = -1; dj <= 1; ++dj) {
@@ -1056,7 +1070,9 @@ void CurveInserter::splitRimAtNode(const TrimCurve& curve, std::size_t node, con
             const HH h = d.rimHalfedges[e];
             if (!(m_shell.edgeFlags(m_mesh.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming)) &&
                 !m_mesh.is_boundary(m_mesh.edge_handle(h)))
-                fail("curve node on the rim of the re-meshed band", curve.positions[node]);
+                fail("curve node on the rim of the re-meshed band", curve.positions[node],
+                     "the curve touches an edge of " + named() + "'s band of faces without crossing it; " +
+                         moreSegments() + ", or move one surface a little so the curve crosses cleanly");
             d.splitRimEdges[int(e)].emplace_back(int(node), d.nodePoint[node]);
         }
     }
@@ -1106,7 +1122,9 @@ void CurveInserter::addRimAndConstraints(const TrimCurve& curve, const Band& ban
             const VH a = m_mesh.from_vertex_handle(h), b = m_mesh.to_vertex_handle(h);
             if (a.idx() > b.idx()) continue;
             if (band.dropped.count(a.idx()) || band.dropped.count(b.idx()))
-                fail("trimming curves too close", m_shell.position(a));
+                fail("trimming curves too close", m_shell.position(a),
+                     "the new curve runs within a face of an earlier trimming curve of " + named() +
+                         "; move the surfaces apart there, or " + moreSegments());
             d.domain.constraints.push_back(
                 {d.pointOfVertex.at(a.idx()), d.pointOfVertex.at(b.idx())});
         }
@@ -1116,8 +1134,26 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
     try {
         d.triangles = triangulateDomain(d.domain);
     } catch (const TriangulationError& e) {
-        fail(std::string("cannot re-triangulate around the trimming curve (") + e.what() + ")",
-             curve.positions[0]);
+        // Said at the points the triangulator names, in 3D; its indices mean nothing to a user.
+        Vec3 where = Vec3::Zero();
+        int known = 0;
+        for (const int p : e.points()) {
+            if (p < 0 || std::size_t(p) >= d.domain.points.size()) continue;
+            if (std::size_t(p) < d.vertexOfPoint.size() && d.vertexOfPoint[std::size_t(p)].is_valid()) {
+                where += m_shell.position(d.vertexOfPoint[std::size_t(p)]);
+                ++known;
+                continue;
+            }
+            for (std::size_t i = 0; i < d.nodePoint.size(); ++i)
+                if (d.nodePoint[i] == p && i < curve.positions.size()) {
+                    where += curve.positions[i];
+                    ++known;
+                    break;
+                }
+        }
+        fail("cannot re-triangulate around the trimming curve", known > 0 ? Vec3(where / known) : curve.positions[0],
+             "the curve meets " + named() + "'s edge, an earlier trimming curve or a mesh node closer than its "
+             "mesh resolves; " + moreSegments() + ", or move one surface a little so the curve crosses clearly");
     }
     d.firstSteiner = d.domain.points.size();
     refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
@@ -1198,7 +1234,7 @@ NewFaces CurveInserter::replaceBand(const TrimCurve& curve, const Band& band, Ba
                             d.vertexOfPoint[std::size_t(t[2])]);
         if (!f.is_valid())
             fail("the re-triangulated band does not fit the mesh",
-                 m_shell.position(d.vertexOfPoint[std::size_t(t[0])]));
+                 m_shell.position(d.vertexOfPoint[std::size_t(t[0])]), moreSegments());
         m_shell.setFaceRegion(f, bandRegion);
         created.faces.push_back(f);
     }
@@ -1501,8 +1537,8 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         if (beyond.empty()) break;
         if (round == kMaxFoldRounds)
             fail("the band around the trimming curve still folds in space after growing it " +
-                     std::to_string(kMaxFoldRounds) + " times (refine the mesh there)",
-                 curve.positions[0]);
+                     std::to_string(kMaxFoldRounds) + " times",
+                 curve.positions[0], moreSegments());
         for (FH f : beyond) {
             band.faces.insert(f.idx());
             for (auto v : m_mesh.fv_range(f)) band.vertices.insert(v.idx());

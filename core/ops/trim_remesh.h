@@ -28,6 +28,9 @@ struct TrimOptions {
     double tolerance = 1e-9;  // model units: of the projections onto the surface when smoothing
     bool smooth = true;       // smooth the band's free vertices (else swaps only)
     bool findRegions = true;  // recompute the regions at the end
+    // The surface as the model names it, for the advice in TrimError messages ("use more
+    // segments on surface "deck" there"); empty: "this surface".
+    std::string surfaceName;
 };
 
 struct TrimResult {

@@ -122,7 +122,7 @@ bad_model(extrude_camera_length
   [[operations\[0\]\.profile\.camera\.view: expected 16 numbers \(a column-major 4x4 matrix\), got an array of 15]] CHECK)
 bad_model(extrude_open_ring [[operations\[0\]: extrude on surface "deck": base ring is open: the base stroke ends at ]])
 bad_model(extrude_off_surface
-  [[operations\[0\]: extrude on surface "deck": base stroke is off the surface: point 0 \(0\.8, 0, 0\.6\) is 0\.6 from the mesh]])
+  [[operations\[0\]: extrude on surface "deck": base stroke is off the surface: its point \(0\.8, 0, 0\.6\) is 0\.6 from the mesh .*; draw the base ring on the surface]])
 bad_model(extrude_folding_profile [[operations\[0\]: extrude on surface "deck": profile folds back: it crosses itself near ]])
 bad_model(extrude_singular_camera [[operations\[0\]: extrude on surface "deck": camera: the projection matrix is singular]])
 bad_model(extrude_then_intersect

@@ -254,7 +254,7 @@ TEST(ModelReader, AnalysisErrorsNameThePath) {
     EXPECT_EQ(errorOf(analysisModel(R"({})", R"({"S355": {"E": 2.1e11, "nu": 0.5}})")),
               "m.json: materials.S355.nu: must be in (-1, 0.5), got 0.5");
     EXPECT_EQ(errorOf(analysisModel(R"({})", R"({"S275": {"E": 2.1e11, "nu": 0.3}})")),
-              "m.json: operations[0].attributes.material: material \"S355\" is not defined in \"materials\" (defined: S275)");
+              "m.json: operations[0].attributes.material: material \"S355\" is not defined in \"materials\" (defined: S275); define it (Materials panel, or \"materials\" in the file) or name a defined one");
     std::string stl = analysisModel(R"({})");
     stl.replace(stl.find("p.bdf"), 5, "p.stl");
     EXPECT_EQ(errorOf(stl), "m.json: export[0].elements: applies to solver decks (.inp, .bdf, .fem) only; other formats hold 3-node triangles");

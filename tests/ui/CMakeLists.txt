@@ -27,7 +27,9 @@ add_test(NAME ui.main_window COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_main_
 # Messages that frame their place, actionable refusals, the small window items (issue 12).
 add_executable(test_messages test_messages.cpp)
 target_link_libraries(test_messages PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
-target_compile_definitions(test_messages PRIVATE SHELLFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_messages PRIVATE SHELLFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SHELLFORGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_messages shellforge-cli)
 add_test(NAME ui.messages COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_messages>)
 
 # The GUI killed (SIGKILL) after an edit and restarted on the same settings folder: the

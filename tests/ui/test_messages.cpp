@@ -6,6 +6,7 @@
 #include <QFile>
 #include <QListWidget>
 #include <QMenu>
+#include <QProcess>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -61,6 +62,8 @@ private slots:
     void cleanup();
     void aWarningOfTheReportIsListedAndAClickFramesItsPoint();
     void anErrorNearAPointFramesThatPoint();
+    void aRefusedIntersectLeavesTheModelAndSaysWhatToDo();
+    void failedOperationsOfEveryKindAreNotLeftInTheModel();
     void propertiesShowTheRegionJustGivenAttributes();
     void theMainToolbarFitsAt1280PixelsWide();
     void fitAllFramesAModelOfCurvesOnly();
@@ -167,6 +170,97 @@ void TestMessages::anErrorNearAPointFramesThatPoint() {
     m_window->session()->report(MessageLevel::Warning, "surface \"pin\" is coarse");
     clickMessage(panel, panel->count() - 1);
     QTRY_VERIFY((pivotOf(m_window->viewport()) - Vec3(1, -1, 0)).norm() < 1e-6);
+}
+
+// The column through the north deck of the deck plates (added with the Intersect tool, two
+// clicks): the CLI refuses the same model; the GUI shows the CLI's message, which names the
+// surface and says what to change, and leaves the model as it was. A click frames its point.
+void TestMessages::aRefusedIntersectLeavesTheModelAndSaysWhatToDo() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("deck_plates")));
+    QTRY_COMPARE(m_window->viewport()->scene().surfaces.size(), std::size_t(7));
+    m_window->viewport()->setStandardView(StandardView::Iso);
+    QTest::qWait(50);
+    DocumentSession* session = m_window->session();
+    const Model before = session->document().model();
+    m_window->setTool(Tool::Intersect);
+    const Vec3 onColumn(30 + 7 * std::cos(-0.8), 30 + 7 * std::sin(-0.8), 0);
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(onColumn));
+    QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(Vec3(8, 28, 12)));
+    QVERIFY(session->document().model() == before);
+    QCOMPARE(session->undoStack()->count(), 0);
+    QVERIFY(!session->document().hasError());
+    const QString error = m_window->messagesPanel()->lastError();
+
+    // The same model with the operation, through the CLI.
+    Model refused = before;
+    refused.operations.push_back(IntersectSpec{{"column", "deck_north"}, std::nullopt, std::nullopt});
+    refused.exports.clear();
+    const QString path = m_dir.filePath("deck_plates_intersected.json");
+    {
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(QByteArray::fromStdString(writeModelJson(refused)));
+    }
+    QProcess cli;
+    cli.start(SHELLFORGE_BIN_DIR "/shellforge-cli", {"run", path, "--out", m_dir.filePath("refused_out"), "--quiet"});
+    QVERIFY(cli.waitForFinished(120000));
+    QCOMPARE(cli.exitCode(), 1);
+    const QString cliError = QString::fromUtf8(cli.readAllStandardError()).trimmed();
+    const QString prefix = "error: " + path + ": ";
+    QVERIFY2(cliError.startsWith(prefix), qPrintable(cliError));
+    const QString reason = cliError.mid(prefix.size());  // "operations[7]: surface ..."
+    QVERIFY2(error.contains(reason), qPrintable(error + "\n  vs CLI\n" + reason));
+    // Actionable, in model terms: the surface, where, what to change; no internal ids.
+    QVERIFY2(reason.contains("surface \"column\"") && reason.contains("near (") && reason.contains("use more segments on surface"),
+             qPrintable(reason));
+    for (const char* internal : {"constraint ", "boundary edge ", "point 1", "point 2", "point 3", "point 4"})
+        QVERIFY2(!reason.contains(internal), qPrintable(reason));
+    // Clicking the error frames its point.
+    const MessagePlace place = placeOfMessage(error.toStdString(), before);
+    QVERIFY(place.point.has_value());
+    MessagesPanel* panel = m_window->messagesPanel();
+    int row = -1;
+    for (int i = 0; i < panel->count(); ++i)
+        if (panel->text(i) == error) row = i;
+    QVERIFY(row >= 0);
+    clickMessage(panel, row);
+    QTRY_VERIFY((pivotOf(m_window->viewport()) - *place.point).norm() < 1e-6);
+}
+
+// An operation of each kind that cannot run, added as the GUI's tools add them (the session's
+// editIfItEvaluates): refused, the model and the undo stack as they were.
+void TestMessages::failedOperationsOfEveryKindAreNotLeftInTheModel() {
+    showAndWaitForGl();
+    QVERIFY(m_window->openFile(examplePath("deck_plates")));
+    DocumentSession* session = m_window->session();
+    const Model before = session->document().model();
+    SetAttributesSpec attributes;
+    attributes.surface = "deck_south";
+    attributes.near = Vec3(10, 10, 12);
+    attributes.attributes.material = "no_such_steel";
+    ExtrudeSpec extrude;
+    extrude.surface = "deck_south";
+    extrude.base = {Vec3(10, 10, 40), Vec3(12, 10, 40), Vec3(11, 12, 40)};  // far above the deck
+    extrude.profilePoints = {Vec3(10, 10, 40), Vec3(11, 11, 42), Vec3(12, 10, 40)};
+    const std::vector<std::pair<QString, OperationSpec>> refused = {
+        {"intersect", IntersectSpec{{"column", "deck_north"}, std::nullopt, std::nullopt}},
+        {"remove_region", RemoveRegionSpec{"no_such_surface", Vec3(0, 0, 0)}},
+        {"set_attributes", attributes},
+        {"extrude", extrude},
+    };
+    for (const auto& [kind, op] : refused) {
+        const int messages = m_window->messagesPanel()->count();
+        QVERIFY2(!session->editIfItEvaluates(kind, [&](EditableDocument& d) { d.addOperation(op); }), qPrintable(kind));
+        QVERIFY2(session->document().model() == before, qPrintable(kind));
+        QCOMPARE(session->undoStack()->count(), 0);
+        QVERIFY(!session->document().hasError());
+        QVERIFY(m_window->messagesPanel()->count() > messages);
+        QVERIFY2(m_window->messagesPanel()->lastError().startsWith(kind + ": "), qPrintable(m_window->messagesPanel()->lastError()));
+    }
+    // The set_attributes refusal says what to do.
+    QVERIFY(!session->editIfItEvaluates("again", [&](EditableDocument& d) { d.addOperation(attributes); }));
+    QVERIFY2(m_window->messagesPanel()->lastError().contains("define it"), qPrintable(m_window->messagesPanel()->lastError()));
 }
 
 void TestMessages::propertiesShowTheRegionJustGivenAttributes() {
