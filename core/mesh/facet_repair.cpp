@@ -272,6 +272,10 @@ std::string count(int n, const char* one, const char* many) {
 void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool empty) {
     auto& out = r.warnings;
     const bool by = r.placesAreBytes;
+    // The warning about to be written is at the first of `places` (kept beside its text).
+    const auto placeNext = [&r](const std::vector<FacetDefect>& places) {
+        if (!places.empty()) r.warningPlaces.push_back(WarningPlace{r.warnings.size(), places.front().point, {}});
+    };
     if (movedWelds > 0)
         out.push_back(count(movedWelds, "point was", "points were") +
                       " merged with a point less than " + formatNumber(tolerance, 6) +
@@ -279,17 +283,21 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
     if (r.pointsUnreferenced > 0)
         out.push_back(count(r.pointsUnreferenced, "point is", "points are") +
                       " used by no polygon and left out.");
-    if (r.degenerateFacesDropped > 0)
+    if (r.degenerateFacesDropped > 0) {
+        placeNext(r.degenerateFacePlaces);
         out.push_back(
             count(r.degenerateFacesDropped, "degenerate face was", "degenerate faces were") +
             " dropped (corners repeated after welding, zero area, or a polygon crossing "
             "itself)" +
             firstAt(r.degenerateFacePlaces, by) + ".");
-    if (r.duplicateFacesDropped > 0)
+    }
+    if (r.duplicateFacesDropped > 0) {
+        placeNext(r.duplicateFacePlaces);
         out.push_back(count(r.duplicateFacesDropped, "face repeats", "faces repeat") +
                       " the corners of an earlier face and " +
                       (r.duplicateFacesDropped == 1 ? "was" : "were") + " dropped" +
                       firstAt(r.duplicateFacePlaces, by) + ".");
+    }
     if (r.facesFlipped > 0)
         out.push_back(count(r.facesFlipped, "face was", "faces were") +
                       " turned over to make the orientation consistent (outward where the surface "
@@ -298,26 +306,34 @@ void writeWarnings(FacetImportReport& r, int movedWelds, double tolerance, bool 
         out.push_back(count(r.nonOrientableComponents, "part", "parts") +
                       " of the surface cannot be oriented consistently (like a Moebius strip): "
                       "some neighbouring faces keep opposite orientations.");
-    if (r.nonManifoldEdges > 0)
+    if (r.nonManifoldEdges > 0) {
+        placeNext(r.nonManifoldEdgePlaces);
         out.push_back(count(r.nonManifoldEdges, "edge is", "edges are") +
                       " shared by more than two faces" + firstAt(r.nonManifoldEdgePlaces, by) +
                       ".");
-    if (r.nonManifoldVertices > 0)
+    }
+    if (r.nonManifoldVertices > 0) {
+        placeNext(r.nonManifoldVertexPlaces);
         out.push_back(count(r.nonManifoldVertices, "vertex joins", "vertices join") +
                       " faces that are not otherwise connected around it" +
                       firstAt(r.nonManifoldVertexPlaces, by) + ".");
+    }
     if (r.boundaryLoops > 0)
         out.push_back(
             "The surface is open: " + count(r.boundaryLoops, "boundary loop", "boundary loops") +
             " (holes or borders) of " + count(r.boundaryEdges, "edge", "edges") + " in all.");
-    if (r.selfIntersections > 0)
+    if (r.selfIntersections > 0) {
+        placeNext(r.selfIntersectionPlaces);
         out.push_back(count(r.selfIntersections, "pair", "pairs") + " of faces intersect" +
                       firstAt(r.selfIntersectionPlaces, by) + ".");
-    if (r.touchingFaces > 0)
+    }
+    if (r.touchingFaces > 0) {
+        placeNext(r.touchingFacePlaces);
         out.push_back(count(r.touchingFaces, "pair", "pairs") +
                       " of faces touch without sharing a vertex or edge there (a vertex on "
                       "another face, a T-junction)" +
                       firstAt(r.touchingFacePlaces, by) + ".");
+    }
     if (empty)
         out.push_back(r.degenerateFacesDropped > 0
                           ? "No face left after removing " + count(r.degenerateFacesDropped,

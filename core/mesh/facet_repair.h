@@ -48,6 +48,7 @@
 #include "geometry/types.h"
 #include "io/polygon_soup.h"
 #include "mesh/facet_mesh.h"
+#include "geometry/warning_place.h"
 
 namespace shellforge {
 
@@ -95,6 +96,7 @@ struct FacetImportReport {
     std::optional<double> volume;  // when every component is closed and orientable
     double area = 0.0;
     std::vector<std::string> warnings;  // one sentence per kind of defect, in model terms
+    std::vector<WarningPlace> warningPlaces;  // the first place of each kind that has places
 };
 
 struct RepairedFacets {

@@ -96,10 +96,15 @@ std::vector<LocatedWarning> locatedOperationWarnings(const Model& model, const E
 
 std::vector<LocatedWarning> locatedImportWarnings(const Evaluation& ev) {
     std::vector<LocatedWarning> out;
-    for (const auto& s : ev.surfaces)
-        if (s.import)
-            for (const auto& w : s.import->warnings)
-                out.push_back(LocatedWarning{"surfaces." + s.name + ": " + w, MessagePlace{std::nullopt, {s.name}}});
+    for (const auto& s : ev.surfaces) {
+        if (!s.import) continue;
+        for (std::size_t k = 0; k < s.import->warnings.size(); ++k) {
+            LocatedWarning located{"surfaces." + s.name + ": " + s.import->warnings[k], MessagePlace{std::nullopt, {s.name}}};
+            for (const WarningPlace& p : s.import->warningPlaces)
+                if (p.warning == k) located.place.point = p.point;
+            out.push_back(std::move(located));
+        }
+    }
     return out;
 }
 

@@ -30,7 +30,8 @@ struct LocatedWarning {
 // operations give the surfaces). Never throws. O(warnings).
 std::vector<LocatedWarning> locatedOperationWarnings(const Model& model, const Evaluation& evaluation,
                                                      std::size_t first = 0);
-// importWarnings(evaluation) with their places (the faceted surface each is about). Never throws.
+// importWarnings(evaluation) with their places (the faceted surface each is about, and the first
+// place of its kind of defect when the repair kept places). Never throws.
 std::vector<LocatedWarning> locatedImportWarnings(const Evaluation& evaluation);
 
 // The place an error message (a ModelError's text) speaks of: the last "near (x, y, z)" or

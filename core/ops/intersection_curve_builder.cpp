@@ -177,8 +177,9 @@ std::uint64_t pairKey(int fA, int fB) {
 class Builder {
 public:
     Builder(const std::array<Side, 2>& sides, const Tolerances& tol,
-            const IntersectionOptions& options, std::vector<std::string>& warnings)
-        : sides_(sides), tol_(tol), options_(options), warnings_(warnings) {}
+            const IntersectionOptions& options, std::vector<std::string>& warnings,
+            std::vector<WarningPlace>& places)
+        : sides_(sides), tol_(tol), options_(options), warnings_(warnings), places_(places) {}
 
     // "<what> near (x, y, z)", then what the user can change (`advice`, in model terms).
     [[noreturn]] void fail(const std::string& what, const Vec3& where, const std::string& advice = {}) const {
@@ -261,6 +262,7 @@ private:
     const Tolerances& tol_;
     const IntersectionOptions& options_;
     std::vector<std::string>& warnings_;
+    std::vector<WarningPlace>& places_;
     const std::vector<Point>* points_ = nullptr;
     std::vector<Segment> segments_;
     std::unordered_map<std::uint64_t, int> segmentOf_;
@@ -751,6 +753,7 @@ void Builder::placeNodes(const Chain& chain, const KeptPoints& kept, const Chain
         curve.nodes.push_back(CurveNode{r.point, r.uvA, r.uvB});
     }
     if (dropped > 0) {
+        places_.push_back(WarningPlace{warnings_.size(), where, {}});
         warnings_.push_back("intersection of \"" + A.name + "\" and \"" + B.name +
                             "\": " + std::to_string(dropped) + " curve node(s) near " +
                             formatPoint(where, 6) +
@@ -800,8 +803,9 @@ void Builder::measure(IntersectionCurve& curve) const {
 std::vector<IntersectionCurve> buildCurves(const std::array<Side, 2>& sides, const Tolerances& tol,
                                            const IntersectionOptions& options,
                                            const std::vector<Point>& points,
-                                           std::vector<std::string>& warnings) {
-    return Builder(sides, tol, options, warnings).build(points);
+                                           std::vector<std::string>& warnings,
+                                           std::vector<WarningPlace>& places) {
+    return Builder(sides, tol, options, warnings, places).build(points);
 }
 
 }  // namespace shellforge::internal::intersection

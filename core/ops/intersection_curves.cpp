@@ -83,7 +83,7 @@ IntersectionCurves findIntersectionCurves(const SurfaceMeshRef& a, const Surface
         result.curvesSeconds = secondsSince(curvesStart);
         return result;
     }
-    result.curves = buildCurves(sides, tol, opts, raw.points, result.warnings);
+    result.curves = buildCurves(sides, tol, opts, raw.points, result.warnings, result.warningPlaces);
     if (result.curves.empty()) {
         if (raw.firstContact) throw tangent(*raw.firstContact);
         addPlacedWarning(result.warnings, result.warningPlaces,

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "model/document.h"
 #include "model/message_place.h"
@@ -77,6 +79,33 @@ TEST(MessagePlace, APlaceWithoutAPointFramesItsSurface) {
     EXPECT_NEAR(frame->center.y(), 0.0, 1e-9);
     EXPECT_NEAR(frame->radius, 0.5 * std::sqrt(32.0), 1e-9);
     EXPECT_FALSE(frameOfPlace(MessagePlace{std::nullopt, {"nothing"}}, ev).has_value());
+}
+
+// Two squares of two triangles each, the second square sharing the first's diagonal edge with a
+// third face: an edge of three faces, whose warning keeps its place (the edge's midpoint).
+TEST(MessagePlace, AnImportWarningKeepsThePlaceOfItsDefect) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "shellforge_message_place";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "fin.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 1 1\n"
+                                      "f 1 2 3\nf 1 3 4\nf 1 3 5\n";
+    std::ofstream(dir / "fin.json") << R"({"shellforge": 1, "surfaces": {"fin": {"type": "mesh", "file": "fin.obj"}}})";
+    EvaluateOptions options;
+    options.fileName = (dir / "fin.json").string();
+    const Evaluation ev = evaluateModel(readModelFile(options.fileName), options);
+    const std::vector<std::string> texts = importWarnings(ev);
+    const std::vector<LocatedWarning> located = locatedImportWarnings(ev);
+    ASSERT_EQ(located.size(), texts.size());
+    bool found = false;
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+        EXPECT_EQ(located[i].text, texts[i]);
+        EXPECT_EQ(located[i].place.surfaces, std::vector<std::string>{"fin"});
+        if (texts[i].find("shared by more than two faces") == std::string::npos) continue;
+        found = true;
+        ASSERT_TRUE(located[i].place.point.has_value()) << texts[i];
+        EXPECT_TRUE(located[i].place.point->isApprox(Vec3(0.5, 0.5, 0))) << located[i].place.point->transpose();
+    }
+    EXPECT_TRUE(found) << "no non-manifold edge warning";
+    std::filesystem::remove_all(dir);
 }
 
 TEST(MessagePlace, TheBoundsOfACurveOnlyModelAreItsCurves) {

@@ -16,6 +16,7 @@
 
 #include "geometry/chart.h"
 #include "geometry/surface.h"
+#include "geometry/warning_place.h"
 #include "mesh/shell_mesh.h"
 #include "ops/intersection_curves.h"
 
@@ -186,12 +187,14 @@ RawIntersection findIntersectionPoints(const std::array<Side, 2>& sides, const T
 // ---- stage 2 (intersection_curve_builder.cpp) ----
 
 // The curves through the canonical points: segments per face pair, chains, splines, nodes
-// resampled and relaxed onto both surfaces. Adds warnings for nodes left out. Throws
+// resampled and relaxed onto both surfaces. Adds warnings for nodes left out (and their points
+// to `places`, geometry/warning_place.h). Throws
 // IntersectionError for meshes too coarse for the curves, touching or branching curves, and
 // curves that stop inside both meshes or cannot be resampled.
 std::vector<IntersectionCurve> buildCurves(const std::array<Side, 2>& sides, const Tolerances& tol,
                                            const IntersectionOptions& options,
                                            const std::vector<Point>& points,
-                                           std::vector<std::string>& warnings);
+                                           std::vector<std::string>& warnings,
+                                           std::vector<WarningPlace>& places);
 
 }  // namespace shellforge::internal::intersection
