@@ -177,12 +177,15 @@ std::uint64_t pairKey(int fA, int fB) {
 class Builder {
 public:
     Builder(const std::array<Side, 2>& sides, const Tolerances& tol,
-            const IntersectionOptions& options, std::vector<std::string>& warnings)
-        : sides_(sides), tol_(tol), options_(options), warnings_(warnings) {}
+            const IntersectionOptions& options, std::vector<std::string>& warnings,
+            std::vector<WarningPlace>& places)
+        : sides_(sides), tol_(tol), options_(options), warnings_(warnings), places_(places) {}
 
-    [[noreturn]] void fail(const std::string& what, const Vec3& where) const {
+    // "<what> near (x, y, z)", then what the user can change (`advice`, in model terms).
+    [[noreturn]] void fail(const std::string& what, const Vec3& where, const std::string& advice = {}) const {
         throw IntersectionError("intersection of surfaces \"" + sides_[0].name + "\" and \"" +
-                                sides_[1].name + "\": " + what + " near " + formatPoint(where, 6));
+                                sides_[1].name + "\": " + what + " near " + formatPoint(where, 6) +
+                                (advice.empty() ? "" : ": " + advice));
     }
 
     std::vector<IntersectionCurve> build(const std::vector<Point>& points) {
@@ -259,6 +262,7 @@ private:
     const Tolerances& tol_;
     const IntersectionOptions& options_;
     std::vector<std::string>& warnings_;
+    std::vector<WarningPlace>& places_;
     const std::vector<Point>* points_ = nullptr;
     std::vector<Segment> segments_;
     std::unordered_map<std::uint64_t, int> segmentOf_;
@@ -451,7 +455,9 @@ std::vector<Chain> Builder::link() {
             fail("intersection curves touch or branch (" + std::to_string(incident[i].size()) +
                      " branches meet at one point): the surfaces are tangent there or the "
                      "meshes are too coarse",
-                 pt(int(i)).p);
+                 pt(int(i)).p,
+                 "use more segments on \"" + sides_[0].name + "\" and \"" + sides_[1].name +
+                     "\" there, or move one surface so they cross at an angle");
         }
         if (incident[i].size() == 1 && !onBoundary(pt(int(i)))) {
             fail(
@@ -556,7 +562,8 @@ IntersectionCurve Builder::sample(const Chain& chain) {
         unique.pop_back();
     curve.nodes = std::move(unique);
     if ((curve.closed && curve.nodes.size() < 3) || curve.nodes.size() < 2)
-        fail("the intersection curve could not be resampled onto both surfaces", raw.P[0]);
+        fail("the intersection curve could not be resampled onto both surfaces", raw.P[0],
+             "use more segments on both there, or a smaller \"spacing\"");
     if (!chain.closed) {
         curve.ends[0] = endOf(pt(chain.points.front()));
         curve.ends[1] = endOf(pt(chain.points.back()));
@@ -746,6 +753,7 @@ void Builder::placeNodes(const Chain& chain, const KeptPoints& kept, const Chain
         curve.nodes.push_back(CurveNode{r.point, r.uvA, r.uvB});
     }
     if (dropped > 0) {
+        places_.push_back(WarningPlace{warnings_.size(), where, {}});
         warnings_.push_back("intersection of \"" + A.name + "\" and \"" + B.name +
                             "\": " + std::to_string(dropped) + " curve node(s) near " +
                             formatPoint(where, 6) +
@@ -795,8 +803,9 @@ void Builder::measure(IntersectionCurve& curve) const {
 std::vector<IntersectionCurve> buildCurves(const std::array<Side, 2>& sides, const Tolerances& tol,
                                            const IntersectionOptions& options,
                                            const std::vector<Point>& points,
-                                           std::vector<std::string>& warnings) {
-    return Builder(sides, tol, options, warnings).build(points);
+                                           std::vector<std::string>& warnings,
+                                           std::vector<WarningPlace>& places) {
+    return Builder(sides, tol, options, warnings, places).build(points);
 }
 
 }  // namespace shellforge::internal::intersection

@@ -74,7 +74,8 @@ IntersectionCurves findIntersectionCurves(const SurfaceMeshRef& a, const Surface
     const std::string both = "surfaces \"" + a.name + "\" and \"" + b.name + "\"";
     const auto tangent = [&](const Vec3& at) {
         return IntersectionError(both + " are tangent near " + formatPoint(at, 6) +
-                                 " (parallel normals) with no transversal intersection");
+                                 " (parallel normals) with no transversal intersection; move one surface so they cross "
+                                 "there (or keep apart)");
     };
     if (raw.points.empty()) {
         if (raw.firstContact) throw tangent(*raw.firstContact);
@@ -82,15 +83,18 @@ IntersectionCurves findIntersectionCurves(const SurfaceMeshRef& a, const Surface
         result.curvesSeconds = secondsSince(curvesStart);
         return result;
     }
-    result.curves = buildCurves(sides, tol, opts, raw.points, result.warnings);
+    result.curves = buildCurves(sides, tol, opts, raw.points, result.warnings, result.warningPlaces);
     if (result.curves.empty()) {
         if (raw.firstContact) throw tangent(*raw.firstContact);
-        result.warnings.push_back(both + " only touch at isolated points (" +
-                                  formatPoint(raw.points.front().p, 6) +
-                                  "): no intersection curve");
+        addPlacedWarning(result.warnings, result.warningPlaces,
+                         both + " only touch at isolated points (" +
+                             formatPoint(raw.points.front().p, 6) + "): no intersection curve",
+                         raw.points.front().p);
     } else if (raw.firstContact) {
-        result.warnings.push_back(both + " also touch tangentially near " +
-                                  formatPoint(*raw.firstContact, 6) + "; no curve is made there");
+        addPlacedWarning(result.warnings, result.warningPlaces,
+                         both + " also touch tangentially near " + formatPoint(*raw.firstContact, 6) +
+                             "; no curve is made there",
+                         *raw.firstContact);
     }
     result.curvesSeconds = secondsSince(curvesStart);
     return result;

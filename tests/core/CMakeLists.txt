@@ -10,6 +10,7 @@ shellforge_core_test(test_creation shellforge_core test_creation.cpp)
 shellforge_core_test(test_primitive_placement shellforge_core test_primitive_placement.cpp)
 # Copies, mirrors, arrays, delete with dependents (issue 12).
 shellforge_core_test(test_model_patterns shellforge_core test_model_patterns.cpp)
+shellforge_core_test(test_message_place shellforge_core test_message_place.cpp)
 shellforge_core_test(test_ops shellforge_ops test_surface_newton.cpp test_intersection_curves.cpp test_trim_remesh.cpp)
 # Sketch-and-extrude (issue 5), one program per part.
 shellforge_core_test(test_imprint shellforge_ops test_imprint.cpp)
