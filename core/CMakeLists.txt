@@ -73,6 +73,7 @@ shellforge_core_part(shellforge_ops
   ops/mesh_optimize.cpp
   ops/extrude.cpp
   ops/mesh_boolean.cpp
+  ops/intersect_mixed.cpp
   ops/internal/boolean_pair.cpp
   ops/internal/boolean_imprint.cpp)
 target_link_libraries(shellforge_ops PUBLIC shellforge_mesh PRIVATE Boost::boost)

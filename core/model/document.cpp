@@ -12,6 +12,7 @@
 #include "mesh/frontal_remesh.h"
 #include "mesh/structured_mesh.h"
 #include "model/internal/flat_surfaces.h"
+#include "ops/intersect_mixed.h"
 #include "ops/intersection_curves.h"
 #include "ops/trim_remesh.h"
 
@@ -340,6 +341,31 @@ OperationResult intersectFaceted(EvaluatedSurface& a, EvaluatedSurface& b) {
     return result;
 }
 
+// A faceted x exact intersection as the report takes it, in the operation's order of a and b:
+// the curves, band quality and timings as an exact intersection's, the regions' sides as a
+// faceted one's.
+void mixedIntoResult(MixedIntersectOutcome mixed, bool facetedIsA, OperationResult& result) {
+    IntersectOutcome& x = mixed.intersect;
+    FacetIntersectOutcome sides;
+    sides.curves = int(x.curves.size());
+    sides.splitTrianglesA = x.facesChangedA;
+    sides.splitTrianglesB = x.facesChangedB;
+    sides.sideA = std::move(mixed.sideFaceted);
+    sides.sideB = std::move(mixed.sideExact);
+    sides.times.intersect = mixed.imprintSeconds + mixed.newtonSeconds;
+    sides.times.retriangulate = mixed.facetSeconds;
+    sides.warnings = x.warnings;
+    if (!facetedIsA) {
+        for (auto& c : x.curves) std::swap(c.uvA, c.uvB);
+        std::swap(x.facesChangedA, x.facesChangedB);
+        std::swap(x.regionsA, x.regionsB);
+        std::swap(sides.splitTrianglesA, sides.splitTrianglesB);
+        std::swap(sides.sideA, sides.sideB);
+    }
+    result.intersect = std::move(x);
+    result.facetIntersect = std::move(sides);
+}
+
 OperationResult apply(const IntersectSpec& op, OperationRun& run) {
     EvaluatedSurface* a = run.ev.findSurface(op.surfaces[0]);
     EvaluatedSurface* b = run.ev.findSurface(op.surfaces[1]);
@@ -350,16 +376,24 @@ OperationResult apply(const IntersectSpec& op, OperationRun& run) {
                                          "]: its mesh is no longer on its surface and cannot be intersected (intersect before extruding)");
     }
     if (!a->surface && !b->surface) return intersectFaceted(*a, *b);
-    if (!a->surface || !b->surface)
-        throw run.fail(run.path, "surface \"" + (a->surface ? b : a)->name + "\" is faceted and \"" +
-                                     (a->surface ? a : b)->name +
-                                     "\" is not: intersecting a faceted surface with an exact one is not supported yet "
-                                     "(intersect two faceted surfaces, or combine them with a \"boolean\" operation)");
     IntersectParameters parameters;
     parameters.tolerance = run.ev.tolerance;
     parameters.spacing = op.spacing.value_or(1.0);
     parameters.smooth = op.smooth.value_or(true);
     OperationResult result;
+    if (!a->surface || !b->surface) {
+        // Both meshes are replaced only when everything succeeded (intersect_mixed.h).
+        EvaluatedSurface& faceted = a->surface ? *b : *a;
+        EvaluatedSurface& exact = a->surface ? *a : *b;
+        MixedIntersectOutcome mixed;
+        try {
+            mixed = intersectFacetedWithExact(faceted.name, faceted.mesh, exact.name, *exact.surface, exact.mesh, parameters);
+        } catch (const Error& e) {
+            throw run.fail(run.path, e.what());
+        }
+        mixedIntoResult(std::move(mixed), a == &faceted, result);
+        return result;
+    }
     // Both meshes are edited behind checkpoints: a failure restores them exactly.
     result.intersect = intersectSurfaces(a->name, *a->surface, a->mesh, b->name, *b->surface, b->mesh, parameters);
     return result;

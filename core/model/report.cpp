@@ -136,7 +136,13 @@ Json operationJson(const OperationSpec& spec, const OperationResult& result) {
     const auto* extrude = std::get_if<ExtrudeSpec>(&spec);
     const auto* boolean = std::get_if<BooleanSpec>(&spec);
     const auto* remesh = std::get_if<RemeshSpec>(&spec);
-    if (intersect && result.intersect) addIntersect(*intersect, *result.intersect, result.seconds, j);
+    if (intersect && result.intersect) {
+        addIntersect(*intersect, *result.intersect, result.seconds, j);
+        // Faceted x exact: also each region's side of the other surface.
+        if (const auto& f = result.facetIntersect)
+            j["region_sides"] = Json{{intersect->surfaces[0], regionSidesJson(f->sideA, intersect->surfaces[1])},
+                                     {intersect->surfaces[1], regionSidesJson(f->sideB, intersect->surfaces[0])}};
+    }
     else if (intersect && result.facetIntersect) addFacetIntersect(*intersect, *result.facetIntersect, result.seconds, j);
     else if (extrude && result.extrude) addExtrude(*extrude, *result.extrude, result.seconds, j);
     else if (boolean && result.boolean) addBoolean(*boolean, *result.boolean, result.seconds, j);
