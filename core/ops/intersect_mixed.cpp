@@ -513,7 +513,8 @@ void measure(const std::vector<MixedCurve>& curves, const FacetMesh& facets, con
 // appended after the input's. Fills `source` (input triangle per output triangle) and
 // `curveEdges`.
 FacetMesh imprintFacets(const FacetMesh& in, const std::vector<MixedCurve>& curves, std::vector<int>& source,
-                        std::vector<std::array<int, 2>>& curveEdges, int& split, const std::string& names) {
+                        std::vector<std::array<int, 2>>& curveEdges, int& split, std::vector<double>& alphas,
+                        const std::string& names) {
     FacetMesh out;
     out.points = in.points;
     // Point index of each node, the nodes on each facet edge, the inner nodes and segments per facet.
@@ -594,6 +595,9 @@ FacetMesh imprintFacets(const FacetMesh& in, const std::vector<MixedCurve>& curv
         for (const auto& t : triangles) {
             out.triangles.push_back({global[std::size_t(t[0])], global[std::size_t(t[1])], global[std::size_t(t[2])]});
             source.push_back(int(f));
+            alphas.push_back(triangleAlpha(out.points[std::size_t(out.triangles.back()[0])],
+                                           out.points[std::size_t(out.triangles.back()[1])],
+                                           out.points[std::size_t(out.triangles.back()[2])]));
         }
     }
     return out;
@@ -662,7 +666,8 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
     const Solver solver(exact, exactMesh, size, names);
     const double spacing = std::max(parameters.spacing, 1e-3) * meanEdgeLength(exactMesh);
     // Corners farther than this from the exact mesh cannot belong to a facet S crosses.
-    const double band = 2.0 * (longestEdge(in.facets) + longestEdge(exactFacets));
+    // (A corner of such a facet is within a facet edge of S, and S within a mesh edge of its mesh.)
+    const double band = 1.5 * longestEdge(in.facets) + longestEdge(exactFacets);
     const std::vector<PointSide> sides = pointSides(in.facets, solver, band, size);
     std::vector<char> cut;
     std::vector<MixedCurve> curves = crossingCurves(in.facets, sides, solver, spacing, cut);
@@ -688,7 +693,9 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
     const auto facetStart = SteadyClock::now();
     std::vector<int> source;
     std::vector<std::array<int, 2>> curveEdges;
-    const FacetMesh imprinted = imprintFacets(in.facets, curves, source, curveEdges, out.splitFacets, names);
+    std::vector<double> facetAlphas;
+    const FacetMesh imprinted = imprintFacets(in.facets, curves, source, curveEdges, out.splitFacets, facetAlphas, names);
+    out.facetQuality = qualityStats(facetAlphas);
     std::vector<std::array<int, 2>> trimming = in.trimming;
     trimming.insert(trimming.end(), curveEdges.begin(), curveEdges.end());
     ShellMesh newFaceted = rebuiltFaceted(faceted, imprinted, source, in.region, trimming);

@@ -22,6 +22,7 @@ struct MixedIntersectOutcome {
     // winding number: meaningful where the other mesh is closed).
     std::vector<RegionSide> sideFaceted, sideExact;
     int splitFacets = 0;  // facets re-triangulated along the curve
+    QualityStats facetQuality;  // alpha of the triangles they were split into (no smoothing: facets stay flat)
     // Measured over every curve node: its distance to the exact surface (|S(u,v) - node|) and to
     // the plane of the facet (or facets, for a node on a facet edge) holding it.
     double maxDistanceToSurface = 0.0, maxDistanceToFacetPlane = 0.0;

@@ -179,6 +179,30 @@ TEST(IntersectMixed, ExactCylinderThroughFacetedSphereGivesNodesOnBothAndTwoLoop
     for (int r = 0; r < 3; ++r) expectManifoldWithoutRegion(cyl.mesh, r);
 }
 
+TEST(IntersectMixed, TiltedCylindersThroughAFacetedUvSphereGiveNodesOnBothAndClosedLoops) {
+    const FacetMesh sphere = shellforge::testing::uvSphere(Vec3(0.01, -0.02, 0.03), 1.0, 48, 24);
+    for (const double tilt : {0.0, 0.1, 0.35, 0.6}) {
+        SCOPED_TRACE(tilt);
+        ShellMesh faceted = facetedShell(sphere);
+        Cylinder cyl;
+        const Vec3 axis(std::sin(tilt), 0.3 * std::sin(tilt), std::cos(tilt));
+        cyl.surface = makeCylinder(Vec3(0.1, 0.05, 0.0) - 2.0 * axis.normalized(), axis, 0.45, 4.0, std::nullopt, kTolerance);
+        cyl.mesh = meshStructured(*cyl.surface, SideParameters::uniform(48, 40), kTolerance);
+        const MixedIntersectOutcome out =
+            intersectFacetedWithExact("ball", faceted, "column", *cyl.surface, cyl.mesh, IntersectParameters{});
+        ASSERT_EQ(out.intersect.curves.size(), 2u);
+        expectNodesOnBoth(out, *cyl.surface, sphere, 5.0);
+        EXPECT_EQ(trimmingLoops(faceted), 2);
+        EXPECT_EQ(trimmingLoops(cyl.mesh), 2);
+        expectManifold(faceted);
+        expectManifold(cyl.mesh);
+        EXPECT_EQ(faceted.regions().size(), 3u);
+        EXPECT_EQ(cyl.mesh.regions().size(), 3u);
+        EXPECT_EQ(insideCount(out.sideExact), 1);
+        EXPECT_GT(out.intersect.bandAfter.min, 0.0);
+    }
+}
+
 TEST(IntersectMixed, PlaneThroughFacetedBoxCutsOneLoopOnEach) {
     const FacetMesh box = shellforge::testing::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
     ShellMesh faceted = facetedShell(box);
@@ -328,6 +352,7 @@ TEST(IntersectMixed, FiguresForATwentyThousandFacetSphere) {
               << out.newtonSeconds << ", facets " << out.facetSeconds << ", band " << out.intersect.trimSeconds
               << "); nodes " << out.intersect.curves[0].points.size() + out.intersect.curves[1].points.size()
               << "; split facets " << out.splitFacets << "; band alpha min " << out.intersect.bandAfter.min << " mean "
-              << out.intersect.bandAfter.mean << "; max distance to S " << out.maxDistanceToSurface
+              << out.intersect.bandAfter.mean << "; facet pieces alpha min " << out.facetQuality.min << " mean "
+              << out.facetQuality.mean << "; max distance to S " << out.maxDistanceToSurface
               << ", to facet plane " << out.maxDistanceToFacetPlane << "\n";
 }
