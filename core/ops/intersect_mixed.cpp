@@ -76,6 +76,7 @@ struct Node {
     int face = -1;         // the facet holding an inner node
     int p0 = -1, p1 = -1;  // the facet edge holding a crossing node (point indices)
     double t = 0.0;        // along p0 -> p1
+    bool onExactBorder = false;  // an open curve's end on the exact surface's boundary (inner node)
 };
 
 struct MixedCurve {
@@ -126,7 +127,7 @@ public:
     // `da`, `db`: the corners' signed distances to S (opposite signs), for the bracketing
     // fallback where Newton from (uv, t) does not converge.
     std::optional<Node> onEdge(const Vec3& a, const Vec3& b, int pa, int pb, Vec2 uv, double t, double da,
-                               double db) const {
+                               double db, Vec2* boundUv = nullptr) const {
         const Vec3 d = b - a;
         auto residual = [&](const Vec2& w, double s) { return Vec3(m_s.point(w.x(), w.y()) - a - s * d); };
         Vec3 r = residual(uv, t);
@@ -163,6 +164,7 @@ public:
             r = residual(uv, t);
             newtonOnEdge(a, d, uv, t, r);
         }
+        if (boundUv) *boundUv = uv;
         return edgeNode(a, b, pa, pb, uv, t, r);
     }
 
@@ -255,6 +257,49 @@ public:
         return n;
     }
 
+    // Where S's boundary (the non-periodic parameter bound `boundUv` is pinned on) meets the
+    // plane (origin, normal): Newton along the bound from boundUv. The end node of an open curve.
+    Node onBorder(const Vec3& origin, const Vec3& normal, Vec2 uv, int face) const {
+        int fixed = -1;
+        for (int k = 0; k < 2 && fixed < 0; ++k)
+            if (!(k == 0 ? m_s.periodicU() : m_s.periodicV()) && (uv[k] <= 0.0 || uv[k] >= 1.0)) fixed = k;
+        const Vec3 at = m_s.point(uv.x(), uv.y());
+        if (fixed < 0) fail("internal: no bound to end the curve on", at);
+        const int free = 1 - fixed;
+        const bool periodic = free == 0 ? m_s.periodicU() : m_s.periodicV();
+        auto g = [&](const Vec2& w) { return normal.dot(m_s.point(w.x(), w.y()) - origin); };
+        double r = g(uv);
+        for (int it = 0; it < 60 && std::abs(r) > kExact * m_size; ++it) {
+            Vec3 p, su, sv;
+            m_s.evaluate(uv.x(), uv.y(), p, su, sv);
+            const double slope = normal.dot(free == 0 ? su : sv);
+            if (!(std::abs(slope) > 0.0)) break;
+            double step = -r / slope, damping = 1.0;
+            bool improved = false;
+            for (int h = 0; h < 30; ++h, damping *= 0.5) {
+                Vec2 w = uv;
+                w[free] += damping * step;
+                if (!periodic) w[free] = std::clamp(w[free], 0.0, 1.0);
+                const double rw = g(w);
+                if (std::abs(rw) < std::abs(r)) {
+                    uv = w;
+                    r = rw;
+                    improved = true;
+                    break;
+                }
+            }
+            if (!improved) break;
+        }
+        if (!(std::abs(r) <= kAccept * m_size))
+            fail("the end of the curve on the exact surface's boundary cannot be solved", at);
+        Node n;
+        n.uv = uv;
+        n.position = m_s.point(uv.x(), uv.y());
+        n.face = face;
+        n.onExactBorder = true;
+        return n;
+    }
+
     bool onBound(const Vec2& uv) const {
         return (!m_s.periodicU() && (uv.x() <= 0.0 || uv.x() >= 1.0)) ||
                (!m_s.periodicV() && (uv.y() <= 0.0 || uv.y() >= 1.0));
@@ -321,6 +366,7 @@ std::vector<MixedCurve> crossingCurves(const FacetMesh& facets, const std::vecto
                                        const Solver& solver, double spacing, std::vector<char>& cut) {
     struct Crossing {
         std::optional<Node> node;
+        Vec2 boundUv = Vec2::Zero();              // without a node: where the solve was pinned on S's bound
         std::vector<std::pair<int, int>> links;  // (facet, other crossing)
         bool used = false;
     };
@@ -335,7 +381,8 @@ std::vector<MixedCurve> crossingCurves(const FacetMesh& facets, const std::vecto
         const Vec2 uv = a.distance <= b.distance ? a.uv : b.uv;
         Crossing c;
         c.node = solver.onEdge(facets.points[std::size_t(pa)], facets.points[std::size_t(pb)], pa, pb, uv, t,
-                               a.positive ? a.distance : -a.distance, b.positive ? b.distance : -b.distance);
+                               a.positive ? a.distance : -a.distance, b.positive ? b.distance : -b.distance,
+                               &c.boundUv);
         crossings.push_back(std::move(c));
         return crossingOf[key] = int(crossings.size()) - 1;
     };
@@ -356,10 +403,16 @@ std::vector<MixedCurve> crossingCurves(const FacetMesh& facets, const std::vecto
         const bool first = crossings[std::size_t(crossed[0])].node.has_value(),
                    second = crossings[std::size_t(crossed[1])].node.has_value();
         if (!first && !second) continue;  // S's continuation beyond its border crosses this facet, not S
-        if (first != second)
-            solver.fail("the curve leaves the exact surface across its boundary: curves ending on the exact side "
-                        "are not supported yet (extend the exact surface beyond the facets)",
-                        (facets.points[std::size_t(tri[0])] + facets.points[std::size_t(tri[1])] + facets.points[std::size_t(tri[2])]) / 3.0);
+        if (first != second) {
+            // The curve ends inside this facet, where it meets S's boundary: an end node there.
+            const int inside = first ? crossed[0] : crossed[1], beyond = first ? crossed[1] : crossed[0];
+            const Vec3 o = facets.points[std::size_t(tri[0])];
+            const Vec3 normal = (facets.points[std::size_t(tri[1])] - o).cross(facets.points[std::size_t(tri[2])] - o).normalized();
+            Crossing end;
+            end.node = solver.onBorder(o, normal, crossings[std::size_t(beyond)].boundUv, int(f));
+            crossings.push_back(std::move(end));
+            crossed = {inside, int(crossings.size()) - 1};
+        }
         cut[f] = 1;
         crossings[std::size_t(crossed[0])].links.emplace_back(int(f), crossed[1]);
         crossings[std::size_t(crossed[1])].links.emplace_back(int(f), crossed[0]);
@@ -409,7 +462,8 @@ std::vector<MixedCurve> crossingCurves(const FacetMesh& facets, const std::vecto
             // An open chain ends on the facets' border (a crossing of an edge with one facet).
             for (const int end : {start, at}) {
                 const Node& n = *crossings[std::size_t(end)].node;
-                if (crossings[std::size_t(end)].links.size() != 1 || facetsOnEdge[edgeKey(n.p0, n.p1)] != 1)
+                if (crossings[std::size_t(end)].links.size() != 1 ||
+                    (!n.onExactBorder && facetsOnEdge[edgeKey(n.p0, n.p1)] != 1))
                     solver.fail("the curve stops inside the facets (a facet too far from the exact mesh to be classified)",
                                 n.position);
             }
@@ -623,6 +677,25 @@ ShellMesh rebuiltFaceted(const ShellMesh& before, const FacetMesh& imprinted, co
     return after;
 }
 
+// The boundary or trimming edge of the mesh nearest to p (an open curve's end on S's border). O(E).
+int nearestBorderEdge(const ShellMesh& shell, const Vec3& p) {
+    const TriMesh& m = shell.mesh();
+    int best = -1;
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (const auto e : m.edges()) {
+        if (!(shell.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)) && !m.is_boundary(e)) continue;
+        const auto h = m.halfedge_handle(e, 0);
+        const Vec3 a = shell.position(m.from_vertex_handle(h)), b = shell.position(m.to_vertex_handle(h));
+        const double t = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-300), 0.0, 1.0);
+        const double distance = (a + t * (b - a) - p).norm();
+        if (distance < bestDistance) {
+            bestDistance = distance;
+            best = e.idx();
+        }
+    }
+    return best;
+}
+
 std::vector<RegionSide> sidesOf(const ShellMesh& mesh, const FacetMesh& other) {
     std::vector<int> region;
     const FacetMesh facets = keptFacets(mesh, &region, true);
@@ -710,6 +783,11 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
             t.positions.push_back(n.position);
             t.uv.push_back(n.uv);
         }
+        if (!c.closed)
+            for (int k = 0; k < 2; ++k) {
+                const Node& end = k == 0 ? c.nodes.front() : c.nodes.back();
+                if (end.onExactBorder) t.endEdge[std::size_t(k)] = nearestBorderEdge(exactMesh, end.position);
+            }
         trimCurves.push_back(std::move(t));
     }
     TrimOptions trim;

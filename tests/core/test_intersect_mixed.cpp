@@ -239,17 +239,43 @@ TEST(IntersectMixed, ACylinderMissingTheFacetsWarnsAndChangesNothing) {
     shellforge::testing::expectIdenticalMesh(cyl.mesh, cylinderBefore);
 }
 
-TEST(IntersectMixed, AnOpenCurveIsRefusedNamingTheSurfacesAndLeavesBothMeshesAsTheyWere) {
-    ShellMesh faceted = facetedShell(shellforge::testing::icosphere(Vec3::Zero(), 1.0, 3));
-    // Half a cylinder: the curve runs into its straight borders.
-    Cylinder cyl = cylinder(Vec3(0, 0, -2), 0.5, 4.0, 16, 16, std::array<double, 2>{0.0, 180.0});
+TEST(IntersectMixed, AHalfCylinderGivesOpenCurvesEndingOnItsStraightBorders) {
+    const FacetMesh sphere = shellforge::testing::icosphere(Vec3::Zero(), 1.0, 3);
+    ShellMesh faceted = facetedShell(sphere);
+    // Half a cylinder: the curves run into its straight borders u = 0 and u = 1.
+    Cylinder cyl = cylinder(Vec3(0.03, 0.01, -2), 0.5, 4.0, 24, 32, std::array<double, 2>{0.0, 180.0});
+    const MixedIntersectOutcome out =
+        intersectFacetedWithExact("ball", faceted, "column", *cyl.surface, cyl.mesh, IntersectParameters{});
+    ASSERT_EQ(out.intersect.curves.size(), 2u);
+    expectNodesOnBoth(out, *cyl.surface, sphere, 5.0);
+    for (const auto& c : out.intersect.curves) {
+        EXPECT_FALSE(c.closed);
+        // One end on each straight border of the half cylinder.
+        const double u0 = c.uvB.front().x(), u1 = c.uvB.back().x();
+        EXPECT_NEAR(std::min(u0, u1), 0.0, 1e-14);
+        EXPECT_NEAR(std::max(u0, u1), 1.0, 1e-14);
+    }
+    expectManifold(faceted);
+    expectManifold(cyl.mesh);
+    EXPECT_EQ(faceted.regions().size(), 1u);   // open arcs do not cut the sphere apart
+    EXPECT_EQ(cyl.mesh.regions().size(), 3u);  // below, inside and above the ball
+    EXPECT_EQ(insideCount(out.sideExact), 1);
+    EXPECT_GT(out.intersect.bandAfter.min, 0.0);
+}
+
+TEST(IntersectMixed, ALoopInsideOneFacetIsRefusedNamingTheSurfacesAndLeavesBothMeshesAsTheyWere) {
+    ShellMesh faceted = facetedShell(shellforge::testing::box(Vec3(0, 0, 0), Vec3(1, 1, 1)));
+    // A thin column along x through the middle of two big faces, crossing none of their edges.
+    Cylinder cyl;
+    cyl.surface = makeCylinder(Vec3(-1, 0.25, 0.7), Vec3(1, 0, 0), 0.1, 3.0, std::nullopt, kTolerance);
+    cyl.mesh = meshStructured(*cyl.surface, SideParameters::uniform(16, 12), kTolerance);
     const ShellMesh facetedBefore = faceted, cylinderBefore = cyl.mesh;
     try {
-        intersectFacetedWithExact("ball", faceted, "column", *cyl.surface, cyl.mesh, IntersectParameters{});
+        intersectFacetedWithExact("box", faceted, "column", *cyl.surface, cyl.mesh, IntersectParameters{});
         ADD_FAILURE() << "no error";
     } catch (const IntersectionError& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("\"ball\" (faceted) and \"column\""), std::string::npos) << what;
+        EXPECT_NE(what.find("\"box\" (faceted) and \"column\""), std::string::npos) << what;
         EXPECT_NE(what.find("not supported yet"), std::string::npos) << what;
     }
     expectSameFaceted(faceted, facetedBefore);
