@@ -226,6 +226,28 @@ TEST(IntersectMixed, PlaneThroughFacetedBoxCutsOneLoopOnEach) {
     expectManifoldWithoutRegion(planeMesh, 0);
 }
 
+TEST(IntersectMixed, APlaneHalfwayIntoAFacetedBoxGivesAnOpenCurveAcrossThePlane) {
+    const FacetMesh box = shellforge::testing::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+    ShellMesh faceted = facetedShell(box);
+    // x from -0.5 to 0.6: the plane's border x = 0.6 runs through the box.
+    const auto plane = makePlane(Vec3(-0.5, -0.5, 0.3), Vec3(1.1, 0, 0), Vec3(0, 2, 0), kTolerance);
+    ShellMesh planeMesh = meshStructured(*plane, SideParameters::uniform(11, 20), kTolerance);
+    const MixedIntersectOutcome out =
+        intersectFacetedWithExact("box", faceted, "deck", *plane, planeMesh, IntersectParameters{});
+    ASSERT_EQ(out.intersect.curves.size(), 1u);
+    const auto& c = out.intersect.curves[0];
+    EXPECT_FALSE(c.closed);
+    expectNodesOnBoth(out, *plane, box, 4.0);
+    EXPECT_NEAR(c.points.front().x(), 0.6, 1e-14);
+    EXPECT_NEAR(c.points.back().x(), 0.6, 1e-14);
+    expectManifold(faceted);
+    expectManifold(planeMesh);
+    EXPECT_EQ(faceted.regions().size(), 1u);
+    EXPECT_EQ(planeMesh.regions().size(), 2u);
+    EXPECT_EQ(insideCount(out.sideExact), 1);
+    EXPECT_GT(out.intersect.bandAfter.min, 0.1);
+}
+
 TEST(IntersectMixed, ACylinderMissingTheFacetsWarnsAndChangesNothing) {
     ShellMesh faceted = facetedShell(shellforge::testing::icosphere(Vec3::Zero(), 1.0, 2));
     Cylinder cyl = cylinder(Vec3(3, 0, -1), 0.5, 2.0, 16, 8);
