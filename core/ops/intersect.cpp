@@ -81,46 +81,6 @@ TrimResult trimWithRegions(ShellMesh& mesh, const Surface& s, const std::vector<
     }
 }
 
-// A face of the re-meshed band (or one next to it, whose vertex smoothing moved) turned against
-// the surface normal: the band folds over itself, which happens where the mesh is far coarser
-// than the curve (a tube of four segments). Refused, never returned as a mesh. The normal
-// tested is the sum of the surface's unit normals at the face's vertices, leaving out a
-// singular vertex (a pole or an apex, where su x sv vanishes). O(band).
-void refuseFolds(const ShellMesh& mesh, const Surface& s, const TrimResult& r,
-                 const std::string& name, const std::string& other) {
-    const TriMesh& m = mesh.mesh();
-    std::vector<FH> faces;
-    for (const FH f : r.createdFaces) {
-        if (m.status(f).deleted()) continue;
-        for (const VH v : m.fv_range(f))
-            for (const FH g : m.vf_range(v)) faces.push_back(g);
-    }
-    std::sort(faces.begin(), faces.end());
-    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-    for (const FH f : faces) {
-        const auto uv = mesh.faceUv(f);
-        std::array<Vec3, 3> p;
-        Vec3 n = Vec3::Zero();
-        int k = 0;
-        for (const VH v : m.fv_range(f)) {
-            p[std::size_t(k)] = mesh.position(v);
-            Vec3 su, sv;
-            s.derivatives(uv[std::size_t(k)].x(), uv[std::size_t(k)].y(), su, sv);
-            const Vec3 x = su.cross(sv);
-            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
-            if (x.allFinite() && x.norm() > 1e-9 * scale) n += x.normalized();
-            ++k;
-        }
-        if (!(n.allFinite() && n.norm() > 0.5)) continue;
-        if ((p[1] - p[0]).cross(p[2] - p[0]).dot(n) > 0.0) continue;
-        throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
-                        "\"): the re-meshed band folds over near " +
-                        formatPoint((p[0] + p[1] + p[2]) / 3.0, 6) +
-                        " (a face turned against the surface normal): the mesh is too coarse "
-                        "for the curve there; use more segments");
-    }
-}
-
 // A band can only be as good as the mesh it joins: faces far larger than the curve's node
 // spacing (rim edges cannot be split, they are shared) leave slivers. Said, not hidden.
 void warnIfSlivers(const TrimResult& r, const std::string& name,
@@ -224,8 +184,8 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     const TrimResult resultB = futureB.get();
     out.trimSeconds = secondsSince(trimStart);
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
-    refuseFolds(meshA, a, resultA, nameA, nameB);
-    refuseFolds(meshB, b, resultB, nameB, nameA);
+    refuseFoldedBand(meshA, a, resultA, nameA, nameB);
+    refuseFoldedBand(meshB, b, resultB, nameB, nameA);
     undoA->commit();
     undoB->commit();
     out.refinedA = refinedA.faceSplits;

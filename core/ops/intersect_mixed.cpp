@@ -807,6 +807,7 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
     } catch (const TrimError& e) {
         throw TrimError("surface \"" + exactName + "\" (intersected with the faceted \"" + facetedName + "\"): " + e.what());
     }
+    refuseFoldedBand(exactMesh, exact, r, exactName, facetedName);  // names both; the checkpoint restores
     x.trimSeconds = secondsSince(trimStart);
     x.remeshSeconds = r.remeshSeconds;
     x.smoothSeconds = r.smoothSeconds;

@@ -1539,4 +1539,40 @@ TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
     return result;
 }
 
+// Tests the band's faces and their neighbours against the surface normal (see the header).
+void refuseFoldedBand(const ShellMesh& mesh, const Surface& s, const TrimResult& r,
+                      const std::string& name, const std::string& other) {
+    const TriMesh& m = mesh.mesh();
+    std::vector<TriMesh::FaceHandle> faces;
+    for (const TriMesh::FaceHandle f : r.createdFaces) {
+        if (m.status(f).deleted()) continue;
+        for (const TriMesh::VertexHandle v : m.fv_range(f))
+            for (const TriMesh::FaceHandle g : m.vf_range(v)) faces.push_back(g);
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    for (const TriMesh::FaceHandle f : faces) {
+        const auto uv = mesh.faceUv(f);
+        std::array<Vec3, 3> p;
+        Vec3 n = Vec3::Zero();
+        int k = 0;
+        for (const TriMesh::VertexHandle v : m.fv_range(f)) {
+            p[std::size_t(k)] = mesh.position(v);
+            Vec3 su, sv;
+            s.derivatives(uv[std::size_t(k)].x(), uv[std::size_t(k)].y(), su, sv);
+            const Vec3 x = su.cross(sv);
+            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
+            if (x.allFinite() && x.norm() > 1e-9 * scale) n += x.normalized();
+            ++k;
+        }
+        if (!(n.allFinite() && n.norm() > 0.5)) continue;
+        if ((p[1] - p[0]).cross(p[2] - p[0]).dot(n) > 0.0) continue;
+        throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
+                        "\"): the re-meshed band folds over near " +
+                        formatPoint((p[0] + p[1] + p[2]) / 3.0, 6) +
+                        " (a face turned against the surface normal): the mesh is too coarse "
+                        "for the curve there; use more segments");
+    }
+}
+
 }  // namespace shellforge

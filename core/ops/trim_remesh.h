@@ -5,6 +5,7 @@
 // nodes and segments as constraints, then improved by edge swaps and smoothed on the surface.
 // Nothing outside the band and its one-ring changes.
 #include <array>
+#include <string>
 #include <vector>
 
 #include "geometry/error.h"
@@ -79,5 +80,14 @@ public:
 TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
                          const std::vector<TrimCurve>& curves, const TrimOptions& options,
                          MeshCheckpoint* checkpoint = nullptr);
+
+// A face of the re-meshed band (or one next to it, whose vertex smoothing moved) turned against
+// the surface normal: the band folds over itself, which happens where the mesh is far coarser
+// than the curve (a tube of four segments). Refused, never returned as a mesh. The normal
+// tested is the sum of the surface's unit normals at the face's vertices, leaving out a
+// singular vertex (a pole or an apex, where su x sv vanishes). O(band).
+// Throws TrimError naming `name` (intersected with `other`) and the place; reads only.
+void refuseFoldedBand(const ShellMesh& mesh, const Surface& surface, const TrimResult& result,
+                      const std::string& name, const std::string& other);
 
 }  // namespace shellforge
