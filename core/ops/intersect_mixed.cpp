@@ -769,6 +769,10 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
     std::vector<double> facetAlphas;
     const FacetMesh imprinted = imprintFacets(in.facets, curves, source, curveEdges, out.splitFacets, facetAlphas, names);
     out.facetQuality = qualityStats(facetAlphas);
+    if (out.facetQuality.count > 0 && out.facetQuality.min < 0.05)
+        x.warnings.push_back("surface \"" + facetedName + "\": facets split along the curve give triangles down to alpha " +
+                             formatNumber(out.facetQuality.min, 3) +
+                             " where the curve passes close to a facet corner (the facets are kept as they were)");
     std::vector<std::array<int, 2>> trimming = in.trimming;
     trimming.insert(trimming.end(), curveEdges.begin(), curveEdges.end());
     ShellMesh newFaceted = rebuiltFaceted(faceted, imprinted, source, in.region, trimming);

@@ -171,6 +171,13 @@ TEST(IntersectMixed, ExactCylinderThroughFacetedSphereGivesNodesOnBothAndTwoLoop
     // the band's triangles at that short segment are as thin as it is short (said in a warning).
     EXPECT_GT(out.intersect.bandAfter.min, 0.01);
     EXPECT_GT(out.intersect.bandAfter.mean, 0.7);
+    // The facets' pieces are not smoothed (the facets stay as they are): thin where the curve
+    // passes a corner, and said so.
+    EXPECT_GT(out.facetQuality.count, std::size_t(out.splitFacets));
+    EXPECT_GT(out.facetQuality.mean, 0.5);
+    bool facetWarning = false;
+    for (const auto& w : out.intersect.warnings) facetWarning |= w.find("surface \"ball\": facets split") != std::string::npos;
+    EXPECT_EQ(facetWarning, out.facetQuality.min < 0.05);
     std::cout << "band alpha min " << out.intersect.bandAfter.min << " mean " << out.intersect.bandAfter.mean
               << "; max node distance to S " << out.maxDistanceToSurface << ", to facet plane "
               << out.maxDistanceToFacetPlane << "; nodes " << out.intersect.curves[0].points.size() << "+"
