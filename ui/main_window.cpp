@@ -1218,7 +1218,7 @@ bool MainWindow::runBooleanDialog(const std::string& a, const std::string& b) {
 
 // Adds a remove_region, keep_region or set_attributes operation for a region; `near` is the picked point,
 // or NaN to use a point of the region (from the panel's buttons).
-void MainWindow::runRegionTool(Tool tool, const std::string& surfaceName, int region,
+void MainWindow::runRegionTool(Tool tool, std::string surfaceName, int region,
                                const Vec3& nearPoint) {
     const Evaluation* ev = m_session->document().displayEvaluation();
     const EvaluatedSurface* surface = ev ? ev->findSurface(surfaceName) : nullptr;

@@ -150,7 +150,8 @@ private:
     void syncSelectionToViews();
     void onViewportClicked(const ViewportPick& pick);
     void onEvaluated();
-    void runRegionTool(Tool tool, const std::string& surface, int region, const Vec3& near);
+    // `surface` by value: a caller's name may live in the evaluation the edit replaces.
+    void runRegionTool(Tool tool, std::string surface, int region, const Vec3& near);
     void onBooleanPick(const std::string& surface);
     void runAnalysisTool(const ViewportPick& pick);
     // Delete (the key, Edit > Delete): the selected support, load or operation.
