@@ -15,6 +15,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -65,6 +66,9 @@ int crashAndRecover(const QString& self) {
     const QString recovery = MainWindow::autosavePath();
     if (!recovery.startsWith(qEnvironmentVariable("XDG_CONFIG_HOME")))
         return fail("the autosave file is not in the test's settings folder");
+    // Another test's file left in the shared settings folder would be offered to the editor,
+    // which then keeps it unanswered instead of writing its own.
+    QFile::remove(recovery);
 
     QProcess editor;
     editor.setProcessChannelMode(QProcess::ForwardedErrorChannel);
