@@ -140,4 +140,22 @@ FacetMesh keptFacets(const ShellMesh& shell, std::vector<int>* triangleRegion, b
     return out;
 }
 
+ShellMesh reimprintedFacetShell(const ShellMesh& before, const FacetMesh& imprinted, const std::vector<int>& source,
+                                const std::vector<int>& sourceRegion,
+                                const std::vector<std::array<int, 2>>& trimming) {
+    FacetShellOptions options;
+    options.trimmingEdges = &trimming;
+    ShellMesh after = buildFacetShell(imprinted, options).mesh;
+    std::vector<bool> set(after.regions().size(), false);
+    for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
+        const auto r = std::size_t(after.faceRegion(after.mesh().face_handle(int(t))));
+        if (set[r]) continue;
+        const Region& old = before.regions()[std::size_t(sourceRegion[std::size_t(source[t])])];
+        after.regions()[r].attributes = old.attributes;
+        after.regions()[r].removed = old.removed;
+        set[r] = true;
+    }
+    return after;
+}
+
 }  // namespace shellforge

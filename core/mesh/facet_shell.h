@@ -35,6 +35,15 @@ struct FacetShell {
 // input (mesh/facet_repair) is. Throws std::invalid_argument otherwise. O(n log n).
 FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& options = {});
 
+// A faceted mesh `before` imprinted with curves, rebuilt from its imprinted triangles:
+// `trimming` (indices into imprinted.points) become trimming edges, and each new region takes
+// the attributes and removed flag of the region of `before` its triangles came from
+// (source[t]: the triangle of keptFacets(before) that triangle t of `imprinted` is a piece
+// of; sourceRegion[s]: that triangle's region). O(triangles).
+ShellMesh reimprintedFacetShell(const ShellMesh& before, const FacetMesh& imprinted, const std::vector<int>& source,
+                                const std::vector<int>& sourceRegion,
+                                const std::vector<std::array<int, 2>>& trimming);
+
 // The kept faces (regions not removed) of a ShellMesh as plain triangles, with their region per
 // triangle when `triangleRegion` is given; vertices renumbered densely. O(n).
 // With `includeRemoved`, every live face (for edits that keep removed regions as they are).

@@ -288,26 +288,6 @@ OperationResult apply(const RemeshSpec& op, OperationRun& run) {
     return result;
 }
 
-// A faceted mesh imprinted along its curves with another: the new faces take the attributes and
-// the removed flag of the region their source face was in; regions are found anew between the
-// curves (and the mesh's borders).
-ShellMesh reimprinted(const ShellMesh& before, const FacetMesh& imprinted, const std::vector<int>& source,
-                      const std::vector<int>& sourceRegion, const std::vector<std::array<int, 2>>& curves) {
-    FacetShellOptions options;
-    options.trimmingEdges = &curves;
-    ShellMesh after = buildFacetShell(imprinted, options).mesh;
-    std::vector<bool> set(after.regions().size(), false);
-    for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
-        const auto r = std::size_t(after.faceRegion(after.mesh().face_handle(int(t))));
-        if (set[r]) continue;
-        const Region& old = before.regions()[std::size_t(sourceRegion[std::size_t(source[t])])];
-        after.regions()[r].attributes = old.attributes;
-        after.regions()[r].removed = old.removed;
-        set[r] = true;
-    }
-    return after;
-}
-
 // Two faceted surfaces imprinted on each other (mesh_boolean's imprint), every live face
 // included (removed regions stay removed); each region classified against the other mesh.
 // Both meshes are replaced only when everything succeeded.
@@ -315,8 +295,8 @@ OperationResult intersectFaceted(EvaluatedSurface& a, EvaluatedSurface& b) {
     std::vector<int> regionA, regionB;
     const FacetMesh fa = keptFacets(a.mesh, &regionA, true), fb = keptFacets(b.mesh, &regionB, true);
     const ImprintedPair pair = imprintMeshes(fa, fb);
-    ShellMesh newA = reimprinted(a.mesh, pair.a, pair.sourceA, regionA, pair.curveEdges);
-    ShellMesh newB = reimprinted(b.mesh, pair.b, pair.sourceB, regionB, pair.curveEdges);
+    ShellMesh newA = reimprintedFacetShell(a.mesh, pair.a, pair.sourceA, regionA, pair.curveEdges);
+    ShellMesh newB = reimprintedFacetShell(b.mesh, pair.b, pair.sourceB, regionB, pair.curveEdges);
     FacetIntersectOutcome out;
     out.curves = pair.curveCount;
     out.splitTrianglesA = pair.splitTrianglesA;

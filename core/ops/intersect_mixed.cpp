@@ -657,26 +657,6 @@ FacetMesh imprintFacets(const FacetMesh& in, const std::vector<MixedCurve>& curv
     return out;
 }
 
-// The faceted mesh rebuilt from the imprinted triangles: trimming edges the curves and the
-// earlier ones, each new region taking the attributes and removed flag of the region its
-// source facet was in.
-ShellMesh rebuiltFaceted(const ShellMesh& before, const FacetMesh& imprinted, const std::vector<int>& source,
-                         const std::vector<int>& sourceRegion, const std::vector<std::array<int, 2>>& trimming) {
-    FacetShellOptions options;
-    options.trimmingEdges = &trimming;
-    ShellMesh after = buildFacetShell(imprinted, options).mesh;
-    std::vector<bool> set(after.regions().size(), false);
-    for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
-        const auto r = std::size_t(after.faceRegion(after.mesh().face_handle(int(t))));
-        if (set[r]) continue;
-        const Region& old = before.regions()[std::size_t(sourceRegion[std::size_t(source[t])])];
-        after.regions()[r].attributes = old.attributes;
-        after.regions()[r].removed = old.removed;
-        set[r] = true;
-    }
-    return after;
-}
-
 // The boundary or trimming edge of the mesh nearest to p (an open curve's end on S's border). O(E).
 int nearestBorderEdge(const ShellMesh& shell, const Vec3& p) {
     const TriMesh& m = shell.mesh();
@@ -775,7 +755,7 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
                              " where the curve passes close to a facet corner (the facets are kept as they were)");
     std::vector<std::array<int, 2>> trimming = in.trimming;
     trimming.insert(trimming.end(), curveEdges.begin(), curveEdges.end());
-    ShellMesh newFaceted = rebuiltFaceted(faceted, imprinted, source, in.region, trimming);
+    ShellMesh newFaceted = reimprintedFacetShell(faceted, imprinted, source, in.region, trimming);
     out.facetSeconds = secondsSince(facetStart);
 
     // The exact side: the band path, behind a checkpoint.
