@@ -774,8 +774,12 @@ void MainWindow::writeAutosave() {
     }
     QDir().mkpath(QFileInfo(path).absolutePath());
     try {
+        // The file it belongs to is on disk first: a crash right after the autosave appears must
+        // not leave it paired with an earlier session's path.
+        QSettings settings;
+        settings.setValue("recovery/originalPath", m_session->filePath());
+        settings.sync();
         writeFileAtomically(path.toStdString(), writeModelJson(m_session->document().model()));
-        QSettings().setValue("recovery/originalPath", m_session->filePath());
     } catch (const std::exception& e) {
         // Reported once per failure kind by the panel's repeat counting.
         showMessage(MessageLevel::Warning, tr("Autosave failed: %1").arg(qs(e.what())));
