@@ -130,6 +130,9 @@ int main(int argc, char** argv) {
                      qPrintable(viewport->glError()));
         return 1;
     }
+    // The same number of pixels whatever the docks take: composition costs per pixel.
+    viewport->setFixedSize(640, 600);
+    for (int k = 0; k < 20; ++k) QApplication::processEvents();
     window.setTool(Tool::Drag);
     if (noEdges) viewport->setDisplayStyle(DisplayStyle::Shaded);
     viewport->setStandardView(StandardView::Top);
