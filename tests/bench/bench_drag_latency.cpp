@@ -130,7 +130,9 @@ int main(int argc, char** argv) {
                      qPrintable(viewport->glError()));
         return 1;
     }
-    // The same number of pixels whatever the docks take: composition costs per pixel.
+    // The same window and viewport whatever size the window opens at and the docks take:
+    // llvmpipe composes per pixel, so runs of different layouts compare.
+    window.resize(1200, 800);
     viewport->setFixedSize(640, 600);
     for (int k = 0; k < 20; ++k) QApplication::processEvents();
     window.setTool(Tool::Drag);
