@@ -186,8 +186,12 @@ bool evaluationBounds(const Evaluation& ev, Vec3& min, Vec3& max) {
     bool any = false;
     Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
     for (const EvaluatedSurface& s : ev.surfaces) meshBox(s.mesh, any, lo, hi);
-    for (const auto& [name, curve] : ev.curves)
-        if (curve) curveBox(*curve, any, lo, hi);
+    Vec3 curveLo, curveHi;
+    if (curveBounds(ev, curveLo, curveHi)) {
+        lo = any ? lo.cwiseMin(curveLo) : curveLo;
+        hi = any ? hi.cwiseMax(curveHi) : curveHi;
+        any = true;
+    }
     if (any) {
         min = lo;
         max = hi;
