@@ -94,7 +94,12 @@ void blendKeepingOpaque() {
 
 struct SceneRenderer::Impl {
     Renderer background;
-    Program mesh, line, handle, pick, marker, flat;
+    // The surface program per colour mode and pressure overlay (mesh.frag says why): index
+    // meshIndex(mode, pressure).
+    static constexpr int kColorModes = 4;
+    static_assert(int(ColorMode::MetricLength) + 1 == kColorModes, "a program per colour mode");
+    std::array<Program, 2 * kColorModes> meshes;
+    Program line, handle, pick, marker, flat;
     std::vector<GpuSurface> surfaces;
     RendererStats stats;
     GLint maxTextureBufferSize = 0;
@@ -362,7 +367,72 @@ struct SceneRenderer::Impl {
         return result;
     }
 
-    void drawSurfaces(const Camera& camera, const DisplayOptions& options) {
+    // Links the surface program of every colour mode and pressure overlay from mesh.frag with
+    // COLOR_MODE and PRESSURE defined, and sets each one's constant uniforms.
+    bool linkMeshPrograms(std::string* error) {
+        const std::string_view vertex = shaderSource("mesh.vert"), geometry = shaderSource("mesh.geom"),
+                               fragment = shaderSource("mesh.frag");
+        const std::size_t versionEnd = fragment.find('\n');
+        if (vertex.empty() || geometry.empty() || versionEnd == std::string_view::npos) {
+            setError(error, "shader sources of program mesh are missing from the build");
+            return false;
+        }
+        for (int mode = 0; mode < kColorModes; ++mode) {
+            for (const bool pressure : {false, true}) {
+                const std::string code = std::string(fragment.substr(0, versionEnd + 1)) + "#define COLOR_MODE " +
+                                         std::to_string(mode) + "\n#define PRESSURE " + (pressure ? "1" : "0") +
+                                         "\n" + std::string(fragment.substr(versionEnd + 1));
+                Program& mesh = meshes[std::size_t(meshIndex(ColorMode(mode), pressure))];
+                mesh.id = gl::linkProgram("mesh", {"mesh.vert", vertex}, {"mesh.geom", geometry},
+                                          {"mesh.frag", code}, error);
+                if (mesh.id == 0) return false;
+                setMeshConstants(mesh);
+            }
+        }
+        glUseProgram(0);
+        return true;
+    }
+
+    static void setMeshConstants(Program& mesh) {
+        glUseProgram(mesh.id);
+        mesh.set("uFaceData", 0);
+        mesh.set("uPressure", 1);
+        const Rgb pressureStops[3] = {kPressureNegative, kPressureZero, kPressurePositive};
+        glUniform3fv(mesh.location("uPressureColors"), 3, &pressureStops[0].r);
+        std::array<float, 3 * 12> palette{};
+        for (int i = 0; i < 12; ++i) {
+            const Rgb c = regionColor(i);
+            palette[std::size_t(3 * i)] = c.r;
+            palette[std::size_t(3 * i + 1)] = c.g;
+            palette[std::size_t(3 * i + 2)] = c.b;
+        }
+        static_assert(sizeof(palette) == 12 * 3 * sizeof(float));
+        glUniform3fv(mesh.location("uRegionPalette"), 12, palette.data());
+        const std::vector<LegendTick> legend = qualityLegend();
+        std::array<float, 15> stopColors{};
+        std::array<float, 5> stopValues{};
+        for (std::size_t i = 0; i < std::min<std::size_t>(legend.size(), 5); ++i) {
+            stopValues[i] = legend[i].value;
+            stopColors[3 * i] = legend[i].color.r;
+            stopColors[3 * i + 1] = legend[i].color.g;
+            stopColors[3 * i + 2] = legend[i].color.b;
+        }
+        glUniform3fv(mesh.location("uQualityColors"), 5, stopColors.data());
+        glUniform1fv(mesh.location("uQualityValues"), 5, stopValues.data());
+        mesh.set("uNoSizeFieldColor", kNoSizeFieldColor);
+        mesh.set("uHoverTint", kHoverTint);
+        mesh.set("uHoverAmount", kHoverAmount);
+        mesh.set("uSelectTint", kSelectTint);
+        mesh.set("uSelectAmount", kSelectAmount);
+        mesh.set("uBackTint", kBackFaceTint);
+        mesh.set("uBackAmount", kBackFaceAmount);
+        mesh.set("uEdgeColor", kMeshEdgeColor);
+    }
+
+    static int meshIndex(ColorMode mode, bool pressure) { return 2 * int(mode) + (pressure ? 1 : 0); }
+
+    // The frame's uniforms, set on a surface program the first time a frame uses it.
+    void prepareMeshProgram(Program& mesh, const Camera& camera, const DisplayOptions& options) {
         const bool uvView = options.viewMode == ViewMode::ParameterSpace;
         glUseProgram(mesh.id);
         setCameraUniforms(mesh, camera);
@@ -373,7 +443,10 @@ struct SceneRenderer::Impl {
         mesh.set("uShaded", options.shaded);
         mesh.set("uEdges", options.meshEdges);
         mesh.set("uEdgeHalfWidth", 0.5f * std::max(options.edgeWidthPx, 0.0f));
-        mesh.set("uColorMode", int(options.colorMode));
+    }
+
+    void drawSurfaces(const Camera& camera, const DisplayOptions& options) {
+        const bool uvView = options.viewMode == ViewMode::ParameterSpace;
         if (!options.shaded) {
             glEnable(GL_BLEND);
             blendKeepingOpaque();
@@ -382,17 +455,27 @@ struct SceneRenderer::Impl {
         glVertexAttrib3f(1, 0.0f, 0.0f, 1.0f);
         glActiveTexture(GL_TEXTURE0);
         std::uint64_t triangles = 0;
+        std::array<bool, 2> prepared{false, false};  // without, with pressure
+        int current = -1;
         for (int s : visibleSurfaces(options)) {
             GpuSurface& gpu = surfaces[std::size_t(s)];
             const GLsizei count = uvView ? gpu.uvIndexCount : gpu.indexCount;
             if (count == 0) continue;
+            const bool pressure = options.showAnalysis && gpu.hasPressure;
+            const int index = meshIndex(options.colorMode, pressure);
+            Program& mesh = meshes[std::size_t(index)];
+            if (!prepared[pressure ? 1 : 0]) {
+                prepareMeshProgram(mesh, camera, options);
+                prepared[pressure ? 1 : 0] = true;
+            } else if (index != current) {
+                glUseProgram(mesh.id);
+            }
+            current = index;
             mesh.set("uSurfaceColor", surfaceColor(s));
             mesh.set("uHovered", s == options.hoveredSurface);
             mesh.set("uSelected", s == options.selectedSurface);
             mesh.set("uSelectedRegion", options.selectedRegion);
             mesh.set("uHasFaceData", gpu.hasFaceData);
-            const bool pressure = options.showAnalysis && gpu.hasPressure;
-            mesh.set("uHasPressure", pressure);
             if (pressure) {
                 glActiveTexture(GL_TEXTURE1);
                 glBindTexture(GL_TEXTURE_BUFFER, gpu.pressureTexture);
@@ -581,7 +664,7 @@ SceneRenderer::SceneRenderer() : m_impl(std::make_unique<Impl>()) {}
 
 SceneRenderer::~SceneRenderer() = default;
 
-bool SceneRenderer::isInitialized() const { return m_impl->mesh.id != 0; }
+bool SceneRenderer::isInitialized() const { return m_impl->meshes[0].id != 0; }
 
 bool SceneRenderer::initialize(std::string* error) {
     release();
@@ -598,7 +681,6 @@ bool SceneRenderer::initialize(std::string* error) {
         const char* fragment;
     };
     const ProgramSpec specs[] = {
-        {&impl.mesh, "mesh", "mesh.vert", "mesh.geom", "mesh.frag"},
         {&impl.line, "line", "line.vert", "line.geom", "line.frag"},
         {&impl.handle, "handle", "handle.vert", "handle.geom", "handle.frag"},
         {&impl.pick, "pick", "pick.vert", nullptr, "pick.frag"},
@@ -626,40 +708,11 @@ bool SceneRenderer::initialize(std::string* error) {
         }
     }
 
+    if (!impl.linkMeshPrograms(error)) {
+        release();
+        return false;
+    }
     // Uniforms that never change are program state: set once here.
-    glUseProgram(impl.mesh.id);
-    impl.mesh.set("uFaceData", 0);
-    impl.mesh.set("uPressure", 1);
-    const Rgb pressureStops[3] = {kPressureNegative, kPressureZero, kPressurePositive};
-    glUniform3fv(impl.mesh.location("uPressureColors"), 3, &pressureStops[0].r);
-    std::array<float, 3 * 12> palette{};
-    for (int i = 0; i < 12; ++i) {
-        const Rgb c = regionColor(i);
-        palette[std::size_t(3 * i)] = c.r;
-        palette[std::size_t(3 * i + 1)] = c.g;
-        palette[std::size_t(3 * i + 2)] = c.b;
-    }
-    static_assert(sizeof(palette) == 12 * 3 * sizeof(float));
-    glUniform3fv(impl.mesh.location("uRegionPalette"), 12, palette.data());
-    const std::vector<LegendTick> legend = qualityLegend();
-    std::array<float, 15> stopColors{};
-    std::array<float, 5> stopValues{};
-    for (std::size_t i = 0; i < std::min<std::size_t>(legend.size(), 5); ++i) {
-        stopValues[i] = legend[i].value;
-        stopColors[3 * i] = legend[i].color.r;
-        stopColors[3 * i + 1] = legend[i].color.g;
-        stopColors[3 * i + 2] = legend[i].color.b;
-    }
-    glUniform3fv(impl.mesh.location("uQualityColors"), 5, stopColors.data());
-    glUniform1fv(impl.mesh.location("uQualityValues"), 5, stopValues.data());
-    impl.mesh.set("uNoSizeFieldColor", kNoSizeFieldColor);
-    impl.mesh.set("uHoverTint", kHoverTint);
-    impl.mesh.set("uHoverAmount", kHoverAmount);
-    impl.mesh.set("uSelectTint", kSelectTint);
-    impl.mesh.set("uSelectAmount", kSelectAmount);
-    impl.mesh.set("uBackTint", kBackFaceTint);
-    impl.mesh.set("uBackAmount", kBackFaceAmount);
-    impl.mesh.set("uEdgeColor", kMeshEdgeColor);
     glUseProgram(impl.handle.id);
     impl.handle.set("uColor", kHandleColor);
     impl.handle.set("uActiveColor", kHandleActiveColor);
@@ -696,7 +749,7 @@ void SceneRenderer::release() {
     impl.markerVao = impl.waterVao = impl.markerBuffer = impl.waterBuffer = 0;
     impl.markerCount = impl.waterVertexCount = 0;
     impl.releasePickTarget();
-    impl.mesh.release();
+    for (Program& mesh : impl.meshes) mesh.release();
     impl.line.release();
     impl.handle.release();
     impl.pick.release();

@@ -2,10 +2,20 @@
 // Colour of a surface fragment: the colour mode's base colour, highlight tints, the back-face
 // tint, a headlight, and the mesh-edge overlay. The colour tables come from colors.cpp as
 // uniforms, so the CPU side predicts exactly what is drawn (see qualityColor()).
+//
+// The colour mode and the pressure overlay are compile-time choices (the renderer links one
+// program per combination, defining COLOR_MODE and PRESSURE after the #version line): Mesa's
+// llvmpipe runs both sides of a branch on a uniform, so a mode left as a uniform branch costs
+// every fragment the work of all modes.
+#ifndef COLOR_MODE
+#define COLOR_MODE 0  // 0 surface, 1 region, 2 quality, 3 metric edge length
+#endif
+#ifndef PRESSURE
+#define PRESSURE 0
+#endif
 const int kPaletteSize = 12;
 const int kQualityStops = 5;
 
-uniform int uColorMode;  // 0 surface, 1 region, 2 quality, 3 metric edge length
 uniform vec3 uSurfaceColor;
 uniform bool uHasFaceData;
 // Per triangle (gl_PrimitiveID): region id, alpha, metric deviation in [0,1] (-1: none).
@@ -16,7 +26,6 @@ uniform vec3 uQualityColors[kQualityStops];
 uniform float uQualityValues[kQualityStops];
 // The analysis overlay: per triangle the pressure / max |pressure| (0: none), drawn over the
 // colour mode with the diverging map of colors.h (negative, zero, positive).
-uniform bool uHasPressure;
 uniform samplerBuffer uPressure;
 uniform vec3 uPressureColors[3];
 
@@ -67,20 +76,26 @@ void main() {
     }
 
     vec3 base = uSurfaceColor;
-    if (uColorMode == 1 && uHasFaceData) {
+#if COLOR_MODE == 1
+    if (uHasFaceData) {
         int index = region % kPaletteSize;
         base = uRegionPalette[index < 0 ? index + kPaletteSize : index];
-    } else if (uColorMode == 2 && uHasFaceData) {
+    }
+#elif COLOR_MODE == 2
+    if (uHasFaceData) {
         base = qualityColor(alpha);
-    } else if (uColorMode == 3 && uHasFaceData) {
+    }
+#elif COLOR_MODE == 3
+    if (uHasFaceData) {
         base = deviation < 0.0 ? uNoSizeFieldColor : qualityColor(1.0 - deviation);
     }
-    if (uHasPressure) {
-        float p = clamp(texelFetch(uPressure, gl_PrimitiveID).x, -1.0, 1.0);
-        if (p != 0.0) {
-            base = mix(uPressureColors[1], p < 0.0 ? uPressureColors[0] : uPressureColors[2], abs(p));
-        }
+#endif
+#if PRESSURE
+    float p = clamp(texelFetch(uPressure, gl_PrimitiveID).x, -1.0, 1.0);
+    if (p != 0.0) {
+        base = mix(uPressureColors[1], p < 0.0 ? uPressureColors[0] : uPressureColors[2], abs(p));
     }
+#endif
     if (uSelected && (uSelectedRegion < 0 || uSelectedRegion == region)) {
         base = mix(base, uSelectTint, uSelectAmount);
     }

@@ -18,6 +18,7 @@
 #include <QtTest>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -54,6 +55,13 @@ std::string benchModel(bool withIntersection) {
            ops + R"(],
   "export": []
 })";
+}
+
+// CPU seconds of every thread of this process so far.
+double processCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -177,6 +185,8 @@ int main(int argc, char** argv) {
 
     QTest::mousePress(viewport, Qt::LeftButton, Qt::NoModifier, from);
     waitForFrame(swaps);
+    const quint64 paintsBeforeDrag = viewport->frameCount(), swapsBeforeDrag = swaps;
+    const double dragCpu0 = processCpuSeconds();
     std::vector<double> latency, handler, evaluation, paint, waitPaint, compose;
     std::vector<int> meshed;
     int failures = 0;
@@ -210,11 +220,14 @@ int main(int argc, char** argv) {
         }
     }
     QTest::mouseRelease(viewport, Qt::LeftButton, Qt::NoModifier, from);
+    const quint64 dragPaints = viewport->frameCount() - paintsBeforeDrag, dragSwaps = swaps - swapsBeforeDrag;
+    const double dragCpu = (processCpuSeconds() - dragCpu0) / double(steps + warmup);
 
     // For comparison: an orbit drag, which only redraws (no edit, no upload).
     std::vector<double> orbit;
     const QPoint centre = viewport->rect().center();
     QTest::mousePress(viewport, Qt::LeftButton, Qt::NoModifier, centre + QPoint(0, 200));
+    const double orbitCpu0 = processCpuSeconds();
     for (int step = 0; step < std::max(steps / 2, 2); ++step) {
         const quint64 before = swaps;
         const qint64 t0 = clock.nsecsElapsed();
@@ -222,6 +235,7 @@ int main(int argc, char** argv) {
         if (!waitForFrame(before)) break;
         orbit.push_back(double(swapped - t0) * 1e-6);
     }
+    const double orbitCpu = orbit.empty() ? 0.0 : (processCpuSeconds() - orbitCpu0) / double(orbit.size());
     QTest::mouseRelease(viewport, Qt::LeftButton, Qt::NoModifier, centre + QPoint(2 * steps, 200));
 
     std::printf(
@@ -252,6 +266,12 @@ int main(int argc, char** argv) {
                 percentile(compose, 0.5), percentile(compose, 0.95));
     std::printf("orbit (redraw only):       median %6.1f ms   p95 %6.1f ms\n",
                 percentile(orbit, 0.5), percentile(orbit, 0.95));
+    std::printf("frames during the drag:    %llu painted, %llu swapped for %d moves\n",
+                static_cast<unsigned long long>(dragPaints), static_cast<unsigned long long>(dragSwaps),
+                steps + warmup);
+    // CPU time of every thread (llvmpipe's too): steadier than latency on a loaded machine.
+    std::printf("CPU per drag move:         %6.1f ms;  per orbit frame %6.1f ms (all threads)\n",
+                dragCpu * 1e3, orbitCpu * 1e3);
     std::printf("target: median < 30 ms, p95 < 50 ms (reported, not asserted)\n");
     window.close();
     return 0;

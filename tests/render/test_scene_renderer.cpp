@@ -272,6 +272,30 @@ TEST_F(SceneRendererTest, ColourByRegion) {
         colorNear(image.pixelColor(pixelOf(camera, {0.6, 0.1, 0.0})), shellforge::regionColor(1)));
 }
 
+// Each colour mode is its own program (mesh.frag); one frame mixes a frontal surface (metric
+// deviations) with a structured one (none), and the pressure overlay over another mode.
+TEST_F(SceneRendererTest, MetricLengthColoursAndPressureOverRegionColours) {
+    RenderSurface frontal = makeGrid("a", -2.0, -1.0, 2.0, 3);
+    frontal.faceMetricDeviations.assign(frontal.triangleCount(), 0.5f);
+    m_renderer.setScene(sceneOf({frontal, makeGrid("b", 0.0, -1.0, 2.0, 3)}));
+    const Camera camera = topCamera({-2.2, -1.2, 0.0}, {2.2, 1.2, 0.0});
+    DisplayOptions options = flatOptions();
+    const QPoint inA = pixelOf(camera, {-1.1, 0.1, 0.0}), inB = pixelOf(camera, {1.1, 0.1, 0.0});
+    options.colorMode = ColorMode::MetricLength;
+    QImage image = draw(camera, options);
+    EXPECT_TRUE(colorNear(image.pixelColor(inA), shellforge::metricDeviationColor(0.5f)));
+    EXPECT_TRUE(colorNear(image.pixelColor(inB), shellforge::kNoSizeFieldColor));
+
+    shellforge::AnalysisOverlay overlay;
+    overlay.maxPressure = 1.0;
+    overlay.pressures = {{}, std::vector<float>(18, 1.0f)};
+    m_renderer.setAnalysisOverlay(overlay);
+    options.colorMode = ColorMode::Region;
+    image = draw(camera, options);
+    EXPECT_TRUE(colorNear(image.pixelColor(inA), shellforge::regionColor(0)));
+    EXPECT_TRUE(colorNear(image.pixelColor(inB), shellforge::pressureColor(1.0f)));
+}
+
 TEST_F(SceneRendererTest, SelectedAndHoveredSurfacesAreTinted) {
     m_renderer.setScene(
         sceneOf({makeGrid("a", -2.0, -1.0, 2.0, 3), makeGrid("b", 0.0, -1.0, 2.0, 3)}));
