@@ -37,3 +37,21 @@ shellforge_core_test(test_metric_edge_deviation shellforge_mesh test_metric_edge
 shellforge_core_test(test_intersect_property shellforge_core test_intersect_property.cpp)
 shellforge_core_test(test_intersect_refine shellforge_core test_intersect_refine.cpp)
 shellforge_core_test(test_intersect_mixed shellforge_core test_intersect_mixed.cpp)
+# Real meshes (issue 14): data files of Debian's libcgal-demo, which scripts/setup installs; the
+# few the test reads are extracted from its archive here, once.
+set(SHELLFORGE_CGAL_DATA_ARCHIVE /usr/share/doc/libcgal-dev/data.tar.gz)
+set(SHELLFORGE_REAL_MESHES_DIR ${CMAKE_BINARY_DIR}/test_data/cgal)
+set(SHELLFORGE_REAL_MESHES eight.off blobby.off blobby_3cc.off cube-ouvert.off elephant-with-holes.off)
+set(real_meshes_present TRUE)
+foreach(name IN LISTS SHELLFORGE_REAL_MESHES)
+  if(NOT EXISTS ${SHELLFORGE_REAL_MESHES_DIR}/data/meshes/${name})
+    set(real_meshes_present FALSE)
+  endif()
+endforeach()
+if(NOT real_meshes_present AND EXISTS ${SHELLFORGE_CGAL_DATA_ARCHIVE})
+  list(TRANSFORM SHELLFORGE_REAL_MESHES PREPEND data/meshes/ OUTPUT_VARIABLE real_mesh_paths)
+  file(ARCHIVE_EXTRACT INPUT ${SHELLFORGE_CGAL_DATA_ARCHIVE} DESTINATION ${SHELLFORGE_REAL_MESHES_DIR}
+       PATTERNS ${real_mesh_paths})
+endif()
+shellforge_core_test(test_real_meshes shellforge_core test_real_meshes.cpp)
+target_compile_definitions(test_real_meshes PRIVATE SHELLFORGE_REAL_MESHES_DIR="${SHELLFORGE_REAL_MESHES_DIR}")
