@@ -75,7 +75,8 @@ shellforge_core_part(shellforge_ops
   ops/mesh_boolean.cpp
   ops/intersect_mixed.cpp
   ops/internal/boolean_pair.cpp
-  ops/internal/boolean_imprint.cpp)
+  ops/internal/boolean_imprint.cpp
+  ops/live_boolean.cpp)
 target_link_libraries(shellforge_ops PUBLIC shellforge_mesh PRIVATE Boost::boost)
 
 shellforge_core_part(shellforge_model

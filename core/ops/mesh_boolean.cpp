@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
+#include "ops/internal/boolean_stages.h"
 
 namespace shellforge {
 namespace {
@@ -281,19 +282,28 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
 
 BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
                             const std::array<std::string, 2>& names) {
+    return boolean_internal::booleanMeshesWithStages(a, b, op, names, {});
+}
+
+BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, const FacetMesh& b,
+                                                        BooleanOperation op,
+                                                        const std::array<std::string, 2>& names,
+                                                        const BooleanStages& stages) {
     const std::string& nameA = names[0];
     const std::string& nameB = names[1];
     const auto start = SteadyClock::now();
     BooleanResult result;
-    ImprintedPair imprint = imprintMeshes(a, b);
+    ImprintedPair imprint = stages.imprint ? stages.imprint() : imprintMeshes(a, b);
     result.times.index = imprint.times.index;
     result.times.intersect = imprint.times.intersect;
     result.times.retriangulate = imprint.times.retriangulate;
     result.curves = imprint.curveCount;
 
     auto t0 = SteadyClock::now();
-    const MeshRegions ra = findRegions(imprint.a, imprint.curveEdges);
-    const MeshRegions rb = findRegions(imprint.b, imprint.curveEdges);
+    const MeshRegions ra = stages.regions ? stages.regions(0, imprint)
+                                          : findRegions(imprint.a, imprint.curveEdges);
+    const MeshRegions rb = stages.regions ? stages.regions(1, imprint)
+                                          : findRegions(imprint.b, imprint.curveEdges);
     result.regionsA = ra.regionCount;
     result.regionsB = rb.regionCount;
     result.times.regions = secondsSince(t0);

@@ -24,6 +24,7 @@
 #include "../core/facet_shapes.h"
 #include "bench_util.h"
 #include "geometry/stopwatch.h"
+#include "ops/live_boolean.h"
 #include "ops/mesh_boolean.h"
 
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
@@ -54,11 +55,19 @@ Memory measureMemory(Work&& work) {
     return m;
 }
 
+struct EditTimes {
+    double rebuilt = -1.0;  // median seconds per step, booleanMeshes from scratch; -1: a step failed
+    double live = -1.0;     // the same with LiveBoolean::apply (indexes kept live)
+    double setup = 0.0;     // LiveBoolean construction, once, s
+    bool same = true;       // every step: live and rebuilt results have equal counts and volume
+    BooleanTimes liveStages;  // of the last live step
+};
+
 struct Row {
     std::size_t faces = 0;
     BooleanTimes times;  // medians per stage
     double faceRate = 0.0;
-    double editTime = 0.0;  // median seconds per drag step of b (dragEditTime), -1 if one failed
+    EditTimes edit;  // per drag step of b (dragEditTimes)
     Memory memory;
     double volume = 0.0;
     int triangles = 0, curves = 0;
@@ -115,18 +124,33 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
 #endif
 
 // The interactive case: operand b dragged in 5 steps of 1e-3 along x, the union recomputed at
-// each step as the GUI does (booleanMeshes builds its indexes every time: nothing is kept live
-// between edits), median seconds per step.
-double dragEditTime(const FacetMesh& a, const FacetMesh& b) {
-    std::vector<double> steps;
+// each step, once from scratch as booleanMeshes does (indexes built every time) and once by a
+// LiveBoolean made before the drag (the moving mesh is made inside its clock, outside the
+// rebuilt one's), median seconds per step.
+EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b) {
+    EditTimes out;
+    auto start = SteadyClock::now();
+    LiveBoolean live(a, b);
+    out.setup = secondsSince(start);
+    std::vector<double> rebuilt, liveSteps;
+    bool closed = true;
     for (int k = 1; k <= 5; ++k) {
-        const FacetMesh moved = testing::transformed(b, Eigen::Matrix3d::Identity(), Vec3::Zero(), Vec3(1e-3 * k, 0, 0));
-        const auto start = SteadyClock::now();
+        RigidMotion motion;
+        motion.translation = Vec3(1e-3 * k, 0, 0);
+        const FacetMesh moved = movedMesh(b, motion);
+        start = SteadyClock::now();
         const BooleanResult r = booleanMeshes(a, moved, BooleanOperation::Union);
-        steps.push_back(secondsSince(start));
-        if (!r.closed) return -1.0;
+        rebuilt.push_back(secondsSince(start));
+        start = SteadyClock::now();
+        const BooleanResult l = live.apply(BooleanOperation::Union, motion);
+        liveSteps.push_back(secondsSince(start));
+        out.liveStages = l.times;
+        closed = closed && r.closed && l.closed;
+        out.same = out.same && r.triangles == l.triangles && l.closed == r.closed &&
+                   std::abs(l.volume - r.volume) <= 1e-12 * std::abs(r.volume);
     }
-    return median(steps);
+    if (closed) out.rebuilt = median(rebuilt), out.live = median(liveSteps);
+    return out;
 }
 
 Row runSize(long requested, int runs, bool withCgal) {
@@ -168,7 +192,7 @@ Row runSize(long requested, int runs, bool withCgal) {
     row.times.select = med(&BooleanTimes::select);
     row.times.total = med(&BooleanTimes::total);
     row.faceRate = double(row.faces) / row.times.total;
-    row.editTime = dragEditTime(a, b);
+    row.edit = dragEditTimes(a, b);
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     if (withCgal) runCgal(a, b, runs, row);
 #else
@@ -191,11 +215,25 @@ void printRows(const std::vector<Row>& rows) {
             ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.total),
             r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
             r.triangles);
-    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (indexes rebuilt each step)\n");
-    std::printf("%9s | %12s | %s\n", "faces", "ms per edit", "target 50 ms");
+    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (ms per edit, median)\n");
+    std::printf("%9s | %9s | %9s | %9s | %9s | %s\n", "faces", "rebuilt", "live", "live setup",
+                "same", "target 50 ms (live)");
     for (const Row& r : rows)
-        std::printf("%9zu | %12.1f | %s\n", r.faces, ms(r.editTime),
-                    r.editTime < 0 ? "a step gave an open result" : r.editTime <= 0.05 ? "met" : "not met");
+        std::printf("%9zu | %9.1f | %9.1f | %10.1f | %9s | %s\n", r.faces, ms(r.edit.rebuilt),
+                    ms(r.edit.live), ms(r.edit.setup), r.edit.same ? "yes" : "NO",
+                    r.edit.live < 0   ? "a step gave an open result"
+                    : r.edit.live <= 0.05 ? "met"
+                                          : "not met");
+    std::printf("live stages of the last step (ms): %9s | %7s %7s %7s %7s %8s %7s\n", "faces",
+                "index", "isect", "retri", "regions", "classify", "select");
+    for (const Row& r : rows) {
+        const BooleanTimes& t = r.edit.liveStages;
+        std::printf("%34s %9zu | %7.1f %7.1f %7.1f %7.1f %8.1f %7.1f\n", "", r.faces, ms(t.index),
+                    ms(t.intersect), ms(t.retriangulate), ms(t.regions), ms(t.classify),
+                    ms(t.select));
+    }
+    std::printf("  rebuilt: booleanMeshes from scratch; live: LiveBoolean::apply (indexes and adjacency kept);\n"
+                "  same: equal triangle counts, closedness and volumes within 1e-12 relative at every step\n");
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     std::printf(
         "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
@@ -268,9 +306,10 @@ int main(int argc, char** argv) {
     }
     printRows(rows);
     for (const Row& r : rows)
-        if (!r.closed || r.curves != 1) {
-            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s\n", r.faces,
-                        r.curves, r.closed ? "closed" : "not closed");
+        if (!r.closed || r.curves != 1 || !r.edit.same) {
+            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s%s\n", r.faces,
+                        r.curves, r.closed ? "closed" : "not closed",
+                        r.edit.same ? "" : ", live edit differs from the rebuilt one");
             return 1;
         }
     return 0;

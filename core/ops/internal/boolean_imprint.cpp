@@ -31,6 +31,7 @@
 #include "geometry/stopwatch.h"
 #include "mesh/constrained_triangulation.h"
 #include "ops/internal/boolean_pair.h"
+#include "ops/internal/boolean_stages.h"
 #include "ops/mesh_boolean.h"
 
 namespace shellforge {
@@ -138,7 +139,9 @@ struct TriangleWork {
 class Imprinter {
 public:
     Imprinter(const FacetMesh& a, const FacetMesh& b) : m_mesh{&a, &b} {}
-    ImprintedPair run();
+    // `given`: candidate pairs found by the caller (null: found here).
+    ImprintedPair run(const std::vector<std::pair<int, int>>* given = nullptr,
+                      std::vector<int>* weldB = nullptr);
 
 private:
     Tri tri(int side, int t) const {
@@ -618,7 +621,8 @@ int Imprinter::countCurves() const {
     return roots;
 }
 
-ImprintedPair Imprinter::run() {
+ImprintedPair Imprinter::run(const std::vector<std::pair<int, int>>* given,
+                             std::vector<int>* weldB) {
     ImprintedPair result;
     auto start = SteadyClock::now();
     Box boxA, boxB;
@@ -626,8 +630,9 @@ ImprintedPair Imprinter::run() {
     for (const Vec3& p : m_mesh[1]->points) boxB.add(p);
     m_workIndex[0].assign(m_mesh[0]->triangles.size(), -1);
     m_workIndex[1].assign(m_mesh[1]->triangles.size(), -1);
-    const auto pairs = candidatePairs(boxA, boxB);
+    const auto pairs = given ? *given : candidatePairs(boxA, boxB);
     buildPointTable(pairs);
+    if (weldB) *weldB = m_idB;
     result.candidatePairs = static_cast<long long>(pairs.size());
     result.times.index = secondsSince(start);
 
@@ -658,6 +663,16 @@ ImprintedPair imprintMeshes(const FacetMesh& a, const FacetMesh& b) {
     validate(a, "a");
     validate(b, "b");
     return Imprinter(a, b).run();
+}
+
+ImprintedPair boolean_internal::imprintMeshesWithPairs(
+    const FacetMesh& a, const FacetMesh& b, const std::vector<std::pair<int, int>>& pairs,
+    std::vector<int>* weldB) {
+    validate(a, "a");
+    validate(b, "b");
+    ImprintedPair out = Imprinter(a, b).run(&pairs, weldB);
+    out.times.index = 0.0;
+    return out;
 }
 
 }  // namespace shellforge

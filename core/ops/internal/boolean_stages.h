@@ -1,0 +1,36 @@
+#pragma once
+// Entry points into the stages of booleanMeshes for callers that keep data between calls
+// (LiveBoolean, ops/live_boolean.h): the imprint with candidate pairs found elsewhere, and the
+// Boolean with its imprint and region stages supplied. Not a public API.
+#include <array>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ops/mesh_boolean.h"
+
+namespace shellforge::boolean_internal {
+
+// imprintMeshes with the candidate pairs given: `pairs` (triangle of a, triangle of b) must
+// hold every pair whose closed bounding boxes meet (extra pairs are harmless, missing ones
+// lose intersections). `weldB`, when not null, receives per point of b its index in the shared
+// point table (a's index when it equals a point of a exactly). The index time is 0.
+// Throws as imprintMeshes does.
+ImprintedPair imprintMeshesWithPairs(const FacetMesh& a, const FacetMesh& b,
+                                     const std::vector<std::pair<int, int>>& pairs,
+                                     std::vector<int>* weldB);
+
+// The stages of booleanMeshes, each replaceable: `imprint` makes the imprinted pair and
+// `regions(side, imprint)` the regions of imprint.a (side 0) or imprint.b (side 1); they must
+// give what imprintMeshes and findRegions would. Empty functions use those.
+struct BooleanStages {
+    std::function<ImprintedPair()> imprint;
+    std::function<MeshRegions(int side, const ImprintedPair&)> regions;
+};
+BooleanResult booleanMeshesWithStages(const FacetMesh& a, const FacetMesh& b,
+                                      BooleanOperation op,
+                                      const std::array<std::string, 2>& names,
+                                      const BooleanStages& stages);
+
+}  // namespace shellforge::boolean_internal
