@@ -3,7 +3,9 @@
 #include "ops/live_boolean.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <unordered_set>
@@ -51,6 +53,101 @@ void refit(Hierarchy& h, const FacetMesh& m) {
             node.hi = l.hi.cwiseMax(r.hi);
         }
     }
+}
+
+// The per-node areas of the hierarchy (vector area and area), bottom-up as refit.
+void refitAreas(Hierarchy& h, const FacetMesh& m) {
+    h.vectorArea.resize(h.nodes.size());
+    h.area.resize(h.nodes.size());
+    for (std::size_t n = h.nodes.size(); n-- > 0;) {
+        const Hierarchy::Node& node = h.nodes[n];
+        Vec3 vector = Vec3::Zero();
+        double area = 0.0;
+        if (node.count > 0) {
+            for (int i = node.first; i < node.first + node.count; ++i) {
+                const auto& t = m.triangles[std::size_t(h.order[std::size_t(i)])];
+                const Vec3& p0 = m.points[std::size_t(t[0])];
+                const Vec3 normal =
+                    0.5 * (m.points[std::size_t(t[1])] - p0).cross(m.points[std::size_t(t[2])] - p0);
+                vector += normal;
+                area += normal.norm();
+            }
+        } else {
+            vector = h.vectorArea[std::size_t(node.left)] + h.vectorArea[std::size_t(node.right)];
+            area = h.area[std::size_t(node.left)] + h.area[std::size_t(node.right)];
+        }
+        h.vectorArea[n] = vector;
+        h.area[n] = area;
+    }
+    h.areasFresh = true;
+}
+
+// The winding number of `m` at p and a bound on its error, by descent of `h` (boxes and areas
+// current). A node whose bounding ball (centre c, radius r, at distance d > r from p) is far
+// enough counts as the dipole N.(c - p) / (4 pi d^3) of its vector area N: the integrand
+// (x - p).n / |x - p|^3 of the solid angle has a gradient in x of norm at most 2 / |x - p|^3,
+// so the dipole is off by at most 2 r A / (4 pi (d - r)^3) with A the node's area. Nodes are
+// taken far when that is at most budget A / (total area), so the whole error stays below
+// `budget`; leaves nearer are summed exactly (Van Oosterom and Strackee, as windingNumber).
+double windingEstimate(const Hierarchy& h, const FacetMesh& m, const Vec3& p, double budget,
+                       double& bound) {
+    double solid = 0.0;  // twice the solid angle, as the atan2 terms
+    bound = 0.0;
+    if (h.nodes.empty()) return 0.0;
+    const double totalArea = h.area[0];
+    // Far when (d - r)^3 >= 2 r totalArea / (4 pi budget).
+    const double farFactor = 2.0 * totalArea / (4.0 * M_PI * budget);
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+        const int n = stack.back();
+        stack.pop_back();
+        const Hierarchy::Node& node = h.nodes[std::size_t(n)];
+        const Vec3 centre = 0.5 * (node.lo + node.hi);
+        const double r = 0.5 * (node.hi - node.lo).norm();
+        const Vec3 toCentre = centre - p;
+        const double d = toCentre.norm();
+        const double gap = d - r;
+        if (gap > 0.0 && gap * gap * gap >= farFactor * r) {
+            solid += 2.0 * h.vectorArea[std::size_t(n)].dot(toCentre) / (d * d * d);
+            bound += 2.0 * r * h.area[std::size_t(n)] / (4.0 * M_PI * gap * gap * gap);
+            continue;
+        }
+        if (node.count == 0) {
+            stack.push_back(node.left);
+            stack.push_back(node.right);
+            continue;
+        }
+        for (int i = node.first; i < node.first + node.count; ++i) {
+            const auto& t = m.triangles[std::size_t(h.order[std::size_t(i)])];
+            const Vec3 a = m.points[std::size_t(t[0])] - p, b = m.points[std::size_t(t[1])] - p,
+                       c = m.points[std::size_t(t[2])] - p;
+            const double la = a.norm(), lb = b.norm(), lc = c.norm();
+            const double det = a.dot(b.cross(c));
+            const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+            solid += 2.0 * std::atan2(det, den);
+        }
+    }
+    return solid / (4.0 * M_PI);
+}
+
+// Per sample: whether windingNumber(m, sample) > 0.5, as booleanMeshes decides it. The
+// estimate decides when it is farther from 0.5 than its bound plus the rounding of the exact
+// sum (a few units in the last place per triangle); otherwise the exact sum does.
+std::vector<bool> insideByWinding(const Hierarchy& h, const FacetMesh& m,
+                                  const std::vector<Vec3>& samples) {
+    constexpr double kBudget = 0.25;
+    const double rounding =
+        64.0 * std::numeric_limits<double>::epsilon() * double(m.triangles.size());
+    std::vector<bool> inside(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        double bound = 0.0;
+        const double w = windingEstimate(h, m, samples[i], kBudget, bound);
+        if (std::abs(w - 0.5) > bound + rounding)
+            inside[i] = w > 0.5;
+        else
+            inside[i] = windingNumber(m, samples[i]) > 0.5;
+    }
+    return inside;
 }
 
 // Median split of the centroids along the longest axis of their box, down to kLeafSize.
@@ -363,6 +460,13 @@ BooleanResult LiveBoolean::apply(BooleanOperation op, const RigidMotion& motionB
         if (!done)
             regions = findRegions(side == 0 ? imprint.a : imprint.b, imprint.curveEdges);
         return regions;
+    };
+    m_treeB.areasFresh = false;
+    stages.insideOther = [&](int side, const std::vector<Vec3>& samples) {
+        Hierarchy& tree = side == 0 ? m_treeB : m_treeA;
+        const FacetMesh& other = side == 0 ? m_movedB : m_a;
+        if (!tree.areasFresh) refitAreas(tree, other);
+        return insideByWinding(tree, other, samples);
     };
     return boolean_internal::booleanMeshesWithStages(m_a, m_movedB, op, m_names, stages);
 }

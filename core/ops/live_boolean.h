@@ -8,10 +8,13 @@
 //     found by joining untouched triangles through it and only the split triangles' edges are
 //     matched anew (no per-step point-to-corner table over the whole mesh).
 // Candidate triangle pairs come from one simultaneous descent of both hierarchies. Everything
-// else (exact pair tests, re-triangulation, classification by winding number, selection) is
-// booleanMeshes' own code, so a step gives what booleanMeshes(a, moved(b)) gives: the same
-// kept triangles and volume; only the numbering of the new points and the order of the
-// triangles may differ.
+// else (exact pair tests, re-triangulation, selection) is booleanMeshes' own code. Winding
+// numbers for classification descend the same hierarchies: nodes far from the sample count
+// by their vector area (a dipole), with a guaranteed bound on the error; when the bound does
+// not decide the side (a sample near 0.5, as on an open shell), the exact sum over all
+// triangles does, as booleanMeshes computes it. So a step gives what
+// booleanMeshes(a, moved(b)) gives: the same kept triangles and volume; only the numbering of
+// the new points and the order of the triangles may differ.
 #include <array>
 #include <string>
 #include <vector>
@@ -64,6 +67,11 @@ public:
         std::vector<Node> nodes;  // nodes[0] is the root; empty for a mesh without triangles
         std::vector<int> order;   // triangle indices, leaf by leaf
         std::vector<Vec3> triLo, triHi;  // per position in order: the triangle's box
+        // Per node, for winding numbers far from it: the sum of its triangles' vector areas
+        // (normal times area) and of their areas. Filled on demand (areasFresh).
+        std::vector<Vec3> vectorArea;
+        std::vector<double> area;
+        bool areasFresh = false;
     };
     struct Adjacency {
         // Per half-edge 3 t + k (corner k to k + 1): the half-edge 3 s + j running the same

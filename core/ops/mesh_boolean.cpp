@@ -193,6 +193,19 @@ double windingNumber(const FacetMesh& mesh, const Vec3& p) { return windingNumbe
 std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRegions& regions,
                                         const std::vector<Coincidence>& coincident,
                                         const FacetMesh& other) {
+    return boolean_internal::classifyRegionsWith(
+        imprinted, regions, coincident, [&](const std::vector<Vec3>& samples) {
+            const std::vector<double> w = windingNumbers(other, samples);
+            std::vector<bool> inside(w.size());
+            for (std::size_t i = 0; i < w.size(); ++i) inside[i] = w[i] > 0.5;
+            return inside;
+        });
+}
+
+std::vector<RegionSide> boolean_internal::classifyRegionsWith(
+    const FacetMesh& imprinted, const MeshRegions& regions,
+    const std::vector<Coincidence>& coincident,
+    const std::function<std::vector<bool>(const std::vector<Vec3>&)>& insideAt) {
     std::vector<int> best(std::size_t(regions.regionCount), -1);
     std::vector<double> bestArea(std::size_t(regions.regionCount), -1.0);
     for (std::size_t t = 0; t < imprinted.triangles.size(); ++t) {
@@ -220,9 +233,9 @@ std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRe
                           3.0);
         sampled.push_back(r);
     }
-    const std::vector<double> w = windingNumbers(other, samples);
-    for (std::size_t i = 0; i < w.size(); ++i)
-        out[std::size_t(sampled[i])] = w[i] > 0.5 ? RegionSide::Inside : RegionSide::Outside;
+    const std::vector<bool> inside = insideAt(samples);
+    for (std::size_t i = 0; i < inside.size(); ++i)
+        out[std::size_t(sampled[i])] = inside[i] ? RegionSide::Inside : RegionSide::Outside;
     return out;
 }
 
@@ -309,8 +322,16 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     result.times.regions = secondsSince(t0);
 
     t0 = SteadyClock::now();
-    const auto sideA = classifyRegions(imprint.a, ra, imprint.coincidentA, b);
-    const auto sideB = classifyRegions(imprint.b, rb, imprint.coincidentB, a);
+    auto classify = [&](int side, const MeshRegions& r) {
+        const FacetMesh& mesh = side == 0 ? imprint.a : imprint.b;
+        const auto& coincident = side == 0 ? imprint.coincidentA : imprint.coincidentB;
+        if (!stages.insideOther) return classifyRegions(mesh, r, coincident, side == 0 ? b : a);
+        return classifyRegionsWith(mesh, r, coincident, [&](const std::vector<Vec3>& samples) {
+            return stages.insideOther(side, samples);
+        });
+    };
+    const auto sideA = classify(0, ra);
+    const auto sideB = classify(1, rb);
     result.times.classify = secondsSince(t0);
 
     t0 = SteadyClock::now();

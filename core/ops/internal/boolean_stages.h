@@ -21,12 +21,22 @@ ImprintedPair imprintMeshesWithPairs(const FacetMesh& a, const FacetMesh& b,
                                      const std::vector<std::pair<int, int>>& pairs,
                                      std::vector<int>* weldB);
 
-// The stages of booleanMeshes, each replaceable: `imprint` makes the imprinted pair and
-// `regions(side, imprint)` the regions of imprint.a (side 0) or imprint.b (side 1); they must
-// give what imprintMeshes and findRegions would. Empty functions use those.
+// classifyRegions with the inside test given: insideAt(samples)[i] must be whether the
+// winding number of the other mesh at samples[i] exceeds 0.5, as classifyRegions computes it.
+std::vector<RegionSide> classifyRegionsWith(
+    const FacetMesh& imprinted, const MeshRegions& regions,
+    const std::vector<Coincidence>& coincident,
+    const std::function<std::vector<bool>(const std::vector<Vec3>&)>& insideAt);
+
+// The stages of booleanMeshes, each replaceable: `imprint` makes the imprinted pair,
+// `regions(side, imprint)` the regions of imprint.a (side 0) or imprint.b (side 1), and
+// `insideOther(side, samples)` says which samples (points of that side) the other operand's
+// winding number puts inside; they must give what imprintMeshes, findRegions and
+// classifyRegions would. Empty functions use those.
 struct BooleanStages {
     std::function<ImprintedPair()> imprint;
     std::function<MeshRegions(int side, const ImprintedPair&)> regions;
+    std::function<std::vector<bool>(int side, const std::vector<Vec3>&)> insideOther;
 };
 BooleanResult booleanMeshesWithStages(const FacetMesh& a, const FacetMesh& b,
                                       BooleanOperation op,
