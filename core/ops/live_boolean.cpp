@@ -26,9 +26,11 @@ bool boxesMeet(const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3& bh
     return (alo.array() <= bhi.array()).all() && (blo.array() <= ahi.array()).all();
 }
 
-// Fills the triangle boxes (in `order`) from `points` and the node boxes bottom-up: children
-// are stored after their parent, so a reverse pass sees them first.
+// Fills the triangle boxes (in `order`) from `points`, and the node boxes and areas
+// bottom-up: children are stored after their parent, so a reverse pass sees them first.
 void refit(Hierarchy& h, const FacetMesh& m) {
+    std::vector<Vec3> triVector(h.order.size());
+    std::vector<double> triArea(h.order.size());
     for (std::size_t i = 0; i < h.order.size(); ++i) {
         const auto& t = m.triangles[std::size_t(h.order[i])];
         const Vec3& p0 = m.points[std::size_t(t[0])];
@@ -36,50 +38,32 @@ void refit(Hierarchy& h, const FacetMesh& m) {
         const Vec3& p2 = m.points[std::size_t(t[2])];
         h.triLo[i] = p0.cwiseMin(p1).cwiseMin(p2);
         h.triHi[i] = p0.cwiseMax(p1).cwiseMax(p2);
+        triVector[i] = 0.5 * (p1 - p0).cross(p2 - p0);
+        triArea[i] = triVector[i].norm();
     }
+    h.vectorArea.resize(h.nodes.size());
+    h.area.resize(h.nodes.size());
     for (std::size_t n = h.nodes.size(); n-- > 0;) {
         Hierarchy::Node& node = h.nodes[n];
         if (node.count > 0) {
             node.lo = h.triLo[std::size_t(node.first)];
             node.hi = h.triHi[std::size_t(node.first)];
-            for (int i = node.first + 1; i < node.first + node.count; ++i) {
+            h.vectorArea[n] = Vec3::Zero();
+            h.area[n] = 0.0;
+            for (int i = node.first; i < node.first + node.count; ++i) {
                 node.lo = node.lo.cwiseMin(h.triLo[std::size_t(i)]);
                 node.hi = node.hi.cwiseMax(h.triHi[std::size_t(i)]);
+                h.vectorArea[n] += triVector[std::size_t(i)];
+                h.area[n] += triArea[std::size_t(i)];
             }
         } else {
-            const auto& l = h.nodes[std::size_t(node.left)];
-            const auto& r = h.nodes[std::size_t(node.right)];
-            node.lo = l.lo.cwiseMin(r.lo);
-            node.hi = l.hi.cwiseMax(r.hi);
+            const auto l = std::size_t(node.left), r = std::size_t(node.right);
+            node.lo = h.nodes[l].lo.cwiseMin(h.nodes[r].lo);
+            node.hi = h.nodes[l].hi.cwiseMax(h.nodes[r].hi);
+            h.vectorArea[n] = h.vectorArea[l] + h.vectorArea[r];
+            h.area[n] = h.area[l] + h.area[r];
         }
     }
-}
-
-// The per-node areas of the hierarchy (vector area and area), bottom-up as refit.
-void refitAreas(Hierarchy& h, const FacetMesh& m) {
-    h.vectorArea.resize(h.nodes.size());
-    h.area.resize(h.nodes.size());
-    for (std::size_t n = h.nodes.size(); n-- > 0;) {
-        const Hierarchy::Node& node = h.nodes[n];
-        Vec3 vector = Vec3::Zero();
-        double area = 0.0;
-        if (node.count > 0) {
-            for (int i = node.first; i < node.first + node.count; ++i) {
-                const auto& t = m.triangles[std::size_t(h.order[std::size_t(i)])];
-                const Vec3& p0 = m.points[std::size_t(t[0])];
-                const Vec3 normal =
-                    0.5 * (m.points[std::size_t(t[1])] - p0).cross(m.points[std::size_t(t[2])] - p0);
-                vector += normal;
-                area += normal.norm();
-            }
-        } else {
-            vector = h.vectorArea[std::size_t(node.left)] + h.vectorArea[std::size_t(node.right)];
-            area = h.area[std::size_t(node.left)] + h.area[std::size_t(node.right)];
-        }
-        h.vectorArea[n] = vector;
-        h.area[n] = area;
-    }
-    h.areasFresh = true;
 }
 
 // The winding number of `m` at p and a bound on its error, by descent of `h` (boxes and areas
@@ -437,7 +421,7 @@ BooleanResult LiveBoolean::apply(BooleanOperation op, const RigidMotion& motionB
         const double indexTime = secondsSince(start);
         ImprintedPair imprint =
             boolean_internal::imprintMeshesWithPairs(m_a, m_movedB, pairs, &m_weldB);
-        imprint.times.index = indexTime;
+        imprint.times.index += indexTime;
         return imprint;
     };
     stages.regions = [&](int side, const ImprintedPair& imprint) {
@@ -461,12 +445,10 @@ BooleanResult LiveBoolean::apply(BooleanOperation op, const RigidMotion& motionB
             regions = findRegions(side == 0 ? imprint.a : imprint.b, imprint.curveEdges);
         return regions;
     };
-    m_treeB.areasFresh = false;
     stages.insideOther = [&](int side, const std::vector<Vec3>& samples) {
-        Hierarchy& tree = side == 0 ? m_treeB : m_treeA;
-        const FacetMesh& other = side == 0 ? m_movedB : m_a;
-        if (!tree.areasFresh) refitAreas(tree, other);
-        return insideByWinding(tree, other, samples);
+        // b's hierarchy was refitted to the moved points by the imprint stage, which runs first.
+        return side == 0 ? insideByWinding(m_treeB, m_movedB, samples)
+                         : insideByWinding(m_treeA, m_a, samples);
     };
     return boolean_internal::booleanMeshesWithStages(m_a, m_movedB, op, m_names, stages);
 }

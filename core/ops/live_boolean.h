@@ -68,10 +68,9 @@ public:
         std::vector<int> order;   // triangle indices, leaf by leaf
         std::vector<Vec3> triLo, triHi;  // per position in order: the triangle's box
         // Per node, for winding numbers far from it: the sum of its triangles' vector areas
-        // (normal times area) and of their areas. Filled on demand (areasFresh).
+        // (normal times area) and of their areas.
         std::vector<Vec3> vectorArea;
         std::vector<double> area;
-        bool areasFresh = false;
     };
     struct Adjacency {
         // Per half-edge 3 t + k (corner k to k + 1): the half-edge 3 s + j running the same

@@ -190,15 +190,17 @@ void Imprinter::buildPointTable(const std::vector<std::pair<int, int>>& pairs) {
     m_idB.resize(pb.size());
     std::iota(m_idB.begin(), m_idB.end(), int(pa.size()));
     // Only corners of candidate pairs can coincide (their boxes meet). +0.0 turns -0 into +0.
-    std::vector<int> cornersA, cornersB;
+    // Marks, not a sort: each corner once and in increasing order, in time linear in the pairs.
+    std::vector<std::uint8_t> markA(pa.size(), 0), markB(pb.size(), 0);
     for (const auto& [ta, tb] : pairs) {
-        for (int v : m_mesh[0]->triangles[std::size_t(ta)]) cornersA.push_back(v);
-        for (int v : m_mesh[1]->triangles[std::size_t(tb)]) cornersB.push_back(v);
+        for (int v : m_mesh[0]->triangles[std::size_t(ta)]) markA[std::size_t(v)] = 1;
+        for (int v : m_mesh[1]->triangles[std::size_t(tb)]) markB[std::size_t(v)] = 1;
     }
-    for (auto* c : {&cornersA, &cornersB}) {
-        std::sort(c->begin(), c->end());
-        c->erase(std::unique(c->begin(), c->end()), c->end());
-    }
+    std::vector<int> cornersA, cornersB;
+    for (std::size_t i = 0; i < markA.size(); ++i)
+        if (markA[i]) cornersA.push_back(int(i));
+    for (std::size_t j = 0; j < markB.size(); ++j)
+        if (markB[j]) cornersB.push_back(int(j));
     std::unordered_map<CoordKey, int, CoordKeyHash> index;
     index.reserve(cornersA.size());
     for (int i : cornersA) {
@@ -670,9 +672,7 @@ ImprintedPair boolean_internal::imprintMeshesWithPairs(
     std::vector<int>* weldB) {
     validate(a, "a");
     validate(b, "b");
-    ImprintedPair out = Imprinter(a, b).run(&pairs, weldB);
-    out.times.index = 0.0;
-    return out;
+    return Imprinter(a, b).run(&pairs, weldB);
 }
 
 }  // namespace shellforge

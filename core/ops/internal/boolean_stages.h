@@ -15,7 +15,7 @@ namespace shellforge::boolean_internal {
 // imprintMeshes with the candidate pairs given: `pairs` (triangle of a, triangle of b) must
 // hold every pair whose closed bounding boxes meet (extra pairs are harmless, missing ones
 // lose intersections). `weldB`, when not null, receives per point of b its index in the shared
-// point table (a's index when it equals a point of a exactly). The index time is 0.
+// point table (a's index when it equals a point of a exactly). times.index is the point table's.
 // Throws as imprintMeshes does.
 ImprintedPair imprintMeshesWithPairs(const FacetMesh& a, const FacetMesh& b,
                                      const std::vector<std::pair<int, int>>& pairs,
