@@ -189,34 +189,39 @@ Hierarchy buildHierarchy(const FacetMesh& m) {
 }
 
 // Every pair (triangle of a, triangle of b) whose closed boxes meet, sorted: the pairs
-// booleanMeshes' grid and R-tree find, by a simultaneous descent of both hierarchies.
+// booleanMeshes' grid and R-tree find, by a simultaneous descent of both hierarchies. Child
+// boxes are tested before a pair is stacked, so each stacked pair meets.
 std::vector<std::pair<int, int>> meetingPairs(const Hierarchy& ha, const Hierarchy& hb) {
     std::vector<std::pair<int, int>> pairs;
     if (ha.nodes.empty() || hb.nodes.empty()) return pairs;
-    std::vector<std::pair<int, int>> stack{{0, 0}};
+    auto meet = [&](int ia, int ib) {
+        const auto& na = ha.nodes[std::size_t(ia)];
+        const auto& nb = hb.nodes[std::size_t(ib)];
+        return boxesMeet(na.lo, na.hi, nb.lo, nb.hi);
+    };
+    std::vector<std::pair<int, int>> stack;
+    if (meet(0, 0)) stack.emplace_back(0, 0);
     while (!stack.empty()) {
         const auto [ia, ib] = stack.back();
         stack.pop_back();
         const auto& na = ha.nodes[std::size_t(ia)];
         const auto& nb = hb.nodes[std::size_t(ib)];
-        if (!boxesMeet(na.lo, na.hi, nb.lo, nb.hi)) continue;
         if (na.count > 0 && nb.count > 0) {
             for (int i = na.first; i < na.first + na.count; ++i)
                 for (int j = nb.first; j < nb.first + nb.count; ++j)
                     if (boxesMeet(ha.triLo[std::size_t(i)], ha.triHi[std::size_t(i)],
                                   hb.triLo[std::size_t(j)], hb.triHi[std::size_t(j)]))
                         pairs.emplace_back(ha.order[std::size_t(i)], hb.order[std::size_t(j)]);
-            continue;
-        }
-        // Descend into the inner node with the larger box (or the only inner one).
-        const bool splitA =
-            nb.count > 0 || (na.count == 0 && (na.hi - na.lo).maxCoeff() >= (nb.hi - nb.lo).maxCoeff());
-        if (splitA) {
-            stack.emplace_back(na.left, ib);
-            stack.emplace_back(na.right, ib);
+        } else if (na.count == 0 && nb.count == 0) {
+            for (int ca : {na.left, na.right})
+                for (int cb : {nb.left, nb.right})
+                    if (meet(ca, cb)) stack.emplace_back(ca, cb);
+        } else if (na.count == 0) {
+            for (int ca : {na.left, na.right})
+                if (meet(ca, ib)) stack.emplace_back(ca, ib);
         } else {
-            stack.emplace_back(ia, nb.left);
-            stack.emplace_back(ia, nb.right);
+            for (int cb : {nb.left, nb.right})
+                if (meet(ia, cb)) stack.emplace_back(ia, cb);
         }
     }
     std::sort(pairs.begin(), pairs.end());

@@ -12,12 +12,15 @@
 // outside the clock) and prints the ratio and both volumes side by side. Times are medians of
 // the runs (3 below 500k faces, 1 above, unless --runs). Targets from the issue: at 1M faces a
 // quarter of CGAL's time end to end, under 400 B per face.
-// Also the interactive case: b dragged in small steps, the union recomputed each step (target
-// from the issue: under 50 ms per edit).
+// Also the interactive case: b dragged in small steps, the union recomputed each step, from
+// scratch and by LiveBoolean (ops/live_boolean.h: indexes and adjacency kept live), wall and
+// CPU time per step side by side, and whether the two agree (target from the issue: under
+// 50 ms per edit at 100k faces with the indexes live).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -55,12 +58,21 @@ Memory measureMemory(Work&& work) {
     return m;
 }
 
+// CPU seconds of this thread: on a machine shared with other work the wall clock of a step
+// includes the time others had the core, its CPU time does not.
+double threadCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 struct EditTimes {
     double rebuilt = -1.0;  // median seconds per step, booleanMeshes from scratch; -1: a step failed
     double live = -1.0;     // the same with LiveBoolean::apply (indexes kept live)
+    double rebuiltCpu = -1.0, liveCpu = -1.0;  // the same in CPU time of the thread
     double setup = 0.0;     // LiveBoolean construction, once, s
     bool same = true;       // every step: live and rebuilt results have equal counts and volume
-    BooleanTimes liveStages;  // of the last live step
+    BooleanTimes liveStages;  // of the last live step (stages; the moved copy is outside them)
 };
 
 struct Row {
@@ -124,32 +136,50 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
 #endif
 
 // The interactive case: operand b dragged in 5 steps of 1e-3 along x, the union recomputed at
-// each step, once from scratch as booleanMeshes does (indexes built every time) and once by a
-// LiveBoolean made before the drag (the moving mesh is made inside its clock, outside the
-// rebuilt one's), median seconds per step.
+// each step, first from scratch as booleanMeshes does (indexes built every time), then by a
+// LiveBoolean made before the drag (the moved mesh is made inside its clock, outside the
+// rebuilt one's); median seconds per step. The two runs are separate loops, so that each
+// sees its own steady state (allocations, caches) as a drag would.
 EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b) {
+    constexpr int kSteps = 5;
+    auto motion = [](int k) {
+        RigidMotion m;
+        m.translation = Vec3(1e-3 * k, 0, 0);
+        return m;
+    };
     EditTimes out;
+    std::vector<double> rebuilt, liveSteps, rebuiltCpu, liveCpu;
+    std::vector<BooleanResult> fresh;
+    for (int k = 1; k <= kSteps; ++k) {
+        const FacetMesh moved = movedMesh(b, motion(k));
+        const auto start = SteadyClock::now();
+        const double cpu = threadCpuSeconds();
+        fresh.push_back(booleanMeshes(a, moved, BooleanOperation::Union));
+        rebuilt.push_back(secondsSince(start));
+        rebuiltCpu.push_back(threadCpuSeconds() - cpu);
+        fresh.back().mesh = FacetMesh{};  // only the figures are compared
+    }
     auto start = SteadyClock::now();
     LiveBoolean live(a, b);
     out.setup = secondsSince(start);
-    std::vector<double> rebuilt, liveSteps;
     bool closed = true;
-    for (int k = 1; k <= 5; ++k) {
-        RigidMotion motion;
-        motion.translation = Vec3(1e-3 * k, 0, 0);
-        const FacetMesh moved = movedMesh(b, motion);
+    for (int k = 1; k <= kSteps; ++k) {
         start = SteadyClock::now();
-        const BooleanResult r = booleanMeshes(a, moved, BooleanOperation::Union);
-        rebuilt.push_back(secondsSince(start));
-        start = SteadyClock::now();
-        const BooleanResult l = live.apply(BooleanOperation::Union, motion);
+        const double cpu = threadCpuSeconds();
+        const BooleanResult l = live.apply(BooleanOperation::Union, motion(k));
         liveSteps.push_back(secondsSince(start));
+        liveCpu.push_back(threadCpuSeconds() - cpu);
         out.liveStages = l.times;
+        const BooleanResult& r = fresh[std::size_t(k - 1)];
         closed = closed && r.closed && l.closed;
         out.same = out.same && r.triangles == l.triangles && l.closed == r.closed &&
+                   l.components == r.components &&
                    std::abs(l.volume - r.volume) <= 1e-12 * std::abs(r.volume);
     }
-    if (closed) out.rebuilt = median(rebuilt), out.live = median(liveSteps);
+    if (closed) {
+        out.rebuilt = median(rebuilt), out.live = median(liveSteps);
+        out.rebuiltCpu = median(rebuiltCpu), out.liveCpu = median(liveCpu);
+    }
     return out;
 }
 
@@ -216,14 +246,16 @@ void printRows(const std::vector<Row>& rows) {
             r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
             r.triangles);
     std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (ms per edit, median)\n");
-    std::printf("%9s | %9s | %9s | %9s | %9s | %s\n", "faces", "rebuilt", "live", "live setup",
-                "same", "target 50 ms (live)");
+    std::printf("%9s | %9s %9s | %9s %9s | %10s | %4s | %s\n", "faces", "rebuilt", "(cpu)", "live",
+                "(cpu)", "live setup", "same", "target 50 ms (live)");
     for (const Row& r : rows)
-        std::printf("%9zu | %9.1f | %9.1f | %10.1f | %9s | %s\n", r.faces, ms(r.edit.rebuilt),
-                    ms(r.edit.live), ms(r.edit.setup), r.edit.same ? "yes" : "NO",
-                    r.edit.live < 0   ? "a step gave an open result"
+        std::printf("%9zu | %9.1f %9.1f | %9.1f %9.1f | %10.1f | %4s | %s\n", r.faces,
+                    ms(r.edit.rebuilt), ms(r.edit.rebuiltCpu), ms(r.edit.live), ms(r.edit.liveCpu),
+                    ms(r.edit.setup), r.edit.same ? "yes" : "NO",
+                    r.edit.live < 0       ? "a step gave an open result"
                     : r.edit.live <= 0.05 ? "met"
-                                          : "not met");
+                    : r.edit.liveCpu <= 0.05 ? "met in CPU time, not on the wall clock (shared machine?)"
+                                             : "not met");
     std::printf("live stages of the last step (ms): %9s | %7s %7s %7s %7s %8s %7s\n", "faces",
                 "index", "isect", "retri", "regions", "classify", "select");
     for (const Row& r : rows) {
@@ -233,7 +265,8 @@ void printRows(const std::vector<Row>& rows) {
                     ms(t.select));
     }
     std::printf("  rebuilt: booleanMeshes from scratch; live: LiveBoolean::apply (indexes and adjacency kept);\n"
-                "  same: equal triangle counts, closedness and volumes within 1e-12 relative at every step\n");
+                "  (cpu): CPU time of the thread; same: equal triangle counts, components, closedness and\n"
+                "  volumes within 1e-12 relative at every step\n");
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     std::printf(
         "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
