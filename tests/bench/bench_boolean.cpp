@@ -135,16 +135,16 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
 }
 #endif
 
-// The interactive case: operand b dragged in 5 steps of 1e-3 along x, the union recomputed at
-// each step, first from scratch as booleanMeshes does (indexes built every time), then by a
-// LiveBoolean made before the drag (the moved mesh is made inside its clock, outside the
-// rebuilt one's); median seconds per step. The two runs are separate loops, so that each
-// sees its own steady state (allocations, caches) as a drag would.
-EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b) {
-    constexpr int kSteps = 5;
+// The interactive case: operand b dragged in 5 steps of 1e-3 along x (`drags` times over),
+// the union recomputed at each step, first from scratch as booleanMeshes does (indexes built
+// every time), then by a LiveBoolean made before the drag (the moved mesh is made inside its
+// clock, outside the rebuilt one's); median seconds per step. The two runs are separate
+// loops, so that each sees its own steady state (allocations, caches) as a drag would.
+EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b, int drags) {
+    const int kSteps = 5 * drags;
     auto motion = [](int k) {
         RigidMotion m;
-        m.translation = Vec3(1e-3 * k, 0, 0);
+        m.translation = Vec3(1e-3 * ((k - 1) % 5 + 1), 0, 0);
         return m;
     };
     EditTimes out;
@@ -222,7 +222,8 @@ Row runSize(long requested, int runs, bool withCgal) {
     row.times.select = med(&BooleanTimes::select);
     row.times.total = med(&BooleanTimes::total);
     row.faceRate = double(row.faces) / row.times.total;
-    row.edit = dragEditTimes(a, b);
+    // Three drags (15 steps) below 500k faces: on a shared machine 5 steps give a noisy median.
+    row.edit = dragEditTimes(a, b, row.faces > 500000 ? 1 : 3);
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     if (withCgal) runCgal(a, b, runs, row);
 #else
@@ -245,7 +246,7 @@ void printRows(const std::vector<Row>& rows) {
             ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.total),
             r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
             r.triangles);
-    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (ms per edit, median)\n");
+    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (ms per edit, median of 15 steps, 5 at 1M)\n");
     std::printf("%9s | %9s %9s | %9s %9s | %10s | %4s | %s\n", "faces", "rebuilt", "(cpu)", "live",
                 "(cpu)", "live setup", "same", "target 50 ms (live)");
     for (const Row& r : rows)

@@ -16,13 +16,15 @@ namespace shellforge::boolean_internal {
 // hold every pair whose closed bounding boxes meet (extra pairs are harmless, missing ones
 // lose intersections). `weldB`, when not null, receives per point of b its index in the shared
 // point table (a's index when it equals a point of a exactly). times.index is the point table's.
-// Throws as imprintMeshes does.
+// Throws as imprintMeshes does. Time: imprintMeshes' without the index build, O(n + pairs).
 ImprintedPair imprintMeshesWithPairs(const FacetMesh& a, const FacetMesh& b,
                                      const std::vector<std::pair<int, int>>& pairs,
                                      std::vector<int>* weldB);
 
 // classifyRegions with the inside test given: insideAt(samples)[i] must be whether the
 // winding number of the other mesh at samples[i] exceeds 0.5, as classifyRegions computes it.
+// Throws what insideAt throws. Time: O(triangles) plus one insideAt call with a sample per
+// region that is not coincident.
 std::vector<RegionSide> classifyRegionsWith(
     const FacetMesh& imprinted, const MeshRegions& regions,
     const std::vector<Coincidence>& coincident,
@@ -32,7 +34,8 @@ std::vector<RegionSide> classifyRegionsWith(
 // `regions(side, imprint)` the regions of imprint.a (side 0) or imprint.b (side 1), and
 // `insideOther(side, samples)` says which samples (points of that side) the other operand's
 // winding number puts inside; they must give what imprintMeshes, findRegions and
-// classifyRegions would. Empty functions use those.
+// classifyRegions would. Empty functions use those. Throws as booleanMeshes does and what the
+// stages throw.
 struct BooleanStages {
     std::function<ImprintedPair()> imprint;
     std::function<MeshRegions(int side, const ImprintedPair&)> regions;
