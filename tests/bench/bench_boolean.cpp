@@ -12,18 +12,22 @@
 // outside the clock) and prints the ratio and both volumes side by side. Times are medians of
 // the runs (3 below 500k faces, 1 above, unless --runs). Targets from the issue: at 1M faces a
 // quarter of CGAL's time end to end, under 400 B per face.
-// Also the interactive case: b dragged in small steps, the union recomputed each step (target
-// from the issue: under 50 ms per edit).
+// Also the interactive case: b dragged in small steps, the union recomputed each step, from
+// scratch and by LiveBoolean (ops/live_boolean.h: indexes and adjacency kept live), wall and
+// CPU time per step side by side, and whether the two agree (target from the issue: under
+// 50 ms per edit at 100k faces with the indexes live).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
 #include "../core/facet_shapes.h"
 #include "bench_util.h"
 #include "geometry/stopwatch.h"
+#include "ops/live_boolean.h"
 #include "ops/mesh_boolean.h"
 
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
@@ -54,11 +58,28 @@ Memory measureMemory(Work&& work) {
     return m;
 }
 
+// CPU seconds of this thread: on a machine shared with other work the wall clock of a step
+// includes the time others had the core, its CPU time does not.
+double threadCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+struct EditTimes {
+    double rebuilt = -1.0;  // median seconds per step, booleanMeshes from scratch; -1: a step failed
+    double live = -1.0;     // the same with LiveBoolean::apply (indexes kept live)
+    double rebuiltCpu = -1.0, liveCpu = -1.0;  // the same in CPU time of the thread
+    double setup = 0.0;     // LiveBoolean construction, once, s
+    bool same = true;       // every step: live and rebuilt results have equal counts and volume
+    BooleanTimes liveStages;  // of the last live step (stages; the moved copy is outside them)
+};
+
 struct Row {
     std::size_t faces = 0;
     BooleanTimes times;  // medians per stage
     double faceRate = 0.0;
-    double editTime = 0.0;  // median seconds per drag step of b (dragEditTime), -1 if one failed
+    EditTimes edit;  // per drag step of b (dragEditTimes)
     Memory memory;
     double volume = 0.0;
     int triangles = 0, curves = 0;
@@ -114,19 +135,52 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
 }
 #endif
 
-// The interactive case: operand b dragged in 5 steps of 1e-3 along x, the union recomputed at
-// each step as the GUI does (booleanMeshes builds its indexes every time: nothing is kept live
-// between edits), median seconds per step.
-double dragEditTime(const FacetMesh& a, const FacetMesh& b) {
-    std::vector<double> steps;
-    for (int k = 1; k <= 5; ++k) {
-        const FacetMesh moved = testing::transformed(b, Eigen::Matrix3d::Identity(), Vec3::Zero(), Vec3(1e-3 * k, 0, 0));
+// The interactive case: operand b dragged in 5 steps of 1e-3 along x (`drags` times over),
+// the union recomputed at each step, first from scratch as booleanMeshes does (indexes built
+// every time), then by a LiveBoolean made before the drag (the moved mesh is made inside its
+// clock, outside the rebuilt one's); median seconds per step. The two runs are separate
+// loops, so that each sees its own steady state (allocations, caches) as a drag would.
+EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b, int drags) {
+    const int kSteps = 5 * drags;
+    auto motion = [](int k) {
+        RigidMotion m;
+        m.translation = Vec3(1e-3 * ((k - 1) % 5 + 1), 0, 0);
+        return m;
+    };
+    EditTimes out;
+    std::vector<double> rebuilt, liveSteps, rebuiltCpu, liveCpu;
+    std::vector<BooleanResult> fresh;
+    for (int k = 1; k <= kSteps; ++k) {
+        const FacetMesh moved = movedMesh(b, motion(k));
         const auto start = SteadyClock::now();
-        const BooleanResult r = booleanMeshes(a, moved, BooleanOperation::Union);
-        steps.push_back(secondsSince(start));
-        if (!r.closed) return -1.0;
+        const double cpu = threadCpuSeconds();
+        fresh.push_back(booleanMeshes(a, moved, BooleanOperation::Union));
+        rebuilt.push_back(secondsSince(start));
+        rebuiltCpu.push_back(threadCpuSeconds() - cpu);
+        fresh.back().mesh = FacetMesh{};  // only the figures are compared
     }
-    return median(steps);
+    auto start = SteadyClock::now();
+    LiveBoolean live(a, b);
+    out.setup = secondsSince(start);
+    bool closed = true;
+    for (int k = 1; k <= kSteps; ++k) {
+        start = SteadyClock::now();
+        const double cpu = threadCpuSeconds();
+        const BooleanResult l = live.apply(BooleanOperation::Union, motion(k));
+        liveSteps.push_back(secondsSince(start));
+        liveCpu.push_back(threadCpuSeconds() - cpu);
+        out.liveStages = l.times;
+        const BooleanResult& r = fresh[std::size_t(k - 1)];
+        closed = closed && r.closed && l.closed;
+        out.same = out.same && r.triangles == l.triangles && l.closed == r.closed &&
+                   l.components == r.components &&
+                   std::abs(l.volume - r.volume) <= 1e-12 * std::abs(r.volume);
+    }
+    if (closed) {
+        out.rebuilt = median(rebuilt), out.live = median(liveSteps);
+        out.rebuiltCpu = median(rebuiltCpu), out.liveCpu = median(liveCpu);
+    }
+    return out;
 }
 
 Row runSize(long requested, int runs, bool withCgal) {
@@ -168,7 +222,8 @@ Row runSize(long requested, int runs, bool withCgal) {
     row.times.select = med(&BooleanTimes::select);
     row.times.total = med(&BooleanTimes::total);
     row.faceRate = double(row.faces) / row.times.total;
-    row.editTime = dragEditTime(a, b);
+    // Three drags (15 steps) below 500k faces: on a shared machine 5 steps give a noisy median.
+    row.edit = dragEditTimes(a, b, row.faces > 500000 ? 1 : 3);
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     if (withCgal) runCgal(a, b, runs, row);
 #else
@@ -191,11 +246,28 @@ void printRows(const std::vector<Row>& rows) {
             ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.total),
             r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
             r.triangles);
-    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (indexes rebuilt each step)\n");
-    std::printf("%9s | %12s | %s\n", "faces", "ms per edit", "target 50 ms");
+    std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (ms per edit, median of 15 steps, 5 at 1M)\n");
+    std::printf("%9s | %9s %9s | %9s %9s | %10s | %4s | %s\n", "faces", "rebuilt", "(cpu)", "live",
+                "(cpu)", "live setup", "same", "target 50 ms (live)");
     for (const Row& r : rows)
-        std::printf("%9zu | %12.1f | %s\n", r.faces, ms(r.editTime),
-                    r.editTime < 0 ? "a step gave an open result" : r.editTime <= 0.05 ? "met" : "not met");
+        std::printf("%9zu | %9.1f %9.1f | %9.1f %9.1f | %10.1f | %4s | %s\n", r.faces,
+                    ms(r.edit.rebuilt), ms(r.edit.rebuiltCpu), ms(r.edit.live), ms(r.edit.liveCpu),
+                    ms(r.edit.setup), r.edit.same ? "yes" : "NO",
+                    r.edit.live < 0       ? "a step gave an open result"
+                    : r.edit.live <= 0.05 ? "met"
+                    : r.edit.liveCpu <= 0.05 ? "met in CPU time, not on the wall clock (shared machine?)"
+                                             : "not met");
+    std::printf("live stages of the last step (ms): %9s | %7s %7s %7s %7s %8s %7s\n", "faces",
+                "index", "isect", "retri", "regions", "classify", "select");
+    for (const Row& r : rows) {
+        const BooleanTimes& t = r.edit.liveStages;
+        std::printf("%34s %9zu | %7.1f %7.1f %7.1f %7.1f %8.1f %7.1f\n", "", r.faces, ms(t.index),
+                    ms(t.intersect), ms(t.retriangulate), ms(t.regions), ms(t.classify),
+                    ms(t.select));
+    }
+    std::printf("  rebuilt: booleanMeshes from scratch; live: LiveBoolean::apply (indexes and adjacency kept);\n"
+                "  (cpu): CPU time of the thread; same: equal triangle counts, components, closedness and\n"
+                "  volumes within 1e-12 relative at every step\n");
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     std::printf(
         "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
@@ -268,9 +340,10 @@ int main(int argc, char** argv) {
     }
     printRows(rows);
     for (const Row& r : rows)
-        if (!r.closed || r.curves != 1) {
-            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s\n", r.faces,
-                        r.curves, r.closed ? "closed" : "not closed");
+        if (!r.closed || r.curves != 1 || !r.edit.same) {
+            std::printf("bench_boolean: unexpected result at %zu faces: %d curves, %s%s\n", r.faces,
+                        r.curves, r.closed ? "closed" : "not closed",
+                        r.edit.same ? "" : ", live edit differs from the rebuilt one");
             return 1;
         }
     return 0;

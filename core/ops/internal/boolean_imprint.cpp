@@ -31,6 +31,7 @@
 #include "geometry/stopwatch.h"
 #include "mesh/constrained_triangulation.h"
 #include "ops/internal/boolean_pair.h"
+#include "ops/internal/boolean_stages.h"
 #include "ops/mesh_boolean.h"
 
 namespace shellforge {
@@ -138,7 +139,9 @@ struct TriangleWork {
 class Imprinter {
 public:
     Imprinter(const FacetMesh& a, const FacetMesh& b) : m_mesh{&a, &b} {}
-    ImprintedPair run();
+    // `given`: candidate pairs found by the caller (null: found here).
+    ImprintedPair run(const std::vector<std::pair<int, int>>* given = nullptr,
+                      std::vector<int>* weldB = nullptr);
 
 private:
     Tri tri(int side, int t) const {
@@ -187,15 +190,17 @@ void Imprinter::buildPointTable(const std::vector<std::pair<int, int>>& pairs) {
     m_idB.resize(pb.size());
     std::iota(m_idB.begin(), m_idB.end(), int(pa.size()));
     // Only corners of candidate pairs can coincide (their boxes meet). +0.0 turns -0 into +0.
-    std::vector<int> cornersA, cornersB;
+    // Marks, not a sort: each corner once and in increasing order, in time linear in the pairs.
+    std::vector<std::uint8_t> markA(pa.size(), 0), markB(pb.size(), 0);
     for (const auto& [ta, tb] : pairs) {
-        for (int v : m_mesh[0]->triangles[std::size_t(ta)]) cornersA.push_back(v);
-        for (int v : m_mesh[1]->triangles[std::size_t(tb)]) cornersB.push_back(v);
+        for (int v : m_mesh[0]->triangles[std::size_t(ta)]) markA[std::size_t(v)] = 1;
+        for (int v : m_mesh[1]->triangles[std::size_t(tb)]) markB[std::size_t(v)] = 1;
     }
-    for (auto* c : {&cornersA, &cornersB}) {
-        std::sort(c->begin(), c->end());
-        c->erase(std::unique(c->begin(), c->end()), c->end());
-    }
+    std::vector<int> cornersA, cornersB;
+    for (std::size_t i = 0; i < markA.size(); ++i)
+        if (markA[i]) cornersA.push_back(int(i));
+    for (std::size_t j = 0; j < markB.size(); ++j)
+        if (markB[j]) cornersB.push_back(int(j));
     std::unordered_map<CoordKey, int, CoordKeyHash> index;
     index.reserve(cornersA.size());
     for (int i : cornersA) {
@@ -618,7 +623,8 @@ int Imprinter::countCurves() const {
     return roots;
 }
 
-ImprintedPair Imprinter::run() {
+ImprintedPair Imprinter::run(const std::vector<std::pair<int, int>>* given,
+                             std::vector<int>* weldB) {
     ImprintedPair result;
     auto start = SteadyClock::now();
     Box boxA, boxB;
@@ -626,8 +632,9 @@ ImprintedPair Imprinter::run() {
     for (const Vec3& p : m_mesh[1]->points) boxB.add(p);
     m_workIndex[0].assign(m_mesh[0]->triangles.size(), -1);
     m_workIndex[1].assign(m_mesh[1]->triangles.size(), -1);
-    const auto pairs = candidatePairs(boxA, boxB);
+    const auto pairs = given ? *given : candidatePairs(boxA, boxB);
     buildPointTable(pairs);
+    if (weldB) *weldB = m_idB;
     result.candidatePairs = static_cast<long long>(pairs.size());
     result.times.index = secondsSince(start);
 
@@ -658,6 +665,14 @@ ImprintedPair imprintMeshes(const FacetMesh& a, const FacetMesh& b) {
     validate(a, "a");
     validate(b, "b");
     return Imprinter(a, b).run();
+}
+
+ImprintedPair boolean_internal::imprintMeshesWithPairs(
+    const FacetMesh& a, const FacetMesh& b, const std::vector<std::pair<int, int>>& pairs,
+    std::vector<int>* weldB) {
+    validate(a, "a");
+    validate(b, "b");
+    return Imprinter(a, b).run(&pairs, weldB);
 }
 
 }  // namespace shellforge
