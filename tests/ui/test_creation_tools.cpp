@@ -27,6 +27,7 @@
 #include "main_window.h"
 #include "messages_panel.h"
 #include "primitive_dialog.h"
+#include "ui_test_support.h"
 #include "viewport_widget.h"
 
 using namespace shellforge;
@@ -57,10 +58,7 @@ private:
 };
 
 void TestCreationTools::initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QApplication::setOrganizationName("ShellForgeTest");
-    QApplication::setApplicationName("ShellForgeCreationTest");
-    QFile::remove(MainWindow::autosavePath());
+    uitest::isolateSettings("ShellForgeCreationTest");
     QVERIFY(m_dir.isValid());
 }
 
@@ -76,11 +74,9 @@ void TestCreationTools::cleanup() {
 }
 
 void TestCreationTools::showAndStartNew() {
-    m_window->show();
-    QVERIFY(QTest::qWaitForWindowExposed(m_window));
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
     ViewportWidget* viewport = m_window->viewport();
-    QTRY_VERIFY_WITH_TIMEOUT(viewport->isGlInitialized() || !viewport->glError().isEmpty(), 10000);
-    QVERIFY2(viewport->glError().isEmpty(), qPrintable(viewport->glError()));
     m_window->newFile();
     // A top view of the work area the tests draw in (the empty model frames nothing).
     viewport->camera().setStandardView(StandardView::Top);
@@ -89,27 +85,17 @@ void TestCreationTools::showAndStartNew() {
     QTest::qWait(30);
 }
 
-void TestCreationTools::typePoint(const QString& text) {
-    auto* edit = m_window->creationPanel()->findChild<QLineEdit*>("creationPoint");
-    QVERIFY(edit);
-    edit->setText(text);
-    QTest::keyClick(edit, Qt::Key_Return);
-}
+void TestCreationTools::typePoint(const QString& text) { QVERIFY(uitest::typePoint(*m_window, text)); }
 
 QPoint TestCreationTools::widgetPoint(const Vec3& world) const {
-    const ScreenPoint p = m_window->viewport()->camera().project({world.x(), world.y(), world.z()});
-    const double ratio = m_window->viewport()->devicePixelRatioF();
-    return QPoint(int(std::lround(p.pixel.x / ratio)), int(std::lround(p.pixel.y / ratio)));
+    return uitest::widgetPoint(*m_window->viewport(), world);
 }
 
 void TestCreationTools::clickAt(const Vec3& world) {
     QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(world));
 }
 
-QString TestCreationTools::lastMessage() const {
-    const MessagesPanel* panel = m_window->messagesPanel();
-    return panel->count() > 0 ? panel->text(panel->count() - 1) : QString();
-}
+QString TestCreationTools::lastMessage() const { return uitest::lastMessage(*m_window); }
 
 void TestCreationTools::modelBuiltFromNewWithTheToolsReplaysHeadless() {
     showAndStartNew();

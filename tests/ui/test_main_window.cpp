@@ -46,6 +46,7 @@
 #include "export_dialog.h"
 #include "support_dialog.h"
 #include "main_window.h"
+#include "ui_test_support.h"
 #include "materials_panel.h"
 #include "mesh/quality.h"
 #include "model/analysis.h"
@@ -73,10 +74,7 @@ std::vector<std::vector<Vec3>> positions(const Evaluation& ev) {
     return out;
 }
 
-QString lastMessage(MainWindow* window) {
-    const MessagesPanel* panel = window->messagesPanel();
-    return panel->text(panel->count() - 1);
-}
+QString lastMessage(MainWindow* window) { return uitest::lastMessage(*window); }
 
 // The first number in a label such as "cylinder, 9204 faces".
 long long firstNumber(const QString& text) {
@@ -220,10 +218,7 @@ private:
 
 void TestMainWindow::initTestCase() {
     // Settings, recent files and the autosave go to a test location, not the user's.
-    QStandardPaths::setTestModeEnabled(true);
-    QApplication::setOrganizationName("ShellForgeTest");
-    QApplication::setApplicationName("ShellForgeTest");
-    QFile::remove(MainWindow::autosavePath());
+    uitest::isolateSettings("ShellForgeTest");
     QVERIFY(m_dir.isValid());
 }
 
@@ -239,11 +234,8 @@ void TestMainWindow::cleanup() {
 }
 
 void TestMainWindow::showAndWaitForGl() {
-    m_window->show();
-    QVERIFY(QTest::qWaitForWindowExposed(m_window));
-    ViewportWidget* viewport = m_window->viewport();
-    QTRY_VERIFY_WITH_TIMEOUT(viewport->isGlInitialized() || !viewport->glError().isEmpty(), 10000);
-    QVERIFY2(viewport->glError().isEmpty(), qPrintable(viewport->glError()));
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
 }
 
 void TestMainWindow::openPlatform() {
@@ -257,11 +249,7 @@ void TestMainWindow::openPlatform() {
 }
 
 // Where a world point appears in the viewport, in widget (logical) coordinates.
-QPoint TestMainWindow::widgetPoint(const Vec3& world) const {
-    const ScreenPoint p = m_window->viewport()->camera().project({world.x(), world.y(), world.z()});
-    const double ratio = m_window->viewport()->devicePixelRatioF();
-    return QPoint(int(std::lround(p.pixel.x / ratio)), int(std::lround(p.pixel.y / ratio)));
-}
+QPoint TestMainWindow::widgetPoint(const Vec3& world) const { return uitest::widgetPoint(*m_window->viewport(), world); }
 
 void TestMainWindow::startsEmptyWithQuitAction() {
     QVERIFY(m_window->windowTitle().contains("ShellForge"));

@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "main_window.h"
+#include "ui_test_support.h"
 #include "messages_panel.h"
 #include "model/message_place.h"
 #include "properties_panel.h"
@@ -79,10 +80,7 @@ private:
 };
 
 void TestMessages::initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QApplication::setOrganizationName("ShellForgeTest");
-    QApplication::setApplicationName("ShellForgeMessagesTest");
-    QFile::remove(MainWindow::autosavePath());
+    uitest::isolateSettings("ShellForgeMessagesTest");
     QVERIFY(m_dir.isValid());
 }
 
@@ -98,11 +96,8 @@ void TestMessages::cleanup() {
 }
 
 void TestMessages::showAndWaitForGl() {
-    m_window->show();
-    QVERIFY(QTest::qWaitForWindowExposed(m_window));
-    ViewportWidget* viewport = m_window->viewport();
-    QTRY_VERIFY_WITH_TIMEOUT(viewport->isGlInitialized() || !viewport->glError().isEmpty(), 10000);
-    QVERIFY2(viewport->glError().isEmpty(), qPrintable(viewport->glError()));
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
 }
 
 QString TestMessages::writeFile(const QString& name, const char* text) {
@@ -112,11 +107,7 @@ QString TestMessages::writeFile(const QString& name, const char* text) {
     return path;
 }
 
-QPoint TestMessages::widgetPoint(const Vec3& world) const {
-    const ScreenPoint p = m_window->viewport()->camera().project({world.x(), world.y(), world.z()});
-    const double ratio = m_window->viewport()->devicePixelRatioF();
-    return QPoint(int(std::lround(p.pixel.x / ratio)), int(std::lround(p.pixel.y / ratio)));
-}
+QPoint TestMessages::widgetPoint(const Vec3& world) const { return uitest::widgetPoint(*m_window->viewport(), world); }
 
 // Every warning the core gives for the evaluation is a row of the panel (the CLI's text after
 // the file name); a click on one moves the camera's target onto the warning's point and zooms

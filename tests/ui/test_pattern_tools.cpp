@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "main_window.h"
+#include "ui_test_support.h"
 #include "messages_panel.h"
 #include "model_tree.h"
 #include "viewport_widget.h"
@@ -51,10 +52,7 @@ private:
 };
 
 void TestPatternTools::initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QApplication::setOrganizationName("ShellForgeTest");
-    QApplication::setApplicationName("ShellForgePatternTest");
-    QFile::remove(MainWindow::autosavePath());
+    uitest::isolateSettings("ShellForgePatternTest");
     QVERIFY(m_dir.isValid());
 }
 
@@ -70,11 +68,8 @@ void TestPatternTools::cleanup() {
 }
 
 void TestPatternTools::showAndStartNew() {
-    m_window->show();
-    QVERIFY(QTest::qWaitForWindowExposed(m_window));
-    ViewportWidget* viewport = m_window->viewport();
-    QTRY_VERIFY_WITH_TIMEOUT(viewport->isGlInitialized() || !viewport->glError().isEmpty(), 10000);
-    QVERIFY2(viewport->glError().isEmpty(), qPrintable(viewport->glError()));
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
     m_window->newFile();
 }
 

@@ -26,6 +26,7 @@
 
 #include "creation_panel.h"
 #include "main_window.h"
+#include "ui_test_support.h"
 #include "materials_panel.h"
 #include "messages_panel.h"
 #include "viewport_widget.h"
@@ -62,10 +63,7 @@ private:
 };
 
 void TestTutorial::initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QApplication::setOrganizationName("ShellForgeTest");
-    QApplication::setApplicationName("ShellForgeTutorialTest");
-    QFile::remove(MainWindow::autosavePath());
+    uitest::isolateSettings("ShellForgeTutorialTest");
     QVERIFY(m_dir.isValid());
     m_shots = qEnvironmentVariable("SHELLFORGE_TUTORIAL_SHOTS");
     if (!m_shots.isEmpty()) QVERIFY(QDir().mkpath(m_shots));
@@ -78,18 +76,9 @@ void TestTutorial::cleanupTestCase() {
     QFile::remove(MainWindow::autosavePath());
 }
 
-void TestTutorial::typePoint(const QString& text) {
-    auto* edit = m_window->creationPanel()->findChild<QLineEdit*>("creationPoint");
-    QVERIFY(edit);
-    edit->setText(text);
-    QTest::keyClick(edit, Qt::Key_Return);
-}
+void TestTutorial::typePoint(const QString& text) { QVERIFY(uitest::typePoint(*m_window, text)); }
 
-QPoint TestTutorial::widgetPoint(const Vec3& world) const {
-    const ScreenPoint p = m_window->viewport()->camera().project({world.x(), world.y(), world.z()});
-    const double ratio = m_window->viewport()->devicePixelRatioF();
-    return QPoint(int(std::lround(p.pixel.x / ratio)), int(std::lround(p.pixel.y / ratio)));
-}
+QPoint TestTutorial::widgetPoint(const Vec3& world) const { return uitest::widgetPoint(*m_window->viewport(), world); }
 
 void TestTutorial::clickAt(const Vec3& world) {
     QTest::mouseClick(m_window->viewport(), Qt::LeftButton, Qt::NoModifier, widgetPoint(world));
@@ -151,11 +140,9 @@ std::map<int, std::vector<Vec3>> TestTutorial::regionFaces(const EvaluatedSurfac
 
 void TestTutorial::columnOnPontoonAsTheReadmeTellsIt() {
     m_window->resize(1280, 960);
-    m_window->show();
-    QVERIFY(QTest::qWaitForWindowExposed(m_window));
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
     ViewportWidget* viewport = m_window->viewport();
-    QTRY_VERIFY_WITH_TIMEOUT(viewport->isGlInitialized() || !viewport->glError().isEmpty(), 10000);
-    QVERIFY2(viewport->glError().isEmpty(), qPrintable(viewport->glError()));
     DocumentSession* session = m_window->session();
     CreationPanel* panel = m_window->creationPanel();
     const Model& model = session->document().model();
