@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -25,37 +26,58 @@ bool crossable(const ShellMesh& mesh, EH e) { return mesh.edgeFlags(e) == 0 && !
 }
 
 // The region's faces (connected across unflagged interior edges from the seed) and an unwrapped
-// (u,v) for each of their vertices, propagated face to face so that the region is continuous in
-// one chart; a vertex reached with two different copies means the region wraps around a period.
+// (u,v) for each of their vertices, propagated face to face; a vertex reached with copies a period
+// apart means the region wraps around that periodic direction (a band round a cylinder). Pole and
+// apex vertices (`singular`: S_u x S_v vanishes) take no part: their along parameter means nothing.
 struct RegionChart {
     std::vector<FH> faces;
     std::unordered_map<int, Vec2> uv;  // vertex index -> unwrapped (u,v)
+    std::array<bool, 2> wraps{};       // wraps around periodic direction k (0: u, 1: v)
+    Vec3 wrapPlace = Vec3::Zero();     // a vertex where it was found to wrap
+    std::unordered_set<int> singular;  // its pole and apex vertices
 };
 
-RegionChart regionChart(const ShellMesh& shell, FH seed) {
+RegionChart regionChart(const ShellMesh& shell, FH seed, const Surface& surface) {
     const TriMesh& m = shell.mesh();
     const ChartPeriods periods = shell.periods();
     RegionChart chart;
+    std::unordered_set<int>& singular = chart.singular;
+    std::unordered_set<int> tested;
+    auto test = [&](FH f) {
+        for (VH v : m.fv_range(f)) {
+            if (!tested.insert(v.idx()).second) continue;
+            const Vec2 uv = shell.uv(v);
+            Vec3 su, sv;
+            surface.derivatives(uv.x(), uv.y(), su, sv);
+            if (!(su.cross(sv).norm() > 1e-12 * std::max(su.squaredNorm(), sv.squaredNorm()))) singular.insert(v.idx());
+        }
+    };
+    test(seed);
     std::unordered_set<int> seen{seed.idx()};
     std::vector<FH> stack{seed};
-    {
-        const VH v0 = *m.cfv_iter(seed);
-        chart.uv[v0.idx()] = shell.uv(v0);
-    }
+    for (VH v : m.fv_range(seed))
+        if (!singular.count(v.idx())) {
+            chart.uv[v.idx()] = shell.uv(v);
+            break;
+        }
     while (!stack.empty()) {
         const FH f = stack.back();
         stack.pop_back();
         chart.faces.push_back(f);
+        test(f);
         // A reference already in the chart, then every corner near it.
         Vec2 reference = Vec2::Zero();
         bool found = false;
         for (VH v : m.fv_range(f))
-            if (auto it = chart.uv.find(v.idx()); it != chart.uv.end() && !found) reference = it->second, found = true;
+            if (auto it = chart.uv.find(v.idx()); it != chart.uv.end() && !found && !singular.count(v.idx()))
+                reference = it->second, found = true;
         for (VH v : m.fv_range(f)) {
             const Vec2 uv = unwrapNear(shell.uv(v), reference, periods);
             auto [it, inserted] = chart.uv.emplace(v.idx(), uv);
-            if (!inserted && (it->second - uv).cwiseAbs().maxCoeff() > 0.25)
-                refuse("it wraps around the surface's periodic direction (one chart cannot hold it)", shell.position(v));
+            if (inserted || singular.count(v.idx())) continue;
+            for (int k = 0; k < 2; ++k)
+                if (std::abs(it->second[k] - uv[k]) > 0.25 && !chart.wraps[std::size_t(k)])
+                    chart.wraps[std::size_t(k)] = true, chart.wrapPlace = shell.position(v);
         }
         for (HH h : m.fh_range(f)) {
             const EH e = m.edge_handle(h);
@@ -68,6 +90,51 @@ RegionChart regionChart(const ShellMesh& shell, FH seed) {
     return chart;
 }
 
+// The chart the region is meshed in. (u,v) unwrapped when it neither wraps nor touches a pole;
+// a band wrapping around periodic direction k: an annulus, the angle 2 pi times that parameter,
+// the radius exponential in the other (log-polar, conformal on average: the surface metric stays
+// near isotropic in it, as the frontal mesher meshes best); a region touching one pole (apex) of a surface periodic along it: the polar disk centred there,
+// as the frontal surface meshes it. The (u,v) of `chart` are made to match: the radial parameter
+// stays unwrapped, the angle is periodic in the chart anyway.
+frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surface, const RegionChart& chart) {
+    const TriMesh& m = shell.mesh();
+    const ChartPeriods periods = shell.periods();
+    constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+    // The collapsed sides the region touches (0 bottom v=0, 1 right u=1, 2 top v=1, 3 left u=0).
+    std::set<int> poleSides;
+    Vec3 polePlace = Vec3::Zero();
+    for (int vi : chart.singular) {
+        const auto it = chart.uv.find(vi);
+        if (it == chart.uv.end()) continue;
+        const Vec2 uv = it->second;
+        Vec3 su, sv;
+        surface.derivatives(uv.x(), uv.y(), su, sv);
+        // The collapsed side runs along the parameter whose derivative vanishes.
+        const bool alongU = su.squaredNorm() <= sv.squaredNorm();
+        const double across = alongU ? uv.y() : uv.x();
+        poleSides.insert(alongU ? (across < 0.5 ? 0 : 2) : (across < 0.5 ? 3 : 1));
+        polePlace = shell.position(m.vertex_handle(vi));
+    }
+    for (int k = 0; k < 2; ++k)
+        if (chart.wraps[std::size_t(k)] && periods[k] != 1.0)
+            refuse("it wraps around a periodic direction whose period is not 1", chart.wrapPlace);
+    if (!poleSides.empty()) {
+        const int side = *poleSides.begin();
+        const int along = (side == 0 || side == 2) ? 0 : 1;
+        if (poleSides.size() > 1)
+            refuse("it touches two poles or apexes of the surface, which no one chart holds", polePlace);
+        if (periods[along] != 1.0 || chart.wraps[std::size_t(1 - along)])
+            refuse("it touches a pole or an apex of the surface and is not a disk round it in a polar chart", polePlace);
+        return frontal_surface::Chart::polarAt(side, true, kTwoPi);
+    }
+    if (chart.wraps[0] && chart.wraps[1])
+        refuse("it wraps around both periodic directions of the surface (one planar chart cannot hold it)", chart.wrapPlace);
+    if (!chart.wraps[0] && !chart.wraps[1]) return frontal_surface::Chart{};
+    std::vector<Vec2> samples;
+    for (const auto& [vi, uv] : chart.uv)
+        if (!chart.singular.count(vi)) samples.push_back(uv);
+    return frontal_surface::Chart::logPolarBand(surface, chart.wraps[0] ? 0 : 1, false, samples);
+}
 
 // The region's boundary as directed chart edges (domain on the left, as its faces are
 // counter-clockwise about S_u x S_v), with the mesh vertex of every point.
@@ -77,7 +144,7 @@ struct RegionDomain {
     std::map<std::pair<int, int>, std::uint8_t> edgeFlags;  // by vertex indices, lower first
 };
 
-RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart) {
+RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart, const std::unordered_map<int, Vec2>& xy) {
     const TriMesh& m = shell.mesh();
     std::unordered_set<int> inRegion;
     for (FH f : chart.faces) inRegion.insert(f.idx());
@@ -86,7 +153,7 @@ RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart) {
     auto point = [&](VH v) {
         auto [it, inserted] = pointOf.emplace(v.idx(), int(d.domain.points.size()));
         if (inserted) {
-            d.domain.points.push_back(chart.uv.at(v.idx()));
+            d.domain.points.push_back(xy.at(v.idx()));
             d.vertexOfPoint.push_back(v);
         }
         return it->second;
@@ -117,19 +184,15 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
                                 const FrontalOptions& options) {
     const auto start = SteadyClock::now();
     TriMesh& m = shell.mesh();
-    const RegionChart chart = regionChart(shell, seed);
-    // A pole or an apex: S_u x S_v vanishes there and (u,v) is no chart.
-    for (const auto& [vi, uv] : chart.uv) {
-        Vec3 su, sv;
-        surface.derivatives(uv.x(), uv.y(), su, sv);
-        if (!(su.cross(sv).norm() > 1e-12 * std::max(su.squaredNorm(), sv.squaredNorm())))
-            refuse("it touches a pole or an apex of the surface, where (u,v) is no chart", shell.position(m.vertex_handle(vi)));
-    }
-    RegionDomain d = regionDomain(shell, chart);
+    const RegionChart chart = regionChart(shell, seed, surface);
+    const frontal_surface::Chart frame = chooseChart(shell, surface, chart);
+    std::unordered_map<int, Vec2> xy;
+    for (const auto& [vi, uv] : chart.uv) xy[vi] = frame.toChart(uv);
+    RegionDomain d = regionDomain(shell, chart, xy);
 
     // Mesh on the side; the mesh is changed only once every pass has succeeded.
     RegionRemeshResult result;
-    const frontal_surface::ChartMetric metric(surface, size, frontal_surface::Chart{});
+    const frontal_surface::ChartMetric metric(surface, size, frame);
     {
         // A size far too fine: refused at once from an estimate (the region's faces' chart area
         // times sqrt(det M) at a sample of their centroids), not after inserting the limit's nodes.
@@ -139,7 +202,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
         for (std::size_t k = 0; k < chart.faces.size(); ++k) {
             std::array<Vec2, 3> t;
             int i = 0;
-            for (VH v : m.fv_range(chart.faces[k])) t[std::size_t(i++)] = chart.uv.at(v.idx());
+            for (VH v : m.fv_range(chart.faces[k])) t[std::size_t(i++)] = xy.at(v.idx());
             area += 0.5 * std::abs(cross2(t[1] - t[0], t[2] - t[0]));
             if (k % step == 0) density += std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant())), ++samples;
         }
@@ -176,7 +239,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     result.passes.push_back(mesh.times);
     for (int pass = 0; pass < passes; ++pass) {
         std::optional<BackgroundMetric> background =
-            frontal_surface::gradedBackground(frontal_surface::Chart{}, d.domain.boundary, mesh, size, surface);
+            frontal_surface::gradedBackground(frame, d.domain.boundary, mesh, size, surface);
         if (!background) break;  // converged
         mesh = meshFrontal(d.domain, *background, options);
         result.passes.push_back(mesh.times);
@@ -198,7 +261,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     result.facesRemoved = chart.faces.size();
     std::vector<VH> vertexOf = d.vertexOfPoint;
     for (std::size_t i = fixed; i < mesh.points.size(); ++i) {
-        const Vec2 uv = mesh.points[i];
+        const Vec2 uv = frame.toParam(mesh.points[i]);
         const VH v = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
         shell.setUv(v, shell.wrapUv(uv));
         vertexOf.push_back(v);
@@ -226,7 +289,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
         std::vector<VH> copy(vertexOf.size());
         for (std::size_t i = 0; i < vertexOf.size(); ++i) {
             copy[i] = r.add_vertex(m.point(vertexOf[i]));
-            region_only.setUv(copy[i], mesh.points[i]);
+            region_only.setUv(copy[i], shell.wrapUv(frame.toParam(mesh.points[i])));
         }
         for (const auto& t : mesh.triangles) {
             const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);

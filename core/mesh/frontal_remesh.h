@@ -28,10 +28,13 @@ struct RegionRemeshResult {
 
 // Meshes again the region holding face `seed` (its faces connected across edges that are
 // neither boundary nor trimming edges, found from the seed: the cost is the region's, not the
-// mesh's), in the surface's (u,v) with the surface metric of `size`, with `passes` adaptive
-// passes after the first. Throws MeshingError when the region cannot be meshed in one (u,v)
-// chart: it wraps around a periodic direction (a band around a cylinder) or touches a pole or
-// an apex; TriangulationError/MeshingError from the mesher. On a throw the mesh is unchanged.
+// mesh's) with the surface metric of `size`, with `passes` adaptive passes after the first, in one
+// planar chart: (u,v) unwrapped; for a band that wraps around a periodic direction (a cylinder's
+// region with a branch's hole) an annulus, angle 2 pi u (or v), radius the other parameter plus
+// an offset; for a region round one pole or apex of a surface periodic along it, the polar disk
+// centred there. Throws MeshingError when no such chart holds the region: it wraps around both
+// periodic directions (a torus band both ways), touches two poles, or touches a pole and wraps
+// the other way; TriangulationError/MeshingError from the mesher. On a throw the mesh is unchanged.
 RegionRemeshResult remeshRegion(ShellMesh& mesh, TriMesh::FaceHandle seed, const Surface& surface,
                                 const SizeField& size, int passes, const FrontalOptions& options = {});
 

@@ -629,9 +629,39 @@ private:
 
     Vec2 m_outerCentre = Vec2(0.5, 0.5);
 
+    // The chart of a band between loops that wind once around periodic direction k (a cylinder
+    // trimmed by two rings): log-polar (Chart::logPolarBand, conformal on average along the outer
+    // loop), oriented so that the outer loop is the outermost of the winding loops (the holes'
+    // first points decide). Throws MeshingError (windingError)
+    // for a loop winding otherwise: around both directions, more than once, or with a period
+    // other than 1.
+    Chart bandChart(const std::vector<Chain>& chains, const Vec2& windings) {
+        const ChartPeriods periods = periodsOf(m_surface);
+        const int along = windings[0] != 0.0 ? 0 : 1, radial = 1 - along;
+        if (windings[radial] != 0.0 || std::abs(windings[along]) != 1.0 || periods[along] != 1.0)
+            windingError("the outer loop", m_in.outer[0].name, windPoint);
+        double lo = 1e300, hi = -1e300;
+        for (const Chain& c : chains)
+            for (const Vec2& uv : c.uv) lo = std::min(lo, uv[radial]), hi = std::max(hi, uv[radial]);
+        const double middle = 0.5 * (lo + hi);
+        // Outermost: the outer loop beyond every winding hole in q (else in 1 - q).
+        bool atOne = false;
+        for (const auto& hole : m_in.holes) {
+            if (hole.empty() || !hole[0].curve) continue;
+            Vec2 uv = projectGlobal(m_surface, hole[0].curve->point(0.0), m_tol).uv;
+            uv = unwrapNear(uv, Vec2::Constant(middle), periods);
+            if (uv[radial] > hi) atOne = true;
+        }
+        std::vector<Vec2> samples;
+        for (const Chain& c : chains) samples.insert(samples.end(), c.uv.begin(), c.uv.end());
+        return Chart::logPolarBand(m_surface, along, atOne, samples);
+    }
+
     void buildTrimmed() {
-        std::vector<Chain> chains = loopChains(m_in.outer, "the outer loop");
+        Vec2 windings;
+        std::vector<Chain> chains = loopChains(m_in.outer, "the outer loop", &windings);
         Piece piece;  // the identity chart, periodic parameters unwrapped along the loop
+        if (windings != Vec2::Zero()) piece.chart = bandChart(chains, windings);
         Vec2 sum = Vec2::Zero();
         int count = 0;
         for (const Chain& c : chains)

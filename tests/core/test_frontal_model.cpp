@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
 
 #include "mesh/quality.h"
+#include "mesh/size_field.h"
 #include "model/document.h"
 #include "model/editable_document.h"
 #include "model/model.h"
@@ -261,6 +264,103 @@ TEST(FrontalModel, RemeshGradesTheRegionAroundAColumnHole) {
     }
     // The report names it.
     EXPECT_NE(reportJson(model, b, {}, 0.0).find("\"faces_added\""), std::string::npos);
+}
+
+namespace {
+
+// The positions of the vertices on flagged or boundary edges (the nodes remesh must keep), at 1e-9.
+std::multiset<std::array<long, 3>> keptNodes(const ShellMesh& m) {
+    std::set<int> seen;
+    std::multiset<std::array<long, 3>> out;
+    for (auto e : m.mesh().edges()) {
+        if (m.mesh().status(e).deleted() || (m.edgeFlags(e) == 0 && !m.mesh().is_boundary(e))) continue;
+        for (int k = 0; k < 2; ++k) {
+            const auto v = k ? m.mesh().to_vertex_handle(m.mesh().halfedge_handle(e, 0))
+                             : m.mesh().from_vertex_handle(m.mesh().halfedge_handle(e, 0));
+            if (!seen.insert(v.idx()).second) continue;
+            const Vec3 p = m.position(v);
+            out.insert({std::lround(p.x() * 1e9), std::lround(p.y() * 1e9), std::lround(p.z() * 1e9)});
+        }
+    }
+    return out;
+}
+
+// What a remesh must leave on a region that wraps or holds a pole: the kept nodes unchanged,
+// one manifold mesh oriented like the surface, nodes on the exact surface, the issue's quality
+// floors, and as many elements as the metric area asks.
+void expectGoodRemesh(const Model& model, const std::string& surface, double sizeScale) {
+    Model before = model;
+    before.operations.pop_back();
+    const Evaluation a = evaluateModel(before, options("m.json"));
+    const Evaluation b = evaluateModel(model, options("m.json"));
+    ASSERT_TRUE(b.operations.back().remesh);
+    const RegionRemeshResult& r = *b.operations.back().remesh;
+    const EvaluatedSurface& s = *b.findSurface(surface);
+    const ShellMesh& mb = s.mesh;
+    EXPECT_EQ(keptNodes(a.findSurface(surface)->mesh), keptNodes(mb));
+    expectManifoldAndOriented(mb);
+    const auto& spec = std::get<RemeshSpec>(model.operations.back());
+    const SizeField size(spec.size, {});
+    const int region = mb.faceRegion(mb.nearestFace(spec.near));
+    double metricArea = 0.0;
+    std::size_t faces = 0;
+    for (auto f : mb.mesh().faces()) {
+        if (mb.mesh().status(f).deleted() || mb.faceRegion(f) != region) continue;
+        ++faces;
+        std::array<Vec3, 3> p;
+        int i = 0;
+        for (auto v : mb.mesh().fv_range(f)) {
+            p[std::size_t(i++)] = mb.position(v);
+            EXPECT_LT((s.surface->point(mb.uv(v).x(), mb.uv(v).y()) - mb.position(v)).norm(), 1e-9 * sizeScale);
+        }
+        const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+        // Oriented like the surface (a face's normal against S_u x S_v at a corner off any pole).
+        Vec3 su = Vec3::Zero(), sv = Vec3::Zero();
+        for (auto v : mb.mesh().fv_range(f)) {
+            s.surface->derivatives(mb.uv(v).x(), mb.uv(v).y(), su, sv);
+            if (su.cross(sv).norm() > 1e-6 * su.norm() * sv.norm()) break;
+        }
+        EXPECT_GT(n.dot(su.cross(sv)), 0.0);
+        const Vec3 c = (p[0] + p[1] + p[2]) / 3.0;
+        metricArea += 0.5 * n.norm() * size.metric(c).trace() / 3.0;  // isotropic: area / h^2
+    }
+    EXPECT_EQ(faces, r.facesAdded);
+    EXPECT_NEAR(double(faces), metricArea / (std::sqrt(3.0) / 4.0), 0.1 * double(faces));
+    EXPECT_GE(r.quality.alpha.min, 0.6);
+    EXPECT_GE(r.quality.alpha.mean, 0.9);
+    std::printf("remesh of %s: %zu faces (metric area / (sqrt 3 / 4): %.0f), alpha min %.3f mean %.3f, %.3f s\n",
+                surface.c_str(), faces, metricArea / (std::sqrt(3.0) / 4.0), r.quality.alpha.min, r.quality.alpha.mean,
+                r.seconds);
+}
+
+}  // namespace
+
+TEST(FrontalModel, RemeshOfACylindersRegionThatWrapsAroundItsAxis) {
+    // A T-joint: the main cylinder's region with the branch's hole wraps round its axis (an
+    // annulus chart); meshed again graded towards the weld.
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "main": {"type": "cylinder", "center": [0, 0, -2], "axis": [0, 0, 1], "radius": 1, "height": 4, "segments": [48, 24]},
+        "branch": {"type": "cylinder", "center": [0, 0, 0], "axis": [1, 0, 0], "radius": 0.5, "height": 2, "segments": [32, 16]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["main", "branch"]},
+        {"op": "remove_region", "surface": "branch", "near": [0.2, 0, 0.5]},
+        {"op": "remove_region", "surface": "main", "near": [1, 0, 0]},
+        {"op": "remesh", "surface": "main", "near": [-1, 0, 0],
+         "size": {"default": 0.14, "attractors": [{"point": [1, 0, 0], "size": 0.09, "radius": 0.8}], "growth": 1.2}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "main", 0.1);
+}
+
+TEST(FrontalModel, RemeshOfASphereCapRoundItsPole) {
+    // A sphere cut by a deck: the cap above holds the north pole (a polar disk chart).
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "ball": {"type": "sphere", "center": [0, 0, 0], "radius": 1, "segments": [32, 16]},
+        "deck": {"type": "plane", "origin": [-2, -2, 0.3], "u": [4, 0, 0], "v": [0, 4, 0], "segments": [16, 16]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["ball", "deck"]},
+        {"op": "remesh", "surface": "ball", "near": [0, 0, 1], "size": {"default": 0.18}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "ball", 0.1);
 }
 
 TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "geometry/curve.h"
@@ -273,6 +274,47 @@ TEST(FrontalSurface, CylinderTrimmedByALoopAcrossItsSeam) {
     }
     EXPECT_GT(below, 0);
     EXPECT_GT(above, 0);
+}
+
+TEST(FrontalSurface, CylinderTrimmedByTwoRingsIsABand) {
+    // The outer loop and a hole each wind once round the axis (a band between two rings): meshed
+    // in an annulus chart. Either ring may be the one given as the outer loop.
+    const auto cyl = makeCylinder(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, kTol);
+    const SizeField size = uniformSize(0.12);
+    const auto low = circle(Vec3(0, 0, 0.4), 1.0);
+    const auto high = circle(Vec3(0, 0, 1.5), 1.0);
+    for (bool lowOuter : {true, false}) {
+        SCOPED_TRACE(lowOuter ? "low ring outer" : "high ring outer");
+        FrontalSurfaceInput in;
+        in.surface = cyl.get();
+        in.size = &size;
+        in.tolerance = kTol;
+        const FrontalCurve a = withNodes("low", low.get(), *cyl, size), b = withNodes("high", high.get(), *cyl, size);
+        in.outer = {lowOuter ? a : b};
+        in.holes = {{lowOuter ? b : a}};
+        FrontalSurfaceReport report;
+        const ShellMesh mesh = meshFrontalSurface(in, &report);
+        const Counts c = expectInvariants(mesh, *cyl, 0.5);
+        EXPECT_EQ(c.euler, 0);  // an annulus
+        EXPECT_EQ(c.boundaryLoops, 2);
+        std::vector<Vec3> expected = nodePoints(a), hb = nodePoints(b);
+        expected.insert(expected.end(), hb.begin(), hb.end());
+        EXPECT_EQ(unmatched(boundaryPoints(mesh), expected), 0);
+        EXPECT_EQ(boundaryPoints(mesh).size(), expected.size());
+        for (auto v : mesh.mesh().vertices()) {
+            const Vec3 p = mesh.position(v);
+            EXPECT_NEAR(std::hypot(p.x(), p.y()), 1.0, 1e-9 * 0.12);
+            EXPECT_GE(p.z(), 0.4 - kTol);
+            EXPECT_LE(p.z(), 1.5 + kTol);
+        }
+        // As many elements as the band's area asks for, of the quality.
+        const double unitTriangles = 2.0 * kPi * 1.1 / (0.12 * 0.12) / (std::sqrt(3.0) / 4.0);
+        EXPECT_NEAR(double(mesh.faceCount()), unitTriangles, 0.1 * unitTriangles);
+        EXPECT_GE(report.quality.alpha.min, 0.6);
+        EXPECT_GE(report.quality.alpha.mean, 0.95);
+        std::printf("band between two rings: %zu faces (area / unit triangle %.0f), alpha min %.3f mean %.3f\n",
+                    mesh.faceCount(), unitTriangles, report.quality.alpha.min, report.quality.alpha.mean);
+    }
 }
 
 TEST(FrontalSurface, SphereIsClosedWithBothPolesRegular) {

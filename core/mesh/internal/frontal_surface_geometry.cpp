@@ -44,10 +44,30 @@ Chart Chart::polarAt(int side, bool periodic, double angle) {
     return c;
 }
 
+Chart Chart::logPolarBand(const Surface& surface, int along, bool atOne, const std::vector<Vec2>& samples) {
+    const int side = along == 0 ? (atOne ? 2 : 0) : (atOne ? 1 : 3);
+    Chart c = polarAt(side, true, 2.0 * kPi);
+    const int radial = 1 - along;
+    double alongLength = 0.0, radialLength = 0.0, lo = 1e300, hi = -1e300;
+    for (const Vec2& uv : samples) {
+        Vec3 su, sv;
+        surface.derivatives(uv.x(), uv.y(), su, sv);
+        alongLength += (along == 0 ? su : sv).norm();
+        radialLength += (along == 0 ? sv : su).norm();
+        const double q = atOne ? 1.0 - uv[radial] : uv[radial];
+        lo = std::min(lo, q), hi = std::max(hi, q);
+    }
+    // Conformal on average: chart lengths 2 pi r ds and logScale r dq against |S_s| ds, |S_q| dq.
+    c.logScale = alongLength > 0.0 && radialLength > 0.0 ? 2.0 * kPi * radialLength / alongLength : 1.0;
+    c.logOrigin = samples.empty() ? 0.5 : 0.5 * (lo + hi);
+    return c;
+}
+
 Vec2 Chart::toChart(const Vec2& uv) const {
     if (!polar) return uv;
     const int radial = 1 - alongAxis;
-    const double rho = atOne ? 1.0 - uv[radial] : uv[radial];
+    const double q = atOne ? 1.0 - uv[radial] : uv[radial];
+    const double rho = logScale > 0.0 ? std::exp(logScale * (q - logOrigin)) : q;
     const double theta = theta0 + sigma * angle * uv[alongAxis];
     return Vec2(rho * std::cos(theta), rho * std::sin(theta));
 }
@@ -67,7 +87,8 @@ Vec2 Chart::toParam(const Vec2& xy) const {
     }
     Vec2 uv;
     uv[alongAxis] = s;
-    uv[radial] = atOne ? 1.0 - rho : rho;
+    const double q = logScale > 0.0 ? logOrigin + std::log(rho) / logScale : rho;
+    uv[radial] = atOne ? 1.0 - q : q;
     return uv;
 }
 
@@ -85,12 +106,13 @@ Eigen::Matrix2d Chart::paramJacobian(const Vec2& xy, Vec2* uvAt) const {
     const double rho = p.norm();
     const double c = p.x() / rho, s = p.y() / rho;
     const int radial = 1 - alongAxis;
-    const double radialSign = atOne ? -1.0 : 1.0;
+    // dq/d(chart radius): 1, or 1 / (logScale r) for log-polar.
+    const double radialRate = (atOne ? -1.0 : 1.0) / (logScale > 0.0 ? logScale * rho : 1.0);
     Eigen::Matrix2d j;
     j(alongAxis, 0) = -s / (rho * sigma * angle);
     j(alongAxis, 1) = c / (rho * sigma * angle);
-    j(radial, 0) = radialSign * c;
-    j(radial, 1) = radialSign * s;
+    j(radial, 0) = radialRate * c;
+    j(radial, 1) = radialRate * s;
     if (uvAt) *uvAt = toParam(p);
     return j;
 }

@@ -21,7 +21,11 @@ namespace shellforge::frontal_surface {
 // Identity: (x,y) = (u,v), periodic parameters unwrapped (beyond [0,1]). Polar: centred on a
 // collapsed side (a pole, an apex), x = r cos(theta), y = r sin(theta) with r the parameter
 // distance from that side and theta = theta0 + sigma * angle * s, s the parameter along it; S
-// is smooth in (x,y) at a pole, so triangles around it do not degenerate.
+// is smooth in (x,y) at a pole, so triangles around it do not degenerate. Log-polar (logScale >
+// 0): r = exp(logScale * (q - logOrigin)) with q the parameter distance from the side, an annulus
+// centred off the surface; a band that wraps around a periodic direction (the along parameter)
+// is one planar domain in it, and with logScale = 2 pi |S_q| / |S_s| the chart is conformal
+// (a cylinder's exactly), so the surface metric stays isotropic in it.
 struct Chart {
     bool polar = false;
     int alongAxis = 0;      // polar: the parameter along the collapsed side (0: u, 1: v)
@@ -30,9 +34,17 @@ struct Chart {
     double angle = 0.0;     // polar: theta's range (2 pi for a disk, the apex angle otherwise)
     double sigma = 1.0;     // polar: +-1, chosen so the chart keeps the orientation of (u,v)
     double theta0 = 0.0;    // polar: theta at s = 0
+    double logScale = 0.0;   // log-polar when > 0 (then the side is no centre: no pole)
+    double logOrigin = 0.0;  // log-polar: the distance q from the side at chart radius 1
 
     // The polar chart centred on side `side` (0 bottom v=0, 1 right u=1, 2 top v=1, 3 left u=0).
     static Chart polarAt(int side, bool periodic, double angle);
+
+    // The log-polar chart of a band that wraps around periodic direction `along` (0: u, 1: v;
+    // its period 1), q measured from the side at 0 (or at 1 when `atOne`: the chart's orientation
+    // and which of the band's loops is outermost), logScale making it conformal on average over
+    // the parameter samples (|S| at each), logOrigin the middle of their q. O(samples).
+    static Chart logPolarBand(const Surface& surface, int along, bool atOne, const std::vector<Vec2>& samples);
 
     Vec2 toChart(const Vec2& uv) const;
     // The parameters of a chart point: the along parameter of a disk in [0,1), of an identity
