@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -97,6 +98,7 @@ RegionChart regionChart(const ShellMesh& shell, FH seed, const Surface& surface)
 // as the frontal surface meshes it. The (u,v) of `chart` are made to match: the radial parameter
 // stays unwrapped, the angle is periodic in the chart anyway.
 frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surface, const RegionChart& chart) {
+    // (A region wrapping both ways has been cut open along one direction first: see SeamCut.)
     const TriMesh& m = shell.mesh();
     const ChartPeriods periods = shell.periods();
     constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
@@ -178,35 +180,153 @@ RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart, cons
     return d;
 }
 
+// A region that wraps around both periodic directions (a torus less a hole) fits no planar chart:
+// it is cut open along the parameter line `radial` = at, which then bounds the band on both
+// sides with the same new nodes (at unit metric length on the exact surface, `along` their
+// other parameter); the band wraps around the other direction only, an annulus in log-polar.
+struct SeamCut {
+    int radial = 1;
+    double at = 0.0;
+    std::vector<double> along;  // node parameters in [0, 1), increasing
+};
+
+// The line is chosen in the widest gap between the region's kept nodes and edges (their radial
+// parameter intervals); of the two directions, the one leaving the shorter band (the smaller
+// log-polar scale) when both keep a size from every kept node, else the one keeping farther;
+// refused when the nearest kept node would be within half a size of it (poor elements there).
+SeamCut chooseCut(const ShellMesh& shell, const Surface& surface, const SizeField& size, const RegionDomain& d,
+                  const FrontalOptions& options) {
+    const bool curvature = size.spec().chord.has_value();
+    SeamCut best;
+    double bestClearance = -1.0, bestScale = 0.0;
+    Vec3 nearest = Vec3::Zero();
+    for (int radial = 0; radial < 2; ++radial) {
+        // Covered radial intervals (wrapped into [0,1)), merged on the circle.
+        std::vector<std::pair<double, double>> covered;
+        auto cover = [&](VH a, VH b) {
+            double ra = shell.uv(a)[radial], rb = shell.uv(b)[radial];
+            rb += std::round(ra - rb);
+            const double lo = std::min(ra, rb), hi = std::max(ra, rb);
+            const double shift = std::floor(lo);
+            covered.emplace_back(lo - shift, hi - shift);
+        };
+        for (const auto& e : d.domain.boundary) cover(d.vertexOfPoint[std::size_t(e[0])], d.vertexOfPoint[std::size_t(e[1])]);
+        for (const auto& e : d.domain.constraints) cover(d.vertexOfPoint[std::size_t(e[0])], d.vertexOfPoint[std::size_t(e[1])]);
+        if (covered.empty()) {  // no kept nodes (a whole torus): any line
+            best.radial = radial, best.at = 0.5, bestClearance = 1e300;
+            break;
+        }
+        std::sort(covered.begin(), covered.end());
+        // The widest uncovered gap (the circle's wrap-around gap included).
+        double end = covered.front().second, gapLo = 0.0, gapHi = 0.0;
+        for (std::size_t k = 1; k < covered.size(); ++k) {
+            if (covered[k].first > end && covered[k].first - end > gapHi - gapLo) gapLo = end, gapHi = covered[k].first;
+            end = std::max(end, covered[k].second);
+        }
+        if (covered.front().first + 1.0 - end > gapHi - gapLo) gapLo = end, gapHi = covered.front().first + 1.0;
+        if (!(gapHi > gapLo)) continue;
+        const double at = 0.5 * (gapLo + gapHi);
+        // Clearance: the smallest metric distance from a kept node to the line (across it).
+        double clearance = 1e300;
+        Vec3 where = Vec3::Zero();
+        for (VH v : d.vertexOfPoint) {
+            const Vec2 uv = shell.uv(v);
+            double delta = uv[radial] - at;
+            delta -= std::round(delta);
+            Vec3 su, sv;
+            surface.derivatives(uv.x(), uv.y(), su, sv);
+            const Vec3 step = (radial == 0 ? su : sv) * delta;
+            const Vec3 p = shell.position(v);
+            const double l = std::sqrt(std::max(0.0, step.dot(size.metric(p, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0) * step)));
+            if (l < clearance) clearance = l, where = p;
+        }
+        // The band left wraps around the other direction; its log-polar scale (the chart's
+        // radius ratio is exp of it) the smaller the better: a cut that leaves a short band.
+        double alongLength = 0.0, radialLength = 0.0;
+        for (VH v : d.vertexOfPoint) {
+            Vec3 su, sv;
+            surface.derivatives(shell.uv(v).x(), shell.uv(v).y(), su, sv);
+            alongLength += (radial == 0 ? sv : su).norm(), radialLength += (radial == 0 ? su : sv).norm();
+        }
+        const double scale = radialLength / std::max(alongLength, 1e-300);
+        const bool clear = clearance >= 1.0, bestClear = bestClearance >= 1.0;
+        if (bestClearance < 0.0 || (clear && !bestClear) || (clear == bestClear && (clear ? scale < bestScale : clearance > bestClearance))) {
+            bestClearance = clearance, nearest = where, bestScale = scale;
+            best.radial = radial;
+            best.at = at - std::floor(at);
+        }
+    }
+    if (bestClearance < 0.5)
+        refuse("it wraps around both periodic directions of the surface, and no parameter line to cut it open along "
+               "keeps half a size from its boundary nodes",
+               bestClearance < 0.0 ? shell.position(d.vertexOfPoint.front()) : nearest);
+    const int along = 1 - best.radial;
+    const frontal_surface::MetricPath path = [&](double t, Vec3& point, Metric3& metric) {
+        Vec2 uv;
+        uv[along] = t;
+        uv[best.radial] = best.at;
+        point = surface.point(uv.x(), uv.y());
+        metric = size.metric(point, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
+    };
+    std::vector<double> t = frontal_surface::unitMetricNodes(path, true, options.maxNodes, "the region's cut line");
+    t.pop_back();  // closed: t = 1 is t = 0
+    best.along = std::move(t);
+    return best;
+}
+
 }  // namespace
 
 RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surface, const SizeField& size, int passes,
                                 const FrontalOptions& options) {
     const auto start = SteadyClock::now();
     TriMesh& m = shell.mesh();
-    const RegionChart chart = regionChart(shell, seed, surface);
+    RegionChart chart = regionChart(shell, seed, surface);
+    std::optional<SeamCut> cut;
+    if (chart.wraps[0] && chart.wraps[1] && chart.singular.empty() && shell.periods().u == 1.0 && shell.periods().v == 1.0) {
+        // Cut open along a parameter line: the radial parameter unwrapped into (at, at + 1).
+        std::unordered_map<int, Vec2> none;
+        for (const auto& [vi, uv] : chart.uv) none[vi] = uv;
+        cut = chooseCut(shell, surface, size, regionDomain(shell, chart, none), options);
+        for (auto& [vi, uv] : chart.uv) uv[cut->radial] = cut->at + (uv[cut->radial] - cut->at - std::floor(uv[cut->radial] - cut->at));
+        chart.wraps[std::size_t(cut->radial)] = false;
+    }
     const frontal_surface::Chart frame = chooseChart(shell, surface, chart);
     std::unordered_map<int, Vec2> xy;
     for (const auto& [vi, uv] : chart.uv) xy[vi] = frame.toChart(uv);
     RegionDomain d = regionDomain(shell, chart, xy);
+    // A face's chart corners from (u,v) unwrapped next to its first corner's (a face across the
+    // cut line would otherwise span the annulus).
+    const ChartPeriods periods = shell.periods();
+    auto faceChart = [&](FH f) {
+        std::array<Vec2, 3> t;
+        int i = 0;
+        Vec2 first = Vec2::Zero();
+        for (VH v : m.fv_range(f)) {
+            const Vec2 uv = i == 0 ? chart.uv.at(v.idx()) : unwrapNear(chart.uv.at(v.idx()), first, periods);
+            if (i == 0) first = uv;
+            t[std::size_t(i++)] = cut ? frame.toChart(uv) : xy.at(v.idx());
+        }
+        return t;
+    };
 
     // Mesh on the side; the mesh is changed only once every pass has succeeded.
     RegionRemeshResult result;
     const frontal_surface::ChartMetric metric(surface, size, frame);
     {
-        // A size far too fine: refused at once from an estimate (the region's faces' chart area
-        // times sqrt(det M) at a sample of their centroids), not after inserting the limit's nodes.
-        double area = 0.0, density = 0.0;
-        int samples = 0;
+        // A size far too fine: refused at once from an estimate (a sample of the region's faces'
+        // chart areas times sqrt(det M) at their centroids), not after inserting the limit's nodes.
+        // Each sampled face's metric area (a log-polar chart's area and density vary by orders of
+        // magnitude across it, so their means would not do).
+        double metricArea = 0.0;
         const std::size_t step = std::max<std::size_t>(1, chart.faces.size() / 256);
-        for (std::size_t k = 0; k < chart.faces.size(); ++k) {
-            std::array<Vec2, 3> t;
-            int i = 0;
-            for (VH v : m.fv_range(chart.faces[k])) t[std::size_t(i++)] = xy.at(v.idx());
-            area += 0.5 * std::abs(cross2(t[1] - t[0], t[2] - t[0]));
-            if (k % step == 0) density += std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant())), ++samples;
+        std::size_t samples = 0;
+        for (std::size_t k = 0; k < chart.faces.size(); k += step, ++samples) {
+            const std::array<Vec2, 3> t = faceChart(chart.faces[k]);
+            metricArea += 0.5 * std::abs(cross2(t[1] - t[0], t[2] - t[0])) *
+                          std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant()));
         }
-        const double nodes = area * density / std::max(1, samples) / (std::sqrt(3.0) / 4.0) / 2.0;
+        metricArea *= double(chart.faces.size()) / double(std::max<std::size_t>(1, samples));
+        const double nodes = metricArea / (std::sqrt(3.0) / 4.0) / 2.0;
         if (nodes > double(options.maxNodes))
             throw MeshingError("cannot remesh the region: the size field asks for about " + formatNumber(nodes, 3) +
                                " nodes, more than the limit of " + std::to_string(options.maxNodes) + ": give a larger size");
@@ -235,6 +355,32 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
                                  "): the boundary nodes are kept, so the elements there cannot be good; ask for a smaller size there",
                              atShortest);
     }
+    // The cut line's nodes: a ring at each side of the band, the same nodes (seamNode).
+    std::vector<int> seamNode(d.domain.points.size(), -1);
+    if (cut) {
+        const int along = 1 - cut->radial;
+        const std::size_t n = cut->along.size();
+        for (double side : {0.0, 1.0}) {
+            const int base = int(d.domain.points.size());
+            double area = 0.0;
+            for (std::size_t k = 0; k < n; ++k) {
+                Vec2 uv;
+                uv[along] = cut->along[k];
+                uv[cut->radial] = cut->at + side;
+                d.domain.points.push_back(frame.toChart(uv));
+                d.vertexOfPoint.push_back(VH());
+                seamNode.push_back(int(k));
+            }
+            for (std::size_t k = 0; k < n; ++k)
+                area += cross2(d.domain.points[std::size_t(base) + k], d.domain.points[std::size_t(base) + (k + 1) % n]);
+            // The outer ring (side 1: the larger radius) counter-clockwise, the inner one clockwise.
+            const bool forward = (area > 0.0) == (side == 1.0);
+            for (std::size_t k = 0; k < n; ++k) {
+                const int a = base + int(k), b = base + int((k + 1) % n);
+                d.domain.boundary.push_back(forward ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
+            }
+        }
+    }
     FrontalResult mesh = meshFrontal(d.domain, metric, options);
     result.passes.push_back(mesh.times);
     for (int pass = 0; pass < passes; ++pass) {
@@ -246,7 +392,8 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     }
 
     const std::size_t fixed = d.domain.points.size();
-    shell.reserveRoom(mesh.points.size() - fixed, 3 * mesh.triangles.size(), mesh.triangles.size());
+    shell.reserveRoom(mesh.points.size() - fixed + (cut ? cut->along.size() : 0), 3 * mesh.triangles.size(),
+                      mesh.triangles.size());
     const int region = shell.faceRegion(seed);
     std::unordered_set<int> keep;
     for (VH v : d.vertexOfPoint) keep.insert(v.idx());
@@ -260,6 +407,18 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     for (int vi : dropped) m.delete_vertex(m.vertex_handle(vi), false);
     result.facesRemoved = chart.faces.size();
     std::vector<VH> vertexOf = d.vertexOfPoint;
+    if (cut) {
+        std::vector<VH> seamVertex(cut->along.size());
+        for (std::size_t k = 0; k < seamVertex.size(); ++k) {
+            Vec2 uv;
+            uv[1 - cut->radial] = cut->along[k];
+            uv[cut->radial] = cut->at;
+            seamVertex[k] = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
+            shell.setUv(seamVertex[k], shell.wrapUv(uv));
+        }
+        for (std::size_t i = 0; i < fixed; ++i)
+            if (seamNode[i] >= 0) vertexOf[i] = seamVertex[std::size_t(seamNode[i])];
+    }
     for (std::size_t i = fixed; i < mesh.points.size(); ++i) {
         const Vec2 uv = frame.toParam(mesh.points[i]);
         const VH v = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
@@ -287,9 +446,14 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     {
         TriMesh& r = region_only.mesh();
         std::vector<VH> copy(vertexOf.size());
+        std::unordered_map<int, VH> copyOf;  // the cut's two rings are one set of vertices
         for (std::size_t i = 0; i < vertexOf.size(); ++i) {
-            copy[i] = r.add_vertex(m.point(vertexOf[i]));
-            region_only.setUv(copy[i], shell.wrapUv(frame.toParam(mesh.points[i])));
+            auto [it, inserted] = copyOf.emplace(vertexOf[i].idx(), VH());
+            if (inserted) {
+                it->second = r.add_vertex(m.point(vertexOf[i]));
+                region_only.setUv(it->second, shell.wrapUv(frame.toParam(mesh.points[i])));
+            }
+            copy[i] = it->second;
         }
         for (const auto& t : mesh.triangles) {
             const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);

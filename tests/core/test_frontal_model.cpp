@@ -363,6 +363,21 @@ TEST(FrontalModel, RemeshOfASphereCapRoundItsPole) {
     expectGoodRemesh(parseModel(text, "m.json"), "ball", 0.1);
 }
 
+TEST(FrontalModel, RemeshOfATorusRegionThatWrapsBothWays) {
+    // A post through a torus's tube: the torus less the two holes wraps around both directions;
+    // cut open along a small circle of the tube, then an annulus.
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "ring": {"type": "torus", "center": [0, 0, 0], "axis": [0, 0, 1], "major_radius": 2, "minor_radius": 0.6,
+                 "segments": [64, 24]},
+        "post": {"type": "cylinder", "center": [2, 0, -1.5], "axis": [0, 0, 1], "radius": 0.3, "height": 3, "segments": [32, 12]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["ring", "post"]},
+        {"op": "remesh", "surface": "ring", "near": [-2.6, 0, 0],
+         "size": {"default": 0.16, "attractors": [{"point": [2, 0, 0.6], "size": 0.08, "radius": 0.6}], "growth": 1.2}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "ring", 0.1);
+}
+
 TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {
     // A hole curve that is not on the plane.
     const std::string off = errorOf(R"({"shellforge": 1,
