@@ -378,6 +378,20 @@ TEST(FrontalModel, RemeshOfATorusRegionThatWrapsBothWays) {
     expectGoodRemesh(parseModel(text, "m.json"), "ring", 0.1);
 }
 
+TEST(FrontalModel, RemeshOfALongBraceRegion) {
+    // A brace forty radii long with a stub's hole: an annulus conformal to it would span radii a
+    // factor e^40 apart; the chart's exponent is capped at 12 (and stretched along the brace).
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "brace": {"type": "cylinder", "center": [-10, 0, 0], "axis": [1, 0, 0], "radius": 0.5, "height": 20, "segments": [32, 160]},
+        "stub": {"type": "cylinder", "center": [1, 0, 0], "axis": [0, 0, 1], "radius": 0.25, "height": 1.5, "segments": [24, 8]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["brace", "stub"]},
+        {"op": "remove_region", "surface": "brace", "near": [1, 0, 0.5]},
+        {"op": "remesh", "surface": "brace", "near": [-3, 0, -0.5], "size": {"default": 0.1}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "brace", 0.1);
+}
+
 TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {
     // A hole curve that is not on the plane.
     const std::string off = errorOf(R"({"shellforge": 1,

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "geometry/curve.h"
 #include "geometry/surface.h"
@@ -596,6 +597,35 @@ TEST(FrontalSurfaceGeometry, PolarChartsRoundTripAndKeepTheOrientation) {
                 }
                 EXPECT_GT(j.determinant(), 0.0) << "side " << side;
             }
+        }
+    }
+}
+
+TEST(FrontalSurfaceGeometry, LogPolarBandChartsRoundTripKeepTheOrientationAndAreConformal) {
+    using frontal_surface::Chart;
+    // A cylinder 2 radii long: the chart's scale 2 (the exponent across it under the cap).
+    const auto cyl = makeCylinder(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, kTol);
+    const std::vector<Vec2> samples{Vec2(0.1, 0.2), Vec2(0.6, 0.8)};
+    for (bool atOne : {false, true}) {
+        const Chart chart = Chart::logPolarBand(*cyl, 0, atOne, samples);
+        EXPECT_NEAR(chart.logScale, 2.0, 1e-9);
+        for (const Vec2& uv : {Vec2(0.3, 0.4), Vec2(0.95, 0.2), Vec2(0.05, 0.9)}) {
+            const Vec2 xy = chart.toChart(uv);
+            EXPECT_LT((chart.toParam(xy) - uv).norm(), 1e-12);
+            const Eigen::Matrix2d j = chart.paramJacobian(xy, nullptr);
+            const double h = 1e-7;
+            for (int k = 0; k < 2; ++k) {
+                Vec2 d = Vec2::Zero();
+                d[k] = h;
+                const Vec2 diff = (chart.toParam(xy + d) - chart.toParam(xy - d)) / (2 * h);
+                EXPECT_LT((diff - j.col(k)).norm(), 1e-5 * j.norm()) << k;
+            }
+            EXPECT_GT(j.determinant(), 0.0);
+            // Conformal: S_x and S_y orthogonal and of one length.
+            Vec3 sx, sy;
+            frontal_surface::chartDerivatives(*cyl, chart, xy, sx, sy);
+            EXPECT_NEAR(sx.dot(sy), 0.0, 1e-9 * sx.squaredNorm());
+            EXPECT_NEAR(sx.norm(), sy.norm(), 1e-9 * sx.norm());
         }
     }
 }

@@ -19,6 +19,8 @@ namespace {
 // Jacobian is taken at this radius: S is smooth there, so the limit differs by O(radius).
 constexpr double kCentreRadius = 1e-7;
 constexpr double kPi = std::numbers::pi;
+// The largest log of a log-polar chart's radius ratio across a band (e^12: 1.6e5).
+constexpr double kMaxLogPolarExponent = 12.0;
 
 bool periodicIn(const Surface& surface, int axis) { return axis == 0 ? surface.periodicU() : surface.periodicV(); }
 
@@ -59,6 +61,10 @@ Chart Chart::logPolarBand(const Surface& surface, int along, bool atOne, const s
     }
     // Conformal on average: chart lengths 2 pi r ds and logScale r dq against |S_s| ds, |S_q| dq.
     c.logScale = alongLength > 0.0 && radialLength > 0.0 ? 2.0 * kPi * radialLength / alongLength : 1.0;
+    // A long band (a brace many radii long) would span radii too far apart for the mesher's
+    // floating point (e^40 gave alpha 0.29): the exponent across the band is capped, the chart
+    // then stretched by a constant factor along the band, which the metric takes as it is.
+    if (hi > lo) c.logScale = std::min(c.logScale, kMaxLogPolarExponent / (hi - lo));
     c.logOrigin = samples.empty() ? 0.5 : 0.5 * (lo + hi);
     return c;
 }
