@@ -88,9 +88,12 @@ struct FrontalSurfaceReport {
 // the direction along it is periodic, the pole then an isolated fixed node of the domain;
 // otherwise a sector of the apex angle), or, with two opposite collapsed sides, in two polar
 // charts meeting at the middle parameter line. A trimmed surface (`outer` given) is meshed in
-// (u,v) unwrapped along the outer loop: the loop must close in the chart (not wind around a
-// closed direction) and keep off collapsed sides. Holes and cracks of an untrimmed surface must
-// not cross its seams or the line between two polar charts (MeshingError naming the curve);
+// (u,v) unwrapped along the outer loop, which must keep off collapsed sides; an outer loop that
+// winds once around one closed direction (a cylinder trimmed by two rings, the other a hole)
+// bounds a band, meshed in its log-polar chart (an annulus; the winding holes' rings inside it).
+// A loop winding around both directions or more than once is a MeshingError. Holes and cracks
+// of an untrimmed surface must not cross its seams or the line between two polar charts
+// (MeshingError naming the curve);
 // cracks lie strictly inside the domain, their tips single vertices. Curves without nodes get
 // them from metricCurveNodes on this surface alone. Boundary vertices are S at the curve nodes'
 // projections (within the tolerance of the curve points). Cost: the planar mesher's per chart

@@ -68,10 +68,14 @@ void expectManifoldAndOriented(const ShellMesh& mesh) {
         EXPECT_FALSE(m.is_boundary(m.halfedge_handle(e, 0)) && m.is_boundary(m.halfedge_handle(e, 1)));
     }
     for (auto v : m.vertices()) {
-        if (!m.status(v).deleted()) EXPECT_TRUE(m.is_manifold(v));
+        if (!m.status(v).deleted()) {
+            EXPECT_TRUE(m.is_manifold(v));
+        }
     }
     for (auto f : m.faces()) {
-        if (!m.status(f).deleted()) EXPECT_GT(mesh.faceArea(f), 0.0);
+        if (!m.status(f).deleted()) {
+            EXPECT_GT(mesh.faceArea(f), 0.0);
+        }
     }
 }
 
@@ -390,6 +394,22 @@ TEST(FrontalModel, RemeshOfALongBraceRegion) {
         {"op": "remove_region", "surface": "brace", "near": [1, 0, 0.5]},
         {"op": "remesh", "surface": "brace", "near": [-3, 0, -0.5], "size": {"default": 0.1}}]})";
     expectGoodRemesh(parseModel(text, "m.json"), "brace", 0.1);
+}
+
+TEST(FrontalModel, RemeshOfASphereRegionWithBothPolesIsRefusedSayingWhere) {
+    // A sphere less a nozzle's hole at its equator: the region holds both poles, which no one
+    // chart does.
+    const std::string error = errorOf(R"({"shellforge": 1,
+      "surfaces": {
+        "ball": {"type": "sphere", "center": [0, 0, 0], "radius": 1, "segments": [32, 16]},
+        "nozzle": {"type": "cylinder", "center": [0, 0, 0], "axis": [1, 0, 0], "radius": 0.3, "height": 2, "segments": [24, 8]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["ball", "nozzle"]},
+        {"op": "remesh", "surface": "ball", "near": [-1, 0, 0], "size": {"default": 0.2}}]})");
+    EXPECT_NE(error.find("m.json: operations[1]: cannot remesh the region: it touches two poles or apexes of the surface, "
+                         "which no one chart holds (near "),
+              std::string::npos)
+        << error;
 }
 
 TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {
