@@ -99,14 +99,23 @@ void refuseTooManyNodes(const std::vector<Piece>& pieces, const Surface& surface
     double nodes = 0.0;
     for (const Piece& piece : pieces) {
         const auto& pts = piece.domain.points;
+        // A log-polar chart's area and density vary by orders of magnitude across it (density ~
+        // 1/r^2): measured in (theta, log r) instead, where both are about even (the area between
+        // winding loops from trapezoids under each edge), density times r^2.
+        const bool logPolar = piece.chart.polar && piece.chart.logScale > 0.0;
         double area = 0.0;
-        for (const auto& e : piece.domain.boundary) area += cross2(pts[std::size_t(e[0])], pts[std::size_t(e[1])]);
+        for (const auto& e : piece.domain.boundary) {
+            const Vec2& a = pts[std::size_t(e[0])];
+            const Vec2& b = pts[std::size_t(e[1])];
+            area += logPolar ? std::atan2(cross2(a, b), a.dot(b)) * (std::log(a.norm()) + std::log(b.norm())) : cross2(a, b);
+        }
         area = 0.5 * std::abs(area);
         const ChartMetric metric(surface, size, piece.chart);
         const std::size_t step = std::max<std::size_t>(1, pts.size() / 64);
         double density = 0.0;
         int samples = 0;
-        for (std::size_t k = 0; k < pts.size(); k += step, ++samples) density += std::sqrt(std::max(0.0, metric.at(pts[k]).determinant()));
+        for (std::size_t k = 0; k < pts.size(); k += step, ++samples)
+            density += std::sqrt(std::max(0.0, metric.at(pts[k]).determinant())) * (logPolar ? pts[k].squaredNorm() : 1.0);
         if (samples > 0) nodes += area * density / samples / (std::sqrt(3.0) / 4.0) / 2.0;
         nodes += double(pts.size());
     }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "geometry/curve.h"
@@ -315,6 +316,27 @@ TEST(FrontalSurface, CylinderTrimmedByTwoRingsIsABand) {
         EXPECT_GE(report.quality.alpha.mean, 0.95);
         std::printf("band between two rings: %zu faces (area / unit triangle %.0f), alpha min %.3f mean %.3f\n",
                     mesh.faceCount(), unitTriangles, report.quality.alpha.min, report.quality.alpha.mean);
+    }
+    // A size far too fine: refused at once, the estimate (about 1.8e8 nodes) right within a
+    // factor 1.5 though the chart's density varies by e^2.2 across the band.
+    const SizeField tiny = uniformSize(2e-4);
+    FrontalSurfaceInput in;
+    in.surface = cyl.get();
+    in.size = &tiny;
+    in.tolerance = kTol;
+    in.outer = {withNodes("low", low.get(), *cyl, tiny)};
+    in.holes = {{withNodes("high", high.get(), *cyl, tiny)}};
+    try {
+        meshFrontalSurface(in);
+        ADD_FAILURE() << "no error";
+    } catch (const MeshingError& e) {
+        const std::string what = e.what();
+        const std::string prefix = "the size field asks for about ";
+        ASSERT_EQ(what.rfind(prefix, 0), 0u) << what;
+        const double nodes = std::stod(what.substr(prefix.size()));
+        const double expected = 2.0 * kPi * 1.1 / (2e-4 * 2e-4) / (std::sqrt(3.0) / 4.0) / 2.0;
+        EXPECT_GT(nodes, expected / 1.5) << what;
+        EXPECT_LT(nodes, expected * 1.5) << what;
     }
 }
 
