@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <unordered_map>
@@ -94,14 +95,14 @@ RegionChart regionChart(const ShellMesh& shell, FH seed, const Surface& surface)
 // The chart the region is meshed in. (u,v) unwrapped when it neither wraps nor touches a pole;
 // a band wrapping around periodic direction k: an annulus, the angle 2 pi times that parameter,
 // the radius exponential in the other (log-polar, conformal on average: the surface metric stays
-// near isotropic in it, as the frontal mesher meshes best); a region touching one pole (apex) of a surface periodic along it: the polar disk centred there,
-// as the frontal surface meshes it. The (u,v) of `chart` are made to match: the radial parameter
-// stays unwrapped, the angle is periodic in the chart anyway.
+// near isotropic in it, as the frontal mesher meshes best); a region touching one pole (apex) of
+// a surface periodic along it: the polar disk centred there, as the frontal surface meshes it.
+// The radial parameter of `chart`'s (u,v) is unwrapped; the angle is periodic in the chart anyway.
+// A region wrapping both ways has been cut open along one direction first (SeamCut).
 frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surface, const RegionChart& chart) {
-    // (A region wrapping both ways has been cut open along one direction first: see SeamCut.)
     const TriMesh& m = shell.mesh();
     const ChartPeriods periods = shell.periods();
-    constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
     // The collapsed sides the region touches (0 bottom v=0, 1 right u=1, 2 top v=1, 3 left u=0).
     std::set<int> poleSides;
     Vec3 polePlace = Vec3::Zero();
@@ -237,7 +238,8 @@ SeamCut chooseCut(const ShellMesh& shell, const Surface& surface, const SizeFiel
             surface.derivatives(uv.x(), uv.y(), su, sv);
             const Vec3 step = (radial == 0 ? su : sv) * delta;
             const Vec3 p = shell.position(v);
-            const double l = std::sqrt(std::max(0.0, step.dot(size.metric(p, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0) * step)));
+            const Metric3 mp = size.metric(p, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
+            const double l = std::sqrt(std::max(0.0, step.dot(mp * step)));
             if (l < clearance) clearance = l, where = p;
         }
         // The band left wraps around the other direction; its log-polar scale (the chart's
@@ -250,7 +252,8 @@ SeamCut chooseCut(const ShellMesh& shell, const Surface& surface, const SizeFiel
         }
         const double scale = radialLength / std::max(alongLength, 1e-300);
         const bool clear = clearance >= 1.0, bestClear = bestClearance >= 1.0;
-        if (bestClearance < 0.0 || (clear && !bestClear) || (clear == bestClear && (clear ? scale < bestScale : clearance > bestClearance))) {
+        const bool better = clear == bestClear ? (clear ? scale < bestScale : clearance > bestClearance) : clear;
+        if (bestClearance < 0.0 || better) {
             bestClearance = clearance, nearest = where, bestScale = scale;
             best.radial = radial;
             best.at = at - std::floor(at);
@@ -287,7 +290,10 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
         std::unordered_map<int, Vec2> none;
         for (const auto& [vi, uv] : chart.uv) none[vi] = uv;
         cut = chooseCut(shell, surface, size, regionDomain(shell, chart, none), options);
-        for (auto& [vi, uv] : chart.uv) uv[cut->radial] = cut->at + (uv[cut->radial] - cut->at - std::floor(uv[cut->radial] - cut->at));
+        for (auto& [vi, uv] : chart.uv) {
+            const double above = uv[cut->radial] - cut->at;
+            uv[cut->radial] = cut->at + (above - std::floor(above));
+        }
         chart.wraps[std::size_t(cut->radial)] = false;
     }
     const frontal_surface::Chart frame = chooseChart(shell, surface, chart);
