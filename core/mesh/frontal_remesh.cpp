@@ -178,6 +178,9 @@ RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart, cons
             d.domain.boundary.push_back({point(a), point(b)});
             d.edgeFlags[{std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())}] = flags;
         }
+    // A pole or an apex inside the region stays a node (an isolated fixed point of the domain):
+    // a cone's tip is no smooth point for triangles to cut across.
+    for (int vi : chart.singular) point(m.vertex_handle(vi));
     return d;
 }
 

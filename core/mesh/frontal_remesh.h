@@ -30,15 +30,16 @@ struct RegionRemeshResult {
 // neither boundary nor trimming edges, found from the seed: the cost is the region's, not the
 // mesh's) with the surface metric of `size`, with `passes` adaptive passes after the first, in one
 // planar chart: (u,v) unwrapped; for a band that wraps around a periodic direction (a cylinder's
-// region with a branch's hole) an annulus, angle 2 pi u (or v), radius the other parameter plus
-// an offset; for a region round one pole or apex of a surface periodic along it, the polar disk
-// centred there; a region wrapping around both directions (a torus less a hole) is first cut
-// open along a parameter line at least half a size (metric length) from its kept nodes, with new
-// nodes at unit metric length shared by both sides, then meshed as a band. Throws MeshingError
-// when none of these holds the region: it touches two poles, or a pole and wraps the other way,
-// or wraps both ways with no parameter line clear of its kept nodes; TriangulationError/
-// MeshingError from the mesher. On a throw the mesh is unchanged. Cost: the region's faces, the
-// mesher's O(n log n) per pass.
+// region with a branch's hole) an annulus, angle 2 pi u (or v), radius exponential in the other
+// parameter (log-polar, frontal_surface::Chart::logPolarBand); for a region round one pole or
+// apex of a surface periodic along it, the polar disk centred there (the pole or apex kept as a
+// node). A region wrapping around both directions (a torus less a hole) is first cut open along
+// a parameter line at least half a size (metric length) from its kept nodes, with new nodes at
+// unit metric length shared by both sides, then meshed as a band. Throws MeshingError when none
+// of these holds the region: it touches two poles, or a pole and wraps the other way, or wraps
+// both ways with no parameter line clear of its kept nodes; TriangulationError/MeshingError from
+// the mesher. On a throw the mesh is unchanged. Cost: the region's faces, the mesher's
+// O(n log n) per pass.
 RegionRemeshResult remeshRegion(ShellMesh& mesh, TriMesh::FaceHandle seed, const Surface& surface,
                                 const SizeField& size, int passes, const FrontalOptions& options = {});
 

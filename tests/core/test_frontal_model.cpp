@@ -396,6 +396,23 @@ TEST(FrontalModel, RemeshOfALongBraceRegion) {
     expectGoodRemesh(parseModel(text, "m.json"), "brace", 0.1);
 }
 
+TEST(FrontalModel, RemeshOfAHopperRegionRoundItsApex) {
+    // A cone cut by a deck: the region below holds the apex, kept as a node.
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "hopper": {"type": "cone", "center": [0, 0, 0], "axis": [0, 0, 1], "radius": [0, 1.5], "height": 2, "segments": [32, 12]},
+        "deck": {"type": "plane", "origin": [-2, -2, 1.2], "u": [4, 0, 0], "v": [0, 4, 0], "segments": [16, 16]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["hopper", "deck"]},
+        {"op": "remesh", "surface": "hopper", "near": [0, 0, 0.1], "size": {"default": 0.15}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "hopper", 0.1);
+    const Evaluation ev = evaluateModel(parseModel(text, "m.json"), options("m.json"));
+    int atApex = 0;
+    for (auto v : ev.findSurface("hopper")->mesh.mesh().vertices())
+        atApex += ev.findSurface("hopper")->mesh.position(v).norm() < 1e-12;
+    EXPECT_EQ(atApex, 1);
+}
+
 TEST(FrontalModel, RemeshOfASphereRegionWithBothPolesIsRefusedSayingWhere) {
     // A sphere less a nozzle's hole at its equator: the region holds both poles, which no one
     // chart does.
