@@ -641,9 +641,8 @@ private:
     // The chart of a band between loops that wind once around periodic direction k (a cylinder
     // trimmed by two rings): log-polar (Chart::logPolarBand, conformal on average along the outer
     // loop), oriented so that the outer loop is the outermost of the winding loops (the holes'
-    // first points decide). Throws MeshingError (windingError)
-    // for a loop winding otherwise: around both directions, more than once, or with a period
-    // other than 1.
+    // first points decide). Throws MeshingError (windingError) for a loop winding otherwise:
+    // around both directions, more than once, or with a period other than 1.
     Chart bandChart(const std::vector<Chain>& chains, const Vec2& windings) {
         const ChartPeriods periods = periodsOf(m_surface);
         const int along = windings[0] != 0.0 ? 0 : 1, radial = 1 - along;

@@ -43,7 +43,9 @@ struct Chart {
     // The log-polar chart of a band that wraps around periodic direction `along` (0: u, 1: v;
     // its period 1), q measured from the side at 0 (or at 1 when `atOne`: the chart's orientation
     // and which of the band's loops is outermost), logScale making it conformal on average over
-    // the parameter samples (|S| at each), logOrigin the middle of their q. O(samples).
+    // the parameter samples (|S| at each) but capped so that their radii span at most e^12 (a
+    // longer band is then stretched by a constant factor along it), logOrigin the middle of
+    // their q. O(samples).
     static Chart logPolarBand(const Surface& surface, int along, bool atOne, const std::vector<Vec2>& samples);
 
     Vec2 toChart(const Vec2& uv) const;
