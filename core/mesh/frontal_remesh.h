@@ -28,10 +28,18 @@ struct RegionRemeshResult {
 
 // Meshes again the region holding face `seed` (its faces connected across edges that are
 // neither boundary nor trimming edges, found from the seed: the cost is the region's, not the
-// mesh's), in the surface's (u,v) with the surface metric of `size`, with `passes` adaptive
-// passes after the first. Throws MeshingError when the region cannot be meshed in one (u,v)
-// chart: it wraps around a periodic direction (a band around a cylinder) or touches a pole or
-// an apex; TriangulationError/MeshingError from the mesher. On a throw the mesh is unchanged.
+// mesh's) with the surface metric of `size`, with `passes` adaptive passes after the first, in one
+// planar chart: (u,v) unwrapped; for a band that wraps around a periodic direction (a cylinder's
+// region with a branch's hole) an annulus, angle 2 pi u (or v), radius exponential in the other
+// parameter (log-polar, frontal_surface::Chart::logPolarBand); for a region round one pole or
+// apex of a surface periodic along it, the polar disk centred there (the pole or apex kept as a
+// node). A region wrapping around both directions (a torus less a hole) is first cut open along
+// a parameter line at least half a size (metric length) from its kept nodes, with new nodes at
+// unit metric length shared by both sides, then meshed as a band. Throws MeshingError when none
+// of these holds the region: it touches two poles, or a pole and wraps the other way, or wraps
+// both ways with no parameter line clear of its kept nodes; TriangulationError/MeshingError from
+// the mesher. On a throw the mesh is unchanged. Cost: the region's faces, the mesher's
+// O(n log n) per pass.
 RegionRemeshResult remeshRegion(ShellMesh& mesh, TriMesh::FaceHandle seed, const Surface& surface,
                                 const SizeField& size, int passes, const FrontalOptions& options = {});
 

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "geometry/curve.h"
 #include "geometry/surface.h"
@@ -273,6 +276,68 @@ TEST(FrontalSurface, CylinderTrimmedByALoopAcrossItsSeam) {
     }
     EXPECT_GT(below, 0);
     EXPECT_GT(above, 0);
+}
+
+TEST(FrontalSurface, CylinderTrimmedByTwoRingsIsABand) {
+    // The outer loop and a hole each wind once round the axis (a band between two rings): meshed
+    // in an annulus chart. Either ring may be the one given as the outer loop.
+    const auto cyl = makeCylinder(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, kTol);
+    const SizeField size = uniformSize(0.12);
+    const auto low = circle(Vec3(0, 0, 0.4), 1.0);
+    const auto high = circle(Vec3(0, 0, 1.5), 1.0);
+    for (bool lowOuter : {true, false}) {
+        SCOPED_TRACE(lowOuter ? "low ring outer" : "high ring outer");
+        FrontalSurfaceInput in;
+        in.surface = cyl.get();
+        in.size = &size;
+        in.tolerance = kTol;
+        const FrontalCurve a = withNodes("low", low.get(), *cyl, size), b = withNodes("high", high.get(), *cyl, size);
+        in.outer = {lowOuter ? a : b};
+        in.holes = {{lowOuter ? b : a}};
+        FrontalSurfaceReport report;
+        const ShellMesh mesh = meshFrontalSurface(in, &report);
+        const Counts c = expectInvariants(mesh, *cyl, 0.5);
+        EXPECT_EQ(c.euler, 0);  // an annulus
+        EXPECT_EQ(c.boundaryLoops, 2);
+        std::vector<Vec3> expected = nodePoints(a), hb = nodePoints(b);
+        expected.insert(expected.end(), hb.begin(), hb.end());
+        EXPECT_EQ(unmatched(boundaryPoints(mesh), expected), 0);
+        EXPECT_EQ(boundaryPoints(mesh).size(), expected.size());
+        for (auto v : mesh.mesh().vertices()) {
+            const Vec3 p = mesh.position(v);
+            EXPECT_NEAR(std::hypot(p.x(), p.y()), 1.0, 1e-9 * 0.12);
+            EXPECT_GE(p.z(), 0.4 - kTol);
+            EXPECT_LE(p.z(), 1.5 + kTol);
+        }
+        // As many elements as the band's area asks for, of the quality.
+        const double unitTriangles = 2.0 * kPi * 1.1 / (0.12 * 0.12) / (std::sqrt(3.0) / 4.0);
+        EXPECT_NEAR(double(mesh.faceCount()), unitTriangles, 0.1 * unitTriangles);
+        EXPECT_GE(report.quality.alpha.min, 0.6);
+        EXPECT_GE(report.quality.alpha.mean, 0.95);
+        std::printf("band between two rings: %zu faces (area / unit triangle %.0f), alpha min %.3f mean %.3f\n",
+                    mesh.faceCount(), unitTriangles, report.quality.alpha.min, report.quality.alpha.mean);
+    }
+    // A size far too fine: refused at once, the estimate (about 1.8e8 nodes) right within a
+    // factor 1.5 though the chart's density varies by e^2.2 across the band.
+    const SizeField tiny = uniformSize(2e-4);
+    FrontalSurfaceInput in;
+    in.surface = cyl.get();
+    in.size = &tiny;
+    in.tolerance = kTol;
+    in.outer = {withNodes("low", low.get(), *cyl, tiny)};
+    in.holes = {{withNodes("high", high.get(), *cyl, tiny)}};
+    try {
+        meshFrontalSurface(in);
+        ADD_FAILURE() << "no error";
+    } catch (const MeshingError& e) {
+        const std::string what = e.what();
+        const std::string prefix = "the size field asks for about ";
+        ASSERT_EQ(what.rfind(prefix, 0), 0u) << what;
+        const double nodes = std::stod(what.substr(prefix.size()));
+        const double expected = 2.0 * kPi * 1.1 / (2e-4 * 2e-4) / (std::sqrt(3.0) / 4.0) / 2.0;
+        EXPECT_GT(nodes, expected / 1.5) << what;
+        EXPECT_LT(nodes, expected * 1.5) << what;
+    }
 }
 
 TEST(FrontalSurface, SphereIsClosedWithBothPolesRegular) {
@@ -554,6 +619,35 @@ TEST(FrontalSurfaceGeometry, PolarChartsRoundTripAndKeepTheOrientation) {
                 }
                 EXPECT_GT(j.determinant(), 0.0) << "side " << side;
             }
+        }
+    }
+}
+
+TEST(FrontalSurfaceGeometry, LogPolarBandChartsRoundTripKeepTheOrientationAndAreConformal) {
+    using frontal_surface::Chart;
+    // A cylinder 2 radii long: the chart's scale 2 (the exponent across it under the cap).
+    const auto cyl = makeCylinder(Vec3::Zero(), Vec3(0, 0, 1), 1.0, 2.0, std::nullopt, kTol);
+    const std::vector<Vec2> samples{Vec2(0.1, 0.2), Vec2(0.6, 0.8)};
+    for (bool atOne : {false, true}) {
+        const Chart chart = Chart::logPolarBand(*cyl, 0, atOne, samples);
+        EXPECT_NEAR(chart.logScale, 2.0, 1e-9);
+        for (const Vec2& uv : {Vec2(0.3, 0.4), Vec2(0.95, 0.2), Vec2(0.05, 0.9)}) {
+            const Vec2 xy = chart.toChart(uv);
+            EXPECT_LT((chart.toParam(xy) - uv).norm(), 1e-12);
+            const Eigen::Matrix2d j = chart.paramJacobian(xy, nullptr);
+            const double h = 1e-7;
+            for (int k = 0; k < 2; ++k) {
+                Vec2 d = Vec2::Zero();
+                d[k] = h;
+                const Vec2 diff = (chart.toParam(xy + d) - chart.toParam(xy - d)) / (2 * h);
+                EXPECT_LT((diff - j.col(k)).norm(), 1e-5 * j.norm()) << k;
+            }
+            EXPECT_GT(j.determinant(), 0.0);
+            // Conformal: S_x and S_y orthogonal and of one length.
+            Vec3 sx, sy;
+            frontal_surface::chartDerivatives(*cyl, chart, xy, sx, sy);
+            EXPECT_NEAR(sx.dot(sy), 0.0, 1e-9 * sx.squaredNorm());
+            EXPECT_NEAR(sx.norm(), sy.norm(), 1e-9 * sx.norm());
         }
     }
 }
