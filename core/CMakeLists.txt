@@ -72,7 +72,7 @@ shellforge_core_part(shellforge_ops
   ops/imprint.cpp
   ops/mesh_optimize.cpp
   ops/extrude.cpp
-  ops/mesh_boolean.cpp
+  ops/mesh_boolean.cpp ops/planar_patch_remesh.cpp
   ops/internal/boolean_pair.cpp
   ops/internal/boolean_imprint.cpp)
 target_link_libraries(shellforge_ops PUBLIC shellforge_mesh PRIVATE Boost::boost)

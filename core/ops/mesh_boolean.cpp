@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
+#include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
 namespace {
@@ -277,6 +278,50 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
     }
 }
 
+// The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
+// sides' pieces kept apart and the curves kept; then the points compacted again.
+void improveQuality(const ImprintedPair& imprint, std::size_t inputA, std::size_t inputB,
+                    const std::vector<int>& remap, BooleanResult& result) {
+    // A triangle is new when its input triangle was split (into more than one piece).
+    std::vector<int> piecesA(inputA, 0), piecesB(inputB, 0);
+    for (int s : imprint.sourceA) ++piecesA[std::size_t(s)];
+    for (int s : imprint.sourceB) ++piecesB[std::size_t(s)];
+    FacetMesh& m = result.mesh;
+    std::vector<std::uint8_t> isNew(m.triangles.size());
+    std::vector<int> group(m.triangles.size());
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const bool fromA = result.source[t] == MeshSource::A;
+        group[t] = fromA ? 0 : 1;
+        isNew[t] = (fromA ? piecesA : piecesB)[std::size_t(result.sourceTriangle[t])] > 1;
+    }
+    std::vector<std::array<int, 2>> kept;
+    for (const auto& e : imprint.curveEdges) {
+        const int u = remap[std::size_t(e[0])], v = remap[std::size_t(e[1])];
+        if (u >= 0 && v >= 0) kept.push_back({u, v});
+    }
+    std::vector<int> parent;
+    result.quality = remeshPlanarPatches(m, isNew, group, kept, parent);
+    if (result.quality.patchesRemeshed == 0) return;
+    std::vector<MeshSource> source(parent.size());
+    std::vector<int> sourceTriangle(parent.size());
+    for (std::size_t t = 0; t < parent.size(); ++t) {
+        source[t] = result.source[std::size_t(parent[t])];
+        sourceTriangle[t] = result.sourceTriangle[std::size_t(parent[t])];
+    }
+    result.source = std::move(source);
+    result.sourceTriangle = std::move(sourceTriangle);
+    // Compact: the interior points of re-meshed patches are no longer used.
+    std::vector<int> index(m.points.size(), -1);
+    std::vector<Vec3> points;
+    for (auto& f : m.triangles)
+        for (int& v : f) {
+            int& r = index[std::size_t(v)];
+            if (r < 0) r = int(points.size()), points.push_back(m.points[std::size_t(v)]);
+            v = r;
+        }
+    m.points = std::move(points);
+}
+
 }  // namespace
 
 BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
@@ -313,6 +358,13 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
     appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, result);
     appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference,
                MeshSource::B, remap, result);
+    result.times.select = secondsSince(t0);
+
+    t0 = SteadyClock::now();
+    improveQuality(imprint, a.triangles.size(), b.triangles.size(), remap, result);
+    result.times.quality = secondsSince(t0);
+
+    t0 = SteadyClock::now();
     result.triangles = int(result.mesh.triangles.size());
     result.volume = meshVolume(result.mesh);
     result.area = meshArea(result.mesh);
@@ -334,7 +386,7 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
             " triangle edges do not have exactly one neighbour (the meshes touch along "
             "edges or faces: a non-manifold contact)");
     }
-    result.times.select = secondsSince(t0);
+    result.times.select += secondsSince(t0);
     result.times.total = secondsSince(start);
     return result;
 }

@@ -36,6 +36,7 @@
 #include "geometry/error.h"
 #include "mesh/facet_mesh.h"
 #include "ops/boolean_operation.h"
+#include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
 
@@ -116,6 +117,7 @@ std::vector<RegionSide> classifyRegions(const FacetMesh& imprinted, const MeshRe
 struct BooleanTimes {
     double index = 0.0, intersect = 0.0, retriangulate = 0.0;
     double regions = 0.0, classify = 0.0, select = 0.0;
+    double quality = 0.0;  // the planar re-mesh of the new triangles (ops/planar_patch_remesh.h)
     double total = 0.0;
 };
 
@@ -134,6 +136,9 @@ struct BooleanResult {
     double volume = 0.0;  // signed: positive for a closed outward-oriented mesh
     double area = 0.0;
     BooleanTimes times;
+    // The quality pass over the triangles the imprint split: patches re-meshed, triangles below
+    // the alpha floor after it and how many of them the patch boundary forces.
+    PlanarRemeshStats quality;
     std::vector<std::string> warnings;  // e.g. "the intersection of a and b is empty"
 };
 
@@ -145,6 +150,10 @@ struct BooleanResult {
 // triangle and no T-junction along the curves. An empty result is an empty mesh with a
 // warning, not an error. Throws BooleanError as imprintMeshes does; the inputs are only read.
 // `names` are what the warnings call the operands (the model's surface names).
+// The triangles of split input triangles are then re-meshed in their planes
+// (remeshPlanarPatches: curves, the sides' seams and sharp edges kept, the shape unchanged up to
+// rounding of the Steiner points in their planes); sourceTriangle of a re-meshed triangle is the
+// input triangle holding its centroid.
 BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
                             const std::array<std::string, 2>& names = {"a", "b"});
 

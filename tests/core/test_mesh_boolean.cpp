@@ -327,6 +327,12 @@ TEST(MeshBoolean, TwentyDrilledHolesKeepAClosedManifoldPlateOfTheRightVolume) {
             newFaces += q != before;
             worseThanSource += q < std::min(0.05, before) - 1e-12;
         }
+        std::printf("  drill %d: %zu triangles, %d patches (%d re-meshed, %d kept), %d steiner, min alpha %.3g -> %.3g, %d below 0.05 (%d forced), %.3f s of %.3f s\n",
+                    k, res.mesh.triangles.size(), res.quality.patches, res.quality.patchesRemeshed,
+                    res.quality.patchesKept, res.quality.steinerPoints, res.quality.minAlphaBefore,
+                    res.quality.minAlphaAfter, res.quality.belowFloor, res.quality.forcedBelowFloor,
+                    res.times.quality, res.times.total);
+        std::fflush(stdout);
         plate = res.mesh;
     }
     int below005 = 0, below001 = 0;

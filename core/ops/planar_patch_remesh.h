@@ -1,0 +1,82 @@
+#pragma once
+// The quality pass after a faceted Boolean or imprint: the new triangles (split input triangles,
+// whose constrained triangulation without Steiner points leaves slivers) are re-meshed in their
+// planes without changing the shape.
+//   1. Planar patches: maximal edge-connected sets of triangles that are coplanar with the same
+//      facing, grown from the new triangles: exactly (orient3d, geometry/predicates.h), or to
+//      rounding (options.planeToleranceUlps), since the points the imprint constructs are off
+//      their plane by rounding and an exact test alone splits a drilled plate's top face.
+//      An edge stays (bounds a patch) when it is a kept edge (an intersection curve), lies
+//      between triangles of different groups (sides of a Boolean, regions), has other than two
+//      triangles running it in opposite directions, or its two triangles are not coplanar.
+//   2. Each patch whose worst triangle is below options.remeshBelow is meshed anew in a 2D
+//      frame of its plane by the frontal mesher (mesh/frontal_mesher.h), with an isotropic size
+//      field graded from the lengths of its boundary edges. Boundary points and edges are kept
+//      exactly, so neighbours stay conforming and a closed manifold mesh stays one; interior
+//      points are dropped, Steiner points are mapped back into the plane by their barycentric
+//      coordinates in the old triangle holding them (off the plane by rounding only).
+//   3. The new patch mesh replaces the old one only when it is valid (every triangle facing
+//      the patch's way) and its worst triangle is better; otherwise the patch stays as it was.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "mesh/facet_mesh.h"
+
+namespace shellforge {
+
+struct PlanarRemeshOptions {
+    double remeshBelow = 0.4;  // a patch is re-meshed when a triangle's alpha is below this
+    double floor = 0.05;       // the alpha a triangle is counted against (issue 14's floor)
+    double growth = 0.5;       // size grading: size = boundary size + growth * distance
+    // Coplanar: exactly (orient3d), or every corner within this many ulps of the coordinates'
+    // largest magnitude from the patch's plane (imprint points are rounded off their plane).
+    double planeToleranceUlps = 1024.0;
+    // Boundary edges shorter than this fraction of the patch's extent (curve points apart by
+    // little more than rounding) are not graded from; the slivers on them count as forced.
+    double resolvableFraction = 1e-5;
+    // Per patch: give up (keep the patch) rather than insert more Steiner points than this.
+    int maxSteinerPoints = 200'000;
+};
+
+struct PlanarRemeshStats {
+    int patches = 0;          // patches holding a new triangle
+    int patchesRemeshed = 0;  // replaced by a better mesh
+    int patchesKept = 0;      // re-meshing failed or was not better: left as they were
+    int trianglesBefore = 0, trianglesAfter = 0;  // in the patches re-meshed
+    int steinerPoints = 0;
+    // Triangles of the patches holding new triangles with alpha below options.floor after the
+    // pass, and those of them forced by the patch boundary: a corner at a boundary point whose
+    // angle inside the patch is so small that no triangle in that corner reaches the floor, or
+    // a boundary edge shorter than the resolvable size (options.resolvableFraction).
+    int belowFloor = 0, forcedBelowFloor = 0;
+    double minAlphaBefore = 1.0, minAlphaAfter = 1.0;  // over the triangles of those patches
+    double seconds = 0.0;
+};
+
+// Re-meshes the planar patches of `mesh` that hold a triangle with isNew[t] != 0, as above.
+// `group` (one per triangle, or empty for one group) and `keptEdges` (undirected point pairs)
+// say which edges must stay besides the geometric ones. Exactly degenerate triangles (three
+// collinear points) are never part of a patch. On return `mesh.triangles` is the new list and
+// `parent` holds, per new triangle, the index of the old triangle it lies in (its centroid's),
+// so the caller carries per-triangle data over; new points are appended to mesh.points, and
+// the interior points of re-meshed patches stay in the array unused (indices stay stable).
+// Precondition: every index < mesh.points.size(), isNew (and group, when given) one entry per
+// triangle. Never throws otherwise: a patch the mesher refuses (MeshingError, TriangulationError,
+// e.g. a boundary that rounding makes cross itself in the 2D frame) is kept as it was and counted
+// in patchesKept.
+// Cost: O(n) to index the mesh, plus per patch re-meshed O(k log k) for its k triangles and
+// O(k b) for the size field with b boundary points; nothing outside the patches is touched.
+PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
+                                      const std::vector<int>& group,
+                                      const std::vector<std::array<int, 2>>& keptEdges,
+                                      std::vector<int>& parent,
+                                      const PlanarRemeshOptions& options = {});
+
+// The largest alpha of a triangle that fits in a corner of `angle` radians (its corner there no
+// wider): for angles up to pi/3 the isosceles triangle with that apex angle,
+// sqrt(3) sin(angle) / (1 + 2 sin^2(angle / 2)); 1 above (an equilateral one fits). O(1), never
+// throws.
+double bestAlphaWithAngle(double angle);
+
+}  // namespace shellforge
