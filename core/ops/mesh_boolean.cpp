@@ -300,8 +300,19 @@ void improveQuality(const ImprintedPair& imprint, std::size_t inputA, std::size_
         if (u >= 0 && v >= 0) kept.push_back({u, v});
     }
     std::vector<int> parent;
+    const bool closedBefore = isClosed(m, edgeMates(m));
+    const FacetMesh before = closedBefore ? m : FacetMesh{};
     result.quality = remeshPlanarPatches(m, isNew, group, kept, parent);
     if (result.quality.patchesRemeshed == 0) return;
+    // The pass keeps every patch boundary, so a closed result stays closed; should it not (a
+    // configuration the patch checks missed), the result is kept as the imprint made it.
+    if (closedBefore && !isClosed(m, edgeMates(m))) {
+        m = before;
+        result.quality.patchesKept += result.quality.patchesRemeshed;
+        result.quality.patchesRemeshed = 0;
+        result.warnings.push_back("the quality pass would have opened the closed result: triangles left as the imprint made them");
+        return;
+    }
     std::vector<MeshSource> source(parent.size());
     std::vector<int> sourceTriangle(parent.size());
     for (std::size_t t = 0; t < parent.size(); ++t) {

@@ -358,45 +358,87 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         // curve points apart by rounding) are not graded from: their triangles stay slivers.
         for (double& h : sizes) h = std::max(h, resolvable);
 
-        // 3. Mesh, map back, accept only a valid and better mesh.
-        FrontalResult result;
-        try {
-            FrontalOptions fo;
-            fo.maxNodes = domain.points.size() + std::size_t(options.maxSteinerPoints);
-            result = meshFrontal(domain, BoundaryGradedSize(domain.points, sizes, options.growth), fo);
-        } catch (const std::exception&) {  // refused domain (rounding made it cross) or too fine
-            keepPatch(true);
-            continue;
-        }
+        // 3. Mesh, map back, accept only a valid and better mesh. A mesh still holding
+        // triangles below the floor is tried again with a gentler grading (options.retries).
         std::vector<std::array<Vec2, 3>> old2d;
         for (const auto& t : oldTris)
             old2d.push_back({to2d(P[std::size_t(t[0])]), to2d(P[std::size_t(t[1])]), to2d(P[std::size_t(t[2])])});
+        // A patch that does not lie flat in the frame (a triangle turned over in it: nearly
+        // coincident sheets folded onto each other) is no planar domain: keep it.
+        double oldArea = 0.0;
+        bool flat = true;
+        for (const auto& t : old2d) {
+            flat = flat && orientation(t[0], t[1], t[2]) > 0;
+            oldArea += 0.5 * (t[1] - t[0]).x() * (t[2] - t[0]).y() - 0.5 * (t[1] - t[0]).y() * (t[2] - t[0]).x();
+        }
+        if (!flat) {
+            keepPatch(true);
+            continue;
+        }
         const TriangleLocator locator(std::move(old2d));
-        std::vector<Vec3> point3(result.points.size());
-        for (std::size_t i = 0; i < result.points.size(); ++i) {
-            if (i < globalOf.size()) {
-                point3[i] = P[std::size_t(globalOf[i])];
-                continue;
-            }
-            const auto [t, l] = locator.locate(result.points[i]);
-            const auto& o = oldTris[std::size_t(t)];
-            point3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
-        }
-        double minAfter = 1.0;
-        int belowAfter = 0, belowBefore = 0;
-        bool valid = true;
-        for (const auto& t : result.triangles) {
-            const Vec3 &a = point3[std::size_t(t[0])], &b = point3[std::size_t(t[1])], &c = point3[std::size_t(t[2])];
-            valid = valid && (b - a).cross(c - a).dot(normal) > 0.0;
-            const double q = triangleAlpha(a, b, c);
-            minAfter = std::min(minAfter, q);
-            belowAfter += q < options.floor;
-        }
+        int belowBefore = 0;
         for (const auto& t : oldTris) belowBefore += alphaOf(P, t) < options.floor;
+        FrontalResult result;
+        std::vector<Vec3> point3;
+        double minAfter = 0.0;
+        int belowAfter = std::numeric_limits<int>::max();
+        bool failed = false, found = false;
+        for (int attempt = 0; attempt <= options.retries; ++attempt) {
+            // Gentler, then steeper grading: which one a boundary suits is not known beforehand.
+            static constexpr double kGrowthFactor[] = {1.0, 0.6, 1.5, 0.36, 2.0};
+            const double growth = options.growth * kGrowthFactor[std::min(attempt, 4)];
+            FrontalResult candidate;
+            try {
+                FrontalOptions fo;
+                fo.maxNodes = domain.points.size() + std::size_t(options.maxSteinerPoints);
+                fo.enhancementCycles = options.enhancementCycles;
+                candidate = meshFrontal(domain, BoundaryGradedSize(domain.points, sizes, growth), fo);
+            } catch (const std::exception&) {  // refused domain (rounding made it cross) or too fine
+                failed = true;
+                break;
+            }
+            std::vector<Vec3> candidate3(candidate.points.size());
+            for (std::size_t i = 0; i < candidate.points.size(); ++i) {
+                if (i < globalOf.size()) {
+                    candidate3[i] = P[std::size_t(globalOf[i])];
+                    continue;
+                }
+                const auto [t, l] = locator.locate(candidate.points[i]);
+                const auto& o = oldTris[std::size_t(t)];
+                candidate3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
+            }
+            double minQ = 1.0, newArea = 0.0;
+            int below = 0;
+            bool valid = true;
+            for (const auto& t : candidate.triangles) {
+                const Vec2 &a = candidate.points[std::size_t(t[0])], &b = candidate.points[std::size_t(t[1])],
+                           &c = candidate.points[std::size_t(t[2])];
+                newArea += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+            }
+            // The same domain: the areas agree to rounding (a boundary read wrongly would not).
+            valid = std::abs(newArea - oldArea) <= 1e3 * std::numeric_limits<double>::epsilon() *
+                                                        double(candidate.triangles.size() + oldTris.size()) * oldArea;
+            for (const auto& t : candidate.triangles) {
+                const Vec3 &a = candidate3[std::size_t(t[0])], &b = candidate3[std::size_t(t[1])], &c = candidate3[std::size_t(t[2])];
+                valid = valid && (b - a).cross(c - a).dot(normal) > 0.0;
+                const double q = triangleAlpha(a, b, c);
+                minQ = std::min(minQ, q);
+                below += q < options.floor;
+            }
+            if (!valid) {
+                failed = true;
+                break;
+            }
+            if (below < belowAfter || (below == belowAfter && minQ > minAfter)) {
+                result = std::move(candidate), point3 = std::move(candidate3);
+                minAfter = minQ, belowAfter = below, found = true;
+            }
+            if (belowAfter == 0) break;
+        }
         // Better: fewer triangles below the floor, or as many and a better worst one (a sliver
         // forced by a tiny boundary edge may stay the worst while the rest improves).
-        if (!valid || belowAfter > belowBefore || (belowAfter == belowBefore && minAfter <= minBefore)) {
-            keepPatch(!valid);
+        if (failed || !found || belowAfter > belowBefore || (belowAfter == belowBefore && minAfter <= minBefore)) {
+            keepPatch(failed);
             continue;
         }
         // Accept: new points appended, the old triangles replaced.

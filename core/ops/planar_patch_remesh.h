@@ -37,6 +37,10 @@ struct PlanarRemeshOptions {
     double resolvableFraction = 1e-5;
     // Per patch: give up (keep the patch) rather than insert more Steiner points than this.
     int maxSteinerPoints = 200'000;
+    int enhancementCycles = 6;  // the frontal mesher's swap and smoothing cycles
+    // A patch mesh still below the floor is meshed again this many times (at most 4), the growth
+    // times 0.6, 1.5, 0.36, 2; the best mesh is kept.
+    int retries = 4;
 };
 
 struct PlanarRemeshStats {

@@ -327,6 +327,13 @@ TEST(MeshBoolean, TwentyDrilledHolesKeepAClosedManifoldPlateOfTheRightVolume) {
             newFaces += q != before;
             worseThanSource += q < std::min(0.05, before) - 1e-12;
         }
+        // Issue 14's floor: no triangle below alpha 0.05 that was not in the input, unless its
+        // patch boundary forces it (a corner too sharp, a boundary edge below rounding): none
+        // is forced on this plate.
+        EXPECT_EQ(res.quality.forcedBelowFloor, 0);
+        EXPECT_EQ(res.quality.belowFloor, 0);
+        EXPECT_EQ(res.quality.patchesKept, 0);
+        EXPECT_GE(res.quality.minAlphaAfter, 0.05);
         std::printf("  drill %d: %zu triangles, %d patches (%d re-meshed, %d kept), %d steiner, min alpha %.3g -> %.3g, %d below 0.05 (%d forced), %.3f s of %.3f s\n",
                     k, res.mesh.triangles.size(), res.quality.patches, res.quality.patchesRemeshed,
                     res.quality.patchesKept, res.quality.steinerPoints, res.quality.minAlphaBefore,
@@ -352,8 +359,9 @@ TEST(MeshBoolean, TwentyDrilledHolesKeepAClosedManifoldPlateOfTheRightVolume) {
         for (int v : *worst)
             std::printf("  worst corner %s\n",
                         ::testing::PrintToString(plate.points[std::size_t(v)].transpose()).c_str());
-    // What the re-triangulation without Steiner points guarantees: no degenerate triangle.
-    EXPECT_GT(minAlpha, 0.0);
+    EXPECT_EQ(worseThanSource, 0);
+    EXPECT_GE(minAlpha, 0.05);
+    EXPECT_EQ(below005, 0);
 }
 
 TEST(MeshBoolean, DisjointMeshesUniteIntoTwoComponentsAndDoNotIntersect) {
