@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
+#include "mesh/quality.h"
 #include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
@@ -280,19 +281,25 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
 
 // The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
 // sides' pieces kept apart and the curves kept; then the points compacted again.
-void improveQuality(const ImprintedPair& imprint, std::size_t inputA, std::size_t inputB,
+void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
                     const std::vector<int>& remap, BooleanResult& result) {
     // A triangle is new when its input triangle was split (into more than one piece).
-    std::vector<int> piecesA(inputA, 0), piecesB(inputB, 0);
+    std::vector<int> piecesA(a.triangles.size(), 0), piecesB(b.triangles.size(), 0);
     for (int s : imprint.sourceA) ++piecesA[std::size_t(s)];
     for (int s : imprint.sourceB) ++piecesB[std::size_t(s)];
     FacetMesh& m = result.mesh;
     std::vector<std::uint8_t> isNew(m.triangles.size());
+    std::vector<double> inputAlpha(m.triangles.size(), 1.0);  // read only for new triangles
     std::vector<int> group(m.triangles.size());
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
         const bool fromA = result.source[t] == MeshSource::A;
         group[t] = fromA ? 0 : 1;
-        isNew[t] = (fromA ? piecesA : piecesB)[std::size_t(result.sourceTriangle[t])] > 1;
+        const std::size_t s = std::size_t(result.sourceTriangle[t]);
+        isNew[t] = (fromA ? piecesA : piecesB)[s] > 1;
+        if (!isNew[t]) continue;
+        const FacetMesh& in = fromA ? a : b;
+        const auto& f = in.triangles[s];
+        inputAlpha[t] = triangleAlpha(in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]);
     }
     std::vector<std::array<int, 2>> kept;
     for (const auto& e : imprint.curveEdges) {
@@ -302,7 +309,12 @@ void improveQuality(const ImprintedPair& imprint, std::size_t inputA, std::size_
     std::vector<int> parent;
     const bool closedBefore = isClosed(m, edgeMates(m));
     const FacetMesh before = closedBefore ? m : FacetMesh{};
-    result.quality = remeshPlanarPatches(m, isNew, group, kept, parent);
+    result.quality = remeshPlanarPatches(m, isNew, inputAlpha, group, kept, parent);
+    if (result.quality.patchesOverBudget > 0)
+        result.warnings.push_back(std::to_string(result.quality.patchesOverBudget) +
+                                  " planar patches kept their imprint triangles: re-meshing them would take more "
+                                  "Steiner points than the budget (curve points closer than the patch's size "
+                                  "can resolve)");
     if (result.quality.patchesRemeshed == 0) return;
     // The pass keeps every patch boundary, so a closed result stays closed; should it not (a
     // configuration the patch checks missed), the result is kept as the imprint made it.
@@ -372,7 +384,7 @@ BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOpera
     result.times.select = secondsSince(t0);
 
     t0 = SteadyClock::now();
-    improveQuality(imprint, a.triangles.size(), b.triangles.size(), remap, result);
+    improveQuality(imprint, a, b, remap, result);
     result.times.quality = secondsSince(t0);
 
     t0 = SteadyClock::now();

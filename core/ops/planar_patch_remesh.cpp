@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
 #include <exception>
 #include <limits>
 #include <numeric>
@@ -44,37 +47,84 @@ bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 // Isotropic size graded from the boundary: min over boundary points b of h_b + g |p - b|.
+// A k-d tree over the boundary points, each node holding its box and its smallest h_b, so that
+// a query prunes every node whose h_min + g * dist(p, box) cannot beat the best size found:
+// O(log b) per query for b boundary points, however unequal the boundary sizes (a plate's long
+// outer edges beside a drilled hole's short ones).
 class BoundaryGradedSize final : public MetricField2 {
 public:
-    // Points sorted by x, so that a query scans outwards and stops where growth * |dx| alone
-    // exceeds the best size found: near O(1) per query for a boundary spread over the plane.
     BoundaryGradedSize(const std::vector<Vec2>& points, const std::vector<double>& sizes, double growth)
         : m_growth(growth) {
-        std::vector<std::size_t> order(points.size());
+        std::vector<int> order(points.size());
         std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return points[a].x() < points[b].x(); });
-        for (std::size_t i : order) m_points.push_back(points[i]), m_sizes.push_back(sizes[i]);
-        m_minSize = *std::min_element(m_sizes.begin(), m_sizes.end());
+        m_nodes.reserve(2 * points.size() / kLeafSize + 2);
+        build(order, 0, int(order.size()), points, sizes);
     }
     Metric2 at(const Vec2& p) const override {
         double h = std::numeric_limits<double>::infinity();
-        const auto mid = std::lower_bound(m_points.begin(), m_points.end(), p.x(),
-                                          [](const Vec2& a, double x) { return a.x() < x; }) - m_points.begin();
-        for (std::ptrdiff_t i = mid; i < std::ptrdiff_t(m_points.size()); ++i) {
-            if (m_minSize + m_growth * (m_points[std::size_t(i)].x() - p.x()) >= h) break;
-            h = std::min(h, m_sizes[std::size_t(i)] + m_growth * (p - m_points[std::size_t(i)]).norm());
-        }
-        for (std::ptrdiff_t i = mid - 1; i >= 0; --i) {
-            if (m_minSize + m_growth * (p.x() - m_points[std::size_t(i)].x()) >= h) break;
-            h = std::min(h, m_sizes[std::size_t(i)] + m_growth * (p - m_points[std::size_t(i)]).norm());
-        }
+        search(0, p, h);
         return Metric2::Identity() / (h * h);
     }
 
 private:
+    static constexpr int kLeafSize = 8;
+    struct Node {
+        Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+        double minSize = 0.0;
+        int begin = 0, end = 0;     // range in m_points
+        int left = -1, right = -1;  // children, -1 for a leaf
+    };
+    int build(std::vector<int>& order, int begin, int end, const std::vector<Vec2>& points,
+              const std::vector<double>& sizes) {
+        const int id = int(m_nodes.size());
+        m_nodes.push_back({});
+        Vec2 lo = points[std::size_t(order[std::size_t(begin)])], hi = lo;
+        double minSize = std::numeric_limits<double>::infinity();
+        for (int i = begin; i < end; ++i) {
+            const Vec2& q = points[std::size_t(order[std::size_t(i)])];
+            lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+            minSize = std::min(minSize, sizes[std::size_t(order[std::size_t(i)])]);
+        }
+        Node node{lo, hi, minSize, int(m_points.size()), 0};
+        if (end - begin <= kLeafSize) {
+            for (int i = begin; i < end; ++i) {
+                m_points.push_back(points[std::size_t(order[std::size_t(i)])]);
+                m_sizes.push_back(sizes[std::size_t(order[std::size_t(i)])]);
+            }
+        } else {
+            const int axis = (hi - lo).x() >= (hi - lo).y() ? 0 : 1;
+            const int mid = begin + (end - begin) / 2;
+            std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](int a, int b) {
+                return points[std::size_t(a)][axis] < points[std::size_t(b)][axis];
+            });
+            node.left = build(order, begin, mid, points, sizes);
+            node.right = build(order, mid, end, points, sizes);
+        }
+        node.end = int(m_points.size());
+        m_nodes[std::size_t(id)] = node;
+        return id;
+    }
+    double bound(const Node& node, const Vec2& p) const {
+        const Vec2 d = (node.lo - p).cwiseMax(p - node.hi).cwiseMax(0.0);
+        return node.minSize + m_growth * d.norm();
+    }
+    void search(int id, const Vec2& p, double& h) const {
+        const Node& node = m_nodes[std::size_t(id)];
+        if (bound(node, p) >= h) return;
+        if (node.left < 0) {
+            for (int i = node.begin; i < node.end; ++i)
+                h = std::min(h, m_sizes[std::size_t(i)] + m_growth * (p - m_points[std::size_t(i)]).norm());
+            return;
+        }
+        const bool leftFirst = bound(m_nodes[std::size_t(node.left)], p) <= bound(m_nodes[std::size_t(node.right)], p);
+        search(leftFirst ? node.left : node.right, p, h);
+        search(leftFirst ? node.right : node.left, p, h);
+    }
+
+    std::vector<Node> m_nodes;
     std::vector<Vec2> m_points;
     std::vector<double> m_sizes;
-    double m_growth, m_minSize = 0.0;
+    double m_growth;
 };
 
 // Old patch triangles in the 2D frame, bucketed in a uniform grid, to find the one holding a
@@ -141,22 +191,24 @@ double alphaOf(const std::vector<Vec3>& p, const std::array<int, 3>& t) {
 }
 
 // Below-floor and forced counts of one patch's final triangles (see PlanarRemeshStats).
-void countFloor(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& tris,
+// `at(v)` is the position of point v.
+template <class Position>
+void countFloor(const Position& at, const std::vector<std::array<int, 3>>& tris,
                 const std::unordered_set<int>& boundaryPoints,
                 const std::unordered_set<std::uint64_t>& boundaryEdges, double resolvable, double floor,
                 PlanarRemeshStats& stats) {
     std::unordered_map<int, double> cornerAngle;  // boundary point -> angle inside the patch
     auto angleAt = [&](const std::array<int, 3>& t, int k) {
-        const Vec3& p = points[std::size_t(t[std::size_t(k)])];
-        const Vec3 a = points[std::size_t(t[std::size_t((k + 1) % 3)])] - p;
-        const Vec3 b = points[std::size_t(t[std::size_t((k + 2) % 3)])] - p;
+        const Vec3 p = at(t[std::size_t(k)]);
+        const Vec3 a = at(t[std::size_t((k + 1) % 3)]) - p;
+        const Vec3 b = at(t[std::size_t((k + 2) % 3)]) - p;
         return std::atan2(a.cross(b).norm(), a.dot(b));
     };
     for (const auto& t : tris)
         for (int k = 0; k < 3; ++k)
             if (boundaryPoints.count(t[std::size_t(k)])) cornerAngle[t[std::size_t(k)]] += angleAt(t, k);
     for (const auto& t : tris) {
-        const double q = alphaOf(points, t);
+        const double q = triangleAlpha(at(t[0]), at(t[1]), at(t[2]));
         stats.minAlphaAfter = std::min(stats.minAlphaAfter, q);
         if (q >= floor) continue;
         ++stats.belowFloor;
@@ -166,7 +218,7 @@ void countFloor(const std::vector<Vec3>& points, const std::vector<std::array<in
             const auto it = cornerAngle.find(u);
             forced = forced || (it != cornerAngle.end() && bestAlphaWithAngle(it->second) < floor) ||
                      (boundaryEdges.count(undirectedKey(u, v)) &&
-                      (points[std::size_t(u)] - points[std::size_t(v)]).norm() < resolvable);
+                      (at(u) - at(v)).norm() < resolvable);
         }
         stats.forcedBelowFloor += forced;
     }
@@ -182,6 +234,7 @@ double bestAlphaWithAngle(double angle) {
 }
 
 PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
+                                      const std::vector<double>& inputAlpha,
                                       const std::vector<int>& group,
                                       const std::vector<std::array<int, 2>>& keptEdges,
                                       std::vector<int>& parent, const PlanarRemeshOptions& options) {
@@ -211,11 +264,13 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
     };
 
     std::vector<int> patchOf(n, -1);
+    std::vector<int> ring(n, 0);
     std::vector<std::uint8_t> replaced(n, 0);
     std::vector<std::array<int, 3>> added;
     std::vector<int> addedParent;
     std::vector<int> localOf(P.size(), -1);
     int patchCount = 0;
+    int meshings = 0;  // TEMP
 
     // Points the imprint constructs lie in their triangle's plane only to rounding, so a plane
     // holds a patch to a few thousand ulps of the coordinates' magnitude (a dihedral angle that
@@ -242,46 +297,68 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
                 if (std::abs(seedNormal.dot(P[std::size_t(corner(g, k))] - seedPoint)) > planeTolerance) return false;
             return normalOf(g).dot(seedNormal) > 0.0;
         };
-        // 1. Grow the patch.
-        std::vector<int> faces{int(seed)};
-        std::vector<std::array<int, 2>> boundary;  // directed as in the patch's triangles
-        patchOf[seed] = id;
-        for (std::size_t i = 0; i < faces.size(); ++i) {
-            const int f = faces[i];
-            const Vec3 nf = normalOf(f);
-            for (int k = 0; k < 3; ++k) {
-                const int u = corner(f, k), v = corner(f, k + 1), w = corner(f, k + 2);
-                int count = 0, mate = -1, mateApex = -1;
-                bool opposite = false;
-                for (int j = pointFaces.offset[std::size_t(u)]; j < pointFaces.offset[std::size_t(u) + 1]; ++j) {
-                    const int g = pointFaces.faces[std::size_t(j)];
-                    if (g == f) continue;
-                    for (int m = 0; m < 3; ++m) {
-                        if (corner(g, m) != v) continue;
-                        const bool uNext = corner(g, m + 1) == u, uPrev = corner(g, m + 2) == u;
-                        if (!uNext && !uPrev) continue;
-                        ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
-                    }
-                }
-                const bool join =
-                    count == 1 && opposite && !kept.count(undirectedKey(u, v)) &&
-                    (group.empty() || group[std::size_t(f)] == group[std::size_t(mate)]) &&
-                    !isDegenerate(mate) &&
-                    (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0
-                         ? nf.dot(normalOf(mate)) > 0.0
-                         : inPlane(mate));
-                if (!join) {
-                    boundary.push_back({u, v});
-                } else if (patchOf[std::size_t(mate)] < 0) {
-                    patchOf[std::size_t(mate)] = id;
-                    faces.push_back(mate);
+        // A patch whose best mesh still has a triangle below the floor that its boundary does not
+        // force is grown again with a wider margin of old triangles (the margin's corners and
+        // edge lengths can be what holds it back): oldRings, then 4 times as many, then no limit.
+        // Returns false to be called again with a wider margin (the patch's faces released).
+        auto meshPatch = [&](int oldRings, bool last) -> bool {
+        // 1. Grow the patch: through new triangles freely, through old ones (not split, so
+        // already as good as the input made them) only options.oldRings edge steps from a new
+        // one, so that the patch, and the work, stays proportional to what the Boolean split
+        // (a plate drilled twenty times is not re-meshed whole each time). 0-1 breadth-first:
+        // ring[f] is the fewest old triangles on a path from a new one.
+        auto mateOf = [&](int f, int k) {  // the triangle across edge k of f, -1 when it bounds
+            const int u = corner(f, k), v = corner(f, k + 1), w = corner(f, k + 2);
+            int count = 0, mate = -1, mateApex = -1;
+            bool opposite = false;
+            for (int j = pointFaces.offset[std::size_t(u)]; j < pointFaces.offset[std::size_t(u) + 1]; ++j) {
+                const int g = pointFaces.faces[std::size_t(j)];
+                if (g == f) continue;
+                for (int m = 0; m < 3; ++m) {
+                    if (corner(g, m) != v) continue;
+                    const bool uNext = corner(g, m + 1) == u, uPrev = corner(g, m + 2) == u;
+                    if (!uNext && !uPrev) continue;
+                    ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
                 }
             }
+            const bool join =
+                count == 1 && opposite && !kept.count(undirectedKey(u, v)) &&
+                (group.empty() || group[std::size_t(f)] == group[std::size_t(mate)]) && !isDegenerate(mate) &&
+                (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0
+                     ? normalOf(f).dot(normalOf(mate)) > 0.0
+                     : inPlane(mate));
+            return join ? mate : -1;
+        };
+        std::vector<int> faces{int(seed)};
+        std::deque<int> queue{int(seed)};
+        bool limited = false;  // an old triangle was left out for the margin: widening adds it
+        patchOf[seed] = id;
+        ring[seed] = 0;
+        while (!queue.empty()) {
+            const int f = queue.front();
+            queue.pop_front();
+            for (int k = 0; k < 3; ++k) {
+                const int mate = mateOf(f, k);
+                if (mate < 0 || (patchOf[std::size_t(mate)] >= 0 && patchOf[std::size_t(mate)] != id)) continue;
+                const bool old = !isNew[std::size_t(mate)];
+                const int r = old ? ring[std::size_t(f)] + 1 : 0;
+                if (r > oldRings) limited = true;
+                if (r > oldRings || (patchOf[std::size_t(mate)] == id && ring[std::size_t(mate)] <= r)) continue;
+                if (patchOf[std::size_t(mate)] < 0) faces.push_back(mate);
+                patchOf[std::size_t(mate)] = id;
+                ring[std::size_t(mate)] = r;
+                if (old) queue.push_back(mate);
+                else queue.push_front(mate);
+            }
         }
-        ++stats.patches;
+        std::vector<std::array<int, 2>> boundary;  // directed as in the patch's triangles
+        for (const int f : faces)
+            for (int k = 0; k < 3; ++k) {
+                const int mate = mateOf(f, k);
+                if (mate < 0 || patchOf[std::size_t(mate)] != id) boundary.push_back({corner(f, k), corner(f, k + 1)});
+            }
         double minBefore = 1.0;
         for (int f : faces) minBefore = std::min(minBefore, alphaOf(P, mesh.triangles[std::size_t(f)]));
-        stats.minAlphaBefore = std::min(stats.minAlphaBefore, minBefore);
         std::unordered_set<int> boundaryPoints;
         std::unordered_set<std::uint64_t> boundaryEdges;
         Vec3 lo3 = P[std::size_t(boundary[0][0])], hi3 = lo3;
@@ -293,13 +370,27 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         const double resolvable = options.resolvableFraction * (hi3 - lo3).norm();
         std::vector<std::array<int, 3>> oldTris;
         for (int f : faces) oldTris.push_back(mesh.triangles[std::size_t(f)]);
-        auto keepPatch = [&](bool failed) {
-            stats.patchesKept += failed;
-            countFloor(P, oldTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
+        auto atP = [&](int v) -> const Vec3& { return P[std::size_t(v)]; };
+        auto countPatch = [&] {
+            ++stats.patches;
+            stats.minAlphaBefore = std::min(stats.minAlphaBefore, minBefore);
         };
-        if (minBefore >= options.remeshBelow) {
+        auto keepPatch = [&](bool failed) {
+            countPatch();
+            stats.patchesKept += failed;
+            countFloor(atP, oldTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
+        };
+        // Nothing to do when every new triangle is good enough: at or above remeshBelow, or
+        // no worse than the input triangle it lies in (a sliver of the input stays one).
+        const bool good = std::all_of(faces.begin(), faces.end(), [&](int f) {
+            if (!isNew[std::size_t(f)]) return true;
+            const double q = alphaOf(P, mesh.triangles[std::size_t(f)]);
+            return q >= options.remeshBelow || (!inputAlpha.empty() && q >= inputAlpha[std::size_t(f)]);
+        });
+        if (good) {
+            ++stats.patchesGood;
             keepPatch(false);
-            continue;
+            return true;
         }
 
         // 2. The domain. An interior point may go only when every triangle at it is in the patch.
@@ -318,7 +409,7 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         }
         if (!removable) {
             keepPatch(true);
-            continue;
+            return true;
         }
         FrontalDomain domain;
         std::vector<int> globalOf;
@@ -373,7 +464,29 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         }
         if (!flat) {
             keepPatch(true);
-            continue;
+            return true;
+        }
+        // The work bound, from the patch itself: at most options.steinerPerElement Steiner points
+        // per boundary point and old triangle. Past it (tiny curve edges far inside a large
+        // triangle grade the size down to rounding) the patch keeps its imprint triangles. The
+        // estimate (one equilateral triangle of the size at each old centroid, two triangles per
+        // node) skips the mesher; the mesher's node cap catches what it underestimates.
+        const std::size_t budget = std::min<std::size_t>(
+            std::size_t(options.maxSteinerPoints),
+            std::size_t(options.steinerPerElement * double(globalOf.size() + oldTris.size())) + 64);
+        {
+            const BoundaryGradedSize size(domain.points, sizes, options.growth);
+            double estimate = 0.0;
+            for (const auto& t : old2d) {
+                const double area = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
+                const double h2 = 1.0 / size.at((t[0] + t[1] + t[2]) / 3.0)(0, 0);
+                estimate += area / (0.5 * std::sqrt(3.0) * h2);  // 2 area / (equilateral area)
+            }
+            if (estimate > double(budget)) {
+                ++stats.patchesOverBudget;
+                keepPatch(false);
+                return true;
+            }
         }
         const TriangleLocator locator(std::move(old2d));
         int belowBefore = 0;
@@ -382,7 +495,25 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         std::vector<Vec3> point3;
         double minAfter = 0.0;
         int belowAfter = std::numeric_limits<int>::max();
-        bool failed = false, found = false;
+        bool failed = false, found = false, overBudget = false;
+        // A mesh in global indices (new points numbered from firstNew on), and how many of its
+        // triangles below the floor the boundary does not force: what another grading or a wider
+        // margin could still fix.
+        const int firstNew = int(mesh.points.size());
+        auto globalIndex = [&](int l) {
+            return std::size_t(l) < globalOf.size() ? globalOf[std::size_t(l)] : firstNew + l - int(globalOf.size());
+        };
+        auto unforcedBelow = [&](const FrontalResult& r, const std::vector<Vec3>& r3) {
+            std::vector<std::array<int, 3>> tris;
+            for (const auto& t : r.triangles) tris.push_back({globalIndex(t[0]), globalIndex(t[1]), globalIndex(t[2])});
+            auto at = [&](int v) -> const Vec3& {
+                return v < firstNew ? P[std::size_t(v)] : r3[globalOf.size() + std::size_t(v - firstNew)];
+            };
+            PlanarRemeshStats probe;
+            countFloor(at, tris, boundaryPoints, boundaryEdges, resolvable, options.floor, probe);
+            return probe.belowFloor - probe.forcedBelowFloor;
+        };
+        int unforcedAfter = 0;
         for (int attempt = 0; attempt <= options.retries; ++attempt) {
             // Gentler, then steeper grading: which one a boundary suits is not known beforehand.
             static constexpr double kGrowthFactor[] = {1.0, 0.6, 1.5, 0.36, 2.0};
@@ -390,10 +521,13 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
             FrontalResult candidate;
             try {
                 FrontalOptions fo;
-                fo.maxNodes = domain.points.size() + std::size_t(options.maxSteinerPoints);
+                fo.maxNodes = domain.points.size() + budget;
                 fo.enhancementCycles = options.enhancementCycles;
                 candidate = meshFrontal(domain, BoundaryGradedSize(domain.points, sizes, growth), fo);
-            } catch (const std::exception&) {  // refused domain (rounding made it cross) or too fine
+            } catch (const MeshingError&) {  // past the budget: keep the best mesh so far, if any
+                overBudget = !found;
+                break;
+            } catch (const std::exception&) {  // refused domain (rounding made it cross)
                 failed = true;
                 break;
             }
@@ -429,27 +563,41 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
                 failed = true;
                 break;
             }
-            if (below < belowAfter || (below == belowAfter && minQ > minAfter)) {
+            ++meshings;
+            if (below < belowAfter) {
                 result = std::move(candidate), point3 = std::move(candidate3);
                 minAfter = minQ, belowAfter = below, found = true;
+                unforcedAfter = below == 0 ? 0 : unforcedBelow(result, point3);
+            } else {
+                if (below == belowAfter && minQ > minAfter)
+                    result = std::move(candidate), point3 = std::move(candidate3), minAfter = minQ;
+                break;  // another grading gained nothing below the floor: the next will not either
             }
-            if (belowAfter == 0) break;
+            if (unforcedAfter == 0) break;  // only forced slivers left: no grading helps
         }
+        // Still an unforced triangle below the floor: try a wider margin.
+        if (!last && limited && found && !failed && !overBudget && unforcedAfter > 0) {
+            for (int f : faces) patchOf[std::size_t(f)] = -1;
+            ++stats.patchesWidened;
+            return false;
+        }
+        std::vector<std::array<int, 3>> newTris;
+        for (const auto& t : result.triangles) newTris.push_back({globalIndex(t[0]), globalIndex(t[1]), globalIndex(t[2])});
         // Better: fewer triangles below the floor, or as many and a better worst one (a sliver
         // forced by a tiny boundary edge may stay the worst while the rest improves).
+        if (overBudget) {
+            ++stats.patchesOverBudget;
+            keepPatch(false);
+            return true;
+        }
         if (failed || !found || belowAfter > belowBefore || (belowAfter == belowBefore && minAfter <= minBefore)) {
             keepPatch(failed);
-            continue;
+            return true;
         }
         // Accept: new points appended, the old triangles replaced.
-        const int firstNew = int(mesh.points.size());
+        countPatch();
         for (std::size_t i = globalOf.size(); i < point3.size(); ++i) mesh.points.push_back(point3[i]);
-        auto globalIndex = [&](int l) {
-            return std::size_t(l) < globalOf.size() ? globalOf[std::size_t(l)] : firstNew + l - int(globalOf.size());
-        };
-        std::vector<std::array<int, 3>> newTris;
         for (const auto& t : result.triangles) {
-            newTris.push_back({globalIndex(t[0]), globalIndex(t[1]), globalIndex(t[2])});
             const Vec2 centroid = (result.points[std::size_t(t[0])] + result.points[std::size_t(t[1])] +
                                    result.points[std::size_t(t[2])]) / 3.0;
             addedParent.push_back(faces[std::size_t(locator.locate(centroid).first)]);
@@ -459,8 +607,13 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         stats.trianglesBefore += int(faces.size());
         stats.trianglesAfter += int(newTris.size());
         stats.steinerPoints += int(point3.size() - globalOf.size());
-        countFloor(mesh.points, newTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
+        countFloor(atP, newTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
         added.insert(added.end(), newTris.begin(), newTris.end());
+        return true;
+        };
+        const int wider = options.oldRings * 4;
+        if (!meshPatch(options.oldRings, false) && !meshPatch(wider, false))
+            meshPatch(std::numeric_limits<int>::max() - 1, true);
     }
 
     if (!added.empty()) {
@@ -475,6 +628,11 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         parent = std::move(parents);
     }
     stats.seconds = secondsSince(start);
+    if (std::getenv("SF_DEBUG_REMESH"))  // TEMP
+        std::fprintf(stderr, "remesh: %d meshings %d patches, %d remeshed, %d good, %d budget, %d kept, %d widened, steiner %d, tris %d->%d, below %d forced %d, %.3f s\n",
+                     meshings, stats.patches, stats.patchesRemeshed, stats.patchesGood, stats.patchesOverBudget, stats.patchesKept,
+                     stats.patchesWidened, stats.steinerPoints, stats.trianglesBefore, stats.trianglesAfter, stats.belowFloor,
+                     stats.forcedBelowFloor, stats.seconds);
     return stats;
 }
 

@@ -9,9 +9,17 @@
 //      An edge stays (bounds a patch) when it is a kept edge (an intersection curve), lies
 //      between triangles of different groups (sides of a Boolean, regions), has other than two
 //      triangles running it in opposite directions, or its two triangles are not coplanar.
-//   2. Each patch whose worst triangle is below options.remeshBelow is meshed anew in a 2D
-//      frame of its plane by the frontal mesher (mesh/frontal_mesher.h), with an isotropic size
-//      field graded from the lengths of its boundary edges. Boundary points and edges are kept
+//      Old triangles (isNew == 0) join only within options.oldRings edge steps of a new one, so
+//      a patch is the new triangles and a margin, not a whole face that a chain of Booleans
+//      keeps growing; a patch whose mesh keeps an unforced triangle below the floor is grown
+//      again with 4 times the margin, then with none (patchesWidened).
+//   2. A patch with a new triangle below options.remeshBelow and below its input triangle's
+//      alpha is meshed anew (the others: nothing to do, patchesGood) in a 2D frame of its plane
+//      by the frontal mesher (mesh/frontal_mesher.h), with an isotropic size field graded from
+//      the lengths of its boundary edges (a k-d tree over the boundary points: O(log b) a
+//      query). The Steiner points per patch are bounded by options.steinerPerElement per
+//      boundary point and triangle of the patch; a patch that would need more keeps its
+//      triangles (patchesOverBudget). Boundary points and edges are kept
 //      exactly, so neighbours stay conforming and a closed manifold mesh stays one; interior
 //      points are dropped, Steiner points are mapped back into the plane by their barycentric
 //      coordinates in the old triangle holding them (off the plane by rounding only).
@@ -26,7 +34,9 @@
 namespace shellforge {
 
 struct PlanarRemeshOptions {
-    double remeshBelow = 0.4;  // a patch is re-meshed when a triangle's alpha is below this
+    // A patch is re-meshed when one of its new triangles has alpha below this and below the
+    // alpha of the input triangle it lies in (when given); otherwise there is nothing to do.
+    double remeshBelow = 0.05;
     double floor = 0.05;       // the alpha a triangle is counted against (issue 14's floor)
     double growth = 0.5;       // size grading: size = boundary size + growth * distance
     // Coplanar: exactly (orient3d), or every corner within this many ulps of the coordinates'
@@ -35,7 +45,14 @@ struct PlanarRemeshOptions {
     // Boundary edges shorter than this fraction of the patch's extent (curve points apart by
     // little more than rounding) are not graded from; the slivers on them count as forced.
     double resolvableFraction = 1e-5;
-    // Per patch: give up (keep the patch) rather than insert more Steiner points than this.
+    // Old triangles (not new) join a patch only this many edge steps from a new one, so that a
+    // patch is the new triangles and a margin round them, not a whole face grown over a chain
+    // of Booleans.
+    int oldRings = 2;
+    // Per patch: give up (keep the patch as it is, counted in patchesOverBudget) rather than
+    // insert more Steiner points than steinerPerElement per boundary point and old triangle of
+    // the patch (plus 64), nor more than maxSteinerPoints.
+    double steinerPerElement = 16.0;
     int maxSteinerPoints = 200'000;
     int enhancementCycles = 6;  // the frontal mesher's swap and smoothing cycles
     // A patch mesh still below the floor is meshed again this many times (at most 4), the growth
@@ -46,7 +63,10 @@ struct PlanarRemeshOptions {
 struct PlanarRemeshStats {
     int patches = 0;          // patches holding a new triangle
     int patchesRemeshed = 0;  // replaced by a better mesh
-    int patchesKept = 0;      // re-meshing failed or was not better: left as they were
+    int patchesKept = 0;      // re-meshing failed (refused, invalid mesh): left as they were
+    int patchesGood = 0;      // nothing to do: every new triangle good enough (remeshBelow)
+    int patchesOverBudget = 0;  // left as they were: their mesh would pass the Steiner budget
+    int patchesWidened = 0;     // grown again with a wider margin of old triangles (times)
     int trianglesBefore = 0, trianglesAfter = 0;  // in the patches re-meshed
     int steinerPoints = 0;
     // Triangles of the patches holding new triangles with alpha below options.floor after the
@@ -59,7 +79,8 @@ struct PlanarRemeshStats {
 };
 
 // Re-meshes the planar patches of `mesh` that hold a triangle with isNew[t] != 0, as above.
-// `group` (one per triangle, or empty for one group) and `keptEdges` (undirected point pairs)
+// `inputAlpha` (one per triangle, read for new ones; or empty) is the alpha of the input triangle
+// a new triangle lies in: a new triangle no worse than it needs nothing. `group` (one per triangle, or empty for one group) and `keptEdges` (undirected point pairs)
 // say which edges must stay besides the geometric ones. Exactly degenerate triangles (three
 // collinear points) are never part of a patch. On return `mesh.triangles` is the new list and
 // `parent` holds, per new triangle, the index of the old triangle it lies in (its centroid's),
@@ -69,9 +90,12 @@ struct PlanarRemeshStats {
 // triangle. Never throws otherwise: a patch the mesher refuses (MeshingError, TriangulationError,
 // e.g. a boundary that rounding makes cross itself in the 2D frame) is kept as it was and counted
 // in patchesKept.
-// Cost: O(n) to index the mesh, plus per patch re-meshed O(k log k) for its k triangles and
-// O(k b) for the size field with b boundary points; nothing outside the patches is touched.
+// Cost: O(n) once to index the mesh (n triangles), then per patch O(k log k) for its k triangles
+// and the Steiner points (bounded by options.steinerPerElement * k), times at most 5 gradings and
+// 3 margins; a patch's margin is bounded by options.oldRings until its mesh misses the floor.
+// Nothing outside the patches is scanned per patch.
 PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
+                                      const std::vector<double>& inputAlpha,
                                       const std::vector<int>& group,
                                       const std::vector<std::array<int, 2>>& keptEdges,
                                       std::vector<int>& parent,

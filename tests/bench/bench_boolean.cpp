@@ -5,7 +5,7 @@
 //   bench_boolean [--sizes 10000,100000,1000000] [--runs N] [--no-cgal]
 //
 // Prints per-stage times of booleanMeshes (index, intersect, re-triangulate, regions, classify,
-// select), end to end, faces per second (input faces over end to end), and memory: the growth
+// select, quality: the planar re-mesh of the split triangles), end to end, faces per second (input faces over end to end), and memory: the growth
 // of the process peak (VmHWM, reset before the call) during the call, per input face. With CGAL
 // found at configure time (find_package(CGAL QUIET); never a dependency of the product) it
 // also runs PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; conversion
@@ -63,6 +63,7 @@ struct Row {
     double volume = 0.0;
     int triangles = 0, curves = 0;
     bool closed = false;
+    PlanarRemeshStats quality;  // of the first run
     bool cgal = false;
     double cgalTime = 0.0, cgalVolume = 0.0;
     Memory cgalMemory;
@@ -153,6 +154,7 @@ Row runSize(long requested, int runs, bool withCgal) {
             row.triangles = r.triangles;
             row.curves = r.curves;
             row.closed = r.closed;
+            row.quality = r.quality;
         }
     }
     auto med = [&](double BooleanTimes::*field) {
@@ -166,6 +168,7 @@ Row runSize(long requested, int runs, bool withCgal) {
     row.times.regions = med(&BooleanTimes::regions);
     row.times.classify = med(&BooleanTimes::classify);
     row.times.select = med(&BooleanTimes::select);
+    row.times.quality = med(&BooleanTimes::quality);
     row.times.total = med(&BooleanTimes::total);
     row.faceRate = double(row.faces) / row.times.total;
     row.editTime = dragEditTime(a, b);
@@ -181,16 +184,24 @@ double ms(double s) { return 1e3 * s; }
 
 void printRows(const std::vector<Row>& rows) {
     std::printf("\nShellForge booleanMeshes (union; ms, median)\n");
-    std::printf("%9s | %7s %7s %7s %7s %7s %7s | %8s | %9s | %7s | %6s %5s %6s\n", "faces", "index",
-                "isect", "retri", "regions", "classify", "select", "e2e", "faces/s", "B/face",
+    std::printf("%9s | %7s %7s %7s %7s %7s %7s %7s | %8s | %9s | %7s | %6s %5s %6s\n", "faces", "index",
+                "isect", "retri", "regions", "classify", "select", "quality", "e2e", "faces/s", "B/face",
                 "curves", "closed", "tris");
     for (const Row& r : rows)
         std::printf(
-            "%9zu | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %9.3g | %7.0f | %6d %5s %6d\n",
+            "%9zu | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %9.3g | %7.0f | %6d %5s %6d\n",
             r.faces, ms(r.times.index), ms(r.times.intersect), ms(r.times.retriangulate),
-            ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.total),
-            r.faceRate, r.memory.growth / double(r.faces), r.curves, r.closed ? "yes" : "NO",
-            r.triangles);
+            ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.quality),
+            ms(r.times.total), r.faceRate, r.memory.growth / double(r.faces), r.curves,
+            r.closed ? "yes" : "NO", r.triangles);
+    std::printf("\nquality pass (planar re-mesh of the split triangles)\n");
+    std::printf("%9s | %7s %8s %5s %6s %6s %7s | %9s %9s | %6s %6s\n", "faces", "patches", "remeshed",
+                "good", "budget", "kept", "widened", "min alpha", "after", "<0.05", "forced");
+    for (const Row& r : rows)
+        std::printf("%9zu | %7d %8d %5d %6d %6d %7d | %9.3g %9.3g | %6d %6d\n", r.faces, r.quality.patches,
+                    r.quality.patchesRemeshed, r.quality.patchesGood, r.quality.patchesOverBudget,
+                    r.quality.patchesKept, r.quality.patchesWidened, r.quality.minAlphaBefore,
+                    r.quality.minAlphaAfter, r.quality.belowFloor, r.quality.forcedBelowFloor);
     std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (indexes rebuilt each step)\n");
     std::printf("%9s | %12s | %s\n", "faces", "ms per edit", "target 50 ms");
     for (const Row& r : rows)

@@ -264,8 +264,12 @@ bool optimizeVertex(Triangulation& mesh, TriangleQualities& qualities, Ring& rin
     constexpr double kDiagonal = 0.7071067811865476;
     const Vec2 directions[8] = {{1, 0},  {kDiagonal, kDiagonal},   {0, 1},  {-kDiagonal, kDiagonal},
                                 {-1, 0}, {-kDiagonal, -kDiagonal}, {0, -1}, {kDiagonal, -kDiagonal}};
-    // Metric lengths: a tenth of a unit edge down to a few thousandths.
-    for (double step = 0.1; step > 0.004;) {
+    // Metric lengths: a tenth of a unit edge down to a few thousandths. At most kMaxSteps
+    // steps: a vertex whose metric is far finer than its ring (a graded size field next to
+    // edges near rounding) would otherwise crawl across the ring a tenth of its unit at a time.
+    constexpr int kMaxSteps = 64;
+    int steps = 0;
+    for (double step = 0.1; step > 0.004 && steps < kMaxSteps; ++steps) {
         const Vec2 centre = best;
         bool improved = false;
         for (const Vec2& d : directions) improved |= tryPoint(centre + frame.fromUnit(step * d));
