@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <exception>
 #include <limits>
@@ -270,7 +268,6 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
     std::vector<int> addedParent;
     std::vector<int> localOf(P.size(), -1);
     int patchCount = 0;
-    int meshings = 0;  // TEMP
 
     // Points the imprint constructs lie in their triangle's plane only to rounding, so a plane
     // holds a patch to a few thousand ulps of the coordinates' magnitude (a dihedral angle that
@@ -387,7 +384,11 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
             const double q = alphaOf(P, mesh.triangles[std::size_t(f)]);
             return q >= options.remeshBelow || (!inputAlpha.empty() && q >= inputAlpha[std::size_t(f)]);
         });
-        if (good) {
+        // Nor when every triangle below the floor is forced there by the boundary (a corner too
+        // sharp, an edge below the resolvable size): no mesh of this boundary lifts them.
+        PlanarRemeshStats probe;
+        if (!good) countFloor(atP, oldTris, boundaryPoints, boundaryEdges, resolvable, options.floor, probe);
+        if (good || probe.belowFloor == probe.forcedBelowFloor) {
             ++stats.patchesGood;
             keepPatch(false);
             return true;
@@ -563,7 +564,6 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
                 failed = true;
                 break;
             }
-            ++meshings;
             if (below < belowAfter) {
                 result = std::move(candidate), point3 = std::move(candidate3);
                 minAfter = minQ, belowAfter = below, found = true;
@@ -628,11 +628,6 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         parent = std::move(parents);
     }
     stats.seconds = secondsSince(start);
-    if (std::getenv("SF_DEBUG_REMESH"))  // TEMP
-        std::fprintf(stderr, "remesh: %d meshings %d patches, %d remeshed, %d good, %d budget, %d kept, %d widened, steiner %d, tris %d->%d, below %d forced %d, %.3f s\n",
-                     meshings, stats.patches, stats.patchesRemeshed, stats.patchesGood, stats.patchesOverBudget, stats.patchesKept,
-                     stats.patchesWidened, stats.steinerPoints, stats.trianglesBefore, stats.trianglesAfter, stats.belowFloor,
-                     stats.forcedBelowFloor, stats.seconds);
     return stats;
 }
 
