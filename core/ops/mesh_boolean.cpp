@@ -290,12 +290,14 @@ void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const Face
     FacetMesh& m = result.mesh;
     std::vector<std::uint8_t> isNew(m.triangles.size());
     std::vector<double> inputAlpha(m.triangles.size(), 1.0);  // read only for new triangles
+    std::vector<int> inputFacet(m.triangles.size(), -1);      // 2 x input triangle + side
     std::vector<int> group(m.triangles.size());
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
         const bool fromA = result.source[t] == MeshSource::A;
         group[t] = fromA ? 0 : 1;
         const std::size_t s = std::size_t(result.sourceTriangle[t]);
         isNew[t] = (fromA ? piecesA : piecesB)[s] > 1;
+        inputFacet[t] = 2 * int(s) + (fromA ? 0 : 1);
         if (!isNew[t]) continue;
         const FacetMesh& in = fromA ? a : b;
         const auto& f = in.triangles[s];
@@ -309,7 +311,11 @@ void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const Face
     std::vector<int> parent;
     const bool closedBefore = isClosed(m, edgeMates(m));
     const FacetMesh before = closedBefore ? m : FacetMesh{};
-    result.quality = remeshPlanarPatches(m, isNew, inputAlpha, group, kept, parent);
+    result.quality = remeshPlanarPatches(m, isNew, inputAlpha, inputFacet, [&](int facet) {
+        const FacetMesh& in = facet % 2 == 0 ? a : b;
+        const auto& f = in.triangles[std::size_t(facet / 2)];
+        return std::array<Vec3, 3>{in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]};
+    }, group, kept, parent);
     if (result.quality.patchesOverBudget > 0)
         result.warnings.push_back(std::to_string(result.quality.patchesOverBudget) +
                                   " planar patches kept their imprint triangles: re-meshing them would take more "

@@ -233,6 +233,8 @@ double bestAlphaWithAngle(double angle) {
 
 PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
                                       const std::vector<double>& inputAlpha,
+                                      const std::vector<int>& inputFacet,
+                                      const std::function<std::array<Vec3, 3>(int)>& facetCorners,
                                       const std::vector<int>& group,
                                       const std::vector<std::array<int, 2>>& keptEdges,
                                       std::vector<int>& parent, const PlanarRemeshOptions& options) {
@@ -287,11 +289,22 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
         const std::size_t seed = std::size_t(seedIndex);
         if (patchOf[seed] >= 0 || isDegenerate(int(seed))) continue;
         const int id = patchCount++;
-        const Vec3 seedNormal = normalOf(int(seed)).normalized();
-        const Vec3 seedPoint = P[std::size_t(corner(int(seed), 0))];
+        // The plane and the corners tested against it: the input facets' when known (a sliver
+        // the imprint cut near a facet's edge has its corners within rounding of the facet
+        // across that edge, though it lies in its own facet's plane).
+        const bool byFacet = !inputFacet.empty() && facetCorners;
+        auto cornersOf = [&](int g) {
+            if (byFacet) return facetCorners(inputFacet[std::size_t(g)]);
+            return std::array<Vec3, 3>{P[std::size_t(corner(g, 0))], P[std::size_t(corner(g, 1))], P[std::size_t(corner(g, 2))]};
+        };
+        const std::array<Vec3, 3> seedCorners = cornersOf(int(seed));
+        Vec3 seedNormal = (seedCorners[1] - seedCorners[0]).cross(seedCorners[2] - seedCorners[0]).normalized();
+        if (seedNormal.dot(normalOf(int(seed))) < 0.0) seedNormal = -seedNormal;  // a piece turned over (b - a)
+        const Vec3 seedPoint = seedCorners[0];
         auto inPlane = [&](int g) {
-            for (int k = 0; k < 3; ++k)
-                if (std::abs(seedNormal.dot(P[std::size_t(corner(g, k))] - seedPoint)) > planeTolerance) return false;
+            const std::array<Vec3, 3> c = cornersOf(g);
+            for (const Vec3& q : c)
+                if (std::abs(seedNormal.dot(q - seedPoint)) > planeTolerance) return false;
             return normalOf(g).dot(seedNormal) > 0.0;
         };
         // A patch whose best mesh still has a triangle below the floor that its boundary does not
@@ -377,6 +390,15 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
             stats.patchesKept += failed;
             countFloor(atP, oldTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
         };
+        // One input facet alone (no coplanar neighbour joined, new or old): a curved faceted
+        // surface's own tessellation, kept (see patchesSingleFacet).
+        if (!inputFacet.empty() && std::all_of(faces.begin(), faces.end(), [&](int f) {
+                return isNew[std::size_t(f)] && inputFacet[std::size_t(f)] == inputFacet[std::size_t(faces[0])];
+            })) {
+            ++stats.patchesSingleFacet;
+            keepPatch(false);
+            return true;
+        }
         // Nothing to do when every new triangle is good enough: at or above remeshBelow, or
         // no worse than the input triangle it lies in (a sliver of the input stays one).
         const bool good = std::all_of(faces.begin(), faces.end(), [&](int f) {

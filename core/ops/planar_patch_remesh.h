@@ -27,6 +27,7 @@
 //      the patch's way) and its worst triangle is better; otherwise the patch stays as it was.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "mesh/facet_mesh.h"
@@ -67,6 +68,10 @@ struct PlanarRemeshStats {
     int patchesGood = 0;      // nothing to do: every new triangle good enough (remeshBelow)
     int patchesOverBudget = 0;  // left as they were: their mesh would pass the Steiner budget
     int patchesWidened = 0;     // grown again with a wider margin of old triangles (times)
+    // Left as they were: the pieces of one input facet with no coplanar neighbour (a facet of a
+    // curved faceted surface, such as a sphere's): the input's own tessellation, not a plane to
+    // re-mesh, and the bulk of the pass's cost there (thousands of tiny patches).
+    int patchesSingleFacet = 0;
     int trianglesBefore = 0, trianglesAfter = 0;  // in the patches re-meshed
     int steinerPoints = 0;
     // Triangles of the patches holding new triangles with alpha below options.floor after the
@@ -80,7 +85,12 @@ struct PlanarRemeshStats {
 
 // Re-meshes the planar patches of `mesh` that hold a triangle with isNew[t] != 0, as above.
 // `inputAlpha` (one per triangle, read for new ones; or empty) is the alpha of the input triangle
-// a new triangle lies in: a new triangle no worse than it needs nothing. `group` (one per triangle, or empty for one group) and `keptEdges` (undirected point pairs)
+// a new triangle lies in: a new triangle no worse than it needs nothing. `inputFacet` (one per
+// triangle, or empty) names the input triangle each triangle lies in (any number unique per
+// input triangle), and `facetCorners` gives that input triangle's corners: then planes are
+// those of the input facets (a piece the imprint cut a few rounding units wide near a facet's
+// edge is not taken for coplanar with the facet across it), and a patch of new triangles all
+// from one input facet is left as it is (patchesSingleFacet). `group` (one per triangle, or empty for one group) and `keptEdges` (undirected point pairs)
 // say which edges must stay besides the geometric ones. Exactly degenerate triangles (three
 // collinear points) are never part of a patch. On return `mesh.triangles` is the new list and
 // `parent` holds, per new triangle, the index of the old triangle it lies in (its centroid's),
@@ -96,6 +106,8 @@ struct PlanarRemeshStats {
 // Nothing outside the patches is scanned per patch.
 PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
                                       const std::vector<double>& inputAlpha,
+                                      const std::vector<int>& inputFacet,
+                                      const std::function<std::array<Vec3, 3>(int)>& facetCorners,
                                       const std::vector<int>& group,
                                       const std::vector<std::array<int, 2>>& keptEdges,
                                       std::vector<int>& parent,

@@ -195,13 +195,14 @@ void printRows(const std::vector<Row>& rows) {
             ms(r.times.total), r.faceRate, r.memory.growth / double(r.faces), r.curves,
             r.closed ? "yes" : "NO", r.triangles);
     std::printf("\nquality pass (planar re-mesh of the split triangles)\n");
-    std::printf("%9s | %7s %8s %5s %6s %6s %7s | %9s %9s | %6s %6s\n", "faces", "patches", "remeshed",
-                "good", "budget", "kept", "widened", "min alpha", "after", "<0.05", "forced");
+    std::printf("%9s | %7s %8s %5s %6s %6s %7s %7s | %9s %9s | %6s %6s\n", "faces", "patches", "remeshed",
+                "good", "budget", "kept", "widened", "1 facet", "min alpha", "after", "<0.05", "forced");
     for (const Row& r : rows)
-        std::printf("%9zu | %7d %8d %5d %6d %6d %7d | %9.3g %9.3g | %6d %6d\n", r.faces, r.quality.patches,
+        std::printf("%9zu | %7d %8d %5d %6d %6d %7d %7d | %9.3g %9.3g | %6d %6d\n", r.faces, r.quality.patches,
                     r.quality.patchesRemeshed, r.quality.patchesGood, r.quality.patchesOverBudget,
-                    r.quality.patchesKept, r.quality.patchesWidened, r.quality.minAlphaBefore,
-                    r.quality.minAlphaAfter, r.quality.belowFloor, r.quality.forcedBelowFloor);
+                    r.quality.patchesKept, r.quality.patchesWidened, r.quality.patchesSingleFacet,
+                    r.quality.minAlphaBefore, r.quality.minAlphaAfter, r.quality.belowFloor,
+                    r.quality.forcedBelowFloor);
     std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (indexes rebuilt each step)\n");
     std::printf("%9s | %12s | %s\n", "faces", "ms per edit", "target 50 ms");
     for (const Row& r : rows)
