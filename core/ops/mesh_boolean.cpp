@@ -9,7 +9,9 @@
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
+#include "mesh/quality.h"
 #include "ops/internal/boolean_stages.h"
+#include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
 namespace {
@@ -291,6 +293,78 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
     }
 }
 
+// The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
+// sides' pieces kept apart and the curves kept; then the points compacted again.
+void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
+                    const std::vector<int>& remap, BooleanResult& result) {
+    // A triangle is new when its input triangle was split (into more than one piece).
+    std::vector<int> piecesA(a.triangles.size(), 0), piecesB(b.triangles.size(), 0);
+    for (int s : imprint.sourceA) ++piecesA[std::size_t(s)];
+    for (int s : imprint.sourceB) ++piecesB[std::size_t(s)];
+    FacetMesh& m = result.mesh;
+    std::vector<std::uint8_t> isNew(m.triangles.size());
+    std::vector<double> inputAlpha(m.triangles.size(), 1.0);  // read only for new triangles
+    std::vector<int> inputFacet(m.triangles.size(), -1);      // 2 x input triangle + side
+    std::vector<int> group(m.triangles.size());
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const bool fromA = result.source[t] == MeshSource::A;
+        group[t] = fromA ? 0 : 1;
+        const std::size_t s = std::size_t(result.sourceTriangle[t]);
+        isNew[t] = (fromA ? piecesA : piecesB)[s] > 1;
+        inputFacet[t] = 2 * int(s) + (fromA ? 0 : 1);
+        if (!isNew[t]) continue;
+        const FacetMesh& in = fromA ? a : b;
+        const auto& f = in.triangles[s];
+        inputAlpha[t] = triangleAlpha(in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]);
+    }
+    std::vector<std::array<int, 2>> kept;
+    for (const auto& e : imprint.curveEdges) {
+        const int u = remap[std::size_t(e[0])], v = remap[std::size_t(e[1])];
+        if (u >= 0 && v >= 0) kept.push_back({u, v});
+    }
+    std::vector<int> parent;
+    const bool closedBefore = isClosed(m, edgeMates(m));
+    const FacetMesh before = closedBefore ? m : FacetMesh{};
+    result.quality = remeshPlanarPatches(m, isNew, inputAlpha, inputFacet, [&](int facet) {
+        const FacetMesh& in = facet % 2 == 0 ? a : b;
+        const auto& f = in.triangles[std::size_t(facet / 2)];
+        return std::array<Vec3, 3>{in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]};
+    }, group, kept, parent);
+    if (result.quality.patchesOverBudget > 0)
+        result.warnings.push_back(std::to_string(result.quality.patchesOverBudget) +
+                                  " planar patches kept their imprint triangles: re-meshing them would take more "
+                                  "Steiner points than the budget (curve points closer than the patch's size "
+                                  "can resolve)");
+    if (result.quality.patchesRemeshed == 0) return;
+    // The pass keeps every patch boundary, so a closed result stays closed; should it not (a
+    // configuration the patch checks missed), the result is kept as the imprint made it.
+    if (closedBefore && !isClosed(m, edgeMates(m))) {
+        m = before;
+        result.quality.patchesKept += result.quality.patchesRemeshed;
+        result.quality.patchesRemeshed = 0;
+        result.warnings.push_back("the quality pass would have opened the closed result: triangles left as the imprint made them");
+        return;
+    }
+    std::vector<MeshSource> source(parent.size());
+    std::vector<int> sourceTriangle(parent.size());
+    for (std::size_t t = 0; t < parent.size(); ++t) {
+        source[t] = result.source[std::size_t(parent[t])];
+        sourceTriangle[t] = result.sourceTriangle[std::size_t(parent[t])];
+    }
+    result.source = std::move(source);
+    result.sourceTriangle = std::move(sourceTriangle);
+    // Compact: the interior points of re-meshed patches are no longer used.
+    std::vector<int> index(m.points.size(), -1);
+    std::vector<Vec3> points;
+    for (auto& f : m.triangles)
+        for (int& v : f) {
+            int& r = index[std::size_t(v)];
+            if (r < 0) r = int(points.size()), points.push_back(m.points[std::size_t(v)]);
+            v = r;
+        }
+    m.points = std::move(points);
+}
+
 }  // namespace
 
 BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
@@ -344,6 +418,13 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, result);
     appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference,
                MeshSource::B, remap, result);
+    result.times.select = secondsSince(t0);
+
+    t0 = SteadyClock::now();
+    improveQuality(imprint, a, b, remap, result);
+    result.times.quality = secondsSince(t0);
+
+    t0 = SteadyClock::now();
     result.triangles = int(result.mesh.triangles.size());
     result.volume = meshVolume(result.mesh);
     result.area = meshArea(result.mesh);
@@ -365,7 +446,7 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
             " triangle edges do not have exactly one neighbour (the meshes touch along "
             "edges or faces: a non-manifold contact)");
     }
-    result.times.select = secondsSince(t0);
+    result.times.select += secondsSince(t0);
     result.times.total = secondsSince(start);
     return result;
 }
