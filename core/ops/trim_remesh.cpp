@@ -17,6 +17,7 @@
 #include "ops/trim_remesh.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,6 +30,7 @@
 
 #include "geometry/chart.h"
 #include "geometry/format.h"
+#include "geometry/predicates.h"
 #include "geometry/stopwatch.h"
 #include "mesh/constrained_triangulation.h"
 #include "mesh/quality.h"
@@ -142,7 +144,7 @@ bool isFixedVertex(const ShellMesh& m, VH v) {
 
 // A local planar chart of the surface around the band, oriented like (u,v).
 struct Chart {
-    enum class Kind { Affine, WrapU, WrapV, Tangent, Polar } kind = Kind::Affine;
+    enum class Kind { Affine, WrapU, WrapV, Tangent, Polar, Stereographic } kind = Kind::Affine;
     Vec2 ref = Vec2::Zero();
     Eigen::Matrix2d lt = Eigen::Matrix2d::Identity();  // affine: x = lt * (uv - ref)
     double scaleAlong = 1.0, circumference = 1.0;      // wrap: metric scales at ref
@@ -157,6 +159,16 @@ struct Chart {
     int angleAxis = 0;
     double poleRadial = 0.0, anglePeriod = 1.0, coneRatio = 1.0;
     Vec3 origin = Vec3::Zero(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();  // tangent plane
+    // Stereographic, for a band too large for a tangent plane (both poles of a sphere): the
+    // point's direction from `origin` (the band's centre of curvature) projected from the
+    // direction `away`, which the band does not reach, onto the plane (e1, e2) normal to it.
+    // Conformal on a sphere (Delaunay in the chart is Delaunay on it) and one-to-one on any
+    // band that is star-shaped from the origin and misses `away`. Its inverse needs the surface
+    // (a projection onto it): `surface`, `radius` (the band's mean distance from the origin)
+    // and `tolerance` (the model's).
+    Vec3 away = Vec3::UnitZ();
+    const Surface* surface = nullptr;
+    double radius = 1.0, tolerance = 0.0;
     double mirror = 1.0;
 
     Vec2 map(const Vec2& uv, const Vec3& p) const {
@@ -175,6 +187,11 @@ struct Chart {
             case Kind::Tangent:
                 x = Vec2((p - origin).dot(e1), (p - origin).dot(e2));
                 break;
+            case Kind::Stereographic: {
+                const Vec3 q = (p - origin).normalized();
+                x = Vec2(q.dot(e1), q.dot(e2)) / (1.0 - q.dot(away));
+                break;
+            }
             case Kind::Polar: {
                 const double r = std::pow(std::abs(uv[1 - angleAxis] - poleRadial), 1.0 / coneRatio);
                 const double theta = 2.0 * std::numbers::pi * uv[angleAxis] / anglePeriod;
@@ -218,6 +235,19 @@ struct Chart {
                 uv[a] = near(angle, 1.0, interpolated[a]);
                 uv[1 - a] = ref[1 - a] + along;
                 return uv;
+            }
+            case Kind::Stereographic: {
+                // The direction back from the plane, at the band's radius, projected onto the
+                // surface from the interpolated (u,v) (exact on a sphere, where the point is on
+                // the ray; elsewhere the nearest surface point, near the ray).
+                const double s2 = y.squaredNorm();
+                const Vec3 q = (2.0 * y.x() * e1 + 2.0 * y.y() * e2 + (s2 - 1.0) * away) / (s2 + 1.0);
+                if (!surface || !q.allFinite()) return interpolated;
+                const SurfaceProjection projected =
+                    projectOntoSurface(*surface, origin + radius * q, interpolated, tolerance);
+                return projected.status == SolveStatus::Converged && projected.uv.allFinite()
+                           ? projected.uv
+                           : interpolated;
             }
             default:
                 return interpolated;
@@ -553,7 +583,12 @@ private:
                       const std::unordered_map<int, Vec2>& uvOf) const;
     std::array<bool, 2> bandWraps(const Band& band, const std::unordered_map<int, Vec2>& uvOf) const;
     double alongSignFor(const Band& band, int axis) const;
-    void makeTangentChart(const TrimCurve& curve, const Band& band, VH pole, Chart& chart) const;
+    bool chartHoldsBand(const Band& band, const std::unordered_map<int, Vec2>& uvOf,
+                        const Chart& chart) const;
+    bool makeTangentChart(const Band& band, VH pole, const std::unordered_map<int, Vec2>& uvOf,
+                          Chart& chart) const;
+    bool makeStereographicChart(const TrimCurve& curve, const Band& band,
+                                const std::unordered_map<int, Vec2>& uvOf, Chart& chart) const;
     bool makePolarChart(const Band& band, VH pole, Chart& chart) const;
     std::unordered_map<int, Vec2> unwrapBand(const TrimCurve& curve, FH start,
                                              const Band& band) const;
@@ -796,7 +831,13 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
             pole = m_mesh.vertex_handle(vi);
     if (pole.is_valid() && makePolarChart(band, pole, chart)) {
     } else if (pole.is_valid()) {
-        makeTangentChart(curve, band, pole, chart);
+        // Both poles, or a patch's collapsed side: the first chart that holds the band
+        // one-to-one (a plane holds a band within a hemisphere, the stereographic chart one
+        // that misses a direction from its centre of curvature: a ring through both poles).
+        if (!makeTangentChart(band, pole, uvOf, chart) &&
+            !makeStereographicChart(curve, band, uvOf, chart))
+            fail("the band around the trimming curve near a pole does not fit in one chart",
+                 curve.positions[0], "use more segments on " + named() + " around its pole");
     } else if (windU != 0 && windV != 0) {
         fail("a trimming curve that winds around both closed directions is not supported",
              curve.positions[0],
@@ -866,32 +907,124 @@ bool CurveInserter::makePolarChart(const Band& band, VH pole, Chart& chart) cons
     return true;
 }
 
+// Whether every band face comes out with one orientation in the chart (exact predicate, no
+// face flat): the chart then folds no face of the band. The sign itself is orientChart's.
+bool CurveInserter::chartHoldsBand(const Band& band, const std::unordered_map<int, Vec2>& uvOf,
+                                   const Chart& chart) const {
+    int sign = 0;
+    for (int fi : band.faces) {
+        std::array<Vec2, 3> x;
+        int k = 0;
+        for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi)))
+            x[std::size_t(k++)] = chart.map(uvOf.at(v.idx()), m_shell.position(v));
+        if (!x[0].allFinite() || !x[1].allFinite() || !x[2].allFinite()) return false;
+        const int o = orientation(x[0], x[1], x[2]);
+        if (o == 0 || (sign != 0 && o != sign)) return false;
+        sign = o;
+    }
+    return sign != 0;
+}
+
 // (u,v) degenerate at a pole: project on the plane normal to the band's mean normal (the
 // pole's normal when the band is a cap around it; a ring passing near the pole projects
-// one-to-one too as long as the band stays within a hemisphere).
-void CurveInserter::makeTangentChart(const TrimCurve& curve, const Band& band, VH pole,
-                                     Chart& chart) const {
-    chart.kind = Chart::Kind::Tangent;
-    const auto faceCross = [&](int fi) {
+// one-to-one too as long as the band stays within a hemisphere). False, with the chart's kind
+// set but unused, when the projection folds a band face.
+bool CurveInserter::makeTangentChart(const Band& band, VH pole,
+                                     const std::unordered_map<int, Vec2>& uvOf, Chart& chart) const {
+    Vec3 normal = Vec3::Zero();
+    for (int fi : band.faces) {
         auto fv = m_mesh.cfv_iter(m_mesh.face_handle(fi));
         const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
                    c = m_shell.position(*++fv);
-        return Vec3((b - a).cross(c - a));
-    };
-    Vec3 normal = Vec3::Zero();
-    for (int fi : band.faces) normal += faceCross(fi);
-    if (!(normal.norm() > 0))
-        fail("the band around the trimming curve has no area", curve.positions[0], moreSegments());
+        normal += (b - a).cross(c - a);
+    }
+    if (!(normal.norm() > 0)) return false;
     normal.normalize();
-    for (int fi : band.faces)
-        if (faceCross(fi).dot(normal) <= 0)
-            fail(
-                "the band around the trimming curve near a pole does not fit in one chart",
-                curve.positions[0], "use more segments on " + named() + " around its pole");
-    chart.origin = m_shell.position(pole);
-    chart.e1 =
+    Chart tangent = chart;
+    tangent.kind = Chart::Kind::Tangent;
+    tangent.origin = m_shell.position(pole);
+    tangent.e1 =
         (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
-    chart.e2 = normal.cross(chart.e1);
+    tangent.e2 = normal.cross(tangent.e1);
+    if (!chartHoldsBand(band, uvOf, tangent)) return false;
+    chart = tangent;
+    return true;
+}
+
+// A band holding both poles of a sphere (a ring through them on a coarse mesh) is more than a
+// hemisphere: no plane holds it. Stereographic chart (Chart::Stereographic): the origin is the
+// point nearest (least squares) to the lines normal to the band's faces through their
+// circumcentres, which all pass through a sphere's centre; `away` the candidate direction
+// (minus the band's mean direction, the axes of its directions' second moment, both ways)
+// farthest from every band vertex and curve node. False, with the chart unchanged, when the
+// lines do not meet (a flat band) or the chart folds a band face. O(band).
+bool CurveInserter::makeStereographicChart(const TrimCurve& curve, const Band& band,
+                                           const std::unordered_map<int, Vec2>& uvOf,
+                                           Chart& chart) const {
+    Eigen::Matrix3d lhs = Eigen::Matrix3d::Zero();
+    Vec3 rhs = Vec3::Zero();
+    for (int fi : band.faces) {
+        auto fv = m_mesh.cfv_iter(m_mesh.face_handle(fi));
+        const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
+                   c = m_shell.position(*++fv);
+        const Vec3 ab = b - a, ac = c - a, n = ab.cross(ac);
+        const double n2 = n.squaredNorm();
+        if (!(n2 > 0)) continue;
+        const Vec3 circumcentre =
+            a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2.0 * n2);
+        const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose() / n2;
+        lhs += across;
+        rhs += across * circumcentre;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> lines(lhs);
+    if (lines.info() != Eigen::Success || !(lines.eigenvalues()[0] > 0)) return false;
+    const Vec3 origin = lhs.ldlt().solve(rhs);
+    if (!origin.allFinite()) return false;
+
+    std::vector<Vec3> directions;
+    directions.reserve(band.vertices.size() + curve.positions.size());
+    double radius = 0;
+    for (int vi : band.vertices) {
+        const Vec3 r = m_shell.position(m_mesh.vertex_handle(vi)) - origin;
+        if (!(r.norm() > 0)) return false;
+        radius += r.norm();
+        directions.push_back(r.normalized());
+    }
+    for (const Vec3& p : curve.positions)
+        if ((p - origin).norm() > 0) directions.push_back((p - origin).normalized());
+    radius /= double(band.vertices.size());
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& q : directions) moment += q * q.transpose(), mean += q;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(moment);
+    std::vector<Vec3> candidates;
+    if (mean.norm() > 0) candidates.push_back(-mean.normalized());
+    for (int k = 0; k < 3; ++k) {
+        candidates.push_back(axes.eigenvectors().col(k).normalized());
+        candidates.push_back(-axes.eigenvectors().col(k).normalized());
+    }
+    Vec3 away = Vec3::Zero();
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec3& candidate : candidates) {
+        if (!candidate.allFinite()) continue;
+        double nearest = -1.0;
+        for (const Vec3& q : directions) nearest = std::max(nearest, q.dot(candidate));
+        if (nearest < best) best = nearest, away = candidate;
+    }
+    if (!(best < 1.0)) return false;
+    Chart stereographic = chart;
+    stereographic.kind = Chart::Kind::Stereographic;
+    stereographic.origin = origin;
+    stereographic.away = away;
+    stereographic.e1 =
+        (std::abs(away.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(away).normalized();
+    stereographic.e2 = away.cross(stereographic.e1);
+    stereographic.surface = &m_surface;
+    stereographic.radius = radius;
+    stereographic.tolerance = m_options.tolerance;
+    if (!chartHoldsBand(band, uvOf, stereographic)) return false;
+    chart = stereographic;
+    return true;
 }
 
 // Unwrapped (u,v) of the band's vertices by propagation from the first node's face (charts

@@ -112,6 +112,9 @@ int main(int argc, char** argv) {
         if (o.status == PairOutcome::Status::Refused) ++refusedFamilies[o.family];
         if (o.status == PairOutcome::Status::Internal) ++internalFamilies[o.family];
         if (o.status == PairOutcome::Status::Violation) ++internalFamilies["invariant violated"];
+        // Refusals by label only (their models come from --only): what the next fix takes.
+        if (verbose && o.status == PairOutcome::Status::Refused)
+            std::printf("%s: refused, %s\n", pair.label().c_str(), o.family.c_str());
         if (verbose && (o.status == PairOutcome::Status::Internal ||
                         o.status == PairOutcome::Status::Violation))
             std::printf("%s: %s: %s\n%s\n", pair.label().c_str(), statusName(o.status),
