@@ -142,6 +142,20 @@ bool isFixedVertex(const ShellMesh& m, VH v) {
     return false;
 }
 
+// The sum of the surface's unit normals at a face's corners (wrapped (u,v)), those where the
+// normal is defined (not at a pole or an apex): what a face is held against, by the swaps and
+// by refuseFoldedBand alike, so that no swap makes a face that the check refuses.
+Vec3 unitNormalOrZero(const Surface& s, const Vec2& uv) {
+    Vec3 su, sv;
+    s.derivatives(uv.x(), uv.y(), su, sv);
+    const Vec3 x = su.cross(sv);
+    const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
+    return x.allFinite() && x.norm() > 1e-9 * scale ? Vec3(x.normalized()) : Vec3::Zero();
+}
+Vec3 cornerNormalSum(const Surface& s, const std::array<Vec2, 3>& uv) {
+    return unitNormalOrZero(s, uv[0]) + unitNormalOrZero(s, uv[1]) + unitNormalOrZero(s, uv[2]);
+}
+
 // A local planar chart of the surface around the band, oriented like (u,v).
 struct Chart {
     enum class Kind { Affine, WrapU, WrapV, Tangent, Polar, Stereographic } kind = Kind::Affine;
@@ -208,7 +222,8 @@ struct Chart {
     // triangle, which is what affine and tangent charts keep: exact for the affine, the best
     // guess for the tangent plane). Interpolated (u,v) put points of a polar or wrapping
     // chart elsewhere than the triangulation had them, folding the faces around them.
-    Vec2 uvOf(const Vec2& x, const Vec2& interpolated) const {
+    // nullopt when the stereographic chart's projection onto the surface does not converge.
+    std::optional<Vec2> uvOf(const Vec2& x, const Vec2& interpolated) const {
         const Vec2 y(x.x(), x.y() * mirror);
         const double turn = std::atan2(y.y(), y.x()) / (2.0 * std::numbers::pi);
         const double r = y.norm();
@@ -242,12 +257,12 @@ struct Chart {
                 // the ray; elsewhere the nearest surface point, near the ray).
                 const double s2 = y.squaredNorm();
                 const Vec3 q = (2.0 * y.x() * e1 + 2.0 * y.y() * e2 + (s2 - 1.0) * away) / (s2 + 1.0);
-                if (!surface || !q.allFinite()) return interpolated;
+                if (!surface || !q.allFinite()) return std::nullopt;
                 const SurfaceProjection projected =
                     projectOntoSurface(*surface, origin + radius * q, interpolated, tolerance);
-                return projected.status == SolveStatus::Converged && projected.uv.allFinite()
-                           ? projected.uv
-                           : interpolated;
+                if (projected.status != SolveStatus::Converged || !projected.uv.allFinite())
+                    return std::nullopt;
+                return projected.uv;
             }
             default:
                 return interpolated;
@@ -391,14 +406,18 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDo
             bool ok = steinerPointFits(domain, q, centre, spacing, fixedEdges);
             for (const Vec2& other : added) ok = ok && (other - centre).norm() > spacing;
             if (!ok) continue;
-            added.push_back(centre);
             // Corners unwrapped near the first: a wrapping band's copy may jump by a period.
             const Vec2 uv0 = pointUv[std::size_t(q[0])];
             const Vec2 interpolated =
                 weights[0] * uv0 +
                 weights[1] * unwrapNear(pointUv[std::size_t(q[1])], uv0, mesh.periods()) +
                 weights[2] * unwrapNear(pointUv[std::size_t(q[2])], uv0, mesh.periods());
-            addedUv.push_back(chart.uvOf(centre, interpolated));
+            // A point whose surface point the chart cannot find is left out: put at a guess,
+            // its faces would not be where the triangulation had them.
+            const std::optional<Vec2> uv = chart.uvOf(centre, interpolated);
+            if (!uv) continue;
+            added.push_back(centre);
+            addedUv.push_back(unwrapNear(*uv, interpolated, mesh.periods()));
         }
         if (added.empty()) return;
         PlanarDomain refined = domain;
@@ -1449,7 +1468,14 @@ bool CurveInserter::faceNormalOk(VH a, VH b, VH c) const {
     const Vec3 n3 = (pb - pa).cross(pc - pa);
     const Vec2 ua = m_shell.uv(a), ub = m_shell.uvNear(b, ua), uc = m_shell.uvNear(c, ua);
     const Vec2 centre = (ua + ub + uc) / 3.0;
-    return n3.dot(m_surface.normal(centre.x(), centre.y())) > 0 && triangleAlpha(pa, pb, pc) > 1e-3;
+    if (!(n3.dot(m_surface.normal(centre.x(), centre.y())) > 0 && triangleAlpha(pa, pb, pc) > 1e-3))
+        return false;
+    // Against the corners' normals too: next to an apex or on a coarse curved mesh the normal
+    // at the (u,v) centroid and those at the corners disagree, and a face the centroid passes
+    // was refused as folded.
+    const std::array<Vec2, 3> corners{m_shell.uv(a), m_shell.uv(b), m_shell.uv(c)};
+    const Vec3 n = cornerNormalSum(m_surface, corners);
+    return !(n.allFinite() && n.norm() > 0.5) || n3.dot(n) > 0;
 }
 
 // Would flipping h's edge make the pair better? qualityOnly (after smoothing): only where the
@@ -1586,27 +1612,49 @@ private:
         // One normal (a surface evaluation) at the vertex, only for a move the quality accepts;
         // a ring bending by a right angle would be far too coarse for the band anyway.
         bool ok = after >= before - 1e-12 && after > 1e-3;
+        // Then against the sum of the corners' normals, as refuseFoldedBand holds the faces
+        // (the corners' normals cached: only v's changes with the move).
+        Vec3 moved = Vec3::Zero();
         if (ok) {
             const Vec3 normal = m_surface.normal(uv.x(), uv.y());
+            moved = unitNormalAt(uv);
             for (auto f : m_mesh.vf_range(v)) {
-                auto fv = m_mesh.cfv_iter(f);
-                const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
-                           c = m_shell.position(*++fv);
-                if (!((b - a).cross(c - a).dot(normal) > 0)) {
+                std::array<VH, 3> corner;
+                int k = 0;
+                for (auto w : m_mesh.fv_range(f)) corner[std::size_t(k++)] = w;
+                const Vec3 a = m_shell.position(corner[0]), b = m_shell.position(corner[1]),
+                           c = m_shell.position(corner[2]);
+                const Vec3 n3 = (b - a).cross(c - a);
+                Vec3 sum = Vec3::Zero();
+                for (VH w : corner) sum += w == v ? moved : cachedUnitNormal(w);
+                if (!(n3.dot(normal) > 0) || (sum.norm() > 0.5 && !(n3.dot(sum) > 0))) {
                     ok = false;
                     break;
                 }
             }
         }
-        if (ok) return;
+        if (ok) {
+            m_unitNormal[v.idx()] = moved;
+            return;
+        }
         m_mesh.set_point(v, toOm(oldP));
         m_shell.setUv(v, oldUv);
+    }
+
+    // The surface's unit normal at uv, zero where it is not defined (a pole, an apex), as
+    // cornerNormalSum adds them.
+    Vec3 unitNormalAt(const Vec2& uv) const { return unitNormalOrZero(m_surface, uv); }
+    const Vec3& cachedUnitNormal(VH w) {
+        auto it = m_unitNormal.find(w.idx());
+        if (it == m_unitNormal.end()) it = m_unitNormal.emplace(w.idx(), unitNormalAt(m_shell.uv(w))).first;
+        return it->second;
     }
 
     ShellMesh& m_shell;
     TriMesh& m_mesh;
     const Surface& m_surface;
     double m_tolerance;
+    std::unordered_map<int, Vec3> m_unitNormal;  // by vertex, at its current (u,v)
     std::vector<VH> m_free;
     std::unordered_map<int, Box3> m_movedOutside;
 };
@@ -1723,17 +1771,9 @@ void refuseFoldedBand(const ShellMesh& mesh, const Surface& s, const TrimResult&
     for (const TriMesh::FaceHandle f : faces) {
         const auto uv = mesh.faceUv(f);
         std::array<Vec3, 3> p;
-        Vec3 n = Vec3::Zero();
         int k = 0;
-        for (const TriMesh::VertexHandle v : m.fv_range(f)) {
-            p[std::size_t(k)] = mesh.position(v);
-            Vec3 su, sv;
-            s.derivatives(uv[std::size_t(k)].x(), uv[std::size_t(k)].y(), su, sv);
-            const Vec3 x = su.cross(sv);
-            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
-            if (x.allFinite() && x.norm() > 1e-9 * scale) n += x.normalized();
-            ++k;
-        }
+        for (const TriMesh::VertexHandle v : m.fv_range(f)) p[std::size_t(k++)] = mesh.position(v);
+        const Vec3 n = cornerNormalSum(s, uv);
         if (!(n.allFinite() && n.norm() > 0.5)) continue;
         if ((p[1] - p[0]).cross(p[2] - p[0]).dot(n) > 0.0) continue;
         throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
