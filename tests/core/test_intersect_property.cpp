@@ -25,19 +25,20 @@ void expectTrimmed(const std::string& json) {
 }  // namespace
 
 // Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 12 of 3000 with local refinement, to be fixed at
-// the cause:
+// --pairs 3000, seeds 1000..3999) still shows 12 of 3000, to be fixed at the cause:
 // - 3 "the walk along the trimming curve passed N faces" (plane, cylinder or sphere x sphere,
 //   seeds 1619, 2577, 3622): a straight (u,v) walk through a pole's fan, whose faces do not
 //   form a planar subdivision in (u,v), goes round in a cycle until its bound stops it;
 // - 8 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 1766,
 //   2942, 3782, sphere x torus 1467, 2167, cone x torus 3339, sphere x NURBS 3345, cone x cone
 //   3477), several with nodes 1e-8 from the chart's origin (a pole or a curve end next to a
-//   rim vertex); four of them were refused as too coarse before refinement;
+//   rim vertex);
 // - 1 "faces far from the curve were changed" (cone x sphere 2218: the cone's band round a
 //   3-node closed curve by its apex grows past three edge lengths).
-// The faces turned against the surface normal (a fold the rim-growth rule does not reach: 2578,
-// 3367, 3487 and more among the pairs refinement lets through) are refused ("band folds over").
+// Refusals left in the long run: 2 curves winding round both directions of a torus (1162,
+// 3222). Gone: 62 bands near a pole (now charted stereographically when no polar chart or
+// tangent plane holds them) and 12 bands that folded over (swaps and smoothing now hold faces
+// against the corners' normals, as the folded-band check does).
 // 280 pairs (ten of each kind pair, seeds 1000..1279): no internal failure, no broken
 // invariant; the success rate and the bands below alpha 0.2 are held at what was measured.
 TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
@@ -74,16 +75,17 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
     EXPECT_TRUE(failures.empty());
     // Measured floors (not wishes). Before local refinement (issue 10 item 1) 237 succeeded and
-    // 37 were refused with an edge crossed twice; refinement takes all of those. Refusals left:
-    // bands at a pole holding both poles or a patch's collapsed side (7) and one winding round
-    // both directions, which more charts (item 2) would take, and one band that folds over on
-    // a torus of four segments round its tube (torus x torus 1106).
-    EXPECT_GE(success, 271);
+    // 37 were refused with an edge crossed twice; refinement takes all of those. Then 271: the
+    // stereographic chart took 7 bands holding both poles and the corner-normal check the band
+    // that folded over on a torus of four segments round its tube (torus x torus 1106). The one
+    // refusal left: a curve winding round both directions of a torus (torus x torus 1162).
+    EXPECT_GE(success, 279);
     // Known and left: bands whose worst triangle is below alpha 0.2 (between 0.003 and 0.2, each
     // below 0.05 warned about): the rim's faces are kept, so a band is as good as the mesh it
     // joins. A regression past the measured count fails. The pairs refinement now lets through
-    // have coarse meshes, so more of them (84 before refinement).
-    EXPECT_LE(lowBand, 92);
+    // have coarse meshes, so more of them (84 before refinement, 92 before the charts that
+    // took the coarse spheres' bands holding both poles).
+    EXPECT_LE(lowBand, 94);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
@@ -163,5 +165,48 @@ TEST(IntersectProperty, TwoCurveEndsOnOneRimEdge) {
     expectTrimmed(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cone", "center": [-1.2150718351477352, 0.397653380604229, -0.57051000536858731], "axis": [0.7631098452888404, 0.10303755118100452, 0.63800205882885963], "radius": [0.98311025216091585, 0.4686963615914107], "height": 2.1090581857843174, "segments": [34, 16]},
           "b": {"type": "torus", "center": [-0.48107705686246194, 0.51898116773253555, 0.14718133545620535], "axis": [0.43864999821520417, -0.89482183577968932, 0.082946134796432425], "major_radius": 1.1768884469082082, "minor_radius": 0.2174251227117012, "segments": [38, 7]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "the band around the trimming curve near a pole does not fit in one chart" (plane x
+// sphere): the band of a coarse sphere's great circle holds both poles, so no polar chart, and
+// it is more than a hemisphere, so no tangent plane. Now charted stereographically from the
+// sphere's centre, from a direction the band does not reach.
+TEST(IntersectProperty, ABandHoldingBothPolesOfASphereIsChartedStereographically) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "plane", "origin": [-1.2285425665356342, -1.0609567253659442, 0.96593235494244656], "u": [-0, 2.3183721818365783, 0.72184043400016118], "v": [1.8049200973570898, 0.73211271843057324, -1.7753813593881833], "segments": [19, 21]},
+          "b": {"type": "sphere", "center": [-0.29439549902181922, 0.1065356541803818, 0.2207936574261129], "radius": 0.81238684290584184, "axis": [-0.76829464293623972, 0.15641652219569305, 0.62069091601189086], "segments": [24, 12]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// The same on a sphere of 9 rings crossed by another sphere (was refused as above); its
+// Steiner points next to a pole get their (u,v) by projecting the chart's point back onto the
+// sphere, and are left out where that projection does not converge (put at interpolated (u,v)
+// they folded the band: sphere x NURBS 1049 of the long run).
+TEST(IntersectProperty, ABandHoldingBothPolesOfACoarseSphereCrossedByASphere) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "sphere", "center": [-0.28984176281144103, 0.63806454655604328, -0.21707454283651179], "radius": 0.64133794883734274, "axis": [0.94232661452566657, -0.2607098773182675, 0.20988308989837606], "segments": [17, 9]},
+          "b": {"type": "sphere", "center": [-0.62556656540980682, -0.041487121949822348, -0.26738734105597739], "radius": 0.90918707682111499, "axis": [-0.96526899106967057, 0.012585517201461081, 0.26095474633758259], "segments": [31, 15]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "the re-meshed band folds over" (cone x sphere): an edge swap next to the cone's apex was
+// checked against the surface normal at the face's (u,v) centroid, which the apex's arbitrary
+// u moves; the folded-band check holds a face against its corners' normals. Swaps and
+// smoothing now hold faces to that check too.
+TEST(IntersectProperty, ASwapNextToAConeApexMakesNoFoldedFace) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [-0.5545144813752424, 0.95369785089797476, 0.73343054836537591], "axis": [0.52254519989912074, -0.81015550123867408, -0.26569640169769054], "radius": [0, 0.7185447621014226], "height": 2.7476061986745055, "segments": [18, 22]},
+          "b": {"type": "sphere", "center": [0.32425258042933036, 0.12835504359326755, 0.6876299775421395], "radius": 0.98358697898071767, "axis": [-0.53742686967114128, -0.41394331157413961, -0.73472668017332332], "segments": [36, 18]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "the re-meshed band folds over" (cone x torus, a torus of 4 segments round its tube):
+// smoothing held a moved vertex's faces against the normal at that vertex only; on so coarse
+// a tube a face could pass it and face against its other corners' normals.
+TEST(IntersectProperty, SmoothingOnACoarseTorusTubeMakesNoFoldedFace) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [1.3103780753879319, -0.17201664726917273, -0.5253973815425993], "axis": [-0.77077261589451718, -0.019326829348800714, 0.6368171230851486], "radius": [0.99728614322117903, 0.15272031563403624], "height": 2.5094524111166496, "segments": [31, 22]},
+          "b": {"type": "torus", "center": [0.25819057057560268, -0.36097860347924082, 0.69357681561333118], "axis": [0.69483427054668734, -0.45144833528556028, -0.55982116523203129], "major_radius": 0.7367430595043295, "minor_radius": 0.096407434023787542, "segments": [30, 4]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
