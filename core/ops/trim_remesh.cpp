@@ -269,6 +269,16 @@ struct Chart {
         }
     }
 
+    // Chart length per unit of length on the surface at chart point x: 2 pi |x| / circumference
+    // on the (conformal) wrapping charts, whose scale grows with the distance from their centre
+    // over orders of magnitude; 1 on the others (metric at the reference for the affine chart,
+    // near it for the planes, parameter units for the polar chart, as before).
+    double lengthScale(const Vec2& x) const {
+        if (kind == Kind::WrapU || kind == Kind::WrapV)
+            return 2.0 * std::numbers::pi * x.norm() / circumference;
+        return 1.0;
+    }
+
     // Exponential map of a chart that wraps around (the angle, in periods) and runs along the
     // closed direction: conformal on a cylinder, so Delaunay there is Delaunay on it.
     Vec2 exponentialMap(double around, double along) const {
@@ -481,6 +491,9 @@ struct BandDomain {
     std::map<int, std::vector<int>> splitChains;  // split rim edge -> its points in order
     double scale = 0.0;                                // the longest rim edge
     std::vector<std::array<int, 3>> triangles;
+    // Set instead of triangles when a curve segment crosses an inner rim edge in the chart:
+    // the face beyond that edge, which the band must take (see triangulate()).
+    FH crossedRimFace;
     std::size_t firstSteiner = 0;  // points from here on are Steiner points
 
     // A new point at chart position x; v: its mesh vertex, if it has one yet.
@@ -536,6 +549,7 @@ public:
                 for (long long j = j0; j <= j1; ++j) m_edges[key(i, j)].push_back(int(e));
         }
     }
+    double cell() const { return m_cell; }
     std::pair<long long, long long> cellOf(const Vec2& x) const {
         return {(long long)std::floor(x.x() / m_cell), (long long)std::floor(x.y() / m_cell)};
     }
@@ -1152,13 +1166,17 @@ void CurveInserter::addCurveNodes(const TrimCurve& curve, const Chart& chart, Ba
             fail("the chart of the band around the trimming curve is not finite (the band spans "
                  "too much of the surface)",
                  curve.positions[i], moreSegments());
+        // The merge distance in space, as the chart scales it at x (no more than the 3 x 3 cells
+        // searched): on a wrapping chart of a band far along a thin tube, points 1e-9 from its
+        // centre were nodes' whole edge lengths apart in space, and merged.
+        const double mergeHere = std::min(mergeDistance * chart.lengthScale(x), grid.cell());
         const auto [ci, cj] = grid.cellOf(x);
         for (long long di = -1; di <= 1 && d.nodePoint[i] < 0; ++di)
             for (long long dj = -1; dj <= 1; ++dj) {
                 const std::vector<int>* points = grid.points(ci + di, cj + dj);
                 if (!points) continue;
                 for (int pid : *points)
-                    if ((d.domain.points[std::size_t(pid)] - x).norm() <= mergeDistance) {
+                    if ((d.domain.points[std::size_t(pid)] - x).norm() <= mergeHere) {
                         d.nodePoint[i] = pid;
                         d.nodeVertex[i] = d.vertexOfPoint[std::size_t(pid)];
                     }
@@ -1286,6 +1304,24 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
     try {
         d.triangles = triangulateDomain(d.domain);
     } catch (const TriangulationError& e) {
+        // A curve segment across an inner rim edge (neither boundary nor trimming, so it may
+        // go): on a mesh coarse against the curve a node lies beyond the edge's chord in the
+        // chart, as it does in space when closer to the edge than its sag. The band takes the
+        // face beyond and is charted again (the caller's rounds), as for a fold.
+        if (e.points().size() == 4) {
+            const std::array<int, 2> crossed{e.points()[2], e.points()[3]};
+            for (std::size_t r = 0; r < d.rimEdges.size(); ++r) {
+                const auto& rim = d.rimEdges[r];
+                if (edgeKey(rim[0], rim[1]) != edgeKey(crossed[0], crossed[1]) || d.splitRimEdges.count(int(r)))
+                    continue;
+                const EH edge = m_mesh.edge_handle(d.rimHalfedges[r]);
+                if ((m_shell.edgeFlags(edge) & (EdgeOnBoundary | EdgeOnTrimming)) || m_mesh.is_boundary(edge))
+                    break;
+                d.crossedRimFace = m_mesh.opposite_face_handle(d.rimHalfedges[r]);
+                if (d.crossedRimFace.is_valid()) return;
+                break;
+            }
+        }
         // Said at the points the triangulator names, in 3D; its indices mean nothing to a user.
         Vec3 where = Vec3::Zero();
         int known = 0;
@@ -1708,17 +1744,22 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     // A triangle valid in the chart may be folded in space: a node closer to a rim edge than
     // the surface's sag over that edge lies beyond the edge's chord. The face across the edge
     // then joins the band (the edge goes) and the band is charted again; kMaxFoldRounds rounds
-    // bound it, each growing the band by at least a face.
+    // bound it, each growing the band by at least a face. So does the face beyond a rim edge
+    // that a curve segment crosses in the chart (triangulate()).
     constexpr int kMaxFoldRounds = 16;
     for (int round = 0;; ++round) {
         uvOf = unwrapBand(curve, on.nodeFace[0], band);
         chart = chooseChart(curve, band, uvOf);
         domain = buildDomain(curve, band, uvOf, chart);
-        const std::vector<FH> beyond = facesBeyondFoldedRim(domain, band);
+        const std::vector<FH> beyond = domain.crossedRimFace.is_valid()
+                                           ? std::vector<FH>{domain.crossedRimFace}
+                                           : facesBeyondFoldedRim(domain, band);
         if (beyond.empty()) break;
         if (round == kMaxFoldRounds)
-            fail("the band around the trimming curve still folds in space after growing it " +
-                     std::to_string(kMaxFoldRounds) + " times",
+            fail(std::string(domain.crossedRimFace.is_valid()
+                                 ? "the trimming curve still crosses the rim of its band in the chart"
+                                 : "the band around the trimming curve still folds in space") +
+                     " after growing it " + std::to_string(kMaxFoldRounds) + " times",
                  curve.positions[0], moreSegments());
         for (FH f : beyond) {
             band.faces.insert(f.idx());

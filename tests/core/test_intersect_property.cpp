@@ -25,14 +25,15 @@ void expectTrimmed(const std::string& json) {
 }  // namespace
 
 // Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 12 of 3000, to be fixed at the cause:
+// --pairs 3000, seeds 1000..3999) still shows 5 of 3000, to be fixed at the cause:
 // - 3 "the walk along the trimming curve passed N faces" (plane, cylinder or sphere x sphere,
 //   seeds 1619, 2577, 3622): a straight (u,v) walk through a pole's fan, whose faces do not
 //   form a planar subdivision in (u,v), goes round in a cycle until its bound stops it;
-// - 8 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 1766,
-//   2942, 3782, sphere x torus 1467, 2167, cone x torus 3339, sphere x NURBS 3345, cone x cone
-//   3477), several with nodes 1e-8 from the chart's origin (a pole or a curve end next to a
-//   rim vertex);
+// - 1 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 2942):
+//   the curve runs along the cylinder's rim closer than the rim edges' sag, so in the wrapping
+//   chart its segment crosses a rim chord, which being the boundary may not go (7 more were
+//   fixed: nodes merged across a thin tube's exponential chart, segments across inner rim
+//   edges);
 // - 1 "faces far from the curve were changed" (cone x sphere 2218: the cone's band round a
 //   3-node closed curve by its apex grows past three edge lengths).
 // Refusals left in the long run: 2 curves winding round both directions of a torus (1162,
@@ -208,5 +209,28 @@ TEST(IntersectProperty, SmoothingOnACoarseTorusTubeMakesNoFoldedFace) {
     expectTrimmed(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cone", "center": [1.3103780753879319, -0.17201664726917273, -0.5253973815425993], "axis": [-0.77077261589451718, -0.019326829348800714, 0.6368171230851486], "radius": [0.99728614322117903, 0.15272031563403624], "height": 2.5094524111166496, "segments": [31, 22]},
           "b": {"type": "torus", "center": [0.25819057057560268, -0.36097860347924082, 0.69357681561333118], "axis": [0.69483427054668734, -0.45144833528556028, -0.55982116523203129], "major_radius": 0.7367430595043295, "minor_radius": 0.096407434023787542, "segments": [30, 4]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "cannot re-triangulate ... constraint crosses boundary edge" (sphere x torus, points
+// 1e-9 from the chart's centre): the band runs far along the torus's thin tube, so its
+// wrapping (exponential) chart spans orders of magnitude, and curve nodes merged with band
+// points closer than a fixed distance in the chart, whole edges apart in space. The merge
+// distance now follows the chart's scale at the node.
+TEST(IntersectProperty, NodesFarAlongAThinTubeDoNotMergeWithBandPoints) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "sphere", "center": [-0.21216143605079996, -0.2848649308332441, 0.12585537185192591], "radius": 1.104269651786751, "axis": [0.35520473049243723, -0.72857888280533312, 0.58566407689555955], "segments": [46, 23]},
+          "b": {"type": "torus", "center": [-0.14856700421302138, -0.32817409699702127, 0.40729620613799411], "axis": [-0.13223119011683349, 0.81775966519159904, -0.56016429942116952], "major_radius": 1.1606372254618476, "minor_radius": 0.14609673834370374, "segments": [90, 11]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "cannot re-triangulate ... constraint crosses boundary edge" (cone x torus, a torus of 8
+// segments round its tube): a curve node lay beyond an inner rim edge's chord in the chart, so
+// the curve's segment crossed the band's rim. The band now takes the face beyond that edge and
+// is charted again, as for a band that folds in space.
+TEST(IntersectProperty, ACurveSegmentAcrossAnInnerRimEdgeGrowsTheBand) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [-0.19737333190972167, -0.81982345809242962, 0.84123766554597601], "axis": [0.12166641428036958, 0.49985144882774735, -0.85752306834332981], "radius": [0.43433260530742124, 0.60132928154809762], "height": 2.2525919618270809, "segments": [27, 19]},
+          "b": {"type": "torus", "center": [-0.26423905127396641, 0.052856408457023635, -0.47820379935318802], "axis": [0.4066417717834595, 0.91329370247119079, -0.023175039746949302], "major_radius": 0.84846153645537403, "minor_radius": 0.26393623304396385, "segments": [25, 8]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
