@@ -53,11 +53,22 @@ std::array<Vec2, 3> locationUv(const ShellMesh& m, const Surface& s, FH f, const
     std::array<VH, 3> v;
     int k = 0;
     for (auto vh : m.mesh().fv_range(f)) v[std::size_t(k++)] = vh;
+    // One copy of the face: its first regular corner (a pole's u is arbitrary) unwrapped near
+    // the reference, the others near that corner. Each corner near the reference on its own
+    // split a face half a period from it into two copies, one face spanning a whole period,
+    // which then held points on the other side of the pole and sent the walk round in cycles.
+    std::array<int, 3> axisOf;
+    int anchor = 0;
+    for (int i = 2; i >= 0; --i) {
+        axisOf[std::size_t(i)] = degenerateAxis(s, m.uv(v[std::size_t(i)]));
+        if (axisOf[std::size_t(i)] < 0) anchor = i;
+    }
     std::array<Vec2, 3> uv;
+    const Vec2 anchorUv = unwrapNear(m.uv(v[std::size_t(anchor)]), reference, m.periods());
     for (int i = 0; i < 3; ++i)
-        uv[std::size_t(i)] = unwrapNear(m.uv(v[std::size_t(i)]), reference, m.periods());
+        uv[std::size_t(i)] = unwrapNear(m.uv(v[std::size_t(i)]), anchorUv, m.periods());
     for (int i = 0; i < 3; ++i) {
-        const int axis = degenerateAxis(s, m.uv(v[std::size_t(i)]));
+        const int axis = axisOf[std::size_t(i)];
         if (axis < 0) continue;
         const Vec2& a = uv[std::size_t((i + 1) % 3)];
         const Vec2& b = uv[std::size_t((i + 2) % 3)];

@@ -25,10 +25,9 @@ void expectTrimmed(const std::string& json) {
 }  // namespace
 
 // Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 5 of 3000, to be fixed at the cause:
-// - 3 "the walk along the trimming curve passed N faces" (plane, cylinder or sphere x sphere,
-//   seeds 1619, 2577, 3622): a straight (u,v) walk through a pole's fan, whose faces do not
-//   form a planar subdivision in (u,v), goes round in a cycle until its bound stops it;
+// --pairs 3000, seeds 1000..3999) still shows 2 of 3000, to be fixed at the cause (the 3 walks
+// stopped by their bound next to a pole, seeds 1619, 2577, 3622, were a pole-fan face unwrapped
+// as two copies: fixed):
 // - 1 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 2942):
 //   the curve runs along the cylinder's rim closer than the rim edges' sag, so in the wrapping
 //   chart its segment crosses a rim chord, which being the boundary may not go (7 more were
@@ -232,5 +231,17 @@ TEST(IntersectProperty, ACurveSegmentAcrossAnInnerRimEdgeGrowsTheBand) {
     expectTrimmed(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cone", "center": [-0.19737333190972167, -0.81982345809242962, 0.84123766554597601], "axis": [0.12166641428036958, 0.49985144882774735, -0.85752306834332981], "radius": [0.43433260530742124, 0.60132928154809762], "height": 2.2525919618270809, "segments": [27, 19]},
           "b": {"type": "torus", "center": [-0.26423905127396641, 0.052856408457023635, -0.47820379935318802], "axis": [0.4066417717834595, 0.91329370247119079, -0.023175039746949302], "major_radius": 0.84846153645537403, "minor_radius": 0.26393623304396385, "segments": [25, 8]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "the walk along the trimming curve passed N faces ... without reaching its end" (plane x
+// sphere): point location unwrapped each corner of a face near the reference on its own, so a
+// pole-fan face half a period from the reference came out spanning a whole period; it held
+// points on the other side of the pole and the straight (u,v) walk went round in a cycle. A
+// face is now unwrapped as one copy.
+TEST(IntersectProperty, AWalkNextToASpherePoleDoesNotGoRoundInACycle) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "plane", "origin": [-1.2799413317014801, 0.76880655981976476, 1.1477727505519839], "u": [0, -1.8220134522815425, -1.9127209703153483], "v": [2.2150297006076483, 0.52160870471159049, -1.0426597453206157], "segments": [20, 19]},
+          "b": {"type": "sphere", "center": [-0.305052224539198, -0.21964135278817012, -0.47642806409513749], "radius": 0.53508217257241808, "axis": [0.82708870101697562, 0.40525258046196527, -0.38947994387255708], "segments": [26, 13]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
