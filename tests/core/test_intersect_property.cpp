@@ -25,16 +25,15 @@ void expectTrimmed(const std::string& json) {
 }  // namespace
 
 // Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 2 of 3000, to be fixed at the cause (the 3 walks
-// stopped by their bound next to a pole, seeds 1619, 2577, 3622, were a pole-fan face unwrapped
-// as two copies: fixed):
+// --pairs 3000, seeds 1000..3999) still shows 1 of 3000, to be fixed at the cause (the 3 walks
+// stopped by their bound next to a pole, seeds 1619, 2577, 3622, and the band by a cone's apex
+// that changed faces far from its curve, 2218, were a pole-fan face unwrapped as two copies:
+// fixed):
 // - 1 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 2942):
 //   the curve runs along the cylinder's rim closer than the rim edges' sag, so in the wrapping
 //   chart its segment crosses a rim chord, which being the boundary may not go (7 more were
 //   fixed: nodes merged across a thin tube's exponential chart, segments across inner rim
 //   edges);
-// - 1 "faces far from the curve were changed" (cone x sphere 2218: the cone's band round a
-//   3-node closed curve by its apex grows past three edge lengths).
 // Refusals left in the long run: 2 curves winding round both directions of a torus (1162,
 // 3222). Gone: 62 bands near a pole (now charted stereographically when no polar chart or
 // tangent plane holds them) and 12 bands that folded over (swaps and smoothing now hold faces
@@ -243,5 +242,15 @@ TEST(IntersectProperty, AWalkNextToASpherePoleDoesNotGoRoundInACycle) {
     expectTrimmed(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "plane", "origin": [-1.2799413317014801, 0.76880655981976476, 1.1477727505519839], "u": [0, -1.8220134522815425, -1.9127209703153483], "v": [2.2150297006076483, 0.52160870471159049, -1.0426597453206157], "segments": [20, 19]},
           "b": {"type": "sphere", "center": [-0.305052224539198, -0.21964135278817012, -0.47642806409513749], "radius": 0.53508217257241808, "axis": [0.82708870101697562, 0.40525258046196527, -0.38947994387255708], "segments": [26, 13]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "14 faces far from the curve were changed" (cone x sphere, a cone of 9 segments round a
+// 3-node closed curve by its apex): the same pole-fan faces spanning a whole period in point
+// location put faces on the far side of the apex into the band's core (87 faces; 27 now).
+TEST(IntersectProperty, ABandByAConeApexKeepsToTheCurve) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [1.4897756141805663, -0.37720580392865311, 0.23252258954500302], "axis": [-0.92028448936077623, 0.37899905533764433, 0.09713997475369672], "radius": [0, 0.34102268800778768], "height": 2.3438561489329284, "segments": [9, 19]},
+          "b": {"type": "sphere", "center": [0.22421880363961527, -0.32214741202985547, 0.55804142041958871], "radius": 1.1916900958943331, "axis": [0.32081408925437127, 0.14627727454022496, -0.93577843482790946], "segments": [39, 19]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
