@@ -17,6 +17,7 @@
 #include "ops/trim_remesh.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,6 +30,7 @@
 
 #include "geometry/chart.h"
 #include "geometry/format.h"
+#include "geometry/predicates.h"
 #include "geometry/stopwatch.h"
 #include "mesh/constrained_triangulation.h"
 #include "mesh/quality.h"
@@ -51,11 +53,22 @@ std::array<Vec2, 3> locationUv(const ShellMesh& m, const Surface& s, FH f, const
     std::array<VH, 3> v;
     int k = 0;
     for (auto vh : m.mesh().fv_range(f)) v[std::size_t(k++)] = vh;
+    // One copy of the face: its first regular corner (a pole's u is arbitrary) unwrapped near
+    // the reference, the others near that corner. Each corner near the reference on its own
+    // split a face half a period from it into two copies, one face spanning a whole period,
+    // which then held points on the other side of the pole and sent the walk round in cycles.
+    std::array<int, 3> axisOf;
+    int anchor = 0;
+    for (int i = 2; i >= 0; --i) {
+        axisOf[std::size_t(i)] = degenerateAxis(s, m.uv(v[std::size_t(i)]));
+        if (axisOf[std::size_t(i)] < 0) anchor = i;
+    }
     std::array<Vec2, 3> uv;
+    const Vec2 anchorUv = unwrapNear(m.uv(v[std::size_t(anchor)]), reference, m.periods());
     for (int i = 0; i < 3; ++i)
-        uv[std::size_t(i)] = unwrapNear(m.uv(v[std::size_t(i)]), reference, m.periods());
+        uv[std::size_t(i)] = unwrapNear(m.uv(v[std::size_t(i)]), anchorUv, m.periods());
     for (int i = 0; i < 3; ++i) {
-        const int axis = degenerateAxis(s, m.uv(v[std::size_t(i)]));
+        const int axis = axisOf[std::size_t(i)];
         if (axis < 0) continue;
         const Vec2& a = uv[std::size_t((i + 1) % 3)];
         const Vec2& b = uv[std::size_t((i + 2) % 3)];
@@ -140,9 +153,23 @@ bool isFixedVertex(const ShellMesh& m, VH v) {
     return false;
 }
 
+// The sum of the surface's unit normals at a face's corners (wrapped (u,v)), those where the
+// normal is defined (not at a pole or an apex): what a face is held against, by the swaps and
+// by refuseFoldedBand alike, so that no swap makes a face that the check refuses.
+Vec3 unitNormalOrZero(const Surface& s, const Vec2& uv) {
+    Vec3 su, sv;
+    s.derivatives(uv.x(), uv.y(), su, sv);
+    const Vec3 x = su.cross(sv);
+    const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
+    return x.allFinite() && x.norm() > 1e-9 * scale ? Vec3(x.normalized()) : Vec3::Zero();
+}
+Vec3 cornerNormalSum(const Surface& s, const std::array<Vec2, 3>& uv) {
+    return unitNormalOrZero(s, uv[0]) + unitNormalOrZero(s, uv[1]) + unitNormalOrZero(s, uv[2]);
+}
+
 // A local planar chart of the surface around the band, oriented like (u,v).
 struct Chart {
-    enum class Kind { Affine, WrapU, WrapV, Tangent, Polar } kind = Kind::Affine;
+    enum class Kind { Affine, WrapU, WrapV, Tangent, Polar, Stereographic } kind = Kind::Affine;
     Vec2 ref = Vec2::Zero();
     Eigen::Matrix2d lt = Eigen::Matrix2d::Identity();  // affine: x = lt * (uv - ref)
     double scaleAlong = 1.0, circumference = 1.0;      // wrap: metric scales at ref
@@ -157,6 +184,16 @@ struct Chart {
     int angleAxis = 0;
     double poleRadial = 0.0, anglePeriod = 1.0, coneRatio = 1.0;
     Vec3 origin = Vec3::Zero(), e1 = Vec3::UnitX(), e2 = Vec3::UnitY();  // tangent plane
+    // Stereographic, for a band too large for a tangent plane (both poles of a sphere): the
+    // point's direction from `origin` (the band's centre of curvature) projected from the
+    // direction `away`, which the band does not reach, onto the plane (e1, e2) normal to it.
+    // Conformal on a sphere (Delaunay in the chart is Delaunay on it) and one-to-one on any
+    // band that is star-shaped from the origin and misses `away`. Its inverse needs the surface
+    // (a projection onto it): `surface`, `radius` (the band's mean distance from the origin)
+    // and `tolerance` (the model's).
+    Vec3 away = Vec3::UnitZ();
+    const Surface* surface = nullptr;
+    double radius = 1.0, tolerance = 0.0;
     double mirror = 1.0;
 
     Vec2 map(const Vec2& uv, const Vec3& p) const {
@@ -175,6 +212,11 @@ struct Chart {
             case Kind::Tangent:
                 x = Vec2((p - origin).dot(e1), (p - origin).dot(e2));
                 break;
+            case Kind::Stereographic: {
+                const Vec3 q = (p - origin).normalized();
+                x = Vec2(q.dot(e1), q.dot(e2)) / (1.0 - q.dot(away));
+                break;
+            }
             case Kind::Polar: {
                 const double r = std::pow(std::abs(uv[1 - angleAxis] - poleRadial), 1.0 / coneRatio);
                 const double theta = 2.0 * std::numbers::pi * uv[angleAxis] / anglePeriod;
@@ -191,7 +233,8 @@ struct Chart {
     // triangle, which is what affine and tangent charts keep: exact for the affine, the best
     // guess for the tangent plane). Interpolated (u,v) put points of a polar or wrapping
     // chart elsewhere than the triangulation had them, folding the faces around them.
-    Vec2 uvOf(const Vec2& x, const Vec2& interpolated) const {
+    // nullopt when the stereographic chart's projection onto the surface does not converge.
+    std::optional<Vec2> uvOf(const Vec2& x, const Vec2& interpolated) const {
         const Vec2 y(x.x(), x.y() * mirror);
         const double turn = std::atan2(y.y(), y.x()) / (2.0 * std::numbers::pi);
         const double r = y.norm();
@@ -219,9 +262,32 @@ struct Chart {
                 uv[1 - a] = ref[1 - a] + along;
                 return uv;
             }
+            case Kind::Stereographic: {
+                // The direction back from the plane, at the band's radius, projected onto the
+                // surface from the interpolated (u,v) (exact on a sphere, where the point is on
+                // the ray; elsewhere the nearest surface point, near the ray).
+                const double s2 = y.squaredNorm();
+                const Vec3 q = (2.0 * y.x() * e1 + 2.0 * y.y() * e2 + (s2 - 1.0) * away) / (s2 + 1.0);
+                if (!surface || !q.allFinite()) return std::nullopt;
+                const SurfaceProjection projected =
+                    projectOntoSurface(*surface, origin + radius * q, interpolated, tolerance);
+                if (projected.status != SolveStatus::Converged || !projected.uv.allFinite())
+                    return std::nullopt;
+                return projected.uv;
+            }
             default:
                 return interpolated;
         }
+    }
+
+    // Chart length per unit of length on the surface at chart point x: 2 pi |x| / circumference
+    // on the (conformal) wrapping charts, whose scale grows with the distance from their centre
+    // over orders of magnitude; 1 on the others (metric at the reference for the affine chart,
+    // near it for the planes, parameter units for the polar chart, as before).
+    double lengthScale(const Vec2& x) const {
+        if (kind == Kind::WrapU || kind == Kind::WrapV)
+            return 2.0 * std::numbers::pi * x.norm() / circumference;
+        return 1.0;
     }
 
     // Exponential map of a chart that wraps around (the angle, in periods) and runs along the
@@ -361,14 +427,18 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDo
             bool ok = steinerPointFits(domain, q, centre, spacing, fixedEdges);
             for (const Vec2& other : added) ok = ok && (other - centre).norm() > spacing;
             if (!ok) continue;
-            added.push_back(centre);
             // Corners unwrapped near the first: a wrapping band's copy may jump by a period.
             const Vec2 uv0 = pointUv[std::size_t(q[0])];
             const Vec2 interpolated =
                 weights[0] * uv0 +
                 weights[1] * unwrapNear(pointUv[std::size_t(q[1])], uv0, mesh.periods()) +
                 weights[2] * unwrapNear(pointUv[std::size_t(q[2])], uv0, mesh.periods());
-            addedUv.push_back(chart.uvOf(centre, interpolated));
+            // A point whose surface point the chart cannot find is left out: put at a guess,
+            // its faces would not be where the triangulation had them.
+            const std::optional<Vec2> uv = chart.uvOf(centre, interpolated);
+            if (!uv) continue;
+            added.push_back(centre);
+            addedUv.push_back(unwrapNear(*uv, interpolated, mesh.periods()));
         }
         if (added.empty()) return;
         PlanarDomain refined = domain;
@@ -432,6 +502,9 @@ struct BandDomain {
     std::map<int, std::vector<int>> splitChains;  // split rim edge -> its points in order
     double scale = 0.0;                                // the longest rim edge
     std::vector<std::array<int, 3>> triangles;
+    // Set instead of triangles when a curve segment crosses an inner rim edge in the chart:
+    // the face beyond that edge, which the band must take (see triangulate()).
+    FH crossedRimFace;
     std::size_t firstSteiner = 0;  // points from here on are Steiner points
 
     // A new point at chart position x; v: its mesh vertex, if it has one yet.
@@ -487,6 +560,7 @@ public:
                 for (long long j = j0; j <= j1; ++j) m_edges[key(i, j)].push_back(int(e));
         }
     }
+    double cell() const { return m_cell; }
     std::pair<long long, long long> cellOf(const Vec2& x) const {
         return {(long long)std::floor(x.x() / m_cell), (long long)std::floor(x.y() / m_cell)};
     }
@@ -553,7 +627,12 @@ private:
                       const std::unordered_map<int, Vec2>& uvOf) const;
     std::array<bool, 2> bandWraps(const Band& band, const std::unordered_map<int, Vec2>& uvOf) const;
     double alongSignFor(const Band& band, int axis) const;
-    void makeTangentChart(const TrimCurve& curve, const Band& band, VH pole, Chart& chart) const;
+    bool chartHoldsBand(const Band& band, const std::unordered_map<int, Vec2>& uvOf,
+                        const Chart& chart) const;
+    bool makeTangentChart(const Band& band, VH pole, const std::unordered_map<int, Vec2>& uvOf,
+                          Chart& chart) const;
+    bool makeStereographicChart(const TrimCurve& curve, const Band& band,
+                                const std::unordered_map<int, Vec2>& uvOf, Chart& chart) const;
     bool makePolarChart(const Band& band, VH pole, Chart& chart) const;
     std::unordered_map<int, Vec2> unwrapBand(const TrimCurve& curve, FH start,
                                              const Band& band) const;
@@ -796,7 +875,13 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
             pole = m_mesh.vertex_handle(vi);
     if (pole.is_valid() && makePolarChart(band, pole, chart)) {
     } else if (pole.is_valid()) {
-        makeTangentChart(curve, band, pole, chart);
+        // Both poles, or a patch's collapsed side: the first chart that holds the band
+        // one-to-one (a plane holds a band within a hemisphere, the stereographic chart one
+        // that misses a direction from its centre of curvature: a ring through both poles).
+        if (!makeTangentChart(band, pole, uvOf, chart) &&
+            !makeStereographicChart(curve, band, uvOf, chart))
+            fail("the band around the trimming curve near a pole does not fit in one chart",
+                 curve.positions[0], "use more segments on " + named() + " around its pole");
     } else if (windU != 0 && windV != 0) {
         fail("a trimming curve that winds around both closed directions is not supported",
              curve.positions[0],
@@ -866,32 +951,124 @@ bool CurveInserter::makePolarChart(const Band& band, VH pole, Chart& chart) cons
     return true;
 }
 
+// Whether every band face comes out with one orientation in the chart (exact predicate, no
+// face flat): the chart then folds no face of the band. The sign itself is orientChart's.
+bool CurveInserter::chartHoldsBand(const Band& band, const std::unordered_map<int, Vec2>& uvOf,
+                                   const Chart& chart) const {
+    int sign = 0;
+    for (int fi : band.faces) {
+        std::array<Vec2, 3> x;
+        int k = 0;
+        for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi)))
+            x[std::size_t(k++)] = chart.map(uvOf.at(v.idx()), m_shell.position(v));
+        if (!x[0].allFinite() || !x[1].allFinite() || !x[2].allFinite()) return false;
+        const int o = orientation(x[0], x[1], x[2]);
+        if (o == 0 || (sign != 0 && o != sign)) return false;
+        sign = o;
+    }
+    return sign != 0;
+}
+
 // (u,v) degenerate at a pole: project on the plane normal to the band's mean normal (the
 // pole's normal when the band is a cap around it; a ring passing near the pole projects
-// one-to-one too as long as the band stays within a hemisphere).
-void CurveInserter::makeTangentChart(const TrimCurve& curve, const Band& band, VH pole,
-                                     Chart& chart) const {
-    chart.kind = Chart::Kind::Tangent;
-    const auto faceCross = [&](int fi) {
+// one-to-one too as long as the band stays within a hemisphere). False, with the chart's kind
+// set but unused, when the projection folds a band face.
+bool CurveInserter::makeTangentChart(const Band& band, VH pole,
+                                     const std::unordered_map<int, Vec2>& uvOf, Chart& chart) const {
+    Vec3 normal = Vec3::Zero();
+    for (int fi : band.faces) {
         auto fv = m_mesh.cfv_iter(m_mesh.face_handle(fi));
         const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
                    c = m_shell.position(*++fv);
-        return Vec3((b - a).cross(c - a));
-    };
-    Vec3 normal = Vec3::Zero();
-    for (int fi : band.faces) normal += faceCross(fi);
-    if (!(normal.norm() > 0))
-        fail("the band around the trimming curve has no area", curve.positions[0], moreSegments());
+        normal += (b - a).cross(c - a);
+    }
+    if (!(normal.norm() > 0)) return false;
     normal.normalize();
-    for (int fi : band.faces)
-        if (faceCross(fi).dot(normal) <= 0)
-            fail(
-                "the band around the trimming curve near a pole does not fit in one chart",
-                curve.positions[0], "use more segments on " + named() + " around its pole");
-    chart.origin = m_shell.position(pole);
-    chart.e1 =
+    Chart tangent = chart;
+    tangent.kind = Chart::Kind::Tangent;
+    tangent.origin = m_shell.position(pole);
+    tangent.e1 =
         (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
-    chart.e2 = normal.cross(chart.e1);
+    tangent.e2 = normal.cross(tangent.e1);
+    if (!chartHoldsBand(band, uvOf, tangent)) return false;
+    chart = tangent;
+    return true;
+}
+
+// A band holding both poles of a sphere (a ring through them on a coarse mesh) is more than a
+// hemisphere: no plane holds it. Stereographic chart (Chart::Stereographic): the origin is the
+// point nearest (least squares) to the lines normal to the band's faces through their
+// circumcentres, which all pass through a sphere's centre; `away` the candidate direction
+// (minus the band's mean direction, the axes of its directions' second moment, both ways)
+// farthest from every band vertex and curve node. False, with the chart unchanged, when the
+// lines do not meet (a flat band) or the chart folds a band face. O(band).
+bool CurveInserter::makeStereographicChart(const TrimCurve& curve, const Band& band,
+                                           const std::unordered_map<int, Vec2>& uvOf,
+                                           Chart& chart) const {
+    Eigen::Matrix3d lhs = Eigen::Matrix3d::Zero();
+    Vec3 rhs = Vec3::Zero();
+    for (int fi : band.faces) {
+        auto fv = m_mesh.cfv_iter(m_mesh.face_handle(fi));
+        const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
+                   c = m_shell.position(*++fv);
+        const Vec3 ab = b - a, ac = c - a, n = ab.cross(ac);
+        const double n2 = n.squaredNorm();
+        if (!(n2 > 0)) continue;
+        const Vec3 circumcentre =
+            a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2.0 * n2);
+        const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose() / n2;
+        lhs += across;
+        rhs += across * circumcentre;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> lines(lhs);
+    if (lines.info() != Eigen::Success || !(lines.eigenvalues()[0] > 0)) return false;
+    const Vec3 origin = lhs.ldlt().solve(rhs);
+    if (!origin.allFinite()) return false;
+
+    std::vector<Vec3> directions;
+    directions.reserve(band.vertices.size() + curve.positions.size());
+    double radius = 0;
+    for (int vi : band.vertices) {
+        const Vec3 r = m_shell.position(m_mesh.vertex_handle(vi)) - origin;
+        if (!(r.norm() > 0)) return false;
+        radius += r.norm();
+        directions.push_back(r.normalized());
+    }
+    for (const Vec3& p : curve.positions)
+        if ((p - origin).norm() > 0) directions.push_back((p - origin).normalized());
+    radius /= double(band.vertices.size());
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& q : directions) moment += q * q.transpose(), mean += q;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(moment);
+    std::vector<Vec3> candidates;
+    if (mean.norm() > 0) candidates.push_back(-mean.normalized());
+    for (int k = 0; k < 3; ++k) {
+        candidates.push_back(axes.eigenvectors().col(k).normalized());
+        candidates.push_back(-axes.eigenvectors().col(k).normalized());
+    }
+    Vec3 away = Vec3::Zero();
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec3& candidate : candidates) {
+        if (!candidate.allFinite()) continue;
+        double nearest = -1.0;
+        for (const Vec3& q : directions) nearest = std::max(nearest, q.dot(candidate));
+        if (nearest < best) best = nearest, away = candidate;
+    }
+    if (!(best < 1.0)) return false;
+    Chart stereographic = chart;
+    stereographic.kind = Chart::Kind::Stereographic;
+    stereographic.origin = origin;
+    stereographic.away = away;
+    stereographic.e1 =
+        (std::abs(away.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(away).normalized();
+    stereographic.e2 = away.cross(stereographic.e1);
+    stereographic.surface = &m_surface;
+    stereographic.radius = radius;
+    stereographic.tolerance = m_options.tolerance;
+    if (!chartHoldsBand(band, uvOf, stereographic)) return false;
+    chart = stereographic;
+    return true;
 }
 
 // Unwrapped (u,v) of the band's vertices by propagation from the first node's face (charts
@@ -1000,13 +1177,17 @@ void CurveInserter::addCurveNodes(const TrimCurve& curve, const Chart& chart, Ba
             fail("the chart of the band around the trimming curve is not finite (the band spans "
                  "too much of the surface)",
                  curve.positions[i], moreSegments());
+        // The merge distance in space, as the chart scales it at x (no more than the 3 x 3 cells
+        // searched): on a wrapping chart of a band far along a thin tube, points 1e-9 from its
+        // centre were nodes' whole edge lengths apart in space, and merged.
+        const double mergeHere = std::min(mergeDistance * chart.lengthScale(x), grid.cell());
         const auto [ci, cj] = grid.cellOf(x);
         for (long long di = -1; di <= 1 && d.nodePoint[i] < 0; ++di)
             for (long long dj = -1; dj <= 1; ++dj) {
                 const std::vector<int>* points = grid.points(ci + di, cj + dj);
                 if (!points) continue;
                 for (int pid : *points)
-                    if ((d.domain.points[std::size_t(pid)] - x).norm() <= mergeDistance) {
+                    if ((d.domain.points[std::size_t(pid)] - x).norm() <= mergeHere) {
                         d.nodePoint[i] = pid;
                         d.nodeVertex[i] = d.vertexOfPoint[std::size_t(pid)];
                     }
@@ -1134,6 +1315,24 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
     try {
         d.triangles = triangulateDomain(d.domain);
     } catch (const TriangulationError& e) {
+        // A curve segment across an inner rim edge (neither boundary nor trimming, so it may
+        // go): on a mesh coarse against the curve a node lies beyond the edge's chord in the
+        // chart, as it does in space when closer to the edge than its sag. The band takes the
+        // face beyond and is charted again (the caller's rounds), as for a fold.
+        if (e.points().size() == 4) {
+            const std::array<int, 2> crossed{e.points()[2], e.points()[3]};
+            for (std::size_t r = 0; r < d.rimEdges.size(); ++r) {
+                const auto& rim = d.rimEdges[r];
+                if (edgeKey(rim[0], rim[1]) != edgeKey(crossed[0], crossed[1]) || d.splitRimEdges.count(int(r)))
+                    continue;
+                const EH edge = m_mesh.edge_handle(d.rimHalfedges[r]);
+                if ((m_shell.edgeFlags(edge) & (EdgeOnBoundary | EdgeOnTrimming)) || m_mesh.is_boundary(edge))
+                    break;
+                d.crossedRimFace = m_mesh.opposite_face_handle(d.rimHalfedges[r]);
+                if (d.crossedRimFace.is_valid()) return;
+                break;
+            }
+        }
         // Said at the points the triangulator names, in 3D; its indices mean nothing to a user.
         Vec3 where = Vec3::Zero();
         int known = 0;
@@ -1316,7 +1515,14 @@ bool CurveInserter::faceNormalOk(VH a, VH b, VH c) const {
     const Vec3 n3 = (pb - pa).cross(pc - pa);
     const Vec2 ua = m_shell.uv(a), ub = m_shell.uvNear(b, ua), uc = m_shell.uvNear(c, ua);
     const Vec2 centre = (ua + ub + uc) / 3.0;
-    return n3.dot(m_surface.normal(centre.x(), centre.y())) > 0 && triangleAlpha(pa, pb, pc) > 1e-3;
+    if (!(n3.dot(m_surface.normal(centre.x(), centre.y())) > 0 && triangleAlpha(pa, pb, pc) > 1e-3))
+        return false;
+    // Against the corners' normals too: next to an apex or on a coarse curved mesh the normal
+    // at the (u,v) centroid and those at the corners disagree, and a face the centroid passes
+    // was refused as folded.
+    const std::array<Vec2, 3> corners{m_shell.uv(a), m_shell.uv(b), m_shell.uv(c)};
+    const Vec3 n = cornerNormalSum(m_surface, corners);
+    return !(n.allFinite() && n.norm() > 0.5) || n3.dot(n) > 0;
 }
 
 // Would flipping h's edge make the pair better? qualityOnly (after smoothing): only where the
@@ -1453,27 +1659,49 @@ private:
         // One normal (a surface evaluation) at the vertex, only for a move the quality accepts;
         // a ring bending by a right angle would be far too coarse for the band anyway.
         bool ok = after >= before - 1e-12 && after > 1e-3;
+        // Then against the sum of the corners' normals, as refuseFoldedBand holds the faces
+        // (the corners' normals cached: only v's changes with the move).
+        Vec3 moved = Vec3::Zero();
         if (ok) {
             const Vec3 normal = m_surface.normal(uv.x(), uv.y());
+            moved = unitNormalAt(uv);
             for (auto f : m_mesh.vf_range(v)) {
-                auto fv = m_mesh.cfv_iter(f);
-                const Vec3 a = m_shell.position(*fv), b = m_shell.position(*++fv),
-                           c = m_shell.position(*++fv);
-                if (!((b - a).cross(c - a).dot(normal) > 0)) {
+                std::array<VH, 3> corner;
+                int k = 0;
+                for (auto w : m_mesh.fv_range(f)) corner[std::size_t(k++)] = w;
+                const Vec3 a = m_shell.position(corner[0]), b = m_shell.position(corner[1]),
+                           c = m_shell.position(corner[2]);
+                const Vec3 n3 = (b - a).cross(c - a);
+                Vec3 sum = Vec3::Zero();
+                for (VH w : corner) sum += w == v ? moved : cachedUnitNormal(w);
+                if (!(n3.dot(normal) > 0) || (sum.norm() > 0.5 && !(n3.dot(sum) > 0))) {
                     ok = false;
                     break;
                 }
             }
         }
-        if (ok) return;
+        if (ok) {
+            m_unitNormal[v.idx()] = moved;
+            return;
+        }
         m_mesh.set_point(v, toOm(oldP));
         m_shell.setUv(v, oldUv);
+    }
+
+    // The surface's unit normal at uv, zero where it is not defined (a pole, an apex), as
+    // cornerNormalSum adds them.
+    Vec3 unitNormalAt(const Vec2& uv) const { return unitNormalOrZero(m_surface, uv); }
+    const Vec3& cachedUnitNormal(VH w) {
+        auto it = m_unitNormal.find(w.idx());
+        if (it == m_unitNormal.end()) it = m_unitNormal.emplace(w.idx(), unitNormalAt(m_shell.uv(w))).first;
+        return it->second;
     }
 
     ShellMesh& m_shell;
     TriMesh& m_mesh;
     const Surface& m_surface;
     double m_tolerance;
+    std::unordered_map<int, Vec3> m_unitNormal;  // by vertex, at its current (u,v)
     std::vector<VH> m_free;
     std::unordered_map<int, Box3> m_movedOutside;
 };
@@ -1527,17 +1755,22 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     // A triangle valid in the chart may be folded in space: a node closer to a rim edge than
     // the surface's sag over that edge lies beyond the edge's chord. The face across the edge
     // then joins the band (the edge goes) and the band is charted again; kMaxFoldRounds rounds
-    // bound it, each growing the band by at least a face.
+    // bound it, each growing the band by at least a face. So does the face beyond a rim edge
+    // that a curve segment crosses in the chart (triangulate()).
     constexpr int kMaxFoldRounds = 16;
     for (int round = 0;; ++round) {
         uvOf = unwrapBand(curve, on.nodeFace[0], band);
         chart = chooseChart(curve, band, uvOf);
         domain = buildDomain(curve, band, uvOf, chart);
-        const std::vector<FH> beyond = facesBeyondFoldedRim(domain, band);
+        const std::vector<FH> beyond = domain.crossedRimFace.is_valid()
+                                           ? std::vector<FH>{domain.crossedRimFace}
+                                           : facesBeyondFoldedRim(domain, band);
         if (beyond.empty()) break;
         if (round == kMaxFoldRounds)
-            fail("the band around the trimming curve still folds in space after growing it " +
-                     std::to_string(kMaxFoldRounds) + " times",
+            fail(std::string(domain.crossedRimFace.is_valid()
+                                 ? "the trimming curve still crosses the rim of its band in the chart"
+                                 : "the band around the trimming curve still folds in space") +
+                     " after growing it " + std::to_string(kMaxFoldRounds) + " times",
                  curve.positions[0], moreSegments());
         for (FH f : beyond) {
             band.faces.insert(f.idx());
@@ -1590,17 +1823,9 @@ void refuseFoldedBand(const ShellMesh& mesh, const Surface& s, const TrimResult&
     for (const TriMesh::FaceHandle f : faces) {
         const auto uv = mesh.faceUv(f);
         std::array<Vec3, 3> p;
-        Vec3 n = Vec3::Zero();
         int k = 0;
-        for (const TriMesh::VertexHandle v : m.fv_range(f)) {
-            p[std::size_t(k)] = mesh.position(v);
-            Vec3 su, sv;
-            s.derivatives(uv[std::size_t(k)].x(), uv[std::size_t(k)].y(), su, sv);
-            const Vec3 x = su.cross(sv);
-            const double scale = (su.norm() + sv.norm()) * (su.norm() + sv.norm());
-            if (x.allFinite() && x.norm() > 1e-9 * scale) n += x.normalized();
-            ++k;
-        }
+        for (const TriMesh::VertexHandle v : m.fv_range(f)) p[std::size_t(k++)] = mesh.position(v);
+        const Vec3 n = cornerNormalSum(s, uv);
         if (!(n.allFinite() && n.norm() > 0.5)) continue;
         if ((p[1] - p[0]).cross(p[2] - p[0]).dot(n) > 0.0) continue;
         throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
