@@ -178,12 +178,22 @@ TEST(FacetedModel, EditableDocumentKeepsBooleanResultsAcrossIncrementalRuns) {
     const EvaluatedSurface* cut = doc.evaluation()->findSurface("cut");
     ASSERT_TRUE(cut);
     EXPECT_EQ(faceCounts(cut->mesh).removed, boreFaces);
-    // Moving the pipe re-runs everything after it, with the same counts (a pure translation
-    // along its axis keeps it through the module).
+    // Moving the pipe re-runs everything after it, with the same bore removed (a pure translation
+    // along its axis keeps it through the module): the same area; the count may differ, as the
+    // quality pass re-meshes the module's faces around the moved holes.
+    auto removedArea = [](const ShellMesh& mesh) {
+        const FaceCounts counts = faceCounts(mesh);
+        double area = 0.0;
+        for (const auto& r : mesh.regions())
+            if (r.removed) area += counts.regionArea[std::size_t(r.id)];
+        return area;
+    };
+    const double boreArea = removedArea(cut->mesh);
+    EXPECT_GT(boreArea, 0.0);
     doc.setSurfaceVector("pipe", "translate", Vec3(0, 0, 0.25));
     ASSERT_TRUE(doc.evaluate()) << doc.error();
     EXPECT_EQ(doc.lastStats().operationsRun, 3);
-    EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("cut")->mesh).removed, boreFaces);
+    EXPECT_NEAR(removedArea(doc.evaluation()->findSurface("cut")->mesh), boreArea, 1e-9 * boreArea);
 }
 
 TEST(FacetedModel, SaveElsewhereRewritesRelativeFilesToNameTheSameFiles) {
