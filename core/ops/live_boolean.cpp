@@ -13,6 +13,7 @@
 
 #include "geometry/stopwatch.h"
 #include "ops/internal/boolean_stages.h"
+#include "ops/internal/union_find.h"
 
 namespace shellforge {
 namespace {
@@ -263,19 +264,7 @@ Adjacency buildAdjacency(const FacetMesh& m) {
     return adj;
 }
 
-struct UnionFind {
-    std::vector<int> parent;
-    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int find(int x) {
-        while (parent[std::size_t(x)] != x)
-            x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
-        return x;
-    }
-    void join(int a, int b) {
-        a = find(a), b = find(b);
-        if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
-    }
-};
+using boolean_internal::UnionFind;
 
 // findRegions(out, curveEdges) for `out`, the imprint of `input` (whose adjacency is `adj`;
 // `global` maps its point indices to the shared table), without matching every edge again:

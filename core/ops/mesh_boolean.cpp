@@ -11,6 +11,7 @@
 #include "geometry/stopwatch.h"
 #include "mesh/quality.h"
 #include "ops/internal/boolean_stages.h"
+#include "ops/internal/union_find.h"
 #include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
@@ -79,19 +80,7 @@ EdgeMates edgeMates(const FacetMesh& m) {
     return out;
 }
 
-struct UnionFind {
-    std::vector<int> parent;
-    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int find(int x) {
-        while (parent[std::size_t(x)] != x)
-            x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
-        return x;
-    }
-    void join(int a, int b) {
-        a = find(a), b = find(b);
-        if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
-    }
-};
+using boolean_internal::UnionFind;
 
 std::uint64_t undirectedKey(int u, int v) {
     if (u > v) std::swap(u, v);
