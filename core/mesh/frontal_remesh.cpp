@@ -280,6 +280,81 @@ SeamCut chooseCut(const ShellMesh& shell, const Surface& surface, const SizeFiel
     return best;
 }
 
+// A size far too fine: refused at once from an estimate (a sample of the region's faces'
+// chart areas times sqrt(det M) at their centroids), not after inserting the limit's nodes.
+template <class FaceChart>
+void refuseTooFineSize(const std::vector<FH>& faces, const FaceChart& faceChart,
+                       const frontal_surface::ChartMetric& metric, const FrontalOptions& options) {
+    // Each sampled face's metric area (a log-polar chart's area and density vary by orders of
+    // magnitude across it, so their means would not do).
+    double metricArea = 0.0;
+    const std::size_t step = std::max<std::size_t>(1, faces.size() / 256);
+    std::size_t samples = 0;
+    for (std::size_t k = 0; k < faces.size(); k += step, ++samples) {
+        const std::array<Vec2, 3> t = faceChart(faces[k]);
+        metricArea += 0.5 * std::abs(cross2(t[1] - t[0], t[2] - t[0])) *
+                      std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant()));
+    }
+    metricArea *= double(faces.size()) / double(std::max<std::size_t>(1, samples));
+    const double nodes = metricArea / (std::sqrt(3.0) / 4.0) / 2.0;
+    if (nodes > double(options.maxNodes))
+        throw MeshingError("cannot remesh the region: the size field asks for about " + formatNumber(nodes, 3) +
+                           " nodes, more than the limit of " + std::to_string(options.maxNodes) + ": give a larger size");
+}
+
+// The boundary is kept as it is: say where its spacing is far from the size field's.
+void warnAboutBoundarySpacing(const ShellMesh& shell, const RegionDomain& d, const frontal_surface::ChartMetric& metric,
+                              RegionRemeshResult& result) {
+    double longest = 0.0, shortest = 1e300;
+    Vec3 atLongest = Vec3::Zero(), atShortest = Vec3::Zero();
+    for (const auto& e : d.domain.boundary) {
+        const Vec2 a = d.domain.points[std::size_t(e[0])], b = d.domain.points[std::size_t(e[1])];
+        const double l = metricEdgeLength(metric.at(a), metric.at(b), b - a);
+        const Vec3 mid = 0.5 * (shell.position(d.vertexOfPoint[std::size_t(e[0])]) + shell.position(d.vertexOfPoint[std::size_t(e[1])]));
+        if (l > longest) longest = l, atLongest = mid;
+        if (l < shortest) shortest = l, atShortest = mid;
+    }
+    if (longest > 2.0)
+        addPlacedWarning(result.warnings, result.warningPlaces,
+                         "the region's boundary edges are up to " + formatNumber(longest, 3) +
+                             " times longer than the size asks (near " + formatPoint(atLongest, 6) +
+                             "): the boundary nodes are kept, so the elements there cannot be good; ask for a larger size there",
+                         atLongest);
+    if (shortest < 0.5)
+        addPlacedWarning(result.warnings, result.warningPlaces,
+                         "the region's boundary edges are down to " + formatNumber(shortest, 3) +
+                             " of the size asked (near " + formatPoint(atShortest, 6) +
+                             "): the boundary nodes are kept, so the elements there cannot be good; ask for a smaller size there",
+                         atShortest);
+}
+
+// The new faces' quality, as a frontal surface reports it: a copy of them alone (the cut's two
+// rings of chart points are one set of vertices there).
+FrontalQuality newFacesQuality(const ShellMesh& shell, const std::vector<VH>& vertexOf, const FrontalResult& mesh,
+                               const frontal_surface::Chart& frame, const Surface& surface, const SizeField& size) {
+    const TriMesh& m = shell.mesh();
+    ShellMesh region_only;
+    {
+        TriMesh& r = region_only.mesh();
+        std::vector<VH> copy(vertexOf.size());
+        std::unordered_map<int, VH> copyOf;  // the cut's two rings are one set of vertices
+        for (std::size_t i = 0; i < vertexOf.size(); ++i) {
+            auto [it, inserted] = copyOf.emplace(vertexOf[i].idx(), VH());
+            if (inserted) {
+                it->second = r.add_vertex(m.point(vertexOf[i]));
+                region_only.setUv(it->second, shell.wrapUv(frame.toParam(mesh.points[i])));
+            }
+            copy[i] = it->second;
+        }
+        for (const auto& t : mesh.triangles) {
+            const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);
+            if (f.is_valid()) region_only.setFaceRegion(f, 0);
+        }
+        region_only.regions().push_back(Region{});
+    }
+    return frontalQuality(region_only, surface, size);
+}
+
 }  // namespace
 
 RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surface, const SizeField& size, int passes,
@@ -321,49 +396,8 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     // Mesh on the side; the mesh is changed only once every pass has succeeded.
     RegionRemeshResult result;
     const frontal_surface::ChartMetric metric(surface, size, frame);
-    {
-        // A size far too fine: refused at once from an estimate (a sample of the region's faces'
-        // chart areas times sqrt(det M) at their centroids), not after inserting the limit's nodes.
-        // Each sampled face's metric area (a log-polar chart's area and density vary by orders of
-        // magnitude across it, so their means would not do).
-        double metricArea = 0.0;
-        const std::size_t step = std::max<std::size_t>(1, chart.faces.size() / 256);
-        std::size_t samples = 0;
-        for (std::size_t k = 0; k < chart.faces.size(); k += step, ++samples) {
-            const std::array<Vec2, 3> t = faceChart(chart.faces[k]);
-            metricArea += 0.5 * std::abs(cross2(t[1] - t[0], t[2] - t[0])) *
-                          std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant()));
-        }
-        metricArea *= double(chart.faces.size()) / double(std::max<std::size_t>(1, samples));
-        const double nodes = metricArea / (std::sqrt(3.0) / 4.0) / 2.0;
-        if (nodes > double(options.maxNodes))
-            throw MeshingError("cannot remesh the region: the size field asks for about " + formatNumber(nodes, 3) +
-                               " nodes, more than the limit of " + std::to_string(options.maxNodes) + ": give a larger size");
-    }
-    {
-        // The boundary is kept as it is: say where its spacing is far from the size field's.
-        double longest = 0.0, shortest = 1e300;
-        Vec3 atLongest = Vec3::Zero(), atShortest = Vec3::Zero();
-        for (const auto& e : d.domain.boundary) {
-            const Vec2 a = d.domain.points[std::size_t(e[0])], b = d.domain.points[std::size_t(e[1])];
-            const double l = metricEdgeLength(metric.at(a), metric.at(b), b - a);
-            const Vec3 mid = 0.5 * (shell.position(d.vertexOfPoint[std::size_t(e[0])]) + shell.position(d.vertexOfPoint[std::size_t(e[1])]));
-            if (l > longest) longest = l, atLongest = mid;
-            if (l < shortest) shortest = l, atShortest = mid;
-        }
-        if (longest > 2.0)
-            addPlacedWarning(result.warnings, result.warningPlaces,
-                             "the region's boundary edges are up to " + formatNumber(longest, 3) +
-                                 " times longer than the size asks (near " + formatPoint(atLongest, 6) +
-                                 "): the boundary nodes are kept, so the elements there cannot be good; ask for a larger size there",
-                             atLongest);
-        if (shortest < 0.5)
-            addPlacedWarning(result.warnings, result.warningPlaces,
-                             "the region's boundary edges are down to " + formatNumber(shortest, 3) +
-                                 " of the size asked (near " + formatPoint(atShortest, 6) +
-                                 "): the boundary nodes are kept, so the elements there cannot be good; ask for a smaller size there",
-                             atShortest);
-    }
+    refuseTooFineSize(chart.faces, faceChart, metric, options);
+    warnAboutBoundarySpacing(shell, d, metric, result);
     // The cut line's nodes: a ring at each side of the band, the same nodes (seamNode).
     std::vector<int> seamNode(d.domain.points.size(), -1);
     if (cut) {
@@ -450,27 +484,7 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
     shell.faceIndex().insert(indexed);
     result.facesAdded = mesh.triangles.size();
 
-    // The new faces' quality, as a frontal surface reports it.
-    ShellMesh region_only;
-    {
-        TriMesh& r = region_only.mesh();
-        std::vector<VH> copy(vertexOf.size());
-        std::unordered_map<int, VH> copyOf;  // the cut's two rings are one set of vertices
-        for (std::size_t i = 0; i < vertexOf.size(); ++i) {
-            auto [it, inserted] = copyOf.emplace(vertexOf[i].idx(), VH());
-            if (inserted) {
-                it->second = r.add_vertex(m.point(vertexOf[i]));
-                region_only.setUv(it->second, shell.wrapUv(frame.toParam(mesh.points[i])));
-            }
-            copy[i] = it->second;
-        }
-        for (const auto& t : mesh.triangles) {
-            const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);
-            if (f.is_valid()) region_only.setFaceRegion(f, 0);
-        }
-        region_only.regions().push_back(Region{});
-    }
-    result.quality = frontalQuality(region_only, surface, size);
+    result.quality = newFacesQuality(shell, vertexOf, mesh, frame, surface, size);
     result.seconds = secondsSince(start);
     return result;
 }

@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -231,6 +232,510 @@ double bestAlphaWithAngle(double angle) {
     return std::sqrt(3.0) * std::sin(angle) / (1.0 + 2.0 * s * s);
 }
 
+namespace {
+
+// The patches of one mesh, re-meshed one after another (the steps of the header, one method
+// each). State shared by the patches: which patch holds a triangle, its ring, what replaced it.
+class PatchRemesher {
+public:
+    PatchRemesher(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew, const std::vector<double>& inputAlpha,
+                  const std::vector<int>& inputFacet, const std::function<std::array<Vec3, 3>(int)>& facetCorners,
+                  const std::vector<int>& group, const std::vector<std::array<int, 2>>& keptEdges,
+                  const PlanarRemeshOptions& options)
+        : m_mesh(mesh), P(mesh.points), m_isNew(isNew), m_inputAlpha(inputAlpha), m_inputFacet(inputFacet),
+          m_facetCorners(facetCorners), m_group(group), m_options(options), m_pointFaces(mesh),
+          m_degenerate(mesh.triangles.size(), -1), m_patchOf(mesh.triangles.size(), -1),
+          m_ring(mesh.triangles.size(), 0), m_replaced(mesh.triangles.size(), 0), m_localOf(mesh.points.size(), -1) {
+        m_kept.reserve(keptEdges.size() * 2);
+        for (const auto& e : keptEdges) m_kept.insert(undirectedKey(e[0], e[1]));
+        // Points the imprint constructs lie in their triangle's plane only to rounding, so a
+        // plane holds a patch to a few thousand ulps of the coordinates' magnitude (a dihedral
+        // angle that small is no shape); measured against the plane of the patch's seed, the
+        // largest new triangle not yet in a patch, so that no chain of nearly flat joints can drift.
+        double magnitude = 0.0;
+        for (const Vec3& p : P) magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
+        m_planeTolerance = options.planeToleranceUlps * std::numeric_limits<double>::epsilon() * magnitude;
+    }
+
+    // Every patch, largest seed first; then the mesh's triangle list and `parent` rebuilt.
+    PlanarRemeshStats run(std::vector<int>& parent) {
+        const std::size_t n = m_mesh.triangles.size();
+        std::vector<int> seeds;
+        for (std::size_t t = 0; t < n; ++t)
+            if (m_isNew[t]) seeds.push_back(int(t));
+        std::vector<double> area2(n, 0.0);
+        for (int t : seeds) area2[std::size_t(t)] = normalOf(t).squaredNorm();
+        std::stable_sort(seeds.begin(), seeds.end(),
+                         [&](int a, int b) { return area2[std::size_t(a)] > area2[std::size_t(b)]; });
+        int patchCount = 0;
+        for (const int seed : seeds) {
+            if (m_patchOf[std::size_t(seed)] >= 0 || isDegenerate(seed)) continue;
+            const int id = patchCount++;
+            const Plane plane = seedPlane(seed);
+            // A patch whose best mesh still has a triangle below the floor that its boundary does
+            // not force is grown again with a wider margin of old triangles (the margin's corners
+            // and edge lengths can be what holds it back): oldRings, then 4 times as many, then
+            // no limit.
+            const int wider = m_options.oldRings * 4;
+            if (!meshPatch(seed, id, plane, m_options.oldRings, false) && !meshPatch(seed, id, plane, wider, false))
+                meshPatch(seed, id, plane, std::numeric_limits<int>::max() - 1, true);
+        }
+        if (!m_added.empty()) {
+            std::vector<std::array<int, 3>> triangles;
+            std::vector<int> parents;
+            triangles.reserve(n - std::size_t(m_stats.trianglesBefore) + m_added.size());
+            for (std::size_t t = 0; t < n; ++t)
+                if (!m_replaced[t]) triangles.push_back(m_mesh.triangles[t]), parents.push_back(int(t));
+            triangles.insert(triangles.end(), m_added.begin(), m_added.end());
+            parents.insert(parents.end(), m_addedParent.begin(), m_addedParent.end());
+            m_mesh.triangles = std::move(triangles);
+            parent = std::move(parents);
+        }
+        return m_stats;
+    }
+
+private:
+    struct Plane {
+        Vec3 normal, point;
+    };
+    // A grown patch: its triangles, boundary (directed as in its triangles) and what the floor
+    // counts need.
+    struct Patch {
+        int id = -1;
+        std::vector<int> faces;
+        bool limited = false;  // an old triangle was left out for the margin: widening adds it
+        std::vector<std::array<int, 2>> boundary;
+        std::unordered_set<int> boundaryPoints;
+        std::unordered_set<std::uint64_t> boundaryEdges;
+        double resolvable = 0.0;
+        std::vector<std::array<int, 3>> oldTris;
+        double minBefore = 1.0;
+    };
+    // The patch in a 2D frame of its plane, for the frontal mesher.
+    struct Domain {
+        FrontalDomain domain;
+        std::vector<int> globalOf;  // local point -> mesh point
+        std::vector<double> sizes;  // per local point: its shortest boundary edge
+        Vec3 normal = Vec3::Zero();
+        std::vector<std::array<Vec2, 3>> old2d;
+        double oldArea = 0.0;
+    };
+    // The best mesh of the gradings tried.
+    struct Attempts {
+        FrontalResult result;
+        std::vector<Vec3> point3;
+        double minAfter = 0.0;
+        int belowAfter = std::numeric_limits<int>::max();
+        int unforcedAfter = 0;
+        bool failed = false, found = false, overBudget = false;
+    };
+
+    int corner(int t, int k) const { return m_mesh.triangles[std::size_t(t)][std::size_t(k % 3)]; }
+    Vec3 normalOf(int t) const {
+        const Vec3& a = P[std::size_t(corner(t, 0))];
+        return Vec3((P[std::size_t(corner(t, 1))] - a).cross(P[std::size_t(corner(t, 2))] - a));
+    }
+    bool isDegenerate(int t) {
+        std::int8_t& d = m_degenerate[std::size_t(t)];
+        if (d < 0)
+            d = collinear(P[std::size_t(corner(t, 0))], P[std::size_t(corner(t, 1))], P[std::size_t(corner(t, 2))]);
+        return d == 1;
+    }
+    // The corners a triangle's plane is tested by: its input facet's when known (a sliver the
+    // imprint cut near a facet's edge has its corners within rounding of the facet across that
+    // edge, though it lies in its own facet's plane).
+    std::array<Vec3, 3> cornersOf(int g) const {
+        if (!m_inputFacet.empty() && m_facetCorners) return m_facetCorners(m_inputFacet[std::size_t(g)]);
+        return {P[std::size_t(corner(g, 0))], P[std::size_t(corner(g, 1))], P[std::size_t(corner(g, 2))]};
+    }
+    Plane seedPlane(int seed) const {
+        const std::array<Vec3, 3> c = cornersOf(seed);
+        Vec3 normal = (c[1] - c[0]).cross(c[2] - c[0]).normalized();
+        if (normal.dot(normalOf(seed)) < 0.0) normal = -normal;  // a piece turned over (b - a)
+        return {normal, c[0]};
+    }
+    bool inPlane(const Plane& plane, int g) const {
+        for (const Vec3& q : cornersOf(g))
+            if (std::abs(plane.normal.dot(q - plane.point)) > m_planeTolerance) return false;
+        return normalOf(g).dot(plane.normal) > 0.0;
+    }
+    // The triangle across edge k of f when it joins f's patch, -1 when the edge bounds it.
+    int mateOf(const Plane& plane, int f, int k) {
+        const int u = corner(f, k), v = corner(f, k + 1), w = corner(f, k + 2);
+        int count = 0, mate = -1, mateApex = -1;
+        bool opposite = false;
+        for (int j = m_pointFaces.offset[std::size_t(u)]; j < m_pointFaces.offset[std::size_t(u) + 1]; ++j) {
+            const int g = m_pointFaces.faces[std::size_t(j)];
+            if (g == f) continue;
+            for (int m = 0; m < 3; ++m) {
+                if (corner(g, m) != v) continue;
+                const bool uNext = corner(g, m + 1) == u, uPrev = corner(g, m + 2) == u;
+                if (!uNext && !uPrev) continue;
+                ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
+            }
+        }
+        const bool join =
+            count == 1 && opposite && !m_kept.count(undirectedKey(u, v)) &&
+            (m_group.empty() || m_group[std::size_t(f)] == m_group[std::size_t(mate)]) && !isDegenerate(mate) &&
+            (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0
+                 ? normalOf(f).dot(normalOf(mate)) > 0.0
+                 : inPlane(plane, mate));
+        return join ? mate : -1;
+    }
+
+    // 1. Grow the patch: through new triangles freely, through old ones (not split, so already
+    // as good as the input made them) only oldRings edge steps from a new one, so that the
+    // patch, and the work, stays proportional to what the Boolean split (a plate drilled twenty
+    // times is not re-meshed whole each time). 0-1 breadth-first: ring[f] is the fewest old
+    // triangles on a path from a new one.
+    Patch growPatch(int seed, int id, const Plane& plane, int oldRings) {
+        Patch patch;
+        patch.id = id;
+        patch.faces = {seed};
+        std::deque<int> queue{seed};
+        m_patchOf[std::size_t(seed)] = id;
+        m_ring[std::size_t(seed)] = 0;
+        while (!queue.empty()) {
+            const int f = queue.front();
+            queue.pop_front();
+            for (int k = 0; k < 3; ++k) {
+                const int mate = mateOf(plane, f, k);
+                if (mate < 0 || (m_patchOf[std::size_t(mate)] >= 0 && m_patchOf[std::size_t(mate)] != id)) continue;
+                const bool old = !m_isNew[std::size_t(mate)];
+                const int r = old ? m_ring[std::size_t(f)] + 1 : 0;
+                if (r > oldRings) patch.limited = true;
+                if (r > oldRings || (m_patchOf[std::size_t(mate)] == id && m_ring[std::size_t(mate)] <= r)) continue;
+                if (m_patchOf[std::size_t(mate)] < 0) patch.faces.push_back(mate);
+                m_patchOf[std::size_t(mate)] = id;
+                m_ring[std::size_t(mate)] = r;
+                if (old) queue.push_back(mate);
+                else queue.push_front(mate);
+            }
+        }
+        for (const int f : patch.faces)
+            for (int k = 0; k < 3; ++k) {
+                const int mate = mateOf(plane, f, k);
+                if (mate < 0 || m_patchOf[std::size_t(mate)] != id)
+                    patch.boundary.push_back({corner(f, k), corner(f, k + 1)});
+            }
+        for (int f : patch.faces) patch.minBefore = std::min(patch.minBefore, alphaOf(P, m_mesh.triangles[std::size_t(f)]));
+        Vec3 lo3 = P[std::size_t(patch.boundary[0][0])], hi3 = lo3;
+        for (const auto& e : patch.boundary) {
+            patch.boundaryPoints.insert(e[0]), patch.boundaryPoints.insert(e[1]);
+            patch.boundaryEdges.insert(undirectedKey(e[0], e[1]));
+            lo3 = lo3.cwiseMin(P[std::size_t(e[0])]), hi3 = hi3.cwiseMax(P[std::size_t(e[0])]);
+        }
+        patch.resolvable = m_options.resolvableFraction * (hi3 - lo3).norm();
+        for (int f : patch.faces) patch.oldTris.push_back(m_mesh.triangles[std::size_t(f)]);
+        return patch;
+    }
+
+    template <class Position>
+    void countFloorOf(const Patch& patch, const Position& at, const std::vector<std::array<int, 3>>& tris,
+                      PlanarRemeshStats& stats) const {
+        countFloor(at, tris, patch.boundaryPoints, patch.boundaryEdges, patch.resolvable, m_options.floor, stats);
+    }
+    void countPatch(const Patch& patch) {
+        ++m_stats.patches;
+        m_stats.minAlphaBefore = std::min(m_stats.minAlphaBefore, patch.minBefore);
+    }
+    // The patch left as it was (failed: the mesher or a check refused it).
+    void keepPatch(const Patch& patch, bool failed) {
+        countPatch(patch);
+        m_stats.patchesKept += failed;
+        countFloorOf(patch, [&](int v) -> const Vec3& { return P[std::size_t(v)]; }, patch.oldTris, m_stats);
+    }
+
+    // Nothing to do: one input facet alone (no coplanar neighbour joined, new or old: a curved
+    // faceted surface's own tessellation, patchesSingleFacet), or every new triangle good
+    // enough (at or above remeshBelow, or no worse than the input triangle it lies in), or
+    // every triangle below the floor forced there by the boundary (a corner too sharp, an edge
+    // below the resolvable size: no mesh of this boundary lifts them). Counted.
+    bool needsNothing(const Patch& patch) {
+        const std::vector<int>& faces = patch.faces;
+        if (!m_inputFacet.empty() && std::all_of(faces.begin(), faces.end(), [&](int f) {
+                return m_isNew[std::size_t(f)] && m_inputFacet[std::size_t(f)] == m_inputFacet[std::size_t(faces[0])];
+            })) {
+            ++m_stats.patchesSingleFacet;
+            return true;
+        }
+        const bool good = std::all_of(faces.begin(), faces.end(), [&](int f) {
+            if (!m_isNew[std::size_t(f)]) return true;
+            const double q = alphaOf(P, m_mesh.triangles[std::size_t(f)]);
+            return q >= m_options.remeshBelow || (!m_inputAlpha.empty() && q >= m_inputAlpha[std::size_t(f)]);
+        });
+        PlanarRemeshStats probe;
+        if (!good) countFloorOf(patch, [&](int v) -> const Vec3& { return P[std::size_t(v)]; }, patch.oldTris, probe);
+        if (good || probe.belowFloor == probe.forcedBelowFloor) {
+            ++m_stats.patchesGood;
+            return true;
+        }
+        return false;
+    }
+
+    // 2. The domain in a 2D frame of the plane, or nothing when the patch is no planar domain:
+    // an interior point that a triangle outside the patch uses, a repeated (non-manifold)
+    // boundary edge, a triangle turned over in the frame (nearly coincident sheets folded onto
+    // each other).
+    std::optional<Domain> buildDomain(const Patch& patch) {
+        bool removable = true;
+        for (int f : patch.faces)
+            for (int v : m_mesh.triangles[std::size_t(f)]) {
+                if (patch.boundaryPoints.count(v)) continue;
+                for (int j = m_pointFaces.offset[std::size_t(v)]; j < m_pointFaces.offset[std::size_t(v) + 1]; ++j)
+                    removable = removable && m_patchOf[std::size_t(m_pointFaces.faces[std::size_t(j)])] == patch.id;
+            }
+        // An edge bounding the patch on both sides (a kept edge inside it) is a constraint.
+        std::unordered_map<std::uint64_t, int> directed;
+        for (std::size_t i = 0; i < patch.boundary.size(); ++i) {
+            const auto& e = patch.boundary[i];
+            const std::uint64_t key = (std::uint64_t(std::uint32_t(e[0])) << 32) | std::uint32_t(e[1]);
+            removable = removable && directed.emplace(key, int(i)).second;  // a repeated edge: non-manifold
+        }
+        if (!removable) return std::nullopt;
+        Domain d;
+        auto local = [&](int v) {
+            int& l = m_localOf[std::size_t(v)];
+            if (l < 0) l = int(d.globalOf.size()), d.globalOf.push_back(v);
+            return l;
+        };
+        for (const auto& e : patch.boundary) {
+            const std::uint64_t reverse = (std::uint64_t(std::uint32_t(e[1])) << 32) | std::uint32_t(e[0]);
+            if (directed.count(reverse)) {
+                if (e[0] < e[1]) d.domain.constraints.push_back({local(e[0]), local(e[1])});
+            } else {
+                d.domain.boundary.push_back({local(e[0]), local(e[1])});
+            }
+        }
+        // The frame: the normal of the largest triangle, e1 x e2 = normal so the patch's
+        // counter-clockwise triangles stay counter-clockwise in 2D.
+        int largest = patch.faces[0];
+        for (int f : patch.faces)
+            if (normalOf(f).squaredNorm() > normalOf(largest).squaredNorm()) largest = f;
+        d.normal = normalOf(largest).normalized();
+        const Vec3 axis = std::abs(d.normal.x()) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+        const Vec3 e1 = d.normal.cross(axis).normalized(), e2 = d.normal.cross(e1);
+        const Vec3 origin = P[std::size_t(d.globalOf[0])];
+        auto to2d = [&](const Vec3& p) { return Vec2((p - origin).dot(e1), (p - origin).dot(e2)); };
+        d.sizes.assign(d.globalOf.size(), std::numeric_limits<double>::infinity());
+        for (const auto& es : {d.domain.boundary, d.domain.constraints})
+            for (const auto& e : es) {
+                const double l = (P[std::size_t(d.globalOf[std::size_t(e[0])])] - P[std::size_t(d.globalOf[std::size_t(e[1])])]).norm();
+                d.sizes[std::size_t(e[0])] = std::min(d.sizes[std::size_t(e[0])], l);
+                d.sizes[std::size_t(e[1])] = std::min(d.sizes[std::size_t(e[1])], l);
+            }
+        for (int v : d.globalOf) d.domain.points.push_back(to2d(P[std::size_t(v)]));
+        for (int v : d.globalOf) m_localOf[std::size_t(v)] = -1;
+        // Boundary edges shorter than the resolvable size (a fraction of the patch's extent:
+        // curve points apart by rounding) are not graded from: their triangles stay slivers.
+        for (double& h : d.sizes) h = std::max(h, patch.resolvable);
+        bool flat = true;
+        for (const auto& t : patch.oldTris) {
+            d.old2d.push_back({to2d(P[std::size_t(t[0])]), to2d(P[std::size_t(t[1])]), to2d(P[std::size_t(t[2])])});
+            const auto& q = d.old2d.back();
+            flat = flat && orientation(q[0], q[1], q[2]) > 0;
+            d.oldArea += 0.5 * (q[1] - q[0]).x() * (q[2] - q[0]).y() - 0.5 * (q[1] - q[0]).y() * (q[2] - q[0]).x();
+        }
+        if (!flat) return std::nullopt;
+        return d;
+    }
+
+    // The work bound, from the patch itself: at most options.steinerPerElement Steiner points
+    // per boundary point and old triangle.
+    std::size_t budgetOf(const Patch& patch, const Domain& d) const {
+        return std::min<std::size_t>(
+            std::size_t(m_options.maxSteinerPoints),
+            std::size_t(m_options.steinerPerElement * double(d.globalOf.size() + patch.oldTris.size())) + 64);
+    }
+    // Past the budget (tiny curve edges far inside a large triangle grade the size down to
+    // rounding) the patch keeps its imprint triangles. The estimate (one equilateral triangle of
+    // the size at each old centroid, two triangles per node) skips the mesher; the mesher's node
+    // cap catches what it underestimates.
+    bool estimateOverBudget(const Domain& d, std::size_t budget) const {
+        const BoundaryGradedSize size(d.domain.points, d.sizes, m_options.growth);
+        double estimate = 0.0;
+        for (const auto& t : d.old2d) {
+            const double area = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
+            const double h2 = 1.0 / size.at((t[0] + t[1] + t[2]) / 3.0)(0, 0);
+            estimate += area / (0.5 * std::sqrt(3.0) * h2);  // 2 area / (equilateral area)
+        }
+        return estimate > double(budget);
+    }
+
+    // Local point l of a mesh of d in mesh numbering (new points from firstNew on).
+    static int globalIndex(const Domain& d, int firstNew, int l) {
+        return std::size_t(l) < d.globalOf.size() ? d.globalOf[std::size_t(l)] : firstNew + l - int(d.globalOf.size());
+    }
+    std::vector<std::array<int, 3>> globalTriangles(const Domain& d, int firstNew, const FrontalResult& r) const {
+        std::vector<std::array<int, 3>> tris;
+        for (const auto& t : r.triangles)
+            tris.push_back({globalIndex(d, firstNew, t[0]), globalIndex(d, firstNew, t[1]), globalIndex(d, firstNew, t[2])});
+        return tris;
+    }
+    // How many of a mesh's triangles below the floor the boundary does not force: what another
+    // grading or a wider margin could still fix.
+    int unforcedBelow(const Patch& patch, const Domain& d, const FrontalResult& r, const std::vector<Vec3>& r3) const {
+        const int firstNew = int(m_mesh.points.size());
+        auto at = [&](int v) -> const Vec3& {
+            return v < firstNew ? P[std::size_t(v)] : r3[d.globalOf.size() + std::size_t(v - firstNew)];
+        };
+        PlanarRemeshStats probe;
+        countFloorOf(patch, at, globalTriangles(d, firstNew, r), probe);
+        return probe.belowFloor - probe.forcedBelowFloor;
+    }
+
+    // 3. Mesh and map back, keeping the best valid mesh; a mesh still holding triangles below
+    // the floor is tried again with another grading (options.retries).
+    Attempts meshGradings(const Patch& patch, const Domain& d, const TriangleLocator& locator, std::size_t budget) const {
+        Attempts best;
+        for (int attempt = 0; attempt <= m_options.retries; ++attempt) {
+            // Gentler, then steeper grading: which one a boundary suits is not known beforehand.
+            static constexpr double kGrowthFactor[] = {1.0, 0.6, 1.5, 0.36, 2.0};
+            const double growth = m_options.growth * kGrowthFactor[std::min(attempt, 4)];
+            FrontalResult candidate;
+            try {
+                FrontalOptions fo;
+                fo.maxNodes = d.domain.points.size() + budget;
+                fo.enhancementCycles = m_options.enhancementCycles;
+                candidate = meshFrontal(d.domain, BoundaryGradedSize(d.domain.points, d.sizes, growth), fo);
+            } catch (const MeshingError&) {  // past the budget: keep the best mesh so far, if any
+                best.overBudget = !best.found;
+                break;
+            } catch (const std::exception&) {  // refused domain (rounding made it cross)
+                best.failed = true;
+                break;
+            }
+            std::vector<Vec3> candidate3(candidate.points.size());
+            for (std::size_t i = 0; i < candidate.points.size(); ++i) {
+                if (i < d.globalOf.size()) {
+                    candidate3[i] = P[std::size_t(d.globalOf[i])];
+                    continue;
+                }
+                const auto [t, l] = locator.locate(candidate.points[i]);
+                const auto& o = patch.oldTris[std::size_t(t)];
+                candidate3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
+            }
+            double minQ = 1.0, newArea = 0.0;
+            int below = 0;
+            for (const auto& t : candidate.triangles) {
+                const Vec2 &a = candidate.points[std::size_t(t[0])], &b = candidate.points[std::size_t(t[1])],
+                           &c = candidate.points[std::size_t(t[2])];
+                newArea += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+            }
+            // The same domain: the areas agree to rounding (a boundary read wrongly would not).
+            bool valid = std::abs(newArea - d.oldArea) <= 1e3 * std::numeric_limits<double>::epsilon() *
+                                                              double(candidate.triangles.size() + patch.oldTris.size()) * d.oldArea;
+            for (const auto& t : candidate.triangles) {
+                const Vec3 &a = candidate3[std::size_t(t[0])], &b = candidate3[std::size_t(t[1])], &c = candidate3[std::size_t(t[2])];
+                valid = valid && (b - a).cross(c - a).dot(d.normal) > 0.0;
+                const double q = triangleAlpha(a, b, c);
+                minQ = std::min(minQ, q);
+                below += q < m_options.floor;
+            }
+            if (!valid) {
+                best.failed = true;
+                break;
+            }
+            if (below < best.belowAfter) {
+                best.result = std::move(candidate), best.point3 = std::move(candidate3);
+                best.minAfter = minQ, best.belowAfter = below, best.found = true;
+                best.unforcedAfter = below == 0 ? 0 : unforcedBelow(patch, d, best.result, best.point3);
+            } else {
+                if (below == best.belowAfter && minQ > best.minAfter)
+                    best.result = std::move(candidate), best.point3 = std::move(candidate3), best.minAfter = minQ;
+                break;  // another grading gained nothing below the floor: the next will not either
+            }
+            if (best.unforcedAfter == 0) break;  // only forced slivers left: no grading helps
+        }
+        return best;
+    }
+
+    // Accept: new points appended, the old triangles replaced (applied by run()).
+    void accept(const Patch& patch, const Domain& d, const TriangleLocator& locator, const Attempts& best) {
+        const std::vector<std::array<int, 3>> newTris = globalTriangles(d, int(m_mesh.points.size()), best.result);
+        countPatch(patch);
+        for (std::size_t i = d.globalOf.size(); i < best.point3.size(); ++i) m_mesh.points.push_back(best.point3[i]);
+        for (const auto& t : best.result.triangles) {
+            const Vec2 centroid = (best.result.points[std::size_t(t[0])] + best.result.points[std::size_t(t[1])] +
+                                   best.result.points[std::size_t(t[2])]) / 3.0;
+            m_addedParent.push_back(patch.faces[std::size_t(locator.locate(centroid).first)]);
+        }
+        for (int f : patch.faces) m_replaced[std::size_t(f)] = 1;
+        ++m_stats.patchesRemeshed;
+        m_stats.trianglesBefore += int(patch.faces.size());
+        m_stats.trianglesAfter += int(newTris.size());
+        m_stats.steinerPoints += int(best.point3.size() - d.globalOf.size());
+        countFloorOf(patch, [&](int v) -> const Vec3& { return P[std::size_t(v)]; }, newTris, m_stats);
+        m_added.insert(m_added.end(), newTris.begin(), newTris.end());
+    }
+
+    // One patch grown with the margin oldRings and re-meshed if that gains. Returns false to be
+    // called again with a wider margin (the patch's faces released).
+    bool meshPatch(int seed, int id, const Plane& plane, int oldRings, bool last) {
+        const Patch patch = growPatch(seed, id, plane, oldRings);
+        if (needsNothing(patch)) {
+            keepPatch(patch, false);
+            return true;
+        }
+        const std::optional<Domain> d = buildDomain(patch);
+        if (!d) {
+            keepPatch(patch, true);
+            return true;
+        }
+        const std::size_t budget = budgetOf(patch, *d);
+        if (estimateOverBudget(*d, budget)) {
+            ++m_stats.patchesOverBudget;
+            keepPatch(patch, false);
+            return true;
+        }
+        const TriangleLocator locator(d->old2d);
+        int belowBefore = 0;
+        for (const auto& t : patch.oldTris) belowBefore += alphaOf(P, t) < m_options.floor;
+        const Attempts best = meshGradings(patch, *d, locator, budget);
+        // Still an unforced triangle below the floor: try a wider margin.
+        if (!last && patch.limited && best.found && !best.failed && !best.overBudget && best.unforcedAfter > 0) {
+            for (int f : patch.faces) m_patchOf[std::size_t(f)] = -1;
+            ++m_stats.patchesWidened;
+            return false;
+        }
+        if (best.overBudget) {
+            ++m_stats.patchesOverBudget;
+            keepPatch(patch, false);
+            return true;
+        }
+        // Better: fewer triangles below the floor, or as many and a better worst one (a sliver
+        // forced by a tiny boundary edge may stay the worst while the rest improves).
+        if (best.failed || !best.found || best.belowAfter > belowBefore ||
+            (best.belowAfter == belowBefore && best.minAfter <= patch.minBefore)) {
+            keepPatch(patch, best.failed);
+            return true;
+        }
+        accept(patch, *d, locator, best);
+        return true;
+    }
+
+    FacetMesh& m_mesh;
+    const std::vector<Vec3>& P;  // m_mesh.points (grows only in accept, after a patch's use)
+    const std::vector<std::uint8_t>& m_isNew;
+    const std::vector<double>& m_inputAlpha;
+    const std::vector<int>& m_inputFacet;
+    const std::function<std::array<Vec3, 3>(int)>& m_facetCorners;
+    const std::vector<int>& m_group;
+    const PlanarRemeshOptions& m_options;
+    const PointFaces m_pointFaces;
+    std::unordered_set<std::uint64_t> m_kept;
+    double m_planeTolerance = 0.0;
+    std::vector<std::int8_t> m_degenerate;  // -1: not decided yet
+    std::vector<int> m_patchOf, m_ring;
+    std::vector<std::uint8_t> m_replaced;
+    std::vector<std::array<int, 3>> m_added;
+    std::vector<int> m_addedParent;
+    std::vector<int> m_localOf;
+    PlanarRemeshStats m_stats;
+};
+
+}  // namespace
+
 PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
                                       const std::vector<double>& inputAlpha,
                                       const std::vector<int>& inputFacet,
@@ -239,416 +744,11 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
                                       const std::vector<std::array<int, 2>>& keptEdges,
                                       std::vector<int>& parent, const PlanarRemeshOptions& options) {
     const auto start = SteadyClock::now();
-    PlanarRemeshStats stats;
-    const std::size_t n = mesh.triangles.size();
-    parent.resize(n);
+    parent.resize(mesh.triangles.size());
     std::iota(parent.begin(), parent.end(), 0);
-    if (std::none_of(isNew.begin(), isNew.end(), [](std::uint8_t b) { return b != 0; })) return stats;
-
-    std::unordered_set<std::uint64_t> kept;
-    kept.reserve(keptEdges.size() * 2);
-    for (const auto& e : keptEdges) kept.insert(undirectedKey(e[0], e[1]));
-    const PointFaces pointFaces(mesh);
-    const std::vector<Vec3>& P = mesh.points;
-    auto corner = [&](int t, int k) { return mesh.triangles[std::size_t(t)][std::size_t(k % 3)]; };
-    auto normalOf = [&](int t) {
-        const Vec3& a = P[std::size_t(corner(t, 0))];
-        return Vec3((P[std::size_t(corner(t, 1))] - a).cross(P[std::size_t(corner(t, 2))] - a));
-    };
-    std::vector<std::int8_t> degenerate(n, -1);  // -1: not decided yet
-    auto isDegenerate = [&](int t) {
-        std::int8_t& d = degenerate[std::size_t(t)];
-        if (d < 0)
-            d = collinear(P[std::size_t(corner(t, 0))], P[std::size_t(corner(t, 1))], P[std::size_t(corner(t, 2))]);
-        return d == 1;
-    };
-
-    std::vector<int> patchOf(n, -1);
-    std::vector<int> ring(n, 0);
-    std::vector<std::uint8_t> replaced(n, 0);
-    std::vector<std::array<int, 3>> added;
-    std::vector<int> addedParent;
-    std::vector<int> localOf(P.size(), -1);
-    int patchCount = 0;
-
-    // Points the imprint constructs lie in their triangle's plane only to rounding, so a plane
-    // holds a patch to a few thousand ulps of the coordinates' magnitude (a dihedral angle that
-    // small is no shape); measured against the plane of the patch's seed, the largest new
-    // triangle not yet in a patch, so that no chain of nearly flat joints can drift.
-    double magnitude = 0.0;
-    for (const Vec3& p : P) magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
-    const double planeTolerance = options.planeToleranceUlps * std::numeric_limits<double>::epsilon() * magnitude;
-    std::vector<int> seeds;
-    for (std::size_t t = 0; t < n; ++t)
-        if (isNew[t]) seeds.push_back(int(t));
-    std::vector<double> area2(n, 0.0);
-    for (int t : seeds) area2[std::size_t(t)] = normalOf(t).squaredNorm();
-    std::stable_sort(seeds.begin(), seeds.end(), [&](int a, int b) { return area2[std::size_t(a)] > area2[std::size_t(b)]; });
-
-    for (const int seedIndex : seeds) {
-        const std::size_t seed = std::size_t(seedIndex);
-        if (patchOf[seed] >= 0 || isDegenerate(int(seed))) continue;
-        const int id = patchCount++;
-        // The plane and the corners tested against it: the input facets' when known (a sliver
-        // the imprint cut near a facet's edge has its corners within rounding of the facet
-        // across that edge, though it lies in its own facet's plane).
-        const bool byFacet = !inputFacet.empty() && facetCorners;
-        auto cornersOf = [&](int g) {
-            if (byFacet) return facetCorners(inputFacet[std::size_t(g)]);
-            return std::array<Vec3, 3>{P[std::size_t(corner(g, 0))], P[std::size_t(corner(g, 1))], P[std::size_t(corner(g, 2))]};
-        };
-        const std::array<Vec3, 3> seedCorners = cornersOf(int(seed));
-        Vec3 seedNormal = (seedCorners[1] - seedCorners[0]).cross(seedCorners[2] - seedCorners[0]).normalized();
-        if (seedNormal.dot(normalOf(int(seed))) < 0.0) seedNormal = -seedNormal;  // a piece turned over (b - a)
-        const Vec3 seedPoint = seedCorners[0];
-        auto inPlane = [&](int g) {
-            const std::array<Vec3, 3> c = cornersOf(g);
-            for (const Vec3& q : c)
-                if (std::abs(seedNormal.dot(q - seedPoint)) > planeTolerance) return false;
-            return normalOf(g).dot(seedNormal) > 0.0;
-        };
-        // A patch whose best mesh still has a triangle below the floor that its boundary does not
-        // force is grown again with a wider margin of old triangles (the margin's corners and
-        // edge lengths can be what holds it back): oldRings, then 4 times as many, then no limit.
-        // Returns false to be called again with a wider margin (the patch's faces released).
-        auto meshPatch = [&](int oldRings, bool last) -> bool {
-        // 1. Grow the patch: through new triangles freely, through old ones (not split, so
-        // already as good as the input made them) only options.oldRings edge steps from a new
-        // one, so that the patch, and the work, stays proportional to what the Boolean split
-        // (a plate drilled twenty times is not re-meshed whole each time). 0-1 breadth-first:
-        // ring[f] is the fewest old triangles on a path from a new one.
-        auto mateOf = [&](int f, int k) {  // the triangle across edge k of f, -1 when it bounds
-            const int u = corner(f, k), v = corner(f, k + 1), w = corner(f, k + 2);
-            int count = 0, mate = -1, mateApex = -1;
-            bool opposite = false;
-            for (int j = pointFaces.offset[std::size_t(u)]; j < pointFaces.offset[std::size_t(u) + 1]; ++j) {
-                const int g = pointFaces.faces[std::size_t(j)];
-                if (g == f) continue;
-                for (int m = 0; m < 3; ++m) {
-                    if (corner(g, m) != v) continue;
-                    const bool uNext = corner(g, m + 1) == u, uPrev = corner(g, m + 2) == u;
-                    if (!uNext && !uPrev) continue;
-                    ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
-                }
-            }
-            const bool join =
-                count == 1 && opposite && !kept.count(undirectedKey(u, v)) &&
-                (group.empty() || group[std::size_t(f)] == group[std::size_t(mate)]) && !isDegenerate(mate) &&
-                (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0
-                     ? normalOf(f).dot(normalOf(mate)) > 0.0
-                     : inPlane(mate));
-            return join ? mate : -1;
-        };
-        std::vector<int> faces{int(seed)};
-        std::deque<int> queue{int(seed)};
-        bool limited = false;  // an old triangle was left out for the margin: widening adds it
-        patchOf[seed] = id;
-        ring[seed] = 0;
-        while (!queue.empty()) {
-            const int f = queue.front();
-            queue.pop_front();
-            for (int k = 0; k < 3; ++k) {
-                const int mate = mateOf(f, k);
-                if (mate < 0 || (patchOf[std::size_t(mate)] >= 0 && patchOf[std::size_t(mate)] != id)) continue;
-                const bool old = !isNew[std::size_t(mate)];
-                const int r = old ? ring[std::size_t(f)] + 1 : 0;
-                if (r > oldRings) limited = true;
-                if (r > oldRings || (patchOf[std::size_t(mate)] == id && ring[std::size_t(mate)] <= r)) continue;
-                if (patchOf[std::size_t(mate)] < 0) faces.push_back(mate);
-                patchOf[std::size_t(mate)] = id;
-                ring[std::size_t(mate)] = r;
-                if (old) queue.push_back(mate);
-                else queue.push_front(mate);
-            }
-        }
-        std::vector<std::array<int, 2>> boundary;  // directed as in the patch's triangles
-        for (const int f : faces)
-            for (int k = 0; k < 3; ++k) {
-                const int mate = mateOf(f, k);
-                if (mate < 0 || patchOf[std::size_t(mate)] != id) boundary.push_back({corner(f, k), corner(f, k + 1)});
-            }
-        double minBefore = 1.0;
-        for (int f : faces) minBefore = std::min(minBefore, alphaOf(P, mesh.triangles[std::size_t(f)]));
-        std::unordered_set<int> boundaryPoints;
-        std::unordered_set<std::uint64_t> boundaryEdges;
-        Vec3 lo3 = P[std::size_t(boundary[0][0])], hi3 = lo3;
-        for (const auto& e : boundary) {
-            boundaryPoints.insert(e[0]), boundaryPoints.insert(e[1]);
-            boundaryEdges.insert(undirectedKey(e[0], e[1]));
-            lo3 = lo3.cwiseMin(P[std::size_t(e[0])]), hi3 = hi3.cwiseMax(P[std::size_t(e[0])]);
-        }
-        const double resolvable = options.resolvableFraction * (hi3 - lo3).norm();
-        std::vector<std::array<int, 3>> oldTris;
-        for (int f : faces) oldTris.push_back(mesh.triangles[std::size_t(f)]);
-        auto atP = [&](int v) -> const Vec3& { return P[std::size_t(v)]; };
-        auto countPatch = [&] {
-            ++stats.patches;
-            stats.minAlphaBefore = std::min(stats.minAlphaBefore, minBefore);
-        };
-        auto keepPatch = [&](bool failed) {
-            countPatch();
-            stats.patchesKept += failed;
-            countFloor(atP, oldTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
-        };
-        // One input facet alone (no coplanar neighbour joined, new or old): a curved faceted
-        // surface's own tessellation, kept (see patchesSingleFacet).
-        if (!inputFacet.empty() && std::all_of(faces.begin(), faces.end(), [&](int f) {
-                return isNew[std::size_t(f)] && inputFacet[std::size_t(f)] == inputFacet[std::size_t(faces[0])];
-            })) {
-            ++stats.patchesSingleFacet;
-            keepPatch(false);
-            return true;
-        }
-        // Nothing to do when every new triangle is good enough: at or above remeshBelow, or
-        // no worse than the input triangle it lies in (a sliver of the input stays one).
-        const bool good = std::all_of(faces.begin(), faces.end(), [&](int f) {
-            if (!isNew[std::size_t(f)]) return true;
-            const double q = alphaOf(P, mesh.triangles[std::size_t(f)]);
-            return q >= options.remeshBelow || (!inputAlpha.empty() && q >= inputAlpha[std::size_t(f)]);
-        });
-        // Nor when every triangle below the floor is forced there by the boundary (a corner too
-        // sharp, an edge below the resolvable size): no mesh of this boundary lifts them.
-        PlanarRemeshStats probe;
-        if (!good) countFloor(atP, oldTris, boundaryPoints, boundaryEdges, resolvable, options.floor, probe);
-        if (good || probe.belowFloor == probe.forcedBelowFloor) {
-            ++stats.patchesGood;
-            keepPatch(false);
-            return true;
-        }
-
-        // 2. The domain. An interior point may go only when every triangle at it is in the patch.
-        bool removable = true;
-        for (int f : faces)
-            for (int v : mesh.triangles[std::size_t(f)]) {
-                if (boundaryPoints.count(v)) continue;
-                for (int j = pointFaces.offset[std::size_t(v)]; j < pointFaces.offset[std::size_t(v) + 1]; ++j)
-                    removable = removable && patchOf[std::size_t(pointFaces.faces[std::size_t(j)])] == id;
-            }
-        // An edge bounding the patch on both sides (a kept edge inside it) is a constraint.
-        std::unordered_map<std::uint64_t, int> directed;
-        for (std::size_t i = 0; i < boundary.size(); ++i) {
-            const std::uint64_t key = (std::uint64_t(std::uint32_t(boundary[i][0])) << 32) | std::uint32_t(boundary[i][1]);
-            removable = removable && directed.emplace(key, int(i)).second;  // a repeated edge: non-manifold
-        }
-        if (!removable) {
-            keepPatch(true);
-            return true;
-        }
-        FrontalDomain domain;
-        std::vector<int> globalOf;
-        auto local = [&](int v) {
-            int& l = localOf[std::size_t(v)];
-            if (l < 0) l = int(globalOf.size()), globalOf.push_back(v);
-            return l;
-        };
-        for (const auto& e : boundary) {
-            const std::uint64_t reverse = (std::uint64_t(std::uint32_t(e[1])) << 32) | std::uint32_t(e[0]);
-            if (directed.count(reverse)) {
-                if (e[0] < e[1]) domain.constraints.push_back({local(e[0]), local(e[1])});
-            } else {
-                domain.boundary.push_back({local(e[0]), local(e[1])});
-            }
-        }
-        // The frame: the normal of the largest triangle, e1 x e2 = normal so the patch's
-        // counter-clockwise triangles stay counter-clockwise in 2D.
-        int largest = faces[0];
-        for (int f : faces)
-            if (normalOf(f).squaredNorm() > normalOf(largest).squaredNorm()) largest = f;
-        const Vec3 normal = normalOf(largest).normalized();
-        const Vec3 axis = std::abs(normal.x()) < 0.6 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-        const Vec3 e1 = normal.cross(axis).normalized(), e2 = normal.cross(e1);
-        const Vec3 origin = P[std::size_t(globalOf[0])];
-        auto to2d = [&](const Vec3& p) { return Vec2((p - origin).dot(e1), (p - origin).dot(e2)); };
-        std::vector<double> sizes(globalOf.size(), std::numeric_limits<double>::infinity());
-        for (const auto& es : {domain.boundary, domain.constraints})
-            for (const auto& e : es) {
-                const double l = (P[std::size_t(globalOf[std::size_t(e[0])])] - P[std::size_t(globalOf[std::size_t(e[1])])]).norm();
-                sizes[std::size_t(e[0])] = std::min(sizes[std::size_t(e[0])], l);
-                sizes[std::size_t(e[1])] = std::min(sizes[std::size_t(e[1])], l);
-            }
-        for (int v : globalOf) domain.points.push_back(to2d(P[std::size_t(v)]));
-        for (int v : globalOf) localOf[std::size_t(v)] = -1;
-        // Boundary edges shorter than the resolvable size (a fraction of the patch's extent:
-        // curve points apart by rounding) are not graded from: their triangles stay slivers.
-        for (double& h : sizes) h = std::max(h, resolvable);
-
-        // 3. Mesh, map back, accept only a valid and better mesh. A mesh still holding
-        // triangles below the floor is tried again with a gentler grading (options.retries).
-        std::vector<std::array<Vec2, 3>> old2d;
-        for (const auto& t : oldTris)
-            old2d.push_back({to2d(P[std::size_t(t[0])]), to2d(P[std::size_t(t[1])]), to2d(P[std::size_t(t[2])])});
-        // A patch that does not lie flat in the frame (a triangle turned over in it: nearly
-        // coincident sheets folded onto each other) is no planar domain: keep it.
-        double oldArea = 0.0;
-        bool flat = true;
-        for (const auto& t : old2d) {
-            flat = flat && orientation(t[0], t[1], t[2]) > 0;
-            oldArea += 0.5 * (t[1] - t[0]).x() * (t[2] - t[0]).y() - 0.5 * (t[1] - t[0]).y() * (t[2] - t[0]).x();
-        }
-        if (!flat) {
-            keepPatch(true);
-            return true;
-        }
-        // The work bound, from the patch itself: at most options.steinerPerElement Steiner points
-        // per boundary point and old triangle. Past it (tiny curve edges far inside a large
-        // triangle grade the size down to rounding) the patch keeps its imprint triangles. The
-        // estimate (one equilateral triangle of the size at each old centroid, two triangles per
-        // node) skips the mesher; the mesher's node cap catches what it underestimates.
-        const std::size_t budget = std::min<std::size_t>(
-            std::size_t(options.maxSteinerPoints),
-            std::size_t(options.steinerPerElement * double(globalOf.size() + oldTris.size())) + 64);
-        {
-            const BoundaryGradedSize size(domain.points, sizes, options.growth);
-            double estimate = 0.0;
-            for (const auto& t : old2d) {
-                const double area = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
-                const double h2 = 1.0 / size.at((t[0] + t[1] + t[2]) / 3.0)(0, 0);
-                estimate += area / (0.5 * std::sqrt(3.0) * h2);  // 2 area / (equilateral area)
-            }
-            if (estimate > double(budget)) {
-                ++stats.patchesOverBudget;
-                keepPatch(false);
-                return true;
-            }
-        }
-        const TriangleLocator locator(std::move(old2d));
-        int belowBefore = 0;
-        for (const auto& t : oldTris) belowBefore += alphaOf(P, t) < options.floor;
-        FrontalResult result;
-        std::vector<Vec3> point3;
-        double minAfter = 0.0;
-        int belowAfter = std::numeric_limits<int>::max();
-        bool failed = false, found = false, overBudget = false;
-        // A mesh in global indices (new points numbered from firstNew on), and how many of its
-        // triangles below the floor the boundary does not force: what another grading or a wider
-        // margin could still fix.
-        const int firstNew = int(mesh.points.size());
-        auto globalIndex = [&](int l) {
-            return std::size_t(l) < globalOf.size() ? globalOf[std::size_t(l)] : firstNew + l - int(globalOf.size());
-        };
-        auto unforcedBelow = [&](const FrontalResult& r, const std::vector<Vec3>& r3) {
-            std::vector<std::array<int, 3>> tris;
-            for (const auto& t : r.triangles) tris.push_back({globalIndex(t[0]), globalIndex(t[1]), globalIndex(t[2])});
-            auto at = [&](int v) -> const Vec3& {
-                return v < firstNew ? P[std::size_t(v)] : r3[globalOf.size() + std::size_t(v - firstNew)];
-            };
-            PlanarRemeshStats probe;
-            countFloor(at, tris, boundaryPoints, boundaryEdges, resolvable, options.floor, probe);
-            return probe.belowFloor - probe.forcedBelowFloor;
-        };
-        int unforcedAfter = 0;
-        for (int attempt = 0; attempt <= options.retries; ++attempt) {
-            // Gentler, then steeper grading: which one a boundary suits is not known beforehand.
-            static constexpr double kGrowthFactor[] = {1.0, 0.6, 1.5, 0.36, 2.0};
-            const double growth = options.growth * kGrowthFactor[std::min(attempt, 4)];
-            FrontalResult candidate;
-            try {
-                FrontalOptions fo;
-                fo.maxNodes = domain.points.size() + budget;
-                fo.enhancementCycles = options.enhancementCycles;
-                candidate = meshFrontal(domain, BoundaryGradedSize(domain.points, sizes, growth), fo);
-            } catch (const MeshingError&) {  // past the budget: keep the best mesh so far, if any
-                overBudget = !found;
-                break;
-            } catch (const std::exception&) {  // refused domain (rounding made it cross)
-                failed = true;
-                break;
-            }
-            std::vector<Vec3> candidate3(candidate.points.size());
-            for (std::size_t i = 0; i < candidate.points.size(); ++i) {
-                if (i < globalOf.size()) {
-                    candidate3[i] = P[std::size_t(globalOf[i])];
-                    continue;
-                }
-                const auto [t, l] = locator.locate(candidate.points[i]);
-                const auto& o = oldTris[std::size_t(t)];
-                candidate3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
-            }
-            double minQ = 1.0, newArea = 0.0;
-            int below = 0;
-            bool valid = true;
-            for (const auto& t : candidate.triangles) {
-                const Vec2 &a = candidate.points[std::size_t(t[0])], &b = candidate.points[std::size_t(t[1])],
-                           &c = candidate.points[std::size_t(t[2])];
-                newArea += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-            }
-            // The same domain: the areas agree to rounding (a boundary read wrongly would not).
-            valid = std::abs(newArea - oldArea) <= 1e3 * std::numeric_limits<double>::epsilon() *
-                                                        double(candidate.triangles.size() + oldTris.size()) * oldArea;
-            for (const auto& t : candidate.triangles) {
-                const Vec3 &a = candidate3[std::size_t(t[0])], &b = candidate3[std::size_t(t[1])], &c = candidate3[std::size_t(t[2])];
-                valid = valid && (b - a).cross(c - a).dot(normal) > 0.0;
-                const double q = triangleAlpha(a, b, c);
-                minQ = std::min(minQ, q);
-                below += q < options.floor;
-            }
-            if (!valid) {
-                failed = true;
-                break;
-            }
-            if (below < belowAfter) {
-                result = std::move(candidate), point3 = std::move(candidate3);
-                minAfter = minQ, belowAfter = below, found = true;
-                unforcedAfter = below == 0 ? 0 : unforcedBelow(result, point3);
-            } else {
-                if (below == belowAfter && minQ > minAfter)
-                    result = std::move(candidate), point3 = std::move(candidate3), minAfter = minQ;
-                break;  // another grading gained nothing below the floor: the next will not either
-            }
-            if (unforcedAfter == 0) break;  // only forced slivers left: no grading helps
-        }
-        // Still an unforced triangle below the floor: try a wider margin.
-        if (!last && limited && found && !failed && !overBudget && unforcedAfter > 0) {
-            for (int f : faces) patchOf[std::size_t(f)] = -1;
-            ++stats.patchesWidened;
-            return false;
-        }
-        std::vector<std::array<int, 3>> newTris;
-        for (const auto& t : result.triangles) newTris.push_back({globalIndex(t[0]), globalIndex(t[1]), globalIndex(t[2])});
-        // Better: fewer triangles below the floor, or as many and a better worst one (a sliver
-        // forced by a tiny boundary edge may stay the worst while the rest improves).
-        if (overBudget) {
-            ++stats.patchesOverBudget;
-            keepPatch(false);
-            return true;
-        }
-        if (failed || !found || belowAfter > belowBefore || (belowAfter == belowBefore && minAfter <= minBefore)) {
-            keepPatch(failed);
-            return true;
-        }
-        // Accept: new points appended, the old triangles replaced.
-        countPatch();
-        for (std::size_t i = globalOf.size(); i < point3.size(); ++i) mesh.points.push_back(point3[i]);
-        for (const auto& t : result.triangles) {
-            const Vec2 centroid = (result.points[std::size_t(t[0])] + result.points[std::size_t(t[1])] +
-                                   result.points[std::size_t(t[2])]) / 3.0;
-            addedParent.push_back(faces[std::size_t(locator.locate(centroid).first)]);
-        }
-        for (int f : faces) replaced[std::size_t(f)] = 1;
-        ++stats.patchesRemeshed;
-        stats.trianglesBefore += int(faces.size());
-        stats.trianglesAfter += int(newTris.size());
-        stats.steinerPoints += int(point3.size() - globalOf.size());
-        countFloor(atP, newTris, boundaryPoints, boundaryEdges, resolvable, options.floor, stats);
-        added.insert(added.end(), newTris.begin(), newTris.end());
-        return true;
-        };
-        const int wider = options.oldRings * 4;
-        if (!meshPatch(options.oldRings, false) && !meshPatch(wider, false))
-            meshPatch(std::numeric_limits<int>::max() - 1, true);
-    }
-
-    if (!added.empty()) {
-        std::vector<std::array<int, 3>> triangles;
-        std::vector<int> parents;
-        triangles.reserve(n - std::size_t(stats.trianglesBefore) + added.size());
-        for (std::size_t t = 0; t < n; ++t)
-            if (!replaced[t]) triangles.push_back(mesh.triangles[t]), parents.push_back(int(t));
-        triangles.insert(triangles.end(), added.begin(), added.end());
-        parents.insert(parents.end(), addedParent.begin(), addedParent.end());
-        mesh.triangles = std::move(triangles);
-        parent = std::move(parents);
-    }
+    if (std::none_of(isNew.begin(), isNew.end(), [](std::uint8_t b) { return b != 0; })) return {};
+    PlanarRemeshStats stats = PatchRemesher(mesh, isNew, inputAlpha, inputFacet, facetCorners, group, keptEdges, options)
+                                  .run(parent);
     stats.seconds = secondsSince(start);
     return stats;
 }
