@@ -23,6 +23,7 @@ add_library(shellforge_ui STATIC
   properties_panel.cpp properties_panel.h
   quality_panel.cpp quality_panel.h
   selection.h
+  size_field_rows.cpp size_field_rows.h
   support_dialog.cpp support_dialog.h
   viewport_widget.cpp viewport_widget.h)
 target_include_directories(shellforge_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

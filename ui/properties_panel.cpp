@@ -14,6 +14,7 @@
 
 #include "analysis_text.h"
 #include "document_session.h"
+#include "size_field_rows.h"
 
 namespace shellforge {
 
@@ -323,8 +324,8 @@ void PropertiesPanel::addMesherFields(const std::string& name) {
     m_form->addRow(tr("Mesher"), mesher);
     if (s.mesh.type != MesherKind::Frontal) return;
 
-    // The size field's simple part; attractors, zones and clamps are edited in the file (the
-    // point attractors also by dragging their handles).
+    // The size field: default and growth here, the rest (clamps, curvature, attractors, zones) in
+    // sizeFieldRows. The point attractors are also dragged as handles in the viewport.
     auto sizeBox = [&](const QString& label, const char* objectName, double value, double minimum,
                        std::function<void(SizeFieldSpec&, double)> set) {
         auto* box = numberBox(m_content, value, minimum);
@@ -352,14 +353,7 @@ void PropertiesPanel::addMesherFields(const std::string& name) {
                         [&](EditableDocument& d) { d.setFrontalPasses(name, n); });
     });
     m_form->addRow(tr("Adaptive passes"), passes);
-    const std::size_t attractors = s.mesh.size.points.size() + s.mesh.size.curves.size();
-    if (attractors > 0 || !s.mesh.size.anisotropic.empty() || s.mesh.size.chord || s.mesh.size.min || s.mesh.size.max)
-        m_form->addRow(tr("Size field"),
-                       new QLabel(tr("%1 attractors, %2 anisotropic zones%3")
-                                      .arg(attractors)
-                                      .arg(s.mesh.size.anisotropic.size())
-                                      .arg(s.mesh.size.chord ? tr(", curvature") : QString()),
-                                  m_content));
+    addSizeFieldRows(m_form, m_content, sizeFieldRows(name));
 
     // What the mesher did, as the report's "mesh" block states it.
     const Evaluation* ev = m_session->document().displayEvaluation();
@@ -378,6 +372,29 @@ void PropertiesPanel::addMesherFields(const std::string& name) {
         "frontalMetricAlpha");
     row(tr("Edges in [0.7, 1.3]"), tr("%1 % of %2").arg(100.0 * r.quality.edgesNearUnit, 0, 'f', 1).arg(r.quality.edges),
         "frontalEdgesNearUnit");
+}
+
+SizeFieldRows PropertiesPanel::sizeFieldRows(const std::string& name) {
+    const Model& model = m_session->document().model();
+    SizeFieldRows rows;
+    rows.size = model.findSurface(name)->mesh.size;
+    for (const auto& curve : model.curves) rows.curves.push_back(curve.name);
+    // A new attractor or zone box goes to the middle of the surface's parameter square.
+    const Evaluation* ev = m_session->document().displayEvaluation();
+    const EvaluatedSurface* es = ev ? ev->findSurface(name) : nullptr;
+    if (es && es->surface) rows.centre = es->surface->point(0.5, 0.5);
+    rows.edit = [this, name](const QString& text, const std::function<void(SizeFieldSpec&)>& change) {
+        const SurfaceSpec* s = m_session->document().model().findSurface(name);
+        if (!s) return;
+        SizeFieldSpec size = s->mesh.size;
+        change(size);
+        if (size == s->mesh.size) return;  // a box left unchanged
+        // Refused (the reader's message is in Messages): the rows show the model's values again.
+        if (!m_session->edit(tr("%1 of %2").arg(text, qs(name)),
+                             [&](EditableDocument& d) { d.setFrontalSize(name, size); }))
+            QMetaObject::invokeMethod(this, [this] { rebuild(); }, Qt::QueuedConnection);
+    };
+    return rows;
 }
 
 void PropertiesPanel::addMeshCountRows(const std::string& name) {

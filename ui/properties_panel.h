@@ -17,6 +17,7 @@ namespace shellforge {
 
 class DocumentSession;
 struct AnalysisSummary;
+struct SizeFieldRows;
 
 class PropertiesPanel : public QWidget {
     Q_OBJECT
@@ -41,9 +42,14 @@ private:
     void rebuild();
     void addCurveFields(const std::string& name);
     void addSurfaceFields(const std::string& name);
-    // The mesher combo box and, for a frontal surface, its size, growth and passes editors and
-    // the read-only quality rows of EvaluatedSurface::frontal (the report's "mesh" block).
+    // The mesher combo box and, for a frontal surface, its size field's editors (default,
+    // growth, passes, then addSizeFieldRows: clamps, curvature, attractors, zones) and the
+    // read-only quality rows of EvaluatedSurface::frontal (the report's "mesh" block).
     void addMesherFields(const std::string& name);
+    // What addSizeFieldRows needs for the frontal surface `name`: its size field, the model's
+    // curves, its middle point, and an edit that applies a change through setFrontalSize as one
+    // undoable step (refused: the reader's message reported, the model and the rows as before).
+    SizeFieldRows sizeFieldRows(const std::string& name);
     // A Boolean's result: no SurfaceSpec; its counts, the operation that made it and what
     // that operation reported (OperationResult::boolean).
     void addResultSurfaceFields(const std::string& name, std::size_t operation);

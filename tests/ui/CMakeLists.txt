@@ -85,3 +85,10 @@ add_dependencies(test_tutorial shellforge-cli)
 add_test(NAME ui.tutorial COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_tutorial>)
 set_tests_properties(ui.tutorial PROPERTIES LABELS ui TIMEOUT 180 RESOURCE_LOCK xvfb
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+
+# The frontal size field edited in the Properties panel (issue 11 item 9).
+add_executable(test_size_panel test_size_panel.cpp)
+target_link_libraries(test_size_panel PRIVATE shellforge_ui Qt6::Test shellforge_warnings)
+add_test(NAME ui.size_panel COMMAND ${SHELLFORGE_XVFB} $<TARGET_FILE:test_size_panel>)
+set_tests_properties(ui.size_panel PROPERTIES LABELS ui TIMEOUT 180 RESOURCE_LOCK xvfb
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;LSAN_OPTIONS=detect_leaks=0;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")

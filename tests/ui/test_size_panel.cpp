@@ -1,0 +1,318 @@
+// The frontal size field in the Properties panel on the real main window (xvfb + Mesa llvmpipe):
+// a point attractor's size and radius set through its boxes (the model JSON and the mesh follow:
+// more elements near a smaller, wider attractor), attractors and an anisotropic zone added and
+// removed, an invalid value refused with the reader's message and the model left as it was, and
+// undo giving the previous field back. SHELLFORGE_SIZE_PANEL_PNG=<file> saves the window with
+// two attractors shown.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QLabel>
+#include <QPushButton>
+#include <QTemporaryDir>
+#include <QUndoStack>
+#include <QtTest>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include "main_window.h"
+#include "messages_panel.h"
+#include "properties_panel.h"
+#include "ui_test_support.h"
+
+using namespace shellforge;
+
+class TestSizePanel : public QObject {
+    Q_OBJECT
+
+private slots:
+    void initTestCase();
+    void init();
+    void cleanup();
+    void attractorSizeAndRadiusRefineTheMeshNearIt();
+    void attractorsAndZonesAreAddedAndRemoved();
+    void invalidValuesAreRefusedWithTheReadersMessage();
+
+private:
+    // A frontal plane "deck" (1 x 1, size 0.1, a point attractor at its middle: size 0.05,
+    // radius 0.05) and a line "keel" across it, "deck" selected.
+    void openDeck();
+    template <class T>
+    T* field(const QString& name) const {
+        return m_window->propertiesPanel()->findChild<T*>(name);
+    }
+    // Types `value` into the size-field box `name` and finishes the edit, as Enter does.
+    void setBox(const QString& name, double value);
+    const SizeFieldSpec& size() const { return m_window->session()->document().model().findSurface("deck")->mesh.size; }
+    // The deck's "size" as the saved file has it.
+    QJsonObject sizeJson() const {
+        const auto j = QJsonDocument::fromJson(QByteArray::fromStdString(writeModelJson(m_window->session()->document().model())));
+        return j["surfaces"]["deck"]["mesh"]["size"].toObject();
+    }
+    std::size_t elements() const {
+        return m_window->session()->document().evaluation()->findSurface("deck")->frontal->elements;
+    }
+    // Faces of the deck whose centroid is within `r` of `p`.
+    std::size_t facesNear(const Vec3& p, double r) const;
+    int undoCount() const { return m_window->session()->undoStack()->count(); }
+
+    MainWindow* m_window = nullptr;
+    QTemporaryDir m_dir;
+};
+
+void TestSizePanel::initTestCase() {
+    uitest::isolateSettings("ShellForgeSizePanelTest");
+    QVERIFY(m_dir.isValid());
+}
+
+void TestSizePanel::init() {
+    m_window = new MainWindow;
+    m_window->setInteractive(false);
+}
+
+void TestSizePanel::cleanup() {
+    delete m_window;
+    m_window = nullptr;
+    QFile::remove(MainWindow::autosavePath());
+}
+
+void TestSizePanel::openDeck() {
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
+    const QString path = m_dir.filePath("deck.json");
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({"shellforge": 1, "name": "deck",
+      "curves": {"keel": {"type": "line", "points": [[0.1, 0.2, 0], [0.9, 0.2, 0]], "segments": 8}},
+      "surfaces": {
+        "deck": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0],
+                 "mesh": {"type": "frontal", "passes": 0,
+                          "size": {"default": 0.1, "attractors": [{"point": [0.5, 0.5, 0], "size": 0.05, "radius": 0.05}]}}}}})");
+    file.close();
+    QVERIFY2(m_window->openFile(path), qPrintable(uitest::lastMessage(*m_window)));
+    QVERIFY2(!m_window->session()->document().hasError(), m_window->session()->document().error().c_str());
+    m_window->setSelection(Selection::surface("deck"));
+    QTest::qWait(10);
+    QVERIFY(field<QDoubleSpinBox>("attractorSize0"));
+}
+
+void TestSizePanel::setBox(const QString& name, double value) {
+    auto* box = field<QDoubleSpinBox>(name);
+    QVERIFY2(box, qPrintable("no box " + name));
+    box->setValue(value);
+    emit box->editingFinished();
+    QTest::qWait(10);  // the panel is rebuilt later (deleteLater of the old rows)
+}
+
+std::size_t TestSizePanel::facesNear(const Vec3& p, double r) const {
+    const ShellMesh& mesh = m_window->session()->document().evaluation()->findSurface("deck")->mesh;
+    const TriMesh& m = mesh.mesh();
+    std::size_t n = 0;
+    for (auto f : m.faces()) {
+        if (m.status(f).deleted()) continue;
+        Vec3 c = Vec3::Zero();
+        for (auto v : m.fv_range(f)) {
+            const auto& q = m.point(v);
+            c += Vec3(q[0], q[1], q[2]) / 3.0;
+        }
+        n += (c - p).norm() < r;
+    }
+    return n;
+}
+
+void TestSizePanel::attractorSizeAndRadiusRefineTheMeshNearIt() {
+    openDeck();
+    if (QTest::currentTestFailed()) return;
+    QCOMPARE(field<QDoubleSpinBox>("attractorSize0")->value(), 0.05);
+    QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.05);
+    QCOMPARE(field<QComboBox>("attractorKind0")->currentText(), QString("point"));
+    const Vec3 centre(0.5, 0.5, 0), far(0.15, 0.85, 0);  // `far`: 0.49 from the attractor
+    const std::size_t before = elements(), nearBefore = facesNear(centre, 0.12);
+
+    setBox("attractorSize0", 0.02);
+    QCOMPARE(undoCount(), 1);
+    QCOMPARE(sizeJson()["attractors"][0]["size"].toDouble(), 0.02);
+    QCOMPARE(sizeJson()["attractors"][0]["radius"].toDouble(), 0.05);
+    const std::size_t smaller = elements(), nearSmaller = facesNear(centre, 0.12);
+    // Elements of size 0.02 instead of 0.05 within the radius: about (0.05 / 0.02)^2 times as
+    // many there; the far corner is at the default size still.
+    QVERIFY2(smaller > before && nearSmaller > 2 * nearBefore,
+             qPrintable(QString("%1 -> %2 faces, near the attractor %3 -> %4")
+                            .arg(before).arg(smaller).arg(nearBefore).arg(nearSmaller)));
+    QVERIFY(facesNear(centre, 0.12) > 4 * facesNear(far, 0.12));
+
+    setBox("attractorRadius0", 0.2);
+    QCOMPARE(undoCount(), 2);
+    QCOMPARE(sizeJson()["attractors"][0]["radius"].toDouble(), 0.2);
+    const std::size_t wider = elements();
+    QVERIFY2(wider > smaller, qPrintable(QString("radius 0.05: %1 faces, 0.2: %2").arg(smaller).arg(wider)));
+    QVERIFY(facesNear(centre, 0.12) > nearSmaller / 2);  // still as fine at the middle
+    QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.2);  // the rebuilt rows
+    qInfo("deck faces: %zu (attractor 0.05, r 0.05), %zu (0.02, r 0.05), %zu (0.02, r 0.2); within 0.12: %zu, %zu, %zu",
+          before, smaller, wider, nearBefore, nearSmaller, facesNear(centre, 0.12));
+    const std::string faces = std::to_string(wider);
+    QVERIFY(m_window->propertiesPanel()->findChild<QLabel*>("frontalElements")->text() == QString::fromStdString(faces));
+
+    // Undo gives the previous field back, in the model, the mesh and the panel.
+    m_window->session()->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(size().points.at(0).radius, 0.05);
+    QCOMPARE(elements(), smaller);
+    QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.05);
+    m_window->session()->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(size().points.at(0).size, 0.05);
+    QCOMPARE(elements(), before);
+    QCOMPARE(field<QDoubleSpinBox>("attractorSize0")->value(), 0.05);
+}
+
+void TestSizePanel::attractorsAndZonesAreAddedAndRemoved() {
+    openDeck();
+    if (QTest::currentTestFailed()) return;
+    DocumentSession* session = m_window->session();
+    auto attractorHandles = [&] {
+        int n = 0;
+        for (const auto& h : session->document().handles()) n += h.kind == HandleKind::AttractorPoint && h.name == "deck";
+        return n;
+    };
+    QCOMPARE(attractorHandles(), 1);
+
+    // A point attractor at the middle of the plane, then a curve attractor on the keel.
+    field<QPushButton>("addPointAttractor")->click();
+    QTest::qWait(10);
+    QCOMPARE(size().points.size(), std::size_t(2));
+    QCOMPARE(size().points[1].point, Vec3(0.5, 0.5, 0));
+    QCOMPARE(attractorHandles(), 2);  // a new handle to drag
+    setBox("attractorPoint1X", 0.8);
+    QCOMPARE(size().points[1].point, Vec3(0.8, 0.5, 0));
+    auto* choice = field<QComboBox>("attractorCurveChoice");
+    QVERIFY(choice);
+    choice->setCurrentIndex(choice->findText("keel"));
+    field<QPushButton>("addCurveAttractor")->click();
+    QTest::qWait(10);
+    QCOMPARE(size().curves.size(), std::size_t(1));
+    QCOMPARE(size().curves[0].curve, std::string("keel"));
+    QCOMPARE(attractorHandles(), 2);  // a curve attractor has no handle
+    QCOMPARE(field<QComboBox>("attractorKind2")->currentText(), QString("curve keel"));
+    QVERIFY(!field<QCheckBox>("attractorAlongOn2")->isChecked());
+    field<QCheckBox>("attractorAlongOn2")->setChecked(true);
+    QTest::qWait(10);
+    QVERIFY(size().curves[0].along.has_value());
+    setBox("attractorAlong2", 0.3);
+    QCOMPARE(sizeJson()["attractors"][2]["curve"].toString(), QString("keel"));
+    QCOMPARE(sizeJson()["attractors"][2]["along"].toDouble(), 0.3);
+    QVERIFY(!session->document().hasError());
+    const int afterAttractors = undoCount();
+    QCOMPARE(afterAttractors, 5);
+
+    // With SHELLFORGE_SIZE_PANEL_PNG set, the window with two point and one curve attractor.
+    if (const QString png = qEnvironmentVariable("SHELLFORGE_SIZE_PANEL_PNG"); !png.isEmpty()) {
+        m_window->resize(1280, 1000);
+        QTest::qWait(200);
+        m_window->grab().save(png);
+        m_window->findChild<QDockWidget*>("propertiesDock")->grab().save(QString(png).replace(".png", "_panel.png"));
+    }
+
+    // An anisotropic zone, everywhere, then in a box, then removed; undo brings it back.
+    field<QPushButton>("addZone")->click();
+    QTest::qWait(10);
+    QCOMPARE(size().anisotropic.size(), std::size_t(1));
+    QVERIFY(!size().anisotropic[0].region.has_value());
+    QCOMPARE(sizeJson()["anisotropic"][0]["direction"].toArray(), (QJsonArray{1.0, 0.0, 0.0}));
+    QVERIFY(!session->document().hasError());
+    setBox("zoneAcross0", 0.04);
+    QCOMPARE(size().anisotropic[0].across, 0.04);
+    field<QCheckBox>("zoneBoxOn0")->setChecked(true);
+    QTest::qWait(10);
+    QVERIFY(size().anisotropic[0].region.has_value());
+    setBox("zoneBoxMax0Z", 1.0);
+    QCOMPARE(size().anisotropic[0].region->max.z(), 1.0);
+    QCOMPARE(sizeJson()["anisotropic"][0]["region"]["box"][1][2].toDouble(), 1.0);
+    QVERIFY(!session->document().hasError());
+    const AnisotropicZone zone = size().anisotropic[0];
+    field<QPushButton>("removeZone0")->click();
+    QTest::qWait(10);
+    QVERIFY(size().anisotropic.empty());
+    QVERIFY(!sizeJson().contains("anisotropic"));
+    QVERIFY(!field<QDoubleSpinBox>("zoneSize0"));
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(size().anisotropic.size(), std::size_t(1));
+    QVERIFY(size().anisotropic[0] == zone);
+    QCOMPARE(field<QDoubleSpinBox>("zoneAcross0")->value(), 0.04);
+
+    // Removing attractors: the first point (its handle goes), then the curve.
+    field<QPushButton>("removeAttractor0")->click();
+    QTest::qWait(10);
+    QCOMPARE(size().points.size(), std::size_t(1));
+    QCOMPARE(size().points[0].point, Vec3(0.8, 0.5, 0));
+    QCOMPARE(attractorHandles(), 1);
+    field<QPushButton>("removeAttractor1")->click();
+    QTest::qWait(10);
+    QVERIFY(size().curves.empty());
+    // A point attractor turned into a curve one, through its kind box.
+    auto* kind = field<QComboBox>("attractorKind0");
+    kind->setCurrentIndex(kind->findText("curve keel"));
+    emit kind->activated(kind->currentIndex());
+    QTest::qWait(10);
+    QVERIFY(size().points.empty());
+    QCOMPARE(size().curves.size(), std::size_t(1));
+    QCOMPARE(attractorHandles(), 0);
+    QVERIFY(!session->document().hasError());
+}
+
+void TestSizePanel::invalidValuesAreRefusedWithTheReadersMessage() {
+    openDeck();
+    if (QTest::currentTestFailed()) return;
+    DocumentSession* session = m_window->session();
+    const Model before = session->document().model();
+    const std::size_t faces = elements();
+
+    setBox("attractorRadius0", -1.0);
+    QVERIFY(session->document().model() == before);
+    QCOMPARE(undoCount(), 0);
+    QVERIFY2(m_window->messagesPanel()->lastError().contains(
+                 "surfaces.deck.mesh.size.attractors[0].radius: must be >= 0, got -1"),
+             qPrintable(m_window->messagesPanel()->lastError()));
+    QCOMPARE(elements(), faces);
+    QTest::qWait(20);  // the queued rebuild
+    QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.05);  // the model's value again
+
+    // min above max: the reader's message for that, too.
+    field<QCheckBox>("frontalMaxOn")->setChecked(true);
+    QTest::qWait(10);
+    QCOMPARE(undoCount(), 1);
+    QCOMPARE(*size().max, 0.2);
+    field<QCheckBox>("frontalMinOn")->setChecked(true);
+    QTest::qWait(10);
+    QCOMPARE(undoCount(), 2);
+    const Model clamped = session->document().model();
+    setBox("frontalMin", 0.5);
+    QVERIFY(session->document().model() == clamped);
+    QVERIFY2(m_window->messagesPanel()->lastError().contains("surfaces.deck.mesh.size.min: must be <= max (0.2), got 0.5"),
+             qPrintable(m_window->messagesPanel()->lastError()));
+    setBox("attractorSize0", 0.0);
+    QVERIFY(session->document().model() == clamped);
+    QVERIFY2(m_window->messagesPanel()->lastError().contains("surfaces.deck.mesh.size.attractors[0].size: must be > 0"),
+             qPrintable(m_window->messagesPanel()->lastError()));
+
+    // The curvature chord on, then off again: both one undoable step; undo twice, the model as opened.
+    field<QCheckBox>("frontalChordOn")->setChecked(true);
+    QTest::qWait(10);
+    QCOMPARE(*size().chord, 0.01);
+    field<QCheckBox>("frontalChordOn")->setChecked(false);
+    QTest::qWait(10);
+    QVERIFY(!size().chord);
+    QCOMPARE(undoCount(), 4);
+    for (int k = 0; k < 4; ++k) session->undoStack()->undo();
+    QTest::qWait(10);
+    QVERIFY(session->document().model() == before);
+    QVERIFY(!field<QCheckBox>("frontalMinOn")->isChecked());
+    QVERIFY(!field<QDoubleSpinBox>("frontalMin")->isEnabled());
+}
+
+QTEST_MAIN(TestSizePanel)
+#include "test_size_panel.moc"
