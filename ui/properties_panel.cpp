@@ -397,6 +397,54 @@ SizeFieldRows PropertiesPanel::sizeFieldRows(const std::string& name) {
     return rows;
 }
 
+void PropertiesPanel::addRemeshSizeFields(int index) {
+    const Model& model = m_session->document().model();
+    const auto& op = std::get<RemeshSpec>(model.operations[std::size_t(index)]);
+    SizeFieldRows rows;
+    rows.size = op.size;
+    rows.centre = op.near;  // in the region that is re-meshed
+    for (const auto& curve : model.curves) rows.curves.push_back(curve.name);
+    // The operation as the model holds it when the edit happens, changed by `change`.
+    auto apply = [this, index](const QString& text, const std::function<void(RemeshSpec&)>& change) {
+        const auto& ops = m_session->document().model().operations;
+        if (std::size_t(index) >= ops.size() || !std::holds_alternative<RemeshSpec>(ops[std::size_t(index)])) return;
+        const RemeshSpec& now = std::get<RemeshSpec>(ops[std::size_t(index)]);
+        RemeshSpec changed = now;
+        change(changed);
+        if (changed == now) return;
+        if (!m_session->edit(tr("%1 of operation %2").arg(text).arg(index + 1), [&](EditableDocument& d) {
+                d.setRemeshSize(std::size_t(index), changed.size, changed.passes);
+            }))
+            QMetaObject::invokeMethod(this, [this] { rebuild(); }, Qt::QueuedConnection);
+    };
+    rows.edit = [apply](const QString& text, const std::function<void(SizeFieldSpec&)>& change) {
+        apply(text, [&](RemeshSpec& op) { change(op.size); });
+    };
+    auto sizeBox = [&](const QString& caption, const QString& what, const char* objectName, double value,
+                       double SizeFieldSpec::*field) {
+        auto* box = numberBox(m_content, value, -kRange);  // the reader checks the value
+        box->setObjectName(objectName);
+        connect(box, &QDoubleSpinBox::editingFinished, this, [apply, box, what, field] {
+            const double v = box->value();
+            apply(tr("Set %1").arg(what), [&](RemeshSpec& op) { op.size.*field = v; });
+        });
+        m_form->addRow(caption, box);
+    };
+    sizeBox(tr("Element size"), tr("element size"), "frontalSize", op.size.defaultSize, &SizeFieldSpec::defaultSize);
+    sizeBox(tr("Growth"), tr("growth"), "frontalGrowth", op.size.growth, &SizeFieldSpec::growth);
+    auto* passes = new QSpinBox(m_content);
+    passes->setObjectName("frontalPasses");
+    passes->setRange(0, 1000);  // the reader's bound (10) is the model's to state
+    passes->setValue(op.passes);
+    passes->setKeyboardTracking(false);
+    connect(passes, &QSpinBox::editingFinished, this, [apply, passes] {
+        const int n = passes->value();
+        apply(tr("Set adaptive passes"), [&](RemeshSpec& op) { op.passes = n; });
+    });
+    m_form->addRow(tr("Adaptive passes"), passes);
+    addSizeFieldRows(m_form, m_content, rows);
+}
+
 void PropertiesPanel::addMeshCountRows(const std::string& name) {
     const Evaluation* ev = m_session->document().displayEvaluation();
     const EvaluatedSurface* es = ev ? ev->findSurface(name) : nullptr;
@@ -570,8 +618,7 @@ void PropertiesPanel::addOperationFields(int index) {
                    [&](const RemeshSpec& op) {
                        label(tr("Surface"), qs(op.surface));
                        label(tr("Near"), pointText(op.near));
-                       label(tr("Element size"), QString::number(op.size.defaultSize));
-                       label(tr("Adaptive passes"), QString::number(op.passes));
+                       addRemeshSizeFields(index);
                    },
                },
                spec);

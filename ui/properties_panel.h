@@ -59,6 +59,9 @@ private:
     void addImportRows(const std::string& name);
     void addRegionFields(const std::string& name, int region);
     void addOperationFields(int index);
+    // A remesh operation's size field, passes included, edited as a frontal surface's is, each
+    // change one undoable setRemeshSize.
+    void addRemeshSizeFields(int index);
     void addSupportFields(int index);
     void addLoadFields(int loadCase, int index);
     void addAnalysisFields();

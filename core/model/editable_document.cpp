@@ -435,6 +435,21 @@ void EditableDocument::addOperation(const OperationSpec& op, std::optional<std::
     touched();
 }
 
+void EditableDocument::setRemeshSize(std::size_t index, const SizeFieldSpec& size, int passes) {
+    const std::string path = "operations[" + std::to_string(index) + "]";
+    if (index >= m_model.operations.size()) fail(path, "no such operation");
+    const auto* remesh = std::get_if<RemeshSpec>(&m_model.operations[index]);
+    if (!remesh) fail(path, "is not a remesh operation: it has no size field");
+    RemeshSpec changed = *remesh;
+    changed.size = size;
+    changed.passes = passes;
+    OperationSpec checked = checkedOperation(changed, m_model, index, m_options.fileName);
+    if (checked == m_model.operations[index]) return;
+    invalidateOperationsFrom(index);
+    m_model.operations[index] = std::move(checked);
+    touched();
+}
+
 void EditableDocument::removeOperation(std::size_t index) {
     if (index >= m_model.operations.size())
         fail("operations[" + std::to_string(index) + "]", "no such operation");

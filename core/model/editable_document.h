@@ -132,6 +132,11 @@ public:
     void removeEntities(const EntitySet& roots);
     void addOperation(const OperationSpec& op, std::optional<std::size_t> index = std::nullopt);
     void removeOperation(std::size_t index);
+    // The size field and adaptive passes of the remesh operation at `index`, checked by
+    // checkedOperation (the reader's messages, "operations[i].size..."); another kind of
+    // operation, or no operation there, throws ModelError. That operation and the later ones
+    // re-run at the next evaluation.
+    void setRemeshSize(std::size_t index, const SizeFieldSpec& size, int passes);
     // Materials: adds `material`, or replaces the one of that name, checked by checkedMaterial.
     // removeMaterial refuses one that a set_attributes operation names (the file would not read).
     void setMaterial(const MaterialSpec& material);

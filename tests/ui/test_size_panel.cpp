@@ -11,6 +11,7 @@
 #include <QFile>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QtTest>
@@ -35,6 +36,7 @@ private slots:
     void attractorSizeAndRadiusRefineTheMeshNearIt();
     void attractorsAndZonesAreAddedAndRemoved();
     void invalidValuesAreRefusedWithTheReadersMessage();
+    void remeshOperationSizeIsEditedAsASurfaces();
 
 private:
     // A frontal plane "deck" (1 x 1, size 0.1, a point attractor at its middle: size 0.05,
@@ -210,10 +212,15 @@ void TestSizePanel::attractorsAndZonesAreAddedAndRemoved() {
 
     // With SHELLFORGE_SIZE_PANEL_PNG set, the window with two point and one curve attractor.
     if (const QString png = qEnvironmentVariable("SHELLFORGE_SIZE_PANEL_PNG"); !png.isEmpty()) {
+        // The Properties dock the whole height (the tabbed Quality, Materials and Analysis docks
+        // closed), and its rows in full as a second picture.
+        for (const char* dock : {"qualityDock", "materialsDock", "analysisDock"})
+            m_window->findChild<QDockWidget*>(dock)->close();
         m_window->resize(1280, 1000);
-        QTest::qWait(200);
+        QTest::qWait(300);
         m_window->grab().save(png);
-        m_window->findChild<QDockWidget*>("propertiesDock")->grab().save(QString(png).replace(".png", "_panel.png"));
+        auto* scroll = m_window->propertiesPanel()->findChild<QScrollArea*>();
+        scroll->widget()->grab().save(QString(png).replace(".png", "_panel.png"));
     }
 
     // An anisotropic zone, everywhere, then in a box, then removed; undo brings it back.
@@ -312,6 +319,60 @@ void TestSizePanel::invalidValuesAreRefusedWithTheReadersMessage() {
     QVERIFY(session->document().model() == before);
     QVERIFY(!field<QCheckBox>("frontalMinOn")->isChecked());
     QVERIFY(!field<QDoubleSpinBox>("frontalMin")->isEnabled());
+}
+
+// A remesh operation's size field has the same rows; its edits change the operation (one undo
+// step each, the reader's messages naming operations[0]).
+void TestSizePanel::remeshOperationSizeIsEditedAsASurfaces() {
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
+    const QString path = m_dir.filePath("remesh.json");
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({"shellforge": 1, "name": "remesh",
+      "surfaces": {"plate": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "segments": [10, 10]}},
+      "operations": [{"op": "remesh", "surface": "plate", "near": [0.5, 0.5, 0], "passes": 0,
+                      "size": {"default": 0.1, "attractors": [{"point": [0.5, 0.5, 0], "size": 0.05, "radius": 0.05}]}}]})");
+    file.close();
+    QVERIFY2(m_window->openFile(path), qPrintable(uitest::lastMessage(*m_window)));
+    DocumentSession* session = m_window->session();
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    m_window->setSelection(Selection::operation(0));
+    QTest::qWait(10);
+    auto op = [&] { return std::get<RemeshSpec>(session->document().model().operations.at(0)); };
+    auto added = [&] { return session->document().evaluation()->operations.at(0).remesh->facesAdded; };
+    QVERIFY(field<QDoubleSpinBox>("frontalSize"));
+    QCOMPARE(field<QDoubleSpinBox>("frontalSize")->value(), 0.1);
+    QCOMPARE(field<QSpinBox>("frontalPasses")->value(), 0);
+    QVERIFY(field<QDoubleSpinBox>("attractorSize0"));
+    const std::size_t before = added();
+
+    setBox("attractorSize0", 0.02);
+    QCOMPARE(undoCount(), 1);
+    QCOMPARE(op().size.points.at(0).size, 0.02);
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    QVERIFY2(added() > before, qPrintable(QString("%1 -> %2 faces").arg(before).arg(added())));
+    field<QPushButton>("addZone")->click();
+    QTest::qWait(10);
+    QCOMPARE(op().size.anisotropic.size(), std::size_t(1));
+    QCOMPARE(undoCount(), 2);
+
+    const RemeshSpec kept = op();
+    setBox("attractorRadius0", -1.0);
+    QVERIFY(op() == kept);
+    QCOMPARE(undoCount(), 2);
+    QVERIFY2(m_window->messagesPanel()->lastError().contains("operations[0].size.attractors[0].radius: must be >= 0, got -1"),
+             qPrintable(m_window->messagesPanel()->lastError()));
+    QTest::qWait(20);
+    QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.05);
+
+    session->undoStack()->undo();
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QCOMPARE(op().size.points.at(0).size, 0.05);
+    QVERIFY(op().size.anisotropic.empty());
+    QCOMPARE(added(), before);
+    QCOMPARE(field<QDoubleSpinBox>("attractorSize0")->value(), 0.05);
 }
 
 QTEST_MAIN(TestSizePanel)
