@@ -706,6 +706,45 @@ TEST(EditableDocument, MesherEditsAFileCouldNotHoldAreRefusedWithTheReadersMessa
     EXPECT_EQ(editMessage([&] { faceted.setFrontalPasses("scan", 1); }), refusal);
 }
 
+TEST(EditableDocument, RemeshSizeEditsReRunTheOperationAndAreCheckedByTheReader) {
+    EditableDocument doc(parseModel(R"({"shellforge": 1,
+      "surfaces": {"plate": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "segments": [10, 10]}},
+      "operations": [{"op": "set_attributes", "surface": "plate", "near": [0.5, 0.5, 0], "attributes": {"thickness": 0.01}},
+                     {"op": "remesh", "surface": "plate", "near": [0.5, 0.5, 0], "passes": 0, "size": 0.1}]})",
+                                    "remesh.json"));
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Model before = doc.model();
+    const std::size_t added = doc.evaluation()->operations[1].remesh->facesAdded;
+    SizeFieldSpec size = std::get<RemeshSpec>(before.operations[1]).size;
+    size.points.push_back(PointAttractor{Vec3(0.5, 0.5, 0), 0.02, 0.1});
+    doc.setRemeshSize(1, size, 1);
+    const auto& op = std::get<RemeshSpec>(doc.model().operations[1]);
+    EXPECT_TRUE(op.size == size);
+    EXPECT_EQ(op.passes, 1);
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_GT(doc.evaluation()->operations[1].remesh->facesAdded, added);
+    expectMatchesFresh(doc);
+    // The same values again change nothing.
+    const auto revision = doc.revision();
+    doc.setRemeshSize(1, size, 1);
+    EXPECT_EQ(doc.revision(), revision);
+
+    const Model edited = doc.model();
+    size.points[0].radius = -1.0;
+    EXPECT_EQ(editMessage([&] { doc.setRemeshSize(1, size, 1); }),
+              "model: operations[1].size.attractors[0].radius: must be >= 0, got -1");
+    size.points[0].radius = 0.1;
+    EXPECT_EQ(editMessage([&] { doc.setRemeshSize(1, size, 11); }),
+              "model: operations[1].passes: at most 10 adaptive passes, got 11");
+    EXPECT_EQ(editMessage([&] { doc.setRemeshSize(0, size, 1); }),
+              "model: operations[0]: is not a remesh operation: it has no size field");
+    EXPECT_EQ(editMessage([&] { doc.setRemeshSize(2, size, 1); }), "model: operations[2]: no such operation");
+    EXPECT_TRUE(doc.model() == edited);
+    doc.replaceModel(before);
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_EQ(doc.evaluation()->operations[1].remesh->facesAdded, added);
+}
+
 TEST(EditableDocument, PointAttractorsAreHandlesOfTheirFrontalSurface) {
     EditableDocument doc(parseModel(kMeshers, "meshers.json"));
     ASSERT_TRUE(doc.evaluate()) << doc.error();
