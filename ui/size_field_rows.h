@@ -24,7 +24,8 @@ struct SizeFieldRows {
     std::vector<std::string> curves;  // the model's curves, for curve attractors
     // Applies `change` to the size field the model holds when called, as one edit named `text`.
     // The rows are rebuilt by the caller afterwards (they hold indices into the lists).
-    std::function<void(const QString& text, const std::function<void(SizeFieldSpec&)>& change)> edit;
+    std::function<void(const QString& text, const std::function<void(SizeFieldSpec&)>& change)>
+        edit;
 };
 
 // Adds the rows to `form`, their widgets children of `parent` (which also owns the

@@ -9,15 +9,15 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QtTest>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 
 #include "main_window.h"
 #include "messages_panel.h"
@@ -48,10 +48,13 @@ private:
     }
     // Types `value` into the size-field box `name` and finishes the edit, as Enter does.
     void setBox(const QString& name, double value);
-    const SizeFieldSpec& size() const { return m_window->session()->document().model().findSurface("deck")->mesh.size; }
+    const SizeFieldSpec& size() const {
+        return m_window->session()->document().model().findSurface("deck")->mesh.size;
+    }
     // The deck's "size" as the saved file has it.
     QJsonObject sizeJson() const {
-        const auto j = QJsonDocument::fromJson(QByteArray::fromStdString(writeModelJson(m_window->session()->document().model())));
+        const auto j = QJsonDocument::fromJson(
+            QByteArray::fromStdString(writeModelJson(m_window->session()->document().model())));
         return j["surfaces"]["deck"]["mesh"]["size"].toObject();
     }
     std::size_t elements() const {
@@ -95,7 +98,8 @@ void TestSizePanel::openDeck() {
                           "size": {"default": 0.1, "attractors": [{"point": [0.5, 0.5, 0], "size": 0.05, "radius": 0.05}]}}}}})");
     file.close();
     QVERIFY2(m_window->openFile(path), qPrintable(uitest::lastMessage(*m_window)));
-    QVERIFY2(!m_window->session()->document().hasError(), m_window->session()->document().error().c_str());
+    QVERIFY2(!m_window->session()->document().hasError(),
+             m_window->session()->document().error().c_str());
     m_window->setSelection(Selection::surface("deck"));
     QTest::qWait(10);
     QVERIFY(field<QDoubleSpinBox>("attractorSize0"));
@@ -143,20 +147,27 @@ void TestSizePanel::attractorSizeAndRadiusRefineTheMeshNearIt() {
     // many there; the far corner is at the default size still.
     QVERIFY2(smaller > before && nearSmaller > 2 * nearBefore,
              qPrintable(QString("%1 -> %2 faces, near the attractor %3 -> %4")
-                            .arg(before).arg(smaller).arg(nearBefore).arg(nearSmaller)));
+                            .arg(before)
+                            .arg(smaller)
+                            .arg(nearBefore)
+                            .arg(nearSmaller)));
     QVERIFY(facesNear(centre, 0.12) > 4 * facesNear(far, 0.12));
 
     setBox("attractorRadius0", 0.2);
     QCOMPARE(undoCount(), 2);
     QCOMPARE(sizeJson()["attractors"][0]["radius"].toDouble(), 0.2);
     const std::size_t wider = elements();
-    QVERIFY2(wider > smaller, qPrintable(QString("radius 0.05: %1 faces, 0.2: %2").arg(smaller).arg(wider)));
+    QVERIFY2(wider > smaller,
+             qPrintable(QString("radius 0.05: %1 faces, 0.2: %2").arg(smaller).arg(wider)));
     QVERIFY(facesNear(centre, 0.12) > nearSmaller / 2);  // still as fine at the middle
     QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.2);  // the rebuilt rows
-    qInfo("deck faces: %zu (attractor 0.05, r 0.05), %zu (0.02, r 0.05), %zu (0.02, r 0.2); within 0.12: %zu, %zu, %zu",
-          before, smaller, wider, nearBefore, nearSmaller, facesNear(centre, 0.12));
+    qInfo(
+        "deck faces: %zu (attractor 0.05, r 0.05), %zu (0.02, r 0.05), %zu (0.02, r 0.2); within "
+        "0.12: %zu, %zu, %zu",
+        before, smaller, wider, nearBefore, nearSmaller, facesNear(centre, 0.12));
     const std::string faces = std::to_string(wider);
-    QVERIFY(m_window->propertiesPanel()->findChild<QLabel*>("frontalElements")->text() == QString::fromStdString(faces));
+    QVERIFY(m_window->propertiesPanel()->findChild<QLabel*>("frontalElements")->text() ==
+            QString::fromStdString(faces));
 
     // Undo gives the previous field back, in the model, the mesh and the panel.
     m_window->session()->undoStack()->undo();
@@ -177,7 +188,8 @@ void TestSizePanel::attractorsAndZonesAreAddedAndRemoved() {
     DocumentSession* session = m_window->session();
     auto attractorHandles = [&] {
         int n = 0;
-        for (const auto& h : session->document().handles()) n += h.kind == HandleKind::AttractorPoint && h.name == "deck";
+        for (const auto& h : session->document().handles())
+            n += h.kind == HandleKind::AttractorPoint && h.name == "deck";
         return n;
     };
     QCOMPARE(attractorHandles(), 1);
@@ -285,7 +297,7 @@ void TestSizePanel::invalidValuesAreRefusedWithTheReadersMessage() {
                  "surfaces.deck.mesh.size.attractors[0].radius: must be >= 0, got -1"),
              qPrintable(m_window->messagesPanel()->lastError()));
     QCOMPARE(elements(), faces);
-    QTest::qWait(20);  // the queued rebuild
+    QTest::qWait(20);                                                    // the queued rebuild
     QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.05);  // the model's value again
 
     // min above max: the reader's message for that, too.
@@ -299,14 +311,17 @@ void TestSizePanel::invalidValuesAreRefusedWithTheReadersMessage() {
     const Model clamped = session->document().model();
     setBox("frontalMin", 0.5);
     QVERIFY(session->document().model() == clamped);
-    QVERIFY2(m_window->messagesPanel()->lastError().contains("surfaces.deck.mesh.size.min: must be <= max (0.2), got 0.5"),
+    QVERIFY2(m_window->messagesPanel()->lastError().contains(
+                 "surfaces.deck.mesh.size.min: must be <= max (0.2), got 0.5"),
              qPrintable(m_window->messagesPanel()->lastError()));
     setBox("attractorSize0", 0.0);
     QVERIFY(session->document().model() == clamped);
-    QVERIFY2(m_window->messagesPanel()->lastError().contains("surfaces.deck.mesh.size.attractors[0].size: must be > 0"),
+    QVERIFY2(m_window->messagesPanel()->lastError().contains(
+                 "surfaces.deck.mesh.size.attractors[0].size: must be > 0"),
              qPrintable(m_window->messagesPanel()->lastError()));
 
-    // The curvature chord on, then off again: both one undoable step; undo twice, the model as opened.
+    // The curvature chord on, then off again: both one undoable step; undo twice, the model as
+    // opened.
     field<QCheckBox>("frontalChordOn")->setChecked(true);
     QTest::qWait(10);
     QCOMPARE(*size().chord, 0.01);
@@ -340,7 +355,9 @@ void TestSizePanel::remeshOperationSizeIsEditedAsASurfaces() {
     m_window->setSelection(Selection::operation(0));
     QTest::qWait(10);
     auto op = [&] { return std::get<RemeshSpec>(session->document().model().operations.at(0)); };
-    auto added = [&] { return session->document().evaluation()->operations.at(0).remesh->facesAdded; };
+    auto added = [&] {
+        return session->document().evaluation()->operations.at(0).remesh->facesAdded;
+    };
     QVERIFY(field<QDoubleSpinBox>("frontalSize"));
     QCOMPARE(field<QDoubleSpinBox>("frontalSize")->value(), 0.1);
     QCOMPARE(field<QSpinBox>("frontalPasses")->value(), 0);
@@ -361,7 +378,8 @@ void TestSizePanel::remeshOperationSizeIsEditedAsASurfaces() {
     setBox("attractorRadius0", -1.0);
     QVERIFY(op() == kept);
     QCOMPARE(undoCount(), 2);
-    QVERIFY2(m_window->messagesPanel()->lastError().contains("operations[0].size.attractors[0].radius: must be >= 0, got -1"),
+    QVERIFY2(m_window->messagesPanel()->lastError().contains(
+                 "operations[0].size.attractors[0].radius: must be >= 0, got -1"),
              qPrintable(m_window->messagesPanel()->lastError()));
     QTest::qWait(20);
     QCOMPARE(field<QDoubleSpinBox>("attractorRadius0")->value(), 0.05);
