@@ -584,6 +584,15 @@ private:
 
 using EdgeFlagsByVertices = std::unordered_map<std::pair<int, int>, std::uint8_t, PairHash>;
 
+// The band goes round both closed directions of a torus: no periodic (u,v) chart holds the
+// annulus (the curve winds both ways) or the band that meets itself across both seams (a
+// contractible curve passing by itself closer than a face). Thrown by chooseChart before the
+// mesh changes; CurveInserter::insertInPieces then inserts the curve in two pieces.
+class BandWindsBothWays : public TrimError {
+public:
+    using TrimError::TrimError;
+};
+
 class CurveInserter {
 public:
     CurveInserter(ShellMesh& mesh, const Surface& surface, const TrimOptions& options,
@@ -596,6 +605,11 @@ public:
 
     // Inserts one curve; returns the mesh vertex of each node. Adds to result's records.
     std::vector<VH> insert(const TrimCurve& curve, TrimResult& result);
+    // insert(), but a curve whose band winds round both closed directions (BandWindsBothWays)
+    // is inserted as two open pieces, one after the other, each split again the same way up
+    // to `depth` times: the second piece's band holds the first's trimming edges as
+    // constraints and its end nodes as kept vertices, so the result is the whole curve's.
+    std::vector<VH> insertInPieces(const TrimCurve& curve, TrimResult& result, int depth);
 
 private:
     ShellMesh& m_shell;
@@ -883,10 +897,13 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
             fail("the band around the trimming curve near a pole does not fit in one chart",
                  curve.positions[0], "use more segments on " + named() + " around its pole");
     } else if (windU != 0 && windV != 0) {
-        fail("a trimming curve that winds around both closed directions is not supported",
-             curve.positions[0],
-             "move the other surface so the curve goes around " + named() + " one way only, or model " +
-                 named() + " as two patches");
+        // Caught by insertInPieces, which inserts the curve in shorter pieces (the mesh is
+        // unchanged so far); thrown on when the pieces cannot be split further.
+        throw BandWindsBothWays(
+            "the band around a trimming curve that winds around both closed directions of " +
+            named() + " fits no chart near " + formatPoint(curve.positions[0], 6) +
+            ": move the other surface so the curve goes around " + named() +
+            " one way only, or model " + named() + " as two patches");
     } else if (windU != 0) {
         chart.kind = Chart::Kind::WrapU;
         chart.scaleAlong = sv.norm();
@@ -1796,6 +1813,40 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     return domain.nodeVertex;
 }
 
+// The curve cut at its middle node into two open pieces whose ends inside (the cut) lie on
+// no edge (endEdge -1); a closed curve's second piece ends at its first node again, its (u,v)
+// continued from the last node's.
+std::array<TrimCurve, 2> splitCurve(const TrimCurve& curve, const ChartPeriods& periods) {
+    const std::size_t n = curve.positions.size(), middle = segmentCount(curve) / 2;
+    std::array<TrimCurve, 2> pieces;
+    pieces[0].positions.assign(curve.positions.begin(), curve.positions.begin() + long(middle) + 1);
+    pieces[0].uv.assign(curve.uv.begin(), curve.uv.begin() + long(middle) + 1);
+    pieces[1].positions.assign(curve.positions.begin() + long(middle), curve.positions.end());
+    pieces[1].uv.assign(curve.uv.begin() + long(middle), curve.uv.end());
+    if (curve.closed) {
+        pieces[1].positions.push_back(curve.positions[0]);
+        pieces[1].uv.push_back(unwrapNear(curve.uv[0], curve.uv[n - 1], periods));
+    }
+    pieces[0].endEdge = {curve.endEdge[0], -1};
+    pieces[1].endEdge = {-1, curve.closed ? -1 : curve.endEdge[1]};
+    return pieces;
+}
+
+std::vector<VH> CurveInserter::insertInPieces(const TrimCurve& curve, TrimResult& result,
+                                              int depth) {
+    try {
+        return insert(curve, result);
+    } catch (const BandWindsBothWays&) {
+        if (depth == 0 || segmentCount(curve) < 2) throw;
+    }
+    const std::array<TrimCurve, 2> pieces = splitCurve(curve, m_shell.periods());
+    std::vector<VH> vertices = insertInPieces(pieces[0], result, depth - 1);
+    const std::vector<VH> second = insertInPieces(pieces[1], result, depth - 1);
+    // The joint is in both pieces; a closed curve's first node ends the second piece again.
+    vertices.insert(vertices.end(), second.begin() + 1, second.end() - (curve.closed ? 1 : 0));
+    return vertices;
+}
+
 }  // namespace
 
 TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
@@ -1803,7 +1854,11 @@ TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
                          MeshCheckpoint* checkpoint) {
     TrimResult result;
     CurveInserter inserter(mesh, surface, options, checkpoint);
-    for (const auto& c : curves) result.curveVertices.push_back(inserter.insert(c, result));
+    // Each split halves the curve: 4 levels, 16 pieces, hold a curve that passes by itself
+    // across both seams of a torus several times.
+    constexpr int kMaxSplitDepth = 4;
+    for (const auto& c : curves)
+        result.curveVertices.push_back(inserter.insertInPieces(c, result, kMaxSplitDepth));
     if (options.findRegions) mesh.findRegions();
     return result;
 }

@@ -70,8 +70,10 @@ public:
 // Throws TrimError, its message saying what and near which point, when a curve has fewer than
 // 2 nodes, a node is not on the mesh or the curve leaves it between two nodes, a node falls on
 // an inner edge of the band's rim, two curves come too close, or the band cannot be charted
-// (not connected, no area, holding two poles and beyond a hemisphere, winding around both
-// closed directions, not finite) or re-triangulated; and past the bounds that keep any input
+// (not connected, no area, holding two poles and beyond a hemisphere, not finite) or
+// re-triangulated, or its band winds around both closed directions of a torus even in
+// pieces (a curve whose band does is inserted in two open pieces, each split again so up to
+// 4 times); and past the bounds that keep any input
 // from growing without end: the walks along a curve visit at most 4 x the mesh's faces + 2 x
 // its segments + 16 faces in all, a pinched band grows by at most 32 rings, and a band whose
 // triangulation folds in space across an inner rim edge grows across it at most 16 times. A failure leaves the mesh half-edited: with a checkpoint,

@@ -254,3 +254,23 @@ TEST(IntersectProperty, ABandByAConeApexKeepsToTheCurve) {
           "b": {"type": "sphere", "center": [0.22421880363961527, -0.32214741202985547, 0.55804142041958871], "radius": 1.1916900958943331, "axis": [0.32081408925437127, 0.14627727454022496, -0.93577843482790946], "segments": [39, 19]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
+
+// Was "a trimming curve that winds around both closed directions is not supported" (torus x
+// torus, a torus of 7 segments round its tube): the curve is contractible but spans 0.99 of a
+// turn round the axis and 0.77 round the tube, passing by itself closer than a face across
+// both seams, so its band met itself across both and no periodic chart held it. The curve is
+// now inserted in two open pieces, whose bands each fit a chart.
+TEST(IntersectProperty, ACurvePassingByItselfAcrossBothSeamsOfATorusIsInsertedInPieces) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "torus", "center": [-0.46994590211080628, -0.75058503890090478, 0.090565764686413808], "axis": [-0.63894740342498579, 0.75260924780485927, -0.15913998798250639], "major_radius": 1.0860639700538548, "minor_radius": 0.39437471348220021, "segments": [20, 7]},
+          "b": {"type": "torus", "center": [-0.48197902387358005, -0.805425301158882, 0.045968348002266568], "axis": [-0.88060545530435641, 0.37035382779842313, -0.29558767620329335], "major_radius": 1.0461737339657198, "minor_radius": 0.33632646909762859, "segments": [20, 6]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// The same refusal on a torus crossed by a cylinder (cylinder x torus 3222 of the long run).
+TEST(IntersectProperty, ACylinderCurveRoundBothSeamsOfATorusIsInsertedInPieces) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [1.0381604544491627, -0.89733082081618543, -0.52660753841164887], "axis": [-0.5006179840122108, 0.6472618746017279, 0.57483362790515902], "radius": 0.59438237176817821, "height": 2.0249584591967786, "segments": [45, 25]},
+          "b": {"type": "torus", "center": [0.35250131413967645, -0.22646640194886214, 0.10293572542526491], "axis": [-0.98356181169290469, -0.084873790134553359, 0.15938193852368265], "major_radius": 0.74710373423859977, "minor_radius": 0.28978961470987363, "segments": [18, 7]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
