@@ -584,11 +584,17 @@ private:
 
 using EdgeFlagsByVertices = std::unordered_map<std::pair<int, int>, std::uint8_t, PairHash>;
 
-// The band goes round both closed directions of a torus: no periodic (u,v) chart holds the
-// annulus (the curve winds both ways) or the band that meets itself across both seams (a
-// contractible curve passing by itself closer than a face). Thrown by chooseChart before the
-// mesh changes; CurveInserter::insertInPieces then inserts the curve in two pieces.
-class BandWindsBothWays : public TrimError {
+// The band around the whole curve has no chart, though shorter pieces of the curve would:
+// - it goes round both closed directions of a torus: no periodic (u,v) chart holds the
+//   annulus (the curve winds both ways) or the band that meets itself across both seams (a
+//   contractible curve passing by itself closer than a face) (chooseChart);
+// - in a wrapping chart a curve segment crosses a boundary rim edge (triangulate()): the
+//   exponential map bends the rim's and the curve's straight (u,v) segments unlike, and a curve
+//   running along the rim closer than the chords' sag crosses a chord. Pieces whose bands do
+//   not wrap get the affine chart, where rim and segments are straight, as the mesh has them.
+// Thrown before the mesh changes; CurveInserter::insertInPieces then inserts the curve in two
+// pieces. Its message is the refusal for a curve that cannot be split further.
+class BandNeedsPieces : public TrimError {
 public:
     using TrimError::TrimError;
 };
@@ -605,10 +611,12 @@ public:
 
     // Inserts one curve; returns the mesh vertex of each node. Adds to result's records.
     std::vector<VH> insert(const TrimCurve& curve, TrimResult& result);
-    // insert(), but a curve whose band winds round both closed directions (BandWindsBothWays)
-    // is inserted as two open pieces, one after the other, each split again the same way up
-    // to `depth` times: the second piece's band holds the first's trimming edges as
-    // constraints and its end nodes as kept vertices, so the result is the whole curve's.
+    // insert(), but a curve whose band has no chart that shorter pieces would have
+    // (BandNeedsPieces: round both closed directions, or across a boundary rim edge in a
+    // wrapping chart) is inserted as two open pieces, one after the other, each split again
+    // the same way up to `depth` times: the second piece's band holds the first's trimming
+    // edges as constraints and its end nodes as kept vertices, so the result is the whole
+    // curve's. Throws what insert() throws (BandNeedsPieces past `depth`).
     std::vector<VH> insertInPieces(const TrimCurve& curve, TrimResult& result, int depth);
 
 private:
@@ -899,7 +907,7 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
     } else if (windU != 0 && windV != 0) {
         // Caught by insertInPieces, which inserts the curve in shorter pieces (the mesh is
         // unchanged so far); thrown on when the pieces cannot be split further.
-        throw BandWindsBothWays(
+        throw BandNeedsPieces(
             "the band around a trimming curve that winds around both closed directions of " +
             named() + " fits no chart near " + formatPoint(curve.positions[0], 6) +
             ": move the other surface so the curve goes around " + named() +
@@ -1367,9 +1375,13 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
                     break;
                 }
         }
-        fail("cannot re-triangulate around the trimming curve", known > 0 ? Vec3(where / known) : curve.positions[0],
-             "the curve meets " + named() + "'s edge, an earlier trimming curve or a mesh node closer than its "
-             "mesh resolves; " + moreSegments() + ", or move one surface a little so the curve crosses clearly");
+        const std::string what =
+            "cannot re-triangulate around the trimming curve near " +
+            formatPoint(known > 0 ? Vec3(where / known) : curve.positions[0], 6) + ": the curve meets " +
+            named() + "'s edge, an earlier trimming curve or a mesh node closer than its mesh resolves; " +
+            moreSegments() + ", or move one surface a little so the curve crosses clearly";
+        if (chart.kind == Chart::Kind::WrapU || chart.kind == Chart::Kind::WrapV) throw BandNeedsPieces(what);
+        throw TrimError(what);
     }
     d.firstSteiner = d.domain.points.size();
     refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
@@ -1836,7 +1848,7 @@ std::vector<VH> CurveInserter::insertInPieces(const TrimCurve& curve, TrimResult
                                               int depth) {
     try {
         return insert(curve, result);
-    } catch (const BandWindsBothWays&) {
+    } catch (const BandNeedsPieces&) {
         if (depth == 0 || segmentCount(curve) < 2) throw;
     }
     const std::array<TrimCurve, 2> pieces = splitCurve(curve, m_shell.periods());

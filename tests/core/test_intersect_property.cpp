@@ -3,6 +3,7 @@
 // pairs behind each internal failure the generator found (item 3), fixed at the cause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -24,20 +25,21 @@ void expectTrimmed(const std::string& json) {
 
 }  // namespace
 
-// Known internal failures, none in this test's 280 pairs; the long run (bench_intersect_property
-// --pairs 3000, seeds 1000..3999) still shows 1 of 3000, to be fixed at the cause (the 3 walks
-// stopped by their bound next to a pole, seeds 1619, 2577, 3622, and the band by a cone's apex
-// that changed faces far from its curve, 2218, were a pole-fan face unwrapped as two copies:
-// fixed):
-// - 1 "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus 2942):
-//   the curve runs along the cylinder's rim closer than the rim edges' sag, so in the wrapping
-//   chart its segment crosses a rim chord, which being the boundary may not go (7 more were
-//   fixed: nodes merged across a thin tube's exponential chart, segments across inner rim
-//   edges);
-// Refusals left in the long run: 2 curves winding round both directions of a torus (1162,
-// 3222). Gone: 62 bands near a pole (now charted stereographically when no polar chart or
-// tangent plane holds them) and 12 bands that folded over (swaps and smoothing now hold faces
-// against the corners' normals, as the folded-band check does).
+// Known internal failures: none in this test's 280 pairs, nor in the long run
+// (bench_intersect_property --pairs 3000, seeds 1000..3999: 3000 of 3000 succeed). Fixed at
+// the cause: the 3 walks stopped by their bound next to a pole (seeds 1619, 2577, 3622) and
+// the band by a cone's apex that changed faces far from its curve (2218), a pole-fan face
+// unwrapped as two copies; 8 re-triangulations (nodes merged across a thin tube's exponential
+// chart, segments across inner rim edges, and cylinder x torus 2942: a curve along the
+// cylinder's rim closer than the rim edges' sag crossed a rim chord in the wrapping chart,
+// now inserted in pieces charted affinely).
+// Refusals gone from the long run: 2 curves whose bands wound round both directions of a
+// torus (1162, 3222; now inserted in pieces), 62 bands near a pole (now charted
+// stereographically when no polar chart or tangent plane holds them) and 12 bands that folded
+// over (swaps and smoothing now hold faces against the corners' normals, as the folded-band
+// check does). Seeds 4000..6999 show 2992 of 3000, as before this: 7 documented refusals
+// (3 bands folding over, 3 curves stopping inside, 1 edge crossed twice) and 1 curve leaving
+// the mesh (cone x cone 4293).
 // 280 pairs (ten of each kind pair, seeds 1000..1279): no internal failure, no broken
 // invariant; the success rate and the bands below alpha 0.2 are held at what was measured.
 TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
@@ -72,13 +74,24 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     for (const auto& [f, n] : refused) std::printf("  refused, %s: %d\n", f.c_str(), n);
     for (const auto& [f, n] : internal) std::printf("  internal failure, %s: %d\n", f.c_str(), n);
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
+    // Transversal: every pair but those refused as tangent or coincident (the only refusals
+    // that are about the pair's geometry rather than its meshes).
+    const auto count = [&](const char* family) {
+        const auto it = refused.find(family);
+        return it == refused.end() ? 0 : it->second;
+    };
+    const int transversal = pairs - count("tangent") - count("coincident");
+    std::printf("transversal pairs: %d of %d succeeded (%.1f%%)\n", success, transversal,
+                100.0 * success / std::max(1, transversal));
     EXPECT_TRUE(failures.empty());
     // Measured floors (not wishes). Before local refinement (issue 10 item 1) 237 succeeded and
     // 37 were refused with an edge crossed twice; refinement takes all of those. Then 271: the
     // stereographic chart took 7 bands holding both poles and the corner-normal check the band
-    // that folded over on a torus of four segments round its tube (torus x torus 1106). The one
-    // refusal left: a curve winding round both directions of a torus (torus x torus 1162).
-    EXPECT_GE(success, 279);
+    // that folded over on a torus of four segments round its tube (torus x torus 1106). Then
+    // 280 of 280, every transversal pair: the curve whose band wound round both directions of
+    // a torus (torus x torus 1162) is inserted in pieces.
+    EXPECT_EQ(success, transversal);
+    EXPECT_EQ(success, pairs);
     // Known and left: bands whose worst triangle is below alpha 0.2 (between 0.003 and 0.2, each
     // below 0.05 warned about): the rim's faces are kept, so a band is as good as the mesh it
     // joins. A regression past the measured count fails. The pairs refinement now lets through
@@ -272,5 +285,18 @@ TEST(IntersectProperty, ACylinderCurveRoundBothSeamsOfATorusIsInsertedInPieces) 
     expectTrimmed(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cylinder", "center": [1.0381604544491627, -0.89733082081618543, -0.52660753841164887], "axis": [-0.5006179840122108, 0.6472618746017279, 0.57483362790515902], "radius": 0.59438237176817821, "height": 2.0249584591967786, "segments": [45, 25]},
           "b": {"type": "torus", "center": [0.35250131413967645, -0.22646640194886214, 0.10293572542526491], "axis": [-0.98356181169290469, -0.084873790134553359, 0.15938193852368265], "major_radius": 0.74710373423859977, "minor_radius": 0.28978961470987363, "segments": [18, 7]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "cannot re-triangulate ... constraint crosses boundary edge" (cylinder x torus): an open
+// curve going round the cylinder with its end on the cylinder's rim, its next node nearer the
+// rim than the rim edges' sag. The band wraps, and in the wrapping (exponential) chart the rim
+// edges and the curve's segments, straight in (u,v), bend unlike: the first segment crossed
+// the next rim chord, which being the boundary may not go. The curve is now inserted in two
+// pieces, each in an affine chart where rim and segments are straight, as the mesh has them.
+TEST(IntersectProperty, ACurveAlongACylinderRimCloserThanTheSagIsInsertedInPieces) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [-1.0883214460088761, 0.06563158661824342, -0.052706100287069069], "axis": [0.88882474388490329, -0.34687281031925055, -0.29944920791206225], "radius": 0.65628807557966351, "height": 1.6804237919072016, "segments": [31, 13]},
+          "b": {"type": "torus", "center": [-0.13022879775648843, -0.46211177892150562, -0.52166795183086412], "axis": [0.77656576853854764, -0.39553500749984366, -0.49040561270873873], "major_radius": 0.7661499392591905, "minor_radius": 0.33971398262789726, "segments": [33, 15]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
