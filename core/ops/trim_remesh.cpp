@@ -908,8 +908,8 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
         // Caught by insertInPieces, which inserts the curve in shorter pieces (the mesh is
         // unchanged so far); thrown on when the pieces cannot be split further.
         throw BandNeedsPieces(
-            "the band around a trimming curve that winds around both closed directions of " +
-            named() + " fits no chart near " + formatPoint(curve.positions[0], 6) +
+            "the band around the trimming curve winds around both closed directions of " +
+            named() + " and fits no chart near " + formatPoint(curve.positions[0], 6) +
             ": move the other surface so the curve goes around " + named() +
             " one way only, or model " + named() + " as two patches");
     } else if (windU != 0) {
@@ -1375,12 +1375,14 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
                     break;
                 }
         }
+        const Vec3 at = known > 0 ? Vec3(where / known) : curve.positions[0];
         const std::string what =
-            "cannot re-triangulate around the trimming curve near " +
-            formatPoint(known > 0 ? Vec3(where / known) : curve.positions[0], 6) + ": the curve meets " +
-            named() + "'s edge, an earlier trimming curve or a mesh node closer than its mesh resolves; " +
+            "cannot re-triangulate around the trimming curve near " + formatPoint(at, 6) +
+            ": the curve meets " + named() +
+            "'s edge, an earlier trimming curve or a mesh node closer than its mesh resolves; " +
             moreSegments() + ", or move one surface a little so the curve crosses clearly";
-        if (chart.kind == Chart::Kind::WrapU || chart.kind == Chart::Kind::WrapV) throw BandNeedsPieces(what);
+        if (chart.kind == Chart::Kind::WrapU || chart.kind == Chart::Kind::WrapV)
+            throw BandNeedsPieces(what);
         throw TrimError(what);
     }
     d.firstSteiner = d.domain.points.size();

@@ -71,17 +71,19 @@ public:
 // 2 nodes, a node is not on the mesh or the curve leaves it between two nodes, a node falls on
 // an inner edge of the band's rim, two curves come too close, or the band cannot be charted
 // (not connected, no area, holding two poles and beyond a hemisphere, not finite) or
-// re-triangulated, or its band winds around both closed directions of a torus even in
-// pieces (a curve whose band does is inserted in two open pieces, each split again so up to
-// 4 times); and past the bounds that keep any input
+// re-triangulated; a curve whose band winds around both closed directions of a torus, or
+// whose segment crosses a boundary rim edge in a wrapping chart, is first inserted in two
+// open pieces, each split again so up to 4 times (16 pieces), and refused as such only when
+// the pieces are too; and past the bounds that keep any input
 // from growing without end: the walks along a curve visit at most 4 x the mesh's faces + 2 x
 // its segments + 16 faces in all, a pinched band grows by at most 32 rings, and a band whose
 // triangulation folds in space across an inner rim edge grows across it at most 16 times. A failure leaves the mesh half-edited: with a checkpoint,
 // every existing vertex whose star an insertion changes is handed to it first, so restoring
 // it undoes the whole call; without one the mesh is to be discarded.
 // Complexity: per curve, one nearest-face query, then work proportional to the band (the
-// faces within about an edge length of the curve, times an R-tree update each); finding the
-// regions is linear in the mesh.
+// faces within about an edge length of the curve, times an R-tree update each), done again
+// for each level of pieces a curve is split into (at most 5 times); finding the regions is
+// linear in the mesh.
 TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
                          const std::vector<TrimCurve>& curves, const TrimOptions& options,
                          MeshCheckpoint* checkpoint = nullptr);
