@@ -285,3 +285,34 @@ TEST(TrimRemesh, AFailureAfterAnInsertedCurveLeavesTheMeshAsItWas) {
     EXPECT_TRUE(threw);
     shellforge::testing::expectIdenticalMesh(m, original);
 }
+
+// Two (1,1) curves on a torus, half a turn apart: each winds once round both closed
+// directions, so no periodic chart holds its band (an annulus round the torus both ways); each
+// is inserted in open pieces. The torus is cut into two annuli.
+TEST(TrimRemesh, CurvesWindingRoundBothDirectionsOfATorusAreInsertedInPieces) {
+    auto torus = makeTorus(Vec3(0, 0, 0), Vec3(0, 0, 1), 2.0, 0.5, kTol);
+    const ShellMesh original = meshStructured(*torus, SideParameters::uniform(48, 16), kTol);
+    ShellMesh m = original;
+    std::vector<TrimCurve> curves(2);
+    TrimCurve allNodes;
+    const int n = 96;
+    for (int c = 0; c < 2; ++c) {
+        curves[std::size_t(c)].closed = true;
+        for (int i = 0; i < n; ++i) {
+            const double t = (i + 0.3) / n;
+            const Vec2 uv(t, t + 0.5 * c + 0.013 + 0.01 * std::sin(2 * kPi * t));
+            curves[std::size_t(c)].uv.push_back(uv);
+            const Vec3 p = torus->point(uv.x() - std::floor(uv.x()), uv.y() - std::floor(uv.y()));
+            curves[std::size_t(c)].positions.push_back(p);
+            allNodes.positions.push_back(p);
+        }
+    }
+    const TrimResult r = trimAndRemesh(m, *torus, curves, TrimOptions{});
+    expectValidMesh(m, torus.get(), 0, 0);
+    for (int c = 0; c < 2; ++c)
+        expectCurveInMesh(m, curves[std::size_t(c)], r.curveVertices[std::size_t(c)]);
+    EXPECT_EQ(m.regions().size(), 2u);
+    expectUnchangedFarAway(original, m, allNodes, 0.6);
+    // Measured: alpha min 0.58, mean 0.87 (the mesh's 0.82).
+    expectBandQuality(r, meanAlpha(original));
+}
