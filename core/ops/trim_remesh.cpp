@@ -584,6 +584,21 @@ private:
 
 using EdgeFlagsByVertices = std::unordered_map<std::pair<int, int>, std::uint8_t, PairHash>;
 
+// The band around the whole curve has no chart, though shorter pieces of the curve would:
+// - it goes round both closed directions of a torus: no periodic (u,v) chart holds the
+//   annulus (the curve winds both ways) or the band that meets itself across both seams (a
+//   contractible curve passing by itself closer than a face) (chooseChart);
+// - in a wrapping chart a curve segment crosses a boundary rim edge (triangulate()): the
+//   exponential map bends the rim's and the curve's straight (u,v) segments unlike, and a curve
+//   running along the rim closer than the chords' sag crosses a chord. Pieces whose bands do
+//   not wrap get the affine chart, where rim and segments are straight, as the mesh has them.
+// Thrown before the mesh changes; CurveInserter::insertInPieces then inserts the curve in two
+// pieces. Its message is the refusal for a curve that cannot be split further.
+class BandNeedsPieces : public TrimError {
+public:
+    using TrimError::TrimError;
+};
+
 class CurveInserter {
 public:
     CurveInserter(ShellMesh& mesh, const Surface& surface, const TrimOptions& options,
@@ -596,6 +611,13 @@ public:
 
     // Inserts one curve; returns the mesh vertex of each node. Adds to result's records.
     std::vector<VH> insert(const TrimCurve& curve, TrimResult& result);
+    // insert(), but a curve whose band has no chart that shorter pieces would have
+    // (BandNeedsPieces: round both closed directions, or across a boundary rim edge in a
+    // wrapping chart) is inserted as two open pieces, one after the other, each split again
+    // the same way up to `depth` times: the second piece's band holds the first's trimming
+    // edges as constraints and its end nodes as kept vertices, so the result is the whole
+    // curve's. Throws what insert() throws (BandNeedsPieces past `depth`).
+    std::vector<VH> insertInPieces(const TrimCurve& curve, TrimResult& result, int depth);
 
 private:
     ShellMesh& m_shell;
@@ -883,10 +905,13 @@ Chart CurveInserter::chooseChart(const TrimCurve& curve, const Band& band,
             fail("the band around the trimming curve near a pole does not fit in one chart",
                  curve.positions[0], "use more segments on " + named() + " around its pole");
     } else if (windU != 0 && windV != 0) {
-        fail("a trimming curve that winds around both closed directions is not supported",
-             curve.positions[0],
-             "move the other surface so the curve goes around " + named() + " one way only, or model " +
-                 named() + " as two patches");
+        // Caught by insertInPieces, which inserts the curve in shorter pieces (the mesh is
+        // unchanged so far); thrown on when the pieces cannot be split further.
+        throw BandNeedsPieces(
+            "the band around the trimming curve winds around both closed directions of " +
+            named() + " and fits no chart near " + formatPoint(curve.positions[0], 6) +
+            ": move the other surface so the curve goes around " + named() +
+            " one way only, or model " + named() + " as two patches");
     } else if (windU != 0) {
         chart.kind = Chart::Kind::WrapU;
         chart.scaleAlong = sv.norm();
@@ -1350,9 +1375,15 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
                     break;
                 }
         }
-        fail("cannot re-triangulate around the trimming curve", known > 0 ? Vec3(where / known) : curve.positions[0],
-             "the curve meets " + named() + "'s edge, an earlier trimming curve or a mesh node closer than its "
-             "mesh resolves; " + moreSegments() + ", or move one surface a little so the curve crosses clearly");
+        const Vec3 at = known > 0 ? Vec3(where / known) : curve.positions[0];
+        const std::string what =
+            "cannot re-triangulate around the trimming curve near " + formatPoint(at, 6) +
+            ": the curve meets " + named() +
+            "'s edge, an earlier trimming curve or a mesh node closer than its mesh resolves; " +
+            moreSegments() + ", or move one surface a little so the curve crosses clearly";
+        if (chart.kind == Chart::Kind::WrapU || chart.kind == Chart::Kind::WrapV)
+            throw BandNeedsPieces(what);
+        throw TrimError(what);
     }
     d.firstSteiner = d.domain.points.size();
     refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
@@ -1796,6 +1827,40 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     return domain.nodeVertex;
 }
 
+// The curve cut at its middle node into two open pieces whose ends inside (the cut) lie on
+// no edge (endEdge -1); a closed curve's second piece ends at its first node again, its (u,v)
+// continued from the last node's.
+std::array<TrimCurve, 2> splitCurve(const TrimCurve& curve, const ChartPeriods& periods) {
+    const std::size_t n = curve.positions.size(), middle = segmentCount(curve) / 2;
+    std::array<TrimCurve, 2> pieces;
+    pieces[0].positions.assign(curve.positions.begin(), curve.positions.begin() + long(middle) + 1);
+    pieces[0].uv.assign(curve.uv.begin(), curve.uv.begin() + long(middle) + 1);
+    pieces[1].positions.assign(curve.positions.begin() + long(middle), curve.positions.end());
+    pieces[1].uv.assign(curve.uv.begin() + long(middle), curve.uv.end());
+    if (curve.closed) {
+        pieces[1].positions.push_back(curve.positions[0]);
+        pieces[1].uv.push_back(unwrapNear(curve.uv[0], curve.uv[n - 1], periods));
+    }
+    pieces[0].endEdge = {curve.endEdge[0], -1};
+    pieces[1].endEdge = {-1, curve.closed ? -1 : curve.endEdge[1]};
+    return pieces;
+}
+
+std::vector<VH> CurveInserter::insertInPieces(const TrimCurve& curve, TrimResult& result,
+                                              int depth) {
+    try {
+        return insert(curve, result);
+    } catch (const BandNeedsPieces&) {
+        if (depth == 0 || segmentCount(curve) < 2) throw;
+    }
+    const std::array<TrimCurve, 2> pieces = splitCurve(curve, m_shell.periods());
+    std::vector<VH> vertices = insertInPieces(pieces[0], result, depth - 1);
+    const std::vector<VH> second = insertInPieces(pieces[1], result, depth - 1);
+    // The joint is in both pieces; a closed curve's first node ends the second piece again.
+    vertices.insert(vertices.end(), second.begin() + 1, second.end() - (curve.closed ? 1 : 0));
+    return vertices;
+}
+
 }  // namespace
 
 TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
@@ -1803,7 +1868,11 @@ TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
                          MeshCheckpoint* checkpoint) {
     TrimResult result;
     CurveInserter inserter(mesh, surface, options, checkpoint);
-    for (const auto& c : curves) result.curveVertices.push_back(inserter.insert(c, result));
+    // Each split halves the curve: 4 levels, 16 pieces, hold a curve that passes by itself
+    // across both seams of a torus several times.
+    constexpr int kMaxSplitDepth = 4;
+    for (const auto& c : curves)
+        result.curveVertices.push_back(inserter.insertInPieces(c, result, kMaxSplitDepth));
     if (options.findRegions) mesh.findRegions();
     return result;
 }
