@@ -1067,17 +1067,23 @@ ExtrudeSetup checkInputs(const ShellMesh& mesh, const std::vector<Vec3>& base,
         if (!base[i].allFinite()) fail("base point " + std::to_string(i) + " is not finite");
     // Measured at the stroke as drawn (before conditioning, which resamples to it).
     const double meshEdge = edgeLengthNear(mesh, base);
-    s.basePoints = closedBase(base, meshEdge, s.tolerance);
-    // Stroke off the surface: every base point within half an edge of the mesh.
+    // Stroke off the surface: every base point within half an edge of the mesh, as drawn (so
+    // the resampling below is bounded by the surface's size: a point far off would ask for
+    // millions of ring nodes) and as conditioned (smoothing moves points).
     s.maxDistance = std::max(0.5 * meshEdge, 100.0 * s.tolerance);
-    for (std::size_t i = 0; i < s.basePoints.size(); ++i) {
-        double distance = 0.0;
-        mesh.nearestFace(s.basePoints[i], &distance);
-        if (distance > s.maxDistance)
-            fail("base stroke is off the surface: its point " + formatPoint(s.basePoints[i], 6) + " is " +
-                 formatNumber(distance, 6) + " from the mesh (at most " + formatNumber(s.maxDistance, 6) +
-                 ", half an edge); draw the base ring on the surface");
-    }
+    const auto checkOnSurface = [&](const std::vector<Vec3>& points) {
+        for (const Vec3& p : points) {
+            double distance = 0.0;
+            mesh.nearestFace(p, &distance);
+            if (distance > s.maxDistance)
+                fail("base stroke is off the surface: its point " + formatPoint(p, 6) + " is " +
+                     formatNumber(distance, 6) + " from the mesh (at most " + formatNumber(s.maxDistance, 6) +
+                     ", half an edge); draw the base ring on the surface");
+        }
+    };
+    checkOnSurface(base);
+    s.basePoints = closedBase(base, meshEdge, s.tolerance);
+    checkOnSurface(s.basePoints);
     s.target = options.targetLength > 0.0 ? options.targetLength : meshEdge;
     if (profile.points.empty()) {
         if (!profile.camera) fail("profile: give 3D points, or a screen stroke with its camera");

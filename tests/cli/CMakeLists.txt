@@ -123,6 +123,10 @@ bad_model(extrude_camera_length
 bad_model(extrude_open_ring [[operations\[0\]: extrude on surface "deck": base ring is open: the base stroke ends at ]])
 bad_model(extrude_off_surface
   [[operations\[0\]: extrude on surface "deck": base stroke is off the surface: its point \(0\.8, 0, 0\.6\) is 0\.6 from the mesh .*; draw the base ring on the surface]])
+# Found by fuzz_model: a base point far off the surface made the stroke's resampling ask for
+# millions of ring nodes (a 12 s timeout) before the off-surface check ran.
+bad_model(extrude_base_far_off
+  [[operations\[0\]: extrude on surface "deck": base stroke is off the surface: its point \(-772741, -0\.207055, 0\) is .* from the mesh]])
 bad_model(extrude_folding_profile [[operations\[0\]: extrude on surface "deck": profile folds back: it crosses itself near ]])
 bad_model(extrude_singular_camera [[operations\[0\]: extrude on surface "deck": camera: the projection matrix is singular]])
 bad_model(extrude_then_intersect
