@@ -28,7 +28,7 @@ constexpr double kMinDistance = 0.6;
 // The walk to a new node is local (about one triangle); far longer means something is wrong.
 constexpr int kWalkLimit = 4096;
 // Triangles below this alpha~ after the enhancement cycles get the targeted last step.
-constexpr double kWorstAlpha = 0.75;
+
 
 std::string formatPoint2(const Vec2& p) {
     return "(" + formatNumber(p.x(), 10) + ", " + formatNumber(p.y(), 10) + ")";
@@ -325,7 +325,7 @@ FrontalResult meshFrontal(const FrontalDomain& domain, const MetricField2& metri
     }
     if (options.enhancementCycles > 0) {
         frontal::swapDiagonals(tr, qualities, 8, active, changed);
-        frontal::improveWorst(tr, qualities, fixed, metricThunk, &metric, kWorstAlpha, 4);
+        frontal::improveWorst(tr, qualities, fixed, metricThunk, &metric, options.worstAlpha, 4);
     }
     result.triangles = tr.triangles();
     result.points = tr.takePoints();

@@ -45,6 +45,10 @@ struct FrontalOptions {
     // Refuse (MeshingError) rather than insert more nodes than this: a metric far too fine for
     // the domain must end in a message, not in a machine out of memory.
     std::size_t maxNodes = 50'000'000;
+    // The last enhancement step works on the triangles with alpha~ below this (flips and a local
+    // search per free vertex, the bulk of the enhancement's time): a caller that only needs a
+    // floor (the Boolean's planar quality pass) may lower it.
+    double worstAlpha = 0.75;
 };
 
 struct FrontalTimes {

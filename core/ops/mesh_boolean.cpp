@@ -312,8 +312,6 @@ void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const Face
         if (u >= 0 && v >= 0) kept.push_back({u, v});
     }
     std::vector<int> parent;
-    const bool closedBefore = isClosed(m, edgeMates(m));
-    const FacetMesh before = closedBefore ? m : FacetMesh{};
     result.quality = remeshPlanarPatches(m, isNew, inputAlpha, inputFacet, [&](int facet) {
         const FacetMesh& in = facet % 2 == 0 ? a : b;
         const auto& f = in.triangles[std::size_t(facet / 2)];
@@ -325,15 +323,8 @@ void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const Face
                                   "Steiner points than the budget (curve points closer than the patch's size "
                                   "can resolve)");
     if (result.quality.patchesRemeshed == 0) return;
-    // The pass keeps every patch boundary, so a closed result stays closed; should it not (a
-    // configuration the patch checks missed), the result is kept as the imprint made it.
-    if (closedBefore && !isClosed(m, edgeMates(m))) {
-        m = before;
-        result.quality.patchesKept += result.quality.patchesRemeshed;
-        result.quality.patchesRemeshed = 0;
-        result.warnings.push_back("the quality pass would have opened the closed result: triangles left as the imprint made them");
-        return;
-    }
+    // The pass keeps every patch boundary, checked patch by patch (a patch whose mesh would not
+    // conform is kept), so a closed result stays closed without a check over the whole mesh.
     std::vector<MeshSource> source(parent.size());
     std::vector<int> sourceTriangle(parent.size());
     for (std::size_t t = 0; t < parent.size(); ++t) {

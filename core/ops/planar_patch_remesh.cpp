@@ -15,6 +15,7 @@
 #include "geometry/stopwatch.h"
 #include "mesh/frontal_mesher.h"
 #include "mesh/quality.h"
+#include "ops/internal/max_min_polygon_triangulation.h"
 
 namespace shellforge {
 namespace {
@@ -330,6 +331,10 @@ private:
         bool failed = false, found = false, overBudget = false;
     };
 
+    bool isBadNew(int t) const {
+        const double q = alphaOf(P, m_mesh.triangles[std::size_t(t)]);
+        return q < m_options.remeshBelow && (m_inputAlpha.empty() || q < m_inputAlpha[std::size_t(t)]);
+    }
     int corner(int t, int k) const { return m_mesh.triangles[std::size_t(t)][std::size_t(k % 3)]; }
     Vec3 normalOf(int t) const {
         const Vec3& a = P[std::size_t(corner(t, 0))];
@@ -459,11 +464,7 @@ private:
             ++m_stats.patchesSingleFacet;
             return true;
         }
-        const bool good = std::all_of(faces.begin(), faces.end(), [&](int f) {
-            if (!m_isNew[std::size_t(f)]) return true;
-            const double q = alphaOf(P, m_mesh.triangles[std::size_t(f)]);
-            return q >= m_options.remeshBelow || (!m_inputAlpha.empty() && q >= m_inputAlpha[std::size_t(f)]);
-        });
+        const bool good = std::none_of(faces.begin(), faces.end(), [&](int f) { return m_isNew[std::size_t(f)] && isBadNew(f); });
         PlanarRemeshStats probe;
         if (!good) countFloorOf(patch, [&](int v) -> const Vec3& { return P[std::size_t(v)]; }, patch.oldTris, probe);
         if (good || probe.belowFloor == probe.forcedBelowFloor) {
@@ -584,6 +585,106 @@ private:
         return probe.belowFloor - probe.forcedBelowFloor;
     }
 
+    // A patch mesh covers the patch's domain and faces its way: the areas agree to rounding (a
+    // boundary read wrongly would not) and every triangle's normal points along the patch's.
+    // Sets its worst alpha and its count below the floor.
+    bool checkMesh(const Patch& patch, const Domain& d, const FrontalResult& r, const std::vector<Vec3>& r3,
+                   double& minQ, int& below) const {
+        double newArea = 0.0;
+        for (const auto& t : r.triangles) {
+            const Vec2 &a = r.points[std::size_t(t[0])], &b = r.points[std::size_t(t[1])], &c = r.points[std::size_t(t[2])];
+            newArea += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+        }
+        bool valid = std::abs(newArea - d.oldArea) <= 1e3 * std::numeric_limits<double>::epsilon() *
+                                                          double(r.triangles.size() + patch.oldTris.size()) * d.oldArea;
+        minQ = 1.0, below = 0;
+        for (const auto& t : r.triangles) {
+            const Vec3 &a = r3[std::size_t(t[0])], &b = r3[std::size_t(t[1])], &c = r3[std::size_t(t[2])];
+            valid = valid && (b - a).cross(c - a).dot(d.normal) > 0.0;
+            const double q = triangleAlpha(a, b, c);
+            minQ = std::min(minQ, q);
+            below += q < m_options.floor;
+        }
+        return valid;
+    }
+
+    // 2b. The first try, no Steiner point: a patch bounded by one loop and no constraint, of at
+    // most kMaxPolygon points, triangulated anew with the diagonals that maximize its worst
+    // alpha (ops/internal/max_min_polygon_triangulation.h). A cut quad of a faceted sphere or a
+    // sliver beside a facet's diagonal needs no more; O(b^3) for b boundary points, against a
+    // frontal mesh's thousands of point moves. Nothing when the patch does not qualify or the
+    // triangulation fails the checks.
+    std::optional<Attempts> steinerFree(const Patch& patch, const Domain& d) const {
+        static constexpr std::size_t kMaxPolygon = 64;
+        const std::size_t n = d.globalOf.size();
+        if (!d.domain.constraints.empty() || n > kMaxPolygon || d.domain.boundary.size() != n) return std::nullopt;
+        std::vector<int> next(n, -1);
+        for (const auto& e : d.domain.boundary) {
+            if (next[std::size_t(e[0])] >= 0) return std::nullopt;
+            next[std::size_t(e[0])] = e[1];
+        }
+        std::vector<int> loop{0};  // local points in loop order
+        for (int v = next[0]; v != 0; v = next[std::size_t(v)]) {
+            if (v < 0 || loop.size() >= n) return std::nullopt;  // several loops
+            loop.push_back(v);
+        }
+        if (loop.size() != n) return std::nullopt;
+        std::vector<Vec2> polygon;
+        polygon.reserve(n);
+        for (int v : loop) polygon.push_back(d.domain.points[std::size_t(v)]);
+        auto at = [&](int i) -> const Vec3& { return P[std::size_t(d.globalOf[std::size_t(loop[std::size_t(i)])])]; };
+        const std::vector<std::array<int, 3>> tris = boolean_internal::maxMinPolygonTriangulation(
+            polygon, [&](int i, int j, int k) { return triangleAlpha(at(i), at(j), at(k)); });
+        if (tris.empty()) return std::nullopt;
+        Attempts a;
+        a.result.points = d.domain.points;
+        for (const auto& t : tris)
+            a.result.triangles.push_back({loop[std::size_t(t[0])], loop[std::size_t(t[1])], loop[std::size_t(t[2])]});
+        for (int v : d.globalOf) a.point3.push_back(P[std::size_t(v)]);
+        if (!checkMesh(patch, d, a.result, a.point3, a.minAfter, a.belowAfter)) return std::nullopt;
+        a.found = true;
+        a.unforcedAfter = a.belowAfter == 0 ? 0 : unforcedBelow(patch, d, a.result, a.point3);
+        return a;
+    }
+
+    // A mesh that replaces a patch keeps its boundary: every directed edge once, the unpaired
+    // ones exactly the patch's boundary edges (constraints come in both directions), and no new
+    // inner edge joins two boundary points that an edge outside the patch already joins. So a
+    // closed manifold mesh stays one, checked on the patch alone. O(k) for k triangles.
+    bool conforms(const Patch& patch, const std::vector<std::array<int, 3>>& tris) const {
+        auto directedKey = [](int u, int v) { return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v); };
+        std::unordered_set<std::uint64_t> edges, boundary;
+        edges.reserve(3 * tris.size()), boundary.reserve(patch.boundary.size());
+        for (const auto& t : tris)
+            for (int k = 0; k < 3; ++k)
+                if (!edges.insert(directedKey(t[std::size_t(k)], t[std::size_t((k + 1) % 3)])).second) return false;
+        for (const auto& e : patch.boundary) boundary.insert(directedKey(e[0], e[1]));
+        std::size_t open = 0, expected = 0;
+        for (const auto& e : patch.boundary) expected += !boundary.count(directedKey(e[1], e[0]));
+        for (const std::uint64_t e : edges) {
+            const int u = int(e >> 32), v = int(e & 0xffffffffu);
+            const bool reversePresent = edges.count(directedKey(v, u)) != 0;
+            if (!reversePresent) {
+                if (!boundary.count(e) || boundary.count(directedKey(v, u))) return false;
+                ++open;
+            } else if (u < v && !patch.boundaryEdges.count(undirectedKey(u, v)) && patch.boundaryPoints.count(u) &&
+                       patch.boundaryPoints.count(v) && joinedOutside(patch, u, v)) {
+                return false;
+            }
+        }
+        return open == expected;
+    }
+    // Some triangle outside the patch (and not replaced by another) has corners u and v.
+    bool joinedOutside(const Patch& patch, int u, int v) const {
+        for (int j = m_pointFaces.offset[std::size_t(u)]; j < m_pointFaces.offset[std::size_t(u) + 1]; ++j) {
+            const int g = m_pointFaces.faces[std::size_t(j)];
+            if (m_patchOf[std::size_t(g)] == patch.id || m_replaced[std::size_t(g)]) continue;
+            const auto& t = m_mesh.triangles[std::size_t(g)];
+            if (t[0] == v || t[1] == v || t[2] == v) return true;
+        }
+        return false;
+    }
+
     // 3. Mesh and map back, keeping the best valid mesh; a mesh still holding triangles below
     // the floor is tried again with another grading (options.retries).
     Attempts meshGradings(const Patch& patch, const Domain& d, const TriangleLocator& locator, std::size_t budget) const {
@@ -597,6 +698,7 @@ private:
                 FrontalOptions fo;
                 fo.maxNodes = d.domain.points.size() + budget;
                 fo.enhancementCycles = m_options.enhancementCycles;
+                fo.worstAlpha = m_options.worstAlpha;
                 candidate = meshFrontal(d.domain, BoundaryGradedSize(d.domain.points, d.sizes, growth), fo);
             } catch (const MeshingError&) {  // past the budget: keep the best mesh so far, if any
                 best.overBudget = !best.found;
@@ -615,24 +717,9 @@ private:
                 const auto& o = patch.oldTris[std::size_t(t)];
                 candidate3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
             }
-            double minQ = 1.0, newArea = 0.0;
+            double minQ = 1.0;
             int below = 0;
-            for (const auto& t : candidate.triangles) {
-                const Vec2 &a = candidate.points[std::size_t(t[0])], &b = candidate.points[std::size_t(t[1])],
-                           &c = candidate.points[std::size_t(t[2])];
-                newArea += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-            }
-            // The same domain: the areas agree to rounding (a boundary read wrongly would not).
-            bool valid = std::abs(newArea - d.oldArea) <= 1e3 * std::numeric_limits<double>::epsilon() *
-                                                              double(candidate.triangles.size() + patch.oldTris.size()) * d.oldArea;
-            for (const auto& t : candidate.triangles) {
-                const Vec3 &a = candidate3[std::size_t(t[0])], &b = candidate3[std::size_t(t[1])], &c = candidate3[std::size_t(t[2])];
-                valid = valid && (b - a).cross(c - a).dot(d.normal) > 0.0;
-                const double q = triangleAlpha(a, b, c);
-                minQ = std::min(minQ, q);
-                below += q < m_options.floor;
-            }
-            if (!valid) {
+            if (!checkMesh(patch, d, candidate, candidate3, minQ, below)) {
                 best.failed = true;
                 break;
             }
@@ -651,8 +738,13 @@ private:
     }
 
     // Accept: new points appended, the old triangles replaced (applied by run()).
-    void accept(const Patch& patch, const Domain& d, const TriangleLocator& locator, const Attempts& best) {
+    // Returns false (the patch kept, counted failed) when the mesh would not conform.
+    bool accept(const Patch& patch, const Domain& d, const TriangleLocator& locator, const Attempts& best) {
         const std::vector<std::array<int, 3>> newTris = globalTriangles(d, int(m_mesh.points.size()), best.result);
+        if (!conforms(patch, newTris)) {
+            keepPatch(patch, true);
+            return false;
+        }
         countPatch(patch);
         for (std::size_t i = d.globalOf.size(); i < best.point3.size(); ++i) m_mesh.points.push_back(best.point3[i]);
         for (const auto& t : best.result.triangles) {
@@ -667,6 +759,7 @@ private:
         m_stats.steinerPoints += int(best.point3.size() - d.globalOf.size());
         countFloorOf(patch, [&](int v) -> const Vec3& { return P[std::size_t(v)]; }, newTris, m_stats);
         m_added.insert(m_added.end(), newTris.begin(), newTris.end());
+        return true;
     }
 
     // One patch grown with the margin oldRings and re-meshed if that gains. Returns false to be
@@ -682,15 +775,30 @@ private:
             keepPatch(patch, true);
             return true;
         }
+        int belowBefore = 0;
+        for (const auto& t : patch.oldTris) belowBefore += alphaOf(P, t) < m_options.floor;
+        const TriangleLocator locator(d->old2d);
+        // Better: fewer triangles below the floor, or as many and a better worst one (a sliver
+        // forced by a tiny boundary edge may stay the worst while the rest improves).
+        auto better = [&](const Attempts& a) {
+            return a.found && !a.failed &&
+                   (a.belowAfter < belowBefore || (a.belowAfter == belowBefore && a.minAfter > patch.minBefore));
+        };
+        const std::optional<Attempts> flipped = steinerFree(patch, *d);
+        if (flipped && flipped->unforcedAfter == 0 && better(*flipped)) {
+            m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
+            return true;
+        }
         const std::size_t budget = budgetOf(patch, *d);
         if (estimateOverBudget(*d, budget)) {
+            if (flipped && better(*flipped)) {
+                m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
+                return true;
+            }
             ++m_stats.patchesOverBudget;
             keepPatch(patch, false);
             return true;
         }
-        const TriangleLocator locator(d->old2d);
-        int belowBefore = 0;
-        for (const auto& t : patch.oldTris) belowBefore += alphaOf(P, t) < m_options.floor;
         const Attempts best = meshGradings(patch, *d, locator, budget);
         // Still an unforced triangle below the floor: try a wider margin.
         if (!last && patch.limited && best.found && !best.failed && !best.overBudget && best.unforcedAfter > 0) {
@@ -698,15 +806,21 @@ private:
             ++m_stats.patchesWidened;
             return false;
         }
+        const bool frontalBetter = !best.overBudget && better(best);
+        // The Steiner-free mesh when the frontal one is no better (fewer below the floor, or as
+        // many and a better worst one), or failed.
+        if (flipped && better(*flipped) &&
+            (!frontalBetter || flipped->belowAfter < best.belowAfter ||
+             (flipped->belowAfter == best.belowAfter && flipped->minAfter >= best.minAfter))) {
+            m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
+            return true;
+        }
         if (best.overBudget) {
             ++m_stats.patchesOverBudget;
             keepPatch(patch, false);
             return true;
         }
-        // Better: fewer triangles below the floor, or as many and a better worst one (a sliver
-        // forced by a tiny boundary edge may stay the worst while the rest improves).
-        if (best.failed || !best.found || best.belowAfter > belowBefore ||
-            (best.belowAfter == belowBefore && best.minAfter <= patch.minBefore)) {
+        if (!frontalBetter) {
             keepPatch(patch, best.failed);
             return true;
         }

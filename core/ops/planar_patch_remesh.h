@@ -56,6 +56,9 @@ struct PlanarRemeshOptions {
     double steinerPerElement = 16.0;
     int maxSteinerPoints = 200'000;
     int enhancementCycles = 6;  // the frontal mesher's swap and smoothing cycles
+    // The frontal mesher's last step works on the triangles below this alpha (FrontalOptions::
+    // worstAlpha): 95% of a patch's meshing time at the mesher's default 0.75.
+    double worstAlpha = 0.75;
     // A patch mesh still below the floor is meshed again this many times (at most 4), the growth
     // times 0.6, 1.5, 0.36, 2; the best mesh is kept.
     int retries = 4;
@@ -72,6 +75,10 @@ struct PlanarRemeshStats {
     // curved faceted surface, such as a sphere's): the input's own tessellation, not a plane to
     // re-mesh, and the bulk of the pass's cost there (thousands of tiny patches).
     int patchesSingleFacet = 0;
+    // Of patchesRemeshed: triangulated anew on their boundary points alone (no Steiner point),
+    // the diagonals chosen to maximize the worst alpha, which reached the floor or beat the
+    // frontal mesh.
+    int patchesSteinerFree = 0;
     int trianglesBefore = 0, trianglesAfter = 0;  // in the patches re-meshed
     int steinerPoints = 0;
     // Triangles of the patches holding new triangles with alpha below options.floor after the
