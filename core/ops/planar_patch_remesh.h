@@ -23,8 +23,14 @@
 //      exactly, so neighbours stay conforming and a closed manifold mesh stays one; interior
 //      points are dropped, Steiner points are mapped back into the plane by their barycentric
 //      coordinates in the old triangle holding them (off the plane by rounding only).
+//      Before the frontal mesher, a patch bounded by one loop (no constraint, at most 64 points)
+//      is triangulated anew on its boundary points alone with the diagonals that maximize its
+//      worst alpha (O(b^3)); that mesh is taken when nothing unforced stays below the floor.
 //   3. The new patch mesh replaces the old one only when it is valid (every triangle facing
-//      the patch's way) and its worst triangle is better; otherwise the patch stays as it was.
+//      the patch's way), conforms (its open edges exactly the patch's boundary edges, no inner
+//      edge doubling one outside: checked on the patch, so a closed manifold mesh stays one
+//      with no check over the whole mesh) and its worst triangle is better; otherwise the
+//      patch stays as it was.
 #include <array>
 #include <cstdint>
 #include <functional>
