@@ -63,8 +63,11 @@ struct PlanarRemeshOptions {
     int maxSteinerPoints = 200'000;
     int enhancementCycles = 6;  // the frontal mesher's swap and smoothing cycles
     // The frontal mesher's last step works on the triangles below this alpha (FrontalOptions::
-    // worstAlpha): 95% of a patch's meshing time at the mesher's default 0.75.
-    double worstAlpha = 0.75;
+    // worstAlpha): 95% of a patch's meshing time at the mesher's default 0.75. The pass aims at
+    // slivers (its floor is 0.05), so 0.3: half the pass's time on spheres, the same sphere
+    // figures, the deck cut's mean alpha up (0.625 to 0.633); at 0.2 the chain of 20 drilled
+    // holes falls to 0.040.
+    double worstAlpha = 0.3;
     // A patch mesh still below the floor is meshed again this many times (at most 4), the growth
     // times 0.6, 1.5, 0.36, 2; the best mesh is kept.
     int retries = 4;
