@@ -89,7 +89,7 @@ shellforge_core_part(shellforge_model
   model/analysis.cpp
   model/operations.cpp
   model/handles.cpp
-  model/document.cpp
+  model/document.cpp model/evaluation_cache.cpp
   model/fe_assembly.cpp
   model/editable_document.cpp
   model/report.cpp

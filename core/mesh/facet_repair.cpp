@@ -389,10 +389,27 @@ RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
     r.touchingFaces = contacts.touching;
     lap(t.selfIntersections);
     out.triangleSource = std::move(w.source);
+    r.pointsMovedByWeld = movedWelds;
+    r.weldTolerance = weldTolerance;
     writeWarnings(r, movedWelds, weldTolerance, out.mesh.triangles.empty());
     t.total = secondsSince(start);
     if (timings) *timings = t;
     return out;
+}
+
+FacetImportReport placedFacetReport(const FacetImportReport& own, const Eigen::Matrix3d& linear,
+                                    const Vec3& translation, double scale, bool empty) {
+    FacetImportReport r = own;
+    for (auto* places : {&r.degenerateFacePlaces, &r.duplicateFacePlaces, &r.nonManifoldEdgePlaces,
+                         &r.nonManifoldVertexPlaces, &r.selfIntersectionPlaces, &r.touchingFacePlaces})
+        for (FacetDefect& d : *places) d.point = linear * d.point + translation;
+    r.area = own.area * scale * scale;
+    if (own.volume) r.volume = *own.volume * scale * scale * scale;
+    r.weldTolerance = own.weldTolerance * scale;
+    r.warnings.clear();
+    r.warningPlaces.clear();
+    writeWarnings(r, r.pointsMovedByWeld, r.weldTolerance, empty);
+    return r;
 }
 
 }  // namespace shellforge

@@ -71,6 +71,8 @@ struct FacetImportReport {
     bool placesAreBytes = false;
     int pointsRead = 0, polygonsRead = 0;
     int verticesWelded = 0;          // points merged into another within the tolerance
+    int pointsMovedByWeld = 0;       // of those, points not exactly equal to their representative
+    double weldTolerance = 0.0;      // the tolerance the repair welded with
     int pointsUnreferenced = 0;      // points no polygon uses (not in the mesh)
     int polygonsTriangulated = 0;    // polygons with more than 3 corners split into triangles
     int degenerateFacesDropped = 0;  // repeated corners, zero area, or a self-crossing polygon
@@ -116,5 +118,14 @@ struct FacetRepairTimings {
 // `timings`, when given, receives the time each step took.
 RepairedFacets repairFacets(const PolygonSoup& soup, double weldTolerance,
                             FacetRepairTimings* timings = nullptr);
+
+// The report of a repair done in a file's own frame, restated for the facets placed by
+// p -> linear p + translation, where linear is `scale` times a rotation (scale > 0): places
+// moved, area times scale^2, volume times scale^3, the weld tolerance times scale, and the
+// warnings written again from the moved places. Counts, components and closedness are those of
+// the placed facets (welding within tolerance t in the file frame is welding within scale t
+// after it). `empty`: the repaired mesh has no triangle. Never throws. O(places + warnings).
+FacetImportReport placedFacetReport(const FacetImportReport& own, const Eigen::Matrix3d& linear,
+                                    const Vec3& translation, double scale, bool empty);
 
 }  // namespace shellforge

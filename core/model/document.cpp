@@ -11,6 +11,7 @@
 #include "mesh/facet_shell.h"
 #include "mesh/frontal_remesh.h"
 #include "mesh/structured_mesh.h"
+#include "model/evaluation_cache.h"
 #include "model/internal/flat_surfaces.h"
 #include "ops/intersect_mixed.h"
 #include "ops/intersection_curves.h"
@@ -86,16 +87,24 @@ std::string facetFilePath(const SurfaceSpec& s, const EvaluateOptions& options) 
     return slash == std::string::npos ? s.file : options.fileName.substr(0, slash + 1) + s.file;
 }
 
-// Reads, places and repairs a faceted surface's file. The readers' and the repair's errors
-// name the file; the caller adds the model file and the surface's path.
+// Reads and repairs a faceted surface's file in the file's own frame, then places it: so a
+// drag, which changes only the placement, re-uses the repair (options.cache). Welding within
+// t after a placement of scale s is welding within t / s before it. The readers' and the
+// repair's errors name the file; the caller adds the model file and the surface's path.
 void buildFacetedSurface(const SurfaceSpec& s, const EvaluateOptions& options, double tolerance,
                          EvaluatedSurface& out) {
-    PolygonSoup soup = readPolygonSoup(facetFilePath(s, options));
-    if (s.transform)
-        for (Vec3& p : soup.points) p = s.transform->apply(p);
-    RepairedFacets repaired = repairFacets(soup, s.weldTolerance.value_or(tolerance));
-    out.mesh = buildFacetShell(repaired.mesh).mesh;
-    out.import = std::make_shared<const FacetImportReport>(std::move(repaired.report));
+    const MeshTransform transform = s.transform.value_or(MeshTransform{});
+    const double weld = s.weldTolerance.value_or(tolerance) / transform.scale;
+    const std::string path = facetFilePath(s, options);
+    auto placed = std::make_shared<PlacedFacets>();
+    placed->repaired = options.cache ? options.cache->repairedFile(path, weld) : readAndRepair(path, weld);
+    placed->placement = placementMotion(transform);
+    const RepairedFacets& repaired = *placed->repaired;
+    out.mesh = buildFacetShell(movedMesh(repaired.mesh, placed->placement)).mesh;
+    out.import = std::make_shared<const FacetImportReport>(
+        placedFacetReport(repaired.report, placed->placement.rotation, placed->placement.translation,
+                          transform.scale, repaired.mesh.triangles.empty()));
+    out.facets = std::move(placed);
 }
 
 // Spec-level checks, so that they are refused before anything is built or allocated.
@@ -235,6 +244,7 @@ struct OperationRun {
     std::size_t index;
     std::string path;  // operations[index]
     std::string file;
+    EvaluationCache* cache = nullptr;
 
     ModelError fail(const std::string& where, const std::string& what) const {
         return ModelError(file + ": " + where + ": " + what);
@@ -423,8 +433,11 @@ OperationResult apply(const BooleanSpec& op, OperationRun& run) {
     const EvaluatedSurface* b = run.ev.findSurface(op.surfaces[1]);
     if (!a || !b) throw run.fail(run.path + ".surfaces", "surface \"" + (a ? op.surfaces[1] : op.surfaces[0]) + "\" does not exist yet");
     if (run.ev.findSurface(op.result)) throw run.fail(run.path + ".result", "surface \"" + op.result + "\" already exists");
-    BooleanResult r = booleanMeshes(keptFacets(a->mesh), keptFacets(b->mesh), op.operation,
-                                    {"\"" + op.surfaces[0] + "\"", "\"" + op.surfaces[1] + "\""});
+    const FacetMesh keptA = keptFacets(a->mesh), keptB = keptFacets(b->mesh);
+    const std::array<std::string, 2> names{"\"" + op.surfaces[0] + "\"", "\"" + op.surfaces[1] + "\""};
+    BooleanResult r = run.cache ? run.cache->boolean(op.result, op.operation, keptA, keptB, a->facets.get(),
+                                                     b->facets.get(), names)
+                                : booleanMeshes(keptA, keptB, op.operation, names);
     const std::vector<std::array<int, 2>> seams = sourceSeams(r);
     FacetShellOptions options;
     options.trimmingEdges = &seams;
@@ -504,12 +517,13 @@ Evaluation evaluateModel(const Model& model, const EvaluateOptions& options) {
     }
     ev.meshSeconds = secondsSince(t0);
 
-    for (std::size_t i = 0; i < model.operations.size(); ++i) applyOperation(model, i, ev, file);
+    for (std::size_t i = 0; i < model.operations.size(); ++i) applyOperation(model, i, ev, file, options.cache);
     return ev;
 }
 
-void applyOperation(const Model& model, std::size_t index, Evaluation& ev, const std::string& file) {
-    OperationRun run{ev, index, "operations[" + std::to_string(index) + "]", file};
+void applyOperation(const Model& model, std::size_t index, Evaluation& ev, const std::string& file,
+                    EvaluationCache* cache) {
+    OperationRun run{ev, index, "operations[" + std::to_string(index) + "]", file, cache};
     const auto start = SteadyClock::now();
     OperationResult result;
     try {

@@ -21,6 +21,9 @@
 
 namespace shellforge {
 
+class EvaluationCache;  // model/evaluation_cache.h
+struct PlacedFacets;    // model/evaluation_cache.h
+
 struct EvaluatedSurface {
     std::string name;
     std::shared_ptr<const Surface> surface;  // null for a faceted surface (kind mesh, a Boolean's result)
@@ -34,6 +37,10 @@ struct EvaluatedSurface {
     // evaluation's curves) and what the mesher did.
     std::shared_ptr<const SizeField> sizeField;
     std::optional<FrontalSurfaceReport> frontal;
+    // A faceted surface read from a file: its repaired facets in the file's frame and the
+    // placement applied to them (shared by copies). Kept as read: an operation that changes
+    // the mesh does not clear it, so whoever relies on it checks the mesh against it.
+    std::shared_ptr<const PlacedFacets> facets;
 };
 
 // An intersection of two faceted surfaces: the curves imprinted on both, and where each region
@@ -76,6 +83,9 @@ struct EvaluateOptions {
     // Mesh only this surface (the others are built, not meshed: they decide the nodes of the
     // curves they share with it). Empty: every surface. For a model without operations.
     std::string meshOnly;
+    // Faceted files' repairs kept between evaluations (EditableDocument's); null: every
+    // faceted file is read and repaired. The evaluation is the same either way.
+    EvaluationCache* cache = nullptr;
 };
 
 // Builds and meshes everything and runs the operations. Throws ModelError naming the file, the
@@ -91,8 +101,10 @@ void checkFaceLimit(const Model& model, const EvaluateOptions& options);
 // earlier operations have run) and appends its result. Throws ModelError naming the file,
 // `operations[index]` and the reason, whatever module refused it; on failure the evaluation
 // is left as it was (meshes, regions and results).
+// With `cache`, a Boolean of faceted surfaces read from files may run through its LiveBoolean
+// (model/evaluation_cache.h): the same result as without.
 void applyOperation(const Model& model, std::size_t index, Evaluation& evaluation,
-                    const std::string& fileName);
+                    const std::string& fileName, EvaluationCache* cache = nullptr);
 
 // The kept faces (regions not removed) of the named surfaces (all when empty) as one indexed
 // mesh with a group per region named "<surface>_r<id>". Nodes of different surfaces closer than

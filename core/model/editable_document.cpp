@@ -651,6 +651,7 @@ void EditableDocument::meshSurfaces(double tolerance) {
                 }
         EvaluateOptions options = m_options;
         options.meshOnly = s.name;
+        options.cache = m_caching ? &m_cache : nullptr;
         Evaluation built = evaluateModel(sub, options);
         EvaluatedSurface& out = built.surfaces.at(0);
         // A Coons patch and a size field point at their curves without owning them: what is
@@ -667,6 +668,7 @@ void EditableDocument::meshSurfaces(double tolerance) {
         stage.surface.mesh = std::move(out.mesh);
         stage.surface.import = out.import;
         stage.surface.frontal = out.frontal;
+        stage.surface.facets = out.facets;
         stage.valid = true;
         m_surfaceVersion[s.name] = m_nextVersion++;
         ++m_stats.surfacesMeshed;
@@ -700,7 +702,7 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
             k < m_goodVersions.size() && m_goodVersions[k] == m_surfaceVersion[s.name]) {
             const EvaluatedSurface& stage = m_surfaceStages.at(s.name).surface;
             ev.surfaces.push_back({s.name, surface, std::move(m_good->surfaces[k].mesh), extrudedBy, stage.import,
-                                   stage.sizeField, stage.frontal});
+                                   stage.sizeField, stage.frontal, stage.facets});
             borrowed.emplace_back(ev.surfaces.size() - 1, k);
             continue;
         }
@@ -710,7 +712,7 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
             if (it != m_operationStages[i].after.end()) mesh = &it->second;
         }
         const EvaluatedSurface& stage = m_surfaceStages.at(s.name).surface;
-        ev.surfaces.push_back({s.name, surface, *mesh, extrudedBy, stage.import, stage.sizeField, stage.frontal});
+        ev.surfaces.push_back({s.name, surface, *mesh, extrudedBy, stage.import, stage.sizeField, stage.frontal, stage.facets});
     }
     // The results of the Booleans before `first`, in operation order as evaluateModel adds them,
     // as the last operation before `first` involving them left them.
@@ -722,7 +724,7 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
             auto it = m_operationStages[j].after.find(boolean->result);
             if (it != m_operationStages[j].after.end()) mesh = &it->second;
         }
-        if (mesh) ev.surfaces.push_back({boolean->result, nullptr, *mesh, std::nullopt, nullptr, nullptr, std::nullopt});
+        if (mesh) ev.surfaces.push_back({boolean->result, nullptr, *mesh, std::nullopt, nullptr, nullptr, std::nullopt, nullptr});
     }
     for (std::size_t i = 0; i < first; ++i) ev.operations.push_back(m_operationStages[i].result);
 }
@@ -731,7 +733,7 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
 // those meshes after them.
 void EditableDocument::runOperations(std::size_t first, Evaluation& ev) {
     for (std::size_t i = first; i < m_model.operations.size(); ++i) {
-        applyOperation(m_model, i, ev, m_options.fileName);
+        applyOperation(m_model, i, ev, m_options.fileName, m_caching ? &m_cache : nullptr);
         OperationStage& stage = m_operationStages[i];
         stage.after.clear();
         for (const auto& name : involvedSurfaces(m_model.operations[i])) {
@@ -744,8 +746,27 @@ void EditableDocument::runOperations(std::size_t first, Evaluation& ev) {
     }
 }
 
+void EditableDocument::setCaching(bool on) {
+    m_caching = on;
+    if (!on) m_cache.clear();
+}
+
+void EditableDocument::trimCache() {
+    std::set<const RepairedFacets*> files;
+    // Stages invalidated by an evaluation that failed before re-meshing them count too: the
+    // next evaluation most likely reads the same file again.
+    for (const auto& surface : m_model.surfaces)
+        if (auto it = m_surfaceStages.find(surface.name); it != m_surfaceStages.end() && it->second.surface.facets)
+            files.insert(it->second.surface.facets->repaired.get());
+    std::set<std::string> results;
+    for (const auto& op : m_model.operations)
+        if (const auto* boolean = std::get_if<BooleanSpec>(&op)) results.insert(boolean->result);
+    m_cache.retainOnly(files, results);
+}
+
 bool EditableDocument::finishEvaluation(Evaluation ev, const Borrowed& borrowed, const std::string& error,
                                         SteadyClock::time_point start) {
+    trimCache();
     m_stats.seconds = secondsSince(start);
     m_dirty = false;
     m_error = error;

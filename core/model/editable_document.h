@@ -34,6 +34,7 @@
 
 #include "geometry/stopwatch.h"
 #include "model/document.h"
+#include "model/evaluation_cache.h"
 #include "model/handles.h"
 #include "model/model.h"
 #include "model/model_patterns.h"
@@ -171,6 +172,16 @@ public:
     bool hasError() const { return !m_error.empty(); }
     // What the last evaluate() recomputed.
     const Stats& lastStats() const { return m_stats; }
+    // What evaluation kept between evaluate() calls (model/evaluation_cache.h): the repaired
+    // faceted files of the current surfaces and the LiveBooleans of the current Booleans, so
+    // that dragging a faceted surface re-reads nothing and re-runs a Boolean of it with the
+    // indexes of the drag's first step. Bounded: after every evaluate(), the files no current
+    // surface stage uses and the Booleans the model no longer has are dropped.
+    const EvaluationCache& cache() const { return m_cache; }
+    // Off: every evaluate() reads and repairs the faceted files it re-meshes and runs Booleans
+    // from scratch, as a fresh evaluateModel() does (for benchmarks and comparisons; the
+    // results are the same). Turning it off empties the cache. On by default.
+    void setCaching(bool on);
     // Increases with every edit (not with evaluation).
     std::uint64_t revision() const { return m_revision; }
     // One number per surface of evaluation(), in its order, that changes whenever that
@@ -226,6 +237,11 @@ private:
     bool finishEvaluation(Evaluation ev, const Borrowed& borrowed, const std::string& error,
                           SteadyClock::time_point start);
 
+    // Drops from m_cache what the current surface stages and operations no longer use.
+    void trimCache();
+
+    EvaluationCache m_cache;  // before the stages: they may hold its files
+    bool m_caching = true;
     Model m_model;
     EvaluateOptions m_options;
     std::map<std::string, CurveStage> m_curveStages;

@@ -70,3 +70,10 @@ add_executable(bench_intersect_property bench_intersect_property.cpp)
 target_link_libraries(bench_intersect_property PRIVATE shellforge_core shellforge_warnings)
 add_test(NAME bench_intersect_property_smoke COMMAND bench_intersect_property --pairs 28)
 set_tests_properties(bench_intersect_property_smoke PROPERTIES LABELS bench TIMEOUT 120)
+
+# bench_boolean_drag: a Boolean operand dragged through the EditableDocument, each step timed
+# without and with the evaluation cache (faceted repairs kept, LiveBoolean), at 10k and 100k faces.
+add_executable(bench_boolean_drag bench_boolean_drag.cpp)
+target_link_libraries(bench_boolean_drag PRIVATE shellforge_core shellforge_warnings)
+add_test(NAME bench_boolean_drag_smoke COMMAND bench_boolean_drag --sizes 10000 --steps 3)
+set_tests_properties(bench_boolean_drag_smoke PROPERTIES LABELS bench TIMEOUT 120)

@@ -2,6 +2,9 @@
 // orbit, pick, drag a curve point and undo, save and reopen, broken files, autosave recovery,
 // export, and the --screenshot mode of the shellforge executable.
 #include <QScreen>
+
+#include "../core/facet_files.h"
+#include "../core/facet_shapes.h"
 #include <QDockWidget>
 #include <QStatusBar>
 #include <QLineEdit>
@@ -187,6 +190,7 @@ private slots:
     void booleanToolAddsTheChosenCandidateAsOneOperation();
     void booleanResultIsListedSelectableAndNotDeletedAlone();
     void draggingAnOperandReRunsTheBoolean();
+    void draggingAFacetedOperandMovesTheShownUnion();
 
     void frontalPlaneIsEditedFromPropertiesAndUndone();
     void mesherComboSwitchesAStructuredPlaneToFrontalAndBack();
@@ -2079,6 +2083,53 @@ void TestMainWindow::draggingAnOperandReRunsTheBoolean() {
     const BooleanResult& after = *session->document().evaluation()->operations[0].boolean;
     QVERIFY(after.triangles != before.triangles || std::abs(after.volume - before.volume) > 1e-9);
     QCOMPARE(session->document().model().findSurface("pipe")->transform->translate, Vec3(0.8, 0.9, 0));
+    QVERIFY(m_window->messagesPanel()->lastError().isEmpty());
+}
+
+// Two faceted spheres and their union: b's placement dragged 0.3 along x in three steps. The
+// union drawn in the viewport reaches 0.3 further (b sticks out of a on that side), its volume
+// grows, and the steps after the first ran through the LiveBoolean of the evaluation cache
+// with b's file read once.
+void TestMainWindow::draggingAFacetedOperandMovesTheShownUnion() {
+    showAndWaitForGl();
+    const QDir dir(m_dir.path());
+    testing::writeOff(dir.filePath("a.off").toStdString(), testing::icosphere(Vec3(0, 0, 0), 1.0, 3));
+    testing::writeOff(dir.filePath("b.off").toStdString(), testing::icosphere(Vec3(0, 0, 0), 0.6, 3));
+    const QString path = dir.filePath("spheres.json");
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({"shellforge": 1, "surfaces": {
+        "a": {"type": "mesh", "file": "a.off"},
+        "b": {"type": "mesh", "file": "b.off", "transform": {"translate": [0.9, 0.05, 0.02]}}},
+      "operations": [{"op": "boolean", "operation": "union", "surfaces": ["a", "b"], "result": "c"}]})");
+    file.close();
+    QVERIFY(m_window->openFile(path));
+    DocumentSession* session = m_window->session();
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    const auto shownUnion = [&]() -> const RenderSurface* {
+        for (const RenderSurface& s : m_window->viewport()->scene().surfaces)
+            if (s.name == "c") return &s;
+        return nullptr;
+    };
+    QTRY_VERIFY(shownUnion());
+    const double reachBefore = shownUnion()->boxMax.x;
+    const double volumeBefore = session->document().evaluation()->operations[0].boolean->volume;
+
+    m_window->setSelection(Selection::surface("b"));
+    const Handle* placement = nullptr;
+    for (const Handle& h : m_window->viewport()->handles())
+        if (h.name == "b" && h.kind == HandleKind::Placement) placement = &h;
+    QVERIFY(placement);
+    const Handle handle = *placement;
+    session->beginDrag(handle);
+    for (int i = 1; i <= 3; ++i) session->dragTo(handle.position + Vec3(0.1 * i, 0, 0));
+    session->endDrag();
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    QTRY_VERIFY(std::abs(shownUnion()->boxMax.x - (reachBefore + 0.3)) < 1e-5);
+    QVERIFY(session->document().evaluation()->operations[0].boolean->volume > volumeBefore);
+    const EvaluationCache::Stats& stats = session->document().cache().stats();
+    QCOMPARE(stats.fileRepairs, 2);
+    QCOMPARE(stats.liveSteps, 3);
     QVERIFY(m_window->messagesPanel()->lastError().isEmpty());
 }
 

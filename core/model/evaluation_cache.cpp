@@ -1,0 +1,147 @@
+#include "model/evaluation_cache.h"
+
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include "io/facet_readers.h"
+#include "mesh/facet_shell.h"
+
+namespace shellforge {
+
+namespace {
+
+bool sameMotion(const RigidMotion& x, const RigidMotion& y) {
+    return x.rotation == y.rotation && x.translation == y.translation;
+}
+
+bool sameFacets(const FacetMesh& x, const FacetMesh& y) { return x.points == y.points && x.triangles == y.triangles; }
+
+// `kept` is `own` moved by `motion`, point for point (the arithmetic of movedMesh). O(n).
+bool isPlaced(const FacetMesh& kept, const FacetMesh& own, const RigidMotion& motion) {
+    if (kept.points.size() != own.points.size() || kept.triangles != own.triangles) return false;
+    for (std::size_t i = 0; i < own.points.size(); ++i)
+        if (kept.points[i] != motion(own.points[i])) return false;
+    return true;
+}
+
+// The result of b op a restated as a op b: union and intersection keep the same triangles
+// whichever operand comes first; the per-operand counts and sources change sides.
+void swapOperands(BooleanResult& r) {
+    std::swap(r.regionsA, r.regionsB);
+    std::swap(r.keptRegionsA, r.keptRegionsB);
+    for (MeshSource& s : r.source) s = s == MeshSource::A ? MeshSource::B : MeshSource::A;
+}
+
+}  // namespace
+
+RigidMotion placementMotion(const MeshTransform& transform) {
+    RigidMotion m;
+    m.rotation = transform.scale * Eigen::Matrix3d::Identity();
+    m.translation = transform.translate;
+    if (transform.rotateDeg != 0.0) {
+        const Eigen::Matrix3d rotation =
+            Eigen::AngleAxisd(transform.rotateDeg * M_PI / 180.0, transform.rotateAxis.normalized()).toRotationMatrix();
+        m.rotation = transform.scale * rotation;
+        m.translation = transform.rotateCenter - rotation * transform.rotateCenter + transform.translate;
+    }
+    return m;
+}
+
+std::shared_ptr<const RepairedFacets> readAndRepair(const std::string& path, double weldTolerance) {
+    return std::make_shared<const RepairedFacets>(repairFacets(readPolygonSoup(path), weldTolerance));
+}
+
+std::shared_ptr<const RepairedFacets> EvaluationCache::repairedFile(const std::string& path, double weldTolerance) {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::path absolute = fs::absolute(path, error);
+    const std::uintmax_t size = error ? 0 : fs::file_size(absolute, error);
+    const auto modified = error ? fs::file_time_type{} : fs::last_write_time(absolute, error);
+    // A file that cannot be looked at is read as usual, for the reader's message; never cached.
+    if (error) return readAndRepair(path, weldTolerance);
+    const auto key = std::make_pair(absolute.lexically_normal().string(), weldTolerance);
+    const std::int64_t ticks = modified.time_since_epoch().count();
+    if (auto it = m_files.find(key); it != m_files.end() && it->second.size == size && it->second.modified == ticks) {
+        ++m_stats.fileHits;
+        return it->second.repaired;
+    }
+    auto repaired = readAndRepair(path, weldTolerance);
+    m_files[key] = FileEntry{size, ticks, repaired};
+    ++m_stats.fileRepairs;
+    return repaired;
+}
+
+LiveBoolean* EvaluationCache::liveFor(BooleanEntry& entry, int moving, const std::array<const FacetMesh*, 2>& kept,
+                                      const std::array<const PlacedFacets*, 2>& placed,
+                                      const std::array<std::string, 2>& names) {
+    const auto m = std::size_t(moving), fixed = 1 - m;
+    const RigidMotion& motion = placed[m]->placement;
+    // Only what booleanMeshes would be given: the fixed operand must be what the LiveBoolean
+    // holds, and the moving one its file placed (no operation changed it) as the LiveBoolean
+    // moves it.
+    if (entry.live && entry.moving == moving && sameFacets(entry.live->a(), *kept[fixed]))
+        return isPlaced(*kept[m], entry.live->b(), motion) ? entry.live.get() : nullptr;
+    entry.live.reset();
+    // The file's facets numbered as keptFacets numbers the placed surface's mesh: that
+    // numbering depends on the triangles only, not on where the points are.
+    FacetMesh own = keptFacets(buildFacetShell(placed[m]->repaired->mesh).mesh);
+    if (!isPlaced(*kept[m], own, motion)) return nullptr;
+    entry.live = std::make_unique<LiveBoolean>(*kept[fixed], std::move(own),
+                                               std::array<std::string, 2>{names[fixed], names[m]});
+    entry.moving = moving;
+    ++m_stats.liveBuilds;
+    return entry.live.get();
+}
+
+BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperation op, const FacetMesh& keptA,
+                                       const FacetMesh& keptB, const PlacedFacets* placedA,
+                                       const PlacedFacets* placedB, const std::array<std::string, 2>& names) {
+    const auto fresh = [&] {
+        ++m_stats.freshBooleans;
+        return booleanMeshes(keptA, keptB, op, names);
+    };
+    if (!placedA || !placedB) {
+        m_booleans.erase(result);
+        return fresh();
+    }
+    BooleanEntry& entry = m_booleans[result];
+    const std::array<std::shared_ptr<const RepairedFacets>, 2> files{placedA->repaired, placedB->repaired};
+    const std::array<RigidMotion, 2> motions{placedA->placement, placedB->placement};
+    const bool sameOperands = entry.operation == op && entry.files == files;
+    const std::array<bool, 2> moved{!sameMotion(entry.motions[0], motions[0]), !sameMotion(entry.motions[1], motions[1])};
+    // Recorded before computing: whichever way this step ends, the next one compares with it
+    // (the choice of the moving operand only; what is computed is checked in liveFor).
+    entry.motions = motions;
+    if (!sameOperands) {
+        entry.operation = op;
+        entry.files = files;
+        entry.live.reset();
+        return fresh();
+    }
+    // One operand moved, the other stayed: the drag. The first operand of a difference cannot
+    // be the moving one (LiveBoolean computes fixed op moving), so it is computed afresh.
+    const int moving = moved[0] && moved[1] ? -1 : moved[1] ? 1 : moved[0] ? 0 : entry.moving;
+    if (moving < 0 || (moving == 0 && op == BooleanOperation::Difference)) return fresh();
+    LiveBoolean* live = liveFor(entry, moving, {&keptA, &keptB}, {placedA, placedB}, names);
+    if (!live) return fresh();
+    BooleanResult r = live->apply(op, motions[std::size_t(moving)]);
+    ++m_stats.liveSteps;
+    if (moving == 0) swapOperands(r);
+    return r;
+}
+
+void EvaluationCache::retainOnly(const std::set<const RepairedFacets*>& files,
+                                 const std::set<std::string>& booleanResults) {
+    for (auto it = m_files.begin(); it != m_files.end();)
+        it = files.count(it->second.repaired.get()) ? std::next(it) : m_files.erase(it);
+    for (auto it = m_booleans.begin(); it != m_booleans.end();)
+        it = booleanResults.count(it->first) ? std::next(it) : m_booleans.erase(it);
+}
+
+void EvaluationCache::clear() {
+    m_files.clear();
+    m_booleans.clear();
+}
+
+}  // namespace shellforge

@@ -1,0 +1,113 @@
+#pragma once
+// What evaluation keeps between evaluations of a document being edited, so that a drag of a
+// faceted surface (an edit of its "transform" only) neither reads nor repairs its file again,
+// and a Boolean of two such surfaces re-runs through a LiveBoolean (ops/live_boolean.h) whose
+// indexes were built at the first step of the drag.
+//
+//   - Faceted files: the repaired facets in the file's own frame (the placement is applied after
+//     the repair, by evaluation), keyed by the absolute path and the weld tolerance in that
+//     frame, and checked against the file's size and modification time at every look-up: a file
+//     changed on disk is read again.
+//   - Booleans, keyed by their result's name: the operands' cached files and placements at the
+//     last evaluation, and once exactly one operand's placement changed, a LiveBoolean with the
+//     other operand fixed. A step goes through it only when the operands evaluation hands over
+//     are, point for point, the fixed operand it holds and its moving operand's file placed by
+//     the new motion: then its result is what booleanMeshes gives for them (the same kept
+//     triangles; only the order of the triangles and the numbering of new points may differ).
+//     Anything else is computed from scratch by booleanMeshes.
+//
+// Bounded by retainOnly(): the EditableDocument keeps the files of its current surfaces and the
+// Booleans of its current operations. No Qt; not thread-safe (one evaluation at a time).
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+
+#include "mesh/facet_repair.h"
+#include "model/model.h"
+#include "ops/live_boolean.h"
+
+namespace shellforge {
+
+// A faceted surface's facets as its file gave them: repaired in the file's frame, and the
+// motion that places them in the model (evaluation's EvaluatedSurface::facets).
+struct PlacedFacets {
+    std::shared_ptr<const RepairedFacets> repaired;
+    RigidMotion placement;
+};
+
+// The motion of a faceted surface's "transform": p -> R (s p - c) + c + t as the arithmetic of
+// RigidMotion (linear part s R, translation c - R c + t; exactly s p + t without a rotation).
+// Never throws. O(1).
+RigidMotion placementMotion(const MeshTransform& transform);
+
+// The repair of the file at `path` (readPolygonSoup + repairFacets). Throws their errors,
+// which name the file. O(file).
+std::shared_ptr<const RepairedFacets> readAndRepair(const std::string& path, double weldTolerance);
+
+class EvaluationCache {
+public:
+    struct Stats {
+        int fileRepairs = 0;    // files read and repaired (cache misses)
+        int fileHits = 0;       // look-ups answered from the cache
+        int liveBuilds = 0;     // LiveBooleans built (the first step of a drag)
+        int liveSteps = 0;      // Booleans computed through a LiveBoolean
+        int freshBooleans = 0;  // Booleans computed by booleanMeshes
+    };
+
+    EvaluationCache() = default;
+    EvaluationCache(const EvaluationCache&) = delete;
+    EvaluationCache& operator=(const EvaluationCache&) = delete;
+
+    // The repaired facets of the file at `path` (as evaluation resolved it) welded within
+    // `weldTolerance` (in the file's frame): the cached ones while the file has the size and
+    // modification time they were read with, else read and repaired again. Throws the readers'
+    // and the repair's errors (naming the file); the cache is then unchanged. O(1) plus a file
+    // status on a hit, O(file) on a miss.
+    std::shared_ptr<const RepairedFacets> repairedFile(const std::string& path, double weldTolerance);
+
+    // a op b for the Boolean whose result is named `result`. keptA and keptB are what
+    // booleanMeshes would be given (keptFacets of the operands' meshes); placedA and placedB the
+    // operands' file facets (null for a surface not read from a file). Through the LiveBoolean
+    // when the file comment's condition holds, else booleanMeshes(keptA, keptB, op, names).
+    // Throws BooleanError as booleanMeshes does; the cache stays usable (its LiveBoolean
+    // serves the next motion). O(n) checks plus the Boolean (see LiveBoolean::apply).
+    BooleanResult boolean(const std::string& result, BooleanOperation op, const FacetMesh& keptA,
+                          const FacetMesh& keptB, const PlacedFacets* placedA, const PlacedFacets* placedB,
+                          const std::array<std::string, 2>& names);
+
+    // Drops the files not among `files` (by identity) and the Booleans whose result is not in
+    // `booleanResults`. Never throws. O(entries log entries).
+    void retainOnly(const std::set<const RepairedFacets*>& files, const std::set<std::string>& booleanResults);
+    void clear();
+
+    const Stats& stats() const { return m_stats; }
+
+private:
+    struct FileEntry {
+        std::uintmax_t size = 0;
+        std::int64_t modified = 0;  // file time ticks
+        std::shared_ptr<const RepairedFacets> repaired;
+    };
+    struct BooleanEntry {
+        BooleanOperation operation = BooleanOperation::Union;
+        std::array<std::shared_ptr<const RepairedFacets>, 2> files;
+        std::array<RigidMotion, 2> motions;  // of the last evaluation
+        int moving = -1;                     // the operand the LiveBoolean moves
+        std::unique_ptr<LiveBoolean> live;
+    };
+
+    // The LiveBoolean for moving operand `moving` (built when needed), or null when the
+    // operands are not what it can compute exactly.
+    LiveBoolean* liveFor(BooleanEntry& entry, int moving, const std::array<const FacetMesh*, 2>& kept,
+                         const std::array<const PlacedFacets*, 2>& placed, const std::array<std::string, 2>& names);
+
+    std::map<std::pair<std::string, double>, FileEntry> m_files;
+    std::map<std::string, BooleanEntry> m_booleans;
+    Stats m_stats;
+};
+
+}  // namespace shellforge
