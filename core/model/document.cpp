@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <sstream>
-#include <unordered_map>
 
 #include "geometry/stopwatch.h"
 #include "io/facet_readers.h"
@@ -411,18 +410,30 @@ OperationResult apply(const ExtrudeSpec& op, OperationRun& run) {
 }
 
 // The edges between a triangle that came from one operand and one from the other: where the
-// result crosses the curves, which become its trimming edges (the pieces its regions).
+// result crosses the curves, which become its trimming edges (the pieces its regions). Each
+// edge u-v of a triangle is compared with the other triangles at u (found through a counting
+// sort of the corners: linear, no hashing); an edge shared by several triangles is a seam when
+// not all of them come from the same operand.
 std::vector<std::array<int, 2>> sourceSeams(const BooleanResult& r) {
-    std::unordered_map<std::uint64_t, MeshSource> firstSource;
+    const auto& triangles = r.mesh.triangles;
+    std::vector<int> first(r.mesh.points.size() + 1, 0);
+    for (const auto& tri : triangles)
+        for (int v : tri) ++first[std::size_t(v) + 1];
+    for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
+    std::vector<int> around(std::size_t(first.back()));
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        for (int v : triangles[t]) around[std::size_t(fill[std::size_t(v)]++)] = int(t);
     std::vector<std::array<int, 2>> seams;
-    for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t) {
-        const auto& tri = r.mesh.triangles[t];
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
         for (int k = 0; k < 3; ++k) {
-            int u = tri[std::size_t(k)], v = tri[std::size_t((k + 1) % 3)];
-            if (u > v) std::swap(u, v);
-            const std::uint64_t key = (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v);
-            const auto [it, inserted] = firstSource.emplace(key, r.source[t]);
-            if (!inserted && it->second != r.source[t]) seams.push_back({u, v});
+            const int u = triangles[t][std::size_t(k)], v = triangles[t][std::size_t((k + 1) % 3)];
+            for (int i = first[std::size_t(u)]; i < first[std::size_t(u) + 1]; ++i) {
+                const auto s = std::size_t(around[std::size_t(i)]);
+                const auto& other = triangles[s];
+                if (s <= t || r.source[s] == r.source[t]) continue;  // each pair once
+                if (other[0] == v || other[1] == v || other[2] == v) seams.push_back({std::min(u, v), std::max(u, v)});
+            }
         }
     }
     return seams;

@@ -15,6 +15,18 @@ namespace shellforge {
 
 namespace {
 
+// The surfaces whose meshes an operation changes: those it involves, but for a Boolean only its
+// result (its operands are only read). Their stages keep copies after it and get new versions.
+std::vector<std::string> changedSurfaces(const OperationSpec& op) {
+    if (const auto* boolean = std::get_if<BooleanSpec>(&op)) return {boolean->result};
+    return involvedSurfaces(op);
+}
+
+bool changes(const OperationSpec& op, const std::string& surface) {
+    const auto names = changedSurfaces(op);
+    return std::find(names.begin(), names.end(), surface) != names.end();
+}
+
 bool usesCurve(const SurfaceSpec& s, const std::string& curve) {
     const auto names = curvesUsedBy(s);
     return std::find(names.begin(), names.end(), curve) != names.end();
@@ -170,7 +182,7 @@ void EditableDocument::invalidateOperationsFrom(std::size_t index) {
 }
 
 void EditableDocument::forgetResultsOf(const OperationSpec& op) {
-    for (const auto& name : involvedSurfaces(op)) m_surfaceVersion[name] = m_nextVersion++;
+    for (const auto& name : changedSurfaces(op)) m_surfaceVersion[name] = m_nextVersion++;
 }
 
 void EditableDocument::invalidateAll() {
@@ -694,7 +706,7 @@ void EditableDocument::gatherSurfaces(std::size_t first, Evaluation& ev, Borrowe
                 extrudedBy = i;
         bool laterOperation = false;
         for (std::size_t i = first; i < m_model.operations.size(); ++i)
-            laterOperation = laterOperation || involves(m_model.operations[i], s.name);
+            laterOperation = laterOperation || changes(m_model.operations[i], s.name);
         // A large surface the edit did not touch is moved from the last good evaluation
         // rather than copied (copying millions of faces would dominate a drag step); it
         // goes back there if this evaluation fails.
@@ -736,7 +748,7 @@ void EditableDocument::runOperations(std::size_t first, Evaluation& ev) {
         applyOperation(m_model, i, ev, m_options.fileName, m_caching ? &m_cache : nullptr);
         OperationStage& stage = m_operationStages[i];
         stage.after.clear();
-        for (const auto& name : involvedSurfaces(m_model.operations[i])) {
+        for (const auto& name : changedSurfaces(m_model.operations[i])) {
             if (const EvaluatedSurface* s = ev.findSurface(name)) stage.after.emplace(name, s->mesh);
             m_surfaceVersion[name] = m_nextVersion++;
         }

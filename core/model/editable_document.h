@@ -204,7 +204,7 @@ private:
     };
     struct OperationStage {
         bool valid = false;
-        std::map<std::string, ShellMesh> after;  // the surfaces the operation involves
+        std::map<std::string, ShellMesh> after;  // the surfaces the operation changes (a Boolean: its result)
         OperationResult result;
     };
 

@@ -26,6 +26,8 @@
 #include "model/editable_document.h"
 
 using namespace shellforge;
+using bench::median;
+using bench::parseSizeList;
 namespace fs = std::filesystem;
 
 namespace {
