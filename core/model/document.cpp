@@ -96,10 +96,10 @@ void buildFacetedSurface(const SurfaceSpec& s, const EvaluateOptions& options, d
     const double weld = s.weldTolerance.value_or(tolerance) / transform.scale;
     const std::string path = facetFilePath(s, options);
     auto placed = std::make_shared<PlacedFacets>();
-    placed->repaired = options.cache ? options.cache->repairedFile(path, weld) : readAndRepair(path, weld);
+    placed->file = options.cache ? options.cache->repairedFile(path, weld) : readAndRepair(path, weld);
     placed->placement = placementMotion(transform);
-    const RepairedFacets& repaired = *placed->repaired;
-    out.mesh = buildFacetShell(movedMesh(repaired.mesh, placed->placement)).mesh;
+    const RepairedFacets& repaired = placed->file->repaired;
+    out.mesh = placedShell(placed->file->shell, placed->placement);
     out.import = std::make_shared<const FacetImportReport>(
         placedFacetReport(repaired.report, placed->placement.rotation, placed->placement.translation,
                           transform.scale, repaired.mesh.triangles.empty()));

@@ -764,12 +764,12 @@ void EditableDocument::setCaching(bool on) {
 }
 
 void EditableDocument::trimCache() {
-    std::set<const RepairedFacets*> files;
+    std::set<const RepairedFile*> files;
     // Stages invalidated by an evaluation that failed before re-meshing them count too: the
     // next evaluation most likely reads the same file again.
     for (const auto& surface : m_model.surfaces)
         if (auto it = m_surfaceStages.find(surface.name); it != m_surfaceStages.end() && it->second.surface.facets)
-            files.insert(it->second.surface.facets->repaired.get());
+            files.insert(it->second.surface.facets->file.get());
     std::set<std::string> results;
     for (const auto& op : m_model.operations)
         if (const auto* boolean = std::get_if<BooleanSpec>(&op)) results.insert(boolean->result);

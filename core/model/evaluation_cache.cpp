@@ -48,11 +48,22 @@ RigidMotion placementMotion(const MeshTransform& transform) {
     return m;
 }
 
-std::shared_ptr<const RepairedFacets> readAndRepair(const std::string& path, double weldTolerance) {
-    return std::make_shared<const RepairedFacets>(repairFacets(readPolygonSoup(path), weldTolerance));
+std::shared_ptr<const RepairedFile> readAndRepair(const std::string& path, double weldTolerance) {
+    auto file = std::make_shared<RepairedFile>();
+    file->repaired = repairFacets(readPolygonSoup(path), weldTolerance);
+    file->shell = buildFacetShell(file->repaired.mesh).mesh;
+    return file;
 }
 
-std::shared_ptr<const RepairedFacets> EvaluationCache::repairedFile(const std::string& path, double weldTolerance) {
+ShellMesh placedShell(const ShellMesh& shell, const RigidMotion& motion) {
+    ShellMesh out = shell;
+    TriMesh& m = out.mesh();
+    for (auto v : m.vertices()) m.set_point(v, toOm(motion(out.position(v))));
+    out.rebuildFaceIndex();
+    return out;
+}
+
+std::shared_ptr<const RepairedFile> EvaluationCache::repairedFile(const std::string& path, double weldTolerance) {
     namespace fs = std::filesystem;
     std::error_code error;
     const fs::path absolute = fs::absolute(path, error);
@@ -64,12 +75,12 @@ std::shared_ptr<const RepairedFacets> EvaluationCache::repairedFile(const std::s
     const std::int64_t ticks = modified.time_since_epoch().count();
     if (auto it = m_files.find(key); it != m_files.end() && it->second.size == size && it->second.modified == ticks) {
         ++m_stats.fileHits;
-        return it->second.repaired;
+        return it->second.file;
     }
-    auto repaired = readAndRepair(path, weldTolerance);
-    m_files[key] = FileEntry{size, ticks, repaired};
+    auto file = readAndRepair(path, weldTolerance);
+    m_files[key] = FileEntry{size, ticks, file};
     ++m_stats.fileRepairs;
-    return repaired;
+    return file;
 }
 
 LiveBoolean* EvaluationCache::liveFor(BooleanEntry& entry, int moving, const std::array<const FacetMesh*, 2>& kept,
@@ -85,7 +96,7 @@ LiveBoolean* EvaluationCache::liveFor(BooleanEntry& entry, int moving, const std
     entry.live.reset();
     // The file's facets numbered as keptFacets numbers the placed surface's mesh: that
     // numbering depends on the triangles only, not on where the points are.
-    FacetMesh own = keptFacets(buildFacetShell(placed[m]->repaired->mesh).mesh);
+    FacetMesh own = keptFacets(placed[m]->file->shell);
     if (!isPlaced(*kept[m], own, motion)) return nullptr;
     entry.live = std::make_unique<LiveBoolean>(*kept[fixed], std::move(own),
                                                std::array<std::string, 2>{names[fixed], names[m]});
@@ -106,7 +117,7 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
         return fresh();
     }
     BooleanEntry& entry = m_booleans[result];
-    const std::array<std::shared_ptr<const RepairedFacets>, 2> files{placedA->repaired, placedB->repaired};
+    const std::array<std::shared_ptr<const RepairedFile>, 2> files{placedA->file, placedB->file};
     const std::array<RigidMotion, 2> motions{placedA->placement, placedB->placement};
     const bool sameOperands = entry.operation == op && entry.files == files;
     const std::array<bool, 2> moved{!sameMotion(entry.motions[0], motions[0]), !sameMotion(entry.motions[1], motions[1])};
@@ -131,10 +142,10 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
     return r;
 }
 
-void EvaluationCache::retainOnly(const std::set<const RepairedFacets*>& files,
+void EvaluationCache::retainOnly(const std::set<const RepairedFile*>& files,
                                  const std::set<std::string>& booleanResults) {
     for (auto it = m_files.begin(); it != m_files.end();)
-        it = files.count(it->second.repaired.get()) ? std::next(it) : m_files.erase(it);
+        it = files.count(it->second.file.get()) ? std::next(it) : m_files.erase(it);
     for (auto it = m_booleans.begin(); it != m_booleans.end();)
         it = booleanResults.count(it->first) ? std::next(it) : m_booleans.erase(it);
 }

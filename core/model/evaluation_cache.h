@@ -27,26 +27,40 @@
 #include <utility>
 
 #include "mesh/facet_repair.h"
+#include "mesh/shell_mesh.h"
 #include "model/model.h"
 #include "ops/live_boolean.h"
 
 namespace shellforge {
 
-// A faceted surface's facets as its file gave them: repaired in the file's frame, and the
-// motion that places them in the model (evaluation's EvaluatedSurface::facets).
+// A faceted file repaired in its own frame, and its facets as a ShellMesh in that frame
+// (buildFacetShell(repaired.mesh)): edge flags and regions depend on the triangles only, so
+// placing the surface is a copy with moved points (placedShell).
+struct RepairedFile {
+    RepairedFacets repaired;
+    ShellMesh shell;
+};
+
+// A faceted surface's facets as its file gave them, and the motion that places them in the
+// model (evaluation's EvaluatedSurface::facets).
 struct PlacedFacets {
-    std::shared_ptr<const RepairedFacets> repaired;
+    std::shared_ptr<const RepairedFile> file;
     RigidMotion placement;
 };
+
+// `shell` with every vertex moved by `motion` and its face index rebuilt: the ShellMesh that
+// buildFacetShell gives for the moved facets (same vertices, faces, flags, regions). Never
+// throws but std::bad_alloc. O(n log n) for the face index.
+ShellMesh placedShell(const ShellMesh& shell, const RigidMotion& motion);
 
 // The motion of a faceted surface's "transform": p -> R (s p - c) + c + t as the arithmetic of
 // RigidMotion (linear part s R, translation c - R c + t; exactly s p + t without a rotation).
 // Never throws. O(1).
 RigidMotion placementMotion(const MeshTransform& transform);
 
-// The repair of the file at `path` (readPolygonSoup + repairFacets). Throws their errors,
-// which name the file. O(file).
-std::shared_ptr<const RepairedFacets> readAndRepair(const std::string& path, double weldTolerance);
+// The file at `path` read and repaired (readPolygonSoup + repairFacets) and its shell built.
+// Throws their errors, which name the file. O(file).
+std::shared_ptr<const RepairedFile> readAndRepair(const std::string& path, double weldTolerance);
 
 class EvaluationCache {
 public:
@@ -67,7 +81,7 @@ public:
     // modification time they were read with, else read and repaired again. Throws the readers'
     // and the repair's errors (naming the file); the cache is then unchanged. O(1) plus a file
     // status on a hit, O(file) on a miss.
-    std::shared_ptr<const RepairedFacets> repairedFile(const std::string& path, double weldTolerance);
+    std::shared_ptr<const RepairedFile> repairedFile(const std::string& path, double weldTolerance);
 
     // a op b for the Boolean whose result is named `result`. keptA and keptB are what
     // booleanMeshes would be given (keptFacets of the operands' meshes); placedA and placedB the
@@ -81,7 +95,7 @@ public:
 
     // Drops the files not among `files` (by identity) and the Booleans whose result is not in
     // `booleanResults`. Never throws. O(entries log entries).
-    void retainOnly(const std::set<const RepairedFacets*>& files, const std::set<std::string>& booleanResults);
+    void retainOnly(const std::set<const RepairedFile*>& files, const std::set<std::string>& booleanResults);
     void clear();
 
     const Stats& stats() const { return m_stats; }
@@ -90,11 +104,11 @@ private:
     struct FileEntry {
         std::uintmax_t size = 0;
         std::int64_t modified = 0;  // file time ticks
-        std::shared_ptr<const RepairedFacets> repaired;
+        std::shared_ptr<const RepairedFile> file;
     };
     struct BooleanEntry {
         BooleanOperation operation = BooleanOperation::Union;
-        std::array<std::shared_ptr<const RepairedFacets>, 2> files;
+        std::array<std::shared_ptr<const RepairedFile>, 2> files;
         std::array<RigidMotion, 2> motions;  // of the last evaluation
         int moving = -1;                     // the operand the LiveBoolean moves
         std::unique_ptr<LiveBoolean> live;
