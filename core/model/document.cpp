@@ -87,22 +87,30 @@ std::string facetFilePath(const SurfaceSpec& s, const EvaluateOptions& options) 
 }
 
 // Reads and repairs a faceted surface's file in the file's own frame, then places it: so a
-// drag, which changes only the placement, re-uses the repair (options.cache). Welding within
-// t after a placement of scale s is welding within t / s before it. The readers' and the
-// repair's errors name the file; the caller adds the model file and the surface's path.
+// drag, which changes only the placement, re-uses the repair and the shell (options.cache).
+// Welding within t after a placement of scale s is welding within t / s before it. Without a
+// cache nothing of the file's frame is kept (a large import is not held twice). The readers'
+// and the repair's errors name the file; the caller adds the model file and the surface's path.
 void buildFacetedSurface(const SurfaceSpec& s, const EvaluateOptions& options, double tolerance,
                          EvaluatedSurface& out) {
     const MeshTransform transform = s.transform.value_or(MeshTransform{});
     const double weld = s.weldTolerance.value_or(tolerance) / transform.scale;
     const std::string path = facetFilePath(s, options);
-    auto placed = std::make_shared<PlacedFacets>();
-    placed->file = options.cache ? options.cache->repairedFile(path, weld) : readAndRepair(path, weld);
-    placed->placement = placementMotion(transform);
-    const RepairedFacets& repaired = placed->file->repaired;
-    out.mesh = placedShell(placed->file->shell, placed->placement);
-    out.import = std::make_shared<const FacetImportReport>(
-        placedFacetReport(repaired.report, placed->placement.rotation, placed->placement.translation,
-                          transform.scale, repaired.mesh.triangles.empty()));
+    const RigidMotion placement = placementMotion(transform);
+    const auto placeReport = [&](const RepairedFacets& repaired) {
+        out.import = std::make_shared<const FacetImportReport>(
+            placedFacetReport(repaired.report, placement.rotation, placement.translation, transform.scale,
+                              repaired.mesh.triangles.empty()));
+    };
+    if (!options.cache) {
+        const RepairedFacets repaired = repairFacets(readPolygonSoup(path), weld);
+        out.mesh = placedShell(buildFacetShell(repaired.mesh).mesh, placement);
+        placeReport(repaired);
+        return;
+    }
+    auto placed = std::make_shared<PlacedFacets>(PlacedFacets{options.cache->repairedFile(path, weld), placement});
+    out.mesh = placedShell(placed->file->shell, placement);
+    placeReport(placed->file->repaired);
     out.facets = std::move(placed);
 }
 

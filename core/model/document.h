@@ -37,9 +37,10 @@ struct EvaluatedSurface {
     // evaluation's curves) and what the mesher did.
     std::shared_ptr<const SizeField> sizeField;
     std::optional<FrontalSurfaceReport> frontal;
-    // A faceted surface read from a file: its repaired facets in the file's frame and the
-    // placement applied to them (shared by copies). Kept as read: an operation that changes
-    // the mesh does not clear it, so whoever relies on it checks the mesh against it.
+    // A faceted surface read from a file through an evaluation cache: its repaired facets in
+    // the file's frame and the placement applied to them (shared by copies; null without a
+    // cache). Kept as read: an operation that changes the mesh does not clear it, so whoever
+    // relies on it checks the mesh against it.
     std::shared_ptr<const PlacedFacets> facets;
 };
 

@@ -55,12 +55,11 @@ std::shared_ptr<const RepairedFile> readAndRepair(const std::string& path, doubl
     return file;
 }
 
-ShellMesh placedShell(const ShellMesh& shell, const RigidMotion& motion) {
-    ShellMesh out = shell;
-    TriMesh& m = out.mesh();
-    for (auto v : m.vertices()) m.set_point(v, toOm(motion(out.position(v))));
-    out.rebuildFaceIndex();
-    return out;
+ShellMesh placedShell(ShellMesh shell, const RigidMotion& motion) {
+    TriMesh& m = shell.mesh();
+    for (auto v : m.vertices()) m.set_point(v, toOm(motion(shell.position(v))));
+    shell.rebuildFaceIndex();
+    return shell;
 }
 
 std::shared_ptr<const RepairedFile> EvaluationCache::repairedFile(const std::string& path, double weldTolerance) {

@@ -50,16 +50,16 @@ struct PlacedFacets {
 
 // `shell` with every vertex moved by `motion` and its face index rebuilt: the ShellMesh that
 // buildFacetShell gives for the moved facets (same vertices, faces, flags, regions). Never
-// throws but std::bad_alloc. O(n log n) for the face index.
-ShellMesh placedShell(const ShellMesh& shell, const RigidMotion& motion);
+// throws but std::bad_alloc. O(n log n) for the face index (plus a copy unless moved in).
+ShellMesh placedShell(ShellMesh shell, const RigidMotion& motion);
 
 // The motion of a faceted surface's "transform": p -> R (s p - c) + c + t as the arithmetic of
 // RigidMotion (linear part s R, translation c - R c + t; exactly s p + t without a rotation).
 // Never throws. O(1).
 RigidMotion placementMotion(const MeshTransform& transform);
 
-// The file at `path` read and repaired (readPolygonSoup + repairFacets) and its shell built.
-// Throws their errors, which name the file. O(file).
+// The file at `path` read and repaired (readPolygonSoup + repairFacets) and its shell built,
+// for the cache. Throws their errors, which name the file. O(file).
 std::shared_ptr<const RepairedFile> readAndRepair(const std::string& path, double weldTolerance);
 
 class EvaluationCache {
