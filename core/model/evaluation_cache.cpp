@@ -111,15 +111,24 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
         ++m_stats.freshBooleans;
         return booleanMeshes(keptA, keptB, op, names);
     };
-    if (!placedA || !placedB) {
+    if (!placedA && !placedB) {
         m_booleans.erase(result);
         return fresh();
     }
+    // An operand not read from a file (a Boolean's result, a patch) can only be the fixed one;
+    // liveFor compares it with what the LiveBoolean holds.
+    const std::array<const PlacedFacets*, 2> placed{placedA, placedB};
     BooleanEntry& entry = m_booleans[result];
-    const std::array<std::shared_ptr<const RepairedFile>, 2> files{placedA->file, placedB->file};
-    const std::array<RigidMotion, 2> motions{placedA->placement, placedB->placement};
+    std::array<std::shared_ptr<const RepairedFile>, 2> files;
+    std::array<RigidMotion, 2> motions;
+    std::array<bool, 2> moved{false, false};
+    for (std::size_t k = 0; k < 2; ++k) {
+        if (!placed[k]) continue;
+        files[k] = placed[k]->file;
+        motions[k] = placed[k]->placement;
+        moved[k] = !sameMotion(entry.motions[k], motions[k]);
+    }
     const bool sameOperands = entry.operation == op && entry.files == files;
-    const std::array<bool, 2> moved{!sameMotion(entry.motions[0], motions[0]), !sameMotion(entry.motions[1], motions[1])};
     // Recorded before computing: whichever way this step ends, the next one compares with it
     // (the choice of the moving operand only; what is computed is checked in liveFor).
     entry.motions = motions;
@@ -132,8 +141,9 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
     // One operand moved, the other stayed: the drag. The first operand of a difference cannot
     // be the moving one (LiveBoolean computes fixed op moving), so it is computed afresh.
     const int moving = moved[0] && moved[1] ? -1 : moved[1] ? 1 : moved[0] ? 0 : entry.moving;
-    if (moving < 0 || (moving == 0 && op == BooleanOperation::Difference)) return fresh();
-    LiveBoolean* live = liveFor(entry, moving, {&keptA, &keptB}, {placedA, placedB}, names);
+    if (moving < 0 || !placed[std::size_t(moving)] || (moving == 0 && op == BooleanOperation::Difference))
+        return fresh();
+    LiveBoolean* live = liveFor(entry, moving, {&keptA, &keptB}, placed, names);
     if (!live) return fresh();
     BooleanResult r = live->apply(op, motions[std::size_t(moving)]);
     ++m_stats.liveSteps;

@@ -10,7 +10,7 @@
 //     changed on disk is read again.
 //   - Booleans, keyed by their result's name: the operands' cached files and placements at the
 //     last evaluation, and once exactly one operand's placement changed, a LiveBoolean with the
-//     other operand fixed. A step goes through it only when the operands evaluation hands over
+//     other operand fixed (which may be any surface: a Boolean's result, a file). A step goes through it only when the operands evaluation hands over
 //     are, point for point, the fixed operand it holds and its moving operand's file placed by
 //     the new motion: then its result is what booleanMeshes gives for them (the same kept
 //     triangles; only the order of the triangles and the numbering of new points may differ).
@@ -85,7 +85,9 @@ public:
 
     // a op b for the Boolean whose result is named `result`. keptA and keptB are what
     // booleanMeshes would be given (keptFacets of the operands' meshes); placedA and placedB the
-    // operands' file facets (null for a surface not read from a file). Through the LiveBoolean
+    // operands' file facets (null for a surface not read from a file, which then is never the
+    // moving one). Limits: the first operand of a difference moving, or both operands moving
+    // at once, are computed afresh at every step. Through the LiveBoolean
     // when the file comment's condition holds, else booleanMeshes(keptA, keptB, op, names).
     // Throws BooleanError as booleanMeshes does; the cache stays usable (its LiveBoolean
     // serves the next motion). O(n) checks plus the Boolean (see LiveBoolean::apply).

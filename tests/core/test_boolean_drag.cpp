@@ -202,3 +202,39 @@ TEST(BooleanDrag, APlacementAfterTheRepairReportsInModelSpace) {
     const std::string& warning = r.warnings[r.warningPlaces[0].warning];
     EXPECT_NE(warning.find(formatPoint(r.duplicateFacePlaces[0].point, 6)), std::string::npos) << warning;
 }
+
+TEST(BooleanDrag, ACutterDraggedThroughABooleanResultRunsLive) {
+    // c = a u b, then cut = c - d with d dragged: the fixed operand of the second Boolean is a
+    // Boolean's result, not a file; the first Boolean does not re-run.
+    const fs::path dir = scratch("chain");
+    shellforge::testing::writeOff((dir / "a.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 1.0, 3));
+    shellforge::testing::writeOff((dir / "b.off").string(), shellforge::testing::icosphere(Vec3(1.1, 0.1, 0), 0.8, 3));
+    shellforge::testing::writeOff((dir / "d.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 0.5, 3));
+    std::ofstream(dir / "m.json") << R"({"shellforge": 1, "surfaces": {
+        "a": {"type": "mesh", "file": "a.off"}, "b": {"type": "mesh", "file": "b.off"},
+        "d": {"type": "mesh", "file": "d.off", "transform": {"translate": [0.53, 0.61, 0.12]}}},
+      "operations": [{"op": "boolean", "operation": "union", "surfaces": ["a", "b"], "result": "c"},
+                     {"op": "boolean", "operation": "difference", "surfaces": ["c", "d"], "result": "cut"}]})";
+    EditableDocument doc;
+    doc.open((dir / "m.json").string());
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Handle start = placementHandle(doc, "d");
+    for (int step = 1; step <= 4; ++step) {
+        placementHandle(doc, "d").apply(start.position + step * Vec3(0.027, -0.019, 0.013));
+        ASSERT_TRUE(doc.evaluate()) << doc.error();
+        EXPECT_EQ(doc.lastStats().operationsRun, 1);
+        const Evaluation fresh = freshEvaluation(doc);
+        const BooleanResult& r = *doc.evaluation()->operations[1].boolean;
+        const BooleanResult& f = *fresh.operations[1].boolean;
+        EXPECT_EQ(r.triangles, f.triangles) << step;
+        EXPECT_EQ(r.keptRegionsA, f.keptRegionsA) << step;
+        EXPECT_EQ(r.keptRegionsB, f.keptRegionsB) << step;
+        EXPECT_TRUE(r.closed) << step;
+        EXPECT_NEAR(r.volume, f.volume, 1e-12 * std::abs(f.volume)) << step;
+        EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("cut")->mesh).kept,
+                  faceCounts(fresh.findSurface("cut")->mesh).kept) << step;
+    }
+    EXPECT_EQ(doc.cache().stats().liveBuilds, 1);
+    EXPECT_EQ(doc.cache().stats().liveSteps, 4);
+    EXPECT_EQ(doc.cache().stats().freshBooleans, 2);  // both Booleans, at the first evaluation
+}
