@@ -15,7 +15,9 @@ bool sameMotion(const RigidMotion& x, const RigidMotion& y) {
     return x.rotation == y.rotation && x.translation == y.translation;
 }
 
-bool sameFacets(const FacetMesh& x, const FacetMesh& y) { return x.points == y.points && x.triangles == y.triangles; }
+bool sameFacets(const FacetMesh& x, const FacetMesh& y) {
+    return x.points == y.points && x.triangles == y.triangles;
+}
 
 // `kept` is `own` moved by `motion`, point for point (the arithmetic of movedMesh). O(n).
 bool isPlaced(const FacetMesh& kept, const FacetMesh& own, const RigidMotion& motion) {
@@ -26,7 +28,9 @@ bool isPlaced(const FacetMesh& kept, const FacetMesh& own, const RigidMotion& mo
 }
 
 // The result of b op a restated as a op b: union and intersection keep the same triangles
-// whichever operand comes first; the per-operand counts and sources change sides.
+// whichever operand comes first, except where the two share faces in one plane (kept once,
+// from the first operand: then from b's triangulation of them, not a's; same surface and
+// volume); the per-operand counts and sources change sides.
 void swapOperands(BooleanResult& r) {
     std::swap(r.regionsA, r.regionsB);
     std::swap(r.keptRegionsA, r.keptRegionsB);
@@ -41,9 +45,11 @@ RigidMotion placementMotion(const MeshTransform& transform) {
     m.translation = transform.translate;
     if (transform.rotateDeg != 0.0) {
         const Eigen::Matrix3d rotation =
-            Eigen::AngleAxisd(transform.rotateDeg * M_PI / 180.0, transform.rotateAxis.normalized()).toRotationMatrix();
+            Eigen::AngleAxisd(transform.rotateDeg * M_PI / 180.0, transform.rotateAxis.normalized())
+                .toRotationMatrix();
         m.rotation = transform.scale * rotation;
-        m.translation = transform.rotateCenter - rotation * transform.rotateCenter + transform.translate;
+        m.translation =
+            transform.rotateCenter - rotation * transform.rotateCenter + transform.translate;
     }
     return m;
 }
@@ -62,7 +68,8 @@ ShellMesh placedShell(ShellMesh shell, const RigidMotion& motion) {
     return shell;
 }
 
-std::shared_ptr<const RepairedFile> EvaluationCache::repairedFile(const std::string& path, double weldTolerance) {
+std::shared_ptr<const RepairedFile> EvaluationCache::repairedFile(const std::string& path,
+                                                                  double weldTolerance) {
     namespace fs = std::filesystem;
     std::error_code error;
     const fs::path absolute = fs::absolute(path, error);
@@ -72,7 +79,8 @@ std::shared_ptr<const RepairedFile> EvaluationCache::repairedFile(const std::str
     if (error) return readAndRepair(path, weldTolerance);
     const auto key = std::make_pair(absolute.lexically_normal().string(), weldTolerance);
     const std::int64_t ticks = modified.time_since_epoch().count();
-    if (auto it = m_files.find(key); it != m_files.end() && it->second.size == size && it->second.modified == ticks) {
+    if (auto it = m_files.find(key);
+        it != m_files.end() && it->second.size == size && it->second.modified == ticks) {
         ++m_stats.fileHits;
         return it->second.file;
     }
@@ -82,7 +90,8 @@ std::shared_ptr<const RepairedFile> EvaluationCache::repairedFile(const std::str
     return file;
 }
 
-LiveBoolean* EvaluationCache::liveFor(BooleanEntry& entry, int moving, const std::array<const FacetMesh*, 2>& kept,
+LiveBoolean* EvaluationCache::liveFor(BooleanEntry& entry, int moving,
+                                      const std::array<const FacetMesh*, 2>& kept,
                                       const std::array<const PlacedFacets*, 2>& placed,
                                       const std::array<std::string, 2>& names) {
     const auto m = std::size_t(moving), fixed = 1 - m;
@@ -104,9 +113,10 @@ LiveBoolean* EvaluationCache::liveFor(BooleanEntry& entry, int moving, const std
     return entry.live.get();
 }
 
-BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperation op, const FacetMesh& keptA,
-                                       const FacetMesh& keptB, const PlacedFacets* placedA,
-                                       const PlacedFacets* placedB, const std::array<std::string, 2>& names) {
+BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperation op,
+                                       const FacetMesh& keptA, const FacetMesh& keptB,
+                                       const PlacedFacets* placedA, const PlacedFacets* placedB,
+                                       const std::array<std::string, 2>& names) {
     const auto fresh = [&] {
         ++m_stats.freshBooleans;
         return booleanMeshes(keptA, keptB, op, names);
@@ -141,7 +151,8 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
     // One operand moved, the other stayed: the drag. The first operand of a difference cannot
     // be the moving one (LiveBoolean computes fixed op moving), so it is computed afresh.
     const int moving = moved[0] && moved[1] ? -1 : moved[1] ? 1 : moved[0] ? 0 : entry.moving;
-    if (moving < 0 || !placed[std::size_t(moving)] || (moving == 0 && op == BooleanOperation::Difference))
+    if (moving < 0 || !placed[std::size_t(moving)] ||
+        (moving == 0 && op == BooleanOperation::Difference))
         return fresh();
     LiveBoolean* live = liveFor(entry, moving, {&keptA, &keptB}, placed, names);
     if (!live) return fresh();

@@ -10,11 +10,12 @@
 //     changed on disk is read again.
 //   - Booleans, keyed by their result's name: the operands' cached files and placements at the
 //     last evaluation, and once exactly one operand's placement changed, a LiveBoolean with the
-//     other operand fixed (which may be any surface: a Boolean's result, a file). A step goes through it only when the operands evaluation hands over
-//     are, point for point, the fixed operand it holds and its moving operand's file placed by
-//     the new motion: then its result is what booleanMeshes gives for them (the same kept
-//     triangles; only the order of the triangles and the numbering of new points may differ).
-//     Anything else is computed from scratch by booleanMeshes.
+//     other operand fixed (which may be any surface: a Boolean's result, a file). A step goes
+//     through it only when the operands evaluation hands over are, point for point, the fixed
+//     operand it holds and its moving operand's file placed by the new motion: then its result is
+//     what booleanMeshes gives for them (the same kept triangles; only the order of the triangles
+//     and the numbering of new points may differ). Anything else is computed from scratch by
+//     booleanMeshes.
 //
 // Bounded by retainOnly(): the EditableDocument keeps the files of its current surfaces and the
 // Booleans of its current operations. No Qt; not thread-safe (one evaluation at a time).
@@ -87,17 +88,20 @@ public:
     // booleanMeshes would be given (keptFacets of the operands' meshes); placedA and placedB the
     // operands' file facets (null for a surface not read from a file, which then is never the
     // moving one). Limits: the first operand of a difference moving, or both operands moving
-    // at once, are computed afresh at every step. Through the LiveBoolean
+    // at once, are computed afresh at every step; the first operand of a union or intersection
+    // moving runs as b op a, so faces the two share in one plane (an exact coincidence, rare in
+    // a drag) come from b's triangulation of them rather than a's. Through the LiveBoolean
     // when the file comment's condition holds, else booleanMeshes(keptA, keptB, op, names).
     // Throws BooleanError as booleanMeshes does; the cache stays usable (its LiveBoolean
     // serves the next motion). O(n) checks plus the Boolean (see LiveBoolean::apply).
     BooleanResult boolean(const std::string& result, BooleanOperation op, const FacetMesh& keptA,
-                          const FacetMesh& keptB, const PlacedFacets* placedA, const PlacedFacets* placedB,
-                          const std::array<std::string, 2>& names);
+                          const FacetMesh& keptB, const PlacedFacets* placedA,
+                          const PlacedFacets* placedB, const std::array<std::string, 2>& names);
 
     // Drops the files not among `files` (by identity) and the Booleans whose result is not in
     // `booleanResults`. Never throws. O(entries log entries).
-    void retainOnly(const std::set<const RepairedFile*>& files, const std::set<std::string>& booleanResults);
+    void retainOnly(const std::set<const RepairedFile*>& files,
+                    const std::set<std::string>& booleanResults);
     void clear();
 
     const Stats& stats() const { return m_stats; }
@@ -118,8 +122,10 @@ private:
 
     // The LiveBoolean for moving operand `moving` (built when needed), or null when the
     // operands are not what it can compute exactly.
-    LiveBoolean* liveFor(BooleanEntry& entry, int moving, const std::array<const FacetMesh*, 2>& kept,
-                         const std::array<const PlacedFacets*, 2>& placed, const std::array<std::string, 2>& names);
+    LiveBoolean* liveFor(BooleanEntry& entry, int moving,
+                         const std::array<const FacetMesh*, 2>& kept,
+                         const std::array<const PlacedFacets*, 2>& placed,
+                         const std::array<std::string, 2>& names);
 
     std::map<std::pair<std::string, double>, FileEntry> m_files;
     std::map<std::string, BooleanEntry> m_booleans;

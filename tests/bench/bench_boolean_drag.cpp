@@ -33,21 +33,22 @@ namespace fs = std::filesystem;
 namespace {
 
 struct DragRun {
-    std::vector<double> seconds;        // per drag step (evaluate() only)
-    std::vector<int> triangles;         // per step: the union's triangles
-    std::vector<double> volumes;        // per step: its volume
+    std::vector<double> seconds;  // per drag step (evaluate() only)
+    std::vector<int> triangles;   // per step: the union's triangles
+    std::vector<double> volumes;  // per step: its volume
     EvaluationCache::Stats cache;
 };
 
 // Subdivisions of the two icospheres for about `faces` faces in all.
 std::pair<int, int> subdivisionsFor(long faces) {
-    if (faces <= 20000) return {4, 4};    // 5120 + 5120
-    if (faces <= 200000) return {5, 6};   // 20480 + 81920
-    return {6, 7};                        // 81920 + 327680
+    if (faces <= 20000) return {4, 4};   // 5120 + 5120
+    if (faces <= 200000) return {5, 6};  // 20480 + 81920
+    return {6, 7};                       // 81920 + 327680
 }
 
 fs::path writeModel(long faces) {
-    const fs::path dir = fs::temp_directory_path() / ("shellforge_bench_boolean_drag_" + std::to_string(faces));
+    const fs::path dir =
+        fs::temp_directory_path() / ("shellforge_bench_boolean_drag_" + std::to_string(faces));
     fs::create_directories(dir);
     const auto [ka, kb] = subdivisionsFor(faces);
     testing::writeOff((dir / "a.off").string(), testing::icosphere(Vec3(0, 0, 0), 1.0, ka));
@@ -75,7 +76,8 @@ DragRun drag(const fs::path& model, int steps, bool caching) {
         if (h.name == "b" && h.kind == HandleKind::Placement) start = h.position;
     for (int step = 1; step <= steps; ++step) {
         for (const Handle& h : doc.handles())
-            if (h.name == "b" && h.kind == HandleKind::Placement) h.apply(start + step * Vec3(0.011, -0.007, 0.005));
+            if (h.name == "b" && h.kind == HandleKind::Placement)
+                h.apply(start + step * Vec3(0.011, -0.007, 0.005));
         const auto t0 = SteadyClock::now();
         const bool ok = doc.evaluate();
         run.seconds.push_back(secondsSince(t0));
@@ -109,11 +111,13 @@ int main(int argc, char** argv) {
         } else if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) {
             steps = std::max(1, std::atoi(argv[++i]));
         } else {
-            return std::fprintf(stderr, "usage: bench_boolean_drag [--sizes 10000,100000] [--steps 10]\n"), 2;
+            return std::fprintf(stderr,
+                                "usage: bench_boolean_drag [--sizes 10000,100000] [--steps 10]\n"),
+                   2;
         }
     }
-    std::printf("%9s %8s | %-27s | %-27s | %6s %5s\n", "faces", "steps", "no cache: median mean first",
-                "cache: median mean first", "ratio", "same");
+    std::printf("%9s %8s | %-27s | %-27s | %6s %5s\n", "faces", "steps",
+                "no cache: median mean first", "cache: median mean first", "ratio", "same");
     for (long faces : sizes) {
         const auto [ka, kb] = subdivisionsFor(faces);
         const long total = 20L * (1L << (2 * ka)) + 20L * (1L << (2 * kb));
@@ -125,13 +129,15 @@ int main(int argc, char** argv) {
             same = same && before.triangles[std::size_t(s)] == after.triangles[std::size_t(s)] &&
                    std::abs(before.volumes[std::size_t(s)] - after.volumes[std::size_t(s)]) <=
                        1e-12 * std::abs(before.volumes[std::size_t(s)]);
-        std::printf("%9ld %8d | %8.1f %8.1f %8.1f ms | %8.1f %8.1f %8.1f ms | %6.2f %5s\n", total, steps,
-                    1e3 * median(before.seconds), 1e3 * mean(before.seconds), 1e3 * before.seconds[0],
-                    1e3 * median(after.seconds), 1e3 * mean(after.seconds), 1e3 * after.seconds[0],
-                    median(before.seconds) / median(after.seconds), same ? "yes" : "NO");
-        std::printf("%9s cache: %d file repairs, %d hits, %d live builds, %d live steps, %d from scratch\n", "",
-                    after.cache.fileRepairs, after.cache.fileHits, after.cache.liveBuilds, after.cache.liveSteps,
-                    after.cache.freshBooleans);
+        std::printf("%9ld %8d | %8.1f %8.1f %8.1f ms | %8.1f %8.1f %8.1f ms | %6.2f %5s\n", total,
+                    steps, 1e3 * median(before.seconds), 1e3 * mean(before.seconds),
+                    1e3 * before.seconds[0], 1e3 * median(after.seconds), 1e3 * mean(after.seconds),
+                    1e3 * after.seconds[0], median(before.seconds) / median(after.seconds),
+                    same ? "yes" : "NO");
+        std::printf(
+            "%9s cache: %d file repairs, %d hits, %d live builds, %d live steps, %d from scratch\n",
+            "", after.cache.fileRepairs, after.cache.fileHits, after.cache.liveBuilds,
+            after.cache.liveSteps, after.cache.freshBooleans);
     }
     return 0;
 }

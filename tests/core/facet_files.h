@@ -12,7 +12,8 @@ namespace shellforge::testing {
 
 inline void writeOff(const std::string& path, const FacetMesh& m) {
     std::ofstream out(path);
-    out << std::setprecision(17) << "OFF\n" << m.points.size() << ' ' << m.triangles.size() << " 0\n";
+    out << std::setprecision(17) << "OFF\n"
+        << m.points.size() << ' ' << m.triangles.size() << " 0\n";
     for (const Vec3& p : m.points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
     for (const auto& t : m.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
 }

@@ -32,15 +32,17 @@ fs::path scratch(const std::string& name) {
 // Two overlapping icospheres in OFF files and a model with their Boolean `c`; b placed by a
 // transform (turned and moved) so that the placement is not the identity from the start.
 fs::path writeModel(const fs::path& dir, const std::string& operation) {
-    shellforge::testing::writeOff((dir / "a.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 1.0, 3));
-    shellforge::testing::writeOff((dir / "b.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 0.7, 3));
+    shellforge::testing::writeOff((dir / "a.off").string(),
+                                  shellforge::testing::icosphere(Vec3(0, 0, 0), 1.0, 3));
+    shellforge::testing::writeOff((dir / "b.off").string(),
+                                  shellforge::testing::icosphere(Vec3(0, 0, 0), 0.7, 3));
     const fs::path file = dir / "m.json";
     std::ofstream(file) << R"({"shellforge": 1, "surfaces": {
         "a": {"type": "mesh", "file": "a.off"},
         "b": {"type": "mesh", "file": "b.off", "transform": {"translate": [0.83, 0.11, 0.07],
               "rotate": {"axis": [1, 2, 3], "angle_deg": 17}}}},
-      "operations": [{"op": "boolean", "operation": ")" << operation
-                        << R"(", "surfaces": ["a", "b"], "result": "c"}]})";
+      "operations": [{"op": "boolean", "operation": ")"
+                        << operation << R"(", "surfaces": ["a", "b"], "result": "c"}]})";
     return file;
 }
 
@@ -126,13 +128,14 @@ TEST_P(BooleanDrag, EveryStepEqualsAFreshEvaluationAndReadsTheFilesOnce) {
     EXPECT_EQ(stats.freshBooleans, param.live ? 1 : 7);
 }
 
-INSTANTIATE_TEST_SUITE_P(Operations, BooleanDrag,
-                         ::testing::Values(DragCase{"union", "b", true}, DragCase{"difference", "b", true},
-                                           DragCase{"intersection", "b", true}, DragCase{"union", "a", true},
-                                           DragCase{"intersection", "a", true},
-                                           // The first operand of a difference: from scratch.
-                                           DragCase{"difference", "a", false}),
-                         [](const auto& info) { return info.param.operation + "_" + info.param.moved; });
+INSTANTIATE_TEST_SUITE_P(
+    Operations, BooleanDrag,
+    ::testing::Values(DragCase{"union", "b", true}, DragCase{"difference", "b", true},
+                      DragCase{"intersection", "b", true}, DragCase{"union", "a", true},
+                      DragCase{"intersection", "a", true},
+                      // The first operand of a difference: from scratch.
+                      DragCase{"difference", "a", false}),
+    [](const auto& info) { return info.param.operation + "_" + info.param.moved; });
 
 TEST(BooleanDrag, AFileChangedOnDiskIsReadAgainAtTheNextStep) {
     const fs::path dir = scratch("changed");
@@ -143,7 +146,8 @@ TEST(BooleanDrag, AFileChangedOnDiskIsReadAgainAtTheNextStep) {
     start.apply(start.position + Vec3(0.02, 0, 0));
     ASSERT_TRUE(doc.evaluate()) << doc.error();
     // A finer b: another size, so the change is seen whatever the clock's resolution.
-    shellforge::testing::writeOff((dir / "b.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 0.7, 4));
+    shellforge::testing::writeOff((dir / "b.off").string(),
+                                  shellforge::testing::icosphere(Vec3(0, 0, 0), 0.7, 4));
     placementHandle(doc, "b").apply(start.position + Vec3(0.04, 0, 0));
     ASSERT_TRUE(doc.evaluate()) << doc.error();
     expectSameBoolean(*doc.evaluation(), freshEvaluation(doc), "after the change");
@@ -200,16 +204,20 @@ TEST(BooleanDrag, APlacementAfterTheRepairReportsInModelSpace) {
     EXPECT_EQ(r.warningPlaces[0].point, r.duplicateFacePlaces[0].point);
     ASSERT_LT(r.warningPlaces[0].warning, r.warnings.size());
     const std::string& warning = r.warnings[r.warningPlaces[0].warning];
-    EXPECT_NE(warning.find(formatPoint(r.duplicateFacePlaces[0].point, 6)), std::string::npos) << warning;
+    EXPECT_NE(warning.find(formatPoint(r.duplicateFacePlaces[0].point, 6)), std::string::npos)
+        << warning;
 }
 
 TEST(BooleanDrag, ACutterDraggedThroughABooleanResultRunsLive) {
     // c = a u b, then cut = c - d with d dragged: the fixed operand of the second Boolean is a
     // Boolean's result, not a file; the first Boolean does not re-run.
     const fs::path dir = scratch("chain");
-    shellforge::testing::writeOff((dir / "a.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 1.0, 3));
-    shellforge::testing::writeOff((dir / "b.off").string(), shellforge::testing::icosphere(Vec3(1.1, 0.1, 0), 0.8, 3));
-    shellforge::testing::writeOff((dir / "d.off").string(), shellforge::testing::icosphere(Vec3(0, 0, 0), 0.5, 3));
+    shellforge::testing::writeOff((dir / "a.off").string(),
+                                  shellforge::testing::icosphere(Vec3(0, 0, 0), 1.0, 3));
+    shellforge::testing::writeOff((dir / "b.off").string(),
+                                  shellforge::testing::icosphere(Vec3(1.1, 0.1, 0), 0.8, 3));
+    shellforge::testing::writeOff((dir / "d.off").string(),
+                                  shellforge::testing::icosphere(Vec3(0, 0, 0), 0.5, 3));
     std::ofstream(dir / "m.json") << R"({"shellforge": 1, "surfaces": {
         "a": {"type": "mesh", "file": "a.off"}, "b": {"type": "mesh", "file": "b.off"},
         "d": {"type": "mesh", "file": "d.off", "transform": {"translate": [0.53, 0.61, 0.12]}}},
@@ -232,7 +240,8 @@ TEST(BooleanDrag, ACutterDraggedThroughABooleanResultRunsLive) {
         EXPECT_TRUE(r.closed) << step;
         EXPECT_NEAR(r.volume, f.volume, 1e-12 * std::abs(f.volume)) << step;
         EXPECT_EQ(faceCounts(doc.evaluation()->findSurface("cut")->mesh).kept,
-                  faceCounts(fresh.findSurface("cut")->mesh).kept) << step;
+                  faceCounts(fresh.findSurface("cut")->mesh).kept)
+            << step;
     }
     EXPECT_EQ(doc.cache().stats().liveBuilds, 1);
     EXPECT_EQ(doc.cache().stats().liveSteps, 4);
