@@ -2116,6 +2116,8 @@ void TestMainWindow::draggingAFacetedOperandMovesTheShownUnion() {
     const double volumeBefore = session->document().evaluation()->operations[0].boolean->volume;
 
     m_window->setSelection(Selection::surface("b"));
+    QTest::qWait(50);
+    const QImage imageBefore = m_window->viewport()->grabFramebuffer();
     const Handle* placement = nullptr;
     for (const Handle& h : m_window->viewport()->handles())
         if (h.name == "b" && h.kind == HandleKind::Placement) placement = &h;
@@ -2126,6 +2128,14 @@ void TestMainWindow::draggingAFacetedOperandMovesTheShownUnion() {
     session->endDrag();
     QVERIFY2(!session->document().hasError(), session->document().error().c_str());
     QTRY_VERIFY(std::abs(shownUnion()->boxMax.x - (reachBefore + 0.3)) < 1e-5);
+    // And it is drawn so: the same camera sees other pixels.
+    const QImage imageAfter = m_window->viewport()->grabFramebuffer();
+    if (const QString png = qEnvironmentVariable("SHELLFORGE_DRAG_PNG"); !png.isEmpty()) {
+        imageBefore.save(png + "_before.png");
+        imageAfter.save(png + "_after.png");
+    }
+    QCOMPARE(imageAfter.size(), imageBefore.size());
+    QVERIFY(imageAfter != imageBefore);
     QVERIFY(session->document().evaluation()->operations[0].boolean->volume > volumeBefore);
     const EvaluationCache::Stats& stats = session->document().cache().stats();
     QCOMPARE(stats.fileRepairs, 2);
