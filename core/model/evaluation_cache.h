@@ -18,7 +18,9 @@
 //     booleanMeshes.
 //
 // Bounded by retainOnly(): the EditableDocument keeps the files of its current surfaces and the
-// Booleans of its current operations. No Qt; not thread-safe (one evaluation at a time).
+// Booleans of its current operations. Memory: per file its repaired facets and their ShellMesh
+// (about as much again as the placed surface's mesh), per live Boolean LiveBoolean's copies of
+// the operands and its indexes. No Qt; not thread-safe (one evaluation at a time).
 #include <array>
 #include <cstdint>
 #include <map>
