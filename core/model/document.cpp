@@ -4,13 +4,13 @@
 #include <cmath>
 #include <map>
 #include <sstream>
-#include <unordered_map>
 
 #include "geometry/stopwatch.h"
 #include "io/facet_readers.h"
 #include "mesh/facet_shell.h"
 #include "mesh/frontal_remesh.h"
 #include "mesh/structured_mesh.h"
+#include "model/evaluation_cache.h"
 #include "model/internal/flat_surfaces.h"
 #include "ops/intersect_mixed.h"
 #include "ops/intersection_curves.h"
@@ -86,16 +86,32 @@ std::string facetFilePath(const SurfaceSpec& s, const EvaluateOptions& options) 
     return slash == std::string::npos ? s.file : options.fileName.substr(0, slash + 1) + s.file;
 }
 
-// Reads, places and repairs a faceted surface's file. The readers' and the repair's errors
-// name the file; the caller adds the model file and the surface's path.
+// Reads and repairs a faceted surface's file in the file's own frame, then places it: so a
+// drag, which changes only the placement, re-uses the repair and the shell (options.cache).
+// Welding within t after a placement of scale s is welding within t / s before it. Without a
+// cache nothing of the file's frame is kept (a large import is not held twice). The readers'
+// and the repair's errors name the file; the caller adds the model file and the surface's path.
 void buildFacetedSurface(const SurfaceSpec& s, const EvaluateOptions& options, double tolerance,
                          EvaluatedSurface& out) {
-    PolygonSoup soup = readPolygonSoup(facetFilePath(s, options));
-    if (s.transform)
-        for (Vec3& p : soup.points) p = s.transform->apply(p);
-    RepairedFacets repaired = repairFacets(soup, s.weldTolerance.value_or(tolerance));
-    out.mesh = buildFacetShell(repaired.mesh).mesh;
-    out.import = std::make_shared<const FacetImportReport>(std::move(repaired.report));
+    const MeshTransform transform = s.transform.value_or(MeshTransform{});
+    const double weld = s.weldTolerance.value_or(tolerance) / transform.scale;
+    const std::string path = facetFilePath(s, options);
+    const RigidMotion placement = placementMotion(transform);
+    const auto placeReport = [&](const RepairedFacets& repaired) {
+        out.import = std::make_shared<const FacetImportReport>(
+            placedFacetReport(repaired.report, placement.rotation, placement.translation, transform.scale,
+                              repaired.mesh.triangles.empty()));
+    };
+    if (!options.cache) {
+        const RepairedFacets repaired = repairFacets(readPolygonSoup(path), weld);
+        out.mesh = placedShell(buildFacetShell(repaired.mesh).mesh, placement);
+        placeReport(repaired);
+        return;
+    }
+    auto placed = std::make_shared<PlacedFacets>(PlacedFacets{options.cache->repairedFile(path, weld), placement});
+    out.mesh = placedShell(placed->file->shell, placement);
+    placeReport(placed->file->repaired);
+    out.facets = std::move(placed);
 }
 
 // Spec-level checks, so that they are refused before anything is built or allocated.
@@ -235,6 +251,7 @@ struct OperationRun {
     std::size_t index;
     std::string path;  // operations[index]
     std::string file;
+    EvaluationCache* cache = nullptr;
 
     ModelError fail(const std::string& where, const std::string& what) const {
         return ModelError(file + ": " + where + ": " + what);
@@ -401,18 +418,30 @@ OperationResult apply(const ExtrudeSpec& op, OperationRun& run) {
 }
 
 // The edges between a triangle that came from one operand and one from the other: where the
-// result crosses the curves, which become its trimming edges (the pieces its regions).
+// result crosses the curves, which become its trimming edges (the pieces its regions). Each
+// edge u-v of a triangle is compared with the other triangles at u (found through a counting
+// sort of the corners: linear, no hashing); an edge shared by several triangles is a seam when
+// not all of them come from the same operand.
 std::vector<std::array<int, 2>> sourceSeams(const BooleanResult& r) {
-    std::unordered_map<std::uint64_t, MeshSource> firstSource;
+    const auto& triangles = r.mesh.triangles;
+    std::vector<int> first(r.mesh.points.size() + 1, 0);
+    for (const auto& tri : triangles)
+        for (int v : tri) ++first[std::size_t(v) + 1];
+    for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
+    std::vector<int> around(std::size_t(first.back()));
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        for (int v : triangles[t]) around[std::size_t(fill[std::size_t(v)]++)] = int(t);
     std::vector<std::array<int, 2>> seams;
-    for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t) {
-        const auto& tri = r.mesh.triangles[t];
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
         for (int k = 0; k < 3; ++k) {
-            int u = tri[std::size_t(k)], v = tri[std::size_t((k + 1) % 3)];
-            if (u > v) std::swap(u, v);
-            const std::uint64_t key = (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v);
-            const auto [it, inserted] = firstSource.emplace(key, r.source[t]);
-            if (!inserted && it->second != r.source[t]) seams.push_back({u, v});
+            const int u = triangles[t][std::size_t(k)], v = triangles[t][std::size_t((k + 1) % 3)];
+            for (int i = first[std::size_t(u)]; i < first[std::size_t(u) + 1]; ++i) {
+                const auto s = std::size_t(around[std::size_t(i)]);
+                const auto& other = triangles[s];
+                if (s <= t || r.source[s] == r.source[t]) continue;  // each pair once
+                if (other[0] == v || other[1] == v || other[2] == v) seams.push_back({std::min(u, v), std::max(u, v)});
+            }
         }
     }
     return seams;
@@ -423,8 +452,11 @@ OperationResult apply(const BooleanSpec& op, OperationRun& run) {
     const EvaluatedSurface* b = run.ev.findSurface(op.surfaces[1]);
     if (!a || !b) throw run.fail(run.path + ".surfaces", "surface \"" + (a ? op.surfaces[1] : op.surfaces[0]) + "\" does not exist yet");
     if (run.ev.findSurface(op.result)) throw run.fail(run.path + ".result", "surface \"" + op.result + "\" already exists");
-    BooleanResult r = booleanMeshes(keptFacets(a->mesh), keptFacets(b->mesh), op.operation,
-                                    {"\"" + op.surfaces[0] + "\"", "\"" + op.surfaces[1] + "\""});
+    const FacetMesh keptA = keptFacets(a->mesh), keptB = keptFacets(b->mesh);
+    const std::array<std::string, 2> names{"\"" + op.surfaces[0] + "\"", "\"" + op.surfaces[1] + "\""};
+    BooleanResult r = run.cache ? run.cache->boolean(op.result, op.operation, keptA, keptB, a->facets.get(),
+                                                     b->facets.get(), names)
+                                : booleanMeshes(keptA, keptB, op.operation, names);
     const std::vector<std::array<int, 2>> seams = sourceSeams(r);
     FacetShellOptions options;
     options.trimmingEdges = &seams;
@@ -504,12 +536,13 @@ Evaluation evaluateModel(const Model& model, const EvaluateOptions& options) {
     }
     ev.meshSeconds = secondsSince(t0);
 
-    for (std::size_t i = 0; i < model.operations.size(); ++i) applyOperation(model, i, ev, file);
+    for (std::size_t i = 0; i < model.operations.size(); ++i) applyOperation(model, i, ev, file, options.cache);
     return ev;
 }
 
-void applyOperation(const Model& model, std::size_t index, Evaluation& ev, const std::string& file) {
-    OperationRun run{ev, index, "operations[" + std::to_string(index) + "]", file};
+void applyOperation(const Model& model, std::size_t index, Evaluation& ev, const std::string& file,
+                    EvaluationCache* cache) {
+    OperationRun run{ev, index, "operations[" + std::to_string(index) + "]", file, cache};
     const auto start = SteadyClock::now();
     OperationResult result;
     try {
