@@ -985,23 +985,138 @@ std::vector<std::array<int, 3>> chartFaces(const std::vector<Piece>& pieces, std
     return faces;
 }
 
-// The half-edge mesh of the faces: boundary edges flagged, periods set, regions found, face
-// R-tree built.
-ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::array<int, 3>>& faces,
-                    const Surface& surface) {
-    // The R-tree on a second thread while this one builds the half-edge mesh, as the structured
-    // mesher does (face k is faces[k]: a refused face throws); small meshes skip the thread.
-    auto futureIndex = std::async(faces.size() >= 20000 ? std::launch::async : std::launch::deferred, [&] {
-        std::vector<Box3> boxes(faces.size());
-        for (std::size_t k = 0; k < faces.size(); ++k) {
-            const Vec3 &a = nodes[std::size_t(faces[k][0])].point, &b = nodes[std::size_t(faces[k][1])].point,
-                       &c = nodes[std::size_t(faces[k][2])].point;
-            boxes[k].min = a.cwiseMin(b).cwiseMin(c);
-            boxes[k].max = a.cwiseMax(b).cwiseMax(c);
+// The quality report of a mesh given as faces and edges of vertex ids (frontalQuality's
+// figures): pointOf(i) and uvOf(i) give vertex i's position and (u,v); faces list the vertices
+// in the order OpenMesh's face circulator visits them, edges go from the halfedge 0's start to
+// its end, so that every figure is the same, rounding included, as measured on the ShellMesh.
+template <class PointOf, class UvOf>
+FrontalQuality qualityOf(std::size_t vertexCount, const PointOf& pointOf, const UvOf& uvOf,
+                         const std::vector<std::array<int, 3>>& faces, const std::vector<std::array<int, 2>>& edges,
+                         const Surface& surface, const SizeField& size) {
+    const bool curvature = size.spec().chord.has_value();
+    // One size everywhere: the metric is I / h^2, under which alpha~ is alpha and an edge's
+    // metric length its length over h, exactly; the general path below gives the same.
+    const bool uniform = size.spec().isUniform();
+    const double h = size.spec().defaultSize;
+    std::vector<Metric3> metrics(uniform ? 0 : vertexCount);
+    std::vector<char> known(uniform ? 0 : vertexCount, 0);
+    const auto metricOf = [&](int v) -> const Metric3& {
+        const std::size_t i = std::size_t(v);
+        if (!known[i]) {
+            metrics[i] = size.metric(pointOf(v), curvature ? maxCurvature(surface, uvOf(v)) : 0.0);
+            known[i] = 1;
         }
+        return metrics[i];
+    };
+    FrontalQuality q;
+    std::vector<double> alphas;
+    alphas.reserve(faces.size());
+    double metricSum = 0.0, metricMin = 1.0;
+    for (const auto& f : faces) {
+        const Vec3 a = pointOf(f[0]), b = pointOf(f[1]), c = pointOf(f[2]);
+        alphas.push_back(triangleAlpha(a, b, c));
+        if (uniform) {
+            metricSum += alphas.back();
+            metricMin = std::min(metricMin, alphas.back());
+            continue;
+        }
+        // alpha~ in the triangle's plane: the metrics restricted to it.
+        const Vec3 n = (b - a).cross(c - a);
+        double alpha = 0.0;
+        if (n.norm() > 0.0) {
+            const Vec3 e1 = (b - a).normalized(), e2 = n.normalized().cross(e1);
+            const std::array<Vec2, 3> p{Vec2(0, 0), Vec2((b - a).dot(e1), (b - a).dot(e2)),
+                                        Vec2((c - a).dot(e1), (c - a).dot(e2))};
+            std::array<Metric2, 3> m;
+            for (std::size_t k = 0; k < 3; ++k) m[k] = surfaceMetric(metricOf(f[k]), e1, e2);
+            alpha = metricAlpha(p, m);
+        }
+        metricSum += alpha;
+        metricMin = std::min(metricMin, alpha);
+    }
+    q.alpha = qualityStats(alphas);
+    if (!alphas.empty()) {
+        q.metricAlphaMean = metricSum / double(alphas.size());
+        q.metricAlphaMin = metricMin;
+    }
+    std::size_t nearUnit = 0, withinSqrt2 = 0;
+    for (const auto& e : edges) {
+        const Vec3 d = pointOf(e[1]) - pointOf(e[0]);
+        const double l = uniform ? d.norm() / h : metricEdgeLength3(metricOf(e[0]), metricOf(e[1]), d);
+        nearUnit += l >= 0.7 && l <= 1.3;
+        withinSqrt2 += l >= std::sqrt(0.5) && l <= std::sqrt(2.0);
+    }
+    q.edges = edges.size();
+    if (q.edges > 0) {
+        q.edgesNearUnit = double(nearUnit) / double(q.edges);
+        q.edgesWithinSqrt2 = double(withinSqrt2) / double(q.edges);
+    }
+    return q;
+}
+
+// The edges of the faces (of node ids below nodeCount), each once, in the order and direction
+// OpenMesh's add_face creates them: at the first face that has it, from f[k] to f[k+1]. O(F)
+// (the edges bucketed by their lower node; a bucket holds about half a node's degree).
+std::vector<std::array<int, 2>> faceEdges(std::size_t nodeCount, const std::vector<std::array<int, 3>>& faces) {
+    std::vector<int> start(nodeCount + 1, 0);
+    for (const auto& f : faces)
+        for (std::size_t k = 0; k < 3; ++k) ++start[std::size_t(std::min(f[k], f[(k + 1) % 3])) + 1];
+    for (std::size_t n = 0; n < nodeCount; ++n) start[n + 1] += start[n];
+    std::vector<int> end(start.begin(), start.end() - 1), upper(3 * faces.size());
+    std::vector<std::array<int, 2>> edges;
+    edges.reserve(3 * faces.size() / 2 + 2);
+    for (const auto& f : faces)
+        for (std::size_t k = 0; k < 3; ++k) {
+            const int a = f[k], b = f[(k + 1) % 3];
+            const std::size_t low = std::size_t(std::min(a, b));
+            const int high = std::max(a, b);
+            const auto first = upper.begin() + start[low], last = upper.begin() + end[low];
+            if (std::find(first, last, high) != last) continue;
+            upper[std::size_t(end[low]++)] = high;
+            edges.push_back({a, b});
+        }
+    return edges;
+}
+
+// The face R-tree of the faces (face k is faces[k]).
+FaceIndex faceIndexOf(const std::vector<MeshNode>& nodes, const std::vector<std::array<int, 3>>& faces) {
+    std::vector<Box3> boxes(faces.size());
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+        const Vec3 &a = nodes[std::size_t(faces[k][0])].point, &b = nodes[std::size_t(faces[k][1])].point,
+                   &c = nodes[std::size_t(faces[k][2])].point;
+        boxes[k].min = a.cwiseMin(b).cwiseMin(c);
+        boxes[k].max = a.cwiseMax(b).cwiseMax(c);
+    }
+    FaceIndex index;
+    index.build(boxes);
+    return index;
+}
+
+// Faces from which the R-tree and the quality report go to a second thread: below, starting
+// the thread costs more than it saves.
+constexpr std::size_t kSecondThreadFaces = 2000;
+
+// The half-edge mesh of the faces: boundary edges flagged, periods set, regions found, face
+// R-tree built; with `quality`, frontalQuality's figures of it in *quality.
+ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::array<int, 3>>& faces,
+                    const Surface& surface, const SizeField& size, FrontalQuality* quality) {
+    // The R-tree and the quality report (both from the node and face arrays, which nothing
+    // changes meanwhile) on a second thread while this one builds the half-edge mesh, as the
+    // structured mesher does; small meshes skip the thread. A refused face throws here, after
+    // the thread has finished (the future's destructor waits).
+    struct SideWork {
         FaceIndex index;
-        index.build(boxes);
-        return index;
+        FrontalQuality quality;
+    };
+    auto side = std::async(faces.size() >= kSecondThreadFaces ? std::launch::async : std::launch::deferred, [&] {
+        SideWork work;
+        work.index = faceIndexOf(nodes, faces);
+        if (quality)
+            work.quality = qualityOf(
+                nodes.size(), [&](int n) -> const Vec3& { return nodes[std::size_t(n)].point; },
+                [&](int n) -> const Vec2& { return nodes[std::size_t(n)].uv; }, faces,
+                faceEdges(nodes.size(), faces), surface, size);
+        return work;
     });
     ShellMesh shell;
     TriMesh& mesh = shell.mesh();
@@ -1029,7 +1144,9 @@ ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::a
         shell.setEdgeFlags(e, mesh.is_boundary(e) ? std::uint8_t(EdgeOnBoundary) : std::uint8_t(0));
     shell.setPeriods(surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0);
     shell.findRegions();
-    shell.faceIndex() = futureIndex.get();
+    SideWork work = side.get();
+    shell.faceIndex() = std::move(work.index);
+    if (quality) *quality = work.quality;
     return shell;
 }
 
@@ -1051,13 +1168,14 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
     std::vector<FrontalResult> results = meshPieces(builder.pieces, input, times.passes);
     clock = SteadyClock::now();
     const std::vector<std::array<int, 3>> faces = chartFaces(builder.pieces, results, surface, builder.nodes);
-    ShellMesh shell = weldShell(builder.nodes, faces, surface);
+    FrontalQuality quality;
+    ShellMesh shell = weldShell(builder.nodes, faces, surface, *input.size, report ? &quality : nullptr);
     times.weld = secondsSince(clock);
 
     if (report) {
         report->elements = shell.faceCount();
         report->times = times;
-        report->quality = frontalQuality(shell, surface, *input.size);
+        report->quality = quality;
     }
     return shell;
 }
@@ -1100,77 +1218,31 @@ std::vector<double> metricCurveNodes(const FrontalCurve& curve, const std::vecto
 
 FrontalQuality frontalQuality(const ShellMesh& shell, const Surface& surface, const SizeField& size) {
     const TriMesh& mesh = shell.mesh();
-    const bool curvature = size.spec().chord.has_value();
-    std::vector<Metric3> metrics(mesh.n_vertices());
-    std::vector<bool> known(mesh.n_vertices(), false);
-    const auto metricOf = [&](VH v) -> const Metric3& {
-        const std::size_t i = std::size_t(v.idx());
-        if (!known[i]) {
-            metrics[i] = size.metric(shell.position(v), curvature ? maxCurvature(surface, shell.uv(v)) : 0.0);
-            known[i] = true;
-        }
-        return metrics[i];
-    };
     const auto counted = [&](TriMesh::FaceHandle f) {
         if (!f.is_valid() || mesh.status(f).deleted()) return false;
         const int r = shell.faceRegion(f);
         return !(r >= 0 && r < int(shell.regions().size()) && shell.regions()[std::size_t(r)].removed);
     };
-    // One size everywhere: the metric is I / h^2, under which alpha~ is alpha and an edge's
-    // metric length its length over h, exactly; the general path below gives the same.
-    const bool uniform = size.spec().isUniform();
-    const double h = size.spec().defaultSize;
-    FrontalQuality q;
-    std::vector<double> alphas;
-    double metricSum = 0.0, metricMin = 1.0;
+    std::vector<std::array<int, 3>> faces;
+    faces.reserve(mesh.n_faces());
     for (auto f : mesh.faces()) {
         if (!counted(f)) continue;
-        alphas.push_back(shell.faceAlpha(f));
-        if (uniform) {
-            metricSum += alphas.back();
-            metricMin = std::min(metricMin, alphas.back());
-            continue;
-        }
-        std::array<VH, 3> v;
-        int i = 0;
-        for (auto fv : mesh.fv_range(f)) v[std::size_t(i++)] = fv;
-        const Vec3 a = shell.position(v[0]), b = shell.position(v[1]), c = shell.position(v[2]);
-        // alpha~ in the triangle's plane: the metrics restricted to it.
-        const Vec3 n = (b - a).cross(c - a);
-        double alpha = 0.0;
-        if (n.norm() > 0.0) {
-            const Vec3 e1 = (b - a).normalized(), e2 = n.normalized().cross(e1);
-            const std::array<Vec2, 3> p{Vec2(0, 0), Vec2((b - a).dot(e1), (b - a).dot(e2)),
-                                        Vec2((c - a).dot(e1), (c - a).dot(e2))};
-            std::array<Metric2, 3> m;
-            for (std::size_t k = 0; k < 3; ++k) m[k] = surfaceMetric(metricOf(v[k]), e1, e2);
-            alpha = metricAlpha(p, m);
-        }
-        metricSum += alpha;
-        metricMin = std::min(metricMin, alpha);
+        std::array<int, 3> v{};
+        std::size_t i = 0;
+        for (auto fv : mesh.fv_range(f)) v[i++] = fv.idx();
+        faces.push_back(v);
     }
-    q.alpha = qualityStats(alphas);
-    if (!alphas.empty()) {
-        q.metricAlphaMean = metricSum / double(alphas.size());
-        q.metricAlphaMin = metricMin;
-    }
-    std::size_t nearUnit = 0, withinSqrt2 = 0;
+    std::vector<std::array<int, 2>> edges;
+    edges.reserve(mesh.n_edges());
     for (auto e : mesh.edges()) {
         if (mesh.status(e).deleted()) continue;
         const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
         if (!counted(mesh.face_handle(h0)) && !counted(mesh.face_handle(h1))) continue;
-        const VH a = mesh.from_vertex_handle(h0), b = mesh.to_vertex_handle(h0);
-        const Vec3 d = shell.position(b) - shell.position(a);
-        const double l = uniform ? d.norm() / h : metricEdgeLength3(metricOf(a), metricOf(b), d);
-        ++q.edges;
-        nearUnit += l >= 0.7 && l <= 1.3;
-        withinSqrt2 += l >= std::sqrt(0.5) && l <= std::sqrt(2.0);
+        edges.push_back({mesh.from_vertex_handle(h0).idx(), mesh.to_vertex_handle(h0).idx()});
     }
-    if (q.edges > 0) {
-        q.edgesNearUnit = double(nearUnit) / double(q.edges);
-        q.edgesWithinSqrt2 = double(withinSqrt2) / double(q.edges);
-    }
-    return q;
+    return qualityOf(
+        mesh.n_vertices(), [&](int v) { return shell.position(VH(v)); }, [&](int v) { return shell.uv(VH(v)); },
+        faces, edges, surface, size);
 }
 
 }  // namespace shellforge

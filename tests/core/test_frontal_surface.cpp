@@ -703,3 +703,45 @@ TEST(FrontalSurfaceStrict, SphereQuality) {
 
 }  // namespace
 }  // namespace shellforge
+
+namespace shellforge {
+namespace {
+
+// The report's quality is measured on the node and face arrays while the mesh is welded (on a
+// second thread for large meshes); it must be exactly frontalQuality() of the mesh built, for a
+// uniform field and for a graded, curvature-sized one (edge directions and vertex orders as
+// OpenMesh's, so even the rounding agrees).
+void expectSameQuality(const FrontalQuality& a, const FrontalQuality& b) {
+    EXPECT_EQ(a.alpha.count, b.alpha.count);
+    EXPECT_EQ(a.alpha.mean, b.alpha.mean);
+    EXPECT_EQ(a.alpha.min, b.alpha.min);
+    EXPECT_EQ(a.metricAlphaMean, b.metricAlphaMean);
+    EXPECT_EQ(a.metricAlphaMin, b.metricAlphaMin);
+    EXPECT_EQ(a.edges, b.edges);
+    EXPECT_EQ(a.edgesNearUnit, b.edgesNearUnit);
+    EXPECT_EQ(a.edgesWithinSqrt2, b.edgesWithinSqrt2);
+}
+
+TEST(FrontalSurface, ReportedQualityIsTheMeshQuality) {
+    const auto sphere = makeSphere(Vec3::Zero(), Vec3(0, 0, 1), 1.0, kTol);
+    SizeFieldSpec graded;
+    graded.defaultSize = 0.08;
+    graded.chord = 0.002;
+    graded.points.push_back({Vec3(1, 0, 0), 0.02, 0.2});
+    const SizeField sizes[2] = {uniformSize(0.03), SizeField(graded, {})};
+    for (const SizeField& size : sizes) {
+        FrontalSurfaceInput in;
+        in.surface = sphere.get();
+        in.size = &size;
+        in.tolerance = kTol;
+        FrontalSurfaceReport report;
+        const ShellMesh mesh = meshFrontalSurface(in, &report);
+        EXPECT_GT(mesh.faceCount(), 2000u);  // large enough for the second thread
+        expectSameQuality(report.quality, frontalQuality(mesh, *sphere, size));
+        EXPECT_EQ(report.quality.edges, mesh.edgeCount());
+        EXPECT_EQ(mesh.faceIndex().size(), mesh.faceCount());
+    }
+}
+
+}  // namespace
+}  // namespace shellforge
