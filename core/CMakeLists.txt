@@ -57,7 +57,7 @@ shellforge_core_part(shellforge_mesh
   mesh/internal/polygon_split.cpp
   mesh/internal/facet_topology.cpp
   mesh/internal/self_intersections.cpp
-  mesh/frontal_surface.cpp mesh/internal/frontal_surface_geometry.cpp)
+  mesh/frontal_surface.cpp mesh/internal/frontal_surface_geometry.cpp mesh/internal/add_triangles.cpp)
 target_link_libraries(shellforge_mesh PUBLIC shellforge_geometry OpenMeshCore PRIVATE Boost::boost)
 
 # Operations on meshed surfaces: intersection and trimming (Coelho, Gattass and de Figueiredo),

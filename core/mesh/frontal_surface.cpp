@@ -14,6 +14,7 @@
 #include "geometry/stopwatch.h"
 #include "geometry/chart.h"
 #include "mesh/constrained_triangulation.h"
+#include "mesh/internal/add_triangles.h"
 #include "mesh/internal/frontal_surface_geometry.h"
 
 namespace shellforge {
@@ -1132,14 +1133,13 @@ ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::a
         const VH vh = mesh.add_vertex(toOm(nodes[n].point));
         shell.setUv(vh, nodes[n].uv);
     }
-    for (const auto& f : faces) {
-        const auto fh = mesh.add_face(mesh.vertex_handle(unsigned(vertexOf[std::size_t(f[0])])),
-                                      mesh.vertex_handle(unsigned(vertexOf[std::size_t(f[1])])),
-                                      mesh.vertex_handle(unsigned(vertexOf[std::size_t(f[2])])));
-        if (!fh.is_valid())
-            throw MeshingError("the charts' meshes do not weld into a manifold mesh near " +
-                               formatPoint(nodes[std::size_t(f[0])].point));
-    }
+    std::vector<std::array<int, 3>> vertexFaces(faces.size());
+    for (std::size_t k = 0; k < faces.size(); ++k)
+        for (std::size_t c = 0; c < 3; ++c) vertexFaces[k][c] = vertexOf[std::size_t(faces[k][c])];
+    const std::size_t refused = internal::addTriangles(mesh, vertexFaces);
+    if (refused < faces.size())
+        throw MeshingError("the charts' meshes do not weld into a manifold mesh near " +
+                           formatPoint(nodes[std::size_t(faces[refused][0])].point));
     for (auto e : mesh.edges())
         shell.setEdgeFlags(e, mesh.is_boundary(e) ? std::uint8_t(EdgeOnBoundary) : std::uint8_t(0));
     shell.setPeriods(surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0);

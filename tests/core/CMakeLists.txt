@@ -27,7 +27,7 @@ shellforge_core_test(test_facet_readers shellforge_io test_facet_readers.cpp)
 shellforge_core_test(test_facet_repair shellforge_mesh test_facet_repair.cpp test_triangle_intersection.cpp)
 shellforge_core_test(test_mesh_boolean shellforge_ops test_mesh_boolean.cpp)
 shellforge_core_test(test_live_boolean shellforge_ops test_live_boolean.cpp)
-shellforge_core_test(test_frontal_surface shellforge_mesh test_frontal_surface.cpp)
+shellforge_core_test(test_frontal_surface shellforge_mesh test_frontal_surface.cpp test_add_triangles.cpp)
 # The frontal mesher in models (issue 11): examples, conformity, remesh, GUI-side evaluation.
 shellforge_core_test(test_frontal_model shellforge_core test_frontal_model.cpp)
 # The frontal mesher's size field and the metric algebra under it.
