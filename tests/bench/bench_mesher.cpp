@@ -10,8 +10,9 @@
 //
 // Prints elements, time, elements per second, the element count against the uniform-field
 // estimate, Lau-Lo alpha (mean, min), the share of edges with metric length in [0.7, 1.3] and
-// the time per stage. Below 1M elements each case runs --repeat times (default 3), and so does
-// Gmsh: the times are the medians, the first (cold: the process's first pages and caches) is
+// the time per stage, the CPU time of the calling thread and of the process (which a loaded
+// machine does not inflate as it does wall time). Below 1M elements each case runs --repeat
+// times (default 3), and so does Gmsh: the times are the medians, the first (cold: the process's first pages and caches) is
 // printed beside ShellForge's.
 // With gmsh on PATH (Debian's gmsh; never a dependency of the product) it also meshes the plate
 // with `gmsh -2` (Frontal-Delaunay, Mesh.Algorithm 6, the same size) in the same run, reads the
@@ -29,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
 #include <unistd.h>
 
 #include "bench_util.h"
@@ -105,10 +107,19 @@ std::string nurbsModel(double h, int passes) {
 struct Row {
     std::size_t elements = 0;
     double seconds = 0.0, coldSeconds = 0.0;
+    // CPU seconds (medians): of the calling thread (the critical path when the second thread
+    // keeps up) and of the whole process (all the work), which a loaded machine does not inflate.
+    double threadCpuSeconds = 0.0, processCpuSeconds = 0.0;
     FrontalStageTimes stages;
     QualityStats alpha;
     double nearUnit = 0.0;
 };
+
+double cpuSeconds(clockid_t clock) {
+    timespec t{};
+    clock_gettime(clock, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -118,11 +129,14 @@ double median(std::vector<double> v) {
 Row runShellForge(const Case& c, double h, int passes, int repeat) {
     const Model model = parseModel(c.model(h, passes), c.name + ".json");
     Row row;
-    std::vector<double> seconds;
+    std::vector<double> seconds, threadCpu, processCpu;
     for (int k = 0; k < repeat; ++k) {
         const auto start = SteadyClock::now();
+        const double thread0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID), process0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
         const Evaluation ev = evaluateModel(model);
         seconds.push_back(secondsSince(start));
+        threadCpu.push_back(cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - thread0);
+        processCpu.push_back(cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - process0);
         if (k > 0) continue;  // every run gives the same mesh (the mesher is deterministic)
         const EvaluatedSurface& s = ev.surfaces.at(0);
         row.elements = s.mesh.faceCount();
@@ -134,6 +148,8 @@ Row runShellForge(const Case& c, double h, int passes, int repeat) {
     }
     row.coldSeconds = seconds.front();
     row.seconds = median(seconds);
+    row.threadCpuSeconds = median(threadCpu);
+    row.processCpuSeconds = median(processCpu);
     return row;
 }
 
@@ -288,6 +304,7 @@ int run(int argc, char** argv) {
                         "alpha mean %.4f min %.4f  edges in [0.7,1.3] %.1f%%\n",
                         c.name.c_str(), h, r.elements, 100.0 * (double(r.elements) / expected - 1.0), r.seconds,
                         r.coldSeconds, double(r.elements) / r.seconds, r.alpha.mean, r.alpha.min, 100.0 * r.nearUnit);
+            std::printf("%-6s cpu %.4f s this thread, %.4f s process (medians)\n", "", r.threadCpuSeconds, r.processCpuSeconds);
             std::printf("%-6s stages (first run): %s\n", "", stageText(r.stages).c_str());
             if (gmsh && c.name == "plate") {
                 const GmshRow g = runGmsh(h, runs);

@@ -23,7 +23,8 @@ struct SideEdges {
 SideEdges sideEdges(std::size_t vertexCount, const std::vector<std::array<int, 3>>& faces) {
     std::vector<int> start(vertexCount + 1, 0);
     for (const auto& f : faces)
-        for (std::size_t k = 0; k < 3; ++k) ++start[std::size_t(std::min(f[k], f[(k + 1) % 3])) + 1];
+        for (std::size_t k = 0; k < 3; ++k)
+            ++start[std::size_t(std::min(f[k], f[(k + 1) % 3])) + 1];
     for (std::size_t v = 0; v < vertexCount; ++v) start[v + 1] += start[v];
     std::vector<int> end(start.begin(), start.end() - 1);
     std::vector<std::pair<int, int>> bucket(3 * faces.size());  // (higher vertex, edge)
@@ -36,7 +37,8 @@ SideEdges sideEdges(std::size_t vertexCount, const std::vector<std::array<int, 3
             const std::size_t low = std::size_t(std::min(a, b));
             const int high = std::max(a, b);
             const auto first = bucket.begin() + start[low], last = bucket.begin() + end[low];
-            const auto found = std::find_if(first, last, [&](const auto& e) { return e.first == high; });
+            const auto found =
+                std::find_if(first, last, [&](const auto& e) { return e.first == high; });
             const std::size_t side = 3 * t + k;
             if (found != last) {
                 out.edge[side] = found->second;
@@ -55,11 +57,11 @@ class TriangleAdder {
 public:
     explicit TriangleAdder(TriMesh& mesh) : m_mesh(mesh) {}
 
-    bool add(FH face, const std::array<VH, 3>& v, std::array<HH, 3> h, const std::array<bool, 3>& isNew,
-             const std::array<int, 3>& edge) {
+    bool add(FH face, const std::array<VH, 3>& v, std::array<HH, 3> h,
+             const std::array<bool, 3>& isNew, const std::array<int, 3>& edge) {
         TriMesh& m = m_mesh;
         for (std::size_t i = 0; i < 3; ++i) {
-            if (!m.is_boundary(v[i])) return false;  // a complex vertex
+            if (!m.is_boundary(v[i])) return false;               // a complex vertex
             if (!isNew[i] && !m.is_boundary(h[i])) return false;  // a complex edge
         }
         m_cache.clear();
@@ -70,12 +72,12 @@ public:
             const HH innerPrev = h[i], innerNext = h[ii];
             if (m.next_halfedge_handle(innerPrev) == innerNext) continue;
             HH boundaryPrev = m.opposite_halfedge_handle(innerNext);
-            do
-                boundaryPrev = m.opposite_halfedge_handle(m.next_halfedge_handle(boundaryPrev));
+            do boundaryPrev = m.opposite_halfedge_handle(m.next_halfedge_handle(boundaryPrev));
             while (!m.is_boundary(boundaryPrev));
             const HH boundaryNext = m.next_halfedge_handle(boundaryPrev);
             if (boundaryPrev == innerPrev) return false;  // no free gap: re-linking fails
-            const HH patchStart = m.next_halfedge_handle(innerPrev), patchEnd = m.prev_halfedge_handle(innerNext);
+            const HH patchStart = m.next_halfedge_handle(innerPrev),
+                     patchEnd = m.prev_halfedge_handle(innerNext);
             m_cache.push_back({boundaryPrev, patchStart});
             m_cache.push_back({patchEnd, boundaryNext});
             m_cache.push_back({innerPrev, innerNext});
@@ -97,15 +99,17 @@ public:
 
 private:
     // The links at vertex v[i+1] between sides i and i+1, and side i's face.
-    void linkCorner(FH face, const std::array<VH, 3>& v, const std::array<HH, 3>& h, const std::array<bool, 3>& isNew,
-                    std::size_t i, std::array<bool, 3>& needsAdjust) {
+    void linkCorner(FH face, const std::array<VH, 3>& v, const std::array<HH, 3>& h,
+                    const std::array<bool, 3>& isNew, std::size_t i,
+                    std::array<bool, 3>& needsAdjust) {
         TriMesh& m = m_mesh;
         const std::size_t ii = (i + 1) % 3;
         const VH vh = v[ii];
         const HH innerPrev = h[i], innerNext = h[ii];
         const int id = (isNew[i] ? 1 : 0) | (isNew[ii] ? 2 : 0);
         if (id) {
-            const HH outerPrev = m.opposite_halfedge_handle(innerNext), outerNext = m.opposite_halfedge_handle(innerPrev);
+            const HH outerPrev = m.opposite_halfedge_handle(innerNext),
+                     outerNext = m.opposite_halfedge_handle(innerPrev);
             if (id == 1) {  // side i new, side i+1 old
                 m_cache.push_back({m.prev_halfedge_handle(innerNext), outerNext});
                 m.set_halfedge_handle(vh, outerNext);
@@ -117,7 +121,8 @@ private:
                 m.set_halfedge_handle(vh, outerNext);
                 m_cache.push_back({outerPrev, outerNext});
             } else {  // both new at a vertex with faces
-                const HH boundaryNext = m.halfedge_handle(vh), boundaryPrev = m.prev_halfedge_handle(boundaryNext);
+                const HH boundaryNext = m.halfedge_handle(vh),
+                         boundaryPrev = m.prev_halfedge_handle(boundaryNext);
                 m_cache.push_back({boundaryPrev, outerNext});
                 m_cache.push_back({outerPrev, boundaryNext});
             }
@@ -151,7 +156,9 @@ std::size_t addTriangles(TriMesh& mesh, const std::vector<std::array<int, 3>>& f
             // An old edge's halfedge from v[k] to v[k+1]: 0 when it was made in this direction.
             if (!isNew[k]) {
                 const HH h0 = mesh.halfedge_handle(mesh.edge_handle(edge[k]), 0);
-                h[k] = mesh.to_vertex_handle(h0) == VH(faces[t][(k + 1) % 3]) ? h0 : mesh.opposite_halfedge_handle(h0);
+                h[k] = mesh.to_vertex_handle(h0) == VH(faces[t][(k + 1) % 3])
+                           ? h0
+                           : mesh.opposite_halfedge_handle(h0);
             }
         }
         if (!adder.add(FH(int(t)), v, h, isNew, edge)) return t;
