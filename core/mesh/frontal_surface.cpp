@@ -1055,30 +1055,6 @@ FrontalQuality qualityOf(std::size_t vertexCount, const PointOf& pointOf, const 
     return q;
 }
 
-// The edges of the faces (of node ids below nodeCount), each once, in the order and direction
-// OpenMesh's add_face creates them: at the first face that has it, from f[k] to f[k+1]. O(F)
-// (the edges bucketed by their lower node; a bucket holds about half a node's degree).
-std::vector<std::array<int, 2>> faceEdges(std::size_t nodeCount, const std::vector<std::array<int, 3>>& faces) {
-    std::vector<int> start(nodeCount + 1, 0);
-    for (const auto& f : faces)
-        for (std::size_t k = 0; k < 3; ++k) ++start[std::size_t(std::min(f[k], f[(k + 1) % 3])) + 1];
-    for (std::size_t n = 0; n < nodeCount; ++n) start[n + 1] += start[n];
-    std::vector<int> end(start.begin(), start.end() - 1), upper(3 * faces.size());
-    std::vector<std::array<int, 2>> edges;
-    edges.reserve(3 * faces.size() / 2 + 2);
-    for (const auto& f : faces)
-        for (std::size_t k = 0; k < 3; ++k) {
-            const int a = f[k], b = f[(k + 1) % 3];
-            const std::size_t low = std::size_t(std::min(a, b));
-            const int high = std::max(a, b);
-            const auto first = upper.begin() + start[low], last = upper.begin() + end[low];
-            if (std::find(first, last, high) != last) continue;
-            upper[std::size_t(end[low]++)] = high;
-            edges.push_back({a, b});
-        }
-    return edges;
-}
-
 // The face R-tree of the faces (face k is faces[k]).
 FaceIndex faceIndexOf(const std::vector<MeshNode>& nodes, const std::vector<std::array<int, 3>>& faces) {
     std::vector<Box3> boxes(faces.size());
@@ -1093,32 +1069,31 @@ FaceIndex faceIndexOf(const std::vector<MeshNode>& nodes, const std::vector<std:
     return index;
 }
 
-// Faces from which the R-tree and the quality report go to a second thread: below, starting
-// the thread costs more than it saves.
+// Faces from which the R-tree goes to a second thread: below, starting the thread costs more
+// than it saves.
 constexpr std::size_t kSecondThreadFaces = 2000;
+
+// The mesh's live edges as (from, to) of their halfedge 0, by vertex index.
+std::vector<std::array<int, 2>> edgesOf(const TriMesh& mesh) {
+    std::vector<std::array<int, 2>> edges;
+    edges.reserve(mesh.n_edges());
+    for (auto e : mesh.edges()) {
+        const auto h0 = mesh.halfedge_handle(e, 0);
+        edges.push_back({mesh.from_vertex_handle(h0).idx(), mesh.to_vertex_handle(h0).idx()});
+    }
+    return edges;
+}
 
 // The half-edge mesh of the faces: boundary edges flagged, periods set, regions found, face
 // R-tree built; with `quality`, frontalQuality's figures of it in *quality.
 ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::array<int, 3>>& faces,
                     const Surface& surface, const SizeField& size, FrontalQuality* quality) {
-    // The R-tree and the quality report (both from the node and face arrays, which nothing
-    // changes meanwhile) on a second thread while this one builds the half-edge mesh, as the
-    // structured mesher does; small meshes skip the thread. A refused face throws here, after
-    // the thread has finished (the future's destructor waits).
-    struct SideWork {
-        FaceIndex index;
-        FrontalQuality quality;
-    };
-    auto side = std::async(faces.size() >= kSecondThreadFaces ? std::launch::async : std::launch::deferred, [&] {
-        SideWork work;
-        work.index = faceIndexOf(nodes, faces);
-        if (quality)
-            work.quality = qualityOf(
-                nodes.size(), [&](int n) -> const Vec3& { return nodes[std::size_t(n)].point; },
-                [&](int n) -> const Vec2& { return nodes[std::size_t(n)].uv; }, faces,
-                faceEdges(nodes.size(), faces), surface, size);
-        return work;
-    });
+    // The R-tree on a second thread (from the node and face arrays, which nothing changes
+    // meanwhile) while this one builds the half-edge mesh, its regions and the quality report:
+    // about equal shares. Small meshes skip the thread. A refused face throws here, after the
+    // thread has finished (the future's destructor waits).
+    auto futureIndex = std::async(faces.size() >= kSecondThreadFaces ? std::launch::async : std::launch::deferred,
+                                  [&] { return faceIndexOf(nodes, faces); });
     ShellMesh shell;
     TriMesh& mesh = shell.mesh();
     std::vector<int> vertexOf(nodes.size(), -1);
@@ -1144,9 +1119,12 @@ ShellMesh weldShell(const std::vector<MeshNode>& nodes, const std::vector<std::a
         shell.setEdgeFlags(e, mesh.is_boundary(e) ? std::uint8_t(EdgeOnBoundary) : std::uint8_t(0));
     shell.setPeriods(surface.periodicU() ? 1.0 : 0.0, surface.periodicV() ? 1.0 : 0.0);
     shell.findRegions();
-    SideWork work = side.get();
-    shell.faceIndex() = std::move(work.index);
-    if (quality) *quality = work.quality;
+    // Every face is live and in a kept region: the report of all of them, from the arrays.
+    if (quality)
+        *quality = qualityOf(
+            used, [&](int v) { return shell.position(VH(v)); }, [&](int v) { return shell.uv(VH(v)); },
+            vertexFaces, edgesOf(mesh), surface, size);
+    shell.faceIndex() = futureIndex.get();
     return shell;
 }
 

@@ -300,7 +300,7 @@ int run(int argc, char** argv) {
             const double expected = c.area / (h * h * std::sqrt(3.0) / 4.0);
             const int runs = target < 1'000'000 ? repeat : 1;
             const Row r = runShellForge(c, h, passes, runs);
-            std::printf("%-6s h %-10.4g elements %9zu (%+.1f%% of area/(h^2 sqrt3/4))  %8.3f s (first %.3f)  %9.0f elements/s  "
+            std::printf("%-6s h %-10.4g elements %9zu (%+.1f%% of area/(h^2 sqrt3/4))  %8.4f s (first %.4f)  %9.0f elements/s  "
                         "alpha mean %.4f min %.4f  edges in [0.7,1.3] %.1f%%\n",
                         c.name.c_str(), h, r.elements, 100.0 * (double(r.elements) / expected - 1.0), r.seconds,
                         r.coldSeconds, double(r.elements) / r.seconds, r.alpha.mean, r.alpha.min, 100.0 * r.nearUnit);
