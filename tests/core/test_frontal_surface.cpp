@@ -707,10 +707,10 @@ TEST(FrontalSurfaceStrict, SphereQuality) {
 namespace shellforge {
 namespace {
 
-// The report's quality is measured on the node and face arrays while the mesh is welded (on a
-// second thread for large meshes); it must be exactly frontalQuality() of the mesh built, for a
-// uniform field and for a graded, curvature-sized one (edge directions and vertex orders as
-// OpenMesh's, so even the rounding agrees).
+// The report's quality is measured on the weld's face arrays (and the R-tree built on a second
+// thread for large meshes); it must be exactly frontalQuality() of the mesh built, for a uniform
+// field and for a graded, curvature-sized one (vertex orders and edge directions as OpenMesh's,
+// so even the rounding agrees).
 void expectSameQuality(const FrontalQuality& a, const FrontalQuality& b) {
     EXPECT_EQ(a.alpha.count, b.alpha.count);
     EXPECT_EQ(a.alpha.mean, b.alpha.mean);

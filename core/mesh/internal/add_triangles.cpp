@@ -1,6 +1,7 @@
 #include "mesh/internal/add_triangles.h"
 
 #include <algorithm>
+#include <cassert>
 
 namespace shellforge::internal {
 
@@ -140,6 +141,12 @@ private:
 }  // namespace
 
 std::size_t addTriangles(TriMesh& mesh, const std::vector<std::array<int, 3>>& faces) {
+    assert(mesh.n_edges() == 0 && mesh.n_faces() == 0 &&
+           "addTriangles needs a mesh of vertices only");
+    for ([[maybe_unused]] const auto& f : faces)
+        assert(f[0] != f[1] && f[1] != f[2] && f[2] != f[0] && std::min({f[0], f[1], f[2]}) >= 0 &&
+               std::size_t(std::max({f[0], f[1], f[2]})) < mesh.n_vertices() &&
+               "addTriangles: a degenerate face");
     const SideEdges sides = sideEdges(mesh.n_vertices(), faces);
     mesh.resize(mesh.n_vertices(), sides.count, faces.size());
     TriangleAdder adder(mesh);
