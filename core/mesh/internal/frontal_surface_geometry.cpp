@@ -158,29 +158,6 @@ double maxCurvature(const Surface& surface, Vec2 uv) {
     return std::isfinite(k) ? k : 0.0;
 }
 
-namespace {
-// Whether every step (jtj + d I)^-1 g with d >= shift rounds away in uv + step, so that the
-// damped Newton iteration's tries all give uv again: |step| <= |g| / lambda_min(jtj + shift I)
-// (decreasing in d) under a quarter of the spacing of the doubles round each coordinate (a sum
-// within half the spacing rounds back; the other half covers the rounding of this bound and of
-// the solve). Then the iteration has converged, and skipping its tries changes no result.
-bool stepCannotMove(const Eigen::Matrix2d& jtj, double shift, const Vec2& g, const Vec2& uv) {
-    const double p = jtj(0, 0) + shift, q = jtj(0, 1), r = jtj(1, 1) + shift;
-    const double half = 0.5 * (p - r);
-    const double lowest = 0.5 * (p + r) - std::sqrt(half * half + q * q) -
-                          8.0 * std::numeric_limits<double>::epsilon() * (std::abs(p) + std::abs(q) + std::abs(r));
-    if (!(lowest > 0.0)) return false;
-    const double bound = g.norm() / lowest;
-    for (int k = 0; k < 2; ++k) {
-        const double x = uv[k];
-        const double spacing = std::min(std::nextafter(x, std::numeric_limits<double>::infinity()) - x,
-                                        x - std::nextafter(x, -std::numeric_limits<double>::infinity()));
-        if (!(bound < 0.25 * spacing)) return false;
-    }
-    return true;
-}
-}  // namespace
-
 Projection projectFrom(const Surface& surface, const Vec3& p, const Vec2& start, double tolerance) {
     Vec2 uv = inside(surface, start, 0.0);
     Vec3 s = surface.point(uv.x(), uv.y());
@@ -197,8 +174,6 @@ Projection projectFrom(const Surface& surface, const Vec3& p, const Vec2& start,
         const Eigen::Matrix2d jtj = j.transpose() * j;
         const Vec2 g = j.transpose() * (p - s);
         if (lambda < 0.0) lambda = 1e-9 * std::max(jtj.trace(), 1e-300);
-        if (stepCannotMove(jtj, lambda + 1e-14 * jtj.trace(), g, uv) && inside(surface, uv, 0.0) == uv)
-            return {uv, dist};  // every try below would give uv again: the loop would end here
         bool improved = false;
         for (int tries = 0; tries < 12 && !improved; ++tries) {
             Eigen::Matrix2d a = jtj;
