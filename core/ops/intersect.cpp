@@ -210,6 +210,10 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     after.insert(after.end(), resultB.alphaAfter.begin(), resultB.alphaAfter.end());
     out.bandBefore = qualityStats(before);
     out.bandAfter = qualityStats(after);
+    std::vector<double> input = resultA.alphaInput;
+    input.insert(input.end(), resultB.alphaInput.begin(), resultB.alphaInput.end());
+    out.bandInput = qualityStats(input);
+    out.bandWorstNodeToKept = (resultA.worst.alpha <= resultB.worst.alpha ? resultA : resultB).worst.nodeToKept;
 
     for (std::size_t c = 0; c < found.curves.size(); ++c)
         out.curves.push_back(outcomeCurve(found.curves[c], resultA.curveVertices[c], a, meshA,

@@ -1,6 +1,7 @@
 #pragma once
 // The intersect operation on two meshed surfaces: curves (intersection_curves.h), then both
 // meshes trimmed and re-meshed along them (trim_remesh.h), sharing the curve nodes.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,11 @@ struct IntersectOutcome {
     // Face bisections made where a mesh was too coarse for the curve's topology (0: the
     // meshes were fine enough and are trimmed exactly as they came).
     int refinedA = 0, refinedB = 0;
-    QualityStats bandBefore, bandAfter;
+    // bandBefore: the re-triangulated bands before smoothing; bandAfter: every face created or
+    // moved, after; bandInput: the faces the bands took out, as they were (what a band joins).
+    QualityStats bandBefore, bandAfter, bandInput;
+    // Of the worse mesh's worst band face: TrimResult::Worst::nodeToKept (trim_remesh.h).
+    double bandWorstNodeToKept = std::numeric_limits<double>::infinity();
     int regionsA = 0, regionsB = 0;
     std::vector<std::string> warnings;
     std::vector<WarningPlace> warningPlaces;  // where those warnings that have a point are

@@ -797,6 +797,8 @@ MixedIntersectOutcome intersectFacetedWithExact(const std::string& facetedName, 
     x.smoothSeconds = r.smoothSeconds;
     x.bandBefore = qualityStats(r.alphaBefore);
     x.bandAfter = qualityStats(r.alphaAfter);
+    x.bandInput = qualityStats(r.alphaInput);
+    x.bandWorstNodeToKept = r.worst.nodeToKept;
 
     // Regions classified against the other side; neither throws past this point but be safe.
     std::vector<RegionSide> sideFaceted = sidesOf(newFaceted, keptFacets(exactMesh, nullptr, true));

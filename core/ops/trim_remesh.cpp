@@ -644,6 +644,8 @@ private:
     std::unordered_set<int> verticesNearCurve(const TrimCurve& curve, const CurveFaces& on) const;
     void unpinch(const TrimCurve& curve, std::unordered_set<int>& band) const;
     Band takeBand(const TrimCurve& curve, const CurveFaces& on) const;
+    std::vector<int> facesBeyondRimNearNodes(const TrimCurve& curve, const CurveFaces& on,
+                                             const std::unordered_set<int>& band) const;
     // Stage 3.
     Chart chooseChart(const TrimCurve& curve, const Band& band,
                       const std::unordered_map<int, Vec2>& uvOf) const;
@@ -684,8 +686,14 @@ private:
     double sectorArea(VH a, VH b) const;
     bool faceNormalOk(VH a, VH b, VH c) const;
     // Stage 7, after the smoothing.
+    struct InsertedVertices {
+        const std::vector<VH>& nodes;
+        int firstNew;  // vertices from this index on were added by the insertion
+    };
     void reindexAndRecord(const TrimCurve& curve, const NewFaces& created,
-                          const std::unordered_map<int, Box3>& movedOutside, TrimResult& result);
+                          const std::unordered_map<int, Box3>& movedOutside,
+                          const InsertedVertices& inserted, TrimResult& result);
+    double nodeToKept(FH f, const InsertedVertices& inserted) const;
 };
 
 FH CurveInserter::locate(const Vec3& p, const Vec2& uv, double eps) const {
@@ -824,10 +832,39 @@ void CurveInserter::unpinch(const TrimCurve& curve, std::unordered_set<int>& ban
     }
 }
 
+// The faces across the rim edges that a curve node passes closer to than kNearRimEdge of the
+// edge's length: kept, such an edge and the node would make a sliver that neither swaps nor
+// smoothing can mend (both ends are fixed). Taking the face beyond moves the rim outward by
+// one face there, within the band's one-ring. Only the edges of each node's own faces are
+// looked at (a node nearer to another face's edge lies on that face's edge: its faces are in
+// the band); boundary and trimming edges stay (they cannot move). O(nodes).
+std::vector<int> CurveInserter::facesBeyondRimNearNodes(const TrimCurve& curve,
+                                                        const CurveFaces& on,
+                                                        const std::unordered_set<int>& band) const {
+    constexpr double kNearRimEdge = 0.25;
+    std::vector<int> beyond;
+    for (std::size_t i = 0; i < curve.positions.size(); ++i) {
+        const Vec3& x = curve.positions[i];
+        for (auto h : m_mesh.fh_range(on.nodeFace[i])) {
+            const FH g = m_mesh.opposite_face_handle(h);
+            const EH e = m_mesh.edge_handle(h);
+            if (!g.is_valid() || band.count(g.idx()) || (m_shell.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)))
+                continue;
+            const Vec3 a = m_shell.position(m_mesh.from_vertex_handle(h)),
+                       b = m_shell.position(m_mesh.to_vertex_handle(h));
+            // A node on the edge's end is that vertex, not a sliver.
+            if (std::min((x - a).norm(), (x - b).norm()) <= m_options.tolerance) continue;
+            if (segmentDistance(x, a, b) < kNearRimEdge * (b - a).norm()) beyond.push_back(g.idx());
+        }
+    }
+    return beyond;
+}
+
 Band CurveInserter::takeBand(const TrimCurve& curve, const CurveFaces& on) const {
     Band band{on.faces, verticesNearCurve(curve, on), {}};
     for (int vi : band.dropped)
         for (auto f : m_mesh.vf_range(m_mesh.vertex_handle(vi))) band.faces.insert(f.idx());
+    for (int fi : facesBeyondRimNearNodes(curve, on, band.faces)) band.faces.insert(fi);
     unpinch(curve, band.faces);
     for (int fi : band.faces)
         for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi))) band.vertices.insert(v.idx());
@@ -1737,10 +1774,43 @@ private:
     std::unordered_map<int, Box3> m_movedOutside;
 };
 
+// TrimResult::Worst::nodeToKept for face f: the nearest of its curve nodes to one of its
+// vertices (or edges between two of them) that existed before the insertion.
+double CurveInserter::nodeToKept(FH f, const InsertedVertices& inserted) const {
+    std::array<VH, 3> v;
+    int k = 0;
+    for (auto w : m_mesh.fv_range(f)) v[std::size_t(k++)] = w;
+    const auto isNode = [&](VH w) {
+        return std::find(inserted.nodes.begin(), inserted.nodes.end(), w) != inserted.nodes.end();
+    };
+    // Kept and fixed: an existing vertex on the boundary or an earlier trimming curve, which
+    // neither the band nor the smoothing may move or take out.
+    const auto isKept = [&](VH w) {
+        return w.idx() < inserted.firstNew && !isNode(w) && isFixedVertex(m_shell, w);
+    };
+    const auto fixedEdge = [&](VH a, VH b) {
+        const HH h = m_mesh.find_halfedge(a, b);
+        return h.is_valid() && ((m_shell.edgeFlags(m_mesh.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming)) ||
+                                m_mesh.is_boundary(m_mesh.edge_handle(h)));
+    };
+    double longest = 0, nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < 3; ++i) {
+        const Vec3 p = m_shell.position(v[i]), q = m_shell.position(v[(i + 1) % 3]),
+                   r = m_shell.position(v[(i + 2) % 3]);
+        longest = std::max(longest, (q - p).norm());
+        if (!isNode(v[i])) continue;
+        if (isKept(v[(i + 1) % 3])) nearest = std::min(nearest, (q - p).norm());
+        if (isKept(v[(i + 2) % 3])) nearest = std::min(nearest, (r - p).norm());
+        if (fixedEdge(v[(i + 1) % 3], v[(i + 2) % 3]))
+            nearest = std::min(nearest, segmentDistance(p, q, r));
+    }
+    return longest > 0 ? nearest / longest : nearest;
+}
+
 // The changed faces back into the R-tree, and their quality into the result.
 void CurveInserter::reindexAndRecord(const TrimCurve& curve, const NewFaces& created,
                                      const std::unordered_map<int, Box3>& movedOutside,
-                                     TrimResult& result) {
+                                     const InsertedVertices& inserted, TrimResult& result) {
     const std::size_t n = curve.positions.size(), segments = segmentCount(curve);
     double curveLength = 0;
     for (std::size_t i = 0; i < segments; ++i)
@@ -1754,7 +1824,8 @@ void CurveInserter::reindexAndRecord(const TrimCurve& curve, const NewFaces& cre
                    c = m_shell.position(*++fv);
         result.worst = {alpha, (a + b + c) / 3.0,
                         std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}),
-                        curveLength / double(std::max<std::size_t>(segments, 1))};
+                        curveLength / double(std::max<std::size_t>(segments, 1)),
+                        nodeToKept(f, inserted)};
     };
     std::vector<std::pair<int, Box3>> indexed;
     indexed.reserve(movedOutside.size() + created.faces.size());
@@ -1808,6 +1879,8 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
             for (auto v : m_mesh.fv_range(f)) band.vertices.insert(v.idx());
         }
     }
+    for (int fi : band.faces) result.alphaInput.push_back(m_shell.faceAlpha(m_mesh.face_handle(fi)));
+    const int firstNewVertex = int(m_mesh.n_vertices());
     const NewFaces created = replaceBand(curve, band, domain);
     swapEdges(created, domain.scale, false);
     for (FH f : created.faces) result.alphaBefore.push_back(m_shell.faceAlpha(f));
@@ -1822,7 +1895,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         swapEdges(created, domain.scale, true);
         smoother.smooth(1, 1);
     }
-    reindexAndRecord(curve, created, smoother.movedOutside(), result);
+    reindexAndRecord(curve, created, smoother.movedOutside(), {domain.nodeVertex, firstNewVertex}, result);
     result.smoothSeconds += secondsSince(smoothStart);
     return domain.nodeVertex;
 }

@@ -5,6 +5,7 @@
 // nodes and segments as constraints, then improved by edge swaps and smoothed on the surface.
 // Nothing outside the band and its one-ring changes.
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,11 +44,17 @@ struct TrimResult {
     std::vector<TriMesh::FaceHandle> createdFaces;
     std::vector<double> alphaBefore;  // of the re-triangulated band before smoothing
     std::vector<double> alphaAfter;   // of every face created or moved, after smoothing
-    // The worst of them: where it is, its longest edge and the curve's node spacing there.
+    std::vector<double> alphaInput;   // of the faces the bands took out, as they were
+    // The worst of them: where it is, its longest edge and the curve's node spacing there;
+    // nodeToKept: the distance from a curve node of that face to one of its vertices that
+    // existed before the edit and is fixed (on the boundary or an earlier trimming curve), or
+    // to its boundary or trimming edge, over its longest edge (infinity without such a pair):
+    // small when the face is thin because the curve passes by what no band may move.
     struct Worst {
         double alpha = 1.0;
         Vec3 centroid = Vec3::Zero();
         double longestEdge = 0.0, nodeSpacing = 0.0;
+        double nodeToKept = std::numeric_limits<double>::infinity();
     } worst;
     double remeshSeconds = 0.0;  // band, chart, triangulation, swaps
     double smoothSeconds = 0.0;

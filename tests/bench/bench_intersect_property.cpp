@@ -9,6 +9,7 @@
 //
 // Pair i of a run has the kinds kindPairs()[i % 28] and the seed `seed + i`, as in the test.
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -23,6 +24,7 @@ namespace {
 
 struct Tally {
     int pairs = 0, success = 0, noCurve = 0, lowBand = 0, refused = 0, internal = 0, violation = 0;
+    std::array<int, 4> bandCauses{};  // by PairOutcome::BandCause
     void add(const PairOutcome& o) {
         ++pairs;
         switch (o.status) {
@@ -30,6 +32,7 @@ struct Tally {
             ++success;
             if (o.curves == 0) ++noCurve;
             if (o.bandBelowFloor) ++lowBand;
+            ++bandCauses[std::size_t(o.bandCause)];
             break;
         case PairOutcome::Status::Refused: ++refused; break;
         case PairOutcome::Status::Internal: ++internal; break;
@@ -77,9 +80,11 @@ int main(int argc, char** argv) {
             const PairCase pair = makePair(kindIndex(argv[i + 2]), kindIndex(argv[i + 3]), s);
             std::printf("%s\n", pair.json.c_str());
             const PairOutcome o = runPair(pair, minBandAlpha);
-            std::printf("%s: %s%s%s (%d curves, band min alpha %.3f, %.3f s)\n",
+            std::printf("%s: %s%s%s (%d curves, band min alpha %.3f (input %.3f, node to kept "
+                        "%.3f), %.3f s)\n",
                         pair.label().c_str(), statusName(o.status), o.family.empty() ? "" : ", ",
-                        o.family.c_str(), o.curves, o.bandMinAlpha, o.seconds);
+                        o.family.c_str(), o.curves, o.bandMinAlpha, o.bandInputMin,
+                        o.bandNodeToKept, o.seconds);
             if (!o.message.empty()) std::printf("%s\n", o.message.c_str());
             return 0;
         } else {
@@ -100,12 +105,20 @@ int main(int argc, char** argv) {
         std::size_t faces;
     };
     std::vector<Timed> times;
+    std::vector<std::string> lowBands;  // each band below the floor, with its cause
     double seconds = 0.0;
     for (int i = 0; i < pairs; ++i) {
         const auto kp = kinds[std::size_t(i) % kinds.size()];
         const PairCase pair = makePair(kp.first, kp.second, seed + std::uint64_t(i));
         const PairOutcome o = runPair(pair, minBandAlpha);
         perKind[kp].add(o);
+        if (o.bandCause != PairOutcome::BandCause::Good) {
+            char line[256];
+            std::snprintf(line, sizeof line, "%s: band min alpha %.4f, input %.4f, node to kept %.3f: (%c)",
+                          pair.label().c_str(), o.bandMinAlpha, o.bandInputMin, o.bandNodeToKept,
+                          char('a' + int(o.bandCause) - 1));
+            lowBands.push_back(line);
+        }
         total.add(o);
         seconds += o.seconds;
         times.push_back({o.seconds, pair.label(), o.faces});
@@ -133,6 +146,15 @@ int main(int argc, char** argv) {
     std::printf("successes without a curve (surfaces apart): %d; with a band min alpha below %.2f "
                 "(band<min): %d\n",
                 total.noCurve, minBandAlpha, total.lowBand);
+    std::printf("bands below %.2f by cause:\n", minBandAlpha);
+    std::printf("  (a) no worse than the faces the band took out   %6d\n",
+                total.bandCauses[std::size_t(PairOutcome::BandCause::NoWorseThanInput)]);
+    std::printf("  (b) a curve node within %.2f edge of a fixed node%6d\n", kNearKeptFraction,
+                total.bandCauses[std::size_t(PairOutcome::BandCause::CurveByKeptNode)]);
+    std::printf("  (c) the band's own meshing                       %6d\n",
+                total.bandCauses[std::size_t(PairOutcome::BandCause::OwnMeshing)]);
+    if (verbose)
+        for (const auto& l : lowBands) std::printf("  %s\n", l.c_str());
     std::printf("refusals (documented):\n");
     for (const auto& [f, n] : refusedFamilies) std::printf("  %-34s %6d\n", f.c_str(), n);
     std::printf("internal failures and invariant violations:\n");

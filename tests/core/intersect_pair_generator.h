@@ -261,6 +261,10 @@ inline constexpr std::array<Family, 5> kInternalFailures = {{
     {"re-triangulation", "cannot re-triangulate"},
 }};
 
+// A curve node nearer than this fraction of a face's longest edge to a fixed vertex or edge
+// makes that face thin whatever the band's own triangulation (PairOutcome::BandCause).
+inline constexpr double kNearKeptFraction = 0.2;
+
 struct PairOutcome {
     enum class Status { Success, Refused, Internal, Violation };
     Status status = Status::Success;
@@ -270,6 +274,15 @@ struct PairOutcome {
     int curves = 0;
     double bandMinAlpha = 1.0;
     bool bandBelowFloor = false;  // a success whose band min alpha is below the floor asked
+    // Why a band is below the floor (Good when it is not): no worse than the faces the band took
+    // out (bandInputMin); its worst face thin because a curve node passes within
+    // kNearKeptFraction of that face's longest edge of a fixed vertex or edge (boundary or an
+    // earlier trimming curve: what no band may move or take out); or else its own meshing
+    // (its triangulation, Steiner points, smoothing, or a rim it should have moved).
+    enum class BandCause { Good, NoWorseThanInput, CurveByKeptNode, OwnMeshing };
+    BandCause bandCause = BandCause::Good;
+    double bandInputMin = 1.0;
+    double bandNodeToKept = 0.0;  // IntersectOutcome::bandWorstNodeToKept
     std::size_t faces = 0;  // of both meshes before the operation
 };
 
@@ -468,6 +481,13 @@ inline PairOutcome runPair(const PairCase& pair, double minBandAlpha = 0.2) {
     // Below the floor is counted, not a violation (the rim's faces are kept, so a band is only
     // as good as the mesh it joins: see README "intersect"); below 0.05 the outcome must say so.
     out.bandBelowFloor = !(x.bandAfter.min >= minBandAlpha);
+    out.bandInputMin = x.bandInput.min;
+    out.bandNodeToKept = x.bandWorstNodeToKept;
+    if (out.bandBelowFloor)
+        out.bandCause = x.bandAfter.min >= x.bandInput.min ? PairOutcome::BandCause::NoWorseThanInput
+                        : x.bandWorstNodeToKept < kNearKeptFraction
+                            ? PairOutcome::BandCause::CurveByKeptNode
+                            : PairOutcome::BandCause::OwnMeshing;
     if (x.bandAfter.min < 0.05) {
         bool warned = false;
         for (const auto& w : x.warnings) warned = warned || w.find("too coarse for the curve") != std::string::npos;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <map>
 
@@ -47,6 +48,7 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     const auto kinds = kindPairs();
     const int pairs = 10 * int(kinds.size());
     int success = 0, noCurve = 0, lowBand = 0;
+    std::array<int, 4> bandCauses{};  // by PairOutcome::BandCause
     std::map<std::string, int> refused, internal;
     std::vector<std::string> failures;
     for (int i = 0; i < pairs; ++i) {
@@ -58,6 +60,7 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
             ++success;
             if (o.curves == 0) ++noCurve;
             if (o.bandBelowFloor) ++lowBand;
+            ++bandCauses[std::size_t(o.bandCause)];
             break;
         case PairOutcome::Status::Refused: ++refused[o.family]; break;
         case PairOutcome::Status::Internal:
@@ -72,6 +75,13 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     std::printf("%d pairs: %d succeeded (%.1f%%; %d without a curve, %d with a band min alpha "
                 "below 0.2)\n",
                 pairs, success, 100.0 * success / pairs, noCurve, lowBand);
+    using Cause = PairOutcome::BandCause;
+    const int noWorse = bandCauses[std::size_t(Cause::NoWorseThanInput)],
+              byKept = bandCauses[std::size_t(Cause::CurveByKeptNode)],
+              own = bandCauses[std::size_t(Cause::OwnMeshing)];
+    std::printf("  bands below 0.2: %d no worse than the faces they took out, %d thin by a curve "
+                "node next to a fixed node or edge, %d by their own meshing\n",
+                noWorse, byKept, own);
     for (const auto& [f, n] : refused) std::printf("  refused, %s: %d\n", f.c_str(), n);
     for (const auto& [f, n] : internal) std::printf("  internal failure, %s: %d\n", f.c_str(), n);
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
@@ -93,12 +103,19 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // a torus (torus x torus 1162) is inserted in pieces.
     EXPECT_EQ(success, transversal);
     EXPECT_EQ(success, pairs);
-    // Known and left: bands whose worst triangle is below alpha 0.2 (between 0.003 and 0.2, each
-    // below 0.05 warned about): the rim's faces are kept, so a band is as good as the mesh it
-    // joins. A regression past the measured count fails. The pairs refinement now lets through
-    // have coarse meshes, so more of them (84 before refinement, 92 before the charts that
-    // took the coarse spheres' bands holding both poles).
-    EXPECT_LE(lowBand, 94);
+    // Band quality. A band below alpha 0.2 is low unless it is no worse than the faces it took
+    // out (cause a). Every band below 0.05 is warned about (runPair's invariants, above). Of the
+    // 94 below 0.2 at first, 3 were (a), 86 (b) and 5 (c); a band now moves its rim outward
+    // across an edge a curve node passes by (3 of the (b)). What remains is measured, not
+    // wished: (b) is a curve's end on the boundary next to a boundary vertex (0.001 to 0.2 of an
+    // edge away), where both ends of the short boundary piece are fixed and the wedge between
+    // curve and boundary bounds every triangle on that piece; (c) short curve segments by the
+    // boundary and free vertices left poor.
+    const int low = byKept + own;
+    EXPECT_EQ(noWorse + low, lowBand);
+    EXPECT_LE(byKept, 83);
+    EXPECT_LE(own, 5);
+    EXPECT_LE(low, 88);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
