@@ -9,7 +9,9 @@
 //   holds a pole, where (u,v) is degenerate.
 // - Swaps: the curvature criterion (the smaller chord-to-surface sector wins), Delaunay as the
 //   tie-break; then smoothing, the paper's 3 passes in (u,v) and 2 in space projected onto the
-//   surface, a quality-only swap pass for the worst triangles and one more pass of each.
+//   surface, a quality-only swap pass for the worst triangles and one more pass of each; then
+//   quality-driven moves of the free vertices of poor stars (towards their faces' equilateral
+//   apexes) and a last quality-only swap pass.
 // - Where fine curve nodes meet a coarse mesh, circumcentres of the poor triangles are added as
 //   Steiner points, a few rounds (refineWithSteinerPoints).
 // - Hashed containers that are iterated (the band's faces and vertices, among others) are built
@@ -1711,10 +1713,44 @@ public:
             }
     }
 
+    // Quality-driven passes for the free vertices whose star's worst alpha is below
+    // kPoorStar: each moves towards the mean of the apexes that would make each face of its
+    // star equilateral on its opposite edge (in the face's plane), projected onto the surface,
+    // and keeps the move only if the worst alpha around it rises. Laplacian smoothing evens
+    // the spacing but can leave a thin face whose free corner sits between two far
+    // neighbours; this aims at the faces' shape. O(passes x poor stars).
+    void smoothForQuality(int passes) {
+        constexpr double kPoorStar = 0.5;
+        for (int pass = 0; pass < passes; ++pass)
+            for (VH v : m_free) {
+                double worst = 1.0;
+                for (auto f : m_mesh.vf_range(v)) worst = std::min(worst, m_shell.faceAlpha(f));
+                if (!(worst < kPoorStar)) continue;
+                const Vec3 p = m_shell.position(v);
+                Vec3 sum = Vec3::Zero();
+                int count = 0;
+                for (auto h : m_mesh.voh_range(v)) {
+                    if (!m_mesh.face_handle(h).is_valid()) continue;
+                    const Vec3 a = m_shell.position(m_mesh.to_vertex_handle(h)),
+                               b = m_shell.position(m_mesh.to_vertex_handle(m_mesh.next_halfedge_handle(h)));
+                    const Vec3 n = (a - p).cross(b - p), side = n.cross(b - a);
+                    if (!(side.norm() > 0)) continue;
+                    sum += 0.5 * (a + b) + 0.5 * std::sqrt(3.0) * (b - a).norm() * side.normalized();
+                    ++count;
+                }
+                if (!count) continue;
+                const SurfaceProjection proj =
+                    projectOntoSurface(m_surface, sum / count, m_shell.uv(v), m_tolerance);
+                if (proj.status != SolveStatus::Converged) continue;
+                moveIfAcceptable(v, proj.point, m_shell.wrapUv(proj.uv), worst);
+            }
+    }
+
 private:
-    // Moves v to (p, uv) if the worst alpha around it does not drop and no face folds; else
+    // Moves v to (p, uv) if the worst alpha around it does not drop (rises above `atLeast`,
+    // when given) and no face folds; else
     // leaves it where it was.
-    void moveIfAcceptable(VH v, const Vec3& p, const Vec2& uv) {
+    void moveIfAcceptable(VH v, const Vec3& p, const Vec2& uv, double atLeast = -1.0) {
         const Vec3 oldP = m_shell.position(v);
         const Vec2 oldUv = m_shell.uv(v);
         double before = 1.0;
@@ -1726,7 +1762,7 @@ private:
         // No fold: every face around the moved vertex faces the way the surface does there.
         // One normal (a surface evaluation) at the vertex, only for a move the quality accepts;
         // a ring bending by a right angle would be far too coarse for the band anyway.
-        bool ok = after >= before - 1e-12 && after > 1e-3;
+        bool ok = after >= before - 1e-12 && after > 1e-3 && after > atLeast;
         // Then against the sum of the corners' normals, as refuseFoldedBand holds the faces
         // (the corners' normals cached: only v's changes with the move).
         Vec3 moved = Vec3::Zero();
@@ -1890,10 +1926,12 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     BandSmoother smoother(m_shell, m_surface, created, m_options.tolerance);
     if (m_options.smooth) {
         // The paper's 3 passes in (u,v) and 2 in space, then swaps for the worst triangles and
-        // one more pass of each.
+        // one more pass of each; then moves aimed at the poor faces' shape, and their swaps.
         smoother.smooth(3, 2);
         swapEdges(created, domain.scale, true);
         smoother.smooth(1, 1);
+        smoother.smoothForQuality(3);
+        swapEdges(created, domain.scale, true);
     }
     reindexAndRecord(curve, created, smoother.movedOutside(), {domain.nodeVertex, firstNewVertex}, result);
     result.smoothSeconds += secondsSince(smoothStart);

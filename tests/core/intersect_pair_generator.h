@@ -478,8 +478,9 @@ inline PairOutcome runPair(const PairCase& pair, double minBandAlpha = 0.2) {
                                            *ev.surfaces[1].surface, x.curves, false, size);
     v.insert(v.end(), vb.begin(), vb.end());
     out.bandMinAlpha = x.bandAfter.min;
-    // Below the floor is counted, not a violation (the rim's faces are kept, so a band is only
-    // as good as the mesh it joins: see README "intersect"); below 0.05 the outcome must say so.
+    // Below the floor is counted and classified (bandCause), not a violation: a curve ending on
+    // the boundary next to a boundary vertex leaves a short fixed piece that bounds the faces
+    // on it; below 0.05 the outcome must say so.
     out.bandBelowFloor = !(x.bandAfter.min >= minBandAlpha);
     out.bandInputMin = x.bandInput.min;
     out.bandNodeToKept = x.bandWorstNodeToKept;

@@ -106,7 +106,8 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // Band quality. A band below alpha 0.2 is low unless it is no worse than the faces it took
     // out (cause a). Every band below 0.05 is warned about (runPair's invariants, above). Of the
     // 94 below 0.2 at first, 3 were (a), 86 (b) and 5 (c); a band now moves its rim outward
-    // across an edge a curve node passes by (3 of the (b)). What remains is measured, not
+    // across an edge a curve node passes by (3 of the (b)), and moves its free vertices of poor
+    // stars towards their faces' equilateral apexes (1 of the (c)). What remains is measured, not
     // wished: (b) is a curve's end on the boundary next to a boundary vertex (0.001 to 0.2 of an
     // edge away), where both ends of the short boundary piece are fixed and the wedge between
     // curve and boundary bounds every triangle on that piece; (c) short curve segments by the
@@ -114,8 +115,8 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     const int low = byKept + own;
     EXPECT_EQ(noWorse + low, lowBand);
     EXPECT_LE(byKept, 83);
-    EXPECT_LE(own, 5);
-    EXPECT_LE(low, 88);
+    EXPECT_LE(own, 4);
+    EXPECT_LE(low, 87);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
