@@ -1606,8 +1606,10 @@ bool CurveInserter::flipImproves(HH h, double scale, bool qualityOnly) const {
                pd = m_shell.position(d);
     const double oldMin = std::min(triangleAlpha(pa, pb, pc), triangleAlpha(pb, pa, pd));
     const double newMin = std::min(triangleAlpha(pa, pd, pc), triangleAlpha(pb, pc, pd));
-    const double current = sectorArea(a, b), swapped = sectorArea(c, d);
     bool flip;
+    // The sectors (two surface evaluations) only where the curvature criterion decides.
+    const double current = qualityOnly ? 0.0 : sectorArea(a, b),
+                 swapped = qualityOnly ? 0.0 : sectorArea(c, d);
     if (qualityOnly) {
         flip = newMin > oldMin + 1e-3;
     } else if (std::abs(current - swapped) > 0.25 * std::max(current, swapped) &&
@@ -1719,13 +1721,23 @@ public:
     // and keeps the move only if the worst alpha around it rises. Laplacian smoothing evens
     // the spacing but can leave a thin face whose free corner sits between two far
     // neighbours; this aims at the faces' shape. O(passes x poor stars).
-    void smoothForQuality(int passes) {
+    // Returns how many moves were kept.
+    int smoothForQuality(int passes) {
         constexpr double kPoorStar = 0.5;
-        for (int pass = 0; pass < passes; ++pass)
-            for (VH v : m_free) {
-                double worst = 1.0;
-                for (auto f : m_mesh.vf_range(v)) worst = std::min(worst, m_shell.faceAlpha(f));
-                if (!(worst < kPoorStar)) continue;
+        const auto starWorst = [&](VH v) {
+            double worst = 1.0;
+            for (auto f : m_mesh.vf_range(v)) worst = std::min(worst, m_shell.faceAlpha(f));
+            return worst;
+        };
+        // The poor stars once: a move never lowers its own star's worst face, and most bands
+        // have none.
+        std::vector<VH> poor;
+        for (VH v : m_free)
+            if (starWorst(v) < kPoorStar) poor.push_back(v);
+        int moves = 0;
+        for (int pass = 0; pass < passes && !poor.empty(); ++pass)
+            for (VH v : poor) {
+                const double worst = starWorst(v);
                 const Vec3 p = m_shell.position(v);
                 Vec3 sum = Vec3::Zero();
                 int count = 0;
@@ -1742,15 +1754,15 @@ public:
                 const SurfaceProjection proj =
                     projectOntoSurface(m_surface, sum / count, m_shell.uv(v), m_tolerance);
                 if (proj.status != SolveStatus::Converged) continue;
-                moveIfAcceptable(v, proj.point, m_shell.wrapUv(proj.uv), worst);
+                moves += moveIfAcceptable(v, proj.point, m_shell.wrapUv(proj.uv), worst);
             }
+        return moves;
     }
 
 private:
     // Moves v to (p, uv) if the worst alpha around it does not drop (rises above `atLeast`,
-    // when given) and no face folds; else
-    // leaves it where it was.
-    void moveIfAcceptable(VH v, const Vec3& p, const Vec2& uv, double atLeast = -1.0) {
+    // when given) and no face folds, and says so; else leaves it where it was.
+    bool moveIfAcceptable(VH v, const Vec3& p, const Vec2& uv, double atLeast = -1.0) {
         const Vec3 oldP = m_shell.position(v);
         const Vec2 oldUv = m_shell.uv(v);
         double before = 1.0;
@@ -1786,10 +1798,11 @@ private:
         }
         if (ok) {
             m_unitNormal[v.idx()] = moved;
-            return;
+            return true;
         }
         m_mesh.set_point(v, toOm(oldP));
         m_shell.setUv(v, oldUv);
+        return false;
     }
 
     // The surface's unit normal at uv, zero where it is not defined (a pole, an apex), as
@@ -1930,8 +1943,7 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         smoother.smooth(3, 2);
         swapEdges(created, domain.scale, true);
         smoother.smooth(1, 1);
-        smoother.smoothForQuality(3);
-        swapEdges(created, domain.scale, true);
+        if (smoother.smoothForQuality(3) > 0) swapEdges(created, domain.scale, true);
     }
     reindexAndRecord(curve, created, smoother.movedOutside(), {domain.nodeVertex, firstNewVertex}, result);
     result.smoothSeconds += secondsSince(smoothStart);
