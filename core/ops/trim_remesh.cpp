@@ -13,7 +13,9 @@
 //   quality-driven moves of the free vertices of poor stars (towards their faces' equilateral
 //   apexes) and a last quality-only swap pass.
 // - Where fine curve nodes meet a coarse mesh, circumcentres of the poor triangles are added as
-//   Steiner points, a few rounds (refineWithSteinerPoints).
+//   Steiner points, a few rounds (refineWithSteinerPoints); a thin triangle in the wedge
+//   between two fixed edges of very unequal length (a curve ending on the boundary next to a
+//   boundary vertex) gets a graded fan of Steiner points there (fanFixedCorners).
 // - Hashed containers that are iterated (the band's faces and vertices, among others) are built
 //   in one fixed order, since their order decides the triangulation: keep it when changing them.
 #include "ops/trim_remesh.h"
@@ -398,6 +400,123 @@ bool steinerPointFits(const PlanarDomain& domain, const std::array<int, 3>& q, c
             return false;
     }
     return true;
+}
+
+// The alpha of a triangle with sides r and q r at an angle theta: a fan's triangles at its
+// corner when the radii shrink by q from one to the next.
+double fanAlpha(double q, double theta) {
+    return std::sqrt(3.0) * q * std::sin(theta) / (1.0 + q * q - q * std::cos(theta));
+}
+
+// The minimum alpha in space of `triangles` (corners at `position`), and of those with a
+// corner in `at`.
+std::pair<double, double> minAlphas(const std::vector<Vec3>& position,
+                                    const std::vector<std::array<int, 3>>& triangles,
+                                    const std::vector<int>& at) {
+    double all = 1.0, local = 1.0;
+    for (const auto& t : triangles) {
+        const double a = triangleAlpha(position[std::size_t(t[0])], position[std::size_t(t[1])],
+                                       position[std::size_t(t[2])]);
+        all = std::min(all, a);
+        for (int p : at)
+            if (t[0] == p || t[1] == p || t[2] == p) local = std::min(local, a);
+    }
+    return {all, local};
+}
+
+// A poor triangle whose corner c lies between two fixed edges (curve segments, rim pieces), one
+// far shorter than the other: a curve ending on the boundary next to a boundary vertex, or a
+// short curve segment by a long one. Neither edge may be split, so every triangle on the
+// short one is thin unless the corner's wedge is fanned: Steiner points at c + r_j (rotated
+// j / m of the wedge), the radii shrinking geometrically from the long edge's length to the
+// short one's, m chosen for the best fan triangle (fanAlpha). Each fan is kept only if its
+// triangles at c beat the poor one and the band's worst triangle is no worse. O(poor corners
+// x triangulation).
+void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart& chart,
+                     PlanarDomain& domain,
+                     std::vector<Vec2>& pointUv, std::vector<std::array<int, 3>>& triangles) {
+    constexpr double kPoorFan = 0.3;
+    constexpr int kMaxFans = 8, kMaxFanTriangles = 6;
+    EdgeKeySet fixedEdges;
+    for (const auto& e : domain.boundary) fixedEdges.insert(edgeKey(e[0], e[1]));
+    for (const auto& e : domain.constraints) fixedEdges.insert(edgeKey(e[0], e[1]));
+    std::vector<std::array<int, 3>> corners;  // (c, far end, near end) of each poor wedge
+    for (const auto& t : triangles) {
+        const auto P = [&](int i) { return domain.points[std::size_t(i)]; };
+        if (!(chartAlpha(P(t[0]), P(t[1]), P(t[2])) < kPoorFan)) continue;
+        for (int k = 0; k < 3 && corners.size() < std::size_t(kMaxFans); ++k) {
+            const int c = t[std::size_t(k)], a = t[std::size_t((k + 1) % 3)], b = t[std::size_t((k + 2) % 3)];
+            if (!fixedEdges.count(edgeKey(c, a)) || !fixedEdges.count(edgeKey(c, b))) continue;
+            const bool aFar = (P(a) - P(c)).norm() > (P(b) - P(c)).norm();
+            corners.push_back({c, aFar ? a : b, aFar ? b : a});
+        }
+    }
+    if (corners.empty()) return;
+    // Judged in space, where the band is measured: the chart's metric is the surface's at one
+    // point only.
+    std::vector<Vec3> position;
+    position.reserve(pointUv.size() + std::size_t(kMaxFans * kMaxFanTriangles));
+    for (const Vec2& uv : pointUv) position.push_back(surface.point(uv.x(), uv.y()));
+    for (const auto& [c, far, near] : corners) {
+        const Vec2 x = domain.points[std::size_t(c)], uFar = domain.points[std::size_t(far)] - x,
+                   uNear = domain.points[std::size_t(near)] - x;
+        const double L = uFar.norm(), sNear = uNear.norm();
+        const double phi = std::atan2(std::abs(cross2(uFar, uNear)), uFar.dot(uNear));
+        if (!(L > 0 && sNear > 0 && phi > 0)) continue;
+        int m = 1;
+        double best = fanAlpha(sNear / L, phi);
+        for (int k = 2; k <= kMaxFanTriangles; ++k)
+            if (const double a = fanAlpha(std::pow(sNear / L, 1.0 / k), phi / k); a > best) best = a, m = k;
+        if (m == 1) continue;
+        const double turn = cross2(uFar, uNear) > 0 ? 1.0 : -1.0, q = std::pow(sNear / L, 1.0 / m);
+        const auto [allBefore, localBefore] = minAlphas(position, triangles, {c});
+        PlanarDomain fanned = domain;
+        std::vector<Vec2> fannedUv = pointUv;
+        std::vector<int> at{c};
+        for (int j = 1; j < m; ++j) {
+            const double angle = turn * phi * j / m, r = L * std::pow(q, j);
+            const Vec2 dir = uFar.normalized();
+            const Vec2 y = x + r * Vec2(std::cos(angle) * dir.x() - std::sin(angle) * dir.y(),
+                                        std::sin(angle) * dir.x() + std::cos(angle) * dir.y());
+            // In the domain (a triangle holds it) and off the other points: its (u,v) from there.
+            std::optional<Vec2> uv;
+            for (const auto& q3 : triangles) {
+                const std::array<Vec2, 3> t3{domain.points[std::size_t(q3[0])], domain.points[std::size_t(q3[1])],
+                                             domain.points[std::size_t(q3[2])]};
+                const std::optional<Vec3> w = barycentric(t3, y);
+                if (!w || !(w->minCoeff() > 0.0)) continue;
+                const Vec2 uv0 = pointUv[std::size_t(q3[0])];
+                const Vec2 interpolated = (*w)[0] * uv0 +
+                                          (*w)[1] * unwrapNear(pointUv[std::size_t(q3[1])], uv0, mesh.periods()) +
+                                          (*w)[2] * unwrapNear(pointUv[std::size_t(q3[2])], uv0, mesh.periods());
+                bool clear = true;
+                for (const Vec2& corner : t3) clear = clear && (corner - y).norm() > 0.25 * r;
+                if (clear) uv = chart.uvOf(y, interpolated);
+                if (uv) uv = unwrapNear(*uv, interpolated, mesh.periods());
+                break;
+            }
+            if (!uv) break;
+            at.push_back(int(fanned.points.size()));
+            fanned.points.push_back(y);
+            fannedUv.push_back(*uv);
+        }
+        if (at.size() != std::size_t(m)) continue;
+        std::vector<std::array<int, 3>> fannedTriangles;
+        try {
+            fannedTriangles = triangulateDomain(fanned);
+        } catch (const TriangulationError&) {
+            continue;
+        }
+        std::vector<Vec3> fannedPosition = position;
+        for (std::size_t i = position.size(); i < fannedUv.size(); ++i)
+            fannedPosition.push_back(surface.point(fannedUv[i].x(), fannedUv[i].y()));
+        const auto [allAfter, localAfter] = minAlphas(fannedPosition, fannedTriangles, at);
+        if (!(localAfter > localBefore && allAfter >= allBefore)) continue;
+        position = std::move(fannedPosition);
+        domain = std::move(fanned);
+        pointUv = std::move(fannedUv);
+        triangles = std::move(fannedTriangles);
+    }
 }
 
 // Where the band joins fine curve nodes to a coarse mesh (or the reverse) the triangulation of
@@ -1426,6 +1545,7 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
     }
     d.firstSteiner = d.domain.points.size();
     refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
+    fanFixedCorners(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles);
 }
 
 // The faces beyond the band's inner rim edges (neither boundary nor trimming: they may go) of
@@ -1853,6 +1973,14 @@ double CurveInserter::nodeToKept(FH f, const InsertedVertices& inserted) const {
         if (fixedEdge(v[(i + 1) % 3], v[(i + 2) % 3]))
             nearest = std::min(nearest, segmentDistance(p, q, r));
     }
+    // A face of the fan at such a node (fanFixedCorners) has a Steiner corner instead: the
+    // nodes among the corners' neighbours count too, with their fixed neighbours.
+    for (VH w : v)
+        for (auto e : m_mesh.vv_range(w)) {
+            if (!isNode(e)) continue;
+            for (auto b : m_mesh.vv_range(e))
+                if (isKept(b)) nearest = std::min(nearest, (m_shell.position(b) - m_shell.position(e)).norm());
+        }
     return longest > 0 ? nearest / longest : nearest;
 }
 

@@ -48,7 +48,8 @@ struct TrimResult {
     // The worst of them: where it is, its longest edge and the curve's node spacing there;
     // nodeToKept: the distance from a curve node of that face to one of its vertices that
     // existed before the edit and is fixed (on the boundary or an earlier trimming curve), or
-    // to its boundary or trimming edge, over its longest edge (infinity without such a pair):
+    // to its boundary or trimming edge, or from a curve node next to one of its corners to a
+    // fixed vertex next to that node, over its longest edge (infinity without such a pair):
     // small when the face is thin because the curve passes by what no band may move.
     struct Worst {
         double alpha = 1.0;

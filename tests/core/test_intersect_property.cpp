@@ -105,18 +105,20 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     EXPECT_EQ(success, pairs);
     // Band quality. A band below alpha 0.2 is low unless it is no worse than the faces it took
     // out (cause a). Every band below 0.05 is warned about (runPair's invariants, above). Of the
-    // 94 below 0.2 at first, 3 were (a), 86 (b) and 5 (c); a band now moves its rim outward
-    // across an edge a curve node passes by (3 of the (b)), and moves its free vertices of poor
-    // stars towards their faces' equilateral apexes (1 of the (c)). What remains is measured, not
-    // wished: (b) is a curve's end on the boundary next to a boundary vertex (0.001 to 0.2 of an
-    // edge away), where both ends of the short boundary piece are fixed and the wedge between
-    // curve and boundary bounds every triangle on that piece; (c) short curve segments by the
-    // boundary and free vertices left poor.
+    // 94 below 0.2 at first, 3 were (a), 86 (b) and 5 (c) (b: the worst face thin by a curve
+    // node within 0.2 of its longest edge of a fixed node). A band now moves its rim outward
+    // across an edge a curve node passes by (3 of the (b)), moves the free vertices of poor
+    // stars towards their faces' equilateral apexes (1 of the (c)), and fans the wedge between
+    // two fixed edges of very unequal length (17 bands better, up to 2.3 times; 3 above 0.2).
+    // What remains is measured, not wished: (b) is a curve's end on the boundary next to a
+    // boundary vertex (0.001 to 0.2 of an edge away): both ends of that short piece are fixed,
+    // and the wedge between curve and boundary there bounds every fan on it; (c) the same
+    // with the node just beyond 0.2 of an edge.
     const int low = byKept + own;
     EXPECT_EQ(noWorse + low, lowBand);
-    EXPECT_LE(byKept, 83);
-    EXPECT_LE(own, 4);
-    EXPECT_LE(low, 87);
+    EXPECT_LE(byKept, 81);
+    EXPECT_LE(own, 3);
+    EXPECT_LE(low, 84);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
