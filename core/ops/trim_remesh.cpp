@@ -9,9 +9,13 @@
 //   holds a pole, where (u,v) is degenerate.
 // - Swaps: the curvature criterion (the smaller chord-to-surface sector wins), Delaunay as the
 //   tie-break; then smoothing, the paper's 3 passes in (u,v) and 2 in space projected onto the
-//   surface, a quality-only swap pass for the worst triangles and one more pass of each.
+//   surface, a quality-only swap pass for the worst triangles and one more pass of each; then
+//   quality-driven moves of the free vertices of poor stars (towards their faces' equilateral
+//   apexes) and a last quality-only swap pass.
 // - Where fine curve nodes meet a coarse mesh, circumcentres of the poor triangles are added as
-//   Steiner points, a few rounds (refineWithSteinerPoints).
+//   Steiner points, a few rounds (refineWithSteinerPoints); a thin triangle in the wedge
+//   between two fixed edges of very unequal length (a curve ending on the boundary next to a
+//   boundary vertex) gets a graded fan of Steiner points there (fanFixedCorners).
 // - Hashed containers that are iterated (the band's faces and vertices, among others) are built
 //   in one fixed order, since their order decides the triangulation: keep it when changing them.
 #include "ops/trim_remesh.h"
@@ -398,6 +402,123 @@ bool steinerPointFits(const PlanarDomain& domain, const std::array<int, 3>& q, c
     return true;
 }
 
+// The alpha of a triangle with sides r and q r at an angle theta: a fan's triangles at its
+// corner when the radii shrink by q from one to the next.
+double fanAlpha(double q, double theta) {
+    return std::sqrt(3.0) * q * std::sin(theta) / (1.0 + q * q - q * std::cos(theta));
+}
+
+// The minimum alpha in space of `triangles` (corners at `position`), and of those with a
+// corner in `at`.
+std::pair<double, double> minAlphas(const std::vector<Vec3>& position,
+                                    const std::vector<std::array<int, 3>>& triangles,
+                                    const std::vector<int>& at) {
+    double all = 1.0, local = 1.0;
+    for (const auto& t : triangles) {
+        const double a = triangleAlpha(position[std::size_t(t[0])], position[std::size_t(t[1])],
+                                       position[std::size_t(t[2])]);
+        all = std::min(all, a);
+        for (int p : at)
+            if (t[0] == p || t[1] == p || t[2] == p) local = std::min(local, a);
+    }
+    return {all, local};
+}
+
+// A poor triangle whose corner c lies between two fixed edges (curve segments, rim pieces), one
+// far shorter than the other: a curve ending on the boundary next to a boundary vertex, or a
+// short curve segment by a long one. Neither edge may be split, so every triangle on the
+// short one is thin unless the corner's wedge is fanned: Steiner points at c + r_j (rotated
+// j / m of the wedge), the radii shrinking geometrically from the long edge's length to the
+// short one's, m chosen for the best fan triangle (fanAlpha). Each fan is kept only if its
+// triangles at c beat the poor one and the band's worst triangle is no worse. O(poor corners
+// x triangulation).
+void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart& chart,
+                     PlanarDomain& domain,
+                     std::vector<Vec2>& pointUv, std::vector<std::array<int, 3>>& triangles) {
+    constexpr double kPoorFan = 0.3;
+    constexpr int kMaxFans = 8, kMaxFanTriangles = 6;
+    EdgeKeySet fixedEdges;
+    for (const auto& e : domain.boundary) fixedEdges.insert(edgeKey(e[0], e[1]));
+    for (const auto& e : domain.constraints) fixedEdges.insert(edgeKey(e[0], e[1]));
+    std::vector<std::array<int, 3>> corners;  // (c, far end, near end) of each poor wedge
+    for (const auto& t : triangles) {
+        const auto P = [&](int i) { return domain.points[std::size_t(i)]; };
+        if (!(chartAlpha(P(t[0]), P(t[1]), P(t[2])) < kPoorFan)) continue;
+        for (int k = 0; k < 3 && corners.size() < std::size_t(kMaxFans); ++k) {
+            const int c = t[std::size_t(k)], a = t[std::size_t((k + 1) % 3)], b = t[std::size_t((k + 2) % 3)];
+            if (!fixedEdges.count(edgeKey(c, a)) || !fixedEdges.count(edgeKey(c, b))) continue;
+            const bool aFar = (P(a) - P(c)).norm() > (P(b) - P(c)).norm();
+            corners.push_back({c, aFar ? a : b, aFar ? b : a});
+        }
+    }
+    if (corners.empty()) return;
+    // Judged in space, where the band is measured: the chart's metric is the surface's at one
+    // point only.
+    std::vector<Vec3> position;
+    position.reserve(pointUv.size() + std::size_t(kMaxFans * kMaxFanTriangles));
+    for (const Vec2& uv : pointUv) position.push_back(surface.point(uv.x(), uv.y()));
+    for (const auto& [c, far, near] : corners) {
+        const Vec2 x = domain.points[std::size_t(c)], uFar = domain.points[std::size_t(far)] - x,
+                   uNear = domain.points[std::size_t(near)] - x;
+        const double L = uFar.norm(), sNear = uNear.norm();
+        const double phi = std::atan2(std::abs(cross2(uFar, uNear)), uFar.dot(uNear));
+        if (!(L > 0 && sNear > 0 && phi > 0)) continue;
+        int m = 1;
+        double best = fanAlpha(sNear / L, phi);
+        for (int k = 2; k <= kMaxFanTriangles; ++k)
+            if (const double a = fanAlpha(std::pow(sNear / L, 1.0 / k), phi / k); a > best) best = a, m = k;
+        if (m == 1) continue;
+        const double turn = cross2(uFar, uNear) > 0 ? 1.0 : -1.0, q = std::pow(sNear / L, 1.0 / m);
+        const auto [allBefore, localBefore] = minAlphas(position, triangles, {c});
+        PlanarDomain fanned = domain;
+        std::vector<Vec2> fannedUv = pointUv;
+        std::vector<int> at{c};
+        for (int j = 1; j < m; ++j) {
+            const double angle = turn * phi * j / m, r = L * std::pow(q, j);
+            const Vec2 dir = uFar.normalized();
+            const Vec2 y = x + r * Vec2(std::cos(angle) * dir.x() - std::sin(angle) * dir.y(),
+                                        std::sin(angle) * dir.x() + std::cos(angle) * dir.y());
+            // In the domain (a triangle holds it) and off the other points: its (u,v) from there.
+            std::optional<Vec2> uv;
+            for (const auto& q3 : triangles) {
+                const std::array<Vec2, 3> t3{domain.points[std::size_t(q3[0])], domain.points[std::size_t(q3[1])],
+                                             domain.points[std::size_t(q3[2])]};
+                const std::optional<Vec3> w = barycentric(t3, y);
+                if (!w || !(w->minCoeff() > 0.0)) continue;
+                const Vec2 uv0 = pointUv[std::size_t(q3[0])];
+                const Vec2 interpolated = (*w)[0] * uv0 +
+                                          (*w)[1] * unwrapNear(pointUv[std::size_t(q3[1])], uv0, mesh.periods()) +
+                                          (*w)[2] * unwrapNear(pointUv[std::size_t(q3[2])], uv0, mesh.periods());
+                bool clear = true;
+                for (const Vec2& corner : t3) clear = clear && (corner - y).norm() > 0.25 * r;
+                if (clear) uv = chart.uvOf(y, interpolated);
+                if (uv) uv = unwrapNear(*uv, interpolated, mesh.periods());
+                break;
+            }
+            if (!uv) break;
+            at.push_back(int(fanned.points.size()));
+            fanned.points.push_back(y);
+            fannedUv.push_back(*uv);
+        }
+        if (at.size() != std::size_t(m)) continue;
+        std::vector<std::array<int, 3>> fannedTriangles;
+        try {
+            fannedTriangles = triangulateDomain(fanned);
+        } catch (const TriangulationError&) {
+            continue;
+        }
+        std::vector<Vec3> fannedPosition = position;
+        for (std::size_t i = position.size(); i < fannedUv.size(); ++i)
+            fannedPosition.push_back(surface.point(fannedUv[i].x(), fannedUv[i].y()));
+        const auto [allAfter, localAfter] = minAlphas(fannedPosition, fannedTriangles, at);
+        if (!(localAfter > localBefore && allAfter >= allBefore)) continue;
+        position = std::move(fannedPosition);
+        domain = std::move(fanned);
+        pointUv = std::move(fannedUv);
+        triangles = std::move(fannedTriangles);
+    }
+}
+
 // Where the band joins fine curve nodes to a coarse mesh (or the reverse) the triangulation of
 // the given points alone has poor triangles. Their circumcentres are added as free points, a
 // few rounds, unless one would crowd a vertex or encroach on a constrained edge (curve and rim
@@ -644,6 +765,8 @@ private:
     std::unordered_set<int> verticesNearCurve(const TrimCurve& curve, const CurveFaces& on) const;
     void unpinch(const TrimCurve& curve, std::unordered_set<int>& band) const;
     Band takeBand(const TrimCurve& curve, const CurveFaces& on) const;
+    std::vector<int> facesBeyondRimNearNodes(const TrimCurve& curve, const CurveFaces& on,
+                                             const std::unordered_set<int>& band) const;
     // Stage 3.
     Chart chooseChart(const TrimCurve& curve, const Band& band,
                       const std::unordered_map<int, Vec2>& uvOf) const;
@@ -684,8 +807,14 @@ private:
     double sectorArea(VH a, VH b) const;
     bool faceNormalOk(VH a, VH b, VH c) const;
     // Stage 7, after the smoothing.
+    struct InsertedVertices {
+        const std::vector<VH>& nodes;
+        int firstNew;  // vertices from this index on were added by the insertion
+    };
     void reindexAndRecord(const TrimCurve& curve, const NewFaces& created,
-                          const std::unordered_map<int, Box3>& movedOutside, TrimResult& result);
+                          const std::unordered_map<int, Box3>& movedOutside,
+                          const InsertedVertices& inserted, TrimResult& result);
+    double nodeToKept(FH f, const InsertedVertices& inserted) const;
 };
 
 FH CurveInserter::locate(const Vec3& p, const Vec2& uv, double eps) const {
@@ -824,10 +953,39 @@ void CurveInserter::unpinch(const TrimCurve& curve, std::unordered_set<int>& ban
     }
 }
 
+// The faces across the rim edges that a curve node passes closer to than kNearRimEdge of the
+// edge's length: kept, such an edge and the node would make a sliver that neither swaps nor
+// smoothing can mend (both ends are fixed). Taking the face beyond moves the rim outward by
+// one face there, within the band's one-ring. Only the edges of each node's own faces are
+// looked at (a node nearer to another face's edge lies on that face's edge: its faces are in
+// the band); boundary and trimming edges stay (they cannot move). O(nodes).
+std::vector<int> CurveInserter::facesBeyondRimNearNodes(const TrimCurve& curve,
+                                                        const CurveFaces& on,
+                                                        const std::unordered_set<int>& band) const {
+    constexpr double kNearRimEdge = 0.25;
+    std::vector<int> beyond;
+    for (std::size_t i = 0; i < curve.positions.size(); ++i) {
+        const Vec3& x = curve.positions[i];
+        for (auto h : m_mesh.fh_range(on.nodeFace[i])) {
+            const FH g = m_mesh.opposite_face_handle(h);
+            const EH e = m_mesh.edge_handle(h);
+            if (!g.is_valid() || band.count(g.idx()) || (m_shell.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)))
+                continue;
+            const Vec3 a = m_shell.position(m_mesh.from_vertex_handle(h)),
+                       b = m_shell.position(m_mesh.to_vertex_handle(h));
+            // A node on the edge's end is that vertex, not a sliver.
+            if (std::min((x - a).norm(), (x - b).norm()) <= m_options.tolerance) continue;
+            if (segmentDistance(x, a, b) < kNearRimEdge * (b - a).norm()) beyond.push_back(g.idx());
+        }
+    }
+    return beyond;
+}
+
 Band CurveInserter::takeBand(const TrimCurve& curve, const CurveFaces& on) const {
     Band band{on.faces, verticesNearCurve(curve, on), {}};
     for (int vi : band.dropped)
         for (auto f : m_mesh.vf_range(m_mesh.vertex_handle(vi))) band.faces.insert(f.idx());
+    for (int fi : facesBeyondRimNearNodes(curve, on, band.faces)) band.faces.insert(fi);
     unpinch(curve, band.faces);
     for (int fi : band.faces)
         for (auto v : m_mesh.fv_range(m_mesh.face_handle(fi))) band.vertices.insert(v.idx());
@@ -1387,6 +1545,7 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
     }
     d.firstSteiner = d.domain.points.size();
     refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
+    fanFixedCorners(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles);
 }
 
 // The faces beyond the band's inner rim edges (neither boundary nor trimming: they may go) of
@@ -1567,8 +1726,10 @@ bool CurveInserter::flipImproves(HH h, double scale, bool qualityOnly) const {
                pd = m_shell.position(d);
     const double oldMin = std::min(triangleAlpha(pa, pb, pc), triangleAlpha(pb, pa, pd));
     const double newMin = std::min(triangleAlpha(pa, pd, pc), triangleAlpha(pb, pc, pd));
-    const double current = sectorArea(a, b), swapped = sectorArea(c, d);
     bool flip;
+    // The sectors (two surface evaluations) only where the curvature criterion decides.
+    const double current = qualityOnly ? 0.0 : sectorArea(a, b),
+                 swapped = qualityOnly ? 0.0 : sectorArea(c, d);
     if (qualityOnly) {
         flip = newMin > oldMin + 1e-3;
     } else if (std::abs(current - swapped) > 0.25 * std::max(current, swapped) &&
@@ -1674,10 +1835,54 @@ public:
             }
     }
 
+    // Quality-driven passes for the free vertices whose star's worst alpha is below
+    // kPoorStar: each moves towards the mean of the apexes that would make each face of its
+    // star equilateral on its opposite edge (in the face's plane), projected onto the surface,
+    // and keeps the move only if the worst alpha around it rises. Laplacian smoothing evens
+    // the spacing but can leave a thin face whose free corner sits between two far
+    // neighbours; this aims at the faces' shape. O(passes x poor stars).
+    // Returns how many moves were kept.
+    int smoothForQuality(int passes) {
+        constexpr double kPoorStar = 0.5;
+        const auto starWorst = [&](VH v) {
+            double worst = 1.0;
+            for (auto f : m_mesh.vf_range(v)) worst = std::min(worst, m_shell.faceAlpha(f));
+            return worst;
+        };
+        // The poor stars once: a move never lowers its own star's worst face, and most bands
+        // have none.
+        std::vector<VH> poor;
+        for (VH v : m_free)
+            if (starWorst(v) < kPoorStar) poor.push_back(v);
+        int moves = 0;
+        for (int pass = 0; pass < passes && !poor.empty(); ++pass)
+            for (VH v : poor) {
+                const double worst = starWorst(v);
+                const Vec3 p = m_shell.position(v);
+                Vec3 sum = Vec3::Zero();
+                int count = 0;
+                for (auto h : m_mesh.voh_range(v)) {
+                    if (!m_mesh.face_handle(h).is_valid()) continue;
+                    const Vec3 a = m_shell.position(m_mesh.to_vertex_handle(h)),
+                               b = m_shell.position(m_mesh.to_vertex_handle(m_mesh.next_halfedge_handle(h)));
+                    const Vec3 n = (a - p).cross(b - p), side = n.cross(b - a);
+                    if (!(side.norm() > 0)) continue;
+                    sum += 0.5 * (a + b) + 0.5 * std::sqrt(3.0) * (b - a).norm() * side.normalized();
+                    ++count;
+                }
+                if (!count) continue;
+                const SurfaceProjection proj =
+                    projectOntoSurface(m_surface, sum / count, m_shell.uv(v), m_tolerance);
+                if (proj.status != SolveStatus::Converged) continue;
+                moves += moveIfAcceptable(v, proj.point, m_shell.wrapUv(proj.uv), worst);
+            }
+        return moves;
+    }
+
 private:
-    // Moves v to (p, uv) if the worst alpha around it does not drop and no face folds; else
-    // leaves it where it was.
-    void moveIfAcceptable(VH v, const Vec3& p, const Vec2& uv) {
+    // Moves v to (p, uv) if the worst alpha around it does not drop (rises above `atLeast`,
+    // when given) and no face folds, and says so; else leaves it where it was.
+    bool moveIfAcceptable(VH v, const Vec3& p, const Vec2& uv, double atLeast = -1.0) {
         const Vec3 oldP = m_shell.position(v);
         const Vec2 oldUv = m_shell.uv(v);
         double before = 1.0;
@@ -1689,7 +1894,7 @@ private:
         // No fold: every face around the moved vertex faces the way the surface does there.
         // One normal (a surface evaluation) at the vertex, only for a move the quality accepts;
         // a ring bending by a right angle would be far too coarse for the band anyway.
-        bool ok = after >= before - 1e-12 && after > 1e-3;
+        bool ok = after >= before - 1e-12 && after > 1e-3 && after > atLeast;
         // Then against the sum of the corners' normals, as refuseFoldedBand holds the faces
         // (the corners' normals cached: only v's changes with the move).
         Vec3 moved = Vec3::Zero();
@@ -1713,10 +1918,11 @@ private:
         }
         if (ok) {
             m_unitNormal[v.idx()] = moved;
-            return;
+            return true;
         }
         m_mesh.set_point(v, toOm(oldP));
         m_shell.setUv(v, oldUv);
+        return false;
     }
 
     // The surface's unit normal at uv, zero where it is not defined (a pole, an apex), as
@@ -1737,10 +1943,51 @@ private:
     std::unordered_map<int, Box3> m_movedOutside;
 };
 
+// TrimResult::Worst::nodeToKept for face f: the nearest of its curve nodes to one of its
+// vertices (or edges between two of them) that existed before the insertion.
+double CurveInserter::nodeToKept(FH f, const InsertedVertices& inserted) const {
+    std::array<VH, 3> v;
+    int k = 0;
+    for (auto w : m_mesh.fv_range(f)) v[std::size_t(k++)] = w;
+    const auto isNode = [&](VH w) {
+        return std::find(inserted.nodes.begin(), inserted.nodes.end(), w) != inserted.nodes.end();
+    };
+    // Kept and fixed: an existing vertex on the boundary or an earlier trimming curve, which
+    // neither the band nor the smoothing may move or take out.
+    const auto isKept = [&](VH w) {
+        return w.idx() < inserted.firstNew && !isNode(w) && isFixedVertex(m_shell, w);
+    };
+    const auto fixedEdge = [&](VH a, VH b) {
+        const HH h = m_mesh.find_halfedge(a, b);
+        return h.is_valid() && ((m_shell.edgeFlags(m_mesh.edge_handle(h)) & (EdgeOnBoundary | EdgeOnTrimming)) ||
+                                m_mesh.is_boundary(m_mesh.edge_handle(h)));
+    };
+    double longest = 0, nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < 3; ++i) {
+        const Vec3 p = m_shell.position(v[i]), q = m_shell.position(v[(i + 1) % 3]),
+                   r = m_shell.position(v[(i + 2) % 3]);
+        longest = std::max(longest, (q - p).norm());
+        if (!isNode(v[i])) continue;
+        if (isKept(v[(i + 1) % 3])) nearest = std::min(nearest, (q - p).norm());
+        if (isKept(v[(i + 2) % 3])) nearest = std::min(nearest, (r - p).norm());
+        if (fixedEdge(v[(i + 1) % 3], v[(i + 2) % 3]))
+            nearest = std::min(nearest, segmentDistance(p, q, r));
+    }
+    // A face of the fan at such a node (fanFixedCorners) has a Steiner corner instead: the
+    // nodes among the corners' neighbours count too, with their fixed neighbours.
+    for (VH w : v)
+        for (auto e : m_mesh.vv_range(w)) {
+            if (!isNode(e)) continue;
+            for (auto b : m_mesh.vv_range(e))
+                if (isKept(b)) nearest = std::min(nearest, (m_shell.position(b) - m_shell.position(e)).norm());
+        }
+    return longest > 0 ? nearest / longest : nearest;
+}
+
 // The changed faces back into the R-tree, and their quality into the result.
 void CurveInserter::reindexAndRecord(const TrimCurve& curve, const NewFaces& created,
                                      const std::unordered_map<int, Box3>& movedOutside,
-                                     TrimResult& result) {
+                                     const InsertedVertices& inserted, TrimResult& result) {
     const std::size_t n = curve.positions.size(), segments = segmentCount(curve);
     double curveLength = 0;
     for (std::size_t i = 0; i < segments; ++i)
@@ -1754,7 +2001,8 @@ void CurveInserter::reindexAndRecord(const TrimCurve& curve, const NewFaces& cre
                    c = m_shell.position(*++fv);
         result.worst = {alpha, (a + b + c) / 3.0,
                         std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}),
-                        curveLength / double(std::max<std::size_t>(segments, 1))};
+                        curveLength / double(std::max<std::size_t>(segments, 1)),
+                        nodeToKept(f, inserted)};
     };
     std::vector<std::pair<int, Box3>> indexed;
     indexed.reserve(movedOutside.size() + created.faces.size());
@@ -1808,6 +2056,8 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
             for (auto v : m_mesh.fv_range(f)) band.vertices.insert(v.idx());
         }
     }
+    for (int fi : band.faces) result.alphaInput.push_back(m_shell.faceAlpha(m_mesh.face_handle(fi)));
+    const int firstNewVertex = int(m_mesh.n_vertices());
     const NewFaces created = replaceBand(curve, band, domain);
     swapEdges(created, domain.scale, false);
     for (FH f : created.faces) result.alphaBefore.push_back(m_shell.faceAlpha(f));
@@ -1817,12 +2067,13 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
     BandSmoother smoother(m_shell, m_surface, created, m_options.tolerance);
     if (m_options.smooth) {
         // The paper's 3 passes in (u,v) and 2 in space, then swaps for the worst triangles and
-        // one more pass of each.
+        // one more pass of each; then moves aimed at the poor faces' shape, and their swaps.
         smoother.smooth(3, 2);
         swapEdges(created, domain.scale, true);
         smoother.smooth(1, 1);
+        if (smoother.smoothForQuality(3) > 0) swapEdges(created, domain.scale, true);
     }
-    reindexAndRecord(curve, created, smoother.movedOutside(), result);
+    reindexAndRecord(curve, created, smoother.movedOutside(), {domain.nodeVertex, firstNewVertex}, result);
     result.smoothSeconds += secondsSince(smoothStart);
     return domain.nodeVertex;
 }
