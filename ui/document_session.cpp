@@ -58,7 +58,7 @@ DocumentSession::~DocumentSession() = default;
 bool DocumentSession::isModified() const { return m_forcedModified || !m_undo->isClean(); }
 
 void DocumentSession::newModel() {
-    m_drag.reset();
+    dropDrag();
     m_undo->clear();
     m_document.setModel(untitledModel());
     m_document.setFileName("untitled");
@@ -80,7 +80,7 @@ bool DocumentSession::open(const QString& path, QString* error) {
         emit message(MessageLevel::Error, tr("Cannot open the model: %1").arg(text));
         return false;
     }
-    m_drag.reset();
+    dropDrag();
     m_undo->clear();
     setPath(QFileInfo(path).absoluteFilePath());
     setForcedModified(false);
@@ -110,7 +110,7 @@ bool DocumentSession::save(const QString& path, QString* error) {
 }
 
 void DocumentSession::restore(const Model& model, const QString& originalPath) {
-    m_drag.reset();
+    dropDrag();
     m_undo->clear();
     m_document.setModel(model);
     const QFileInfo info(originalPath);
@@ -178,6 +178,7 @@ bool DocumentSession::applyEdit(const QString& text,
 void DocumentSession::beginDrag(const Handle& handle) {
     if (m_drag) endDrag();
     m_drag = Drag{handle, m_document.model()};
+    m_document.beginDrag();
     m_dragReported = false;
     m_newWarnings.clear();
 }
@@ -192,7 +193,13 @@ void DocumentSession::endDrag() {
     if (!m_drag) return;
     Drag drag = std::move(*m_drag);
     m_drag.reset();
+    // The steps were previews (Booleans without their quality pass): the final result, once.
+    const bool previewed = m_document.endDrag();
     if (drag.before == m_document.model()) {
+        if (previewed) {
+            evaluateDocument();
+            emit evaluated();
+        }
         m_newWarnings.clear();  // back where it began: nothing new to say
         return;
     }
@@ -200,20 +207,29 @@ void DocumentSession::endDrag() {
                              .arg(QString::fromUtf8(handleKindName(drag.handle.kind)),
                                   QString::fromStdString(drag.handle.name));
     m_undo->push(new ModelCommand(this, text, std::move(drag.before), m_document.model()));
-    // The warnings of where the drag ended, once (not once per step of the drag).
-    reportNewWarnings();
+    // The warnings of where the drag ended, once (not once per step of the drag): evaluate()
+    // reports them, outside the drag now.
+    if (previewed)
+        evaluate();
+    else
+        reportNewWarnings();
 }
 
 void DocumentSession::cancelDrag() {
     if (!m_drag) return;
     Model before = std::move(m_drag->before);
-    m_drag.reset();
+    dropDrag();
     applyModel(before);
+}
+
+void DocumentSession::dropDrag() {
+    m_drag.reset();
+    m_document.endDrag();  // the next evaluate() re-runs what the drag previewed
 }
 
 void DocumentSession::applyModel(const Model& model) {
     // Undo pressed in the middle of a drag: the drag is dropped, not recorded.
-    m_drag.reset();
+    dropDrag();
     m_newWarnings.clear();
     m_document.replaceModel(model);
     evaluate();

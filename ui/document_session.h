@@ -127,6 +127,8 @@ private:
     void evaluate();
     // m_document.evaluate(), keeping the warnings of the operations it ran in m_newWarnings.
     bool evaluateDocument();
+    // Forgets the drag without recording it (the document's drag ends too).
+    void dropDrag();
     void reportNewWarnings();
     // Queues a warning for reportNewWarnings and remembers its place for frameOfMessage.
     void keepWarning(const LocatedWarning& warning);

@@ -185,6 +185,22 @@ void EditableDocument::forgetResultsOf(const OperationSpec& op) {
     for (const auto& name : changedSurfaces(op)) m_surfaceVersion[name] = m_nextVersion++;
 }
 
+bool EditableDocument::invalidatePreviews() {
+    for (std::size_t i = 0; i < m_operationStages.size(); ++i) {
+        if (!m_operationStages[i].preview) continue;
+        invalidateOperationsFrom(i);
+        return true;
+    }
+    return false;
+}
+
+bool EditableDocument::endDrag() {
+    m_dragging = false;
+    if (!invalidatePreviews()) return false;
+    touched();
+    return true;
+}
+
 void EditableDocument::invalidateAll() {
     for (auto& [name, stage] : m_curveStages) stage.valid = false;
     for (auto& [name, stage] : m_surfaceStages) stage.valid = false;
@@ -769,6 +785,7 @@ void EditableDocument::runOperations(std::size_t first, Evaluation& ev) {
         }
         stage.result = ev.operations.back();
         stage.valid = true;
+        stage.preview = m_dragging && m_caching;
         ++m_stats.operationsRun;
     }
 }
@@ -815,7 +832,10 @@ bool EditableDocument::finishEvaluation(Evaluation ev, const Borrowed& borrowed,
 
 bool EditableDocument::evaluate() {
     m_stats = {};
+    // Outside a drag nothing previewed stays (a drag left without endDrag, an undo in mid-drag).
+    if (!m_dragging && invalidatePreviews()) m_dirty = true;
     if (!m_dirty) return m_error.empty();
+    m_cache.setPreview(m_dragging);
     const auto start = SteadyClock::now();
     Evaluation ev;
     Borrowed borrowed;

@@ -161,6 +161,18 @@ public:
     // document. A handle's apply() checks nothing: drags keep radii > 0 by construction.
     std::vector<Handle> handles() const;
 
+    // --- drags. Between beginDrag() and endDrag(), evaluate() computes previews: Booleans skip
+    // their quality pass (EvaluationCache::setPreview: the same kept surface and volume, the
+    // imprint's slivers kept, quality figures of the unpassed mesh), so that a drag step stays
+    // interactive. The operation stages a preview computed are marked; the first evaluate()
+    // after endDrag() (or any evaluate() outside a drag, e.g. after an undo in mid-drag) runs
+    // them again, so that evaluation() is then what a fresh evaluateModel() gives. endDrag()
+    // returns whether such stages exist (the caller should evaluate() once more) and then
+    // counts as an edit (revision() increases). Neither throws. O(operations).
+    void beginDrag() { m_dragging = true; }
+    bool endDrag();
+    bool isDragging() const { return m_dragging; }
+
     // --- evaluation.
     // Recomputes the invalid stages. True on success (evaluation() is then the model's). On
     // failure false, error() says why, evaluation() is the previous good one (or null).
@@ -211,6 +223,7 @@ private:
         bool valid = false;
         std::map<std::string, ShellMesh> after;  // the surfaces the operation changes (a Boolean: its result)
         OperationResult result;
+        bool preview = false;  // computed during a drag (see beginDrag)
     };
 
     // Meshes moved out of m_good into the evaluation being built: (index there, index in m_good).
@@ -230,6 +243,8 @@ private:
     void forgetResultsOf(const OperationSpec& op);
     void invalidateOperationsFrom(std::size_t index);
     void invalidateAll();
+    // Invalidates from the first operation stage a drag preview computed; false if none.
+    bool invalidatePreviews();
     void replaceCurveSpec(const CurveSpec& spec);
     void replaceSurfaceSpec(const SurfaceSpec& spec);
     // The stages of evaluate(), in order.
@@ -247,6 +262,7 @@ private:
 
     EvaluationCache m_cache;  // before the stages: they may hold its files
     bool m_caching = true;
+    bool m_dragging = false;
     Model m_model;
     EvaluateOptions m_options;
     std::map<std::string, CurveStage> m_curveStages;

@@ -6,6 +6,7 @@
 
 #include "io/facet_readers.h"
 #include "mesh/facet_shell.h"
+#include "ops/internal/boolean_stages.h"
 
 namespace shellforge {
 
@@ -117,9 +118,12 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
                                        const FacetMesh& keptA, const FacetMesh& keptB,
                                        const PlacedFacets* placedA, const PlacedFacets* placedB,
                                        const std::array<std::string, 2>& names) {
+    m_stats.previews += m_preview;
     const auto fresh = [&] {
         ++m_stats.freshBooleans;
-        return booleanMeshes(keptA, keptB, op, names);
+        boolean_internal::BooleanStages stages;
+        stages.qualityPass = !m_preview;
+        return boolean_internal::booleanMeshesWithStages(keptA, keptB, op, names, stages);
     };
     if (!placedA && !placedB) {
         m_booleans.erase(result);
@@ -156,7 +160,8 @@ BooleanResult EvaluationCache::boolean(const std::string& result, BooleanOperati
         return fresh();
     LiveBoolean* live = liveFor(entry, moving, {&keptA, &keptB}, placed, names);
     if (!live) return fresh();
-    BooleanResult r = live->apply(op, motions[std::size_t(moving)]);
+    BooleanResult r = live->apply(op, motions[std::size_t(moving)],
+                                  m_preview ? LiveBoolean::Pass::Preview : LiveBoolean::Pass::Final);
     ++m_stats.liveSteps;
     if (moving == 0) swapOperands(r);
     return r;

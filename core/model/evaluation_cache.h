@@ -73,6 +73,7 @@ public:
         int liveBuilds = 0;     // LiveBooleans built (the first step of a drag)
         int liveSteps = 0;      // Booleans computed through a LiveBoolean
         int freshBooleans = 0;  // Booleans computed by booleanMeshes
+        int previews = 0;       // Booleans computed without the quality pass (setPreview)
     };
 
     EvaluationCache() = default;
@@ -99,6 +100,14 @@ public:
     BooleanResult boolean(const std::string& result, BooleanOperation op, const FacetMesh& keptA,
                           const FacetMesh& keptB, const PlacedFacets* placedA,
                           const PlacedFacets* placedB, const std::array<std::string, 2>& names);
+
+    // Preview on (EditableDocument::beginDrag): boolean() skips the quality pass (the planar
+    // re-mesh of booleanMeshes, LiveBoolean::Pass::Preview), whether it runs through a
+    // LiveBoolean or afresh: the same kept surface and volume, the imprint's slivers kept, the
+    // quality figures those of the unpassed mesh. Off (the default) gives booleanMeshes'
+    // result. Whoever turns it on re-runs what it computed once it is off again. Never throws.
+    void setPreview(bool on) { m_preview = on; }
+    bool preview() const { return m_preview; }
 
     // Drops the files not among `files` (by identity) and the Booleans whose result is not in
     // `booleanResults`. Never throws. O(entries log entries).
@@ -132,6 +141,7 @@ private:
     std::map<std::pair<std::string, double>, FileEntry> m_files;
     std::map<std::string, BooleanEntry> m_booleans;
     Stats m_stats;
+    bool m_preview = false;
 };
 
 }  // namespace shellforge

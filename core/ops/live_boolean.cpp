@@ -402,12 +402,13 @@ LiveBoolean::LiveBoolean(FacetMesh a, FacetMesh b, std::array<std::string, 2> na
     m_movedB = m_b;
 }
 
-BooleanResult LiveBoolean::apply(BooleanOperation op, const RigidMotion& motionB) {
+BooleanResult LiveBoolean::apply(BooleanOperation op, const RigidMotion& motionB, Pass pass) {
     for (std::size_t i = 0; i < m_b.points.size(); ++i) m_movedB.points[i] = motionB(m_b.points[i]);
     for (std::size_t i = 0; i < m_movedB.points.size(); ++i)
         if (!m_movedB.points[i].allFinite())  // before the refit: no box of NaNs
             return booleanMeshes(m_a, m_movedB, op, m_names);  // throws, with its message
     boolean_internal::BooleanStages stages;
+    stages.qualityPass = pass == Pass::Final;
     stages.imprint = [&] {
         const auto start = SteadyClock::now();
         refit(m_treeB, m_movedB);

@@ -52,7 +52,12 @@ public:
     // the linear passes of the selection, plus O(candidate pairs) for the descent and the
     // local work of booleanMeshes around the intersection; classification is
     // O(regions x faces) as in booleanMeshes.
-    BooleanResult apply(BooleanOperation op, const RigidMotion& motionB);
+    // With `pass` Preview the quality pass (remeshPlanarPatches) is skipped: the imprint's
+    // triangles as they are, slivers included (result.quality all zero), for the steps of a
+    // drag; the same kept surface and volume (up to rounding), closed and manifold when the
+    // full result is. Final gives booleanMeshes' result exactly as above.
+    enum class Pass { Final, Preview };
+    BooleanResult apply(BooleanOperation op, const RigidMotion& motionB, Pass pass = Pass::Final);
 
     const FacetMesh& a() const { return m_a; }
     const FacetMesh& b() const { return m_b; }  // in its own frame

@@ -401,7 +401,7 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     result.times.select = secondsSince(t0);
 
     t0 = SteadyClock::now();
-    improveQuality(imprint, a, b, remap, result);
+    if (stages.qualityPass) improveQuality(imprint, a, b, remap, result);
     result.times.quality = secondsSince(t0);
 
     t0 = SteadyClock::now();

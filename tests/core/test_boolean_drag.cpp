@@ -128,6 +128,78 @@ TEST_P(BooleanDrag, EveryStepEqualsAFreshEvaluationAndReadsTheFilesOnce) {
     EXPECT_EQ(stats.freshBooleans, param.live ? 1 : 7);
 }
 
+// The document's drag mode (EditableDocument::beginDrag): the steps are previews, Booleans
+// without their quality pass, yet closed and manifold with the fresh result's volume; after
+// endDrag() the next evaluate() gives exactly what a fresh evaluation gives.
+TEST_P(BooleanDrag, StepsArePreviewsAndTheEndOfTheDragIsTheFreshResult) {
+    const DragCase& param = GetParam();
+    const fs::path dir = scratch("preview_" + param.operation + "_" + param.moved);
+    EditableDocument doc;
+    doc.open(writeModel(dir, param.operation).string());
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Handle start = placementHandle(doc, param.moved);
+    doc.beginDrag();
+    ASSERT_TRUE(doc.isDragging());
+    for (int step = 1; step <= 3; ++step) {
+        const std::string where = "preview step " + std::to_string(step);
+        placementHandle(doc, param.moved).apply(start.position + step * Vec3(0.031, -0.017, 0.023));
+        ASSERT_TRUE(doc.evaluate()) << doc.error();
+        const Evaluation fresh = freshEvaluation(doc);
+        const BooleanResult& r = *doc.evaluation()->operations[0].boolean;
+        const BooleanResult& f = *fresh.operations[0].boolean;
+        ASSERT_GT(f.quality.patches, 0) << where;  // the pass has work: skipping it shows
+        EXPECT_EQ(r.quality.patches, 0) << where;  // ... and it was skipped
+        EXPECT_TRUE(r.closed) << where;
+        EXPECT_EQ(r.components, f.components) << where;
+        EXPECT_EQ(r.curves, f.curves) << where;
+        EXPECT_NEAR(r.volume, f.volume, 1e-9 * std::abs(f.volume)) << where;
+        EXPECT_NEAR(r.area, f.area, 1e-9 * f.area) << where;
+        // Manifold as a ShellMesh: no boundary edge, no corner duplicated to attach a face.
+        const ShellMesh& c = doc.evaluation()->findSurface("c")->mesh;
+        int boundary = 0;
+        for (auto e : c.mesh().edges()) boundary += c.mesh().is_boundary(e);
+        EXPECT_EQ(boundary, 0) << where;
+        EXPECT_EQ(c.mesh().n_faces(), std::size_t(r.triangles)) << where;
+        EXPECT_EQ(c.mesh().n_vertices() + c.mesh().n_faces(), c.mesh().n_edges() + 2u * std::size_t(r.components))
+            << where << ": Euler characteristic of spheres";
+        EXPECT_EQ(doc.cache().stats().previews, step) << where;
+    }
+    EXPECT_TRUE(doc.endDrag());  // previews to re-run
+    EXPECT_FALSE(doc.isDragging());
+    EXPECT_FALSE(doc.isEvaluated());
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Evaluation fresh = freshEvaluation(doc);
+    expectSameBoolean(*doc.evaluation(), fresh, "after endDrag");
+    EXPECT_EQ(doc.evaluation()->operations[0].boolean->quality.patches, fresh.operations[0].boolean->quality.patches);
+    EXPECT_EQ(doc.evaluation()->operations[0].boolean->quality.patchesRemeshed,
+              fresh.operations[0].boolean->quality.patchesRemeshed);
+    EXPECT_EQ(doc.cache().stats().previews, 3);
+    EXPECT_FALSE(doc.endDrag());  // nothing previewed any more
+}
+
+TEST(BooleanDrag, AnUndoInMidDragReRunsWhatTheDragPreviewed) {
+    // The GUI's undo in mid-drag: the drag ends (endDrag) and the document is replaced by a model
+    // equal to the current one or to the one before: either way no preview stays.
+    const fs::path dir = scratch("preview_dropped");
+    EditableDocument doc;
+    doc.open(writeModel(dir, "union").string());
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    const Model before = doc.model();
+    doc.beginDrag();
+    const Handle start = placementHandle(doc, "b");
+    start.apply(start.position + Vec3(0.03, 0.01, 0));
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_EQ(doc.evaluation()->operations[0].boolean->quality.patches, 0);
+    doc.endDrag();
+    doc.replaceModel(doc.model());  // the same model: stages kept but for the preview
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    EXPECT_EQ(doc.lastStats().operationsRun, 1);
+    expectSameBoolean(*doc.evaluation(), freshEvaluation(doc), "after the dropped drag");
+    doc.replaceModel(before);
+    ASSERT_TRUE(doc.evaluate()) << doc.error();
+    expectSameBoolean(*doc.evaluation(), freshEvaluation(doc), "back to the start");
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Operations, BooleanDrag,
     ::testing::Values(DragCase{"union", "b", true}, DragCase{"difference", "b", true},

@@ -34,12 +34,15 @@ std::vector<RegionSide> classifyRegionsWith(
 // `regions(side, imprint)` the regions of imprint.a (side 0) or imprint.b (side 1), and
 // `insideOther(side, samples)` says which samples (points of that side) the other operand's
 // winding number puts inside; they must give what imprintMeshes, findRegions and
-// classifyRegions would. Empty functions use those. Throws as booleanMeshes does and what the
-// stages throw.
+// classifyRegions would. Empty functions use those. qualityPass false skips the planar re-mesh
+// (the preview of a drag, LiveBoolean::apply): the imprint's triangles are kept as they are,
+// the same surface and volume, result.quality all zero. Throws as booleanMeshes does and what
+// the stages throw.
 struct BooleanStages {
     std::function<ImprintedPair()> imprint;
     std::function<MeshRegions(int side, const ImprintedPair&)> regions;
     std::function<std::vector<bool>(int side, const std::vector<Vec3>&)> insideOther;
+    bool qualityPass = true;
 };
 BooleanResult booleanMeshesWithStages(const FacetMesh& a, const FacetMesh& b,
                                       BooleanOperation op,
