@@ -112,7 +112,8 @@ FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& opt
     } else {
         shell.findRegions();
     }
-    shell.rebuildFaceIndex();
+    // Built when first asked for: a Boolean's result at each step of a drag may never be.
+    shell.deferFaceIndex();
     return out;
 }
 

@@ -31,7 +31,7 @@ struct FacetShell {
 // Every triangle becomes face k (same order); the points the triangles use become the vertices,
 // in point order (points no triangle uses are left out; duplicates appended after). Edges with one face are flagged EdgeOnBoundary (the open borders of a shell),
 // those in options.trimmingEdges EdgeOnTrimming; regions from options or findRegions(); the face
-// index is built. Triangles must be valid (indices in range, three distinct corners): repaired
+// index is deferred (ShellMesh::deferFaceIndex: built when first needed). Triangles must be valid (indices in range, three distinct corners): repaired
 // input (mesh/facet_repair) is. Throws std::invalid_argument otherwise. O(n log n).
 FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& options = {});
 

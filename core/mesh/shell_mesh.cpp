@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -57,7 +58,10 @@ ShellMesh::ShellMesh(const ShellMesh& other) : ShellMesh() {
         m_cell = other.m_cell;
     }
     m_regions = other.m_regions;
-    m_faceIndex = other.m_faceIndex;
+    if (other.faceIndexDeferred())
+        deferFaceIndex();  // built once, by whichever copy needs it
+    else
+        m_faceIndex = other.m_faceIndex;
     m_periodU = other.m_periodU;
     m_periodV = other.m_periodV;
 }
@@ -65,8 +69,30 @@ ShellMesh& ShellMesh::operator=(const ShellMesh& other) {
     if (this != &other) *this = ShellMesh(other);
     return *this;
 }
-ShellMesh::ShellMesh(ShellMesh&&) noexcept = default;
-ShellMesh& ShellMesh::operator=(ShellMesh&&) noexcept = default;
+ShellMesh::ShellMesh(ShellMesh&& other) noexcept
+    : m_mesh(std::move(other.m_mesh)),
+      m_uv(other.m_uv),
+      m_edgeFlags(other.m_edgeFlags),
+      m_region(other.m_region),
+      m_cell(other.m_cell),
+      m_regions(std::move(other.m_regions)),
+      m_faceIndex(std::move(other.m_faceIndex)),
+      m_faceIndexDeferred(other.faceIndexDeferred()),
+      m_periodU(other.m_periodU),
+      m_periodV(other.m_periodV) {}
+ShellMesh& ShellMesh::operator=(ShellMesh&& other) noexcept {
+    m_mesh = std::move(other.m_mesh);
+    m_uv = other.m_uv;
+    m_edgeFlags = other.m_edgeFlags;
+    m_region = other.m_region;
+    m_cell = other.m_cell;
+    m_regions = std::move(other.m_regions);
+    m_faceIndex = std::move(other.m_faceIndex);
+    m_faceIndexDeferred.store(other.faceIndexDeferred());
+    m_periodU = other.m_periodU;
+    m_periodV = other.m_periodV;
+    return *this;
+}
 ShellMesh::~ShellMesh() = default;
 
 std::size_t ShellMesh::vertexCount() const {
@@ -415,13 +441,25 @@ Box3 ShellMesh::faceBox(TriMesh::FaceHandle f) const {
     return box;
 }
 
-void ShellMesh::rebuildFaceIndex() {
+void ShellMesh::rebuildFaceIndex() { buildFaceIndex(); }
+
+// Const: it changes only the mutable index (what a deferred build does to a const mesh).
+void ShellMesh::buildFaceIndex() const {
     std::vector<Box3> boxes(m_mesh->n_faces());
     for (auto f : m_mesh->faces()) boxes[std::size_t(f.idx())] = faceBox(f);
     m_faceIndex.build(boxes);
     // Deleted faces (skipped by faces()) are packed with a dummy box, then taken out again.
     for (auto f : m_mesh->all_faces())
         if (m_mesh->status(f).deleted()) m_faceIndex.remove(f.idx(), boxes[std::size_t(f.idx())]);
+    m_faceIndexDeferred.store(false, std::memory_order_release);
+}
+
+void ShellMesh::buildDeferredFaceIndex() const {
+    // One lock for all meshes: taken only by a deferred build, which is rare and long.
+    static std::mutex lock;
+    const std::lock_guard<std::mutex> guard(lock);
+    if (!faceIndexDeferred()) return;  // another thread built it meanwhile
+    buildFaceIndex();
 }
 
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
@@ -475,6 +513,7 @@ TriMesh::FaceHandle ShellMesh::nearestFace(const Vec3& p, double* distance) cons
     TriMesh::FaceHandle best;
     double bestDistance = std::numeric_limits<double>::infinity();
     // Box distance is a lower bound of the true distance: stop once it exceeds the best found.
+    ensureFaceIndex();
     m_faceIndex.visitNearest(p, [&](int face, double boxDistance) {
         if (boxDistance > bestDistance) return false;
         const auto f = m_mesh->face_handle(face);
@@ -526,6 +565,7 @@ std::optional<ShellMesh::RayHit> ShellMesh::rayCast(const Vec3& origin, const Ve
     if (!(maxT > 0.0) || !origin.allFinite() || !direction.allFinite() || direction.squaredNorm() == 0.0)
         return std::nullopt;
     std::optional<RayHit> best;
+    ensureFaceIndex();
     for (const int fi : m_faceIndex.querySegment(origin, origin + maxT * direction)) {
         const auto f = m_mesh->face_handle(fi);
         if (m_mesh->status(f).deleted()) continue;

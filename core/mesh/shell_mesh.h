@@ -8,6 +8,7 @@
 // throws except through std::bad_alloc; the R-tree is kept current only by the code that edits
 // the mesh (rebuildFaceIndex() after edits made through mesh() directly), and nearestFace(),
 // rayCast() and pointSelectingRegion() see the mesh as the R-tree knows it.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -54,7 +55,12 @@ public:
     ShellMesh& operator=(ShellMesh&&) noexcept;
     ~ShellMesh();
 
-    TriMesh& mesh() { return *m_mesh; }
+    // The non-const access builds a deferred face index first (see deferFaceIndex), so that
+    // an edit through it starts from an index of the mesh as it was.
+    TriMesh& mesh() {
+        ensureFaceIndex();
+        return *m_mesh;
+    }
     const TriMesh& mesh() const { return *m_mesh; }
 
     // Live element counts, O(elements): local edits delete elements without garbage collection
@@ -126,10 +132,35 @@ public:
 
     // The bounding box of face f's three vertices.
     Box3 faceBox(TriMesh::FaceHandle f) const;
-    FaceIndex& faceIndex() { return m_faceIndex; }
-    const FaceIndex& faceIndex() const { return m_faceIndex; }
+    // Both build a deferred index first (O(F log F) once).
+    FaceIndex& faceIndex() {
+        ensureFaceIndex();
+        return m_faceIndex;
+    }
+    const FaceIndex& faceIndex() const {
+        ensureFaceIndex();
+        return m_faceIndex;
+    }
     // The R-tree of every live face's box, built anew: O(F log F).
     void rebuildFaceIndex();
+    // The R-tree marked out of date instead of rebuilt: it is rebuilt (rebuildFaceIndex) when
+    // first needed, by faceIndex(), the queries below (nearestFace, rayCast,
+    // pointSelectingRegion) or the non-const mesh(); a copy of the mesh meanwhile copies no
+    // index and is deferred too. For meshes built whole that may never be queried (a Boolean's
+    // result at every step of a drag, a placed faceted surface). The deferred build is
+    // guarded by a lock, so const queries from several threads stay safe. O(1).
+    void deferFaceIndex() { m_faceIndexDeferred.store(true, std::memory_order_release); }
+    bool faceIndexDeferred() const { return m_faceIndexDeferred.load(std::memory_order_acquire); }
+    // Every vertex moved by `move` (edge flags, regions and (u,v) kept), the face index
+    // deferred: O(V), without building an index the move would make stale anyway.
+    template <class Move>
+    void moveVertices(Move&& move) {
+        for (auto v : m_mesh->vertices()) {
+            const Vec3 p = move(position(v));
+            m_mesh->set_point(v, OpenMesh::Vec3d(p.x(), p.y(), p.z()));
+        }
+        deferFaceIndex();
+    }
 
     // The face nearest to p (exact point-triangle distance, searched through the R-tree in
     // order of box distance, so typically O(log F)), and that distance. Of faces at the same
@@ -164,6 +195,12 @@ public:
     double faceAlpha(TriMesh::FaceHandle f) const;  // triangleAlpha (mesh/quality.h)
 
 private:
+    void ensureFaceIndex() const {
+        if (faceIndexDeferred()) buildDeferredFaceIndex();
+    }
+    void buildDeferredFaceIndex() const;
+    void buildFaceIndex() const;
+
     // Held by pointer: OpenMesh's kernel has no move operations, so a by-value member would make
     // every move of a ShellMesh a full copy.
     std::unique_ptr<TriMesh> m_mesh;
@@ -172,7 +209,8 @@ private:
     OpenMesh::FPropHandleT<int> m_region;
     OpenMesh::FPropHandleT<int> m_cell;
     std::vector<Region> m_regions;
-    FaceIndex m_faceIndex;
+    mutable FaceIndex m_faceIndex;  // mutable: built when first needed (deferFaceIndex)
+    mutable std::atomic<bool> m_faceIndexDeferred{false};
     double m_periodU = 0.0, m_periodV = 0.0;
 
 };

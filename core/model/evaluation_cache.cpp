@@ -63,9 +63,7 @@ std::shared_ptr<const RepairedFile> readAndRepair(const std::string& path, doubl
 }
 
 ShellMesh placedShell(ShellMesh shell, const RigidMotion& motion) {
-    TriMesh& m = shell.mesh();
-    for (auto v : m.vertices()) m.set_point(v, toOm(motion(shell.position(v))));
-    shell.rebuildFaceIndex();
+    shell.moveVertices(motion);  // the face index deferred: a dragged operand is rarely queried
     return shell;
 }
 

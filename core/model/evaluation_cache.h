@@ -51,9 +51,10 @@ struct PlacedFacets {
     RigidMotion placement;
 };
 
-// `shell` with every vertex moved by `motion` and its face index rebuilt: the ShellMesh that
-// buildFacetShell gives for the moved facets (same vertices, faces, flags, regions). Never
-// throws but std::bad_alloc. O(n log n) for the face index (plus a copy unless moved in).
+// `shell` with every vertex moved by `motion` and its face index deferred (built when first
+// needed, ShellMesh::deferFaceIndex): the ShellMesh that buildFacetShell gives for the moved
+// facets (same vertices, faces, flags, regions). Never throws but std::bad_alloc. O(n) (plus a
+// copy unless moved in; O(n log n) later if its index is asked for).
 ShellMesh placedShell(ShellMesh shell, const RigidMotion& motion);
 
 // The motion of a faceted surface's "transform": p -> R (s p - c) + c + t as the arithmetic of

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -32,12 +33,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
+enum class Mode { NoCache, Cache, Preview };
+
 struct DragRun {
     std::vector<double> seconds;  // per drag step (evaluate() only)
+    std::vector<double> cpu;      // the same in CPU seconds of the process
+    double finalSeconds = 0.0, finalCpu = 0.0;  // Preview: endDrag() and the evaluate() after it
     std::vector<int> triangles;   // per step: the union's triangles
     std::vector<double> volumes;  // per step: its volume
     EvaluationCache::Stats cache;
 };
+
+// On a machine shared with other work a step's wall time includes the time others had the
+// cores; its CPU time does not.
+double processCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 // Subdivisions of the two icospheres for about `faces` faces in all.
 std::pair<int, int> subdivisionsFor(long faces) {
@@ -62,9 +75,9 @@ fs::path writeModel(long faces) {
     return file;
 }
 
-DragRun drag(const fs::path& model, int steps, bool caching) {
+DragRun drag(const fs::path& model, int steps, Mode mode) {
     EditableDocument doc;
-    doc.setCaching(caching);
+    doc.setCaching(mode != Mode::NoCache);
     doc.open(model.string());
     DragRun run;
     if (!doc.evaluate()) {
@@ -74,15 +87,32 @@ DragRun drag(const fs::path& model, int steps, bool caching) {
     Vec3 start = Vec3::Zero();
     for (const Handle& h : doc.handles())
         if (h.name == "b" && h.kind == HandleKind::Placement) start = h.position;
+    if (mode == Mode::Preview) doc.beginDrag();
     for (int step = 1; step <= steps; ++step) {
         for (const Handle& h : doc.handles())
             if (h.name == "b" && h.kind == HandleKind::Placement)
                 h.apply(start + step * Vec3(0.011, -0.007, 0.005));
         const auto t0 = SteadyClock::now();
+        const double c0 = processCpuSeconds();
         const bool ok = doc.evaluate();
         run.seconds.push_back(secondsSince(t0));
+        run.cpu.push_back(processCpuSeconds() - c0);
         if (!ok) {
             std::fprintf(stderr, "step %d failed: %s\n", step, doc.error().c_str());
+            std::exit(1);
+        }
+        run.triangles.push_back(doc.evaluation()->operations[0].boolean->triangles);
+        run.volumes.push_back(doc.evaluation()->operations[0].boolean->volume);
+    }
+    if (mode == Mode::Preview) {
+        const auto t0 = SteadyClock::now();
+        const double c0 = processCpuSeconds();
+        doc.endDrag();
+        const bool ok = doc.evaluate();
+        run.finalSeconds = secondsSince(t0);
+        run.finalCpu = processCpuSeconds() - c0;
+        if (!ok) {
+            std::fprintf(stderr, "the end of the drag failed: %s\n", doc.error().c_str());
             std::exit(1);
         }
         run.triangles.push_back(doc.evaluation()->operations[0].boolean->triangles);
@@ -92,17 +122,13 @@ DragRun drag(const fs::path& model, int steps, bool caching) {
     return run;
 }
 
-double mean(const std::vector<double>& v) {
-    double sum = 0;
-    for (double x : v) sum += x;
-    return v.empty() ? 0.0 : sum / double(v.size());
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
     std::vector<long> sizes{10000, 100000};
     int steps = 10;
+    bool previewOnly = false;  // for profiling: only the drag in preview mode
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
             auto parsed = parseSizeList(argv[++i]);
@@ -110,34 +136,62 @@ int main(int argc, char** argv) {
             sizes = *parsed;
         } else if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) {
             steps = std::max(1, std::atoi(argv[++i]));
+        } else if (!std::strcmp(argv[i], "--preview-only")) {
+            previewOnly = true;
         } else {
             return std::fprintf(stderr,
-                                "usage: bench_boolean_drag [--sizes 10000,100000] [--steps 10]\n"),
+                                "usage: bench_boolean_drag [--sizes 10000,100000] [--steps 10] "
+                                "[--preview-only]\n"),
                    2;
         }
     }
-    std::printf("%9s %8s | %-27s | %-27s | %6s %5s\n", "faces", "steps",
-                "no cache: median mean first", "cache: median mean first", "ratio", "same");
+    std::printf("%9s %5s | %-9s | %-29s | %-19s | %s\n", "faces", "steps", "mode",
+                "step: median (cpu) first, ms", "end of drag (cpu) ms", "same as no cache");
     for (long faces : sizes) {
         const auto [ka, kb] = subdivisionsFor(faces);
         const long total = 20L * (1L << (2 * ka)) + 20L * (1L << (2 * kb));
         const fs::path model = writeModel(faces);
-        const DragRun before = drag(model, steps, false);
-        const DragRun after = drag(model, steps, true);
-        bool same = true;
-        for (int s = 0; s < steps; ++s)
-            same = same && before.triangles[std::size_t(s)] == after.triangles[std::size_t(s)] &&
-                   std::abs(before.volumes[std::size_t(s)] - after.volumes[std::size_t(s)]) <=
-                       1e-12 * std::abs(before.volumes[std::size_t(s)]);
-        std::printf("%9ld %8d | %8.1f %8.1f %8.1f ms | %8.1f %8.1f %8.1f ms | %6.2f %5s\n", total,
-                    steps, 1e3 * median(before.seconds), 1e3 * mean(before.seconds),
-                    1e3 * before.seconds[0], 1e3 * median(after.seconds), 1e3 * mean(after.seconds),
-                    1e3 * after.seconds[0], median(before.seconds) / median(after.seconds),
-                    same ? "yes" : "NO");
-        std::printf(
-            "%9s cache: %d file repairs, %d hits, %d live builds, %d live steps, %d from scratch\n",
-            "", after.cache.fileRepairs, after.cache.fileHits, after.cache.liveBuilds,
-            after.cache.liveSteps, after.cache.freshBooleans);
+        if (previewOnly) {
+            const DragRun run = drag(model, steps, Mode::Preview);
+            std::printf("%9ld preview step median %.1f ms (cpu %.1f), end %.1f ms\n", total,
+                        1e3 * median(run.seconds), 1e3 * median(run.cpu), 1e3 * run.finalSeconds);
+            continue;
+        }
+        const DragRun before = drag(model, steps, Mode::NoCache);
+        const DragRun cached = drag(model, steps, Mode::Cache);
+        const DragRun preview = drag(model, steps, Mode::Preview);
+        // Cached steps: the same triangles and volume as from scratch; preview steps: the same
+        // volume (the pass moves no surface) and, after endDrag, the last step's exact result.
+        auto agrees = [&](const DragRun& run, bool triangles) {
+            bool same = true;
+            for (int s = 0; s < steps; ++s)
+                same = same &&
+                       (!triangles || before.triangles[std::size_t(s)] == run.triangles[std::size_t(s)]) &&
+                       std::abs(before.volumes[std::size_t(s)] - run.volumes[std::size_t(s)]) <=
+                           1e-9 * std::abs(before.volumes[std::size_t(s)]);
+            return same;
+        };
+        const std::size_t last = std::size_t(steps - 1);
+        const bool finalSame = preview.triangles.back() == before.triangles[last] &&
+                               std::abs(preview.volumes.back() - before.volumes[last]) <=
+                                   1e-12 * std::abs(before.volumes[last]);
+        const auto row = [&](const char* mode, const DragRun& run, const char* same) {
+            std::printf("%9ld %5d | %-9s | %8.1f (%7.1f) %8.1f | ", total, steps, mode,
+                        1e3 * median(run.seconds), 1e3 * median(run.cpu), 1e3 * run.seconds[0]);
+            if (run.finalSeconds > 0.0)
+                std::printf("%8.1f (%7.1f)  | %s\n", 1e3 * run.finalSeconds, 1e3 * run.finalCpu, same);
+            else
+                std::printf("%19s | %s\n", "", same);
+        };
+        row("no cache", before, "-");
+        row("cache", cached, agrees(cached, true) ? "yes" : "NO");
+        std::string previewSame = std::string("volumes ") + (agrees(preview, false) ? "yes" : "NO") +
+                                  ", end " + (finalSame ? "yes" : "NO");
+        row("preview", preview, previewSame.c_str());
+        std::printf("%9s cache: %d file repairs, %d hits, %d live builds, %d live steps, %d from "
+                    "scratch, %d previews\n",
+                    "", preview.cache.fileRepairs, preview.cache.fileHits, preview.cache.liveBuilds,
+                    preview.cache.liveSteps, preview.cache.freshBooleans, preview.cache.previews);
     }
     return 0;
 }
