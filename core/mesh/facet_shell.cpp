@@ -65,6 +65,115 @@ std::size_t addTriangles(const FacetMesh& facets, const std::vector<int>& vertex
     return duplicated;
 }
 
+// Per corner half-edge h = 3 t + k (from[h] to to[h]: vertex k to k + 1 of triangle t, in mesh
+// vertex ids): the half-edge running the same edge the other way in another triangle, -1 on a
+// border edge.
+// Empty when some edge has more than two triangles or two in the same direction, or a vertex
+// has more than one border gap (the cases where addTriangles duplicates corners or OpenMesh
+// would need several tries). Linear: corners bucketed by their smaller vertex.
+std::vector<int> orientedMates(const std::vector<int>& from, const std::vector<int>& to, std::size_t vertices) {
+    const std::size_t halfEdges = from.size();
+    std::vector<int> first(vertices + 1, 0);
+    for (std::size_t h = 0; h < halfEdges; ++h) ++first[std::size_t(std::min(from[h], to[h])) + 1];
+    for (std::size_t v = 1; v <= vertices; ++v) first[v] += first[v - 1];
+    // Per bucket entry: the larger vertex and the half-edge.
+    std::vector<std::pair<int, int>> bucket(halfEdges);
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (std::size_t h = 0; h < halfEdges; ++h)
+        bucket[std::size_t(fill[std::size_t(std::min(from[h], to[h]))]++)] = {std::max(from[h], to[h]), int(h)};
+    std::vector<int> mate(halfEdges, -1);
+    std::vector<std::uint8_t> borderOut(vertices, 0);  // border half-edges leaving each vertex
+    for (std::size_t v = 0; v < vertices; ++v) {
+        const auto begin = bucket.begin() + first[v], end = bucket.begin() + first[v + 1];
+        std::sort(begin, end);
+        for (auto it = begin; it != end;) {
+            auto next = it + 1;
+            while (next != end && next->first == it->first) ++next;
+            const auto h = std::size_t(it->second);
+            if (next - it == 2) {
+                const auto g = std::size_t((it + 1)->second);
+                if (from[g] == from[h]) return {};  // two triangles running the edge one way
+                mate[h] = int(g);
+                mate[g] = int(h);
+            } else if (next - it == 1) {
+                if (borderOut[std::size_t(to[h])]++) return {};  // two border gaps at a vertex
+            } else {
+                return {};  // three or more triangles at the edge
+            }
+            it = next;
+        }
+    }
+    return mate;
+}
+
+// The half-edge mesh of oriented-manifold triangles built directly, as addTriangles' add_face
+// calls would build it (the same numbering: edges in order of first use, half-edge 0 of an
+// edge in the direction of that use; a face's half-edge the one into its first corner; a
+// vertex's half-edge its border one, else the one leaving it in its last face), without
+// add_face's searches. False, the mesh untouched, when orientedMates refuses the triangles or a
+// vertex's triangles are not one fan (two fans touching at a vertex): addTriangles then.
+bool addOrientedManifold(const FacetMesh& facets, const std::vector<int>& vertexOf, TriMesh& m) {
+    const std::size_t vertices = m.n_vertices(), halfEdges = 3 * facets.triangles.size();
+    std::vector<int> from(halfEdges), to(halfEdges);
+    for (std::size_t t = 0; t < facets.triangles.size(); ++t)
+        for (std::size_t k = 0; k < 3; ++k) {
+            from[3 * t + k] = vertexOf[std::size_t(facets.triangles[t][k])];
+            to[3 * t + k] = vertexOf[std::size_t(facets.triangles[t][(k + 1) % 3])];
+        }
+    const std::vector<int> mate = orientedMates(from, to, vertices);
+    if (mate.empty() && halfEdges > 0) return false;
+    auto vertex = [&](std::size_t h, std::size_t k) { return VH(k == 0 ? from[h] : to[h]); };
+    // Fans: per vertex its corners, and one walk around it must meet them all.
+    std::vector<int> corners(vertices, 0);
+    for (std::size_t h = 0; h < halfEdges; ++h) ++corners[std::size_t(vertex(h, 0).idx())];
+    std::vector<HH> halfedgeOf(halfEdges);
+    for (std::size_t h = 0; h < halfEdges; ++h) {
+        if (halfedgeOf[h].is_valid()) continue;
+        const HH e = m.new_edge(vertex(h, 0), vertex(h, 1));
+        halfedgeOf[h] = e;
+        if (mate[h] >= 0) halfedgeOf[std::size_t(mate[h])] = m.opposite_halfedge_handle(e);
+    }
+    for (std::size_t t = 0; t < facets.triangles.size(); ++t) {
+        const FH f = m.new_face();
+        m.set_halfedge_handle(f, halfedgeOf[3 * t + 2]);
+        for (std::size_t k = 0; k < 3; ++k) {
+            m.set_face_handle(halfedgeOf[3 * t + k], f);
+            m.set_next_halfedge_handle(halfedgeOf[3 * t + k], halfedgeOf[3 * t + (k + 1) % 3]);
+            m.set_halfedge_handle(vertex(3 * t + k, 0), halfedgeOf[3 * t + k]);  // the last face's wins
+        }
+    }
+    // Border half-edges: each vertex has at most one leaving (orientedMates), so the loops link
+    // uniquely, and it is the vertex's half-edge.
+    for (std::size_t h = 0; h < halfEdges; ++h) {
+        if (mate[h] >= 0) continue;
+        const HH border = m.opposite_halfedge_handle(halfedgeOf[h]);  // vertex 1 -> vertex 0
+        m.set_halfedge_handle(vertex(h, 1), border);
+    }
+    for (std::size_t h = 0; h < halfEdges; ++h) {
+        if (mate[h] >= 0) continue;
+        const HH border = m.opposite_halfedge_handle(halfedgeOf[h]);
+        m.set_next_halfedge_handle(border, m.halfedge_handle(vertex(h, 0)));
+    }
+    bool oneFan = true;
+    for (std::size_t v = 0; v < vertices && oneFan; ++v) {
+        const HH start = m.halfedge_handle(VH(int(v)));
+        int met = 0;
+        HH h = start;
+        do {
+            met += !m.is_boundary(h);
+            h = m.next_halfedge_handle(m.opposite_halfedge_handle(h));
+        } while (h != start && met <= corners[v]);
+        oneFan = met == corners[v];
+    }
+    if (oneFan) return true;
+    // Undo: the vertices as they were, nothing else.
+    std::vector<TriMesh::Point> points;
+    for (std::size_t v = 0; v < vertices; ++v) points.push_back(m.point(VH(int(v))));
+    m.clean_keep_reservation();
+    for (const auto& p : points) m.add_vertex(p);
+    return false;
+}
+
 }  // namespace
 
 FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& options) {
@@ -82,7 +191,8 @@ FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& opt
     for (std::size_t i = 0; i < facets.points.size(); ++i)
         if (vertexOf[i] == 0) vertexOf[i] = m.add_vertex(toOm(facets.points[i])).idx();
     const int usedCount = int(m.n_vertices());
-    out.verticesDuplicated = addTriangles(facets, vertexOf, m);
+    if (!options.directLinking || !addOrientedManifold(facets, vertexOf, m))
+        out.verticesDuplicated = addTriangles(facets, vertexOf, m);
     for (auto v : m.vertices()) shell.setUv(v, noUv);
 
     std::unordered_set<std::uint64_t> trimming;

@@ -18,6 +18,12 @@ struct FacetShellOptions {
     const std::vector<std::array<int, 2>>* trimmingEdges = nullptr;
     // Region id per triangle (ids 0..n-1); unset: regions found from the edge flags.
     const std::vector<int>* triangleRegion = nullptr;
+    // Oriented-manifold triangles (every edge with one triangle, or two in opposite directions;
+    // each vertex's triangles one fan) are linked directly, in linear time, into the half-edge
+    // mesh OpenMesh's add_face would build from them one by one (the same numbering of edges
+    // and half-edges, the same next/previous links and vertex half-edges; test_facet_shell
+    // checks it). False: add_face always (for that comparison). Other triangles take add_face.
+    bool directLinking = true;
 };
 
 struct FacetShell {
