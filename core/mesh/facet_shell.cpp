@@ -126,15 +126,24 @@ bool addOrientedManifold(const FacetMesh& facets, const std::vector<int>& vertex
     // Fans: per vertex its corners, and one walk around it must meet them all.
     std::vector<int> corners(vertices, 0);
     for (std::size_t h = 0; h < halfEdges; ++h) ++corners[std::size_t(vertex(h, 0).idx())];
+    // All items at once (one resize of each property, not one per item); edges numbered in
+    // order of first use, as add_face creates them.
+    std::size_t edges = 0;
+    for (std::size_t h = 0; h < halfEdges; ++h) edges += mate[h] < 0 || mate[h] > int(h);
+    m.resize(vertices, edges, facets.triangles.size());
     std::vector<HH> halfedgeOf(halfEdges);
+    int edge = 0;
     for (std::size_t h = 0; h < halfEdges; ++h) {
         if (halfedgeOf[h].is_valid()) continue;
-        const HH e = m.new_edge(vertex(h, 0), vertex(h, 1));
-        halfedgeOf[h] = e;
-        if (mate[h] >= 0) halfedgeOf[std::size_t(mate[h])] = m.opposite_halfedge_handle(e);
+        const EH e(edge++);
+        const HH along = m.halfedge_handle(e, 0), back = m.halfedge_handle(e, 1);
+        m.set_vertex_handle(along, vertex(h, 1));  // what new_edge(vertex 0, vertex 1) sets
+        m.set_vertex_handle(back, vertex(h, 0));
+        halfedgeOf[h] = along;
+        if (mate[h] >= 0) halfedgeOf[std::size_t(mate[h])] = back;
     }
     for (std::size_t t = 0; t < facets.triangles.size(); ++t) {
-        const FH f = m.new_face();
+        const FH f{int(t)};
         m.set_halfedge_handle(f, halfedgeOf[3 * t + 2]);
         for (std::size_t k = 0; k < 3; ++k) {
             m.set_face_handle(halfedgeOf[3 * t + k], f);
@@ -232,18 +241,22 @@ FacetMesh keptFacets(const ShellMesh& shell, std::vector<int>* triangleRegion, b
     FacetMesh out;
     std::vector<int> index(m.n_vertices(), -1);
     if (triangleRegion) triangleRegion->clear();
+    out.points.reserve(m.n_vertices());
+    out.triangles.reserve(m.n_faces());
     for (auto f : m.faces()) {
         const int region = shell.faceRegion(f);
         if (!includeRemoved && shell.regions()[std::size_t(region)].removed) continue;
         std::array<int, 3> tri{};
-        int k = 0;
-        for (auto v : m.fv_range(f)) {
+        // The corners in fv_range's order (from the face's half-edge on), without the circulator.
+        HH h = m.halfedge_handle(f);
+        for (std::size_t k = 0; k < 3; ++k, h = m.next_halfedge_handle(h)) {
+            const VH v = m.to_vertex_handle(h);
             int& i = index[std::size_t(v.idx())];
             if (i < 0) {
                 i = int(out.points.size());
                 out.points.push_back(shell.position(v));
             }
-            tri[std::size_t(k++)] = i;
+            tri[k] = i;
         }
         out.triangles.push_back(tri);
         if (triangleRegion) triangleRegion->push_back(region);
