@@ -2139,7 +2139,22 @@ void TestMainWindow::draggingAFacetedOperandMovesTheShownUnion() {
     QVERIFY(session->document().evaluation()->operations[0].boolean->volume > volumeBefore);
     const EvaluationCache::Stats& stats = session->document().cache().stats();
     QCOMPARE(stats.fileRepairs, 2);
-    QCOMPARE(stats.liveSteps, 3);
+    // Three previews (no quality pass) and, at the release, the final result once.
+    QCOMPARE(stats.previews, 3);
+    QCOMPARE(stats.liveSteps, 4);
+    QVERIFY(!session->document().isDragging());
+    QVERIFY(session->document().isEvaluated());
+    // What is shown after the release is the final result: a fresh evaluation's.
+    EvaluateOptions options;
+    options.fileName = session->document().options().fileName;
+    options.modelFolder = session->document().modelFolder();
+    const Evaluation fresh = evaluateModel(session->document().model(), options);
+    const BooleanResult& shown = *session->document().evaluation()->operations[0].boolean;
+    const BooleanResult& final = *fresh.operations[0].boolean;
+    QCOMPARE(shown.triangles, final.triangles);
+    QCOMPARE(shown.quality.patches, final.quality.patches);
+    QVERIFY(final.quality.patches > 0);
+    QTRY_COMPARE(shownUnion()->indices.size(), 3 * std::size_t(final.triangles));
     QVERIFY(m_window->messagesPanel()->lastError().isEmpty());
 }
 
