@@ -432,10 +432,16 @@ std::vector<std::array<int, 2>> sourceSeams(const BooleanResult& r) {
     std::vector<int> fill(first.begin(), first.end() - 1);
     for (std::size_t t = 0; t < triangles.size(); ++t)
         for (int v : triangles[t]) around[std::size_t(fill[std::size_t(v)]++)] = int(t);
+    // A seam's two ends are points of triangles of both operands: only the curves' points are,
+    // so every other edge is passed over without looking around its ends.
+    std::vector<std::uint8_t> sides(r.mesh.points.size(), 0);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        for (int v : triangles[t]) sides[std::size_t(v)] |= r.source[t] == MeshSource::A ? 1 : 2;
     std::vector<std::array<int, 2>> seams;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         for (int k = 0; k < 3; ++k) {
             const int u = triangles[t][std::size_t(k)], v = triangles[t][std::size_t((k + 1) % 3)];
+            if (sides[std::size_t(u)] != 3 || sides[std::size_t(v)] != 3) continue;
             for (int i = first[std::size_t(u)]; i < first[std::size_t(u) + 1]; ++i) {
                 const auto s = std::size_t(around[std::size_t(i)]);
                 const auto& other = triangles[s];

@@ -720,7 +720,9 @@ void EditableDocument::meshSurfaces(double tolerance) {
 
 std::size_t EditableDocument::firstInvalidOperation() const {
     std::size_t first = 0;
-    while (first < m_operationStages.size() && m_operationStages[first].valid) ++first;
+    // A preview's stage keeps no copies of its results (runOperations): it runs again.
+    while (first < m_operationStages.size() && m_operationStages[first].valid && !m_operationStages[first].preview)
+        ++first;
     return first;
 }
 
@@ -779,13 +781,15 @@ void EditableDocument::runOperations(std::size_t first, Evaluation& ev) {
         applyOperation(m_model, i, ev, m_options.fileName, m_caching ? &m_cache : nullptr);
         OperationStage& stage = m_operationStages[i];
         stage.after.clear();
+        // A drag's step keeps no copy of the meshes (a Boolean's result: 100k faces copied per
+        // step): the next step or the end of the drag runs the operation again anyway.
+        stage.preview = m_dragging && m_caching;
         for (const auto& name : changedSurfaces(m_model.operations[i])) {
-            if (const EvaluatedSurface* s = ev.findSurface(name)) stage.after.emplace(name, s->mesh);
+            if (const EvaluatedSurface* s = ev.findSurface(name); s && !stage.preview) stage.after.emplace(name, s->mesh);
             m_surfaceVersion[name] = m_nextVersion++;
         }
         stage.result = ev.operations.back();
         stage.valid = true;
-        stage.preview = m_dragging && m_caching;
         ++m_stats.operationsRun;
     }
 }

@@ -164,7 +164,8 @@ public:
     // --- drags. Between beginDrag() and endDrag(), evaluate() computes previews: Booleans skip
     // their quality pass (EvaluationCache::setPreview: the same kept surface and volume, the
     // imprint's slivers kept, quality figures of the unpassed mesh), so that a drag step stays
-    // interactive. The operation stages a preview computed are marked; the first evaluate()
+    // interactive. The operation stages a preview computed are marked and keep no copies of
+    // their meshes (each step runs them again, as the edit invalidates them); the first evaluate()
     // after endDrag() (or any evaluate() outside a drag, e.g. after an undo in mid-drag) runs
     // them again, so that evaluation() is then what a fresh evaluateModel() gives. endDrag()
     // returns whether such stages exist (the caller should evaluate() once more) and then

@@ -70,6 +70,9 @@ struct EditTimes {
     double rebuilt = -1.0;  // median seconds per step, booleanMeshes from scratch; -1: a step failed
     double live = -1.0;     // the same with LiveBoolean::apply (indexes kept live)
     double rebuiltCpu = -1.0, liveCpu = -1.0;  // the same in CPU time of the thread
+    // LiveBoolean::apply with Pass::Preview (no quality pass, as in a drag), wall and CPU.
+    double preview = -1.0, previewCpu = -1.0;
+    bool previewSame = true;  // every preview step: closed, volume within 1e-9 of the rebuilt
     double setup = 0.0;     // LiveBoolean construction, once, s
     bool same = true;       // every step: live and rebuilt results have equal counts and volume
     BooleanTimes liveStages;  // of the last live step (stages; the moved copy is outside them)
@@ -177,9 +180,21 @@ EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b, int drags) {
                    l.components == r.components &&
                    std::abs(l.volume - r.volume) <= 1e-12 * std::abs(r.volume);
     }
+    std::vector<double> previewSteps, previewCpu;
+    for (int k = 1; k <= kSteps; ++k) {
+        start = SteadyClock::now();
+        const double cpu = threadCpuSeconds();
+        const BooleanResult l = live.apply(BooleanOperation::Union, motion(k), LiveBoolean::Pass::Preview);
+        previewSteps.push_back(secondsSince(start));
+        previewCpu.push_back(threadCpuSeconds() - cpu);
+        const BooleanResult& r = fresh[std::size_t(k - 1)];
+        out.previewSame = out.previewSame && l.closed == r.closed && l.components == r.components &&
+                          std::abs(l.volume - r.volume) <= 1e-9 * std::abs(r.volume);
+    }
     if (closed) {
         out.rebuilt = median(rebuilt), out.live = median(liveSteps);
         out.rebuiltCpu = median(rebuiltCpu), out.liveCpu = median(liveCpu);
+        out.preview = median(previewSteps), out.previewCpu = median(previewCpu);
     }
     return out;
 }
@@ -259,12 +274,13 @@ void printRows(const std::vector<Row>& rows) {
                     r.quality.minAlphaBefore, r.quality.minAlphaAfter, r.quality.belowFloor,
                     r.quality.forcedBelowFloor);
     std::printf("\ninteractive edit: b moved by 1e-3 per step, the union recomputed (ms per edit, median of 15 steps, 5 at 1M)\n");
-    std::printf("%9s | %9s %9s | %9s %9s | %10s | %4s | %s\n", "faces", "rebuilt", "(cpu)", "live",
-                "(cpu)", "live setup", "same", "target 50 ms (live)");
+    std::printf("%9s | %9s %9s | %9s %9s | %9s %9s | %10s | %4s | %s\n", "faces", "rebuilt", "(cpu)",
+                "live", "(cpu)", "preview", "(cpu)", "live setup", "same", "target 50 ms (live)");
     for (const Row& r : rows)
-        std::printf("%9zu | %9.1f %9.1f | %9.1f %9.1f | %10.1f | %4s | %s\n", r.faces,
+        std::printf("%9zu | %9.1f %9.1f | %9.1f %9.1f | %9.1f %9.1f | %10.1f | %4s | %s\n", r.faces,
                     ms(r.edit.rebuilt), ms(r.edit.rebuiltCpu), ms(r.edit.live), ms(r.edit.liveCpu),
-                    ms(r.edit.setup), r.edit.same ? "yes" : "NO",
+                    ms(r.edit.preview), ms(r.edit.previewCpu), ms(r.edit.setup),
+                    r.edit.same && r.edit.previewSame ? "yes" : "NO",
                     r.edit.live < 0       ? "a step gave an open result"
                     : r.edit.live <= 0.05 ? "met"
                     : r.edit.liveCpu <= 0.05 ? "met in CPU time, not on the wall clock (shared machine?)"
@@ -278,8 +294,10 @@ void printRows(const std::vector<Row>& rows) {
                     ms(t.select));
     }
     std::printf("  rebuilt: booleanMeshes from scratch; live: LiveBoolean::apply (indexes and adjacency kept);\n"
+                "  preview: the same without the quality pass (Pass::Preview, a drag's steps);\n"
                 "  (cpu): CPU time of the thread; same: equal triangle counts, components, closedness and\n"
-                "  volumes within 1e-12 relative at every step\n");
+                "  volumes within 1e-12 relative at every step (previews: closedness, components, volume\n"
+                "  within 1e-9)\n");
 #ifdef SHELLFORGE_BENCH_WITH_CGAL
     std::printf(
         "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
