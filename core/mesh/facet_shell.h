@@ -18,6 +18,12 @@ struct FacetShellOptions {
     const std::vector<std::array<int, 2>>* trimmingEdges = nullptr;
     // Region id per triangle (ids 0..n-1); unset: regions found from the edge flags.
     const std::vector<int>* triangleRegion = nullptr;
+    // Oriented-manifold triangles (every edge with one triangle, or two in opposite directions;
+    // each vertex's triangles one fan) are linked directly, in linear time, into the half-edge
+    // mesh OpenMesh's add_face would build from them one by one (the same numbering of edges
+    // and half-edges, the same next/previous links and vertex half-edges; test_facet_shell
+    // checks it). False: add_face always (for that comparison). Other triangles take add_face.
+    bool directLinking = true;
 };
 
 struct FacetShell {
@@ -31,7 +37,7 @@ struct FacetShell {
 // Every triangle becomes face k (same order); the points the triangles use become the vertices,
 // in point order (points no triangle uses are left out; duplicates appended after). Edges with one face are flagged EdgeOnBoundary (the open borders of a shell),
 // those in options.trimmingEdges EdgeOnTrimming; regions from options or findRegions(); the face
-// index is built. Triangles must be valid (indices in range, three distinct corners): repaired
+// index is deferred (ShellMesh::deferFaceIndex: built when first needed). Triangles must be valid (indices in range, three distinct corners): repaired
 // input (mesh/facet_repair) is. Throws std::invalid_argument otherwise. O(n log n).
 FacetShell buildFacetShell(const FacetMesh& facets, const FacetShellOptions& options = {});
 

@@ -185,6 +185,22 @@ void EditableDocument::forgetResultsOf(const OperationSpec& op) {
     for (const auto& name : changedSurfaces(op)) m_surfaceVersion[name] = m_nextVersion++;
 }
 
+bool EditableDocument::invalidatePreviews() {
+    for (std::size_t i = 0; i < m_operationStages.size(); ++i) {
+        if (!m_operationStages[i].preview) continue;
+        invalidateOperationsFrom(i);
+        return true;
+    }
+    return false;
+}
+
+bool EditableDocument::endDrag() {
+    m_dragging = false;
+    if (!invalidatePreviews()) return false;
+    touched();
+    return true;
+}
+
 void EditableDocument::invalidateAll() {
     for (auto& [name, stage] : m_curveStages) stage.valid = false;
     for (auto& [name, stage] : m_surfaceStages) stage.valid = false;
@@ -704,7 +720,9 @@ void EditableDocument::meshSurfaces(double tolerance) {
 
 std::size_t EditableDocument::firstInvalidOperation() const {
     std::size_t first = 0;
-    while (first < m_operationStages.size() && m_operationStages[first].valid) ++first;
+    // A preview's stage keeps no copies of its results (runOperations): it runs again.
+    while (first < m_operationStages.size() && m_operationStages[first].valid && !m_operationStages[first].preview)
+        ++first;
     return first;
 }
 
@@ -763,8 +781,11 @@ void EditableDocument::runOperations(std::size_t first, Evaluation& ev) {
         applyOperation(m_model, i, ev, m_options.fileName, m_caching ? &m_cache : nullptr);
         OperationStage& stage = m_operationStages[i];
         stage.after.clear();
+        // A drag's step keeps no copy of the meshes (a Boolean's result: 100k faces copied per
+        // step): the next step or the end of the drag runs the operation again anyway.
+        stage.preview = m_dragging && m_caching;
         for (const auto& name : changedSurfaces(m_model.operations[i])) {
-            if (const EvaluatedSurface* s = ev.findSurface(name)) stage.after.emplace(name, s->mesh);
+            if (const EvaluatedSurface* s = ev.findSurface(name); s && !stage.preview) stage.after.emplace(name, s->mesh);
             m_surfaceVersion[name] = m_nextVersion++;
         }
         stage.result = ev.operations.back();
@@ -815,7 +836,10 @@ bool EditableDocument::finishEvaluation(Evaluation ev, const Borrowed& borrowed,
 
 bool EditableDocument::evaluate() {
     m_stats = {};
+    // Outside a drag nothing previewed stays (a drag left without endDrag, an undo in mid-drag).
+    if (!m_dragging && invalidatePreviews()) m_dirty = true;
     if (!m_dirty) return m_error.empty();
+    m_cache.setPreview(m_dragging);
     const auto start = SteadyClock::now();
     Evaluation ev;
     Borrowed borrowed;

@@ -51,9 +51,10 @@ struct PlacedFacets {
     RigidMotion placement;
 };
 
-// `shell` with every vertex moved by `motion` and its face index rebuilt: the ShellMesh that
-// buildFacetShell gives for the moved facets (same vertices, faces, flags, regions). Never
-// throws but std::bad_alloc. O(n log n) for the face index (plus a copy unless moved in).
+// `shell` with every vertex moved by `motion` and its face index deferred (built when first
+// needed, ShellMesh::deferFaceIndex): the ShellMesh that buildFacetShell gives for the moved
+// facets (same vertices, faces, flags, regions). Never throws but std::bad_alloc. O(n) (plus a
+// copy unless moved in; O(n log n) later if its index is asked for).
 ShellMesh placedShell(ShellMesh shell, const RigidMotion& motion);
 
 // The motion of a faceted surface's "transform": p -> R (s p - c) + c + t as the arithmetic of
@@ -73,6 +74,7 @@ public:
         int liveBuilds = 0;     // LiveBooleans built (the first step of a drag)
         int liveSteps = 0;      // Booleans computed through a LiveBoolean
         int freshBooleans = 0;  // Booleans computed by booleanMeshes
+        int previews = 0;       // Booleans computed without the quality pass (setPreview)
     };
 
     EvaluationCache() = default;
@@ -99,6 +101,14 @@ public:
     BooleanResult boolean(const std::string& result, BooleanOperation op, const FacetMesh& keptA,
                           const FacetMesh& keptB, const PlacedFacets* placedA,
                           const PlacedFacets* placedB, const std::array<std::string, 2>& names);
+
+    // Preview on (EditableDocument::beginDrag): boolean() skips the quality pass (the planar
+    // re-mesh of booleanMeshes, LiveBoolean::Pass::Preview), whether it runs through a
+    // LiveBoolean or afresh: the same kept surface and volume, the imprint's slivers kept, the
+    // quality figures those of the unpassed mesh. Off (the default) gives booleanMeshes'
+    // result. Whoever turns it on re-runs what it computed once it is off again. Never throws.
+    void setPreview(bool on) { m_preview = on; }
+    bool preview() const { return m_preview; }
 
     // Drops the files not among `files` (by identity) and the Booleans whose result is not in
     // `booleanResults`. Never throws. O(entries log entries).
@@ -132,6 +142,7 @@ private:
     std::map<std::pair<std::string, double>, FileEntry> m_files;
     std::map<std::string, BooleanEntry> m_booleans;
     Stats m_stats;
+    bool m_preview = false;
 };
 
 }  // namespace shellforge
