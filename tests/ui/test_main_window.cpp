@@ -970,7 +970,7 @@ void TestMainWindow::warningsOfTheCliReachTheMessagesPanelOnce() {
     QCOMPARE(countWarning(), 1);
     // An edit that re-runs the intersection is a new evaluation with the same warning.
     QVERIFY(m_window->session()->edit("pin segments", [](EditableDocument& d) {
-        d.setSurfaceSegments("pin", 32, 50);
+        d.setSurfaceSegments("pin", 32, 44);
     }));
     QTest::qWait(20);
     QCOMPARE(countWarning(), 2);
