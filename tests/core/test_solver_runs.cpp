@@ -183,7 +183,9 @@ double cantileverRatio(ElementShape shape) {
     const Evaluation ev = evaluateModel(model);
     const fs::path dir = freshFolder(std::string("cantilever_") + shapeName(shape));
     const FeModel fe = runCalculix(model, ev, shape, dir);
-    const FrdBlock& disp = block(readFrd(dir / "job.frd"), "DISP");
+    // The blocks are kept: block() returns a reference into them (ASan found the temporary).
+    const std::vector<FrdBlock> blocks = readFrd(dir / "job.frd");
+    const FrdBlock& disp = block(blocks, "DISP");
     const double E = 2.1e11, b = 0.1, t = 0.01, L = 1.0, P = 100.0;
     const double beam = P * L * L * L / (3.0 * E * b * t * t * t / 12.0);
     EXPECT_EQ(fe.cases.size(), 1u);
