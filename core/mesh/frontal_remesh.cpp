@@ -92,20 +92,10 @@ RegionChart regionChart(const ShellMesh& shell, FH seed, const Surface& surface)
     return chart;
 }
 
-// The chart the region is meshed in. (u,v) unwrapped when it neither wraps nor touches a pole;
-// a band wrapping around periodic direction k: an annulus, the angle 2 pi times that parameter,
-// the radius exponential in the other (log-polar, conformal on average: the surface metric stays
-// near isotropic in it, as the frontal mesher meshes best); a region touching one pole (apex) of
-// a surface periodic along it: the polar disk centred there, as the frontal surface meshes it.
-// The radial parameter of `chart`'s (u,v) is unwrapped; the angle is periodic in the chart anyway.
-// A region wrapping both ways has been cut open along one direction first (SeamCut).
-frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surface, const RegionChart& chart) {
-    const TriMesh& m = shell.mesh();
-    const ChartPeriods periods = shell.periods();
-    constexpr double kTwoPi = 2.0 * std::numbers::pi;
-    // The collapsed sides the region touches (0 bottom v=0, 1 right u=1, 2 top v=1, 3 left u=0).
-    std::set<int> poleSides;
-    Vec3 polePlace = Vec3::Zero();
+// The collapsed sides (poles, apexes) the region touches (0 bottom v=0, 1 right u=1, 2 top v=1,
+// 3 left u=0), and a place at one of them.
+std::set<int> collapsedSidesOf(const ShellMesh& shell, const Surface& surface, const RegionChart& chart, Vec3& place) {
+    std::set<int> sides;
     for (int vi : chart.singular) {
         const auto it = chart.uv.find(vi);
         if (it == chart.uv.end()) continue;
@@ -115,9 +105,24 @@ frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surfac
         // The collapsed side runs along the parameter whose derivative vanishes.
         const bool alongU = su.squaredNorm() <= sv.squaredNorm();
         const double across = alongU ? uv.y() : uv.x();
-        poleSides.insert(alongU ? (across < 0.5 ? 0 : 2) : (across < 0.5 ? 3 : 1));
-        polePlace = shell.position(m.vertex_handle(vi));
+        sides.insert(alongU ? (across < 0.5 ? 0 : 2) : (across < 0.5 ? 3 : 1));
+        place = shell.position(shell.mesh().vertex_handle(vi));
     }
+    return sides;
+}
+
+// The chart the region is meshed in. (u,v) unwrapped when it neither wraps nor touches a pole;
+// a band wrapping around periodic direction k: an annulus, the angle 2 pi times that parameter,
+// the radius exponential in the other (log-polar, conformal on average: the surface metric stays
+// near isotropic in it, as the frontal mesher meshes best); a region touching one pole (apex) of
+// a surface periodic along it: the polar disk centred there, as the frontal surface meshes it.
+// The radial parameter of `chart`'s (u,v) is unwrapped; the angle is periodic in the chart anyway.
+// A region wrapping both ways has been cut open along one direction first (SeamCut).
+frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surface, const RegionChart& chart) {
+    const ChartPeriods periods = shell.periods();
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    Vec3 polePlace = Vec3::Zero();
+    const std::set<int> poleSides = collapsedSidesOf(shell, surface, chart, polePlace);
     for (int k = 0; k < 2; ++k)
         if (chart.wraps[std::size_t(k)] && periods[k] != 1.0)
             refuse("it wraps around a periodic direction whose period is not 1", chart.wrapPlace);
@@ -125,7 +130,9 @@ frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surfac
         const int side = *poleSides.begin();
         const int along = (side == 0 || side == 2) ? 0 : 1;
         if (poleSides.size() > 1)
-            refuse("it touches two poles or apexes of the surface, which no one chart holds", polePlace);
+            refuse("it touches two poles or apexes of the surface that are not the two ends of a direction it is periodic "
+                   "along (no polar chart holds either half)",
+                   polePlace);
         if (periods[along] != 1.0 || chart.wraps[std::size_t(1 - along)])
             refuse("it touches a pole or an apex of the surface and is not a disk round it in a polar chart", polePlace);
         return frontal_surface::Chart::polarAt(side, true, kTwoPi);
@@ -280,13 +287,238 @@ SeamCut chooseCut(const ShellMesh& shell, const Surface& surface, const SizeFiel
     return best;
 }
 
-// A size far too fine: refused at once from an estimate (a sample of the region's faces'
-// chart areas times sqrt(det M) at their centroids), not after inserting the limit's nodes.
-template <class FaceChart>
-void refuseTooFineSize(const std::vector<FH>& faces, const FaceChart& faceChart,
-                       const frontal_surface::ChartMetric& metric, const FrontalOptions& options) {
+// The nodes of the cut line radial = at: parameters along it in [0, 1) at unit metric length (closed).
+std::vector<double> cutLineNodes(const Surface& surface, const SizeField& size, int radial, double at,
+                                 const FrontalOptions& options) {
+    const bool curvature = size.spec().chord.has_value();
+    const frontal_surface::MetricPath path = [&](double t, Vec3& point, Metric3& metric) {
+        Vec2 uv;
+        uv[1 - radial] = t;
+        uv[radial] = at;
+        point = surface.point(uv.x(), uv.y());
+        metric = size.metric(point, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
+    };
+    std::vector<double> t = frontal_surface::unitMetricNodes(path, true, options.maxNodes, "the region's cut line");
+    t.pop_back();  // closed: t = 1 is t = 0
+    return t;
+}
+
+// A region round both poles (apexes) of a surface periodic along them (a vessel head less a
+// nozzle's hole) fits no one polar chart: it is cut along a line of the parameter that runs from
+// pole to pole (`radial` = at: a latitude), and each side is a disk round its pole. The line lies
+// in the widest gap of the kept edges' and nodes' radial intervals (`d` in (u,v), the radial
+// parameter not periodic), as near the middle of the surface (radial 0.5, where both polar charts
+// stretch least) as keeps a size from every kept node, else where it keeps the most; refused
+// when that is under half a size. O(64 x the domain's points) metric evaluations.
+SeamCut chooseLatitudeCut(const ShellMesh& shell, const Surface& surface, const SizeField& size, const RegionDomain& d,
+                          int radial, const FrontalOptions& options) {
+    const bool curvature = size.spec().chord.has_value();
+    const char* name = radial == 0 ? "u" : "v";
+    std::vector<std::pair<double, double>> covered;
+    const auto radialOf = [&](int p) { return d.domain.points[std::size_t(p)][radial]; };
+    for (const auto* edges : {&d.domain.boundary, &d.domain.constraints})
+        for (const auto& e : *edges)
+            covered.emplace_back(std::min(radialOf(e[0]), radialOf(e[1])), std::max(radialOf(e[0]), radialOf(e[1])));
+    for (std::size_t p = 0; p < d.domain.points.size(); ++p) covered.emplace_back(radialOf(int(p)), radialOf(int(p)));
+    std::sort(covered.begin(), covered.end());
+    double end = covered.front().second, gapLo = 0.0, gapHi = 0.0;
+    for (std::size_t k = 1; k < covered.size(); ++k) {
+        if (covered[k].first - end > gapHi - gapLo) gapLo = end, gapHi = covered[k].first;
+        end = std::max(end, covered[k].second);
+    }
+    if (!(gapHi > gapLo))
+        refuse(std::string("it touches both poles (apexes) of the surface and its kept edges cover every line ") + name +
+                   " = const between them, so no such line cuts it into two disks",
+               shell.position(d.vertexOfPoint.front()));
+    // The line's clearance: the smallest metric length across it from a kept node.
+    const auto clearance = [&](double at, Vec3& where) {
+        double c = 1e300;
+        for (std::size_t p = 0; p < d.domain.points.size(); ++p) {
+            const Vec2 uv = d.domain.points[p];
+            Vec3 su, sv;
+            surface.derivatives(uv.x(), uv.y(), su, sv);
+            const Vec3 step = (radial == 0 ? su : sv) * (uv[radial] - at);
+            const Vec3 x = shell.position(d.vertexOfPoint[p]);
+            const Metric3 mx = size.metric(x, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
+            const double l = std::sqrt(std::max(0.0, step.dot(mx * step)));
+            if (l < c) c = l, where = x;
+        }
+        return c;
+    };
+    constexpr int kSamples = 64;
+    double bestAt = 0.5 * (gapLo + gapHi), bestClearance = -1.0;
+    Vec3 nearest = Vec3::Zero();
+    for (int k = 1; k < kSamples; ++k) {
+        const double at = gapLo + (gapHi - gapLo) * double(k) / kSamples;
+        Vec3 where = Vec3::Zero();
+        const double c = clearance(at, where);
+        const bool clear = c >= 1.0, bestClear = bestClearance >= 1.0;
+        const bool better = bestClearance < 0.0 ||
+                            (clear == bestClear ? (clear ? std::abs(at - 0.5) < std::abs(bestAt - 0.5) : c > bestClearance)
+                                                : clear);
+        if (better) bestAt = at, bestClearance = c, nearest = where;
+    }
+    if (bestClearance < 0.5)
+        refuse(std::string("it touches both poles (apexes) of the surface, and no line ") + name +
+                   " = const to cut it into two disks along keeps half a size from its kept nodes (the widest gap, " +
+                   name + " in [" + formatNumber(gapLo, 4) + ", " + formatNumber(gapHi, 4) + "], keeps at most " +
+                   formatNumber(bestClearance, 3) + " of a size from the nearest)",
+               nearest);
+    SeamCut cut;
+    cut.radial = radial;
+    cut.at = bestAt;
+    cut.along = cutLineNodes(surface, size, radial, bestAt, options);
+    return cut;
+}
+
+// One planar domain of the region in its chart, meshed on the side: the whole region, or one
+// side of the line it is cut along.
+struct RegionPiece {
+    frontal_surface::Chart frame;
+    RegionDomain d;
+    std::vector<int> seamNode;  // per domain point: the cut node it is, or -1
+    std::vector<FH> faces;      // the old faces it covers (for the size estimate)
+    FrontalResult mesh;
+    std::vector<VH> vertexOf;   // per mesh point, set by the weld
+};
+
+// The cut line's nodes as a loop of `piece`'s domain (the parameter line radial = at + offset
+// in its chart): counter-clockwise when `outer` (the domain inside it), else clockwise.
+void addCutRing(RegionPiece& piece, const SeamCut& cut, double offset, bool outer) {
+    FrontalDomain& domain = piece.d.domain;
+    const std::size_t n = cut.along.size(), base = domain.points.size();
+    for (std::size_t k = 0; k < n; ++k) {
+        Vec2 uv;
+        uv[1 - cut.radial] = cut.along[k];
+        uv[cut.radial] = cut.at + offset;
+        domain.points.push_back(piece.frame.toChart(uv));
+        piece.d.vertexOfPoint.push_back(VH());
+        piece.seamNode.push_back(int(k));
+    }
+    double area = 0.0;
+    for (std::size_t k = 0; k < n; ++k) area += cross2(domain.points[base + k], domain.points[base + (k + 1) % n]);
+    const bool forward = (area > 0.0) == outer;
+    for (std::size_t k = 0; k < n; ++k) {
+        const int a = int(base + k), b = int(base + (k + 1) % n);
+        domain.boundary.push_back(forward ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
+    }
+}
+
+// The part of `full` (in (u,v)) below (`low`) or above the cut line, its points in `frame`; no
+// kept edge crosses the line (it lies in a gap of their intervals).
+RegionDomain sideOfCut(const RegionDomain& full, const SeamCut& cut, bool low, const frontal_surface::Chart& frame) {
+    RegionDomain d;
+    std::vector<int> index(full.domain.points.size(), -1);
+    for (std::size_t p = 0; p < full.domain.points.size(); ++p) {
+        if ((full.domain.points[p][cut.radial] < cut.at) != low) continue;
+        index[p] = int(d.domain.points.size());
+        d.domain.points.push_back(frame.toChart(full.domain.points[p]));
+        d.vertexOfPoint.push_back(full.vertexOfPoint[p]);
+    }
+    const auto mapped = [&](const std::array<int, 2>& e) {
+        return std::array<int, 2>{index[std::size_t(e[0])], index[std::size_t(e[1])]};
+    };
+    for (const auto& e : full.domain.boundary)
+        if (index[std::size_t(e[0])] >= 0) d.domain.boundary.push_back(mapped(e));
+    for (const auto& e : full.domain.constraints)
+        if (index[std::size_t(e[0])] >= 0) d.domain.constraints.push_back(mapped(e));
+    if (low) d.edgeFlags = full.edgeFlags;  // restored once, by vertex indices
+    return d;
+}
+
+// The two collapsed sides of a region that touches both ends of a direction the surface is
+// periodic along and does not wrap the other way (a sphere's region round both poles): the one
+// at radial parameter 0 first. Nothing otherwise.
+std::optional<std::array<int, 2>> oppositePoles(const ShellMesh& shell, const Surface& surface, const RegionChart& chart) {
+    Vec3 place = Vec3::Zero();
+    const std::set<int> sides = collapsedSidesOf(shell, surface, chart, place);
+    if (sides.size() != 2 || *sides.rbegin() != *sides.begin() + 2) return std::nullopt;  // {0, 2} or {1, 3}
+    const int along = *sides.begin() == 0 ? 0 : 1;
+    if (shell.periods()[along] != 1.0 || chart.wraps[std::size_t(1 - along)]) return std::nullopt;
+    return along == 0 ? std::array<int, 2>{0, 2} : std::array<int, 2>{3, 1};
+}
+
+// The region cut along a latitude into two disks, each in the polar chart of its pole, the
+// cut's nodes shared (one ring each).
+std::vector<RegionPiece> twoPolePieces(const ShellMesh& shell, const Surface& surface, const SizeField& size,
+                                       const RegionChart& chart, const std::array<int, 2>& poles,
+                                       const FrontalOptions& options, std::optional<SeamCut>& cut) {
+    const TriMesh& m = shell.mesh();
+    const int radial = poles[0] == 0 ? 1 : 0;
+    const RegionDomain full = regionDomain(shell, chart, chart.uv);
+    cut = chooseLatitudeCut(shell, surface, size, full, radial, options);
+    std::vector<RegionPiece> pieces(2);
+    for (std::size_t k = 0; k < 2; ++k) {
+        RegionPiece& piece = pieces[k];
+        piece.frame = frontal_surface::Chart::polarAt(poles[k], true, 2.0 * std::numbers::pi);
+        piece.d = sideOfCut(full, *cut, k == 0, piece.frame);
+        piece.seamNode.assign(piece.d.domain.points.size(), -1);
+        addCutRing(piece, *cut, 0.0, true);
+    }
+    for (FH f : chart.faces) {
+        double mean = 0.0;
+        for (VH v : m.fv_range(f)) mean += chart.uv.at(v.idx())[radial] / 3.0;
+        pieces[mean < cut->at ? 0 : 1].faces.push_back(f);
+    }
+    return pieces;
+}
+
+// The region as planar pieces in their charts (SeamCut, twoPolePieces, chooseChart), with the
+// cut's nodes when it is cut open.
+std::vector<RegionPiece> regionPieces(const ShellMesh& shell, const Surface& surface, const SizeField& size,
+                                      RegionChart& chart, const FrontalOptions& options, std::optional<SeamCut>& cut) {
+    const ChartPeriods periods = shell.periods();
+    if (chart.wraps[0] && chart.wraps[1] && chart.singular.empty() && periods.u == 1.0 && periods.v == 1.0) {
+        // Cut open along a parameter line: the radial parameter unwrapped into (at, at + 1).
+        cut = chooseCut(shell, surface, size, regionDomain(shell, chart, chart.uv), options);
+        for (auto& [vi, uv] : chart.uv) {
+            const double above = uv[cut->radial] - cut->at;
+            uv[cut->radial] = cut->at + (above - std::floor(above));
+        }
+        chart.wraps[std::size_t(cut->radial)] = false;
+    } else if (const std::optional<std::array<int, 2>> poles = oppositePoles(shell, surface, chart)) {
+        return twoPolePieces(shell, surface, size, chart, *poles, options, cut);
+    }
+    std::vector<RegionPiece> pieces(1);
+    RegionPiece& piece = pieces[0];
+    piece.frame = chooseChart(shell, surface, chart);
+    std::unordered_map<int, Vec2> xy;
+    for (const auto& [vi, uv] : chart.uv) xy[vi] = piece.frame.toChart(uv);
+    piece.d = regionDomain(shell, chart, xy);
+    piece.seamNode.assign(piece.d.domain.points.size(), -1);
+    piece.faces = chart.faces;
+    if (cut) {
+        // A ring at each side of the band, the same nodes: the outer (side 1, the larger
+        // radius) counter-clockwise, the inner clockwise.
+        addCutRing(piece, *cut, 0.0, false);
+        addCutRing(piece, *cut, 1.0, true);
+    }
+    return pieces;
+}
+
+// The nodes a piece's size field asks for, estimated from a sample of its faces' chart areas
+// times sqrt(det M) at their centroids (a size far too fine is refused at once, not after
+// inserting the limit's nodes).
+double estimatedNodes(const ShellMesh& shell, const RegionChart& chart, const RegionPiece& piece,
+                      const frontal_surface::ChartMetric& metric) {
+    const TriMesh& m = shell.mesh();
+    const ChartPeriods periods = shell.periods();
+    // A face's chart corners from (u,v) unwrapped next to its first corner's (a face across a
+    // cut line would otherwise span the annulus).
+    auto faceChart = [&](FH f) {
+        std::array<Vec2, 3> t;
+        int i = 0;
+        Vec2 first = Vec2::Zero();
+        for (VH v : m.fv_range(f)) {
+            const Vec2 uv = i == 0 ? chart.uv.at(v.idx()) : unwrapNear(chart.uv.at(v.idx()), first, periods);
+            if (i == 0) first = uv;
+            t[std::size_t(i++)] = piece.frame.toChart(uv);
+        }
+        return t;
+    };
     // Each sampled face's metric area (a log-polar chart's area and density vary by orders of
     // magnitude across it, so their means would not do).
+    const std::vector<FH>& faces = piece.faces;
     double metricArea = 0.0;
     const std::size_t step = std::max<std::size_t>(1, faces.size() / 256);
     std::size_t samples = 0;
@@ -296,21 +528,21 @@ void refuseTooFineSize(const std::vector<FH>& faces, const FaceChart& faceChart,
                       std::sqrt(std::max(0.0, metric.at((t[0] + t[1] + t[2]) / 3.0).determinant()));
     }
     metricArea *= double(faces.size()) / double(std::max<std::size_t>(1, samples));
-    const double nodes = metricArea / (std::sqrt(3.0) / 4.0) / 2.0;
-    if (nodes > double(options.maxNodes))
-        throw MeshingError("cannot remesh the region: the size field asks for about " + formatNumber(nodes, 3) +
-                           " nodes, more than the limit of " + std::to_string(options.maxNodes) + ": give a larger size");
+    return metricArea / (std::sqrt(3.0) / 4.0) / 2.0;
 }
 
-// The boundary is kept as it is: say where its spacing is far from the size field's.
+// The boundary is kept as it is: say where its spacing is far from the size field's (the cut's
+// new edges are at unit length: not looked at).
 void warnAboutBoundarySpacing(const ShellMesh& shell, const RegionDomain& d, const frontal_surface::ChartMetric& metric,
                               RegionRemeshResult& result) {
     double longest = 0.0, shortest = 1e300;
     Vec3 atLongest = Vec3::Zero(), atShortest = Vec3::Zero();
     for (const auto& e : d.domain.boundary) {
+        const VH va = d.vertexOfPoint[std::size_t(e[0])], vb = d.vertexOfPoint[std::size_t(e[1])];
+        if (!va.is_valid() || !vb.is_valid()) continue;
         const Vec2 a = d.domain.points[std::size_t(e[0])], b = d.domain.points[std::size_t(e[1])];
         const double l = metricEdgeLength(metric.at(a), metric.at(b), b - a);
-        const Vec3 mid = 0.5 * (shell.position(d.vertexOfPoint[std::size_t(e[0])]) + shell.position(d.vertexOfPoint[std::size_t(e[1])]));
+        const Vec3 mid = 0.5 * (shell.position(va) + shell.position(vb));
         if (l > longest) longest = l, atLongest = mid;
         if (l < shortest) shortest = l, atShortest = mid;
     }
@@ -328,118 +560,42 @@ void warnAboutBoundarySpacing(const ShellMesh& shell, const RegionDomain& d, con
                          atShortest);
 }
 
-// The new faces' quality, as a frontal surface reports it: a copy of them alone (the cut's two
-// rings of chart points are one set of vertices there).
-FrontalQuality newFacesQuality(const ShellMesh& shell, const std::vector<VH>& vertexOf, const FrontalResult& mesh,
-                               const frontal_surface::Chart& frame, const Surface& surface, const SizeField& size) {
-    const TriMesh& m = shell.mesh();
-    ShellMesh region_only;
-    {
-        TriMesh& r = region_only.mesh();
-        std::vector<VH> copy(vertexOf.size());
-        std::unordered_map<int, VH> copyOf;  // the cut's two rings are one set of vertices
-        for (std::size_t i = 0; i < vertexOf.size(); ++i) {
-            auto [it, inserted] = copyOf.emplace(vertexOf[i].idx(), VH());
-            if (inserted) {
-                it->second = r.add_vertex(m.point(vertexOf[i]));
-                region_only.setUv(it->second, shell.wrapUv(frame.toParam(mesh.points[i])));
-            }
-            copy[i] = it->second;
-        }
-        for (const auto& t : mesh.triangles) {
-            const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);
-            if (f.is_valid()) region_only.setFaceRegion(f, 0);
-        }
-        region_only.regions().push_back(Region{});
-    }
-    return frontalQuality(region_only, surface, size);
-}
-
-}  // namespace
-
-RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surface, const SizeField& size, int passes,
-                                const FrontalOptions& options) {
-    const auto start = SteadyClock::now();
-    TriMesh& m = shell.mesh();
-    RegionChart chart = regionChart(shell, seed, surface);
-    std::optional<SeamCut> cut;
-    if (chart.wraps[0] && chart.wraps[1] && chart.singular.empty() && shell.periods().u == 1.0 && shell.periods().v == 1.0) {
-        // Cut open along a parameter line: the radial parameter unwrapped into (at, at + 1).
-        std::unordered_map<int, Vec2> none;
-        for (const auto& [vi, uv] : chart.uv) none[vi] = uv;
-        cut = chooseCut(shell, surface, size, regionDomain(shell, chart, none), options);
-        for (auto& [vi, uv] : chart.uv) {
-            const double above = uv[cut->radial] - cut->at;
-            uv[cut->radial] = cut->at + (above - std::floor(above));
-        }
-        chart.wraps[std::size_t(cut->radial)] = false;
-    }
-    const frontal_surface::Chart frame = chooseChart(shell, surface, chart);
-    std::unordered_map<int, Vec2> xy;
-    for (const auto& [vi, uv] : chart.uv) xy[vi] = frame.toChart(uv);
-    RegionDomain d = regionDomain(shell, chart, xy);
-    // A face's chart corners from (u,v) unwrapped next to its first corner's (a face across the
-    // cut line would otherwise span the annulus).
-    const ChartPeriods periods = shell.periods();
-    auto faceChart = [&](FH f) {
-        std::array<Vec2, 3> t;
-        int i = 0;
-        Vec2 first = Vec2::Zero();
-        for (VH v : m.fv_range(f)) {
-            const Vec2 uv = i == 0 ? chart.uv.at(v.idx()) : unwrapNear(chart.uv.at(v.idx()), first, periods);
-            if (i == 0) first = uv;
-            t[std::size_t(i++)] = cut ? frame.toChart(uv) : xy.at(v.idx());
-        }
-        return t;
+// The piece meshed in its chart: the first pass in the size field's metric, then up to `passes`
+// adaptive passes; each pass's times added to `times` (both pieces of a cut region in one entry).
+void meshPiece(RegionPiece& piece, const Surface& surface, const SizeField& size, int passes,
+               const FrontalOptions& options, std::vector<FrontalTimes>& times) {
+    const auto record = [&times](std::size_t pass, const FrontalTimes& t) {
+        if (times.size() <= pass) times.resize(pass + 1);
+        times[pass].front += t.front;
+        times[pass].enhancement += t.enhancement;
     };
-
-    // Mesh on the side; the mesh is changed only once every pass has succeeded.
-    RegionRemeshResult result;
-    const frontal_surface::ChartMetric metric(surface, size, frame);
-    refuseTooFineSize(chart.faces, faceChart, metric, options);
-    warnAboutBoundarySpacing(shell, d, metric, result);
-    // The cut line's nodes: a ring at each side of the band, the same nodes (seamNode).
-    std::vector<int> seamNode(d.domain.points.size(), -1);
-    if (cut) {
-        const int along = 1 - cut->radial;
-        const std::size_t n = cut->along.size();
-        for (double side : {0.0, 1.0}) {
-            const int base = int(d.domain.points.size());
-            double area = 0.0;
-            for (std::size_t k = 0; k < n; ++k) {
-                Vec2 uv;
-                uv[along] = cut->along[k];
-                uv[cut->radial] = cut->at + side;
-                d.domain.points.push_back(frame.toChart(uv));
-                d.vertexOfPoint.push_back(VH());
-                seamNode.push_back(int(k));
-            }
-            for (std::size_t k = 0; k < n; ++k)
-                area += cross2(d.domain.points[std::size_t(base) + k], d.domain.points[std::size_t(base) + (k + 1) % n]);
-            // The outer ring (side 1: the larger radius) counter-clockwise, the inner one clockwise.
-            const bool forward = (area > 0.0) == (side == 1.0);
-            for (std::size_t k = 0; k < n; ++k) {
-                const int a = base + int(k), b = base + int((k + 1) % n);
-                d.domain.boundary.push_back(forward ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
-            }
-        }
-    }
-    FrontalResult mesh = meshFrontal(d.domain, metric, options);
-    result.passes.push_back(mesh.times);
+    const frontal_surface::ChartMetric metric(surface, size, piece.frame);
+    piece.mesh = meshFrontal(piece.d.domain, metric, options);
+    record(0, piece.mesh.times);
     for (int pass = 0; pass < passes; ++pass) {
         std::optional<BackgroundMetric> background =
-            frontal_surface::gradedBackground(frame, d.domain.boundary, mesh, size, surface);
+            frontal_surface::gradedBackground(piece.frame, piece.d.domain.boundary, piece.mesh, size, surface);
         if (!background) break;  // converged
-        mesh = meshFrontal(d.domain, *background, options);
-        result.passes.push_back(mesh.times);
+        piece.mesh = meshFrontal(piece.d.domain, *background, options);
+        record(std::size_t(pass) + 1, piece.mesh.times);
     }
+}
 
-    const std::size_t fixed = d.domain.points.size();
-    shell.reserveRoom(mesh.points.size() - fixed + (cut ? cut->along.size() : 0), 3 * mesh.triangles.size(),
-                      mesh.triangles.size());
-    const int region = shell.faceRegion(seed);
+// The region's old faces and inner vertices replaced by the pieces' meshes: the kept nodes are
+// the same vertices, the cut's nodes one new vertex each (shared by the pieces or the band's two
+// rings), the new faces in `region`, the kept edges' flags restored. Returns the new faces' count.
+std::size_t weldPieces(ShellMesh& shell, const Surface& surface, const RegionChart& chart,
+                       const std::optional<SeamCut>& cut, std::vector<RegionPiece>& pieces, int region) {
+    TriMesh& m = shell.mesh();
+    std::size_t newNodes = cut ? cut->along.size() : 0, newFaces = 0;
     std::unordered_set<int> keep;
-    for (VH v : d.vertexOfPoint) keep.insert(v.idx());
+    for (const RegionPiece& piece : pieces) {
+        newNodes += piece.mesh.points.size() - piece.d.domain.points.size();
+        newFaces += piece.mesh.triangles.size();
+        for (VH v : piece.d.vertexOfPoint)
+            if (v.is_valid()) keep.insert(v.idx());
+    }
+    shell.reserveRoom(newNodes, 3 * newFaces, newFaces);
     std::unordered_set<int> dropped;
     for (FH f : chart.faces) {
         for (VH v : m.fv_range(f))
@@ -448,43 +604,96 @@ RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surfac
         m.delete_face(f, false);
     }
     for (int vi : dropped) m.delete_vertex(m.vertex_handle(vi), false);
-    result.facesRemoved = chart.faces.size();
-    std::vector<VH> vertexOf = d.vertexOfPoint;
-    if (cut) {
-        std::vector<VH> seamVertex(cut->along.size());
-        for (std::size_t k = 0; k < seamVertex.size(); ++k) {
-            Vec2 uv;
-            uv[1 - cut->radial] = cut->along[k];
-            uv[cut->radial] = cut->at;
-            seamVertex[k] = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
-            shell.setUv(seamVertex[k], shell.wrapUv(uv));
-        }
-        for (std::size_t i = 0; i < fixed; ++i)
-            if (seamNode[i] >= 0) vertexOf[i] = seamVertex[std::size_t(seamNode[i])];
-    }
-    for (std::size_t i = fixed; i < mesh.points.size(); ++i) {
-        const Vec2 uv = frame.toParam(mesh.points[i]);
-        const VH v = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
-        shell.setUv(v, shell.wrapUv(uv));
-        vertexOf.push_back(v);
+    std::vector<VH> seamVertex(cut ? cut->along.size() : 0);
+    for (std::size_t k = 0; k < seamVertex.size(); ++k) {
+        Vec2 uv;
+        uv[1 - cut->radial] = cut->along[k];
+        uv[cut->radial] = cut->at;
+        seamVertex[k] = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
+        shell.setUv(seamVertex[k], shell.wrapUv(uv));
     }
     std::vector<std::pair<int, Box3>> indexed;
-    std::vector<double> alphas;
-    for (const auto& t : mesh.triangles) {
-        const FH f = m.add_face(vertexOf[std::size_t(t[0])], vertexOf[std::size_t(t[1])], vertexOf[std::size_t(t[2])]);
-        if (!f.is_valid()) throw std::logic_error("remeshRegion: a new face does not fit the mesh");
-        shell.setFaceRegion(f, region);
-        shell.setStructuredCell(f, 0);
-        indexed.emplace_back(f.idx(), shell.faceBox(f));
-    }
-    for (const auto& [pair, flags] : d.edgeFlags) {
-        const HH h = m.find_halfedge(m.vertex_handle(pair.first), m.vertex_handle(pair.second));
-        if (h.is_valid()) shell.setEdgeFlags(m.edge_handle(h), flags);
+    for (RegionPiece& piece : pieces) {
+        const std::size_t fixed = piece.d.domain.points.size();
+        piece.vertexOf = piece.d.vertexOfPoint;
+        for (std::size_t i = 0; i < fixed; ++i)
+            if (piece.seamNode[i] >= 0) piece.vertexOf[i] = seamVertex[std::size_t(piece.seamNode[i])];
+        for (std::size_t i = fixed; i < piece.mesh.points.size(); ++i) {
+            const Vec2 uv = piece.frame.toParam(piece.mesh.points[i]);
+            const VH v = m.add_vertex(toOm(surface.point(uv.x(), uv.y())));
+            shell.setUv(v, shell.wrapUv(uv));
+            piece.vertexOf.push_back(v);
+        }
+        for (const auto& t : piece.mesh.triangles) {
+            const FH f = m.add_face(piece.vertexOf[std::size_t(t[0])], piece.vertexOf[std::size_t(t[1])],
+                                    piece.vertexOf[std::size_t(t[2])]);
+            if (!f.is_valid()) throw std::logic_error("remeshRegion: a new face does not fit the mesh");
+            shell.setFaceRegion(f, region);
+            shell.setStructuredCell(f, 0);
+            indexed.emplace_back(f.idx(), shell.faceBox(f));
+        }
+        for (const auto& [pair, flags] : piece.d.edgeFlags) {
+            const HH h = m.find_halfedge(m.vertex_handle(pair.first), m.vertex_handle(pair.second));
+            if (h.is_valid()) shell.setEdgeFlags(m.edge_handle(h), flags);
+        }
     }
     shell.faceIndex().insert(indexed);
-    result.facesAdded = mesh.triangles.size();
+    return newFaces;
+}
 
-    result.quality = newFacesQuality(shell, vertexOf, mesh, frame, surface, size);
+// The new faces' quality, as a frontal surface reports it: a copy of them alone (the pieces'
+// shared cut nodes, and a band's two rings, one set of vertices there).
+FrontalQuality newFacesQuality(const ShellMesh& shell, const std::vector<RegionPiece>& pieces, const Surface& surface,
+                               const SizeField& size) {
+    const TriMesh& m = shell.mesh();
+    ShellMesh region_only;
+    TriMesh& r = region_only.mesh();
+    std::unordered_map<int, VH> copyOf;
+    for (const RegionPiece& piece : pieces) {
+        std::vector<VH> copy(piece.vertexOf.size());
+        for (std::size_t i = 0; i < copy.size(); ++i) {
+            const VH v = piece.vertexOf[i];
+            auto [it, inserted] = copyOf.emplace(v.idx(), VH());
+            if (inserted) {
+                it->second = r.add_vertex(m.point(v));
+                region_only.setUv(it->second, shell.uv(v));
+            }
+            copy[i] = it->second;
+        }
+        for (const auto& t : piece.mesh.triangles) {
+            const FH f = r.add_face(copy[std::size_t(t[0])], copy[std::size_t(t[1])], copy[std::size_t(t[2])]);
+            if (f.is_valid()) region_only.setFaceRegion(f, 0);
+        }
+    }
+    region_only.regions().push_back(Region{});
+    return frontalQuality(region_only, surface, size);
+}
+
+}  // namespace
+
+RegionRemeshResult remeshRegion(ShellMesh& shell, FH seed, const Surface& surface, const SizeField& size, int passes,
+                                const FrontalOptions& options) {
+    const auto start = SteadyClock::now();
+    RegionChart chart = regionChart(shell, seed, surface);
+    std::optional<SeamCut> cut;
+    std::vector<RegionPiece> pieces = regionPieces(shell, surface, size, chart, options, cut);
+
+    // Mesh on the side; the mesh is changed only once every piece and pass has succeeded.
+    RegionRemeshResult result;
+    double nodes = 0.0;
+    for (const RegionPiece& piece : pieces) {
+        const frontal_surface::ChartMetric metric(surface, size, piece.frame);
+        nodes += estimatedNodes(shell, chart, piece, metric);
+        warnAboutBoundarySpacing(shell, piece.d, metric, result);
+    }
+    if (nodes > double(options.maxNodes))
+        throw MeshingError("cannot remesh the region: the size field asks for about " + formatNumber(nodes, 3) +
+                           " nodes, more than the limit of " + std::to_string(options.maxNodes) + ": give a larger size");
+    for (RegionPiece& piece : pieces) meshPiece(piece, surface, size, passes, options, result.passes);
+
+    result.facesRemoved = chart.faces.size();
+    result.facesAdded = weldPieces(shell, surface, chart, cut, pieces, shell.faceRegion(seed));
+    result.quality = newFacesQuality(shell, pieces, surface, size);
     result.seconds = secondsSince(start);
     return result;
 }
