@@ -309,7 +309,9 @@ std::vector<double> cutLineNodes(const Surface& surface, const SizeField& size, 
 // in the widest gap of the kept edges' and nodes' radial intervals (`d` in (u,v), the radial
 // parameter not periodic), as near the middle of the surface (radial 0.5, where both polar charts
 // stretch least) as keeps a size from every kept node, else where it keeps the most; refused
-// when that is under half a size. O(64 x the domain's points) metric evaluations.
+// when that is under half a size, or when the line's nodes are so few that its polygon in
+// either polar chart would pass near or across kept nodes (a short line near a pole). O(64 x
+// the domain's points) metric evaluations, and the line's nodes for each candidate tried.
 SeamCut chooseLatitudeCut(const ShellMesh& shell, const Surface& surface, const SizeField& size, const RegionDomain& d,
                           int radial, const FrontalOptions& options) {
     const bool curvature = size.spec().chord.has_value();
@@ -345,30 +347,60 @@ SeamCut chooseLatitudeCut(const ShellMesh& shell, const Surface& surface, const 
         }
         return c;
     };
+    // Candidates in the gap, best first: those a size clear, nearest the middle; then the others
+    // by their clearance.
     constexpr int kSamples = 64;
-    double bestAt = 0.5 * (gapLo + gapHi), bestClearance = -1.0;
-    Vec3 nearest = Vec3::Zero();
+    struct Candidate {
+        double at = 0.0, clearance = 0.0;
+        Vec3 nearest = Vec3::Zero();
+    };
+    std::vector<Candidate> candidates;
     for (int k = 1; k < kSamples; ++k) {
-        const double at = gapLo + (gapHi - gapLo) * double(k) / kSamples;
-        Vec3 where = Vec3::Zero();
-        const double c = clearance(at, where);
-        const bool clear = c >= 1.0, bestClear = bestClearance >= 1.0;
-        const bool better = bestClearance < 0.0 ||
-                            (clear == bestClear ? (clear ? std::abs(at - 0.5) < std::abs(bestAt - 0.5) : c > bestClearance)
-                                                : clear);
-        if (better) bestAt = at, bestClearance = c, nearest = where;
+        Candidate c;
+        c.at = gapLo + (gapHi - gapLo) * double(k) / kSamples;
+        c.clearance = clearance(c.at, c.nearest);
+        candidates.push_back(c);
     }
-    if (bestClearance < 0.5)
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+        const bool aClear = a.clearance >= 1.0, bClear = b.clearance >= 1.0;
+        if (aClear != bClear) return aClear;
+        return aClear ? std::abs(a.at - 0.5) < std::abs(b.at - 0.5) : a.clearance > b.clearance;
+    });
+    if (candidates.front().clearance < 0.5)
         refuse(std::string("it touches both poles (apexes) of the surface, and no line ") + name +
                    " = const to cut it into two disks along keeps half a size from its kept nodes (the widest gap, " +
                    name + " in [" + formatNumber(gapLo, 4) + ", " + formatNumber(gapHi, 4) + "], keeps at most " +
-                   formatNumber(bestClearance, 3) + " of a size from the nearest)",
-               nearest);
-    SeamCut cut;
-    cut.radial = radial;
-    cut.at = bestAt;
-    cut.along = cutLineNodes(surface, size, radial, bestAt, options);
-    return cut;
+                   formatNumber(candidates.front().clearance, 3) + " of a size from the nearest)",
+               candidates.front().nearest);
+    // The kept points' largest chart radius on each side (their parameter distance from the pole).
+    for (const Candidate& c : candidates) {
+        if (c.clearance < 0.5) break;
+        std::array<double, 2> keptRadius{0.0, 0.0};
+        for (const Vec2& uv : d.domain.points) {
+            if (uv[radial] < c.at) keptRadius[0] = std::max(keptRadius[0], uv[radial]);
+            else keptRadius[1] = std::max(keptRadius[1], 1.0 - uv[radial]);
+        }
+        std::vector<double> along = cutLineNodes(surface, size, radial, c.at, options);
+        double widest = along.front() + 1.0 - along.back();
+        for (std::size_t k = 1; k < along.size(); ++k) widest = std::max(widest, along[k] - along[k - 1]);
+        // In each polar chart the line is a polygon whose chords pass inside its circle by
+        // r (1 - cos(half the widest angle)): at most half the way to the nearest kept point.
+        const double sag = 1.0 - std::cos(std::numbers::pi * widest);
+        const std::array<double, 2> ringRadius{c.at, 1.0 - c.at};
+        bool fits = true;
+        for (std::size_t k = 0; k < 2; ++k) fits = fits && ringRadius[k] * sag <= 0.5 * (ringRadius[k] - keptRadius[k]);
+        if (!fits) continue;
+        SeamCut cut;
+        cut.radial = radial;
+        cut.at = c.at;
+        cut.along = std::move(along);
+        return cut;
+    }
+    refuse(std::string("it touches both poles (apexes) of the surface, and the lines ") + name +
+               " = const clear of its kept nodes (" + name + " in [" + formatNumber(gapLo, 4) + ", " +
+               formatNumber(gapHi, 4) + "]) are too short: their few nodes, a polygon in the polar charts, would cut "
+               "across the kept nodes",
+           candidates.front().nearest);
 }
 
 // One planar domain of the region in its chart, meshed on the side: the whole region, or one

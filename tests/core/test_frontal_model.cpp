@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 
+#include "mesh/frontal_remesh.h"
 #include "mesh/quality.h"
 #include "mesh/size_field.h"
 #include "model/document.h"
@@ -413,20 +414,128 @@ TEST(FrontalModel, RemeshOfAHopperRegionRoundItsApex) {
     EXPECT_EQ(atApex, 1);
 }
 
-TEST(FrontalModel, RemeshOfASphereRegionWithBothPolesIsRefusedSayingWhere) {
-    // A sphere less a nozzle's hole at its equator: the region holds both poles, which no one
-    // chart does.
-    const std::string error = errorOf(R"({"shellforge": 1,
+namespace {
+
+// A vessel head (a sphere) with a nozzle along x of radius `nozzle`: the nozzle's side of the
+// head removed, the rest (round both poles) meshed again with `size`.
+std::string vesselHead(double nozzle, const std::string& size) {
+    return R"({"shellforge": 1,
+      "surfaces": {
+        "head": {"type": "sphere", "center": [0, 0, 0], "radius": 2, "axis": [0, 0, 1], "segments": [48, 24]},
+        "nozzle": {"type": "cylinder", "center": [)" + std::string(nozzle > 1.0 ? "0" : "1.2") +
+           R"(, 0, 0], "axis": [1, 0, 0], "radius": )" + std::to_string(nozzle) +
+           R"(, "height": )" + std::string(nozzle > 1.0 ? "3" : "1.5") + R"(, "segments": [32, 8]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["head", "nozzle"]},
+        {"op": "remove_region", "surface": "head", "near": [2, 0, 0]},
+        {"op": "remesh", "surface": "head", "near": [0, 0, 2], "size": )" + size + "}]}";
+}
+
+}  // namespace
+
+TEST(FrontalModel, RemeshOfAVesselHeadWithANozzleRoundBothPoles) {
+    // The head's region holds both poles: cut along a latitude clear of the hole, each side a
+    // polar disk, the cut's nodes shared. Graded towards the nozzle's weld.
+    const std::string text =
+        vesselHead(0.4, R"({"default": 0.2, "attractors": [{"point": [1.8, 0, 0], "size": 0.05, "radius": 0.5}]})");
+    const Model model = parseModel(text, "m.json");
+    expectGoodRemesh(model, "head", 2.0);
+    Model before = model;
+    before.operations.pop_back();
+    const Evaluation a = evaluateModel(before, options("m.json"));
+    const Evaluation b = evaluateModel(model, options("m.json"));
+    const ShellMesh& ma = a.findSurface("head")->mesh;
+    const ShellMesh& mb = b.findSurface("head")->mesh;
+    // The region keeps its id; the others keep their faces.
+    const int region = ma.faceRegion(ma.nearestFace(Vec3(0, 0, 2)));
+    EXPECT_EQ(mb.faceRegion(mb.nearestFace(Vec3(0, 0, 2))), region);
+    EXPECT_EQ(mb.faceRegion(mb.nearestFace(Vec3(0, 0, -2))), region);
+    ASSERT_EQ(mb.regions().size(), ma.regions().size());
+    const FaceCounts ca = faceCounts(ma), cb = faceCounts(mb);
+    for (std::size_t i = 0; i < ca.regionFaces.size(); ++i)
+        if (int(i) != region) EXPECT_EQ(cb.regionFaces[i], ca.regionFaces[i]);
+    EXPECT_NEAR(cb.regionArea[std::size_t(region)], ca.regionArea[std::size_t(region)],
+                0.01 * ca.regionArea[std::size_t(region)]);
+    // Each pole one vertex, its fan of good triangles (none degenerate).
+    const TriMesh& m = mb.mesh();
+    for (const double z : {2.0, -2.0}) {
+        int atPole = 0;
+        for (auto v : m.vertices()) {
+            if (m.status(v).deleted() || (mb.position(v) - Vec3(0, 0, z)).norm() > 1e-9) continue;
+            ++atPole;
+            int fan = 0;
+            for (auto f : m.vf_range(v)) {
+                std::array<Vec3, 3> p;
+                int i = 0;
+                for (auto w : m.fv_range(f)) p[std::size_t(i++)] = mb.position(w);
+                EXPECT_GE(triangleAlpha(p[0], p[1], p[2]), 0.6) << "at the pole z = " << z;
+                ++fan;
+            }
+            EXPECT_GE(fan, 5);
+        }
+        EXPECT_EQ(atPole, 1) << "z = " << z;
+    }
+    // Graded: the faces near the attractor far smaller than those away from it.
+    double nearArea = 0.0, farArea = 0.0;
+    int nearCount = 0, farCount = 0;
+    for (auto f : m.faces()) {
+        if (m.status(f).deleted() || mb.faceRegion(f) != region) continue;
+        std::array<Vec3, 3> p;
+        int i = 0;
+        for (auto w : m.fv_range(f)) p[std::size_t(i++)] = mb.position(w);
+        const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+        const double distance = ((p[0] + p[1] + p[2]) / 3.0 - Vec3(1.8, 0, 0)).norm();
+        if (distance < 0.6) nearArea += area, ++nearCount;
+        if (distance > 1.5) farArea += area, ++farCount;
+    }
+    ASSERT_GT(nearCount, 0);
+    ASSERT_GT(farCount, 0);
+    EXPECT_LT(nearArea / nearCount, 0.3 * farArea / farCount);
+    EXPECT_GT(nearCount, 200);
+}
+
+TEST(FrontalModel, RemeshOfASphereRegionWithBothPolesAndTwoHoles) {
+    // A nozzle through the sphere: two holes at the equator; the cut clears both.
+    const std::string text = R"({"shellforge": 1,
       "surfaces": {
         "ball": {"type": "sphere", "center": [0, 0, 0], "radius": 1, "segments": [32, 16]},
         "nozzle": {"type": "cylinder", "center": [0, 0, 0], "axis": [1, 0, 0], "radius": 0.3, "height": 2, "segments": [24, 8]}},
       "operations": [
         {"op": "intersect", "surfaces": ["ball", "nozzle"]},
-        {"op": "remesh", "surface": "ball", "near": [-1, 0, 0], "size": {"default": 0.2}}]})");
-    EXPECT_NE(error.find("m.json: operations[1]: cannot remesh the region: it touches two poles or apexes of the surface, "
-                         "which no one chart holds (near "),
+        {"op": "remesh", "surface": "ball", "near": [-1, 0, 0], "size": {"default": 0.2}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "ball", 1.0);
+}
+
+TEST(FrontalModel, RemeshOfASphereRegionWithNoClearLatitudeIsRefusedSayingWhere) {
+    // A nozzle nearly as wide as the head: its hole reaches from near one pole to near the other,
+    // so no latitude between them keeps half a size from the hole's nodes.
+    const std::string text = vesselHead(1.97, R"({"default": 0.3})");
+    const std::string error = errorOf(text);
+    EXPECT_NE(error.find("m.json: operations[2]: cannot remesh the region: it touches both poles (apexes) of the "
+                         "surface, and "),
               std::string::npos)
         << error;
+    EXPECT_NE(error.find("(near ("), std::string::npos) << error;
+    // The mesh as it was: remeshRegion itself, on the head before the operation.
+    Model before = parseModel(text, "m.json");
+    const auto spec = std::get<RemeshSpec>(before.operations.back());
+    before.operations.pop_back();
+    const Evaluation a = evaluateModel(before, options("m.json"));
+    ShellMesh mesh = a.findSurface("head")->mesh;
+    const auto snapshot = [](const ShellMesh& s) {
+        std::vector<std::array<double, 3>> out;
+        for (auto v : s.mesh().vertices())
+            if (!s.mesh().status(v).deleted()) out.push_back({s.position(v).x(), s.position(v).y(), s.position(v).z()});
+        std::vector<int> faces;
+        for (auto f : s.mesh().faces())
+            if (!s.mesh().status(f).deleted())
+                for (auto v : s.mesh().fv_range(f)) faces.push_back(v.idx());
+        return std::make_pair(out, faces);
+    };
+    const auto was = snapshot(mesh);
+    const SizeField size(spec.size, {});
+    EXPECT_THROW(remeshRegion(mesh, mesh.nearestFace(spec.near), *a.findSurface("head")->surface, size, 2), MeshingError);
+    EXPECT_EQ(snapshot(mesh), was);
 }
 
 TEST(FrontalModel, ErrorsNameTheSurfaceAndTheCurve) {
