@@ -35,11 +35,17 @@ struct RegionRemeshResult {
 // apex of a surface periodic along it, the polar disk centred there (the pole or apex kept as a
 // node). A region wrapping around both directions (a torus less a hole) is first cut open along
 // a parameter line at least half a size (metric length) from its kept nodes, with new nodes at
-// unit metric length shared by both sides, then meshed as a band. Throws MeshingError when none
-// of these holds the region: it touches two poles, or a pole and wraps the other way, or wraps
-// both ways with no parameter line clear of its kept nodes; TriangulationError/MeshingError from
-// the mesher. On a throw the mesh is unchanged. Cost: the region's faces, the mesher's
-// O(n log n) per pass.
+// unit metric length shared by both sides, then meshed as a band. A region round both poles of
+// a surface periodic along them (a sphere less a nozzle's hole) is cut along a line of the
+// parameter running from pole to pole (a latitude) in the widest gap of its kept nodes, new nodes
+// at unit metric length shared by both sides, each side then meshed in the polar disk of its
+// pole (the report covers both). Throws MeshingError when none of these holds the region: it
+// touches two poles that are not the ends of one periodic direction, or a pole and wraps the
+// other way, or both poles with no latitude half a size clear of its kept nodes (or only ones
+// so near a pole that their few nodes would cut across kept nodes), or wraps both ways with no
+// parameter line clear of its kept nodes; TriangulationError/MeshingError from the mesher. On a
+// throw the mesh is unchanged. Cost: the region's faces, the mesher's O(n log n) per pass (per
+// piece), the latitude's choice O(64 x the kept nodes) metric evaluations.
 RegionRemeshResult remeshRegion(ShellMesh& mesh, TriMesh::FaceHandle seed, const Surface& surface,
                                 const SizeField& size, int passes, const FrontalOptions& options = {});
 
