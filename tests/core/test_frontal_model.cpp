@@ -494,6 +494,56 @@ TEST(FrontalModel, RemeshOfAVesselHeadWithANozzleRoundBothPoles) {
     EXPECT_GT(nearCount, 200);
 }
 
+TEST(FrontalModel, RemeshOfAVesselHeadRoundBothPolesWithAdaptivePasses) {
+    // The hole's nodes finer than the size asks: the adaptive passes grade away from them, both
+    // pieces in each pass.
+    const Model model = parseModel(vesselHead(0.4, R"({"default": 0.3, "growth": 1.2})"), "m.json");
+    expectGoodRemesh(model, "head", 2.0);
+    const Evaluation b = evaluateModel(model, options("m.json"));
+    ASSERT_TRUE(b.operations.back().remesh);
+    EXPECT_GE(b.operations.back().remesh->passes.size(), 2u);
+    EXPECT_TRUE(std::all_of(b.operations.back().remesh->passes.begin(), b.operations.back().remesh->passes.end(),
+                            [](const FrontalTimes& t) { return t.front > 0.0; }));
+}
+
+TEST(FrontalModel, RemeshOfANurbsHeadRoundBothPoles) {
+    // The same head as a rational NURBS sphere (rows of control points collapsed at both poles,
+    // closed along u): the same cut and polar disks. The nozzle along y keeps off the seam at u = 0.
+    const double s = std::sqrt(0.5);
+    const std::array<std::array<double, 3>, 9> circle{{{1, 0, 1}, {1, 1, s}, {0, 1, 1}, {-1, 1, s}, {-1, 0, 1},
+                                                       {-1, -1, s}, {0, -1, 1}, {1, -1, s}, {1, 0, 1}}};
+    const std::array<std::array<double, 3>, 5> meridian{{{0, -1, 1}, {1, -1, s}, {1, 0, 1}, {1, 1, s}, {0, 1, 1}}};
+    std::string control = "[", weights = "[";
+    for (std::size_t i = 0; i < circle.size(); ++i) {
+        control += i ? ", [" : "[";
+        weights += i ? ", [" : "[";
+        for (std::size_t j = 0; j < meridian.size(); ++j) {
+            const double rho = 2.0 * meridian[j][0];
+            char point[96];
+            std::snprintf(point, sizeof point, "%s[%.17g, %.17g, %.17g]", j ? ", " : "", rho * circle[i][0],
+                          rho * circle[i][1], 2.0 * meridian[j][1]);
+            control += point;
+            weights += (j ? ", " : "") + std::to_string(circle[i][2] * meridian[j][2]);
+        }
+        control += "]";
+        weights += "]";
+    }
+    control += "]";
+    weights += "]";
+    const std::string text = R"({"shellforge": 1,
+      "surfaces": {
+        "head": {"type": "nurbs", "degree": [2, 2], "control": )" + control + R"(, "weights": )" + weights + R"(,
+                 "knots_u": [0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1], "knots_v": [0, 0, 0, 0.5, 0.5, 1, 1, 1],
+                 "segments": [48, 24]},
+        "nozzle": {"type": "cylinder", "center": [0, 1.2, 0], "axis": [0, 1, 0], "radius": 0.4, "height": 1.5, "segments": [32, 8]}},
+      "operations": [
+        {"op": "intersect", "surfaces": ["head", "nozzle"]},
+        {"op": "remove_region", "surface": "head", "near": [0, 2, 0]},
+        {"op": "remesh", "surface": "head", "near": [0, 0, 2],
+         "size": {"default": 0.2, "attractors": [{"point": [0, 1.8, 0], "size": 0.05, "radius": 0.5}]}}]})";
+    expectGoodRemesh(parseModel(text, "m.json"), "head", 2.0);
+}
+
 TEST(FrontalModel, RemeshOfASphereRegionWithBothPolesAndTwoHoles) {
     // A nozzle through the sphere: two holes at the equator; the cut clears both.
     const std::string text = R"({"shellforge": 1,
