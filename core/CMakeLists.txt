@@ -47,7 +47,7 @@ shellforge_core_part(shellforge_mesh
   mesh/quality.cpp
   mesh/metric_edge_deviation.cpp
   mesh/metric.cpp
-  mesh/frontal_remesh.cpp
+  mesh/frontal_remesh.cpp mesh/internal/region_cut.cpp
   mesh/size_field.cpp
   mesh/constrained_triangulation.cpp
   mesh/frontal_mesher.cpp mesh/internal/frontal_triangulation.cpp mesh/internal/frontal_enhancement.cpp mesh/internal/frontal_background.cpp

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -13,6 +12,7 @@
 #include "geometry/format.h"
 #include "geometry/stopwatch.h"
 #include "mesh/internal/frontal_surface_geometry.h"
+#include "mesh/internal/region_cut.h"
 #include "mesh/quality.h"
 
 namespace shellforge {
@@ -23,9 +23,9 @@ using namespace mesh_handles;
 
 bool crossable(const ShellMesh& mesh, EH e) { return mesh.edgeFlags(e) == 0 && !mesh.mesh().is_boundary(e); }
 
-[[noreturn]] void refuse(const std::string& what, const Vec3& where) {
-    throw MeshingError("cannot remesh the region: " + what + " (near " + formatPoint(where) + ")");
-}
+using region_cut::refuse;
+using region_cut::RegionDomain;
+using region_cut::SeamCut;
 
 // The region's faces (connected across unflagged interior edges from the seed) and an unwrapped
 // (u,v) for each of their vertices, propagated face to face; a vertex reached with copies a period
@@ -146,14 +146,6 @@ frontal_surface::Chart chooseChart(const ShellMesh& shell, const Surface& surfac
     return frontal_surface::Chart::logPolarBand(surface, chart.wraps[0] ? 0 : 1, false, samples);
 }
 
-// The region's boundary as directed chart edges (domain on the left, as its faces are
-// counter-clockwise about S_u x S_v), with the mesh vertex of every point.
-struct RegionDomain {
-    FrontalDomain domain;
-    std::vector<VH> vertexOfPoint;
-    std::map<std::pair<int, int>, std::uint8_t> edgeFlags;  // by vertex indices, lower first
-};
-
 RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart, const std::unordered_map<int, Vec2>& xy) {
     const TriMesh& m = shell.mesh();
     std::unordered_set<int> inRegion;
@@ -189,218 +181,6 @@ RegionDomain regionDomain(const ShellMesh& shell, const RegionChart& chart, cons
     // a cone's tip is no smooth point for triangles to cut across.
     for (int vi : chart.singular) point(m.vertex_handle(vi));
     return d;
-}
-
-// A region that wraps around both periodic directions (a torus less a hole) fits no planar chart:
-// it is cut open along the parameter line `radial` = at, which then bounds the band on both
-// sides with the same new nodes (at unit metric length on the exact surface, `along` their
-// other parameter); the band wraps around the other direction only, an annulus in log-polar.
-struct SeamCut {
-    int radial = 1;
-    double at = 0.0;
-    std::vector<double> along;  // node parameters in [0, 1), increasing
-};
-
-// The line is chosen in the widest gap between the region's kept nodes and edges (their radial
-// parameter intervals); of the two directions, the one leaving the shorter band (the smaller
-// log-polar scale) when both keep a size from every kept node, else the one keeping farther;
-// refused when the nearest kept node would be within half a size of it (poor elements there).
-SeamCut chooseCut(const ShellMesh& shell, const Surface& surface, const SizeField& size, const RegionDomain& d,
-                  const FrontalOptions& options) {
-    const bool curvature = size.spec().chord.has_value();
-    SeamCut best;
-    double bestClearance = -1.0, bestScale = 0.0;
-    Vec3 nearest = Vec3::Zero();
-    for (int radial = 0; radial < 2; ++radial) {
-        // Covered radial intervals (wrapped into [0,1)), merged on the circle.
-        std::vector<std::pair<double, double>> covered;
-        auto cover = [&](VH a, VH b) {
-            double ra = shell.uv(a)[radial], rb = shell.uv(b)[radial];
-            rb += std::round(ra - rb);
-            const double lo = std::min(ra, rb), hi = std::max(ra, rb);
-            const double shift = std::floor(lo);
-            covered.emplace_back(lo - shift, hi - shift);
-        };
-        for (const auto& e : d.domain.boundary) cover(d.vertexOfPoint[std::size_t(e[0])], d.vertexOfPoint[std::size_t(e[1])]);
-        for (const auto& e : d.domain.constraints) cover(d.vertexOfPoint[std::size_t(e[0])], d.vertexOfPoint[std::size_t(e[1])]);
-        if (covered.empty()) {  // no kept nodes (a whole torus): any line
-            best.radial = radial, best.at = 0.5, bestClearance = 1e300;
-            break;
-        }
-        std::sort(covered.begin(), covered.end());
-        // The widest uncovered gap (the circle's wrap-around gap included).
-        double end = covered.front().second, gapLo = 0.0, gapHi = 0.0;
-        for (std::size_t k = 1; k < covered.size(); ++k) {
-            if (covered[k].first > end && covered[k].first - end > gapHi - gapLo) gapLo = end, gapHi = covered[k].first;
-            end = std::max(end, covered[k].second);
-        }
-        if (covered.front().first + 1.0 - end > gapHi - gapLo) gapLo = end, gapHi = covered.front().first + 1.0;
-        if (!(gapHi > gapLo)) continue;
-        const double at = 0.5 * (gapLo + gapHi);
-        // Clearance: the smallest metric distance from a kept node to the line (across it).
-        double clearance = 1e300;
-        Vec3 where = Vec3::Zero();
-        for (VH v : d.vertexOfPoint) {
-            const Vec2 uv = shell.uv(v);
-            double delta = uv[radial] - at;
-            delta -= std::round(delta);
-            Vec3 su, sv;
-            surface.derivatives(uv.x(), uv.y(), su, sv);
-            const Vec3 step = (radial == 0 ? su : sv) * delta;
-            const Vec3 p = shell.position(v);
-            const Metric3 mp = size.metric(p, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
-            const double l = std::sqrt(std::max(0.0, step.dot(mp * step)));
-            if (l < clearance) clearance = l, where = p;
-        }
-        // The band left wraps around the other direction; its log-polar scale (the chart's
-        // radius ratio is exp of it) the smaller the better: a cut that leaves a short band.
-        double alongLength = 0.0, radialLength = 0.0;
-        for (VH v : d.vertexOfPoint) {
-            Vec3 su, sv;
-            surface.derivatives(shell.uv(v).x(), shell.uv(v).y(), su, sv);
-            alongLength += (radial == 0 ? sv : su).norm(), radialLength += (radial == 0 ? su : sv).norm();
-        }
-        const double scale = radialLength / std::max(alongLength, 1e-300);
-        const bool clear = clearance >= 1.0, bestClear = bestClearance >= 1.0;
-        const bool better = clear == bestClear ? (clear ? scale < bestScale : clearance > bestClearance) : clear;
-        if (bestClearance < 0.0 || better) {
-            bestClearance = clearance, nearest = where, bestScale = scale;
-            best.radial = radial;
-            best.at = at - std::floor(at);
-        }
-    }
-    if (bestClearance < 0.5)
-        refuse("it wraps around both periodic directions of the surface, and no parameter line to cut it open along "
-               "keeps half a size from its boundary nodes",
-               bestClearance < 0.0 ? shell.position(d.vertexOfPoint.front()) : nearest);
-    const int along = 1 - best.radial;
-    const frontal_surface::MetricPath path = [&](double t, Vec3& point, Metric3& metric) {
-        Vec2 uv;
-        uv[along] = t;
-        uv[best.radial] = best.at;
-        point = surface.point(uv.x(), uv.y());
-        metric = size.metric(point, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
-    };
-    std::vector<double> t = frontal_surface::unitMetricNodes(path, true, options.maxNodes, "the region's cut line");
-    t.pop_back();  // closed: t = 1 is t = 0
-    best.along = std::move(t);
-    return best;
-}
-
-// The nodes of the cut line radial = at: parameters along it in [0, 1) at unit metric length (closed).
-std::vector<double> cutLineNodes(const Surface& surface, const SizeField& size, int radial, double at,
-                                 const FrontalOptions& options) {
-    const bool curvature = size.spec().chord.has_value();
-    const frontal_surface::MetricPath path = [&](double t, Vec3& point, Metric3& metric) {
-        Vec2 uv;
-        uv[1 - radial] = t;
-        uv[radial] = at;
-        point = surface.point(uv.x(), uv.y());
-        metric = size.metric(point, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
-    };
-    std::vector<double> t = frontal_surface::unitMetricNodes(path, true, options.maxNodes, "the region's cut line");
-    t.pop_back();  // closed: t = 1 is t = 0
-    return t;
-}
-
-// A region round both poles (apexes) of a surface periodic along them (a vessel head less a
-// nozzle's hole) fits no one polar chart: it is cut along a line of the parameter that runs from
-// pole to pole (`radial` = at: a latitude), and each side is a disk round its pole. The line lies
-// in the widest gap of the kept edges' and nodes' radial intervals (`d` in (u,v), the radial
-// parameter not periodic), as near the middle of the surface (radial 0.5, where both polar charts
-// stretch least) as keeps a size from every kept node, else where it keeps the most; refused
-// when that is under half a size, or when the line's nodes are so few that its polygon in
-// either polar chart would pass near or across kept nodes (a short line near a pole). O(64 x
-// the domain's points) metric evaluations, and the line's nodes for each candidate tried.
-SeamCut chooseLatitudeCut(const ShellMesh& shell, const Surface& surface, const SizeField& size, const RegionDomain& d,
-                          int radial, const FrontalOptions& options) {
-    const bool curvature = size.spec().chord.has_value();
-    const char* name = radial == 0 ? "u" : "v";
-    std::vector<std::pair<double, double>> covered;
-    const auto radialOf = [&](int p) { return d.domain.points[std::size_t(p)][radial]; };
-    for (const auto* edges : {&d.domain.boundary, &d.domain.constraints})
-        for (const auto& e : *edges)
-            covered.emplace_back(std::min(radialOf(e[0]), radialOf(e[1])), std::max(radialOf(e[0]), radialOf(e[1])));
-    for (std::size_t p = 0; p < d.domain.points.size(); ++p) covered.emplace_back(radialOf(int(p)), radialOf(int(p)));
-    std::sort(covered.begin(), covered.end());
-    double end = covered.front().second, gapLo = 0.0, gapHi = 0.0;
-    for (std::size_t k = 1; k < covered.size(); ++k) {
-        if (covered[k].first - end > gapHi - gapLo) gapLo = end, gapHi = covered[k].first;
-        end = std::max(end, covered[k].second);
-    }
-    if (!(gapHi > gapLo))
-        refuse(std::string("it touches both poles (apexes) of the surface and its kept edges cover every line ") + name +
-                   " = const between them, so no such line cuts it into two disks",
-               shell.position(d.vertexOfPoint.front()));
-    // The line's clearance: the smallest metric length across it from a kept node.
-    const auto clearance = [&](double at, Vec3& where) {
-        double c = 1e300;
-        for (std::size_t p = 0; p < d.domain.points.size(); ++p) {
-            const Vec2 uv = d.domain.points[p];
-            Vec3 su, sv;
-            surface.derivatives(uv.x(), uv.y(), su, sv);
-            const Vec3 step = (radial == 0 ? su : sv) * (uv[radial] - at);
-            const Vec3 x = shell.position(d.vertexOfPoint[p]);
-            const Metric3 mx = size.metric(x, curvature ? frontal_surface::maxCurvature(surface, uv) : 0.0);
-            const double l = std::sqrt(std::max(0.0, step.dot(mx * step)));
-            if (l < c) c = l, where = x;
-        }
-        return c;
-    };
-    // Candidates in the gap, best first: those a size clear, nearest the middle; then the others
-    // by their clearance.
-    constexpr int kSamples = 64;
-    struct Candidate {
-        double at = 0.0, clearance = 0.0;
-        Vec3 nearest = Vec3::Zero();
-    };
-    std::vector<Candidate> candidates;
-    for (int k = 1; k < kSamples; ++k) {
-        Candidate c;
-        c.at = gapLo + (gapHi - gapLo) * double(k) / kSamples;
-        c.clearance = clearance(c.at, c.nearest);
-        candidates.push_back(c);
-    }
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-        const bool aClear = a.clearance >= 1.0, bClear = b.clearance >= 1.0;
-        if (aClear != bClear) return aClear;
-        return aClear ? std::abs(a.at - 0.5) < std::abs(b.at - 0.5) : a.clearance > b.clearance;
-    });
-    if (candidates.front().clearance < 0.5)
-        refuse(std::string("it touches both poles (apexes) of the surface, and no line ") + name +
-                   " = const to cut it into two disks along keeps half a size from its kept nodes (the widest gap, " +
-                   name + " in [" + formatNumber(gapLo, 4) + ", " + formatNumber(gapHi, 4) + "], keeps at most " +
-                   formatNumber(candidates.front().clearance, 3) + " of a size from the nearest)",
-               candidates.front().nearest);
-    // The kept points' largest chart radius on each side (their parameter distance from the pole).
-    for (const Candidate& c : candidates) {
-        if (c.clearance < 0.5) break;
-        std::array<double, 2> keptRadius{0.0, 0.0};
-        for (const Vec2& uv : d.domain.points) {
-            if (uv[radial] < c.at) keptRadius[0] = std::max(keptRadius[0], uv[radial]);
-            else keptRadius[1] = std::max(keptRadius[1], 1.0 - uv[radial]);
-        }
-        std::vector<double> along = cutLineNodes(surface, size, radial, c.at, options);
-        double widest = along.front() + 1.0 - along.back();
-        for (std::size_t k = 1; k < along.size(); ++k) widest = std::max(widest, along[k] - along[k - 1]);
-        // In each polar chart the line is a polygon whose chords pass inside its circle by
-        // r (1 - cos(half the widest angle)): at most half the way to the nearest kept point.
-        const double sag = 1.0 - std::cos(std::numbers::pi * widest);
-        const std::array<double, 2> ringRadius{c.at, 1.0 - c.at};
-        bool fits = true;
-        for (std::size_t k = 0; k < 2; ++k) fits = fits && ringRadius[k] * sag <= 0.5 * (ringRadius[k] - keptRadius[k]);
-        if (!fits) continue;
-        SeamCut cut;
-        cut.radial = radial;
-        cut.at = c.at;
-        cut.along = std::move(along);
-        return cut;
-    }
-    refuse(std::string("it touches both poles (apexes) of the surface, and the lines ") + name +
-               " = const clear of its kept nodes (" + name + " in [" + formatNumber(gapLo, 4) + ", " +
-               formatNumber(gapHi, 4) + "]) are too short: their few nodes, a polygon in the polar charts, would cut "
-               "across the kept nodes",
-           candidates.front().nearest);
 }
 
 // One planar domain of the region in its chart, meshed on the side: the whole region, or one
