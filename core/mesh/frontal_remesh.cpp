@@ -246,7 +246,8 @@ std::optional<std::array<int, 2>> oppositePoles(const ShellMesh& shell, const Su
     const std::set<int> sides = collapsedSidesOf(shell, surface, chart, place);
     if (sides.size() != 2 || *sides.rbegin() != *sides.begin() + 2) return std::nullopt;  // {0, 2} or {1, 3}
     const int along = *sides.begin() == 0 ? 0 : 1;
-    if (shell.periods()[along] != 1.0 || chart.wraps[std::size_t(1 - along)]) return std::nullopt;
+    if (shell.periods()[along] != 1.0 || shell.periods()[1 - along] != 0.0 || chart.wraps[std::size_t(1 - along)])
+        return std::nullopt;
     return along == 0 ? std::array<int, 2>{0, 2} : std::array<int, 2>{3, 1};
 }
 

@@ -452,8 +452,10 @@ TEST(FrontalModel, RemeshOfAVesselHeadWithANozzleRoundBothPoles) {
     EXPECT_EQ(mb.faceRegion(mb.nearestFace(Vec3(0, 0, -2))), region);
     ASSERT_EQ(mb.regions().size(), ma.regions().size());
     const FaceCounts ca = faceCounts(ma), cb = faceCounts(mb);
-    for (std::size_t i = 0; i < ca.regionFaces.size(); ++i)
-        if (int(i) != region) EXPECT_EQ(cb.regionFaces[i], ca.regionFaces[i]);
+    for (std::size_t i = 0; i < ca.regionFaces.size(); ++i) {
+        if (int(i) == region) continue;
+        EXPECT_EQ(cb.regionFaces[i], ca.regionFaces[i]);
+    }
     EXPECT_NEAR(cb.regionArea[std::size_t(region)], ca.regionArea[std::size_t(region)],
                 0.01 * ca.regionArea[std::size_t(region)]);
     // Each pole one vertex, its fan of good triangles (none degenerate).
@@ -561,11 +563,23 @@ TEST(FrontalModel, RemeshOfASphereRegionWithNoClearLatitudeIsRefusedSayingWhere)
     // so no latitude between them keeps half a size from the hole's nodes.
     const std::string text = vesselHead(1.97, R"({"default": 0.3})");
     const std::string error = errorOf(text);
+    std::printf("refused: %s\n", error.c_str());
     EXPECT_NE(error.find("m.json: operations[2]: cannot remesh the region: it touches both poles (apexes) of the "
                          "surface, and "),
               std::string::npos)
         << error;
-    EXPECT_NE(error.find("(near ("), std::string::npos) << error;
+    EXPECT_NE(error.find("are too short: their few nodes, a polygon in the polar charts, would cut across the kept "
+                         "nodes (near ("),
+              std::string::npos)
+        << error;
+    // A coarser size: no latitude keeps even half a size from the hole's nodes or the poles.
+    const std::string coarse = errorOf(vesselHead(1.97, R"({"default": 0.6})"));
+    EXPECT_NE(coarse.find("m.json: operations[2]: cannot remesh the region: it touches both poles (apexes) of the "
+                          "surface, and no line v = const to cut it into two disks along keeps half a size from its "
+                          "kept nodes (the widest gap, v in ["),
+              std::string::npos)
+        << coarse;
+    EXPECT_NE(coarse.find("(near ("), std::string::npos) << coarse;
     // The mesh as it was: remeshRegion itself, on the head before the operation.
     Model before = parseModel(text, "m.json");
     const auto spec = std::get<RemeshSpec>(before.operations.back());

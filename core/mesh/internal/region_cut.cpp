@@ -191,11 +191,16 @@ SeamCut chooseLatitudeCut(const ShellMesh& shell, const Surface& surface, const 
         cut.along = std::move(along);
         return cut;
     }
+    // Where: the kept node at the gap's edge off the pole (the one the line's polygon would cut near).
+    const double edge = gapLo > 0.0 ? gapLo : gapHi;
+    std::size_t atEdge = 0;
+    for (std::size_t p = 0; p < d.domain.points.size(); ++p)
+        if (std::abs(d.domain.points[p][radial] - edge) < std::abs(d.domain.points[atEdge][radial] - edge)) atEdge = p;
     refuse(std::string("it touches both poles (apexes) of the surface, and the lines ") + name +
                " = const clear of its kept nodes (" + name + " in [" + formatNumber(gapLo, 4) + ", " +
                formatNumber(gapHi, 4) + "]) are too short: their few nodes, a polygon in the polar charts, would cut "
                "across the kept nodes",
-           candidates.front().nearest);
+           shell.position(d.vertexOfPoint[atEdge]));
 }
 
 }  // namespace shellforge::region_cut
