@@ -44,7 +44,7 @@ shellforge_core_part(shellforge_mesh
   mesh/structured_mesh.cpp
   mesh/face_index.cpp
   mesh/mesh_checkpoint.cpp mesh/local_refinement.cpp
-  mesh/quality.cpp
+  mesh/quality.cpp mesh/mesh_centre.cpp
   mesh/metric_edge_deviation.cpp
   mesh/metric.cpp
   mesh/frontal_remesh.cpp

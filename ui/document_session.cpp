@@ -203,9 +203,11 @@ void DocumentSession::endDrag() {
         m_newWarnings.clear();  // back where it began: nothing new to say
         return;
     }
-    const QString text = tr("Move %1 of %2")
-                             .arg(QString::fromUtf8(handleKindName(drag.handle.kind)),
-                                  QString::fromStdString(drag.handle.name));
+    const QString what = QString::fromUtf8(handleKindName(drag.handle.kind));
+    const QString name = QString::fromStdString(drag.handle.name);
+    const QString text = drag.handle.entity == HandleEntity::Operation
+                             ? tr("Move %1 of operation %2 (remesh %3)").arg(what).arg(drag.handle.operation + 1).arg(name)
+                             : tr("Move %1 of %2").arg(what, name);
     m_undo->push(new ModelCommand(this, text, std::move(drag.before), m_document.model()));
     // The warnings of where the drag ended, once (not once per step of the drag): evaluate()
     // reports them, outside the drag now.

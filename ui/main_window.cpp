@@ -1110,9 +1110,9 @@ void MainWindow::onViewportClicked(const ViewportPick& pick) {
     if (m_tool == Tool::Select || m_tool == Tool::Drag) {
         if (pick.handle >= 0 && pick.handle < int(m_viewport->handles().size())) {
             const Handle& h = m_viewport->handles()[std::size_t(pick.handle)];
-            setSelection(h.entity == HandleEntity::Curve
-                             ? Selection::curvePoint(h.name, h.key, h.index)
-                             : Selection::surface(h.name));
+            setSelection(h.entity == HandleEntity::Curve       ? Selection::curvePoint(h.name, h.key, h.index)
+                         : h.entity == HandleEntity::Operation ? Selection::operation(h.operation)
+                                                               : Selection::surface(h.name));
             return;
         }
         if (!pick.parameterSpace && surface) {
@@ -1411,10 +1411,16 @@ void MainWindow::refreshHandles() {
                 curves.assign(s->boundary.begin(), s->boundary.end());
         }
         for (auto& h : doc.handles()) {
-            const bool selected =
-                h.entity == HandleEntity::Curve
-                    ? std::find(curves.begin(), curves.end(), h.name) != curves.end()
-                    : h.name == surface;
+            bool selected = false;
+            switch (h.entity) {
+                case HandleEntity::Curve:
+                    selected = std::find(curves.begin(), curves.end(), h.name) != curves.end();
+                    break;
+                case HandleEntity::Surface: selected = h.name == surface; break;
+                case HandleEntity::Operation:
+                    selected = m_selection.kind == Selection::Kind::Operation && m_selection.index == h.operation;
+                    break;
+            }
             if (m_tool == Tool::Drag || selected) shown.push_back(std::move(h));
         }
     }

@@ -15,6 +15,7 @@
 #include "analysis_text.h"
 #include "document_session.h"
 #include "size_field_rows.h"
+#include "mesh/mesh_centre.h"
 
 namespace shellforge {
 
@@ -379,10 +380,14 @@ SizeFieldRows PropertiesPanel::sizeFieldRows(const std::string& name) {
     SizeFieldRows rows;
     rows.size = model.findSurface(name)->mesh.size;
     for (const auto& curve : model.curves) rows.curves.push_back(curve.name);
-    // A new attractor or zone box goes to the middle of the surface's parameter square.
+    // A new attractor or zone box goes on the mesh, near the middle of its area (the middle of
+    // the parameter square can be in a hole or outside the trimmed domain).
     const Evaluation* ev = m_session->document().displayEvaluation();
     const EvaluatedSurface* es = ev ? ev->findSurface(name) : nullptr;
-    if (es && es->surface) rows.centre = es->surface->point(0.5, 0.5);
+    if (const auto onMesh = es ? vertexNearestAreaCentroid(es->mesh) : std::nullopt)
+        rows.centre = *onMesh;
+    else if (es && es->surface)
+        rows.centre = es->surface->point(0.5, 0.5);
     rows.edit = [this, name](const QString& text, const std::function<void(SizeFieldSpec&)>& change) {
         const SurfaceSpec* s = m_session->document().model().findSurface(name);
         if (!s) return;

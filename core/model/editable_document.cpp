@@ -223,6 +223,15 @@ void EditableDocument::replaceSurfaceSpec(const SurfaceSpec& spec) {
     invalidateSurface(spec.name);
 }
 
+void EditableDocument::replaceRemeshSizeSpec(std::size_t index, const SizeFieldSpec& size) {
+    if (index >= m_model.operations.size()) return;
+    auto* remesh = std::get_if<RemeshSpec>(&m_model.operations[index]);
+    if (!remesh || remesh->size == size) return;
+    invalidateOperationsFrom(index);
+    remesh->size = size;
+    touched();
+}
+
 // --- edits --------------------------------------------------------------------------------
 // Each builds the edited spec, has the reader's checks pass on it (checkedCurve, ...) and only
 // then puts it in the model, so a refused edit changes nothing.
@@ -601,7 +610,8 @@ std::vector<Handle> EditableDocument::handles() const {
     auto* self = const_cast<EditableDocument*>(this);
     return modelHandles(
         m_model, modelTolerance(m_model), [self](const CurveSpec& c) { self->replaceCurveSpec(c); },
-        [self](const SurfaceSpec& s) { self->replaceSurfaceSpec(s); });
+        [self](const SurfaceSpec& s) { self->replaceSurfaceSpec(s); },
+        [self](std::size_t index, const SizeFieldSpec& size) { self->replaceRemeshSizeSpec(index, size); });
 }
 
 std::optional<std::string> EditableDocument::nearestCurve(const Vec3& p, double maxDistance) const {

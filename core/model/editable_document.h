@@ -158,7 +158,10 @@ public:
     void replaceLoad(std::size_t caseIndex, std::size_t loadIndex, const LoadSpec& load);
 
     // Every draggable point of the model (modelHandles, handles.h), applying to this
-    // document. A handle's apply() checks nothing: drags keep radii > 0 by construction.
+    // document: the remesh operations' size fields included (HandleEntity::Operation; their
+    // apply() replaces the operation's size field as setRemeshSize does, re-running that
+    // operation and the later ones). A handle's apply() checks nothing: drags keep radii > 0
+    // and zone boxes ordered by construction.
     std::vector<Handle> handles() const;
 
     // --- drags. Between beginDrag() and endDrag(), evaluate() computes previews: Booleans skip
@@ -248,6 +251,9 @@ private:
     bool invalidatePreviews();
     void replaceCurveSpec(const CurveSpec& spec);
     void replaceSurfaceSpec(const SurfaceSpec& spec);
+    // The size field of the remesh operation at `index`, unchecked (a handle's edit); nothing
+    // when there is no remesh operation there (a handle kept past another edit).
+    void replaceRemeshSizeSpec(std::size_t index, const SizeFieldSpec& size);
     // The stages of evaluate(), in order.
     void checkStageTolerance(double tolerance);
     void buildCurves(double tolerance, Evaluation& ev);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <utility>
+#include <variant>
 
 #include "geometry/surface.h"
 
@@ -30,6 +31,8 @@ const char* handleKindName(HandleKind kind) {
         case HandleKind::SurfaceControl: return "control point";
         case HandleKind::Placement: return "placement";
         case HandleKind::AttractorPoint: return "attractor";
+        case HandleKind::ZoneBoxMin: return "zone box corner 1";
+        case HandleKind::ZoneBoxMax: return "zone box corner 2";
     }
     return "handle";
 }
@@ -196,7 +199,7 @@ using ReplaceCurve = std::function<void(const CurveSpec&)>;
 
 Handle curveHandle(const Model& model, const CurveSpec& curve, HandleKind kind, const std::string& key,
                    int index, const Vec3& position, double tol, const ReplaceCurve& replace) {
-    Handle h{HandleEntity::Curve, curve.name, kind, key, index, position, {}};
+    Handle h{HandleEntity::Curve, curve.name, kind, key, index, -1, position, {}};
     const int ownEnd = endAt(curve, key, index);
     std::vector<JoinedEnds> joined;
     if (ownEnd >= 0) joined = endsMeeting(model, curve, ownEnd, position, tol);
@@ -243,6 +246,32 @@ void appendCurveHandles(const Model& model, const CurveSpec& curve, double tol, 
         case CurveKind::Spline: addAll(HandleKind::SplinePoint, "points", curve.points); break;
         case CurveKind::Bezier: addAll(HandleKind::BezierControl, "control", curve.control); break;
         case CurveKind::Nurbs: addAll(HandleKind::NurbsControl, "control", curve.control); break;
+    }
+}
+
+// --- size field handles -------------------------------------------------------------------
+
+// edit(size, p) turns the original size field into the one with the handle at p.
+using SizeEdit = std::function<void(SizeFieldSpec&, const Vec3&)>;
+using AddSizeHandle = std::function<void(HandleKind, const std::string&, int, const Vec3&, SizeEdit)>;
+
+// The point attractors and the corners of the zones' boxes. A corner is clamped to its side of
+// the other one (see Handle): the reader's box[0] <= box[1], whatever the drag.
+void addSizeFieldHandles(const SizeFieldSpec& size, const AddSizeHandle& add) {
+    for (std::size_t i = 0; i < size.points.size(); ++i)
+        add(HandleKind::AttractorPoint, "attractors", int(i), size.points[i].point,
+            [i](SizeFieldSpec& f, const Vec3& p) { f.points[i].point = p; });
+    for (std::size_t i = 0; i < size.anisotropic.size(); ++i) {
+        const auto& region = size.anisotropic[i].region;
+        if (!region) continue;
+        add(HandleKind::ZoneBoxMin, "anisotropic", int(i), region->min, [i](SizeFieldSpec& f, const Vec3& p) {
+            Box3& box = *f.anisotropic[i].region;
+            box.min = p.cwiseMin(box.max);
+        });
+        add(HandleKind::ZoneBoxMax, "anisotropic", int(i), region->max, [i](SizeFieldSpec& f, const Vec3& p) {
+            Box3& box = *f.anisotropic[i].region;
+            box.max = p.cwiseMax(box.min);
+        });
     }
 }
 
@@ -359,7 +388,7 @@ void appendSurfaceHandles(const SurfaceSpec& surface, const std::function<void(c
                           std::vector<Handle>& out) {
     const AddSurfaceHandle add = [&](HandleKind kind, const std::string& key, int index, const Vec3& position,
                                      SurfaceEdit edit) {
-        Handle h{HandleEntity::Surface, surface.name, kind, key, index, position, {}};
+        Handle h{HandleEntity::Surface, surface.name, kind, key, index, -1, position, {}};
         h.apply = [replace, original = surface, position, edit = std::move(edit)](const Vec3& p) {
             SurfaceSpec s = original;
             if (p != position) edit(s, p);
@@ -381,21 +410,45 @@ void appendSurfaceHandles(const SurfaceSpec& surface, const std::function<void(c
         case SurfaceKind::Sphere:
         case SurfaceKind::Torus: addRevolvedHandles(surface, add); break;
     }
-    // The size field's point attractors: dragging one moves where the mesh is fine.
+    // The size field's handles: dragging one moves where the mesh is fine or stretched.
     if (surface.mesh.type == MesherKind::Frontal)
-        for (std::size_t i = 0; i < surface.mesh.size.points.size(); ++i)
-            add(HandleKind::AttractorPoint, "attractors", int(i), surface.mesh.size.points[i].point,
-                [i](SurfaceSpec& s, const Vec3& p) { s.mesh.size.points[i].point = p; });
+        addSizeFieldHandles(surface.mesh.size, [&](HandleKind kind, const std::string& key, int index,
+                                                   const Vec3& position, SizeEdit edit) {
+            add(kind, key, index, position,
+                [edit = std::move(edit)](SurfaceSpec& s, const Vec3& p) { edit(s.mesh.size, p); });
+        });
+}
+
+// --- operation handles --------------------------------------------------------------------
+
+// The size fields of the remesh operations.
+void appendOperationHandles(const Model& model, const ReplaceRemeshSize& replace, std::vector<Handle>& out) {
+    for (std::size_t k = 0; k < model.operations.size(); ++k) {
+        const auto* remesh = std::get_if<RemeshSpec>(&model.operations[k]);
+        if (!remesh) continue;
+        addSizeFieldHandles(remesh->size, [&](HandleKind kind, const std::string& key, int index,
+                                              const Vec3& position, SizeEdit edit) {
+            Handle h{HandleEntity::Operation, remesh->surface, kind, key, index, int(k), position, {}};
+            h.apply = [replace, k, original = remesh->size, position, edit = std::move(edit)](const Vec3& p) {
+                SizeFieldSpec size = original;
+                if (p != position) edit(size, p);
+                replace(k, size);
+            };
+            out.push_back(std::move(h));
+        });
+    }
 }
 
 }  // namespace
 
 std::vector<Handle> modelHandles(const Model& model, double tolerance,
                                  const std::function<void(const CurveSpec&)>& replaceCurve,
-                                 const std::function<void(const SurfaceSpec&)>& replaceSurface) {
+                                 const std::function<void(const SurfaceSpec&)>& replaceSurface,
+                                 const ReplaceRemeshSize& replaceRemeshSize) {
     std::vector<Handle> out;
     for (const auto& curve : model.curves) appendCurveHandles(model, curve, tolerance, replaceCurve, out);
     for (const auto& surface : model.surfaces) appendSurfaceHandles(surface, replaceSurface, out);
+    if (replaceRemeshSize) appendOperationHandles(model, replaceRemeshSize, out);
     return out;
 }
 
