@@ -4,7 +4,8 @@ shellforge_core_test(test_io shellforge_io test_mesh_io.cpp)
 shellforge_core_test(test_mesh shellforge_mesh test_shell_mesh.cpp test_structured_mesh.cpp test_face_index.cpp test_quality.cpp
   test_constrained_triangulation.cpp test_facet_shell.cpp)
 shellforge_core_test(test_model shellforge_core test_model_reader.cpp test_document.cpp
-  test_editable_document.cpp test_ray_cast.cpp test_fe_assembly.cpp test_faceted_model.cpp)
+  test_editable_document.cpp test_ray_cast.cpp test_fe_assembly.cpp test_faceted_model.cpp
+  test_size_field_handles.cpp test_mesh_centre.cpp)
 # The GUI creation tools (issue 12).
 shellforge_core_test(test_creation shellforge_core test_creation.cpp)
 shellforge_core_test(test_primitive_placement shellforge_core test_primitive_placement.cpp)
