@@ -108,8 +108,16 @@ public:
         for (auto* box : boxes)
             QObject::connect(
                 box, &QDoubleSpinBox::editingFinished, m_parent, [edit, label, boxes, field] {
-                    const Vec3 v(boxes[0]->value(), boxes[1]->value(), boxes[2]->value());
-                    edit(QObject::tr("Set %1").arg(label), [&](SizeFieldSpec& s) { field(s) = v; });
+                    edit(QObject::tr("Set %1").arg(label), [&](SizeFieldSpec& s) {
+                        // A box shows its coordinate rounded to its decimals (as QDoubleSpinBox
+                        // rounds): only a box whose value differs from that was edited, so the
+                        // other coordinates keep their full precision (a dragged handle's).
+                        Vec3& p = field(s);
+                        for (int k = 0; k < 3; ++k) {
+                            const QDoubleSpinBox* b = boxes[std::size_t(k)];
+                            if (b->value() != QString::number(p[k], 'f', b->decimals()).toDouble()) p[k] = b->value();
+                        }
+                    });
                 });
         form->addRow(caption, row);
     }

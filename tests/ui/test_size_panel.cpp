@@ -2,8 +2,9 @@
 // a point attractor's size and radius set through its boxes (the model JSON and the mesh follow:
 // more elements near a smaller, wider attractor), attractors and an anisotropic zone added and
 // removed, an invalid value refused with the reader's message and the model left as it was, and
-// undo giving the previous field back. SHELLFORGE_SIZE_PANEL_PNG=<file> saves the window with
-// two attractors shown.
+// undo giving the previous field back; zone box corners and a remesh operation's attractor dragged
+// as handles; a new attractor of a holed plate placed on its mesh. SHELLFORGE_SIZE_PANEL_PNG=<file>
+// saves the window with two attractors shown.
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
@@ -20,6 +21,7 @@
 #include <QtTest>
 
 #include "main_window.h"
+#include "mesh/mesh_centre.h"
 #include "messages_panel.h"
 #include "properties_panel.h"
 #include "ui_test_support.h"
@@ -37,6 +39,8 @@ private slots:
     void attractorsAndZonesAreAddedAndRemoved();
     void invalidValuesAreRefusedWithTheReadersMessage();
     void remeshOperationSizeIsEditedAsASurfaces();
+    void zoneCornerAndRemeshAttractorAreDraggedAndUndone();
+    void aNewAttractorOfAPlateWithAHoleIsOnItsMesh();
 
 private:
     // A frontal plane "deck" (1 x 1, size 0.1, a point attractor at its middle: size 0.05,
@@ -60,6 +64,13 @@ private:
     std::size_t elements() const {
         return m_window->session()->document().evaluation()->findSurface("deck")->frontal->elements;
     }
+    // Writes `json` as <name>.json, opens it and checks it evaluates.
+    void openModel(const QString& name, const char* json);
+    // Presses the mouse on the viewport handle `h` (its index in viewport()->handles()), moves
+    // in steps to where `to` is drawn and releases there: a drag in the plane facing the view.
+    void dragHandle(int h, const Vec3& to);
+    // The index in viewport()->handles() of the first handle matching, or -1.
+    int shownHandle(HandleEntity entity, HandleKind kind, int index) const;
     // Faces of the deck whose centroid is within `r` of `p`.
     std::size_t facesNear(const Vec3& p, double r) const;
     int undoCount() const { return m_window->session()->undoStack()->count(); }
@@ -194,14 +205,20 @@ void TestSizePanel::attractorsAndZonesAreAddedAndRemoved() {
     };
     QCOMPARE(attractorHandles(), 1);
 
-    // A point attractor at the middle of the plane, then a curve attractor on the keel.
+    // A point attractor at the mesh vertex nearest the middle of the plane, then a curve
+    // attractor on the keel.
+    const auto onMesh =
+        vertexNearestAreaCentroid(session->document().evaluation()->findSurface("deck")->mesh);
+    QVERIFY(onMesh);
+    QVERIFY((*onMesh - Vec3(0.5, 0.5, 0)).norm() < 0.05);  // within an attractor size
     field<QPushButton>("addPointAttractor")->click();
     QTest::qWait(10);
     QCOMPARE(size().points.size(), std::size_t(2));
-    QCOMPARE(size().points[1].point, Vec3(0.5, 0.5, 0));
+    QCOMPARE(size().points[1].point, *onMesh);
     QCOMPARE(attractorHandles(), 2);  // a new handle to drag
     setBox("attractorPoint1X", 0.8);
-    QCOMPARE(size().points[1].point, Vec3(0.8, 0.5, 0));
+    const Vec3 moved(0.8, onMesh->y(), 0);
+    QCOMPARE(size().points[1].point, moved);
     auto* choice = field<QComboBox>("attractorCurveChoice");
     QVERIFY(choice);
     choice->setCurrentIndex(choice->findText("keel"));
@@ -267,7 +284,7 @@ void TestSizePanel::attractorsAndZonesAreAddedAndRemoved() {
     field<QPushButton>("removeAttractor0")->click();
     QTest::qWait(10);
     QCOMPARE(size().points.size(), std::size_t(1));
-    QCOMPARE(size().points[0].point, Vec3(0.8, 0.5, 0));
+    QCOMPARE(size().points[0].point, moved);
     QCOMPARE(attractorHandles(), 1);
     field<QPushButton>("removeAttractor1")->click();
     QTest::qWait(10);
@@ -391,6 +408,158 @@ void TestSizePanel::remeshOperationSizeIsEditedAsASurfaces() {
     QVERIFY(op().size.anisotropic.empty());
     QCOMPARE(added(), before);
     QCOMPARE(field<QDoubleSpinBox>("attractorSize0")->value(), 0.05);
+}
+
+void TestSizePanel::openModel(const QString& name, const char* json) {
+    const QString gl = uitest::showAndWaitForGl(*m_window);
+    QVERIFY2(gl.isEmpty(), qPrintable(gl));
+    const QString path = m_dir.filePath(name + ".json");
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(json);
+    file.close();
+    QVERIFY2(m_window->openFile(path), qPrintable(uitest::lastMessage(*m_window)));
+    QVERIFY2(!m_window->session()->document().hasError(), m_window->session()->document().error().c_str());
+}
+
+void TestSizePanel::dragHandle(int h, const Vec3& to) {
+    ViewportWidget* viewport = m_window->viewport();
+    const QPoint from = uitest::widgetPoint(*viewport, viewport->handles().at(std::size_t(h)).position);
+    const QPoint end = uitest::widgetPoint(*viewport, to);
+    QTest::mousePress(viewport, Qt::LeftButton, Qt::NoModifier, from);
+    QVERIFY(m_window->session()->isDragging());
+    for (int i = 1; i <= 4; ++i) QTest::mouseMove(viewport, from + (end - from) * i / 4);
+    QTest::mouseRelease(viewport, Qt::LeftButton, Qt::NoModifier, end);
+    QVERIFY(!m_window->session()->isDragging());
+}
+
+int TestSizePanel::shownHandle(HandleEntity entity, HandleKind kind, int index) const {
+    const auto& handles = m_window->viewport()->handles();
+    for (std::size_t i = 0; i < handles.size(); ++i)
+        if (handles[i].entity == entity && handles[i].kind == kind && handles[i].index == index) return int(i);
+    return -1;
+}
+
+// A frontal deck's zone box corner and a remesh operation's attractor, dragged with the mouse in
+// the top view: the model JSON follows (a corner dragged past the other one stops at it), each
+// drag is one undo step, and undo gives the file's field back exactly.
+void TestSizePanel::zoneCornerAndRemeshAttractorAreDraggedAndUndone() {
+    openModel("zones", R"({"shellforge": 1, "name": "zones",
+      "surfaces": {
+        "deck": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0],
+                 "mesh": {"type": "frontal", "passes": 0, "size": {"default": 0.1, "anisotropic": [
+                   {"direction": [1, 0, 0], "size": 0.1, "across": 0.03, "region": {"box": [[0.25, 0.25, -0.5], [0.6, 0.45, 0.5]]}}]}}},
+        "plate": {"type": "plane", "origin": [1.5, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "segments": [10, 10]}},
+      "operations": [{"op": "remesh", "surface": "plate", "near": [2, 0.5, 0], "passes": 0,
+                      "size": {"default": 0.1, "attractors": [{"point": [2, 0.5, 0], "size": 0.03, "radius": 0.1}]}}]})");
+    if (QTest::currentTestFailed()) return;
+    DocumentSession* session = m_window->session();
+    const Model original = session->document().model();
+    m_window->viewport()->setStandardView(StandardView::Top);
+    m_window->setSelection(Selection::surface("deck"));
+    QTest::qWait(20);
+    const double perPixel = m_window->viewport()->camera().worldPerPixelAt({0.5, 0.5, 0.0});
+
+    // The zone's first corner, dragged outwards: in the plane through it facing the view.
+    int corner = shownHandle(HandleEntity::Surface, HandleKind::ZoneBoxMin, 0);
+    QVERIFY(corner >= 0);
+    QVERIFY(shownHandle(HandleEntity::Surface, HandleKind::ZoneBoxMax, 0) >= 0);
+    QVERIFY(shownHandle(HandleEntity::Operation, HandleKind::AttractorPoint, 0) < 0);  // not selected
+    dragHandle(corner, Vec3(0.1, 0.15, -0.5));
+    QCOMPARE(undoCount(), 1);
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    const QJsonArray box = sizeJson()["anisotropic"][0]["region"]["box"].toArray();
+    const double pixels = 3.0 * perPixel;  // the mouse lands on whole pixels
+    QVERIFY2(std::abs(box[0][0].toDouble() - 0.1) < pixels && std::abs(box[0][1].toDouble() - 0.15) < pixels,
+             qPrintable(QJsonDocument(box).toJson(QJsonDocument::Compact)));
+    QCOMPARE(box[0][2].toDouble(), -0.5);
+    QCOMPARE(box[1].toArray(), (QJsonArray{0.6, 0.45, 0.5}));  // the other corner stays
+
+    // Past the other corner in x: it stops there (the reader's box[0] <= box[1]).
+    corner = shownHandle(HandleEntity::Surface, HandleKind::ZoneBoxMin, 0);
+    dragHandle(corner, Vec3(0.8, 0.3, -0.5));
+    QCOMPARE(undoCount(), 2);
+    QCOMPARE(size().anisotropic[0].region->min.x(), 0.6);
+    QVERIFY(std::abs(size().anisotropic[0].region->min.y() - 0.3) < pixels);
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    session->undoStack()->undo();
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QVERIFY(session->document().model() == original);
+
+    // The remesh operation selected: its attractor is shown and dragged.
+    m_window->setSelection(Selection::operation(0));
+    QTest::qWait(20);
+    QVERIFY(shownHandle(HandleEntity::Surface, HandleKind::ZoneBoxMin, 0) < 0);
+    const int attractor = shownHandle(HandleEntity::Operation, HandleKind::AttractorPoint, 0);
+    QVERIFY(attractor >= 0);
+    QCOMPARE(m_window->viewport()->handles()[std::size_t(attractor)].operation, 0);
+    QCOMPARE(m_window->viewport()->handles()[std::size_t(attractor)].position, Vec3(2, 0.5, 0));
+    const auto added = [&] { return session->document().evaluation()->operations.at(0).remesh->facesAdded; };
+    const std::size_t addedBefore = added();
+    dragHandle(attractor, Vec3(1.8, 0.75, 0));
+    QCOMPARE(undoCount(), 1);
+    QCOMPARE(session->undoStack()->text(0), QString("Move attractor of operation 1 (remesh plate)"));
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    const auto json = QJsonDocument::fromJson(QByteArray::fromStdString(writeModelJson(session->document().model())));
+    const QJsonArray point = json["operations"][0]["size"]["attractors"][0]["point"].toArray();
+    QVERIFY2(std::abs(point[0].toDouble() - 1.8) < pixels && std::abs(point[1].toDouble() - 0.75) < pixels &&
+                 point[2].toDouble() == 0.0,
+             qPrintable(QJsonDocument(point).toJson(QJsonDocument::Compact)));
+    QVERIFY(session->document().model().surfaces == original.surfaces);  // the deck's zone as it was
+    // The plate re-meshed round the new place: the faces near it are the fine ones now.
+    QVERIFY(m_window->selection() == Selection::operation(0));
+    const ShellMesh& plate = session->document().evaluation()->findSurface("plate")->mesh;
+    const auto facesWithin = [&](const Vec3& p) {
+        std::size_t n = 0;
+        for (auto f : plate.mesh().faces()) {
+            if (plate.mesh().status(f).deleted()) continue;
+            Vec3 c = Vec3::Zero();
+            for (auto v : plate.mesh().fv_range(f)) c += plate.position(v) / 3.0;
+            n += (c - p).norm() < 0.08;
+        }
+        return n;
+    };
+    QVERIFY2(facesWithin(Vec3(point[0].toDouble(), point[1].toDouble(), 0)) > 2 * facesWithin(Vec3(2, 0.5, 0)),
+             qPrintable(QString("%1 faces near the new place, %2 near the old")
+                            .arg(facesWithin(Vec3(point[0].toDouble(), point[1].toDouble(), 0)))
+                            .arg(facesWithin(Vec3(2, 0.5, 0)))));
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QVERIFY(session->document().model() == original);
+    QCOMPARE(added(), addedBefore);
+}
+
+// A new point attractor of a plate with a hole at its middle goes on the mesh (the hole's rim),
+// not to S(0.5, 0.5) in the hole.
+void TestSizePanel::aNewAttractorOfAPlateWithAHoleIsOnItsMesh() {
+    openModel("holed", R"({"shellforge": 1, "name": "holed",
+      "curves": {"hole": {"type": "polyline", "points": [[0.4, 0.4, 0], [0.6, 0.4, 0], [0.6, 0.6, 0], [0.4, 0.6, 0], [0.4, 0.4, 0]]}},
+      "surfaces": {"holed": {"type": "plane", "origin": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0],
+                             "mesh": {"type": "frontal", "passes": 0, "size": 0.1}, "trim": {"holes": [["hole"]]}}}})");
+    if (QTest::currentTestFailed()) return;
+    DocumentSession* session = m_window->session();
+    m_window->setSelection(Selection::surface("holed"));
+    QTest::qWait(10);
+    QVERIFY(field<QPushButton>("addPointAttractor"));
+    field<QPushButton>("addPointAttractor")->click();
+    QTest::qWait(10);
+    QVERIFY2(!session->document().hasError(), session->document().error().c_str());
+    const auto& points = session->document().model().findSurface("holed")->mesh.size.points;
+    QCOMPARE(points.size(), std::size_t(1));
+    const Vec3 p = points[0].point;
+    const ShellMesh& mesh = session->document().evaluation()->findSurface("holed")->mesh;
+    double distance = 0.0;
+    mesh.nearestFace(p, &distance);
+    QVERIFY2(distance < 1e-12, qPrintable(QString("%1 off the mesh").arg(distance)));
+    const Vec3 d = p - Vec3(0.5, 0.5, 0);
+    QVERIFY2(std::max(std::abs(d.x()), std::abs(d.y())) >= 0.1 - 1e-12,
+             qPrintable(QString("(%1, %2) is in the hole").arg(p.x()).arg(p.y())));
+    QVERIFY(d.norm() <= 0.1 * std::sqrt(2.0) + 1e-12);  // on the rim: the nearest to the middle
+    QCOMPARE(undoCount(), 1);
+    session->undoStack()->undo();
+    QTest::qWait(10);
+    QVERIFY(session->document().model().findSurface("holed")->mesh.size.points.empty());
 }
 
 QTEST_MAIN(TestSizePanel)
