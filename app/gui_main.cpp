@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "document_session.h"
 #include "main_window.h"
 #include "messages_panel.h"
 #include "viewport_widget.h"
@@ -27,6 +28,7 @@ struct Options {
     std::optional<int> quitAfterMs;
     std::string modelPath;
     std::string screenshotPath;  // --screenshot: render, save, exit
+    std::string selectName;      // --select: selected for --screenshot (its handles shown)
     shellforge::StandardView view = shellforge::StandardView::Iso;
 };
 
@@ -43,6 +45,8 @@ void printUsage(std::FILE* out) {
         "      --screenshot PNG render the main window with MODEL.json into PNG and exit\n"
         "                       (exit 1 with a message if the model cannot be read)\n"
         "      --view VIEW      view for --screenshot: iso (default), front, top or side\n"
+        "      --select NAME    for --screenshot: select surface or curve NAME, or operation\n"
+        "                       N (1-based) as 'operation:N', so that its handles are shown\n"
         "      --quit-after MS  quit after MS milliseconds (for smoke tests)\n"
         "  --                   end of options; the next argument is the model path\n"
         "\n"
@@ -88,7 +92,7 @@ std::optional<Options> parseArguments(int argc, char** argv) {
             options.help = true;
         } else if (arg == "--version") {
             options.version = true;
-        } else if (arg == "--screenshot" || arg == "--view") {
+        } else if (arg == "--screenshot" || arg == "--view" || arg == "--select") {
             if (i + 1 >= argc) {
                 std::fprintf(stderr, "shellforge: %s needs a value\n", argv[i]);
                 return std::nullopt;
@@ -96,6 +100,8 @@ std::optional<Options> parseArguments(int argc, char** argv) {
             const std::string_view value = argv[++i];
             if (arg == "--screenshot") {
                 options.screenshotPath = value;
+            } else if (arg == "--select") {
+                options.selectName = value;
             } else if (auto view = parseView(value)) {
                 options.view = *view;
             } else {
@@ -127,11 +133,32 @@ std::optional<Options> parseArguments(int argc, char** argv) {
             return std::nullopt;
         }
     }
+    if (!options.selectName.empty() && options.screenshotPath.empty()) {
+        std::fputs("shellforge: --select is for --screenshot\n", stderr);
+        return std::nullopt;
+    }
     if (!options.screenshotPath.empty() && options.modelPath.empty()) {
         std::fputs("shellforge: --screenshot needs a model file\n", stderr);
         return std::nullopt;
     }
     return options;
+}
+
+// The selection --select names in `model`, or nothing when the model has no such entity.
+std::optional<shellforge::Selection> namedSelection(const shellforge::Model& model, const std::string& name) {
+    using shellforge::Selection;
+    if (model.findSurface(name)) return Selection::surface(name);
+    if (model.findCurve(name)) return Selection::curve(name);
+    constexpr std::string_view kOperation = "operation:";
+    if (name.starts_with(kOperation)) {
+        const std::string_view digits = std::string_view(name).substr(kOperation.size());
+        int n = 0;
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+        if (ec == std::errc() && end == digits.data() + digits.size() && n >= 1 &&
+            std::size_t(n) <= model.operations.size())
+            return Selection::operation(n - 1);
+    }
+    return std::nullopt;
 }
 
 }  // namespace
@@ -185,6 +212,15 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "shellforge: %s\n",
                          qPrintable(window.messagesPanel()->lastError()));
             return 1;
+        }
+        if (!options->selectName.empty()) {
+            const auto selection = namedSelection(window.session()->document().model(), options->selectName);
+            if (!selection) {
+                std::fprintf(stderr, "shellforge: --select: the model has no surface, curve or operation '%s'\n",
+                             options->selectName.c_str());
+                return 1;
+            }
+            window.setSelection(*selection);
         }
         const QImage image = window.renderScreenshot(options->view);
         if (!window.viewport()->glError().isEmpty()) {

@@ -64,8 +64,11 @@ set_tests_properties(ui.gui_help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: shel
 add_test(NAME ui.gui_unknown_option
   COMMAND ${SHELLFORGE_NO_DISPLAY} sh -c "\"$0\" --no-such-option; test $? -eq 2"
           $<TARGET_FILE:shellforge>)
+add_test(NAME ui.gui_select_needs_screenshot
+  COMMAND ${SHELLFORGE_NO_DISPLAY} sh -c "\"$0\" --select deck model.json; test $? -eq 2"
+          $<TARGET_FILE:shellforge>)
 
-set_tests_properties(ui.gui_version ui.gui_help ui.gui_unknown_option
+set_tests_properties(ui.gui_version ui.gui_help ui.gui_unknown_option ui.gui_select_needs_screenshot
   PROPERTIES LABELS ui TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 # In sanitizer builds LeakSanitizer reports allocations that libdbus and unloaded Qt plugins
 # never free, which no ShellForge code can fix; ASan's memory-error checks stay on.
