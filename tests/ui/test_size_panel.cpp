@@ -524,10 +524,22 @@ void TestSizePanel::zoneCornerAndRemeshAttractorAreDraggedAndUndone() {
              qPrintable(QString("%1 faces near the new place, %2 near the old")
                             .arg(facesWithin(Vec3(point[0].toDouble(), point[1].toDouble(), 0)))
                             .arg(facesWithin(Vec3(2, 0.5, 0)))));
+    qInfo("remesh attractor dropped at (%g, %g): %zu faces within 0.08 there, %zu at the old place; "
+          "faces added %zu -> %zu",
+          point[0].toDouble(), point[1].toDouble(), facesWithin(Vec3(point[0].toDouble(), point[1].toDouble(), 0)),
+          facesWithin(Vec3(2, 0.5, 0)), addedBefore, added());
     session->undoStack()->undo();
     QTest::qWait(10);
     QVERIFY(session->document().model() == original);
     QCOMPARE(added(), addedBefore);
+
+    // The Drag tool shows every handle: the deck's zone corners and the operation's attractor.
+    m_window->setSelection(Selection::none());
+    m_window->setTool(Tool::Drag);
+    QTest::qWait(10);
+    QVERIFY(shownHandle(HandleEntity::Surface, HandleKind::ZoneBoxMin, 0) >= 0);
+    QVERIFY(shownHandle(HandleEntity::Surface, HandleKind::ZoneBoxMax, 0) >= 0);
+    QVERIFY(shownHandle(HandleEntity::Operation, HandleKind::AttractorPoint, 0) >= 0);
 }
 
 // A new point attractor of a plate with a hole at its middle goes on the mesh (the hole's rim),
