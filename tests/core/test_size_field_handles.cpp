@@ -31,11 +31,14 @@ const char* kZones = R"({"shellforge": 1,
 const Handle& findHandle(const std::vector<Handle>& handles, HandleEntity entity, HandleKind kind,
                          int index, int operation = -1) {
     for (const auto& h : handles)
-        if (h.entity == entity && h.kind == kind && h.index == index && h.operation == operation) return h;
+        if (h.entity == entity && h.kind == kind && h.index == index && h.operation == operation)
+            return h;
     throw std::runtime_error("no such handle");
 }
 
-const SizeFieldSpec& deckSize(const EditableDocument& doc) { return doc.model().findSurface("deck")->mesh.size; }
+const SizeFieldSpec& deckSize(const EditableDocument& doc) {
+    return doc.model().findSurface("deck")->mesh.size;
+}
 const RemeshSpec& remesh(const EditableDocument& doc, std::size_t i) {
     return std::get<RemeshSpec>(doc.model().operations.at(i));
 }
@@ -57,7 +60,8 @@ TEST(SizeFieldHandles, ZoneBoxCornersAreHandlesAndDragOnlyTheirCorner) {
         corners += h.entity == HandleEntity::Surface &&
                    (h.kind == HandleKind::ZoneBoxMin || h.kind == HandleKind::ZoneBoxMax);
     EXPECT_EQ(corners, 4);  // zones 1 and 2; zone 0 has no box
-    EXPECT_THROW(findHandle(handles, HandleEntity::Surface, HandleKind::ZoneBoxMin, 0), std::runtime_error);
+    EXPECT_THROW(findHandle(handles, HandleEntity::Surface, HandleKind::ZoneBoxMin, 0),
+                 std::runtime_error);
     const Handle& min1 = findHandle(handles, HandleEntity::Surface, HandleKind::ZoneBoxMin, 1);
     const Handle& max2 = findHandle(handles, HandleEntity::Surface, HandleKind::ZoneBoxMax, 2);
     EXPECT_EQ(min1.name, "deck");
@@ -96,7 +100,8 @@ TEST(SizeFieldHandles, ZoneBoxCornersAreHandlesAndDragOnlyTheirCorner) {
     EXPECT_TRUE(doc.model() == original);
     ASSERT_TRUE(doc.evaluate()) << doc.error();
     const Evaluation fresh = evaluateModel(doc.model(), doc.options());
-    EXPECT_EQ(doc.evaluation()->findSurface("deck")->mesh.faceCount(), fresh.findSurface("deck")->mesh.faceCount());
+    EXPECT_EQ(doc.evaluation()->findSurface("deck")->mesh.faceCount(),
+              fresh.findSurface("deck")->mesh.faceCount());
 }
 
 TEST(SizeFieldHandles, ARemeshOperationsHandlesEditThatOperationAlone) {
@@ -106,10 +111,14 @@ TEST(SizeFieldHandles, ARemeshOperationsHandlesEditThatOperationAlone) {
     const auto handles = doc.handles();
     int ofOperations = 0;
     for (const auto& h : handles) ofOperations += h.entity == HandleEntity::Operation;
-    EXPECT_EQ(ofOperations, 4);  // operation 0: an attractor and two corners; operation 1: an attractor
-    const Handle& point0 = findHandle(handles, HandleEntity::Operation, HandleKind::AttractorPoint, 0, 0);
-    const Handle& corner0 = findHandle(handles, HandleEntity::Operation, HandleKind::ZoneBoxMax, 0, 0);
-    const Handle& point1 = findHandle(handles, HandleEntity::Operation, HandleKind::AttractorPoint, 0, 1);
+    EXPECT_EQ(ofOperations,
+              4);  // operation 0: an attractor and two corners; operation 1: an attractor
+    const Handle& point0 =
+        findHandle(handles, HandleEntity::Operation, HandleKind::AttractorPoint, 0, 0);
+    const Handle& corner0 =
+        findHandle(handles, HandleEntity::Operation, HandleKind::ZoneBoxMax, 0, 0);
+    const Handle& point1 =
+        findHandle(handles, HandleEntity::Operation, HandleKind::AttractorPoint, 0, 1);
     EXPECT_EQ(point0.name, "plate");
     EXPECT_EQ(point0.key, "attractors");
     EXPECT_EQ(point0.position, Vec3(2.5, 0.5, 0));
@@ -140,7 +149,8 @@ TEST(SizeFieldHandles, ARemeshOperationsHandlesEditThatOperationAlone) {
     expectReadable(doc.model());
     point0.apply(Vec3(2.3, 0.7, 0));
     EXPECT_EQ(remesh(doc, 0).size.points[0].point, Vec3(2.3, 0.7, 0));
-    EXPECT_EQ(remesh(doc, 0).size.anisotropic[0].region->max, Vec3(2.4, 0.4, 1));  // from the original
+    EXPECT_EQ(remesh(doc, 0).size.anisotropic[0].region->max,
+              Vec3(2.4, 0.4, 1));  // from the original
     expectReadable(doc.model());
 
     // Every handle back: the model exactly, the plate's mesh as a fresh evaluation has it.
@@ -153,13 +163,15 @@ TEST(SizeFieldHandles, ARemeshOperationsHandlesEditThatOperationAlone) {
     const ShellMesh& freshMesh = fresh.findSurface("plate")->mesh;
     ASSERT_EQ(mesh.mesh().n_vertices(), freshMesh.mesh().n_vertices());
     for (auto v : mesh.mesh().vertices())
-        ASSERT_EQ(mesh.position(v), freshMesh.position(freshMesh.mesh().vertex_handle(unsigned(v.idx()))));
+        ASSERT_EQ(mesh.position(v),
+                  freshMesh.position(freshMesh.mesh().vertex_handle(unsigned(v.idx()))));
 }
 
 TEST(SizeFieldHandles, AHandleOfAnOperationNoLongerThereChangesNothing) {
     EditableDocument doc(parseModel(kZones, "zones.json"));
     const auto handles = doc.handles();
-    const Handle& point1 = findHandle(handles, HandleEntity::Operation, HandleKind::AttractorPoint, 0, 1);
+    const Handle& point1 =
+        findHandle(handles, HandleEntity::Operation, HandleKind::AttractorPoint, 0, 1);
     doc.removeOperation(1);
     const Model before = doc.model();
     const auto revision = doc.revision();
@@ -170,7 +182,9 @@ TEST(SizeFieldHandles, AHandleOfAnOperationNoLongerThereChangesNothing) {
 
 TEST(SizeFieldHandles, WithoutAReplaceRemeshSizeOperationsHaveNoHandles) {
     const Model model = parseModel(kZones, "zones.json");
-    const auto handles = modelHandles(model, 1e-9, [](const CurveSpec&) {}, [](const SurfaceSpec&) {});
+    const auto handles = modelHandles(
+        model, 1e-9, [](const CurveSpec&) {}, [](const SurfaceSpec&) {});
     for (const auto& h : handles) EXPECT_NE(h.entity, HandleEntity::Operation);
-    EXPECT_EQ(handles.size(), std::size_t(3 + 4 + 3));  // the deck: origin, u and v ends, 4 corners; the plate: 3
+    EXPECT_EQ(handles.size(),
+              std::size_t(3 + 4 + 3));  // the deck: origin, u and v ends, 4 corners; the plate: 3
 }
