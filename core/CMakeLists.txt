@@ -77,7 +77,7 @@ shellforge_core_part(shellforge_ops
   ops/intersect_mixed.cpp
   ops/internal/boolean_pair.cpp
   ops/internal/boolean_imprint.cpp
-  ops/internal/max_min_polygon_triangulation.cpp
+  ops/internal/max_min_polygon_triangulation.cpp ops/internal/small_patch_mesher.cpp
   ops/live_boolean.cpp)
 target_link_libraries(shellforge_ops PUBLIC shellforge_mesh PRIVATE Boost::boost)
 

@@ -2,6 +2,8 @@
 #include "ops/planar_patch_remesh.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <deque>
 #include <exception>
@@ -16,6 +18,7 @@
 #include "mesh/frontal_mesher.h"
 #include "mesh/quality.h"
 #include "ops/internal/max_min_polygon_triangulation.h"
+#include "ops/internal/small_patch_mesher.h"
 
 namespace shellforge {
 namespace {
@@ -613,24 +616,13 @@ private:
     // alpha (ops/internal/max_min_polygon_triangulation.h). A cut quad of a faceted sphere or a
     // sliver beside a facet's diagonal needs no more; O(b^3) for b boundary points, against a
     // frontal mesh's thousands of point moves. Nothing when the patch does not qualify or the
-    // triangulation fails the checks.
-    std::optional<Attempts> steinerFree(const Patch& patch, const Domain& d) const {
-        static constexpr std::size_t kMaxPolygon = 64;
-        const std::size_t n = d.globalOf.size();
-        if (!d.domain.constraints.empty() || n > kMaxPolygon || d.domain.boundary.size() != n) return std::nullopt;
-        std::vector<int> next(n, -1);
-        for (const auto& e : d.domain.boundary) {
-            if (next[std::size_t(e[0])] >= 0) return std::nullopt;
-            next[std::size_t(e[0])] = e[1];
-        }
-        std::vector<int> loop{0};  // local points in loop order
-        for (int v = next[0]; v != 0; v = next[std::size_t(v)]) {
-            if (v < 0 || loop.size() >= n) return std::nullopt;  // several loops
-            loop.push_back(v);
-        }
-        if (loop.size() != n) return std::nullopt;
+    // triangulation fails the checks. `loop` is set to the boundary's local points in order
+    // when the patch is one loop (the small-patch mesher's input).
+    std::optional<Attempts> steinerFree(const Patch& patch, const Domain& d, std::vector<int>& loop) const {
+        loop = singleLoop(d);
+        if (loop.empty()) return std::nullopt;
         std::vector<Vec2> polygon;
-        polygon.reserve(n);
+        polygon.reserve(loop.size());
         for (int v : loop) polygon.push_back(d.domain.points[std::size_t(v)]);
         auto at = [&](int i) -> const Vec3& { return P[std::size_t(d.globalOf[std::size_t(loop[std::size_t(i)])])]; };
         const std::vector<std::array<int, 3>> tris = boolean_internal::maxMinPolygonTriangulation(
@@ -645,6 +637,73 @@ private:
         a.found = true;
         a.unforcedAfter = a.belowAfter == 0 ? 0 : unforcedBelow(patch, d, a.result, a.point3);
         return a;
+    }
+    // The boundary's local points in loop order when the patch is bounded by one loop of at most
+    // kMaxPolygon points and has no constraint; empty otherwise. O(b).
+    static std::vector<int> singleLoop(const Domain& d) {
+        static constexpr std::size_t kMaxPolygon = 64;
+        const std::size_t n = d.globalOf.size();
+        if (!d.domain.constraints.empty() || n > kMaxPolygon || d.domain.boundary.size() != n) return {};
+        std::vector<int> next(n, -1);
+        for (const auto& e : d.domain.boundary) {
+            if (next[std::size_t(e[0])] >= 0) return {};
+            next[std::size_t(e[0])] = e[1];
+        }
+        std::vector<int> loop{0};
+        for (int v = next[0]; v != 0; v = next[std::size_t(v)]) {
+            if (v < 0 || loop.size() >= n) return {};  // several loops
+            loop.push_back(v);
+        }
+        if (loop.size() != n) return {};
+        return loop;
+    }
+
+    // 2c. The second try, for the same small patches: the Steiner-free mesh with a few Steiner
+    // points where they best lift its worst triangles (ops/internal/small_patch_mesher.h), at a
+    // small fraction of a frontal mesh's cost. Steiner points are mapped back like the frontal
+    // mesher's. Nothing when the refinement inserts nothing or its mesh fails the checks.
+    std::optional<Attempts> smallPatch(const Patch& patch, const Domain& d, const TriangleLocator& locator,
+                                       const std::vector<int>& loop, const Attempts& flipped) const {
+        const std::size_t n = loop.size();
+        std::vector<int> position(n, -1);  // local point -> its place in the loop
+        for (std::size_t i = 0; i < n; ++i) position[std::size_t(loop[i])] = int(i);
+        std::vector<Vec2> polygon;
+        for (int v : loop) polygon.push_back(d.domain.points[std::size_t(v)]);
+        std::vector<std::array<int, 3>> tris;
+        for (const auto& t : flipped.result.triangles)
+            tris.push_back({position[std::size_t(t[0])], position[std::size_t(t[1])], position[std::size_t(t[2])]});
+        boolean_internal::SmallPatchOptions so;
+        so.maxSteinerPoints = m_options.smallPatchSteinerPoints;
+        so.targetAlpha = m_options.smallPatchTargetAlpha;
+        so.triedPerStep = m_options.smallPatchTried;
+        const boolean_internal::SmallPatchMesh refined = boolean_internal::refineSmallPatch(polygon, tris, so);
+        if (refined.points.size() == n) return std::nullopt;
+        Attempts a;
+        a.result.points = d.domain.points;
+        a.result.points.insert(a.result.points.end(), refined.points.begin() + std::ptrdiff_t(n), refined.points.end());
+        auto local = [&](int i) { return std::size_t(i) < n ? loop[std::size_t(i)] : i; };
+        for (const auto& t : refined.triangles) a.result.triangles.push_back({local(t[0]), local(t[1]), local(t[2])});
+        a.point3 = lifted(patch, d, locator, a.result);
+        if (!checkMesh(patch, d, a.result, a.point3, a.minAfter, a.belowAfter)) return std::nullopt;
+        a.found = true;
+        a.unforcedAfter = a.belowAfter == 0 ? 0 : unforcedBelow(patch, d, a.result, a.point3);
+        return a;
+    }
+    // The 3D points of a mesh of d: the patch's own, then the Steiner points mapped into the old
+    // triangle holding them by their barycentric coordinates (off the plane by rounding only).
+    std::vector<Vec3> lifted(const Patch& patch, const Domain& d, const TriangleLocator& locator,
+                             const FrontalResult& r) const {
+        std::vector<Vec3> r3(r.points.size());
+        for (std::size_t i = 0; i < r.points.size(); ++i) {
+            if (i < d.globalOf.size()) {
+                r3[i] = P[std::size_t(d.globalOf[i])];
+                continue;
+            }
+            const auto [t, l] = locator.locate(r.points[i]);
+            const auto& o = patch.oldTris[std::size_t(t)];
+            r3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
+        }
+        return r3;
     }
 
     // A mesh that replaces a patch keeps its boundary: every directed edge once, the unpaired
@@ -707,16 +766,7 @@ private:
                 best.failed = true;
                 break;
             }
-            std::vector<Vec3> candidate3(candidate.points.size());
-            for (std::size_t i = 0; i < candidate.points.size(); ++i) {
-                if (i < d.globalOf.size()) {
-                    candidate3[i] = P[std::size_t(d.globalOf[i])];
-                    continue;
-                }
-                const auto [t, l] = locator.locate(candidate.points[i]);
-                const auto& o = patch.oldTris[std::size_t(t)];
-                candidate3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
-            }
+            std::vector<Vec3> candidate3 = lifted(patch, d, locator, candidate);
             double minQ = 1.0;
             int below = 0;
             if (!checkMesh(patch, d, candidate, candidate3, minQ, below)) {
@@ -784,22 +834,41 @@ private:
             return a.found && !a.failed &&
                    (a.belowAfter < belowBefore || (a.belowAfter == belowBefore && a.minAfter > patch.minBefore));
         };
-        const std::optional<Attempts> flipped = steinerFree(patch, *d);
-        if (flipped && flipped->unforcedAfter == 0 && better(*flipped)) {
-            m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
-            return true;
+        // The cheap meshes first: Steiner-free, then a few Steiner points (small patches only).
+        std::vector<int> loop;
+        std::optional<Attempts> flipped = steinerFree(patch, *d, loop);
+        if (flipped && flipped->unforcedAfter > 0 && m_options.smallPatchSteinerPoints > 0) {
+            std::optional<Attempts> refined = smallPatch(patch, *d, locator, loop, *flipped);
+            if (refined && (refined->belowAfter < flipped->belowAfter ||
+                            (refined->belowAfter == flipped->belowAfter && refined->minAfter > flipped->minAfter)))
+                flipped = std::move(refined);
         }
+        auto acceptCheap = [&] {
+            const bool small = flipped->point3.size() > d->globalOf.size();
+            const bool done = accept(patch, *d, locator, *flipped);
+            (small ? m_stats.patchesSmallMesh : m_stats.patchesSteinerFree) += done;
+            return true;
+        };
+        if (flipped && flipped->unforcedAfter == 0 && better(*flipped)) return acceptCheap();
         const std::size_t budget = budgetOf(patch, *d);
         if (estimateOverBudget(*d, budget)) {
-            if (flipped && better(*flipped)) {
-                m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
-                return true;
-            }
+            if (flipped && better(*flipped)) return acceptCheap();
             ++m_stats.patchesOverBudget;
             keepPatch(patch, false);
             return true;
         }
+        const auto dbgStart = SteadyClock::now();
         const Attempts best = meshGradings(patch, *d, locator, budget);
+        if (std::getenv("SF_PATCH_DEBUG"))
+            std::fprintf(stderr, "PATCH n=%zu bnd=%zu cons=%zu old=%zu flipped=%d fmin=%.4g funf=%d fst=%zu | frontal %.2f ms min=%.4g below=%d unf=%d steiner=%zu minBefore=%.4g\n",
+                         d->globalOf.size(), d->domain.boundary.size(), d->domain.constraints.size(), patch.oldTris.size(),
+                         flipped ? 1 : 0, flipped ? flipped->minAfter : -1.0, flipped ? flipped->unforcedAfter : -1,
+                         flipped ? flipped->point3.size() - d->globalOf.size() : 0,
+                         1e3 * secondsSince(dbgStart), best.minAfter, best.belowAfter, best.unforcedAfter,
+                         best.result.points.size() - d->globalOf.size(), patch.minBefore);
+        if (std::getenv("SF_PATCH_DEBUG") && flipped && flipped->point3.size() == d->globalOf.size()) {
+            for (int v : loop) std::fprintf(stderr, "  P %.17g %.17g\n", d->domain.points[std::size_t(v)].x(), d->domain.points[std::size_t(v)].y());
+        }
         // Still an unforced triangle below the floor: try a wider margin.
         if (!last && patch.limited && best.found && !best.failed && !best.overBudget && best.unforcedAfter > 0) {
             for (int f : patch.faces) m_patchOf[std::size_t(f)] = -1;
@@ -811,10 +880,8 @@ private:
         // many and a better worst one), or failed.
         if (flipped && better(*flipped) &&
             (!frontalBetter || flipped->belowAfter < best.belowAfter ||
-             (flipped->belowAfter == best.belowAfter && flipped->minAfter >= best.minAfter))) {
-            m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
-            return true;
-        }
+             (flipped->belowAfter == best.belowAfter && flipped->minAfter >= best.minAfter)))
+            return acceptCheap();
         if (best.overBudget) {
             ++m_stats.patchesOverBudget;
             keepPatch(patch, false);

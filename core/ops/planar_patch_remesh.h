@@ -71,6 +71,13 @@ struct PlanarRemeshOptions {
     // A patch mesh still below the floor is meshed again this many times (at most 4), the growth
     // times 0.6, 1.5, 0.36, 2; the best mesh is kept.
     int retries = 4;
+    // A patch bounded by one loop whose Steiner-free mesh keeps an unforced triangle below the
+    // floor gets at most this many Steiner points from the small-patch mesher (ops/internal/
+    // small_patch_mesher.h) before the frontal mesher is tried; 0: none. It stops when every
+    // triangle reaches smallPatchTargetAlpha, and tries the smallPatchTried worst ones a step.
+    int smallPatchSteinerPoints = 8;
+    double smallPatchTargetAlpha = 0.15;
+    int smallPatchTried = 2;
 };
 
 struct PlanarRemeshStats {
@@ -88,6 +95,9 @@ struct PlanarRemeshStats {
     // the diagonals chosen to maximize the worst alpha, which reached the floor or beat the
     // frontal mesh.
     int patchesSteinerFree = 0;
+    // Of patchesRemeshed: the Steiner-free mesh with a few Steiner points (small-patch mesher)
+    // that reached the floor or beat the frontal mesh.
+    int patchesSmallMesh = 0;
     int trianglesBefore = 0, trianglesAfter = 0;  // in the patches re-meshed
     int steinerPoints = 0;
     // Triangles of the patches holding new triangles with alpha below options.floor after the

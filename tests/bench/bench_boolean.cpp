@@ -76,6 +76,7 @@ struct EditTimes {
     double setup = 0.0;     // LiveBoolean construction, once, s
     bool same = true;       // every step: live and rebuilt results have equal counts and volume
     BooleanTimes liveStages;  // of the last live step (stages; the moved copy is outside them)
+    double liveRemesh = 0.0;  // of the last live step: the planar re-mesh within the quality stage
 };
 
 struct Row {
@@ -174,6 +175,7 @@ EditTimes dragEditTimes(const FacetMesh& a, const FacetMesh& b, int drags) {
         liveSteps.push_back(secondsSince(start));
         liveCpu.push_back(threadCpuSeconds() - cpu);
         out.liveStages = l.times;
+        out.liveRemesh = l.quality.seconds;
         const BooleanResult& r = fresh[std::size_t(k - 1)];
         closed = closed && r.closed && l.closed;
         out.same = out.same && r.triangles == l.triangles && l.closed == r.closed &&
@@ -285,13 +287,13 @@ void printRows(const std::vector<Row>& rows) {
                     : r.edit.live <= 0.05 ? "met"
                     : r.edit.liveCpu <= 0.05 ? "met in CPU time, not on the wall clock (shared machine?)"
                                              : "not met");
-    std::printf("live stages of the last step (ms): %9s | %7s %7s %7s %7s %8s %7s\n", "faces",
-                "index", "isect", "retri", "regions", "classify", "select");
+    std::printf("live stages of the last step (ms): %9s | %7s %7s %7s %7s %8s %7s %7s %7s\n", "faces",
+                "index", "isect", "retri", "regions", "classify", "select", "quality", "remesh");
     for (const Row& r : rows) {
         const BooleanTimes& t = r.edit.liveStages;
-        std::printf("%34s %9zu | %7.1f %7.1f %7.1f %7.1f %8.1f %7.1f\n", "", r.faces, ms(t.index),
+        std::printf("%34s %9zu | %7.1f %7.1f %7.1f %7.1f %8.1f %7.1f %7.1f %7.1f\n", "", r.faces, ms(t.index),
                     ms(t.intersect), ms(t.retriangulate), ms(t.regions), ms(t.classify),
-                    ms(t.select));
+                    ms(t.select), ms(t.quality), ms(r.edit.liveRemesh));
     }
     std::printf("  rebuilt: booleanMeshes from scratch; live: LiveBoolean::apply (indexes and adjacency kept);\n"
                 "  preview: the same without the quality pass (Pass::Preview, a drag's steps);\n"
