@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <optional>
 #include <utility>
 
@@ -39,8 +40,10 @@ struct Mesh {
     std::vector<Vec2> points;
     std::vector<Triangle> triangles;
     std::vector<Triangle> neighbours;
+    std::vector<double> alpha;  // per triangle, kept up to date
 
     Mesh(std::vector<Vec2> p, std::vector<Triangle> t) : points(std::move(p)), triangles(std::move(t)) {
+        for (const Triangle& c : triangles) alpha.push_back(alphaOf(c));
         neighbours.assign(triangles.size(), {-1, -1, -1});
         for (std::size_t i = 0; i < triangles.size(); ++i)
             for (int k = 0; k < 3; ++k)
@@ -52,10 +55,10 @@ struct Mesh {
     double alphaOf(const Triangle& t) const {
         return alpha2d(points[std::size_t(t[0])], points[std::size_t(t[1])], points[std::size_t(t[2])]);
     }
+    void alphasInto(std::vector<double>& q) const { q.assign(alpha.begin(), alpha.end()); }
     std::vector<double> sortedAlphas() const {
         std::vector<double> q;
-        q.reserve(triangles.size());
-        for (const Triangle& t : triangles) q.push_back(alphaOf(t));
+        alphasInto(q);
         std::sort(q.begin(), q.end());
         return q;
     }
@@ -76,7 +79,12 @@ struct Mesh {
     };
     // Swaps the edges on the stack (and those a swap exposes) while a swap raises the worse alpha
     // of the two triangles. An edge with one triangle (the polygon's boundary) never swaps.
-    void swapFrom(std::vector<Edge> stack) {
+    void swapFrom(std::initializer_list<Edge> edges) {
+        thread_local std::vector<Edge> stack;  // scratch, reused
+        stack.assign(edges.begin(), edges.end());
+        swapStack(stack);
+    }
+    void swapStack(std::vector<Edge>& stack) {
         std::size_t budget = 16 * triangles.size() + 64;  // each swap raises a pair's minimum
         while (!stack.empty() && budget > 0) {
             const auto [i, u, v] = stack.back();
@@ -90,17 +98,17 @@ struct Mesh {
             const int x = triangles[std::size_t(j)][std::size_t((kj + 2) % 3)];
             const Vec2 &pu = points[std::size_t(u)], &pv = points[std::size_t(v)];
             const Vec2 &pw = points[std::size_t(w)], &px = points[std::size_t(x)];
-            const double before = std::min(alphaOf(triangles[std::size_t(i)]), alphaOf(triangles[std::size_t(j)]));
-            const double after = std::min(alpha2d(pu, px, pw), alpha2d(px, pv, pw));
-            if (!(after > before + kTie)) continue;
+            const double before = std::min(alpha[std::size_t(i)], alpha[std::size_t(j)]);
+            const double alphaI = alpha2d(pu, px, pw), alphaJ = alpha2d(px, pv, pw);
+            if (!(std::min(alphaI, alphaJ) > before + kTie)) continue;
             if (orientation(pu, px, pw) <= 0 || orientation(px, pv, pw) <= 0) continue;  // not convex, exactly
             // Outer neighbours: across u x and x v (j's), v w and w u (i's).
             const int ux = neighbours[std::size_t(j)][std::size_t((kj + 1) % 3)];
             const int xv = neighbours[std::size_t(j)][std::size_t((kj + 2) % 3)];
             const int vw = neighbours[std::size_t(i)][std::size_t((ki + 1) % 3)];
             const int wu = neighbours[std::size_t(i)][std::size_t((ki + 2) % 3)];
-            triangles[std::size_t(i)] = {u, x, w}, neighbours[std::size_t(i)] = {ux, j, wu};
-            triangles[std::size_t(j)] = {x, v, w}, neighbours[std::size_t(j)] = {xv, vw, i};
+            triangles[std::size_t(i)] = {u, x, w}, neighbours[std::size_t(i)] = {ux, j, wu}, alpha[std::size_t(i)] = alphaI;
+            triangles[std::size_t(j)] = {x, v, w}, neighbours[std::size_t(j)] = {xv, vw, i}, alpha[std::size_t(j)] = alphaJ;
             relink(ux, j, i), relink(vw, i, j);
             --budget;
             stack.push_back({i, u, x}), stack.push_back({j, x, v}), stack.push_back({j, v, w}), stack.push_back({i, w, u});
@@ -111,11 +119,14 @@ struct Mesh {
     // when that worst alpha rises and no star triangle turns over (so s stays strictly inside
     // the polygon). Then swaps round it. Returns whether s moved.
     bool smoothPoint(int s) {
-        std::vector<int> star;
+        thread_local std::vector<int> star;  // scratch, reused
+        thread_local std::vector<Edge> ring;
+        thread_local std::vector<Vec2> tries;
+        star.clear(), ring.clear(), tries.clear();
         for (std::size_t i = 0; i < triangles.size(); ++i)
             if (std::find(triangles[i].begin(), triangles[i].end(), s) != triangles[i].end()) star.push_back(int(i));
         if (star.size() < 3) return false;
-        std::vector<Edge> ring;  // opposite edges u -> v, s on their left
+        // ring: the opposite edges u -> v, s on their left
         for (int i : star) {
             const Triangle& t = triangles[std::size_t(i)];
             const int k = int(std::find(t.begin(), t.end(), s) - t.begin());
@@ -126,7 +137,6 @@ struct Mesh {
             for (const auto& [t, u, v] : ring) q = std::min(q, alpha2d(points[std::size_t(u)], points[std::size_t(v)], at));
             return q;
         };
-        std::vector<Vec2> tries;
         Vec2 centroid = Vec2::Zero(), apexMean = Vec2::Zero();
         for (const auto& [t, u, v] : ring) {
             const Vec2 &pu = points[std::size_t(u)], &pv = points[std::size_t(v)];
@@ -149,7 +159,8 @@ struct Mesh {
         for (const auto& [t, u, v] : ring)  // the move keeps every star triangle counter-clockwise, exactly
             if (orientation(points[std::size_t(u)], points[std::size_t(v)], bestAt) <= 0) return false;
         points[std::size_t(s)] = bestAt;
-        swapFrom(ring);
+        for (int i : star) alpha[std::size_t(i)] = alphaOf(triangles[std::size_t(i)]);
+        swapStack(ring);
         return true;
     }
     // Inserts p when it lies strictly inside a triangle (split in three, then swaps round it).
@@ -168,6 +179,8 @@ struct Mesh {
             triangles[i] = {t[0], t[1], n}, neighbours[i] = {around[0], j, l};
             triangles.push_back({t[1], t[2], n}), neighbours.push_back({around[1], l, self});
             triangles.push_back({t[2], t[0], n}), neighbours.push_back({around[2], self, j});
+            alpha[i] = alphaOf(triangles[i]);
+            alpha.push_back(alphaOf(triangles[std::size_t(j)])), alpha.push_back(alphaOf(triangles[std::size_t(l)]));
             relink(around[1], self, j), relink(around[2], self, l);
             swapFrom({{self, t[0], t[1]}, {j, t[1], t[2]}, {l, t[2], t[0]}});
             return true;
@@ -204,7 +217,7 @@ std::vector<Vec2> candidatesOf(const Vec2& a, const Vec2& b, const Vec2& c) {
         const Vec2 direction = ((p - v) / lp + (q - v) / lq).normalized();
         const double first = 0.5 * std::min(lp, lq), last = std::max(lp, lq);
         if (!(last > 2.0 * first) || !direction.allFinite()) continue;
-        constexpr int kSteps = 6;
+        constexpr int kSteps = 5;
         const double ratio = std::pow(last / first, 1.0 / (kSteps - 1));
         double h = first;
         for (int step = 0; step < kSteps; ++step, h *= ratio) out.push_back(v + direction * h);
@@ -212,17 +225,19 @@ std::vector<Vec2> candidatesOf(const Vec2& a, const Vec2& b, const Vec2& c) {
     return out;
 }
 
-}  // namespace
-
-SmallPatchMesh refineSmallPatch(const std::vector<Vec2>& polygon, const std::vector<std::array<int, 3>>& triangles,
-                                const SmallPatchOptions& options) {
+// One refinement (see the header); `smoothTrials`: each candidate's point smoothed in its star
+// before the candidates are compared (twice the cost, and a few more patches reach the floor).
+Mesh refine(const std::vector<Vec2>& polygon, const std::vector<std::array<int, 3>>& triangles,
+            const SmallPatchOptions& options, bool smoothTrials) {
     Mesh mesh{polygon, triangles};
     std::vector<double> current = mesh.sortedAlphas();
+    Mesh trial = mesh, best = mesh;  // scratch: candidates are tried in them
+    std::vector<double> alphas, bestAlphas;
     for (int inserted = 0; inserted < options.maxSteinerPoints; ++inserted) {
         if (current.empty() || current.front() >= options.targetAlpha) break;
         std::vector<std::pair<double, int>> worst;
         for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-            const double q = mesh.alphaOf(mesh.triangles[i]);
+            const double q = mesh.alpha[i];
             if (q < options.targetAlpha) worst.push_back({q, int(i)});
         }
         std::sort(worst.begin(), worst.end());
@@ -230,24 +245,39 @@ SmallPatchMesh refineSmallPatch(const std::vector<Vec2>& polygon, const std::vec
         bool improved = false;
         for (const auto& [q, i] : worst) {
             const Triangle t = mesh.triangles[std::size_t(i)];
-            std::optional<Mesh> best;
-            std::vector<double> bestAlphas = current;
+            bool found = false;
+            bestAlphas = current;
             for (const Vec2& p : candidatesOf(mesh.points[std::size_t(t[0])], mesh.points[std::size_t(t[1])],
                                               mesh.points[std::size_t(t[2])])) {
-                Mesh trial = mesh;
+                trial = mesh;  // reuses trial's storage
                 if (!trial.insert(p)) continue;
-                trial.smoothPoint(int(trial.points.size()) - 1);
-                std::vector<double> alphas = trial.sortedAlphas();
-                if (leximinBetter(alphas, bestAlphas)) best = std::move(trial), bestAlphas = std::move(alphas);
+                if (smoothTrials) trial.smoothPoint(int(trial.points.size()) - 1);
+                trial.alphasInto(alphas);
+                if (*std::min_element(alphas.begin(), alphas.end()) < bestAlphas.front() - kTie) continue;
+                std::sort(alphas.begin(), alphas.end());
+                if (leximinBetter(alphas, bestAlphas)) std::swap(trial, best), std::swap(alphas, bestAlphas), found = true;
             }
-            if (!best) continue;
-            mesh = std::move(*best), improved = true;
+            if (!found) continue;
+            std::swap(mesh, best), improved = true;
             for (int pass = 0; pass < 2; ++pass)
                 for (int v = int(polygon.size()); v < int(mesh.points.size()); ++v) mesh.smoothPoint(v);
             current = mesh.sortedAlphas();
             break;
         }
         if (!improved) break;
+    }
+    return mesh;
+}
+
+}  // namespace
+
+SmallPatchMesh refineSmallPatch(const std::vector<Vec2>& polygon, const std::vector<std::array<int, 3>>& triangles,
+                                const SmallPatchOptions& options) {
+    Mesh mesh = refine(polygon, triangles, options, false);
+    std::vector<double> alphas = mesh.sortedAlphas();
+    if (!alphas.empty() && alphas.front() < options.smoothedBelow) {
+        Mesh smoothed = refine(polygon, triangles, options, true);
+        if (leximinBetter(smoothed.sortedAlphas(), alphas)) mesh = std::move(smoothed);
     }
     return {std::move(mesh.points), std::move(mesh.triangles)};
 }

@@ -17,6 +17,10 @@ struct SmallPatchOptions {
     // Triangles below targetAlpha tried per step, worst first, before giving up: the worst may
     // be forced by the boundary (a sharp corner) while the next one can still be lifted.
     int triedPerStep = 2;
+    // When the refinement leaves a triangle below this alpha it is run again with each
+    // candidate's point smoothed in its star before candidates are compared (twice the cost; a
+    // few more patches reach the floor), and the better mesh is kept.
+    double smoothedBelow = 0.05;
 };
 
 struct SmallPatchMesh {
