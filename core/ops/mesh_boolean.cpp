@@ -3,8 +3,6 @@
 #include "ops/mesh_boolean.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -314,8 +312,6 @@ void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const Face
         if (u >= 0 && v >= 0) kept.push_back({u, v});
     }
     std::vector<int> parent;
-    const auto dbgT = SteadyClock::now();
-    struct DbgPrint { SteadyClock::time_point t; ~DbgPrint() { if (std::getenv("SF_PATCH_TIMES")) std::fprintf(stderr, "IMPROVE %.2f ms\n", 1e3 * secondsSince(t)); } } dbgPrint{dbgT};
     result.quality = remeshPlanarPatches(m, isNew, inputAlpha, inputFacet, [&](int facet) {
         const FacetMesh& in = facet % 2 == 0 ? a : b;
         const auto& f = in.triangles[std::size_t(facet / 2)];

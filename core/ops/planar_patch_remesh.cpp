@@ -2,9 +2,6 @@
 #include "ops/planar_patch_remesh.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <ctime>
 #include <cmath>
 #include <deque>
 #include <exception>
@@ -208,12 +205,18 @@ void countFloor(const Position& at, const std::vector<std::array<int, 3>>& tris,
         const Vec3 b = at(t[std::size_t((k + 2) % 3)]) - p;
         return std::atan2(a.cross(b).norm(), a.dot(b));
     };
+    bool anyBelow = false;  // the corner angles are needed only then
+    for (const auto& t : tris) {
+        const double q = triangleAlpha(at(t[0]), at(t[1]), at(t[2]));
+        stats.minAlphaAfter = std::min(stats.minAlphaAfter, q);
+        anyBelow = anyBelow || q < floor;
+    }
+    if (!anyBelow) return;
     for (const auto& t : tris)
         for (int k = 0; k < 3; ++k)
             if (boundaryPoints.count(t[std::size_t(k)])) cornerAngle[t[std::size_t(k)]] += angleAt(t, k);
     for (const auto& t : tris) {
         const double q = triangleAlpha(at(t[0]), at(t[1]), at(t[2]));
-        stats.minAlphaAfter = std::min(stats.minAlphaAfter, q);
         if (q >= floor) continue;
         ++stats.belowFloor;
         bool forced = false;
@@ -238,10 +241,6 @@ double bestAlphaWithAngle(double angle) {
 }
 
 namespace {
-double g_dbg[8] = {};
-struct CpuNow {};
-double cpuNow() { timespec t{}; clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t); return double(t.tv_sec) + 1e-9 * double(t.tv_nsec); }
-int g_cnt[3] = {0, 0, 0};
 
 // The patches of one mesh, re-meshed one after another (the steps of the header, one method
 // each). State shared by the patches: which patch holds a triangle, its ring, what replaced it.
@@ -254,8 +253,7 @@ public:
         : m_mesh(mesh), P(mesh.points), m_isNew(isNew), m_inputAlpha(inputAlpha), m_inputFacet(inputFacet),
           m_facetCorners(facetCorners), m_group(group), m_options(options), m_pointFaces(mesh),
           m_degenerate(mesh.triangles.size(), -1), m_patchOf(mesh.triangles.size(), -1),
-          m_ring(mesh.triangles.size(), 0), m_replaced(mesh.triangles.size(), 0), m_localOf(mesh.points.size(), -1),
-          m_mates(mesh.triangles.size()), m_mateStamp(mesh.triangles.size(), 0) {
+          m_ring(mesh.triangles.size(), 0), m_replaced(mesh.triangles.size(), 0), m_localOf(mesh.points.size(), -1) {
         m_kept.reserve(keptEdges.size() * 2);
         for (const auto& e : keptEdges) m_kept.insert(undirectedKey(e[0], e[1]));
         // Points the imprint constructs lie in their triangle's plane only to rounding, so a
@@ -269,7 +267,6 @@ public:
 
     // Every patch, largest seed first; then the mesh's triangle list and `parent` rebuilt.
     PlanarRemeshStats run(std::vector<int>& parent) {
-        struct DbgPrint { ~DbgPrint() { if (std::getenv("SF_PATCH_TIMES")) std::fprintf(stderr, "TIMES faces %d steinerFree %.2f small %.2f (%d) frontal %.2f (%d) grow %.2f nothing %.2f keep %.2f domain %.2f ctor %.2f ms\n", g_cnt[0], 1e3*g_dbg[0], 1e3*g_dbg[1], g_cnt[1], 1e3*g_dbg[2], g_cnt[2], 1e3*g_dbg[3], 1e3*g_dbg[4], 1e3*g_dbg[5], 1e3*g_dbg[6], 1e3*g_dbg[7]); for (double& x : g_dbg) x = 0; g_cnt[0] = 0; g_cnt[1]=g_cnt[2]=0; } } dbgPrint;
         const std::size_t n = m_mesh.triangles.size();
         std::vector<int> seeds;
         for (std::size_t t = 0; t < n; ++t)
@@ -389,22 +386,19 @@ private:
                 ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
             }
         }
+        if (count != 1 || !opposite || (!m_group.empty() && m_group[std::size_t(f)] != m_group[std::size_t(mate)]) ||
+            m_kept.count(undirectedKey(u, v)) || isDegenerate(mate))
+            return -1;
+        // Exactly coplanar: the same facing; otherwise in the seed's plane. When both tests agree
+        // the answer needs no orient3d (whose exact fallback is slow for the nearly coplanar
+        // pieces of one facet, most of what is asked here).
+        const bool facing = normalOf(f).dot(normalOf(mate)) > 0.0, planar = inPlane(plane, mate);
         const bool join =
-            count == 1 && opposite && (m_group.empty() || m_group[std::size_t(f)] == m_group[std::size_t(mate)]) &&
-            !m_kept.count(undirectedKey(u, v)) && !isDegenerate(mate) &&
-            (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0
-                 ? normalOf(f).dot(normalOf(mate)) > 0.0
-                 : inPlane(plane, mate));
+            facing == planar
+                ? facing
+                : (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0 ? facing
+                                                                                                                     : planar);
         return join ? mate : -1;
-    }
-
-    // mateOf(plane, f, k), computed once per growPatch call (the boundary walk asks again).
-    int cachedMate(const Plane& plane, int f, int k) {
-        if (m_mateStamp[std::size_t(f)] != m_growCall) {
-            m_mateStamp[std::size_t(f)] = m_growCall;
-            for (int j = 0; j < 3; ++j) m_mates[std::size_t(f)][std::size_t(j)] = mateOf(plane, f, j);
-        }
-        return m_mates[std::size_t(f)][std::size_t(k)];
     }
 
     // 1. Grow the patch: through new triangles freely, through old ones (not split, so already
@@ -413,7 +407,15 @@ private:
     // times is not re-meshed whole each time). 0-1 breadth-first: ring[f] is the fewest old
     // triangles on a path from a new one.
     Patch growPatch(int seed, int id, const Plane& plane, int oldRings) {
-        ++m_growCall;
+        // Each face's mates, asked once (the boundary walk asks again): a map, since a patch is a
+        // few faces of a large mesh.
+        std::unordered_map<int, std::array<int, 3>> mates;
+        auto cachedMate = [&](int f, int k) {
+            auto [it, inserted] = mates.try_emplace(f);
+            if (inserted)
+                for (int j = 0; j < 3; ++j) it->second[std::size_t(j)] = mateOf(plane, f, j);
+            return it->second[std::size_t(k)];
+        };
         Patch patch;
         patch.id = id;
         patch.faces = {seed};
@@ -424,7 +426,7 @@ private:
             const int f = queue.front();
             queue.pop_front();
             for (int k = 0; k < 3; ++k) {
-                const int mate = cachedMate(plane, f, k);
+                const int mate = cachedMate(f, k);
                 if (mate < 0 || (m_patchOf[std::size_t(mate)] >= 0 && m_patchOf[std::size_t(mate)] != id)) continue;
                 const bool old = !m_isNew[std::size_t(mate)];
                 const int r = old ? m_ring[std::size_t(f)] + 1 : 0;
@@ -439,7 +441,7 @@ private:
         }
         for (const int f : patch.faces)
             for (int k = 0; k < 3; ++k) {
-                const int mate = cachedMate(plane, f, k);
+                const int mate = cachedMate(f, k);
                 if (mate < 0 || m_patchOf[std::size_t(mate)] != id)
                     patch.boundary.push_back({corner(f, k), corner(f, k + 1)});
             }
@@ -689,10 +691,6 @@ private:
         std::vector<std::array<int, 3>> tris;
         for (const auto& t : flipped.result.triangles)
             tris.push_back({position[std::size_t(t[0])], position[std::size_t(t[1])], position[std::size_t(t[2])]});
-        if (std::getenv("SF_PATCH_DUMP")) {
-            std::fprintf(stderr, "PATCH\n");
-            for (const Vec2& q : polygon) std::fprintf(stderr, "  P %.17g %.17g\n", q.x(), q.y());
-        }
         boolean_internal::SmallPatchOptions so;
         so.maxSteinerPoints = m_options.smallPatchSteinerPoints;
         so.targetAlpha = m_options.smallPatchTargetAlpha;
@@ -836,18 +834,12 @@ private:
     // One patch grown with the margin oldRings and re-meshed if that gains. Returns false to be
     // called again with a wider margin (the patch's faces released).
     bool meshPatch(int seed, int id, const Plane& plane, int oldRings, bool last) {
-        double t0 = cpuNow();
         const Patch patch = growPatch(seed, id, plane, oldRings);
-        g_dbg[3] += (cpuNow() - t0); t0 = cpuNow(); g_cnt[0] += int(patch.faces.size());
-        const bool nothing = needsNothing(patch);
-        g_dbg[4] += (cpuNow() - t0); t0 = cpuNow();
-        if (nothing) {
+        if (needsNothing(patch)) {
             keepPatch(patch, false);
-            g_dbg[5] += (cpuNow() - t0);
             return true;
         }
         const std::optional<Domain> d = buildDomain(patch);
-        g_dbg[6] += (cpuNow() - t0);
         if (!d) {
             keepPatch(patch, true);
             return true;
@@ -863,12 +855,9 @@ private:
         };
         // The cheap meshes first: Steiner-free, then a few Steiner points (small patches only).
         std::vector<int> loop;
-        double dbgT = cpuNow();
         std::optional<Attempts> flipped = steinerFree(patch, *d, loop);
-        g_dbg[0] += (cpuNow() - dbgT); dbgT = cpuNow();
         if (flipped && flipped->unforcedAfter > 0 && m_options.smallPatchSteinerPoints > 0) {
             std::optional<Attempts> refined = smallPatch(patch, *d, locator, loop, *flipped);
-            g_dbg[1] += (cpuNow() - dbgT); g_cnt[1]++;
             if (refined && (refined->belowAfter < flipped->belowAfter ||
                             (refined->belowAfter == flipped->belowAfter && refined->minAfter > flipped->minAfter)))
                 flipped = std::move(refined);
@@ -887,19 +876,7 @@ private:
             keepPatch(patch, false);
             return true;
         }
-        const double dbgStart = cpuNow();
         const Attempts best = meshGradings(patch, *d, locator, budget);
-        g_dbg[2] += (cpuNow() - dbgStart); g_cnt[2]++;
-        if (std::getenv("SF_PATCH_DEBUG"))
-            std::fprintf(stderr, "PATCH n=%zu bnd=%zu cons=%zu old=%zu flipped=%d fmin=%.4g funf=%d fst=%zu | frontal %.2f ms min=%.4g below=%d unf=%d steiner=%zu minBefore=%.4g\n",
-                         d->globalOf.size(), d->domain.boundary.size(), d->domain.constraints.size(), patch.oldTris.size(),
-                         flipped ? 1 : 0, flipped ? flipped->minAfter : -1.0, flipped ? flipped->unforcedAfter : -1,
-                         flipped ? flipped->point3.size() - d->globalOf.size() : 0,
-                         1e3 * (cpuNow() - dbgStart), best.minAfter, best.belowAfter, best.unforcedAfter,
-                         best.result.points.size() - d->globalOf.size(), patch.minBefore);
-        if (std::getenv("SF_PATCH_DEBUG") && flipped && flipped->point3.size() == d->globalOf.size()) {
-            for (int v : loop) std::fprintf(stderr, "  P %.17g %.17g\n", d->domain.points[std::size_t(v)].x(), d->domain.points[std::size_t(v)].y());
-        }
         // Still an unforced triangle below the floor: try a wider margin.
         if (!last && patch.limited && best.found && !best.failed && !best.overBudget && best.unforcedAfter > 0) {
             for (int f : patch.faces) m_patchOf[std::size_t(f)] = -1;
@@ -943,9 +920,6 @@ private:
     std::vector<std::array<int, 3>> m_added;
     std::vector<int> m_addedParent;
     std::vector<int> m_localOf;
-    std::vector<std::array<int, 3>> m_mates;  // cachedMate's, valid where m_mateStamp is m_growCall
-    std::vector<int> m_mateStamp;
-    int m_growCall = 0;
     PlanarRemeshStats m_stats;
 };
 
@@ -962,10 +936,8 @@ PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::ui
     parent.resize(mesh.triangles.size());
     std::iota(parent.begin(), parent.end(), 0);
     if (std::none_of(isNew.begin(), isNew.end(), [](std::uint8_t b) { return b != 0; })) return {};
-    double t0 = cpuNow();
-    PatchRemesher remesher(mesh, isNew, inputAlpha, inputFacet, facetCorners, group, keptEdges, options);
-    g_dbg[7] += (cpuNow() - t0);
-    PlanarRemeshStats stats = remesher.run(parent);
+    PlanarRemeshStats stats = PatchRemesher(mesh, isNew, inputAlpha, inputFacet, facetCorners, group, keptEdges, options)
+                                  .run(parent);
     stats.seconds = secondsSince(start);
     return stats;
 }
