@@ -28,6 +28,7 @@ shellforge_core_test(test_facet_repair shellforge_mesh test_facet_repair.cpp tes
 shellforge_core_test(test_mesh_boolean shellforge_ops test_mesh_boolean.cpp)
 shellforge_core_test(test_live_boolean shellforge_ops test_live_boolean.cpp)
 shellforge_core_test(test_max_min_polygon_triangulation shellforge_ops test_max_min_polygon_triangulation.cpp)
+shellforge_core_test(test_small_patch_mesher shellforge_ops test_small_patch_mesher.cpp)
 # Dragging a Boolean operand through the EditableDocument (issue 14 item 6).
 shellforge_core_test(test_boolean_drag shellforge_core test_boolean_drag.cpp)
 shellforge_core_test(test_frontal_surface shellforge_mesh test_frontal_surface.cpp)
