@@ -289,15 +289,16 @@ public:
                 meshPatch(seed, id, plane, std::numeric_limits<int>::max() - 1, true);
         }
         if (!m_added.empty()) {
-            std::vector<std::array<int, 3>> triangles;
-            std::vector<int> parents;
-            triangles.reserve(n - std::size_t(m_stats.trianglesBefore) + m_added.size());
+            // In place (the kept triangles move down, then the new ones follow): no second copy
+            // of a large mesh's triangle list.
+            std::vector<std::array<int, 3>>& triangles = m_mesh.triangles;
+            parent.resize(n);
+            std::size_t kept = 0;
             for (std::size_t t = 0; t < n; ++t)
-                if (!m_replaced[t]) triangles.push_back(m_mesh.triangles[t]), parents.push_back(int(t));
+                if (!m_replaced[t]) triangles[kept] = triangles[t], parent[kept++] = int(t);
+            triangles.resize(kept), parent.resize(kept);
             triangles.insert(triangles.end(), m_added.begin(), m_added.end());
-            parents.insert(parents.end(), m_addedParent.begin(), m_addedParent.end());
-            m_mesh.triangles = std::move(triangles);
-            parent = std::move(parents);
+            parent.insert(parent.end(), m_addedParent.begin(), m_addedParent.end());
         }
         return m_stats;
     }
@@ -682,7 +683,7 @@ private:
     // small fraction of a frontal mesh's cost. Steiner points are mapped back like the frontal
     // mesher's. Nothing when the refinement inserts nothing or its mesh fails the checks.
     std::optional<Attempts> smallPatch(const Patch& patch, const Domain& d, const TriangleLocator& locator,
-                                       const std::vector<int>& loop, const Attempts& flipped) const {
+                                       const std::vector<int>& loop, const Attempts& flipped, bool harder) const {
         const std::size_t n = loop.size();
         std::vector<int> position(n, -1);  // local point -> its place in the loop
         for (std::size_t i = 0; i < n; ++i) position[std::size_t(loop[i])] = int(i);
@@ -692,9 +693,10 @@ private:
         for (const auto& t : flipped.result.triangles)
             tris.push_back({position[std::size_t(t[0])], position[std::size_t(t[1])], position[std::size_t(t[2])]});
         boolean_internal::SmallPatchOptions so;
-        so.maxSteinerPoints = m_options.smallPatchSteinerPoints;
+        so.maxSteinerPoints = m_options.smallPatchSteinerPoints * (harder ? 2 : 1);
         so.targetAlpha = m_options.smallPatchTargetAlpha;
-        so.triedPerStep = m_options.smallPatchTried;
+        so.triedPerStep = m_options.smallPatchTried * (harder ? 2 : 1);
+        if (harder) so.smoothedBelow = 1.0;  // every candidate smoothed
         const boolean_internal::SmallPatchMesh refined = boolean_internal::refineSmallPatch(polygon, tris, so);
         if (refined.points.size() == n) return std::nullopt;
         Attempts a;
@@ -855,9 +857,13 @@ private:
         };
         // The cheap meshes first: Steiner-free, then a few Steiner points (small patches only).
         std::vector<int> loop;
+        // Then, while an unforced triangle stays below the floor, harder (twice the points and
+        // the triangles tried, every candidate smoothed): a frontal mesh costs far more.
         std::optional<Attempts> flipped = steinerFree(patch, *d, loop);
-        if (flipped && flipped->unforcedAfter > 0 && m_options.smallPatchSteinerPoints > 0) {
-            std::optional<Attempts> refined = smallPatch(patch, *d, locator, loop, *flipped);
+        const std::optional<Attempts> steinerFreeMesh = flipped;
+        for (const bool harder : {false, true}) {
+            if (!flipped || flipped->unforcedAfter == 0 || m_options.smallPatchSteinerPoints <= 0) break;
+            std::optional<Attempts> refined = smallPatch(patch, *d, locator, loop, *steinerFreeMesh, harder);
             if (refined && (refined->belowAfter < flipped->belowAfter ||
                             (refined->belowAfter == flipped->belowAfter && refined->minAfter > flipped->minAfter)))
                 flipped = std::move(refined);
