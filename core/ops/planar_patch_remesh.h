@@ -77,7 +77,7 @@ struct PlanarRemeshOptions {
     // triangle reaches smallPatchTargetAlpha, and tries the smallPatchTried worst ones a step.
     int smallPatchSteinerPoints = 8;
     double smallPatchTargetAlpha = 0.15;
-    int smallPatchTried = 2;
+    int smallPatchTried = 1;
 };
 
 struct PlanarRemeshStats {
