@@ -26,6 +26,9 @@
 //      Before the frontal mesher, a patch bounded by one loop (no constraint, at most 64 points)
 //      is triangulated anew on its boundary points alone with the diagonals that maximize its
 //      worst alpha (O(b^3)); that mesh is taken when nothing unforced stays below the floor.
+//      Otherwise a few Steiner points are inserted into it (ops/internal/small_patch_mesher.h:
+//      options.smallPatchSteinerPoints, then twice as many), taken on the same condition; the
+//      frontal mesher runs only when that fails too, and the best of the three is kept.
 //   3. The new patch mesh replaces the old one only when it is valid (every triangle facing
 //      the patch's way), conforms (its open edges exactly the patch's boundary edges, no inner
 //      edge doubling one outside: checked on the patch, so a closed manifold mesh stays one
