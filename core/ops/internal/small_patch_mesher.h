@@ -31,16 +31,20 @@ struct SmallPatchMesh {
 // Refines `triangles` (counter-clockwise, covering the simple counter-clockwise polygon
 // `polygon` with no other corner, e.g. maxMinPolygonTriangulation's) by inserting up to
 // options.maxSteinerPoints points strictly inside it. A step takes the triangles below
-// options.targetAlpha worst first, and for each tries its circumcentre, its centroid and the
-// equilateral apex over each of its edges: a candidate strictly inside a triangle (exact
-// orientation tests) splits it in three, then interior edges are swapped while a swap raises
-// the worse alpha of its two triangles (max-min local swaps; polygon edges are never swapped,
-// so the boundary stays exactly the polygon's edges). The best candidate is kept when it makes
-// the mesh better in the leximin order of alphas (the sorted alphas compared worst first);
-// refinement stops when every triangle reaches options.targetAlpha, no tried candidate helps,
-// or the budget is spent. Alpha is measured on the 2D points. The result is never worse than
-// the input in that order. Never throws (but std::bad_alloc). Time O(s c t k^2) for s points,
-// c candidates, t tried triangles per step and k triangles: meant for tens of corners.
+// options.targetAlpha worst first (options.triedPerStep of them), and for each tries its
+// circumcentre, its centroid, the equilateral apex over each of its edges and points along each
+// corner's bisector at geometrically growing distances: a candidate strictly inside a triangle
+// (exact orientation tests) splits it in three, then interior edges are swapped while a swap
+// raises the worse alpha of its two triangles (max-min local swaps; polygon edges are never
+// swapped, so the boundary stays exactly the polygon's edges). The best candidate is kept when
+// it makes the mesh better in the leximin order of alphas (the sorted alphas compared worst
+// first); then the inserted points are smoothed (moved only where their star's worst alpha
+// rises and no triangle turns over, so they stay strictly inside). Refinement stops when every
+// triangle reaches options.targetAlpha, no tried candidate helps, or the budget is spent; below
+// options.smoothedBelow it is run again with every candidate smoothed, the better mesh kept.
+// Alpha is measured on the 2D points. The worst alpha is never below the input's. Never throws
+// (but std::bad_alloc). Time O(s c t k) for s points, c (about 20) candidates, t tried
+// triangles per step and k triangles: meant for tens of corners.
 SmallPatchMesh refineSmallPatch(const std::vector<Vec2>& polygon, const std::vector<std::array<int, 3>>& triangles,
                                 const SmallPatchOptions& options = {});
 
