@@ -16,6 +16,7 @@
 #include "mesh/frontal_mesher.h"
 #include "mesh/quality.h"
 #include "ops/internal/max_min_polygon_triangulation.h"
+#include "ops/internal/small_patch_mesher.h"
 
 namespace shellforge {
 namespace {
@@ -204,12 +205,18 @@ void countFloor(const Position& at, const std::vector<std::array<int, 3>>& tris,
         const Vec3 b = at(t[std::size_t((k + 2) % 3)]) - p;
         return std::atan2(a.cross(b).norm(), a.dot(b));
     };
+    bool anyBelow = false;  // the corner angles are needed only then
+    for (const auto& t : tris) {
+        const double q = triangleAlpha(at(t[0]), at(t[1]), at(t[2]));
+        stats.minAlphaAfter = std::min(stats.minAlphaAfter, q);
+        anyBelow = anyBelow || q < floor;
+    }
+    if (!anyBelow) return;
     for (const auto& t : tris)
         for (int k = 0; k < 3; ++k)
             if (boundaryPoints.count(t[std::size_t(k)])) cornerAngle[t[std::size_t(k)]] += angleAt(t, k);
     for (const auto& t : tris) {
         const double q = triangleAlpha(at(t[0]), at(t[1]), at(t[2]));
-        stats.minAlphaAfter = std::min(stats.minAlphaAfter, q);
         if (q >= floor) continue;
         ++stats.belowFloor;
         bool forced = false;
@@ -282,15 +289,16 @@ public:
                 meshPatch(seed, id, plane, std::numeric_limits<int>::max() - 1, true);
         }
         if (!m_added.empty()) {
-            std::vector<std::array<int, 3>> triangles;
-            std::vector<int> parents;
-            triangles.reserve(n - std::size_t(m_stats.trianglesBefore) + m_added.size());
+            // In place (the kept triangles move down, then the new ones follow): no second copy
+            // of a large mesh's triangle list.
+            std::vector<std::array<int, 3>>& triangles = m_mesh.triangles;
+            parent.resize(n);
+            std::size_t kept = 0;
             for (std::size_t t = 0; t < n; ++t)
-                if (!m_replaced[t]) triangles.push_back(m_mesh.triangles[t]), parents.push_back(int(t));
+                if (!m_replaced[t]) triangles[kept] = triangles[t], parent[kept++] = int(t);
+            triangles.resize(kept), parent.resize(kept);
             triangles.insert(triangles.end(), m_added.begin(), m_added.end());
-            parents.insert(parents.end(), m_addedParent.begin(), m_addedParent.end());
-            m_mesh.triangles = std::move(triangles);
-            parent = std::move(parents);
+            parent.insert(parent.end(), m_addedParent.begin(), m_addedParent.end());
         }
         return m_stats;
     }
@@ -379,12 +387,18 @@ private:
                 ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
             }
         }
+        if (count != 1 || !opposite || (!m_group.empty() && m_group[std::size_t(f)] != m_group[std::size_t(mate)]) ||
+            m_kept.count(undirectedKey(u, v)) || isDegenerate(mate))
+            return -1;
+        // Exactly coplanar: the same facing; otherwise in the seed's plane. When both tests agree
+        // the answer needs no orient3d (whose exact fallback is slow for the nearly coplanar
+        // pieces of one facet, most of what is asked here).
+        const bool facing = normalOf(f).dot(normalOf(mate)) > 0.0, planar = inPlane(plane, mate);
         const bool join =
-            count == 1 && opposite && !m_kept.count(undirectedKey(u, v)) &&
-            (m_group.empty() || m_group[std::size_t(f)] == m_group[std::size_t(mate)]) && !isDegenerate(mate) &&
-            (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0
-                 ? normalOf(f).dot(normalOf(mate)) > 0.0
-                 : inPlane(plane, mate));
+            facing == planar
+                ? facing
+                : (orient3d(P[std::size_t(u)], P[std::size_t(v)], P[std::size_t(w)], P[std::size_t(mateApex)]) == 0 ? facing
+                                                                                                                     : planar);
         return join ? mate : -1;
     }
 
@@ -394,6 +408,15 @@ private:
     // times is not re-meshed whole each time). 0-1 breadth-first: ring[f] is the fewest old
     // triangles on a path from a new one.
     Patch growPatch(int seed, int id, const Plane& plane, int oldRings) {
+        // Each face's mates, asked once (the boundary walk asks again): a map, since a patch is a
+        // few faces of a large mesh.
+        std::unordered_map<int, std::array<int, 3>> mates;
+        auto cachedMate = [&](int f, int k) {
+            auto [it, inserted] = mates.try_emplace(f);
+            if (inserted)
+                for (int j = 0; j < 3; ++j) it->second[std::size_t(j)] = mateOf(plane, f, j);
+            return it->second[std::size_t(k)];
+        };
         Patch patch;
         patch.id = id;
         patch.faces = {seed};
@@ -404,7 +427,7 @@ private:
             const int f = queue.front();
             queue.pop_front();
             for (int k = 0; k < 3; ++k) {
-                const int mate = mateOf(plane, f, k);
+                const int mate = cachedMate(f, k);
                 if (mate < 0 || (m_patchOf[std::size_t(mate)] >= 0 && m_patchOf[std::size_t(mate)] != id)) continue;
                 const bool old = !m_isNew[std::size_t(mate)];
                 const int r = old ? m_ring[std::size_t(f)] + 1 : 0;
@@ -419,7 +442,7 @@ private:
         }
         for (const int f : patch.faces)
             for (int k = 0; k < 3; ++k) {
-                const int mate = mateOf(plane, f, k);
+                const int mate = cachedMate(f, k);
                 if (mate < 0 || m_patchOf[std::size_t(mate)] != id)
                     patch.boundary.push_back({corner(f, k), corner(f, k + 1)});
             }
@@ -613,24 +636,13 @@ private:
     // alpha (ops/internal/max_min_polygon_triangulation.h). A cut quad of a faceted sphere or a
     // sliver beside a facet's diagonal needs no more; O(b^3) for b boundary points, against a
     // frontal mesh's thousands of point moves. Nothing when the patch does not qualify or the
-    // triangulation fails the checks.
-    std::optional<Attempts> steinerFree(const Patch& patch, const Domain& d) const {
-        static constexpr std::size_t kMaxPolygon = 64;
-        const std::size_t n = d.globalOf.size();
-        if (!d.domain.constraints.empty() || n > kMaxPolygon || d.domain.boundary.size() != n) return std::nullopt;
-        std::vector<int> next(n, -1);
-        for (const auto& e : d.domain.boundary) {
-            if (next[std::size_t(e[0])] >= 0) return std::nullopt;
-            next[std::size_t(e[0])] = e[1];
-        }
-        std::vector<int> loop{0};  // local points in loop order
-        for (int v = next[0]; v != 0; v = next[std::size_t(v)]) {
-            if (v < 0 || loop.size() >= n) return std::nullopt;  // several loops
-            loop.push_back(v);
-        }
-        if (loop.size() != n) return std::nullopt;
+    // triangulation fails the checks. `loop` is set to the boundary's local points in order
+    // when the patch is one loop (the small-patch mesher's input).
+    std::optional<Attempts> steinerFree(const Patch& patch, const Domain& d, std::vector<int>& loop) const {
+        loop = singleLoop(d);
+        if (loop.empty()) return std::nullopt;
         std::vector<Vec2> polygon;
-        polygon.reserve(n);
+        polygon.reserve(loop.size());
         for (int v : loop) polygon.push_back(d.domain.points[std::size_t(v)]);
         auto at = [&](int i) -> const Vec3& { return P[std::size_t(d.globalOf[std::size_t(loop[std::size_t(i)])])]; };
         const std::vector<std::array<int, 3>> tris = boolean_internal::maxMinPolygonTriangulation(
@@ -645,6 +657,74 @@ private:
         a.found = true;
         a.unforcedAfter = a.belowAfter == 0 ? 0 : unforcedBelow(patch, d, a.result, a.point3);
         return a;
+    }
+    // The boundary's local points in loop order when the patch is bounded by one loop of at most
+    // kMaxPolygon points and has no constraint; empty otherwise. O(b).
+    static std::vector<int> singleLoop(const Domain& d) {
+        static constexpr std::size_t kMaxPolygon = 64;
+        const std::size_t n = d.globalOf.size();
+        if (!d.domain.constraints.empty() || n > kMaxPolygon || d.domain.boundary.size() != n) return {};
+        std::vector<int> next(n, -1);
+        for (const auto& e : d.domain.boundary) {
+            if (next[std::size_t(e[0])] >= 0) return {};
+            next[std::size_t(e[0])] = e[1];
+        }
+        std::vector<int> loop{0};
+        for (int v = next[0]; v != 0; v = next[std::size_t(v)]) {
+            if (v < 0 || loop.size() >= n) return {};  // several loops
+            loop.push_back(v);
+        }
+        if (loop.size() != n) return {};
+        return loop;
+    }
+
+    // 2c. The second try, for the same small patches: the Steiner-free mesh with a few Steiner
+    // points where they best lift its worst triangles (ops/internal/small_patch_mesher.h), at a
+    // small fraction of a frontal mesh's cost. Steiner points are mapped back like the frontal
+    // mesher's. Nothing when the refinement inserts nothing or its mesh fails the checks.
+    std::optional<Attempts> smallPatch(const Patch& patch, const Domain& d, const TriangleLocator& locator,
+                                       const std::vector<int>& loop, const Attempts& flipped, bool harder) const {
+        const std::size_t n = loop.size();
+        std::vector<int> position(n, -1);  // local point -> its place in the loop
+        for (std::size_t i = 0; i < n; ++i) position[std::size_t(loop[i])] = int(i);
+        std::vector<Vec2> polygon;
+        for (int v : loop) polygon.push_back(d.domain.points[std::size_t(v)]);
+        std::vector<std::array<int, 3>> tris;
+        for (const auto& t : flipped.result.triangles)
+            tris.push_back({position[std::size_t(t[0])], position[std::size_t(t[1])], position[std::size_t(t[2])]});
+        boolean_internal::SmallPatchOptions so;
+        so.maxSteinerPoints = m_options.smallPatchSteinerPoints * (harder ? 2 : 1);
+        so.targetAlpha = m_options.smallPatchTargetAlpha;
+        so.triedPerStep = m_options.smallPatchTried * (harder ? 2 : 1);
+        if (harder) so.smoothedBelow = 1.0;  // every candidate smoothed
+        const boolean_internal::SmallPatchMesh refined = boolean_internal::refineSmallPatch(polygon, tris, so);
+        if (refined.points.size() == n) return std::nullopt;
+        Attempts a;
+        a.result.points = d.domain.points;
+        a.result.points.insert(a.result.points.end(), refined.points.begin() + std::ptrdiff_t(n), refined.points.end());
+        auto local = [&](int i) { return std::size_t(i) < n ? loop[std::size_t(i)] : i; };
+        for (const auto& t : refined.triangles) a.result.triangles.push_back({local(t[0]), local(t[1]), local(t[2])});
+        a.point3 = lifted(patch, d, locator, a.result);
+        if (!checkMesh(patch, d, a.result, a.point3, a.minAfter, a.belowAfter)) return std::nullopt;
+        a.found = true;
+        a.unforcedAfter = a.belowAfter == 0 ? 0 : unforcedBelow(patch, d, a.result, a.point3);
+        return a;
+    }
+    // The 3D points of a mesh of d: the patch's own, then the Steiner points mapped into the old
+    // triangle holding them by their barycentric coordinates (off the plane by rounding only).
+    std::vector<Vec3> lifted(const Patch& patch, const Domain& d, const TriangleLocator& locator,
+                             const FrontalResult& r) const {
+        std::vector<Vec3> r3(r.points.size());
+        for (std::size_t i = 0; i < r.points.size(); ++i) {
+            if (i < d.globalOf.size()) {
+                r3[i] = P[std::size_t(d.globalOf[i])];
+                continue;
+            }
+            const auto [t, l] = locator.locate(r.points[i]);
+            const auto& o = patch.oldTris[std::size_t(t)];
+            r3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
+        }
+        return r3;
     }
 
     // A mesh that replaces a patch keeps its boundary: every directed edge once, the unpaired
@@ -707,16 +787,7 @@ private:
                 best.failed = true;
                 break;
             }
-            std::vector<Vec3> candidate3(candidate.points.size());
-            for (std::size_t i = 0; i < candidate.points.size(); ++i) {
-                if (i < d.globalOf.size()) {
-                    candidate3[i] = P[std::size_t(d.globalOf[i])];
-                    continue;
-                }
-                const auto [t, l] = locator.locate(candidate.points[i]);
-                const auto& o = patch.oldTris[std::size_t(t)];
-                candidate3[i] = l[0] * P[std::size_t(o[0])] + l[1] * P[std::size_t(o[1])] + l[2] * P[std::size_t(o[2])];
-            }
+            std::vector<Vec3> candidate3 = lifted(patch, d, locator, candidate);
             double minQ = 1.0;
             int below = 0;
             if (!checkMesh(patch, d, candidate, candidate3, minQ, below)) {
@@ -784,17 +855,29 @@ private:
             return a.found && !a.failed &&
                    (a.belowAfter < belowBefore || (a.belowAfter == belowBefore && a.minAfter > patch.minBefore));
         };
-        const std::optional<Attempts> flipped = steinerFree(patch, *d);
-        if (flipped && flipped->unforcedAfter == 0 && better(*flipped)) {
-            m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
-            return true;
+        // The cheap meshes first: Steiner-free, then a few Steiner points (small patches only).
+        std::vector<int> loop;
+        // Then, while an unforced triangle stays below the floor, harder (twice the points and
+        // the triangles tried, every candidate smoothed): a frontal mesh costs far more.
+        std::optional<Attempts> flipped = steinerFree(patch, *d, loop);
+        const std::optional<Attempts> steinerFreeMesh = flipped;
+        for (const bool harder : {false, true}) {
+            if (!flipped || flipped->unforcedAfter == 0 || m_options.smallPatchSteinerPoints <= 0) break;
+            std::optional<Attempts> refined = smallPatch(patch, *d, locator, loop, *steinerFreeMesh, harder);
+            if (refined && (refined->belowAfter < flipped->belowAfter ||
+                            (refined->belowAfter == flipped->belowAfter && refined->minAfter > flipped->minAfter)))
+                flipped = std::move(refined);
         }
+        auto acceptCheap = [&] {
+            const bool small = flipped->point3.size() > d->globalOf.size();
+            const bool done = accept(patch, *d, locator, *flipped);
+            (small ? m_stats.patchesSmallMesh : m_stats.patchesSteinerFree) += done;
+            return true;
+        };
+        if (flipped && flipped->unforcedAfter == 0 && better(*flipped)) return acceptCheap();
         const std::size_t budget = budgetOf(patch, *d);
         if (estimateOverBudget(*d, budget)) {
-            if (flipped && better(*flipped)) {
-                m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
-                return true;
-            }
+            if (flipped && better(*flipped)) return acceptCheap();
             ++m_stats.patchesOverBudget;
             keepPatch(patch, false);
             return true;
@@ -811,10 +894,8 @@ private:
         // many and a better worst one), or failed.
         if (flipped && better(*flipped) &&
             (!frontalBetter || flipped->belowAfter < best.belowAfter ||
-             (flipped->belowAfter == best.belowAfter && flipped->minAfter >= best.minAfter))) {
-            m_stats.patchesSteinerFree += accept(patch, *d, locator, *flipped);
-            return true;
-        }
+             (flipped->belowAfter == best.belowAfter && flipped->minAfter >= best.minAfter)))
+            return acceptCheap();
         if (best.overBudget) {
             ++m_stats.patchesOverBudget;
             keepPatch(patch, false);

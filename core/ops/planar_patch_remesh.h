@@ -26,6 +26,9 @@
 //      Before the frontal mesher, a patch bounded by one loop (no constraint, at most 64 points)
 //      is triangulated anew on its boundary points alone with the diagonals that maximize its
 //      worst alpha (O(b^3)); that mesh is taken when nothing unforced stays below the floor.
+//      Otherwise a few Steiner points are inserted into it (ops/internal/small_patch_mesher.h:
+//      options.smallPatchSteinerPoints, then twice as many), taken on the same condition; the
+//      frontal mesher runs only when that fails too, and the best of the three is kept.
 //   3. The new patch mesh replaces the old one only when it is valid (every triangle facing
 //      the patch's way), conforms (its open edges exactly the patch's boundary edges, no inner
 //      edge doubling one outside: checked on the patch, so a closed manifold mesh stays one
@@ -71,6 +74,13 @@ struct PlanarRemeshOptions {
     // A patch mesh still below the floor is meshed again this many times (at most 4), the growth
     // times 0.6, 1.5, 0.36, 2; the best mesh is kept.
     int retries = 4;
+    // A patch bounded by one loop whose Steiner-free mesh keeps an unforced triangle below the
+    // floor gets at most this many Steiner points from the small-patch mesher (ops/internal/
+    // small_patch_mesher.h) before the frontal mesher is tried; 0: none. It stops when every
+    // triangle reaches smallPatchTargetAlpha, and tries the smallPatchTried worst ones a step.
+    int smallPatchSteinerPoints = 8;
+    double smallPatchTargetAlpha = 0.15;
+    int smallPatchTried = 1;
 };
 
 struct PlanarRemeshStats {
@@ -88,6 +98,9 @@ struct PlanarRemeshStats {
     // the diagonals chosen to maximize the worst alpha, which reached the floor or beat the
     // frontal mesh.
     int patchesSteinerFree = 0;
+    // Of patchesRemeshed: the Steiner-free mesh with a few Steiner points (small-patch mesher)
+    // that reached the floor or beat the frontal mesh.
+    int patchesSmallMesh = 0;
     int trianglesBefore = 0, trianglesAfter = 0;  // in the patches re-meshed
     int steinerPoints = 0;
     // Triangles of the patches holding new triangles with alpha below options.floor after the
