@@ -235,6 +235,11 @@ private:
     const Point& pt(int i) const { return (*points_)[std::size_t(i)]; }
     bool inFace(int side, int f, const Vec2& uv, double tolerance) const;
     Arc arcInside(int pi, int qi, int fA, int fB) const;
+    struct ArcEnd {
+        Vec3 p;
+        Vec2 uvA, uvB;
+    };
+    Arc arcBetween(const ArcEnd& P, const ArcEnd& Q, int fA, int fB, int depth) const;
     void addSegment(int a, int b, int fA, int fB);
     // Segments: the arcs between neighbouring points of each face pair that stay inside it.
     void makeSegments();
@@ -284,24 +289,52 @@ bool Builder::inFace(int side, int f, const Vec2& uv, double tolerance) const {
 Builder::Arc Builder::arcInside(int pi, int qi, int fA, int fB) const {
     const Point& P = pt(pi);
     const Point& Q = pt(qi);
+    return arcBetween({P.p, P.uv[0], P.uv[1]},
+                      {Q.p, unwrapNear(Q.uv[0], P.uv[0], sides_[0].periods),
+                       unwrapNear(Q.uv[1], P.uv[1], sides_[1].periods)},
+                      fA, fB, 0);
+}
+
+// arcInside between two curve points given by position and (u,v) (Q's unwrapped next to P's).
+// The middle of an arc turning less than half a turn is within half its chord of the chord's
+// middle; a middle farther off is either another stretch of curve or this one turning back
+// (a tight bend of the curve inside one coarse face pair): it is told apart by halving the
+// arc at that middle, when the middle lies in both faces, until each half turns less than
+// half a turn (kArcHalvings levels: a curve turning more than that inside one face pair
+// leaves the arc Outside, as before).
+Builder::Arc Builder::arcBetween(const ArcEnd& P, const ArcEnd& Q, int fA, int fB,
+                                 int depth) const {
+    constexpr int kArcHalvings = 3;
     const double gap = (Q.p - P.p).norm();
     if (gap <= tol_.merge) return Arc::Inside;
-    const Vec2 uvA = 0.5 * (P.uv[0] + unwrapNear(Q.uv[0], P.uv[0], sides_[0].periods));
-    const Vec2 uvB = 0.5 * (P.uv[1] + unwrapNear(Q.uv[1], P.uv[1], sides_[1].periods));
+    const Vec2 uvA = 0.5 * (P.uvA + Q.uvA);
+    const Vec2 uvB = 0.5 * (P.uvB + Q.uvB);
     const SurfaceSurfacePoint r = relaxOntoBoth(*sides_[0].surface, uvA, *sides_[1].surface, uvB,
                                                 0.5 * (P.p + Q.p), Q.p - P.p, tol_.tol);
     if (r.status != SolveStatus::Converged) return Arc::Outside;
-    // The middle of an arc is within half its chord of the chord's middle; farther, the
-    // relaxation found another stretch of curve.
-    if ((r.point - 0.5 * (P.p + Q.p)).norm() > 0.5 * gap) return Arc::Outside;
+    const bool turnsBack = (r.point - 0.5 * (P.p + Q.p)).norm() > 0.5 * gap;
+    if (turnsBack && depth >= kArcHalvings) return Arc::Outside;
     const double strict = 4.0 * tol_.snap;
-    if (inFace(0, fA, r.uvA, strict) && inFace(1, fB, r.uvB, strict)) return Arc::Inside;
     // Twice as lenient as the edge crossings' test, since the distance outside a face is
     // measured in its parametrization's metric (off by a factor where (u,v) is not uniform):
     // an excursion that test accepted must pass here.
     const double shallow = strict + 2.0 * kShallow * gap;
-    if (inFace(0, fA, r.uvA, shallow) && inFace(1, fB, r.uvB, shallow)) return Arc::Shallow;
-    return Arc::Outside;
+    Arc middle = Arc::Outside;
+    if (inFace(0, fA, r.uvA, strict) && inFace(1, fB, r.uvB, strict))
+        middle = Arc::Inside;
+    else if (inFace(0, fA, r.uvA, shallow) && inFace(1, fB, r.uvB, shallow))
+        middle = Arc::Shallow;
+    if (!turnsBack || middle == Arc::Outside) return middle;
+    // The relaxed middle's (u,v) near the chord's middle in each chart: not a jump across a
+    // period, so the halves' (u,v) stay continuous.
+    const ArcEnd M{r.point, unwrapNear(r.uvA, uvA, sides_[0].periods),
+                   unwrapNear(r.uvB, uvB, sides_[1].periods)};
+    const Arc first = arcBetween(P, M, fA, fB, depth + 1);
+    if (first == Arc::Outside) return Arc::Outside;
+    const Arc second = arcBetween(M, Q, fA, fB, depth + 1);
+    if (second == Arc::Outside) return Arc::Outside;
+    return first == Arc::Inside && second == Arc::Inside && middle == Arc::Inside ? Arc::Inside
+                                                                               : Arc::Shallow;
 }
 
 void Builder::addSegment(int a, int b, int fA, int fB) {
