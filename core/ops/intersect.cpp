@@ -1,8 +1,10 @@
 #include "ops/intersect.h"
 
 #include <algorithm>
+#include <array>
 #include <future>
 #include <optional>
+#include <vector>
 
 #include "geometry/format.h"
 #include "geometry/stopwatch.h"
@@ -19,20 +21,64 @@ using namespace mesh_handles;
 // The floor for any triangle of a finished mesh.
 constexpr double kSliverAlpha = 0.05;
 
-// Refinement of one mesh where a CoarseMeshError says it is too coarse; the counts summed.
-void refineWhereCoarse(ShellMesh& mesh, const Surface& surface, const CoarseMeshError& e,
+// Where one attempt found a mesh too coarse: per mesh (0: A, 1: B), the edges to bisect and
+// the faces to refine (indices into the meshes as that attempt left them before trimming).
+// A later attempt starts from the restored meshes and replays every request in order, which
+// gives the same meshes again, so the indices keep their meaning.
+struct RefinementRequest {
+    std::array<std::vector<int>, 2> edges, faces;
+};
+
+// One request applied to one mesh; the counts summed.
+void refineAsRequested(ShellMesh& mesh, const Surface& surface, const RefinementRequest& request,
                        int side, MeshCheckpoint& undo, LocalRefinement& total) {
     std::vector<char> touched;
     const LocalRefinement byEdges =
-        splitEdges(mesh, surface, e.edges[std::size_t(side)], undo, touched);
+        splitEdges(mesh, surface, request.edges[std::size_t(side)], undo, touched);
     const LocalRefinement byFaces =
-        refineFaces(mesh, surface, e.faces[std::size_t(side)], undo, touched);
+        refineFaces(mesh, surface, request.faces[std::size_t(side)], undo, touched);
     for (const LocalRefinement& r : {byEdges, byFaces}) {
         if (r.nearFixed > 0 && total.nearFixed == 0) total.firstNearFixed = r.firstNearFixed;
         total.faceSplits += r.faceSplits;
         total.edgeSplits += r.edgeSplits;
         total.nearFixed += r.nearFixed;
     }
+}
+
+// The faces a curve passes through on one mesh (its band seeds) with where each is, taken
+// before the trim removes them: a folded band asks for those near the fold refined.
+struct SeedFace {
+    int face = -1;
+    Vec3 centroid = Vec3::Zero();
+    double longestEdge = 0.0;
+};
+std::vector<SeedFace> seedFaces(const IntersectionCurves& found, int side, const ShellMesh& mesh) {
+    const TriMesh& m = mesh.mesh();
+    std::vector<SeedFace> out;
+    for (const IntersectionCurve& c : found.curves)
+        for (const int f : side == 0 ? c.facesA : c.facesB) {
+            const TriMesh::FaceHandle fh = m.face_handle(f);
+            if (m.status(fh).deleted()) continue;
+            std::array<Vec3, 3> p;
+            int k = 0;
+            for (const auto v : m.fv_range(fh)) p[std::size_t(k++)] = mesh.position(v);
+            out.push_back({f, (p[0] + p[1] + p[2]) / 3.0,
+                           std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(),
+                                     (p[0] - p[2]).norm()})});
+        }
+    return out;
+}
+
+// The seed faces near a folded face's centroid: those whose centroid is within two of their
+// own longest edges of it (the faces whose band the fold is in, and their neighbours along
+// the curve), so that the band there is re-meshed from faces half as large.
+std::vector<int> seedFacesNear(const std::vector<SeedFace>& seeds, const Vec3& at) {
+    std::vector<int> faces;
+    for (const SeedFace& f : seeds)
+        if ((f.centroid - at).norm() <= 2.0 * f.longestEdge) faces.push_back(f.face);
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    return faces;
 }
 
 void warnIfRefinedNearFixed(const LocalRefinement& r, const std::string& name,
@@ -121,86 +167,56 @@ IntersectOutcome::Curve outcomeCurve(const IntersectionCurve& found, const std::
     return curve;
 }
 
-}  // namespace
+// The two sides of the operation, as intersectSurfaces was given them, and their face counts
+// then (the refinement's bound).
+struct Sides {
+    const std::string &nameA, &nameB;
+    const Surface &a, &b;
+    ShellMesh &meshA, &meshB;
+    const IntersectParameters& parameters;
+    std::size_t facesA = 0, facesB = 0;
+};
 
-IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
-                                   const std::string& nameB, const Surface& b, ShellMesh& meshB,
-                                   const IntersectParameters& parameters) {
-    const auto start = SteadyClock::now();
-    IntersectOutcome out;
-    IntersectionOptions options;
-    options.tolerance = parameters.tolerance;
-    options.spacing = parameters.spacing;
-    // Opened only where refinement is needed, so that meshes fine enough go through exactly as
-    // before; declared before anything that may throw while they hold edits.
-    std::optional<MeshCheckpoint> undoA, undoB;
-    LocalRefinement refinedA, refinedB;
-    const std::size_t facesA = meshA.mesh().n_faces(), facesB = meshB.mesh().n_faces();
-    IntersectionCurves found;
-    for (int round = 0;; ++round) {
-        try {
-            found = findIntersectionCurves({nameA, &a, &meshA}, {nameB, &b, &meshB}, options);
-            break;
-        } catch (const CoarseMeshError& e) {
-            // Past the bound: the refusal as it stands (the checkpoints restore both meshes).
-            if (round >= parameters.maxRefinementRounds ||
-                refinedA.faceSplits > int(std::max<std::size_t>(256, facesA)) ||
-                refinedB.faceSplits > int(std::max<std::size_t>(256, facesB)))
-                throw;
-            if (!undoA) undoA.emplace(meshA);
-            if (!undoB) undoB.emplace(meshB);
-            const int before = refinedA.faceSplits + refinedB.faceSplits;
-            refineWhereCoarse(meshA, a, e, 0, *undoA, refinedA);
-            refineWhereCoarse(meshB, b, e, 1, *undoB, refinedB);
-            if (refinedA.faceSplits + refinedB.faceSplits == before) throw;  // nothing to split
-        }
-    }
-    out.pointsSeconds = found.pointsSeconds;
-    out.curvesSeconds = found.curvesSeconds;
-    out.warnings = found.warnings;
-    out.warningPlaces = found.warningPlaces;
-    if (found.curves.empty()) {  // any refinement is undone as the checkpoints close
-        out.regionsA = int(meshA.regions().size());
-        out.regionsB = int(meshB.regions().size());
-        out.totalSeconds = secondsSince(start);
-        return out;
-    }
+// Is the refinement bound passed (parameters.maxRefinementRounds requests, or more face
+// bisections in a mesh than it had faces, at least 256)?
+bool refinementExhausted(const Sides& s, std::size_t requests, const LocalRefinement& refinedA,
+                         const LocalRefinement& refinedB) {
+    return requests >= std::size_t(std::max(0, s.parameters.maxRefinementRounds)) ||
+           refinedA.faceSplits > int(std::max<std::size_t>(256, s.facesA)) ||
+           refinedB.faceSplits > int(std::max<std::size_t>(256, s.facesB));
+}
 
-    // Both meshes are edited in place, each behind a checkpoint: if either edit fails, both
-    // are restored exactly (no copy of either mesh is made, which on a million faces cost more
-    // than the edit).
-    if (!undoA) undoA.emplace(meshA);
-    if (!undoB) undoB.emplace(meshB);
+// Both meshes trimmed along the curves behind their checkpoints, their bands tested for folds
+// (FoldedBandError, with `foldedSide` set to the mesh that folded), and the outcome filled.
+void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& undoA,
+              MeshCheckpoint& undoB, IntersectOutcome& out, int& foldedSide) {
     TrimOptions trim;
-    trim.tolerance = parameters.tolerance;
-    trim.smooth = parameters.smooth;
+    trim.tolerance = s.parameters.tolerance;
+    trim.smooth = s.parameters.smooth;
     trim.findRegions = false;  // found locally below, undoably
     // The two meshes' edits share nothing but the curves (read only) and the surfaces (const),
     // so on large meshes they run side by side, one per core. Errors are reported A first, as
     // when they ran in sequence.
-    const bool large = meshA.mesh().n_faces() + meshB.mesh().n_faces() > 40000;
+    const bool large = s.meshA.mesh().n_faces() + s.meshB.mesh().n_faces() > 40000;
     const std::vector<TrimCurve> curvesA = trimCurvesFor(found, 0),
                                  curvesB = trimCurvesFor(found, 1);
     const auto trimStart = SteadyClock::now();
-    // Declared after the checkpoints: if A throws, the future's destructor waits for B's edit
-    // to end before B's checkpoint restores it (a deferred B never runs).
+    // If A throws, the future's destructor waits for B's edit to end before the caller's
+    // checkpoint restores it (a deferred B never runs).
     auto futureB = std::async(large ? std::launch::async : std::launch::deferred, [&] {
-        return trimWithRegions(meshB, b, curvesB, trim, *undoB, nameB, nameA);
+        return trimWithRegions(s.meshB, s.b, curvesB, trim, undoB, s.nameB, s.nameA);
     });
-    const TrimResult resultA = trimWithRegions(meshA, a, curvesA, trim, *undoA, nameA, nameB);
+    const TrimResult resultA = trimWithRegions(s.meshA, s.a, curvesA, trim, undoA, s.nameA, s.nameB);
     const TrimResult resultB = futureB.get();
     out.trimSeconds = secondsSince(trimStart);
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
-    refuseFoldedBand(meshA, a, resultA, nameA, nameB);
-    refuseFoldedBand(meshB, b, resultB, nameB, nameA);
-    undoA->commit();
-    undoB->commit();
-    out.refinedA = refinedA.faceSplits;
-    out.refinedB = refinedB.faceSplits;
-    warnIfRefinedNearFixed(refinedA, nameA, out.warnings, out.warningPlaces);
-    warnIfRefinedNearFixed(refinedB, nameB, out.warnings, out.warningPlaces);
-    warnIfSlivers(resultA, nameA, out.warnings, out.warningPlaces);
-    warnIfSlivers(resultB, nameB, out.warnings, out.warningPlaces);
+    foldedSide = 0;
+    refuseFoldedBand(s.meshA, s.a, resultA, s.nameA, s.nameB);
+    foldedSide = 1;
+    refuseFoldedBand(s.meshB, s.b, resultB, s.nameB, s.nameA);
+    foldedSide = -1;
+    warnIfSlivers(resultA, s.nameA, out.warnings, out.warningPlaces);
+    warnIfSlivers(resultB, s.nameB, out.warnings, out.warningPlaces);
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;
     out.smoothSeconds = resultA.smoothSeconds + resultB.smoothSeconds;
     out.facesChangedA = resultA.facesChanged;
@@ -213,13 +229,107 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     std::vector<double> input = resultA.alphaInput;
     input.insert(input.end(), resultB.alphaInput.begin(), resultB.alphaInput.end());
     out.bandInput = qualityStats(input);
-    out.bandWorstNodeToKept = (resultA.worst.alpha <= resultB.worst.alpha ? resultA : resultB).worst.nodeToKept;
-
+    out.bandWorstNodeToKept =
+        (resultA.worst.alpha <= resultB.worst.alpha ? resultA : resultB).worst.nodeToKept;
     for (std::size_t c = 0; c < found.curves.size(); ++c)
-        out.curves.push_back(outcomeCurve(found.curves[c], resultA.curveVertices[c], a, meshA,
-                                          resultB.curveVertices[c], b, meshB));
-    out.regionsA = int(meshA.regions().size());
-    out.regionsB = int(meshB.regions().size());
+        out.curves.push_back(outcomeCurve(found.curves[c], resultA.curveVertices[c], s.a,
+                                          s.meshA, resultB.curveVertices[c], s.b, s.meshB));
+}
+
+// One attempt from the meshes as given: the earlier attempts' requests replayed, then the
+// curves found, refining where a mesh is too coarse for their topology (each such refinement
+// appended to `requests`), then both meshes trimmed. Fills `out` and commits both meshes and
+// returns nothing; or, for a folded band while the bound allows, restores both meshes and
+// returns the request that refines the faces the curves pass through near the fold; or throws
+// (meshes restored).
+std::optional<RefinementRequest> attemptIntersect(const Sides& s,
+                                                  std::vector<RefinementRequest>& requests,
+                                                  IntersectOutcome& out) {
+    IntersectionOptions options;
+    options.tolerance = s.parameters.tolerance;
+    options.spacing = s.parameters.spacing;
+    // Opened only where refinement is needed, so that meshes fine enough go through exactly as
+    // before; declared before anything that may throw while they hold edits.
+    std::optional<MeshCheckpoint> undoA, undoB;
+    LocalRefinement refinedA, refinedB;
+    const auto refine = [&](const RefinementRequest& r) {
+        if (!undoA) undoA.emplace(s.meshA);
+        if (!undoB) undoB.emplace(s.meshB);
+        refineAsRequested(s.meshA, s.a, r, 0, *undoA, refinedA);
+        refineAsRequested(s.meshB, s.b, r, 1, *undoB, refinedB);
+    };
+    for (const RefinementRequest& r : requests) refine(r);
+    IntersectionCurves found;
+    for (;;) {
+        try {
+            found = findIntersectionCurves({s.nameA, &s.a, &s.meshA}, {s.nameB, &s.b, &s.meshB},
+                                           options);
+            break;
+        } catch (const CoarseMeshError& e) {
+            // Past the bound: the refusal as it stands (the checkpoints restore both meshes).
+            if (refinementExhausted(s, requests.size(), refinedA, refinedB)) throw;
+            const int before = refinedA.faceSplits + refinedB.faceSplits;
+            requests.push_back({e.edges, e.faces});
+            refine(requests.back());
+            if (refinedA.faceSplits + refinedB.faceSplits == before) throw;  // nothing to split
+        }
+    }
+    out = IntersectOutcome{};
+    out.pointsSeconds = found.pointsSeconds;
+    out.curvesSeconds = found.curvesSeconds;
+    out.warnings = found.warnings;
+    out.warningPlaces = found.warningPlaces;
+    if (found.curves.empty()) {  // any refinement is undone as the checkpoints close
+        out.regionsA = int(s.meshA.regions().size());
+        out.regionsB = int(s.meshB.regions().size());
+        return std::nullopt;
+    }
+    // Both meshes are edited in place, each behind a checkpoint: if either edit fails, both
+    // are restored exactly (no copy of either mesh is made, which on a million faces cost more
+    // than the edit).
+    if (!undoA) undoA.emplace(s.meshA);
+    if (!undoB) undoB.emplace(s.meshB);
+    // Where the curves' faces are, for a fold's request: the trim takes them out.
+    const std::array<std::vector<SeedFace>, 2> seeds = {seedFaces(found, 0, s.meshA),
+                                                        seedFaces(found, 1, s.meshB)};
+    int foldedSide = -1;
+    try {
+        trimBoth(s, found, *undoA, *undoB, out, foldedSide);
+    } catch (const FoldedBandError& e) {
+        if (foldedSide < 0 || refinementExhausted(s, requests.size(), refinedA, refinedB)) throw;
+        RefinementRequest r;
+        r.faces[std::size_t(foldedSide)] = seedFacesNear(seeds[std::size_t(foldedSide)], e.at);
+        if (r.faces[std::size_t(foldedSide)].empty()) throw;
+        return r;  // the checkpoints restore both meshes as they close
+    }
+    undoA->commit();
+    undoB->commit();
+    out.refinedA = refinedA.faceSplits;
+    out.refinedB = refinedB.faceSplits;
+    warnIfRefinedNearFixed(refinedA, s.nameA, out.warnings, out.warningPlaces);
+    warnIfRefinedNearFixed(refinedB, s.nameB, out.warnings, out.warningPlaces);
+    out.regionsA = int(s.meshA.regions().size());
+    out.regionsB = int(s.meshB.regions().size());
+    return std::nullopt;
+}
+
+}  // namespace
+
+IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
+                                   const std::string& nameB, const Surface& b, ShellMesh& meshB,
+                                   const IntersectParameters& parameters) {
+    const auto start = SteadyClock::now();
+    const Sides sides{nameA, nameB, a, b, meshA, meshB, parameters,
+                      meshA.mesh().n_faces(), meshB.mesh().n_faces()};
+    std::vector<RefinementRequest> requests;
+    IntersectOutcome out;
+    // Each fold adds a request and so counts against the same bound as the coarse rounds:
+    // attemptIntersect throws once it is passed.
+    for (;;) {
+        std::optional<RefinementRequest> fold = attemptIntersect(sides, requests, out);
+        if (!fold) break;
+        requests.push_back(std::move(*fold));
+    }
     out.totalSeconds = secondsSince(start);
     return out;
 }

@@ -2148,11 +2148,14 @@ void refuseFoldedBand(const ShellMesh& mesh, const Surface& s, const TrimResult&
         const Vec3 n = cornerNormalSum(s, uv);
         if (!(n.allFinite() && n.norm() > 0.5)) continue;
         if ((p[1] - p[0]).cross(p[2] - p[0]).dot(n) > 0.0) continue;
-        throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
-                        "\"): the re-meshed band folds over near " +
-                        formatPoint((p[0] + p[1] + p[2]) / 3.0, 6) +
-                        " (a face turned against the surface normal): the mesh is too coarse "
-                        "for the curve there; use more segments on surface \"" + name + "\"");
+        const Vec3 centroid = (p[0] + p[1] + p[2]) / 3.0;
+        throw FoldedBandError("surface \"" + name + "\" (intersected with \"" + other +
+                                  "\"): the re-meshed band folds over near " +
+                                  formatPoint(centroid, 6) +
+                                  " (a face turned against the surface normal): the mesh is too "
+                                  "coarse for the curve there; use more segments on surface \"" +
+                                  name + "\"",
+                              centroid);
     }
 }
 

@@ -67,6 +67,14 @@ public:
     using Error::Error;
 };
 
+// refuseFoldedBand's refusal, with where the folded face is (its centroid), so that a caller
+// can refine the mesh there and try again (intersectSurfaces does).
+class FoldedBandError : public TrimError {
+public:
+    FoldedBandError(const std::string& what, const Vec3& where) : TrimError(what), at(where) {}
+    Vec3 at;
+};
+
 // Inserts the curves into `mesh`, one after the other.
 // Preconditions: `mesh` is a mesh of `surface` (its (u,v) are the surface's); each curve has at
 // least 2 nodes, as many (u,v) as positions, and its nodes lie on the mesh (on the surface, in
@@ -101,7 +109,8 @@ TrimResult trimAndRemesh(ShellMesh& mesh, const Surface& surface,
 // than the curve (a tube of four segments). Refused, never returned as a mesh. The normal
 // tested is the sum of the surface's unit normals at the face's vertices, leaving out a
 // singular vertex (a pole or an apex, where su x sv vanishes). O(band).
-// Throws TrimError naming `name` (intersected with `other`) and the place; reads only.
+// Throws FoldedBandError (a TrimError) naming `name` (intersected with `other`) and the place;
+// reads only.
 void refuseFoldedBand(const ShellMesh& mesh, const Surface& surface, const TrimResult& result,
                       const std::string& name, const std::string& other);
 
