@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <future>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -175,13 +177,30 @@ struct Sides {
     ShellMesh &meshA, &meshB;
     const IntersectParameters& parameters;
     std::size_t facesA = 0, facesB = 0;
+    mutable int roundCap = -1;  // found at the first refinement (an O(vertices) pass)
 };
 
-// Is the refinement bound passed (parameters.maxRefinementRounds requests, or more face
-// bisections in a mesh than it had faces, at least 256)?
+// The rounds allowed (IntersectParameters::maxRefinementRounds, or derived from the input).
+int refinementRounds(const Sides& s) {
+    if (s.roundCap >= 0) return s.roundCap;
+    if (s.parameters.maxRefinementRounds >= 0) return s.roundCap = s.parameters.maxRefinementRounds;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const ShellMesh* mesh : {&s.meshA, &s.meshB})
+        for (const auto v : mesh->mesh().vertices()) {
+            lo = lo.cwiseMin(mesh->position(v));
+            hi = hi.cwiseMax(mesh->position(v));
+        }
+    const double ratio = (hi - lo).norm() / std::max(s.parameters.tolerance,
+                                                      std::numeric_limits<double>::min());
+    s.roundCap = ratio > 1.0 && std::isfinite(ratio) ? int(std::ceil(std::log2(ratio))) + 1 : 1;
+    return s.roundCap;
+}
+
+// Is the refinement bound passed (refinementRounds requests, or more face bisections in a mesh
+// than it had faces, at least 256)?
 bool refinementExhausted(const Sides& s, std::size_t requests, const LocalRefinement& refinedA,
                          const LocalRefinement& refinedB) {
-    return requests >= std::size_t(std::max(0, s.parameters.maxRefinementRounds)) ||
+    return requests >= std::size_t(refinementRounds(s)) ||
            refinedA.faceSplits > int(std::max<std::size_t>(256, s.facesA)) ||
            refinedB.faceSplits > int(std::max<std::size_t>(256, s.facesB));
 }

@@ -16,9 +16,12 @@ struct IntersectParameters {
     double tolerance = 1e-9;
     double spacing = 1.0;
     bool smooth = true;
-    // Rounds of local refinement where a mesh is too coarse for the curve's topology (0: such
-    // a mesh is refused, as before refinement existed).
-    int maxRefinementRounds = 8;
+    // Rounds of local refinement where a mesh is too coarse for the curve's topology or its
+    // band folds over (0: such a mesh is refused, as before refinement existed). -1: as many
+    // as the input allows, log2(extent / tolerance) + 1 with `extent` the diagonal of both
+    // meshes' box: each round halves the edges it splits, and an edge halved that often would
+    // be shorter than the tolerance.
+    int maxRefinementRounds = -1;
 };
 
 struct IntersectOutcome {
@@ -56,13 +59,16 @@ struct IntersectOutcome {
 // A mesh too coarse for the curve's topology (an inner edge crossed twice, a face pair passed
 // twice: CoarseMeshError) is refined there on its exact surface (splitEdges and refineFaces,
 // mesh/local_refinement.h) and the curves are found again, at most
-// parameters.maxRefinementRounds times, each halving the offending edges, with at most as
-// many face bisections per mesh as the mesh had faces (at least 256); past that bound the
-// last CoarseMeshError is thrown. IntersectOutcome::refinedA/B count the bisections; a
+// parameters.maxRefinementRounds times (by default log2(extent / tolerance) + 1, see there),
+// each halving the offending edges, with at most as many face bisections per mesh as the mesh
+// had faces (at least 256); past that bound the last CoarseMeshError is thrown. IntersectOutcome::refinedA/B count the bisections; a
 // refinement next to the boundary or an earlier trimming curve adds a warning saying where.
 // Meshes fine enough are not refined: they are trimmed exactly as before.
 // A re-meshed band that folds over (a face turned against the surface normal: a mesh far
-// coarser than the curve) is refused with a TrimError saying where.
+// coarser than the curve) is undone, the faces the curve passes through near the fold are
+// refined (refineFaces) and the whole operation tried again from the meshes as given, with the
+// refinements so far replayed; each fold counts as a round against the same bound, past which
+// the fold is refused with a FoldedBandError (a TrimError) saying where.
 // On failure (IntersectionError or TrimError, naming the surfaces and where) both meshes are
 // left exactly as they were, handles included (MeshCheckpoint), refinement undone.
 // Large meshes are edited side by side on two threads: no one may use them during the call.
