@@ -92,15 +92,19 @@ FH walkTo(const ShellMesh& m, const Surface& s, FH start, const Vec2& from, cons
     const TriMesh& mesh = m.mesh();
     FH f = start;
     FH previous;
+    // The segment's direction, fixed once: the shortest way from `from` to `target`. Unwrapped
+    // face by face instead, a segment of nearly half a period (a closed curve round a cone's
+    // apex with few nodes) turned back part way, as the nearer copy of one end changed.
+    const Vec2 step = unwrapNear(target, from, m.periods()) - from;
     for (; budget > 0 && f.is_valid(); --budget) {
         visit(f);
         const auto uv = locationUv(m, s, f, target);
         const std::optional<Vec3> b = barycentric(uv, target);
         if (b && b->minCoeff() >= -eps) return f;
         // Exit through the edge whose line the segment crosses first, leaving the triangle.
-        const Vec2 p = unwrapNear(from, uv[0], m.periods());
         const Vec2 q = unwrapNear(target, uv[0], m.periods());
-        const Vec2 d = q - p;
+        const Vec2 p = q - step;
+        const Vec2 d = step;
         HH exit;
         double best = std::numeric_limits<double>::infinity();
         std::array<VH, 3> corner;
