@@ -321,3 +321,88 @@ TEST(IntersectProperty, ACurveAlongACylinderRimCloserThanTheSagIsInsertedInPiece
           "b": {"type": "torus", "center": [-0.13022879775648843, -0.46211177892150562, -0.52166795183086412], "axis": [0.77656576853854764, -0.39553500749984366, -0.49040561270873873], "major_radius": 0.7661499392591905, "minor_radius": 0.33971398262789726, "segments": [33, 15]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
+
+// Seeds 4000..6999 of the long run (bench_intersect_property --seed 4000): the 8 pairs that
+// were refused or failed, each now trimmed with every invariant held.
+
+// Was "the intersection curve stops inside both surfaces" (torus x torus 4946 of the long run,
+// tori of 7 and 6 segments round their tubes): the curve turns back by more than half a turn
+// inside one face pair, so the middle of the arc between its two points lay farther than half
+// the chord from the chord's middle and was taken for another stretch of curve; the two
+// points were left unjoined. The arc is now halved at its relaxed middle until each half
+// turns less than half a turn.
+TEST(IntersectProperty, ATightBendOfACurveInOneFacePairOfCoarseToriIsFollowed) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "torus", "center": [-0.70336622008407601, -0.089462438260764221, -0.39847598008371227], "axis": [-0.40343139172110043, 0.32115538431571677, 0.85679771900898538], "major_radius": 0.65144933763596935, "minor_radius": 0.24942456328498749, "segments": [18, 7]},
+          "b": {"type": "torus", "center": [-0.62777167162790271, -0.088197043845878176, -0.13900039883211859], "axis": [-0.73876653324341535, -0.32985969559307199, 0.58772152468899053], "major_radius": 0.85895176214249402, "minor_radius": 0.17994460565030956, "segments": [28, 6]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// The same on a cylinder crossing a torus of 8 segments round its tube (cylinder x torus
+// 5242); its band's worst face is thin by a curve node next to a fixed node (warned).
+TEST(IntersectProperty, ATightBendOnATorusOfEightSegmentsIsFollowed) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [0.56076420914997516, -0.14379219073813496, -0.53521068261446125], "axis": [-0.93659209538515231, -0.12497895797967716, 0.32737670492013293], "radius": 0.47102837816707777, "height": 1.5654876355981686, "segments": [27, 14]},
+          "b": {"type": "torus", "center": [-0.13589326471268817, -0.52261970050741235, -0.28137398396619345], "axis": [0.50319005272512618, -0.26343715076969715, -0.82304352159094751], "major_radius": 0.90689985822770702, "minor_radius": 0.2341443794973338, "segments": [31, 8]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// The same on a torus of 5 segments round its tube (cylinder x torus 5830).
+TEST(IntersectProperty, ATightBendOnATorusOfFiveSegmentsIsFollowed) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [-0.15589054493929588, -0.53076869732855669, 1.3215217883552306], "axis": [0.383636683586765, 0.085195779066651614, -0.91954585216604312], "radius": 0.83099338282387691, "height": 1.4862393251221688, "segments": [38, 11]},
+          "b": {"type": "torus", "center": [0.021282137410468305, -0.33312086903147331, 0.19505887123859278], "axis": [-0.46097844028607732, -0.080225240260226913, 0.88377756727391776], "major_radius": 0.67286515176909889, "minor_radius": 0.12535171702233983, "segments": [26, 5]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "the re-meshed band folds over" (cylinder x cone 4624): the curve meets the cone's rim
+// at a grazing angle, its last node 1.4e-5 of the slant inside the rim, and the face between
+// that node and two rim vertices turned over (at any uniform segment count tried, 1 to 4
+// times). The fold is now undone, the faces the curve passes through there bisected on the
+// exact surface and the operation tried again: it succeeds, the sliver at the rim warned.
+TEST(IntersectProperty, ABandFoldingWhereTheCurveGrazesAConeRimIsRefined) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [-0.047717479491330123, 0.12635565820836234, 0.86604362109833866], "axis": [0.036846911944063775, -0.0095734559617097741, -0.99927506424464319], "radius": 0.30139876838078167, "height": 1.4886110551670999, "segments": [17, 13]},
+          "b": {"type": "cone", "center": [0.82955375095099226, -0.46484847538724761, 0.10579361305387724], "axis": [-0.93220811053304564, 0.3618245989021413, -0.0084260480483688682], "radius": [0.85204646672329698, 0.28625695011526786], "height": 1.2994501633361819, "segments": [60, 22]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "the re-meshed band folds over" (sphere x nurbs 4721): a curve near the sphere's pole,
+// on faces spanning a large part of the turn; refined there, it succeeds.
+TEST(IntersectProperty, ABandFoldingNextToASpherePoleIsRefined) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "sphere", "center": [-0.24315576074547068, 0.19123380530153167, 0.19822714135055203], "radius": 0.64791598538581074, "axis": [0.19303855810888695, -0.27199101474331394, 0.94273909592322747], "segments": [54, 27]},
+          "b": {"type": "nurbs", "degree": [3, 3], "control": [[[-1.0865673444110482, 0.25059184481056102, 1.0311470648292185], [-0.51412597861653264, -0.0020943776274867931, 1.0076338809666867], [0.21309638245719487, -0.11172981654999919, 0.99743198626755492], [0.070381276046533825, -1.0253737586396707, 0.91241477485030098], [0.50724918479440995, -1.4033588862788808, 0.87724216544670641]], [[-0.62260578001536226, 0.73087448433177382, 0.51778425214925539], [-0.48384332202297903, 0.077376085674384268, 0.4569743359882405], [0.10919047562347664, -0.15627832019214974, 0.43523211770494091], [0.48833458412680847, -0.58761259988701497, 0.39509521539652698], [0.78453804483518097, -1.0956017985591875, 0.34782535116209123]], [[-1.0356143081478018, 0.40064896922110643, -0.070998688617086275], [-0.53371319342175805, 0.082768449727890991, -0.10057839038730688], [0.30641310592455556, 0.077480426344011311, -0.10107045625815196], [0.48135478879243371, -0.54258062132536988, -0.1587689301961949], [0.90436594703972339, -0.93337235362888293, -0.19513323120537493]], [[-0.98963874539950836, 0.4946230381951191, -0.62030863113779544], [-0.029095860961709685, 0.60062572472383802, -0.6104447745562076], [-0.20575670692356449, -0.34439134964898493, -0.69838134667544094], [0.078666165500544227, -0.86326833452060581, -0.74666435090735461], [1.1140467985494751, -0.68809954296685394, -0.73036438819850247]], [[-0.76127639970226013, 0.75716154982994199, -1.1539331647164299], [-0.30090333915243112, 0.40090021570850454, -1.1870843122997217], [0.33417929789837308, 0.20610794153882522, -1.2052102968245619], [0.29796064235331454, -0.60911047543733632, -1.2810687284459463], [0.69167494779175576, -1.0269787731892428, -1.319952582185826]]], "weights": [[0.79853273909737332, 1.025060316171813, 1.2941378770451624, 1.0987098382366407, 1.0192423206563164], [1.460759530927481, 0.91318006946905028, 1.0553961938671947, 0.95207438750956519, 1.1666112926633834], [0.82347301080069912, 0.74718972558993624, 0.724756660253011, 1.0249670805929507, 0.89911667715351162], [1.4372296083518246, 1.4871833601169959, 1.2162839481063012, 1.3183936693161769, 0.97043192194853534], [0.93775852478646926, 1.2368841766971423, 0.79633579069447458, 1.2126391345670564, 1.4524161704877978]], "knots_u": [0, 0, 0, 0, 0.48098136007197956, 1, 1, 1, 1], "knots_v": [0, 0, 0, 0, 0.48098136007197956, 1, 1, 1, 1], "segments": [36, 38]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// The same on two spheres (sphere x sphere 6146).
+TEST(IntersectProperty, ABandFoldingNearThePoleOfTheOtherSphereIsRefined) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "sphere", "center": [0.50431244313805146, 0.35589991251558628, 0.21794778454077146], "radius": 0.95375909365032796, "axis": [-0.56968116617640685, 0.36990465295432406, 0.73391683222735127], "segments": [35, 17]},
+          "b": {"type": "sphere", "center": [0.55488828650201771, 0.1659053821920401, 0.0067681132253524512], "radius": 0.93534790561889614, "axis": [0.90529075596058328, -0.30945465372744346, 0.2910093889529064], "segments": [41, 20]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "one of its edges is crossed twice" (cone x cone 6953): a loop 0.009 across, where a
+// narrow cone crosses the other near its apex, in faces of edges up to 0.16: each round
+// halves the edges crossed twice, and it needs 9 rounds where 8 were allowed. The bound is
+// now derived from the input (log2(extent / tolerance) + 1).
+TEST(IntersectProperty, ASmallLoopNearAConeApexIsRefinedAsOftenAsItNeeds) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [-0.44855301542049064, 0.13352342456040467, 0.011987100841296561], "axis": [0.68262696664874201, 0.47508785008549043, -0.55525846153398162], "radius": [0.91605577336549948, 0], "height": 1.8526754898053595, "segments": [20, 13]},
+          "b": {"type": "cone", "center": [0.41501024671611941, 0.18452297610729879, -0.66006023356114119], "axis": [-0.39906104399949593, 0.52487031300000564, 0.75183870457253565], "radius": [0, 0.141781613865959], "height": 1.2099929392754909, "segments": [13, 34]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was "trimming curve leaves the mesh between two nodes" (cone x cone 4293): a closed curve
+// of 3 nodes round the apex of a narrow cone, its closing segment 0.48 of a turn long. The
+// walk along it unwrapped both ends next to each face, and part way the nearer copy of its
+// end changed: the walk turned back and left the mesh. It now keeps the segment's direction
+// (the shortest way between its ends) from face to face.
+TEST(IntersectProperty, AClosedCurveOfThreeNodesRoundAConeApexIsWalked) {
+    expectTrimmed(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [0.040970850873755515, -0.82350813901560671, 0.94815552955203897], "axis": [-0.45819396553867059, 0.63705810990408074, -0.61985099382786168], "radius": [0.76882690810899423, 0.15832942229451388], "height": 2.4652415554746736, "segments": [22, 19]},
+          "b": {"type": "cone", "center": [0.26160597602625413, 1.1423239443493185, 1.0345639686162587], "axis": [-0.30017211842846958, -0.8892813566519272, -0.34507298942321246], "radius": [0.45799994654864556, 0], "height": 2.5570489898474085, "segments": [8, 15]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
