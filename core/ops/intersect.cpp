@@ -64,9 +64,9 @@ std::vector<SeedFace> seedFaces(const IntersectionCurves& found, int side, const
             std::array<Vec3, 3> p;
             int k = 0;
             for (const auto v : m.fv_range(fh)) p[std::size_t(k++)] = mesh.position(v);
-            out.push_back({f, (p[0] + p[1] + p[2]) / 3.0,
-                           std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(),
-                                     (p[0] - p[2]).norm()})});
+            out.push_back(
+                {f, (p[0] + p[1] + p[2]) / 3.0,
+                 std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()})});
         }
     return out;
 }
@@ -190,8 +190,8 @@ int refinementRounds(const Sides& s) {
             lo = lo.cwiseMin(mesh->position(v));
             hi = hi.cwiseMax(mesh->position(v));
         }
-    const double ratio = (hi - lo).norm() / std::max(s.parameters.tolerance,
-                                                      std::numeric_limits<double>::min());
+    const double ratio =
+        (hi - lo).norm() / std::max(s.parameters.tolerance, std::numeric_limits<double>::min());
     s.roundCap = ratio > 1.0 && std::isfinite(ratio) ? int(std::ceil(std::log2(ratio))) + 1 : 1;
     return s.roundCap;
 }
@@ -225,7 +225,8 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
     auto futureB = std::async(large ? std::launch::async : std::launch::deferred, [&] {
         return trimWithRegions(s.meshB, s.b, curvesB, trim, undoB, s.nameB, s.nameA);
     });
-    const TrimResult resultA = trimWithRegions(s.meshA, s.a, curvesA, trim, undoA, s.nameA, s.nameB);
+    const TrimResult resultA =
+        trimWithRegions(s.meshA, s.a, curvesA, trim, undoA, s.nameA, s.nameB);
     const TrimResult resultB = futureB.get();
     out.trimSeconds = secondsSince(trimStart);
     out.regionsSeconds = resultA.regionsSeconds + resultB.regionsSeconds;
@@ -251,8 +252,8 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
     out.bandWorstNodeToKept =
         (resultA.worst.alpha <= resultB.worst.alpha ? resultA : resultB).worst.nodeToKept;
     for (std::size_t c = 0; c < found.curves.size(); ++c)
-        out.curves.push_back(outcomeCurve(found.curves[c], resultA.curveVertices[c], s.a,
-                                          s.meshA, resultB.curveVertices[c], s.b, s.meshB));
+        out.curves.push_back(outcomeCurve(found.curves[c], resultA.curveVertices[c], s.a, s.meshA,
+                                          resultB.curveVertices[c], s.b, s.meshB));
 }
 
 // One attempt from the meshes as given: the earlier attempts' requests replayed, then the
@@ -338,8 +339,9 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
                                    const std::string& nameB, const Surface& b, ShellMesh& meshB,
                                    const IntersectParameters& parameters) {
     const auto start = SteadyClock::now();
-    const Sides sides{nameA, nameB, a, b, meshA, meshB, parameters,
-                      meshA.mesh().n_faces(), meshB.mesh().n_faces()};
+    Sides sides{nameA, nameB, a, b, meshA, meshB, parameters};
+    sides.facesA = meshA.mesh().n_faces();
+    sides.facesB = meshB.mesh().n_faces();
     std::vector<RefinementRequest> requests;
     IntersectOutcome out;
     // Each fold adds a request and so counts against the same bound as the coarse rounds:

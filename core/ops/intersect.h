@@ -61,13 +61,13 @@ struct IntersectOutcome {
 // mesh/local_refinement.h) and the curves are found again, at most
 // parameters.maxRefinementRounds times (by default log2(extent / tolerance) + 1, see there),
 // each halving the offending edges, with at most as many face bisections per mesh as the mesh
-// had faces (at least 256); past that bound the last CoarseMeshError is thrown. IntersectOutcome::refinedA/B count the bisections; a
-// refinement next to the boundary or an earlier trimming curve adds a warning saying where.
-// Meshes fine enough are not refined: they are trimmed exactly as before.
-// A re-meshed band that folds over (a face turned against the surface normal: a mesh far
-// coarser than the curve) is undone, the faces the curve passes through near the fold are
-// refined (refineFaces) and the whole operation tried again from the meshes as given, with the
-// refinements so far replayed; each fold counts as a round against the same bound, past which
+// had faces (at least 256); past that bound the last CoarseMeshError is thrown.
+// IntersectOutcome::refinedA/B count the bisections; a refinement next to the boundary or an
+// earlier trimming curve adds a warning saying where. Meshes fine enough are not refined: they are
+// trimmed exactly as before. A re-meshed band that folds over (a face turned against the surface
+// normal: a mesh far coarser than the curve) is undone, the faces the curve passes through near the
+// fold are refined (refineFaces) and the whole operation tried again from the meshes as given, with
+// the refinements so far replayed; each fold counts as a round against the same bound, past which
 // the fold is refused with a FoldedBandError (a TrimError) saying where.
 // On failure (IntersectionError or TrimError, naming the surfaces and where) both meshes are
 // left exactly as they were, handles included (MeshCheckpoint), refinement undone.

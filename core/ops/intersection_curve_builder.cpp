@@ -334,7 +334,7 @@ Builder::Arc Builder::arcBetween(const ArcEnd& P, const ArcEnd& Q, int fA, int f
     const Arc second = arcBetween(M, Q, fA, fB, depth + 1);
     if (second == Arc::Outside) return Arc::Outside;
     return first == Arc::Inside && second == Arc::Inside && middle == Arc::Inside ? Arc::Inside
-                                                                               : Arc::Shallow;
+                                                                                  : Arc::Shallow;
 }
 
 void Builder::addSegment(int a, int b, int fA, int fB) {

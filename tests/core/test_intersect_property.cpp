@@ -38,10 +38,10 @@ void expectTrimmed(const std::string& json) {
 // torus (1162, 3222; now inserted in pieces), 62 bands near a pole (now charted
 // stereographically when no polar chart or tangent plane holds them) and 12 bands that folded
 // over (swaps and smoothing now hold faces against the corners' normals, as the folded-band
-// check does). Seeds 4000..6999 show 2992 of 3000 (2988 before the pieces, which took a band
-// round both directions and 3 re-triangulations): 7 documented refusals (3 bands folding
-// over, 3 curves stopping inside, 1 edge crossed twice) and 1 curve leaving the mesh (cone x
-// cone 4293).
+// check does). Seeds 4000..6999: 3000 of 3000 (2992 before the 8 regression tests at the
+// end of this file: 3 bands folding over, now refined at the fold; 3 curves stopping inside,
+// a tight bend in one face pair now followed; 1 edge crossed twice, which needed 9 rounds of
+// refinement where 8 were allowed; 1 curve leaving the mesh round a cone's apex).
 // 280 pairs (ten of each kind pair, seeds 1000..1279): no internal failure, no broken
 // invariant; the success rate and the bands below alpha 0.2 are held at what was measured.
 TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
