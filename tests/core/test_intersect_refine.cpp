@@ -10,6 +10,7 @@
 #include "mesh/local_refinement.h"
 #include "ops/intersect.h"
 #include "ops/intersection_curves.h"
+#include "ops/trim_remesh.h"
 
 using namespace shellforge;
 using namespace shellforge::property;
@@ -153,6 +154,41 @@ TEST(IntersectRefine, PastTheBoundTheRefusalStandsAndTheMeshesAreRestored) {
     EXPECT_THROW(intersect(p, 1), CoarseMeshError);
     EXPECT_TRUE(sameMesh(a0, p.ev.surfaces[0].mesh));
     EXPECT_TRUE(sameMesh(b0, p.ev.surfaces[1].mesh));
+}
+
+// A band that folds over (sphere x sphere 6146 of bench_intersect_property --seed 4000: the
+// band of "b" folded next to a pole) is refused with refinement off, meshes untouched; with
+// it, the faces the curve passes through at the fold are refined and the operation succeeds.
+TEST(IntersectRefine, AFoldedBandIsRefinedAtTheFoldInsteadOfRefused) {
+    const std::string surfaces = R"(
+        "a": {"type": "sphere", "center": [0.50431244313805146, 0.35589991251558628, 0.21794778454077146], "radius": 0.95375909365032796, "axis": [-0.56968116617640685, 0.36990465295432406, 0.73391683222735127], "segments": [35, 17]},
+        "b": {"type": "sphere", "center": [0.55488828650201771, 0.1659053821920401, 0.0067681132253524512], "radius": 0.93534790561889614, "axis": [0.90529075596058328, -0.30945465372744346, 0.2910093889529064], "segments": [41, 20]})";
+    Pair refused = evaluatePair(surfaces);
+    const ShellMesh a0 = refused.ev.surfaces[0].mesh, b0 = refused.ev.surfaces[1].mesh;
+    try {
+        intersect(refused, 0);
+        ADD_FAILURE() << "not refused without refinement";
+    } catch (const FoldedBandError& e) {
+        EXPECT_NE(std::string(e.what()).find("surface \"b\" (intersected with \"a\"): the "
+                                             "re-meshed band folds over near"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_TRUE(sameMesh(a0, refused.ev.surfaces[0].mesh));
+    EXPECT_TRUE(sameMesh(b0, refused.ev.surfaces[1].mesh));
+
+    Pair p = evaluatePair(surfaces);
+    const IntersectOutcome x = intersect(p, -1);  // the bound derived from the input
+    ASSERT_EQ(x.curves.size(), 1u);
+    EXPECT_EQ(x.refinedA, 0);
+    EXPECT_GT(x.refinedB, 0);
+    for (int side = 0; side < 2; ++side) {
+        const auto violations = detail::meshViolations(
+            side == 0 ? "a" : "b", side == 0 ? a0 : b0, p.ev.surfaces[std::size_t(side)].mesh,
+            *p.ev.surfaces[std::size_t(side)].surface, x.curves, side == 0, p.size);
+        for (const auto& v : violations) ADD_FAILURE() << v;
+    }
+    EXPECT_LE(x.curves[0].maxGap, 1e-9 * p.size);
 }
 
 // Splitting an edge of a structured mesh: both faces split (conforming), the node on the
