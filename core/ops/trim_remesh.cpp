@@ -92,15 +92,19 @@ FH walkTo(const ShellMesh& m, const Surface& s, FH start, const Vec2& from, cons
     const TriMesh& mesh = m.mesh();
     FH f = start;
     FH previous;
+    // The segment's direction, fixed once: the shortest way from `from` to `target`. Unwrapped
+    // face by face instead, a segment of nearly half a period (a closed curve round a cone's
+    // apex with few nodes) turned back part way, as the nearer copy of one end changed.
+    const Vec2 step = unwrapNear(target, from, m.periods()) - from;
     for (; budget > 0 && f.is_valid(); --budget) {
         visit(f);
         const auto uv = locationUv(m, s, f, target);
         const std::optional<Vec3> b = barycentric(uv, target);
         if (b && b->minCoeff() >= -eps) return f;
         // Exit through the edge whose line the segment crosses first, leaving the triangle.
-        const Vec2 p = unwrapNear(from, uv[0], m.periods());
         const Vec2 q = unwrapNear(target, uv[0], m.periods());
-        const Vec2 d = q - p;
+        const Vec2 p = q - step;
+        const Vec2 d = step;
         HH exit;
         double best = std::numeric_limits<double>::infinity();
         std::array<VH, 3> corner;
@@ -2148,11 +2152,14 @@ void refuseFoldedBand(const ShellMesh& mesh, const Surface& s, const TrimResult&
         const Vec3 n = cornerNormalSum(s, uv);
         if (!(n.allFinite() && n.norm() > 0.5)) continue;
         if ((p[1] - p[0]).cross(p[2] - p[0]).dot(n) > 0.0) continue;
-        throw TrimError("surface \"" + name + "\" (intersected with \"" + other +
-                        "\"): the re-meshed band folds over near " +
-                        formatPoint((p[0] + p[1] + p[2]) / 3.0, 6) +
-                        " (a face turned against the surface normal): the mesh is too coarse "
-                        "for the curve there; use more segments on surface \"" + name + "\"");
+        const Vec3 centroid = (p[0] + p[1] + p[2]) / 3.0;
+        throw FoldedBandError("surface \"" + name + "\" (intersected with \"" + other +
+                                  "\"): the re-meshed band folds over near " +
+                                  formatPoint(centroid, 6) +
+                                  " (a face turned against the surface normal): the mesh is too "
+                                  "coarse for the curve there; use more segments on surface \"" +
+                                  name + "\"",
+                              centroid);
     }
 }
 
