@@ -139,10 +139,14 @@ public:
             buildNatural();
         else
             buildTrimmed();
-        for (Piece& piece : pieces) {
+        for (Piece& piece : pieces)
             if (piece.poleNode >= 0) addPole(piece);
-            checkPiece(piece);
-        }
+    }
+
+    // The loops' crossings checked (after refuseTooManyNodes: the check sorts every boundary
+    // segment, seconds for a size field far too fine).
+    void checkPieces() const {
+        for (const Piece& piece : pieces) checkPiece(piece);
     }
 
     // The pole of a disk chart, unless a hole encloses it: its fan built here from poleSeeds
@@ -1142,8 +1146,9 @@ ShellMesh meshFrontalSurface(const FrontalSurfaceInput& input, FrontalSurfaceRep
     auto clock = SteadyClock::now();
     Builder builder(input);
     builder.build();
-    times.boundary = secondsSince(clock);
     refuseTooManyNodes(builder.pieces, surface, *input.size, input.mesher.maxNodes);
+    builder.checkPieces();
+    times.boundary = secondsSince(clock);
 
     std::vector<FrontalResult> results = meshPieces(builder.pieces, input, times.passes);
     clock = SteadyClock::now();
