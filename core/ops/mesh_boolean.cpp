@@ -11,75 +11,15 @@
 #include "geometry/stopwatch.h"
 #include "mesh/quality.h"
 #include "ops/internal/boolean_stages.h"
+#include "ops/internal/mesh_adjacency.h"
 #include "ops/internal/union_find.h"
 #include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
 namespace {
 
-// The corners at each point (compressed rows), with the corner's two neighbours in the
-// triangle, so that finding the triangles on an edge reads one short contiguous row and never
-// the triangle array: edge adjacency without a hash map.
-struct PointCorners {
-    struct Corner {
-        int corner;      // 3 t + k: corner k of triangle t
-        int next, prev;  // the points at corners k + 1 and k + 2
-    };
-    std::vector<int> offset;
-    std::vector<Corner> corners;
-    explicit PointCorners(const FacetMesh& m) : offset(m.points.size() + 1, 0) {
-        for (const auto& t : m.triangles)
-            for (int v : t) ++offset[std::size_t(v) + 1];
-        std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        corners.resize(std::size_t(offset.back()));
-        std::vector<int> fill(offset.begin(), offset.end() - 1);
-        for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-            const auto& f = m.triangles[t];
-            for (int k = 0; k < 3; ++k)
-                corners[std::size_t(fill[std::size_t(f[std::size_t(k)])]++)] = Corner{
-                    int(3 * t) + k, f[std::size_t((k + 1) % 3)], f[std::size_t((k + 2) % 3)]};
-        }
-    }
-};
-
-// Per half-edge 3 t + k (from corner k to k + 1 of triangle t): the other triangle on that edge
-// when exactly two triangles have it, else -1; and whether the two run it in opposite directions.
-// Each edge with two triangles is looked up once, from its first half-edge.
-struct EdgeMates {
-    std::vector<int> mate;
-    std::vector<std::uint8_t> opposite;
-};
-EdgeMates edgeMates(const FacetMesh& m) {
-    const PointCorners pc(m);
-    EdgeMates out;
-    out.mate.assign(3 * m.triangles.size(), -2);  // -2: not looked up yet
-    out.opposite.assign(3 * m.triangles.size(), 0);
-    for (std::size_t h = 0; h < out.mate.size(); ++h) {
-        if (out.mate[h] != -2) continue;
-        const auto& f = m.triangles[h / 3];
-        const int u = f[h % 3], v = f[(h % 3 + 1) % 3];
-        int count = 0, otherHalf = -1;
-        bool reversed = false;
-        for (int i = pc.offset[std::size_t(u)]; i < pc.offset[std::size_t(u) + 1]; ++i) {
-            const PointCorners::Corner& c = pc.corners[std::size_t(i)];
-            if (c.corner / 3 == int(h / 3)) continue;
-            if (c.next == v) ++count, otherHalf = c.corner, reversed = false;  // u -> v as well
-            if (c.prev == v) {  // v -> u: the half-edge from corner k + 2
-                ++count, reversed = true;
-                otherHalf = c.corner - c.corner % 3 + (c.corner % 3 + 2) % 3;
-            }
-        }
-        if (count == 1) {
-            out.mate[h] = otherHalf / 3;
-            out.mate[std::size_t(otherHalf)] = int(h / 3);
-            out.opposite[h] = out.opposite[std::size_t(otherHalf)] = reversed;
-        } else {
-            out.mate[h] = -1;
-        }
-    }
-    return out;
-}
-
+using boolean_internal::EdgeMates;
+using boolean_internal::edgeMates;
 using boolean_internal::UnionFind;
 
 std::uint64_t undirectedKey(int u, int v) {
@@ -282,67 +222,113 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
     }
 }
 
-// The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
-// sides' pieces kept apart and the curves kept; then the points compacted again.
-void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
-                    const std::vector<int>& remap, BooleanResult& result) {
-    // A triangle is new when its input triangle was split (into more than one piece).
-    std::vector<int> piecesA(a.triangles.size(), 0), piecesB(b.triangles.size(), 0);
-    for (int s : imprint.sourceA) ++piecesA[std::size_t(s)];
-    for (int s : imprint.sourceB) ++piecesB[std::size_t(s)];
-    FacetMesh& m = result.mesh;
-    std::vector<std::uint8_t> isNew(m.triangles.size());
-    std::vector<double> inputAlpha(m.triangles.size(), 1.0);  // read only for new triangles
-    std::vector<int> inputFacet(m.triangles.size(), -1);      // 2 x input triangle + side
-    std::vector<int> group(m.triangles.size());
-    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-        const bool fromA = result.source[t] == MeshSource::A;
-        group[t] = fromA ? 0 : 1;
-        const std::size_t s = std::size_t(result.sourceTriangle[t]);
-        isNew[t] = (fromA ? piecesA : piecesB)[s] > 1;
-        inputFacet[t] = 2 * int(s) + (fromA ? 0 : 1);
-        if (!isNew[t]) continue;
-        const FacetMesh& in = fromA ? a : b;
-        const auto& f = in.triangles[s];
-        inputAlpha[t] = triangleAlpha(in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]);
+// What the quality pass reads of a Boolean's result, per triangle asked (ops/planar_patch_remesh.h):
+// computed from the result's sources and the inputs, no array over the result's triangles.
+class BooleanPassInput final : public PatchRemeshInput {
+public:
+    BooleanPassInput(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b, const BooleanResult& result)
+        : m_a(a), m_b(b), m_result(result), m_piecesA(a.triangles.size(), 0), m_piecesB(b.triangles.size(), 0) {
+        // A triangle is new when its input triangle was split (into more than one piece): the
+        // piece counts saturate at 2.
+        for (int s : imprint.sourceA) m_piecesA[std::size_t(s)] = std::uint8_t(std::min(2, m_piecesA[std::size_t(s)] + 1));
+        for (int s : imprint.sourceB) m_piecesB[std::size_t(s)] = std::uint8_t(std::min(2, m_piecesB[std::size_t(s)] + 1));
+        for (std::size_t t = 0; t < result.source.size(); ++t)
+            if (isNew(int(t))) m_new.push_back(int(t));
     }
+    const std::vector<int>& newTriangles() const override { return m_new; }
+    bool isNew(int t) const override {
+        const std::size_t s = std::size_t(m_result.sourceTriangle[std::size_t(t)]);
+        return (fromA(t) ? m_piecesA : m_piecesB)[s] > 1;
+    }
+    double inputAlpha(int t) const override {
+        const std::array<Vec3, 3> c = facetCorners(inputFacet(t));
+        return triangleAlpha(c[0], c[1], c[2]);
+    }
+    bool hasInputFacets() const override { return true; }
+    int inputFacet(int t) const override {  // 2 x input triangle + side
+        return 2 * m_result.sourceTriangle[std::size_t(t)] + (fromA(t) ? 0 : 1);
+    }
+    std::array<Vec3, 3> facetCorners(int facet) const override {
+        const FacetMesh& in = facet % 2 == 0 ? m_a : m_b;
+        const auto& f = in.triangles[std::size_t(facet / 2)];
+        return {in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]};
+    }
+    int group(int t) const override { return fromA(t) ? 0 : 1; }
+
+private:
+    bool fromA(int t) const { return m_result.source[std::size_t(t)] == MeshSource::A; }
+    const FacetMesh &m_a, &m_b;
+    const BooleanResult& m_result;
+    std::vector<std::uint8_t> m_piecesA, m_piecesB;
+    std::vector<int> m_new;
+};
+
+// The pass's replacement applied in place: the triangles (and their sources) after the first
+// replaced one move down over the replaced ones, the added ones follow; then the points are
+// numbered again by first use, as appendKept numbered them, so the points before those of the
+// first replaced triangle keep their indices and only the rest is renumbered.
+void applyReplacement(const PatchReplacement& r, BooleanResult& result) {
+    FacetMesh& m = result.mesh;
+    std::vector<MeshSource> addedSource(r.added.size());
+    std::vector<int> addedSourceTriangle(r.added.size());
+    for (std::size_t i = 0; i < r.added.size(); ++i) {
+        addedSource[i] = result.source[std::size_t(r.addedParent[i])];
+        addedSourceTriangle[i] = result.sourceTriangle[std::size_t(r.addedParent[i])];
+    }
+    const std::size_t first = std::size_t(r.replaced.front());
+    std::size_t kept = first, next = 0;
+    for (std::size_t t = first; t < m.triangles.size(); ++t) {
+        if (next < r.replaced.size() && std::size_t(r.replaced[next]) == t) {
+            ++next;
+            continue;
+        }
+        m.triangles[kept] = m.triangles[t];
+        result.source[kept] = result.source[t];
+        result.sourceTriangle[kept++] = result.sourceTriangle[t];
+    }
+    m.triangles.resize(kept), result.source.resize(kept), result.sourceTriangle.resize(kept);
+    m.triangles.insert(m.triangles.end(), r.added.begin(), r.added.end());
+    result.source.insert(result.source.end(), addedSource.begin(), addedSource.end());
+    result.sourceTriangle.insert(result.sourceTriangle.end(), addedSourceTriangle.begin(), addedSourceTriangle.end());
+    // The triangles before `first` use exactly the points 0 .. firstPoint - 1 (first-use order).
+    int firstPoint = 0;
+    for (std::size_t t = 0; t < first; ++t)
+        for (int v : m.triangles[t]) firstPoint = std::max(firstPoint, v + 1);
+    std::vector<int> index(m.points.size() - std::size_t(firstPoint), -1);
+    std::vector<Vec3> tail;
+    for (std::size_t t = first; t < m.triangles.size(); ++t)
+        for (int& v : m.triangles[t]) {
+            if (v < firstPoint) continue;
+            int& i = index[std::size_t(v - firstPoint)];
+            if (i < 0) i = firstPoint + int(tail.size()), tail.push_back(m.points[std::size_t(v)]);
+            v = i;
+        }
+    m.points.resize(std::size_t(firstPoint));
+    m.points.insert(m.points.end(), tail.begin(), tail.end());
+}
+
+// The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
+// sides' pieces kept apart and the curves kept; then the points compacted again. `mates` is the
+// result's adjacency before the pass.
+void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
+                    const std::vector<int>& remap, const EdgeMates& mates, BooleanResult& result) {
+    const BooleanPassInput input(imprint, a, b, result);
     std::vector<std::array<int, 2>> kept;
     for (const auto& e : imprint.curveEdges) {
         const int u = remap[std::size_t(e[0])], v = remap[std::size_t(e[1])];
         if (u >= 0 && v >= 0) kept.push_back({u, v});
     }
-    std::vector<int> parent;
-    result.quality = remeshPlanarPatches(m, isNew, inputAlpha, inputFacet, [&](int facet) {
-        const FacetMesh& in = facet % 2 == 0 ? a : b;
-        const auto& f = in.triangles[std::size_t(facet / 2)];
-        return std::array<Vec3, 3>{in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]};
-    }, group, kept, parent);
+    PatchReplacement replacement;
+    result.quality = remeshPlanarPatches(result.mesh, input, mates, kept, replacement);
     if (result.quality.patchesOverBudget > 0)
         result.warnings.push_back(std::to_string(result.quality.patchesOverBudget) +
                                   " planar patches kept their imprint triangles: re-meshing them would take more "
                                   "Steiner points than the budget (curve points closer than the patch's size "
                                   "can resolve)");
-    if (result.quality.patchesRemeshed == 0) return;
+    if (replacement.replaced.empty()) return;
     // The pass keeps every patch boundary, checked patch by patch (a patch whose mesh would not
     // conform is kept), so a closed result stays closed without a check over the whole mesh.
-    std::vector<MeshSource> source(parent.size());
-    std::vector<int> sourceTriangle(parent.size());
-    for (std::size_t t = 0; t < parent.size(); ++t) {
-        source[t] = result.source[std::size_t(parent[t])];
-        sourceTriangle[t] = result.sourceTriangle[std::size_t(parent[t])];
-    }
-    result.source = std::move(source);
-    result.sourceTriangle = std::move(sourceTriangle);
-    // Compact: the interior points of re-meshed patches are no longer used.
-    std::vector<int> index(m.points.size(), -1);
-    std::vector<Vec3> points;
-    for (auto& f : m.triangles)
-        for (int& v : f) {
-            int& r = index[std::size_t(v)];
-            if (r < 0) r = int(points.size()), points.push_back(m.points[std::size_t(v)]);
-            v = r;
-        }
-    m.points = std::move(points);
+    applyReplacement(replacement, result);
 }
 
 }  // namespace
@@ -400,17 +386,23 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
                MeshSource::B, remap, result);
     result.times.select = secondsSince(t0);
 
+    // The adjacency before the pass: the pass reads it, and the closedness, components and
+    // open edges it gives hold after the pass too (each re-meshed patch keeps its boundary edges
+    // and their triangles on the other side, checked patch by patch, and is edge-connected).
     t0 = SteadyClock::now();
-    if (stages.qualityPass) improveQuality(imprint, a, b, remap, result);
+    const EdgeMates mates = edgeMates(result.mesh);
+    result.closed = isClosed(result.mesh, mates);
+    result.components = components(result.mesh, mates, nullptr).regionCount;
+    result.times.select += secondsSince(t0);
+
+    t0 = SteadyClock::now();
+    if (stages.qualityPass) improveQuality(imprint, a, b, remap, mates, result);
     result.times.quality = secondsSince(t0);
 
     t0 = SteadyClock::now();
     result.triangles = int(result.mesh.triangles.size());
     result.volume = meshVolume(result.mesh);
     result.area = meshArea(result.mesh);
-    const EdgeMates mates = edgeMates(result.mesh);
-    result.closed = isClosed(result.mesh, mates);
-    result.components = components(result.mesh, mates, nullptr).regionCount;
     if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op, nameA, nameB));
     if (!ra.closed && !a.triangles.empty())
         result.warnings.push_back("mesh " + nameA + " is not closed: inside and outside of " + nameB +

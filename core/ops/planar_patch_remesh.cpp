@@ -16,6 +16,7 @@
 #include "mesh/frontal_mesher.h"
 #include "mesh/quality.h"
 #include "ops/internal/max_min_polygon_triangulation.h"
+#include "ops/internal/mesh_adjacency.h"
 #include "ops/internal/small_patch_mesher.h"
 
 namespace shellforge {
@@ -25,20 +26,6 @@ std::uint64_t undirectedKey(int u, int v) {
     if (u > v) std::swap(u, v);
     return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v);
 }
-
-// The triangles at each point, compressed rows.
-struct PointFaces {
-    std::vector<int> offset, faces;
-    explicit PointFaces(const FacetMesh& m) : offset(m.points.size() + 1, 0) {
-        for (const auto& t : m.triangles)
-            for (int v : t) ++offset[std::size_t(v) + 1];
-        std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        faces.resize(std::size_t(offset.back()));
-        std::vector<int> fill(offset.begin(), offset.end() - 1);
-        for (std::size_t t = 0; t < m.triangles.size(); ++t)
-            for (int v : m.triangles[t]) faces[std::size_t(fill[std::size_t(v)]++)] = int(t);
-    }
-};
 
 // Exactly collinear corners: collinear in all three coordinate projections.
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -246,14 +233,9 @@ namespace {
 // each). State shared by the patches: which patch holds a triangle, its ring, what replaced it.
 class PatchRemesher {
 public:
-    PatchRemesher(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew, const std::vector<double>& inputAlpha,
-                  const std::vector<int>& inputFacet, const std::function<std::array<Vec3, 3>(int)>& facetCorners,
-                  const std::vector<int>& group, const std::vector<std::array<int, 2>>& keptEdges,
-                  const PlanarRemeshOptions& options)
-        : m_mesh(mesh), P(mesh.points), m_isNew(isNew), m_inputAlpha(inputAlpha), m_inputFacet(inputFacet),
-          m_facetCorners(facetCorners), m_group(group), m_options(options), m_pointFaces(mesh),
-          m_degenerate(mesh.triangles.size(), -1), m_patchOf(mesh.triangles.size(), -1),
-          m_ring(mesh.triangles.size(), 0), m_replaced(mesh.triangles.size(), 0), m_localOf(mesh.points.size(), -1) {
+    PatchRemesher(FacetMesh& mesh, const PatchRemeshInput& input, const boolean_internal::EdgeMates& mates,
+                  const std::vector<std::array<int, 2>>& keptEdges, const PlanarRemeshOptions& options)
+        : m_mesh(mesh), P(mesh.points), m_in(input), m_mates(mates), m_options(options) {
         m_kept.reserve(keptEdges.size() * 2);
         for (const auto& e : keptEdges) m_kept.insert(undirectedKey(e[0], e[1]));
         // Points the imprint constructs lie in their triangle's plane only to rounding, so a
@@ -265,19 +247,16 @@ public:
         m_planeTolerance = options.planeToleranceUlps * std::numeric_limits<double>::epsilon() * magnitude;
     }
 
-    // Every patch, largest seed first; then the mesh's triangle list and `parent` rebuilt.
-    PlanarRemeshStats run(std::vector<int>& parent) {
-        const std::size_t n = m_mesh.triangles.size();
-        std::vector<int> seeds;
-        for (std::size_t t = 0; t < n; ++t)
-            if (m_isNew[t]) seeds.push_back(int(t));
-        std::vector<double> area2(n, 0.0);
-        for (int t : seeds) area2[std::size_t(t)] = normalOf(t).squaredNorm();
-        std::stable_sort(seeds.begin(), seeds.end(),
-                         [&](int a, int b) { return area2[std::size_t(a)] > area2[std::size_t(b)]; });
+    // Every patch, largest seed first; then what replaced what, into `out`.
+    PlanarRemeshStats run(PatchReplacement& out) {
+        // Largest first, ties in index order (the seeds come ascending).
+        std::vector<std::pair<double, int>> seeds;
+        seeds.reserve(m_in.newTriangles().size());
+        for (int t : m_in.newTriangles()) seeds.push_back({normalOf(t).squaredNorm(), t});
+        std::stable_sort(seeds.begin(), seeds.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
         int patchCount = 0;
-        for (const int seed : seeds) {
-            if (m_patchOf[std::size_t(seed)] >= 0 || isDegenerate(seed)) continue;
+        for (const auto& [area2, seed] : seeds) {
+            if (patchOf(seed) >= 0 || isDegenerate(seed)) continue;
             const int id = patchCount++;
             const Plane plane = seedPlane(seed);
             // A patch whose best mesh still has a triangle below the floor that its boundary does
@@ -288,18 +267,11 @@ public:
             if (!meshPatch(seed, id, plane, m_options.oldRings, false) && !meshPatch(seed, id, plane, wider, false))
                 meshPatch(seed, id, plane, std::numeric_limits<int>::max() - 1, true);
         }
-        if (!m_added.empty()) {
-            // In place (the kept triangles move down, then the new ones follow): no second copy
-            // of a large mesh's triangle list.
-            std::vector<std::array<int, 3>>& triangles = m_mesh.triangles;
-            parent.resize(n);
-            std::size_t kept = 0;
-            for (std::size_t t = 0; t < n; ++t)
-                if (!m_replaced[t]) triangles[kept] = triangles[t], parent[kept++] = int(t);
-            triangles.resize(kept), parent.resize(kept);
-            triangles.insert(triangles.end(), m_added.begin(), m_added.end());
-            parent.insert(parent.end(), m_addedParent.begin(), m_addedParent.end());
-        }
+        for (const auto& [t, state] : m_state)
+            if (state.replaced) out.replaced.push_back(t);
+        std::sort(out.replaced.begin(), out.replaced.end());
+        out.added = std::move(m_added);
+        out.addedParent = std::move(m_addedParent);
         return m_stats;
     }
 
@@ -341,7 +313,20 @@ private:
 
     bool isBadNew(int t) const {
         const double q = alphaOf(P, m_mesh.triangles[std::size_t(t)]);
-        return q < m_options.remeshBelow && (m_inputAlpha.empty() || q < m_inputAlpha[std::size_t(t)]);
+        return q < m_options.remeshBelow && q < m_in.inputAlpha(t);
+    }
+    int patchOf(int t) const {
+        const auto it = m_state.find(t);
+        return it == m_state.end() ? -1 : it->second.patch;
+    }
+    bool isReplaced(int t) const {
+        const auto it = m_state.find(t);
+        return it != m_state.end() && it->second.replaced;
+    }
+    // The triangles at point v: corners(v)[i].corner / 3.
+    std::pair<const boolean_internal::PointCorners::Corner*, const boolean_internal::PointCorners::Corner*> cornersAt(int v) const {
+        const auto& pc = m_mates.pointCorners;
+        return {pc.corners.data() + pc.offset[std::size_t(v)], pc.corners.data() + pc.offset[std::size_t(v) + 1]};
     }
     int corner(int t, int k) const { return m_mesh.triangles[std::size_t(t)][std::size_t(k % 3)]; }
     Vec3 normalOf(int t) const {
@@ -349,7 +334,7 @@ private:
         return Vec3((P[std::size_t(corner(t, 1))] - a).cross(P[std::size_t(corner(t, 2))] - a));
     }
     bool isDegenerate(int t) {
-        std::int8_t& d = m_degenerate[std::size_t(t)];
+        std::int8_t& d = m_state[t].degenerate;
         if (d < 0)
             d = collinear(P[std::size_t(corner(t, 0))], P[std::size_t(corner(t, 1))], P[std::size_t(corner(t, 2))]);
         return d == 1;
@@ -358,7 +343,7 @@ private:
     // imprint cut near a facet's edge has its corners within rounding of the facet across that
     // edge, though it lies in its own facet's plane).
     std::array<Vec3, 3> cornersOf(int g) const {
-        if (!m_inputFacet.empty() && m_facetCorners) return m_facetCorners(m_inputFacet[std::size_t(g)]);
+        if (m_in.hasInputFacets()) return m_in.facetCorners(m_in.inputFacet(g));
         return {P[std::size_t(corner(g, 0))], P[std::size_t(corner(g, 1))], P[std::size_t(corner(g, 2))]};
     }
     Plane seedPlane(int seed) const {
@@ -375,21 +360,15 @@ private:
     // The triangle across edge k of f when it joins f's patch, -1 when the edge bounds it.
     int mateOf(const Plane& plane, int f, int k) {
         const int u = corner(f, k), v = corner(f, k + 1), w = corner(f, k + 2);
-        int count = 0, mate = -1, mateApex = -1;
-        bool opposite = false;
-        for (int j = m_pointFaces.offset[std::size_t(u)]; j < m_pointFaces.offset[std::size_t(u) + 1]; ++j) {
-            const int g = m_pointFaces.faces[std::size_t(j)];
-            if (g == f) continue;
-            for (int m = 0; m < 3; ++m) {
-                if (corner(g, m) != v) continue;
-                const bool uNext = corner(g, m + 1) == u, uPrev = corner(g, m + 2) == u;
-                if (!uNext && !uPrev) continue;
-                ++count, mate = g, opposite = uNext, mateApex = corner(g, uNext ? m + 2 : m + 1);
-            }
-        }
-        if (count != 1 || !opposite || (!m_group.empty() && m_group[std::size_t(f)] != m_group[std::size_t(mate)]) ||
+        // Exactly two triangles on the edge, running it in opposite directions.
+        const std::size_t half = 3 * std::size_t(f) + std::size_t(k);
+        const int mate = m_mates.mate[half];
+        if (mate < 0 || !m_mates.opposite[half] || m_in.group(f) != m_in.group(mate) ||
             m_kept.count(undirectedKey(u, v)) || isDegenerate(mate))
             return -1;
+        int mateApex = -1;
+        for (int m = 0; m < 3; ++m)
+            if (corner(mate, m) != u && corner(mate, m) != v) mateApex = corner(mate, m);
         // Exactly coplanar: the same facing; otherwise in the seed's plane. When both tests agree
         // the answer needs no orient3d (whose exact fallback is slow for the nearly coplanar
         // pieces of one facet, most of what is asked here).
@@ -421,21 +400,23 @@ private:
         patch.id = id;
         patch.faces = {seed};
         std::deque<int> queue{seed};
-        m_patchOf[std::size_t(seed)] = id;
-        m_ring[std::size_t(seed)] = 0;
+        m_state[seed].patch = id;
+        m_state[seed].ring = 0;
         while (!queue.empty()) {
             const int f = queue.front();
             queue.pop_front();
             for (int k = 0; k < 3; ++k) {
                 const int mate = cachedMate(f, k);
-                if (mate < 0 || (m_patchOf[std::size_t(mate)] >= 0 && m_patchOf[std::size_t(mate)] != id)) continue;
-                const bool old = !m_isNew[std::size_t(mate)];
-                const int r = old ? m_ring[std::size_t(f)] + 1 : 0;
+                if (mate < 0) continue;
+                TriangleState& to = m_state[mate];
+                if (to.patch >= 0 && to.patch != id) continue;
+                const bool old = !m_in.isNew(mate);
+                const int r = old ? m_state[f].ring + 1 : 0;
                 if (r > oldRings) patch.limited = true;
-                if (r > oldRings || (m_patchOf[std::size_t(mate)] == id && m_ring[std::size_t(mate)] <= r)) continue;
-                if (m_patchOf[std::size_t(mate)] < 0) patch.faces.push_back(mate);
-                m_patchOf[std::size_t(mate)] = id;
-                m_ring[std::size_t(mate)] = r;
+                if (r > oldRings || (to.patch == id && to.ring <= r)) continue;
+                if (to.patch < 0) patch.faces.push_back(mate);
+                to.patch = id;
+                to.ring = r;
                 if (old) queue.push_back(mate);
                 else queue.push_front(mate);
             }
@@ -443,7 +424,7 @@ private:
         for (const int f : patch.faces)
             for (int k = 0; k < 3; ++k) {
                 const int mate = cachedMate(f, k);
-                if (mate < 0 || m_patchOf[std::size_t(mate)] != id)
+                if (mate < 0 || patchOf(mate) != id)
                     patch.boundary.push_back({corner(f, k), corner(f, k + 1)});
             }
         for (int f : patch.faces) patch.minBefore = std::min(patch.minBefore, alphaOf(P, m_mesh.triangles[std::size_t(f)]));
@@ -481,13 +462,13 @@ private:
     // below the resolvable size: no mesh of this boundary lifts them). Counted.
     bool needsNothing(const Patch& patch) {
         const std::vector<int>& faces = patch.faces;
-        if (!m_inputFacet.empty() && std::all_of(faces.begin(), faces.end(), [&](int f) {
-                return m_isNew[std::size_t(f)] && m_inputFacet[std::size_t(f)] == m_inputFacet[std::size_t(faces[0])];
+        if (m_in.hasInputFacets() && std::all_of(faces.begin(), faces.end(), [&](int f) {
+                return m_in.isNew(f) && m_in.inputFacet(f) == m_in.inputFacet(faces[0]);
             })) {
             ++m_stats.patchesSingleFacet;
             return true;
         }
-        const bool good = std::none_of(faces.begin(), faces.end(), [&](int f) { return m_isNew[std::size_t(f)] && isBadNew(f); });
+        const bool good = std::none_of(faces.begin(), faces.end(), [&](int f) { return m_in.isNew(f) && isBadNew(f); });
         PlanarRemeshStats probe;
         if (!good) countFloorOf(patch, [&](int v) -> const Vec3& { return P[std::size_t(v)]; }, patch.oldTris, probe);
         if (good || probe.belowFloor == probe.forcedBelowFloor) {
@@ -506,8 +487,8 @@ private:
         for (int f : patch.faces)
             for (int v : m_mesh.triangles[std::size_t(f)]) {
                 if (patch.boundaryPoints.count(v)) continue;
-                for (int j = m_pointFaces.offset[std::size_t(v)]; j < m_pointFaces.offset[std::size_t(v) + 1]; ++j)
-                    removable = removable && m_patchOf[std::size_t(m_pointFaces.faces[std::size_t(j)])] == patch.id;
+                for (auto [c, end] = cornersAt(v); c != end; ++c)
+                    removable = removable && patchOf(c->corner / 3) == patch.id;
             }
         // An edge bounding the patch on both sides (a kept edge inside it) is a constraint.
         std::unordered_map<std::uint64_t, int> directed;
@@ -518,10 +499,12 @@ private:
         }
         if (!removable) return std::nullopt;
         Domain d;
+        std::unordered_map<int, int> localOf;  // mesh point -> local point
+        localOf.reserve(2 * patch.boundary.size());
         auto local = [&](int v) {
-            int& l = m_localOf[std::size_t(v)];
-            if (l < 0) l = int(d.globalOf.size()), d.globalOf.push_back(v);
-            return l;
+            const auto [it, inserted] = localOf.try_emplace(v, int(d.globalOf.size()));
+            if (inserted) d.globalOf.push_back(v);
+            return it->second;
         };
         for (const auto& e : patch.boundary) {
             const std::uint64_t reverse = (std::uint64_t(std::uint32_t(e[1])) << 32) | std::uint32_t(e[0]);
@@ -549,7 +532,6 @@ private:
                 d.sizes[std::size_t(e[1])] = std::min(d.sizes[std::size_t(e[1])], l);
             }
         for (int v : d.globalOf) d.domain.points.push_back(to2d(P[std::size_t(v)]));
-        for (int v : d.globalOf) m_localOf[std::size_t(v)] = -1;
         // Boundary edges shorter than the resolvable size (a fraction of the patch's extent:
         // curve points apart by rounding) are not graded from: their triangles stay slivers.
         for (double& h : d.sizes) h = std::max(h, patch.resolvable);
@@ -756,9 +738,9 @@ private:
     }
     // Some triangle outside the patch (and not replaced by another) has corners u and v.
     bool joinedOutside(const Patch& patch, int u, int v) const {
-        for (int j = m_pointFaces.offset[std::size_t(u)]; j < m_pointFaces.offset[std::size_t(u) + 1]; ++j) {
-            const int g = m_pointFaces.faces[std::size_t(j)];
-            if (m_patchOf[std::size_t(g)] == patch.id || m_replaced[std::size_t(g)]) continue;
+        for (auto [c, end] = cornersAt(u); c != end; ++c) {
+            const int g = c->corner / 3;
+            if (patchOf(g) == patch.id || isReplaced(g)) continue;
             const auto& t = m_mesh.triangles[std::size_t(g)];
             if (t[0] == v || t[1] == v || t[2] == v) return true;
         }
@@ -823,7 +805,7 @@ private:
                                    best.result.points[std::size_t(t[2])]) / 3.0;
             m_addedParent.push_back(patch.faces[std::size_t(locator.locate(centroid).first)]);
         }
-        for (int f : patch.faces) m_replaced[std::size_t(f)] = 1;
+        for (int f : patch.faces) m_state[f].replaced = 1;
         ++m_stats.patchesRemeshed;
         m_stats.trianglesBefore += int(patch.faces.size());
         m_stats.trianglesAfter += int(newTris.size());
@@ -885,7 +867,7 @@ private:
         const Attempts best = meshGradings(patch, *d, locator, budget);
         // Still an unforced triangle below the floor: try a wider margin.
         if (!last && patch.limited && best.found && !best.failed && !best.overBudget && best.unforcedAfter > 0) {
-            for (int f : patch.faces) m_patchOf[std::size_t(f)] = -1;
+            for (int f : patch.faces) m_state[f].patch = -1;
             ++m_stats.patchesWidened;
             return false;
         }
@@ -911,39 +893,33 @@ private:
 
     FacetMesh& m_mesh;
     const std::vector<Vec3>& P;  // m_mesh.points (grows only in accept, after a patch's use)
-    const std::vector<std::uint8_t>& m_isNew;
-    const std::vector<double>& m_inputAlpha;
-    const std::vector<int>& m_inputFacet;
-    const std::function<std::array<Vec3, 3>(int)>& m_facetCorners;
-    const std::vector<int>& m_group;
+    const PatchRemeshInput& m_in;
+    const boolean_internal::EdgeMates& m_mates;
     const PlanarRemeshOptions& m_options;
-    const PointFaces m_pointFaces;
     std::unordered_set<std::uint64_t> m_kept;
     double m_planeTolerance = 0.0;
-    std::vector<std::int8_t> m_degenerate;  // -1: not decided yet
-    std::vector<int> m_patchOf, m_ring;
-    std::vector<std::uint8_t> m_replaced;
+    // Per triangle the pass has looked at (a few thousand of a large mesh: a map, not arrays).
+    struct TriangleState {
+        int patch = -1, ring = 0;
+        std::int8_t degenerate = -1;  // -1: not decided yet
+        std::uint8_t replaced = 0;
+    };
+    std::unordered_map<int, TriangleState> m_state;
     std::vector<std::array<int, 3>> m_added;
     std::vector<int> m_addedParent;
-    std::vector<int> m_localOf;
     PlanarRemeshStats m_stats;
 };
 
 }  // namespace
 
-PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
-                                      const std::vector<double>& inputAlpha,
-                                      const std::vector<int>& inputFacet,
-                                      const std::function<std::array<Vec3, 3>(int)>& facetCorners,
-                                      const std::vector<int>& group,
-                                      const std::vector<std::array<int, 2>>& keptEdges,
-                                      std::vector<int>& parent, const PlanarRemeshOptions& options) {
+PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const PatchRemeshInput& input,
+                                      const boolean_internal::EdgeMates& mates,
+                                      const std::vector<std::array<int, 2>>& keptEdges, PatchReplacement& out,
+                                      const PlanarRemeshOptions& options) {
     const auto start = SteadyClock::now();
-    parent.resize(mesh.triangles.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    if (std::none_of(isNew.begin(), isNew.end(), [](std::uint8_t b) { return b != 0; })) return {};
-    PlanarRemeshStats stats = PatchRemesher(mesh, isNew, inputAlpha, inputFacet, facetCorners, group, keptEdges, options)
-                                  .run(parent);
+    out = {};
+    if (input.newTriangles().empty()) return {};
+    PlanarRemeshStats stats = PatchRemesher(mesh, input, mates, keptEdges, options).run(out);
     stats.seconds = secondsSince(start);
     return stats;
 }

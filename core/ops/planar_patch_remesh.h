@@ -112,35 +112,62 @@ struct PlanarRemeshStats {
     double seconds = 0.0;
 };
 
-// Re-meshes the planar patches of `mesh` that hold a triangle with isNew[t] != 0, as above.
-// `inputAlpha` (one per triangle, read for new ones; or empty) is the alpha of the input triangle
-// a new triangle lies in: a new triangle no worse than it needs nothing. `inputFacet` (one per
-// triangle, or empty) names the input triangle each triangle lies in (any number unique per
-// input triangle), and `facetCorners` gives that input triangle's corners: then planes are
-// those of the input facets (a piece the imprint cut a few rounding units wide near a facet's
-// edge is not taken for coplanar with the facet across it), and a patch of new triangles all
-// from one input facet is left as it is (patchesSingleFacet). `group` (one per triangle, or empty for one group) and `keptEdges` (undirected point pairs)
-// say which edges must stay besides the geometric ones. Exactly degenerate triangles (three
-// collinear points) are never part of a patch. On return `mesh.triangles` is the new list and
-// `parent` holds, per new triangle, the index of the old triangle it lies in (its centroid's),
-// so the caller carries per-triangle data over; new points are appended to mesh.points, and
-// the interior points of re-meshed patches stay in the array unused (indices stay stable).
-// Precondition: every index < mesh.points.size(), isNew (and group, when given) one entry per
-// triangle. Never throws otherwise: a patch the mesher refuses (MeshingError, TriangulationError,
-// e.g. a boundary that rounding makes cross itself in the 2D frame) is kept as it was and counted
-// in patchesKept.
-// Cost: O(n) once to index the mesh (n triangles), then per patch O(k log k) for its k triangles
-// and the Steiner points (bounded by options.steinerPerElement * k), times at most 5 gradings and
-// 3 margins; a patch's margin is bounded by options.oldRings until its mesh misses the floor.
-// Nothing outside the patches is scanned per patch.
-PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const std::vector<std::uint8_t>& isNew,
-                                      const std::vector<double>& inputAlpha,
-                                      const std::vector<int>& inputFacet,
-                                      const std::function<std::array<Vec3, 3>(int)>& facetCorners,
-                                      const std::vector<int>& group,
+// What the pass reads per triangle, asked only for the triangles of the patches it grows (so a
+// caller need not build arrays over the whole mesh): which triangles are new, the alpha of the
+// input triangle a new one lies in, the input triangle each lies in (any number unique per
+// input triangle) and its corners, the group (sides of a Boolean, regions).
+class PatchRemeshInput {
+public:
+    virtual ~PatchRemeshInput() = default;
+    // The new triangles (split input triangles), ascending.
+    virtual const std::vector<int>& newTriangles() const = 0;
+    virtual bool isNew(int t) const = 0;
+    // Of the input triangle new triangle t lies in; 1 when not known (a new triangle below
+    // remeshBelow is then bad).
+    virtual double inputAlpha(int t) const = 0;
+    // False: no input facets known (planes are the triangles' own, no patchesSingleFacet).
+    virtual bool hasInputFacets() const = 0;
+    virtual int inputFacet(int t) const = 0;
+    virtual std::array<Vec3, 3> facetCorners(int facet) const = 0;
+    virtual int group(int t) const = 0;
+};
+
+// What the pass changed: the triangles replaced (ascending), the triangles added in their place
+// and, per added triangle, the replaced triangle it lies in (its centroid's), so the caller
+// carries per-triangle data over. New points are appended to mesh.points; the interior points
+// of re-meshed patches stay in the array unused.
+struct PatchReplacement {
+    std::vector<int> replaced;
+    std::vector<std::array<int, 3>> added;
+    std::vector<int> addedParent;
+};
+
+namespace boolean_internal {
+struct EdgeMates;
+}
+
+// Re-meshes the planar patches of `mesh` that hold a new triangle, as above, reading only the
+// patches' triangles and their neighbours: `mates` is the mesh's edge adjacency
+// (ops/internal/mesh_adjacency.h, built by the caller, which reads it for other work too).
+// Planes are those of the input facets when given (a piece the imprint cut a few rounding units
+// wide near a facet's edge is not taken for coplanar with the facet across it), and a patch of
+// new triangles all from one input facet is left as it is (patchesSingleFacet). `keptEdges`
+// (undirected point pairs) say which edges must stay besides the geometric ones and the group
+// boundaries. Exactly degenerate triangles (three collinear points) are never part of a patch.
+// `mesh.triangles` is left as it was: the changes are returned in `out` (see PatchReplacement).
+// Precondition: every index < mesh.points.size(), `mates` built from this mesh. Never throws
+// otherwise: a patch the mesher refuses (MeshingError, TriangulationError, e.g. a boundary
+// that rounding makes cross itself in the 2D frame) is kept as it was and counted in
+// patchesKept.
+// Cost: O(p) for the p points (their largest coordinate), then per patch O(k log k) for its k
+// triangles and the Steiner points (bounded by options.steinerPerElement * k), times at most 5
+// gradings and 3 margins; a patch's margin is bounded by options.oldRings until its mesh misses
+// the floor. Nothing outside the patches is scanned per patch, and no array over the triangles
+// is built.
+PlanarRemeshStats remeshPlanarPatches(FacetMesh& mesh, const PatchRemeshInput& input,
+                                      const boolean_internal::EdgeMates& mates,
                                       const std::vector<std::array<int, 2>>& keptEdges,
-                                      std::vector<int>& parent,
-                                      const PlanarRemeshOptions& options = {});
+                                      PatchReplacement& out, const PlanarRemeshOptions& options = {});
 
 // The largest alpha of a triangle that fits in a corner of `angle` radians (its corner there no
 // wider): for angles up to pi/3 the isosceles triangle with that apex angle,
