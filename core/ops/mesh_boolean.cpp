@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
@@ -263,48 +264,117 @@ private:
     std::vector<int> m_new;
 };
 
-// The pass's replacement applied in place: the triangles (and their sources) after the first
-// replaced one move down over the replaced ones, the added ones follow; then the points are
-// numbered again by first use, as appendKept numbered them, so the points before those of the
-// first replaced triangle keep their indices and only the rest is renumbered.
-void applyReplacement(const PatchReplacement& r, BooleanResult& result) {
+// Moves the elements at the holes' positions out of a list of `size` by moving the last ones in
+// (holes ascending, distinct, < size): calls move(from, to) per element moved; returns the new
+// size. O(holes).
+template <class Move>
+std::size_t fillFromEnd(const std::vector<int>& holes, std::size_t size, const Move& move) {
+    for (auto it = holes.rbegin(); it != holes.rend(); ++it) {
+        --size;  // the holes above *it are filled or dropped: the last element is not a hole
+        if (std::size_t(*it) < size) move(int(size), *it);
+    }
+    return size;
+}
+
+// The points of the replaced triangles no triangle uses any more (the re-meshed patches'
+// interior points), ascending. Reads the pre-pass adjacency: O(corners at those points).
+std::vector<int> unusedPoints(const PatchReplacement& r, const FacetMesh& m, const EdgeMates& mates) {
+    std::unordered_set<int> candidates, usedByAdded;
+    for (int t : r.replaced)
+        for (int v : m.triangles[std::size_t(t)]) candidates.insert(v);
+    for (const auto& f : r.added)
+        for (int v : f) usedByAdded.insert(v);
+    std::vector<int> unused;
+    const auto& pc = mates.pointCorners;
+    for (int v : candidates) {
+        if (usedByAdded.count(v)) continue;
+        bool used = false;
+        for (int i = pc.offset[std::size_t(v)]; i < pc.offset[std::size_t(v) + 1] && !used; ++i)
+            used = !std::binary_search(r.replaced.begin(), r.replaced.end(), pc.corners[std::size_t(i)].corner / 3);
+        if (!used) unused.push_back(v);
+    }
+    std::sort(unused.begin(), unused.end());
+    return unused;
+}
+
+// The pass's replacement applied in place, touching only what it changed: the added triangles
+// take the replaced ones' slots (the surplus appended, or the last triangles moved into the
+// slots left over); the unused points' slots take the Steiner points, or the last points, whose
+// triangles the pre-pass adjacency names. The order of triangles and points therefore differs
+// from a compaction's; the mesh, its sources and every point use are the same.
+// O(changed triangles and points + the corners at the points moved).
+void applyReplacement(PatchReplacement r, const EdgeMates& mates, BooleanResult& result) {
     FacetMesh& m = result.mesh;
+    const int oldPoints = int(mates.pointCorners.offset.size()) - 1;  // the Steiner points follow
+    const int steiner = int(m.points.size()) - oldPoints;
+    const std::vector<int> holes = unusedPoints(r, m, mates);
+    // Points: Steiner point i into the i-th hole; the rest of either moved down (a point moved
+    // twice is followed: `origin` holds what a moved-to slot holds).
+    std::unordered_map<int, int> pointMoved;  // Steiner point -> new index
+    const std::size_t filled = std::min(holes.size(), std::size_t(steiner));
+    std::size_t pointCount = std::size_t(oldPoints);
+    for (int i = 0; i < steiner; ++i) {
+        const int to = std::size_t(i) < filled ? holes[std::size_t(i)] : int(pointCount++);
+        pointMoved[oldPoints + i] = to;
+        m.points[std::size_t(to)] = m.points[std::size_t(oldPoints + i)];  // ascending: sources not yet overwritten
+    }
+    std::unordered_map<int, int> oldPointMoved, pointOrigin;  // pre-pass point -> new index; slot -> pre-pass point
+    if (holes.size() > filled) {
+        const std::vector<int> left(holes.begin() + std::ptrdiff_t(filled), holes.end());
+        pointCount = fillFromEnd(left, std::size_t(oldPoints), [&](int from, int to) {
+            m.points[std::size_t(to)] = m.points[std::size_t(from)];
+            const auto it = pointOrigin.find(from);
+            const int origin = it == pointOrigin.end() ? from : it->second;
+            oldPointMoved[origin] = to, pointOrigin[to] = origin;
+        });
+    }
+    m.points.resize(pointCount);
+    for (auto& f : r.added)
+        for (int& v : f) {
+            const auto it = pointMoved.find(v);
+            if (it != pointMoved.end()) v = it->second;
+        }
+    // Triangles: added i into replaced slot i; the rest appended or the last moved down.
     std::vector<MeshSource> addedSource(r.added.size());
     std::vector<int> addedSourceTriangle(r.added.size());
     for (std::size_t i = 0; i < r.added.size(); ++i) {
         addedSource[i] = result.source[std::size_t(r.addedParent[i])];
         addedSourceTriangle[i] = result.sourceTriangle[std::size_t(r.addedParent[i])];
     }
-    const std::size_t first = std::size_t(r.replaced.front());
-    std::size_t kept = first, next = 0;
-    for (std::size_t t = first; t < m.triangles.size(); ++t) {
-        if (next < r.replaced.size() && std::size_t(r.replaced[next]) == t) {
-            ++next;
-            continue;
+    auto place = [&](std::size_t i, std::size_t slot) {
+        m.triangles[slot] = r.added[i], result.source[slot] = addedSource[i];
+        result.sourceTriangle[slot] = addedSourceTriangle[i];
+    };
+    const std::size_t inSlots = std::min(r.added.size(), r.replaced.size());
+    for (std::size_t i = 0; i < inSlots; ++i) place(i, std::size_t(r.replaced[i]));
+    std::unordered_map<int, int> triangleMoved, triangleOrigin;  // as pointMoved, pointOrigin
+    std::size_t count = m.triangles.size();
+    if (r.replaced.size() > inSlots) {
+        const std::vector<int> left(r.replaced.begin() + std::ptrdiff_t(inSlots), r.replaced.end());
+        count = fillFromEnd(left, count, [&](int from, int to) {
+            m.triangles[std::size_t(to)] = m.triangles[std::size_t(from)];
+            result.source[std::size_t(to)] = result.source[std::size_t(from)];
+            result.sourceTriangle[std::size_t(to)] = result.sourceTriangle[std::size_t(from)];
+            const auto it = triangleOrigin.find(from);  // moved twice: follow it
+            const int origin = it == triangleOrigin.end() ? from : it->second;
+            triangleMoved[origin] = to, triangleOrigin[to] = origin;
+        });
+        m.triangles.resize(count), result.source.resize(count), result.sourceTriangle.resize(count);
+    } else {
+        for (std::size_t i = inSlots; i < r.added.size(); ++i) {
+            m.triangles.push_back({}), result.source.push_back({}), result.sourceTriangle.push_back(0);
+            place(i, m.triangles.size() - 1);
         }
-        m.triangles[kept] = m.triangles[t];
-        result.source[kept] = result.source[t];
-        result.sourceTriangle[kept++] = result.sourceTriangle[t];
     }
-    m.triangles.resize(kept), result.source.resize(kept), result.sourceTriangle.resize(kept);
-    m.triangles.insert(m.triangles.end(), r.added.begin(), r.added.end());
-    result.source.insert(result.source.end(), addedSource.begin(), addedSource.end());
-    result.sourceTriangle.insert(result.sourceTriangle.end(), addedSourceTriangle.begin(), addedSourceTriangle.end());
-    // The triangles before `first` use exactly the points 0 .. firstPoint - 1 (first-use order).
-    int firstPoint = 0;
-    for (std::size_t t = 0; t < first; ++t)
-        for (int v : m.triangles[t]) firstPoint = std::max(firstPoint, v + 1);
-    std::vector<int> index(m.points.size() - std::size_t(firstPoint), -1);
-    std::vector<Vec3> tail;
-    for (std::size_t t = first; t < m.triangles.size(); ++t)
-        for (int& v : m.triangles[t]) {
-            if (v < firstPoint) continue;
-            int& i = index[std::size_t(v - firstPoint)];
-            if (i < 0) i = firstPoint + int(tail.size()), tail.push_back(m.points[std::size_t(v)]);
-            v = i;
+    // The kept triangles at a moved pre-pass point (the added ones use it already renamed).
+    const auto& pc = mates.pointCorners;
+    for (const auto& [from, to] : oldPointMoved)
+        for (int i = pc.offset[std::size_t(from)]; i < pc.offset[std::size_t(from) + 1]; ++i) {
+            const int corner = pc.corners[std::size_t(i)].corner, t = corner / 3;
+            if (std::binary_search(r.replaced.begin(), r.replaced.end(), t)) continue;
+            const auto it = triangleMoved.find(t);
+            m.triangles[std::size_t(it == triangleMoved.end() ? t : it->second)][std::size_t(corner % 3)] = to;
         }
-    m.points.resize(std::size_t(firstPoint));
-    m.points.insert(m.points.end(), tail.begin(), tail.end());
 }
 
 // The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
@@ -328,7 +398,7 @@ void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const Face
     if (replacement.replaced.empty()) return;
     // The pass keeps every patch boundary, checked patch by patch (a patch whose mesh would not
     // conform is kept), so a closed result stays closed without a check over the whole mesh.
-    applyReplacement(replacement, result);
+    applyReplacement(std::move(replacement), mates, result);
 }
 
 }  // namespace
