@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -201,9 +202,24 @@ std::string emptyMessage(BooleanOperation op, const std::string& a, const std::s
     return "the result is empty";
 }
 
-// Appends the kept triangles of one imprinted side to the result, by point index.
+// Which result triangles are new (their input triangle was split into more than one piece), for
+// the quality pass: the pieces per input triangle (saturating at 2) and the new triangles, found
+// while the result is assembled rather than by a pass over it.
+struct NewTriangles {
+    std::vector<std::uint8_t> piecesA, piecesB;
+    std::vector<int> triangles;  // ascending
+    NewTriangles(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b)
+        : piecesA(a.triangles.size(), 0), piecesB(b.triangles.size(), 0) {
+        for (int s : imprint.sourceA) piecesA[std::size_t(s)] = std::uint8_t(std::min(2, piecesA[std::size_t(s)] + 1));
+        for (int s : imprint.sourceB) piecesB[std::size_t(s)] = std::uint8_t(std::min(2, piecesB[std::size_t(s)] + 1));
+    }
+};
+
+// Appends the kept triangles of one imprinted side to the result, by point index; the new ones
+// are listed in `pieces`' list when given (`pieces`: that side's piece counts).
 void appendKept(const FacetMesh& side, const std::vector<int>& source, const MeshRegions& regions,
                 const std::vector<bool>& keep, bool flip, MeshSource tag, std::vector<int>& remap,
+                const std::vector<std::uint8_t>* pieces, std::vector<int>* newTriangles,
                 BooleanResult& result) {
     for (std::size_t t = 0; t < side.triangles.size(); ++t) {
         if (!keep[std::size_t(regions.regionOfTriangle[t])]) continue;
@@ -217,6 +233,8 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
             }
             v = r;
         }
+        if (pieces && (*pieces)[std::size_t(source[t])] > 1)
+            newTriangles->push_back(int(result.mesh.triangles.size()));
         result.mesh.triangles.push_back(f);
         result.source.push_back(tag);
         result.sourceTriangle.push_back(source[t]);
@@ -227,19 +245,12 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
 // computed from the result's sources and the inputs, no array over the result's triangles.
 class BooleanPassInput final : public PatchRemeshInput {
 public:
-    BooleanPassInput(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b, const BooleanResult& result)
-        : m_a(a), m_b(b), m_result(result), m_piecesA(a.triangles.size(), 0), m_piecesB(b.triangles.size(), 0) {
-        // A triangle is new when its input triangle was split (into more than one piece): the
-        // piece counts saturate at 2.
-        for (int s : imprint.sourceA) m_piecesA[std::size_t(s)] = std::uint8_t(std::min(2, m_piecesA[std::size_t(s)] + 1));
-        for (int s : imprint.sourceB) m_piecesB[std::size_t(s)] = std::uint8_t(std::min(2, m_piecesB[std::size_t(s)] + 1));
-        for (std::size_t t = 0; t < result.source.size(); ++t)
-            if (isNew(int(t))) m_new.push_back(int(t));
-    }
-    const std::vector<int>& newTriangles() const override { return m_new; }
+    BooleanPassInput(const NewTriangles& news, const FacetMesh& a, const FacetMesh& b, const BooleanResult& result)
+        : m_a(a), m_b(b), m_result(result), m_new(news) {}
+    const std::vector<int>& newTriangles() const override { return m_new.triangles; }
     bool isNew(int t) const override {
         const std::size_t s = std::size_t(m_result.sourceTriangle[std::size_t(t)]);
-        return (fromA(t) ? m_piecesA : m_piecesB)[s] > 1;
+        return (fromA(t) ? m_new.piecesA : m_new.piecesB)[s] > 1;
     }
     double inputAlpha(int t) const override {
         const std::array<Vec3, 3> c = facetCorners(inputFacet(t));
@@ -260,8 +271,7 @@ private:
     bool fromA(int t) const { return m_result.source[std::size_t(t)] == MeshSource::A; }
     const FacetMesh &m_a, &m_b;
     const BooleanResult& m_result;
-    std::vector<std::uint8_t> m_piecesA, m_piecesB;
-    std::vector<int> m_new;
+    const NewTriangles& m_new;
 };
 
 // Moves the elements at the holes' positions out of a list of `size` by moving the last ones in
@@ -381,8 +391,9 @@ void applyReplacement(PatchReplacement r, const EdgeMates& mates, BooleanResult&
 // sides' pieces kept apart and the curves kept; then the points compacted again. `mates` is the
 // result's adjacency before the pass.
 void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
-                    const std::vector<int>& remap, const EdgeMates& mates, BooleanResult& result) {
-    const BooleanPassInput input(imprint, a, b, result);
+                    const std::vector<int>& remap, const EdgeMates& mates, const NewTriangles& news,
+                    BooleanResult& result) {
+    const BooleanPassInput input(news, a, b, result);
     std::vector<std::array<int, 2>> kept;
     for (const auto& e : imprint.curveEdges) {
         const int u = remap[std::size_t(e[0])], v = remap[std::size_t(e[1])];
@@ -451,10 +462,18 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     for (std::size_t r = 0; r < sideB.size(); ++r)
         result.keptRegionsB += (keepB[r] = keepFromB(op, sideB[r]));
     std::vector<int> remap(imprint.a.points.size(), -1);
-    appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, result);
-    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference,
-               MeshSource::B, remap, result);
     result.times.select = secondsSince(t0);
+    // The new triangles are found while the result is assembled (counted in the quality stage).
+    t0 = SteadyClock::now();
+    std::optional<NewTriangles> news;
+    if (stages.qualityPass) news.emplace(imprint, a, b);
+    double newTrianglesSeconds = secondsSince(t0);
+    t0 = SteadyClock::now();
+    appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, news ? &news->piecesA : nullptr,
+               news ? &news->triangles : nullptr, result);
+    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference, MeshSource::B, remap,
+               news ? &news->piecesB : nullptr, news ? &news->triangles : nullptr, result);
+    result.times.select += secondsSince(t0);
 
     // The adjacency before the pass: the pass reads it, and the closedness, components and
     // open edges it gives hold after the pass too (each re-meshed patch keeps its boundary edges
@@ -466,8 +485,8 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     result.times.select += secondsSince(t0);
 
     t0 = SteadyClock::now();
-    if (stages.qualityPass) improveQuality(imprint, a, b, remap, mates, result);
-    result.times.quality = secondsSince(t0);
+    if (stages.qualityPass) improveQuality(imprint, a, b, remap, mates, *news, result);
+    result.times.quality = secondsSince(t0) + newTrianglesSeconds;
 
     t0 = SteadyClock::now();
     result.triangles = int(result.mesh.triangles.size());

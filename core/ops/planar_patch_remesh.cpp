@@ -352,10 +352,23 @@ private:
         if (normal.dot(normalOf(seed)) < 0.0) normal = -normal;  // a piece turned over (b - a)
         return {normal, c[0]};
     }
-    bool inPlane(const Plane& plane, int g) const {
-        for (const Vec3& q : cornersOf(g))
-            if (std::abs(plane.normal.dot(q - plane.point)) > m_planeTolerance) return false;
-        return normalOf(g).dot(plane.normal) > 0.0;
+    // Within a patch's growth (one plane) the corner test is asked once per input facet: the
+    // pieces of one facet share its corners (m_facetInPlane, cleared per patch).
+    bool inPlane(const Plane& plane, int g) {
+        auto cornersInPlane = [&] {
+            for (const Vec3& q : cornersOf(g))
+                if (std::abs(plane.normal.dot(q - plane.point)) > m_planeTolerance) return false;
+            return true;
+        };
+        bool corners;
+        if (m_in.hasInputFacets()) {
+            const auto [it, inserted] = m_facetInPlane.try_emplace(m_in.inputFacet(g), false);
+            if (inserted) it->second = cornersInPlane();
+            corners = it->second;
+        } else {
+            corners = cornersInPlane();
+        }
+        return corners && normalOf(g).dot(plane.normal) > 0.0;
     }
     // The triangle across edge k of f when it joins f's patch, -1 when the edge bounds it.
     int mateOf(const Plane& plane, int f, int k) {
@@ -390,6 +403,7 @@ private:
         // Each face's mates, asked once (the boundary walk asks again): a map, since a patch is a
         // few faces of a large mesh.
         std::unordered_map<int, std::array<int, 3>> mates;
+        m_facetInPlane.clear();
         auto cachedMate = [&](int f, int k) {
             auto [it, inserted] = mates.try_emplace(f);
             if (inserted)
@@ -905,6 +919,7 @@ private:
         std::uint8_t replaced = 0;
     };
     std::unordered_map<int, TriangleState> m_state;
+    std::unordered_map<int, bool> m_facetInPlane;  // per input facet, for the patch being grown
     std::vector<std::array<int, 3>> m_added;
     std::vector<int> m_addedParent;
     PlanarRemeshStats m_stats;
