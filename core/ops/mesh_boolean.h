@@ -153,7 +153,9 @@ struct BooleanResult {
 // The triangles of split input triangles are then re-meshed in their planes
 // (remeshPlanarPatches: curves, the sides' seams and sharp edges kept, the shape unchanged up to
 // rounding of the Steiner points in their planes); sourceTriangle of a re-meshed triangle is the
-// input triangle holding its centroid.
+// input triangle holding its centroid. The pass works on the patches alone: its triangles take
+// the replaced ones' slots and its points the dropped ones' (so the result's order is not the
+// order of assembly where it re-meshed); its cost is that of the patches, not of the result.
 BooleanResult booleanMeshes(const FacetMesh& a, const FacetMesh& b, BooleanOperation op,
                             const std::array<std::string, 2>& names = {"a", "b"});
 

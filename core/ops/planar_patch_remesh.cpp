@@ -353,20 +353,27 @@ private:
         return {normal, c[0]};
     }
     // Within a patch's growth (one plane) the corner test is asked once per input facet: the
-    // pieces of one facet share its corners (m_facetInPlane, cleared per patch).
+    // pieces of one facet share its corners (m_facetInPlane, cleared per patch). An old triangle
+    // is its input facet (the same corners: the imprint keeps input points exactly), so its own
+    // corners are read, not the input's (no second mesh to load from).
     bool inPlane(const Plane& plane, int g) {
-        auto cornersInPlane = [&] {
-            for (const Vec3& q : cornersOf(g))
+        auto cornersInPlane = [&](const std::array<Vec3, 3>& c) {
+            for (const Vec3& q : c)
                 if (std::abs(plane.normal.dot(q - plane.point)) > m_planeTolerance) return false;
             return true;
         };
+        auto ownCorners = [&] {
+            return std::array<Vec3, 3>{P[std::size_t(corner(g, 0))], P[std::size_t(corner(g, 1))], P[std::size_t(corner(g, 2))]};
+        };
         bool corners;
-        if (m_in.hasInputFacets()) {
+        if (m_in.hasInputFacets() && !m_in.isNew(g)) {
+            corners = cornersInPlane(ownCorners());
+        } else if (m_in.hasInputFacets()) {
             const auto [it, inserted] = m_facetInPlane.try_emplace(m_in.inputFacet(g), false);
-            if (inserted) it->second = cornersInPlane();
+            if (inserted) it->second = cornersInPlane(cornersOf(g));
             corners = it->second;
         } else {
-            corners = cornersInPlane();
+            corners = cornersInPlane(ownCorners());
         }
         return corners && normalOf(g).dot(plane.normal) > 0.0;
     }
