@@ -5,81 +5,23 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "geometry/stopwatch.h"
 #include "mesh/quality.h"
 #include "ops/internal/boolean_stages.h"
+#include "ops/internal/mesh_adjacency.h"
 #include "ops/internal/union_find.h"
 #include "ops/planar_patch_remesh.h"
 
 namespace shellforge {
 namespace {
 
-// The corners at each point (compressed rows), with the corner's two neighbours in the
-// triangle, so that finding the triangles on an edge reads one short contiguous row and never
-// the triangle array: edge adjacency without a hash map.
-struct PointCorners {
-    struct Corner {
-        int corner;      // 3 t + k: corner k of triangle t
-        int next, prev;  // the points at corners k + 1 and k + 2
-    };
-    std::vector<int> offset;
-    std::vector<Corner> corners;
-    explicit PointCorners(const FacetMesh& m) : offset(m.points.size() + 1, 0) {
-        for (const auto& t : m.triangles)
-            for (int v : t) ++offset[std::size_t(v) + 1];
-        std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        corners.resize(std::size_t(offset.back()));
-        std::vector<int> fill(offset.begin(), offset.end() - 1);
-        for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-            const auto& f = m.triangles[t];
-            for (int k = 0; k < 3; ++k)
-                corners[std::size_t(fill[std::size_t(f[std::size_t(k)])]++)] = Corner{
-                    int(3 * t) + k, f[std::size_t((k + 1) % 3)], f[std::size_t((k + 2) % 3)]};
-        }
-    }
-};
-
-// Per half-edge 3 t + k (from corner k to k + 1 of triangle t): the other triangle on that edge
-// when exactly two triangles have it, else -1; and whether the two run it in opposite directions.
-// Each edge with two triangles is looked up once, from its first half-edge.
-struct EdgeMates {
-    std::vector<int> mate;
-    std::vector<std::uint8_t> opposite;
-};
-EdgeMates edgeMates(const FacetMesh& m) {
-    const PointCorners pc(m);
-    EdgeMates out;
-    out.mate.assign(3 * m.triangles.size(), -2);  // -2: not looked up yet
-    out.opposite.assign(3 * m.triangles.size(), 0);
-    for (std::size_t h = 0; h < out.mate.size(); ++h) {
-        if (out.mate[h] != -2) continue;
-        const auto& f = m.triangles[h / 3];
-        const int u = f[h % 3], v = f[(h % 3 + 1) % 3];
-        int count = 0, otherHalf = -1;
-        bool reversed = false;
-        for (int i = pc.offset[std::size_t(u)]; i < pc.offset[std::size_t(u) + 1]; ++i) {
-            const PointCorners::Corner& c = pc.corners[std::size_t(i)];
-            if (c.corner / 3 == int(h / 3)) continue;
-            if (c.next == v) ++count, otherHalf = c.corner, reversed = false;  // u -> v as well
-            if (c.prev == v) {  // v -> u: the half-edge from corner k + 2
-                ++count, reversed = true;
-                otherHalf = c.corner - c.corner % 3 + (c.corner % 3 + 2) % 3;
-            }
-        }
-        if (count == 1) {
-            out.mate[h] = otherHalf / 3;
-            out.mate[std::size_t(otherHalf)] = int(h / 3);
-            out.opposite[h] = out.opposite[std::size_t(otherHalf)] = reversed;
-        } else {
-            out.mate[h] = -1;
-        }
-    }
-    return out;
-}
-
+using boolean_internal::EdgeMates;
+using boolean_internal::edgeMates;
 using boolean_internal::UnionFind;
 
 std::uint64_t undirectedKey(int u, int v) {
@@ -260,9 +202,24 @@ std::string emptyMessage(BooleanOperation op, const std::string& a, const std::s
     return "the result is empty";
 }
 
-// Appends the kept triangles of one imprinted side to the result, by point index.
+// Which result triangles are new (their input triangle was split into more than one piece), for
+// the quality pass: the pieces per input triangle (saturating at 2) and the new triangles, found
+// while the result is assembled rather than by a pass over it.
+struct NewTriangles {
+    std::vector<std::uint8_t> piecesA, piecesB;
+    std::vector<int> triangles;  // ascending
+    NewTriangles(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b)
+        : piecesA(a.triangles.size(), 0), piecesB(b.triangles.size(), 0) {
+        for (int s : imprint.sourceA) piecesA[std::size_t(s)] = std::uint8_t(std::min(2, piecesA[std::size_t(s)] + 1));
+        for (int s : imprint.sourceB) piecesB[std::size_t(s)] = std::uint8_t(std::min(2, piecesB[std::size_t(s)] + 1));
+    }
+};
+
+// Appends the kept triangles of one imprinted side to the result, by point index; the new ones
+// are listed in `pieces`' list when given (`pieces`: that side's piece counts).
 void appendKept(const FacetMesh& side, const std::vector<int>& source, const MeshRegions& regions,
                 const std::vector<bool>& keep, bool flip, MeshSource tag, std::vector<int>& remap,
+                const std::vector<std::uint8_t>* pieces, std::vector<int>* newTriangles,
                 BooleanResult& result) {
     for (std::size_t t = 0; t < side.triangles.size(); ++t) {
         if (!keep[std::size_t(regions.regionOfTriangle[t])]) continue;
@@ -276,73 +233,183 @@ void appendKept(const FacetMesh& side, const std::vector<int>& source, const Mes
             }
             v = r;
         }
+        if (pieces && (*pieces)[std::size_t(source[t])] > 1)
+            newTriangles->push_back(int(result.mesh.triangles.size()));
         result.mesh.triangles.push_back(f);
         result.source.push_back(tag);
         result.sourceTriangle.push_back(source[t]);
     }
 }
 
-// The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
-// sides' pieces kept apart and the curves kept; then the points compacted again.
-void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
-                    const std::vector<int>& remap, BooleanResult& result) {
-    // A triangle is new when its input triangle was split (into more than one piece).
-    std::vector<int> piecesA(a.triangles.size(), 0), piecesB(b.triangles.size(), 0);
-    for (int s : imprint.sourceA) ++piecesA[std::size_t(s)];
-    for (int s : imprint.sourceB) ++piecesB[std::size_t(s)];
-    FacetMesh& m = result.mesh;
-    std::vector<std::uint8_t> isNew(m.triangles.size());
-    std::vector<double> inputAlpha(m.triangles.size(), 1.0);  // read only for new triangles
-    std::vector<int> inputFacet(m.triangles.size(), -1);      // 2 x input triangle + side
-    std::vector<int> group(m.triangles.size());
-    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-        const bool fromA = result.source[t] == MeshSource::A;
-        group[t] = fromA ? 0 : 1;
-        const std::size_t s = std::size_t(result.sourceTriangle[t]);
-        isNew[t] = (fromA ? piecesA : piecesB)[s] > 1;
-        inputFacet[t] = 2 * int(s) + (fromA ? 0 : 1);
-        if (!isNew[t]) continue;
-        const FacetMesh& in = fromA ? a : b;
-        const auto& f = in.triangles[s];
-        inputAlpha[t] = triangleAlpha(in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]);
+// What the quality pass reads of a Boolean's result, per triangle asked (ops/planar_patch_remesh.h):
+// computed from the result's sources and the inputs, no array over the result's triangles.
+class BooleanPassInput final : public PatchRemeshInput {
+public:
+    BooleanPassInput(const NewTriangles& news, const FacetMesh& a, const FacetMesh& b, const BooleanResult& result)
+        : m_a(a), m_b(b), m_result(result), m_new(news) {}
+    const std::vector<int>& newTriangles() const override { return m_new.triangles; }
+    bool isNew(int t) const override {
+        const std::size_t s = std::size_t(m_result.sourceTriangle[std::size_t(t)]);
+        return (fromA(t) ? m_new.piecesA : m_new.piecesB)[s] > 1;
     }
+    double inputAlpha(int t) const override {
+        const std::array<Vec3, 3> c = facetCorners(inputFacet(t));
+        return triangleAlpha(c[0], c[1], c[2]);
+    }
+    bool hasInputFacets() const override { return true; }
+    int inputFacet(int t) const override {  // 2 x input triangle + side
+        return 2 * m_result.sourceTriangle[std::size_t(t)] + (fromA(t) ? 0 : 1);
+    }
+    std::array<Vec3, 3> facetCorners(int facet) const override {
+        const FacetMesh& in = facet % 2 == 0 ? m_a : m_b;
+        const auto& f = in.triangles[std::size_t(facet / 2)];
+        return {in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]};
+    }
+    int group(int t) const override { return fromA(t) ? 0 : 1; }
+
+private:
+    bool fromA(int t) const { return m_result.source[std::size_t(t)] == MeshSource::A; }
+    const FacetMesh &m_a, &m_b;
+    const BooleanResult& m_result;
+    const NewTriangles& m_new;
+};
+
+// Moves the elements at the holes' positions out of a list of `size` by moving the last ones in
+// (holes ascending, distinct, < size): calls move(from, to) per element moved; returns the new
+// size. O(holes).
+template <class Move>
+std::size_t fillFromEnd(const std::vector<int>& holes, std::size_t size, const Move& move) {
+    for (auto it = holes.rbegin(); it != holes.rend(); ++it) {
+        --size;  // the holes above *it are filled or dropped: the last element is not a hole
+        if (std::size_t(*it) < size) move(int(size), *it);
+    }
+    return size;
+}
+
+// The points of the replaced triangles no triangle uses any more (the re-meshed patches'
+// interior points), ascending. Reads the pre-pass adjacency: O(corners at those points).
+std::vector<int> unusedPoints(const PatchReplacement& r, const FacetMesh& m, const EdgeMates& mates) {
+    std::unordered_set<int> candidates, usedByAdded;
+    for (int t : r.replaced)
+        for (int v : m.triangles[std::size_t(t)]) candidates.insert(v);
+    for (const auto& f : r.added)
+        for (int v : f) usedByAdded.insert(v);
+    std::vector<int> unused;
+    const auto& pc = mates.pointCorners;
+    for (int v : candidates) {
+        if (usedByAdded.count(v)) continue;
+        bool used = false;
+        for (int i = pc.offset[std::size_t(v)]; i < pc.offset[std::size_t(v) + 1] && !used; ++i)
+            used = !std::binary_search(r.replaced.begin(), r.replaced.end(), pc.corners[std::size_t(i)].corner / 3);
+        if (!used) unused.push_back(v);
+    }
+    std::sort(unused.begin(), unused.end());
+    return unused;
+}
+
+// The pass's replacement applied in place, touching only what it changed: the added triangles
+// take the replaced ones' slots (the surplus appended, or the last triangles moved into the
+// slots left over); the unused points' slots take the Steiner points, or the last points, whose
+// triangles the pre-pass adjacency names. The order of triangles and points therefore differs
+// from a compaction's; the mesh, its sources and every point use are the same.
+// O(changed triangles and points + the corners at the points moved).
+void applyReplacement(PatchReplacement r, const EdgeMates& mates, BooleanResult& result) {
+    FacetMesh& m = result.mesh;
+    const int oldPoints = int(mates.pointCorners.offset.size()) - 1;  // the Steiner points follow
+    const int steiner = int(m.points.size()) - oldPoints;
+    const std::vector<int> holes = unusedPoints(r, m, mates);
+    // Points: Steiner point i into the i-th hole; the rest of either moved down (a point moved
+    // twice is followed: `origin` holds what a moved-to slot holds).
+    std::unordered_map<int, int> pointMoved;  // Steiner point -> new index
+    const std::size_t filled = std::min(holes.size(), std::size_t(steiner));
+    std::size_t pointCount = std::size_t(oldPoints);
+    for (int i = 0; i < steiner; ++i) {
+        const int to = std::size_t(i) < filled ? holes[std::size_t(i)] : int(pointCount++);
+        pointMoved[oldPoints + i] = to;
+        m.points[std::size_t(to)] = m.points[std::size_t(oldPoints + i)];  // ascending: sources not yet overwritten
+    }
+    std::unordered_map<int, int> oldPointMoved, pointOrigin;  // pre-pass point -> new index; slot -> pre-pass point
+    if (holes.size() > filled) {
+        const std::vector<int> left(holes.begin() + std::ptrdiff_t(filled), holes.end());
+        pointCount = fillFromEnd(left, std::size_t(oldPoints), [&](int from, int to) {
+            m.points[std::size_t(to)] = m.points[std::size_t(from)];
+            const auto it = pointOrigin.find(from);
+            const int origin = it == pointOrigin.end() ? from : it->second;
+            oldPointMoved[origin] = to, pointOrigin[to] = origin;
+        });
+    }
+    m.points.resize(pointCount);
+    for (auto& f : r.added)
+        for (int& v : f) {
+            const auto it = pointMoved.find(v);
+            if (it != pointMoved.end()) v = it->second;
+        }
+    // Triangles: added i into replaced slot i; the rest appended or the last moved down.
+    std::vector<MeshSource> addedSource(r.added.size());
+    std::vector<int> addedSourceTriangle(r.added.size());
+    for (std::size_t i = 0; i < r.added.size(); ++i) {
+        addedSource[i] = result.source[std::size_t(r.addedParent[i])];
+        addedSourceTriangle[i] = result.sourceTriangle[std::size_t(r.addedParent[i])];
+    }
+    auto place = [&](std::size_t i, std::size_t slot) {
+        m.triangles[slot] = r.added[i], result.source[slot] = addedSource[i];
+        result.sourceTriangle[slot] = addedSourceTriangle[i];
+    };
+    const std::size_t inSlots = std::min(r.added.size(), r.replaced.size());
+    for (std::size_t i = 0; i < inSlots; ++i) place(i, std::size_t(r.replaced[i]));
+    std::unordered_map<int, int> triangleMoved, triangleOrigin;  // as pointMoved, pointOrigin
+    std::size_t count = m.triangles.size();
+    if (r.replaced.size() > inSlots) {
+        const std::vector<int> left(r.replaced.begin() + std::ptrdiff_t(inSlots), r.replaced.end());
+        count = fillFromEnd(left, count, [&](int from, int to) {
+            m.triangles[std::size_t(to)] = m.triangles[std::size_t(from)];
+            result.source[std::size_t(to)] = result.source[std::size_t(from)];
+            result.sourceTriangle[std::size_t(to)] = result.sourceTriangle[std::size_t(from)];
+            const auto it = triangleOrigin.find(from);  // moved twice: follow it
+            const int origin = it == triangleOrigin.end() ? from : it->second;
+            triangleMoved[origin] = to, triangleOrigin[to] = origin;
+        });
+        m.triangles.resize(count), result.source.resize(count), result.sourceTriangle.resize(count);
+    } else {
+        for (std::size_t i = inSlots; i < r.added.size(); ++i) {
+            m.triangles.push_back({}), result.source.push_back({}), result.sourceTriangle.push_back(0);
+            place(i, m.triangles.size() - 1);
+        }
+    }
+    // The kept triangles at a moved pre-pass point (the added ones use it already renamed).
+    const auto& pc = mates.pointCorners;
+    for (const auto& [from, to] : oldPointMoved)
+        for (int i = pc.offset[std::size_t(from)]; i < pc.offset[std::size_t(from) + 1]; ++i) {
+            const int corner = pc.corners[std::size_t(i)].corner, t = corner / 3;
+            if (std::binary_search(r.replaced.begin(), r.replaced.end(), t)) continue;
+            const auto it = triangleMoved.find(t);
+            m.triangles[std::size_t(it == triangleMoved.end() ? t : it->second)][std::size_t(corner % 3)] = to;
+        }
+}
+
+// The planar re-mesh of the triangles the imprint split (ops/planar_patch_remesh.h), both
+// sides' pieces kept apart and the curves kept; then the points compacted again. `mates` is the
+// result's adjacency before the pass.
+void improveQuality(const ImprintedPair& imprint, const FacetMesh& a, const FacetMesh& b,
+                    const std::vector<int>& remap, const EdgeMates& mates, const NewTriangles& news,
+                    BooleanResult& result) {
+    const BooleanPassInput input(news, a, b, result);
     std::vector<std::array<int, 2>> kept;
     for (const auto& e : imprint.curveEdges) {
         const int u = remap[std::size_t(e[0])], v = remap[std::size_t(e[1])];
         if (u >= 0 && v >= 0) kept.push_back({u, v});
     }
-    std::vector<int> parent;
-    result.quality = remeshPlanarPatches(m, isNew, inputAlpha, inputFacet, [&](int facet) {
-        const FacetMesh& in = facet % 2 == 0 ? a : b;
-        const auto& f = in.triangles[std::size_t(facet / 2)];
-        return std::array<Vec3, 3>{in.points[std::size_t(f[0])], in.points[std::size_t(f[1])], in.points[std::size_t(f[2])]};
-    }, group, kept, parent);
+    PatchReplacement replacement;
+    result.quality = remeshPlanarPatches(result.mesh, input, mates, kept, replacement);
     if (result.quality.patchesOverBudget > 0)
         result.warnings.push_back(std::to_string(result.quality.patchesOverBudget) +
                                   " planar patches kept their imprint triangles: re-meshing them would take more "
                                   "Steiner points than the budget (curve points closer than the patch's size "
                                   "can resolve)");
-    if (result.quality.patchesRemeshed == 0) return;
+    if (replacement.replaced.empty()) return;
     // The pass keeps every patch boundary, checked patch by patch (a patch whose mesh would not
     // conform is kept), so a closed result stays closed without a check over the whole mesh.
-    std::vector<MeshSource> source(parent.size());
-    std::vector<int> sourceTriangle(parent.size());
-    for (std::size_t t = 0; t < parent.size(); ++t) {
-        source[t] = result.source[std::size_t(parent[t])];
-        sourceTriangle[t] = result.sourceTriangle[std::size_t(parent[t])];
-    }
-    result.source = std::move(source);
-    result.sourceTriangle = std::move(sourceTriangle);
-    // Compact: the interior points of re-meshed patches are no longer used.
-    std::vector<int> index(m.points.size(), -1);
-    std::vector<Vec3> points;
-    for (auto& f : m.triangles)
-        for (int& v : f) {
-            int& r = index[std::size_t(v)];
-            if (r < 0) r = int(points.size()), points.push_back(m.points[std::size_t(v)]);
-            v = r;
-        }
-    m.points = std::move(points);
+    applyReplacement(std::move(replacement), mates, result);
 }
 
 }  // namespace
@@ -395,22 +462,36 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     for (std::size_t r = 0; r < sideB.size(); ++r)
         result.keptRegionsB += (keepB[r] = keepFromB(op, sideB[r]));
     std::vector<int> remap(imprint.a.points.size(), -1);
-    appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, result);
-    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference,
-               MeshSource::B, remap, result);
     result.times.select = secondsSince(t0);
+    // The new triangles are found while the result is assembled (counted in the quality stage).
+    t0 = SteadyClock::now();
+    std::optional<NewTriangles> news;
+    if (stages.qualityPass) news.emplace(imprint, a, b);
+    double newTrianglesSeconds = secondsSince(t0);
+    t0 = SteadyClock::now();
+    appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, news ? &news->piecesA : nullptr,
+               news ? &news->triangles : nullptr, result);
+    appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference, MeshSource::B, remap,
+               news ? &news->piecesB : nullptr, news ? &news->triangles : nullptr, result);
+    result.times.select += secondsSince(t0);
+
+    // The adjacency before the pass: the pass reads it, and the closedness, components and
+    // open edges it gives hold after the pass too (each re-meshed patch keeps its boundary edges
+    // and their triangles on the other side, checked patch by patch, and is edge-connected).
+    t0 = SteadyClock::now();
+    const EdgeMates mates = edgeMates(result.mesh);
+    result.closed = isClosed(result.mesh, mates);
+    result.components = components(result.mesh, mates, nullptr).regionCount;
+    result.times.select += secondsSince(t0);
 
     t0 = SteadyClock::now();
-    if (stages.qualityPass) improveQuality(imprint, a, b, remap, result);
-    result.times.quality = secondsSince(t0);
+    if (stages.qualityPass) improveQuality(imprint, a, b, remap, mates, *news, result);
+    result.times.quality = secondsSince(t0) + newTrianglesSeconds;
 
     t0 = SteadyClock::now();
     result.triangles = int(result.mesh.triangles.size());
     result.volume = meshVolume(result.mesh);
     result.area = meshArea(result.mesh);
-    const EdgeMates mates = edgeMates(result.mesh);
-    result.closed = isClosed(result.mesh, mates);
-    result.components = components(result.mesh, mates, nullptr).regionCount;
     if (result.mesh.triangles.empty()) result.warnings.push_back(emptyMessage(op, nameA, nameB));
     if (!ra.closed && !a.triangles.empty())
         result.warnings.push_back("mesh " + nameA + " is not closed: inside and outside of " + nameB +
