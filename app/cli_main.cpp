@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "geometry/stopwatch.h"
 #include "io/mesh_io.h"
 #include "mesh/quality.h"
@@ -194,6 +195,7 @@ int runModel(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // large meshes: see geometry/heap_reuse.h
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--help" || a == "-h") {

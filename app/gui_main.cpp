@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "geometry/heap_reuse.h"
 #include "document_session.h"
 #include "main_window.h"
 #include "messages_panel.h"
@@ -164,6 +165,7 @@ std::optional<shellforge::Selection> namedSelection(const shellforge::Model& mod
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // large meshes: see geometry/heap_reuse.h
     const std::optional<Options> options = parseArguments(argc, argv);
     if (!options) {
         std::fputs("Try 'shellforge --help' for more information.\n", stderr);

@@ -20,7 +20,8 @@ shellforge_core_part(shellforge_geometry
   geometry/lines.cpp
   geometry/stroke.cpp
   geometry/predicates.cpp
-  geometry/triangle_intersection.cpp)
+  geometry/triangle_intersection.cpp
+  geometry/heap_reuse.cpp)
 target_link_libraries(shellforge_geometry PUBLIC Eigen3::Eigen PRIVATE Boost::boost)
 
 shellforge_core_part(shellforge_io

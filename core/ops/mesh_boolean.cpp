@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -214,6 +215,24 @@ struct NewTriangles {
         for (int s : imprint.sourceB) piecesB[std::size_t(s)] = std::uint8_t(std::min(2, piecesB[std::size_t(s)] + 1));
     }
 };
+
+// f(0) and f(1), the two sides' work, on two threads when `parallel` (they must share nothing
+// they write). If f(0) throws, the future's destructor waits for f(1) to end; f(1)'s error is
+// reported only when f(0) succeeded, as in sequence.
+template <class SideWork>
+auto bothSides(bool parallel, const SideWork& f) {
+    auto second = std::async(parallel ? std::launch::async : std::launch::deferred, [&] { return f(1); });
+    auto first = f(0);
+    return std::pair{std::move(first), second.get()};
+}
+
+// The triangles of the kept regions of one side, from the regions' sizes: the result's arrays
+// are reserved once instead of growing by doubling (copies and fresh pages at 1M faces).
+std::size_t keptTriangles(const MeshRegions& regions, const std::vector<bool>& keep) {
+    std::size_t n = 0;
+    for (int r : regions.regionOfTriangle) n += keep[std::size_t(r)];
+    return n;
+}
 
 // Appends the kept triangles of one imprinted side to the result, by point index; the new ones
 // are listed in `pieces`' list when given (`pieces`: that side's piece counts).
@@ -433,11 +452,12 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     result.times.retriangulate = imprint.times.retriangulate;
     result.curves = imprint.curveCount;
 
+    const bool large = a.triangles.size() + b.triangles.size() > boolean_internal::kParallelFaces;
     auto t0 = SteadyClock::now();
-    const MeshRegions ra = stages.regions ? stages.regions(0, imprint)
-                                          : findRegions(imprint.a, imprint.curveEdges);
-    const MeshRegions rb = stages.regions ? stages.regions(1, imprint)
-                                          : findRegions(imprint.b, imprint.curveEdges);
+    const auto [ra, rb] = bothSides(large, [&](int side) {
+        if (stages.regions) return stages.regions(side, imprint);
+        return findRegions(side == 0 ? imprint.a : imprint.b, imprint.curveEdges);
+    });
     result.regionsA = ra.regionCount;
     result.regionsB = rb.regionCount;
     result.times.regions = secondsSince(t0);
@@ -451,8 +471,7 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
             return stages.insideOther(side, samples);
         });
     };
-    const auto sideA = classify(0, ra);
-    const auto sideB = classify(1, rb);
+    const auto [sideA, sideB] = bothSides(large, [&](int side) { return classify(side, side == 0 ? ra : rb); });
     result.times.classify = secondsSince(t0);
 
     t0 = SteadyClock::now();
@@ -469,6 +488,11 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
     if (stages.qualityPass) news.emplace(imprint, a, b);
     double newTrianglesSeconds = secondsSince(t0);
     t0 = SteadyClock::now();
+    const std::size_t kept = keptTriangles(ra, keepA) + keptTriangles(rb, keepB);
+    result.mesh.triangles.reserve(kept);
+    result.source.reserve(kept);
+    result.sourceTriangle.reserve(kept);
+    result.mesh.points.reserve(kept / 2 + imprint.curveEdges.size() + 16);  // closed: ~1 per 2
     appendKept(imprint.a, imprint.sourceA, ra, keepA, false, MeshSource::A, remap, news ? &news->piecesA : nullptr,
                news ? &news->triangles : nullptr, result);
     appendKept(imprint.b, imprint.sourceB, rb, keepB, op == BooleanOperation::Difference, MeshSource::B, remap,

@@ -10,8 +10,10 @@
 // found at configure time (find_package(CGAL QUIET); never a dependency of the product) it
 // also runs PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; conversion
 // outside the clock) and prints the ratio and both volumes side by side. Times are medians of
-// the runs (3 below 500k faces, 1 above, unless --runs). Targets from the issue: at 1M faces a
-// quarter of CGAL's time end to end, under 400 B per face.
+// the runs (3 unless --runs). The first run of each, with the memory measure, starts from a
+// trimmed heap, every page fresh (a page fault costs ~9 us on this project's virtual machines):
+// its times are printed too. Targets from the issue: at 1M faces a quarter of CGAL's time end
+// to end, under 400 B per face.
 // Also the interactive case: b dragged in small steps, the union recomputed each step, from
 // scratch and by LiveBoolean (ops/live_boolean.h: indexes and adjacency kept live), wall and
 // CPU time per step side by side, and whether the two agree (target from the issue: under
@@ -21,9 +23,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <sys/resource.h>
 #include <string>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "../core/facet_shapes.h"
 #include "bench_util.h"
 #include "geometry/stopwatch.h"
@@ -91,6 +95,8 @@ struct Row {
     PlanarRemeshStats quality;  // of the first run
     bool cgal = false;
     double cgalTime = 0.0, cgalVolume = 0.0;
+    double firstTotal = 0.0, cgalFirst = 0.0;  // the first run's (from a trimmed heap), s
+    long firstFaults = 0;  // minor page faults (fresh pages) of the first run
     Memory cgalMemory;
     std::string cgalError;
 };
@@ -137,6 +143,7 @@ void runCgal(const FacetMesh& a, const FacetMesh& b, int runs, Row& row) {
     }
     row.cgal = true;
     row.cgalTime = median(times);
+    row.cgalFirst = times.front();
 }
 #endif
 
@@ -214,7 +221,13 @@ Row runSize(long requested, int runs, bool withCgal) {
     std::vector<BooleanTimes> all;
     for (int run = 0; run < runs; ++run) {
         BooleanResult r;
-        auto work = [&] { r = booleanMeshes(a, b, BooleanOperation::Union); };
+        auto work = [&] {
+            rusage u0{}, u1{};
+            getrusage(RUSAGE_SELF, &u0);
+            r = booleanMeshes(a, b, BooleanOperation::Union);
+            getrusage(RUSAGE_SELF, &u1);
+            if (run == 0) row.firstFaults = u1.ru_minflt - u0.ru_minflt;
+        };
         if (run == 0)
             row.memory = measureMemory(work);
         else
@@ -241,6 +254,7 @@ Row runSize(long requested, int runs, bool withCgal) {
     row.times.select = med(&BooleanTimes::select);
     row.times.quality = med(&BooleanTimes::quality);
     row.times.total = med(&BooleanTimes::total);
+    row.firstTotal = all.front().total;
     row.faceRate = double(row.faces) / row.times.total;
     // Three drags (15 steps) below 500k faces: on a shared machine 5 steps give a noisy median.
     row.edit = dragEditTimes(a, b, row.faces > 500000 ? 1 : 3);
@@ -266,6 +280,9 @@ void printRows(const std::vector<Row>& rows) {
             ms(r.times.regions), ms(r.times.classify), ms(r.times.select), ms(r.times.quality),
             ms(r.times.total), r.faceRate, r.memory.growth / double(r.faces), r.curves,
             r.closed ? "yes" : "NO", r.triangles);
+    std::printf("  the first run, from a trimmed heap (every page fresh):\n");
+    for (const Row& r : rows)
+        std::printf("%9zu | e2e %.1f ms, %ld minor page faults\n", r.faces, ms(r.firstTotal), r.firstFaults);
     std::printf("\nquality pass (planar re-mesh of the split triangles)\n");
     std::printf("%9s | %7s %8s %5s %6s %6s %7s %7s | %9s %9s | %6s %6s\n", "faces", "patches", "remeshed",
                 "good", "budget", "kept", "widened", "1 facet", "min alpha", "after", "<0.05", "forced");
@@ -304,16 +321,17 @@ void printRows(const std::vector<Row>& rows) {
     std::printf(
         "\nCGAL %s PMP::corefine_and_compute_union on the same meshes (Surface_mesh, Epick; ms)\n",
         CGAL_VERSION_STR);
-    std::printf("%9s | %9s %9s | %9s | %7s | %17s %17s %9s\n", "faces", "SF e2e", "CGAL", "SF/CGAL",
-                "B/face", "SF volume", "CGAL volume", "rel diff");
+    std::printf("%9s | %9s %9s | %9s | %23s | %7s | %17s %17s %9s\n", "faces", "SF e2e", "CGAL", "SF/CGAL",
+                "first run: SF CGAL ratio", "B/face", "SF volume", "CGAL volume", "rel diff");
     for (const Row& r : rows) {
         if (!r.cgal) {
             std::printf("%9zu | CGAL not run%s%s\n", r.faces, r.cgalError.empty() ? "" : ": ",
                         r.cgalError.c_str());
             continue;
         }
-        std::printf("%9zu | %9.1f %9.1f | %9.3f | %7.0f | %17.12f %17.12f %9.2e\n", r.faces,
-                    ms(r.times.total), ms(r.cgalTime), r.times.total / r.cgalTime,
+        std::printf("%9zu | %9.1f %9.1f | %9.3f | %7.1f %7.1f %7.3f | %7.0f | %17.12f %17.12f %9.2e\n", r.faces,
+                    ms(r.times.total), ms(r.cgalTime), r.times.total / r.cgalTime, ms(r.firstTotal),
+                    ms(r.cgalFirst), r.firstTotal / r.cgalFirst,
                     r.cgalMemory.growth / double(r.faces), r.volume, r.cgalVolume,
                     std::abs(r.volume - r.cgalVolume) / std::abs(r.cgalVolume));
     }
@@ -331,6 +349,7 @@ void printRows(const std::vector<Row>& rows) {
 }  // namespace shellforge
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     using namespace shellforge;
     std::vector<long> sizes{10000, 100000, 1000000};
     int runsOverride = 0;
@@ -365,7 +384,7 @@ int main(int argc, char** argv) {
         "0.3)\n");
     std::vector<Row> rows;
     for (long size : sizes) {
-        const int runs = runsOverride ? runsOverride : (size > 500000 ? 1 : 3);
+        const int runs = runsOverride ? runsOverride : 3;
         rows.push_back(runSize(size, runs, withCgal));
         std::printf("  %zu faces done\n", rows.back().faces);
         std::fflush(stdout);

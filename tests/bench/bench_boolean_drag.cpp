@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "../core/facet_files.h"
 #include "../core/facet_shapes.h"
 #include "bench_util.h"
@@ -126,6 +127,7 @@ DragRun drag(const fs::path& model, int steps, Mode mode) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     std::vector<long> sizes{10000, 100000};
     int steps = 10;
     bool previewOnly = false;  // for profiling: only the drag in preview mode

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "main_window.h"
 #include "viewport_widget.h"
 
@@ -76,6 +77,7 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     int steps = 200;
     QString keep;
     bool noEdges = false;

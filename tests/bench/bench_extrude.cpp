@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "bench_util.h"
 #include "geometry/stopwatch.h"
 #include "geometry/surface.h"
@@ -30,6 +31,7 @@
 using namespace shellforge;
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     double faces = 100000;
     int runs = 5;
     for (int i = 1; i < argc; ++i) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "bench_util.h"
 #include "mesh/facet_repair.h"
 
@@ -67,6 +68,7 @@ double cpuSeconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     std::vector<long> sizes{100000, 1000000};
     int runs = 3;
     double tolerance = 0.0;

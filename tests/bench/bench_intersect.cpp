@@ -54,6 +54,7 @@
 #include <thread>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "bench_util.h"
 #include "geometry/surface.h"
 #include "mesh/structured_mesh.h"
@@ -476,6 +477,7 @@ void printTables(const std::vector<Row>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     std::vector<long> sizes{10000, 100000, 1000000, 4000000};
     int runsOverride = 0;
     bool withCgal = true;

@@ -15,6 +15,7 @@
 #include <map>
 #include <string>
 
+#include "geometry/heap_reuse.h"
 #include "../core/intersect_pair_generator.h"
 
 using namespace shellforge;
@@ -61,6 +62,7 @@ int kindIndex(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     int pairs = 3000;
     std::uint64_t seed = 1000;
     double minBandAlpha = 0.2;

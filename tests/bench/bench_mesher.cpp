@@ -33,6 +33,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "geometry/heap_reuse.h"
 #include "bench_util.h"
 #include "geometry/stopwatch.h"
 #include "mesh/quality.h"
@@ -323,6 +324,7 @@ int run(int argc, char** argv) {
 }  // namespace shellforge
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     try {
         return shellforge::run(argc, argv);
     } catch (const std::exception& e) {

@@ -32,6 +32,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "geometry/heap_reuse.h"
 #include "bench_util.h"
 #include "geometry/surface.h"
 #include "io/mesh_io.h"
@@ -100,6 +101,7 @@ void printMemory(const char* name, const PhaseMemory& m, double target) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    shellforge::keepFreedMemoryForReuse();  // as the programs run (geometry/heap_reuse.h)
     int nu = 1000, nv = 500;
     if (argc == 3) {
         nu = std::atoi(argv[1]);

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -164,9 +165,10 @@ private:
     void addSegment(int side, int t, int p, Feature fp, int q, Feature fq);
     void sortEdgePoints();
     void retriangulate(int side, int t, const TriangleWork& w, std::vector<std::array<int, 3>>& out,
-                       std::vector<int>& source, std::vector<Coincidence>& coincident);
+                       std::vector<int>& source, std::vector<Coincidence>& coincident) const;
+    // Const: the two sides are assembled side by side (run()).
     void assemble(int side, FacetMesh& out, std::vector<int>& source,
-                  std::vector<Coincidence>& coincident);
+                  std::vector<Coincidence>& coincident) const;
     int countCurves() const;
 
     const FacetMesh* m_mesh[2];
@@ -506,7 +508,7 @@ void Imprinter::sortEdgePoints() {
 
 void Imprinter::retriangulate(int side, int t, const TriangleWork& w,
                               std::vector<std::array<int, 3>>& out, std::vector<int>& source,
-                              std::vector<Coincidence>& coincident) {
+                              std::vector<Coincidence>& coincident) const {
     const Tri T = tri(side, t);
     const Projection proj = chooseProjection(T.p);
     if (proj.axis < 0) {  // exactly degenerate: kept as it is
@@ -580,7 +582,7 @@ void Imprinter::retriangulate(int side, int t, const TriangleWork& w,
 }
 
 void Imprinter::assemble(int side, FacetMesh& out, std::vector<int>& source,
-                         std::vector<Coincidence>& coincident) {
+                         std::vector<Coincidence>& coincident) const {
     const auto& tris = m_mesh[side]->triangles;
     out.triangles.reserve(tris.size() + 8 * m_work[side].size());
     source.reserve(out.triangles.capacity());
@@ -648,12 +650,19 @@ ImprintedPair Imprinter::run(const std::vector<std::pair<int, int>>* given,
     result.times.intersect = secondsSince(start);
 
     start = SteadyClock::now();
+    // The sides share only what assemble reads (const), so on large meshes b is assembled on a
+    // second thread, with its copy of the point table. If a throws, the future's destructor
+    // waits for b; b's error is reported only when a's assembly succeeded, as in sequence.
+    const bool large = m_mesh[0]->triangles.size() + m_mesh[1]->triangles.size() > kParallelFaces;
+    auto sideB = std::async(large ? std::launch::async : std::launch::deferred, [&] {
+        assemble(1, result.b, result.sourceB, result.coincidentB);
+        result.b.points = m_points;
+    });
     assemble(0, result.a, result.sourceA, result.coincidentA);
-    assemble(1, result.b, result.sourceB, result.coincidentB);
+    sideB.get();
+    result.a.points = std::move(m_points);
     result.splitTrianglesA = int(m_work[0].size());
     result.splitTrianglesB = int(m_work[1].size());
-    result.a.points = m_points;
-    result.b.points = std::move(m_points);
     result.curveEdges = std::move(m_curve);
     result.times.retriangulate = secondsSince(start);
     return result;

@@ -3,6 +3,7 @@
 // (LiveBoolean, ops/live_boolean.h): the imprint with candidate pairs found elsewhere, and the
 // Boolean with its imprint and region stages supplied. Not a public API.
 #include <array>
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <utility>
@@ -11,6 +12,11 @@
 #include "ops/mesh_boolean.h"
 
 namespace shellforge::boolean_internal {
+
+// Above this many input faces in all, the Boolean's per-side work (the imprint's assembly, the
+// regions, the classification) runs on two threads, one per side: below it a thread's start
+// costs more than it saves.
+constexpr std::size_t kParallelFaces = 40000;
 
 // imprintMeshes with the candidate pairs given: `pairs` (triangle of a, triangle of b) must
 // hold every pair whose closed bounding boxes meet (extra pairs are harmless, missing ones
@@ -36,8 +42,10 @@ std::vector<RegionSide> classifyRegionsWith(
 // winding number puts inside; they must give what imprintMeshes, findRegions and
 // classifyRegions would. Empty functions use those. qualityPass false skips the planar re-mesh
 // (the preview of a drag, LiveBoolean::apply): the imprint's triangles are kept as they are,
-// the same surface and volume, result.quality all zero. Throws as booleanMeshes does and what
-// the stages throw.
+// the same surface and volume, result.quality all zero. On large meshes (kParallelFaces)
+// regions(0, ..) and regions(1, ..), and insideOther(0, ..) and insideOther(1, ..), run at the
+// same time on two threads: each must be safe to call beside the other. Throws as
+// booleanMeshes does and what the stages throw (side a's error first).
 struct BooleanStages {
     std::function<ImprintedPair()> imprint;
     std::function<MeshRegions(int side, const ImprintedPair&)> regions;
