@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -395,11 +396,17 @@ LiveBoolean::LiveBoolean(FacetMesh a, FacetMesh b, std::array<std::string, 2> na
                                        ", out of range (the mesh has " + std::to_string(count) +
                                        " points)");
     }
+    // The first step of a drag waits for this: b's index and adjacency are built on a second
+    // thread on large meshes (the two share nothing).
+    const bool large = m_a.triangles.size() + m_b.triangles.size() > boolean_internal::kParallelFaces;
+    auto sideB = std::async(large ? std::launch::async : std::launch::deferred, [this] {
+        m_treeB = buildHierarchy(m_b);
+        m_adjB = buildAdjacency(m_b);
+        m_movedB = m_b;
+    });
     m_treeA = buildHierarchy(m_a);
-    m_treeB = buildHierarchy(m_b);
     m_adjA = buildAdjacency(m_a);
-    m_adjB = buildAdjacency(m_b);
-    m_movedB = m_b;
+    sideB.get();
 }
 
 BooleanResult LiveBoolean::apply(BooleanOperation op, const RigidMotion& motionB, Pass pass) {
