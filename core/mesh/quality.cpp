@@ -16,6 +16,13 @@ double triangleAlpha(const Vec3& a, const Vec3& b, const Vec3& c) {
     return 2.0 * std::sqrt(3.0) * ab.cross(ac).norm() / denominator;
 }
 
+double triangleAlpha2d(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const Vec2 ab = b - a, ac = c - a, bc = c - b;
+    const double denominator = ab.squaredNorm() + bc.squaredNorm() + ac.squaredNorm();
+    if (!(denominator > 0.0)) return 0.0;
+    return 2.0 * std::sqrt(3.0) * (ab.x() * ac.y() - ab.y() * ac.x()) / denominator;
+}
+
 QualityStats qualityStats(const std::vector<double>& alphas) {
     QualityStats s;
     s.count = alphas.size();

@@ -20,6 +20,11 @@ class ShellMesh;
 // rotation and translation. Never throws; O(1).
 double triangleAlpha(const Vec3& a, const Vec3& b, const Vec3& c);
 
+// The same in a plane, signed: negative when a, b, c turn clockwise (an inverted triangle of a
+// planar mesh), 0 for a degenerate one. |triangleAlpha2d| equals triangleAlpha of the points
+// placed in 3D. Never throws; O(1).
+double triangleAlpha2d(const Vec2& a, const Vec2& b, const Vec2& c);
+
 struct QualityStats {
     std::size_t count = 0;
     double mean = 0.0, min = 0.0, max = 0.0, stddev = 0.0;  // all 0 when count == 0

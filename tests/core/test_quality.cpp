@@ -19,6 +19,16 @@ TEST(Quality, AlphaOfKnownTriangles) {
     EXPECT_NEAR(triangleAlpha(Vec3(0, 0, 0), Vec3(100, 0, 0), Vec3(0, 100, 0)), std::sqrt(3.0) / 2, 1e-14);
 }
 
+TEST(Quality, PlanarAlphaIsSignedByTurnAndMatchesTheSpatialOne) {
+    const Vec2 a(0.3, -1.2), b(2.0, 0.1), c(0.7, 1.9);
+    const double spatial = triangleAlpha(Vec3(a.x(), a.y(), 0), Vec3(b.x(), b.y(), 0), Vec3(c.x(), c.y(), 0));
+    EXPECT_NEAR(triangleAlpha2d(a, b, c), spatial, 1e-15);   // counter-clockwise
+    EXPECT_NEAR(triangleAlpha2d(a, c, b), -spatial, 1e-15);  // clockwise: inverted
+    EXPECT_NEAR(triangleAlpha2d(Vec2(0, 0), Vec2(1, 0), Vec2(0.5, std::sqrt(3.0) / 2)), 1.0, 1e-14);
+    EXPECT_EQ(triangleAlpha2d(Vec2(0, 0), Vec2(1, 1), Vec2(2, 2)), 0.0);
+    EXPECT_EQ(triangleAlpha2d(Vec2(1, 1), Vec2(1, 1), Vec2(1, 1)), 0.0);
+}
+
 TEST(Quality, StatisticsAndHistogram) {
     const QualityStats s = qualityStats({0.05, 0.5, 0.5, 1.0});
     EXPECT_EQ(s.count, 4u);

@@ -8,19 +8,12 @@
 #include <utility>
 
 #include "geometry/predicates.h"
+#include "mesh/quality.h"
 
 namespace shellforge::boolean_internal {
 namespace {
 
 using Triangle = std::array<int, 3>;
-
-// Alpha of a 2D triangle (as mesh/quality.h's triangleAlpha), signed: negative when clockwise.
-double alpha2d(const Vec2& a, const Vec2& b, const Vec2& c) {
-    const Vec2 ab = b - a, ac = c - a, bc = c - b;
-    const double denominator = ab.squaredNorm() + bc.squaredNorm() + ac.squaredNorm();
-    if (!(denominator > 0.0)) return 0.0;
-    return 2.0 * std::sqrt(3.0) * (ab.x() * ac.y() - ab.y() * ac.x()) / denominator;
-}
 
 // Sorted alphas compared worst first. Differences below kTie are rounding, not a gain: without
 // the margin a candidate that only re-rounds the same triangles would count as one.
@@ -53,7 +46,7 @@ struct Mesh {
                 }
     }
     double alphaOf(const Triangle& t) const {
-        return alpha2d(points[std::size_t(t[0])], points[std::size_t(t[1])], points[std::size_t(t[2])]);
+        return triangleAlpha2d(points[std::size_t(t[0])], points[std::size_t(t[1])], points[std::size_t(t[2])]);
     }
     void alphasInto(std::vector<double>& q) const { q.assign(alpha.begin(), alpha.end()); }
     std::vector<double> sortedAlphas() const {
@@ -99,7 +92,7 @@ struct Mesh {
             const Vec2 &pu = points[std::size_t(u)], &pv = points[std::size_t(v)];
             const Vec2 &pw = points[std::size_t(w)], &px = points[std::size_t(x)];
             const double before = std::min(alpha[std::size_t(i)], alpha[std::size_t(j)]);
-            const double alphaI = alpha2d(pu, px, pw), alphaJ = alpha2d(px, pv, pw);
+            const double alphaI = triangleAlpha2d(pu, px, pw), alphaJ = triangleAlpha2d(px, pv, pw);
             if (!(std::min(alphaI, alphaJ) > before + kTie)) continue;
             if (orientation(pu, px, pw) <= 0 || orientation(px, pv, pw) <= 0) continue;  // not convex, exactly
             // Outer neighbours: across u x and x v (j's), v w and w u (i's).
@@ -134,7 +127,7 @@ struct Mesh {
         }
         auto starMin = [&](const Vec2& at) {  // signed: <= 0 when a triangle turns over
             double q = 1.0;
-            for (const auto& [t, u, v] : ring) q = std::min(q, alpha2d(points[std::size_t(u)], points[std::size_t(v)], at));
+            for (const auto& [t, u, v] : ring) q = std::min(q, triangleAlpha2d(points[std::size_t(u)], points[std::size_t(v)], at));
             return q;
         };
         Vec2 centroid = Vec2::Zero(), apexMean = Vec2::Zero();
