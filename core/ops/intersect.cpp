@@ -5,6 +5,7 @@
 #include <cmath>
 #include <future>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "geometry/stopwatch.h"
 #include "mesh/local_refinement.h"
 #include "ops/intersection_curves.h"
+#include "ops/surface_newton.h"
 #include "ops/trim_remesh.h"
 
 namespace shellforge {
@@ -256,15 +258,111 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
                                           resultB.curveVertices[c], s.b, s.meshB));
 }
 
+// A curve ending on a boundary or trimming edge B1-B2 of one mesh at C, a short s = |C-B1|
+// from B1 (both fixed), leaves between the fixed pieces C-B1 and C-B2 two wedges around its
+// first segment C-N1 (angle theta at C from C-B1, and 180 - theta). Every triangle at C lies in
+// one of them, and a fan of angle phi bridges only a bounded ratio of spoke lengths at a given
+// quality (about 24 in 45 degrees at alpha 0.2): s against l = |C-N1| in theta is too much for
+// most such ends. So the curve is graded there: nodes between C and N1 at distances from C
+// growing by 2 from l1 = s (h / s)^(theta / 180) (h = |B1-B2|: the wedges then bridge equal
+// ratios per degree), each relaxed onto both exact surfaces in the plane normal to the chord.
+// Both meshes get them (the curve is shared). O(nodes added), at most log2(h / s) per end.
+// Graded where the better fan of the two wedges, as they stand, would be below this.
+constexpr double kGradeEndBelow = 0.35;
+
+// The best alpha at C of a fan of up to 6 triangles bridging spokes of lengths in `ratio` (at
+// most 1) over `angle` (radians): the triangles' spokes shrink by ratio^(1/m), each of angle / m.
+double bestFanAlpha(double ratio, double angle) {
+    double best = 0.0;
+    for (int m = 1; m <= 6; ++m) {
+        const double q = std::pow(ratio, 1.0 / m), phi = angle / m;
+        best = std::max(best, std::sqrt(3.0) * q * std::sin(phi) / (1.0 + q * q - q * std::cos(phi)));
+    }
+    return best;
+}
+
+bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double tolerance) {
+    const CurveEnd& end = c.ends[std::size_t(k)];
+    if (end.mesh < 0 || end.edge < 0 || c.nodes.size() < 2) return false;
+    const ShellMesh& mesh = end.mesh == 0 ? s.meshA : s.meshB;
+    const TriMesh& m = mesh.mesh();
+    if (std::size_t(end.edge) >= m.n_edges()) return false;
+    const auto h0 = m.halfedge_handle(m.edge_handle(end.edge), 0);
+    const Vec3 b1 = mesh.position(m.from_vertex_handle(h0)), b2 = mesh.position(m.to_vertex_handle(h0));
+    const std::size_t iC = k == 0 ? 0 : c.nodes.size() - 1, iN = k == 0 ? 1 : c.nodes.size() - 2;
+    const CurveNode C = c.nodes[iC], N = c.nodes[iN];
+    const double s1 = (C.position - b1).norm(), s2 = (C.position - b2).norm();
+    const double shortPiece = std::min(s1, s2), longPiece = std::max(s1, s2);
+    const Vec3 nearEnd = s1 <= s2 ? b1 : b2;
+    const Vec3 chord = N.position - C.position;
+    const double l = chord.norm();
+    if (!(shortPiece > 0 && l > 0)) return false;
+    const double cosTheta = std::clamp(chord.dot(nearEnd - C.position) / (l * shortPiece), -1.0, 1.0);
+    const double angle = std::acos(cosTheta), theta = angle / std::numbers::pi;  // in half turns
+    const auto ratio = [](double a, double b) { return std::min(a, b) / std::max(a, b); };
+    if (std::min(bestFanAlpha(ratio(shortPiece, l), angle),
+                 bestFanAlpha(ratio(l, longPiece), std::numbers::pi - angle)) >= kGradeEndBelow)
+        return false;
+    const double first = shortPiece * std::pow((shortPiece + longPiece) / shortPiece, theta);
+    if (!(first < 0.5 * l)) return false;
+    std::vector<CurveNode> added;  // from C outwards
+    double last = 0.0, step = first;
+    for (double x = first; l - x > 1.5 * step; step *= 2.0, x += step) {
+        const double t = x / l;
+        const Vec3 p = C.position + t * chord;
+        const Vec2 uvA = (1 - t) * C.uvA + t * N.uvA, uvB = (1 - t) * C.uvB + t * N.uvB;
+        const SurfaceSurfacePoint r = relaxOntoBoth(s.a, uvA, s.b, uvB, p, chord, tolerance);
+        // Off the chord by more than a quarter of the step: not this stretch of curve.
+        if (r.status != SolveStatus::Converged || !((r.point - p).norm() < 0.25 * step)) break;
+        const double along = (r.point - C.position).dot(chord) / l;
+        if (!(along > last && along < l)) break;
+        last = along;
+        added.push_back({r.point, unwrapNear(r.uvA, uvA, s.meshA.periods()),
+                         unwrapNear(r.uvB, uvB, s.meshB.periods())});
+    }
+    if (added.empty()) return false;
+    if (k == 0) {
+        c.nodes.insert(c.nodes.begin() + 1, added.begin(), added.end());
+    } else {
+        c.nodes.insert(c.nodes.end() - 1, added.rbegin(), added.rend());
+    }
+    return true;
+}
+
+// Every open curve's ends graded where they need it; true if any was.
+bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance) {
+    bool graded = false;
+    for (IntersectionCurve& c : found.curves) {
+        if (c.closed) continue;
+        graded = gradeEndNearFixedVertex(c, 0, s, tolerance) || graded;
+        graded = gradeEndNearFixedVertex(c, 1, s, tolerance) || graded;
+    }
+    return graded;
+}
+
+// The band floor that the issue counts as a success (test_intersect_property): below it, a
+// curve end next to a fixed vertex is graded (gradeCurveEnds) and the better band kept.
+constexpr double kBandFloor = 0.2;
+
+// How an attempt treats curve ends next to a fixed vertex: Probe trims the curves as found and
+// keeps the result unless its band is below kBandFloor and grading would change a curve; Graded
+// grades them and keeps the result only if its band is no worse than `keepAtLeast`; Plain
+// trims the curves as found and keeps the result.
+enum class EndGrading { Probe, Graded, Plain };
+struct Attempt {
+    std::optional<RefinementRequest> fold;  // set: refine as asked and try again
+    bool kept = true;        // false: both meshes restored, the outcome not taken
+    double bandMin = 1.0;    // of the attempt's band (kept or not)
+};
+
 // One attempt from the meshes as given: the earlier attempts' requests replayed, then the
 // curves found, refining where a mesh is too coarse for their topology (each such refinement
 // appended to `requests`), then both meshes trimmed. Fills `out` and commits both meshes and
 // returns nothing; or, for a folded band while the bound allows, restores both meshes and
 // returns the request that refines the faces the curves pass through near the fold; or throws
 // (meshes restored).
-std::optional<RefinementRequest> attemptIntersect(const Sides& s,
-                                                  std::vector<RefinementRequest>& requests,
-                                                  IntersectOutcome& out) {
+Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& requests,
+                         IntersectOutcome& out, EndGrading grading, double keepAtLeast) {
     IntersectionOptions options;
     options.tolerance = s.parameters.tolerance;
     options.spacing = s.parameters.spacing;
@@ -302,13 +400,15 @@ std::optional<RefinementRequest> attemptIntersect(const Sides& s,
     if (found.curves.empty()) {  // any refinement is undone as the checkpoints close
         out.regionsA = int(s.meshA.regions().size());
         out.regionsB = int(s.meshB.regions().size());
-        return std::nullopt;
+        return {};
     }
     // Both meshes are edited in place, each behind a checkpoint: if either edit fails, both
     // are restored exactly (no copy of either mesh is made, which on a million faces cost more
     // than the edit).
     if (!undoA) undoA.emplace(s.meshA);
     if (!undoB) undoB.emplace(s.meshB);
+    const bool graded = grading == EndGrading::Graded && gradeCurveEnds(found, s, s.parameters.tolerance);
+    if (grading == EndGrading::Graded && !graded) return {std::nullopt, false, 0.0};
     // Where the curves' faces are, for a fold's request: the trim takes them out.
     const std::array<std::vector<SeedFace>, 2> seeds = {seedFaces(found, 0, s.meshA),
                                                         seedFaces(found, 1, s.meshB)};
@@ -320,8 +420,14 @@ std::optional<RefinementRequest> attemptIntersect(const Sides& s,
         RefinementRequest r;
         r.faces[std::size_t(foldedSide)] = seedFacesNear(seeds[std::size_t(foldedSide)], e.at);
         if (r.faces[std::size_t(foldedSide)].empty()) throw;
-        return r;  // the checkpoints restore both meshes as they close
+        return {r, false, 0.0};  // the checkpoints restore both meshes as they close
     }
+    const double bandMin = out.bandAfter.min;
+    if (grading == EndGrading::Probe && bandMin < kBandFloor) {
+        IntersectionCurves copy = found;
+        if (gradeCurveEnds(copy, s, s.parameters.tolerance)) return {std::nullopt, false, bandMin};
+    }
+    if (grading == EndGrading::Graded && !(bandMin >= keepAtLeast)) return {std::nullopt, false, bandMin};
     undoA->commit();
     undoB->commit();
     out.refinedA = refinedA.faceSplits;
@@ -330,7 +436,7 @@ std::optional<RefinementRequest> attemptIntersect(const Sides& s,
     warnIfRefinedNearFixed(refinedB, s.nameB, out.warnings, out.warningPlaces);
     out.regionsA = int(s.meshA.regions().size());
     out.regionsB = int(s.meshB.regions().size());
-    return std::nullopt;
+    return {std::nullopt, true, bandMin};
 }
 
 }  // namespace
@@ -345,11 +451,31 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     std::vector<RefinementRequest> requests;
     IntersectOutcome out;
     // Each fold adds a request and so counts against the same bound as the coarse rounds:
-    // attemptIntersect throws once it is passed.
+    // attemptIntersect throws once it is passed. A band below the floor next to a gradable
+    // curve end is tried again with the ends graded, and that kept only if no worse; else the
+    // first is made again (at most three attempts more than the folds ask for).
+    EndGrading grading = EndGrading::Probe;
+    double plainBandMin = 0.0;
     for (;;) {
-        std::optional<RefinementRequest> fold = attemptIntersect(sides, requests, out);
-        if (!fold) break;
-        requests.push_back(std::move(*fold));
+        if (grading == EndGrading::Graded) {
+            Attempt graded{std::nullopt, false, 0.0};
+            try {
+                graded = attemptIntersect(sides, requests, out, grading, plainBandMin);
+            } catch (const Error&) {
+                // Grading made it fail: the curves as found did not (meshes restored).
+            }
+            if (graded.kept && !graded.fold) break;
+            grading = EndGrading::Plain;
+            continue;
+        }
+        Attempt attempt = attemptIntersect(sides, requests, out, grading, 0.0);
+        if (attempt.fold) {
+            requests.push_back(std::move(*attempt.fold));
+            continue;
+        }
+        if (attempt.kept) break;
+        plainBandMin = attempt.bandMin;
+        grading = EndGrading::Graded;
     }
     out.totalSeconds = secondsSince(start);
     return out;
