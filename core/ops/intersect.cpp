@@ -210,9 +210,10 @@ bool refinementExhausted(const Sides& s, std::size_t requests, const LocalRefine
 // Both meshes trimmed along the curves behind their checkpoints, their bands tested for folds
 // (FoldedBandError, with `foldedSide` set to the mesh that folded), and the outcome filled.
 void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& undoA,
-              MeshCheckpoint& undoB, IntersectOutcome& out, int& foldedSide) {
+              MeshCheckpoint& undoB, IntersectOutcome& out, int& foldedSide, bool gradedEnds) {
     TrimOptions trim;
     trim.tolerance = s.parameters.tolerance;
+    trim.offCentres = gradedEnds;  // the needles on the short fixed pieces graded too
     trim.smooth = s.parameters.smooth;
     trim.findRegions = false;  // found locally below, undoably
     // The two meshes' edits share nothing but the curves (read only) and the surfaces (const),
@@ -268,7 +269,7 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
 // ratios per degree), each relaxed onto both exact surfaces in the plane normal to the chord.
 // Both meshes get them (the curve is shared). O(nodes added), at most log2(h / s) per end.
 // Graded where the better fan of the two wedges, as they stand, would be below this.
-constexpr double kGradeEndBelow = 0.35;
+constexpr double kGradeEndBelow = 0.7;
 
 // The best alpha at C of a fan of up to 6 triangles bridging spokes of lengths in `ratio` (at
 // most 1) over `angle` (radians): the triangles' spokes shrink by ratio^(1/m), each of angle / m.
@@ -307,7 +308,7 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
     if (!(first < 0.5 * l)) return false;
     std::vector<CurveNode> added;  // from C outwards
     double last = 0.0, step = first;
-    for (double x = first; l - x > 1.5 * step; step *= 2.0, x += step) {
+    for (double x = first; l - x > 0.6 * step; step *= 2.0, x += step) {
         const double t = x / l;
         const Vec3 p = C.position + t * chord;
         const Vec2 uvA = (1 - t) * C.uvA + t * N.uvA, uvB = (1 - t) * C.uvB + t * N.uvB;
@@ -414,7 +415,7 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
                                                         seedFaces(found, 1, s.meshB)};
     int foldedSide = -1;
     try {
-        trimBoth(s, found, *undoA, *undoB, out, foldedSide);
+        trimBoth(s, found, *undoA, *undoB, out, foldedSide, graded);
     } catch (const FoldedBandError& e) {
         if (foldedSide < 0 || refinementExhausted(s, requests.size(), refinedA, refinedB)) throw;
         RefinementRequest r;

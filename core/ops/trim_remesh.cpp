@@ -341,14 +341,22 @@ TrianglesOfEdge trianglesOfEdges(const std::vector<std::array<int, 3>>& triangle
     return trianglesOfEdge;
 }
 
-// The circumcentre of a poor triangle (chart alpha below 0.6) and the triangle's shortest edge;
-// nullopt for a good or a flat triangle.
+// Where a poor triangle (chart alpha below 0.6) gets a Steiner point, and the triangle's
+// shortest edge; nullopt for a good or a flat triangle. The circumcentre; with `offCentres`,
+// for a needle (below kNeedleAlpha) whose shortest edge is fixed and whose circumcentre lies
+// farther from that edge than the apex of the equilateral triangle on it, that apex instead
+// (an off-centre): the circumcentre of a needle on a short piece that may not be split (a
+// curve end next to a boundary vertex) lands on its long edge or beyond, where no point may
+// go, and the off-centre grades the band from the short piece outwards, a step per round.
+constexpr double kNeedleAlpha = 0.3;  // an off-centre only for a triangle below this
 struct SteinerCandidate {
     Vec2 centre;
     double shortest;
+    bool offCentre = false;
 };
 std::optional<SteinerCandidate> poorTriangleCentre(const PlanarDomain& domain,
-                                                   const std::array<int, 3>& tri) {
+                                                   const std::array<int, 3>& tri,
+                                                   const EdgeKeySet& fixedEdges, bool offCentres) {
     const Vec2 a = domain.points[std::size_t(tri[0])], b = domain.points[std::size_t(tri[1])],
                c = domain.points[std::size_t(tri[2])];
     if (chartAlpha(a, b, c) >= 0.6) return std::nullopt;
@@ -358,15 +366,31 @@ std::optional<SteinerCandidate> poorTriangleCentre(const PlanarDomain& domain,
     const Vec2 centre = a + Vec2(ac.y() * ab.squaredNorm() - ab.y() * ac.squaredNorm(),
                                  ab.x() * ac.squaredNorm() - ac.x() * ab.squaredNorm()) /
                                 d;
-    return SteinerCandidate{
-        centre, std::sqrt(std::min({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()}))};
+    // The shortest edge p-q, and r the corner across it.
+    const std::array<Vec2, 3> v{a, b, c};
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+        if ((v[std::size_t((i + 1) % 3)] - v[std::size_t(i)]).squaredNorm() <
+            (v[std::size_t((k + 1) % 3)] - v[std::size_t(k)]).squaredNorm())
+            k = i;
+    const Vec2 p = v[std::size_t(k)], q = v[std::size_t((k + 1) % 3)], r = v[std::size_t((k + 2) % 3)];
+    const double shortest = (q - p).norm();
+    const Vec2 middle = 0.5 * (p + q);
+    Vec2 inward(-(q - p).y(), (q - p).x());
+    inward /= shortest;
+    if (inward.dot(r - middle) < 0) inward = -inward;
+    const double apex = 0.5 * std::sqrt(3.0) * shortest;
+    if (offCentres && chartAlpha(a, b, c) < kNeedleAlpha && (centre - middle).dot(inward) > apex &&
+        fixedEdges.count(edgeKey(tri[std::size_t(k)], tri[std::size_t((k + 1) % 3)])))
+        return SteinerCandidate{middle + apex * inward, shortest, true};
+    return SteinerCandidate{centre, shortest};
 }
 
 // The triangle holding x well inside (every barycentric coordinate above 0.05), with x's
 // coordinates in it: triangle t itself or a neighbour across a free edge; -1 if none.
 int holdingTriangle(const PlanarDomain& domain, const std::vector<std::array<int, 3>>& triangles,
                     int t, const Vec2& x, const EdgeKeySet& fixedEdges,
-                    const TrianglesOfEdge& trianglesOfEdge, Vec3& weights) {
+                    const TrianglesOfEdge& trianglesOfEdge, Vec3& weights, double clearance = 0.0) {
     const auto& tri = triangles[std::size_t(t)];
     std::vector<int> candidates{t};
     for (int k = 0; k < 3; ++k) {
@@ -383,7 +407,16 @@ int holdingTriangle(const PlanarDomain& domain, const std::vector<std::array<int
                                           domain.points[std::size_t(q[1])],
                                           domain.points[std::size_t(q[2])]};
         const std::optional<Vec3> w = barycentric(corners, x);
-        if (w && w->minCoeff() > 0.05) {
+        if (!w) continue;
+        bool inside = w->minCoeff() > 0.05;
+        if (clearance > 0 && w->minCoeff() > 0) {
+            // Well inside by distance: each weight times the height over its opposite edge.
+            const double area2 = std::abs(cross2(corners[1] - corners[0], corners[2] - corners[0]));
+            inside = true;
+            for (int k = 0; k < 3; ++k)
+                inside = inside && (*w)[k] * area2 / (corners[std::size_t((k + 1) % 3)] - corners[std::size_t((k + 2) % 3)]).norm() > clearance;
+        }
+        if (inside) {
             weights = *w;
             return u;
         }
@@ -530,7 +563,7 @@ void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart&
 // interpolation in the triangle holding them.
 void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDomain& domain,
                              std::vector<Vec2>& pointUv,
-                             std::vector<std::array<int, 3>>& triangles) {
+                             std::vector<std::array<int, 3>>& triangles, bool offCentres) {
     EdgeKeySet fixedEdges;
     fixedEdges.reserve(2 * (domain.boundary.size() + domain.constraints.size()));
     for (const auto& e : domain.boundary) fixedEdges.insert(edgeKey(e[0], e[1]));
@@ -540,12 +573,15 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDo
         std::vector<Vec2> added, addedUv;
         for (std::size_t t = 0; t < triangles.size(); ++t) {
             const std::optional<SteinerCandidate> candidate =
-                poorTriangleCentre(domain, triangles[t]);
+                poorTriangleCentre(domain, triangles[t], fixedEdges, offCentres);
             if (!candidate) continue;
             const Vec2& centre = candidate->centre;
             Vec3 weights;
+            // An off-centre is held by distance (a quarter of the short edge from every edge):
+            // inside a long needle its weight towards the far corner is small by nature.
             const int holder = holdingTriangle(domain, triangles, int(t), centre, fixedEdges,
-                                               trianglesOfEdge, weights);
+                                               trianglesOfEdge, weights,
+                                               candidate->offCentre ? 0.25 * candidate->shortest : 0.0);
             if (holder < 0) continue;
             const auto& q = triangles[std::size_t(holder)];
             const double spacing = 0.5 * candidate->shortest;
@@ -1548,7 +1584,7 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
         throw TrimError(what);
     }
     d.firstSteiner = d.domain.points.size();
-    refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles);
+    refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles, m_options.offCentres);
     fanFixedCorners(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles);
 }
 

@@ -30,6 +30,9 @@ struct TrimOptions {
     double tolerance = 1e-9;  // model units: of the projections onto the surface when smoothing
     bool smooth = true;       // smooth the band's free vertices (else swaps only)
     bool findRegions = true;  // recompute the regions at the end
+    // Steiner points at off-centres for needles on a fixed short edge (see trim_remesh.cpp,
+    // poorTriangleCentre): intersectSurfaces asks for them with curve ends graded.
+    bool offCentres = false;
     // The surface as the model names it, for the advice in TrimError messages ("use more
     // segments on surface "deck" there"); empty: "this surface".
     std::string surfaceName;
