@@ -265,11 +265,15 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
 // one of them, and a fan of angle phi bridges only a bounded ratio of spoke lengths at a given
 // quality (about 24 in 45 degrees at alpha 0.2): s against l = |C-N1| in theta is too much for
 // most such ends. So the curve is graded there: nodes between C and N1 at distances from C
-// growing by 2 from l1 = s (h / s)^(theta / 180) (h = |B1-B2|: the wedges then bridge equal
-// ratios per degree), each relaxed onto both exact surfaces in the plane normal to the chord.
-// Both meshes get them (the curve is shared). O(nodes added), at most log2(h / s) per end.
+// growing by 2 from l1 = s (h / s)^(e theta / 180) (h = |B1-B2|; at e = 1 the wedges' fans
+// bridge equal ratios per degree; a smaller e starts finer, which suits ends whose fixed
+// neighbours' long edges take the apexes of the fans' points), each relaxed onto both exact
+// surfaces in the plane normal to the chord. Both meshes get them (the curve is shared).
+// O(nodes added), at most log2(h / s) per end.
 // Graded where the better fan of the two wedges, as they stand, would be below this.
 constexpr double kGradeEndBelow = 0.7;
+// The exponents e tried, in order (intersectSurfaces keeps the best band).
+constexpr std::array<double, 3> kGradeExponents = {1.0, 0.6, 0.3};
 
 // The best alpha at C of a fan of up to 6 triangles bridging spokes of lengths in `ratio` (at
 // most 1) over `angle` (radians): the triangles' spokes shrink by ratio^(1/m), each of angle / m.
@@ -282,7 +286,8 @@ double bestFanAlpha(double ratio, double angle) {
     return best;
 }
 
-bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double tolerance) {
+bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double tolerance,
+                             double exponent) {
     const CurveEnd& end = c.ends[std::size_t(k)];
     if (end.mesh < 0 || end.edge < 0 || c.nodes.size() < 2) return false;
     const ShellMesh& mesh = end.mesh == 0 ? s.meshA : s.meshB;
@@ -304,7 +309,7 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
     if (std::min(bestFanAlpha(ratio(shortPiece, l), angle),
                  bestFanAlpha(ratio(l, longPiece), std::numbers::pi - angle)) >= kGradeEndBelow)
         return false;
-    const double first = shortPiece * std::pow((shortPiece + longPiece) / shortPiece, theta);
+    const double first = shortPiece * std::pow((shortPiece + longPiece) / shortPiece, theta * exponent);
     if (!(first < 0.5 * l)) return false;
     std::vector<CurveNode> added;  // from C outwards
     double last = 0.0, step = first;
@@ -331,12 +336,12 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
 }
 
 // Every open curve's ends graded where they need it; true if any was.
-bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance) {
+bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance, double exponent) {
     bool graded = false;
     for (IntersectionCurve& c : found.curves) {
         if (c.closed) continue;
-        graded = gradeEndNearFixedVertex(c, 0, s, tolerance) || graded;
-        graded = gradeEndNearFixedVertex(c, 1, s, tolerance) || graded;
+        graded = gradeEndNearFixedVertex(c, 0, s, tolerance, exponent) || graded;
+        graded = gradeEndNearFixedVertex(c, 1, s, tolerance, exponent) || graded;
     }
     return graded;
 }
@@ -346,9 +351,10 @@ bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance)
 constexpr double kBandFloor = 0.2;
 
 // How an attempt treats curve ends next to a fixed vertex: Probe trims the curves as found and
-// keeps the result unless its band is below kBandFloor and grading would change a curve; Graded
-// grades them and keeps the result only if its band is no worse than `keepAtLeast`; Plain
-// trims the curves as found and keeps the result.
+// keeps the result unless its band is below kBandFloor and grading (any of kGradeExponents)
+// would change a curve; Graded grades them (with the exponent given) and keeps the result
+// only if its band is no worse than `keepAtLeast`; Plain trims the curves as found and keeps
+// the result.
 enum class EndGrading { Probe, Graded, Plain };
 struct Attempt {
     std::optional<RefinementRequest> fold;  // set: refine as asked and try again
@@ -358,12 +364,14 @@ struct Attempt {
 
 // One attempt from the meshes as given: the earlier attempts' requests replayed, then the
 // curves found, refining where a mesh is too coarse for their topology (each such refinement
-// appended to `requests`), then both meshes trimmed. Fills `out` and commits both meshes and
-// returns nothing; or, for a folded band while the bound allows, restores both meshes and
-// returns the request that refines the faces the curves pass through near the fold; or throws
-// (meshes restored).
+// appended to `requests`), their ends graded as `grading` asks, then both meshes trimmed.
+// Fills `out` and commits both meshes (kept); or restores both and says it did not keep them
+// (`grading`'s rule, with the band's min alpha); or, for a folded band while the bound allows,
+// restores both meshes and returns the request that refines the faces the curves pass through
+// near the fold; or throws (meshes restored).
 Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& requests,
-                         IntersectOutcome& out, EndGrading grading, double keepAtLeast) {
+                         IntersectOutcome& out, EndGrading grading, double keepAtLeast,
+                         double exponent = 1.0) {
     IntersectionOptions options;
     options.tolerance = s.parameters.tolerance;
     options.spacing = s.parameters.spacing;
@@ -408,7 +416,8 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     // than the edit).
     if (!undoA) undoA.emplace(s.meshA);
     if (!undoB) undoB.emplace(s.meshB);
-    const bool graded = grading == EndGrading::Graded && gradeCurveEnds(found, s, s.parameters.tolerance);
+    const bool graded = grading == EndGrading::Graded &&
+                        gradeCurveEnds(found, s, s.parameters.tolerance, exponent);
     if (grading == EndGrading::Graded && !graded) return {std::nullopt, false, 0.0};
     // Where the curves' faces are, for a fold's request: the trim takes them out.
     const std::array<std::vector<SeedFace>, 2> seeds = {seedFaces(found, 0, s.meshA),
@@ -425,8 +434,10 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     }
     const double bandMin = out.bandAfter.min;
     if (grading == EndGrading::Probe && bandMin < kBandFloor) {
-        IntersectionCurves copy = found;
-        if (gradeCurveEnds(copy, s, s.parameters.tolerance)) return {std::nullopt, false, bandMin};
+        for (const double e : kGradeExponents) {
+            IntersectionCurves copy = found;
+            if (gradeCurveEnds(copy, s, s.parameters.tolerance, e)) return {std::nullopt, false, bandMin};
+        }
     }
     if (grading == EndGrading::Graded && !(bandMin >= keepAtLeast)) return {std::nullopt, false, bandMin};
     undoA->commit();
@@ -442,6 +453,36 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
 
 }  // namespace
 
+// A band below the floor next to a gradable curve end (the probe's, `plainBandMin`, not kept):
+// each grading of kGradeExponents tried in turn, the first to reach the floor kept, else the
+// best of them all and the plain one made again (at most 1 + kGradeExponents.size() attempts
+// more). A graded attempt that fails or folds counts as worse: the plain one did neither.
+void keepBestGrading(const Sides& sides, std::vector<RefinementRequest>& requests,
+                     IntersectOutcome& out, double plainBandMin) {
+    double best = plainBandMin;
+    int bestExponent = -1;  // -1: plain
+    for (std::size_t i = 0; i < kGradeExponents.size(); ++i) {
+        const bool last = i + 1 == kGradeExponents.size();
+        Attempt graded{std::nullopt, false, -1.0};
+        try {
+            graded = attemptIntersect(sides, requests, out, EndGrading::Graded,
+                                      last ? best : std::max(best, kBandFloor), kGradeExponents[i]);
+        } catch (const Error&) {
+            // Grading made it fail: the curves as found did not (meshes restored).
+        }
+        if (graded.fold) graded.bandMin = -1.0;
+        if (graded.kept && !graded.fold) return;
+        if (graded.bandMin > best) best = graded.bandMin, bestExponent = int(i);
+    }
+    if (bestExponent < 0) {
+        attemptIntersect(sides, requests, out, EndGrading::Plain, 0.0);
+        return;
+    }
+    // The same inputs give the same meshes: this attempt is kept.
+    attemptIntersect(sides, requests, out, EndGrading::Graded, -1.0,
+                     kGradeExponents[std::size_t(bestExponent)]);
+}
+
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
                                    const std::string& nameB, const Surface& b, ShellMesh& meshB,
                                    const IntersectParameters& parameters) {
@@ -452,31 +493,15 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
     std::vector<RefinementRequest> requests;
     IntersectOutcome out;
     // Each fold adds a request and so counts against the same bound as the coarse rounds:
-    // attemptIntersect throws once it is passed. A band below the floor next to a gradable
-    // curve end is tried again with the ends graded, and that kept only if no worse; else the
-    // first is made again (at most three attempts more than the folds ask for).
-    EndGrading grading = EndGrading::Probe;
-    double plainBandMin = 0.0;
+    // attemptIntersect throws once it is passed.
     for (;;) {
-        if (grading == EndGrading::Graded) {
-            Attempt graded{std::nullopt, false, 0.0};
-            try {
-                graded = attemptIntersect(sides, requests, out, grading, plainBandMin);
-            } catch (const Error&) {
-                // Grading made it fail: the curves as found did not (meshes restored).
-            }
-            if (graded.kept && !graded.fold) break;
-            grading = EndGrading::Plain;
+        Attempt probe = attemptIntersect(sides, requests, out, EndGrading::Probe, 0.0);
+        if (probe.fold) {
+            requests.push_back(std::move(*probe.fold));
             continue;
         }
-        Attempt attempt = attemptIntersect(sides, requests, out, grading, 0.0);
-        if (attempt.fold) {
-            requests.push_back(std::move(*attempt.fold));
-            continue;
-        }
-        if (attempt.kept) break;
-        plainBandMin = attempt.bandMin;
-        grading = EndGrading::Graded;
+        if (!probe.kept) keepBestGrading(sides, requests, out, probe.bandMin);
+        break;
     }
     out.totalSeconds = secondsSince(start);
     return out;
