@@ -110,15 +110,38 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // across an edge a curve node passes by (3 of the (b)), moves the free vertices of poor
     // stars towards their faces' equilateral apexes (1 of the (c)), and fans the wedge between
     // two fixed edges of very unequal length (17 bands better, up to 2.3 times; 3 above 0.2).
-    // What remains is measured, not wished: (b) is a curve's end on the boundary next to a
-    // boundary vertex (0.001 to 0.2 of an edge away): both ends of that short piece are fixed,
-    // and the wedge between curve and boundary there bounds every fan on it; (c) the same
-    // with the node just beyond 0.2 of an edge.
+    // That left 3 (a), 81 (b) and 3 (c). Of the 81 (b), 70 were a curve's end on a boundary
+    // edge next to a boundary vertex (0.002 to 0.15 of the edge away), 7 an end inside next to
+    // one, 4 a curve passing by one. Such an end is now graded where its band is low (nodes
+    // from the end at distances growing by 2, three first sizes tried, the best band kept,
+    // never one worse than the curve as found) and the needles on the short fixed piece get
+    // off-centre Steiner points: 40 of the 84 bands (b) or (c) reach 0.2, every other one is
+    // no worse and most better; some move from (b) to (c) as the graded nodes change which
+    // face is worst. Measured, not wished: (b) 34, (c) 10. What remains: the long fixed edge
+    // beyond the boundary vertex (or on the other side of the end) takes as the apex of its one
+    // triangle whichever small-scale point near the end sees it widest, which the constrained
+    // Delaunay triangulation makes thin, and that edge may not be split.
     const int low = byKept + own;
     EXPECT_EQ(noWorse + low, lowBand);
-    EXPECT_LE(byKept, 81);
-    EXPECT_LE(own, 3);
-    EXPECT_LE(low, 84);
+    EXPECT_LE(byKept, 34);
+    EXPECT_LE(own, 10);
+    EXPECT_LE(low, 44);
+}
+
+// Was a band of min alpha 0.037 (cone x cone 1069): a curve ends on the rim of cone "a" 0.003
+// from a rim vertex, 0.02 of the rim edge, and its first segment is the whole edge long, so
+// the triangle between the short piece of rim and that segment was a needle whatever the fan.
+// The curve is now graded next to that end and the band is above the floor (0.30).
+TEST(IntersectProperty, ACurveEndNextToARimVertexIsGradedAboveTheFloor) {
+    PairCase pair;
+    pair.json = R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cone", "center": [0.55958570737451119, 0.34820659632682754, -0.58525683228326419], "axis": [-0.45072269906875928, 0.11599086262792638, 0.88509613507855867], "radius": [0.40238751256335814, 0.37982605044808482], "height": 1.5079243846646464, "segments": [19, 12]},
+          "b": {"type": "cone", "center": [-1.0405000561578686, 0.47590348651185072, 0.94093062014725404], "axis": [0.84534252594105608, 0.046662859188361765, -0.53218285523677122], "radius": [0.5802294637195311, 0], "height": 2.74229053346534, "segments": [17, 25]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
+    const PairOutcome o = runPair(pair);
+    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
+    EXPECT_GE(o.curves, 1);
+    EXPECT_GE(o.bandMinAlpha, 0.2);
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at
