@@ -69,12 +69,19 @@ struct IntersectOutcome {
 // fold are refined (refineFaces) and the whole operation tried again from the meshes as given, with
 // the refinements so far replayed; each fold counts as a round against the same bound, past which
 // the fold is refused with a FoldedBandError (a TrimError) saying where.
+// A band whose min alpha is below 0.2 where an open curve ends on a boundary or trimming edge
+// close to one of its fixed vertices is undone and the operation tried again with the curve
+// graded next to those ends (nodes added between the end and its neighbour, on both exact
+// surfaces, shared by both meshes; the needles on the short fixed piece get off-centre Steiner
+// points), for up to three first-node sizes: the first whose band reaches 0.2 is kept, else
+// the best of all, the curve as found included (made again), so no band ends worse than
+// without grading. A graded try that fails or folds counts as worse.
 // On failure (IntersectionError or TrimError, naming the surfaces and where) both meshes are
 // left exactly as they were, handles included (MeshCheckpoint), refinement undone.
 // Large meshes are edited side by side on two threads: no one may use them during the call.
 // Complexity: that of findIntersectionCurves once per refinement round (plus O(log F) per
 // split), then per mesh proportional to the bands, plus the regions around the created faces
-// (all of them where the edit joins regions).
+// (all of them where the edit joins regions); all of it up to 5 times where ends are graded.
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
                                    const std::string& nameB, const Surface& b, ShellMesh& meshB,
                                    const IntersectParameters& parameters);
