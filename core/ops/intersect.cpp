@@ -310,7 +310,9 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
                  bestFanAlpha(ratio(l, longPiece), std::numbers::pi - angle)) >= kGradeEndBelow)
         return false;
     const double first = shortPiece * std::pow((shortPiece + longPiece) / shortPiece, theta * exponent);
-    if (!(first < 0.5 * l)) return false;
+    // A first node closer to the end than the trim tells points apart (1e-7 of a band's size)
+    // would merge with it: such an end is left as found.
+    if (!(first < 0.5 * l && first > 1e-6 * l && first > 100.0 * tolerance)) return false;
     std::vector<CurveNode> added;  // from C outwards
     double last = 0.0, step = first;
     for (double x = first; l - x > 0.6 * step; step *= 2.0, x += step) {
