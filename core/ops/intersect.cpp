@@ -362,6 +362,8 @@ struct Attempt {
     std::optional<RefinementRequest> fold;  // set: refine as asked and try again
     bool kept = true;        // false: both meshes restored, the outcome not taken
     double bandMin = 1.0;    // of the attempt's band (kept or not)
+    // A probe not kept: the curves it found (ungraded), for the graded attempts to reuse.
+    std::optional<IntersectionCurves> curves;
 };
 
 // One attempt from the meshes as given: the earlier attempts' requests replayed, then the
@@ -370,10 +372,12 @@ struct Attempt {
 // Fills `out` and commits both meshes (kept); or restores both and says it did not keep them
 // (`grading`'s rule, with the band's min alpha); or, for a folded band while the bound allows,
 // restores both meshes and returns the request that refines the faces the curves pass through
-// near the fold; or throws (meshes restored).
+// near the fold; or throws (meshes restored). With `reuse` (a probe's curves, found on the
+// meshes the same requests make again) the curves are not searched for again: a graded
+// attempt costs the replayed refinement and the trims, both local to the curves.
 Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& requests,
                          IntersectOutcome& out, EndGrading grading, double keepAtLeast,
-                         double exponent = 1.0) {
+                         double exponent = 1.0, const IntersectionCurves* reuse = nullptr) {
     IntersectionOptions options;
     options.tolerance = s.parameters.tolerance;
     options.spacing = s.parameters.spacing;
@@ -389,7 +393,8 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     };
     for (const RefinementRequest& r : requests) refine(r);
     IntersectionCurves found;
-    for (;;) {
+    if (reuse) found = *reuse;
+    while (!reuse) {
         try {
             found = findIntersectionCurves({s.nameA, &s.a, &s.meshA}, {s.nameB, &s.b, &s.meshB},
                                            options);
@@ -420,7 +425,7 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     if (!undoB) undoB.emplace(s.meshB);
     const bool graded = grading == EndGrading::Graded &&
                         gradeCurveEnds(found, s, s.parameters.tolerance, exponent);
-    if (grading == EndGrading::Graded && !graded) return {std::nullopt, false, 0.0};
+    if (grading == EndGrading::Graded && !graded) return {std::nullopt, false, 0.0, std::nullopt};
     // Where the curves' faces are, for a fold's request: the trim takes them out.
     const std::array<std::vector<SeedFace>, 2> seeds = {seedFaces(found, 0, s.meshA),
                                                         seedFaces(found, 1, s.meshB)};
@@ -432,16 +437,17 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
         RefinementRequest r;
         r.faces[std::size_t(foldedSide)] = seedFacesNear(seeds[std::size_t(foldedSide)], e.at);
         if (r.faces[std::size_t(foldedSide)].empty()) throw;
-        return {r, false, 0.0};  // the checkpoints restore both meshes as they close
+        return {r, false, 0.0, std::nullopt};  // the checkpoints restore both meshes as they close
     }
     const double bandMin = out.bandAfter.min;
     if (grading == EndGrading::Probe && bandMin < kBandFloor) {
         for (const double e : kGradeExponents) {
             IntersectionCurves copy = found;
-            if (gradeCurveEnds(copy, s, s.parameters.tolerance, e)) return {std::nullopt, false, bandMin};
+            if (gradeCurveEnds(copy, s, s.parameters.tolerance, e))
+                return {std::nullopt, false, bandMin, std::move(found)};
         }
     }
-    if (grading == EndGrading::Graded && !(bandMin >= keepAtLeast)) return {std::nullopt, false, bandMin};
+    if (grading == EndGrading::Graded && !(bandMin >= keepAtLeast)) return {std::nullopt, false, bandMin, std::nullopt};
     undoA->commit();
     undoB->commit();
     out.refinedA = refinedA.faceSplits;
@@ -450,7 +456,7 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     warnIfRefinedNearFixed(refinedB, s.nameB, out.warnings, out.warningPlaces);
     out.regionsA = int(s.meshA.regions().size());
     out.regionsB = int(s.meshB.regions().size());
-    return {std::nullopt, true, bandMin};
+    return {std::nullopt, true, bandMin, std::nullopt};
 }
 
 }  // namespace
@@ -460,15 +466,16 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
 // best of them all and the plain one made again (at most 1 + kGradeExponents.size() attempts
 // more). A graded attempt that fails or folds counts as worse: the plain one did neither.
 void keepBestGrading(const Sides& sides, std::vector<RefinementRequest>& requests,
-                     IntersectOutcome& out, double plainBandMin) {
+                     IntersectOutcome& out, double plainBandMin, const IntersectionCurves& curves) {
     double best = plainBandMin;
     int bestExponent = -1;  // -1: plain
     for (std::size_t i = 0; i < kGradeExponents.size(); ++i) {
         const bool last = i + 1 == kGradeExponents.size();
-        Attempt graded{std::nullopt, false, -1.0};
+        Attempt graded{std::nullopt, false, -1.0, std::nullopt};
         try {
             graded = attemptIntersect(sides, requests, out, EndGrading::Graded,
-                                      last ? best : std::max(best, kBandFloor), kGradeExponents[i]);
+                                      last ? best : std::max(best, kBandFloor), kGradeExponents[i],
+                                      &curves);
         } catch (const Error&) {
             // Grading made it fail: the curves as found did not (meshes restored).
         }
@@ -477,12 +484,12 @@ void keepBestGrading(const Sides& sides, std::vector<RefinementRequest>& request
         if (graded.bandMin > best) best = graded.bandMin, bestExponent = int(i);
     }
     if (bestExponent < 0) {
-        attemptIntersect(sides, requests, out, EndGrading::Plain, 0.0);
+        attemptIntersect(sides, requests, out, EndGrading::Plain, 0.0, 1.0, &curves);
         return;
     }
     // The same inputs give the same meshes: this attempt is kept.
     attemptIntersect(sides, requests, out, EndGrading::Graded, -1.0,
-                     kGradeExponents[std::size_t(bestExponent)]);
+                     kGradeExponents[std::size_t(bestExponent)], &curves);
 }
 
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
@@ -502,7 +509,7 @@ IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, S
             requests.push_back(std::move(*probe.fold));
             continue;
         }
-        if (!probe.kept) keepBestGrading(sides, requests, out, probe.bandMin);
+        if (!probe.kept) keepBestGrading(sides, requests, out, probe.bandMin, *probe.curves);
         break;
     }
     out.totalSeconds = secondsSince(start);

@@ -81,7 +81,8 @@ struct IntersectOutcome {
 // Large meshes are edited side by side on two threads: no one may use them during the call.
 // Complexity: that of findIntersectionCurves once per refinement round (plus O(log F) per
 // split), then per mesh proportional to the bands, plus the regions around the created faces
-// (all of them where the edit joins regions); all of it up to 5 times where ends are graded.
+// (all of them where the edit joins regions). Where ends are graded the curves are found once
+// and the trims (with the refinement replayed) made up to 4 times more.
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,
                                    const std::string& nameB, const Surface& b, ShellMesh& meshB,
                                    const IntersectParameters& parameters);
