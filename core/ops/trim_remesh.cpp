@@ -319,10 +319,8 @@ struct PairHash {
     }
 };
 
-double chartAlpha(const Vec2& a, const Vec2& b, const Vec2& c) {
-    const double d = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
-    return d > 0 ? 2.0 * std::sqrt(3.0) * std::abs(cross2(b - a, c - a)) / d : 0.0;
-}
+// The alpha of a triangle in the chart, whichever way it turns.
+double chartAlpha(const Vec2& a, const Vec2& b, const Vec2& c) { return std::abs(triangleAlpha2d(a, b, c)); }
 
 using EdgeKeySet = std::unordered_set<std::pair<int, int>, PairHash>;
 // The (at most two) triangles of each edge, by vertex pair; looked up only (never iterated).
