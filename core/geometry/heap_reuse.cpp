@@ -14,10 +14,11 @@ void keepFreedMemoryForReuse() noexcept {
     mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
     mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
     mallopt(M_TOP_PAD, 64 * 1024 * 1024);  // grow the heap in 64 MB steps, not page by page
-    // One arena for every thread: a worker thread (a Boolean's second side) then reuses what
-    // the main thread freed (an import's buffers) instead of faulting in an arena of its own.
-    // Small allocations stay per thread (glibc's thread caches), so the lock is rarely taken.
-    mallopt(M_ARENA_MAX, 1);
+    // Arenas stay one per thread: with a single arena a worker thread reused what the main
+    // thread freed (a Boolean's first run after an import: 650-930 -> 430-550 ms at 1M), but
+    // two threads trimming meshes side by side then waited on its lock (the trims' re-mesh
+    // at 1M 27-29 -> 54-65 ms in bench_intersect).
+
 #endif
 }
 

@@ -9,8 +9,8 @@
 namespace shellforge {
 
 // Keeps freed memory in the process for reuse: blocks up to 32 MB (glibc's largest mmap
-// threshold) come from the heap, the heap is not trimmed below 1 GB of free memory at its
-// top, and all threads share one heap. The resident size then stays near the largest operation's peak instead of falling back
+// threshold) come from the heap, and the heap is not trimmed below 1 GB of free memory at its
+// top. The resident size then stays near the largest operation's peak instead of falling back
 // after each one. No effect where the C library is not glibc. Never throws.
 void keepFreedMemoryForReuse() noexcept;
 
