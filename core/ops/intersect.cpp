@@ -272,8 +272,15 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
 // O(nodes added), at most log2(h / s) per end.
 // Graded where the better fan of the two wedges, as they stand, would be below this.
 constexpr double kGradeEndBelow = 0.7;
-// The exponents e tried, in order (intersectSurfaces keeps the best band).
-constexpr std::array<double, 3> kGradeExponents = {1.0, 0.6, 0.3};
+// A grading: the exponent e, and whether the curves are also graded where they pass a fixed
+// vertex (gradeSegmentPassingFixedVertex); those tried, in order (intersectSurfaces keeps the
+// best band). The ends alone first: grading the passes as well helps some bands and not others.
+struct Grading {
+    double exponent = 1.0;
+    bool passes = false;
+};
+constexpr std::array<Grading, 5> kGradings = {
+    {{1.0, false}, {0.6, false}, {0.3, false}, {1.0, true}, {0.6, true}}};
 
 // The best alpha at C of a fan of up to 6 triangles bridging spokes of lengths in `ratio` (at
 // most 1) over `angle` (radians): the triangles' spokes shrink by ratio^(1/m), each of angle / m.
@@ -286,20 +293,14 @@ double bestFanAlpha(double ratio, double angle) {
     return best;
 }
 
-bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double tolerance,
-                             double exponent) {
-    const CurveEnd& end = c.ends[std::size_t(k)];
-    if (end.mesh < 0 || end.edge < 0 || c.nodes.size() < 2) return false;
-    const ShellMesh& mesh = end.mesh == 0 ? s.meshA : s.meshB;
-    const TriMesh& m = mesh.mesh();
-    if (std::size_t(end.edge) >= m.n_edges()) return false;
-    const auto h0 = m.halfedge_handle(m.edge_handle(end.edge), 0);
-    const Vec3 b1 = mesh.position(m.from_vertex_handle(h0)), b2 = mesh.position(m.to_vertex_handle(h0));
+// The end C of curve c (k: 0 first, 1 last) graded towards its first neighbour N1 as above,
+// given the fixed point next to it (`nearEnd`, a short s = |C - nearEnd| away) and the span h
+// of the fixed edge it lies on: false if the fans would do without, or nothing could be added.
+bool gradeEndTowards(IntersectionCurve& c, int k, const Sides& s, double tolerance, double exponent,
+                     const Vec3& nearEnd, double shortPiece, double span) {
     const std::size_t iC = k == 0 ? 0 : c.nodes.size() - 1, iN = k == 0 ? 1 : c.nodes.size() - 2;
     const CurveNode C = c.nodes[iC], N = c.nodes[iN];
-    const double s1 = (C.position - b1).norm(), s2 = (C.position - b2).norm();
-    const double shortPiece = std::min(s1, s2), longPiece = std::max(s1, s2);
-    const Vec3 nearEnd = s1 <= s2 ? b1 : b2;
+    const double longPiece = std::max(span - shortPiece, shortPiece);
     const Vec3 chord = N.position - C.position;
     const double l = chord.norm();
     if (!(shortPiece > 0 && l > 0)) return false;
@@ -337,15 +338,118 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
     return true;
 }
 
-// Every open curve's ends graded where they need it; true if any was.
-bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance, double exponent) {
-    bool graded = false;
-    for (IntersectionCurve& c : found.curves) {
-        if (c.closed) continue;
-        graded = gradeEndNearFixedVertex(c, 0, s, tolerance, exponent) || graded;
-        graded = gradeEndNearFixedVertex(c, 1, s, tolerance, exponent) || graded;
+// An end on a boundary or trimming edge B1-B2 of its mesh, graded towards the nearer of B1, B2.
+bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double tolerance,
+                             double exponent) {
+    const CurveEnd& end = c.ends[std::size_t(k)];
+    if (end.mesh < 0 || end.edge < 0 || c.nodes.size() < 2) return false;
+    const ShellMesh& mesh = end.mesh == 0 ? s.meshA : s.meshB;
+    const TriMesh& m = mesh.mesh();
+    if (std::size_t(end.edge) >= m.n_edges()) return false;
+    const auto h0 = m.halfedge_handle(m.edge_handle(end.edge), 0);
+    const Vec3 b1 = mesh.position(m.from_vertex_handle(h0)),
+               b2 = mesh.position(m.to_vertex_handle(h0));
+    const Vec3 C = c.nodes[k == 0 ? 0 : c.nodes.size() - 1].position;
+    const double s1 = (C - b1).norm(), s2 = (C - b2).norm();
+    return gradeEndTowards(c, k, s, tolerance, exponent, s1 <= s2 ? b1 : b2, std::min(s1, s2),
+                           (b1 - b2).norm());
+}
+
+// A curve passing a fixed vertex V of either mesh (on its boundary or an earlier trimming
+// curve) at a distance d below the length l of the segment that passes it leaves V a triangle
+// with that segment (or with the node next to V and its long neighbour segment) thin in d / l,
+// whatever the band does. So the segment gets nodes about V's foot on it (at a node: about
+// that node): one at the foot, then outwards at spacings growing by 2 from d (times
+// `exponent`), each relaxed onto both exact surfaces as gradeEndTowards does. Candidates: the
+// corners of the faces nearest the segment's nodes and their neighbours; a vertex at the node
+// itself (a trimmed mesh, for the probe's question) is not one. Closed curves' closing
+// segment is left as found. At most about 2 log2(l / spacing) < 40 nodes per segment.
+// Passing closer than this fraction of the segment: graded (0.15, 0.3, 0.5: 157, 154, 153
+// bands below the floor on 1000 random pairs, seed 1000; 159 without).
+constexpr double kGradePassingBelow = 0.5;
+
+bool gradeSegmentPassingFixedVertex(IntersectionCurve& c, std::size_t i, const Sides& s,
+                                    double tolerance, double exponent) {
+    const CurveNode P = c.nodes[i], Q = c.nodes[i + 1];
+    const Vec3 chord = Q.position - P.position;
+    const double l = chord.norm();
+    if (!(l > 0)) return false;
+    double nearest = kGradePassingBelow * l, foot = 0.0;
+    for (const ShellMesh* mesh : {&s.meshA, &s.meshB}) {
+        const TriMesh& m = mesh->mesh();
+        const auto consider = [&](TriMesh::VertexHandle v) {
+            const Vec3 x = mesh->position(v);
+            const double t = (x - P.position).dot(chord) / (l * l);
+            // Past the segment: the next one's; the node itself (a trimmed mesh): not fixed.
+            if (!(t >= 0.0 && t <= 1.0) || (x - P.position).norm() < 1e-9 * l ||
+                (x - Q.position).norm() < 1e-9 * l)
+                return;
+            const double d = (x - (P.position + t * chord)).norm();
+            if (!(d < nearest)) return;
+            bool fixed = m.is_boundary(v);
+            for (auto e : m.ve_range(v))
+                fixed = fixed || (mesh->edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming));
+            if (fixed) nearest = d, foot = t * l;
+        };
+        for (const Vec3& at : {P.position, Q.position}) {
+            const TriMesh::FaceHandle f = mesh->nearestFace(at);
+            if (!f.is_valid()) continue;
+            for (auto corner : m.fv_range(f)) {
+                consider(corner);
+                for (auto w : m.vv_range(corner)) consider(w);
+            }
+        }
     }
-    return graded;
+    if (!(nearest < kGradePassingBelow * l)) return false;
+    const double spacing = exponent * nearest;
+    if (!(spacing > 1e-6 * l && spacing > 100.0 * tolerance)) return false;
+    std::vector<double> at = {foot};  // distances along the chord from P
+    for (double offset = spacing, step = spacing; foot + offset < l - 0.6 * step;
+         step *= 2.0, offset += step)
+        at.push_back(foot + offset);
+    for (double offset = spacing, step = spacing; foot - offset > 0.6 * step;
+         step *= 2.0, offset += step)
+        at.push_back(foot - offset);
+    // None nearer the segment's own nodes than half the spacing (a foot at a node: that node).
+    std::erase_if(at, [&](double x) { return x < 0.5 * spacing || x > l - 0.5 * spacing; });
+    if (at.empty()) return false;
+    std::sort(at.begin(), at.end());
+    std::vector<CurveNode> added;
+    double last = 0.0;
+    for (const double x : at) {
+        const double t = x / l;
+        const Vec3 p = P.position + t * chord;
+        const Vec2 uvA = (1 - t) * P.uvA + t * Q.uvA, uvB = (1 - t) * P.uvB + t * Q.uvB;
+        const SurfaceSurfacePoint r = relaxOntoBoth(s.a, uvA, s.b, uvB, p, chord, tolerance);
+        // Off the chord by more than a quarter of the spacing: not this stretch of curve.
+        if (r.status != SolveStatus::Converged || !((r.point - p).norm() < 0.25 * spacing))
+            return false;
+        const double along = (r.point - P.position).dot(chord) / l;
+        if (!(along > last && along < l)) return false;
+        last = along;
+        added.push_back({r.point, unwrapNear(r.uvA, uvA, s.meshA.periods()),
+                         unwrapNear(r.uvB, uvB, s.meshB.periods())});
+    }
+    c.nodes.insert(c.nodes.begin() + std::ptrdiff_t(i) + 1, added.begin(), added.end());
+    return true;
+}
+
+// Every open curve's ends graded where they need it, and with `how.passes` every curve where it
+// passes a fixed vertex; true if any was (with passes: if any pass was, else the same as
+// without).
+bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance, Grading how) {
+    bool gradedPasses = false, gradedEnds = false;
+    for (IntersectionCurve& c : found.curves) {
+        // From the last segment back, so that the nodes added leave the rest's indices.
+        for (std::size_t i = c.nodes.size() - 1; how.passes && i-- > 0;)
+            gradedPasses =
+                gradeSegmentPassingFixedVertex(c, i, s, tolerance, how.exponent) || gradedPasses;
+        if (c.closed) continue;
+        for (int k = 0; k < 2; ++k)
+            gradedEnds = gradeEndNearFixedVertex(c, k, s, tolerance, how.exponent) || gradedEnds;
+    }
+    // Grading the passes too changes nothing more than the ends alone where there are none.
+    return how.passes ? gradedPasses : gradedEnds;
 }
 
 // The band floor that the issue counts as a success (test_intersect_property): below it, a
@@ -353,7 +457,7 @@ bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance,
 constexpr double kBandFloor = 0.2;
 
 // How an attempt treats curve ends next to a fixed vertex: Probe trims the curves as found and
-// keeps the result unless its band is below kBandFloor and grading (any of kGradeExponents)
+// keeps the result unless its band is below kBandFloor and grading (any of kGradings)
 // would change a curve; Graded grades them (with the exponent given) and keeps the result
 // only if its band is no worse than `keepAtLeast`; Plain trims the curves as found and keeps
 // the result.
@@ -377,7 +481,7 @@ struct Attempt {
 // attempt costs the replayed refinement and the trims, both local to the curves.
 Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& requests,
                          IntersectOutcome& out, EndGrading grading, double keepAtLeast,
-                         double exponent = 1.0, const IntersectionCurves* reuse = nullptr) {
+                         Grading how = {}, const IntersectionCurves* reuse = nullptr) {
     IntersectionOptions options;
     options.tolerance = s.parameters.tolerance;
     options.spacing = s.parameters.spacing;
@@ -423,8 +527,8 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     // than the edit).
     if (!undoA) undoA.emplace(s.meshA);
     if (!undoB) undoB.emplace(s.meshB);
-    const bool graded = grading == EndGrading::Graded &&
-                        gradeCurveEnds(found, s, s.parameters.tolerance, exponent);
+    const bool graded =
+        grading == EndGrading::Graded && gradeCurveEnds(found, s, s.parameters.tolerance, how);
     if (grading == EndGrading::Graded && !graded) return {std::nullopt, false, 0.0, std::nullopt};
     // Where the curves' faces are, for a fold's request: the trim takes them out.
     const std::array<std::vector<SeedFace>, 2> seeds = {seedFaces(found, 0, s.meshA),
@@ -441,7 +545,7 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
     }
     const double bandMin = out.bandAfter.min;
     if (grading == EndGrading::Probe && bandMin < kBandFloor) {
-        for (const double e : kGradeExponents) {
+        for (const Grading& e : kGradings) {
             IntersectionCurves copy = found;
             if (gradeCurveEnds(copy, s, s.parameters.tolerance, e))
                 return {std::nullopt, false, bandMin, std::move(found)};
@@ -462,34 +566,34 @@ Attempt attemptIntersect(const Sides& s, std::vector<RefinementRequest>& request
 }  // namespace
 
 // A band below the floor next to a gradable curve end (the probe's, `plainBandMin`, not kept):
-// each grading of kGradeExponents tried in turn, the first to reach the floor kept, else the
-// best of them all and the plain one made again (at most 1 + kGradeExponents.size() attempts
+// each grading of kGradings tried in turn, the first to reach the floor kept, else the
+// best of them all and the plain one made again (at most 1 + kGradings.size() attempts
 // more). A graded attempt that fails or folds counts as worse: the plain one did neither.
 void keepBestGrading(const Sides& sides, std::vector<RefinementRequest>& requests,
                      IntersectOutcome& out, double plainBandMin, const IntersectionCurves& curves) {
     double best = plainBandMin;
-    int bestExponent = -1;  // -1: plain
-    for (std::size_t i = 0; i < kGradeExponents.size(); ++i) {
-        const bool last = i + 1 == kGradeExponents.size();
+    int bestGrading = -1;  // -1: plain
+    for (std::size_t i = 0; i < kGradings.size(); ++i) {
+        const bool last = i + 1 == kGradings.size();
         Attempt graded{std::nullopt, false, -1.0, std::nullopt};
         try {
-            graded = attemptIntersect(sides, requests, out, EndGrading::Graded,
-                                      last ? best : std::max(best, kBandFloor), kGradeExponents[i],
-                                      &curves);
+            graded =
+                attemptIntersect(sides, requests, out, EndGrading::Graded,
+                                 last ? best : std::max(best, kBandFloor), kGradings[i], &curves);
         } catch (const Error&) {
             // Grading made it fail: the curves as found did not (meshes restored).
         }
         if (graded.fold) graded.bandMin = -1.0;
         if (graded.kept && !graded.fold) return;
-        if (graded.bandMin > best) best = graded.bandMin, bestExponent = int(i);
+        if (graded.bandMin > best) best = graded.bandMin, bestGrading = int(i);
     }
-    if (bestExponent < 0) {
-        attemptIntersect(sides, requests, out, EndGrading::Plain, 0.0, 1.0, &curves);
+    if (bestGrading < 0) {
+        attemptIntersect(sides, requests, out, EndGrading::Plain, 0.0, {}, &curves);
         return;
     }
     // The same inputs give the same meshes: this attempt is kept.
     attemptIntersect(sides, requests, out, EndGrading::Graded, -1.0,
-                     kGradeExponents[std::size_t(bestExponent)], &curves);
+                     kGradings[std::size_t(bestGrading)], &curves);
 }
 
 IntersectOutcome intersectSurfaces(const std::string& nameA, const Surface& a, ShellMesh& meshA,

@@ -121,11 +121,16 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // beyond the boundary vertex (or on the other side of the end) takes as the apex of its one
     // triangle whichever small-scale point near the end sees it widest, which the constrained
     // Delaunay triangulation makes thin, and that edge may not be split.
+    // Then a curve passing a fixed vertex of either mesh within half a segment is graded about
+    // that vertex's foot too (tried after the ends alone, the best band kept): (b) 32, (c) 10.
+    // Of the (b) left on 1000 pairs (seed 1000), about half are an end on a boundary edge still
+    // thin after grading, a quarter an end inside a mesh next to a fixed edge of it (which
+    // only splitting that edge would help), the rest a curve node next to a fixed vertex.
     const int low = byKept + own;
     EXPECT_EQ(noWorse + low, lowBand);
-    EXPECT_LE(byKept, 34);
+    EXPECT_LE(byKept, 32);
     EXPECT_LE(own, 10);
-    EXPECT_LE(low, 44);
+    EXPECT_LE(low, 42);
 }
 
 // Was a band of min alpha 0.037 (cone x cone 1069): a curve ends on the rim of cone "a" 0.003
@@ -137,6 +142,21 @@ TEST(IntersectProperty, ACurveEndNextToARimVertexIsGradedAboveTheFloor) {
     pair.json = R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cone", "center": [0.55958570737451119, 0.34820659632682754, -0.58525683228326419], "axis": [-0.45072269906875928, 0.11599086262792638, 0.88509613507855867], "radius": [0.40238751256335814, 0.37982605044808482], "height": 1.5079243846646464, "segments": [19, 12]},
           "b": {"type": "cone", "center": [-1.0405000561578686, 0.47590348651185072, 0.94093062014725404], "axis": [0.84534252594105608, 0.046662859188361765, -0.53218285523677122], "radius": [0.5802294637195311, 0], "height": 2.74229053346534, "segments": [17, 25]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
+    const PairOutcome o = runPair(pair);
+    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
+    EXPECT_GE(o.curves, 1);
+    EXPECT_GE(o.bandMinAlpha, 0.2);
+}
+
+// Was a band of min alpha 0.143 (cylinder x torus 1290, every end grading tried): the curve
+// passes a fixed vertex closer than its segments are long, so that vertex's one triangle with
+// the passing segment was thin. The curve is now graded about that vertex's foot (0.278).
+TEST(IntersectProperty, ACurvePassingAFixedVertexIsGradedAboveTheFloor) {
+    PairCase pair;
+    pair.json = R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [-1.151794542865713, 0.23571142799209865, -0.80630277423028773], "axis": [0.70041588374145269, 0.26804370959397167, 0.66149086127457768], "radius": 0.40546879836756611, "height": 1.3537170950131536, "segments": [31, 16]},
+          "b": {"type": "torus", "center": [-0.96941363192114371, 0.83709936163292908, -0.24167969685292479], "axis": [0.12493255132106103, 0.24832628560531583, 0.96058623428502121], "major_radius": 0.99317347785263177, "minor_radius": 0.15928926267534721, "segments": [55, 9]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
     const PairOutcome o = runPair(pair);
     ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
