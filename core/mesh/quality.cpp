@@ -23,6 +23,17 @@ double triangleAlpha2d(const Vec2& a, const Vec2& b, const Vec2& c) {
     return 2.0 * std::sqrt(3.0) * (ab.x() * ac.y() - ab.y() * ac.x()) / denominator;
 }
 
+FanChoice bestFan(double ratio, double angle, int maxTriangles) {
+    FanChoice best;
+    for (int m = 1; m <= maxTriangles; ++m) {
+        // Each triangle has sides 1 and q at the angle phi.
+        const double q = std::pow(ratio, 1.0 / m), phi = angle / m;
+        const double alpha = std::sqrt(3.0) * q * std::sin(phi) / (1.0 + q * q - q * std::cos(phi));
+        if (m == 1 || alpha > best.alpha) best = {m, alpha};
+    }
+    return best;
+}
+
 QualityStats qualityStats(const std::vector<double>& alphas) {
     QualityStats s;
     s.count = alphas.size();

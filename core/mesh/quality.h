@@ -25,6 +25,17 @@ double triangleAlpha(const Vec3& a, const Vec3& b, const Vec3& c);
 // placed in 3D. Never throws; O(1).
 double triangleAlpha2d(const Vec2& a, const Vec2& b, const Vec2& c);
 
+// A fan at a corner between two fixed edges of lengths r and ratio r (ratio in (0, 1]) at an
+// angle `angle` (radians), of m triangles whose spokes shrink geometrically (by ratio^(1/m),
+// each triangle angle / m): the m up to `maxTriangles` whose triangles have the best alpha
+// (the fewest on a tie), and that alpha. What a fan can do bounds every triangulation's
+// triangles at the corner. Never throws; O(maxTriangles).
+struct FanChoice {
+    int triangles = 1;
+    double alpha = 0.0;
+};
+FanChoice bestFan(double ratio, double angle, int maxTriangles);
+
 struct QualityStats {
     std::size_t count = 0;
     double mean = 0.0, min = 0.0, max = 0.0, stddev = 0.0;  // all 0 when count == 0

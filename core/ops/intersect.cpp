@@ -12,6 +12,7 @@
 #include "geometry/format.h"
 #include "geometry/stopwatch.h"
 #include "mesh/local_refinement.h"
+#include "mesh/quality.h"
 #include "ops/intersection_curves.h"
 #include "ops/surface_newton.h"
 #include "ops/trim_remesh.h"
@@ -282,16 +283,8 @@ struct Grading {
 constexpr std::array<Grading, 5> kGradings = {
     {{1.0, false}, {0.6, false}, {0.3, false}, {1.0, true}, {0.6, true}}};
 
-// The best alpha at C of a fan of up to 6 triangles bridging spokes of lengths in `ratio` (at
-// most 1) over `angle` (radians): the triangles' spokes shrink by ratio^(1/m), each of angle / m.
-double bestFanAlpha(double ratio, double angle) {
-    double best = 0.0;
-    for (int m = 1; m <= 6; ++m) {
-        const double q = std::pow(ratio, 1.0 / m), phi = angle / m;
-        best = std::max(best, std::sqrt(3.0) * q * std::sin(phi) / (1.0 + q * q - q * std::cos(phi)));
-    }
-    return best;
-}
+// The most triangles in a fan at a curve end, as the trim's fans make them (fanFixedCorners).
+constexpr int kFanTriangles = 6;
 
 // The end C of curve c (k: 0 first, 1 last) graded towards its first neighbour N1 as above,
 // given the fixed point next to it (`nearEnd`, a short s = |C - nearEnd| away) and the span h
@@ -307,8 +300,9 @@ bool gradeEndTowards(IntersectionCurve& c, int k, const Sides& s, double toleran
     const double cosTheta = std::clamp(chord.dot(nearEnd - C.position) / (l * shortPiece), -1.0, 1.0);
     const double angle = std::acos(cosTheta), theta = angle / std::numbers::pi;  // in half turns
     const auto ratio = [](double a, double b) { return std::min(a, b) / std::max(a, b); };
-    if (std::min(bestFanAlpha(ratio(shortPiece, l), angle),
-                 bestFanAlpha(ratio(l, longPiece), std::numbers::pi - angle)) >= kGradeEndBelow)
+    if (std::min(bestFan(ratio(shortPiece, l), angle, kFanTriangles).alpha,
+                 bestFan(ratio(l, longPiece), std::numbers::pi - angle, kFanTriangles).alpha) >=
+        kGradeEndBelow)
         return false;
     const double first = shortPiece * std::pow((shortPiece + longPiece) / shortPiece, theta * exponent);
     // A first node closer to the end than the trim tells points apart (1e-7 of a band's size)

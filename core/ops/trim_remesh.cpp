@@ -437,11 +437,6 @@ bool steinerPointFits(const PlanarDomain& domain, const std::array<int, 3>& q, c
     return true;
 }
 
-// The alpha of a triangle with sides r and q r at an angle theta: a fan's triangles at its
-// corner when the radii shrink by q from one to the next.
-double fanAlpha(double q, double theta) {
-    return std::sqrt(3.0) * q * std::sin(theta) / (1.0 + q * q - q * std::cos(theta));
-}
 
 // The minimum alpha in space of `triangles` (corners at `position`), and of those with a
 // corner in `at`.
@@ -464,7 +459,7 @@ std::pair<double, double> minAlphas(const std::vector<Vec3>& position,
 // short curve segment by a long one. Neither edge may be split, so every triangle on the
 // short one is thin unless the corner's wedge is fanned: Steiner points at c + r_j (rotated
 // j / m of the wedge), the radii shrinking geometrically from the long edge's length to the
-// short one's, m chosen for the best fan triangle (fanAlpha). Each fan is kept only if its
+// short one's, m chosen for the best fan triangle (bestFan, mesh/quality.h). Each fan is kept only if its
 // triangles at c beat the poor one and the band's worst triangle is no worse. O(poor corners
 // x triangulation).
 void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart& chart,
@@ -498,10 +493,7 @@ void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart&
         const double L = uFar.norm(), sNear = uNear.norm();
         const double phi = std::atan2(std::abs(cross2(uFar, uNear)), uFar.dot(uNear));
         if (!(L > 0 && sNear > 0 && phi > 0)) continue;
-        int m = 1;
-        double best = fanAlpha(sNear / L, phi);
-        for (int k = 2; k <= kMaxFanTriangles; ++k)
-            if (const double a = fanAlpha(std::pow(sNear / L, 1.0 / k), phi / k); a > best) best = a, m = k;
+        const int m = bestFan(sNear / L, phi, kMaxFanTriangles).triangles;
         if (m == 1) continue;
         const double turn = cross2(uFar, uNear) > 0 ? 1.0 : -1.0, q = std::pow(sNear / L, 1.0 / m);
         const auto [allBefore, localBefore] = minAlphas(position, triangles, {c});

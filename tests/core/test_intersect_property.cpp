@@ -24,6 +24,17 @@ void expectTrimmed(const std::string& json) {
     EXPECT_GE(o.curves, 1);
 }
 
+// The same, with the band's min alpha at the issue's floor: a regression test for a band that
+// was below it.
+void expectTrimmedAboveTheFloor(const std::string& json) {
+    PairCase pair;
+    pair.json = json;
+    const PairOutcome o = runPair(pair);
+    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
+    EXPECT_GE(o.curves, 1);
+    EXPECT_GE(o.bandMinAlpha, 0.2);
+}
+
 }  // namespace
 
 // Known internal failures: none in this test's 280 pairs, nor in the long run
@@ -138,30 +149,20 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
 // the triangle between the short piece of rim and that segment was a needle whatever the fan.
 // The curve is now graded next to that end and the band is above the floor (0.30).
 TEST(IntersectProperty, ACurveEndNextToARimVertexIsGradedAboveTheFloor) {
-    PairCase pair;
-    pair.json = R"({"shellforge": 1, "surfaces": {
+    expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cone", "center": [0.55958570737451119, 0.34820659632682754, -0.58525683228326419], "axis": [-0.45072269906875928, 0.11599086262792638, 0.88509613507855867], "radius": [0.40238751256335814, 0.37982605044808482], "height": 1.5079243846646464, "segments": [19, 12]},
           "b": {"type": "cone", "center": [-1.0405000561578686, 0.47590348651185072, 0.94093062014725404], "axis": [0.84534252594105608, 0.046662859188361765, -0.53218285523677122], "radius": [0.5802294637195311, 0], "height": 2.74229053346534, "segments": [17, 25]}},
-         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
-    const PairOutcome o = runPair(pair);
-    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
-    EXPECT_GE(o.curves, 1);
-    EXPECT_GE(o.bandMinAlpha, 0.2);
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
 
 // Was a band of min alpha 0.143 (cylinder x torus 1290, every end grading tried): the curve
 // passes a fixed vertex closer than its segments are long, so that vertex's one triangle with
 // the passing segment was thin. The curve is now graded about that vertex's foot (0.278).
 TEST(IntersectProperty, ACurvePassingAFixedVertexIsGradedAboveTheFloor) {
-    PairCase pair;
-    pair.json = R"({"shellforge": 1, "surfaces": {
+    expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cylinder", "center": [-1.151794542865713, 0.23571142799209865, -0.80630277423028773], "axis": [0.70041588374145269, 0.26804370959397167, 0.66149086127457768], "radius": 0.40546879836756611, "height": 1.3537170950131536, "segments": [31, 16]},
           "b": {"type": "torus", "center": [-0.96941363192114371, 0.83709936163292908, -0.24167969685292479], "axis": [0.12493255132106103, 0.24832628560531583, 0.96058623428502121], "major_radius": 0.99317347785263177, "minor_radius": 0.15928926267534721, "segments": [55, 9]}},
-         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
-    const PairOutcome o = runPair(pair);
-    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
-    EXPECT_GE(o.curves, 1);
-    EXPECT_GE(o.bandMinAlpha, 0.2);
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
 
 // Was "curve node is not on the mesh" (torus x sphere): point location in (u,v) put a pole at

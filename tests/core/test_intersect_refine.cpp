@@ -66,23 +66,25 @@ bool sameMesh(const ShellMesh& x, const ShellMesh& y) {
     return x.regions().size() == y.regions().size();
 }
 
-// Refused as too coarse with refinement off (meshes untouched), then trimmed with it: both
-// meshes valid, the curve nodes on both exact surfaces, and at least one mesh refined.
+// Refused (a Refusal saying `refusal`: too coarse by default) with refinement off, meshes
+// untouched; then trimmed with `rounds` of refinement (-1: the bound derived from the input):
+// both meshes valid, the curve nodes on both exact surfaces, and at least one mesh refined.
+template <class Refusal = CoarseMeshError>
 IntersectOutcome expectRefinedInsteadOfRefused(const std::string& surfaces,
-                                               const std::string& refusal) {
+                                               const std::string& refusal, int rounds = 8) {
     Pair refused = evaluatePair(surfaces);
     const ShellMesh a0 = refused.ev.surfaces[0].mesh, b0 = refused.ev.surfaces[1].mesh;
     try {
         intersect(refused, 0);
         ADD_FAILURE() << "not refused without refinement";
-    } catch (const CoarseMeshError& e) {
+    } catch (const Refusal& e) {
         EXPECT_NE(std::string(e.what()).find(refusal), std::string::npos) << e.what();
     }
     EXPECT_TRUE(sameMesh(a0, refused.ev.surfaces[0].mesh));
     EXPECT_TRUE(sameMesh(b0, refused.ev.surfaces[1].mesh));
 
     Pair p = evaluatePair(surfaces);
-    const IntersectOutcome x = intersect(p, 8);
+    const IntersectOutcome x = intersect(p, rounds);
     EXPECT_GE(x.curves.size(), 1u);
     EXPECT_GT(x.refinedA + x.refinedB, 0);
     for (int side = 0; side < 2; ++side) {
@@ -163,32 +165,12 @@ TEST(IntersectRefine, AFoldedBandIsRefinedAtTheFoldInsteadOfRefused) {
     const std::string surfaces = R"(
         "a": {"type": "sphere", "center": [0.50431244313805146, 0.35589991251558628, 0.21794778454077146], "radius": 0.95375909365032796, "axis": [-0.56968116617640685, 0.36990465295432406, 0.73391683222735127], "segments": [35, 17]},
         "b": {"type": "sphere", "center": [0.55488828650201771, 0.1659053821920401, 0.0067681132253524512], "radius": 0.93534790561889614, "axis": [0.90529075596058328, -0.30945465372744346, 0.2910093889529064], "segments": [41, 20]})";
-    Pair refused = evaluatePair(surfaces);
-    const ShellMesh a0 = refused.ev.surfaces[0].mesh, b0 = refused.ev.surfaces[1].mesh;
-    try {
-        intersect(refused, 0);
-        ADD_FAILURE() << "not refused without refinement";
-    } catch (const FoldedBandError& e) {
-        EXPECT_NE(std::string(e.what()).find("surface \"b\" (intersected with \"a\"): the "
-                                             "re-meshed band folds over near"),
-                  std::string::npos)
-            << e.what();
-    }
-    EXPECT_TRUE(sameMesh(a0, refused.ev.surfaces[0].mesh));
-    EXPECT_TRUE(sameMesh(b0, refused.ev.surfaces[1].mesh));
-
-    Pair p = evaluatePair(surfaces);
-    const IntersectOutcome x = intersect(p, -1);  // the bound derived from the input
+    const IntersectOutcome x = expectRefinedInsteadOfRefused<FoldedBandError>(
+        surfaces, "surface \"b\" (intersected with \"a\"): the re-meshed band folds over near",
+        -1);  // the bound derived from the input
     ASSERT_EQ(x.curves.size(), 1u);
     EXPECT_EQ(x.refinedA, 0);
     EXPECT_GT(x.refinedB, 0);
-    for (int side = 0; side < 2; ++side) {
-        const auto violations = detail::meshViolations(
-            side == 0 ? "a" : "b", side == 0 ? a0 : b0, p.ev.surfaces[std::size_t(side)].mesh,
-            *p.ev.surfaces[std::size_t(side)].surface, x.curves, side == 0, p.size);
-        for (const auto& v : violations) ADD_FAILURE() << v;
-    }
-    EXPECT_LE(x.curves[0].maxGap, 1e-9 * p.size);
 }
 
 // Splitting an edge of a structured mesh: both faces split (conforming), the node on the
