@@ -210,6 +210,21 @@ bool refinementExhausted(const Sides& s, std::size_t requests, const LocalRefine
 
 // Both meshes trimmed along the curves behind their checkpoints, their bands tested for folds
 // (FoldedBandError, with `foldedSide` set to the mesh that folded), and the outcome filled.
+// The bands split the surface's boundary (TrimResult::boundarySplits): said, since a surface
+// sharing that boundary no longer meets this one node to node there.
+void warnIfBoundarySplit(const TrimResult& r, const std::string& name,
+                         std::vector<std::string>& warnings, std::vector<WarningPlace>& places) {
+    if (r.boundarySplits == 0) return;
+    addPlacedWarning(warnings, places,
+                     "surface \"" + name + "\": its boundary was split at " +
+                         std::to_string(r.boundarySplits) +
+                         " point(s) next to the curve, the first near " +
+                         formatPoint(r.firstBoundarySplit, 6) +
+                         ", so that the re-meshed triangles keep their shape (a surface sharing "
+                         "that boundary no longer meets this one node to node there)",
+                     r.firstBoundarySplit, name);
+}
+
 void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& undoA,
               MeshCheckpoint& undoB, IntersectOutcome& out, int& foldedSide, bool gradedEnds) {
     TrimOptions trim;
@@ -241,6 +256,8 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
     foldedSide = -1;
     warnIfSlivers(resultA, s.nameA, out.warnings, out.warningPlaces);
     warnIfSlivers(resultB, s.nameB, out.warnings, out.warningPlaces);
+    warnIfBoundarySplit(resultA, s.nameA, out.warnings, out.warningPlaces);
+    warnIfBoundarySplit(resultB, s.nameB, out.warnings, out.warningPlaces);
     out.remeshSeconds = resultA.remeshSeconds + resultB.remeshSeconds;
     out.smoothSeconds = resultA.smoothSeconds + resultB.smoothSeconds;
     out.facesChangedA = resultA.facesChanged;

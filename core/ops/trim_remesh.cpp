@@ -384,55 +384,71 @@ std::optional<SteinerCandidate> poorTriangleCentre(const PlanarDomain& domain,
     return SteinerCandidate{centre, shortest};
 }
 
-// The triangle holding x well inside (every barycentric coordinate above 0.05), with x's
-// coordinates in it: triangle t itself or a neighbour across a free edge; -1 if none.
+// The triangle holding x well inside (every edge farther from x than `clearance`), with x's
+// coordinates in it: found by walking from
+// triangle t towards x across free edges only (a fixed edge between t and x: -1, x is not seen
+// from t, as Ruppert's rule has it, and a point beyond a curve or the rim may not go there).
+// At most one step per triangle.
 int holdingTriangle(const PlanarDomain& domain, const std::vector<std::array<int, 3>>& triangles,
                     int t, const Vec2& x, const EdgeKeySet& fixedEdges,
-                    const TrianglesOfEdge& trianglesOfEdge, Vec3& weights, double clearance = 0.0) {
-    const auto& tri = triangles[std::size_t(t)];
-    std::vector<int> candidates{t};
-    for (int k = 0; k < 3; ++k) {
-        const auto key = edgeKey(tri[std::size_t(k)], tri[std::size_t((k + 1) % 3)]);
-        if (fixedEdges.count(key)) continue;
-        const auto it = trianglesOfEdge.find(key);
-        if (it == trianglesOfEdge.end()) continue;
-        for (int u : it->second)
-            if (u >= 0 && u != t) candidates.push_back(u);
-    }
-    for (int u : candidates) {
-        const auto& q = triangles[std::size_t(u)];
+                    const TrianglesOfEdge& trianglesOfEdge, Vec3& weights, double clearance,
+                    std::pair<int, int>* blockedBy = nullptr) {
+    int previous = -1;
+    for (std::size_t step = 0; step <= triangles.size() && t >= 0; ++step) {
+        const auto& q = triangles[std::size_t(t)];
         const std::array<Vec2, 3> corners{domain.points[std::size_t(q[0])],
                                           domain.points[std::size_t(q[1])],
                                           domain.points[std::size_t(q[2])]};
         const std::optional<Vec3> w = barycentric(corners, x);
-        if (!w) continue;
-        bool inside = w->minCoeff() > 0.05;
-        if (clearance > 0 && w->minCoeff() > 0) {
+        if (!w) return -1;
+        if (w->minCoeff() > 0) {
             // Well inside by distance: each weight times the height over its opposite edge.
             const double area2 = std::abs(cross2(corners[1] - corners[0], corners[2] - corners[0]));
-            inside = true;
+            bool inside = true;
             for (int k = 0; k < 3; ++k)
                 inside = inside && (*w)[k] * area2 / (corners[std::size_t((k + 1) % 3)] - corners[std::size_t((k + 2) % 3)]).norm() > clearance;
-        }
-        if (inside) {
+            if (!inside) return -1;
             weights = *w;
-            return u;
+            return t;
         }
+        // Across the edge facing the most negative weight; not back where the walk came from.
+        int next = -1;
+        double most = 0.0;
+        for (int k = 0; k < 3; ++k) {
+            if (!((*w)[k] < most)) continue;
+            const auto key = edgeKey(q[std::size_t((k + 1) % 3)], q[std::size_t((k + 2) % 3)]);
+            if (fixedEdges.count(key)) {
+                if (blockedBy) *blockedBy = key;
+                return -1;
+            }
+            const auto it = trianglesOfEdge.find(key);
+            if (it == trianglesOfEdge.end()) continue;
+            const int u = it->second[0] == t ? it->second[1] : it->second[0];
+            if (u < 0 || u == previous) continue;
+            most = (*w)[k];
+            next = u;
+        }
+        previous = t;
+        t = next;
     }
     return -1;
 }
 
-// May a point go at x in triangle q? Not within `spacing` of a corner, nor inside the
-// diametral circle of one of q's constrained edges (encroachment).
+// May a point go at x in triangle q? Not within `spacing` of a corner, nor where it sees one
+// of q's constrained edges at more than 120 degrees.
 bool steinerPointFits(const PlanarDomain& domain, const std::array<int, 3>& q, const Vec2& x,
                       double spacing, const EdgeKeySet& fixedEdges) {
     for (int k = 0; k < 3; ++k) {
         const int i = q[std::size_t(k)], j = q[std::size_t((k + 1) % 3)];
         const Vec2 pi = domain.points[std::size_t(i)], pj = domain.points[std::size_t(j)];
         if (!((pi - x).norm() > spacing)) return false;
-        if (fixedEdges.count(edgeKey(i, j)) &&
-            !((x - 0.5 * (pi + pj)).norm() > 0.5 * (pi - pj).norm()))
-            return false;
+        if (!fixedEdges.count(edgeKey(i, j))) continue;
+        // A point that sees a fixed edge wider than 120 degrees would make the triangle on it
+        // poor. (Not Ruppert's diametral circle: these edges may not be split, and on a long
+        // rim edge next to fine curve nodes that circle held most of the band, so that no
+        // point went in and the needles stayed.)
+        const Vec2 a = pi - x, b = pj - x;
+        if (!(a.dot(b) > -0.5 * a.norm() * b.norm())) return false;
     }
     return true;
 }
@@ -546,34 +562,101 @@ void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart&
     }
 }
 
+// The distance from x to segment a-b in the chart.
+double segmentDistance2d(const Vec2& x, const Vec2& a, const Vec2& b) {
+    const Vec2 ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (x - (a + t * ab)).norm();
+}
+
+// A boundary piece is split only with a curve node nearer to it than this fraction of its
+// length (0.05, 0.1, 0.15, 0.2 and no bound: 26, 16, 15, 15 and 15 bands below 0.2 on the
+// property test's 280 pairs; a pin through a plate of 2 triangles, 0.2 of the edge from it,
+// is warned about as before rather than re-meshed up to its far boundary).
+constexpr double kSplitNear = 0.15;
+
+// The band's rim pieces that lie on the surface's boundary (not on a trimming curve, which the
+// other mesh shares) along an iso-parameter line: those a Steiner point may split, at the
+// (u,v) midpoint, so the new vertex is on the boundary exactly. By segment, its rim edge; and
+// each split rim edge's chain of points (BandDomain::splitChains), kept up to date.
+struct SplittableBoundary {
+    // By segment: its rim edge, and the curve node's point nearest to it.
+    struct Piece {
+        int rimEdge = -1;
+        int node = -1;
+    };
+    std::unordered_map<std::pair<int, int>, Piece, PairHash> rimOfSegment;
+    std::map<int, std::vector<int>>* chains = nullptr;
+    const std::vector<std::array<int, 2>>* rimEdges = nullptr;
+    int splits = 0;
+    Vec2 firstUv = Vec2::Zero();  // of the first split point
+};
+
 // Where the band joins fine curve nodes to a coarse mesh (or the reverse) the triangulation of
-// the given points alone has poor triangles. Their circumcentres are added as free points, a
-// few rounds, unless one would crowd a vertex or encroach on a constrained edge (curve and rim
-// edges are shared with other meshes and may not be split). Steiner points get (u,v) by linear
+// the given points alone has poor triangles. Their circumcentres (or off-centres) are added as
+// free points, a few rounds, unless one would crowd a vertex or encroach on a constrained edge
+// (curve and rim edges are shared with other meshes and may not be split); as Ruppert's rule
+// has it, a point that would encroach on a piece of the surface's boundary (or lies beyond
+// one) splits that piece instead (`boundary`). Steiner points get (u,v) by linear
 // interpolation in the triangle holding them.
-void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDomain& domain,
-                             std::vector<Vec2>& pointUv,
-                             std::vector<std::array<int, 3>>& triangles, bool offCentres) {
+void refineWithSteinerPoints(const ShellMesh& mesh, const Surface& surface, const Chart& chart,
+                             PlanarDomain& domain, std::vector<Vec2>& pointUv,
+                             std::vector<std::array<int, 3>>& triangles, bool offCentres,
+                             SplittableBoundary& boundary) {
     EdgeKeySet fixedEdges;
     fixedEdges.reserve(2 * (domain.boundary.size() + domain.constraints.size()));
     for (const auto& e : domain.boundary) fixedEdges.insert(edgeKey(e[0], e[1]));
     for (const auto& e : domain.constraints) fixedEdges.insert(edgeKey(e[0], e[1]));
-    for (int round = 0; round < 4; ++round) {
+    // Rounds: 4, 8, 12 and 16 left 45, 15, 14 and 14 bands below 0.2 on the property test's
+    // 280 pairs (with the boundary splits; 45, 38 without), each a pass over the band.
+    constexpr int kRounds = 8;
+    for (int round = 0; round < kRounds; ++round) {
         const TrianglesOfEdge trianglesOfEdge = trianglesOfEdges(triangles);
         std::vector<Vec2> added, addedUv;
+        std::vector<std::pair<int, int>> splits;
+        const auto splitLater = [&](const std::pair<int, int>& key, double shortest) {
+            const auto it = boundary.rimOfSegment.find(key);
+            if (it == boundary.rimOfSegment.end()) return false;
+            const Vec2 a = domain.points[std::size_t(key.first)], b = domain.points[std::size_t(key.second)];
+            const double length = (a - b).norm();
+            // Only next to the curve: a piece with a curve node nearer than kSplitNear of its
+            // length, whose triangle would be thin with that node as its apex. The halves
+            // are split again while it is so, which grades the boundary towards the node and
+            // stops there; and no piece shorter than the poor triangle's shortest edge is
+            // halved for it.
+            if (!(segmentDistance2d(domain.points[std::size_t(it->second.node)], a, b) < kSplitNear * length))
+                return false;
+            if (!(length > shortest)) return false;
+            if (std::find(splits.begin(), splits.end(), key) == splits.end()) splits.push_back(key);
+            return true;
+        };
         for (std::size_t t = 0; t < triangles.size(); ++t) {
             const std::optional<SteinerCandidate> candidate =
                 poorTriangleCentre(domain, triangles[t], fixedEdges, offCentres);
             if (!candidate) continue;
             const Vec2& centre = candidate->centre;
             Vec3 weights;
-            // An off-centre is held by distance (a quarter of the short edge from every edge):
-            // inside a long needle its weight towards the far corner is small by nature.
+            std::pair<int, int> blockedBy{-1, -1};
+            // Held by distance (0.05 of the short edge from every edge, a quarter for an
+            // off-centre): inside a long needle a weight towards a far corner is small by nature.
             const int holder = holdingTriangle(domain, triangles, int(t), centre, fixedEdges,
                                                trianglesOfEdge, weights,
-                                               candidate->offCentre ? 0.25 * candidate->shortest : 0.0);
-            if (holder < 0) continue;
+                                               (candidate->offCentre ? 0.25 : 0.05) * candidate->shortest,
+                                               &blockedBy);
+            if (holder < 0) {
+                if (blockedBy.first >= 0) splitLater(blockedBy, candidate->shortest);
+                continue;
+            }
             const auto& q = triangles[std::size_t(holder)];
+            bool encroachesBoundary = false;
+            for (int k = 0; k < 3; ++k) {
+                const int i = q[std::size_t(k)], j = q[std::size_t((k + 1) % 3)];
+                const Vec2 pi = domain.points[std::size_t(i)], pj = domain.points[std::size_t(j)];
+                if (fixedEdges.count(edgeKey(i, j)) &&
+                    !((centre - 0.5 * (pi + pj)).norm() > 0.5 * (pi - pj).norm()))
+                    encroachesBoundary = splitLater(edgeKey(i, j), candidate->shortest) || encroachesBoundary;
+            }
+            if (encroachesBoundary) continue;
             const double spacing = 0.5 * candidate->shortest;
             bool ok = steinerPointFits(domain, q, centre, spacing, fixedEdges);
             for (const Vec2& other : added) ok = ok && (other - centre).norm() > spacing;
@@ -591,16 +674,59 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Chart& chart, PlanarDo
             added.push_back(centre);
             addedUv.push_back(unwrapNear(*uv, interpolated, mesh.periods()));
         }
-        if (added.empty()) return;
+        if (added.empty() && splits.empty()) return;
         PlanarDomain refined = domain;
+        std::vector<Vec2> refinedUv = pointUv;
+        SplittableBoundary split = boundary;
+        std::map<int, std::vector<int>> chains = *boundary.chains;
+        EdgeKeySet refinedFixed = fixedEdges;
+        for (const auto& key : splits) {
+            const SplittableBoundary::Piece piece = split.rimOfSegment.at(key);
+            const int e = piece.rimEdge;
+            const Vec2 uvA = refinedUv[std::size_t(key.first)];
+            const Vec2 uv = 0.5 * (uvA + unwrapNear(refinedUv[std::size_t(key.second)], uvA, mesh.periods()));
+            const Vec2 wrapped = mesh.wrapUv(uv);
+            const Vec2 x = chart.map(uv, surface.point(wrapped.x(), wrapped.y()));
+            if (!x.allFinite()) continue;
+            const int m = int(refined.points.size());
+            refined.points.push_back(x);
+            refinedUv.push_back(uv);
+            for (auto& b : refined.boundary)
+                if (edgeKey(b[0], b[1]) == key) {
+                    const int to = b[1];
+                    b[1] = m;
+                    refined.boundary.push_back({m, to});
+                    break;
+                }
+            std::vector<int>& chain = chains.try_emplace(e, std::vector<int>{(*boundary.rimEdges)[std::size_t(e)][0],
+                                                                              (*boundary.rimEdges)[std::size_t(e)][1]}).first->second;
+            for (std::size_t k = 0; k + 1 < chain.size(); ++k)
+                if (edgeKey(chain[k], chain[k + 1]) == key) {
+                    chain.insert(chain.begin() + std::ptrdiff_t(k + 1), m);
+                    break;
+                }
+            if (split.splits == 0) split.firstUv = uv;
+            split.rimOfSegment.erase(key);
+            split.rimOfSegment[edgeKey(key.first, m)] = piece;
+            split.rimOfSegment[edgeKey(m, key.second)] = piece;
+            refinedFixed.erase(key);
+            refinedFixed.insert(edgeKey(key.first, m));
+            refinedFixed.insert(edgeKey(m, key.second));
+            ++split.splits;
+        }
         refined.points.insert(refined.points.end(), added.begin(), added.end());
+        refinedUv.insert(refinedUv.end(), addedUv.begin(), addedUv.end());
         try {
             triangles = triangulateDomain(refined);
-        } catch (const TriangulationError&) {
+        } catch (const TriangulationError& e) {
             return;  // keep the last valid triangulation
         }
         domain = std::move(refined);
-        pointUv.insert(pointUv.end(), addedUv.begin(), addedUv.end());
+        pointUv = std::move(refinedUv);
+        fixedEdges = std::move(refinedFixed);
+        *boundary.chains = std::move(chains);
+        split.chains = boundary.chains;
+        boundary = std::move(split);
     }
 }
 
@@ -657,6 +783,8 @@ struct BandDomain {
     // the face beyond that edge, which the band must take (see triangulate()).
     FH crossedRimFace;
     std::size_t firstSteiner = 0;  // points from here on are Steiner points
+    int boundarySplits = 0;        // of those, the points splitting the surface's boundary
+    Vec3 firstBoundarySplit = Vec3::Zero();
 
     // A new point at chart position x; v: its mesh vertex, if it has one yet.
     int addPoint(const Vec2& x, const Vec2& uv, VH v) {
@@ -1574,7 +1702,40 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
         throw TrimError(what);
     }
     d.firstSteiner = d.domain.points.size();
-    refineWithSteinerPoints(m_shell, chart, d.domain, d.pointUv, d.triangles, m_options.offCentres);
+    SplittableBoundary boundary;
+    boundary.chains = &d.splitChains;
+    boundary.rimEdges = &d.rimEdges;
+    for (std::size_t e = 0; e < d.rimEdges.size(); ++e) {
+        const EH edge = m_mesh.edge_handle(d.rimHalfedges[e]);
+        const std::uint8_t flags = m_shell.edgeFlags(edge);
+        if ((flags & EdgeOnTrimming) || !((flags & EdgeOnBoundary) || m_mesh.is_boundary(edge))) continue;
+        const auto it = d.splitChains.find(int(e));
+        const std::vector<int> chain = it != d.splitChains.end() ? it->second
+                                                                 : std::vector<int>{d.rimEdges[e][0], d.rimEdges[e][1]};
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+            const Vec2 a = d.pointUv[std::size_t(chain[k])],
+                       b = unwrapNear(d.pointUv[std::size_t(chain[k + 1])], a, m_shell.periods());
+            const Vec2 delta = (b - a).cwiseAbs();
+            // Along an iso-parameter line (to rounding): the (u,v) midpoint stays on it.
+            if (!(delta.minCoeff() <= 1e-12 * (1.0 + a.cwiseAbs().maxCoeff()) && delta.maxCoeff() > 0))
+                continue;
+            const Vec2 p = d.domain.points[std::size_t(chain[k])], q = d.domain.points[std::size_t(chain[k + 1])];
+            int nearest = -1;
+            double distance = kSplitNear * (q - p).norm();
+            for (const int node : d.nodePoint) {
+                const double dn = segmentDistance2d(d.domain.points[std::size_t(node)], p, q);
+                if (dn < distance && node != chain[k] && node != chain[k + 1]) distance = dn, nearest = node;
+            }
+            if (nearest >= 0) boundary.rimOfSegment[edgeKey(chain[k], chain[k + 1])] = {int(e), nearest};
+        }
+    }
+    refineWithSteinerPoints(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles,
+                            m_options.offCentres, boundary);
+    d.boundarySplits = boundary.splits;
+    if (boundary.splits > 0) {
+        const Vec2 uv = m_shell.wrapUv(boundary.firstUv);
+        d.firstBoundarySplit = m_surface.point(uv.x(), uv.y());
+    }
     fanFixedCorners(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles);
 }
 
@@ -1708,12 +1869,11 @@ void CurveInserter::addNodeAndSteinerVertices(const TrimCurve& curve, BandDomain
 // The halves of a split rim edge keep its flags; the constraints are trimming edges.
 void CurveInserter::flagNewEdges(const BandDomain& d, EdgeFlagsByVertices& flagsOf) const {
     const auto vertexIdx = [&](int point) { return d.vertexOfPoint[std::size_t(point)].idx(); };
-    for (const auto& split : d.splitRimEdges) {
-        const auto& rim = d.rimEdges[std::size_t(split.first)];
+    for (const auto& [e, chain] : d.splitChains) {
+        const auto& rim = d.rimEdges[std::size_t(e)];
         const std::uint8_t flags = flagsOf[edgeKey(vertexIdx(rim[0]), vertexIdx(rim[1]))];
-        for (std::size_t k = 0; k + 1 < d.splitChains.at(split.first).size(); ++k)
-            flagsOf[edgeKey(vertexIdx(d.splitChains.at(split.first)[k]),
-                            vertexIdx(d.splitChains.at(split.first)[k + 1]))] = flags;
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k)
+            flagsOf[edgeKey(vertexIdx(chain[k]), vertexIdx(chain[k + 1]))] = flags;
     }
     for (const auto& c : d.domain.constraints)
         flagsOf[edgeKey(vertexIdx(c[0]), vertexIdx(c[1]))] |= EdgeOnTrimming;
@@ -2087,6 +2247,9 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
         }
     }
     for (int fi : band.faces) result.alphaInput.push_back(m_shell.faceAlpha(m_mesh.face_handle(fi)));
+    if (domain.boundarySplits > 0 && result.boundarySplits == 0)
+        result.firstBoundarySplit = domain.firstBoundarySplit;
+    result.boundarySplits += domain.boundarySplits;
     const int firstNewVertex = int(m_mesh.n_vertices());
     const NewFaces created = replaceBand(curve, band, domain);
     swapEdges(created, domain.scale, false);

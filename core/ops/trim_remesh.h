@@ -60,6 +60,11 @@ struct TrimResult {
         double longestEdge = 0.0, nodeSpacing = 0.0;
         double nodeToKept = std::numeric_limits<double>::infinity();
     } worst;
+    // Pieces of the surface's boundary that the bands split for their triangles' shape (at
+    // their (u,v) midpoints, on the boundary), and where the first was: a surface that shares
+    // that boundary no longer meets this mesh node to node there.
+    int boundarySplits = 0;
+    Vec3 firstBoundarySplit = Vec3::Zero();
     double remeshSeconds = 0.0;  // band, chart, triangulation, swaps
     double smoothSeconds = 0.0;
     double regionsSeconds = 0.0;  // set by callers that find the regions themselves

@@ -284,6 +284,7 @@ struct PairOutcome {
     double bandInputMin = 1.0;
     double bandNodeToKept = 0.0;  // IntersectOutcome::bandWorstNodeToKept
     std::size_t faces = 0;  // of both meshes before the operation
+    std::vector<std::string> warnings;  // the operation's, on success
 };
 
 namespace detail {
@@ -478,6 +479,7 @@ inline PairOutcome runPair(const PairCase& pair, double minBandAlpha = 0.2) {
                                            *ev.surfaces[1].surface, x.curves, false, size);
     v.insert(v.end(), vb.begin(), vb.end());
     out.bandMinAlpha = x.bandAfter.min;
+    out.warnings = x.warnings;
     // Below the floor is counted and classified (bandCause), not a violation: a curve ending on
     // the boundary next to a boundary vertex leaves a short fixed piece that bounds the faces
     // on it; below 0.05 the outcome must say so.

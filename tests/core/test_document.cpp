@@ -342,10 +342,12 @@ TEST(Document, IntersectingTwoSpheresTrimsBoth) {
     }
 }
 
-TEST(Document, ABandNoBetterThanASliverIsReportedWithAHint) {
+TEST(Document, ABandOnAPlateOfTwoTrianglesIsGradedAboveTheFloor) {
     // A thin pin through a plate meshed with 2 triangles: the whole circle lies inside one
-    // face, and rim edges 20 times longer than the curve's node spacing leave a sliver that no
-    // smoothing mends. The operation succeeds, and the report says why and what to do.
+    // face, whose rim edges are 20 times longer than the curve's node spacing. That was a
+    // sliver (alpha 0.01, warned): the band's Steiner points could go nowhere, since the
+    // diametral circles of the long rim edges held the whole band. They now go wherever they
+    // see no fixed edge wider than 120 degrees, and grade the band from the curve to the rim.
     auto model = [](int plateSegments) {
         const std::string s = std::to_string(plateSegments);
         return std::string(R"({"shellforge": 1, "surfaces": {
@@ -354,16 +356,29 @@ TEST(Document, ABandNoBetterThanASliverIsReportedWithAHint) {
           "pin": {"type": "cylinder", "center": [1,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
          "operations": [{"op": "intersect", "surfaces": ["plate", "pin"]}]})";
     };
-    const Evaluation coarse = evaluateModel(parseModel(model(1), "pin.json"));
-    const auto& warnings = coarse.operations.at(0).intersect->warnings;
-    ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("surface \"plate\": the mesh is too coarse for the curve"), std::string::npos) << warnings[0];
-    EXPECT_NE(warnings[0].find("times more segments there"), std::string::npos) << warnings[0];
-    EXPECT_LT(coarse.operations.at(0).intersect->bandAfter.min, 0.05);
-    // Taking the hint (19 times more segments): no sliver, no warning.
-    const Evaluation fine = evaluateModel(parseModel(model(19), "pin.json"));
-    EXPECT_TRUE(fine.operations.at(0).intersect->warnings.empty());
-    EXPECT_GE(fine.operations.at(0).intersect->bandAfter.min, 0.3);
+    for (int segments : {1, 19}) {
+        SCOPED_TRACE(segments);
+        const Evaluation ev = evaluateModel(parseModel(model(segments), "pin.json"));
+        EXPECT_TRUE(ev.operations.at(0).intersect->warnings.empty());
+        EXPECT_GE(ev.operations.at(0).intersect->bandAfter.min, 0.2);
+    }
+}
+
+TEST(Document, ABandNoBetterThanASliverIsReportedWithAHint) {
+    // The same pin 1e-4 from the plate's edge: the edge is split towards the curve (said), but
+    // no band on it is better than a sliver, and the report says where and what to do.
+    const Evaluation ev = evaluateModel(parseModel(R"({"shellforge": 1, "surfaces": {
+          "plate": {"type": "plane", "origin": [-2,-2,0], "u": [4,0,0], "v": [0,4,0], "segments": [1, 1]},
+          "pin": {"type": "cylinder", "center": [1.7999,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
+         "operations": [{"op": "intersect", "surfaces": ["plate", "pin"]}]})", "pin.json"));
+    const auto& x = *ev.operations.at(0).intersect;
+    ASSERT_EQ(x.warnings.size(), 2u);
+    EXPECT_NE(x.warnings[0].find("surface \"plate\": the mesh is too coarse for the curve"), std::string::npos) << x.warnings[0];
+    EXPECT_NE(x.warnings[0].find("times more segments there"), std::string::npos) << x.warnings[0];
+    EXPECT_NE(x.warnings[1].find("surface \"plate\": its boundary was split at"), std::string::npos) << x.warnings[1];
+    EXPECT_LT(x.bandAfter.min, 0.05);
+    ASSERT_EQ(x.warningPlaces.size(), 2u);
+    EXPECT_LT(std::abs(x.warningPlaces[0].point.x() - 2.0), 0.05);
 }
 
 TEST(Document, ALargeTJointIsTrimmedWithBothMeshesEditedSideBySide) {
@@ -436,12 +451,13 @@ TEST(Document, FaceCountsExcludeDeletedFacesAndRemovedRegions) {
 TEST(Document, OperationWarningsAreTheCliLines) {
     const Evaluation ev = evaluateModel(parseModel(R"({"shellforge": 1, "surfaces": {
           "plate": {"type": "plane", "origin": [-2,-2,0], "u": [4,0,0], "v": [0,4,0], "segments": [1, 1]},
-          "pin": {"type": "cylinder", "center": [1,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
-         "operations": [{"op": "remove_region", "surface": "pin", "near": [1, -1, 5]},
+          "pin": {"type": "cylinder", "center": [1.7999,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
+         "operations": [{"op": "remove_region", "surface": "pin", "near": [1.7999, -1, 5]},
                         {"op": "intersect", "surfaces": ["plate", "pin"]}]})", "pin.json"));
     const std::vector<std::string> warnings = operationWarnings(ev);
-    ASSERT_EQ(warnings.size(), 1u);
+    ASSERT_EQ(warnings.size(), 2u);  // a sliver at the plate's edge, and the edge split
     EXPECT_EQ(warnings[0], "operations[1]: " + ev.operations[1].intersect->warnings.at(0));
+    EXPECT_EQ(warnings[1], "operations[1]: " + ev.operations[1].intersect->warnings.at(1));
     EXPECT_EQ(operationWarnings(ev, 1), warnings);
     EXPECT_TRUE(operationWarnings(ev, 2).empty());
 }

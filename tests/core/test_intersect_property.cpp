@@ -137,11 +137,20 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // Of the (b) left on 1000 pairs (seed 1000), about half are an end on a boundary edge still
     // thin after grading, a quarter an end inside a mesh next to a fixed edge of it (which
     // only splitting that edge would help), the rest a curve node next to a fixed vertex.
+    // Then the Steiner points of the band's refinement are found by walking to them across
+    // free edges (not only in the poor triangle and its neighbours: a needle's circumcentre lies
+    // far from it), 8 rounds of them (4 before), and a point that would encroach on a piece of
+    // the surface's boundary splits that piece at its (u,v) midpoint instead, as Ruppert's
+    // refinement does (warned: a surface sharing that boundary no longer conforms there), only
+    // where a curve node lies within 0.15 of the piece's length: (a) 2, (b) 9, (c) 4. And a
+    // Steiner point may go inside a fixed edge's diametral circle (those edges may not be
+    // split: the circles of long rim edges next to fine nodes held most of the band) unless it
+    // sees that edge wider than 120 degrees: (a) 3, (b) 9, (c) 0.
     const int low = byKept + own;
     EXPECT_EQ(noWorse + low, lowBand);
-    EXPECT_LE(byKept, 32);
-    EXPECT_LE(own, 10);
-    EXPECT_LE(low, 42);
+    EXPECT_LE(byKept, 9);
+    EXPECT_LE(own, 0);
+    EXPECT_LE(low, 9);
 }
 
 // Was a band of min alpha 0.037 (cone x cone 1069): a curve ends on the rim of cone "a" 0.003
@@ -152,6 +161,37 @@ TEST(IntersectProperty, ACurveEndNextToARimVertexIsGradedAboveTheFloor) {
     expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cone", "center": [0.55958570737451119, 0.34820659632682754, -0.58525683228326419], "axis": [-0.45072269906875928, 0.11599086262792638, 0.88509613507855867], "radius": [0.40238751256335814, 0.37982605044808482], "height": 1.5079243846646464, "segments": [19, 12]},
           "b": {"type": "cone", "center": [-1.0405000561578686, 0.47590348651185072, 0.94093062014725404], "axis": [0.84534252594105608, 0.046662859188361765, -0.53218285523677122], "radius": [0.5802294637195311, 0], "height": 2.74229053346534, "segments": [17, 25]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was a band of min alpha 0.045 (cylinder x cone 1036): the curve passes 0.0075 from a rim
+// vertex of the cone, whose rim edges are 0.18 long, so the triangle on the rim edge next to
+// that vertex took the passing node as its apex. The Steiner points that would encroach on
+// the rim split it instead (on the rim: at the edges' (u,v) midpoints), and the outcome says
+// where the boundary was split.
+TEST(IntersectProperty, ACurvePassingARimVertexSplitsTheRimAboveTheFloor) {
+    const char* json = R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [-0.59650513910808822, -0.73645793129143888, 0.37816555031105448], "axis": [0.41315392680954793, 0.8958790810393582, -0.16341513062726382], "radius": 0.63302477633297305, "height": 1.2351423017440075, "angles_deg": [-26.136877413263022, 226.00119335667068], "segments": [20, 9]},
+          "b": {"type": "cone", "center": [-0.52033343671289989, -0.44515839469113627, -0.0088219982164260413], "axis": [-0.00732122707827422, 0.38010813012466038, 0.92491308188780785], "radius": [0.61138450382743559, 0.25250412798966893], "height": 1.565757808506969, "segments": [21, 12]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
+    expectTrimmedAboveTheFloor(json);
+    PairCase pair;
+    pair.json = json;
+    const PairOutcome o = runPair(pair);
+    int said = 0;
+    for (const auto& w : o.warnings)
+        said += w.find("surface \"b\": its boundary was split at") != std::string::npos;
+    EXPECT_EQ(said, 1);
+}
+
+// Was a band of min alpha 0.190 (cylinder x cone 1148): the curve's last segment inside the
+// cylinder is 0.009 long against 0.07 for the others, and the circumcentre of the needle on it
+// lay beyond the needle's neighbours, where the refinement did not look for it; it is now
+// found by walking there across free edges (0.343).
+TEST(IntersectProperty, ASteinerPointFarFromItsNeedleIsFoundByWalking) {
+    expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [-0.72996880120193031, -0.35670286669941426, -0.39805729727073025], "axis": [0.84631249127720176, 0.34530017272878927, 0.40561429686543904], "radius": 0.62432387297320413, "height": 1.2651484053148476, "angles_deg": [63.923130031825366, 278.36187212342764], "segments": [37, 20]},
+          "b": {"type": "cone", "center": [-1.2470044042850748, 0.28740112759204928, -0.68651541005108419], "axis": [0.9040306493667537, -0.25796730078093788, 0.34085401088049821], "radius": [0.86163024705043312, 0.26248369647607628], "height": 2.1560961006372237, "segments": [39, 24]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
 

@@ -13,12 +13,12 @@
 namespace shellforge {
 namespace {
 
-// A pin through a one-face plate: the re-meshed band leaves a sliver on the plate, which the
-// intersection warns about with a point.
+// A pin through a one-face plate, 1e-4 from its edge: the re-meshed band leaves a sliver on the
+// plate there, which the intersection warns about with a point.
 const char* kCoarsePlate = R"({"shellforge": 1, "surfaces": {
       "plate": {"type": "plane", "origin": [-2,-2,0], "u": [4,0,0], "v": [0,4,0], "segments": [1, 1]},
-      "pin": {"type": "cylinder", "center": [1,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
-     "operations": [{"op": "remove_region", "surface": "pin", "near": [1, -1, 5]},
+      "pin": {"type": "cylinder", "center": [1.7999,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2, "segments": [32, 48]}},
+     "operations": [{"op": "remove_region", "surface": "pin", "near": [1.7999, -1, 5]},
                     {"op": "intersect", "surfaces": ["plate", "pin"]}]})";
 
 TEST(MessagePlace, LocatedWarningsAreTheCliLinesWithTheirPoints) {

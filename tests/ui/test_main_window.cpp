@@ -917,9 +917,9 @@ void TestMainWindow::checkCountsAgree(const QString& modelPath) {
     QVERIFY(someRemovedOrDeleted);
 }
 
-// A thin pin through a plate of 2 triangles: the CLI warns that the plate is too coarse. The
-// Messages panel has the same text, once for the evaluation that produced it, not again when
-// the panels redraw.
+// A thin pin through a plate of 2 triangles, 1e-4 from its edge: the CLI warns that the plate
+// is too coarse there (and that its edge was split). The Messages panel has the same texts,
+// once for the evaluation that produced them, not again when the panels redraw.
 void TestMainWindow::warningsOfTheCliReachTheMessagesPanelOnce() {
     showAndWaitForGl();
     const QString path = m_dir.filePath("pin.json");
@@ -928,7 +928,7 @@ void TestMainWindow::warningsOfTheCliReachTheMessagesPanelOnce() {
         QVERIFY(f.open(QIODevice::WriteOnly));
         f.write(R"({"shellforge": 1, "name": "pin", "surfaces": {
           "plate": {"type": "plane", "origin": [-2,-2,0], "u": [4,0,0], "v": [0,4,0], "segments": [1, 1]},
-          "pin": {"type": "cylinder", "center": [1,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2,
+          "pin": {"type": "cylinder", "center": [1.7999,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2,
                   "segments": [32, 48]}},
           "operations": [{"op": "intersect", "surfaces": ["plate", "pin"]}]})");
     }
@@ -939,12 +939,13 @@ void TestMainWindow::warningsOfTheCliReachTheMessagesPanelOnce() {
     QStringList cliWarnings;
     for (const QString& line : stderrText.split('\n'))
         if (line.startsWith(prefix)) cliWarnings << line.mid(prefix.size());
-    QCOMPARE(cliWarnings.size(), 1);
+    QVERIFY(!cliWarnings.isEmpty());
     QVERIFY(cliWarnings[0].contains("too coarse"));
     const QJsonArray reported =
         report.value("operations").toArray()[0].toObject().value("warnings").toArray();
-    QCOMPARE(qsizetype(reported.size()), qsizetype(1));
-    QVERIFY(cliWarnings[0].endsWith(reported[0].toString()));
+    QCOMPARE(qsizetype(reported.size()), qsizetype(cliWarnings.size()));
+    for (qsizetype i = 0; i < cliWarnings.size(); ++i)
+        QVERIFY(cliWarnings[i].endsWith(reported[int(i)].toString()));
 
     // Rows with this operation's warning (its numbers may change with the mesh), and whether
     // the panel counted one as repeated.
@@ -961,7 +962,7 @@ void TestMainWindow::warningsOfTheCliReachTheMessagesPanelOnce() {
     };
     QVERIFY(m_window->openFile(path));
     QCOMPARE(countWarning(), 1);
-    QVERIFY(lastMessage(m_window) == "pin.json: " + cliWarnings[0]);
+    QVERIFY(lastMessage(m_window) == "pin.json: " + cliWarnings.last());
     // Redraws, selections and the panels' refresh do not repeat it.
     m_window->setSelection(Selection::surface("plate"));
     m_window->setSelection(Selection::surface("pin"));

@@ -29,9 +29,11 @@ namespace {
 
 // A pin through a plate of 2 triangles: the intersection warns that the plate is too coarse
 // there, with the point of the sliver.
+// A pin 1e-4 from the plate's edge: the band on the plate is a sliver however the edge is
+// split (warned, with its place).
 const char* kPinModel = R"({"shellforge": 1, "name": "pin", "surfaces": {
   "plate": {"type": "plane", "origin": [-2,-2,0], "u": [4,0,0], "v": [0,4,0], "segments": [1, 1]},
-  "pin": {"type": "cylinder", "center": [1,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2,
+  "pin": {"type": "cylinder", "center": [1.7999,-1,-1], "axis": [0,0,1], "radius": 0.2, "height": 2,
           "segments": [32, 48]}},
   "operations": [{"op": "intersect", "surfaces": ["plate", "pin"]}]})";
 
@@ -160,7 +162,7 @@ void TestMessages::anErrorNearAPointFramesThatPoint() {
     // A message that names only a surface frames the surface.
     m_window->session()->report(MessageLevel::Warning, "surface \"pin\" is coarse");
     clickMessage(panel, panel->count() - 1);
-    QTRY_VERIFY((pivotOf(m_window->viewport()) - Vec3(1, -1, 0)).norm() < 1e-6);
+    QTRY_VERIFY((pivotOf(m_window->viewport()) - Vec3(1.7999, -1, 0)).norm() < 1e-6);
 }
 
 // The column through the north deck of the deck plates (added with the Intersect tool, two
