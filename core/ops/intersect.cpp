@@ -277,6 +277,44 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
                                           resultB.curveVertices[c], s.b, s.meshB));
 }
 
+// Nodes on the curve from `from` towards `to`, each `increments[k]` beyond the last (in space),
+// found by marching: the step taken along the curve's tangent at the last node (the two
+// surfaces' normals crossed), then relaxed onto both exact surfaces in the plane normal to it.
+// A chord from `from` to `to` is a poor guess where the curve bends within one segment (a
+// plane through a thin torus): its points relaxed a third of a step away and the grading
+// gave up. Stops (returning what it has) at a node that did not converge near its guess
+// (within a quarter of its step), did not go on along the tangent, or came within
+// `stopShort` times its next increment of `to`. O(increments) solves.
+std::vector<CurveNode> marchAlongCurve(const CurveNode& from, const CurveNode& to,
+                                       const std::vector<double>& increments, const Sides& s,
+                                       double tolerance, double stopShort) {
+    std::vector<CurveNode> placed;
+    CurveNode last = from;
+    for (std::size_t k = 0; k < increments.size(); ++k) {
+        const double step = increments[k];
+        const Vec3 towards = to.position - last.position;
+        const double remaining = towards.norm();
+        if (!(remaining > step)) break;
+        const Vec2 wa = s.meshA.wrapUv(last.uvA), wb = s.meshB.wrapUv(last.uvB);
+        Vec3 tangent = s.a.normal(wa.x(), wa.y()).cross(s.b.normal(wb.x(), wb.y()));
+        if (!(tangent.norm() > 1e-9) || !tangent.allFinite()) tangent = towards;
+        tangent.normalize();
+        if (tangent.dot(towards) < 0) tangent = -tangent;
+        const Vec3 p = last.position + step * tangent;
+        const double f = step / remaining;
+        const Vec2 uvA = last.uvA + f * (unwrapNear(to.uvA, last.uvA, s.meshA.periods()) - last.uvA),
+                   uvB = last.uvB + f * (unwrapNear(to.uvB, last.uvB, s.meshB.periods()) - last.uvB);
+        const SurfaceSurfacePoint r = relaxOntoBoth(s.a, uvA, s.b, uvB, p, tangent, tolerance);
+        if (r.status != SolveStatus::Converged || !((r.point - p).norm() < 0.25 * step)) break;
+        if (!((r.point - last.position).dot(tangent) > 0.5 * step)) break;
+        const double next = k + 1 < increments.size() ? increments[k + 1] : step;
+        if (!((to.position - r.point).norm() > stopShort * next)) break;
+        last = {r.point, unwrapNear(r.uvA, uvA, s.meshA.periods()), unwrapNear(r.uvB, uvB, s.meshB.periods())};
+        placed.push_back(last);
+    }
+    return placed;
+}
+
 // A curve ending on a boundary or trimming edge B1-B2 of one mesh at C, a short s = |C-B1|
 // from B1 (both fixed), leaves between the fixed pieces C-B1 and C-B2 two wedges around its
 // first segment C-N1 (angle theta at C from C-B1, and 180 - theta). Every triangle at C lies in
@@ -285,8 +323,9 @@ void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& u
 // most such ends. So the curve is graded there: nodes between C and N1 at distances from C
 // growing by 2 from l1 = s (h / s)^(e theta / 180) (h = |B1-B2|; at e = 1 the wedges' fans
 // bridge equal ratios per degree; a smaller e starts finer, which suits ends whose fixed
-// neighbours' long edges take the apexes of the fans' points), each relaxed onto both exact
-// surfaces in the plane normal to the chord. Both meshes get them (the curve is shared).
+// neighbours' long edges take the apexes of the fans' points), each placed on both exact
+// surfaces by marching along the curve (marchAlongCurve). Both meshes get them (the curve is
+// shared).
 // O(nodes added), at most log2(h / s) per end.
 // Graded where the better fan of the two wedges, as they stand, would be below this.
 constexpr double kGradeEndBelow = 0.7;
@@ -325,21 +364,10 @@ bool gradeEndTowards(IntersectionCurve& c, int k, const Sides& s, double toleran
     // A first node closer to the end than the trim tells points apart (1e-7 of a band's size)
     // would merge with it: such an end is left as found.
     if (!(first < 0.5 * l && first > 1e-6 * l && first > 100.0 * tolerance)) return false;
-    std::vector<CurveNode> added;  // from C outwards
-    double last = 0.0, step = first;
-    for (double x = first; l - x > 0.6 * step; step *= 2.0, x += step) {
-        const double t = x / l;
-        const Vec3 p = C.position + t * chord;
-        const Vec2 uvA = (1 - t) * C.uvA + t * N.uvA, uvB = (1 - t) * C.uvB + t * N.uvB;
-        const SurfaceSurfacePoint r = relaxOntoBoth(s.a, uvA, s.b, uvB, p, chord, tolerance);
-        // Off the chord by more than a quarter of the step: not this stretch of curve.
-        if (r.status != SolveStatus::Converged || !((r.point - p).norm() < 0.25 * step)) break;
-        const double along = (r.point - C.position).dot(chord) / l;
-        if (!(along > last && along < l)) break;
-        last = along;
-        added.push_back({r.point, unwrapNear(r.uvA, uvA, s.meshA.periods()),
-                         unwrapNear(r.uvB, uvB, s.meshB.periods())});
-    }
+    // Increments first, 2 first, 4 first, ... while they leave room before N1.
+    std::vector<double> increments;
+    for (double x = first, step = first; l - x > 0.6 * step; step *= 2.0, x += step) increments.push_back(step);
+    const std::vector<CurveNode> added = marchAlongCurve(C, N, increments, s, tolerance, 0.6);  // from C outwards
     if (added.empty()) return false;
     if (k == 0) {
         c.nodes.insert(c.nodes.begin() + 1, added.begin(), added.end());
@@ -371,7 +399,7 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
 // with that segment (or with the node next to V and its long neighbour segment) thin in d / l,
 // whatever the band does. So the segment gets nodes about V's foot on it (at a node: about
 // that node): one at the foot, then outwards at spacings growing by 2 from d (times
-// `exponent`), each relaxed onto both exact surfaces as gradeEndTowards does. Candidates: the
+// `exponent`), each placed by marching along the curve as gradeEndTowards does. Candidates: the
 // corners of the faces nearest the segment's nodes and their neighbours; a vertex at the node
 // itself (a trimmed mesh, for the probe's question) is not one. Closed curves' closing
 // segment is left as found. At most about 2 log2(l / spacing) < 40 nodes per segment.
@@ -425,22 +453,10 @@ bool gradeSegmentPassingFixedVertex(IntersectionCurve& c, std::size_t i, const S
     std::erase_if(at, [&](double x) { return x < 0.5 * spacing || x > l - 0.5 * spacing; });
     if (at.empty()) return false;
     std::sort(at.begin(), at.end());
-    std::vector<CurveNode> added;
-    double last = 0.0;
-    for (const double x : at) {
-        const double t = x / l;
-        const Vec3 p = P.position + t * chord;
-        const Vec2 uvA = (1 - t) * P.uvA + t * Q.uvA, uvB = (1 - t) * P.uvB + t * Q.uvB;
-        const SurfaceSurfacePoint r = relaxOntoBoth(s.a, uvA, s.b, uvB, p, chord, tolerance);
-        // Off the chord by more than a quarter of the spacing: not this stretch of curve.
-        if (r.status != SolveStatus::Converged || !((r.point - p).norm() < 0.25 * spacing))
-            return false;
-        const double along = (r.point - P.position).dot(chord) / l;
-        if (!(along > last && along < l)) return false;
-        last = along;
-        added.push_back({r.point, unwrapNear(r.uvA, uvA, s.meshA.periods()),
-                         unwrapNear(r.uvB, uvB, s.meshB.periods())});
-    }
+    std::vector<double> increments;
+    for (std::size_t k = 0; k < at.size(); ++k) increments.push_back(at[k] - (k ? at[k - 1] : 0.0));
+    const std::vector<CurveNode> added = marchAlongCurve(P, Q, increments, s, tolerance, 0.5);
+    if (added.size() != at.size()) return false;
     c.nodes.insert(c.nodes.begin() + std::ptrdiff_t(i) + 1, added.begin(), added.end());
     return true;
 }

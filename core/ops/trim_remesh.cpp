@@ -476,11 +476,11 @@ std::pair<double, double> minAlphas(const std::vector<Vec3>& position,
 // short one is thin unless the corner's wedge is fanned: Steiner points at c + r_j (rotated
 // j / m of the wedge), the radii shrinking geometrically from the long edge's length to the
 // short one's, m chosen for the best fan triangle (bestFan, mesh/quality.h). Each fan is kept only if its
-// triangles at c beat the poor one and the band's worst triangle is no worse. O(poor corners
-// x triangulation).
-void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart& chart,
-                     PlanarDomain& domain,
-                     std::vector<Vec2>& pointUv, std::vector<std::array<int, 3>>& triangles) {
+// triangles at c beat the poor one and the band's worst triangle is no worse; returns how many
+// were. O(poor corners x triangulation).
+int fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart& chart,
+                    PlanarDomain& domain,
+                    std::vector<Vec2>& pointUv, std::vector<std::array<int, 3>>& triangles) {
     constexpr double kPoorFan = 0.3;
     constexpr int kMaxFans = 8, kMaxFanTriangles = 6;
     EdgeKeySet fixedEdges;
@@ -497,7 +497,8 @@ void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart&
             corners.push_back({c, aFar ? a : b, aFar ? b : a});
         }
     }
-    if (corners.empty()) return;
+    if (corners.empty()) return 0;
+    int fans = 0;
     // Judged in space, where the band is measured: the chart's metric is the surface's at one
     // point only.
     std::vector<Vec3> position;
@@ -559,7 +560,9 @@ void fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart&
         domain = std::move(fanned);
         pointUv = std::move(fannedUv);
         triangles = std::move(fannedTriangles);
+        ++fans;
     }
+    return fans;
 }
 
 // The distance from x to segment a-b in the chart.
@@ -1729,14 +1732,19 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
             if (nearest >= 0) boundary.rimOfSegment[edgeKey(chain[k], chain[k + 1])] = {int(e), nearest};
         }
     }
+    // Refined, fanned and, where a fan went in, refined again: the fans' small points next to
+    // a fixed vertex leave that vertex's long edges poor triangles, which the second pass
+    // mends (splitting the boundary there).
     refineWithSteinerPoints(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles,
                             m_options.offCentres, boundary);
+    if (fanFixedCorners(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles) > 0)
+        refineWithSteinerPoints(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles,
+                                m_options.offCentres, boundary);
     d.boundarySplits = boundary.splits;
     if (boundary.splits > 0) {
         const Vec2 uv = m_shell.wrapUv(boundary.firstUv);
         d.firstBoundarySplit = m_surface.point(uv.x(), uv.y());
     }
-    fanFixedCorners(m_shell, m_surface, chart, d.domain, d.pointUv, d.triangles);
 }
 
 // The faces beyond the band's inner rim edges (neither boundary nor trimming: they may go) of

@@ -145,12 +145,15 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // where a curve node lies within 0.15 of the piece's length: (a) 2, (b) 9, (c) 4. And a
     // Steiner point may go inside a fixed edge's diametral circle (those edges may not be
     // split: the circles of long rim edges next to fine nodes held most of the band) unless it
-    // sees that edge wider than 120 degrees: (a) 3, (b) 9, (c) 0.
+    // sees that edge wider than 120 degrees: (a) 3, (b) 9, (c) 0. Then the graded nodes are
+    // placed by marching along the curve (a chord's points relaxed too far from it where the
+    // curve bends within a segment, and the grading gave up), and the band is refined again
+    // after its corners are fanned where a fan went in: (a) 3, (b) 3, (c) 0.
     const int low = byKept + own;
     EXPECT_EQ(noWorse + low, lowBand);
-    EXPECT_LE(byKept, 9);
+    EXPECT_LE(byKept, 3);
     EXPECT_LE(own, 0);
-    EXPECT_LE(low, 9);
+    EXPECT_LE(low, 3);
 }
 
 // Was a band of min alpha 0.037 (cone x cone 1069): a curve ends on the rim of cone "a" 0.003
@@ -192,6 +195,17 @@ TEST(IntersectProperty, ASteinerPointFarFromItsNeedleIsFoundByWalking) {
     expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cylinder", "center": [-0.72996880120193031, -0.35670286669941426, -0.39805729727073025], "axis": [0.84631249127720176, 0.34530017272878927, 0.40561429686543904], "radius": 0.62432387297320413, "height": 1.2651484053148476, "angles_deg": [63.923130031825366, 278.36187212342764], "segments": [37, 20]},
           "b": {"type": "cone", "center": [-1.2470044042850748, 0.28740112759204928, -0.68651541005108419], "axis": [0.9040306493667537, -0.25796730078093788, 0.34085401088049821], "radius": [0.86163024705043312, 0.26248369647607628], "height": 2.1560961006372237, "segments": [39, 24]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was a band of min alpha 0.137 (plane x torus 1116): the curve ends on the plate's edge 0.014
+// from an edge vertex, its first segment 0.147 long, and bends within that segment round the
+// torus's thin tube, so that the graded nodes, relaxed from the chord, fell a third of a step
+// away from it and the grading gave up. They are now placed by marching along the curve (0.42).
+TEST(IntersectProperty, AGradedEndOfACurveBendingWithinASegmentFollowsTheCurve) {
+    expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "plane", "origin": [-1.5206701209972511, 0.39567399756955512, -0.9526704283320625], "u": [0, -1.4079958334315641, 1.7160182457630302], "v": [2.7725013336238331, 0.21866711681008222, 0.74056855234511254], "segments": [12, 15]},
+          "b": {"type": "torus", "center": [0.20320776031643883, 0.15387190157202052, -0.001445245211712215], "axis": [0.64134236540201284, 0.76658579454086651, -0.03203419967315696], "major_radius": 0.87567611927992361, "minor_radius": 0.1545598789961645, "segments": [45, 8]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
 
