@@ -1932,7 +1932,12 @@ bool CurveInserter::flipImproves(HH h, double scale, bool qualityOnly) const {
         flip = newMin > oldMin + 1e-3;
     } else if (std::abs(current - swapped) > 0.25 * std::max(current, swapped) &&
                std::max(current, swapped) > 1e-12 * scale * scale) {
-        flip = swapped < current && newMin > 0.5 * oldMin;
+        // The smaller sector wins, at up to half the quality, but never makes a triangle
+        // poorer than kCurvatureFlipFloor that was not already (33 -> 31 bands below 0.2 on
+        // 1000 random pairs, seed 1000; 0.25: 32).
+        constexpr double kCurvatureFlipFloor = 0.35;
+        flip = swapped < current && newMin > 0.5 * oldMin &&
+               (newMin >= kCurvatureFlipFloor || newMin >= oldMin);
     } else {
         // Delaunay on the plane of the mean normal: opposite angles sum above pi.
         auto angle = [](const Vec3& apex, const Vec3& p, const Vec3& q) {
