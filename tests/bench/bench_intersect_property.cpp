@@ -25,7 +25,7 @@ namespace {
 
 struct Tally {
     int pairs = 0, success = 0, noCurve = 0, lowBand = 0, refused = 0, internal = 0, violation = 0;
-    std::array<int, 4> bandCauses{};  // by PairOutcome::BandCause
+    std::array<int, 5> bandCauses{};  // by PairOutcome::BandCause
     void add(const PairOutcome& o) {
         ++pairs;
         switch (o.status) {
@@ -116,9 +116,9 @@ int main(int argc, char** argv) {
         perKind[kp].add(o);
         if (o.bandCause != PairOutcome::BandCause::Good) {
             char line[256];
-            std::snprintf(line, sizeof line, "%s: band min alpha %.4f, input %.4f, node to kept %.3f: (%c)",
+            std::snprintf(line, sizeof line, "%s: band min alpha %.4f, input %.4f, node to kept %.3f, smallest fixed wedge %.1f deg: (%c)",
                           pair.label().c_str(), o.bandMinAlpha, o.bandInputMin, o.bandNodeToKept,
-                          char('a' + int(o.bandCause) - 1));
+                          o.wedgeDegrees, char('a' + int(o.bandCause) - 1));
             lowBands.push_back(line);
         }
         total.add(o);
@@ -155,6 +155,8 @@ int main(int argc, char** argv) {
                 total.bandCauses[std::size_t(PairOutcome::BandCause::CurveByKeptNode)]);
     std::printf("  (c) the band's own meshing                       %6d\n",
                 total.bandCauses[std::size_t(PairOutcome::BandCause::OwnMeshing)]);
+    std::printf("  (d) bound by a wedge under 6.7 deg between fixed edges%6d\n",
+                total.bandCauses[std::size_t(PairOutcome::BandCause::WedgeBound)]);
     if (verbose)
         for (const auto& l : lowBands) std::printf("  %s\n", l.c_str());
     std::printf("refusals (documented):\n");

@@ -279,8 +279,13 @@ struct PairOutcome {
     // kNearKeptFraction of that face's longest edge of a fixed vertex or edge (boundary or an
     // earlier trimming curve: what no band may move or take out); or else its own meshing
     // (its triangulation, Steiner points, smoothing, or a rim it should have moved).
-    enum class BandCause { Good, NoWorseThanInput, CurveByKeptNode, OwnMeshing };
+    // Before those: the geometry's own bound (WedgeBound): at a curve node, two fixed edges (the
+    // curve and the boundary it leaves, or two curves) meet at an angle theta so small that no
+    // triangle in the wedge between them reaches the floor (wedgeBoundAlpha(theta)), whatever
+    // any mesher does.
+    enum class BandCause { Good, NoWorseThanInput, CurveByKeptNode, OwnMeshing, WedgeBound };
     BandCause bandCause = BandCause::Good;
+    double wedgeDegrees = 180.0;  // the smallest such angle at the curves' nodes, both meshes
     double bandInputMin = 1.0;
     double bandNodeToKept = 0.0;  // IntersectOutcome::bandWorstNodeToKept
     std::size_t faces = 0;  // of both meshes before the operation
@@ -417,7 +422,54 @@ inline std::vector<std::string> meshViolations(const std::string& name, const Sh
     return out;
 }
 
+// The smallest angle (degrees, in space) between two fixed edges (boundary or trimming) that
+// meet at a curve node of `m`, measured over the faces between them. O(nodes x valence).
+inline double smallestFixedWedge(const ShellMesh& after, const std::vector<IntersectOutcome::Curve>& curves) {
+    const TriMesh& m = after.mesh();
+    std::map<Key, TriMesh::VertexHandle> vertexAt;
+    for (auto v : m.vertices())
+        if (!m.status(v).deleted()) vertexAt[key(after.position(v))] = v;
+    const auto fixed = [&](TriMesh::HalfedgeHandle h) {
+        const auto e = m.edge_handle(h);
+        return m.is_boundary(e) || (after.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming));
+    };
+    double smallest = 180.0;
+    for (const auto& c : curves)
+        for (const Vec3& point : c.points) {
+            const auto it = vertexAt.find(key(point));
+            if (it == vertexAt.end()) continue;
+            const auto v = it->second;
+            const Vec3 p = after.position(v);
+            for (auto h0 : m.voh_range(v)) {
+                if (!fixed(h0) || !m.face_handle(h0).is_valid()) continue;
+                // From one fixed edge round v through the faces to the next one.
+                double sum = 0.0;
+                auto h = h0;
+                for (std::size_t guard = 0; guard < 64; ++guard) {
+                    const auto prev = m.prev_halfedge_handle(h);
+                    const Vec3 a = after.position(m.to_vertex_handle(h)) - p,
+                               b = after.position(m.from_vertex_handle(prev)) - p;
+                    sum += std::atan2(a.cross(b).norm(), a.dot(b));
+                    h = m.opposite_halfedge_handle(prev);
+                    if (fixed(h) || !m.face_handle(h).is_valid()) break;
+                }
+                smallest = std::min(smallest, sum * 180.0 / std::numbers::pi);
+            }
+        }
+    return smallest;
+}
+
 }  // namespace detail
+
+// The best alpha of any triangle in a wedge of angle theta (radians) at one of its corners:
+// the isosceles one with its apex there (alpha 1 for the equilateral), its corner at most
+// theta; a wider wedge than 60 degrees holds equilateral ones. Below 6.7 degrees it is below
+// 0.2.
+inline double wedgeBoundAlpha(double theta) {
+    if (theta >= std::numbers::pi / 3.0) return 1.0;
+    const double s = std::sin(0.5 * theta);
+    return 2.0 * std::sqrt(3.0) * std::sin(theta) / (2.0 + 4.0 * s * s);
+}
 
 // Builds the pair's model, meshes it, runs its intersect and classifies what happened.
 // A success is checked: both meshes manifold (no hole) and oriented with their surface normals,
@@ -486,8 +538,12 @@ inline PairOutcome runPair(const PairCase& pair, double minBandAlpha = 0.2) {
     out.bandBelowFloor = !(x.bandAfter.min >= minBandAlpha);
     out.bandInputMin = x.bandInput.min;
     out.bandNodeToKept = x.bandWorstNodeToKept;
+    out.wedgeDegrees = std::min(detail::smallestFixedWedge(ev.surfaces[0].mesh, x.curves),
+                                detail::smallestFixedWedge(ev.surfaces[1].mesh, x.curves));
     if (out.bandBelowFloor)
-        out.bandCause = x.bandAfter.min >= x.bandInput.min ? PairOutcome::BandCause::NoWorseThanInput
+        out.bandCause = wedgeBoundAlpha(out.wedgeDegrees * std::numbers::pi / 180.0) < minBandAlpha
+                            ? PairOutcome::BandCause::WedgeBound
+                        : x.bandAfter.min >= x.bandInput.min ? PairOutcome::BandCause::NoWorseThanInput
                         : x.bandWorstNodeToKept < kNearKeptFraction
                             ? PairOutcome::BandCause::CurveByKeptNode
                             : PairOutcome::BandCause::OwnMeshing;

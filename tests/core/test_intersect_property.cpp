@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <map>
+#include <numbers>
 
 #include "intersect_pair_generator.h"
 
@@ -59,7 +60,7 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     const auto kinds = kindPairs();
     const int pairs = 10 * int(kinds.size());
     int success = 0, noCurve = 0, lowBand = 0;
-    std::array<int, 4> bandCauses{};  // by PairOutcome::BandCause
+    std::array<int, 5> bandCauses{};  // by PairOutcome::BandCause
     std::map<std::string, int> refused, internal;
     std::vector<std::string> failures;
     for (int i = 0; i < pairs; ++i) {
@@ -89,10 +90,12 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     using Cause = PairOutcome::BandCause;
     const int noWorse = bandCauses[std::size_t(Cause::NoWorseThanInput)],
               byKept = bandCauses[std::size_t(Cause::CurveByKeptNode)],
-              own = bandCauses[std::size_t(Cause::OwnMeshing)];
+              own = bandCauses[std::size_t(Cause::OwnMeshing)],
+              wedge = bandCauses[std::size_t(Cause::WedgeBound)];
     std::printf("  bands below 0.2: %d no worse than the faces they took out, %d thin by a curve "
-                "node next to a fixed node or edge, %d by their own meshing\n",
-                noWorse, byKept, own);
+                "node next to a fixed node or edge, %d by their own meshing, %d bound by a wedge "
+                "between fixed edges too narrow for any triangle to reach 0.2\n",
+                noWorse, byKept, own, wedge);
     for (const auto& [f, n] : refused) std::printf("  refused, %s: %d\n", f.c_str(), n);
     for (const auto& [f, n] : internal) std::printf("  internal failure, %s: %d\n", f.c_str(), n);
     for (const auto& f : failures) std::printf("FAILED %s\n", f.c_str());
@@ -148,12 +151,15 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // sees that edge wider than 120 degrees: (a) 3, (b) 9, (c) 0. Then the graded nodes are
     // placed by marching along the curve (a chord's points relaxed too far from it where the
     // curve bends within a segment, and the grading gave up), and the band is refined again
-    // after its corners are fanned where a fan went in: (a) 3, (b) 3, (c) 0.
+    // after its corners are fanned where a fan went in: (a) 3, (b) 3, (c) 0. A curvature
+    // swap no longer makes a triangle below 0.35: (b) 2. A band whose curve meets the
+    // boundary (or another curve) at a node under 6.7 degrees is bound by that wedge, which no
+    // triangle in it can beat (d): none here, 6 of the 31 below 0.2 on 1000 pairs (seed 1000).
     const int low = byKept + own;
-    EXPECT_EQ(noWorse + low, lowBand);
-    EXPECT_LE(byKept, 3);
+    EXPECT_EQ(noWorse + wedge + low, lowBand);
+    EXPECT_LE(byKept, 2);
     EXPECT_LE(own, 0);
-    EXPECT_LE(low, 3);
+    EXPECT_LE(low, 2);
 }
 
 // Was a band of min alpha 0.037 (cone x cone 1069): a curve ends on the rim of cone "a" 0.003
@@ -196,6 +202,25 @@ TEST(IntersectProperty, ASteinerPointFarFromItsNeedleIsFoundByWalking) {
           "a": {"type": "cylinder", "center": [-0.72996880120193031, -0.35670286669941426, -0.39805729727073025], "axis": [0.84631249127720176, 0.34530017272878927, 0.40561429686543904], "radius": 0.62432387297320413, "height": 1.2651484053148476, "angles_deg": [63.923130031825366, 278.36187212342764], "segments": [37, 20]},
           "b": {"type": "cone", "center": [-1.2470044042850748, 0.28740112759204928, -0.68651541005108419], "axis": [0.9040306493667537, -0.25796730078093788, 0.34085401088049821], "radius": [0.86163024705043312, 0.26248369647607628], "height": 2.1560961006372237, "segments": [39, 24]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// The geometry's own bound on a band: no triangle with an angle theta beats the isosceles one
+// (alpha 1 at 60 degrees, 0.2 at 6.7). Cylinder x cone 1960: the curve leaves the cone's rim
+// at 4.8 degrees, so its band (0.136) is counted as bound by that wedge (d), not as low.
+TEST(IntersectProperty, ABandInAWedgeNarrowerThanTheFloorAllowsIsBoundByIt) {
+    EXPECT_DOUBLE_EQ(wedgeBoundAlpha(std::numbers::pi / 3.0), 1.0);
+    EXPECT_NEAR(wedgeBoundAlpha(std::numbers::pi / 3.0 - 1e-9), 1.0, 1e-6);
+    EXPECT_NEAR(wedgeBoundAlpha(6.7 * std::numbers::pi / 180.0), 0.2, 0.005);
+    PairCase pair;
+    pair.json = R"({"shellforge": 1, "surfaces": {
+          "a": {"type": "cylinder", "center": [0.47837099102746622, 1.1796827500182374, -0.69084649699487199], "axis": [-0.2828883627780151, -0.85955185750809804, 0.4256110647752856], "radius": 0.68767577113232736, "height": 1.4257755709005013, "segments": [45, 15]},
+          "b": {"type": "cone", "center": [0.0074270251746050217, 0.30440368055352229, -1.210227320459651], "axis": [-0.016479279796846869, -0.14375088586717083, 0.98947668802745459], "radius": [0.74477996572642868, 0.41444169756592664], "height": 1.495966527362188, "segments": [26, 11]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
+    const PairOutcome o = runPair(pair);
+    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.message;
+    EXPECT_LT(o.wedgeDegrees, 6.7);
+    EXPECT_LE(o.bandMinAlpha, wedgeBoundAlpha(o.wedgeDegrees * std::numbers::pi / 180.0) + 1e-9);
+    EXPECT_EQ(o.bandCause, PairOutcome::BandCause::WedgeBound);
 }
 
 // Was a band of min alpha 0.137 (plane x torus 1116): the curve ends on the plate's edge 0.014
