@@ -347,6 +347,7 @@ TrianglesOfEdge trianglesOfEdges(const std::vector<std::array<int, 3>>& triangle
 // curve end next to a boundary vertex) lands on its long edge or beyond, where no point may
 // go, and the off-centre grades the band from the short piece outwards, a step per round.
 constexpr double kNeedleAlpha = 0.3;  // an off-centre only for a triangle below this
+constexpr double kOffCentreClearance = 0.1;  // of the short edge, from the holder's edges
 struct SteinerCandidate {
     Vec2 centre;
     double shortest;
@@ -640,11 +641,13 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Surface& surface, cons
             const Vec2& centre = candidate->centre;
             Vec3 weights;
             std::pair<int, int> blockedBy{-1, -1};
-            // Held by distance (0.05 of the short edge from every edge, a quarter for an
-            // off-centre): inside a long needle a weight towards a far corner is small by nature.
+            // Held by distance (0.05 of the short edge from every edge, 0.1 for an off-centre:
+            // a quarter left most of the off-centres in a leaning needle out, 17 -> 14 bands
+            // below 0.2 left to the meshing on 1000 random pairs, seed 1000, and 18 -> 14 on
+            // seed 4000): inside a long needle a weight towards a far corner is small by nature.
             const int holder = holdingTriangle(domain, triangles, int(t), centre, fixedEdges,
                                                trianglesOfEdge, weights,
-                                               (candidate->offCentre ? 0.25 : 0.05) * candidate->shortest,
+                                               (candidate->offCentre ? kOffCentreClearance : 0.05) * candidate->shortest,
                                                &blockedBy);
             if (holder < 0) {
                 if (blockedBy.first >= 0) splitLater(blockedBy, candidate->shortest);
