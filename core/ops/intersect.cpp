@@ -208,8 +208,6 @@ bool refinementExhausted(const Sides& s, std::size_t requests, const LocalRefine
            refinedB.faceSplits > int(std::max<std::size_t>(256, s.facesB));
 }
 
-// Both meshes trimmed along the curves behind their checkpoints, their bands tested for folds
-// (FoldedBandError, with `foldedSide` set to the mesh that folded), and the outcome filled.
 // The bands split the surface's boundary (TrimResult::boundarySplits): said, since a surface
 // sharing that boundary no longer meets this one node to node there.
 void warnIfBoundarySplit(const TrimResult& r, const std::string& name,
@@ -225,6 +223,8 @@ void warnIfBoundarySplit(const TrimResult& r, const std::string& name,
                      r.firstBoundarySplit, name);
 }
 
+// Both meshes trimmed along the curves behind their checkpoints, their bands tested for folds
+// (FoldedBandError, with `foldedSide` set to the mesh that folded), and the outcome filled.
 void trimBoth(const Sides& s, const IntersectionCurves& found, MeshCheckpoint& undoA,
               MeshCheckpoint& undoB, IntersectOutcome& out, int& foldedSide, bool gradedEnds) {
     TrimOptions trim;

@@ -147,8 +147,10 @@ double meanEdgeLength(const ShellMesh& m, VH v) {
     return n ? sum / n : 0.0;
 }
 
-double segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
-    const Vec3 ab = b - a;
+// The distance from p to segment a-b, in space or in the chart.
+template <typename V>
+double segmentDistance(const V& p, const V& a, const V& b) {
+    const V ab = b - a;
     const double l2 = ab.squaredNorm();
     const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
     return (p - (a + t * ab)).norm();
@@ -566,13 +568,6 @@ int fanFixedCorners(const ShellMesh& mesh, const Surface& surface, const Chart& 
     return fans;
 }
 
-// The distance from x to segment a-b in the chart.
-double segmentDistance2d(const Vec2& x, const Vec2& a, const Vec2& b) {
-    const Vec2 ab = b - a;
-    const double t = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (x - (a + t * ab)).norm();
-}
-
 // A boundary piece is split only with a curve node nearer to it than this fraction of its
 // length (0.05, 0.1, 0.15, 0.2 and no bound: 26, 16, 15, 15 and 15 bands below 0.2 on the
 // property test's 280 pairs; a pin through a plate of 2 triangles, 0.2 of the edge from it,
@@ -628,7 +623,7 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Surface& surface, cons
             // are split again while it is so, which grades the boundary towards the node and
             // stops there; and no piece shorter than the poor triangle's shortest edge is
             // halved for it.
-            if (!(segmentDistance2d(domain.points[std::size_t(it->second.node)], a, b) < kSplitNear * length))
+            if (!(segmentDistance(domain.points[std::size_t(it->second.node)], a, b) < kSplitNear * length))
                 return false;
             if (!(length > shortest)) return false;
             if (std::find(splits.begin(), splits.end(), key) == splits.end()) splits.push_back(key);
@@ -682,21 +677,21 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Surface& surface, cons
         }
         if (added.empty() && splits.empty()) return;
         PlanarDomain refined = domain;
-        std::vector<Vec2> refinedUv = pointUv;
-        SplittableBoundary split = boundary;
-        std::map<int, std::vector<int>> chains = *boundary.chains;
-        EdgeKeySet refinedFixed = fixedEdges;
+        // Edited in place; a triangulation that fails leaves the band as the last round had
+        // it (fixedEdges is this call's own).
+        const std::size_t uvBefore = pointUv.size();
+        std::optional<std::pair<SplittableBoundary, std::map<int, std::vector<int>>>> saved;
+        if (!splits.empty()) saved.emplace(boundary, *boundary.chains);
         for (const auto& key : splits) {
-            const SplittableBoundary::Piece piece = split.rimOfSegment.at(key);
-            const int e = piece.rimEdge;
-            const Vec2 uvA = refinedUv[std::size_t(key.first)];
-            const Vec2 uv = 0.5 * (uvA + unwrapNear(refinedUv[std::size_t(key.second)], uvA, mesh.periods()));
+            const SplittableBoundary::Piece piece = boundary.rimOfSegment.at(key);
+            const Vec2 uvA = pointUv[std::size_t(key.first)];
+            const Vec2 uv = 0.5 * (uvA + unwrapNear(pointUv[std::size_t(key.second)], uvA, mesh.periods()));
             const Vec2 wrapped = mesh.wrapUv(uv);
             const Vec2 x = chart.map(uv, surface.point(wrapped.x(), wrapped.y()));
             if (!x.allFinite()) continue;
             const int m = int(refined.points.size());
             refined.points.push_back(x);
-            refinedUv.push_back(uv);
+            pointUv.push_back(uv);
             for (auto& b : refined.boundary)
                 if (edgeKey(b[0], b[1]) == key) {
                     const int to = b[1];
@@ -704,35 +699,35 @@ void refineWithSteinerPoints(const ShellMesh& mesh, const Surface& surface, cons
                     refined.boundary.push_back({m, to});
                     break;
                 }
-            std::vector<int>& chain = chains.try_emplace(e, std::vector<int>{(*boundary.rimEdges)[std::size_t(e)][0],
-                                                                              (*boundary.rimEdges)[std::size_t(e)][1]}).first->second;
+            const auto& rim = (*boundary.rimEdges)[std::size_t(piece.rimEdge)];
+            std::vector<int>& chain =
+                boundary.chains->try_emplace(piece.rimEdge, std::vector<int>{rim[0], rim[1]}).first->second;
             for (std::size_t k = 0; k + 1 < chain.size(); ++k)
                 if (edgeKey(chain[k], chain[k + 1]) == key) {
                     chain.insert(chain.begin() + std::ptrdiff_t(k + 1), m);
                     break;
                 }
-            if (split.splits == 0) split.firstUv = uv;
-            split.rimOfSegment.erase(key);
-            split.rimOfSegment[edgeKey(key.first, m)] = piece;
-            split.rimOfSegment[edgeKey(m, key.second)] = piece;
-            refinedFixed.erase(key);
-            refinedFixed.insert(edgeKey(key.first, m));
-            refinedFixed.insert(edgeKey(m, key.second));
-            ++split.splits;
+            if (boundary.splits++ == 0) boundary.firstUv = uv;
+            boundary.rimOfSegment.erase(key);
+            boundary.rimOfSegment[edgeKey(key.first, m)] = piece;
+            boundary.rimOfSegment[edgeKey(m, key.second)] = piece;
+            fixedEdges.erase(key);
+            fixedEdges.insert(edgeKey(key.first, m));
+            fixedEdges.insert(edgeKey(m, key.second));
         }
         refined.points.insert(refined.points.end(), added.begin(), added.end());
-        refinedUv.insert(refinedUv.end(), addedUv.begin(), addedUv.end());
+        pointUv.insert(pointUv.end(), addedUv.begin(), addedUv.end());
         try {
             triangles = triangulateDomain(refined);
-        } catch (const TriangulationError& e) {
+        } catch (const TriangulationError&) {
+            pointUv.resize(uvBefore);
+            if (saved) {
+                *boundary.chains = std::move(saved->second);
+                boundary = std::move(saved->first);
+            }
             return;  // keep the last valid triangulation
         }
         domain = std::move(refined);
-        pointUv = std::move(refinedUv);
-        fixedEdges = std::move(refinedFixed);
-        *boundary.chains = std::move(chains);
-        split.chains = boundary.chains;
-        boundary = std::move(split);
     }
 }
 
@@ -1711,6 +1706,10 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
     SplittableBoundary boundary;
     boundary.chains = &d.splitChains;
     boundary.rimEdges = &d.rimEdges;
+    // The rim's pieces on the surface's boundary along iso-parameter lines (the (u,v) midpoint
+    // stays on them), by rim edge; then, through the rim's grid (a piece is shorter than its
+    // cell), the curve node nearest each piece within kSplitNear of its length.
+    std::unordered_map<int, std::vector<std::array<int, 2>>> piecesOf;
     for (std::size_t e = 0; e < d.rimEdges.size(); ++e) {
         const EH edge = m_mesh.edge_handle(d.rimHalfedges[e]);
         const std::uint8_t flags = m_shell.edgeFlags(edge);
@@ -1722,17 +1721,36 @@ void CurveInserter::triangulate(const TrimCurve& curve, const Chart& chart, Band
             const Vec2 a = d.pointUv[std::size_t(chain[k])],
                        b = unwrapNear(d.pointUv[std::size_t(chain[k + 1])], a, m_shell.periods());
             const Vec2 delta = (b - a).cwiseAbs();
-            // Along an iso-parameter line (to rounding): the (u,v) midpoint stays on it.
-            if (!(delta.minCoeff() <= 1e-12 * (1.0 + a.cwiseAbs().maxCoeff()) && delta.maxCoeff() > 0))
-                continue;
-            const Vec2 p = d.domain.points[std::size_t(chain[k])], q = d.domain.points[std::size_t(chain[k + 1])];
-            int nearest = -1;
-            double distance = kSplitNear * (q - p).norm();
-            for (const int node : d.nodePoint) {
-                const double dn = segmentDistance2d(d.domain.points[std::size_t(node)], p, q);
-                if (dn < distance && node != chain[k] && node != chain[k + 1]) distance = dn, nearest = node;
-            }
-            if (nearest >= 0) boundary.rimOfSegment[edgeKey(chain[k], chain[k + 1])] = {int(e), nearest};
+            if (delta.minCoeff() <= 1e-12 * (1.0 + a.cwiseAbs().maxCoeff()) && delta.maxCoeff() > 0)
+                piecesOf[int(e)].push_back({chain[k], chain[k + 1]});
+        }
+    }
+    if (!piecesOf.empty()) {
+        const RimGrid grid(d, RimGrid::cellFor(d, 0.0));
+        std::unordered_map<std::pair<int, int>, double, PairHash> nearestDistance;
+        for (const int node : d.nodePoint) {
+            const Vec2 x = d.domain.points[std::size_t(node)];
+            const auto [ci, cj] = grid.cellOf(x);
+            for (long long di = -1; di <= 1; ++di)
+                for (long long dj = -1; dj <= 1; ++dj) {
+                    const std::vector<int>* edges = grid.edges(ci + di, cj + dj);
+                    if (!edges) continue;
+                    for (const int e : *edges) {
+                        const auto it = piecesOf.find(e);
+                        if (it == piecesOf.end()) continue;
+                        for (const auto& [a, b] : it->second) {
+                            if (node == a || node == b) continue;
+                            const Vec2 p = d.domain.points[std::size_t(a)], q = d.domain.points[std::size_t(b)];
+                            const double distance = segmentDistance(x, p, q);
+                            if (!(distance < kSplitNear * (q - p).norm())) continue;
+                            const auto key = edgeKey(a, b);
+                            const auto [at, first] = nearestDistance.try_emplace(key, distance);
+                            if (!first && !(distance < at->second)) continue;
+                            at->second = distance;
+                            boundary.rimOfSegment[key] = {e, node};
+                        }
+                    }
+                }
         }
     }
     // Refined, fanned and, where a fan went in, refined again: the fans' small points next to

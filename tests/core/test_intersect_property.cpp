@@ -16,24 +16,30 @@ using namespace shellforge::property;
 
 namespace {
 
-// The model succeeds, holding every invariant runPair checks, with at least one curve.
-void expectTrimmed(const std::string& json) {
+// The model file's pair run through runPair.
+PairOutcome runModel(const std::string& json) {
     PairCase pair;
     pair.json = json;
-    const PairOutcome o = runPair(pair);
+    return runPair(pair);
+}
+
+// The model succeeds, holding every invariant runPair checks, with at least one curve; its
+// outcome, for further checks.
+PairOutcome expectTrimmed(const std::string& json) {
+    const PairOutcome o = runModel(json);
     EXPECT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
     EXPECT_GE(o.curves, 1);
+    return o;
 }
 
 // The same, with the band's min alpha at the issue's floor: a regression test for a band that
 // was below it.
-void expectTrimmedAboveTheFloor(const std::string& json) {
-    PairCase pair;
-    pair.json = json;
-    const PairOutcome o = runPair(pair);
-    ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.family << ": " << o.message;
-    EXPECT_GE(o.curves, 1);
-    EXPECT_GE(o.bandMinAlpha, 0.2);
+PairOutcome expectTrimmedAboveTheFloor(const std::string& json) {
+    const PairOutcome o = expectTrimmed(json);
+    if (o.status == PairOutcome::Status::Success) {
+        EXPECT_GE(o.bandMinAlpha, 0.2);
+    }
+    return o;
 }
 
 }  // namespace
@@ -183,10 +189,7 @@ TEST(IntersectProperty, ACurvePassingARimVertexSplitsTheRimAboveTheFloor) {
           "a": {"type": "cylinder", "center": [-0.59650513910808822, -0.73645793129143888, 0.37816555031105448], "axis": [0.41315392680954793, 0.8958790810393582, -0.16341513062726382], "radius": 0.63302477633297305, "height": 1.2351423017440075, "angles_deg": [-26.136877413263022, 226.00119335667068], "segments": [20, 9]},
           "b": {"type": "cone", "center": [-0.52033343671289989, -0.44515839469113627, -0.0088219982164260413], "axis": [-0.00732122707827422, 0.38010813012466038, 0.92491308188780785], "radius": [0.61138450382743559, 0.25250412798966893], "height": 1.565757808506969, "segments": [21, 12]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
-    expectTrimmedAboveTheFloor(json);
-    PairCase pair;
-    pair.json = json;
-    const PairOutcome o = runPair(pair);
+    const PairOutcome o = expectTrimmedAboveTheFloor(json);
     int said = 0;
     for (const auto& w : o.warnings)
         said += w.find("surface \"b\": its boundary was split at") != std::string::npos;
@@ -211,12 +214,10 @@ TEST(IntersectProperty, ABandInAWedgeNarrowerThanTheFloorAllowsIsBoundByIt) {
     EXPECT_DOUBLE_EQ(wedgeBoundAlpha(std::numbers::pi / 3.0), 1.0);
     EXPECT_NEAR(wedgeBoundAlpha(std::numbers::pi / 3.0 - 1e-9), 1.0, 1e-6);
     EXPECT_NEAR(wedgeBoundAlpha(6.7 * std::numbers::pi / 180.0), 0.2, 0.005);
-    PairCase pair;
-    pair.json = R"({"shellforge": 1, "surfaces": {
+    const PairOutcome o = runModel(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cylinder", "center": [0.47837099102746622, 1.1796827500182374, -0.69084649699487199], "axis": [-0.2828883627780151, -0.85955185750809804, 0.4256110647752856], "radius": 0.68767577113232736, "height": 1.4257755709005013, "segments": [45, 15]},
           "b": {"type": "cone", "center": [0.0074270251746050217, 0.30440368055352229, -1.210227320459651], "axis": [-0.016479279796846869, -0.14375088586717083, 0.98947668802745459], "radius": [0.74477996572642868, 0.41444169756592664], "height": 1.495966527362188, "segments": [26, 11]}},
-         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})";
-    const PairOutcome o = runPair(pair);
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
     ASSERT_EQ(o.status, PairOutcome::Status::Success) << o.message;
     EXPECT_LT(o.wedgeDegrees, 6.7);
     EXPECT_LE(o.bandMinAlpha, wedgeBoundAlpha(o.wedgeDegrees * std::numbers::pi / 180.0) + 1e-9);
