@@ -394,6 +394,50 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
                            (b1 - b2).norm());
 }
 
+// An end on an edge of one mesh lies inside the other, where a fixed edge of that mesh (its
+// boundary or an earlier trimming curve) may pass a short d from it: the band there joins
+// pieces of size d to the curve's first segment, a ratio no fan bridges above the floor when
+// that segment is long (cone x coons 1184: d = 2e-4 against 0.033, a band of 0.13). So the end
+// is graded towards its first neighbour with nodes from the end at distances d (times
+// `exponent`, then growing by 2), placed by marching along the curve; the boundary pieces are
+// split next to them by the band's refinement. Graded where d is under this fraction of the
+// first segment.
+constexpr double kGradeEndInsideBelow = 0.25;
+
+bool gradeEndInsideNearFixedEdge(IntersectionCurve& c, int k, const Sides& s, double tolerance,
+                                 double exponent) {
+    const CurveEnd& end = c.ends[std::size_t(k)];
+    if (end.mesh < 0 || c.nodes.size() < 2) return false;
+    const ShellMesh& mesh = end.mesh == 0 ? s.meshB : s.meshA;  // the mesh the end is inside
+    const TriMesh& m = mesh.mesh();
+    const std::size_t iC = k == 0 ? 0 : c.nodes.size() - 1, iN = k == 0 ? 1 : c.nodes.size() - 2;
+    const CurveNode C = c.nodes[iC], N = c.nodes[iN];
+    const double l = (N.position - C.position).norm();
+    const TriMesh::FaceHandle f = mesh.nearestFace(C.position);
+    if (!f.is_valid() || !(l > 0)) return false;
+    // The fixed edges around the face's corners: a fixed edge that close to the end is one.
+    double d = kGradeEndInsideBelow * l;
+    for (auto corner : m.fv_range(f))
+        for (auto e : m.ve_range(corner)) {
+            if (!(m.is_boundary(e) || (mesh.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)))) continue;
+            const auto h = m.halfedge_handle(e, 0);
+            const Vec3 p = mesh.position(m.from_vertex_handle(h)), q = mesh.position(m.to_vertex_handle(h));
+            const Vec3 pq = q - p;
+            const double t = std::clamp((C.position - p).dot(pq) / pq.squaredNorm(), 0.0, 1.0);
+            d = std::min(d, (C.position - (p + t * pq)).norm());
+        }
+    if (!(d < kGradeEndInsideBelow * l)) return false;
+    const double first = exponent * d;
+    if (!(first > 1e-6 * l && first > 100.0 * tolerance)) return false;
+    std::vector<double> increments;
+    for (double x = first, step = first; l - x > 0.6 * step; step *= 2.0, x += step) increments.push_back(step);
+    const std::vector<CurveNode> added = marchAlongCurve(C, N, increments, s, tolerance, 0.6);
+    if (added.empty()) return false;
+    if (k == 0) c.nodes.insert(c.nodes.begin() + 1, added.begin(), added.end());
+    else c.nodes.insert(c.nodes.end() - 1, added.rbegin(), added.rend());
+    return true;
+}
+
 // A curve passing a fixed vertex V of either mesh (on its boundary or an earlier trimming
 // curve) at a distance d below the length l of the segment that passes it leaves V a triangle
 // with that segment (or with the node next to V and its long neighbour segment) thin in d / l,
@@ -401,15 +445,15 @@ bool gradeEndNearFixedVertex(IntersectionCurve& c, int k, const Sides& s, double
 // that node): one at the foot, then outwards at spacings growing by 2 from d (times
 // `exponent`), each placed by marching along the curve as gradeEndTowards does. Candidates: the
 // corners of the faces nearest the segment's nodes and their neighbours; a vertex at the node
-// itself (a trimmed mesh, for the probe's question) is not one. Closed curves' closing
-// segment is left as found. At most about 2 log2(l / spacing) < 40 nodes per segment.
+// itself (a trimmed mesh, for the probe's question) is not one. A closed curve's closing
+// segment (its last node to its first) is graded as the others are. At most about 2 log2(l / spacing) < 40 nodes per segment.
 // Passing closer than this fraction of the segment: graded (0.15, 0.3, 0.5: 157, 154, 153
 // bands below the floor on 1000 random pairs, seed 1000; 159 without).
 constexpr double kGradePassingBelow = 0.5;
 
 bool gradeSegmentPassingFixedVertex(IntersectionCurve& c, std::size_t i, const Sides& s,
                                     double tolerance, double exponent) {
-    const CurveNode P = c.nodes[i], Q = c.nodes[i + 1];
+    const CurveNode P = c.nodes[i], Q = c.nodes[(i + 1) % c.nodes.size()];
     const Vec3 chord = Q.position - P.position;
     const double l = chord.norm();
     if (!(l > 0)) return false;
@@ -468,12 +512,14 @@ bool gradeCurveEnds(IntersectionCurves& found, const Sides& s, double tolerance,
     bool gradedPasses = false, gradedEnds = false;
     for (IntersectionCurve& c : found.curves) {
         // From the last segment back, so that the nodes added leave the rest's indices.
-        for (std::size_t i = c.nodes.size() - 1; how.passes && i-- > 0;)
+        for (std::size_t i = c.nodes.size() - (c.closed ? 0 : 1); how.passes && i-- > 0;)
             gradedPasses =
                 gradeSegmentPassingFixedVertex(c, i, s, tolerance, how.exponent) || gradedPasses;
         if (c.closed) continue;
-        for (int k = 0; k < 2; ++k)
+        for (int k = 0; k < 2; ++k) {
             gradedEnds = gradeEndNearFixedVertex(c, k, s, tolerance, how.exponent) || gradedEnds;
+            gradedEnds = gradeEndInsideNearFixedEdge(c, k, s, tolerance, how.exponent) || gradedEnds;
+        }
     }
     // Grading the passes too changes nothing more than the ends alone where there are none.
     return how.passes ? gradedPasses : gradedEnds;

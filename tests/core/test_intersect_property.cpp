@@ -161,11 +161,12 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // swap no longer makes a triangle below 0.35: (b) 2. A band whose curve meets the
     // boundary (or another curve) at a node under 6.7 degrees is bound by that wedge, which no
     // triangle in it can beat (d): none here, 6 of the 31 below 0.2 on 1000 pairs (seed 1000).
+    // Then a closed curve's closing segment is graded where it passes a fixed vertex, and an
+    // end inside a mesh next to a fixed edge of it is graded from that distance: (b) 0, so
+    // every band below 0.2 here is no worse than the faces it took out.
     const int low = byKept + own;
     EXPECT_EQ(noWorse + wedge + low, lowBand);
-    EXPECT_LE(byKept, 2);
-    EXPECT_LE(own, 0);
-    EXPECT_LE(low, 2);
+    EXPECT_EQ(low, 0);
 }
 
 // Was a band of min alpha 0.037 (cone x cone 1069): a curve ends on the rim of cone "a" 0.003
@@ -242,6 +243,39 @@ TEST(IntersectProperty, ACurvePassingAFixedVertexIsGradedAboveTheFloor) {
     expectTrimmedAboveTheFloor(R"({"shellforge": 1, "surfaces": {
           "a": {"type": "cylinder", "center": [-1.151794542865713, 0.23571142799209865, -0.80630277423028773], "axis": [0.70041588374145269, 0.26804370959397167, 0.66149086127457768], "radius": 0.40546879836756611, "height": 1.3537170950131536, "segments": [31, 16]},
           "b": {"type": "torus", "center": [-0.96941363192114371, 0.83709936163292908, -0.24167969685292479], "axis": [0.12493255132106103, 0.24832628560531583, 0.96058623428502121], "major_radius": 0.99317347785263177, "minor_radius": 0.15928926267534721, "segments": [55, 9]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was a band of min alpha 0.064 (torus x coons 1051): the closed curve where the torus's tube
+// cuts the patch runs 0.003 inside the patch's boundary, and its closing segment (last node to
+// first), 0.08 long, was left as found by the grading about fixed vertices, so the strip
+// between it and the boundary held a needle whatever the band did. The closing segment is
+// graded as the others are (0.236).
+TEST(IntersectProperty, AClosedCurvesClosingSegmentIsGradedWhereItPassesTheBoundary) {
+    expectTrimmedAboveTheFloor(R"({"shellforge": 1, "curves": {
+          "b_c1": {"type": "spline", "points": [[-0.83441289709102384, 0.4935972058523852, 1.1541761679755114], [-0.8484430858543125, 0.26674611576631108, -0.10434475883229027], [-0.92494403507959477, -0.57658141823241738, -1.0285989572084837]], "segments": 36},
+          "b_c2": {"type": "spline", "points": [[-0.92494403507959477, -0.57658141823241738, -1.0285989572084837], [-0.14582271883947909, -0.96526704582752021, -0.912242788226588], [0.68615833727019193, -1.1821643352978499, -0.72352268013540855]], "segments": 25},
+          "b_c3": {"type": "spline", "points": [[0.68615833727019193, -1.1821643352978499, -0.72352268013540855], [0.63866686486599056, -0.76462648148277423, 0.54872932600326629], [0.70525873903261693, -0.33013259076974855, 1.8022350658897761]], "segments": 36},
+          "b_c4": {"type": "spline", "points": [[0.70525873903261693, -0.33013259076974855, 1.8022350658897761], [-0.1321311325970034, -0.15882791233870389, 1.4349914709518483], [-0.83441289709102384, 0.4935972058523852, 1.1541761679755114]], "segments": 25}},
+         "surfaces": {
+          "a": {"type": "torus", "center": [0.046301960187041913, -0.29315578602936676, 0.67186894961324639], "axis": [0.594977411501322, 0.43618584096900853, -0.67508798829585559], "major_radius": 0.59357943855373541, "minor_radius": 0.14459762816251451, "segments": [34, 8]},
+          "b": {"type": "coons", "boundary": ["b_c1", "b_c2", "b_c3", "b_c4"]}},
+         "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
+}
+
+// Was a band of min alpha 0.131 (cone x coons 1184): the curve ends on the patch's boundary
+// 2e-4 inside the cone's rim, and its last segment is 0.033 long, a ratio of 140 between the
+// rim's pieces there and that segment which no fan bridges. The end is graded in both meshes
+// from that distance (the rim split next to it by the band's refinement): 0.246.
+TEST(IntersectProperty, ACurveEndInsideAMeshNextToItsRimIsGradedAboveTheFloor) {
+    expectTrimmedAboveTheFloor(R"({"shellforge": 1, "curves": {
+          "b_c1": {"type": "spline", "points": [[-0.77982103899540922, -1.3889306415692981, -0.38208505948858534], [-0.67758482459379921, 0.016016746635111604, -0.37725726684245786], [-0.58112910626612935, 1.3985579644572079, -0.16770925328439068]], "segments": 20},
+          "b_c2": {"type": "spline", "points": [[-0.58112910626612935, 1.3985579644572079, -0.16770925328439068], [0.41545990974040353, 1.2499555850365405, 0.58059276101908497], [1.7366839702162282, 1.2335454005767565, 0.63738174746352727]], "segments": 19},
+          "b_c3": {"type": "spline", "points": [[1.7366839702162282, 1.2335454005767565, 0.63738174746352727], [1.7375734258205235, 0.015711866241263216, 0.60225072254523082], [1.6068248684849959, -1.2169214101545875, 0.73815820110903574]], "segments": 20},
+          "b_c4": {"type": "spline", "points": [[1.6068248684849959, -1.2169214101545875, 0.73815820110903574], [0.2876923330928417, -1.1927955948113556, 0.43045474283043939], [-0.77982103899540922, -1.3889306415692981, -0.38208505948858534]], "segments": 19}},
+         "surfaces": {
+          "a": {"type": "cone", "center": [1.0037365533580793, 0.20613581055073132, 0.54221237387230659], "axis": [-0.8245515414770318, -0.37500450050820272, -0.42365832937220071], "radius": [0.84799834533099339, 0.25790998382427766], "height": 2.2411132688410174, "segments": [20, 13]},
+          "b": {"type": "coons", "boundary": ["b_c1", "b_c2", "b_c3", "b_c4"]}},
          "operations": [{"op": "intersect", "surfaces": ["a", "b"]}]})");
 }
 
