@@ -41,7 +41,8 @@ struct IntersectOutcome {
     // meshes were fine enough and are trimmed exactly as they came).
     int refinedA = 0, refinedB = 0;
     // bandBefore: the re-triangulated bands before smoothing; bandAfter: every face created or
-    // moved, after; bandInput: the faces the bands took out, as they were (what a band joins).
+    // moved, after; bandInput: the faces the bands took out and those beyond them that the
+    // smoothing may move, as they were (what a band joins).
     QualityStats bandBefore, bandAfter, bandInput;
     // Of the worse mesh's worst band face: TrimResult::Worst::nodeToKept (trim_remesh.h).
     double bandWorstNodeToKept = std::numeric_limits<double>::infinity();

@@ -2292,6 +2292,12 @@ std::vector<VH> CurveInserter::insert(const TrimCurve& curve, TrimResult& result
 
     const auto smoothStart = SteadyClock::now();
     BandSmoother smoother(m_shell, m_surface, created, m_options.tolerance);
+    // The faces beyond the band around its free vertices are recorded after the smoothing
+    // (reindexAndRecord) whether it moved them or not: as they were too, so that the input
+    // and the result are the same faces (a cone's apex fan of 0.085 next to the band, 0.105
+    // once smoothed, was a band worse than its input of 0.169).
+    for (const auto& [fi, box] : smoother.movedOutside())
+        result.alphaInput.push_back(m_shell.faceAlpha(m_mesh.face_handle(fi)));
     if (m_options.smooth) {
         // The paper's 3 passes in (u,v) and 2 in space, then swaps for the worst triangles and
         // one more pass of each; then moves aimed at the poor faces' shape, and their swaps.

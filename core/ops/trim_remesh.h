@@ -47,7 +47,9 @@ struct TrimResult {
     std::vector<TriMesh::FaceHandle> createdFaces;
     std::vector<double> alphaBefore;  // of the re-triangulated band before smoothing
     std::vector<double> alphaAfter;   // of every face created or moved, after smoothing
-    std::vector<double> alphaInput;   // of the faces the bands took out, as they were
+    // Of the faces the bands took out and those beyond them that the smoothing may move (the
+    // faces of alphaAfter that existed), as they were.
+    std::vector<double> alphaInput;
     // The worst of them: where it is, its longest edge and the curve's node spacing there;
     // nodeToKept: the distance from a curve node of that face to one of its vertices that
     // existed before the edit and is fixed (on the boundary or an earlier trimming curve), or

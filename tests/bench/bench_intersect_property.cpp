@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
                 "(band<min): %d\n",
                 total.noCurve, minBandAlpha, total.lowBand);
     std::printf("bands below %.2f by cause:\n", minBandAlpha);
-    std::printf("  (a) no worse than the faces the band took out   %6d\n",
+    std::printf("  (a) no worse than the faces it took out or moved %5d\n",
                 total.bandCauses[std::size_t(PairOutcome::BandCause::NoWorseThanInput)]);
     std::printf("  (b) a curve node within %.2f edge of a fixed node%6d\n", kNearKeptFraction,
                 total.bandCauses[std::size_t(PairOutcome::BandCause::CurveByKeptNode)]);

@@ -275,7 +275,7 @@ struct PairOutcome {
     double bandMinAlpha = 1.0;
     bool bandBelowFloor = false;  // a success whose band min alpha is below the floor asked
     // Why a band is below the floor (Good when it is not): no worse than the faces the band took
-    // out (bandInputMin); its worst face thin because a curve node passes within
+    // out or may have moved, as they were (bandInputMin); its worst face thin because a curve node passes within
     // kNearKeptFraction of that face's longest edge of a fixed vertex or edge (boundary or an
     // earlier trimming curve: what no band may move or take out); or else its own meshing
     // (its triangulation, Steiner points, smoothing, or a rim it should have moved).

@@ -98,7 +98,7 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
               byKept = bandCauses[std::size_t(Cause::CurveByKeptNode)],
               own = bandCauses[std::size_t(Cause::OwnMeshing)],
               wedge = bandCauses[std::size_t(Cause::WedgeBound)];
-    std::printf("  bands below 0.2: %d no worse than the faces they took out, %d thin by a curve "
+    std::printf("  bands below 0.2: %d no worse than the faces they took out or moved, %d thin by a curve "
                 "node next to a fixed node or edge, %d by their own meshing, %d bound by a wedge "
                 "between fixed edges too narrow for any triangle to reach 0.2\n",
                 noWorse, byKept, own, wedge);
@@ -163,7 +163,8 @@ TEST(IntersectProperty, RandomPairsSucceedOrAreRefusedForADocumentedReason) {
     // triangle in it can beat (d): none here, 6 of the 31 below 0.2 on 1000 pairs (seed 1000).
     // Then a closed curve's closing segment is graded where it passes a fixed vertex, and an
     // end inside a mesh next to a fixed edge of it is graded from that distance: (b) 0, so
-    // every band below 0.2 here is no worse than the faces it took out.
+    // every band below 0.2 here is no worse than the faces it took out. (The faces beyond the
+    // band that its smoothing may move count in its input as they do in its result.)
     const int low = byKept + own;
     EXPECT_EQ(noWorse + wedge + low, lowBand);
     EXPECT_EQ(low, 0);
