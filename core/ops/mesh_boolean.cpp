@@ -454,10 +454,14 @@ BooleanResult boolean_internal::booleanMeshesWithStages(const FacetMesh& a, cons
 
     const bool large = a.triangles.size() + b.triangles.size() > boolean_internal::kParallelFaces;
     auto t0 = SteadyClock::now();
-    const auto [ra, rb] = bothSides(large, [&](int side) {
+    // Named, not a structured binding: the classification's lambda captures them, which
+    // clang before 16 refuses (scripts/fuzz builds with clang 14).
+    const auto regions = bothSides(large, [&](int side) {
         if (stages.regions) return stages.regions(side, imprint);
         return findRegions(side == 0 ? imprint.a : imprint.b, imprint.curveEdges);
     });
+    const MeshRegions& ra = regions.first;
+    const MeshRegions& rb = regions.second;
     result.regionsA = ra.regionCount;
     result.regionsB = rb.regionCount;
     result.times.regions = secondsSince(t0);
