@@ -342,6 +342,21 @@ constexpr std::array<Grading, 5> kGradings = {
 // The most triangles in a fan at a curve end, as the trim's fans make them (fanFixedCorners).
 constexpr int kFanTriangles = 6;
 
+// Nodes between the end C of curve c (k: 0 first, 1 last) and its neighbour N1, at increments
+// from C of `first`, 2 first, 4 first, ... while they leave room before N1, placed by marching
+// along the curve: false if none could be placed.
+bool insertGradedEnd(IntersectionCurve& c, int k, double first, const Sides& s, double tolerance) {
+    const CurveNode C = c.nodes[k == 0 ? 0 : c.nodes.size() - 1], N = c.nodes[k == 0 ? 1 : c.nodes.size() - 2];
+    const double l = (N.position - C.position).norm();
+    std::vector<double> increments;
+    for (double x = first, step = first; l - x > 0.6 * step; step *= 2.0, x += step) increments.push_back(step);
+    const std::vector<CurveNode> added = marchAlongCurve(C, N, increments, s, tolerance, 0.6);  // from C outwards
+    if (added.empty()) return false;
+    if (k == 0) c.nodes.insert(c.nodes.begin() + 1, added.begin(), added.end());
+    else c.nodes.insert(c.nodes.end() - 1, added.rbegin(), added.rend());
+    return true;
+}
+
 // The end C of curve c (k: 0 first, 1 last) graded towards its first neighbour N1 as above,
 // given the fixed point next to it (`nearEnd`, a short s = |C - nearEnd| away) and the span h
 // of the fixed edge it lies on: false if the fans would do without, or nothing could be added.
@@ -364,17 +379,7 @@ bool gradeEndTowards(IntersectionCurve& c, int k, const Sides& s, double toleran
     // A first node closer to the end than the trim tells points apart (1e-7 of a band's size)
     // would merge with it: such an end is left as found.
     if (!(first < 0.5 * l && first > 1e-6 * l && first > 100.0 * tolerance)) return false;
-    // Increments first, 2 first, 4 first, ... while they leave room before N1.
-    std::vector<double> increments;
-    for (double x = first, step = first; l - x > 0.6 * step; step *= 2.0, x += step) increments.push_back(step);
-    const std::vector<CurveNode> added = marchAlongCurve(C, N, increments, s, tolerance, 0.6);  // from C outwards
-    if (added.empty()) return false;
-    if (k == 0) {
-        c.nodes.insert(c.nodes.begin() + 1, added.begin(), added.end());
-    } else {
-        c.nodes.insert(c.nodes.end() - 1, added.rbegin(), added.rend());
-    }
-    return true;
+    return insertGradedEnd(c, k, first, s, tolerance);
 }
 
 // An end on a boundary or trimming edge B1-B2 of its mesh, graded towards the nearer of B1, B2.
@@ -410,8 +415,7 @@ bool gradeEndInsideNearFixedEdge(IntersectionCurve& c, int k, const Sides& s, do
     if (end.mesh < 0 || c.nodes.size() < 2) return false;
     const ShellMesh& mesh = end.mesh == 0 ? s.meshB : s.meshA;  // the mesh the end is inside
     const TriMesh& m = mesh.mesh();
-    const std::size_t iC = k == 0 ? 0 : c.nodes.size() - 1, iN = k == 0 ? 1 : c.nodes.size() - 2;
-    const CurveNode C = c.nodes[iC], N = c.nodes[iN];
+    const CurveNode C = c.nodes[k == 0 ? 0 : c.nodes.size() - 1], N = c.nodes[k == 0 ? 1 : c.nodes.size() - 2];
     const double l = (N.position - C.position).norm();
     const TriMesh::FaceHandle f = mesh.nearestFace(C.position);
     if (!f.is_valid() || !(l > 0)) return false;
@@ -429,13 +433,7 @@ bool gradeEndInsideNearFixedEdge(IntersectionCurve& c, int k, const Sides& s, do
     if (!(d < kGradeEndInsideBelow * l)) return false;
     const double first = exponent * d;
     if (!(first > 1e-6 * l && first > 100.0 * tolerance)) return false;
-    std::vector<double> increments;
-    for (double x = first, step = first; l - x > 0.6 * step; step *= 2.0, x += step) increments.push_back(step);
-    const std::vector<CurveNode> added = marchAlongCurve(C, N, increments, s, tolerance, 0.6);
-    if (added.empty()) return false;
-    if (k == 0) c.nodes.insert(c.nodes.begin() + 1, added.begin(), added.end());
-    else c.nodes.insert(c.nodes.end() - 1, added.rbegin(), added.rend());
-    return true;
+    return insertGradedEnd(c, k, first, s, tolerance);
 }
 
 // A curve passing a fixed vertex V of either mesh (on its boundary or an earlier trimming
@@ -446,7 +444,8 @@ bool gradeEndInsideNearFixedEdge(IntersectionCurve& c, int k, const Sides& s, do
 // `exponent`), each placed by marching along the curve as gradeEndTowards does. Candidates: the
 // corners of the faces nearest the segment's nodes and their neighbours; a vertex at the node
 // itself (a trimmed mesh, for the probe's question) is not one. A closed curve's closing
-// segment (its last node to its first) is graded as the others are. At most about 2 log2(l / spacing) < 40 nodes per segment.
+// segment (its last node to its first) is graded as the others are. At most about
+// 2 log2(l / spacing) < 40 nodes per segment.
 // Passing closer than this fraction of the segment: graded (0.15, 0.3, 0.5: 157, 154, 153
 // bands below the floor on 1000 random pairs, seed 1000; 159 without).
 constexpr double kGradePassingBelow = 0.5;
