@@ -127,6 +127,13 @@ bad_model(extrude_off_surface
 # millions of ring nodes (a 12 s timeout) before the off-surface check ran.
 bad_model(extrude_base_far_off
   [[operations\[0\]: extrude on surface "deck": base stroke is off the surface: its point \(-772741, -0\.207055, 0\) is .* from the mesh]])
+# Found by fuzz_model (a 10 s timeout under ASan and UBSan; 0.25 s in a release build): a tube of
+# 3 faces round, 81 along, its facets 0.3 of the radius off the cylinder. Each plate edge near
+# it has dozens of thin facets to solve against (60k edge-surface solves), and the band cannot
+# be grown clear of the rim in the chart. Refining near the place and trying again (as a fold
+# is) did not converge within the rounds' bound (1.6 s), so the refusal stands, with the place.
+bad_model(tube_of_three_faces_round
+  [[operations\[0\]: surface "tube" \(intersected with "plate"\): the trimming curve still crosses the rim of its band in the chart after growing it 16 times near .*: use more segments on surface "tube" there]])
 bad_model(extrude_folding_profile [[operations\[0\]: extrude on surface "deck": profile folds back: it crosses itself near ]])
 bad_model(extrude_singular_camera [[operations\[0\]: extrude on surface "deck": camera: the projection matrix is singular]])
 bad_model(extrude_then_intersect
