@@ -1,5 +1,8 @@
 #pragma once
-// Closest points of two lines in space (a pick ray and an axis, for instance).
+// Closest points of two lines in space (a pick ray and an axis, for instance), and the
+// distance from a point to a segment.
+#include <algorithm>
+
 #include "geometry/types.h"
 
 namespace shellforge {
@@ -21,5 +24,15 @@ struct LineClosestPoints {
 // finite; never throws; O(1).
 LineClosestPoints closestPointsOfLines(const Vec3& p, const Vec3& u, const Vec3& q, const Vec3& v,
                                        double minSine = 1e-3);
+
+// The distance from p to the segment a-b (to a where a = b), in space (Vec3) or in a plane
+// (Vec2). O(1).
+template <typename V>
+double segmentDistance(const V& p, const V& a, const V& b) {
+    const V ab = b - a;
+    const double l2 = ab.squaredNorm();
+    const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    return (p - (a + t * ab)).norm();
+}
 
 }  // namespace shellforge

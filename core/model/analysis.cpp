@@ -9,6 +9,7 @@
 #include <set>
 
 #include "geometry/format.h"
+#include "geometry/lines.h"
 #include "io/fe_nodal_loads.h"
 #include "io/fe_writers.h"
 #include "mesh/shell_mesh.h"
@@ -68,13 +69,6 @@ bool keptCurveEdge(const ShellMesh& mesh, EH e) {
         if (f.is_valid() && !mesh.regions()[std::size_t(mesh.faceRegion(f))].removed) return true;
     }
     return false;
-}
-
-double segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
-    const Vec3 d = b - a;
-    const double len2 = d.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-    return (a + t * d - p).norm();
 }
 
 // The chain of curve edges through `start`: edges of the same kind (boundary or trimming),

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/format.h"
+#include "geometry/lines.h"
 #include "geometry/stopwatch.h"
 #include "mesh/local_refinement.h"
 #include "mesh/quality.h"
@@ -344,10 +345,12 @@ constexpr int kFanTriangles = 6;
 
 // Nodes between the end C of curve c (k: 0 first, 1 last) and its neighbour N1, at increments
 // from C of `first`, 2 first, 4 first, ... while they leave room before N1, placed by marching
-// along the curve: false if none could be placed.
+// along the curve: false if none could be placed. A first node closer to the end than the trim
+// tells points apart (1e-7 of a band's size) would merge with it: such an end is left as found.
 bool insertGradedEnd(IntersectionCurve& c, int k, double first, const Sides& s, double tolerance) {
     const CurveNode C = c.nodes[k == 0 ? 0 : c.nodes.size() - 1], N = c.nodes[k == 0 ? 1 : c.nodes.size() - 2];
     const double l = (N.position - C.position).norm();
+    if (!(first < 0.5 * l && first > 1e-6 * l && first > 100.0 * tolerance)) return false;
     std::vector<double> increments;
     for (double x = first, step = first; l - x > 0.6 * step; step *= 2.0, x += step) increments.push_back(step);
     const std::vector<CurveNode> added = marchAlongCurve(C, N, increments, s, tolerance, 0.6);  // from C outwards
@@ -376,9 +379,6 @@ bool gradeEndTowards(IntersectionCurve& c, int k, const Sides& s, double toleran
         kGradeEndBelow)
         return false;
     const double first = shortPiece * std::pow((shortPiece + longPiece) / shortPiece, theta * exponent);
-    // A first node closer to the end than the trim tells points apart (1e-7 of a band's size)
-    // would merge with it: such an end is left as found.
-    if (!(first < 0.5 * l && first > 1e-6 * l && first > 100.0 * tolerance)) return false;
     return insertGradedEnd(c, k, first, s, tolerance);
 }
 
@@ -425,15 +425,11 @@ bool gradeEndInsideNearFixedEdge(IntersectionCurve& c, int k, const Sides& s, do
         for (auto e : m.ve_range(corner)) {
             if (!(m.is_boundary(e) || (mesh.edgeFlags(e) & (EdgeOnBoundary | EdgeOnTrimming)))) continue;
             const auto h = m.halfedge_handle(e, 0);
-            const Vec3 p = mesh.position(m.from_vertex_handle(h)), q = mesh.position(m.to_vertex_handle(h));
-            const Vec3 pq = q - p;
-            const double t = std::clamp((C.position - p).dot(pq) / pq.squaredNorm(), 0.0, 1.0);
-            d = std::min(d, (C.position - (p + t * pq)).norm());
+            d = std::min(d, segmentDistance(C.position, mesh.position(m.from_vertex_handle(h)),
+                                            mesh.position(m.to_vertex_handle(h))));
         }
     if (!(d < kGradeEndInsideBelow * l)) return false;
-    const double first = exponent * d;
-    if (!(first > 1e-6 * l && first > 100.0 * tolerance)) return false;
-    return insertGradedEnd(c, k, first, s, tolerance);
+    return insertGradedEnd(c, k, exponent * d, s, tolerance);
 }
 
 // A curve passing a fixed vertex V of either mesh (on its boundary or an earlier trimming

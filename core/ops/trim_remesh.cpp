@@ -34,6 +34,7 @@
 
 #include "geometry/chart.h"
 #include "geometry/format.h"
+#include "geometry/lines.h"
 #include "geometry/predicates.h"
 #include "geometry/stopwatch.h"
 #include "mesh/constrained_triangulation.h"
@@ -147,14 +148,6 @@ double meanEdgeLength(const ShellMesh& m, VH v) {
     return n ? sum / n : 0.0;
 }
 
-// The distance from p to segment a-b, in space or in the chart.
-template <typename V>
-double segmentDistance(const V& p, const V& a, const V& b) {
-    const V ab = b - a;
-    const double l2 = ab.squaredNorm();
-    const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-    return (p - (a + t * ab)).norm();
-}
 
 bool isFixedVertex(const ShellMesh& m, VH v) {
     if (m.mesh().is_boundary(v)) return true;
